@@ -1,0 +1,167 @@
+//! Atoms of the canonical form, interned per thread so that a monomial is a sorted list of
+//! small ids.
+
+use super::expr::{Expr, Func};
+use super::poly::Poly;
+use super::symbol::{Symbol, SymbolKind};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// The function of an opaque atom.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum OpaqueFn {
+    /// `sin` of an argument outside the expanded class.
+    Sin,
+    /// `cos` of an argument outside the expanded class.
+    Cos,
+    /// `1/x` of a non-monomial.
+    Recip,
+    Call(Func),
+}
+
+/// An indivisible quantity of the canonical form.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Atom {
+    Sym(Symbol),
+    /// `cos x` of a symbol `x`.
+    Cos(Symbol),
+    /// `sin x`, reduced by `sin^2 x -> 1 - cos^2 x`.
+    Sin(Symbol),
+    /// `sqrt(p)` of a prime `p`, reduced by `r^2 -> p`.
+    Radical(u64),
+    Pi,
+    /// A function applied to canonical arguments; equal arguments make equal atoms.
+    Opaque(OpaqueFn, Vec<Poly>),
+}
+
+/// The id of an interned [`Atom`]; valid on the thread that made it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct AtomId(pub(crate) u32);
+
+/// How an atom's square reduces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Reduction {
+    None,
+    /// `r^2 -> p`.
+    Radical(u64),
+    /// `s^2 -> 1 - c^2`, with the id of `c`.
+    Sin(AtomId),
+}
+
+#[derive(Default)]
+struct Table {
+    atoms: Vec<Rc<Atom>>,
+    reductions: Vec<Reduction>,
+    ids: HashMap<Rc<Atom>, AtomId>,
+}
+
+thread_local! {
+    static TABLE: RefCell<Table> = RefCell::new(Table::default());
+}
+
+impl AtomId {
+    pub fn of(atom: Atom) -> AtomId {
+        if let Some(id) = TABLE.with(|t| t.borrow().ids.get(&atom).copied()) {
+            return id;
+        }
+        let reduction = match &atom {
+            Atom::Radical(p) => Reduction::Radical(*p),
+            Atom::Sin(s) => Reduction::Sin(AtomId::of(Atom::Cos(s.clone()))),
+            _ => Reduction::None,
+        };
+        TABLE.with(|t| {
+            let mut t = t.borrow_mut();
+            let id = AtomId(t.atoms.len() as u32);
+            let rc = Rc::new(atom);
+            t.atoms.push(rc.clone());
+            t.reductions.push(reduction);
+            t.ids.insert(rc, id);
+            id
+        })
+    }
+
+    pub fn atom(self) -> Rc<Atom> {
+        TABLE.with(|t| t.borrow().atoms[self.0 as usize].clone())
+    }
+
+    pub(crate) fn reduction(self) -> Reduction {
+        TABLE.with(|t| t.borrow().reductions[self.0 as usize])
+    }
+
+    pub fn is_opaque(self) -> bool {
+        matches!(*self.atom(), Atom::Opaque(..))
+    }
+
+    /// True when the atom is, or contains, the symbol `s`.
+    pub fn involves(self, s: &Symbol) -> bool {
+        match &*self.atom() {
+            Atom::Sym(x) | Atom::Cos(x) | Atom::Sin(x) => x == s,
+            Atom::Radical(_) | Atom::Pi => false,
+            Atom::Opaque(_, args) => args.iter().any(|a| a.involves(s)),
+        }
+    }
+
+    /// The atom as an expression.
+    pub fn to_expr(self) -> Expr {
+        match &*self.atom() {
+            Atom::Sym(s) => Expr::sym(s),
+            Atom::Cos(s) => Expr::sym(s).cos(),
+            Atom::Sin(s) => Expr::sym(s).sin(),
+            Atom::Radical(p) => Expr::sqrt_int(*p as i64),
+            Atom::Pi => Expr::pi(),
+            Atom::Opaque(f, args) => {
+                let args: Vec<Expr> = args.iter().map(Poly::to_expr).collect();
+                match f {
+                    OpaqueFn::Sin => args[0].sin(),
+                    OpaqueFn::Cos => args[0].cos(),
+                    OpaqueFn::Recip => args[0].pow(-1),
+                    OpaqueFn::Call(func) => Expr::call(*func, args),
+                }
+            }
+        }
+    }
+
+    /// A key that orders atoms the way the article writes them: radicals, `pi`, parameters,
+    /// lengths, angles, rates, then `c_k` and `s_k` by angle, then opaque atoms. It depends on
+    /// content only, so printed output does not depend on the order atoms were made in.
+    pub fn display_key(self) -> (u8, String, u8) {
+        match &*self.atom() {
+            Atom::Radical(p) => (0, format!("{p:020}"), 0),
+            Atom::Pi => (1, String::new(), 0),
+            Atom::Sym(s) => {
+                let rank = match s.kind() {
+                    SymbolKind::Constant => 2,
+                    SymbolKind::Prismatic => 3,
+                    SymbolKind::Revolute => 4,
+                    SymbolKind::Rate => 5,
+                };
+                (rank, natural_key(s.name()), 0)
+            }
+            Atom::Cos(s) => (6, natural_key(s.name()), 0),
+            Atom::Sin(s) => (6, natural_key(s.name()), 1),
+            Atom::Opaque(..) => (7, super::print::text(&self.to_expr()), 0),
+        }
+    }
+}
+
+/// Orders `theta2` before `theta10` by padding digit runs.
+fn natural_key(name: &str) -> String {
+    let mut out = String::new();
+    let mut digits = String::new();
+    for ch in name.chars() {
+        if ch.is_ascii_digit() {
+            digits.push(ch);
+        } else {
+            if !digits.is_empty() {
+                out.push_str(&format!("{digits:0>8}"));
+                digits.clear();
+            }
+            out.push(ch);
+        }
+    }
+    if !digits.is_empty() {
+        out.push_str(&format!("{digits:0>8}"));
+    }
+    out
+}

@@ -1,0 +1,265 @@
+//! From expressions to the canonical form, and the equality decision built on it.
+
+use super::atom::{Atom, AtomId, OpaqueFn};
+use super::expr::{Expr, Func, Node};
+use super::number::{int, ratio, square_free_split, Q};
+use super::poly::{Mono, Poly};
+use super::symbol::Symbol;
+use super::{limits, CasError};
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{Signed, ToPrimitive, Zero};
+use std::collections::HashMap;
+
+/// The canonical form of `e`: expanded, trigonometric functions of sums expanded, exact values
+/// at the supported multiples of `pi`, `s^2 -> 1 - c^2`, `r^2 -> p`.
+pub fn canonical(e: &Expr) -> Result<Poly, CasError> {
+    Canonicalizer::default().run(e)
+}
+
+/// Decides `a == b` for the class described in the [module docs](super).
+///
+/// Returns `Ok(true)` whenever the canonical forms agree (a proof, whatever the atoms),
+/// `Ok(false)` when they differ and contain no opaque atom, and
+/// [`CasError::Undecidable`] when they differ only through opaque atoms.
+pub fn equal(a: &Expr, b: &Expr) -> Result<bool, CasError> {
+    let d = canonical(a)?.sub(&canonical(b)?);
+    if d.is_zero() {
+        Ok(true)
+    } else if d.has_opaque() {
+        Err(CasError::Undecidable(format!(
+            "the difference {} contains opaque atoms",
+            d.to_expr()
+        )))
+    } else {
+        Ok(false)
+    }
+}
+
+#[derive(Default)]
+struct Canonicalizer {
+    memo: HashMap<Expr, Poly>,
+}
+
+impl Canonicalizer {
+    fn run(&mut self, e: &Expr) -> Result<Poly, CasError> {
+        if let Some(p) = self.memo.get(e) {
+            return Ok(p.clone());
+        }
+        let p = match e.node() {
+            Node::Num(q) => Poly::constant(q.clone()),
+            Node::Sym(s) => Poly::sym(s),
+            Node::Pi => Poly::atom(AtomId::of(Atom::Pi)),
+            Node::Add(ts) => {
+                let mut acc = Poly::zero();
+                for t in ts {
+                    acc = acc.add(&self.run(t)?);
+                }
+                acc
+            }
+            Node::Mul(fs) => {
+                let mut acc = Poly::one();
+                for f in fs {
+                    acc = acc.mul(&self.run(f)?);
+                    acc.check_size()?;
+                    if acc.is_zero() {
+                        break;
+                    }
+                }
+                acc
+            }
+            Node::Pow(b, n) => {
+                let base = self.run(b)?;
+                let exp = u32::try_from(n.unsigned_abs()).map_err(|_| {
+                    CasError::TooLarge(format!("exponent {n} exceeds the limit"))
+                })?;
+                if *n >= 0 {
+                    base.pow(exp)?
+                } else {
+                    inverse(&base)?.pow(exp)?
+                }
+            }
+            Node::Sin(a) => trig(&self.run(a)?)?.1,
+            Node::Cos(a) => trig(&self.run(a)?)?.0,
+            Node::Call(Func::Sqrt, args) if args.len() == 1 => sqrt(&self.run(&args[0])?)?,
+            Node::Call(f, args) => {
+                let args = args
+                    .iter()
+                    .map(|a| self.run(a))
+                    .collect::<Result<Vec<_>, _>>()?;
+                opaque(OpaqueFn::Call(*f), args)
+            }
+        };
+        self.memo.insert(e.clone(), p.clone());
+        Ok(p)
+    }
+}
+
+fn opaque(f: OpaqueFn, args: Vec<Poly>) -> Poly {
+    Poly::atom(AtomId::of(Atom::Opaque(f, args)))
+}
+
+/// `1/p`: exact for a nonzero rational times radicals, an opaque atom otherwise.
+fn inverse(p: &Poly) -> Result<Poly, CasError> {
+    if p.is_zero() {
+        return Err(CasError::DivisionByZero);
+    }
+    if let [(m, q)] = p.terms() {
+        let mut scale = q.clone();
+        let mut radicals_only = true;
+        for &(a, e) in m.factors() {
+            match *a.atom() {
+                Atom::Radical(r) if e == 1 => scale *= int(r as i64),
+                _ => radicals_only = false,
+            }
+        }
+        if radicals_only {
+            return Ok(Poly::term(m.clone(), scale.recip()));
+        }
+    }
+    Ok(opaque(OpaqueFn::Recip, vec![p.clone()]))
+}
+
+/// `sqrt(p)`: prime radicals for a rational, an opaque atom otherwise.
+fn sqrt(p: &Poly) -> Result<Poly, CasError> {
+    let Some(q) = p.as_constant() else {
+        return Ok(opaque(OpaqueFn::Call(Func::Sqrt), vec![p.clone()]));
+    };
+    if q.is_negative() {
+        return Err(CasError::SqrtOfNegative(q.to_string()));
+    }
+    if q.is_zero() {
+        return Ok(Poly::zero());
+    }
+    // sqrt(n/d) = sqrt(n*d)/d
+    let nd: BigInt = q.numer() * q.denom();
+    let Some((k, primes)) = square_free_split(&nd) else {
+        return Err(CasError::TooLarge(format!(
+            "sqrt({q}): radicands above {} are not reduced",
+            limits::MAX_RADICAND
+        )));
+    };
+    let mono = Mono(
+        {
+            let mut v: Vec<(AtomId, u32)> = primes
+                .into_iter()
+                .map(|p| (AtomId::of(Atom::Radical(p)), 1))
+                .collect();
+            v.sort();
+            v
+        },
+    );
+    Ok(Poly::term(mono, Q::new(k, q.denom().clone())))
+}
+
+/// `(cos a, sin a)` for a canonical argument `a`.
+fn trig(a: &Poly) -> Result<(Poly, Poly), CasError> {
+    let Some((angles, pi_multiple)) = affine_angles(a) else {
+        return Ok((
+            opaque(OpaqueFn::Cos, vec![a.clone()]),
+            opaque(OpaqueFn::Sin, vec![a.clone()]),
+        ));
+    };
+    let mut z = pi_values(&pi_multiple);
+    for (s, k) in angles {
+        let c = Poly::cos_of(&s);
+        let si = if k < 0 {
+            Poly::sin_of(&s).neg()
+        } else {
+            Poly::sin_of(&s)
+        };
+        for _ in 0..k.unsigned_abs() {
+            z = complex_mul(&z, &(c.clone(), si.clone()));
+        }
+    }
+    Ok(z)
+}
+
+fn complex_mul(x: &(Poly, Poly), y: &(Poly, Poly)) -> (Poly, Poly) {
+    (
+        x.0.mul(&y.0).sub(&x.1.mul(&y.1)),
+        x.0.mul(&y.1).add(&x.1.mul(&y.0)),
+    )
+}
+
+/// Splits `a = k1 x1 + ... + kn xn + r pi` with small integers `ki`; `None` otherwise.
+fn affine_angles(a: &Poly) -> Option<(Vec<(Symbol, i64)>, Q)> {
+    let mut angles = Vec::new();
+    let mut r = Q::zero();
+    for (m, q) in a.terms() {
+        let [(atom, 1)] = m.factors() else {
+            return None;
+        };
+        match &*atom.atom() {
+            Atom::Pi => r += q,
+            Atom::Sym(s) => {
+                if !q.is_integer() {
+                    return None;
+                }
+                let k = q.to_integer().to_i64()?;
+                if k.unsigned_abs() > u64::from(limits::MAX_ANGLE_MULTIPLE) {
+                    return None;
+                }
+                angles.push((s.clone(), k));
+            }
+            _ => return None,
+        }
+    }
+    angles.sort();
+    Some((angles, r))
+}
+
+/// `(cos r pi, sin r pi)`: exact when `12 r` is an integer that is a multiple of 2 or 3
+/// (denominators 1, 2, 3, 4, 6), opaque atoms otherwise.
+fn pi_values(r: &Q) -> (Poly, Poly) {
+    let twelfths = r * int(12);
+    if twelfths.is_integer() {
+        let m = twelfths.to_integer().mod_floor(&BigInt::from(24));
+        let m = m.to_i64().unwrap_or(0);
+        if m % 2 == 0 || m % 3 == 0 {
+            return (cos_twelfths(m), cos_twelfths((m - 6).rem_euclid(24)));
+        }
+    }
+    let arg = Poly::term(Mono::atom(AtomId::of(Atom::Pi), 1), r.clone());
+    (
+        opaque(OpaqueFn::Cos, vec![arg.clone()]),
+        opaque(OpaqueFn::Sin, vec![arg]),
+    )
+}
+
+/// `cos(m pi / 12)` for `m` in `0..24` with `m` a multiple of 2 or 3.
+fn cos_twelfths(m: i64) -> Poly {
+    let (num, den, radical) = match m {
+        0 => (1, 1, 1),
+        2 | 22 => (1, 2, 3),
+        3 | 21 => (1, 2, 2),
+        4 | 20 => (1, 2, 1),
+        6 | 18 => (0, 1, 1),
+        8 | 16 => (-1, 2, 1),
+        9 | 15 => (-1, 2, 2),
+        10 | 14 => (-1, 2, 3),
+        _ => (-1, 1, 1),
+    };
+    let c = Poly::constant(ratio(num, den));
+    if radical == 1 {
+        c
+    } else {
+        c.mul(&Poly::atom(AtomId::of(Atom::Radical(radical))))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pi_table_matches_f64() {
+        for m in 0..24 {
+            if m % 2 == 0 || m % 3 == 0 {
+                let c = cos_twelfths(m).eval(&|_| None).unwrap();
+                let x = (m as f64) * std::f64::consts::PI / 12.0;
+                assert!((c - x.cos()).abs() < 1e-15, "m = {m}");
+            }
+        }
+    }
+}

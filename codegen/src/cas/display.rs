@@ -1,0 +1,118 @@
+//! The display step: a readable expression for a canonical polynomial, checked equal to it.
+//!
+//! For each angle it keeps whichever of `c^2` and `1 - s^2` gives fewer terms, pulls out the
+//! numeric and monomial content and the square-free factors, and collects each factor by its
+//! most frequent atom (a multivariate Horner form).
+
+use super::atom::{Atom, AtomId};
+use super::canon::canonical;
+use super::expr::Expr;
+use super::factor::{factor, primitive};
+use super::number::Q;
+use super::poly::{Mono, Poly};
+use super::CasError;
+use num_traits::One;
+use std::collections::BTreeMap;
+
+/// A readable form of `p`, proven equal to it through the canonical form.
+pub fn display(p: &Poly) -> Result<Expr, CasError> {
+    let chosen = choose_trig_basis(p);
+    let f = factor(&chosen)?;
+    let mut parts = vec![Expr::num(f.unit.clone())];
+    for (g, e) in &f.factors {
+        parts.push(horner(g).pow(*e as i64));
+    }
+    let e = Expr::mul_all(parts);
+    if canonical(&e)? != *p {
+        return Err(CasError::Unsupported(format!(
+            "the display form {e} differs from its input"
+        )));
+    }
+    Ok(e)
+}
+
+/// For each angle, rewrites `c^2k` as `(1 - s^2)^k` (free ring) when that has fewer terms.
+fn choose_trig_basis(p: &Poly) -> Poly {
+    let mut current = p.clone();
+    for a in p.atoms() {
+        let Atom::Cos(x) = &*a.atom() else { continue };
+        if current.degree(a) < 2 {
+            continue;
+        }
+        let s = AtomId::of(Atom::Sin(x.clone()));
+        let one_minus_s2 = Poly::one().sub(&Poly::term(Mono::atom(s, 2), Q::one()));
+        let mut alt = Poly::zero();
+        for (m, q) in current.terms() {
+            let e = m.degree(a);
+            let rest = m.div(&Mono::atom(a, e)).unwrap_or_default();
+            let mut t = Poly::term(rest.mul(&Mono::atom(a, e % 2)), q.clone());
+            for _ in 0..e / 2 {
+                t = t.mul_free(&one_minus_s2);
+            }
+            alt = alt.add(&t);
+        }
+        if alt.len() < current.len() {
+            current = alt;
+        }
+    }
+    current
+}
+
+/// A nested form collected by the most frequent atom, with numeric content pulled out.
+fn horner(p: &Poly) -> Expr {
+    if p.len() <= 1 {
+        return p.to_expr();
+    }
+    let (c, q) = primitive(p);
+    if !c.is_one() {
+        return Expr::mul_all([Expr::num(c), horner(&q)]);
+    }
+    let mut counts: BTreeMap<AtomId, usize> = BTreeMap::new();
+    for (m, _) in q.terms() {
+        for (a, _) in m.factors() {
+            *counts.entry(*a).or_default() += 1;
+        }
+    }
+    let best = counts
+        .iter()
+        .filter(|(_, n)| **n >= 2)
+        .max_by(|x, y| x.1.cmp(y.1).then_with(|| y.0.display_key().cmp(&x.0.display_key())));
+    let Some((&a, _)) = best else {
+        return q.to_expr();
+    };
+    let mut with = Vec::new();
+    let mut without = Vec::new();
+    for (m, q) in q.terms() {
+        if m.degree(a) > 0 {
+            with.push((m.clone(), q.clone()));
+        } else {
+            without.push((m.clone(), q.clone()));
+        }
+    }
+    let k = with.iter().map(|(m, _)| m.degree(a)).min().unwrap_or(1);
+    let inner = Poly::from_terms(
+        with.into_iter()
+            .map(|(m, q)| (m.div(&Mono::atom(a, k)).unwrap_or_default(), q)),
+    );
+    let collected = Expr::mul_all([horner(&inner), a.to_expr().pow(i64::from(k))]);
+    if without.is_empty() {
+        collected
+    } else {
+        Expr::add_all([collected, horner(&Poly::from_terms(without))])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cas::Symbol;
+
+    #[test]
+    fn prefers_the_shorter_trig_basis() {
+        let t = Symbol::revolute("theta1");
+        // 1 - c^2 displays as s^2
+        let p = Poly::one().sub(&Poly::cos_of(&t).mul(&Poly::cos_of(&t)));
+        let e = display(&p).unwrap();
+        assert_eq!(crate::cas::print::text(&e), "s_1^2");
+    }
+}

@@ -1,0 +1,399 @@
+//! Interned expression trees: structurally equal expressions share one node, so equality and
+//! hashing of [`Expr`] are pointer operations.
+
+use super::number::{int, q_pow, Q};
+use super::symbol::Symbol;
+use super::CasError;
+use num_traits::{One, Zero};
+use std::cell::RefCell;
+use std::collections::{HashMap, HashSet};
+use std::fmt;
+use std::hash::{Hash, Hasher};
+use std::rc::Rc;
+
+/// Functions that pass through to emitted code. Only `sqrt` of a constant is reduced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Func {
+    Sqrt,
+    Atan2,
+    Asin,
+    Acos,
+    Atan,
+    Tan,
+    Abs,
+    Exp,
+    Ln,
+}
+
+impl Func {
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sqrt => "sqrt",
+            Func::Atan2 => "atan2",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
+            Func::Atan => "atan",
+            Func::Tan => "tan",
+            Func::Abs => "abs",
+            Func::Exp => "exp",
+            Func::Ln => "ln",
+        }
+    }
+    pub fn arity(self) -> usize {
+        match self {
+            Func::Atan2 => 2,
+            _ => 1,
+        }
+    }
+    pub fn from_name(name: &str) -> Option<Func> {
+        Some(match name {
+            "sqrt" => Func::Sqrt,
+            "atan2" => Func::Atan2,
+            "asin" | "arcsin" => Func::Asin,
+            "acos" | "arccos" => Func::Acos,
+            "atan" | "arctan" => Func::Atan,
+            "tan" => Func::Tan,
+            "abs" => Func::Abs,
+            "exp" => Func::Exp,
+            "ln" | "log" => Func::Ln,
+            _ => return None,
+        })
+    }
+    pub fn apply(self, args: &[f64]) -> f64 {
+        match self {
+            Func::Sqrt => args[0].sqrt(),
+            Func::Atan2 => args[0].atan2(args[1]),
+            Func::Asin => args[0].asin(),
+            Func::Acos => args[0].acos(),
+            Func::Atan => args[0].atan(),
+            Func::Tan => args[0].tan(),
+            Func::Abs => args[0].abs(),
+            Func::Exp => args[0].exp(),
+            Func::Ln => args[0].ln(),
+        }
+    }
+}
+
+/// One node of an expression tree.
+#[derive(PartialEq, Eq, Hash, Debug)]
+pub enum Node {
+    Num(Q),
+    Sym(Symbol),
+    Pi,
+    Add(Vec<Expr>),
+    Mul(Vec<Expr>),
+    Pow(Expr, i64),
+    Sin(Expr),
+    Cos(Expr),
+    Call(Func, Vec<Expr>),
+}
+
+/// An interned expression. Cloning is cheap; `==` compares structure in O(1).
+#[derive(Clone)]
+pub struct Expr(Rc<Node>);
+
+thread_local! {
+    static INTERNER: RefCell<HashSet<Rc<Node>>> = RefCell::new(HashSet::new());
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        Rc::ptr_eq(&self.0, &other.0)
+    }
+}
+impl Eq for Expr {}
+impl Hash for Expr {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        (Rc::as_ptr(&self.0) as usize).hash(state)
+    }
+}
+
+impl fmt::Debug for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", super::print::text(self))
+    }
+}
+
+impl fmt::Display for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", super::print::text(self))
+    }
+}
+
+impl Expr {
+    fn intern(node: Node) -> Expr {
+        INTERNER.with(|set| {
+            let mut set = set.borrow_mut();
+            if let Some(rc) = set.get(&node) {
+                return Expr(rc.clone());
+            }
+            let rc = Rc::new(node);
+            set.insert(rc.clone());
+            Expr(rc)
+        })
+    }
+
+    /// Number of distinct nodes held by this thread's interner.
+    pub fn interned_count() -> usize {
+        INTERNER.with(|set| set.borrow().len())
+    }
+
+    pub fn node(&self) -> &Node {
+        &self.0
+    }
+
+    pub fn num(q: Q) -> Expr {
+        Expr::intern(Node::Num(q))
+    }
+    pub fn int(n: i64) -> Expr {
+        Expr::num(int(n))
+    }
+    pub fn rational(n: i64, d: i64) -> Expr {
+        Expr::num(super::number::ratio(n, d))
+    }
+    pub fn zero() -> Expr {
+        Expr::int(0)
+    }
+    pub fn one() -> Expr {
+        Expr::int(1)
+    }
+    pub fn pi() -> Expr {
+        Expr::intern(Node::Pi)
+    }
+    pub fn sym(s: &Symbol) -> Expr {
+        Expr::intern(Node::Sym(s.clone()))
+    }
+    /// `sqrt(n)` of an integer, kept as a radical atom.
+    pub fn sqrt_int(n: i64) -> Expr {
+        Expr::call(Func::Sqrt, vec![Expr::int(n)])
+    }
+
+    pub fn as_num(&self) -> Option<&Q> {
+        match self.node() {
+            Node::Num(q) => Some(q),
+            _ => None,
+        }
+    }
+    pub fn is_zero(&self) -> bool {
+        self.as_num().is_some_and(|q| q.is_zero())
+    }
+    pub fn is_one(&self) -> bool {
+        self.as_num().is_some_and(|q| q.is_one())
+    }
+
+    /// A sum, flattened, with its numeric terms folded into one trailing constant.
+    pub fn add_all<I: IntoIterator<Item = Expr>>(terms: I) -> Expr {
+        let mut out = Vec::new();
+        let mut constant = Q::zero();
+        for t in terms {
+            match t.node() {
+                Node::Add(inner) => {
+                    for u in inner {
+                        match u.as_num() {
+                            Some(q) => constant += q,
+                            None => out.push(u.clone()),
+                        }
+                    }
+                }
+                Node::Num(q) => constant += q,
+                _ => out.push(t.clone()),
+            }
+        }
+        if !constant.is_zero() {
+            out.push(Expr::num(constant));
+        }
+        match out.len() {
+            0 => Expr::zero(),
+            1 => out.pop().unwrap_or_else(Expr::zero),
+            _ => Expr::intern(Node::Add(out)),
+        }
+    }
+
+    /// A product, flattened, with its numeric factors folded into one leading coefficient.
+    pub fn mul_all<I: IntoIterator<Item = Expr>>(factors: I) -> Expr {
+        let mut out = Vec::new();
+        let mut coeff = Q::one();
+        for f in factors {
+            match f.node() {
+                Node::Mul(inner) => {
+                    for u in inner {
+                        match u.as_num() {
+                            Some(q) => coeff *= q,
+                            None => out.push(u.clone()),
+                        }
+                    }
+                }
+                Node::Num(q) => coeff *= q,
+                _ => out.push(f.clone()),
+            }
+        }
+        if coeff.is_zero() {
+            return Expr::zero();
+        }
+        if !coeff.is_one() || out.is_empty() {
+            out.insert(0, Expr::num(coeff));
+        }
+        match out.len() {
+            1 => out.pop().unwrap_or_else(Expr::one),
+            _ => Expr::intern(Node::Mul(out)),
+        }
+    }
+
+    /// `self^n` for an integer `n`; numeric bases are evaluated (`0^-n` stays symbolic and
+    /// is rejected by canonicalization).
+    pub fn pow(&self, n: i64) -> Expr {
+        if n == 0 {
+            return Expr::one();
+        }
+        if n == 1 {
+            return self.clone();
+        }
+        match self.node() {
+            Node::Num(q) if !(q.is_zero() && n < 0) => Expr::num(q_pow(q, n)),
+            Node::Pow(b, m) => match m.checked_mul(n) {
+                Some(k) => b.pow(k),
+                None => Expr::intern(Node::Pow(self.clone(), n)),
+            },
+            _ => Expr::intern(Node::Pow(self.clone(), n)),
+        }
+    }
+
+    pub fn sin(&self) -> Expr {
+        Expr::intern(Node::Sin(self.clone()))
+    }
+    pub fn cos(&self) -> Expr {
+        Expr::intern(Node::Cos(self.clone()))
+    }
+    pub fn sqrt(&self) -> Expr {
+        Expr::call(Func::Sqrt, vec![self.clone()])
+    }
+    pub fn call(func: Func, args: Vec<Expr>) -> Expr {
+        Expr::intern(Node::Call(func, args))
+    }
+
+    /// `self / d`: multiplication by the inverse for a numeric `d`, a power `d^-1` otherwise.
+    pub fn checked_div(&self, d: &Expr) -> Result<Expr, CasError> {
+        match d.as_num() {
+            Some(q) if q.is_zero() => Err(CasError::DivisionByZero),
+            Some(q) => Ok(Expr::mul_all([Expr::num(q.recip()), self.clone()])),
+            None => Ok(Expr::mul_all([self.clone(), d.pow(-1)])),
+        }
+    }
+
+    /// Substitutes expressions for symbols.
+    pub fn subs(&self, map: &HashMap<Symbol, Expr>) -> Expr {
+        let mut memo = HashMap::new();
+        self.subs_memo(map, &mut memo)
+    }
+
+    fn subs_memo(&self, map: &HashMap<Symbol, Expr>, memo: &mut HashMap<Expr, Expr>) -> Expr {
+        if let Some(e) = memo.get(self) {
+            return e.clone();
+        }
+        let out = match self.node() {
+            Node::Num(_) | Node::Pi => self.clone(),
+            Node::Sym(s) => map.get(s).cloned().unwrap_or_else(|| self.clone()),
+            Node::Add(ts) => Expr::add_all(ts.iter().map(|t| t.subs_memo(map, memo))),
+            Node::Mul(fs) => Expr::mul_all(fs.iter().map(|t| t.subs_memo(map, memo))),
+            Node::Pow(b, n) => b.subs_memo(map, memo).pow(*n),
+            Node::Sin(a) => a.subs_memo(map, memo).sin(),
+            Node::Cos(a) => a.subs_memo(map, memo).cos(),
+            Node::Call(f, args) => {
+                Expr::call(*f, args.iter().map(|a| a.subs_memo(map, memo)).collect())
+            }
+        };
+        memo.insert(self.clone(), out.clone());
+        out
+    }
+
+    /// Evaluates with f64 arithmetic; `value` gives each symbol its number.
+    pub fn eval(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Result<f64, CasError> {
+        Ok(match self.node() {
+            Node::Num(q) => super::number::to_f64(q),
+            Node::Pi => std::f64::consts::PI,
+            Node::Sym(s) => value(s).ok_or_else(|| CasError::Unbound(s.name().to_string()))?,
+            Node::Add(ts) => {
+                let mut acc = 0.0;
+                for t in ts {
+                    acc += t.eval(value)?;
+                }
+                acc
+            }
+            Node::Mul(fs) => {
+                let mut acc = 1.0;
+                for t in fs {
+                    acc *= t.eval(value)?;
+                }
+                acc
+            }
+            Node::Pow(b, n) => b.eval(value)?.powi(*n as i32),
+            Node::Sin(a) => a.eval(value)?.sin(),
+            Node::Cos(a) => a.eval(value)?.cos(),
+            Node::Call(f, args) => {
+                let vals = args
+                    .iter()
+                    .map(|a| a.eval(value))
+                    .collect::<Result<Vec<_>, _>>()?;
+                f.apply(&vals)
+            }
+        })
+    }
+
+    /// The symbols that occur in this expression, sorted by name.
+    pub fn symbols(&self) -> Vec<Symbol> {
+        fn walk(e: &Expr, seen: &mut HashSet<Expr>, out: &mut Vec<Symbol>) {
+            if !seen.insert(e.clone()) {
+                return;
+            }
+            match e.node() {
+                Node::Sym(s) => out.push(s.clone()),
+                Node::Num(_) | Node::Pi => {}
+                Node::Add(xs) | Node::Mul(xs) | Node::Call(_, xs) => {
+                    xs.iter().for_each(|x| walk(x, seen, out))
+                }
+                Node::Pow(b, _) | Node::Sin(b) | Node::Cos(b) => walk(b, seen, out),
+            }
+        }
+        let mut out = Vec::new();
+        walk(self, &mut HashSet::new(), &mut out);
+        out.sort();
+        out.dedup();
+        out
+    }
+}
+
+macro_rules! binop {
+    ($trait:ident, $method:ident, $body:expr) => {
+        impl std::ops::$trait<Expr> for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr {
+                let f: fn(Expr, Expr) -> Expr = $body;
+                f(self, rhs)
+            }
+        }
+        impl std::ops::$trait<&Expr> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr {
+                let f: fn(Expr, Expr) -> Expr = $body;
+                f(self.clone(), rhs.clone())
+            }
+        }
+    };
+}
+
+binop!(Add, add, |a, b| Expr::add_all([a, b]));
+binop!(Sub, sub, |a, b| Expr::add_all([a, -b]));
+binop!(Mul, mul, |a, b| Expr::mul_all([a, b]));
+
+impl std::ops::Neg for Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        Expr::mul_all([Expr::int(-1), self])
+    }
+}
+impl std::ops::Neg for &Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        -(self.clone())
+    }
+}

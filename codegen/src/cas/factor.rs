@@ -1,0 +1,310 @@
+//! Factoring in the free polynomial ring over Q: numeric content, monomial content,
+//! multivariate GCD (primitive remainder sequences) and square-free decomposition (Yun).
+//!
+//! A canonical polynomial has `sin` and radical atoms of degree at most one per term, and so
+//! has every factor of it in the free ring, so the factors are canonical too and their reduced
+//! product is the input. [`factor`] checks that product before it returns.
+
+use super::atom::AtomId;
+use super::expr::Expr;
+use super::number::{q_gcd, Q};
+use super::poly::{Mono, Poly};
+use super::CasError;
+use num_traits::{One, Signed, Zero};
+
+/// `unit * product(factor^multiplicity)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Factorization {
+    pub unit: Q,
+    /// Primitive factors with integer coefficients and positive leading term, in display order.
+    pub factors: Vec<(Poly, u32)>,
+}
+
+impl Factorization {
+    /// The reduced product, equal to the factored polynomial.
+    pub fn product(&self) -> Poly {
+        let mut acc = Poly::constant(self.unit.clone());
+        for (f, e) in &self.factors {
+            for _ in 0..*e {
+                acc = acc.mul(f);
+            }
+        }
+        acc
+    }
+
+    /// The product in the free ring (no reduction): equal to the input of [`factor`].
+    pub fn product_free(&self) -> Poly {
+        let mut acc = Poly::constant(self.unit.clone());
+        for (f, e) in &self.factors {
+            for _ in 0..*e {
+                acc = acc.mul_free(f);
+            }
+        }
+        acc
+    }
+
+    /// The factorization as an expression: `unit * f1^e1 * ...`, each factor as a plain sum.
+    pub fn to_expr(&self) -> Expr {
+        let mut parts = vec![Expr::num(self.unit.clone())];
+        for (f, e) in &self.factors {
+            parts.push(f.to_expr().pow(*e as i64));
+        }
+        Expr::mul_all(parts)
+    }
+
+    /// True when `f` (up to a constant) is one of the factors.
+    pub fn contains(&self, f: &Poly) -> bool {
+        let (_, f) = primitive(f);
+        self.factors.iter().any(|(g, _)| *g == f)
+    }
+}
+
+/// Factors `p`; see the module docs.
+pub fn factor(p: &Poly) -> Result<Factorization, CasError> {
+    if p.is_zero() {
+        return Ok(Factorization {
+            unit: Q::zero(),
+            factors: Vec::new(),
+        });
+    }
+    let mc = monomial_content(p);
+    let rest = divide_mono(p, &mc);
+    let mut factors: Vec<(Poly, u32)> = mc
+        .factors()
+        .iter()
+        .map(|&(a, e)| (Poly::atom(a), e))
+        .collect();
+    for (f, e) in square_free(&primitive_fast(&rest).1)? {
+        factors.push((primitive(&f).1, e));
+    }
+    // Merge equal factors and order them for display.
+    let mut merged: Vec<(Poly, u32)> = Vec::new();
+    for (f, e) in factors {
+        if f.is_constant() {
+            continue;
+        }
+        match merged.iter_mut().find(|(g, _)| *g == f) {
+            Some(slot) => slot.1 += e,
+            None => merged.push((f, e)),
+        }
+    }
+    merged.sort_by_cached_key(|(f, _)| factor_order_key(f));
+    let mut out = Factorization {
+        unit: Q::one(),
+        factors: merged,
+    };
+    // p = unit * product, so the unit is the ratio of any one coefficient.
+    let product = out.product_free();
+    let (pm, pq) = &p.terms()[0];
+    out.unit = product
+        .terms()
+        .iter()
+        .find(|(m, _)| m == pm)
+        .map_or(Q::zero(), |(_, fq)| pq / fq);
+    if out.product_free() != *p {
+        return Err(CasError::Unsupported(format!(
+            "factorization check failed for {}",
+            p.to_expr()
+        )));
+    }
+    Ok(out)
+}
+
+/// Radicals first, then factors by their first atom in display order.
+fn factor_order_key(f: &Poly) -> ((u8, String, u8), String) {
+    let first = f
+        .atoms()
+        .into_iter()
+        .map(AtomId::display_key)
+        .min()
+        .unwrap_or_default();
+    (first, super::print::text(&f.to_expr()))
+}
+
+/// The greatest common divisor in the free ring, primitive with positive leading term.
+pub fn gcd(a: &Poly, b: &Poly) -> Poly {
+    if a.is_zero() {
+        return primitive(b).1;
+    }
+    if b.is_zero() {
+        return primitive(a).1;
+    }
+    let mg = monomial_content(a).gcd(&monomial_content(b));
+    let g = gcd_rec(
+        &divide_mono(a, &monomial_content(a)),
+        &divide_mono(b, &monomial_content(b)),
+    );
+    primitive(&g.mul_mono(&mg)).1
+}
+
+fn gcd_rec(a: &Poly, b: &Poly) -> Poly {
+    if a.is_constant() || b.is_constant() {
+        return Poly::one();
+    }
+    let Some(x) = a.atoms().union(&b.atoms()).next().copied() else {
+        return Poly::one();
+    };
+    if a.degree(x) == 0 {
+        return gcd_rec(a, &content_in(b, x));
+    }
+    if b.degree(x) == 0 {
+        return gcd_rec(&content_in(a, x), b);
+    }
+    let (ca, cb) = (content_in(a, x), content_in(b, x));
+    let pa = a.div_exact(&ca).unwrap_or_else(|| a.clone());
+    let pb = b.div_exact(&cb).unwrap_or_else(|| b.clone());
+    let c = gcd_rec(&ca, &cb);
+    primitive_fast(&c.mul_free(&prs(pa, pb, x))).1
+}
+
+/// The gcd of the coefficients of `p` as a polynomial in `x`.
+fn content_in(p: &Poly, x: AtomId) -> Poly {
+    let mut g = Poly::zero();
+    for c in p.coefficients_in(x).into_iter().filter(|c| !c.is_zero()) {
+        g = if g.is_zero() {
+            primitive_fast(&c).1
+        } else {
+            gcd_rec(&g, &c)
+        };
+        if g.is_one() {
+            break;
+        }
+    }
+    g
+}
+
+/// The gcd of two polynomials primitive in `x` by the primitive remainder sequence.
+fn prs(mut a: Poly, mut b: Poly, x: AtomId) -> Poly {
+    if a.degree(x) < b.degree(x) {
+        std::mem::swap(&mut a, &mut b);
+    }
+    loop {
+        let r = prem(&a, &b, x);
+        if r.is_zero() {
+            let c = content_in(&b, x);
+            return primitive_fast(&b.div_exact(&c).unwrap_or(b)).1;
+        }
+        if r.degree(x) == 0 {
+            return Poly::one();
+        }
+        let c = content_in(&r, x);
+        a = b;
+        b = primitive_fast(&r.div_exact(&c).unwrap_or(r)).1;
+    }
+}
+
+/// The pseudo-remainder of `a` by `b` as polynomials in `x`.
+fn prem(a: &Poly, b: &Poly, x: AtomId) -> Poly {
+    let mut ac = a.coefficients_in(x);
+    let bc = b.coefficients_in(x);
+    let db = bc.len() - 1;
+    let lb = &bc[db];
+    while ac.len() > db && !ac.iter().all(Poly::is_zero) {
+        let da = ac.len() - 1;
+        let la = ac[da].clone();
+        let shift = da - db;
+        for (k, slot) in ac.iter_mut().enumerate() {
+            let mut v = lb.mul_free(slot);
+            if k >= shift {
+                v = v.sub(&la.mul_free(&bc[k - shift]));
+            }
+            *slot = v;
+        }
+        while ac.last().is_some_and(Poly::is_zero) {
+            ac.pop();
+        }
+    }
+    Poly::from_coefficients(x, &ac)
+}
+
+/// Square-free decomposition of a polynomial without monomial content.
+fn square_free(f: &Poly) -> Result<Vec<(Poly, u32)>, CasError> {
+    if f.is_constant() {
+        return Ok(Vec::new());
+    }
+    let Some(x) = f.atoms().into_iter().next() else {
+        return Ok(Vec::new());
+    };
+    let c = content_in(f, x);
+    let pp = f
+        .div_exact(&c)
+        .ok_or_else(|| CasError::Unsupported("content division failed".into()))?;
+    let mut out = square_free(&c)?;
+    out.extend(yun(&pp, x)?);
+    Ok(out)
+}
+
+/// Yun's algorithm in `x` for `f` primitive in `x` (characteristic zero).
+fn yun(f: &Poly, x: AtomId) -> Result<Vec<(Poly, u32)>, CasError> {
+    let fail = || CasError::Unsupported("exact division failed in square-free decomposition".into());
+    let fp = f.formal_derivative(x);
+    let g = gcd(f, &fp);
+    let mut b = f.div_exact(&g).ok_or_else(fail)?;
+    let c = fp.div_exact(&g).ok_or_else(fail)?;
+    let mut d = c.sub(&b.formal_derivative(x));
+    let mut out = Vec::new();
+    let mut i = 1;
+    while !b.is_constant() {
+        let a = gcd(&b, &d);
+        b = b.div_exact(&a).ok_or_else(fail)?;
+        let c = d.div_exact(&a).ok_or_else(fail)?;
+        d = c.sub(&b.formal_derivative(x));
+        if !a.is_constant() {
+            out.push((a, i));
+        }
+        i += 1;
+        if i > 10_000 {
+            return Err(fail());
+        }
+    }
+    Ok(out)
+}
+
+fn monomial_content(p: &Poly) -> Mono {
+    let mut it = p.terms().iter();
+    let Some((first, _)) = it.next() else {
+        return Mono::one();
+    };
+    it.fold(first.clone(), |g, (m, _)| g.gcd(m))
+}
+
+fn divide_mono(p: &Poly, m: &Mono) -> Poly {
+    Poly::from_terms(
+        p.terms()
+            .iter()
+            .map(|(t, q)| (t.div(m).unwrap_or_default(), q.clone())),
+    )
+}
+
+fn content_q(p: &Poly) -> Q {
+    p.terms()
+        .iter()
+        .fold(Q::zero(), |g, (_, q)| q_gcd(&g, q))
+}
+
+/// `(c, p / c)` with the lexicographically leading coefficient of `p / c` positive.
+fn primitive_fast(p: &Poly) -> (Q, Poly) {
+    let mut c = content_q(p);
+    if c.is_zero() {
+        return (Q::one(), Poly::zero());
+    }
+    if p.lex_leading().is_some_and(|(_, q)| q.is_negative()) {
+        c = -c;
+    }
+    (c.clone(), p.scale(&c.recip()))
+}
+
+/// `(c, p / c)` with at least as many positive as negative terms in `p / c`, and the first
+/// term in display order positive on a tie: the sign that prints fewer minus signs.
+pub(crate) fn primitive(p: &Poly) -> (Q, Poly) {
+    let mut c = content_q(p);
+    if c.is_zero() {
+        return (Q::one(), Poly::zero());
+    }
+    let negative = p.terms().iter().filter(|(_, q)| q.is_negative()).count();
+    let flip = 2 * negative > p.len() || (2 * negative == p.len() && !p.leading_sign_positive());
+    if flip {
+        c = -c;
+    }
+    (c.clone(), p.scale(&c.recip()))
+}

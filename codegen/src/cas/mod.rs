@@ -1,0 +1,70 @@
+//! The computer algebra system.
+//!
+//! * [`Expr`]: interned expression trees, as written or parsed.
+//! * [`Poly`]: the canonical form, a polynomial over Q in [`Atom`]s reduced by
+//!   `s^2 -> 1 - c^2` and `r^2 -> p`; equal canonical forms mean equal expressions.
+//! * [`canonical`] / [`equal`]: from one to the other, and the equality decision.
+//! * [`Matrix`]: matrices of canonical polynomials, with a block-triangular determinant.
+//! * [`factor()`]: content, multivariate GCD and square-free decomposition.
+//! * [`collect()`]: coefficients with respect to chosen monomials.
+//! * [`parse()`]: the article's notation into [`Expr`]; [`print`]: text and LaTeX;
+//!   [`display()`]: a readable form (collected, factored) proven equal to its input.
+//!
+//! # Where `equal` is a decision
+//!
+//! [`equal`] decides equality for every expression built from rationals, `pi`, square roots of
+//! non-negative rationals, symbols, sums, products, non-negative integer powers, division by
+//! nonzero constants (including radicals), and `sin`/`cos` of an argument of the form
+//! `k1*x1 + ... + kn*xn + r*pi` with integer `ki` and rational `r`: the canonical form of such
+//! an expression is unique, because the atoms (symbols, `cos x`/`sin x` pairs subject only to
+//! `c^2 + s^2 = 1`, square roots of distinct primes, `pi`) are algebraically independent apart
+//! from the reductions applied. `cos(r*pi)` and `sin(r*pi)` are exact when the denominator of
+//! `r` is 1, 2, 3, 4 or 6.
+//!
+//! Anything else (`sqrt` of a non-constant, `atan2`, a negative power of a non-constant,
+//! trigonometric functions of other arguments, `cos(pi/5)`) becomes an *opaque atom* keyed by
+//! its canonical arguments. Equal canonical forms still prove equality, but different ones do
+//! not prove inequality, so [`equal`] returns [`CasError::Undecidable`] instead of `false`.
+
+mod atom;
+mod canon;
+mod collect;
+mod diff;
+mod display;
+mod error;
+mod expr;
+mod factor;
+mod matrix;
+mod number;
+mod parse;
+mod poly;
+pub mod print;
+mod symbol;
+
+pub use atom::{Atom, AtomId, OpaqueFn};
+pub use canon::{canonical, equal};
+pub use collect::{collect, Collected};
+pub use diff::time_derivative;
+pub use display::display;
+pub use error::CasError;
+pub use expr::{Expr, Func, Node};
+pub use factor::{factor, gcd, Factorization};
+pub use matrix::{BlockStructure, Matrix};
+pub use number::Q;
+pub use parse::{parse, ParseError, ParseOptions, SymbolTable};
+pub use poly::{Mono, Poly};
+pub use symbol::{Symbol, SymbolKind};
+
+/// Limits that keep a single operation from exhausting memory or time.
+pub mod limits {
+    /// Largest exponent accepted by [`super::Poly::pow`] and in canonicalization.
+    pub const MAX_EXPONENT: u32 = 64;
+    /// Largest integer multiple of an angle expanded inside `sin` or `cos`.
+    pub const MAX_ANGLE_MULTIPLE: u32 = 64;
+    /// Largest number of terms of one polynomial.
+    pub const MAX_TERMS: usize = 200_000;
+    /// Largest integer whose square root is reduced to prime radicals.
+    pub const MAX_RADICAND: u64 = 1_000_000_000_000;
+    /// Largest diagonal block expanded by the determinant.
+    pub const MAX_DET_BLOCK: usize = 16;
+}

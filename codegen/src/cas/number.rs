@@ -1,0 +1,78 @@
+//! Exact rationals and the integer helpers the algebra needs.
+
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+
+/// An exact rational over big integers.
+pub type Q = num_rational::BigRational;
+
+pub fn int(n: i64) -> Q {
+    Q::from_integer(BigInt::from(n))
+}
+
+pub fn ratio(n: i64, d: i64) -> Q {
+    Q::new(BigInt::from(n), BigInt::from(d))
+}
+
+/// `q^n` for any integer `n` (the caller ensures `q != 0` when `n < 0`).
+pub fn q_pow(q: &Q, n: i64) -> Q {
+    let mut base = if n < 0 { q.recip() } else { q.clone() };
+    let mut e = n.unsigned_abs();
+    let mut acc = Q::one();
+    while e > 0 {
+        if e & 1 == 1 {
+            acc *= &base;
+        }
+        base = &base * &base;
+        e >>= 1;
+    }
+    acc
+}
+
+/// Greatest common divisor of two rationals: gcd of numerators over lcm of denominators.
+pub fn q_gcd(a: &Q, b: &Q) -> Q {
+    if a.is_zero() {
+        return b.abs();
+    }
+    if b.is_zero() {
+        return a.abs();
+    }
+    Q::new(
+        a.numer().gcd(b.numer()),
+        a.denom().lcm(b.denom()),
+    )
+}
+
+/// Splits `n > 0` into `(k, primes)` with `n = k^2 * product(primes)`, primes distinct.
+/// Returns `None` when `n` exceeds [`crate::cas::limits::MAX_RADICAND`].
+pub fn square_free_split(n: &BigInt) -> Option<(BigInt, Vec<u64>)> {
+    let v = n.to_u64()?;
+    if v > crate::cas::limits::MAX_RADICAND || v == 0 {
+        return None;
+    }
+    let mut rest = v;
+    let mut k: u64 = 1;
+    let mut primes = Vec::new();
+    let mut p: u64 = 2;
+    while p * p <= rest {
+        let mut e = 0;
+        while rest % p == 0 {
+            rest /= p;
+            e += 1;
+        }
+        k *= p.pow(e / 2);
+        if e % 2 == 1 {
+            primes.push(p);
+        }
+        p += if p == 2 { 1 } else { 2 };
+    }
+    if rest > 1 {
+        primes.push(rest);
+    }
+    Some((BigInt::from(k), primes))
+}
+
+pub fn to_f64(q: &Q) -> f64 {
+    q.to_f64().unwrap_or(f64::NAN)
+}

@@ -1,0 +1,560 @@
+//! The canonical form: sparse polynomials over Q in [`AtomId`]s.
+//!
+//! Terms are sorted by monomial and have nonzero coefficients. A *reduced* polynomial has no
+//! `sin` atom and no radical with exponent above one; [`Poly::mul`] keeps polynomials reduced,
+//! [`Poly::mul_free`] multiplies in the free polynomial ring (used by factoring).
+
+use super::atom::{Atom, AtomId, Reduction};
+use super::expr::Expr;
+use super::number::{int, to_f64, Q};
+use super::symbol::Symbol;
+use super::{limits, CasError};
+use num_traits::{One, Signed, Zero};
+use std::cmp::Ordering;
+use std::collections::{BTreeSet, HashMap};
+
+/// A monomial: atoms with positive exponents, sorted by id.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Mono(pub(crate) Vec<(AtomId, u32)>);
+
+impl Mono {
+    pub fn one() -> Mono {
+        Mono(Vec::new())
+    }
+    pub fn atom(a: AtomId, e: u32) -> Mono {
+        if e == 0 {
+            Mono::one()
+        } else {
+            Mono(vec![(a, e)])
+        }
+    }
+    pub fn is_one(&self) -> bool {
+        self.0.is_empty()
+    }
+    pub fn factors(&self) -> &[(AtomId, u32)] {
+        &self.0
+    }
+    pub fn degree(&self, a: AtomId) -> u32 {
+        self.0
+            .iter()
+            .find(|(x, _)| *x == a)
+            .map_or(0, |(_, e)| *e)
+    }
+    pub fn total_degree(&self) -> u32 {
+        self.0.iter().map(|(_, e)| e).sum()
+    }
+    pub fn mul(&self, other: &Mono) -> Mono {
+        let (a, b) = (&self.0, &other.0);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                Ordering::Less => {
+                    out.push(a[i]);
+                    i += 1;
+                }
+                Ordering::Greater => {
+                    out.push(b[j]);
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    out.push((a[i].0, a[i].1 + b[j].1));
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend_from_slice(&b[j..]);
+        Mono(out)
+    }
+    /// `self / other` when `other` divides `self`.
+    pub fn div(&self, other: &Mono) -> Option<Mono> {
+        let mut out = Vec::with_capacity(self.0.len());
+        let mut j = 0;
+        for &(a, e) in &self.0 {
+            let d = if j < other.0.len() && other.0[j].0 == a {
+                j += 1;
+                other.0[j - 1].1
+            } else {
+                0
+            };
+            match e.cmp(&d) {
+                Ordering::Less => return None,
+                Ordering::Equal => {}
+                Ordering::Greater => out.push((a, e - d)),
+            }
+        }
+        if j < other.0.len() {
+            return None;
+        }
+        Some(Mono(out))
+    }
+    /// The greatest common divisor of two monomials.
+    pub fn gcd(&self, other: &Mono) -> Mono {
+        Mono(
+            self.0
+                .iter()
+                .filter_map(|&(a, e)| {
+                    let d = other.degree(a);
+                    (d > 0).then(|| (a, e.min(d)))
+                })
+                .collect(),
+        )
+    }
+    /// Lexicographic order on exponent vectors (smaller id = more significant variable),
+    /// a monomial order used for division.
+    pub fn lex_cmp(&self, other: &Mono) -> Ordering {
+        let (a, b) = (&self.0, &other.0);
+        for k in 0..a.len().min(b.len()) {
+            if a[k].0 != b[k].0 {
+                return if a[k].0 < b[k].0 {
+                    Ordering::Greater
+                } else {
+                    Ordering::Less
+                };
+            }
+            if a[k].1 != b[k].1 {
+                return a[k].1.cmp(&b[k].1);
+            }
+        }
+        a.len().cmp(&b.len())
+    }
+    fn needs_reduction(&self) -> bool {
+        self.0
+            .iter()
+            .any(|&(a, e)| e >= 2 && a.reduction() != Reduction::None)
+    }
+    /// The atoms in display order with their exponents.
+    pub fn display_factors(&self) -> Vec<(AtomId, u32)> {
+        let mut v = self.0.clone();
+        v.sort_by_cached_key(|(a, _)| a.display_key());
+        v
+    }
+}
+
+/// A polynomial over Q in atoms; see the module docs.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Poly {
+    terms: Vec<(Mono, Q)>,
+}
+
+impl Poly {
+    pub fn zero() -> Poly {
+        Poly { terms: Vec::new() }
+    }
+    pub fn one() -> Poly {
+        Poly::constant(Q::one())
+    }
+    pub fn constant(q: Q) -> Poly {
+        if q.is_zero() {
+            Poly::zero()
+        } else {
+            Poly {
+                terms: vec![(Mono::one(), q)],
+            }
+        }
+    }
+    pub fn int(n: i64) -> Poly {
+        Poly::constant(int(n))
+    }
+    pub fn atom(a: AtomId) -> Poly {
+        Poly::term(Mono::atom(a, 1), Q::one())
+    }
+    pub fn term(m: Mono, q: Q) -> Poly {
+        if q.is_zero() {
+            Poly::zero()
+        } else {
+            Poly {
+                terms: vec![(m, q)],
+            }
+        }
+    }
+    pub fn sym(s: &Symbol) -> Poly {
+        Poly::atom(AtomId::of(Atom::Sym(s.clone())))
+    }
+    pub fn cos_of(s: &Symbol) -> Poly {
+        Poly::atom(AtomId::of(Atom::Cos(s.clone())))
+    }
+    pub fn sin_of(s: &Symbol) -> Poly {
+        Poly::atom(AtomId::of(Atom::Sin(s.clone())))
+    }
+
+    /// Builds a polynomial from terms in any order, merging equal monomials.
+    pub fn from_terms<I: IntoIterator<Item = (Mono, Q)>>(terms: I) -> Poly {
+        let mut map: HashMap<Mono, Q> = HashMap::new();
+        for (m, q) in terms {
+            *map.entry(m).or_insert_with(Q::zero) += q;
+        }
+        Poly::from_map(map)
+    }
+
+    fn from_map(map: HashMap<Mono, Q>) -> Poly {
+        let mut terms: Vec<(Mono, Q)> = map.into_iter().filter(|(_, q)| !q.is_zero()).collect();
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        Poly { terms }
+    }
+
+    pub fn terms(&self) -> &[(Mono, Q)] {
+        &self.terms
+    }
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+    pub fn is_one(&self) -> bool {
+        self.as_constant().is_some_and(|q| q.is_one())
+    }
+    /// The value of a constant polynomial (zero included).
+    pub fn as_constant(&self) -> Option<Q> {
+        match self.terms.as_slice() {
+            [] => Some(Q::zero()),
+            [(m, q)] if m.is_one() => Some(q.clone()),
+            _ => None,
+        }
+    }
+    pub fn is_constant(&self) -> bool {
+        self.as_constant().is_some()
+    }
+
+    pub fn atoms(&self) -> BTreeSet<AtomId> {
+        self.terms
+            .iter()
+            .flat_map(|(m, _)| m.0.iter().map(|(a, _)| *a))
+            .collect()
+    }
+    pub fn has_opaque(&self) -> bool {
+        self.atoms().into_iter().any(AtomId::is_opaque)
+    }
+    pub fn involves(&self, s: &Symbol) -> bool {
+        self.atoms().into_iter().any(|a| a.involves(s))
+    }
+    pub fn degree(&self, a: AtomId) -> u32 {
+        self.terms.iter().map(|(m, _)| m.degree(a)).max().unwrap_or(0)
+    }
+
+    pub fn add(&self, other: &Poly) -> Poly {
+        let (a, b) = (&self.terms, &other.terms);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                Ordering::Less => {
+                    out.push(a[i].clone());
+                    i += 1;
+                }
+                Ordering::Greater => {
+                    out.push(b[j].clone());
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    let q = &a[i].1 + &b[j].1;
+                    if !q.is_zero() {
+                        out.push((a[i].0.clone(), q));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend_from_slice(&b[j..]);
+        Poly { terms: out }
+    }
+    pub fn neg(&self) -> Poly {
+        Poly {
+            terms: self.terms.iter().map(|(m, q)| (m.clone(), -q)).collect(),
+        }
+    }
+    pub fn sub(&self, other: &Poly) -> Poly {
+        self.add(&other.neg())
+    }
+    pub fn scale(&self, q: &Q) -> Poly {
+        if q.is_zero() {
+            return Poly::zero();
+        }
+        Poly {
+            terms: self.terms.iter().map(|(m, c)| (m.clone(), c * q)).collect(),
+        }
+    }
+    /// Multiplies by a monomial (free ring: no reduction).
+    pub fn mul_mono(&self, m: &Mono) -> Poly {
+        Poly {
+            terms: self.terms.iter().map(|(t, c)| (t.mul(m), c.clone())).collect(),
+        }
+    }
+
+    /// The reduced product.
+    pub fn mul(&self, other: &Poly) -> Poly {
+        self.product(other, true)
+    }
+    /// The product in the free polynomial ring (no `s^2` or `r^2` reduction).
+    pub fn mul_free(&self, other: &Poly) -> Poly {
+        self.product(other, false)
+    }
+
+    fn product(&self, other: &Poly, reduce: bool) -> Poly {
+        if self.is_zero() || other.is_zero() {
+            return Poly::zero();
+        }
+        if let Some(q) = other.as_constant() {
+            return self.scale(&q);
+        }
+        if let Some(q) = self.as_constant() {
+            return other.scale(&q);
+        }
+        let mut map: HashMap<Mono, Q> = HashMap::with_capacity(self.len() * other.len());
+        for (ma, ca) in &self.terms {
+            for (mb, cb) in &other.terms {
+                let m = ma.mul(mb);
+                let c = ca * cb;
+                if reduce && m.needs_reduction() {
+                    for (m, c) in reduce_term(m, c) {
+                        *map.entry(m).or_insert_with(Q::zero) += c;
+                    }
+                } else {
+                    *map.entry(m).or_insert_with(Q::zero) += c;
+                }
+            }
+        }
+        Poly::from_map(map)
+    }
+
+    /// Reduces a polynomial of the free ring (e.g. a product of factors) to canonical form.
+    pub fn reduced(&self) -> Poly {
+        if !self.terms.iter().any(|(m, _)| m.needs_reduction()) {
+            return self.clone();
+        }
+        Poly::from_terms(
+            self.terms
+                .iter()
+                .flat_map(|(m, c)| reduce_term(m.clone(), c.clone())),
+        )
+    }
+
+    /// `self^n`, reduced.
+    pub fn pow(&self, n: u32) -> Result<Poly, CasError> {
+        if n > limits::MAX_EXPONENT && !self.is_constant() {
+            return Err(CasError::TooLarge(format!(
+                "exponent {n} exceeds the limit of {}",
+                limits::MAX_EXPONENT
+            )));
+        }
+        let mut acc = Poly::one();
+        let mut base = self.clone();
+        let mut e = n;
+        while e > 0 {
+            if e & 1 == 1 {
+                acc = acc.mul(&base);
+                acc.check_size()?;
+            }
+            e >>= 1;
+            if e > 0 {
+                base = base.mul(&base);
+                base.check_size()?;
+            }
+        }
+        Ok(acc)
+    }
+
+    pub(crate) fn check_size(&self) -> Result<(), CasError> {
+        if self.len() > limits::MAX_TERMS {
+            Err(CasError::TooLarge(format!(
+                "a polynomial of {} terms exceeds the limit of {}",
+                self.len(),
+                limits::MAX_TERMS
+            )))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The coefficients of `self` as a polynomial in `a`: entry `k` multiplies `a^k`.
+    pub fn coefficients_in(&self, a: AtomId) -> Vec<Poly> {
+        let deg = self.degree(a) as usize;
+        let mut parts: Vec<Vec<(Mono, Q)>> = vec![Vec::new(); deg + 1];
+        for (m, q) in &self.terms {
+            let k = m.degree(a);
+            let rest = Mono(m.0.iter().copied().filter(|(x, _)| *x != a).collect());
+            parts[k as usize].push((rest, q.clone()));
+        }
+        parts.into_iter().map(Poly::from_terms).collect()
+    }
+
+    /// The inverse of [`Poly::coefficients_in`] (free ring).
+    pub fn from_coefficients(a: AtomId, coeffs: &[Poly]) -> Poly {
+        Poly::from_terms(coeffs.iter().enumerate().flat_map(|(k, c)| {
+            let m = Mono::atom(a, k as u32);
+            c.terms.iter().map(move |(t, q)| (t.mul(&m), q.clone()))
+        }))
+    }
+
+    /// The derivative with respect to atom `a` as an independent variable of the free ring.
+    pub fn formal_derivative(&self, a: AtomId) -> Poly {
+        Poly::from_terms(self.terms.iter().filter_map(|(m, q)| {
+            let e = m.degree(a);
+            (e > 0).then(|| {
+                let rest = m.div(&Mono::atom(a, 1)).unwrap_or_default();
+                (rest, q * int(e as i64))
+            })
+        }))
+    }
+
+    /// The leading term in lexicographic order.
+    pub fn lex_leading(&self) -> Option<&(Mono, Q)> {
+        self.terms.iter().max_by(|x, y| x.0.lex_cmp(&y.0))
+    }
+
+    /// Exact division in the free ring; `None` when `d` does not divide `self`.
+    pub fn div_exact(&self, d: &Poly) -> Option<Poly> {
+        if d.is_zero() {
+            return None;
+        }
+        if let Some(q) = d.as_constant() {
+            return Some(self.scale(&q.recip()));
+        }
+        let (dm, dq) = d.lex_leading()?.clone();
+        let mut rem = self.clone();
+        let mut quot = Vec::new();
+        let mut steps = 0usize;
+        while let Some((rm, rq)) = rem.lex_leading().cloned() {
+            let m = rm.div(&dm)?;
+            let q = &rq / &dq;
+            rem = rem.sub(&d.mul_mono(&m).scale(&q));
+            quot.push((m, q));
+            steps += 1;
+            if steps > limits::MAX_TERMS {
+                return None;
+            }
+        }
+        Some(Poly::from_terms(quot))
+    }
+
+    /// Evaluates with f64 arithmetic.
+    pub fn eval(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Result<f64, CasError> {
+        let mut cache: HashMap<AtomId, f64> = HashMap::new();
+        let mut acc = 0.0;
+        for (m, q) in &self.terms {
+            let mut t = to_f64(q);
+            for &(a, e) in &m.0 {
+                let v = match cache.get(&a) {
+                    Some(v) => *v,
+                    None => {
+                        let v = a.to_expr().eval(value)?;
+                        cache.insert(a, v);
+                        v
+                    }
+                };
+                t *= v.powi(e as i32);
+            }
+            acc += t;
+        }
+        Ok(acc)
+    }
+
+    /// The polynomial as a plain sum of monomials in display order.
+    pub fn to_expr(&self) -> Expr {
+        let mut terms: Vec<&(Mono, Q)> = self.terms.iter().collect();
+        terms.sort_by_cached_key(|(m, _)| display_sort_key(m));
+        Expr::add_all(terms.into_iter().map(|(m, q)| mono_expr(m, q)))
+    }
+
+    /// The sign of the first term in display order (used to normalize factors).
+    pub fn leading_sign_positive(&self) -> bool {
+        self.terms
+            .iter()
+            .min_by_key(|(m, _)| display_sort_key(m))
+            .is_none_or(|(_, q)| q.is_positive())
+    }
+}
+
+/// Orders terms for display: by atoms in display order, higher powers first; radicals and
+/// `pi` are treated as part of the coefficient.
+pub(crate) fn display_sort_key(m: &Mono) -> Vec<((u8, String, u8), std::cmp::Reverse<u32>)> {
+    let mut key: Vec<_> = m
+        .0
+        .iter()
+        .map(|(a, e)| (a.display_key(), std::cmp::Reverse(*e)))
+        .filter(|(k, _)| k.0 > 1)
+        .collect();
+    key.sort();
+    // A monomial that lacks an atom sorts after one that has it.
+    key.push(((u8::MAX, String::new(), 0), std::cmp::Reverse(0)));
+    key
+}
+
+pub(crate) fn mono_expr(m: &Mono, q: &Q) -> Expr {
+    let mut factors = vec![Expr::num(q.clone())];
+    for (a, e) in m.display_factors() {
+        factors.push(a.to_expr().pow(e as i64));
+    }
+    Expr::mul_all(factors)
+}
+
+/// Applies `r^2 -> p` and `s^2 -> 1 - c^2` to one term.
+fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
+    let mut base = Vec::with_capacity(m.0.len());
+    let mut sin_excess: Vec<(AtomId, u32)> = Vec::new();
+    for &(a, e) in &m.0 {
+        match a.reduction() {
+            Reduction::Radical(p) if e >= 2 => {
+                c *= super::number::q_pow(&int(p as i64), (e / 2) as i64);
+                if e % 2 == 1 {
+                    base.push((a, 1));
+                }
+            }
+            Reduction::Sin(cos) if e >= 2 => {
+                sin_excess.push((cos, e / 2));
+                if e % 2 == 1 {
+                    base.push((a, 1));
+                }
+            }
+            _ => base.push((a, e)),
+        }
+    }
+    let mut out = vec![(Mono(base), c)];
+    for (cos, k) in sin_excess {
+        let mut next = Vec::with_capacity(out.len() * (k as usize + 1));
+        let mut binom = Q::one();
+        for j in 0..=k {
+            let sign = if j % 2 == 0 { Q::one() } else { -Q::one() };
+            let cm = Mono::atom(cos, 2 * j);
+            for (m, q) in &out {
+                next.push((m.mul(&cm), q * &binom * &sign));
+            }
+            binom = binom * int((k - j) as i64) / int((j + 1) as i64);
+        }
+        out = next;
+    }
+    out
+}
+
+impl std::ops::Add for &Poly {
+    type Output = Poly;
+    fn add(self, rhs: &Poly) -> Poly {
+        Poly::add(self, rhs)
+    }
+}
+impl std::ops::Sub for &Poly {
+    type Output = Poly;
+    fn sub(self, rhs: &Poly) -> Poly {
+        Poly::sub(self, rhs)
+    }
+}
+impl std::ops::Mul for &Poly {
+    type Output = Poly;
+    fn mul(self, rhs: &Poly) -> Poly {
+        Poly::mul(self, rhs)
+    }
+}
+impl std::ops::Neg for &Poly {
+    type Output = Poly;
+    fn neg(self) -> Poly {
+        Poly::neg(self)
+    }
+}

@@ -1,0 +1,35 @@
+//! `hybrid`: the article's manipulator from the command line.
+
+use codegen::cas::{display, print};
+use generated::article::{transforms, Symbols};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        None | Some("paper") => match paper() {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Some(other) => {
+            eprintln!("error: unknown command `{other}`; the commands are: paper");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn paper() -> Result<(), codegen::cas::CasError> {
+    let s = Symbols::new();
+    let (_, _, t) = transforms(&s)?;
+    println!("T = T1 C_u^l T2 (Eq. 2, A3-A4), derived from Tables I and II:");
+    for r in 0..3 {
+        for c in 0..4 {
+            let e = display(t.get(r, c))?;
+            println!("  t{}{} = {}", r + 1, c + 1, print::text(&e));
+        }
+    }
+    Ok(())
+}
