@@ -1,1 +1,38 @@
-//! Test support shared by the integration tests.
+//! Test support shared by the integration tests: the article's fixtures and symbol table.
+
+use codegen::cas::{Expr, ParseError, SymbolTable};
+use generated::article::Symbols;
+
+/// The symbol table of the article (joint variables and design parameters).
+pub fn article_table() -> SymbolTable {
+    SymbolTable::with(&Symbols::new().all())
+}
+
+/// Parses a fixture of `name = expression` lines (`#` starts a comment) into named
+/// expressions, with the line number in any error.
+pub fn parse_fixture(text: &str, table: &SymbolTable) -> Result<Vec<(String, Expr)>, String> {
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let (name, src) = line
+            .split_once('=')
+            .ok_or_else(|| format!("line {}: expected `name = expression`", n + 1))?;
+        let e = table
+            .parse(src.trim())
+            .map_err(|e: ParseError| format!("line {}: {e}", n + 1))?;
+        out.push((name.trim().to_string(), e));
+    }
+    Ok(out)
+}
+
+/// The fixture entry called `name`.
+pub fn entry<'a>(entries: &'a [(String, Expr)], name: &str) -> &'a Expr {
+    &entries
+        .iter()
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("fixture has no entry {name}"))
+        .1
+}

@@ -60,8 +60,7 @@ impl Canonicalizer {
             Node::Mul(fs) => {
                 let mut acc = Poly::one();
                 for f in fs {
-                    acc = acc.mul(&self.run(f)?);
-                    acc.check_size()?;
+                    acc = acc.try_mul(&self.run(f)?)?;
                     if acc.is_zero() {
                         break;
                     }

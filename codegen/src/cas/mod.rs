@@ -35,7 +35,7 @@ mod error;
 mod expr;
 mod factor;
 mod matrix;
-mod number;
+pub mod number;
 mod parse;
 mod poly;
 pub mod print;
@@ -63,6 +63,8 @@ pub mod limits {
     pub const MAX_ANGLE_MULTIPLE: u32 = 64;
     /// Largest number of terms of one polynomial.
     pub const MAX_TERMS: usize = 200_000;
+    /// Largest number of term products in one polynomial multiplication.
+    pub const MAX_PRODUCT_WORK: usize = 10_000_000;
     /// Largest integer whose square root is reduced to prime radicals.
     pub const MAX_RADICAND: u64 = 1_000_000_000_000;
     /// Largest diagonal block expanded by the determinant.

@@ -284,15 +284,33 @@ impl Poly {
     }
     /// Multiplies by a monomial (free ring: no reduction).
     pub fn mul_mono(&self, m: &Mono) -> Poly {
-        Poly {
-            terms: self.terms.iter().map(|(t, c)| (t.mul(m), c.clone())).collect(),
-        }
+        let mut terms: Vec<(Mono, Q)> =
+            self.terms.iter().map(|(t, c)| (t.mul(m), c.clone())).collect();
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        Poly { terms }
     }
 
     /// The reduced product.
     pub fn mul(&self, other: &Poly) -> Poly {
         self.product(other, true)
     }
+    /// The reduced product, refused when it would take more than
+    /// [`limits::MAX_PRODUCT_WORK`] term multiplications.
+    pub fn try_mul(&self, other: &Poly) -> Result<Poly, CasError> {
+        let work = self.len().saturating_mul(other.len());
+        if work > limits::MAX_PRODUCT_WORK {
+            return Err(CasError::TooLarge(format!(
+                "the product of a {}-term and a {}-term polynomial exceeds the limit of {} term products",
+                self.len(),
+                other.len(),
+                limits::MAX_PRODUCT_WORK
+            )));
+        }
+        let p = self.mul(other);
+        p.check_size()?;
+        Ok(p)
+    }
+
     /// The product in the free polynomial ring (no `s^2` or `r^2` reduction).
     pub fn mul_free(&self, other: &Poly) -> Poly {
         self.product(other, false)
@@ -350,13 +368,11 @@ impl Poly {
         let mut e = n;
         while e > 0 {
             if e & 1 == 1 {
-                acc = acc.mul(&base);
-                acc.check_size()?;
+                acc = acc.try_mul(&base)?;
             }
             e >>= 1;
             if e > 0 {
-                base = base.mul(&base);
-                base.check_size()?;
+                base = base.try_mul(&base)?;
             }
         }
         Ok(acc)

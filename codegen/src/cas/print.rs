@@ -143,7 +143,7 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
         }),
         Node::Mul(_) => {
             let (neg, abs) = split_sign(e);
-            wrap(neg && prec >= 1, style, out, |out| {
+            wrap((neg && prec >= 1) || prec >= 2, style, out, |out| {
                 if neg {
                     out.push('-');
                 }
