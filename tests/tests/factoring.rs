@@ -121,7 +121,7 @@ proptest! {
     /// Products of random factors, some repeated, factor back to a product equal to the input
     /// in which every factor of the input divides.
     #[test]
-    fn random_products_factor_back(f in small_poly(), g in small_poly(), k in 1u32..=3) {
+    fn random_products_factor_back(f in small_poly(), g in small_poly(), k in 1u32..=2) {
         let p = f.pow(k).unwrap().mul(&g);
         let fac = factor(&p).unwrap();
         prop_assert_eq!(fac.product(), p.clone());

@@ -121,40 +121,117 @@ fn factor_order_key(f: &Poly) -> ((u8, String, u8), String) {
     (first, super::print::text(&f.to_expr()))
 }
 
-/// The greatest common divisor in the free ring, primitive with positive leading term.
+/// The greatest common divisor in the free ring, primitive, with the sign that prints fewer
+/// minus signs.
 pub fn gcd(a: &Poly, b: &Poly) -> Poly {
+    primitive(&gcd_fast(a, b)).1
+}
+
+/// The gcd up to a constant factor (sign normalized by the internal term order).
+fn gcd_fast(a: &Poly, b: &Poly) -> Poly {
     if a.is_zero() {
-        return primitive(b).1;
+        return primitive_fast(b).1;
     }
     if b.is_zero() {
-        return primitive(a).1;
+        return primitive_fast(a).1;
     }
-    let mg = monomial_content(a).gcd(&monomial_content(b));
-    let g = gcd_rec(
-        &divide_mono(a, &monomial_content(a)),
-        &divide_mono(b, &monomial_content(b)),
-    );
-    primitive(&g.mul_mono(&mg)).1
+    let (ma, mb) = (monomial_content(a), monomial_content(b));
+    let g = gcd_rec(&divide_mono(a, &ma), &divide_mono(b, &mb));
+    primitive_fast(&g.mul_mono(&ma.gcd(&mb))).1
 }
 
 fn gcd_rec(a: &Poly, b: &Poly) -> Poly {
     if a.is_constant() || b.is_constant() {
         return Poly::one();
     }
-    let Some(x) = a.atoms().union(&b.atoms()).next().copied() else {
+    // The variables the gcd can involve: present in both, and not ruled out by a
+    // univariate image.
+    let (aa, ba) = (a.atoms(), b.atoms());
+    let candidates: Vec<AtomId> = aa
+        .intersection(&ba)
+        .copied()
+        .filter(|&x| !coprime_in(a, b, x))
+        .collect();
+    // Prefer the variable of lowest degree: the shortest remainder sequence.
+    let Some(x) = candidates
+        .iter()
+        .copied()
+        .min_by_key(|&x| (a.degree(x) + b.degree(x), x))
+    else {
         return Poly::one();
     };
-    if a.degree(x) == 0 {
-        return gcd_rec(a, &content_in(b, x));
-    }
-    if b.degree(x) == 0 {
-        return gcd_rec(&content_in(a, x), b);
+    // Variables of only one side cannot occur in the gcd: take contents in them first.
+    for &y in aa.symmetric_difference(&ba) {
+        if a.degree(y) > 0 {
+            return gcd_rec(&content_in(a, y), b);
+        }
+        return gcd_rec(a, &content_in(b, y));
     }
     let (ca, cb) = (content_in(a, x), content_in(b, x));
     let pa = a.div_exact(&ca).unwrap_or_else(|| a.clone());
     let pb = b.div_exact(&cb).unwrap_or_else(|| b.clone());
     let c = gcd_rec(&ca, &cb);
     primitive_fast(&c.mul_free(&prs(pa, pb, x))).1
+}
+
+/// A proof that `gcd(a, b)` does not involve `x`: at a point for the other atoms where both
+/// leading coefficients in `x` survive, the univariate images have a constant gcd. `false`
+/// means "not proven", never "shares a factor".
+fn coprime_in(a: &Poly, b: &Poly, x: AtomId) -> bool {
+    for attempt in 0..3u64 {
+        let value = |y: AtomId| -> Q {
+            // A deterministic spread of small integers per atom and attempt.
+            let h = (u64::from(y.0) + 1).wrapping_mul(2_654_435_761) ^ (attempt * 40_503 + 17);
+            Q::from_integer(((h % 89) as i64 + 3).into())
+        };
+        let (ua, ub) = (image(a, x, &value), image(b, x, &value));
+        if ua.len() as u32 != a.degree(x) + 1 || ub.len() as u32 != b.degree(x) + 1 {
+            continue; // a leading coefficient vanished at this point
+        }
+        return univariate_gcd_degree(ua, ub) == 0;
+    }
+    false
+}
+
+/// The coefficients (by degree in `x`) of `p` with every other atom replaced by `value`.
+fn image(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> Q) -> Vec<Q> {
+    let mut out = vec![Q::zero(); p.degree(x) as usize + 1];
+    for (m, q) in p.terms() {
+        let mut t = q.clone();
+        for &(y, e) in m.factors() {
+            if y != x {
+                t *= super::number::q_pow(&value(y), i64::from(e));
+            }
+        }
+        out[m.degree(x) as usize] += t;
+    }
+    while out.last().is_some_and(Zero::is_zero) {
+        out.pop();
+    }
+    out
+}
+
+/// The degree of the gcd of two univariate polynomials over Q (Euclid).
+fn univariate_gcd_degree(mut a: Vec<Q>, mut b: Vec<Q>) -> usize {
+    if a.len() < b.len() {
+        std::mem::swap(&mut a, &mut b);
+    }
+    while !b.is_empty() {
+        // a mod b
+        while a.len() >= b.len() && !a.is_empty() {
+            let shift = a.len() - b.len();
+            let f = &a[a.len() - 1] / &b[b.len() - 1];
+            for (k, bk) in b.iter().enumerate() {
+                let v = &a[k + shift] - &f * bk;
+                a[k + shift] = v;
+            }
+            while a.last().is_some_and(Zero::is_zero) {
+                a.pop();
+            }
+        }
+        std::mem::swap(&mut a, &mut b);
+    }
+    a.len().saturating_sub(1)
 }
 
 /// The gcd of the coefficients of `p` as a polynomial in `x`.
@@ -238,14 +315,14 @@ fn square_free(f: &Poly) -> Result<Vec<(Poly, u32)>, CasError> {
 fn yun(f: &Poly, x: AtomId) -> Result<Vec<(Poly, u32)>, CasError> {
     let fail = || CasError::Unsupported("exact division failed in square-free decomposition".into());
     let fp = f.formal_derivative(x);
-    let g = gcd(f, &fp);
+    let g = gcd_fast(f, &fp);
     let mut b = f.div_exact(&g).ok_or_else(fail)?;
     let c = fp.div_exact(&g).ok_or_else(fail)?;
     let mut d = c.sub(&b.formal_derivative(x));
     let mut out = Vec::new();
     let mut i = 1;
     while !b.is_constant() {
-        let a = gcd(&b, &d);
+        let a = gcd_fast(&b, &d);
         b = b.div_exact(&a).ok_or_else(fail)?;
         let c = d.div_exact(&a).ok_or_else(fail)?;
         d = c.sub(&b.formal_derivative(x));
