@@ -100,6 +100,9 @@ fn equality_outside_the_class_is_reported_not_guessed() {
     // Different opaque atoms cannot be told apart: an error, not `false`.
     assert!(matches!(eq("sqrt(x^2)", "x"), Err(CasError::Undecidable(_))));
     assert!(matches!(eq("cos(pi/5)", "(1 + √5)/4"), Err(CasError::Undecidable(_))));
+    // Unsupported multiples of pi are still one atom per angle.
+    assert_eq!(eq("cos(-6 pi/5)", "cos(4 pi/5)"), Ok(true));
+    assert_eq!(eq("sin(pi/5 + 2 pi)", "sin(pi/5)"), Ok(true));
     assert!(matches!(eq("1/(a + b)", "0"), Err(CasError::Undecidable(_))));
     assert!(matches!(eq("1/(a - a)", "0"), Err(CasError::DivisionByZero)));
 }

@@ -219,7 +219,10 @@ fn pi_values(r: &Q) -> (Poly, Poly) {
             return (cos_twelfths(m), cos_twelfths((m - 6).rem_euclid(24)));
         }
     }
-    let arg = Poly::term(Mono::atom(AtomId::of(Atom::Pi), 1), r.clone());
+    // One atom per angle: reduce r into [0, 2) so cos(-6pi/5) and cos(4pi/5) coincide.
+    let two = int(2);
+    let r = r - &two * (r / &two).floor();
+    let arg = Poly::term(Mono::atom(AtomId::of(Atom::Pi), 1), r);
     (
         opaque(OpaqueFn::Cos, vec![arg.clone()]),
         opaque(OpaqueFn::Sin, vec![arg]),

@@ -378,6 +378,20 @@ macro_rules! binop {
                 f(self.clone(), rhs.clone())
             }
         }
+        impl std::ops::$trait<&Expr> for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr {
+                let f: fn(Expr, Expr) -> Expr = $body;
+                f(self, rhs.clone())
+            }
+        }
+        impl std::ops::$trait<Expr> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr {
+                let f: fn(Expr, Expr) -> Expr = $body;
+                f(self.clone(), rhs)
+            }
+        }
     };
 }
 
