@@ -36,3 +36,7 @@ pub fn entry<'a>(entries: &'a [(String, Expr)], name: &str) -> &'a Expr {
         .unwrap_or_else(|| panic!("fixture has no entry {name}"))
         .1
 }
+
+/// The README's examples, compiled and run as doctests.
+#[doc = include_str!("../../README.md")]
+pub mod readme {}

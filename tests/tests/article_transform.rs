@@ -38,7 +38,12 @@ fn orientation_depends_only_on_the_lower_mechanism() {
     for r in 0..3 {
         for c in 0..3 {
             for upper in [&s.theta[3], &s.theta[4], &s.l[3]] {
-                assert!(!t.get(r, c).involves(upper), "t{}{} involves {upper}", r + 1, c + 1);
+                assert!(
+                    !t.get(r, c).involves(upper),
+                    "t{}{} involves {upper}",
+                    r + 1,
+                    c + 1
+                );
             }
         }
     }
@@ -49,10 +54,16 @@ fn t2_is_a_pure_translation_eq_57() {
     let s = Symbols::new();
     let (_, t2, _) = transforms(&s).unwrap();
     let table = article_table();
-    let expect = ["1", "0", "0", "L4 c4 c5", "0", "1", "0", "L4 s4 c5", "0", "0", "1", "L4 s5"];
+    let expect = [
+        "1", "0", "0", "L4 c4 c5", "0", "1", "0", "L4 s4 c5", "0", "0", "1", "L4 s5",
+    ];
     for (k, src) in expect.iter().enumerate() {
         let e = table.parse(src).unwrap();
-        assert_eq!(t2.get(k / 4, k % 4), &canonical(&e).unwrap(), "entry {k} of T2");
+        assert_eq!(
+            t2.get(k / 4, k % 4),
+            &canonical(&e).unwrap(),
+            "entry {k} of T2"
+        );
     }
 }
 

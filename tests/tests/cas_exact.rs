@@ -2,8 +2,7 @@
 //! collecting, determinants and the equality decision.
 
 use codegen::cas::{
-    canonical, collect, equal, time_derivative, CasError, Expr, Matrix, Poly, Symbol,
-    SymbolTable,
+    canonical, collect, equal, time_derivative, CasError, Expr, Matrix, Poly, Symbol, SymbolTable,
 };
 
 fn table() -> SymbolTable {
@@ -40,7 +39,13 @@ fn angle_sums_and_multiples() {
     assert_eq!(eq("sin(3 theta1)", "3 s1 - 4 s1^3"), Ok(true));
     assert_eq!(eq("cos(-theta3)", "c3"), Ok(true));
     assert_eq!(eq("sin(-theta3)", "-s3"), Ok(true));
-    assert_eq!(eq("cos(theta1 + theta2 + theta3)", "c1 c2 c3 - c1 s2 s3 - s1 c2 s3 - s1 s2 c3"), Ok(true));
+    assert_eq!(
+        eq(
+            "cos(theta1 + theta2 + theta3)",
+            "c1 c2 c3 - c1 s2 s3 - s1 c2 s3 - s1 s2 c3"
+        ),
+        Ok(true)
+    );
     assert_eq!(eq("sin(theta1 + theta2)", "s1 c2 - c1 s2"), Ok(false));
 }
 
@@ -90,7 +95,10 @@ fn radicals_reduce_to_primes() {
     assert_eq!(eq("sqrt(3/4)", "√3/2"), Ok(true));
     assert_eq!(eq("(1 + √2)^2", "3 + 2√2"), Ok(true));
     assert_eq!(eq("√2", "√3"), Ok(false));
-    assert!(matches!(eq("sqrt(-1)", "0"), Err(CasError::SqrtOfNegative(_))));
+    assert!(matches!(
+        eq("sqrt(-1)", "0"),
+        Err(CasError::SqrtOfNegative(_))
+    ));
 }
 
 #[test]
@@ -98,13 +106,25 @@ fn equality_outside_the_class_is_reported_not_guessed() {
     // Equal canonical forms prove equality even with opaque atoms.
     assert_eq!(eq("atan2(a, b) + x", "x + atan2(a, b)"), Ok(true));
     // Different opaque atoms cannot be told apart: an error, not `false`.
-    assert!(matches!(eq("sqrt(x^2)", "x"), Err(CasError::Undecidable(_))));
-    assert!(matches!(eq("cos(pi/5)", "(1 + √5)/4"), Err(CasError::Undecidable(_))));
+    assert!(matches!(
+        eq("sqrt(x^2)", "x"),
+        Err(CasError::Undecidable(_))
+    ));
+    assert!(matches!(
+        eq("cos(pi/5)", "(1 + √5)/4"),
+        Err(CasError::Undecidable(_))
+    ));
     // Unsupported multiples of pi are still one atom per angle.
     assert_eq!(eq("cos(-6 pi/5)", "cos(4 pi/5)"), Ok(true));
     assert_eq!(eq("sin(pi/5 + 2 pi)", "sin(pi/5)"), Ok(true));
-    assert!(matches!(eq("1/(a + b)", "0"), Err(CasError::Undecidable(_))));
-    assert!(matches!(eq("1/(a - a)", "0"), Err(CasError::DivisionByZero)));
+    assert!(matches!(
+        eq("1/(a + b)", "0"),
+        Err(CasError::Undecidable(_))
+    ));
+    assert!(matches!(
+        eq("1/(a - a)", "0"),
+        Err(CasError::DivisionByZero)
+    ));
 }
 
 #[test]
@@ -114,7 +134,10 @@ fn partial_and_time_derivatives() {
     let l4 = t.get("L4").unwrap().clone();
     let p = canonical(&t.parse("L4^2 s1 c1 + a L4").unwrap()).unwrap();
     let d = p.diff(&th1).unwrap();
-    assert_eq!(d, canonical(&t.parse("L4^2 (c1^2 - s1^2)").unwrap()).unwrap());
+    assert_eq!(
+        d,
+        canonical(&t.parse("L4^2 (c1^2 - s1^2)").unwrap()).unwrap()
+    );
     let dl = p.diff(&l4).unwrap();
     assert_eq!(dl, canonical(&t.parse("2 L4 s1 c1 + a").unwrap()).unwrap());
     // d/dt with theta1 and L4 varying: the chain rule with the rate symbols.
@@ -138,7 +161,10 @@ fn collecting_a_constraint() {
     let got = collect(&p, &[Poly::cos_of(&th1), Poly::sin_of(&th1), Poly::one()]).unwrap();
     let want = ["a c2 + 2", "-b s2", "a^2 - x"];
     for (k, w) in want.iter().enumerate() {
-        assert_eq!(got.coefficients[k], canonical(&t.parse(w).unwrap()).unwrap());
+        assert_eq!(
+            got.coefficients[k],
+            canonical(&t.parse(w).unwrap()).unwrap()
+        );
     }
     assert_eq!(got.recombine(), p);
     // A term that fits none of the monomials is an error, not dropped.
@@ -186,7 +212,10 @@ fn determinant_uses_the_block_structure() {
     assert!(z.block_structure().unwrap().is_none());
     assert!(z.det().unwrap().is_zero());
     // Non-square input is a shape error.
-    assert!(matches!(matrix(1, 2, &["a", "b"]).det(), Err(CasError::Shape(_))));
+    assert!(matches!(
+        matrix(1, 2, &["a", "b"]).det(),
+        Err(CasError::Shape(_))
+    ));
 }
 
 fn cofactor_det(m: &Matrix) -> Poly {
@@ -213,7 +242,10 @@ fn matrix_operations() {
     assert_eq!(ab, matrix(2, 2, &["c1 + a s1", "a", "b c1", "a x"]));
     assert_eq!(a.transpose().transpose(), a);
     assert_eq!(a.transpose().get(2, 1), a.get(1, 2));
-    assert_eq!(a.block(0, 1, 2, 2).unwrap(), matrix(2, 2, &["a", "0", "0", "x"]));
+    assert_eq!(
+        a.block(0, 1, 2, 2).unwrap(),
+        matrix(2, 2, &["a", "0", "0", "x"])
+    );
     assert!(matches!(a.block(1, 1, 2, 2), Err(CasError::Shape(_))));
     assert!(matches!(a.mul(&a), Err(CasError::Shape(_))));
 }
@@ -233,4 +265,77 @@ fn resource_limits_are_errors() {
         canonical(&t.parse("sqrt(1000000000000000000000)").unwrap()),
         Err(CasError::TooLarge(_))
     ));
+}
+
+#[test]
+fn parse_errors_give_position_and_expectation() {
+    let t = table();
+    let cases = [
+        (
+            "a + ",
+            1,
+            5,
+            "expected a number, a name or `(`, found the end of the input",
+        ),
+        ("a + foo", 1, 5, "unknown symbol `foo`"),
+        ("(a + b", 1, 7, "expected `)`, found the end of the input"),
+        ("a ^ b", 1, 5, "expected an integer exponent, found `b`"),
+        ("frob(a)", 1, 1, "unknown function `frob`"),
+        ("atan2(a)", 1, 1, "`atan2` takes 2 arguments, found 1"),
+        ("a +\n  b $", 2, 5, "unexpected character `$`"),
+        ("a / 0", 1, 5, "division by zero"),
+        ("a ^ 1000", 1, 5, "the exponent exceeds the limit of 64"),
+        ("1.2.3", 1, 4, "a number has two decimal points"),
+        (
+            "a b)",
+            1,
+            4,
+            "expected an operator or the end of the input, found `)`",
+        ),
+    ];
+    for (src, line, column, message) in cases {
+        let err = t.parse(src).unwrap_err();
+        assert_eq!((err.line, err.column), (line, column), "{src:?}: {err}");
+        assert!(err.message.starts_with(message), "{src:?}: {}", err.message);
+    }
+    let deep = format!("{}a{}", "(".repeat(500), ")".repeat(500));
+    assert!(t.parse(&deep).unwrap_err().message.contains("nests deeper"));
+}
+
+#[test]
+fn article_notation_is_accepted() {
+    let t = table();
+    let same = [
+        ("θ_1 + theta_2", "theta1 + theta2"),
+        ("c_1 s_2", "cos(theta1) sin(theta2)"),
+        ("3√3/2 a", "3 * sqrt(3) * a / 2"),
+        ("L4^2 − 0.5", "L4 * L4 - 1/2"),
+        ("2(a + b)", "2a + 2b"),
+        ("π/2", "pi / 2"),
+        ("a·b", "a b"),
+        ("1e-3 x", "x/1000"),
+    ];
+    for (a, b) in same {
+        assert_eq!(eq(a, b), Ok(true), "{a} = {b}");
+    }
+}
+
+#[test]
+fn latex_and_text_printers() {
+    use codegen::cas::{display, print};
+    let t = table();
+    let p = canonical(&t.parse("-(3√3/2) (a - b)^2 L4^2 c2^2 s1").unwrap()).unwrap();
+    let d = display(&p).unwrap();
+    assert_eq!(canonical(&d).unwrap(), p);
+    assert_eq!(print::text(&d), "-(3√3/2)(a - b)^2 L_4^2 s_1 c_2^2");
+    assert_eq!(
+        print::latex(&d),
+        "-\\frac{3\\sqrt{3}}{2} \\left(a - b\\right)^{2} L_{4}^{2} s_{1} c_{2}^{2}"
+    );
+    let r = Expr::sym(&Symbol::revolute("theta2").rate());
+    assert_eq!(print::latex(&r), "\\dot{\\theta}_{2}");
+    assert_eq!(
+        print::text(&t.parse("cos(theta1 + theta2)").unwrap()),
+        "cos(θ_1 + θ_2)"
+    );
 }

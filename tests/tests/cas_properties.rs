@@ -30,7 +30,13 @@ fn exact_angle() -> impl Strategy<Value = Expr> {
 }
 
 fn angle_with(denominators: Vec<i64>) -> impl Strategy<Value = Expr> {
-    (-2i64..=2, -2i64..=2, -1i64..=1, -12i64..=12, prop::sample::select(denominators))
+    (
+        -2i64..=2,
+        -2i64..=2,
+        -1i64..=1,
+        -12i64..=12,
+        prop::sample::select(denominators),
+    )
         .prop_map(|(k1, k2, k3, n, d)| {
             let s = symbols();
             Expr::int(k1) * Expr::sym(&s[2])
@@ -58,10 +64,11 @@ fn expr() -> impl Strategy<Value = Expr> {
             prop::collection::vec(inner.clone(), 2..3).prop_map(Expr::mul_all),
             (inner.clone(), 0i64..=3).prop_map(|(e, n)| e.pow(n)),
             inner.clone().prop_map(|e| -e),
-            (inner.clone(), prop::sample::select(vec![2i64, -3, 5])).prop_map(|(e, d)| {
-                e.checked_div(&Expr::int(d)).unwrap_or(e)
-            }),
-            inner.clone().prop_map(|e| e.checked_div(&Expr::sqrt_int(3)).unwrap_or(e)),
+            (inner.clone(), prop::sample::select(vec![2i64, -3, 5]))
+                .prop_map(|(e, d)| { e.checked_div(&Expr::int(d)).unwrap_or(e) }),
+            inner
+                .clone()
+                .prop_map(|e| e.checked_div(&Expr::sqrt_int(3)).unwrap_or(e)),
             (inner.clone(), angle()).prop_map(|(e, a)| e * a.sin()),
         ]
     })

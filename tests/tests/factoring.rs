@@ -44,7 +44,10 @@ fn content_and_square_free_parts() {
     assert!(f.contains(&poly(&t, "b2 + b3x")));
     assert!(f.contains(&poly(&t, "L1 - h2")));
     assert_eq!(
-        f.factors.iter().find(|(g, _)| *g == poly(&t, "b2 + b3x")).map(|x| x.1),
+        f.factors
+            .iter()
+            .find(|(g, _)| *g == poly(&t, "b2 + b3x"))
+            .map(|x| x.1),
         Some(3)
     );
     // Zero and constants.
@@ -82,10 +85,16 @@ fn eq_82_from_the_printed_jp_entries() {
         .map(|(g, e)| (print::text(&g.to_expr()), *e))
         .collect();
     got.sort();
-    let mut want: Vec<(String, u32)> = [("√3", 1), ("h_1 - h_2", 2), ("L_4", 2), ("c_5", 2), ("s_4", 1)]
-        .iter()
-        .map(|(s, e)| (s.to_string(), *e))
-        .collect();
+    let mut want: Vec<(String, u32)> = [
+        ("√3", 1),
+        ("h_1 - h_2", 2),
+        ("L_4", 2),
+        ("c_5", 2),
+        ("s_4", 1),
+    ]
+    .iter()
+    .map(|(s, e)| (s.to_string(), *e))
+    .collect();
     want.sort();
     assert_eq!(got, want);
     insta::assert_snapshot!("eq_82_factored", print::text(&f.to_expr()));

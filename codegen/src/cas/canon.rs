@@ -69,9 +69,8 @@ impl Canonicalizer {
             }
             Node::Pow(b, n) => {
                 let base = self.run(b)?;
-                let exp = u32::try_from(n.unsigned_abs()).map_err(|_| {
-                    CasError::TooLarge(format!("exponent {n} exceeds the limit"))
-                })?;
+                let exp = u32::try_from(n.unsigned_abs())
+                    .map_err(|_| CasError::TooLarge(format!("exponent {n} exceeds the limit")))?;
                 if *n >= 0 {
                     base.pow(exp)?
                 } else {
@@ -138,16 +137,14 @@ fn sqrt(p: &Poly) -> Result<Poly, CasError> {
             limits::MAX_RADICAND
         )));
     };
-    let mono = Mono(
-        {
-            let mut v: Vec<(AtomId, u32)> = primes
-                .into_iter()
-                .map(|p| (AtomId::of(Atom::Radical(p)), 1))
-                .collect();
-            v.sort();
-            v
-        },
-    );
+    let mono = Mono({
+        let mut v: Vec<(AtomId, u32)> = primes
+            .into_iter()
+            .map(|p| (AtomId::of(Atom::Radical(p)), 1))
+            .collect();
+        v.sort();
+        v
+    });
     Ok(Poly::term(mono, Q::new(k, q.denom().clone())))
 }
 

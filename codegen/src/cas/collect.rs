@@ -44,7 +44,10 @@ pub fn collect(p: &Poly, monomials: &[Poly]) -> Result<Collected, CasError> {
             }
         }
     }
-    let chosen: BTreeSet<_> = keys.iter().flat_map(|m| m.factors().iter().map(|f| f.0)).collect();
+    let chosen: BTreeSet<_> = keys
+        .iter()
+        .flat_map(|m| m.factors().iter().map(|f| f.0))
+        .collect();
     let mut parts: Vec<Vec<(Mono, num_rational::BigRational)>> = vec![Vec::new(); keys.len()];
     for (m, q) in p.terms() {
         let (inside, outside): (Vec<_>, Vec<_>) =

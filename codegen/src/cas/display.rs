@@ -73,10 +73,10 @@ fn horner(p: &Poly) -> Expr {
             *counts.entry(*a).or_default() += 1;
         }
     }
-    let best = counts
-        .iter()
-        .filter(|(_, n)| **n >= 2)
-        .max_by(|x, y| x.1.cmp(y.1).then_with(|| y.0.display_key().cmp(&x.0.display_key())));
+    let best = counts.iter().filter(|(_, n)| **n >= 2).max_by(|x, y| {
+        x.1.cmp(y.1)
+            .then_with(|| y.0.display_key().cmp(&x.0.display_key()))
+    });
     let Some((&a, _)) = best else {
         return q.to_expr();
     };

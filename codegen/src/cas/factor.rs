@@ -161,11 +161,12 @@ fn gcd_rec(a: &Poly, b: &Poly) -> Poly {
         return Poly::one();
     };
     // Variables of only one side cannot occur in the gcd: take contents in them first.
-    for &y in aa.symmetric_difference(&ba) {
-        if a.degree(y) > 0 {
-            return gcd_rec(&content_in(a, y), b);
-        }
-        return gcd_rec(a, &content_in(b, y));
+    if let Some(&y) = aa.symmetric_difference(&ba).next() {
+        return if a.degree(y) > 0 {
+            gcd_rec(&content_in(a, y), b)
+        } else {
+            gcd_rec(a, &content_in(b, y))
+        };
     }
     let (ca, cb) = (content_in(a, x), content_in(b, x));
     let pa = a.div_exact(&ca).unwrap_or_else(|| a.clone());
@@ -313,7 +314,8 @@ fn square_free(f: &Poly) -> Result<Vec<(Poly, u32)>, CasError> {
 
 /// Yun's algorithm in `x` for `f` primitive in `x` (characteristic zero).
 fn yun(f: &Poly, x: AtomId) -> Result<Vec<(Poly, u32)>, CasError> {
-    let fail = || CasError::Unsupported("exact division failed in square-free decomposition".into());
+    let fail =
+        || CasError::Unsupported("exact division failed in square-free decomposition".into());
     let fp = f.formal_derivative(x);
     let g = gcd_fast(f, &fp);
     let mut b = f.div_exact(&g).ok_or_else(fail)?;
@@ -354,9 +356,7 @@ fn divide_mono(p: &Poly, m: &Mono) -> Poly {
 }
 
 fn content_q(p: &Poly) -> Q {
-    p.terms()
-        .iter()
-        .fold(Q::zero(), |g, (_, q)| q_gcd(&g, q))
+    p.terms().iter().fold(Q::zero(), |g, (_, q)| q_gcd(&g, q))
 }
 
 /// `(c, p / c)` with the lexicographically leading coefficient of `p / c` positive.

@@ -85,7 +85,9 @@ impl Matrix {
     }
     pub fn add(&self, other: &Matrix) -> Result<Matrix, CasError> {
         if (self.rows, self.cols) != (other.rows, other.cols) {
-            return Err(CasError::Shape("cannot add matrices of different shapes".into()));
+            return Err(CasError::Shape(
+                "cannot add matrices of different shapes".into(),
+            ));
         }
         Ok(Matrix::from_fn(self.rows, self.cols, |r, c| {
             self.get(r, c).add(other.get(r, c))
@@ -102,7 +104,9 @@ impl Matrix {
                 self.rows, self.cols
             )));
         }
-        Ok(Matrix::from_fn(nr, nc, |r, c| self.get(r0 + r, c0 + c).clone()))
+        Ok(Matrix::from_fn(nr, nc, |r, c| {
+            self.get(r0 + r, c0 + c).clone()
+        }))
     }
     pub fn map(&self, f: impl Fn(&Poly) -> Poly) -> Matrix {
         Matrix {
@@ -245,7 +249,11 @@ impl Matrix {
                         if !minor.is_zero() {
                             let t = entry.mul(minor);
                             // sign of the entry at (r, pos) in the r+1 square minor
-                            acc = if (r + pos) % 2 == 0 { acc.add(&t) } else { acc.sub(&t) };
+                            acc = if (r + pos).is_multiple_of(2) {
+                                acc.add(&t)
+                            } else {
+                                acc.sub(&t)
+                            };
                         }
                     }
                 }

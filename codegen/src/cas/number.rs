@@ -38,10 +38,7 @@ pub fn q_gcd(a: &Q, b: &Q) -> Q {
     if b.is_zero() {
         return a.abs();
     }
-    Q::new(
-        a.numer().gcd(b.numer()),
-        a.denom().lcm(b.denom()),
-    )
+    Q::new(a.numer().gcd(b.numer()), a.denom().lcm(b.denom()))
 }
 
 /// Splits `n > 0` into `(k, primes)` with `n = k^2 * product(primes)`, primes distinct.

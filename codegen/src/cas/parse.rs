@@ -93,7 +93,11 @@ pub struct ParseError {
 
 impl fmt::Display for ParseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "line {}, column {}: {}", self.line, self.column, self.message)
+        write!(
+            f,
+            "line {}, column {}: {}",
+            self.line, self.column, self.message
+        )
     }
 }
 
@@ -215,7 +219,11 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
             while i < chars.len() && (chars[i].1.is_ascii_digit() || chars[i].1 == '.') {
                 if chars[i].1 == '.' {
                     if seen_dot {
-                        return Err(error_at(src, chars[i].0, "a number has two decimal points".into()));
+                        return Err(error_at(
+                            src,
+                            chars[i].0,
+                            "a number has two decimal points".into(),
+                        ));
                     }
                     seen_dot = true;
                 } else {
@@ -245,18 +253,26 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
                         j += 1;
                     }
                     let e: i64 = e.parse().map_err(|_| {
-                        error_at(src, chars[i].0, "the exponent of a number is too large".into())
+                        error_at(
+                            src,
+                            chars[i].0,
+                            "the exponent of a number is too large".into(),
+                        )
                     })?;
                     if e > 400 {
-                        return Err(error_at(src, chars[i].0, "the exponent of a number is too large".into()));
+                        return Err(error_at(
+                            src,
+                            chars[i].0,
+                            "the exponent of a number is too large".into(),
+                        ));
                     }
                     exp10 += sign * e;
                     i = j;
                 }
             }
-            let mantissa: BigInt = digits.parse().map_err(|_| {
-                error_at(src, chars[start].0, "malformed number".into())
-            })?;
+            let mantissa: BigInt = digits
+                .parse()
+                .map_err(|_| error_at(src, chars[start].0, "malformed number".into()))?;
             let ten = BigInt::from(10);
             let q = if exp10 >= 0 {
                 Q::from_integer(mantissa * num_traits::pow(ten, exp10 as usize))
@@ -453,7 +469,10 @@ impl Parser<'_> {
             self.bump();
             Ok(())
         } else {
-            Err(self.error_here(&format!("expected {what}, found {}", self.peek().describe())))
+            Err(self.error_here(&format!(
+                "expected {what}, found {}",
+                self.peek().describe()
+            )))
         }
     }
 
@@ -477,7 +496,10 @@ impl Parser<'_> {
             other => Err(error_at(
                 self.src,
                 at,
-                format!("expected a number, a name or `(`, found {}", other.describe()),
+                format!(
+                    "expected a number, a name or `(`, found {}",
+                    other.describe()
+                ),
             )),
         }
     }
@@ -560,4 +582,3 @@ impl Parser<'_> {
         })
     }
 }
-

@@ -35,10 +35,7 @@ impl Mono {
         &self.0
     }
     pub fn degree(&self, a: AtomId) -> u32 {
-        self.0
-            .iter()
-            .find(|(x, _)| *x == a)
-            .map_or(0, |(_, e)| *e)
+        self.0.iter().find(|(x, _)| *x == a).map_or(0, |(_, e)| *e)
     }
     pub fn total_degree(&self) -> u32 {
         self.0.iter().map(|(_, e)| e).sum()
@@ -235,7 +232,11 @@ impl Poly {
         self.atoms().into_iter().any(|a| a.involves(s))
     }
     pub fn degree(&self, a: AtomId) -> u32 {
-        self.terms.iter().map(|(m, _)| m.degree(a)).max().unwrap_or(0)
+        self.terms
+            .iter()
+            .map(|(m, _)| m.degree(a))
+            .max()
+            .unwrap_or(0)
     }
 
     pub fn add(&self, other: &Poly) -> Poly {
@@ -284,8 +285,11 @@ impl Poly {
     }
     /// Multiplies by a monomial (free ring: no reduction).
     pub fn mul_mono(&self, m: &Mono) -> Poly {
-        let mut terms: Vec<(Mono, Q)> =
-            self.terms.iter().map(|(t, c)| (t.mul(m), c.clone())).collect();
+        let mut terms: Vec<(Mono, Q)> = self
+            .terms
+            .iter()
+            .map(|(t, c)| (t.mul(m), c.clone()))
+            .collect();
         terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
         Poly { terms }
     }
@@ -492,12 +496,11 @@ impl Poly {
 /// Orders terms for display: by atoms in display order, higher powers first; radicals and
 /// `pi` are treated as part of the coefficient.
 pub(crate) fn display_sort_key(m: &Mono) -> Vec<((u8, String, u8), std::cmp::Reverse<u32>)> {
-    let mut key: Vec<_> = m
-        .0
-        .iter()
-        .map(|(a, e)| (a.display_key(), std::cmp::Reverse(*e)))
-        .filter(|(k, _)| k.0 > 1)
-        .collect();
+    let mut key: Vec<_> =
+        m.0.iter()
+            .map(|(a, e)| (a.display_key(), std::cmp::Reverse(*e)))
+            .filter(|(k, _)| k.0 > 1)
+            .collect();
     key.sort();
     // A monomial that lacks an atom sorts after one that has it.
     key.push(((u8::MAX, String::new(), 0), std::cmp::Reverse(0)));

@@ -85,7 +85,11 @@ pub fn symbol_name(s: &Symbol, latex: bool) -> String {
             Some(_) => format!("\\{base}"),
             None => base.to_string(),
         };
-        let base = if dot { format!("\\dot{{{base}}}") } else { base };
+        let base = if dot {
+            format!("\\dot{{{base}}}")
+        } else {
+            base
+        };
         if sub.is_empty() {
             base
         } else {
@@ -159,7 +163,11 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
             }
         }
         Node::Sin(a) | Node::Cos(a) => {
-            let letter = if matches!(e.node(), Node::Sin(_)) { "s" } else { "c" };
+            let letter = if matches!(e.node(), Node::Sin(_)) {
+                "s"
+            } else {
+                "c"
+            };
             if let Some(sub) = trig_shorthand(a, style) {
                 out.push_str(letter);
                 out.push_str(&sub);
@@ -208,11 +216,19 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
 
 fn wrap(paren: bool, style: Style, out: &mut String, body: impl FnOnce(&mut String)) {
     if paren {
-        out.push_str(if style == Style::Latex { "\\left(" } else { "(" });
+        out.push_str(if style == Style::Latex {
+            "\\left("
+        } else {
+            "("
+        });
     }
     body(out);
     if paren {
-        out.push_str(if style == Style::Latex { "\\right)" } else { ")" });
+        out.push_str(if style == Style::Latex {
+            "\\right)"
+        } else {
+            ")"
+        });
     }
 }
 
@@ -221,7 +237,11 @@ fn write_rational(q: &Q, style: Style, out: &mut String) {
         out.push_str(&q.to_string());
     } else {
         let sign = if q.is_negative() { "-" } else { "" };
-        out.push_str(&format!("{sign}\\frac{{{}}}{{{}}}", q.numer().abs(), q.denom()));
+        out.push_str(&format!(
+            "{sign}\\frac{{{}}}{{{}}}",
+            q.numer().abs(),
+            q.denom()
+        ));
     }
 }
 
@@ -294,7 +314,7 @@ fn write_product(e: &Expr, style: Style, out: &mut String) {
         let mut piece = String::new();
         write(f, style, 1, &mut piece);
         let paren = written.ends_with(')') || piece.starts_with('(') || piece.starts_with("\\left");
-        if !written.is_empty() && !(glue_free || (paren && style == Style::Text)) {
+        if !(written.is_empty() || glue_free || (paren && style == Style::Text)) {
             written.push(' ');
         }
         written.push_str(&piece);
