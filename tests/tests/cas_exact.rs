@@ -304,7 +304,6 @@ fn parse_errors_give_position_and_expectation() {
 
 #[test]
 fn article_notation_is_accepted() {
-    let t = table();
     let same = [
         ("θ_1 + theta_2", "theta1 + theta2"),
         ("c_1 s_2", "cos(theta1) sin(theta2)"),
