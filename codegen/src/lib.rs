@@ -15,4 +15,29 @@
 #![forbid(unsafe_code)]
 
 pub mod cas;
+pub mod emit;
 pub mod kinematics;
+pub mod model;
+
+/// From declaration text to the emitted items of every chain in it (the pipeline shared by
+/// `dh_chain!` and the build step).
+pub fn expand_declaration(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
+    let decl = model::parse_declaration(src)?;
+    let mut out = proc_macro2::TokenStream::new();
+    for chain in &decl.chains {
+        let derive_error = |e: cas::CasError| {
+            let (line, column) = cas::position(src, chain.name.offset);
+            model::DeclError {
+                offset: chain.name.offset,
+                len: chain.name.value.len(),
+                line,
+                column,
+                message: format!("chain `{}`: {e}", chain.name.value),
+            }
+        };
+        let derived = model::derive_chain(chain).map_err(derive_error)?;
+        let code = emit::emit_chain(&derived).map_err(derive_error)?;
+        out.extend(code.tokens);
+    }
+    Ok(out)
+}

@@ -51,6 +51,7 @@ pub use expr::{Expr, Func, Node};
 pub use factor::{factor, gcd, Factorization};
 pub use matrix::{BlockStructure, Matrix};
 pub use number::Q;
+pub use parse::position;
 pub use parse::{parse, ParseError, ParseOptions, SymbolTable};
 pub use poly::{Mono, Poly};
 pub use symbol::{Symbol, SymbolKind};

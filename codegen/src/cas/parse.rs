@@ -166,7 +166,8 @@ pub fn parse(src: &str, table: &SymbolTable) -> Result<Expr, ParseError> {
     Ok(e)
 }
 
-fn position(src: &str, offset: usize) -> (usize, usize) {
+/// The 1-based line and column (in characters) of a byte offset.
+pub fn position(src: &str, offset: usize) -> (usize, usize) {
     let before = &src[..offset.min(src.len())];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;

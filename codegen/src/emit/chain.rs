@@ -1,0 +1,464 @@
+//! Rust for a serial chain: the parameter struct, the transform, the frames, the Jacobian and
+//! the determinant factors, each built step by step in a [`Dag`] and checked against the
+//! derivation, plus the formulas as text and LaTeX constants.
+
+use super::dag::{Dag, NodeId};
+use super::rust::{function, ident, Function, Shape};
+use crate::cas::{canonical, CasError, Matrix, Poly};
+use crate::kinematics::{dh_transform, Convention, DhRow};
+use crate::model::{formula, Row, SerialChain};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+/// The emitted items and their operation counts.
+pub struct ChainCode {
+    pub tokens: TokenStream,
+    /// `(function, operations)`.
+    pub ops: Vec<(String, usize)>,
+}
+
+/// A 3x4 affine transform as nodes (the last row is `[0, 0, 0, 1]`).
+type Affine = [NodeId; 12];
+
+fn affine(dag: &mut Dag, m: &Matrix) -> Result<Affine, CasError> {
+    let mut out = [0; 12];
+    for (k, slot) in out.iter_mut().enumerate() {
+        *slot = dag.poly(m.get(k / 4, k % 4))?;
+    }
+    Ok(out)
+}
+
+fn affine_mul(dag: &mut Dag, a: &Affine, b: &Affine) -> Affine {
+    let mut out = [0; 12];
+    for r in 0..3 {
+        for c in 0..4 {
+            let mut pairs: Vec<(NodeId, NodeId)> =
+                (0..3).map(|i| (a[r * 4 + i], b[i * 4 + c])).collect();
+            if c == 3 {
+                let one = dag.constant(1);
+                pairs.push((a[r * 4 + 3], one));
+            }
+            out[r * 4 + c] = dag.dot(&pairs);
+        }
+    }
+    out
+}
+
+/// One D-H row: the rotation by product, the origin moved along the axes it translates on
+/// (distal: `b` along the old z, `a` along the new x; proximal: `a` along the old x, `b` along
+/// the new z), which reuses the rotation instead of multiplying out the local translation.
+fn dh_step(
+    dag: &mut Dag,
+    prev: &Affine,
+    local: &Affine,
+    a: NodeId,
+    b: NodeId,
+    convention: Convention,
+) -> Affine {
+    let mut out = [0; 12];
+    for r in 0..3 {
+        for c in 0..3 {
+            let pairs: Vec<(NodeId, NodeId)> = (0..3)
+                .map(|i| (prev[r * 4 + i], local[i * 4 + c]))
+                .collect();
+            out[r * 4 + c] = dag.dot(&pairs);
+        }
+    }
+    let (b_axis, a_axis) = match convention {
+        Convention::Distal => (column(prev, 2), column(&out, 0)),
+        Convention::Proximal => (column(&out, 2), column(prev, 0)),
+    };
+    let one = dag.constant(1);
+    for r in 0..3 {
+        out[r * 4 + 3] = dag.dot(&[(prev[r * 4 + 3], one), (b, b_axis[r]), (a, a_axis[r])]);
+    }
+    out
+}
+
+fn column(m: &Affine, c: usize) -> [NodeId; 3] {
+    [m[c], m[4 + c], m[8 + c]]
+}
+
+fn cross(dag: &mut Dag, a: [NodeId; 3], b: [NodeId; 3]) -> [NodeId; 3] {
+    let mut out = [0; 3];
+    for (k, slot) in out.iter_mut().enumerate() {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let x = dag.mul(a[i], b[j]);
+        let y = dag.mul(a[j], b[i]);
+        *slot = dag.sub(x, y);
+    }
+    out
+}
+
+fn check(dag: &Dag, nodes: &[NodeId], want: &[Poly], what: &str) -> Result<(), CasError> {
+    for (k, (&n, w)) in nodes.iter().zip(want).enumerate() {
+        if dag.value(n) != w {
+            return Err(CasError::Unsupported(format!(
+                "emitted {what} entry {k} is {} but the derivation gives {}",
+                dag.value(n).to_expr(),
+                w.to_expr()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Frames before and after each D-H row, the end transform and the tool point, in `dag`.
+struct Built {
+    /// `(before, after, row)` for each D-H row.
+    rows: Vec<(Affine, Affine, [crate::cas::Expr; 4])>,
+    end: Affine,
+    point: [NodeId; 3],
+}
+
+fn build(dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
+    let decl = &chain.decl;
+    let fixed = |dag: &mut Dag, m: &Option<Vec<crate::cas::Expr>>| -> Result<Affine, CasError> {
+        match m {
+            Some(e) => affine(dag, &Matrix::from_exprs(4, 4, e)?),
+            None => affine(dag, &Matrix::identity(4)),
+        }
+    };
+    let mut t = fixed(dag, &decl.base)?;
+    let mut rows = Vec::new();
+    for row in &decl.rows {
+        match row {
+            Row::Dh(r) => {
+                let [b, theta, a, alpha] = r.value.clone();
+                let m = dh_transform(
+                    decl.convention,
+                    &DhRow {
+                        b: b.clone(),
+                        theta,
+                        a: a.clone(),
+                        alpha,
+                    },
+                )?;
+                let local = affine(dag, &m)?;
+                let (a, b) = (dag.poly(&canonical(&a)?)?, dag.poly(&canonical(&b)?)?);
+                let next = dh_step(dag, &t, &local, a, b, decl.convention);
+                rows.push((t, next, r.value.clone()));
+                t = next;
+            }
+            Row::Fixed(m) => {
+                let local = affine(dag, &Matrix::from_exprs(4, 4, m)?)?;
+                t = affine_mul(dag, &t, &local);
+            }
+        }
+    }
+    let tool = fixed(dag, &decl.tool)?;
+    let end = affine_mul(dag, &t, &tool);
+    let point = match &decl.tool_point {
+        None => column(&end, 3),
+        Some(p) => {
+            let mut local = [0; 3];
+            for k in 0..3 {
+                local[k] = dag.poly(&canonical(&p[k])?)?;
+            }
+            let mut out = [0; 3];
+            for (r, slot) in out.iter_mut().enumerate() {
+                let one = dag.constant(1);
+                let pairs = [
+                    (end[r * 4], local[0]),
+                    (end[r * 4 + 1], local[1]),
+                    (end[r * 4 + 2], local[2]),
+                    (end[r * 4 + 3], one),
+                ];
+                *slot = dag.dot(&pairs);
+            }
+            out
+        }
+    };
+    Ok(Built { rows, end, point })
+}
+
+fn with_last_row(dag: &mut Dag, m: &Affine) -> Vec<NodeId> {
+    let (zero, one) = (dag.constant(0), dag.constant(1));
+    let mut v = m.to_vec();
+    v.extend([zero, zero, zero, one]);
+    v
+}
+
+/// The Jacobian column contributions of each cell: twists about or along the frame axes.
+fn jacobian_nodes(
+    dag: &mut Dag,
+    chain: &SerialChain,
+    built: &Built,
+) -> Result<Vec<NodeId>, CasError> {
+    let n = chain.joints.len();
+    let mut cols: Vec<[NodeId; 6]> = Vec::with_capacity(n);
+    for q in &chain.joints {
+        let zero = dag.constant(0);
+        let mut w = [zero; 3];
+        let mut v = [zero; 3];
+        for (before, after, cells) in &built.rows {
+            for (slot, cell) in cells.iter().enumerate() {
+                let k = canonical(cell)?.diff(q)?;
+                if k.is_zero() {
+                    continue;
+                }
+                let k = dag.poly(&k)?;
+                // slot: 0 = b, 1 = theta, 2 = a, 3 = alpha
+                let (frame, axis, rotational) = match (chain.convention, slot) {
+                    (Convention::Distal, 0) => (before, 2, false),
+                    (Convention::Distal, 1) => (before, 2, true),
+                    (Convention::Distal, 2) => (after, 0, false),
+                    (Convention::Distal, _) => (after, 0, true),
+                    (Convention::Proximal, 0) => (after, 2, false),
+                    (Convention::Proximal, 1) => (after, 2, true),
+                    (Convention::Proximal, 2) => (before, 0, false),
+                    (Convention::Proximal, _) => (before, 0, true),
+                };
+                let u = column(frame, axis);
+                let o = column(frame, 3);
+                let dir = if rotational {
+                    let mut r = [0; 3];
+                    for i in 0..3 {
+                        r[i] = dag.sub(built.point[i], o[i]);
+                    }
+                    for i in 0..3 {
+                        let ki = dag.mul(k, u[i]);
+                        w[i] = dag.add(w[i], ki);
+                    }
+                    cross(dag, u, r)
+                } else {
+                    u
+                };
+                for i in 0..3 {
+                    let ki = dag.mul(k, dir[i]);
+                    v[i] = dag.add(v[i], ki);
+                }
+            }
+        }
+        cols.push([w[0], w[1], w[2], v[0], v[1], v[2]]);
+    }
+    let mut out = Vec::with_capacity(6 * n);
+    for r in 0..6 {
+        for c in cols.iter() {
+            out.push(c[r]);
+        }
+    }
+    Ok(out)
+}
+
+fn str_array(items: &[String]) -> TokenStream {
+    quote!([#(#items),*])
+}
+
+/// Emits the items for `chain`: `<Name>Params`, `<Name>` with its functions and constants.
+pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let mut ops = Vec::new();
+    let mut fns = Vec::new();
+
+    // transform
+    let mut dag = Dag::new(&chain.joints);
+    let built = build(&mut dag, chain)?;
+    let t = with_last_row(&mut dag, &built.end);
+    check(&dag, &t, chain.transform.entries(), "transform")?;
+    ops.push(("transform".to_string(), dag.ops(&t)));
+    fns.push(function(
+        &dag,
+        &Function {
+            name: "transform",
+            doc: "The end transform `base * A1 * ... * An * tool`.",
+            joints: n,
+            params: &params,
+            outputs: &t,
+            shape: Shape::Matrix4,
+        },
+    ));
+
+    // frames
+    let mut dag = Dag::new(&chain.joints);
+    let built = build(&mut dag, chain)?;
+    let mut frames = Vec::new();
+    for (_, after, _) in &built.rows {
+        frames.extend(with_last_row(&mut dag, after));
+    }
+    let want: Vec<Poly> = chain
+        .frames
+        .iter()
+        .flat_map(|m| m.entries().to_vec())
+        .collect();
+    check(&dag, &frames, &want, "frames")?;
+    ops.push(("frames".to_string(), dag.ops(&frames)));
+    fns.push(function(
+        &dag,
+        &Function {
+            name: "frames",
+            doc: "The transform of every D-H frame in the base frame, `base * A1 * ... * Ai`.",
+            joints: n,
+            params: &params,
+            outputs: &frames,
+            shape: Shape::Matrix4Array(chain.frames.len()),
+        },
+    ));
+
+    // jacobian
+    let mut dag = Dag::new(&chain.joints);
+    let built = build(&mut dag, chain)?;
+    let j = jacobian_nodes(&mut dag, chain, &built)?;
+    check(&dag, &j, chain.jacobian.entries(), "Jacobian")?;
+    ops.push(("jacobian".to_string(), dag.ops(&j)));
+    fns.push(function(
+        &dag,
+        &Function {
+            name: "jacobian",
+            doc: "The geometric Jacobian `[omega; v]` of the tool point in the base frame.",
+            joints: n,
+            params: &params,
+            outputs: &j,
+            shape: Shape::Matrix(6, n),
+        },
+    ));
+
+    // determinant factors
+    let mut det_consts = TokenStream::new();
+    if let Some(f) = &chain.det_factors {
+        let mut dag = Dag::new(&chain.joints);
+        let nodes = f
+            .factors
+            .iter()
+            .map(|(p, _)| dag.poly(p))
+            .collect::<Result<Vec<_>, _>>()?;
+        ops.push(("det_factors".to_string(), dag.ops(&nodes)));
+        fns.push(function(
+            &dag,
+            &Function {
+                name: "det_factors",
+                doc: "The value of each factor of `det(J)` (see `DET_FACTORS_TEXT`); \
+                  `det(J) = DET_UNIT * product(factor^multiplicity)`.",
+                joints: n,
+                params: &params,
+                outputs: &nodes,
+                shape: Shape::Array(nodes.len()),
+            },
+        ));
+        let texts: Vec<String> = f
+            .factors
+            .iter()
+            .map(|(p, _)| formula("f", p).map(|x| x.text))
+            .collect::<Result<_, _>>()?;
+        let latex: Vec<String> = f
+            .factors
+            .iter()
+            .map(|(p, _)| formula("f", p).map(|x| x.latex))
+            .collect::<Result<_, _>>()?;
+        let mult: Vec<u32> = f.factors.iter().map(|(_, e)| *e).collect();
+        let k = Literal::usize_unsuffixed(mult.len());
+        let unit = Literal::f64_suffixed(crate::cas::number::to_f64(&f.unit).abs());
+        let unit = if f.unit < crate::cas::number::int(0) {
+            quote!(-#unit)
+        } else {
+            quote!(#unit)
+        };
+        let (ta, la) = (str_array(&texts), str_array(&latex));
+        det_consts = quote! {
+            /// The constant factor of `det(J)`.
+            pub const DET_UNIT: f64 = #unit;
+            /// The factors of `det(J)` in the article's notation.
+            pub const DET_FACTORS_TEXT: [&'static str; #k] = #ta;
+            /// The factors of `det(J)` in LaTeX.
+            pub const DET_FACTORS_LATEX: [&'static str; #k] = #la;
+            /// The multiplicity of each factor.
+            pub const DET_MULTIPLICITIES: [u32; #k] = [#(#mult),*];
+        };
+    }
+
+    let formulas = chain.formulas()?;
+    let pick = |prefix: &str, latex: bool| -> Vec<String> {
+        formulas
+            .iter()
+            .filter(|f| f.name.starts_with(prefix))
+            .map(|f| {
+                if latex {
+                    f.latex.clone()
+                } else {
+                    f.text.clone()
+                }
+            })
+            .collect()
+    };
+    let (tt, tl) = (str_array(&pick("T", false)), str_array(&pick("T", true)));
+    let (jt, jl) = (str_array(&pick("J", false)), str_array(&pick("J", true)));
+    let jn = Literal::usize_unsuffixed(6 * n);
+    let joint_names: Vec<String> = chain.joints.iter().map(|s| s.name().to_string()).collect();
+    let param_names: Vec<String> = chain
+        .parameters
+        .iter()
+        .map(|p| p.symbol.name().to_string())
+        .collect();
+    let fields: Vec<_> = param_names.iter().map(|p| ident(p)).collect();
+    let nj = Literal::usize_unsuffixed(n);
+    let np = Literal::usize_unsuffixed(param_names.len());
+    let defaults: Option<Vec<f64>> = chain.parameters.iter().map(|p| p.default).collect();
+    let default_impl = match defaults {
+        Some(values) => {
+            let values = values.iter().map(|v| {
+                let lit = Literal::f64_suffixed(v.abs());
+                if *v < 0.0 {
+                    quote!(-#lit)
+                } else {
+                    quote!(#lit)
+                }
+            });
+            quote! {
+                impl Default for #params {
+                    /// The values given in the declaration.
+                    fn default() -> Self {
+                        #params { #(#fields: #values),* }
+                    }
+                }
+            }
+        }
+        None => TokenStream::new(),
+    };
+    let op_consts = ops.iter().map(|(f, k)| {
+        let c = format_ident!("{}_OPS", f.to_uppercase());
+        let doc = format!("Operations in `{f}`.");
+        quote!(#[doc = #doc] pub const #c: usize = #k;)
+    });
+    let struct_doc = format!(
+        "The serial chain `{}` ({} joints), generated from its declaration.",
+        chain.name, n
+    );
+    let params_doc = format!(
+        "The design parameters of `{}`, supplied at run time.",
+        chain.name
+    );
+    let tokens = quote! {
+        #[doc = #params_doc]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[allow(non_snake_case)]
+        pub struct #params {
+            #(pub #fields: f64,)*
+        }
+        #default_impl
+
+        #[doc = #struct_doc]
+        #[derive(Clone, Copy, Debug, Default)]
+        pub struct #name;
+
+        impl #name {
+            /// Joint variables, in the order of the joint array `q`.
+            pub const JOINTS: [&'static str; #nj] = [#(#joint_names),*];
+            /// Parameter names, as fields of the parameter struct.
+            pub const PARAMETERS: [&'static str; #np] = [#(#param_names),*];
+            /// Entries of the end transform (3x4, row-major) in the article's notation.
+            pub const TRANSFORM_TEXT: [&'static str; 12] = #tt;
+            /// Entries of the end transform in LaTeX.
+            pub const TRANSFORM_LATEX: [&'static str; 12] = #tl;
+            /// Entries of the Jacobian (row-major) in the article's notation.
+            pub const JACOBIAN_TEXT: [&'static str; #jn] = #jt;
+            /// Entries of the Jacobian in LaTeX.
+            pub const JACOBIAN_LATEX: [&'static str; #jn] = #jl;
+            #det_consts
+            #(#op_consts)*
+            #(#fns)*
+        }
+    };
+    Ok(ChainCode { tokens, ops })
+}

@@ -1,0 +1,432 @@
+//! A value-numbered computation graph whose nodes carry their exact values.
+
+use crate::cas::{canonical, CasError, Expr, Func, Matrix, Node, Poly, Symbol};
+use num_traits::{One, Signed};
+use std::collections::HashMap;
+
+pub type NodeId = usize;
+
+/// One step of straight-line code.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Op {
+    /// A joint variable, by index into the joint array.
+    Joint(usize, Symbol),
+    /// A parameter field.
+    Param(Symbol),
+    /// A literal (no operation).
+    Const(f64),
+    /// `sin` of a joint or computed value; paired with `Cos` of the same argument in one
+    /// `sin_cos` call.
+    Sin(NodeId),
+    Cos(NodeId),
+    Add(NodeId, NodeId),
+    Sub(NodeId, NodeId),
+    Mul(NodeId, NodeId),
+    Div(NodeId, NodeId),
+    Neg(NodeId),
+    Call(Func, Vec<NodeId>),
+}
+
+#[derive(Clone, Debug)]
+struct NodeData {
+    op: Op,
+    value: Poly,
+}
+
+/// The graph. Build values with the methods below, then read them with [`Dag::ops`].
+#[derive(Clone, Debug, Default)]
+pub struct Dag {
+    nodes: Vec<NodeData>,
+    by_value: HashMap<Poly, NodeId>,
+    joints: Vec<Symbol>,
+}
+
+impl Dag {
+    /// A graph whose joint variables are `joints`, in the order of the joint array.
+    pub fn new(joints: &[Symbol]) -> Dag {
+        Dag {
+            joints: joints.to_vec(),
+            ..Dag::default()
+        }
+    }
+
+    pub fn op(&self, n: NodeId) -> &Op {
+        &self.nodes[n].op
+    }
+    pub fn value(&self, n: NodeId) -> &Poly {
+        &self.nodes[n].value
+    }
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    fn push(&mut self, op: Op, value: Poly) -> NodeId {
+        let id = self.nodes.len();
+        self.by_value.insert(value.clone(), id);
+        self.nodes.push(NodeData { op, value });
+        id
+    }
+
+    /// A node for a value that is already known, a constant, or the negation of a known one.
+    fn known(&mut self, value: &Poly) -> Option<NodeId> {
+        if let Some(&n) = self.by_value.get(value) {
+            return Some(n);
+        }
+        if let Some(q) = value.as_constant() {
+            return Some(self.constant_poly(Poly::constant(q)));
+        }
+        if !value.has_opaque() && value.atoms().iter().all(|a| is_constant_atom(*a)) {
+            return Some(self.constant_poly(value.clone()));
+        }
+        let neg = value.neg();
+        if let Some(&n) = self.by_value.get(&neg) {
+            return Some(self.push(Op::Neg(n), value.clone()));
+        }
+        None
+    }
+
+    fn constant_poly(&mut self, value: Poly) -> NodeId {
+        if let Some(&n) = self.by_value.get(&value) {
+            return n;
+        }
+        let v = value.eval(&|_| None).unwrap_or(f64::NAN);
+        self.push(Op::Const(v), value)
+    }
+
+    pub fn constant(&mut self, q: i64) -> NodeId {
+        self.constant_poly(Poly::int(q))
+    }
+
+    pub fn is_const(&self, n: NodeId) -> Option<f64> {
+        match self.nodes[n].op {
+            Op::Const(v) => Some(v),
+            _ => None,
+        }
+    }
+
+    fn symbol(&mut self, s: &Symbol) -> NodeId {
+        let value = Poly::sym(s);
+        if let Some(&n) = self.by_value.get(&value) {
+            return n;
+        }
+        let op = match self.joints.iter().position(|j| j == s) {
+            Some(i) => Op::Joint(i, s.clone()),
+            None => Op::Param(s.clone()),
+        };
+        self.push(op, value)
+    }
+
+    pub fn add(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        let value = self.value(a).add(self.value(b));
+        if let Some(n) = self.known(&value) {
+            return n;
+        }
+        if self.is_zero(a) {
+            return b;
+        }
+        if self.is_zero(b) {
+            return a;
+        }
+        self.push(Op::Add(a, b), value)
+    }
+
+    pub fn sub(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        let value = self.value(a).sub(self.value(b));
+        if let Some(n) = self.known(&value) {
+            return n;
+        }
+        if self.is_zero(b) {
+            return a;
+        }
+        if self.is_zero(a) {
+            return self.neg(b);
+        }
+        self.push(Op::Sub(a, b), value)
+    }
+
+    pub fn neg(&mut self, a: NodeId) -> NodeId {
+        let value = self.value(a).neg();
+        if let Some(n) = self.known(&value) {
+            return n;
+        }
+        self.push(Op::Neg(a), value)
+    }
+
+    pub fn mul(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        let value = self.value(a).mul(self.value(b));
+        if let Some(n) = self.known(&value) {
+            return n;
+        }
+        for (x, y) in [(a, b), (b, a)] {
+            if let Some(q) = self.value(x).as_constant() {
+                if q.is_one() {
+                    return y;
+                }
+                if (-q.clone()).is_one() {
+                    return self.neg(y);
+                }
+            }
+        }
+        self.push(Op::Mul(a, b), value)
+    }
+
+    fn is_zero(&self, n: NodeId) -> bool {
+        self.value(n).is_zero()
+    }
+
+    /// `(true, x)` when `n` is `-x` (a negation or a negative constant).
+    fn strip_neg(&mut self, n: NodeId) -> (bool, NodeId) {
+        match self.nodes[n].op {
+            Op::Neg(x) => (true, x),
+            Op::Const(v) if v < 0.0 => {
+                let value = self.value(n).neg();
+                (true, self.constant_poly(value))
+            }
+            _ => (false, n),
+        }
+    }
+
+    /// The sum of products `sum a_k b_k`: zero terms skipped, signs of negated factors folded
+    /// into subtractions, positive terms first.
+    pub fn dot(&mut self, pairs: &[(NodeId, NodeId)]) -> NodeId {
+        let mut terms: Vec<(bool, NodeId)> = Vec::new();
+        for &(a, b) in pairs {
+            if self.is_zero(a) || self.is_zero(b) {
+                continue;
+            }
+            let (na, a) = self.strip_neg(a);
+            let (nb, b) = self.strip_neg(b);
+            let product = self.mul(a, b);
+            let (np, product) = self.strip_neg(product);
+            terms.push((na ^ nb ^ np, product));
+        }
+        // -a - b - c is computed as -(a + b + c): one negation, and the sum can be shared.
+        if !terms.is_empty() && terms.iter().all(|(negative, _)| *negative) {
+            let positive: Vec<(bool, NodeId)> = terms.iter().map(|&(_, t)| (false, t)).collect();
+            let sum = self.sum_terms(positive);
+            return self.neg(sum);
+        }
+        self.sum_terms(terms)
+    }
+
+    fn sum_terms(&mut self, mut terms: Vec<(bool, NodeId)>) -> NodeId {
+        terms.sort_by_key(|(negative, _)| *negative);
+        let mut acc: Option<NodeId> = None;
+        for (negative, t) in terms {
+            acc = Some(match (acc, negative) {
+                (None, false) => t,
+                (None, true) => self.neg(t),
+                (Some(s), false) => self.add(s, t),
+                (Some(s), true) => self.sub(s, t),
+            });
+        }
+        acc.unwrap_or_else(|| self.constant(0))
+    }
+
+    /// `(sin x, cos x)` of a node, one `sin_cos` call.
+    pub fn sin_cos(&mut self, x: NodeId) -> Result<(NodeId, NodeId), CasError> {
+        let arg = self.value(x).to_expr();
+        let s = canonical(&arg.sin())?;
+        let c = canonical(&arg.cos())?;
+        if let (Some(&sn), Some(&cn)) = (self.by_value.get(&s), self.by_value.get(&c)) {
+            return Ok((sn, cn));
+        }
+        let sn = match self.known(&s) {
+            Some(n) => n,
+            None => self.push(Op::Sin(x), s),
+        };
+        let cn = match self.known(&c) {
+            Some(n) => n,
+            None => self.push(Op::Cos(x), c),
+        };
+        Ok((sn, cn))
+    }
+
+    /// Emits an expression, keeping its structure (the display form is a good input).
+    pub fn expr(&mut self, e: &Expr) -> Result<NodeId, CasError> {
+        Ok(match e.node() {
+            Node::Num(q) => self.constant_poly(Poly::constant(q.clone())),
+            Node::Pi => self.constant_poly(canonical(e)?),
+            Node::Sym(s) => self.symbol(s),
+            Node::Add(terms) => {
+                let mut acc: Option<NodeId> = None;
+                for t in terms {
+                    let (negative, abs) = split_sign(t);
+                    let n = self.expr(&abs)?;
+                    acc = Some(match (acc, negative) {
+                        (None, false) => n,
+                        (None, true) => self.neg(n),
+                        (Some(s), false) => self.add(s, n),
+                        (Some(s), true) => self.sub(s, n),
+                    });
+                }
+                acc.unwrap_or_else(|| self.constant(0))
+            }
+            Node::Mul(factors) => {
+                let mut acc: Option<NodeId> = None;
+                for f in factors {
+                    let n = self.expr(f)?;
+                    acc = Some(match acc {
+                        None => n,
+                        Some(a) => self.mul(a, n),
+                    });
+                }
+                acc.unwrap_or_else(|| self.constant(1))
+            }
+            Node::Pow(b, n) => {
+                let base = self.expr(b)?;
+                let k = n.unsigned_abs();
+                let mut acc = self.constant(1);
+                let mut sq = base;
+                let mut e2 = k;
+                while e2 > 0 {
+                    if e2 & 1 == 1 {
+                        acc = self.mul(acc, sq);
+                    }
+                    e2 >>= 1;
+                    if e2 > 0 {
+                        sq = self.mul(sq, sq);
+                    }
+                }
+                if *n < 0 {
+                    let one = self.constant(1);
+                    let value = canonical(e)?;
+                    match self.known(&value) {
+                        Some(n) => n,
+                        None => self.push(Op::Div(one, acc), value),
+                    }
+                } else {
+                    acc
+                }
+            }
+            Node::Sin(a) | Node::Cos(a) => {
+                let x = self.expr(a)?;
+                let (s, c) = self.sin_cos(x)?;
+                if matches!(e.node(), Node::Sin(_)) {
+                    s
+                } else {
+                    c
+                }
+            }
+            Node::Call(f, args) => {
+                let value = canonical(e)?;
+                if let Some(n) = self.known(&value) {
+                    return Ok(n);
+                }
+                let ids = args
+                    .iter()
+                    .map(|a| self.expr(a))
+                    .collect::<Result<Vec<_>, _>>()?;
+                self.push(Op::Call(*f, ids), value)
+            }
+        })
+    }
+
+    /// Emits a canonical polynomial through its display form.
+    pub fn poly(&mut self, p: &Poly) -> Result<NodeId, CasError> {
+        if let Some(n) = self.known(p) {
+            return Ok(n);
+        }
+        let e = crate::cas::display(p)?;
+        let n = self.expr(&e)?;
+        debug_assert_eq!(self.value(n), p);
+        Ok(n)
+    }
+
+    /// The product of two matrices of nodes (row-major), zero and one entries elided.
+    pub fn matmul(
+        &mut self,
+        a: &[NodeId],
+        b: &[NodeId],
+        n: usize,
+        k: usize,
+        m: usize,
+    ) -> Vec<NodeId> {
+        let mut out = Vec::with_capacity(n * m);
+        for r in 0..n {
+            for c in 0..m {
+                let pairs: Vec<(NodeId, NodeId)> =
+                    (0..k).map(|i| (a[r * k + i], b[i * m + c])).collect();
+                out.push(self.dot(&pairs));
+            }
+        }
+        out
+    }
+
+    /// Nodes for every entry of a canonical matrix.
+    pub fn matrix(&mut self, m: &Matrix) -> Result<Vec<NodeId>, CasError> {
+        m.entries().iter().map(|p| self.poly(p)).collect()
+    }
+
+    /// The nodes needed for `outputs`, in evaluation order.
+    pub fn schedule(&self, outputs: &[NodeId]) -> Vec<NodeId> {
+        let mut needed = vec![false; self.nodes.len()];
+        let mut stack: Vec<NodeId> = outputs.to_vec();
+        while let Some(n) = stack.pop() {
+            if needed[n] {
+                continue;
+            }
+            needed[n] = true;
+            match &self.nodes[n].op {
+                Op::Sin(x) | Op::Cos(x) | Op::Neg(x) => stack.push(*x),
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
+                    stack.push(*a);
+                    stack.push(*b)
+                }
+                Op::Call(_, args) => stack.extend(args),
+                Op::Joint(..) | Op::Param(_) | Op::Const(_) => {}
+            }
+        }
+        (0..self.nodes.len()).filter(|&n| needed[n]).collect()
+    }
+
+    /// Operations needed for `outputs`: every +, -, *, /, negation and call, with each
+    /// `sin_cos` pair counted once.
+    pub fn ops(&self, outputs: &[NodeId]) -> usize {
+        let order = self.schedule(outputs);
+        let mut sincos_args = std::collections::HashSet::new();
+        let mut n = 0;
+        for id in order {
+            match &self.nodes[id].op {
+                Op::Sin(x) | Op::Cos(x) => {
+                    if sincos_args.insert(*x) {
+                        n += 1;
+                    }
+                }
+                Op::Add(..)
+                | Op::Sub(..)
+                | Op::Mul(..)
+                | Op::Div(..)
+                | Op::Neg(_)
+                | Op::Call(..) => n += 1,
+                Op::Joint(..) | Op::Param(_) | Op::Const(_) => {}
+            }
+        }
+        n
+    }
+}
+
+fn is_constant_atom(a: crate::cas::AtomId) -> bool {
+    matches!(
+        *a.atom(),
+        crate::cas::Atom::Radical(_) | crate::cas::Atom::Pi
+    )
+}
+
+fn split_sign(e: &Expr) -> (bool, Expr) {
+    match e.node() {
+        Node::Num(q) if q.is_negative() => (true, Expr::num(-q)),
+        Node::Mul(fs) => match fs[0].as_num() {
+            Some(q) if q.is_negative() => {
+                let mut v = fs.clone();
+                v[0] = Expr::num(-q);
+                (true, Expr::mul_all(v))
+            }
+            _ => (false, e.clone()),
+        },
+        _ => (false, e.clone()),
+    }
+}

@@ -1,0 +1,13 @@
+//! Emitters: straight-line Rust from exact derivations.
+//!
+//! [`Dag`] records every arithmetic step together with its exact value (a canonical
+//! polynomial), so equal values are computed once (common subexpressions across all outputs),
+//! steps whose value is a constant vanish, and every output is proven equal to the derivation
+//! it stands for. [`rust`] prints a `Dag` as a Rust function with `quote`.
+
+mod chain;
+mod dag;
+pub mod rust;
+
+pub use chain::{emit_chain, ChainCode};
+pub use dag::{Dag, NodeId, Op};

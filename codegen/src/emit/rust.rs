@@ -1,0 +1,204 @@
+//! Prints a [`Dag`] as a Rust function: straight-line `let` statements, one `sin_cos` per
+//! angle, literals inline, no branches and no allocation.
+
+use super::dag::{Dag, NodeId, Op};
+use crate::cas::Func;
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::HashMap;
+
+/// How a function returns its outputs (row-major).
+#[derive(Clone, Debug)]
+pub enum Shape {
+    /// `nalgebra::Matrix4<f64>` from 16 outputs.
+    Matrix4,
+    /// `[nalgebra::Matrix4<f64>; n]` from `16 n` outputs.
+    Matrix4Array(usize),
+    /// `nalgebra::SMatrix<f64, rows, cols>`.
+    Matrix(usize, usize),
+    /// `[f64; n]`.
+    Array(usize),
+}
+
+/// A function to print.
+pub struct Function<'a> {
+    pub name: &'a str,
+    pub doc: &'a str,
+    pub joints: usize,
+    pub params: &'a Ident,
+    pub outputs: &'a [NodeId],
+    pub shape: Shape,
+}
+
+/// A valid identifier for a symbol name (raw when it is a keyword).
+pub fn ident(name: &str) -> Ident {
+    syn::parse_str::<Ident>(name).unwrap_or_else(|_| Ident::new_raw(name, Span::call_site()))
+}
+
+fn literal(v: f64) -> TokenStream {
+    let lit = Literal::f64_suffixed(v.abs());
+    if v.is_sign_negative() && v != 0.0 {
+        quote!((-#lit))
+    } else {
+        quote!(#lit)
+    }
+}
+
+/// The function's tokens.
+pub fn function(dag: &Dag, f: &Function) -> TokenStream {
+    let order = dag.schedule(f.outputs);
+    let ops = dag.ops(f.outputs);
+    let mut names: HashMap<NodeId, TokenStream> = HashMap::new();
+    let mut stmts = Vec::new();
+    let mut sincos_done: HashMap<NodeId, ()> = HashMap::new();
+    let arg = |names: &HashMap<NodeId, TokenStream>, n: NodeId| -> TokenStream {
+        match dag.op(n) {
+            Op::Const(v) => literal(*v),
+            _ => names.get(&n).cloned().unwrap_or_else(|| quote!(f64::NAN)),
+        }
+    };
+    for &n in &order {
+        match dag.op(n) {
+            Op::Const(_) => {}
+            Op::Joint(i, s) => {
+                let name = ident(s.name());
+                let idx = Literal::usize_unsuffixed(*i);
+                stmts.push(quote!(let #name = q[#idx];));
+                names.insert(n, quote!(#name));
+            }
+            Op::Param(s) => {
+                let name = ident(s.name());
+                stmts.push(quote!(let #name = p.#name;));
+                names.insert(n, quote!(#name));
+            }
+            Op::Sin(x) | Op::Cos(x) => {
+                if sincos_done.insert(*x, ()).is_some() {
+                    continue;
+                }
+                // Both halves of the pair, whichever exist in the schedule.
+                let base = match dag.op(*x) {
+                    Op::Joint(_, s) | Op::Param(s) => s.name().to_string(),
+                    _ => format!("x{x}"),
+                };
+                let (mut s_name, mut c_name) = (quote!(_), quote!(_));
+                for &m in &order {
+                    match dag.op(m) {
+                        Op::Sin(y) if y == x => {
+                            let id = format_ident!("s_{}", base);
+                            s_name = quote!(#id);
+                            names.insert(m, quote!(#id));
+                        }
+                        Op::Cos(y) if y == x => {
+                            let id = format_ident!("c_{}", base);
+                            c_name = quote!(#id);
+                            names.insert(m, quote!(#id));
+                        }
+                        _ => {}
+                    }
+                }
+                let a = arg(&names, *x);
+                stmts.push(quote!(let (#s_name, #c_name) = #a.sin_cos();));
+            }
+            op => {
+                let name = format_ident!("x{}", n);
+                let value = match op {
+                    Op::Add(a, b) => {
+                        let (a, b) = (arg(&names, *a), arg(&names, *b));
+                        quote!(#a + #b)
+                    }
+                    Op::Sub(a, b) => {
+                        let (a, b) = (arg(&names, *a), arg(&names, *b));
+                        quote!(#a - #b)
+                    }
+                    Op::Mul(a, b) => {
+                        let (a, b) = (arg(&names, *a), arg(&names, *b));
+                        quote!(#a * #b)
+                    }
+                    Op::Div(a, b) => {
+                        let (a, b) = (arg(&names, *a), arg(&names, *b));
+                        quote!(#a / #b)
+                    }
+                    Op::Neg(a) => {
+                        let a = arg(&names, *a);
+                        quote!(-#a)
+                    }
+                    Op::Call(func, args) => {
+                        let args: Vec<TokenStream> = args.iter().map(|a| arg(&names, *a)).collect();
+                        call(*func, &args)
+                    }
+                    _ => quote!(f64::NAN),
+                };
+                stmts.push(quote!(let #name = #value;));
+                names.insert(n, quote!(#name));
+            }
+        }
+    }
+    let outs: Vec<TokenStream> = f.outputs.iter().map(|&n| arg(&names, n)).collect();
+    let joints = Literal::usize_unsuffixed(f.joints);
+    let params = f.params;
+    let (ret, body) = match &f.shape {
+        Shape::Matrix4 => (
+            quote!(nalgebra::Matrix4<f64>),
+            quote!(nalgebra::Matrix4::new(#(#outs),*)),
+        ),
+        Shape::Matrix4Array(k) => {
+            let mats: Vec<TokenStream> = outs
+                .chunks(16)
+                .map(|c| quote!(nalgebra::Matrix4::new(#(#c),*)))
+                .collect();
+            let k = Literal::usize_unsuffixed(*k);
+            (quote!([nalgebra::Matrix4<f64>; #k]), quote!([#(#mats),*]))
+        }
+        Shape::Matrix(r, c) => {
+            let (r, c) = (Literal::usize_unsuffixed(*r), Literal::usize_unsuffixed(*c));
+            (
+                quote!(nalgebra::SMatrix<f64, #r, #c>),
+                quote!(nalgebra::SMatrix::<f64, #r, #c>::from_row_slice(&[#(#outs),*])),
+            )
+        }
+        Shape::Array(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            (quote!([f64; #k]), quote!([#(#outs),*]))
+        }
+    };
+    let name = format_ident!("{}", f.name);
+    let doc = format!(
+        "{}\n\nOperations: {ops} (each +, -, *, /, negation and call; one `sin_cos` per angle).",
+        f.doc
+    );
+    quote! {
+        #[doc = #doc]
+        #[inline]
+        #[allow(unused_variables, non_snake_case, clippy::all)]
+        pub fn #name(q: &[f64; #joints], p: &#params) -> #ret {
+            #(#stmts)*
+            #body
+        }
+    }
+}
+
+fn call(f: Func, args: &[TokenStream]) -> TokenStream {
+    let a = &args[0];
+    match f {
+        Func::Sqrt => quote!(#a.sqrt()),
+        Func::Atan2 => {
+            let b = &args[1];
+            quote!(#a.atan2(#b))
+        }
+        Func::Asin => quote!(#a.asin()),
+        Func::Acos => quote!(#a.acos()),
+        Func::Atan => quote!(#a.atan()),
+        Func::Tan => quote!(#a.tan()),
+        Func::Abs => quote!(#a.abs()),
+        Func::Exp => quote!(#a.exp()),
+        Func::Ln => quote!(#a.ln()),
+    }
+}
+
+/// Formats tokens of items as a Rust source file.
+pub fn pretty(items: &TokenStream) -> String {
+    match syn::parse2::<syn::File>(items.clone()) {
+        Ok(file) => prettyplease::unparse(&file),
+        Err(_) => items.to_string(),
+    }
+}

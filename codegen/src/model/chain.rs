@@ -1,0 +1,156 @@
+//! What is derived for a serial chain: the transform of every frame, the end transform, the
+//! geometric Jacobian of the tool point and, for a square Jacobian, its determinant's factors.
+
+use super::decl::{ChainDecl, Param, Row};
+use crate::cas::{display, print, CasError, Factorization, Matrix, Poly, Symbol};
+use crate::kinematics::{dh_transform, Convention, DhRow};
+
+/// A derived formula in the article's notation and in LaTeX.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Formula {
+    pub name: String,
+    pub text: String,
+    pub latex: String,
+}
+
+/// A serial chain with everything derived from its declaration, in canonical form.
+#[derive(Clone, Debug)]
+pub struct SerialChain {
+    pub name: String,
+    pub decl: ChainDecl,
+    pub convention: Convention,
+    pub joints: Vec<Symbol>,
+    pub parameters: Vec<Param>,
+    /// `base * A1 * ... * Ai` for each row `i`.
+    pub frames: Vec<Matrix>,
+    /// `base * A1 * ... * An * tool`.
+    pub transform: Matrix,
+    /// The tool point in the base frame (the end frame's origin when none is declared).
+    pub tool_point: [Poly; 3],
+    /// `[omega; v]` of the tool point, 6 x joints.
+    pub jacobian: Matrix,
+    /// The determinant of a square Jacobian as factors.
+    pub det_factors: Option<Factorization>,
+}
+
+fn fixed(entries: &Option<Vec<crate::cas::Expr>>) -> Result<Matrix, CasError> {
+    match entries {
+        Some(e) => Matrix::from_exprs(4, 4, e),
+        None => Ok(Matrix::identity(4)),
+    }
+}
+
+/// Derives a serial chain from its declaration.
+pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
+    let mut t = fixed(&decl.base)?;
+    let mut frames = Vec::with_capacity(decl.rows.len());
+    for row in &decl.rows {
+        match row {
+            Row::Dh(row) => {
+                let [b, theta, a, alpha] = row.value.clone();
+                t = t.mul(&dh_transform(
+                    decl.convention,
+                    &DhRow { b, theta, a, alpha },
+                )?)?;
+                frames.push(t.clone());
+            }
+            Row::Fixed(m) => t = t.mul(&Matrix::from_exprs(4, 4, m)?)?,
+        }
+    }
+    let transform = t.mul(&fixed(&decl.tool)?)?;
+    let local = match &decl.tool_point {
+        Some(p) => p
+            .iter()
+            .map(crate::cas::canonical)
+            .collect::<Result<Vec<_>, _>>()?,
+        None => vec![Poly::zero(), Poly::zero(), Poly::zero()],
+    };
+    let tool_point: [Poly; 3] = std::array::from_fn(|r| {
+        (0..3).fold(transform.get(r, 3).clone(), |acc, k| {
+            acc.add(&transform.get(r, k).mul(&local[k]))
+        })
+    });
+    let joints: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
+    let jacobian = geometric_jacobian(&transform, &tool_point, &joints)?;
+    let det_factors = if jacobian.rows() == jacobian.cols() {
+        Some(jacobian.det_factors()?)
+    } else {
+        None
+    };
+    Ok(SerialChain {
+        name: decl.name.value.clone(),
+        decl: decl.clone(),
+        convention: decl.convention,
+        joints,
+        parameters: decl.parameters.clone(),
+        frames,
+        transform,
+        tool_point,
+        jacobian,
+        det_factors,
+    })
+}
+
+/// Column `j`: `omega = vee(dR/dq_j R^T)`, `v = dp/dq_j`. Exact for joints that appear in
+/// several cells (coupled joints such as `-theta5`).
+pub fn geometric_jacobian(
+    t: &Matrix,
+    p: &[Poly; 3],
+    joints: &[Symbol],
+) -> Result<Matrix, CasError> {
+    let r = t.block(0, 0, 3, 3)?;
+    let rt = r.transpose();
+    let mut j = Matrix::zeros(6, joints.len());
+    for (c, q) in joints.iter().enumerate() {
+        let w = r.diff(q)?.mul(&rt)?;
+        j.set(0, c, w.get(2, 1).clone());
+        j.set(1, c, w.get(0, 2).clone());
+        j.set(2, c, w.get(1, 0).clone());
+        for k in 0..3 {
+            j.set(3 + k, c, p[k].diff(q)?);
+        }
+    }
+    Ok(j)
+}
+
+impl SerialChain {
+    /// The formulas of the end transform (3x4), the Jacobian and the determinant factors.
+    pub fn formulas(&self) -> Result<Vec<Formula>, CasError> {
+        let mut out = Vec::new();
+        for r in 0..3 {
+            for c in 0..4 {
+                out.push(formula(
+                    &format!("T{}{}", r + 1, c + 1),
+                    self.transform.get(r, c),
+                )?);
+            }
+        }
+        for r in 0..6 {
+            for c in 0..self.jacobian.cols() {
+                out.push(formula(
+                    &format!("J{}{}", r + 1, c + 1),
+                    self.jacobian.get(r, c),
+                )?);
+            }
+        }
+        if let Some(f) = &self.det_factors {
+            let e = f.to_expr();
+            out.push(Formula {
+                name: "det_J".into(),
+                text: print::text(&e),
+                latex: print::latex(&e),
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// The display form of `p` as a named formula.
+pub fn formula(name: &str, p: &Poly) -> Result<Formula, CasError> {
+    let e = display(p)?;
+    Ok(Formula {
+        name: name.to_string(),
+        text: print::text(&e),
+        latex: print::latex(&e),
+    })
+}

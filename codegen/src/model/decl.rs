@@ -1,0 +1,711 @@
+//! The declaration grammar. One text syntax serves model files and the `dh_chain!` macro (whose
+//! tokens are printed into it); every error carries the byte offset of the offending text.
+//!
+//! ```text
+//! chain Puma560 {
+//!     convention: distal;                 // or proximal
+//!     columns: theta, d, a, alpha;        // any order of b (or d), theta, a, alpha
+//!     parameters { a2 = 0.4318, d4 }      // symbolic, supplied at run time; defaults optional
+//!     constants { half = 1/2 }            // folded into the formulas; a value is required
+//!     joints { revolute q1, q2, q3; prismatic d3; }
+//!     table {
+//!         q1, 0, 0, pi/2;
+//!         fixed: roty(-pi/3);             // a constant transform between rows
+//!         ...
+//!     }
+//!     base: trans(0, 0, 0.5) * rotz(pi/2);   // optional fixed transforms
+//!     tool: trans(0, 0, 0.1);
+//!     tool_point: [0, 0, 0.05];              // optional point in the last frame
+//! }
+//! ```
+
+use crate::cas::{canonical, parse, position, Expr, Symbol, SymbolKind, SymbolTable};
+use crate::kinematics::Convention;
+use std::collections::HashMap;
+use std::fmt;
+
+/// A value with the byte offset where it was declared.
+#[derive(Clone, Debug)]
+pub struct Spanned<T> {
+    pub value: T,
+    pub offset: usize,
+}
+
+/// A D-H column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Column {
+    /// Offset along z (`b` in the article, `d` elsewhere).
+    B,
+    Theta,
+    A,
+    Alpha,
+}
+
+#[derive(Clone, Debug)]
+pub struct Param {
+    pub symbol: Symbol,
+    pub default: Option<f64>,
+    pub offset: usize,
+}
+
+#[derive(Clone, Debug)]
+pub struct Joint {
+    pub symbol: Symbol,
+    pub offset: usize,
+}
+
+/// One `chain` item.
+#[derive(Clone, Debug)]
+pub struct ChainDecl {
+    pub name: Spanned<String>,
+    pub convention: Convention,
+    pub columns: [Column; 4],
+    pub parameters: Vec<Param>,
+    pub joints: Vec<Joint>,
+    /// D-H rows (cells in `b, theta, a, alpha` order, constants substituted) and fixed
+    /// transforms between them.
+    pub rows: Vec<Row>,
+    pub base: Option<Vec<Expr>>,
+    pub tool: Option<Vec<Expr>>,
+    pub tool_point: Option<[Expr; 3]>,
+}
+
+/// A row of a table.
+#[derive(Clone, Debug)]
+pub enum Row {
+    Dh(Spanned<[Expr; 4]>),
+    /// `fixed: roty(-pi/3);`, a constant transform (row-major 4x4).
+    Fixed(Vec<Expr>),
+}
+
+/// A whole declaration (a model file or a macro invocation).
+#[derive(Clone, Debug)]
+pub struct Declaration {
+    pub chains: Vec<ChainDecl>,
+}
+
+/// A declaration error: where and what.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DeclError {
+    pub offset: usize,
+    /// Byte length of the offending text (at least 1).
+    pub len: usize,
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+}
+
+impl fmt::Display for DeclError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}: {}", self.line, self.column, self.message)
+    }
+}
+
+impl std::error::Error for DeclError {}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Tok {
+    Ident(String),
+    Number(String),
+    Punct(char),
+    End,
+}
+
+struct Token {
+    tok: Tok,
+    start: usize,
+    end: usize,
+}
+
+fn lex(src: &str) -> Result<Vec<Token>, (usize, String)> {
+    let bytes: Vec<(usize, char)> = src.char_indices().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    let end_of = |k: usize| bytes.get(k).map_or(src.len(), |b| b.0);
+    while i < bytes.len() {
+        let (at, c) = bytes[i];
+        if c.is_whitespace() {
+            i += 1;
+        } else if c == '/' && bytes.get(i + 1).is_some_and(|b| b.1 == '/') {
+            while i < bytes.len() && bytes[i].1 != '\n' {
+                i += 1;
+            }
+        } else if c.is_alphabetic() || c == '_' {
+            let s = i;
+            while i < bytes.len() && (bytes[i].1.is_alphanumeric() || bytes[i].1 == '_') {
+                i += 1;
+            }
+            out.push(Token {
+                tok: Tok::Ident(src[at..end_of(i)].to_string()),
+                start: at,
+                end: end_of(i),
+            });
+            let _ = s;
+        } else if c.is_ascii_digit() || c == '.' {
+            while i < bytes.len() && (bytes[i].1.is_ascii_alphanumeric() || bytes[i].1 == '.') {
+                i += 1;
+            }
+            out.push(Token {
+                tok: Tok::Number(src[at..end_of(i)].to_string()),
+                start: at,
+                end: end_of(i),
+            });
+        } else if "{}[]();:,=*/+-^√π·".contains(c) {
+            i += 1;
+            out.push(Token {
+                tok: Tok::Punct(c),
+                start: at,
+                end: end_of(i),
+            });
+        } else {
+            return Err((at, format!("unexpected character `{c}`")));
+        }
+    }
+    out.push(Token {
+        tok: Tok::End,
+        start: src.len(),
+        end: src.len(),
+    });
+    Ok(out)
+}
+
+/// Parses a declaration.
+pub fn parse_declaration(src: &str) -> Result<Declaration, DeclError> {
+    let tokens = lex(src).map_err(|(at, m)| error(src, at, 1, m))?;
+    let mut p = Parser {
+        src,
+        tokens,
+        pos: 0,
+    };
+    let mut chains: Vec<ChainDecl> = Vec::new();
+    while p.peek() != &Tok::End {
+        let kw = p.ident("`chain`")?;
+        if kw.value != "chain" {
+            return Err(p.err_at(
+                kw.offset,
+                kw.value.len(),
+                format!("expected `chain`, found `{}`", kw.value),
+            ));
+        }
+        let c = p.chain()?;
+        if let Some(prev) = chains.iter().find(|x| x.name.value == c.name.value) {
+            let _ = prev;
+            return Err(p.err_at(
+                c.name.offset,
+                c.name.value.len(),
+                format!("chain `{}` is declared twice", c.name.value),
+            ));
+        }
+        chains.push(c);
+    }
+    if chains.is_empty() {
+        return Err(error(src, 0, 1, "the declaration has no `chain`".into()));
+    }
+    Ok(Declaration { chains })
+}
+
+fn error(src: &str, offset: usize, len: usize, message: String) -> DeclError {
+    let (line, column) = position(src, offset);
+    DeclError {
+        offset,
+        len: len.max(1),
+        line,
+        column,
+        message,
+    }
+}
+
+struct Parser<'a> {
+    src: &'a str,
+    tokens: Vec<Token>,
+    pos: usize,
+}
+
+/// What a name in a chain stands for, to reject clashes.
+#[derive(Clone, Copy, PartialEq)]
+enum Role {
+    Parameter,
+    Constant,
+    Joint,
+}
+
+impl Role {
+    fn describe(self) -> &'static str {
+        match self {
+            Role::Parameter => "a parameter",
+            Role::Constant => "a constant",
+            Role::Joint => "a joint",
+        }
+    }
+}
+
+impl<'a> Parser<'a> {
+    fn peek(&self) -> &Tok {
+        &self.tokens[self.pos].tok
+    }
+    fn here(&self) -> (usize, usize) {
+        let t = &self.tokens[self.pos];
+        (t.start, t.end - t.start)
+    }
+    fn bump(&mut self) -> &Token {
+        let t = &self.tokens[self.pos];
+        if self.pos + 1 < self.tokens.len() {
+            self.pos += 1;
+        }
+        t
+    }
+    fn describe(t: &Tok) -> String {
+        match t {
+            Tok::Ident(s) => format!("`{s}`"),
+            Tok::Number(s) => format!("`{s}`"),
+            Tok::Punct(c) => format!("`{c}`"),
+            Tok::End => "the end of the declaration".into(),
+        }
+    }
+    fn err_at(&self, offset: usize, len: usize, message: String) -> DeclError {
+        error(self.src, offset, len, message)
+    }
+    fn err_here(&self, expected: &str) -> DeclError {
+        let (at, len) = self.here();
+        self.err_at(
+            at,
+            len,
+            format!("expected {expected}, found {}", Self::describe(self.peek())),
+        )
+    }
+    fn punct(&mut self, c: char) -> Result<(), DeclError> {
+        if self.peek() == &Tok::Punct(c) {
+            self.bump();
+            Ok(())
+        } else {
+            Err(self.err_here(&format!("`{c}`")))
+        }
+    }
+    fn ident(&mut self, expected: &str) -> Result<Spanned<String>, DeclError> {
+        match self.peek().clone() {
+            Tok::Ident(s) => {
+                let offset = self.bump().start;
+                Ok(Spanned { value: s, offset })
+            }
+            _ => Err(self.err_here(expected)),
+        }
+    }
+
+    /// The source text of an expression: tokens up to a `,`, `;`, `]`, `}` or unmatched `)`
+    /// at depth zero.
+    fn expr_text(&mut self, what: &str) -> Result<(usize, &'a str), DeclError> {
+        let start_pos = self.pos;
+        let mut depth = 0usize;
+        loop {
+            match self.peek() {
+                Tok::End => break,
+                Tok::Punct('(') => depth += 1,
+                Tok::Punct(')') if depth == 0 => break,
+                Tok::Punct(')') => depth -= 1,
+                Tok::Punct(',' | ';' | ']' | '}' | '{' | '[' | ':' | '=') if depth == 0 => break,
+                _ => {}
+            }
+            self.bump();
+        }
+        if self.pos == start_pos {
+            return Err(self.err_here(what));
+        }
+        let start = self.tokens[start_pos].start;
+        let end = self.tokens[self.pos - 1].end;
+        Ok((start, &self.src[start..end]))
+    }
+
+    fn expr(
+        &mut self,
+        table: &SymbolTable,
+        consts: &HashMap<Symbol, Expr>,
+        what: &str,
+    ) -> Result<Expr, DeclError> {
+        let (start, text) = self.expr_text(what)?;
+        let e = parse(text, table).map_err(|e| {
+            let len = text[e.offset.min(text.len())..]
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .unwrap_or(text.len() - e.offset.min(text.len()));
+            self.err_at(start + e.offset, len, e.message)
+        })?;
+        Ok(if consts.is_empty() { e } else { e.subs(consts) })
+    }
+
+    fn chain(&mut self) -> Result<ChainDecl, DeclError> {
+        let name = self.ident("the chain's name")?;
+        self.punct('{')?;
+        let mut convention: Option<Convention> = None;
+        let mut columns: Option<[Column; 4]> = None;
+        let mut table = SymbolTable::new();
+        let mut roles: HashMap<String, Role> = HashMap::new();
+        let mut consts: HashMap<Symbol, Expr> = HashMap::new();
+        let mut parameters = Vec::new();
+        let mut joints: Vec<Joint> = Vec::new();
+        let mut rows: Option<Vec<Result<Spanned<Vec<Expr>>, Vec<Expr>>>> = None;
+        let mut table_at = 0;
+        let mut base = None;
+        let mut tool = None;
+        let mut tool_point = None;
+        loop {
+            if self.peek() == &Tok::Punct('}') {
+                self.bump();
+                break;
+            }
+            let key = self.ident("an entry (`convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`) or `}`")?;
+            let dup = |p: &Self, seen: bool| -> Result<(), DeclError> {
+                if seen {
+                    Err(p.err_at(
+                        key.offset,
+                        key.value.len(),
+                        format!("`{}` is given twice", key.value),
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            match key.value.as_str() {
+                "convention" => {
+                    dup(self, convention.is_some())?;
+                    self.punct(':')?;
+                    let v = self.ident("`distal` or `proximal`")?;
+                    convention = Some(match v.value.as_str() {
+                        "distal" | "classical" | "standard" => Convention::Distal,
+                        "proximal" | "modified" => Convention::Proximal,
+                        other => {
+                            return Err(self.err_at(
+                                v.offset,
+                                other.len(),
+                                format!("unknown convention `{other}`: expected `distal` (classical) or `proximal` (modified)"),
+                            ))
+                        }
+                    });
+                    self.punct(';')?;
+                }
+                "columns" => {
+                    dup(self, columns.is_some())?;
+                    self.punct(':')?;
+                    let mut cols = Vec::new();
+                    loop {
+                        let c = self.ident("a column name (`b`, `d`, `theta`, `a`, `alpha`)")?;
+                        let col = match c.value.as_str() {
+                            "b" | "d" => Column::B,
+                            "theta" => Column::Theta,
+                            "a" => Column::A,
+                            "alpha" => Column::Alpha,
+                            other => {
+                                return Err(self.err_at(
+                                    c.offset,
+                                    other.len(),
+                                    format!("unknown column `{other}`: expected `b` (or `d`), `theta`, `a` or `alpha`"),
+                                ))
+                            }
+                        };
+                        if cols.contains(&col) {
+                            return Err(self.err_at(c.offset, c.value.len(), format!("column `{}` is named twice", c.value)));
+                        }
+                        cols.push(col);
+                        if self.peek() == &Tok::Punct(',') {
+                            self.bump();
+                        } else {
+                            break;
+                        }
+                    }
+                    if cols.len() != 4 {
+                        return Err(self.err_at(key.offset, key.value.len(), format!("`columns` names {} columns; a D-H table has 4 (b, theta, a, alpha in any order)", cols.len())));
+                    }
+                    columns = Some([cols[0], cols[1], cols[2], cols[3]]);
+                    self.punct(';')?;
+                }
+                "parameters" | "constants" => {
+                    let is_param = key.value == "parameters";
+                    self.punct('{')?;
+                    while self.peek() != &Tok::Punct('}') {
+                        let n = self.ident("a name")?;
+                        self.declare(&mut roles, &n, if is_param { Role::Parameter } else { Role::Constant })?;
+                        let value = if self.peek() == &Tok::Punct('=') {
+                            self.bump();
+                            let e = self.expr(&SymbolTable::new(), &HashMap::new(), "a value")?;
+                            let v = canonical(&e)
+                                .ok()
+                                .filter(|p| p.is_constant() || !p.has_opaque())
+                                .and_then(|p| p.eval(&|_| None).ok())
+                                .filter(|v| v.is_finite());
+                            match v {
+                                Some(v) => Some((e, v)),
+                                None => return Err(self.err_at(n.offset, n.value.len(), format!("the value of `{}` is not a finite number", n.value))),
+                            }
+                        } else {
+                            None
+                        };
+                        let sym = Symbol::constant(&n.value);
+                        if is_param {
+                            table.insert(sym.clone());
+                            parameters.push(Param { symbol: sym, default: value.map(|v| v.1), offset: n.offset });
+                        } else {
+                            let Some((e, _)) = value else {
+                                return Err(self.err_at(n.offset, n.value.len(), format!("constant `{}` needs a value (`{} = ...`); a symbol supplied at run time belongs under `parameters`", n.value, n.value)));
+                            };
+                            table.insert(sym.clone());
+                            consts.insert(sym, e);
+                        }
+                        if self.peek() == &Tok::Punct(',') {
+                            self.bump();
+                        } else {
+                            break;
+                        }
+                    }
+                    self.punct('}')?;
+                }
+                "joints" => {
+                    self.punct('{')?;
+                    while self.peek() != &Tok::Punct('}') {
+                        let kind = self.ident("`revolute` or `prismatic`")?;
+                        let k = match kind.value.as_str() {
+                            "revolute" => SymbolKind::Revolute,
+                            "prismatic" => SymbolKind::Prismatic,
+                            other => return Err(self.err_at(kind.offset, other.len(), format!("unknown joint kind `{other}`: expected `revolute` or `prismatic`"))),
+                        };
+                        loop {
+                            let n = self.ident("a joint name")?;
+                            self.declare(&mut roles, &n, Role::Joint)?;
+                            let sym = Symbol::new(&n.value, k);
+                            table.insert(sym.clone());
+                            joints.push(Joint { symbol: sym, offset: n.offset });
+                            if self.peek() == &Tok::Punct(',') {
+                                self.bump();
+                            } else {
+                                break;
+                            }
+                        }
+                        self.punct(';')?;
+                    }
+                    self.punct('}')?;
+                }
+                "table" => {
+                    dup(self, rows.is_some())?;
+                    table_at = key.offset;
+                    self.punct('{')?;
+                    let mut list = Vec::new();
+                    while self.peek() != &Tok::Punct('}') {
+                        if self.peek() == &Tok::Ident("fixed".into()) {
+                            self.bump();
+                            self.punct(':')?;
+                            list.push(Err(self.transform(&table, &consts)?));
+                            self.punct(';')?;
+                            continue;
+                        }
+                        let row_at = self.here().0;
+                        let mut cells = vec![self.expr(&table, &consts, "a cell")?];
+                        while self.peek() == &Tok::Punct(',') {
+                            self.bump();
+                            cells.push(self.expr(&table, &consts, "a cell")?);
+                        }
+                        let row_end = self.tokens[self.pos.saturating_sub(1)].end;
+                        if cells.len() != 4 {
+                            return Err(self.err_at(row_at, row_end - row_at, format!("this row has {} cells; a D-H row has 4", cells.len())));
+                        }
+                        list.push(Ok(Spanned { value: cells, offset: row_at }));
+                        if self.peek() != &Tok::Punct('}') {
+                            self.punct(';')?;
+                        }
+                    }
+                    self.punct('}')?;
+                    if !list.iter().any(Result::is_ok) {
+                        return Err(self.err_at(key.offset, key.value.len(), "the table is empty: a chain needs at least one row".into()));
+                    }
+                    rows = Some(list);
+                }
+                "base" | "tool" => {
+                    dup(self, if key.value == "base" { base.is_some() } else { tool.is_some() })?;
+                    self.punct(':')?;
+                    let t = self.transform(&table, &consts)?;
+                    self.punct(';')?;
+                    if key.value == "base" {
+                        base = Some(t);
+                    } else {
+                        tool = Some(t);
+                    }
+                }
+                "tool_point" => {
+                    dup(self, tool_point.is_some())?;
+                    self.punct(':')?;
+                    self.punct('[')?;
+                    let x = self.expr(&table, &consts, "a coordinate")?;
+                    self.punct(',')?;
+                    let y = self.expr(&table, &consts, "a coordinate")?;
+                    self.punct(',')?;
+                    let z = self.expr(&table, &consts, "a coordinate")?;
+                    self.punct(']')?;
+                    self.punct(';')?;
+                    tool_point = Some([x, y, z]);
+                }
+                other => {
+                    return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool` or `tool_point`")))
+                }
+            }
+        }
+        let missing = |what: &str| {
+            error(
+                self.src,
+                name.offset,
+                name.value.len(),
+                format!("chain `{}` has no {what}", name.value),
+            )
+        };
+        let convention = convention
+            .ok_or_else(|| missing("`convention: distal;` or `convention: proximal;`"))?;
+        let columns = columns
+            .ok_or_else(|| missing("`columns: b, theta, a, alpha;` (in the order of the table)"))?;
+        let rows = rows.ok_or_else(|| missing("`table { ... }`"))?;
+        if joints.is_empty() {
+            return Err(missing("joints (`joints { revolute q1, q2; }`)"));
+        }
+        let rows: Vec<Row> = rows
+            .into_iter()
+            .map(|r| {
+                let r = match r {
+                    Ok(r) => r,
+                    Err(fixed) => return Row::Fixed(fixed),
+                };
+                let mut cells: [Expr; 4] = std::array::from_fn(|_| Expr::zero());
+                for (k, col) in columns.iter().enumerate() {
+                    let slot = match col {
+                        Column::B => 0,
+                        Column::Theta => 1,
+                        Column::A => 2,
+                        Column::Alpha => 3,
+                    };
+                    cells[slot] = r.value[k].clone();
+                }
+                Row::Dh(Spanned {
+                    value: cells,
+                    offset: r.offset,
+                })
+            })
+            .collect();
+        for j in &joints {
+            let used = rows.iter().any(|r| match r {
+                Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(&j.symbol)),
+                Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(&j.symbol)),
+            });
+            if !used {
+                return Err(self.err_at(
+                    j.offset,
+                    j.symbol.name().len(),
+                    format!("joint `{}` does not appear in the table", j.symbol.name()),
+                ));
+            }
+        }
+        let _ = table_at;
+        Ok(ChainDecl {
+            name,
+            convention,
+            columns,
+            parameters,
+            joints,
+            rows,
+            base,
+            tool,
+            tool_point,
+        })
+    }
+
+    fn declare(
+        &self,
+        roles: &mut HashMap<String, Role>,
+        n: &Spanned<String>,
+        role: Role,
+    ) -> Result<(), DeclError> {
+        if let Some(prev) = roles.get(&n.value) {
+            let what = if *prev == role && role == Role::Joint {
+                format!("joint `{}` is declared twice", n.value)
+            } else {
+                format!("`{}` is already declared as {}", n.value, prev.describe())
+            };
+            return Err(self.err_at(n.offset, n.value.len(), what));
+        }
+        roles.insert(n.value.clone(), role);
+        Ok(())
+    }
+
+    /// `rotx(e) * trans(x, y, z) * ...` as a row-major 4x4 list of expressions.
+    fn transform(
+        &mut self,
+        table: &SymbolTable,
+        consts: &HashMap<Symbol, Expr>,
+    ) -> Result<Vec<Expr>, DeclError> {
+        let mut acc = identity();
+        loop {
+            let f = self.ident("`rotx`, `roty`, `rotz` or `trans`")?;
+            self.punct('(')?;
+            let m = match f.value.as_str() {
+                "rotx" | "roty" | "rotz" => {
+                    let e = self.expr(table, consts, "an angle")?;
+                    rotation(&f.value, &e)
+                }
+                "trans" => {
+                    let x = self.expr(table, consts, "a coordinate")?;
+                    self.punct(',')?;
+                    let y = self.expr(table, consts, "a coordinate")?;
+                    self.punct(',')?;
+                    let z = self.expr(table, consts, "a coordinate")?;
+                    let mut m = identity();
+                    m[3] = x;
+                    m[7] = y;
+                    m[11] = z;
+                    m
+                }
+                other => return Err(self.err_at(
+                    f.offset,
+                    other.len(),
+                    format!(
+                        "unknown transform `{other}`: expected `rotx`, `roty`, `rotz` or `trans`"
+                    ),
+                )),
+            };
+            self.punct(')')?;
+            acc = mat_mul(&acc, &m);
+            if self.peek() == &Tok::Punct('*') {
+                self.bump();
+            } else {
+                return Ok(acc);
+            }
+        }
+    }
+}
+
+fn identity() -> Vec<Expr> {
+    (0..16)
+        .map(|k| {
+            if k % 5 == 0 {
+                Expr::one()
+            } else {
+                Expr::zero()
+            }
+        })
+        .collect()
+}
+
+fn rotation(axis: &str, e: &Expr) -> Vec<Expr> {
+    let (c, s) = (e.cos(), e.sin());
+    let mut m = identity();
+    let (i, j) = match axis {
+        "rotx" => (1, 2),
+        "roty" => (2, 0),
+        _ => (0, 1),
+    };
+    m[i * 4 + i] = c.clone();
+    m[j * 4 + j] = c;
+    m[i * 4 + j] = -s.clone();
+    m[j * 4 + i] = s;
+    m
+}
+
+fn mat_mul(a: &[Expr], b: &[Expr]) -> Vec<Expr> {
+    (0..16)
+        .map(|k| {
+            let (r, c) = (k / 4, k % 4);
+            Expr::add_all((0..4).map(|i| &a[r * 4 + i] * &b[i * 4 + c]))
+        })
+        .collect()
+}
