@@ -2,3 +2,9 @@
 #![forbid(unsafe_code)]
 
 pub mod article;
+
+/// Code generated from `models/article_limb.dh` by the build step: Table I (`Lower`),
+/// Table II (`Upper`) and the whole reference limb `T1 C_u^l T2` (`ReferenceLimb`).
+pub mod article_limb {
+    include!(concat!(env!("OUT_DIR"), "/article_limb.rs"));
+}

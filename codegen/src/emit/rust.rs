@@ -169,7 +169,7 @@ pub fn function(dag: &Dag, f: &Function) -> TokenStream {
     quote! {
         #[doc = #doc]
         #[inline]
-        #[allow(unused_variables, non_snake_case, clippy::all)]
+        #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
         pub fn #name(q: &[f64; #joints], p: &#params) -> #ret {
             #(#stmts)*
             #body

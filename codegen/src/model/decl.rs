@@ -326,7 +326,12 @@ impl<'a> Parser<'a> {
             let len = text[e.offset.min(text.len())..]
                 .find(|c: char| !(c.is_alphanumeric() || c == '_'))
                 .unwrap_or(text.len() - e.offset.min(text.len()));
-            self.err_at(start + e.offset, len, e.message)
+            let hint = if e.message.starts_with("unknown symbol") {
+                "; declare it under `parameters`, `constants` or `joints`"
+            } else {
+                ""
+            };
+            self.err_at(start + e.offset, len, format!("{}{hint}", e.message))
         })?;
         Ok(if consts.is_empty() { e } else { e.subs(consts) })
     }
@@ -655,13 +660,15 @@ impl<'a> Parser<'a> {
                     m[11] = z;
                     m
                 }
-                other => return Err(self.err_at(
-                    f.offset,
-                    other.len(),
-                    format!(
+                other => {
+                    return Err(self.err_at(
+                        f.offset,
+                        other.len(),
+                        format!(
                         "unknown transform `{other}`: expected `rotx`, `roty`, `rotz` or `trans`"
                     ),
-                )),
+                    ))
+                }
             };
             self.punct(')')?;
             acc = mat_mul(&acc, &m);

@@ -1,0 +1,353 @@
+//! Generated code for serial chains against independent numeric references: the product of
+//! the D-H matrices in nalgebra, central finite differences, and the appendix (A3-A4).
+
+use codegen::cas::{canonical, equal};
+use dh_macro::dh_chain;
+use generated::article_limb::{
+    Lower, LowerParams, ReferenceLimb, ReferenceLimbParams, Upper, UpperParams,
+};
+use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
+use std::f64::consts::PI;
+use tests::{article_table, entry, parse_fixture};
+
+dh_chain! {
+    // PUMA 560, standard (distal) D-H parameters as published by Corke and Armstrong.
+    chain Puma560 {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318 }
+        joints { revolute q1, q2, q3, q4, q5, q6; }
+        table {
+            q1, 0, 0, pi/2;
+            q2, 0, a2, 0;
+            q3, d3, a3, -pi/2;
+            q4, d4, 0, pi/2;
+            q5, 0, 0, -pi/2;
+            q6, 0, 0, 0;
+        }
+    }
+
+    // The Stanford arm (Spong's frames): a prismatic third joint.
+    chain Stanford {
+        convention: distal;
+        columns: d, theta, a, alpha;
+        parameters { d1 = 0.412, d2 = 0.154, d6 = 0.263 }
+        joints { revolute q1, q2; prismatic d3; revolute q4, q5, q6; }
+        table {
+            d1, q1, 0, -pi/2;
+            d2, q2, 0, pi/2;
+            d3, 0, 0, 0;
+            0, q4, 0, -pi/2;
+            0, q5, 0, pi/2;
+            d6, q6, 0, 0;
+        }
+        tool_point: [0, 0, 0.05];
+    }
+
+    // A proximal (modified) chain with a coupled cell, a prismatic joint, base and tool.
+    chain Proximal4 {
+        convention: proximal;
+        columns: alpha, a, theta, d;
+        parameters { l1 = 0.3, l2 = 0.4 }
+        joints { revolute q1, q2, q3; prismatic s4; }
+        table {
+            0, 0, q1, l1;
+            -pi/2, 0.1, q2, 0;
+            0, l2, q3 - pi/2, 0.05;
+            pi/3, 0, 2*q1, s4;
+        }
+        base: trans(0.1, 0, 0.2) * rotz(pi/6);
+        tool: rotx(pi/4) * trans(0, 0, 0.12);
+    }
+}
+
+fn rz(t: f64) -> Matrix4<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix4::new(c, -s, 0., 0., s, c, 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.)
+}
+fn rx(t: f64) -> Matrix4<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix4::new(1., 0., 0., 0., 0., c, -s, 0., 0., s, c, 0., 0., 0., 0., 1.)
+}
+fn ry(t: f64) -> Matrix4<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix4::new(c, 0., s, 0., 0., 1., 0., 0., -s, 0., c, 0., 0., 0., 0., 1.)
+}
+fn tr(x: f64, y: f64, z: f64) -> Matrix4<f64> {
+    let mut m = Matrix4::identity();
+    m[(0, 3)] = x;
+    m[(1, 3)] = y;
+    m[(2, 3)] = z;
+    m
+}
+/// Distal row (b, theta, a, alpha).
+fn distal(b: f64, theta: f64, a: f64, alpha: f64) -> Matrix4<f64> {
+    rz(theta) * tr(0., 0., b) * tr(a, 0., 0.) * rx(alpha)
+}
+/// Proximal row (alpha, a, theta, d).
+fn proximal(alpha: f64, a: f64, theta: f64, d: f64) -> Matrix4<f64> {
+    rx(alpha) * tr(a, 0., 0.) * rz(theta) * tr(0., 0., d)
+}
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn angles<const N: usize>(&mut self) -> [f64; N] {
+        std::array::from_fn(|_| (self.next() * 2.0 - 1.0) * PI)
+    }
+}
+
+fn close(a: &Matrix4<f64>, b: &Matrix4<f64>, rel: f64) -> bool {
+    (a - b).abs().max() <= rel * (1.0 + b.abs().max())
+}
+
+fn puma_ref(q: &[f64; 6], p: &Puma560Params) -> Matrix4<f64> {
+    distal(0., q[0], 0., PI / 2.)
+        * distal(0., q[1], p.a2, 0.)
+        * distal(p.d3, q[2], p.a3, -PI / 2.)
+        * distal(p.d4, q[3], 0., PI / 2.)
+        * distal(0., q[4], 0., -PI / 2.)
+        * distal(0., q[5], 0., 0.)
+}
+fn stanford_ref(q: &[f64; 6], p: &StanfordParams) -> Matrix4<f64> {
+    distal(p.d1, q[0], 0., -PI / 2.)
+        * distal(p.d2, q[1], 0., PI / 2.)
+        * distal(q[2], 0., 0., 0.)
+        * distal(0., q[3], 0., -PI / 2.)
+        * distal(0., q[4], 0., PI / 2.)
+        * distal(p.d6, q[5], 0., 0.)
+}
+fn proximal_ref(q: &[f64; 4], p: &Proximal4Params) -> Matrix4<f64> {
+    tr(0.1, 0., 0.2)
+        * rz(PI / 6.)
+        * proximal(0., 0., q[0], p.l1)
+        * proximal(-PI / 2., 0.1, q[1], 0.)
+        * proximal(0., p.l2, q[2] - PI / 2., 0.05)
+        * proximal(PI / 3., 0., 2. * q[0], q[3])
+        * rx(PI / 4.)
+        * tr(0., 0., 0.12)
+}
+fn lower_ref(q: &[f64; 3], l1: f64) -> Matrix4<f64> {
+    distal(0., q[0], 0., -PI / 2.) * distal(l1, q[1], 0., -PI / 2.) * distal(0., q[2], 0., 0.)
+}
+fn upper_ref(q: &[f64; 3]) -> Matrix4<f64> {
+    distal(0., q[0], 0., PI / 2.)
+        * distal(0., q[1], q[2], 0.)
+        * distal(0., -q[1], 0., -PI / 2.)
+        * distal(0., -q[0], 0., 0.)
+}
+
+#[test]
+fn transforms_equal_the_numeric_dh_product() {
+    let mut rng = Rng(7);
+    for _ in 0..500 {
+        let q: [f64; 6] = rng.angles();
+        let pp = Puma560Params {
+            a2: 0.2 + rng.next(),
+            ..Puma560Params::default()
+        };
+        assert!(close(
+            &Puma560::transform(&q, &pp),
+            &puma_ref(&q, &pp),
+            1e-12
+        ));
+        let mut qs = q;
+        qs[2] = rng.next() + 0.2;
+        let ps = StanfordParams::default();
+        assert!(close(
+            &Stanford::transform(&qs, &ps),
+            &stanford_ref(&qs, &ps),
+            1e-12
+        ));
+        let q4 = [q[0], q[1], q[2], rng.next()];
+        let pr = Proximal4Params {
+            l1: rng.next(),
+            l2: rng.next(),
+        };
+        assert!(close(
+            &Proximal4::transform(&q4, &pr),
+            &proximal_ref(&q4, &pr),
+            1e-12
+        ));
+        let l1 = 10.0 + 100.0 * rng.next();
+        let ql = [q[0], q[1], q[2]];
+        assert!(close(
+            &Lower::transform(&ql, &LowerParams { L1: l1 }),
+            &lower_ref(&ql, l1),
+            1e-12
+        ));
+        let qu = [q[3], q[4], 20.0 + 50.0 * rng.next()];
+        assert!(close(
+            &Upper::transform(&qu, &UpperParams {}),
+            &upper_ref(&qu),
+            1e-12
+        ));
+        // The reference limb T1 C T2, with C = Ry(-pi/3) (Eq. 1).
+        let qr = [q[0], q[1], q[2], qu[0], qu[1], qu[2]];
+        let t = lower_ref(&ql, l1) * ry(-PI / 3.) * upper_ref(&qu);
+        assert!(close(
+            &ReferenceLimb::transform(&qr, &ReferenceLimbParams { L1: l1 }),
+            &t,
+            1e-12
+        ));
+    }
+}
+
+#[test]
+fn frames_are_the_partial_products() {
+    let mut rng = Rng(11);
+    let q: [f64; 6] = rng.angles();
+    let p = Puma560Params::default();
+    let frames = Puma560::frames(&q, &p);
+    let rows = [
+        distal(0., q[0], 0., PI / 2.),
+        distal(0., q[1], p.a2, 0.),
+        distal(p.d3, q[2], p.a3, -PI / 2.),
+        distal(p.d4, q[3], 0., PI / 2.),
+        distal(0., q[4], 0., -PI / 2.),
+        distal(0., q[5], 0., 0.),
+    ];
+    let mut acc = Matrix4::identity();
+    for (k, r) in rows.iter().enumerate() {
+        acc *= r;
+        assert!(close(&frames[k], &acc, 1e-12), "frame {k}");
+    }
+}
+
+/// Central differences of a transform: `[omega; v]` of the point `local` (in the last frame).
+fn fd_jacobian<const N: usize>(
+    t: impl Fn(&[f64; N]) -> Matrix4<f64>,
+    q: &[f64; N],
+    local: Vector3<f64>,
+) -> SMatrix<f64, 6, N> {
+    let h = 1e-6;
+    let mut j = SMatrix::<f64, 6, N>::zeros();
+    let r0: Matrix3<f64> = t(q).fixed_view::<3, 3>(0, 0).into();
+    for k in 0..N {
+        let (mut qp, mut qm) = (*q, *q);
+        qp[k] += h;
+        qm[k] -= h;
+        let (tp, tm) = (t(&qp), t(&qm));
+        let dr: Matrix3<f64> =
+            (tp.fixed_view::<3, 3>(0, 0) - tm.fixed_view::<3, 3>(0, 0)) / (2. * h);
+        let w = dr * r0.transpose();
+        let point =
+            |m: &Matrix4<f64>| m.fixed_view::<3, 3>(0, 0) * local + m.fixed_view::<3, 1>(0, 3);
+        let v = (point(&tp) - point(&tm)) / (2. * h);
+        j[(0, k)] = w[(2, 1)];
+        j[(1, k)] = w[(0, 2)];
+        j[(2, k)] = w[(1, 0)];
+        for i in 0..3 {
+            j[(3 + i, k)] = v[i];
+        }
+    }
+    j
+}
+
+#[test]
+fn jacobians_agree_with_central_differences() {
+    let mut rng = Rng(3);
+    for _ in 0..50 {
+        let q: [f64; 6] = rng.angles();
+        let p = Puma560Params::default();
+        let fd = fd_jacobian(|q| Puma560::transform(q, &p), &q, Vector3::zeros());
+        assert!((Puma560::jacobian(&q, &p) - fd).abs().max() < 1e-7);
+        let mut qs = q;
+        qs[2] = 0.3 + rng.next();
+        let ps = StanfordParams::default();
+        let fd = fd_jacobian(
+            |q| Stanford::transform(q, &ps),
+            &qs,
+            Vector3::new(0., 0., 0.05),
+        );
+        assert!((Stanford::jacobian(&qs, &ps) - fd).abs().max() < 1e-7);
+        let q4 = [q[0], q[1], q[2], rng.next()];
+        let pr = Proximal4Params::default();
+        let fd = fd_jacobian(|q| Proximal4::transform(q, &pr), &q4, Vector3::zeros());
+        assert!((Proximal4::jacobian(&q4, &pr) - fd).abs().max() < 1e-7);
+        let qr = [q[0], q[1], q[2], q[3], q[4], 30. + 40. * rng.next()];
+        let pl = ReferenceLimbParams::default();
+        let fd = fd_jacobian(|q| ReferenceLimb::transform(q, &pl), &qr, Vector3::zeros());
+        let scale = 1.0 + fd.abs().max();
+        assert!((ReferenceLimb::jacobian(&qr, &pl) - fd).abs().max() < 1e-7 * scale);
+    }
+}
+
+#[test]
+fn determinant_factors_multiply_to_the_determinant() {
+    let mut rng = Rng(5);
+    for _ in 0..100 {
+        let q: [f64; 6] = rng.angles();
+        let p = Puma560Params::default();
+        let f = Puma560::det_factors(&q, &p);
+        let product = f
+            .iter()
+            .zip(Puma560::DET_MULTIPLICITIES)
+            .fold(Puma560::DET_UNIT, |acc, (v, m)| acc * v.powi(m as i32));
+        let det = Puma560::jacobian(&q, &p).determinant();
+        assert!(
+            (product - det).abs() < 1e-12 * (1.0 + det.abs()),
+            "{product} vs {det}"
+        );
+    }
+    // The wrist singularity s5 = 0 is one of the factors, found by the block structure.
+    assert!(Puma560::DET_FACTORS_TEXT.contains(&"sin(q_5)"));
+}
+
+#[test]
+fn generated_reference_limb_equals_appendix_a3_a4() {
+    let table = article_table();
+    let printed = parse_fixture(include_str!("../fixtures/paper/a3_a4.txt"), &table).unwrap();
+    for (k, text) in ReferenceLimb::TRANSFORM_TEXT.iter().enumerate() {
+        let derived = table.parse(text).unwrap();
+        let name = format!("t{}{}", k / 4 + 1, k % 4 + 1);
+        assert_eq!(
+            equal(&derived, entry(&printed, &name)),
+            Ok(true),
+            "{name}: {text}"
+        );
+    }
+    // The numeric code agrees with the printed appendix at random configurations.
+    let mut rng = Rng(13);
+    for _ in 0..100 {
+        let q: [f64; 6] = rng.angles();
+        let p = ReferenceLimbParams {
+            L1: 50.0 + rng.next() * 20.0,
+        };
+        let t = ReferenceLimb::transform(&q, &p);
+        let value = |s: &codegen::cas::Symbol| match s.name() {
+            "L1" => Some(p.L1),
+            "L4" => Some(q[5]),
+            n => n
+                .strip_prefix("theta")
+                .and_then(|k| k.parse::<usize>().ok())
+                .map(|k| q[k - 1]),
+        };
+        for k in 0..12 {
+            let name = format!("t{}{}", k / 4 + 1, k % 4 + 1);
+            let want = canonical(entry(&printed, &name))
+                .unwrap()
+                .eval(&value)
+                .unwrap();
+            assert!(
+                (t[(k / 4, k % 4)] - want).abs() < 1e-12 * (1.0 + want.abs()),
+                "{name}"
+            );
+        }
+    }
+}
+
+#[test]
+fn operation_counts() {
+    // Deterministic counts of the emitted code; wrenfold's Rust for the same 3x4 matrix has 113.
+    assert_eq!(ReferenceLimb::TRANSFORM_OPS, 70);
+    assert!(ReferenceLimb::TRANSFORM_OPS <= 80);
+    assert_eq!(Upper::TRANSFORM_OPS, 7);
+    assert_eq!(Puma560::TRANSFORM_OPS, 102);
+}

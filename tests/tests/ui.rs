@@ -1,0 +1,7 @@
+//! Every rejected declaration is a compile error at the offending tokens (trybuild).
+
+#[test]
+fn malformed_declarations_are_spanned_compile_errors() {
+    let t = trybuild::TestCases::new();
+    t.compile_fail("ui/*.rs");
+}

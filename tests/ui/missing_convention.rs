@@ -1,0 +1,13 @@
+use dh_macro::dh_chain;
+
+dh_chain! {
+    chain Bad {
+        columns: theta, d, a, alpha;
+        joints { revolute q1; }
+        table {
+            q1, 0, 1, 0;
+        }
+    }
+}
+
+fn main() {}

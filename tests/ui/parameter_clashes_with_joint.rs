@@ -1,0 +1,15 @@
+use dh_macro::dh_chain;
+
+dh_chain! {
+    chain Bad {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { q1 = 1 }
+        joints { revolute q1; }
+        table {
+            q1, 0, 1, 0;
+        }
+    }
+}
+
+fn main() {}
