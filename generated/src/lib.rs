@@ -8,3 +8,8 @@ pub mod article;
 pub mod article_limb {
     include!(concat!(env!("OUT_DIR"), "/article_limb.rs"));
 }
+
+/// Code generated from `models/puma560.dh`: the PUMA 560, a reference serial arm.
+pub mod puma560 {
+    include!(concat!(env!("OUT_DIR"), "/puma560.rs"));
+}

@@ -347,7 +347,65 @@ fn generated_reference_limb_equals_appendix_a3_a4() {
 fn operation_counts() {
     // Deterministic counts of the emitted code; wrenfold's Rust for the same 3x4 matrix has 113.
     assert_eq!(ReferenceLimb::TRANSFORM_OPS, 70);
-    assert!(ReferenceLimb::TRANSFORM_OPS <= 80);
+    const { assert!(ReferenceLimb::TRANSFORM_OPS <= 80) };
     assert_eq!(Upper::TRANSFORM_OPS, 7);
     assert_eq!(Puma560::TRANSFORM_OPS, 102);
+}
+
+dh_chain! {
+    // One revolute joint: the transform holds cos q and sin q from the emitted `sin_cos`.
+    chain OneJoint {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        joints { revolute q; }
+        table {
+            q, 0, 1, 0;
+        }
+    }
+}
+
+#[test]
+fn emitted_sin_cos_matches_the_standard_library() {
+    let p = OneJointParams {};
+    let mut rng = Rng(17);
+    let mut worst = 0.0f64;
+    for k in 0..200_000 {
+        // Small angles, quadrant boundaries and large arguments up to 1e6.
+        let x = match k % 4 {
+            0 => (rng.next() * 2.0 - 1.0) * 4.0,
+            1 => (k as f64) * PI / 4.0 * if k % 8 == 1 { -1.0 } else { 1.0 },
+            2 => (rng.next() * 2.0 - 1.0) * 1e3,
+            _ => (rng.next() * 2.0 - 1.0) * 1e6,
+        };
+        let t = OneJoint::transform(&[x], &p);
+        let err = (t[(0, 0)] - x.cos()).abs().max((t[(1, 0)] - x.sin()).abs());
+        worst = worst.max(err);
+    }
+    assert!(
+        worst < 1e-15,
+        "largest difference from f64::sin_cos: {worst:e}"
+    );
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let t = OneJoint::transform(&[bad], &p);
+        assert!(t[(0, 0)].is_nan() && t[(1, 0)].is_nan());
+    }
+}
+
+#[test]
+fn both_front_ends_generate_the_same_chain() {
+    // The PUMA 560 from the macro above and from generated/models/puma560.dh.
+    let mut rng = Rng(19);
+    for _ in 0..100 {
+        let q: [f64; 6] = rng.angles();
+        let a = Puma560::transform(&q, &Puma560Params::default());
+        let b = generated::puma560::Puma560::transform(
+            &q,
+            &generated::puma560::Puma560Params::default(),
+        );
+        assert_eq!(a, b);
+    }
+    assert_eq!(
+        Puma560::TRANSFORM_TEXT,
+        generated::puma560::Puma560::TRANSFORM_TEXT
+    );
 }

@@ -429,6 +429,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         "The design parameters of `{}`, supplied at run time.",
         chain.name
     );
+    let sin_cos = super::sincos::tokens();
     let tokens = quote! {
         #[doc = #params_doc]
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -458,6 +459,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             #det_consts
             #(#op_consts)*
             #(#fns)*
+            #sin_cos
         }
     };
     Ok(ChainCode { tokens, ops })

@@ -8,6 +8,7 @@
 mod chain;
 mod dag;
 pub mod rust;
+pub mod sincos;
 
 pub use chain::{emit_chain, ChainCode};
 pub use dag::{Dag, NodeId, Op};

@@ -97,7 +97,7 @@ pub fn function(dag: &Dag, f: &Function) -> TokenStream {
                     }
                 }
                 let a = arg(&names, *x);
-                stmts.push(quote!(let (#s_name, #c_name) = #a.sin_cos();));
+                stmts.push(quote!(let (#s_name, #c_name) = Self::sin_cos(#a);));
             }
             op => {
                 let name = format_ident!("x{}", n);

@@ -106,8 +106,8 @@ pub fn geometric_jacobian(
         j.set(0, c, w.get(2, 1).clone());
         j.set(1, c, w.get(0, 2).clone());
         j.set(2, c, w.get(1, 0).clone());
-        for k in 0..3 {
-            j.set(3 + k, c, p[k].diff(q)?);
+        for (k, pk) in p.iter().enumerate() {
+            j.set(3 + k, c, pk.diff(q)?);
         }
     }
     Ok(j)

@@ -215,6 +215,9 @@ fn error(src: &str, offset: usize, len: usize, message: String) -> DeclError {
     }
 }
 
+/// A parsed table row before the columns are put in order: cells, or a fixed transform.
+type RawRow = Result<Spanned<Vec<Expr>>, Vec<Expr>>;
+
 struct Parser<'a> {
     src: &'a str,
     tokens: Vec<Token>,
@@ -346,7 +349,7 @@ impl<'a> Parser<'a> {
         let mut consts: HashMap<Symbol, Expr> = HashMap::new();
         let mut parameters = Vec::new();
         let mut joints: Vec<Joint> = Vec::new();
-        let mut rows: Option<Vec<Result<Spanned<Vec<Expr>>, Vec<Expr>>>> = None;
+        let mut rows: Option<Vec<RawRow>> = None;
         let mut table_at = 0;
         let mut base = None;
         let mut tool = None;

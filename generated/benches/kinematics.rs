@@ -1,0 +1,75 @@
+//! Generated code against the numeric product of the D-H matrices with nalgebra, and the
+//! expansion time of a 6-DOF declaration.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use generated::article_limb::{ReferenceLimb, ReferenceLimbParams};
+use generated::puma560::{Puma560, Puma560Params};
+use nalgebra::Matrix4;
+use std::f64::consts::PI;
+
+#[rustfmt::skip]
+/// The textbook D-H matrix, one `sin_cos` per angle: the usual numeric baseline.
+fn distal(b: f64, theta: f64, a: f64, alpha: f64) -> Matrix4<f64> {
+    let (st, ct) = theta.sin_cos();
+    let (sa, ca) = alpha.sin_cos();
+    Matrix4::new(
+        ct, -st * ca, st * sa, a * ct,
+        st, ct * ca, -ct * sa, a * st,
+        0.0, sa, ca, b,
+        0.0, 0.0, 0.0, 1.0,
+    )
+}
+
+fn puma_numeric(q: &[f64; 6], p: &Puma560Params) -> Matrix4<f64> {
+    distal(0., q[0], 0., PI / 2.)
+        * distal(0., q[1], p.a2, 0.)
+        * distal(p.d3, q[2], p.a3, -PI / 2.)
+        * distal(p.d4, q[3], 0., PI / 2.)
+        * distal(0., q[4], 0., -PI / 2.)
+        * distal(0., q[5], 0., 0.)
+}
+
+fn limb_numeric(q: &[f64; 6], l1: f64) -> Matrix4<f64> {
+    let (s, co) = (-PI / 3.).sin_cos();
+    let c = Matrix4::new(
+        co, 0., s, 0., 0., 1., 0., 0., -s, 0., co, 0., 0., 0., 0., 1.,
+    );
+    distal(0., q[0], 0., -PI / 2.)
+        * distal(l1, q[1], 0., -PI / 2.)
+        * distal(0., q[2], 0., 0.)
+        * c
+        * distal(0., q[3], 0., PI / 2.)
+        * distal(0., q[4], q[5], 0.)
+        * distal(0., -q[4], 0., -PI / 2.)
+        * distal(0., -q[3], 0., 0.)
+}
+
+fn bench(c: &mut Criterion) {
+    let q = [0.3, -1.1, 0.7, 2.0, -0.4, 1.3];
+    let p = Puma560Params::default();
+    c.bench_function("PUMA 560 transform: generated", |b| {
+        b.iter(|| Puma560::transform(black_box(&q), black_box(&p)))
+    });
+    c.bench_function("PUMA 560 transform: nalgebra D-H product", |b| {
+        b.iter(|| puma_numeric(black_box(&q), black_box(&p)))
+    });
+    let ql = [-2.7628, PI / 3., -2.7336, 1.3481, 2.3901, 60.0];
+    let pl = ReferenceLimbParams::default();
+    c.bench_function("T1 C T2: generated", |b| {
+        b.iter(|| ReferenceLimb::transform(black_box(&ql), black_box(&pl)))
+    });
+    c.bench_function("T1 C T2: nalgebra D-H product", |b| {
+        b.iter(|| limb_numeric(black_box(&ql), black_box(pl.L1)))
+    });
+    c.bench_function("PUMA 560 jacobian: generated", |b| {
+        b.iter(|| Puma560::jacobian(black_box(&q), black_box(&p)))
+    });
+    let model = include_str!("../models/puma560.dh");
+    c.bench_function(
+        "expand a 6-DOF declaration (transforms, Jacobian, det factors, code)",
+        |b| b.iter(|| codegen::expand_declaration(black_box(model)).unwrap()),
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
