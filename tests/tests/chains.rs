@@ -346,10 +346,10 @@ fn generated_reference_limb_equals_appendix_a3_a4() {
 #[test]
 fn operation_counts() {
     // Deterministic counts of the emitted code; wrenfold's Rust for the same 3x4 matrix has 113.
-    assert_eq!(ReferenceLimb::TRANSFORM_OPS, 70);
+    assert_eq!(ReferenceLimb::TRANSFORM_OPS, 74);
     const { assert!(ReferenceLimb::TRANSFORM_OPS <= 80) };
-    assert_eq!(Upper::TRANSFORM_OPS, 7);
-    assert_eq!(Puma560::TRANSFORM_OPS, 102);
+    assert_eq!(Upper::TRANSFORM_OPS, 6);
+    assert_eq!(Puma560::TRANSFORM_OPS, 106);
 }
 
 dh_chain! {

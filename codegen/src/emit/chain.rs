@@ -107,11 +107,18 @@ fn check(dag: &Dag, nodes: &[NodeId], want: &[Poly], what: &str) -> Result<(), C
 struct Built {
     /// `(before, after, row)` for each D-H row.
     rows: Vec<(Affine, Affine, [crate::cas::Expr; 4])>,
+    /// The running transform after each element (row or fixed transform).
+    after_element: Vec<Affine>,
     end: Affine,
     point: [NodeId; 3],
 }
 
 fn build(dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
+    build_upto(dag, chain, usize::MAX)
+}
+
+/// [`build`] over the first `upto` elements of the table only (then `end` is that prefix).
+fn build_upto(dag: &mut Dag, chain: &SerialChain, upto: usize) -> Result<Built, CasError> {
     let decl = &chain.decl;
     let fixed = |dag: &mut Dag, m: &Option<Vec<crate::cas::Expr>>| -> Result<Affine, CasError> {
         match m {
@@ -121,7 +128,8 @@ fn build(dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
     };
     let mut t = fixed(dag, &decl.base)?;
     let mut rows = Vec::new();
-    for row in &decl.rows {
+    let mut after_element = Vec::new();
+    for row in decl.rows.iter().take(upto) {
         match row {
             Row::Dh(r) => {
                 let [b, theta, a, alpha] = r.value.clone();
@@ -145,6 +153,7 @@ fn build(dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
                 t = affine_mul(dag, &t, &local);
             }
         }
+        after_element.push(t);
     }
     let tool = fixed(dag, &decl.tool)?;
     let end = affine_mul(dag, &t, &tool);
@@ -169,7 +178,68 @@ fn build(dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
             out
         }
     };
-    Ok(Built { rows, end, point })
+    Ok(Built {
+        rows,
+        after_element,
+        end,
+        point,
+    })
+}
+
+/// The local transform of every element of the table, tool included, as nodes.
+fn locals(dag: &mut Dag, chain: &SerialChain) -> Result<Vec<Affine>, CasError> {
+    let decl = &chain.decl;
+    let mut out = Vec::new();
+    for row in &decl.rows {
+        let m = match row {
+            Row::Dh(r) => {
+                let [b, theta, a, alpha] = r.value.clone();
+                dh_transform(decl.convention, &DhRow { b, theta, a, alpha })?
+            }
+            Row::Fixed(m) => Matrix::from_exprs(4, 4, m)?,
+        };
+        out.push(affine(dag, &m)?);
+    }
+    if let Some(tool) = &decl.tool {
+        out.push(affine(dag, &Matrix::from_exprs(4, 4, tool)?)?);
+    }
+    Ok(out)
+}
+
+/// The end transform as `prefix * suffix`: elements `0..k` multiplied left to right (origins
+/// moved along the frame axes), the rest right to left. Every split `k` is tried; the one
+/// with the shortest critical path wins among those within 10% of the fewest operations.
+fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError> {
+    let elements = chain.decl.rows.len() + usize::from(chain.decl.tool.is_some());
+    let mut candidates = Vec::new();
+    for k in (0..=elements).rev() {
+        let mut dag = Dag::new(&chain.joints);
+        let built = build_upto(&mut dag, chain, if k == elements { usize::MAX } else { k })?;
+        let out = if k == elements {
+            with_last_row(&mut dag, &built.end)
+        } else {
+            let local = locals(&mut dag, chain)?;
+            let mut suffix = local[elements - 1];
+            for m in local[k..elements - 1].iter().rev() {
+                suffix = affine_mul(&mut dag, m, &suffix);
+            }
+            let prefix = match (k, &chain.decl.base) {
+                (0, Some(e)) => affine(&mut dag, &Matrix::from_exprs(4, 4, e)?)?,
+                (0, None) => affine(&mut dag, &Matrix::identity(4))?,
+                _ => built.after_element[k - 1],
+            };
+            let end = affine_mul(&mut dag, &prefix, &suffix);
+            with_last_row(&mut dag, &end)
+        };
+        candidates.push((dag.ops(&out), dag.depth(&out), dag, out));
+    }
+    let fewest = candidates.iter().map(|c| c.0).min().unwrap_or(0);
+    candidates
+        .into_iter()
+        .filter(|c| c.0 * 10 <= fewest * 11)
+        .min_by_key(|c| (c.1, c.0))
+        .map(|(_, _, dag, out)| (dag, out))
+        .ok_or_else(|| CasError::Unsupported("a chain without elements".into()))
 }
 
 fn with_last_row(dag: &mut Dag, m: &Affine) -> Vec<NodeId> {
@@ -253,10 +323,9 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     let mut ops = Vec::new();
     let mut fns = Vec::new();
 
-    // transform
-    let mut dag = Dag::new(&chain.joints);
-    let built = build(&mut dag, chain)?;
-    let t = with_last_row(&mut dag, &built.end);
+    // transform: the association with the shortest critical path among those within 10% of
+    // the fewest operations
+    let (dag, t) = fastest_transform(chain)?;
     check(&dag, &t, chain.transform.entries(), "transform")?;
     ops.push(("transform".to_string(), dag.ops(&t)));
     fns.push(function(

@@ -383,6 +383,23 @@ impl Dag {
         (0..self.nodes.len()).filter(|&n| needed[n]).collect()
     }
 
+    /// The critical path of `outputs` in operations (a `sin_cos` weighs as much as the 20
+    /// dependent steps of its reduction and polynomials): what bounds the latency of a call.
+    pub fn depth(&self, outputs: &[NodeId]) -> usize {
+        let mut depth = vec![0usize; self.nodes.len()];
+        for id in self.schedule(outputs) {
+            let d = |n: &NodeId| depth[*n];
+            depth[id] = match &self.nodes[id].op {
+                Op::Sin(x) | Op::Cos(x) => d(x) + 20,
+                Op::Neg(x) => d(x) + 1,
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => d(a).max(d(b)) + 1,
+                Op::Call(_, args) => args.iter().map(d).max().unwrap_or(0) + 20,
+                Op::Joint(..) | Op::Param(_) | Op::Const(_) => 0,
+            };
+        }
+        outputs.iter().map(|n| depth[*n]).max().unwrap_or(0)
+    }
+
     /// Operations needed for `outputs`: every +, -, *, /, negation and call, with each
     /// `sin_cos` pair counted once.
     pub fn ops(&self, outputs: &[NodeId]) -> usize {

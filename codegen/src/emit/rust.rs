@@ -57,9 +57,42 @@ pub fn function(dag: &Dag, f: &Function) -> TokenStream {
             _ => names.get(&n).cloned().unwrap_or_else(|| quote!(f64::NAN)),
         }
     };
+    // sin_cos of input angles all at once (packed), before anything else.
+    let mut lane_args: Vec<NodeId> = Vec::new();
+    for &n in &order {
+        if let Op::Sin(x) | Op::Cos(x) = dag.op(n) {
+            if matches!(dag.op(*x), Op::Joint(..) | Op::Param(_)) && !lane_args.contains(x) {
+                lane_args.push(*x);
+            }
+        }
+    }
+    if !lane_args.is_empty() {
+        let (mut args, mut sins, mut coss) = (Vec::new(), Vec::new(), Vec::new());
+        for &x in &lane_args {
+            let (Op::Joint(_, sym) | Op::Param(sym)) = dag.op(x) else {
+                continue;
+            };
+            let name = ident(sym.name());
+            stmts.push(match dag.op(x) {
+                Op::Joint(i, _) => {
+                    let idx = Literal::usize_unsuffixed(*i);
+                    quote!(let #name = q[#idx];)
+                }
+                _ => quote!(let #name = p.#name;),
+            });
+            names.insert(x, quote!(#name));
+            args.push(quote!(#name));
+            let (s_name, c_name) = bind_sin_cos(dag, &order, x, sym.name(), &mut names);
+            sins.push(s_name);
+            coss.push(c_name);
+            sincos_done.insert(x, ());
+        }
+        stmts.push(quote!(let ([#(#sins),*], [#(#coss),*]) = Self::sin_cos_lanes([#(#args),*]);));
+    }
     for &n in &order {
         match dag.op(n) {
             Op::Const(_) => {}
+            Op::Joint(..) | Op::Param(_) if names.contains_key(&n) => {}
             Op::Joint(i, s) => {
                 let name = ident(s.name());
                 let idx = Literal::usize_unsuffixed(*i);
@@ -75,27 +108,11 @@ pub fn function(dag: &Dag, f: &Function) -> TokenStream {
                 if sincos_done.insert(*x, ()).is_some() {
                     continue;
                 }
-                // Both halves of the pair, whichever exist in the schedule.
                 let base = match dag.op(*x) {
                     Op::Joint(_, s) | Op::Param(s) => s.name().to_string(),
                     _ => format!("x{x}"),
                 };
-                let (mut s_name, mut c_name) = (quote!(_), quote!(_));
-                for &m in &order {
-                    match dag.op(m) {
-                        Op::Sin(y) if y == x => {
-                            let id = format_ident!("s_{}", base);
-                            s_name = quote!(#id);
-                            names.insert(m, quote!(#id));
-                        }
-                        Op::Cos(y) if y == x => {
-                            let id = format_ident!("c_{}", base);
-                            c_name = quote!(#id);
-                            names.insert(m, quote!(#id));
-                        }
-                        _ => {}
-                    }
-                }
+                let (s_name, c_name) = bind_sin_cos(dag, &order, *x, &base, &mut names);
                 let a = arg(&names, *x);
                 stmts.push(quote!(let (#s_name, #c_name) = Self::sin_cos(#a);));
             }
@@ -175,6 +192,33 @@ pub fn function(dag: &Dag, f: &Function) -> TokenStream {
             #body
         }
     }
+}
+
+/// Names the `sin` and `cos` nodes of argument `x` in the schedule (`_` for a missing half).
+fn bind_sin_cos(
+    dag: &Dag,
+    order: &[NodeId],
+    x: NodeId,
+    base: &str,
+    names: &mut HashMap<NodeId, TokenStream>,
+) -> (TokenStream, TokenStream) {
+    let (mut s_name, mut c_name) = (quote!(_), quote!(_));
+    for &m in order {
+        match dag.op(m) {
+            Op::Sin(y) if *y == x => {
+                let id = format_ident!("s_{}", base);
+                s_name = quote!(#id);
+                names.insert(m, s_name.clone());
+            }
+            Op::Cos(y) if *y == x => {
+                let id = format_ident!("c_{}", base);
+                c_name = quote!(#id);
+                names.insert(m, c_name.clone());
+            }
+            _ => {}
+        }
+    }
+    (s_name, c_name)
 }
 
 fn call(f: Func, args: &[TokenStream]) -> TokenStream {
