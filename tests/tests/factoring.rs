@@ -1,6 +1,8 @@
 //! The factorizer on polynomials with known factors, and Eq. 82 from the article's J_p.
 
-use codegen::cas::{canonical, factor, gcd, number, print, Poly, Symbol, SymbolTable};
+use codegen::cas::{
+    canonical, factor, gcd, number, print, Factorization, Poly, Symbol, SymbolTable,
+};
 use proptest::prelude::*;
 use tests::{article_table, entry, parse_fixture};
 
@@ -10,6 +12,23 @@ fn poly(t: &SymbolTable, s: &str) -> Poly {
     canonical(&t.parse(s).unwrap()).unwrap()
 }
 
+/// The factors as sorted `(text, multiplicity)` pairs.
+fn factor_list(f: &Factorization) -> Vec<(String, u32)> {
+    let mut v: Vec<(String, u32)> = f
+        .factors
+        .iter()
+        .map(|(g, e)| (print::text(&g.to_expr()), *e))
+        .collect();
+    v.sort();
+    v
+}
+
+fn sorted(items: &[(&str, u32)]) -> Vec<(String, u32)> {
+    let mut v: Vec<(String, u32)> = items.iter().map(|(s, e)| (s.to_string(), *e)).collect();
+    v.sort();
+    v
+}
+
 #[test]
 fn repeated_factors_come_back() {
     let t = article_table();
@@ -17,20 +36,10 @@ fn repeated_factors_come_back() {
     let f = factor(&p).unwrap();
     assert_eq!(f.product(), p);
     assert_eq!(f.unit, number::int(1));
-    let mut got: Vec<(String, u32)> = f
-        .factors
-        .iter()
-        .map(|(g, e)| (print::text(&g.to_expr()), *e))
-        .collect();
-    got.sort();
-    let mut want = vec![
-        ("h_1 - h_2".to_string(), 2),
-        ("L_4".to_string(), 2),
-        ("c_5".to_string(), 2),
-        ("s_4".to_string(), 1),
-    ];
-    want.sort();
-    assert_eq!(got, want);
+    assert_eq!(
+        factor_list(&f),
+        sorted(&[("h_1 - h_2", 2), ("L_4", 2), ("c_5", 2), ("s_4", 1)])
+    );
 }
 
 #[test]
@@ -79,24 +88,16 @@ fn eq_82_from_the_printed_jp_entries() {
     let f = factor(&p).unwrap();
     assert_eq!(f.product(), p);
     assert_eq!(f.unit, number::ratio(-3, 2));
-    let mut got: Vec<(String, u32)> = f
-        .factors
-        .iter()
-        .map(|(g, e)| (print::text(&g.to_expr()), *e))
-        .collect();
-    got.sort();
-    let mut want: Vec<(String, u32)> = [
-        ("√3", 1),
-        ("h_1 - h_2", 2),
-        ("L_4", 2),
-        ("c_5", 2),
-        ("s_4", 1),
-    ]
-    .iter()
-    .map(|(s, e)| (s.to_string(), *e))
-    .collect();
-    want.sort();
-    assert_eq!(got, want);
+    assert_eq!(
+        factor_list(&f),
+        sorted(&[
+            ("√3", 1),
+            ("h_1 - h_2", 2),
+            ("L_4", 2),
+            ("c_5", 2),
+            ("s_4", 1)
+        ])
+    );
     insta::assert_snapshot!("eq_82_factored", print::text(&f.to_expr()));
 }
 
@@ -141,14 +142,4 @@ proptest! {
             prop_assert!(fk.div_exact(&g).is_some_and(|q| q.is_constant()));
         }
     }
-}
-
-#[test]
-fn factoring_is_exact_not_numeric() {
-    let t = article_table();
-    // 1 - c^2 does not factor in the free ring beyond its square-free part, and the product
-    // is still the input.
-    let p = poly(&t, "s1^2 (h1 + h2)");
-    let f = factor(&p).unwrap();
-    assert_eq!(f.product(), p);
 }

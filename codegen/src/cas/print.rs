@@ -245,8 +245,8 @@ fn write_rational(q: &Q, style: Style, out: &mut String) {
     }
 }
 
-/// `(true, -e)` when `e` prints with a leading minus.
-fn split_sign(e: &Expr) -> (bool, Expr) {
+/// `(true, -e)` when `e` prints with a leading minus (a negative number or coefficient).
+pub(crate) fn split_sign(e: &Expr) -> (bool, Expr) {
     match e.node() {
         Node::Num(q) if q.is_negative() => (true, Expr::num(-q)),
         Node::Mul(fs) => match fs[0].as_num() {

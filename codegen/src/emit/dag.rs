@@ -1,7 +1,8 @@
 //! A value-numbered computation graph whose nodes carry their exact values.
 
+use crate::cas::print::split_sign;
 use crate::cas::{canonical, CasError, Expr, Func, Matrix, Node, Poly, Symbol};
-use num_traits::{One, Signed};
+use num_traits::One;
 use std::collections::HashMap;
 
 pub type NodeId = usize;
@@ -431,19 +432,4 @@ fn is_constant_atom(a: crate::cas::AtomId) -> bool {
         *a.atom(),
         crate::cas::Atom::Radical(_) | crate::cas::Atom::Pi
     )
-}
-
-fn split_sign(e: &Expr) -> (bool, Expr) {
-    match e.node() {
-        Node::Num(q) if q.is_negative() => (true, Expr::num(-q)),
-        Node::Mul(fs) => match fs[0].as_num() {
-            Some(q) if q.is_negative() => {
-                let mut v = fs.clone();
-                v[0] = Expr::num(-q);
-                (true, Expr::mul_all(v))
-            }
-            _ => (false, e.clone()),
-        },
-        _ => (false, e.clone()),
-    }
 }

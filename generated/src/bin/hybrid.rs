@@ -2,6 +2,7 @@
 
 use codegen::cas::{display, print};
 use generated::article::{transforms, Symbols};
+use generated::article_limb::ReferenceLimb;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -31,5 +32,10 @@ fn paper() -> Result<(), codegen::cas::CasError> {
             println!("  t{}{} = {}", r + 1, c + 1, print::text(&e));
         }
     }
+    println!(
+        "Generated code (models/article_limb.dh): transform {} operations, Jacobian {} operations.",
+        ReferenceLimb::TRANSFORM_OPS,
+        ReferenceLimb::JACOBIAN_OPS
+    );
     Ok(())
 }
