@@ -41,7 +41,7 @@ dh_chain! {
             0, q5, 0, pi/2;
             d6, q6, 0, 0;
         }
-        tool_point: [0, 0, 0.05];
+        tool_point flange: [0, 0, 0.05];
     }
 
     // A proximal (modified) chain with a coupled cell, a prismatic joint, base and tool.
@@ -271,6 +271,25 @@ fn jacobians_agree_with_central_differences() {
         let pr = Proximal4Params::default();
         let fd = fd_jacobian(|q| Proximal4::transform(q, &pr), &q4, Vector3::zeros());
         assert!((Proximal4::jacobian(&q4, &pr) - fd).abs().max() < 1e-7);
+        let ql = [q[0], q[1], q[2]];
+        let fd = fd_jacobian(
+            |q| Lower::transform(q, &LowerParams::default()),
+            &ql,
+            Vector3::zeros(),
+        );
+        assert!(
+            (Lower::jacobian(&ql, &LowerParams::default()) - fd)
+                .abs()
+                .max()
+                < 1e-6
+        );
+        let qu = [q[3], q[4], 30. + 40. * rng.next()];
+        let fd = fd_jacobian(
+            |q| Upper::transform(q, &UpperParams {}),
+            &qu,
+            Vector3::zeros(),
+        );
+        assert!((Upper::jacobian(&qu, &UpperParams {}) - fd).abs().max() < 1e-6);
         let qr = [q[0], q[1], q[2], q[3], q[4], 30. + 40. * rng.next()];
         let pl = ReferenceLimbParams::default();
         let fd = fd_jacobian(|q| ReferenceLimb::transform(q, &pl), &qr, Vector3::zeros());
@@ -296,6 +315,8 @@ fn determinant_factors_multiply_to_the_determinant() {
             "{product} vs {det}"
         );
     }
+    assert_eq!(Stanford::TOOL_POINT, "flange");
+    assert_eq!(Puma560::TOOL_POINT, "origin");
     // The wrist singularity s5 = 0 is one of the factors, found by the block structure.
     assert!(Puma560::DET_FACTORS_TEXT.contains(&"sin(q_5)"));
 }

@@ -490,6 +490,11 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         let doc = format!("Operations in `{f}`.");
         quote!(#[doc = #doc] pub const #c: usize = #k;)
     });
+    let point_name = chain
+        .decl
+        .tool_point_name
+        .clone()
+        .unwrap_or_else(|| "origin".into());
     let struct_doc = format!(
         "The serial chain `{}` ({} joints), generated from its declaration.",
         chain.name, n
@@ -515,6 +520,9 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         impl #name {
             /// Joint variables, in the order of the joint array `q`.
             pub const JOINTS: [&'static str; #nj] = [#(#joint_names),*];
+            /// The point whose velocity the Jacobian gives (`origin` of the end frame when the
+            /// declaration names none).
+            pub const TOOL_POINT: &'static str = #point_name;
             /// Parameter names, as fields of the parameter struct.
             pub const PARAMETERS: [&'static str; #np] = [#(#param_names),*];
             /// Entries of the end transform (3x4, row-major) in the article's notation.

@@ -15,7 +15,7 @@
 //!     }
 //!     base: trans(0, 0, 0.5) * rotz(pi/2);   // optional fixed transforms
 //!     tool: trans(0, 0, 0.1);
-//!     tool_point: [0, 0, 0.05];              // optional point in the last frame
+//!     tool_point flange: [0, 0, 0.05];       // optional (named) point in the last frame
 //! }
 //! ```
 
@@ -68,6 +68,8 @@ pub struct ChainDecl {
     pub base: Option<Vec<Expr>>,
     pub tool: Option<Vec<Expr>>,
     pub tool_point: Option<[Expr; 3]>,
+    /// The tool point's name (`tool_point NAME: [...]`).
+    pub tool_point_name: Option<String>,
 }
 
 /// A row of a table.
@@ -354,6 +356,7 @@ impl<'a> Parser<'a> {
         let mut base = None;
         let mut tool = None;
         let mut tool_point = None;
+        let mut tool_point_name = None;
         loop {
             if self.peek() == &Tok::Punct('}') {
                 self.bump();
@@ -536,6 +539,10 @@ impl<'a> Parser<'a> {
                 }
                 "tool_point" => {
                     dup(self, tool_point.is_some())?;
+                    // an optional name: `tool_point end_effector: [...]`
+                    if let Tok::Ident(_) = self.peek() {
+                        tool_point_name = Some(self.ident("a name")?.value);
+                    }
                     self.punct(':')?;
                     self.punct('[')?;
                     let x = self.expr(&table, &consts, "a coordinate")?;
@@ -615,6 +622,7 @@ impl<'a> Parser<'a> {
             base,
             tool,
             tool_point,
+            tool_point_name,
         })
     }
 
