@@ -70,6 +70,32 @@ pub struct ChainDecl {
     pub tool_point: Option<[Expr; 3]>,
     /// The tool point's name (`tool_point NAME: [...]`).
     pub tool_point_name: Option<String>,
+    /// Named frames: `frame NAME;` in the table names the frame after the elements before it.
+    pub frames: Vec<(Spanned<String>, usize)>,
+    /// Points fixed in frames (closed-loop mechanisms).
+    pub points: Vec<PointDecl>,
+    /// Legs: a distance between two points with its actuated length.
+    pub legs: Vec<LegDecl>,
+    /// The active joints (chain joints or leg lengths), in the order of the active vector.
+    pub active: Vec<Spanned<Symbol>>,
+}
+
+/// `NAME in FRAME = [x, y, z];`
+#[derive(Clone, Debug)]
+pub struct PointDecl {
+    pub name: Spanned<String>,
+    /// `base`, `end` or a frame named in the table.
+    pub frame: Spanned<String>,
+    pub coords: [Expr; 3],
+}
+
+/// `LENGTH = TO - FROM;`: the leg vector from point `from` to point `to`, of length `length`.
+#[derive(Clone, Debug)]
+pub struct LegDecl {
+    pub length: Symbol,
+    pub to: Spanned<String>,
+    pub from: Spanned<String>,
+    pub offset: usize,
 }
 
 /// A row of a table.
@@ -232,6 +258,8 @@ enum Role {
     Parameter,
     Constant,
     Joint,
+    Leg,
+    Point,
 }
 
 impl Role {
@@ -240,6 +268,8 @@ impl Role {
             Role::Parameter => "a parameter",
             Role::Constant => "a constant",
             Role::Joint => "a joint",
+            Role::Leg => "a leg length",
+            Role::Point => "a point",
         }
     }
 }
@@ -357,6 +387,10 @@ impl<'a> Parser<'a> {
         let mut tool = None;
         let mut tool_point = None;
         let mut tool_point_name = None;
+        let mut frames: Vec<(Spanned<String>, usize)> = Vec::new();
+        let mut points: Vec<PointDecl> = Vec::new();
+        let mut legs: Vec<LegDecl> = Vec::new();
+        let mut active: Option<Vec<Spanned<String>>> = None;
         loop {
             if self.peek() == &Tok::Punct('}') {
                 self.bump();
@@ -498,6 +532,16 @@ impl<'a> Parser<'a> {
                     self.punct('{')?;
                     let mut list = Vec::new();
                     while self.peek() != &Tok::Punct('}') {
+                        if self.peek() == &Tok::Ident("frame".into()) {
+                            self.bump();
+                            let n = self.ident("a frame name")?;
+                            if n.value == "base" || n.value == "end" || frames.iter().any(|(f, _)| f.value == n.value) {
+                                return Err(self.err_at(n.offset, n.value.len(), format!("frame `{}` is named twice (`base` and `end` are predefined)", n.value)));
+                            }
+                            frames.push((n, list.len()));
+                            self.punct(';')?;
+                            continue;
+                        }
                         if self.peek() == &Tok::Ident("fixed".into()) {
                             self.bump();
                             self.punct(':')?;
@@ -537,6 +581,60 @@ impl<'a> Parser<'a> {
                         tool = Some(t);
                     }
                 }
+                "points" => {
+                    self.punct('{')?;
+                    while self.peek() != &Tok::Punct('}') {
+                        let n = self.ident("a point name")?;
+                        self.declare(&mut roles, &n, Role::Point)?;
+                        let kw = self.ident("`in`")?;
+                        if kw.value != "in" {
+                            return Err(self.err_at(kw.offset, kw.value.len(), format!("expected `in FRAME`, found `{}`", kw.value)));
+                        }
+                        let frame = self.ident("a frame name (`base`, `end` or one named by `frame NAME;` in the table)")?;
+                        self.punct('=')?;
+                        self.punct('[')?;
+                        let x = self.expr(&table, &consts, "a coordinate")?;
+                        self.punct(',')?;
+                        let y = self.expr(&table, &consts, "a coordinate")?;
+                        self.punct(',')?;
+                        let z = self.expr(&table, &consts, "a coordinate")?;
+                        self.punct(']')?;
+                        self.punct(';')?;
+                        points.push(PointDecl { name: n, frame, coords: [x, y, z] });
+                    }
+                    self.punct('}')?;
+                }
+                "legs" => {
+                    self.punct('{')?;
+                    while self.peek() != &Tok::Punct('}') {
+                        let n = self.ident("a leg length name")?;
+                        self.declare(&mut roles, &n, Role::Leg)?;
+                        self.punct('=')?;
+                        let to = self.ident("a point")?;
+                        self.punct('-')?;
+                        let from = self.ident("a point")?;
+                        self.punct(';')?;
+                        let sym = Symbol::prismatic(&n.value);
+                        table.insert(sym.clone());
+                        legs.push(LegDecl { length: sym, to, from, offset: n.offset });
+                    }
+                    self.punct('}')?;
+                }
+                "active" => {
+                    dup(self, active.is_some())?;
+                    self.punct('{')?;
+                    let mut list = Vec::new();
+                    while self.peek() != &Tok::Punct('}') {
+                        list.push(self.ident("a joint or leg length")?);
+                        if self.peek() == &Tok::Punct(',') {
+                            self.bump();
+                        } else {
+                            break;
+                        }
+                    }
+                    self.punct('}')?;
+                    active = Some(list);
+                }
                 "tool_point" => {
                     dup(self, tool_point.is_some())?;
                     // an optional name: `tool_point end_effector: [...]`
@@ -555,7 +653,7 @@ impl<'a> Parser<'a> {
                     tool_point = Some([x, y, z]);
                 }
                 other => {
-                    return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool` or `tool_point`")))
+                    return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs` or `active`")))
                 }
             }
         }
@@ -612,6 +710,32 @@ impl<'a> Parser<'a> {
             }
         }
         let _ = table_at;
+        for pt in &points {
+            let f = &pt.frame.value;
+            if f != "base" && f != "end" && !frames.iter().any(|(n, _)| &n.value == f) {
+                return Err(self.err_at(pt.frame.offset, f.len(), format!("unknown frame `{f}`: expected `base`, `end` or a frame named by `frame {f};` in the table")));
+            }
+        }
+        for leg in &legs {
+            for end in [&leg.to, &leg.from] {
+                if !points.iter().any(|p| p.name.value == end.value) {
+                    return Err(self.err_at(end.offset, end.value.len(), format!("unknown point `{}`; declare it under `points`", end.value)));
+                }
+            }
+        }
+        let mut active_syms = Vec::new();
+        for a in active.unwrap_or_default() {
+            let sym = joints
+                .iter()
+                .map(|j| &j.symbol)
+                .chain(legs.iter().map(|l| &l.length))
+                .find(|s| s.name() == a.value)
+                .cloned();
+            match sym {
+                Some(s) => active_syms.push(Spanned { value: s, offset: a.offset }),
+                None => return Err(self.err_at(a.offset, a.value.len(), format!("`{}` is neither a joint nor a leg length", a.value))),
+            }
+        }
         Ok(ChainDecl {
             name,
             convention,
@@ -623,6 +747,10 @@ impl<'a> Parser<'a> {
             tool,
             tool_point,
             tool_point_name,
+            frames,
+            points,
+            legs,
+            active: active_syms,
         })
     }
 

@@ -3,8 +3,10 @@
 
 mod chain;
 mod decl;
+mod mechanism;
 
 pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain};
 pub use decl::{
     parse_declaration, ChainDecl, Column, DeclError, Declaration, Joint, Param, Row, Spanned,
 };
+pub use mechanism::{derive_mechanism, Leg, Mechanism, Singularity};

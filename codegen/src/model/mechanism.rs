@@ -1,0 +1,191 @@
+//! Closed-loop mechanisms declared as a reference chain plus points and legs: the leg
+//! constraints, `J_p` and `D` (`D dTheta/dt = J_p dq/dt`), `J_s` (the twist of the end body at
+//! the tool point), their determinants as factors, and the singularity types.
+
+use super::chain::{derive_chain, SerialChain};
+use super::decl::{ChainDecl, Row};
+use crate::cas::{canonical, factor, CasError, Factorization, Matrix, Poly, Symbol};
+use crate::kinematics::{dh_transform, DhRow};
+
+/// One leg: its length symbol, the squared distance of its points (in the earlier of their
+/// frames), and the constraint `|leg|^2 - length^2`.
+#[derive(Clone, Debug)]
+pub struct Leg {
+    pub length: Symbol,
+    pub squared: Poly,
+    pub constraint: Poly,
+}
+
+/// A singularity condition: a factor and the determinants it divides.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Singularity {
+    pub factor: Poly,
+    /// `A` (of `det J_p`), `B` (of `det J_s` or `det D`), `C` (of both `det J_p` and `det J_s`).
+    pub kind: char,
+}
+
+#[derive(Clone, Debug)]
+pub struct Mechanism {
+    pub chain: SerialChain,
+    pub legs: Vec<Leg>,
+    pub active: Vec<Symbol>,
+    /// Rows in the order of `active`: a unit row for an active chain joint, `d/dq (|leg|^2/2)`
+    /// for a leg.
+    pub jp: Matrix,
+    /// `D = diag(1 or leg length)`.
+    pub d: Vec<Poly>,
+    /// The twist `[omega; v]` of the end body at the tool point, by joint.
+    pub js: Matrix,
+    pub det_jp: Factorization,
+    pub det_js: Factorization,
+    pub det_d: Factorization,
+}
+
+/// The transform of every element of the table (rows and fixed transforms) and the tool.
+fn elements(decl: &ChainDecl) -> Result<Vec<Matrix>, CasError> {
+    let mut out = Vec::new();
+    for row in &decl.rows {
+        out.push(match row {
+            Row::Dh(r) => {
+                let [b, theta, a, alpha] = r.value.clone();
+                dh_transform(decl.convention, &DhRow { b, theta, a, alpha })?
+            }
+            Row::Fixed(m) => Matrix::from_exprs(4, 4, m)?,
+        });
+    }
+    Ok(out)
+}
+
+/// The position of a frame in the element sequence: `None` for the world (`base`).
+fn frame_index(decl: &ChainDecl, name: &str) -> Option<usize> {
+    match name {
+        "base" => None,
+        "end" => Some(decl.rows.len()),
+        n => decl.frames.iter().find(|(f, _)| f.value == n).map(|(_, k)| *k),
+    }
+}
+
+/// The transform from frame `to` coordinates to frame `from` coordinates, `from` earlier.
+fn relative(decl: &ChainDecl, elements: &[Matrix], from: Option<usize>, to: Option<usize>) -> Result<Matrix, CasError> {
+    let mut m = Matrix::identity(4);
+    if from.is_none() && to.is_some() {
+        if let Some(b) = &decl.base {
+            m = Matrix::from_exprs(4, 4, b)?;
+        }
+    }
+    let (start, stop) = (from.unwrap_or(0), to.unwrap_or(0));
+    for e in elements.iter().take(stop).skip(start) {
+        m = m.mul(e)?;
+    }
+    if to == Some(decl.rows.len()) {
+        if let Some(t) = &decl.tool {
+            m = m.mul(&Matrix::from_exprs(4, 4, t)?)?;
+        }
+    }
+    Ok(m)
+}
+
+fn point_in(decl: &ChainDecl, elements: &[Matrix], name: &str, frame: Option<usize>) -> Result<[Poly; 3], CasError> {
+    let p = decl
+        .points
+        .iter()
+        .find(|p| p.name.value == name)
+        .ok_or_else(|| CasError::Unsupported(format!("unknown point `{name}`")))?;
+    let own = frame_index(decl, &p.frame.value);
+    let m = relative(decl, elements, frame, own)?;
+    let local = p.coords.iter().map(canonical).collect::<Result<Vec<_>, _>>()?;
+    Ok(std::array::from_fn(|r| {
+        (0..3).fold(m.get(r, 3).clone(), |acc, k| acc.add(&m.get(r, k).mul(&local[k])))
+    }))
+}
+
+/// Derives a mechanism from a chain declaration with points, legs and actives.
+pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
+    let chain = derive_chain(decl)?;
+    let elems = elements(decl)?;
+    let half = Poly::constant(crate::cas::number::ratio(1, 2));
+    let mut legs = Vec::new();
+    for leg in &decl.legs {
+        let frame_of = |n: &str| {
+            decl.points
+                .iter()
+                .find(|p| p.name.value == n)
+                .and_then(|p| frame_index(decl, &p.frame.value))
+        };
+        let (ft, ff) = (frame_of(&leg.to.value), frame_of(&leg.from.value));
+        // the earlier of the two frames (the world before any named frame)
+        let common = match (ft, ff) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            _ => None,
+        };
+        let to = point_in(decl, &elems, &leg.to.value, common)?;
+        let from = point_in(decl, &elems, &leg.from.value, common)?;
+        let squared = (0..3).fold(Poly::zero(), |acc, k| {
+            let d = to[k].sub(&from[k]);
+            acc.add(&d.mul(&d))
+        });
+        let l = Poly::sym(&leg.length);
+        legs.push(Leg {
+            length: leg.length.clone(),
+            constraint: squared.sub(&l.mul(&l)),
+            squared,
+        });
+    }
+    let active: Vec<Symbol> = decl.active.iter().map(|a| a.value.clone()).collect();
+    let n = chain.joints.len();
+    let mut jp = Matrix::zeros(active.len(), n);
+    let mut d = Vec::with_capacity(active.len());
+    for (r, a) in active.iter().enumerate() {
+        if let Some(c) = chain.joints.iter().position(|j| j == a) {
+            jp.set(r, c, Poly::one());
+            d.push(Poly::one());
+        } else if let Some(leg) = legs.iter().find(|l| &l.length == a) {
+            let half_sq = leg.squared.mul(&half);
+            for (c, q) in chain.joints.iter().enumerate() {
+                jp.set(r, c, half_sq.diff(q)?);
+            }
+            d.push(Poly::sym(a));
+        } else {
+            return Err(CasError::Unsupported(format!("`{a}` is neither a joint nor a leg")));
+        }
+    }
+    let det_jp = jp.det_factors()?;
+    let js = chain.jacobian.clone();
+    let det_js = js.det_factors()?;
+    let det_d = factor(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
+    Ok(Mechanism {
+        chain,
+        legs,
+        active,
+        jp,
+        d,
+        js,
+        det_jp,
+        det_js,
+        det_d,
+    })
+}
+
+impl Mechanism {
+    /// Every factor of the three determinants with its singularity type.
+    pub fn singularities(&self) -> Vec<Singularity> {
+        let mut out: Vec<Singularity> = Vec::new();
+        let mut add = |f: &Poly, kind: char| {
+            if f.is_constant() {
+                return;
+            }
+            match out.iter_mut().find(|s| s.factor == *f) {
+                Some(s) if s.kind != kind => s.kind = 'C',
+                Some(_) => {}
+                None => out.push(Singularity { factor: f.clone(), kind }),
+            }
+        };
+        for (f, _) in &self.det_jp.factors {
+            add(f, 'A');
+        }
+        for (f, _) in self.det_js.factors.iter().chain(&self.det_d.factors) {
+            add(f, 'B');
+        }
+        out
+    }
+}
