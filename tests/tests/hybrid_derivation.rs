@@ -22,7 +22,10 @@ fn jp_equals_appendix_a6() {
         for c in 0..6 {
             let name = format!("jp{}{}", r + 1, c + 1);
             let derived = m.jp.get(r, c);
-            let printed = a6.iter().find(|(n, _)| *n == name).map(|(_, e)| canonical(e).unwrap());
+            let printed = a6
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, e)| canonical(e).unwrap());
             match printed {
                 Some(p) if &p != derived => mismatches.push(format!(
                     "{name}: printed {} derived {}",
@@ -32,8 +35,14 @@ fn jp_equals_appendix_a6() {
                 Some(_) => {}
                 None => {
                     // Entries the appendix does not list are the structural 0s and 1s of Eq. 74.
-                    let structural = if (r, c) == (0, 1) || (r, c) == (3, 5) { Poly::one() } else { Poly::zero() };
-                    if derived != &structural && !matches!((r, c), (1, 0..=1) | (2, 0..=2) | (4, 3..=5) | (5, 3..=5)) {
+                    let structural = if (r, c) == (0, 1) || (r, c) == (3, 5) {
+                        Poly::one()
+                    } else {
+                        Poly::zero()
+                    };
+                    if derived != &structural
+                        && !matches!((r, c), (1, 0..=1) | (2, 0..=2) | (4, 3..=5) | (5, 3..=5))
+                    {
                         mismatches.push(format!("{name}: expected {}", structural.to_expr()));
                     }
                 }
@@ -50,7 +59,11 @@ fn d_is_diag_of_the_actives() {
     let t = article_table();
     let want = ["1", "L2", "L3", "1", "L5", "L6"];
     for (k, w) in want.iter().enumerate() {
-        assert_eq!(equal(&m.d[k].to_expr(), &t.parse(w).unwrap()), Ok(true), "D{k}");
+        assert_eq!(
+            equal(&m.d[k].to_expr(), &t.parse(w).unwrap()),
+            Ok(true),
+            "D{k}"
+        );
     }
 }
 
@@ -59,10 +72,16 @@ fn determinants_eq_75_82_93() {
     let m = mechanism();
     let t = article_table();
     // Eq. 93: det(J_s) = L4^2 sin(theta2) cos(theta5)
-    assert_eq!(m.det_js.product(), canonical(&t.parse("L4^2 s2 c5").unwrap()).unwrap());
+    assert_eq!(
+        m.det_js.product(),
+        canonical(&t.parse("L4^2 s2 c5").unwrap()).unwrap()
+    );
     // Eq. 75: det(J_p) = jp21 jp33 (jp64 jp55 - jp54 jp65), with Eq. 82 for the bracket
     let jp = &m.jp;
-    let bracket = jp.get(5, 3).mul(jp.get(4, 4)).sub(&jp.get(4, 3).mul(jp.get(5, 4)));
+    let bracket = jp
+        .get(5, 3)
+        .mul(jp.get(4, 4))
+        .sub(&jp.get(4, 3).mul(jp.get(5, 4)));
     let eq75 = jp.get(1, 0).mul(jp.get(2, 2)).mul(&bracket);
     assert_eq!(m.det_jp.product(), eq75);
     let eq82 = canonical(&t.parse("-(3√3/2) (h1 - h2)^2 L4^2 c5^2 s4").unwrap()).unwrap();
@@ -76,4 +95,86 @@ fn determinants_eq_75_82_93() {
             print::text(&m.det_d.to_expr())
         )
     );
+}
+
+#[test]
+fn js_equals_appendix_a8_a9_but_for_two_errata() {
+    let m = mechanism();
+    let t = article_table();
+    let a8 = parse_fixture(include_str!("../fixtures/paper/a8_a9.txt"), &t).unwrap();
+    let errata = parse_fixture(include_str!("../fixtures/paper/errata.txt"), &t).unwrap();
+    let mut mismatches = Vec::new();
+    for r in 0..6 {
+        for c in 0..6 {
+            let name = format!("js{}{}", r + 1, c + 1);
+            let derived = m.js.get(r, c);
+            let printed = match a8.iter().find(|(n, _)| *n == name) {
+                Some((_, e)) => canonical(e).unwrap(),
+                None if (r, c) == (2, 0) => Poly::one(),
+                None => Poly::zero(),
+            };
+            if &printed != derived {
+                mismatches.push(name);
+            }
+        }
+    }
+    // Exactly the two errata disagree; their corrected forms equal the derivation.
+    assert_eq!(mismatches, vec!["js41".to_string(), "js51".to_string()]);
+    for (name, row) in [("js41", 3), ("js51", 4)] {
+        assert_eq!(
+            &canonical(entry(&errata, name)).unwrap(),
+            m.js.get(row, 0),
+            "{name}"
+        );
+        // The printed form differs by a term in h2 alone.
+        let diff = canonical(entry(&a8, name)).unwrap().sub(m.js.get(row, 0));
+        let want = if name == "js41" {
+            "(1 - √3)/2 h2 s1 s2"
+        } else {
+            "(1 + √3)/2 h2 c1 s2"
+        };
+        assert_eq!(diff, canonical(&t.parse(want).unwrap()).unwrap(), "{name}");
+    }
+}
+
+#[test]
+fn js_first_column_agrees_with_central_differences() {
+    // The linear velocity of the end-effector point [h2, 0, 0] of frame 8 per unit theta1-rate,
+    // from the generated transform: an independent check of the two errata.
+    use generated::article_limb::{ReferenceLimb, ReferenceLimbParams};
+    let m = mechanism();
+    let p = ReferenceLimbParams::default();
+    let h2 = 30.0;
+    let q = [-2.7628, 1.0472, -2.7336, 1.3481, 2.3901, 60.0];
+    let point = |q: &[f64; 6]| {
+        let t = ReferenceLimb::transform(q, &p);
+        [
+            t[(0, 0)] * h2 + t[(0, 3)],
+            t[(1, 0)] * h2 + t[(1, 3)],
+            t[(2, 0)] * h2 + t[(2, 3)],
+        ]
+    };
+    let h = 1e-6;
+    let (mut qp, mut qm) = (q, q);
+    qp[0] += h;
+    qm[0] -= h;
+    let (a, b) = (point(&qp), point(&qm));
+    let value = |s: &codegen::cas::Symbol| match s.name() {
+        "L1" => Some(60.0),
+        "h2" => Some(h2),
+        "L4" => Some(q[5]),
+        n => n
+            .strip_prefix("theta")
+            .and_then(|k| k.parse::<usize>().ok())
+            .map(|k| q[k - 1]),
+    };
+    for k in 0..3 {
+        let fd = (a[k] - b[k]) / (2.0 * h);
+        let derived = m.js.get(3 + k, 0).eval(&value).unwrap();
+        assert!(
+            (fd - derived).abs() < 1e-6,
+            "row {}: {fd} vs {derived}",
+            4 + k
+        );
+    }
 }

@@ -506,8 +506,15 @@ impl Parser<'_> {
     }
 
     fn identifier(&mut self, name: &str, at: usize) -> Result<Expr, ParseError> {
+        let lname = name.to_ascii_lowercase();
+        let is_function = Func::from_name(&lname).is_some() || lname == "sin" || lname == "cos";
         if self.peek() == &Tok::LParen && self.table.get(name).is_none() {
-            return self.call(name, at);
+            // `c5 (...)` is c_5 times (...) when c5 is shorthand and not a function.
+            let shorthand =
+                !is_function && self.table.options.trig_shorthand && self.shorthand(name).is_some();
+            if !shorthand {
+                return self.call(name, at);
+            }
         }
         if let Some(s) = self.table.get(name) {
             return Ok(Expr::sym(s));

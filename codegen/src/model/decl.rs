@@ -719,7 +719,11 @@ impl<'a> Parser<'a> {
         for leg in &legs {
             for end in [&leg.to, &leg.from] {
                 if !points.iter().any(|p| p.name.value == end.value) {
-                    return Err(self.err_at(end.offset, end.value.len(), format!("unknown point `{}`; declare it under `points`", end.value)));
+                    return Err(self.err_at(
+                        end.offset,
+                        end.value.len(),
+                        format!("unknown point `{}`; declare it under `points`", end.value),
+                    ));
                 }
             }
         }
@@ -732,8 +736,17 @@ impl<'a> Parser<'a> {
                 .find(|s| s.name() == a.value)
                 .cloned();
             match sym {
-                Some(s) => active_syms.push(Spanned { value: s, offset: a.offset }),
-                None => return Err(self.err_at(a.offset, a.value.len(), format!("`{}` is neither a joint nor a leg length", a.value))),
+                Some(s) => active_syms.push(Spanned {
+                    value: s,
+                    offset: a.offset,
+                }),
+                None => {
+                    return Err(self.err_at(
+                        a.offset,
+                        a.value.len(),
+                        format!("`{}` is neither a joint nor a leg length", a.value),
+                    ))
+                }
             }
         }
         Ok(ChainDecl {

@@ -61,12 +61,21 @@ fn frame_index(decl: &ChainDecl, name: &str) -> Option<usize> {
     match name {
         "base" => None,
         "end" => Some(decl.rows.len()),
-        n => decl.frames.iter().find(|(f, _)| f.value == n).map(|(_, k)| *k),
+        n => decl
+            .frames
+            .iter()
+            .find(|(f, _)| f.value == n)
+            .map(|(_, k)| *k),
     }
 }
 
 /// The transform from frame `to` coordinates to frame `from` coordinates, `from` earlier.
-fn relative(decl: &ChainDecl, elements: &[Matrix], from: Option<usize>, to: Option<usize>) -> Result<Matrix, CasError> {
+fn relative(
+    decl: &ChainDecl,
+    elements: &[Matrix],
+    from: Option<usize>,
+    to: Option<usize>,
+) -> Result<Matrix, CasError> {
     let mut m = Matrix::identity(4);
     if from.is_none() && to.is_some() {
         if let Some(b) = &decl.base {
@@ -85,7 +94,12 @@ fn relative(decl: &ChainDecl, elements: &[Matrix], from: Option<usize>, to: Opti
     Ok(m)
 }
 
-fn point_in(decl: &ChainDecl, elements: &[Matrix], name: &str, frame: Option<usize>) -> Result<[Poly; 3], CasError> {
+fn point_in(
+    decl: &ChainDecl,
+    elements: &[Matrix],
+    name: &str,
+    frame: Option<usize>,
+) -> Result<[Poly; 3], CasError> {
     let p = decl
         .points
         .iter()
@@ -93,9 +107,15 @@ fn point_in(decl: &ChainDecl, elements: &[Matrix], name: &str, frame: Option<usi
         .ok_or_else(|| CasError::Unsupported(format!("unknown point `{name}`")))?;
     let own = frame_index(decl, &p.frame.value);
     let m = relative(decl, elements, frame, own)?;
-    let local = p.coords.iter().map(canonical).collect::<Result<Vec<_>, _>>()?;
+    let local = p
+        .coords
+        .iter()
+        .map(canonical)
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(std::array::from_fn(|r| {
-        (0..3).fold(m.get(r, 3).clone(), |acc, k| acc.add(&m.get(r, k).mul(&local[k])))
+        (0..3).fold(m.get(r, 3).clone(), |acc, k| {
+            acc.add(&m.get(r, k).mul(&local[k]))
+        })
     }))
 }
 
@@ -146,7 +166,9 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
             }
             d.push(Poly::sym(a));
         } else {
-            return Err(CasError::Unsupported(format!("`{a}` is neither a joint nor a leg")));
+            return Err(CasError::Unsupported(format!(
+                "`{a}` is neither a joint nor a leg"
+            )));
         }
     }
     let det_jp = jp.det_factors()?;
@@ -177,7 +199,10 @@ impl Mechanism {
             match out.iter_mut().find(|s| s.factor == *f) {
                 Some(s) if s.kind != kind => s.kind = 'C',
                 Some(_) => {}
-                None => out.push(Singularity { factor: f.clone(), kind }),
+                None => out.push(Singularity {
+                    factor: f.clone(),
+                    kind,
+                }),
             }
         };
         for (f, _) in &self.det_jp.factors {
