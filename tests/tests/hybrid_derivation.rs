@@ -145,7 +145,7 @@ fn js_first_column_agrees_with_central_differences() {
     let m = mechanism();
     let p = ReferenceLimbParams::default();
     let h2 = 30.0;
-    let q = [-2.7628, 1.0472, -2.7336, 1.3481, 2.3901, 60.0];
+    let q = [-2.7628, std::f64::consts::FRAC_PI_3, -2.7336, 1.3481, 2.3901, 60.0];
     let point = |q: &[f64; 6]| {
         let t = ReferenceLimb::transform(q, &p);
         [
