@@ -38,6 +38,10 @@ pub fn expand_declaration(src: &str) -> Result<proc_macro2::TokenStream, model::
         let derived = model::derive_chain(chain).map_err(derive_error)?;
         let code = emit::emit_chain(&derived).map_err(derive_error)?;
         out.extend(code.tokens);
+        if !chain.legs.is_empty() {
+            let mechanism = model::derive_mechanism(chain).map_err(derive_error)?;
+            out.extend(emit::emit_mechanism(&mechanism).map_err(derive_error)?.0);
+        }
     }
     Ok(out)
 }

@@ -13,3 +13,9 @@ pub mod article_limb {
 pub mod puma560 {
     include!(concat!(env!("OUT_DIR"), "/puma560.rs"));
 }
+
+/// Code generated from `models/hybrid.dh`: the article's whole manipulator, its reference limb
+/// with the legs of both parallel mechanisms (`jacobian` is `J_s` at the end effector).
+pub mod hybrid {
+    include!(concat!(env!("OUT_DIR"), "/hybrid.rs"));
+}

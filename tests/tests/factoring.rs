@@ -70,10 +70,13 @@ fn multivariate_gcd() {
     let g = gcd(
         &poly(&t, "(h1 - h2)^2 (L1 + b2) c5"),
         &poly(&t, "(h1 - h2) (L1 + b2)^3 s4"),
-    );
+    )
+    .unwrap();
     assert_eq!(g, poly(&t, "(h1 - h2) (L1 + b2)"));
-    assert!(gcd(&poly(&t, "h1 + 1"), &poly(&t, "h1 - 1")).is_one());
-    let g = gcd(&poly(&t, "b2^2 - h1^2"), &poly(&t, "b2^2 + 2 b2 h1 + h1^2"));
+    assert!(gcd(&poly(&t, "h1 + 1"), &poly(&t, "h1 - 1"))
+        .unwrap()
+        .is_one());
+    let g = gcd(&poly(&t, "b2^2 - h1^2"), &poly(&t, "b2^2 + 2 b2 h1 + h1^2")).unwrap();
     assert_eq!(g, poly(&t, "b2 + h1"));
 }
 
@@ -138,7 +141,7 @@ proptest! {
         if !f.is_constant() && !p.is_zero() {
             // f^k divides p, so gcd(p, f^k) is f^k up to a constant.
             let fk = f.pow(k).unwrap();
-            let g = gcd(&p, &fk);
+            let g = gcd(&p, &fk).unwrap();
             prop_assert!(fk.div_exact(&g).is_some_and(|q| q.is_constant()));
         }
     }

@@ -145,7 +145,14 @@ fn js_first_column_agrees_with_central_differences() {
     let m = mechanism();
     let p = ReferenceLimbParams::default();
     let h2 = 30.0;
-    let q = [-2.7628, std::f64::consts::FRAC_PI_3, -2.7336, 1.3481, 2.3901, 60.0];
+    let q = [
+        -2.7628,
+        std::f64::consts::FRAC_PI_3,
+        -2.7336,
+        1.3481,
+        2.3901,
+        60.0,
+    ];
     let point = |q: &[f64; 6]| {
         let t = ReferenceLimb::transform(q, &p);
         [
@@ -176,5 +183,117 @@ fn js_first_column_agrees_with_central_differences() {
             "row {}: {fd} vs {derived}",
             4 + k
         );
+    }
+}
+
+mod generated_code {
+    use generated::hybrid::{Hybrid, HybridParams};
+    use nalgebra::{Matrix4, Vector3, Vector4};
+
+    /// The squared leg lengths from the generated frames and the points of Eq. 4-7, 21-24.
+    fn half_squared_legs(q: &[f64; 6], p: &HybridParams) -> [f64; 4] {
+        let f = Hybrid::frames(q, p);
+        let (s, c) = (-std::f64::consts::FRAC_PI_3).sin_cos();
+        let ry = Matrix4::new(c, 0., s, 0., 0., 1., 0., 0., -s, 0., c, 0., 0., 0., 0., 1.);
+        let f4l = f[2];
+        let f4u = f4l * ry;
+        let end = f[6];
+        let at = |m: &Matrix4<f64>, v: [f64; 3]| (m * Vector4::new(v[0], v[1], v[2], 1.0)).xyz();
+        let r3 = 3f64.sqrt();
+        let (h1, h2) = (p.h1, p.h2);
+        let b2 = Vector3::new(p.b2, 0., 0.);
+        let b3 = Vector3::new(p.b3x, 0., p.b3z);
+        let m2 = at(&f4l, [0., 0., r3 * h1]);
+        let m3 = at(&f4l, [1.5 * h1, 0., r3 * h1 / 2.]);
+        let m2u = at(&f4u, [1.5 * h1, 0., r3 * h1 / 2.]);
+        let m3u = at(&f4u, [1.5 * h1, 0., -r3 * h1 / 2.]);
+        let h2p = at(&end, [1.5 * h2, 0., r3 * h2 / 2.]);
+        let h3p = at(&end, [1.5 * h2, 0., -r3 * h2 / 2.]);
+        [
+            (m2 - b2).norm_squared() / 2.,
+            (m3 - b3).norm_squared() / 2.,
+            (h2p - m2u).norm_squared() / 2.,
+            (h3p - m3u).norm_squared() / 2.,
+        ]
+    }
+
+    #[test]
+    fn jp_agrees_with_central_differences_of_the_legs() {
+        let p = HybridParams::default();
+        let q = [
+            -2.7628,
+            std::f64::consts::FRAC_PI_3,
+            -2.7336,
+            1.3481,
+            2.3901,
+            60.0,
+        ];
+        let jp = Hybrid::jp(&q, &p);
+        let h = 1e-6;
+        for j in 0..6 {
+            let (mut qp, mut qm) = (q, q);
+            qp[j] += h;
+            qm[j] -= h;
+            let (a, b) = (half_squared_legs(&qp, &p), half_squared_legs(&qm, &p));
+            for (k, row) in [1, 2, 4, 5].iter().enumerate() {
+                let fd = (a[k] - b[k]) / (2. * h);
+                assert!(
+                    (jp[(*row, j)] - fd).abs() < 1e-5 * (1. + fd.abs()),
+                    "jp{}{}",
+                    row + 1,
+                    j + 1
+                );
+            }
+        }
+        // the dummy rows of theta2 and L4
+        assert_eq!(jp[(0, 1)], 1.0);
+        assert_eq!(jp[(3, 5)], 1.0);
+        assert_eq!(
+            Hybrid::d_diagonal(&[1.0, 49.0, 81.0, 60.0, 59.0, 70.0]),
+            [1.0, 49.0, 81.0, 1.0, 59.0, 70.0]
+        );
+    }
+
+    #[test]
+    fn eq_93_numerically_and_op_counts() {
+        let p = HybridParams::default();
+        let q = [0.3, 1.1, -0.4, 0.8, 0.2, 55.0];
+        let det = Hybrid::jacobian(&q, &p).determinant();
+        let eq93 = q[5] * q[5] * q[1].sin() * q[4].cos();
+        assert!((det - eq93).abs() < 1e-9 * eq93.abs());
+        // Emitted operation counts (wrenfold's Rust for the same matrices: 113, 195, 354).
+        assert_eq!(Hybrid::TRANSFORM_OPS, 74);
+        assert_eq!(Hybrid::JP_OPS, 85);
+        assert_eq!(Hybrid::JACOBIAN_OPS, 156);
+        assert_eq!(Hybrid::TOOL_POINT, "end_effector");
+    }
+
+    #[test]
+    fn singularity_types() {
+        let kind = |text: &str| {
+            Hybrid::SINGULARITY_TEXT
+                .iter()
+                .position(|t| *t == text)
+                .map(|k| Hybrid::SINGULARITY_TYPES[k])
+        };
+        // Type A (det J_p): Eq. 76 (case 1), Eq. 82 (s4, h1 - h2); type B (det J_s): s2;
+        // c5 and L4 divide both determinants.
+        assert_eq!(kind("L_1 c_1 - √3 h_1 s_1 s_2"), Some('A'));
+        assert_eq!(kind("s_4"), Some('A'));
+        assert_eq!(kind("h_1 - h_2"), Some('A'));
+        assert_eq!(kind("s_2"), Some('B'));
+        assert_eq!(kind("c_5"), Some('C'));
+        assert_eq!(kind("L_4"), Some('C'));
+        assert!(!Hybrid::SINGULARITY_TEXT.contains(&"√3"));
+        // At theta4 = 0 the s4 factor vanishes.
+        let f = Hybrid::singularity_factors(
+            &[0.3, 1.1, -0.4, 0.0, 0.2, 55.0],
+            &HybridParams::default(),
+        );
+        let k = Hybrid::SINGULARITY_TEXT
+            .iter()
+            .position(|t| *t == "s_4")
+            .unwrap();
+        assert_eq!(f[k], 0.0);
     }
 }

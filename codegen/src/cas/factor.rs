@@ -123,25 +123,50 @@ fn factor_order_key(f: &Poly) -> ((u8, String, u8), String) {
 
 /// The greatest common divisor in the free ring, primitive, with the sign that prints fewer
 /// minus signs.
-pub fn gcd(a: &Poly, b: &Poly) -> Poly {
-    primitive(&gcd_fast(a, b)).1
+pub fn gcd(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
+    Ok(primitive(&gcd_fast(a, b)?).1)
 }
 
-/// The gcd up to a constant factor (sign normalized by the internal term order).
-fn gcd_fast(a: &Poly, b: &Poly) -> Poly {
+/// Term products one gcd may spend in remainder sequences before it gives up.
+const GCD_WORK: usize = 2_000_000;
+
+thread_local! {
+    static WORK_LEFT: std::cell::Cell<usize> = const { std::cell::Cell::new(GCD_WORK) };
+}
+
+/// Charges `n` term products to the current gcd; false once the budget is spent.
+fn charge(n: usize) -> bool {
+    WORK_LEFT.with(|w| {
+        let left = w.get().saturating_sub(n);
+        w.set(left);
+        left > 0
+    })
+}
+
+/// The gcd up to a constant factor (sign normalized by the internal term order), or
+/// [`CasError::TooLarge`] when its remainder sequences exceed the work limit.
+fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
     if a.is_zero() {
-        return primitive_fast(b).1;
+        return Ok(primitive_fast(b).1);
     }
     if b.is_zero() {
-        return primitive_fast(a).1;
+        return Ok(primitive_fast(a).1);
     }
+    WORK_LEFT.with(|w| w.set(GCD_WORK));
     let (ma, mb) = (monomial_content(a), monomial_content(b));
     let g = gcd_rec(&divide_mono(a, &ma), &divide_mono(b, &mb));
-    primitive_fast(&g.mul_mono(&ma.gcd(&mb))).1
+    if WORK_LEFT.with(|w| w.get()) == 0 {
+        return Err(CasError::TooLarge(format!(
+            "the gcd of a {}-term and a {}-term polynomial exceeds the work limit of {GCD_WORK} term products",
+            a.len(),
+            b.len()
+        )));
+    }
+    Ok(primitive_fast(&g.mul_mono(&ma.gcd(&mb))).1)
 }
 
 fn gcd_rec(a: &Poly, b: &Poly) -> Poly {
-    if a.is_constant() || b.is_constant() {
+    if a.is_constant() || b.is_constant() || !charge(1) {
         return Poly::one();
     }
     // The variables the gcd can involve: present in both, and not ruled out by a
@@ -176,57 +201,98 @@ fn gcd_rec(a: &Poly, b: &Poly) -> Poly {
 }
 
 /// A proof that `gcd(a, b)` does not involve `x`: at a point for the other atoms where both
-/// leading coefficients in `x` survive, the univariate images have a constant gcd. `false`
-/// means "not proven", never "shares a factor".
+/// leading coefficients in `x` survive (modulo a prime), the univariate images have a constant
+/// gcd modulo that prime. Reduction modulo a prime can only raise the degree of a gcd, so
+/// `true` is a proof; `false` means "not proven", never "shares a factor".
 fn coprime_in(a: &Poly, b: &Poly, x: AtomId) -> bool {
     for attempt in 0..3u64 {
-        let value = |y: AtomId| -> Q {
-            // A deterministic spread of small integers per atom and attempt.
-            let h = (u64::from(y.0) + 1).wrapping_mul(2_654_435_761) ^ (attempt * 40_503 + 17);
-            Q::from_integer(((h % 89) as i64 + 3).into())
+        let value = |y: AtomId| -> u64 {
+            // A deterministic spread of values per atom and attempt.
+            let h = (u64::from(y.0) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                ^ (attempt.wrapping_mul(0xD1B5_4A32_D192_ED03) + 17);
+            h % MODULUS
         };
-        let (ua, ub) = (image(a, x, &value), image(b, x, &value));
+        let (Some(ua), Some(ub)) = (image_mod(a, x, &value), image_mod(b, x, &value)) else {
+            return false;
+        };
         if ua.len() as u32 != a.degree(x) + 1 || ub.len() as u32 != b.degree(x) + 1 {
             continue; // a leading coefficient vanished at this point
         }
-        return univariate_gcd_degree(ua, ub) == 0;
+        return gcd_degree_mod(ua, ub) == 0;
     }
     false
 }
 
-/// The coefficients (by degree in `x`) of `p` with every other atom replaced by `value`.
-fn image(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> Q) -> Vec<Q> {
-    let mut out = vec![Q::zero(); p.degree(x) as usize + 1];
-    for (m, q) in p.terms() {
-        let mut t = q.clone();
-        for &(y, e) in m.factors() {
-            if y != x {
-                t *= super::number::q_pow(&value(y), i64::from(e));
-            }
-        }
-        out[m.degree(x) as usize] += t;
-    }
-    while out.last().is_some_and(Zero::is_zero) {
-        out.pop();
-    }
-    out
+/// The Mersenne prime 2^61 - 1.
+const MODULUS: u64 = (1 << 61) - 1;
+
+fn mul_mod(a: u64, b: u64) -> u64 {
+    ((u128::from(a) * u128::from(b)) % u128::from(MODULUS)) as u64
 }
 
-/// The degree of the gcd of two univariate polynomials over Q (Euclid).
-fn univariate_gcd_degree(mut a: Vec<Q>, mut b: Vec<Q>) -> usize {
+fn pow_mod(mut a: u64, mut e: u64) -> u64 {
+    let mut acc = 1;
+    while e > 0 {
+        if e & 1 == 1 {
+            acc = mul_mod(acc, a);
+        }
+        a = mul_mod(a, a);
+        e >>= 1;
+    }
+    acc
+}
+
+fn inv_mod(a: u64) -> u64 {
+    pow_mod(a, MODULUS - 2)
+}
+
+/// A rational modulo the prime (`None` when the denominator vanishes there).
+fn q_mod(q: &Q) -> Option<u64> {
+    use num_bigint::BigInt;
+    let m = BigInt::from(MODULUS);
+    let reduce = |n: &BigInt| -> u64 {
+        let r = ((n % &m) + &m) % &m;
+        u64::try_from(r).unwrap_or(0)
+    };
+    let d = reduce(q.denom());
+    (d != 0).then(|| mul_mod(reduce(q.numer()), inv_mod(d)))
+}
+
+/// The coefficients (by degree in `x`) of `p` modulo the prime, other atoms replaced by
+/// `value`.
+fn image_mod(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> u64) -> Option<Vec<u64>> {
+    let mut out = vec![0u64; p.degree(x) as usize + 1];
+    for (m, q) in p.terms() {
+        let mut t = q_mod(q)?;
+        for &(y, e) in m.factors() {
+            if y != x {
+                t = mul_mod(t, pow_mod(value(y), u64::from(e)));
+            }
+        }
+        let slot = &mut out[m.degree(x) as usize];
+        *slot = (*slot + t) % MODULUS;
+    }
+    while out.last() == Some(&0) {
+        out.pop();
+    }
+    Some(out)
+}
+
+/// The degree of the gcd of two univariate polynomials modulo the prime (Euclid).
+fn gcd_degree_mod(mut a: Vec<u64>, mut b: Vec<u64>) -> usize {
     if a.len() < b.len() {
         std::mem::swap(&mut a, &mut b);
     }
     while !b.is_empty() {
-        // a mod b
+        let inv_lead = inv_mod(b[b.len() - 1]);
         while a.len() >= b.len() && !a.is_empty() {
             let shift = a.len() - b.len();
-            let f = &a[a.len() - 1] / &b[b.len() - 1];
+            let f = mul_mod(a[a.len() - 1], inv_lead);
             for (k, bk) in b.iter().enumerate() {
-                let v = &a[k + shift] - &f * bk;
+                let v = (a[k + shift] + MODULUS - mul_mod(f, *bk)) % MODULUS;
                 a[k + shift] = v;
             }
-            while a.last().is_some_and(Zero::is_zero) {
+            while a.last() == Some(&0) {
                 a.pop();
             }
         }
@@ -281,6 +347,10 @@ fn prem(a: &Poly, b: &Poly, x: AtomId) -> Poly {
         let da = ac.len() - 1;
         let la = ac[da].clone();
         let shift = da - db;
+        let work: usize = ac.iter().map(Poly::len).sum::<usize>() * lb.len().max(la.len());
+        if !charge(work) {
+            return Poly::zero();
+        }
         for (k, slot) in ac.iter_mut().enumerate() {
             let mut v = lb.mul_free(slot);
             if k >= shift {
@@ -303,6 +373,7 @@ fn square_free(f: &Poly) -> Result<Vec<(Poly, u32)>, CasError> {
     let Some(x) = f.atoms().into_iter().next() else {
         return Ok(Vec::new());
     };
+    WORK_LEFT.with(|w| w.set(GCD_WORK));
     let c = content_in(f, x);
     let pp = f
         .div_exact(&c)
@@ -317,14 +388,15 @@ fn yun(f: &Poly, x: AtomId) -> Result<Vec<(Poly, u32)>, CasError> {
     let fail =
         || CasError::Unsupported("exact division failed in square-free decomposition".into());
     let fp = f.formal_derivative(x);
-    let g = gcd_fast(f, &fp);
+    // Past the work limit a gcd is taken as 1: the factor stays unsplit, the product exact.
+    let g = gcd_fast(f, &fp).unwrap_or_else(|_| Poly::one());
     let mut b = f.div_exact(&g).ok_or_else(fail)?;
     let c = fp.div_exact(&g).ok_or_else(fail)?;
     let mut d = c.sub(&b.formal_derivative(x));
     let mut out = Vec::new();
     let mut i = 1;
     while !b.is_constant() {
-        let a = gcd_fast(&b, &d);
+        let a = gcd_fast(&b, &d).unwrap_or_else(|_| Poly::one());
         b = b.div_exact(&a).ok_or_else(fail)?;
         let c = d.div_exact(&a).ok_or_else(fail)?;
         d = c.sub(&b.formal_derivative(x));

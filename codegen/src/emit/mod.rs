@@ -7,8 +7,10 @@
 
 mod chain;
 mod dag;
+mod mechanism;
 pub mod rust;
 pub mod sincos;
 
 pub use chain::{emit_chain, ChainCode};
 pub use dag::{Dag, NodeId, Op};
+pub use mechanism::emit_mechanism;

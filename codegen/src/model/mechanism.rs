@@ -193,7 +193,14 @@ impl Mechanism {
     pub fn singularities(&self) -> Vec<Singularity> {
         let mut out: Vec<Singularity> = Vec::new();
         let mut add = |f: &Poly, kind: char| {
-            if f.is_constant() {
+            // Constants (numbers, radicals) never vanish.
+            let constant = f.atoms().iter().all(|a| {
+                matches!(
+                    *a.atom(),
+                    crate::cas::Atom::Radical(_) | crate::cas::Atom::Pi
+                )
+            });
+            if constant {
                 return;
             }
             match out.iter_mut().find(|s| s.factor == *f) {

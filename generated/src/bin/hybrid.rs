@@ -3,6 +3,7 @@
 use codegen::cas::{display, print};
 use generated::article::{transforms, Symbols};
 use generated::article_limb::ReferenceLimb;
+use generated::hybrid::Hybrid;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -36,6 +37,23 @@ fn paper() -> Result<(), codegen::cas::CasError> {
         "Generated code (models/article_limb.dh): transform {} operations, Jacobian {} operations.",
         ReferenceLimb::TRANSFORM_OPS,
         ReferenceLimb::JACOBIAN_OPS
+    );
+    println!();
+    println!("Singularity conditions of models/hybrid.dh (Section 6), one per factor:");
+    for (text, kind) in Hybrid::SINGULARITY_TEXT
+        .iter()
+        .zip(Hybrid::SINGULARITY_TYPES)
+    {
+        println!("  type {kind}: {text} = 0");
+    }
+    println!(
+        "  type B: a zero leg length, one of {}",
+        Hybrid::LEGS.join(", ")
+    );
+    println!(
+        "Emitted: J_p {} operations, J_s {} operations.",
+        Hybrid::JP_OPS,
+        Hybrid::JACOBIAN_OPS
     );
     Ok(())
 }

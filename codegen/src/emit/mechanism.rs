@@ -1,0 +1,128 @@
+//! Rust for a closed-loop mechanism declared on a chain: `J_p`, the diagonal of `D`, and the
+//! singularity factors with their types, next to the chain's own items (`jacobian` is `J_s`).
+
+use super::dag::Dag;
+use super::rust::{function, Function, Shape};
+use crate::cas::CasError;
+use crate::model::{formula, Mechanism};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+/// The extra items for a mechanism and their operation counts.
+pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
+    let chain = &m.chain;
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let rows = m.active.len();
+    let mut ops = Vec::new();
+
+    let mut dag = Dag::new(&chain.joints);
+    let jp = dag.matrix(&m.jp)?;
+    ops.push(("jp".to_string(), dag.ops(&jp)));
+    let jp_fn = function(
+        &dag,
+        &Function {
+            name: "jp",
+            doc:
+                "`J_p` of `D dTheta/dt = J_p dq/dt` (rows in the order of `ACTIVE`, columns in the \
+              order of `JOINTS`).",
+            joints: n,
+            params: &params,
+            outputs: &jp,
+            shape: Shape::Matrix(rows, n),
+        },
+    );
+
+    // Factors in the joint variables and parameters; those of `det D` are leg lengths.
+    let leg_syms: Vec<_> = m.legs.iter().map(|l| l.length.clone()).collect();
+    let sing: Vec<_> = m
+        .singularities()
+        .into_iter()
+        .filter(|s| !leg_syms.iter().any(|l| s.factor.involves(l)))
+        .collect();
+    let mut dag = Dag::new(&chain.joints);
+    let nodes = sing
+        .iter()
+        .map(|s| dag.poly(&s.factor))
+        .collect::<Result<Vec<_>, _>>()?;
+    ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
+    let sing_fn = function(
+        &dag,
+        &Function {
+            name: "singularity_factors",
+            doc: "The value of every singularity factor in the joint variables (see \
+              `SINGULARITY_TEXT` and `SINGULARITY_TYPES`); a configuration is singular where \
+              one vanishes. The factors of `det D`, the leg lengths, are in `LEGS`.",
+            joints: n,
+            params: &params,
+            outputs: &nodes,
+            shape: Shape::Array(nodes.len()),
+        },
+    );
+
+    let texts: Vec<String> = sing
+        .iter()
+        .map(|s| formula("f", &s.factor).map(|f| f.text))
+        .collect::<Result<_, _>>()?;
+    let kinds: Vec<char> = sing.iter().map(|s| s.kind).collect();
+    let k = Literal::usize_unsuffixed(sing.len());
+    let jp_text: Vec<String> =
+        m.jp.entries()
+            .iter()
+            .map(|p| formula("jp", p).map(|f| f.text))
+            .collect::<Result<_, _>>()?;
+    let jn = Literal::usize_unsuffixed(jp_text.len());
+    let active: Vec<String> = m.active.iter().map(|s| s.name().to_string()).collect();
+    let an = Literal::usize_unsuffixed(active.len());
+    let legs: Vec<String> = m.legs.iter().map(|l| l.length.name().to_string()).collect();
+    let ln = Literal::usize_unsuffixed(legs.len());
+    let constraints: Vec<String> = m
+        .legs
+        .iter()
+        .map(|l| formula("c", &l.constraint).map(|f| f.text))
+        .collect::<Result<_, _>>()?;
+    let is_leg: Vec<bool> = m
+        .active
+        .iter()
+        .map(|a| m.legs.iter().any(|l| &l.length == a))
+        .collect();
+    let op_consts = ops.iter().map(|(f, k)| {
+        let c = format_ident!("{}_OPS", f.to_uppercase());
+        let doc = format!("Operations in `{f}`.");
+        quote!(#[doc = #doc] pub const #c: usize = #k;)
+    });
+    let tokens = quote! {
+        impl #name {
+            /// The active joints, in the order of the rows of `jp` and of `D`.
+            pub const ACTIVE: [&'static str; #an] = [#(#active),*];
+            /// The legs' lengths.
+            pub const LEGS: [&'static str; #ln] = [#(#legs),*];
+            /// The leg constraints `|leg|^2 - length^2 = 0`, in the article's notation.
+            pub const CONSTRAINTS_TEXT: [&'static str; #ln] = [#(#constraints),*];
+            /// Entries of `J_p` (row-major) in the article's notation.
+            pub const JP_TEXT: [&'static str; #jn] = [#(#jp_text),*];
+            /// The singularity factors in the article's notation.
+            pub const SINGULARITY_TEXT: [&'static str; #k] = [#(#texts),*];
+            /// `A` (gain, `det J_p`), `B` (loss, `det J_s` or `det D`), `C` (both).
+            pub const SINGULARITY_TYPES: [char; #k] = [#(#kinds),*];
+            #(#op_consts)*
+            #jp_fn
+            #sing_fn
+
+            /// The diagonal of `D`: 1 for an active chain joint, the leg length for a leg.
+            #[inline]
+            pub fn d_diagonal(active: &[f64; #an]) -> [f64; #an] {
+                const IS_LEG: [bool; #an] = [#(#is_leg),*];
+                let mut d = [1.0; #an];
+                let mut i = 0;
+                while i < #an {
+                    d[i] = if IS_LEG[i] { active[i] } else { 1.0 };
+                    i += 1;
+                }
+                d
+            }
+        }
+    };
+    Ok((tokens, ops))
+}
