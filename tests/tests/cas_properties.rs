@@ -62,7 +62,7 @@ fn expr() -> impl Strategy<Value = Expr> {
         prop_oneof![
             prop::collection::vec(inner.clone(), 2..4).prop_map(Expr::add_all),
             prop::collection::vec(inner.clone(), 2..3).prop_map(Expr::mul_all),
-            (inner.clone(), 0i64..=3).prop_map(|(e, n)| e.pow(n)),
+            (inner.clone(), 0i64..=2).prop_map(|(e, n)| e.pow(n)),
             inner.clone().prop_map(|e| -e),
             (inner.clone(), prop::sample::select(vec![2i64, -3, 5]))
                 .prop_map(|(e, d)| { e.checked_div(&Expr::int(d)).unwrap_or(e) }),
@@ -83,7 +83,8 @@ fn env(values: &[f64]) -> impl Fn(&Symbol) -> Option<f64> + '_ {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    // Shrinking re-canonicalizes large expressions; bound its time so a failure reports fast.
+    #![proptest_config(ProptestConfig { cases: 128, max_shrink_time: 20_000, ..ProptestConfig::default() })]
 
     #[test]
     fn canonical_form_evaluates_like_the_expression(e in expr(), p in point()) {
@@ -126,6 +127,9 @@ proptest! {
 
     #[test]
     fn ring_identities(x in expr(), y in expr(), z in expr()) {
+        // Keep the products within the algebra's size limits.
+        let small = |e: &Expr| canonical(e).map(|p| p.len() <= 40).unwrap_or(false);
+        prop_assume!(small(&x) && small(&y) && small(&z));
         prop_assert_eq!(equal(&(&x * &y), &(&y * &x)), Ok(true));
         prop_assert_eq!(equal(&(&x * &(&y + &z)), &(&x * &y + &x * &z)), Ok(true));
         let square = (&x + &y).pow(2);

@@ -129,7 +129,7 @@ fn small_poly() -> impl Strategy<Value = Poly> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig { cases: 64, max_shrink_time: 20_000, ..ProptestConfig::default() })]
 
     /// Products of random factors, some repeated, factor back to a product equal to the input
     /// in which every factor of the input divides.
