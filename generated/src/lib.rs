@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 
 pub mod article;
+pub mod solve;
 
 /// Code generated from `models/article_limb.dh` by the build step: Table I (`Lower`),
 /// Table II (`Upper`) and the whole reference limb `T1 C_u^l T2` (`ReferenceLimb`).

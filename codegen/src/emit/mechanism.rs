@@ -61,6 +61,63 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         },
     );
 
+    // The forward steps: coefficient functions of `a cos x + b sin x + c = 0` over the known
+    // values (joints, then leg lengths).
+    let mut known: Vec<crate::cas::Symbol> = chain.joints.clone();
+    known.extend(m.legs.iter().map(|l| l.length.clone()));
+    let kn = Literal::usize_unsuffixed(known.len());
+    let mut step_fns = Vec::new();
+    let mut step_names = Vec::new();
+    let mut step_text = Vec::new();
+    for (k, step) in m.forward.iter().enumerate() {
+        let mut dag = Dag::new(&known);
+        let nodes = step
+            .coefficients
+            .iter()
+            .map(|p| dag.poly(p))
+            .collect::<Result<Vec<_>, _>>()?;
+        let fname = format!("forward_step_{}", k + 1);
+        ops.push((fname.clone(), dag.ops(&nodes)));
+        let doc = format!(
+            "`[a, b, c]` of `a cos {x} + b sin {x} + c = 0`, step {} of the forward solution \
+             (`q` holds the values of `KNOWN`; only the actives and earlier unknowns are read).",
+            k + 1,
+            x = step.unknown.name()
+        );
+        step_fns.push(function(
+            &dag,
+            &Function {
+                name: &fname,
+                doc: &doc,
+                joints: known.len(),
+                params: &params,
+                outputs: &nodes,
+                shape: Shape::Array(3),
+            },
+        ));
+        step_names.push(format_ident!("{}", fname));
+        for (c, p) in ["a", "b", "c"].iter().zip(&step.coefficients) {
+            step_text.push(format!(
+                "{}: {c} = {}",
+                step.unknown.name(),
+                formula("c", p)?.text
+            ));
+        }
+    }
+    let known_names: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
+    let unknown_index: Vec<usize> = m
+        .forward
+        .iter()
+        .map(|s| known.iter().position(|k| *k == s.unknown).unwrap_or(0))
+        .collect();
+    let active_index: Vec<usize> = m
+        .active
+        .iter()
+        .map(|a| known.iter().position(|k| k == a).unwrap_or(0))
+        .collect();
+    let sn = Literal::usize_unsuffixed(m.forward.len());
+    let stn = Literal::usize_unsuffixed(step_text.len());
+
     let texts: Vec<String> = sing
         .iter()
         .map(|s| formula("f", &s.factor).map(|f| f.text))
@@ -109,6 +166,18 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             #(#op_consts)*
             #jp_fn
             #sing_fn
+            /// The values a forward step reads: the chain's joints, then the leg lengths.
+            pub const KNOWN: [&'static str; #kn] = [#(#known_names),*];
+            /// The index in `KNOWN` of each active joint.
+            pub const ACTIVE_INDEX: [usize; #an] = [#(#active_index),*];
+            /// The index in `KNOWN` of the unknown each forward step solves for.
+            pub const FORWARD_UNKNOWNS: [usize; #sn] = [#(#unknown_index),*];
+            /// The coefficient formulas of the forward steps.
+            pub const FORWARD_TEXT: [&'static str; #stn] = [#(#step_text),*];
+            /// The forward steps in order (see `FORWARD_UNKNOWNS`).
+            #[allow(clippy::type_complexity)]
+            pub const FORWARD_STEPS: [fn(&[f64; #kn], &#params) -> [f64; 3]; #sn] = [#(Self::#step_names),*];
+            #(#step_fns)*
 
             /// The diagonal of `D`: 1 for an active chain joint, the leg length for a leg.
             #[inline]

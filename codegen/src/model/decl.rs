@@ -78,6 +78,17 @@ pub struct ChainDecl {
     pub legs: Vec<LegDecl>,
     /// The active joints (chain joints or leg lengths), in the order of the active vector.
     pub active: Vec<Spanned<Symbol>>,
+    /// The declared order of the forward solution: each unknown from a sum or difference of
+    /// leg constraints.
+    pub forward: Vec<SolveStep>,
+}
+
+/// `UNKNOWN from L5 + L6;`: solve the sum of those legs' constraints for `UNKNOWN`.
+#[derive(Clone, Debug)]
+pub struct SolveStep {
+    pub unknown: Spanned<Symbol>,
+    /// `(sign, leg length)` of each constraint in the combination.
+    pub legs: Vec<(i64, Spanned<Symbol>)>,
 }
 
 /// `NAME in FRAME = [x, y, z];`
@@ -243,6 +254,9 @@ fn error(src: &str, offset: usize, len: usize, message: String) -> DeclError {
     }
 }
 
+/// A parsed `UNKNOWN from ±LEG ...;` before the names are resolved.
+type RawStep = (Spanned<String>, Vec<(i64, Spanned<String>)>);
+
 /// A parsed table row before the columns are put in order: cells, or a fixed transform.
 type RawRow = Result<Spanned<Vec<Expr>>, Vec<Expr>>;
 
@@ -391,6 +405,7 @@ impl<'a> Parser<'a> {
         let mut points: Vec<PointDecl> = Vec::new();
         let mut legs: Vec<LegDecl> = Vec::new();
         let mut active: Option<Vec<Spanned<String>>> = None;
+        let mut forward_raw: Vec<RawStep> = Vec::new();
         loop {
             if self.peek() == &Tok::Punct('}') {
                 self.bump();
@@ -635,6 +650,33 @@ impl<'a> Parser<'a> {
                     self.punct('}')?;
                     active = Some(list);
                 }
+                "solve" => {
+                    let kind = self.ident("`forward`")?;
+                    if kind.value != "forward" {
+                        return Err(self.err_at(kind.offset, kind.value.len(), format!("expected `forward`, found `{}`", kind.value)));
+                    }
+                    self.punct('{')?;
+                    while self.peek() != &Tok::Punct('}') {
+                        let unknown = self.ident("an unknown joint")?;
+                        let kw = self.ident("`from`")?;
+                        if kw.value != "from" {
+                            return Err(self.err_at(kw.offset, kw.value.len(), format!("expected `from`, found `{}`", kw.value)));
+                        }
+                        let mut terms = vec![(1, self.ident("a leg length")?)];
+                        loop {
+                            let sign = match self.peek() {
+                                Tok::Punct('+') => 1,
+                                Tok::Punct('-') => -1,
+                                _ => break,
+                            };
+                            self.bump();
+                            terms.push((sign, self.ident("a leg length")?));
+                        }
+                        self.punct(';')?;
+                        forward_raw.push((unknown, terms));
+                    }
+                    self.punct('}')?;
+                }
                 "tool_point" => {
                     dup(self, tool_point.is_some())?;
                     // an optional name: `tool_point end_effector: [...]`
@@ -653,7 +695,7 @@ impl<'a> Parser<'a> {
                     tool_point = Some([x, y, z]);
                 }
                 other => {
-                    return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs` or `active`")))
+                    return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `active` or `solve`")))
                 }
             }
         }
@@ -749,6 +791,40 @@ impl<'a> Parser<'a> {
                 }
             }
         }
+        let mut forward = Vec::new();
+        for (unknown, terms) in forward_raw {
+            let Some(j) = joints.iter().find(|j| j.symbol.name() == unknown.value) else {
+                return Err(self.err_at(
+                    unknown.offset,
+                    unknown.value.len(),
+                    format!("`{}` is not a joint of the chain", unknown.value),
+                ));
+            };
+            let mut list = Vec::new();
+            for (sign, t) in terms {
+                let Some(l) = legs.iter().find(|l| l.length.name() == t.value) else {
+                    return Err(self.err_at(
+                        t.offset,
+                        t.value.len(),
+                        format!("`{}` is not a leg", t.value),
+                    ));
+                };
+                list.push((
+                    sign,
+                    Spanned {
+                        value: l.length.clone(),
+                        offset: t.offset,
+                    },
+                ));
+            }
+            forward.push(SolveStep {
+                unknown: Spanned {
+                    value: j.symbol.clone(),
+                    offset: unknown.offset,
+                },
+                legs: list,
+            });
+        }
         Ok(ChainDecl {
             name,
             convention,
@@ -764,6 +840,7 @@ impl<'a> Parser<'a> {
             points,
             legs,
             active: active_syms,
+            forward,
         })
     }
 

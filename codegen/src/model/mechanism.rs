@@ -4,7 +4,7 @@
 
 use super::chain::{derive_chain, SerialChain};
 use super::decl::{ChainDecl, Row};
-use crate::cas::{canonical, factor, CasError, Factorization, Matrix, Poly, Symbol};
+use crate::cas::{canonical, collect, factor, CasError, Factorization, Matrix, Poly, Symbol};
 use crate::kinematics::{dh_transform, DhRow};
 
 /// One leg: its length symbol, the squared distance of its points (in the earlier of their
@@ -24,6 +24,16 @@ pub struct Singularity {
     pub kind: char,
 }
 
+/// One step of the forward solution: `a cos x + b sin x + c = 0` for the unknown `x`, with
+/// `a`, `b`, `c` in the actives, the parameters and the unknowns solved before.
+#[derive(Clone, Debug)]
+pub struct ForwardStep {
+    pub unknown: Symbol,
+    /// The combined constraint (a sum or difference of leg constraints).
+    pub equation: Poly,
+    pub coefficients: [Poly; 3],
+}
+
 #[derive(Clone, Debug)]
 pub struct Mechanism {
     pub chain: SerialChain,
@@ -39,6 +49,8 @@ pub struct Mechanism {
     pub det_jp: Factorization,
     pub det_js: Factorization,
     pub det_d: Factorization,
+    /// The declared forward solution, step by step.
+    pub forward: Vec<ForwardStep>,
 }
 
 /// The transform of every element of the table (rows and fixed transforms) and the tool.
@@ -175,6 +187,7 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
     let js = chain.jacobian.clone();
     let det_js = js.det_factors()?;
     let det_d = factor(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
+    let forward = forward_steps(decl, &legs, &active)?;
     Ok(Mechanism {
         chain,
         legs,
@@ -185,7 +198,62 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
         det_jp,
         det_js,
         det_d,
+        forward,
     })
+}
+
+/// Collects each declared combination of constraints as `a cos x + b sin x + c` and checks
+/// that nothing unknown is left in `a`, `b`, `c`.
+fn forward_steps(
+    decl: &ChainDecl,
+    legs: &[Leg],
+    active: &[Symbol],
+) -> Result<Vec<ForwardStep>, CasError> {
+    let mut known: Vec<Symbol> = active.to_vec();
+    let mut out = Vec::new();
+    for step in &decl.forward {
+        let x = &step.unknown.value;
+        let mut equation = Poly::zero();
+        for (sign, l) in &step.legs {
+            let leg = legs
+                .iter()
+                .find(|g| g.length == l.value)
+                .ok_or_else(|| CasError::Unsupported(format!("unknown leg `{}`", l.value)))?;
+            equation = equation.add(&leg.constraint.scale(&crate::cas::number::int(*sign)));
+        }
+        let c =
+            collect(&equation, &[Poly::cos_of(x), Poly::sin_of(x), Poly::one()]).map_err(|e| {
+                CasError::Unsupported(format!(
+                    "the equation for `{x}` is not of the form a cos + b sin + c: {e}"
+                ))
+            })?;
+        let coefficients = [
+            c.coefficients[0].clone(),
+            c.coefficients[1].clone(),
+            c.coefficients[2].clone(),
+        ];
+        for p in &coefficients {
+            for a in p.atoms() {
+                let ok = decl
+                    .joints
+                    .iter()
+                    .all(|j| !a.involves(&j.symbol) || known.contains(&j.symbol));
+                if !ok {
+                    return Err(CasError::Unsupported(format!(
+                        "the equation for `{x}` still involves an unknown joint through {}",
+                        a.to_expr()
+                    )));
+                }
+            }
+        }
+        known.push(x.clone());
+        out.push(ForwardStep {
+            unknown: x.clone(),
+            equation,
+            coefficients,
+        });
+    }
+    Ok(out)
 }
 
 impl Mechanism {

@@ -9,4 +9,4 @@ pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain}
 pub use decl::{
     parse_declaration, ChainDecl, Column, DeclError, Declaration, Joint, Param, Row, Spanned,
 };
-pub use mechanism::{derive_mechanism, Leg, Mechanism, Singularity};
+pub use mechanism::{derive_mechanism, ForwardStep, Leg, Mechanism, Singularity};

@@ -1,0 +1,81 @@
+//! Runtime primitives of the closed-form solvers, and the forward kinematics of the hybrid
+//! manipulator driven by the generated coefficient functions (`models/hybrid.dh`).
+
+use crate::hybrid::{Hybrid, HybridParams};
+use std::f64::consts::PI;
+
+/// The real roots of `a cos x + b sin x + c = 0` in `(-pi, pi]`, or why there are none.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TrigRoots {
+    Two([f64; 2]),
+    /// `c^2 > a^2 + b^2`: no real angle satisfies the equation.
+    Infeasible,
+    /// `a = b = 0`: the equation does not determine the angle.
+    Degenerate,
+}
+
+fn wrap(x: f64) -> f64 {
+    let y = (x + PI).rem_euclid(2.0 * PI) - PI;
+    if y <= -PI {
+        y + 2.0 * PI
+    } else {
+        y
+    }
+}
+
+/// Solves `a cos x + b sin x + c = 0`: `x = atan2(b, a) ± acos(-c / hypot(a, b))`.
+pub fn trig_roots(a: f64, b: f64, c: f64) -> TrigRoots {
+    let r = a.hypot(b);
+    if r.is_nan() || r <= 0.0 || !r.is_finite() || !c.is_finite() {
+        return TrigRoots::Degenerate;
+    }
+    let ratio = -c / r;
+    // Rounding can push a tangent case just past 1.
+    let ratio = if ratio.abs() > 1.0 && ratio.abs() < 1.0 + 1e-12 {
+        ratio.signum()
+    } else {
+        ratio
+    };
+    if ratio.abs() > 1.0 {
+        return TrigRoots::Infeasible;
+    }
+    let phi = b.atan2(a);
+    let delta = ratio.acos();
+    TrigRoots::Two([wrap(phi + delta), wrap(phi - delta)])
+}
+
+/// One joint-space solution of the forward kinematics, or the step where its branch fails.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ForwardBranch {
+    /// `[theta1, theta2, theta3, theta4, theta5, L4]`.
+    Solved([f64; 6]),
+    /// No real solution: the unknown that has none (an index into `Hybrid::KNOWN`).
+    Infeasible { unknown: usize },
+    /// The step's equation vanished identically (a singular configuration).
+    Degenerate { unknown: usize },
+}
+
+/// All `2^steps = 16` branches of the forward kinematics for the actives
+/// `[theta2, L2, L3, L4, L5, L6]` (cm, rad); branch `k` takes root `bit s of k` at step `s`.
+pub fn forward(active: &[f64; 6], p: &HybridParams) -> [ForwardBranch; 16] {
+    let mut out = [ForwardBranch::Infeasible { unknown: 0 }; 16];
+    for (k, slot) in out.iter_mut().enumerate() {
+        let mut known = [0.0; 10];
+        for (i, &a) in Hybrid::ACTIVE_INDEX.iter().zip(active) {
+            known[*i] = a;
+        }
+        *slot = 'steps: {
+            for (s, step) in Hybrid::FORWARD_STEPS.iter().enumerate() {
+                let [a, b, c] = step(&known, p);
+                let unknown = Hybrid::FORWARD_UNKNOWNS[s];
+                match trig_roots(a, b, c) {
+                    TrigRoots::Two(r) => known[unknown] = r[(k >> s) & 1],
+                    TrigRoots::Infeasible => break 'steps ForwardBranch::Infeasible { unknown },
+                    TrigRoots::Degenerate => break 'steps ForwardBranch::Degenerate { unknown },
+                }
+            }
+            ForwardBranch::Solved([known[0], known[1], known[2], known[3], known[4], known[5]])
+        };
+    }
+    out
+}

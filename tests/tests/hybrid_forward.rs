@@ -1,0 +1,189 @@
+//! The forward kinematics of the article's manipulator (Section 3) against Table III and
+//! Eq. 70, with the coefficient formulas against Eq. 16 and 33.
+
+use codegen::cas::canonical;
+use codegen::model::{derive_mechanism, parse_declaration};
+use generated::hybrid::{Hybrid, HybridParams};
+use generated::solve::{forward, trig_roots, ForwardBranch, TrigRoots};
+use std::f64::consts::PI;
+use tests::article_table;
+
+/// Table III: (theta1, theta3, theta4, theta5), rad.
+const TABLE_III: [[f64; 4]; 16] = [
+    [-2.7628, -2.7336, 1.7935, 0.7515],
+    [-2.7628, -2.7336, -1.3481, 2.3901],
+    [-2.7628, -2.7336, -1.7935, 0.7515],
+    [-2.7628, -2.7336, 1.3481, 2.3901],
+    [-2.7628, 1.5209, 1.7935, 0.7515],
+    [-2.7628, 1.5209, -1.3481, 2.3901],
+    [-2.7628, 1.5209, -1.7935, 0.7515],
+    [-2.7628, 1.5209, 1.3481, 2.3901],
+    [-1.9496, -2.5702, 1.7935, 0.7515],
+    [-1.9496, -2.5702, -1.3481, 2.3901],
+    [-1.9496, -2.5702, -1.7935, 0.7515],
+    [-1.9496, -2.5702, 1.3481, 2.3901],
+    [-1.9496, 1.6808, 1.7935, 0.7515],
+    [-1.9496, 1.6808, -1.3481, 2.3901],
+    [-1.9496, 1.6808, -1.7935, 0.7515],
+    [-1.9496, 1.6808, 1.3481, 2.3901],
+];
+
+/// Eq. 69: theta2, L2, L3, L4, L5, L6.
+const EQ_69: [f64; 6] = [PI / 3.0, 49.0, 81.0, 60.0, 59.0, 70.0];
+
+fn solutions() -> Vec<[f64; 6]> {
+    forward(&EQ_69, &HybridParams::default())
+        .iter()
+        .map(|b| match b {
+            ForwardBranch::Solved(q) => *q,
+            other => panic!("branch without a solution: {other:?}"),
+        })
+        .collect()
+}
+
+fn angle_close(a: f64, b: f64, tol: f64) -> bool {
+    let d = (a - b).rem_euclid(2.0 * PI);
+    d.min(2.0 * PI - d) <= tol
+}
+
+#[test]
+fn all_16_rows_of_table_iii() {
+    let sols = solutions();
+    assert_eq!(sols.len(), 16);
+    let mut used = [false; 16];
+    for row in TABLE_III {
+        let k = sols.iter().enumerate().position(|(k, q)| {
+            !used[k]
+                && angle_close(q[0], row[0], 2e-4)
+                && angle_close(q[2], row[1], 2e-4)
+                && angle_close(q[3], row[2], 2e-4)
+                && angle_close(q[4], row[3], 2e-4)
+        });
+        let k = k.unwrap_or_else(|| panic!("no solution for row {row:?} among {sols:?}"));
+        used[k] = true;
+    }
+    // Every solution satisfies the four leg constraints.
+    let p = HybridParams::default();
+    for q in &sols {
+        let mut known = [0.0; 10];
+        known[..6].copy_from_slice(q);
+        for (i, a) in Hybrid::ACTIVE_INDEX.iter().zip(EQ_69) {
+            known[*i] = a;
+        }
+        for (step, unknown) in Hybrid::FORWARD_STEPS.iter().zip(Hybrid::FORWARD_UNKNOWNS) {
+            let [a, b, c] = step(&known, &p);
+            let x = known[unknown];
+            assert!((a * x.cos() + b * x.sin() + c).abs() < 1e-9 * (a.abs() + b.abs() + c.abs()));
+        }
+    }
+}
+
+#[test]
+fn eight_distinct_poses_and_eq_70() {
+    let p = HybridParams::default();
+    let poses: Vec<_> = solutions()
+        .iter()
+        .map(|q| Hybrid::transform(q, &p))
+        .collect();
+    let mut distinct: Vec<nalgebra::Matrix4<f64>> = Vec::new();
+    for t in &poses {
+        if !distinct
+            .iter()
+            .any(|d| (d - t).abs().max() < 1e-9 * (1.0 + t.abs().max()))
+        {
+            distinct.push(*t);
+        }
+    }
+    assert_eq!(distinct.len(), 8);
+    // Eq. 70 is the pose of Table III's 4th solution (theta4 = 1.3481, theta5 = 2.3901).
+    let eq70 = nalgebra::Matrix4::new(
+        0.9834, 0.1551, -0.0941, 2.181, 0.1778, -0.9262, 0.3324, -4.249, -0.0355, -0.3436, -0.9384,
+        -23.403, 0., 0., 0., 1.,
+    );
+    let q4 = solutions()
+        .into_iter()
+        .find(|q| {
+            angle_close(q[0], -2.7628, 2e-4)
+                && angle_close(q[2], -2.7336, 2e-4)
+                && angle_close(q[3], 1.3481, 2e-4)
+        })
+        .unwrap();
+    let t = Hybrid::transform(&q4, &p);
+    assert!((t - eq70).abs().max() < 2e-3, "{t}");
+}
+
+#[test]
+fn infeasible_branches_are_reported() {
+    // L2 far longer than the lower mechanism can reach: theta1 has no real solution.
+    let mut active = EQ_69;
+    active[1] = 500.0;
+    for b in forward(&active, &HybridParams::default()) {
+        assert_eq!(b, ForwardBranch::Infeasible { unknown: 0 });
+    }
+    assert_eq!(trig_roots(0.0, 0.0, 1.0), TrigRoots::Degenerate);
+    assert_eq!(trig_roots(1.0, 0.0, 2.0), TrigRoots::Infeasible);
+}
+
+#[test]
+fn coefficients_against_eq_16_and_33() {
+    let decl = parse_declaration(include_str!("../../generated/models/hybrid.dh")).unwrap();
+    let m = derive_mechanism(&decl.chains[0]).unwrap();
+    let t = article_table();
+    let poly = |s: &str| canonical(&t.parse(s).unwrap()).unwrap();
+    // Eq. 14, 16: p1 c1 + p2 s1 + p3 = 0
+    let [a, b, c] = &m.forward[0].coefficients;
+    assert_eq!(a, &poly("2√3 b2 h1 s2"));
+    assert_eq!(b, &poly("2 L1 b2"));
+    assert_eq!(c, &poly("L1^2 - L2^2 + b2^2 + 3 h1^2"));
+    // Eq. 15, 16, 19 with theta1 known: k1 = q5 c1 + q3, k2 = q6 s1 + q4, k3 = q1 c1 + q2 s1 + q7
+    let [k1, k2, k3] = &m.forward[1].coefficients;
+    assert_eq!(k2, &poly("-3 h1 b3x s1 - 3 h1 L1"));
+    assert_eq!(
+        k3,
+        &poly(
+            "√3 h1 b3x s2 c1 + 2 L1 b3x s1 + √3 h1 b3z c2 + L1^2 - L3^2 + b3x^2 + b3z^2 + 3 h1^2"
+        )
+    );
+    // Erratum: Eq. 16 prints q3 = 3 h1 b3z; the derivation gives 3 h1 b3z s2.
+    let printed_k1 = poly("-3 h1 b3x c2 c1 + 3 h1 b3z");
+    let corrected_k1 = poly("-3 h1 b3x c2 c1 + 3 h1 b3z s2");
+    assert_ne!(k1, &printed_k1);
+    assert_eq!(k1, &corrected_k1);
+    // Eq. 31, 33 (the difference L6 - L5 is the article's (29) - (30) negated)
+    let [a5, b5, c5] = &m.forward[2].coefficients;
+    assert!(a5.is_zero());
+    assert_eq!(b5.neg(), poly("-2√3 L4 (h1 - h2)"));
+    assert_eq!(c5.neg(), poly("L6^2 - L5^2"));
+    // Eq. 32, 33, 36: w1 = g1 c5, w2 = g2
+    let [w1, w2, w3] = &m.forward[3].coefficients;
+    assert_eq!(w1, &poly("-6 L4 (h1 - h2) c5"));
+    assert!(w2.is_zero());
+    assert_eq!(w3, &poly("2 L4^2 - L5^2 - L6^2 + 6 (h1 - h2)^2"));
+}
+
+#[test]
+fn only_the_corrected_q3_reproduces_table_iii() {
+    // Solving Eq. 18 with the printed q3 = 3 h1 b3z (no s2) moves theta3 off Table III.
+    let p = HybridParams::default();
+    let (h1, b3x, b3z) = (p.h1, p.b3x, p.b3z);
+    let s2 = (PI / 3.0).sin();
+    let theta1 = -2.7628f64;
+    let c1 = theta1.cos();
+    let mut known = [0.0; 10];
+    for (i, a) in Hybrid::ACTIVE_INDEX.iter().zip(EQ_69) {
+        known[*i] = a;
+    }
+    known[0] = theta1;
+    let [_, k2, k3] = Hybrid::FORWARD_STEPS[1](&known, &p);
+    let printed_k1 = -3.0 * h1 * b3x * (PI / 3.0).cos() * c1 + 3.0 * h1 * b3z;
+    let corrected_k1 = printed_k1 - 3.0 * h1 * b3z + 3.0 * h1 * b3z * s2;
+    let hits = |k1: f64| match trig_roots(k1, k2, k3) {
+        TrigRoots::Two(r) => r
+            .iter()
+            .filter(|x| angle_close(**x, -2.7336, 2e-4) || angle_close(**x, 1.5209, 2e-4))
+            .count(),
+        _ => 0,
+    };
+    assert_eq!(hits(corrected_k1), 2);
+    assert_eq!(hits(printed_k1), 0);
+}
