@@ -64,6 +64,20 @@ fn bench(c: &mut Criterion) {
     c.bench_function("PUMA 560 jacobian: generated", |b| {
         b.iter(|| Puma560::jacobian(black_box(&q), black_box(&p)))
     });
+    let hp = generated::hybrid::HybridParams::default();
+    let active = [PI / 3., 49.0, 81.0, 60.0, 59.0, 70.0];
+    c.bench_function("hybrid forward kinematics: all 16 branches", |b| {
+        b.iter(|| generated::solve::forward(black_box(&active), black_box(&hp)))
+    });
+    c.bench_function("hybrid J_p and J_s", |b| {
+        b.iter(|| {
+            let q = black_box(&ql);
+            (
+                generated::hybrid::Hybrid::jp(q, &hp),
+                generated::hybrid::Hybrid::jacobian(q, &hp),
+            )
+        })
+    });
     let model = include_str!("../models/puma560.dh");
     c.bench_function(
         "expand a 6-DOF declaration (transforms, Jacobian, det factors, code)",
@@ -71,5 +85,12 @@ fn bench(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench);
+fn expand_hybrid(c: &mut Criterion) {
+    let model = include_str!("../models/hybrid.dh");
+    c.bench_function("derive and emit models/hybrid.dh", |b| {
+        b.iter(|| codegen::expand_declaration(black_box(model)).unwrap())
+    });
+}
+
+criterion_group!(benches, bench, expand_hybrid);
 criterion_main!(benches);

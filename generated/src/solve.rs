@@ -57,25 +57,50 @@ pub enum ForwardBranch {
 
 /// All `2^steps = 16` branches of the forward kinematics for the actives
 /// `[theta2, L2, L3, L4, L5, L6]` (cm, rad); branch `k` takes root `bit s of k` at step `s`.
+/// Branches share the steps before they split, so the 4 steps cost 1 + 2 + 4 + 8 solves.
 pub fn forward(active: &[f64; 6], p: &HybridParams) -> [ForwardBranch; 16] {
-    let mut out = [ForwardBranch::Infeasible { unknown: 0 }; 16];
-    for (k, slot) in out.iter_mut().enumerate() {
-        let mut known = [0.0; 10];
-        for (i, &a) in Hybrid::ACTIVE_INDEX.iter().zip(active) {
-            known[*i] = a;
-        }
-        *slot = 'steps: {
-            for (s, step) in Hybrid::FORWARD_STEPS.iter().enumerate() {
-                let [a, b, c] = step(&known, p);
-                let unknown = Hybrid::FORWARD_UNKNOWNS[s];
-                match trig_roots(a, b, c) {
-                    TrigRoots::Two(r) => known[unknown] = r[(k >> s) & 1],
-                    TrigRoots::Infeasible => break 'steps ForwardBranch::Infeasible { unknown },
-                    TrigRoots::Degenerate => break 'steps ForwardBranch::Degenerate { unknown },
-                }
-            }
-            ForwardBranch::Solved([known[0], known[1], known[2], known[3], known[4], known[5]])
-        };
+    const STEPS: usize = Hybrid::FORWARD_STEPS.len();
+    let mut start = [0.0; 10];
+    for (i, &a) in Hybrid::ACTIVE_INDEX.iter().zip(active) {
+        start[*i] = a;
     }
-    out
+    // level s holds the 2^s partial branches after s steps (None once a branch has failed)
+    let mut level: [Result<[f64; 10], ForwardBranch>; 16] = [Ok(start); 16];
+    for s in 0..STEPS {
+        let width = 1usize << s;
+        let unknown = Hybrid::FORWARD_UNKNOWNS[s];
+        let step = Hybrid::FORWARD_STEPS[s];
+        // children of node j are j (root 0) and j + width (root 1)
+        for j in 0..width {
+            let parent = level[j];
+            let (first, second) = match parent {
+                Ok(known) => {
+                    let [a, b, c] = step(&known, p);
+                    match trig_roots(a, b, c) {
+                        TrigRoots::Two(r) => {
+                            let (mut k0, mut k1) = (known, known);
+                            k0[unknown] = r[0];
+                            k1[unknown] = r[1];
+                            (Ok(k0), Ok(k1))
+                        }
+                        TrigRoots::Infeasible => {
+                            let e = Err(ForwardBranch::Infeasible { unknown });
+                            (e, e)
+                        }
+                        TrigRoots::Degenerate => {
+                            let e = Err(ForwardBranch::Degenerate { unknown });
+                            (e, e)
+                        }
+                    }
+                }
+                Err(e) => (Err(e), Err(e)),
+            };
+            level[j] = first;
+            level[j + width] = second;
+        }
+    }
+    level.map(|b| match b {
+        Ok(k) => ForwardBranch::Solved([k[0], k[1], k[2], k[3], k[4], k[5]]),
+        Err(e) => e,
+    })
 }
