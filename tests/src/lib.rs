@@ -3,6 +3,17 @@
 use codegen::cas::{Expr, ParseError, SymbolTable};
 use generated::article::Symbols;
 
+/// Table III's 4th forward solution (Section 5.2.2), `[theta1, ..., theta5, L4]`: the
+/// configuration of the article's worked example of Eq. 70.
+pub const WORKED_EXAMPLE_Q: [f64; 6] = [
+    -2.7628,
+    std::f64::consts::FRAC_PI_3,
+    -2.7336,
+    1.3481,
+    2.3901,
+    60.0,
+];
+
 /// The symbol table of the article (joint variables and design parameters).
 pub fn article_table() -> SymbolTable {
     SymbolTable::with(&Symbols::new().all())

@@ -145,14 +145,7 @@ fn js_first_column_agrees_with_central_differences() {
     let m = mechanism();
     let p = ReferenceLimbParams::default();
     let h2 = 30.0;
-    let q = [
-        -2.7628,
-        std::f64::consts::FRAC_PI_3,
-        -2.7336,
-        1.3481,
-        2.3901,
-        60.0,
-    ];
+    let q = tests::WORKED_EXAMPLE_Q;
     let point = |q: &[f64; 6]| {
         let t = ReferenceLimb::transform(q, &p);
         [
@@ -220,14 +213,7 @@ mod generated_code {
     #[test]
     fn jp_agrees_with_central_differences_of_the_legs() {
         let p = HybridParams::default();
-        let q = [
-            -2.7628,
-            std::f64::consts::FRAC_PI_3,
-            -2.7336,
-            1.3481,
-            2.3901,
-            60.0,
-        ];
+        let q = tests::WORKED_EXAMPLE_Q;
         let jp = Hybrid::jp(&q, &p);
         let h = 1e-6;
         for j in 0..6 {

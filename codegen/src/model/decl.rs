@@ -314,6 +314,10 @@ impl<'a> Parser<'a> {
     fn err_at(&self, offset: usize, len: usize, message: String) -> DeclError {
         error(self.src, offset, len, message)
     }
+    /// An error over a name.
+    fn err_on(&self, name: &Spanned<String>, message: String) -> DeclError {
+        self.err_at(name.offset, name.value.len(), message)
+    }
     fn err_here(&self, expected: &str) -> DeclError {
         let (at, len) = self.here();
         self.err_at(
@@ -461,7 +465,7 @@ impl<'a> Parser<'a> {
                             }
                         };
                         if cols.contains(&col) {
-                            return Err(self.err_at(c.offset, c.value.len(), format!("column `{}` is named twice", c.value)));
+                            return Err(self.err_on(&c, format!("column `{}` is named twice", c.value)));
                         }
                         cols.push(col);
                         if self.peek() == &Tok::Punct(',') {
@@ -471,7 +475,7 @@ impl<'a> Parser<'a> {
                         }
                     }
                     if cols.len() != 4 {
-                        return Err(self.err_at(key.offset, key.value.len(), format!("`columns` names {} columns; a D-H table has 4 (b, theta, a, alpha in any order)", cols.len())));
+                        return Err(self.err_on(&key, format!("`columns` names {} columns; a D-H table has 4 (b, theta, a, alpha in any order)", cols.len())));
                     }
                     columns = Some([cols[0], cols[1], cols[2], cols[3]]);
                     self.punct(';')?;
@@ -492,7 +496,7 @@ impl<'a> Parser<'a> {
                                 .filter(|v| v.is_finite());
                             match v {
                                 Some(v) => Some((e, v)),
-                                None => return Err(self.err_at(n.offset, n.value.len(), format!("the value of `{}` is not a finite number", n.value))),
+                                None => return Err(self.err_on(&n, format!("the value of `{}` is not a finite number", n.value))),
                             }
                         } else {
                             None
@@ -503,7 +507,7 @@ impl<'a> Parser<'a> {
                             parameters.push(Param { symbol: sym, default: value.map(|v| v.1), offset: n.offset });
                         } else {
                             let Some((e, _)) = value else {
-                                return Err(self.err_at(n.offset, n.value.len(), format!("constant `{}` needs a value (`{} = ...`); a symbol supplied at run time belongs under `parameters`", n.value, n.value)));
+                                return Err(self.err_on(&n, format!("constant `{}` needs a value (`{} = ...`); a symbol supplied at run time belongs under `parameters`", n.value, n.value)));
                             };
                             table.insert(sym.clone());
                             consts.insert(sym, e);
@@ -551,7 +555,7 @@ impl<'a> Parser<'a> {
                             self.bump();
                             let n = self.ident("a frame name")?;
                             if n.value == "base" || n.value == "end" || frames.iter().any(|(f, _)| f.value == n.value) {
-                                return Err(self.err_at(n.offset, n.value.len(), format!("frame `{}` is named twice (`base` and `end` are predefined)", n.value)));
+                                return Err(self.err_on(&n, format!("frame `{}` is named twice (`base` and `end` are predefined)", n.value)));
                             }
                             frames.push((n, list.len()));
                             self.punct(';')?;
@@ -581,7 +585,7 @@ impl<'a> Parser<'a> {
                     }
                     self.punct('}')?;
                     if !list.iter().any(Result::is_ok) {
-                        return Err(self.err_at(key.offset, key.value.len(), "the table is empty: a chain needs at least one row".into()));
+                        return Err(self.err_on(&key, "the table is empty: a chain needs at least one row".into()));
                     }
                     rows = Some(list);
                 }
@@ -603,7 +607,7 @@ impl<'a> Parser<'a> {
                         self.declare(&mut roles, &n, Role::Point)?;
                         let kw = self.ident("`in`")?;
                         if kw.value != "in" {
-                            return Err(self.err_at(kw.offset, kw.value.len(), format!("expected `in FRAME`, found `{}`", kw.value)));
+                            return Err(self.err_on(&kw, format!("expected `in FRAME`, found `{}`", kw.value)));
                         }
                         let frame = self.ident("a frame name (`base`, `end` or one named by `frame NAME;` in the table)")?;
                         self.punct('=')?;
@@ -653,14 +657,14 @@ impl<'a> Parser<'a> {
                 "solve" => {
                     let kind = self.ident("`forward`")?;
                     if kind.value != "forward" {
-                        return Err(self.err_at(kind.offset, kind.value.len(), format!("expected `forward`, found `{}`", kind.value)));
+                        return Err(self.err_on(&kind, format!("expected `forward`, found `{}`", kind.value)));
                     }
                     self.punct('{')?;
                     while self.peek() != &Tok::Punct('}') {
                         let unknown = self.ident("an unknown joint")?;
                         let kw = self.ident("`from`")?;
                         if kw.value != "from" {
-                            return Err(self.err_at(kw.offset, kw.value.len(), format!("expected `from`, found `{}`", kw.value)));
+                            return Err(self.err_on(&kw, format!("expected `from`, found `{}`", kw.value)));
                         }
                         let mut terms = vec![(1, self.ident("a leg length")?)];
                         loop {
@@ -761,9 +765,8 @@ impl<'a> Parser<'a> {
         for leg in &legs {
             for end in [&leg.to, &leg.from] {
                 if !points.iter().any(|p| p.name.value == end.value) {
-                    return Err(self.err_at(
-                        end.offset,
-                        end.value.len(),
+                    return Err(self.err_on(
+                        end,
                         format!("unknown point `{}`; declare it under `points`", end.value),
                     ));
                 }
@@ -783,9 +786,8 @@ impl<'a> Parser<'a> {
                     offset: a.offset,
                 }),
                 None => {
-                    return Err(self.err_at(
-                        a.offset,
-                        a.value.len(),
+                    return Err(self.err_on(
+                        &a,
                         format!("`{}` is neither a joint nor a leg length", a.value),
                     ))
                 }
@@ -794,20 +796,15 @@ impl<'a> Parser<'a> {
         let mut forward = Vec::new();
         for (unknown, terms) in forward_raw {
             let Some(j) = joints.iter().find(|j| j.symbol.name() == unknown.value) else {
-                return Err(self.err_at(
-                    unknown.offset,
-                    unknown.value.len(),
+                return Err(self.err_on(
+                    &unknown,
                     format!("`{}` is not a joint of the chain", unknown.value),
                 ));
             };
             let mut list = Vec::new();
             for (sign, t) in terms {
                 let Some(l) = legs.iter().find(|l| l.length.name() == t.value) else {
-                    return Err(self.err_at(
-                        t.offset,
-                        t.value.len(),
-                        format!("`{}` is not a leg", t.value),
-                    ));
+                    return Err(self.err_on(&t, format!("`{}` is not a leg", t.value)));
                 };
                 list.push((
                     sign,
@@ -856,7 +853,7 @@ impl<'a> Parser<'a> {
             } else {
                 format!("`{}` is already declared as {}", n.value, prev.describe())
             };
-            return Err(self.err_at(n.offset, n.value.len(), what));
+            return Err(self.err_on(n, what));
         }
         roles.insert(n.value.clone(), role);
         Ok(())
