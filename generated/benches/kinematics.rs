@@ -69,6 +69,10 @@ fn bench(c: &mut Criterion) {
     c.bench_function("hybrid forward kinematics: all 16 branches", |b| {
         b.iter(|| generated::solve::forward(black_box(&active), black_box(&hp)))
     });
+    c.bench_function(
+        "hybrid forward kinematics: 16 branches with their poses, grouped",
+        |b| b.iter(|| generated::solve::forward_with_poses(black_box(&active), black_box(&hp))),
+    );
     c.bench_function("hybrid J_p and J_s", |b| {
         b.iter(|| {
             let q = black_box(&ql);

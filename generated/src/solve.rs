@@ -104,3 +104,40 @@ pub fn forward(active: &[f64; 6], p: &HybridParams) -> [ForwardBranch; 16] {
         Err(e) => e,
     })
 }
+
+/// The forward kinematics with the end transform of every branch, grouped into distinct poses.
+#[derive(Clone, Debug)]
+pub struct ForwardSolutions {
+    pub branches: [ForwardBranch; 16],
+    /// For each solved branch, the index of its pose in `poses`.
+    pub pose_of: [Option<usize>; 16],
+    /// The distinct poses (the first `pose_count` entries).
+    pub poses: [nalgebra::Matrix4<f64>; 16],
+    pub pose_count: usize,
+}
+
+/// [`forward`] plus `T` of every branch; two branches share a pose when their transforms
+/// agree to `1e-9` relative (Section 3.2: the 16 joint-space solutions give 8 poses).
+pub fn forward_with_poses(active: &[f64; 6], p: &HybridParams) -> ForwardSolutions {
+    let branches = forward(active, p);
+    let mut out = ForwardSolutions {
+        branches,
+        pose_of: [None; 16],
+        poses: [nalgebra::Matrix4::zeros(); 16],
+        pose_count: 0,
+    };
+    for (k, b) in branches.iter().enumerate() {
+        let ForwardBranch::Solved(q) = b else {
+            continue;
+        };
+        let t = Hybrid::transform(q, p);
+        let scale = 1e-9 * (1.0 + t.abs().max());
+        let same = (0..out.pose_count).find(|&i| (out.poses[i] - t).abs().max() <= scale);
+        out.pose_of[k] = Some(same.unwrap_or_else(|| {
+            out.poses[out.pose_count] = t;
+            out.pose_count += 1;
+            out.pose_count - 1
+        }));
+    }
+    out
+}

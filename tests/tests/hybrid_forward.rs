@@ -95,6 +95,12 @@ fn eight_distinct_poses_and_eq_70() {
         }
     }
     assert_eq!(distinct.len(), 8);
+    // The library's grouping agrees, and pairs the branches as Section 3.2 says.
+    let grouped = generated::solve::forward_with_poses(&EQ_69, &p);
+    assert_eq!(grouped.pose_count, 8);
+    for i in 0..8 {
+        assert_eq!(grouped.pose_of.iter().filter(|x| **x == Some(i)).count(), 2);
+    }
     // Eq. 70 is the pose of Table III's 4th solution (theta4 = 1.3481, theta5 = 2.3901).
     let eq70 = nalgebra::Matrix4::new(
         0.9834, 0.1551, -0.0941, 2.181, 0.1778, -0.9262, 0.3324, -4.249, -0.0355, -0.3436, -0.9384,
