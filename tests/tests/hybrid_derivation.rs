@@ -283,3 +283,38 @@ mod generated_code {
         assert_eq!(f[k], 0.0);
     }
 }
+
+#[test]
+fn derived_formulas_of_the_manipulator() {
+    use generated::hybrid::Hybrid;
+    let m = mechanism();
+    let t = article_table();
+    let mut text = String::new();
+    for (k, f) in Hybrid::CONSTRAINTS_TEXT.iter().enumerate() {
+        // each printed constraint parses back to the derivation
+        assert_eq!(
+            canonical(&t.parse(f).unwrap()).unwrap(),
+            m.legs[k].constraint,
+            "{f}"
+        );
+        text.push_str(&format!("|{}|^2 - {0}^2 = {f}\n", Hybrid::LEGS[k]));
+    }
+    for (k, f) in Hybrid::JP_TEXT.iter().enumerate() {
+        assert_eq!(
+            &canonical(&t.parse(f).unwrap()).unwrap(),
+            m.jp.get(k / 6, k % 6),
+            "{f}"
+        );
+        text.push_str(&format!("jp{}{} = {f}\n", k / 6 + 1, k % 6 + 1));
+    }
+    for f in Hybrid::FORWARD_TEXT {
+        text.push_str(&format!("{f}\n"));
+    }
+    for (f, kind) in Hybrid::SINGULARITY_TEXT
+        .iter()
+        .zip(Hybrid::SINGULARITY_TYPES)
+    {
+        text.push_str(&format!("type {kind}: {f} = 0\n"));
+    }
+    insta::assert_snapshot!("hybrid_formulas", text);
+}
