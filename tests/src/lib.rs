@@ -1,4 +1,5 @@
 //! Test support shared by the integration tests: the article's fixtures and symbol table.
+#![forbid(unsafe_code)]
 
 use codegen::cas::{Expr, ParseError, SymbolTable};
 use generated::article::Symbols;

@@ -330,6 +330,9 @@ impl Expr {
             Node::Sin(a) => a.eval(value)?.sin(),
             Node::Cos(a) => a.eval(value)?.cos(),
             Node::Call(f, args) => {
+                if args.len() != f.arity() {
+                    return Err(arity_error(*f, args.len()));
+                }
                 let vals = args
                     .iter()
                     .map(|a| a.eval(value))
@@ -360,6 +363,14 @@ impl Expr {
         out.dedup();
         out
     }
+}
+
+pub(crate) fn arity_error(f: Func, n: usize) -> CasError {
+    CasError::Unsupported(format!(
+        "`{}` takes {} argument(s), not {n}",
+        f.name(),
+        f.arity()
+    ))
 }
 
 macro_rules! binop {

@@ -47,6 +47,7 @@ pub use collect::{collect, Collected};
 pub use diff::time_derivative;
 pub use display::display;
 pub use error::CasError;
+pub(crate) use expr::arity_error;
 pub use expr::{Expr, Func, Node};
 pub use factor::{factor, gcd, Factorization};
 pub use matrix::{BlockStructure, Matrix};

@@ -313,6 +313,9 @@ impl Dag {
                 }
             }
             Node::Call(f, args) => {
+                if args.len() != f.arity() {
+                    return Err(crate::cas::arity_error(*f, args.len()));
+                }
                 let value = canonical(e)?;
                 if let Some(n) = self.known(&value) {
                     return Ok(n);
