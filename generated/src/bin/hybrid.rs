@@ -3,7 +3,8 @@
 use codegen::cas::{display, print};
 use generated::article::{transforms, Symbols};
 use generated::article_limb::ReferenceLimb;
-use generated::hybrid::Hybrid;
+use generated::hybrid::{Hybrid, HybridParams};
+use generated::solve::{forward_with_poses, ForwardBranch};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -55,5 +56,32 @@ fn paper() -> Result<(), codegen::cas::CasError> {
         Hybrid::JP_OPS,
         Hybrid::JACOBIAN_OPS
     );
+    println!();
+    println!(
+        "Forward kinematics for Eq. 69 (Table III): theta1, theta3, theta4, theta5 (rad), pose"
+    );
+    let active = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
+    let fk = forward_with_poses(&active, &HybridParams::default());
+    for (k, b) in fk.branches.iter().enumerate() {
+        match b {
+            ForwardBranch::Solved(q) => println!(
+                "  {:>2}  {:>8.4} {:>8.4} {:>8.4} {:>8.4}   pose {}",
+                k + 1,
+                q[0],
+                q[2],
+                q[3],
+                q[4],
+                fk.pose_of[k].map_or(0, |i| i + 1)
+            ),
+            ForwardBranch::Infeasible { unknown } | ForwardBranch::Degenerate { unknown } => {
+                println!(
+                    "  {:>2}  no real solution for {}",
+                    k + 1,
+                    Hybrid::KNOWN[*unknown]
+                )
+            }
+        }
+    }
+    println!("  {} distinct poses", fk.pose_count);
     Ok(())
 }
