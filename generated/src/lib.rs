@@ -1,6 +1,7 @@
 //! The article's hybrid manipulator, derived with `codegen`.
 #![forbid(unsafe_code)]
 
+pub mod analysis;
 pub mod article;
 pub mod solve;
 

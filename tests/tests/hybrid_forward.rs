@@ -193,3 +193,45 @@ fn only_the_corrected_q3_reproduces_table_iii() {
     assert_eq!(hits(corrected_k1), 2);
     assert_eq!(hits(printed_k1), 0);
 }
+
+#[test]
+fn manipulability_index_and_its_units() {
+    use generated::analysis::{manipulability, manipulability_si, VelocityError};
+    let p = HybridParams::default();
+    let q = tests::WORKED_EXAMPLE_Q;
+    let w = manipulability(&q, &EQ_69, &p).unwrap();
+    // det J_eq = det J_s det D / det J_p, with det J_s = L4^2 s2 c5 (Eq. 93) and
+    // det D = L2 L3 L5 L6, against the generated J_p's determinant.
+    let det_jp = Hybrid::jp(&q, &p).determinant();
+    let expected =
+        (q[5] * q[5] * q[1].sin() * q[4].cos() * 49.0 * 81.0 * 59.0 * 70.0 / det_jp).abs();
+    assert!((w - expected).abs() < 1e-9 * expected, "{w} vs {expected}");
+    // The same configuration in metres gives the SI index directly (footnote 14).
+    let si = HybridParams {
+        L1: p.L1 / 100.0,
+        b2: p.b2 / 100.0,
+        b3x: p.b3x / 100.0,
+        b3z: p.b3z / 100.0,
+        h1: p.h1 / 100.0,
+        h2: p.h2 / 100.0,
+    };
+    let mut q_si = q;
+    q_si[5] /= 100.0;
+    let mut active_si = EQ_69;
+    for a in &mut active_si[1..] {
+        *a /= 100.0;
+    }
+    let direct = manipulability(&q_si, &active_si, &si).unwrap();
+    let scaled = manipulability_si(&q, &EQ_69, &p).unwrap();
+    assert!(
+        (direct - scaled).abs() < 1e-9 * direct,
+        "{direct} vs {scaled}"
+    );
+    // At a type A singularity (theta4 = 0 makes s4 = 0) J_eq does not exist.
+    let mut q0 = q;
+    q0[3] = 0.0;
+    assert_eq!(
+        manipulability(&q0, &EQ_69, &p),
+        Err(VelocityError::GainSingular)
+    );
+}
