@@ -134,7 +134,13 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
         Node::Sym(s) => out.push_str(&symbol_name(s, style == Style::Latex)),
         Node::Pi => out.push_str(if style == Style::Latex { "\\pi" } else { "π" }),
         Node::Add(terms) => wrap(prec >= 1, style, out, |out| {
-            for (i, t) in terms.iter().enumerate() {
+            // A positive term first: `s_1 c_3 - c_1 c_2 s_3`, not `-c_1 c_2 s_3 + s_1 c_3`.
+            let mut order: Vec<&Expr> = terms.iter().collect();
+            if let Some(j) = order.iter().position(|t| !split_sign(t).0) {
+                let first = order.remove(j);
+                order.insert(0, first);
+            }
+            for (i, t) in order.into_iter().enumerate() {
                 let (neg, abs) = split_sign(t);
                 match (i, neg) {
                     (0, true) => out.push('-'),
@@ -147,6 +153,14 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
         }),
         Node::Mul(_) => {
             let (neg, abs) = split_sign(e);
+            // -(a - b) prints as b - a: the minus distributed when that leaves a positive term.
+            if let (true, Node::Add(terms)) = (neg, abs.node()) {
+                if terms.iter().any(|t| split_sign(t).0) {
+                    let negated = Expr::add_all(terms.iter().map(|t| -t));
+                    write(&negated, style, prec, out);
+                    return;
+                }
+            }
             wrap((neg && prec >= 1) || prec >= 2, style, out, |out| {
                 if neg {
                     out.push('-');
