@@ -1,4 +1,5 @@
 //! `hybrid`: the article's manipulator from the command line.
+#![forbid(unsafe_code)]
 
 use codegen::cas::{display, print};
 use generated::article::{transforms, Symbols};
