@@ -73,6 +73,19 @@ fn bench(c: &mut Criterion) {
         "hybrid forward kinematics: 16 branches with their poses, grouped",
         |b| b.iter(|| generated::solve::forward_with_poses(black_box(&active), black_box(&hp))),
     );
+    // Newton-Raphson from a start 0.05 rad off Table III's 4th solution finds that one only.
+    let mut start = [-2.7628, PI / 3., -2.7336, 1.3481, 2.3901, 60.0];
+    for k in [0, 2, 3, 4] {
+        start[k] += 0.05;
+    }
+    c.bench_function(
+        "hybrid forward kinematics: Newton-Raphson from a nearby start (one solution)",
+        |b| {
+            b.iter(|| {
+                generated::analysis::newton_forward(black_box(&active), black_box(&start), &hp, 50)
+            })
+        },
+    );
     c.bench_function("hybrid J_p and J_s", |b| {
         b.iter(|| {
             let q = black_box(&ql);

@@ -44,3 +44,39 @@ pub fn manipulability_si(
 ) -> Result<f64, VelocityError> {
     Ok(manipulability(q, active, p)? * 1e4)
 }
+
+/// A Newton-Raphson solve of the leg constraints for the passive joints
+/// `[theta1, theta3, theta4, theta5]` from a start `q0`: the usual numeric alternative to the
+/// closed form, which finds one solution near the start. Returns the joints and the iterations
+/// used, or `None` when it does not converge within `max_iter`.
+pub fn newton_forward(
+    active: &[f64; 6],
+    q0: &[f64; 6],
+    p: &HybridParams,
+    max_iter: usize,
+) -> Option<([f64; 6], usize)> {
+    const PASSIVE: [usize; 4] = [0, 2, 3, 4];
+    const LEG_ROWS: [usize; 4] = [1, 2, 4, 5];
+    let mut q = *q0;
+    q[1] = active[0];
+    q[5] = active[3];
+    for iter in 0..max_iter {
+        let mut known = [0.0; 10];
+        known[..6].copy_from_slice(&q);
+        for (i, &a) in Hybrid::ACTIVE_INDEX.iter().zip(active) {
+            known[*i] = a;
+        }
+        let r = Hybrid::constraints(&known, p);
+        if r.iter().all(|x| x.abs() < 1e-10) {
+            return Some((q, iter));
+        }
+        let jp = Hybrid::jp(&q, p);
+        // d(|leg|^2 - L^2)/dq = 2 J_p row
+        let j = nalgebra::Matrix4::from_fn(|a, b| 2.0 * jp[(LEG_ROWS[a], PASSIVE[b])]);
+        let step = j.lu().solve(&nalgebra::Vector4::from(r))?;
+        for (k, &c) in PASSIVE.iter().enumerate() {
+            q[c] -= step[k];
+        }
+    }
+    None
+}

@@ -235,3 +235,29 @@ fn manipulability_index_and_its_units() {
         Err(VelocityError::GainSingular)
     );
 }
+
+#[test]
+fn newton_raphson_finds_the_nearby_closed_form_solution() {
+    let p = HybridParams::default();
+    let mut start = tests::WORKED_EXAMPLE_Q;
+    for k in [0, 2, 3, 4] {
+        start[k] += 0.05;
+    }
+    let (q, iters) = generated::analysis::newton_forward(&EQ_69, &start, &p, 50).unwrap();
+    assert!(iters < 10, "{iters} iterations");
+    let closed = solutions();
+    assert!(closed
+        .iter()
+        .any(|c| (0..6).all(|k| angle_close(c[k], q[k], 1e-8) || (c[k] - q[k]).abs() < 1e-8)));
+    // The emitted constraints vanish on every closed-form solution.
+    for c in &closed {
+        let mut known = [0.0; 10];
+        known[..6].copy_from_slice(c);
+        for (i, a) in Hybrid::ACTIVE_INDEX.iter().zip(EQ_69) {
+            known[*i] = a;
+        }
+        assert!(Hybrid::constraints(&known, &p)
+            .iter()
+            .all(|r| r.abs() < 1e-8));
+    }
+}

@@ -104,6 +104,26 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             ));
         }
     }
+    // The leg constraints themselves, over the same known values.
+    let mut dag = Dag::new(&known);
+    let nodes = m
+        .legs
+        .iter()
+        .map(|l| dag.poly(&l.constraint))
+        .collect::<Result<Vec<_>, _>>()?;
+    ops.push(("constraints".to_string(), dag.ops(&nodes)));
+    let constraints_fn = function(
+        &dag,
+        &Function {
+            name: "constraints",
+            doc: "The leg constraints `|leg|^2 - length^2` (zero on a consistent configuration), \
+              with `q` the values of `KNOWN`.",
+            joints: known.len(),
+            params: &params,
+            outputs: &nodes,
+            shape: Shape::Array(nodes.len()),
+        },
+    );
     let known_names: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
     let unknown_index: Vec<usize> = m
         .forward
@@ -178,6 +198,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             #[allow(clippy::type_complexity)]
             pub const FORWARD_STEPS: [fn(&[f64; #kn], &#params) -> [f64; 3]; #sn] = [#(Self::#step_names),*];
             #(#step_fns)*
+            #constraints_fn
 
             /// The diagonal of `D`: 1 for an active chain joint, the leg length for a leg.
             #[inline]
