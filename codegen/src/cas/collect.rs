@@ -3,6 +3,7 @@
 
 use super::poly::{Mono, Poly};
 use super::CasError;
+use num_traits::One;
 use std::collections::BTreeSet;
 
 /// The coefficients found by [`collect`], in the order of the monomials asked for.
@@ -32,10 +33,8 @@ pub fn collect(p: &Poly, monomials: &[Poly]) -> Result<Collected, CasError> {
     let mut keys: Vec<Mono> = Vec::with_capacity(monomials.len());
     for m in monomials {
         match m.terms() {
-            [(mono, q)] if q == &num_rational::BigRational::from_integer(1.into()) => {
-                keys.push(mono.clone())
-            }
-            _ if m.is_one() => keys.push(Mono::one()),
+            // the constant 1 is the empty monomial with coefficient 1
+            [(mono, q)] if q.is_one() => keys.push(mono.clone()),
             _ => {
                 return Err(CasError::NotCollectable(format!(
                     "{} is not a monomial with coefficient 1",

@@ -170,7 +170,6 @@ fn lex(src: &str) -> Result<Vec<Token>, (usize, String)> {
                 i += 1;
             }
         } else if c.is_alphabetic() || c == '_' {
-            let s = i;
             while i < bytes.len() && (bytes[i].1.is_alphanumeric() || bytes[i].1 == '_') {
                 i += 1;
             }
@@ -179,7 +178,6 @@ fn lex(src: &str) -> Result<Vec<Token>, (usize, String)> {
                 start: at,
                 end: end_of(i),
             });
-            let _ = s;
         } else if c.is_ascii_digit() || c == '.' {
             while i < bytes.len() && (bytes[i].1.is_ascii_alphanumeric() || bytes[i].1 == '.') {
                 i += 1;
@@ -227,11 +225,9 @@ pub fn parse_declaration(src: &str) -> Result<Declaration, DeclError> {
             ));
         }
         let c = p.chain()?;
-        if let Some(prev) = chains.iter().find(|x| x.name.value == c.name.value) {
-            let _ = prev;
-            return Err(p.err_at(
-                c.name.offset,
-                c.name.value.len(),
+        if chains.iter().any(|x| x.name.value == c.name.value) {
+            return Err(p.err_on(
+                &c.name,
                 format!("chain `{}` is declared twice", c.name.value),
             ));
         }
@@ -400,7 +396,6 @@ impl<'a> Parser<'a> {
         let mut parameters = Vec::new();
         let mut joints: Vec<Joint> = Vec::new();
         let mut rows: Option<Vec<RawRow>> = None;
-        let mut table_at = 0;
         let mut base = None;
         let mut tool = None;
         let mut tool_point = None;
@@ -547,7 +542,6 @@ impl<'a> Parser<'a> {
                 }
                 "table" => {
                     dup(self, rows.is_some())?;
-                    table_at = key.offset;
                     self.punct('{')?;
                     let mut list = Vec::new();
                     while self.peek() != &Tok::Punct('}') {
@@ -755,7 +749,6 @@ impl<'a> Parser<'a> {
                 ));
             }
         }
-        let _ = table_at;
         for pt in &points {
             let f = &pt.frame.value;
             if f != "base" && f != "end" && !frames.iter().any(|(n, _)| &n.value == f) {
