@@ -117,16 +117,18 @@ fn build(dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
     build_upto(dag, chain, usize::MAX)
 }
 
+/// A declared fixed transform (base or tool) as nodes, the identity when absent.
+fn fixed_affine(dag: &mut Dag, m: &Option<Vec<crate::cas::Expr>>) -> Result<Affine, CasError> {
+    match m {
+        Some(e) => affine(dag, &Matrix::from_exprs(4, 4, e)?),
+        None => affine(dag, &Matrix::identity(4)),
+    }
+}
+
 /// [`build`] over the first `upto` elements of the table only (then `end` is that prefix).
 fn build_upto(dag: &mut Dag, chain: &SerialChain, upto: usize) -> Result<Built, CasError> {
     let decl = &chain.decl;
-    let fixed = |dag: &mut Dag, m: &Option<Vec<crate::cas::Expr>>| -> Result<Affine, CasError> {
-        match m {
-            Some(e) => affine(dag, &Matrix::from_exprs(4, 4, e)?),
-            None => affine(dag, &Matrix::identity(4)),
-        }
-    };
-    let mut t = fixed(dag, &decl.base)?;
+    let mut t = fixed_affine(dag, &decl.base)?;
     let mut rows = Vec::new();
     let mut after_element = Vec::new();
     for row in decl.rows.iter().take(upto) {
@@ -155,7 +157,7 @@ fn build_upto(dag: &mut Dag, chain: &SerialChain, upto: usize) -> Result<Built, 
         }
         after_element.push(t);
     }
-    let tool = fixed(dag, &decl.tool)?;
+    let tool = fixed_affine(dag, &decl.tool)?;
     let end = affine_mul(dag, &t, &tool);
     let point = match &decl.tool_point {
         None => column(&end, 3),
@@ -223,9 +225,8 @@ fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError
             for m in local[k..elements - 1].iter().rev() {
                 suffix = affine_mul(&mut dag, m, &suffix);
             }
-            let prefix = match (k, &chain.decl.base) {
-                (0, Some(e)) => affine(&mut dag, &Matrix::from_exprs(4, 4, e)?)?,
-                (0, None) => affine(&mut dag, &Matrix::identity(4))?,
+            let prefix = match k {
+                0 => fixed_affine(&mut dag, &chain.decl.base)?,
                 _ => built.after_element[k - 1],
             };
             let end = affine_mul(&mut dag, &prefix, &suffix);
