@@ -42,6 +42,23 @@ pub fn expand_declaration(src: &str) -> Result<proc_macro2::TokenStream, model::
             let mechanism = model::derive_mechanism(chain).map_err(derive_error)?;
             out.extend(emit::emit_mechanism(&mechanism).map_err(derive_error)?.0);
         }
+        if !chain.inverse.is_empty() {
+            let inverse = model::derive_inverse(chain).map_err(|(offset, e)| {
+                let (line, column) = cas::position(src, offset);
+                model::DeclError {
+                    offset,
+                    len: 1,
+                    line,
+                    column,
+                    message: format!("inverse solution of `{}`: {e}", chain.name.value),
+                }
+            })?;
+            out.extend(
+                emit::emit_inverse(&derived, &inverse)
+                    .map_err(derive_error)?
+                    .0,
+            );
+        }
     }
     Ok(out)
 }

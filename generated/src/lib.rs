@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod article;
+pub mod inverse;
 pub mod solve;
 
 /// Code generated from `models/article_limb.dh` by the build step: Table I (`Lower`),

@@ -367,6 +367,36 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         },
     ));
 
+    // named frames (`frame NAME;` in the table)
+    for (frame, k) in &chain.decl.frames {
+        let mut dag = Dag::new(&chain.joints);
+        let built = build_upto(&mut dag, chain, *k)?;
+        let m = match k {
+            0 => fixed_affine(&mut dag, &chain.decl.base)?,
+            _ => built.after_element[k - 1],
+        };
+        let nodes = with_last_row(&mut dag, &m);
+        let want = crate::model::frame_transform(&chain.decl, *k)?;
+        check(&dag, &nodes, want.entries(), &frame.value)?;
+        let fname = format!("frame_{}", frame.value.to_lowercase());
+        ops.push((fname.clone(), dag.ops(&nodes)));
+        let doc = format!(
+            "The transform of frame `{}` (declared in the table) in the base frame.",
+            frame.value
+        );
+        fns.push(function(
+            &dag,
+            &Function {
+                name: &fname,
+                doc: &doc,
+                joints: n,
+                params: &params,
+                outputs: &nodes,
+                shape: Shape::Matrix4,
+            },
+        ));
+    }
+
     // jacobian
     let mut dag = Dag::new(&chain.joints);
     let built = build(&mut dag, chain)?;

@@ -124,6 +124,33 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             shape: Shape::Array(nodes.len()),
         },
     );
+    // The squared leg lengths from the chain's joints alone (the inverse solution's last step).
+    let mut dag = Dag::new(&chain.joints);
+    let nodes = m
+        .legs
+        .iter()
+        .map(|l| dag.poly(&l.squared))
+        .collect::<Result<Vec<_>, _>>()?;
+    ops.push(("leg_squared".to_string(), dag.ops(&nodes)));
+    let leg_squared_fn = function(
+        &dag,
+        &Function {
+            name: "leg_squared",
+            doc: "The squared length `|leg|^2` of every leg (in the order of `LEGS`) from the               chain's joints.",
+            joints: n,
+            params: &params,
+            outputs: &nodes,
+            shape: Shape::Array(nodes.len()),
+        },
+    );
+    let leg_joints: Vec<TokenStream> = m
+        .legs
+        .iter()
+        .map(|l| {
+            let row = chain.joints.iter().map(|j| l.squared.involves(j));
+            quote!([#(#row),*])
+        })
+        .collect();
     let known_names: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
     let unknown_index: Vec<usize> = m
         .forward
@@ -199,6 +226,9 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             pub const FORWARD_STEPS: [fn(&[f64; #kn], &#params) -> [f64; 3]; #sn] = [#(Self::#step_names),*];
             #(#step_fns)*
             #constraints_fn
+            #leg_squared_fn
+            /// Whether each leg's length depends on each joint (rows in the order of `LEGS`).
+            pub const LEG_JOINTS: [[bool; #n]; #ln] = [#(#leg_joints),*];
 
             /// The diagonal of `D`: 1 for an active chain joint, the leg length for a leg.
             #[inline]

@@ -7,10 +7,12 @@
 
 mod chain;
 mod dag;
+mod inverse;
 mod mechanism;
 pub mod rust;
 pub mod sincos;
 
 pub use chain::{emit_chain, ChainCode};
 pub use dag::{Dag, NodeId, Op};
+pub use inverse::emit_inverse;
 pub use mechanism::emit_mechanism;

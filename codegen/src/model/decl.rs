@@ -81,6 +81,27 @@ pub struct ChainDecl {
     /// The declared order of the forward solution: each unknown from a sum or difference of
     /// leg constraints.
     pub forward: Vec<SolveStep>,
+    /// The declared order of the inverse solution.
+    pub inverse: Vec<InverseStepDecl>,
+}
+
+/// What an inverse step reads from the given end transform.
+#[derive(Clone, Debug)]
+pub enum InverseSource {
+    /// The rotation part of the end transform.
+    Orientation,
+    /// The translation of the end frame seen from the named frame.
+    Translation(Spanned<String>),
+}
+
+/// `theta2, theta3 from orientation;`, `theta1 from orientation;` or
+/// `theta4, theta5, L4 from translation F4u;`.
+#[derive(Clone, Debug)]
+pub struct InverseStepDecl {
+    pub unknowns: Vec<Spanned<Symbol>>,
+    pub source: InverseSource,
+    /// Where the step starts (for errors found while deriving it).
+    pub offset: usize,
 }
 
 /// `UNKNOWN from L5 + L6;`: solve the sum of those legs' constraints for `UNKNOWN`.
@@ -253,6 +274,9 @@ fn error(src: &str, offset: usize, len: usize, message: String) -> DeclError {
 /// A parsed `UNKNOWN from ±LEG ...;` before the names are resolved.
 type RawStep = (Spanned<String>, Vec<(i64, Spanned<String>)>);
 
+/// A parsed inverse step before the names are resolved: unknowns, source, offset.
+type RawInverse = (Vec<Spanned<String>>, InverseSource, usize);
+
 /// A parsed table row before the columns are put in order: cells, or a fixed transform.
 type RawRow = Result<Spanned<Vec<Expr>>, Vec<Expr>>;
 
@@ -405,6 +429,7 @@ impl<'a> Parser<'a> {
         let mut legs: Vec<LegDecl> = Vec::new();
         let mut active: Option<Vec<Spanned<String>>> = None;
         let mut forward_raw: Vec<RawStep> = Vec::new();
+        let mut inverse_raw: Vec<RawInverse> = Vec::new();
         loop {
             if self.peek() == &Tok::Punct('}') {
                 self.bump();
@@ -649,31 +674,17 @@ impl<'a> Parser<'a> {
                     active = Some(list);
                 }
                 "solve" => {
-                    let kind = self.ident("`forward`")?;
-                    if kind.value != "forward" {
-                        return Err(self.err_on(&kind, format!("expected `forward`, found `{}`", kind.value)));
-                    }
-                    self.punct('{')?;
-                    while self.peek() != &Tok::Punct('}') {
-                        let unknown = self.ident("an unknown joint")?;
-                        let kw = self.ident("`from`")?;
-                        if kw.value != "from" {
-                            return Err(self.err_on(&kw, format!("expected `from`, found `{}`", kw.value)));
+                    let kind = self.ident("`forward` or `inverse`")?;
+                    match kind.value.as_str() {
+                        "forward" => self.forward_block(&mut forward_raw)?,
+                        "inverse" => self.inverse_block(&mut inverse_raw)?,
+                        other => {
+                            return Err(self.err_on(
+                                &kind,
+                                format!("expected `forward` or `inverse`, found `{other}`"),
+                            ))
                         }
-                        let mut terms = vec![(1, self.ident("a leg length")?)];
-                        loop {
-                            let sign = match self.peek() {
-                                Tok::Punct('+') => 1,
-                                Tok::Punct('-') => -1,
-                                _ => break,
-                            };
-                            self.bump();
-                            terms.push((sign, self.ident("a leg length")?));
-                        }
-                        self.punct(';')?;
-                        forward_raw.push((unknown, terms));
                     }
-                    self.punct('}')?;
                 }
                 "tool_point" => {
                     dup(self, tool_point.is_some())?;
@@ -815,6 +826,34 @@ impl<'a> Parser<'a> {
                 legs: list,
             });
         }
+        let mut inverse = Vec::new();
+        for (unknowns, source, offset) in inverse_raw {
+            let mut list = Vec::new();
+            for u in unknowns {
+                let Some(j) = joints.iter().find(|j| j.symbol.name() == u.value) else {
+                    return Err(
+                        self.err_on(&u, format!("`{}` is not a joint of the chain", u.value))
+                    );
+                };
+                list.push(Spanned {
+                    value: j.symbol.clone(),
+                    offset: u.offset,
+                });
+            }
+            if let InverseSource::Translation(f) = &source {
+                if !frames.iter().any(|(n, _)| n.value == f.value) {
+                    return Err(self.err_on(
+                        f,
+                        format!("`{}` is not a frame named in the table", f.value),
+                    ));
+                }
+            }
+            inverse.push(InverseStepDecl {
+                unknowns: list,
+                source,
+                offset,
+            });
+        }
         Ok(ChainDecl {
             name,
             convention,
@@ -831,7 +870,80 @@ impl<'a> Parser<'a> {
             legs,
             active: active_syms,
             forward,
+            inverse,
         })
+    }
+
+    /// `{ UNKNOWN from ±LEG ...; ... }` after `solve forward`.
+    fn forward_block(&mut self, out: &mut Vec<RawStep>) -> Result<(), DeclError> {
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let unknown = self.ident("an unknown joint")?;
+            self.keyword("from")?;
+            let mut terms = vec![(1, self.ident("a leg length")?)];
+            loop {
+                let sign = match self.peek() {
+                    Tok::Punct('+') => 1,
+                    Tok::Punct('-') => -1,
+                    _ => break,
+                };
+                self.bump();
+                terms.push((sign, self.ident("a leg length")?));
+            }
+            self.punct(';')?;
+            out.push((unknown, terms));
+        }
+        self.punct('}')
+    }
+
+    /// `{ J, ... from orientation; J, J, L from translation FRAME; ... }` after
+    /// `solve inverse`.
+    fn inverse_block(&mut self, out: &mut Vec<RawInverse>) -> Result<(), DeclError> {
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let first = self.ident("an unknown joint")?;
+            let offset = first.offset;
+            let mut unknowns = vec![first];
+            while self.peek() == &Tok::Punct(',') {
+                self.bump();
+                unknowns.push(self.ident("an unknown joint")?);
+            }
+            self.keyword("from")?;
+            let what = self.ident("`orientation` or `translation`")?;
+            let source = match what.value.as_str() {
+                "orientation" => {
+                    if unknowns.len() > 2 {
+                        return Err(self.err_on(&unknowns[2], "the orientation yields one joint (a rotation about the base z axis) or two (the spherical angles of a row of the rotation)".to_string()));
+                    }
+                    InverseSource::Orientation
+                }
+                "translation" => {
+                    if unknowns.len() != 3 {
+                        return Err(self.err_on(&what, format!("a translation yields three unknowns (two angles and a length), found {}", unknowns.len())));
+                    }
+                    InverseSource::Translation(
+                        self.ident("the frame the translation is seen from")?,
+                    )
+                }
+                other => {
+                    return Err(self.err_on(
+                        &what,
+                        format!("expected `orientation` or `translation`, found `{other}`"),
+                    ))
+                }
+            };
+            self.punct(';')?;
+            out.push((unknowns, source, offset));
+        }
+        self.punct('}')
+    }
+
+    fn keyword(&mut self, word: &str) -> Result<(), DeclError> {
+        let kw = self.ident(&format!("`{word}`"))?;
+        if kw.value != word {
+            return Err(self.err_on(&kw, format!("expected `{word}`, found `{}`", kw.value)));
+        }
+        Ok(())
     }
 
     fn declare(

@@ -54,7 +54,7 @@ pub struct Mechanism {
 }
 
 /// The transform of every element of the table (rows and fixed transforms) and the tool.
-fn elements(decl: &ChainDecl) -> Result<Vec<Matrix>, CasError> {
+pub(super) fn elements(decl: &ChainDecl) -> Result<Vec<Matrix>, CasError> {
     let mut out = Vec::new();
     for row in &decl.rows {
         out.push(match row {
@@ -69,7 +69,7 @@ fn elements(decl: &ChainDecl) -> Result<Vec<Matrix>, CasError> {
 }
 
 /// The position of a frame in the element sequence: `None` for the world (`base`).
-fn frame_index(decl: &ChainDecl, name: &str) -> Option<usize> {
+pub(super) fn frame_index(decl: &ChainDecl, name: &str) -> Option<usize> {
     match name {
         "base" => None,
         "end" => Some(decl.rows.len()),
@@ -82,7 +82,7 @@ fn frame_index(decl: &ChainDecl, name: &str) -> Option<usize> {
 }
 
 /// The transform from frame `to` coordinates to frame `from` coordinates, `from` earlier.
-fn relative(
+pub(super) fn relative(
     decl: &ChainDecl,
     elements: &[Matrix],
     from: Option<usize>,
@@ -101,6 +101,26 @@ fn relative(
     if to == Some(decl.rows.len()) {
         if let Some(t) = &decl.tool {
             m = m.mul(&Matrix::from_exprs(4, 4, t)?)?;
+        }
+    }
+    Ok(m)
+}
+
+/// The transform of the frame after the first `k` elements of the table, in the base frame.
+pub fn frame_transform(decl: &ChainDecl, k: usize) -> Result<Matrix, CasError> {
+    let elems = elements(decl)?;
+    let mut m = relative(decl, &elems, None, Some(k.min(decl.rows.len())))?;
+    if k >= decl.rows.len() {
+        // `relative` adds the tool at the end; a frame named last is before the tool
+        if decl.tool.is_some() {
+            let mut base = match &decl.base {
+                Some(b) => Matrix::from_exprs(4, 4, b)?,
+                None => Matrix::identity(4),
+            };
+            for e in &elems {
+                base = base.mul(e)?;
+            }
+            m = base;
         }
     }
     Ok(m)

@@ -3,10 +3,13 @@
 
 mod chain;
 mod decl;
+mod inverse;
 mod mechanism;
 
 pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain};
 pub use decl::{
-    parse_declaration, ChainDecl, Column, DeclError, Declaration, Joint, Param, Row, Spanned,
+    parse_declaration, ChainDecl, Column, DeclError, Declaration, InverseSource, InverseStepDecl,
+    Joint, Param, Row, Spanned,
 };
-pub use mechanism::{derive_mechanism, ForwardStep, Leg, Mechanism, Singularity};
+pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
+pub use mechanism::{derive_mechanism, frame_transform, ForwardStep, Leg, Mechanism, Singularity};
