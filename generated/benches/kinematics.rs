@@ -86,6 +86,11 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    let pose = generated::hybrid::Hybrid::transform(&ql, &hp);
+    let options = generated::inverse::InverseOptions::default();
+    c.bench_function("hybrid inverse kinematics: all 4 solutions", |b| {
+        b.iter(|| generated::inverse::inverse(black_box(&pose), black_box(&hp), &options))
+    });
     c.bench_function("hybrid J_p and J_s", |b| {
         b.iter(|| {
             let q = black_box(&ql);

@@ -80,3 +80,68 @@ pub fn newton_forward(
     }
     None
 }
+
+/// The singularity type of a configuration (Section 6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SingularityKind {
+    /// `det J_p = 0`: a gain of freedom (the actives no longer fix the passive joints).
+    A,
+    /// `det J_s = 0` or `det D = 0`: a loss of freedom of the platform.
+    B,
+    /// Both at once.
+    C,
+}
+
+/// Every singularity factor at a configuration and what vanishes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SingularityReport {
+    /// The value of each factor of `Hybrid::SINGULARITY_TEXT` (in its own units: cm to the
+    /// power of its degree in lengths).
+    pub factors: [f64; 9],
+    /// Whether each factor is within the tolerance of zero.
+    pub vanishing: [bool; 9],
+    /// The leg lengths (the factors of `det D`), in the order of `Hybrid::LEGS`.
+    pub legs: [f64; 4],
+    /// The type, or `None` away from every singular set.
+    pub kind: Option<SingularityKind>,
+}
+
+/// Classifies the configuration `q` with actives `active`: a factor vanishes when its
+/// absolute value is at most `tolerance`; its type (`Hybrid::SINGULARITY_TYPES`) says which
+/// determinants it divides, and a leg of zero length makes `det D` vanish.
+pub fn classify(
+    q: &[f64; 6],
+    active: &[f64; 6],
+    p: &HybridParams,
+    tolerance: f64,
+) -> SingularityReport {
+    let factors = Hybrid::singularity_factors(q, p);
+    let vanishing = factors.map(|f| f.abs() <= tolerance);
+    let legs: [f64; 4] = std::array::from_fn(|k| {
+        let i = Hybrid::ACTIVE
+            .iter()
+            .position(|a| *a == Hybrid::LEGS[k])
+            .unwrap_or(0);
+        active[i]
+    });
+    let (mut a, mut b) = (false, false);
+    for (v, kind) in vanishing.iter().zip(Hybrid::SINGULARITY_TYPES) {
+        if *v {
+            a |= kind != 'B';
+            b |= kind != 'A';
+        }
+    }
+    b |= legs.iter().any(|l| l.abs() <= tolerance);
+    let kind = match (a, b) {
+        (true, true) => Some(SingularityKind::C),
+        (true, false) => Some(SingularityKind::A),
+        (false, true) => Some(SingularityKind::B),
+        (false, false) => None,
+    };
+    SingularityReport {
+        factors,
+        vanishing,
+        legs,
+        kind,
+    }
+}

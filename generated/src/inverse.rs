@@ -160,20 +160,23 @@ pub fn check_rigid(t: &Matrix4<f64>) -> Result<(), RigidityDefect> {
 }
 
 /// Spherical angles from `u = (lone, f cos az, f sin az)`, `f = sign * |(u1, u2)|`:
-/// `(polar, azimuth)`, or `None` when `f` vanishes and the azimuth is free.
+/// `[polar, azimuth]` with their `[sin, cos]`, or `None` when `f` vanishes and the azimuth
+/// is free.
 #[inline]
-fn spherical(u: [f64; 3], lone_is_cos: bool, sign: f64) -> Option<(f64, f64)> {
-    let rho = u[1].hypot(u[2]);
+fn spherical(u: [f64; 3], lone_is_cos: bool, sign: f64) -> Option<([f64; 2], [[f64; 2]; 2])> {
+    let rho = (u[1] * u[1] + u[2] * u[2]).sqrt();
     if rho <= DEGENERATE {
         return None;
     }
     let f = sign * rho;
-    let polar = if lone_is_cos {
-        f.atan2(u[0])
+    let norm = (rho * rho + u[0] * u[0]).sqrt();
+    let (polar, polar_sc) = if lone_is_cos {
+        (f.atan2(u[0]), [f / norm, u[0] / norm])
     } else {
-        u[0].atan2(f)
+        (u[0].atan2(f), [u[0] / norm, f / norm])
     };
-    Some((polar, (sign * u[2]).atan2(sign * u[1])))
+    let (sa, ca) = (sign * u[2] / rho, sign * u[1] / rho);
+    Some(([polar, sa.atan2(ca)], [polar_sc, [sa, ca]]))
 }
 
 const LOWER: [usize; 2] = Hybrid::INVERSE_STEP_1_JOINTS;
@@ -215,7 +218,7 @@ pub fn inverse(
     let position = Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]);
     for lower in 0..2 {
         let sign = if lower == 0 { 1.0 } else { -1.0 };
-        let Some((polar, azimuth)) = spherical(u, Hybrid::INVERSE_STEP_1_LONE_IS_COS, sign) else {
+        let Some((angles, trig)) = spherical(u, Hybrid::INVERSE_STEP_1_LONE_IS_COS, sign) else {
             for k in (0..count).filter(|k| (k >> 1) & 1 == lower) {
                 out.branches[k] = InverseBranch::Degenerate {
                     unknown: Hybrid::JOINTS[LOWER[1]],
@@ -223,13 +226,20 @@ pub fn inverse(
             }
             continue;
         };
-        known[LOWER[0]] = polar;
-        known[LOWER[1]] = azimuth;
-        let [c, s] = Hybrid::inverse_step_2(&known, p);
+        let mut sc = [[0.0, 1.0]; 15];
+        for i in 0..2 {
+            known[LOWER[i]] = angles[i];
+            sc[LOWER[i]] = trig[i];
+        }
+        let [c, s] = Hybrid::inverse_step_2_sc(&known, &sc, p);
         known[AZIMUTH] = s.atan2(c);
+        let n = (c * c + s * s).sqrt();
+        sc[AZIMUTH] = [s / n, c / n];
         let mut joints = [0.0; 6];
         joints.copy_from_slice(&known[..6]);
-        let frame = Hybrid::frame_f4u(&joints, p);
+        let mut joint_sc = [[0.0, 1.0]; 6];
+        joint_sc.copy_from_slice(&sc[..6]);
+        let frame = Hybrid::frame_f4u_sc(&joints, &joint_sc, p);
         let rot: Matrix3<f64> = frame.fixed_view::<3, 3>(0, 0).into();
         let origin = Vector3::new(frame[(0, 3)], frame[(1, 3)], frame[(2, 3)]);
         let r = rot.transpose() * (position - origin);
@@ -242,7 +252,7 @@ pub fn inverse(
                 if (k >> 3) & 1 == 0 { 1.0 } else { -1.0 },
             );
             out.branches[k] = branch(
-                joints,
+                (joints, joint_sc),
                 (norm, w),
                 (upper_sign, upper_len, lower_len),
                 p,
@@ -276,7 +286,7 @@ pub fn inverse(
 /// One branch from the lower joints and the translation `T2` (its norm and `M^T r`).
 #[inline]
 fn branch(
-    mut joints: [f64; 6],
+    (mut joints, mut sc): ([f64; 6], [[f64; 2]; 6]),
     (norm, w): (f64, [f64; 3]),
     (upper_sign, upper_len, lower_len): (f64, f64, f64),
     p: &HybridParams,
@@ -289,16 +299,17 @@ fn branch(
     }
     let length = upper_len * norm;
     let u = [w[0] / length, w[1] / length, w[2] / length];
-    let Some((polar, azimuth)) = spherical(u, Hybrid::INVERSE_STEP_3_LONE_IS_COS, upper_sign)
-    else {
+    let Some((angles, trig)) = spherical(u, Hybrid::INVERSE_STEP_3_LONE_IS_COS, upper_sign) else {
         return InverseBranch::Degenerate {
             unknown: Hybrid::JOINTS[UPPER[1]],
         };
     };
-    joints[UPPER[0]] = polar;
-    joints[UPPER[1]] = azimuth;
+    for i in 0..2 {
+        joints[UPPER[i]] = angles[i];
+        sc[UPPER[i]] = trig[i];
+    }
     joints[UPPER[2]] = length;
-    let squared = Hybrid::leg_squared(&joints, p);
+    let squared = Hybrid::leg_squared_sc(&joints, &sc, p);
     let mut known = [0.0; 10];
     known[..6].copy_from_slice(&joints);
     for (k, sq) in squared.iter().enumerate() {

@@ -2,7 +2,6 @@
 //! manipulator driven by the generated coefficient functions (`models/hybrid.dh`).
 
 use crate::hybrid::{Hybrid, HybridParams};
-use std::f64::consts::PI;
 
 /// The real roots of `a cos x + b sin x + c = 0` in `(-pi, pi]`, or why there are none.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,21 +13,26 @@ pub enum TrigRoots {
     Degenerate,
 }
 
-fn wrap(x: f64) -> f64 {
-    let y = (x + PI).rem_euclid(2.0 * PI) - PI;
-    if y <= -PI {
-        y + 2.0 * PI
-    } else {
-        y
+/// Solves `a cos x + b sin x + c = 0`: `x = atan2(b, a) ± acos(-c / hypot(a, b))`.
+#[inline]
+pub fn trig_roots(a: f64, b: f64, c: f64) -> TrigRoots {
+    match roots_sin_cos(a, b, c) {
+        Ok([r0, r1]) => TrigRoots::Two([r0[0], r1[0]]),
+        Err(e) => e,
     }
 }
 
-/// Solves `a cos x + b sin x + c = 0`: `x = atan2(b, a) ± acos(-c / hypot(a, b))`.
-pub fn trig_roots(a: f64, b: f64, c: f64) -> TrigRoots {
-    let r = a.hypot(b);
-    if r.is_nan() || r <= 0.0 || !r.is_finite() || !c.is_finite() {
-        return TrigRoots::Degenerate;
+/// The two roots as `[angle, sin, cos]`, in the order of [`trig_roots`]: the angles
+/// `atan2(b, a) ± acos(-c / r)`, their sines and cosines from `a`, `b`, `c` alone
+/// (`cos x = (-a c ∓ b d) / r^2`, `sin x = (-b c ± a d) / r^2`, `d = sqrt(r^2 - c^2)`), so a
+/// caller that goes on with them needs no `sin_cos`.
+#[inline]
+pub fn roots_sin_cos(a: f64, b: f64, c: f64) -> Result<[[f64; 3]; 2], TrigRoots> {
+    let r2 = a * a + b * b;
+    if r2.is_nan() || r2 <= 0.0 || !r2.is_finite() || !c.is_finite() {
+        return Err(TrigRoots::Degenerate);
     }
+    let r = r2.sqrt();
     let ratio = -c / r;
     // Rounding can push a tangent case just past 1.
     let ratio = if ratio.abs() > 1.0 && ratio.abs() < 1.0 + 1e-12 {
@@ -37,11 +41,36 @@ pub fn trig_roots(a: f64, b: f64, c: f64) -> TrigRoots {
         ratio
     };
     if ratio.abs() > 1.0 {
-        return TrigRoots::Infeasible;
+        return Err(TrigRoots::Infeasible);
     }
-    let phi = b.atan2(a);
-    let delta = ratio.acos();
-    TrigRoots::Two([wrap(phi + delta), wrap(phi - delta)])
+    let (phi, delta) = (b.atan2(a), ratio.acos());
+    let d = (r2 - c * c).max(0.0).sqrt();
+    let inv = 1.0 / r2;
+    Ok([
+        [
+            wrap(phi + delta),
+            (-b * c + a * d) * inv,
+            (-a * c - b * d) * inv,
+        ],
+        [
+            wrap(phi - delta),
+            (-b * c - a * d) * inv,
+            (-a * c + b * d) * inv,
+        ],
+    ])
+}
+
+/// Brings `x` in `(-2 pi, 2 pi]` into `(-pi, pi]`.
+#[inline]
+fn wrap(x: f64) -> f64 {
+    use std::f64::consts::PI;
+    if x > PI {
+        x - 2.0 * PI
+    } else if x <= -PI {
+        x + 2.0 * PI
+    } else {
+        x
+    }
 }
 
 /// One joint-space solution of the forward kinematics, or the step where its branch fails.
@@ -55,54 +84,114 @@ pub enum ForwardBranch {
     Degenerate { unknown: usize },
 }
 
-/// All `2^steps = 16` branches of the forward kinematics for the actives
-/// `[theta2, L2, L3, L4, L5, L6]` (cm, rad); branch `k` takes root `bit s of k` at step `s`.
-/// Branches share the steps before they split, so the 4 steps cost 1 + 2 + 4 + 8 solves.
-pub fn forward(active: &[f64; 6], p: &HybridParams) -> [ForwardBranch; 16] {
-    const STEPS: usize = Hybrid::FORWARD_STEPS.len();
-    let mut start = [0.0; 10];
-    for (i, &a) in Hybrid::ACTIVE_INDEX.iter().zip(active) {
-        start[*i] = a;
+/// The bits of the branch index a step's result depends on: the steps it reads, and the
+/// steps those read.
+const fn read_mask(s: usize) -> usize {
+    let mut mask = 0;
+    let mut t = 0;
+    while t < s {
+        if Hybrid::FORWARD_READS[s][t] {
+            mask |= (1 << t) | read_mask(t);
+        }
+        t += 1;
     }
-    // level s holds the 2^s partial branches after s steps (None once a branch has failed)
-    let mut level: [Result<[f64; 10], ForwardBranch>; 16] = [Ok(start); 16];
-    for s in 0..STEPS {
-        let width = 1usize << s;
-        let unknown = Hybrid::FORWARD_UNKNOWNS[s];
-        let step = Hybrid::FORWARD_STEPS[s];
-        // children of node j are j (root 0) and j + width (root 1)
-        for j in 0..width {
-            let parent = level[j];
-            let (first, second) = match parent {
-                Ok(known) => {
-                    let [a, b, c] = step(&known, p);
-                    match trig_roots(a, b, c) {
-                        TrigRoots::Two(r) => {
-                            let (mut k0, mut k1) = (known, known);
-                            k0[unknown] = r[0];
-                            k1[unknown] = r[1];
-                            (Ok(k0), Ok(k1))
-                        }
-                        TrigRoots::Infeasible => {
-                            let e = Err(ForwardBranch::Infeasible { unknown });
-                            (e, e)
-                        }
-                        TrigRoots::Degenerate => {
-                            let e = Err(ForwardBranch::Degenerate { unknown });
-                            (e, e)
-                        }
+    mask
+}
+
+const READ_MASKS: [usize; Hybrid::FORWARD_STEPS.len()] = {
+    let mut m = [0; Hybrid::FORWARD_STEPS.len()];
+    let mut s = 0;
+    while s < m.len() {
+        m[s] = read_mask(s);
+        s += 1;
+    }
+    m
+};
+
+/// The 16 branches after all steps: the known values of each (joints, then leg lengths),
+/// their sines and cosines, and the step that failed, if any.
+struct Nodes {
+    known: [[f64; 10]; 16],
+    sc: [[[f64; 2]; 10]; 16],
+    failed: [Option<ForwardBranch>; 16],
+}
+
+impl Nodes {
+    /// Level `s` of the tree holds the 2^s partial branches; a step is solved once per
+    /// distinct choice of the earlier roots it reads (`READ_MASKS`).
+    fn solve(active: &[f64; 6], p: &HybridParams) -> Nodes {
+        let mut start = [0.0; 10];
+        let mut start_sc = [[0.0, 1.0]; 10];
+        for (i, &a) in Hybrid::ACTIVE_INDEX.iter().zip(active) {
+            start[*i] = a;
+            if *i < Hybrid::REVOLUTE.len() && Hybrid::REVOLUTE[*i] {
+                let (sin, cos) = a.sin_cos();
+                start_sc[*i] = [sin, cos];
+            }
+        }
+        let mut n = Nodes {
+            known: [start; 16],
+            sc: [start_sc; 16],
+            failed: [None; 16],
+        };
+        for (s, (&unknown, &mask)) in Hybrid::FORWARD_UNKNOWNS.iter().zip(&READ_MASKS).enumerate() {
+            let width = 1usize << s;
+            let mut outcome: [Option<Result<[[f64; 3]; 2], TrigRoots>>; 16] = [None; 16];
+            for j in 0..width {
+                if n.failed[j].is_some() {
+                    n.failed[j + width] = n.failed[j];
+                    continue;
+                }
+                let roots = *outcome[j & mask].get_or_insert_with(|| {
+                    let [a, b, c] = Hybrid::FORWARD_STEPS_SC[s](&n.known[j], &n.sc[j], p);
+                    roots_sin_cos(a, b, c)
+                });
+                // children of node j are j (root 0) and j + width (root 1)
+                match roots {
+                    Ok([r0, r1]) => {
+                        n.known[j + width] = n.known[j];
+                        n.sc[j + width] = n.sc[j];
+                        n.known[j][unknown] = r0[0];
+                        n.sc[j][unknown] = [r0[1], r0[2]];
+                        n.known[j + width][unknown] = r1[0];
+                        n.sc[j + width][unknown] = [r1[1], r1[2]];
+                    }
+                    Err(e) => {
+                        n.failed[j] = Some(match e {
+                            TrigRoots::Infeasible => ForwardBranch::Infeasible { unknown },
+                            _ => ForwardBranch::Degenerate { unknown },
+                        });
+                        n.failed[j + width] = n.failed[j];
                     }
                 }
-                Err(e) => (Err(e), Err(e)),
-            };
-            level[j] = first;
-            level[j + width] = second;
+            }
+        }
+        n
+    }
+
+    fn branch(&self, k: usize) -> ForwardBranch {
+        match self.failed[k] {
+            Some(e) => e,
+            None => ForwardBranch::Solved(self.joints(k)),
         }
     }
-    level.map(|b| match b {
-        Ok(k) => ForwardBranch::Solved([k[0], k[1], k[2], k[3], k[4], k[5]]),
-        Err(e) => e,
-    })
+
+    fn joints(&self, k: usize) -> [f64; 6] {
+        std::array::from_fn(|i| self.known[k][i])
+    }
+
+    fn joint_sc(&self, k: usize) -> [[f64; 2]; 6] {
+        std::array::from_fn(|i| self.sc[k][i])
+    }
+}
+
+/// All `2^steps = 16` branches of the forward kinematics for the actives
+/// `[theta2, L2, L3, L4, L5, L6]` (cm, rad); branch `k` takes root `bit s of k` at step `s`.
+/// A step is solved once per distinct choice of the earlier roots it reads
+/// (`Hybrid::FORWARD_READS`): for the article's order 1 + 2 + 1 + 2 solves instead of 15.
+pub fn forward(active: &[f64; 6], p: &HybridParams) -> [ForwardBranch; 16] {
+    let nodes = Nodes::solve(active, p);
+    std::array::from_fn(|k| nodes.branch(k))
 }
 
 /// The forward kinematics with the end transform of every branch, grouped into distinct poses.
@@ -116,23 +205,70 @@ pub struct ForwardSolutions {
     pub pose_count: usize,
 }
 
+/// The joints the transform of frame `4_u` reads; the rest are read by the transform from it.
+const SPLIT: usize = Hybrid::FRAME_F4U_JOINTS;
+
+/// The branch bits that fix the joints `lo..hi`: the steps solving them and what they read.
+const fn joint_mask(lo: usize, hi: usize) -> usize {
+    let mut mask = 0;
+    let mut s = 0;
+    while s < Hybrid::FORWARD_UNKNOWNS.len() {
+        let u = Hybrid::FORWARD_UNKNOWNS[s];
+        if u >= lo && u < hi {
+            mask |= (1 << s) | read_mask(s);
+        }
+        s += 1;
+    }
+    mask
+}
+const PREFIX_MASK: usize = joint_mask(0, SPLIT);
+const SUFFIX_MASK: usize = joint_mask(SPLIT, 6);
+
+/// `a * b` for rigid transforms (last rows `0 0 0 1`).
+#[inline]
+fn affine_mul(a: &nalgebra::Matrix4<f64>, b: &nalgebra::Matrix4<f64>) -> nalgebra::Matrix4<f64> {
+    let mut m = nalgebra::Matrix4::identity();
+    for r in 0..3 {
+        for c in 0..4 {
+            m[(r, c)] = a[(r, 0)] * b[(0, c)] + a[(r, 1)] * b[(1, c)] + a[(r, 2)] * b[(2, c)];
+        }
+        m[(r, 3)] += a[(r, 3)];
+    }
+    m
+}
+
 /// [`forward`] plus `T` of every branch; two branches share a pose when their transforms
-/// agree to `1e-9` relative (Section 3.2: the 16 joint-space solutions give 8 poses).
+/// agree to `1e-9 (1 + |translation|_max)` (Section 3.2: the 16 joint-space solutions give 8 poses).
+/// `T = frame_f4u * frame_f4u_to_end`, each factor computed once per distinct choice of the
+/// roots that fix the joints it reads.
 pub fn forward_with_poses(active: &[f64; 6], p: &HybridParams) -> ForwardSolutions {
-    let branches = forward(active, p);
+    let nodes = Nodes::solve(active, p);
     let mut out = ForwardSolutions {
-        branches,
+        branches: std::array::from_fn(|k| nodes.branch(k)),
         pose_of: [None; 16],
         poses: [nalgebra::Matrix4::zeros(); 16],
         pose_count: 0,
     };
-    for (k, b) in branches.iter().enumerate() {
-        let ForwardBranch::Solved(q) = b else {
+    let mut prefixes: [Option<nalgebra::Matrix4<f64>>; 16] = [None; 16];
+    let mut suffixes: [Option<nalgebra::Matrix4<f64>>; 16] = [None; 16];
+    for k in 0..16 {
+        if nodes.failed[k].is_some() {
             continue;
-        };
-        let t = Hybrid::transform(q, p);
-        let scale = 1e-9 * (1.0 + t.abs().max());
-        let same = (0..out.pose_count).find(|&i| (out.poses[i] - t).abs().max() <= scale);
+        }
+        let (q, sc) = (&nodes.joints(k), &nodes.joint_sc(k));
+        let prefix =
+            *prefixes[k & PREFIX_MASK].get_or_insert_with(|| Hybrid::frame_f4u_sc(q, sc, p));
+        let suffix =
+            *suffixes[k & SUFFIX_MASK].get_or_insert_with(|| Hybrid::frame_f4u_to_end_sc(q, sc, p));
+        let t = affine_mul(&prefix, &suffix);
+        // rotation entries are at most 1 in size, so the translation sets the scale
+        let scale = 1e-9 * (1.0 + t[12].abs().max(t[13].abs()).max(t[14].abs()));
+        let close = |d: &nalgebra::Matrix4<f64>, i: usize| (d[i] - t[i]).abs() <= scale;
+        // translations first (column-major indices 12..15): distinct poses differ there
+        let same = (0..out.pose_count).find(|&i| {
+            let d = &out.poses[i];
+            close(d, 12) && close(d, 13) && close(d, 14) && (0..12).all(|e| close(d, e))
+        });
         out.pose_of[k] = Some(same.unwrap_or_else(|| {
             out.poses[out.pose_count] = t;
             out.pose_count += 1;

@@ -307,6 +307,14 @@ fn derived_formulas_of_the_manipulator() {
         );
         text.push_str(&format!("jp{}{} = {f}\n", k / 6 + 1, k % 6 + 1));
     }
+    for (k, f) in Hybrid::JACOBIAN_TEXT.iter().enumerate() {
+        assert_eq!(
+            &canonical(&t.parse(f).unwrap()).unwrap(),
+            m.js.get(k / 6, k % 6),
+            "{f}"
+        );
+        text.push_str(&format!("js{}{} = {f}\n", k / 6 + 1, k % 6 + 1));
+    }
     for f in Hybrid::FORWARD_TEXT {
         text.push_str(&format!("{f}\n"));
     }

@@ -261,3 +261,35 @@ fn newton_raphson_finds_the_nearby_closed_form_solution() {
             .all(|r| r.abs() < 1e-8));
     }
 }
+
+#[test]
+fn singularity_classification_at_a_configuration() {
+    use generated::analysis::{classify, SingularityKind};
+    let p = HybridParams::default();
+    let q = tests::WORKED_EXAMPLE_Q;
+    // The worked example is regular: every factor is far from zero.
+    let r = classify(&q, &EQ_69, &p, 1e-9);
+    assert_eq!(r.kind, None);
+    assert!(r.factors.iter().all(|f| f.abs() > 1e-3), "{:?}", r.factors);
+    let at = |k: usize, v: f64| {
+        let mut q = q;
+        q[k] = v;
+        classify(&q, &EQ_69, &p, 1e-9).kind
+    };
+    // s4 = 0: type A (Eq. 82); s2 = 0: type B (Eq. 93); c5 = 0: both, type C.
+    assert_eq!(at(3, 0.0), Some(SingularityKind::A));
+    assert_eq!(at(1, 0.0), Some(SingularityKind::B));
+    assert_eq!(at(4, PI / 2.0), Some(SingularityKind::C));
+    // Just outside the tolerance the configuration is regular again.
+    assert_eq!(at(3, 1e-6), None);
+    // Eq. 76 (type A case 1): L1 c1 = √3 h1 s1 s2 at theta1 = atan(L1 / (√3 h1 s2)).
+    let theta1 = (p.L1 / (3f64.sqrt() * p.h1 * q[1].sin())).atan();
+    assert_eq!(at(0, theta1), Some(SingularityKind::A));
+    // A leg of zero length is a zero of det D: type B.
+    let mut active = EQ_69;
+    active[2] = 0.0;
+    assert_eq!(
+        classify(&q, &active, &p, 1e-9).kind,
+        Some(SingularityKind::B)
+    );
+}

@@ -3,7 +3,7 @@
 //! derivation, plus the formulas as text and LaTeX constants.
 
 use super::dag::{Dag, NodeId};
-use super::rust::{function, ident, Function, Shape};
+use super::rust::{function, function_sc, ident, Function, Shape};
 use crate::cas::{canonical, CasError, Matrix, Poly};
 use crate::kinematics::{dh_transform, Convention, DhRow};
 use crate::model::{formula, Row, SerialChain};
@@ -380,11 +380,84 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         check(&dag, &nodes, want.entries(), &frame.value)?;
         let fname = format!("frame_{}", frame.value.to_lowercase());
         ops.push((fname.clone(), dag.ops(&nodes)));
+        // the joints of the rows before the frame, which its transform reads
+        let before = chain.decl.rows[..*k]
+            .iter()
+            .filter_map(|r| match r {
+                Row::Dh(r) => Some(r),
+                Row::Fixed(_) => None,
+            })
+            .flat_map(|r| r.value.iter().cloned())
+            .collect::<Vec<_>>();
+        let count = chain
+            .joints
+            .iter()
+            .rposition(|j| before.iter().any(|e| e.symbols().contains(j)))
+            .map_or(0, |i| i + 1);
+        let cname = format_ident!("FRAME_{}_JOINTS", frame.value.to_uppercase());
+        let cdoc = format!(
+            "`frame_{}` reads the first this many joints only.",
+            frame.value.to_lowercase()
+        );
+        fns.push(quote!(#[doc = #cdoc] pub const #cname: usize = #count;));
         let doc = format!(
             "The transform of frame `{}` (declared in the table) in the base frame.",
             frame.value
         );
         fns.push(function(
+            &dag,
+            &Function {
+                name: &fname,
+                doc: &doc,
+                joints: n,
+                params: &params,
+                outputs: &nodes,
+                shape: Shape::Matrix4,
+            },
+        ));
+        fns.push(function_sc(
+            &dag,
+            &Function {
+                name: &fname,
+                doc: &doc,
+                joints: n,
+                params: &params,
+                outputs: &nodes,
+                shape: Shape::Matrix4,
+            },
+        ));
+    }
+
+    // from each named frame to the end (with the frame function, a split of the transform)
+    for (frame, k) in &chain.decl.frames {
+        let mut dag = Dag::new(&chain.joints);
+        let local = locals(&mut dag, chain)?;
+        let mut m = affine(&mut dag, &Matrix::identity(4))?;
+        for l in local[*k..].iter().rev() {
+            m = affine_mul(&mut dag, l, &m);
+        }
+        let nodes = with_last_row(&mut dag, &m);
+        let want = crate::model::frame_to_end(&chain.decl, *k)?;
+        check(&dag, &nodes, want.entries(), &frame.value)?;
+        let fname = format!("frame_{}_to_end", frame.value.to_lowercase());
+        ops.push((fname.clone(), dag.ops(&nodes)));
+        let doc = format!(
+            "The end transform seen from frame `{f}`: `transform = frame_{l}() * frame_{l}_to_end()`.",
+            f = frame.value,
+            l = frame.value.to_lowercase()
+        );
+        fns.push(function(
+            &dag,
+            &Function {
+                name: &fname,
+                doc: &doc,
+                joints: n,
+                params: &params,
+                outputs: &nodes,
+                shape: Shape::Matrix4,
+            },
+        ));
+        fns.push(function_sc(
             &dag,
             &Function {
                 name: &fname,
@@ -493,6 +566,11 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         .collect();
     let fields: Vec<_> = param_names.iter().map(|p| ident(p)).collect();
     let nj = Literal::usize_unsuffixed(n);
+    let revolute: Vec<bool> = chain
+        .joints
+        .iter()
+        .map(|j| j.kind() == crate::cas::SymbolKind::Revolute)
+        .collect();
     let np = Literal::usize_unsuffixed(param_names.len());
     let defaults: Option<Vec<f64>> = chain.parameters.iter().map(|p| p.default).collect();
     let default_impl = match defaults {
@@ -549,6 +627,8 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         pub struct #name;
 
         impl #name {
+            /// Whether each joint is revolute (else prismatic).
+            pub const REVOLUTE: [bool; #nj] = [#(#revolute),*];
             /// Joint variables, in the order of the joint array `q`.
             pub const JOINTS: [&'static str; #nj] = [#(#joint_names),*];
             /// The point whose velocity the Jacobian gives (`origin` of the end frame when the

@@ -3,7 +3,7 @@
 //! which chooses branches and reports degenerate ones).
 
 use super::dag::Dag;
-use super::rust::{function, Function, Shape};
+use super::rust::{function, function_sc, Function, Shape};
 use crate::cas::{CasError, Symbol};
 use crate::model::{formula, Inverse, InverseStep, SerialChain};
 use proc_macro2::{Literal, TokenStream};
@@ -128,17 +128,16 @@ pub fn emit_inverse(
                     k + 1,
                     j = a.joint.name()
                 );
-                items.push(function(
-                    &dag,
-                    &Function {
-                        name: &fname,
-                        doc: &doc,
-                        joints: known.len(),
-                        params: &params,
-                        outputs: &nodes,
-                        shape: Shape::Array(2),
-                    },
-                ));
+                let f = Function {
+                    name: &fname,
+                    doc: &doc,
+                    joints: known.len(),
+                    params: &params,
+                    outputs: &nodes,
+                    shape: Shape::Array(2),
+                };
+                items.push(function(&dag, &f));
+                items.push(function_sc(&dag, &f));
                 let j = index(&a.joint);
                 items.push(quote! {
                     /// The joint this step yields.

@@ -2,7 +2,7 @@
 //! singularity factors with their types, next to the chain's own items (`jacobian` is `J_s`).
 
 use super::dag::Dag;
-use super::rust::{function, Function, Shape};
+use super::rust::{function, function_sc, Function, Shape};
 use crate::cas::CasError;
 use crate::model::{formula, Mechanism};
 use proc_macro2::{Literal, TokenStream};
@@ -68,6 +68,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
     let kn = Literal::usize_unsuffixed(known.len());
     let mut step_fns = Vec::new();
     let mut step_names = Vec::new();
+    let mut step_names_sc = Vec::new();
     let mut step_text = Vec::new();
     for (k, step) in m.forward.iter().enumerate() {
         let mut dag = Dag::new(&known);
@@ -84,18 +85,18 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             k + 1,
             x = step.unknown.name()
         );
-        step_fns.push(function(
-            &dag,
-            &Function {
-                name: &fname,
-                doc: &doc,
-                joints: known.len(),
-                params: &params,
-                outputs: &nodes,
-                shape: Shape::Array(3),
-            },
-        ));
+        let f = Function {
+            name: &fname,
+            doc: &doc,
+            joints: known.len(),
+            params: &params,
+            outputs: &nodes,
+            shape: Shape::Array(3),
+        };
+        step_fns.push(function(&dag, &f));
+        step_fns.push(function_sc(&dag, &f));
         step_names.push(format_ident!("{}", fname));
+        step_names_sc.push(format_ident!("{}_sc", fname));
         for (c, p) in ["a", "b", "c"].iter().zip(&step.coefficients) {
             step_text.push(format!(
                 "{}: {c} = {}",
@@ -132,17 +133,16 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         .map(|l| dag.poly(&l.squared))
         .collect::<Result<Vec<_>, _>>()?;
     ops.push(("leg_squared".to_string(), dag.ops(&nodes)));
-    let leg_squared_fn = function(
-        &dag,
-        &Function {
-            name: "leg_squared",
-            doc: "The squared length `|leg|^2` of every leg (in the order of `LEGS`) from the               chain's joints.",
-            joints: n,
-            params: &params,
-            outputs: &nodes,
-            shape: Shape::Array(nodes.len()),
-        },
-    );
+    let f = Function {
+        name: "leg_squared",
+        doc: "The squared length `|leg|^2` of every leg (in the order of `LEGS`) from the \
+              chain's joints.",
+        joints: n,
+        params: &params,
+        outputs: &nodes,
+        shape: Shape::Array(nodes.len()),
+    };
+    let leg_squared_fn = [function(&dag, &f), function_sc(&dag, &f)];
     let leg_joints: Vec<TokenStream> = m
         .legs
         .iter()
@@ -163,6 +163,19 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         .map(|a| known.iter().position(|k| k == a).unwrap_or(0))
         .collect();
     let sn = Literal::usize_unsuffixed(m.forward.len());
+    // which earlier unknowns each forward step reads: branches that differ only in the
+    // others share the step's result
+    let reads: Vec<TokenStream> = m
+        .forward
+        .iter()
+        .map(|step| {
+            let row = m
+                .forward
+                .iter()
+                .map(|t| step.coefficients.iter().any(|c| c.involves(&t.unknown)));
+            quote!([#(#row),*])
+        })
+        .collect();
     let stn = Literal::usize_unsuffixed(step_text.len());
 
     let texts: Vec<String> = sing
@@ -219,14 +232,19 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             pub const ACTIVE_INDEX: [usize; #an] = [#(#active_index),*];
             /// The index in `KNOWN` of the unknown each forward step solves for.
             pub const FORWARD_UNKNOWNS: [usize; #sn] = [#(#unknown_index),*];
+            /// `FORWARD_READS[s][t]`: whether step `s` reads the unknown of step `t`.
+            pub const FORWARD_READS: [[bool; #sn]; #sn] = [#(#reads),*];
             /// The coefficient formulas of the forward steps.
             pub const FORWARD_TEXT: [&'static str; #stn] = [#(#step_text),*];
             /// The forward steps in order (see `FORWARD_UNKNOWNS`).
             #[allow(clippy::type_complexity)]
             pub const FORWARD_STEPS: [fn(&[f64; #kn], &#params) -> [f64; 3]; #sn] = [#(Self::#step_names),*];
+            /// The same with the sines and cosines of the known values given.
+            #[allow(clippy::type_complexity)]
+            pub const FORWARD_STEPS_SC: [fn(&[f64; #kn], &[[f64; 2]; #kn], &#params) -> [f64; 3]; #sn] = [#(Self::#step_names_sc),*];
             #(#step_fns)*
             #constraints_fn
-            #leg_squared_fn
+            #(#leg_squared_fn)*
             /// Whether each leg's length depends on each joint (rows in the order of `LEGS`).
             pub const LEG_JOINTS: [[bool; #n]; #ln] = [#(#leg_joints),*];
 

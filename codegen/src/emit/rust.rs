@@ -46,6 +46,17 @@ fn literal(v: f64) -> TokenStream {
 
 /// The function's tokens.
 pub fn function(dag: &Dag, f: &Function) -> TokenStream {
+    print_function(dag, f, false)
+}
+
+/// The `NAME_sc` variant of the function: it also takes `sc[i] = [sin q_i, cos q_i]`, so a
+/// caller that has them (a solver that found the angle from its sine and cosine) pays for
+/// no `sin_cos`; entries of `sc` for prismatic joints are not read.
+pub fn function_sc(dag: &Dag, f: &Function) -> TokenStream {
+    print_function(dag, f, true)
+}
+
+fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
     let order = dag.schedule(f.outputs);
     let ops = dag.ops(f.outputs);
     let mut names: HashMap<NodeId, TokenStream> = HashMap::new();
@@ -65,6 +76,27 @@ pub fn function(dag: &Dag, f: &Function) -> TokenStream {
                 lane_args.push(*x);
             }
         }
+    }
+    if trig_inputs {
+        // joint angles: sine and cosine given
+        lane_args.retain(|&x| {
+            let Op::Joint(i, sym) = dag.op(x) else {
+                return true;
+            };
+            let idx = Literal::usize_unsuffixed(*i);
+            let name = ident(sym.name());
+            stmts.push(quote!(let #name = q[#idx];));
+            names.insert(x, quote!(#name));
+            let (s_name, c_name) = bind_sin_cos(dag, &order, x, sym.name(), &mut names);
+            if s_name.to_string() != "_" {
+                stmts.push(quote!(let #s_name = sc[#idx][0];));
+            }
+            if c_name.to_string() != "_" {
+                stmts.push(quote!(let #c_name = sc[#idx][1];));
+            }
+            sincos_done.insert(x, ());
+            false
+        });
     }
     if !lane_args.is_empty() {
         let (mut args, mut sins, mut coss) = (Vec::new(), Vec::new(), Vec::new());
@@ -178,6 +210,22 @@ pub fn function(dag: &Dag, f: &Function) -> TokenStream {
             (quote!([f64; #k]), quote!([#(#outs),*]))
         }
     };
+    if trig_inputs {
+        let name = format_ident!("{}_sc", f.name);
+        let doc = format!(
+            "`{}` with the sines and cosines of the joints given: `sc[i] = [sin q_i, cos q_i]`.\n\nOperations: {ops}, no `sin_cos` of a joint.",
+            f.name
+        );
+        return quote! {
+            #[doc = #doc]
+            #[inline]
+            #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
+            pub fn #name(q: &[f64; #joints], sc: &[[f64; 2]; #joints], p: &#params) -> #ret {
+                #(#stmts)*
+                #body
+            }
+        };
+    }
     let name = format_ident!("{}", f.name);
     let doc = format!(
         "{}\n\nOperations: {ops} (each +, -, *, /, negation and call; one `sin_cos` per angle).",

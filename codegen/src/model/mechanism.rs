@@ -126,6 +126,12 @@ pub fn frame_transform(decl: &ChainDecl, k: usize) -> Result<Matrix, CasError> {
     Ok(m)
 }
 
+/// The end transform (tool included) seen from the frame after the first `k` elements.
+pub fn frame_to_end(decl: &ChainDecl, k: usize) -> Result<Matrix, CasError> {
+    let elems = elements(decl)?;
+    relative(decl, &elems, Some(k), Some(decl.rows.len()))
+}
+
 fn point_in(
     decl: &ChainDecl,
     elements: &[Matrix],

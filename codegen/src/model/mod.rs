@@ -12,4 +12,6 @@ pub use decl::{
     Joint, Param, Row, Spanned,
 };
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
-pub use mechanism::{derive_mechanism, frame_transform, ForwardStep, Leg, Mechanism, Singularity};
+pub use mechanism::{
+    derive_mechanism, frame_to_end, frame_transform, ForwardStep, Leg, Mechanism, Singularity,
+};
