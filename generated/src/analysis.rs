@@ -2,6 +2,7 @@
 //! manipulability index `w_m = |det J_eq|` (Eq. 98).
 
 use crate::hybrid::{Hybrid, HybridParams};
+use crate::solve::ForwardBranch;
 use nalgebra::{Matrix6, SMatrix};
 
 /// Why `J_eq` does not exist at a configuration.
@@ -144,4 +145,83 @@ pub fn classify(
         legs,
         kind,
     }
+}
+
+/// `prod(factor^multiplicity)` over the singularity factors.
+#[inline]
+fn factor_product(factors: &[f64; 9], multiplicities: &[u32; 9]) -> f64 {
+    let mut p = 1.0;
+    for (f, &m) in factors.iter().zip(multiplicities) {
+        for _ in 0..m {
+            p *= f;
+        }
+    }
+    p
+}
+
+/// `w_m = |det J_s det D / det J_p|` (Eq. 98) from the factored determinants: no matrix is
+/// formed. `sc` holds `[sin, cos]` of each joint (as the forward solvers return them); cm.
+#[inline]
+pub fn manipulability_from_factors(
+    q: &[f64; 6],
+    sc: &[[f64; 2]; 6],
+    active: &[f64; 6],
+    p: &HybridParams,
+) -> Result<f64, VelocityError> {
+    let f = Hybrid::singularity_factors_sc(q, sc, p);
+    let det_jp = Hybrid::DET_JP_CONSTANT * factor_product(&f, &Hybrid::DET_JP_MULTIPLICITIES);
+    if det_jp == 0.0 || !det_jp.is_finite() {
+        return Err(VelocityError::GainSingular);
+    }
+    let det_js = Hybrid::DET_JS_CONSTANT * factor_product(&f, &Hybrid::DET_JS_MULTIPLICITIES);
+    let det_d: f64 = Hybrid::d_diagonal(active).iter().product();
+    Ok((det_js * det_d / det_jp).abs())
+}
+
+/// Why the manipulability at given actives is not defined.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ManipulabilityError {
+    /// The chosen forward branch has no solution there.
+    Unreachable(ForwardBranch),
+    /// `J_p` is singular there.
+    GainSingular,
+}
+
+/// `w_m` in SI units (footnote 14) at the actives `[theta2, L2, ..., L6]` (cm), for forward
+/// branch `branch` (the assembly mode).
+#[inline]
+pub fn manipulability_of_actives(
+    active: &[f64; 6],
+    p: &HybridParams,
+    branch: usize,
+) -> Result<f64, ManipulabilityError> {
+    let (q, sc) =
+        crate::solve::forward_branch(active, p, branch).map_err(ManipulabilityError::Unreachable)?;
+    manipulability_from_factors(&q, &sc, active, p)
+        .map(|w| w * 1e4)
+        .map_err(|_| ManipulabilityError::GainSingular)
+}
+
+/// The forward branch of the article's worked example (Table III's 4th solution, the pose of
+/// Eq. 70): the assembly mode used for its figures and the design optimization.
+pub fn worked_example_branch() -> usize {
+    let active = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
+    let target = [-2.7628, -2.7336, 1.3481, 2.3901];
+    let branches = crate::solve::forward(&active, &HybridParams::default());
+    let distance = |q: &[f64; 6]| {
+        [q[0], q[2], q[3], q[4]]
+            .iter()
+            .zip(target)
+            .map(|(a, b)| (a - b).abs())
+            .sum::<f64>()
+    };
+    (0..16)
+        .min_by(|&i, &j| {
+            let d = |k: usize| match branches[k] {
+                ForwardBranch::Solved(q) => distance(&q),
+                _ => f64::INFINITY,
+            };
+            d(i).total_cmp(&d(j))
+        })
+        .unwrap_or(0)
 }

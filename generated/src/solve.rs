@@ -277,3 +277,62 @@ pub fn forward_with_poses(active: &[f64; 6], p: &HybridParams) -> ForwardSolutio
     }
     out
 }
+
+/// One branch of the forward kinematics only (`k` as in [`forward`]): each step solved for
+/// the chosen root alone. Returns the joints and their `[sin, cos]`, or why the branch fails.
+#[inline]
+pub fn forward_branch(
+    active: &[f64; 6],
+    p: &HybridParams,
+    k: usize,
+) -> Result<([f64; 6], [[f64; 2]; 6]), ForwardBranch> {
+    let mut known = [0.0; 10];
+    let mut sc = [[0.0, 1.0]; 10];
+    for (i, &a) in Hybrid::ACTIVE_INDEX.iter().zip(active) {
+        known[*i] = a;
+        if *i < Hybrid::REVOLUTE.len() && Hybrid::REVOLUTE[*i] {
+            let (sin, cos) = a.sin_cos();
+            sc[*i] = [sin, cos];
+        }
+    }
+    for (s, &unknown) in Hybrid::FORWARD_UNKNOWNS.iter().enumerate() {
+        let [a, b, c] = Hybrid::FORWARD_STEPS_SC[s](&known, &sc, p);
+        let r = root_sin_cos(a, b, c, (k >> s) & 1 == 1).map_err(|e| match e {
+            TrigRoots::Infeasible => ForwardBranch::Infeasible { unknown },
+            _ => ForwardBranch::Degenerate { unknown },
+        })?;
+        known[unknown] = r[0];
+        sc[unknown] = [r[1], r[2]];
+    }
+    Ok((
+        std::array::from_fn(|i| known[i]),
+        std::array::from_fn(|i| sc[i]),
+    ))
+}
+
+/// One root of [`roots_sin_cos`] (`second`: the `-acos` one), computing only that one.
+#[inline]
+fn root_sin_cos(a: f64, b: f64, c: f64, second: bool) -> Result<[f64; 3], TrigRoots> {
+    let r2 = a * a + b * b;
+    if r2.is_nan() || r2 <= 0.0 || !r2.is_finite() || !c.is_finite() {
+        return Err(TrigRoots::Degenerate);
+    }
+    let r = r2.sqrt();
+    let ratio = -c / r;
+    let ratio = if ratio.abs() > 1.0 && ratio.abs() < 1.0 + 1e-12 {
+        ratio.signum()
+    } else {
+        ratio
+    };
+    if ratio.abs() > 1.0 {
+        return Err(TrigRoots::Infeasible);
+    }
+    let d = (r2 - c * c).max(0.0).sqrt();
+    let inv = 1.0 / r2;
+    let (phi, delta) = (b.atan2(a), ratio.acos());
+    Ok(if second {
+        [wrap(phi - delta), (-b * c - a * d) * inv, (-a * c + b * d) * inv]
+    } else {
+        [wrap(phi + delta), (-b * c + a * d) * inv, (-a * c - b * d) * inv]
+    })
+}

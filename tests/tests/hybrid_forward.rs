@@ -293,3 +293,36 @@ fn singularity_classification_at_a_configuration() {
         Some(SingularityKind::B)
     );
 }
+
+#[test]
+fn one_branch_and_the_factored_manipulability_agree_with_the_full_forms() {
+    use generated::analysis::{
+        manipulability, manipulability_from_factors, manipulability_of_actives,
+        worked_example_branch,
+    };
+    use generated::solve::forward_branch;
+    let p = HybridParams::default();
+    let all = forward(&EQ_69, &p);
+    for (k, b) in all.iter().enumerate() {
+        let ForwardBranch::Solved(q) = b else {
+            panic!("{b:?}")
+        };
+        let (q1, sc) = forward_branch(&EQ_69, &p, k).unwrap();
+        assert!(q.iter().zip(&q1).all(|(a, b)| (a - b).abs() < 1e-12));
+        for (x, [s, c]) in q1.iter().zip(sc).take(5) {
+            assert!((x.sin() - s).abs() < 1e-12 && (x.cos() - c).abs() < 1e-12);
+        }
+        // |det J_s det D / det J_p| from the factors equals |det J_eq| of the matrices
+        let full = manipulability(&q1, &EQ_69, &p).unwrap();
+        let fast = manipulability_from_factors(&q1, &sc, &EQ_69, &p).unwrap();
+        assert!((full - fast).abs() <= 1e-9 * full, "{full} vs {fast}");
+    }
+    let k = worked_example_branch();
+    let ForwardBranch::Solved(q) = all[k] else {
+        panic!()
+    };
+    assert!((q[3] - 1.3481).abs() < 2e-4 && (q[4] - 2.3901).abs() < 2e-4);
+    let si = manipulability_of_actives(&EQ_69, &p, k).unwrap();
+    let cm = manipulability(&q, &EQ_69, &p).unwrap();
+    assert!((si - cm * 1e4).abs() <= 1e-9 * si);
+}

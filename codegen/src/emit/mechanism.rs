@@ -47,19 +47,17 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         .map(|s| dag.poly(&s.factor))
         .collect::<Result<Vec<_>, _>>()?;
     ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
-    let sing_fn = function(
-        &dag,
-        &Function {
-            name: "singularity_factors",
-            doc: "The value of every singularity factor in the joint variables (see \
+    let sing_f = Function {
+        name: "singularity_factors",
+        doc: "The value of every singularity factor in the joint variables (see \
               `SINGULARITY_TEXT` and `SINGULARITY_TYPES`); a configuration is singular where \
               one vanishes. The factors of `det D`, the leg lengths, are in `LEGS`.",
-            joints: n,
-            params: &params,
-            outputs: &nodes,
-            shape: Shape::Array(nodes.len()),
-        },
-    );
+        joints: n,
+        params: &params,
+        outputs: &nodes,
+        shape: Shape::Array(nodes.len()),
+    };
+    let sing_fn = [function(&dag, &sing_f), function_sc(&dag, &sing_f)];
 
     // The forward steps: coefficient functions of `a cos x + b sin x + c = 0` over the known
     // values (joints, then leg lengths).
@@ -178,6 +176,42 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         .collect();
     let stn = Literal::usize_unsuffixed(step_text.len());
 
+    // det J_p and det J_s from the factor values: constant * prod(factor^multiplicity)
+    let multiplicity = |f: &crate::cas::Factorization, x: &crate::cas::Poly| {
+        f.factors
+            .iter()
+            .find(|(g, _)| g == x)
+            .map_or(0u32, |(_, m)| *m)
+    };
+    let constant = |f: &crate::cas::Factorization| -> Result<f64, CasError> {
+        let mut c = crate::cas::number::to_f64(&f.unit);
+        for (g, m) in &f.factors {
+            if !sing.iter().any(|s| &s.factor == g) {
+                if !g.atoms().iter().all(|a| {
+                    matches!(
+                        *a.atom(),
+                        crate::cas::Atom::Radical(_) | crate::cas::Atom::Pi
+                    )
+                }) {
+                    return Err(CasError::Unsupported(format!(
+                        "a determinant factor is neither constant nor listed: {}",
+                        g.to_expr()
+                    )));
+                }
+                c *= g.eval(&|_| None)?.powi(*m as i32);
+            }
+        }
+        Ok(c)
+    };
+    let mult_jp: Vec<u32> = sing
+        .iter()
+        .map(|s| multiplicity(&m.det_jp, &s.factor))
+        .collect();
+    let mult_js: Vec<u32> = sing
+        .iter()
+        .map(|s| multiplicity(&m.det_js, &s.factor))
+        .collect();
+    let (const_jp, const_js) = (constant(&m.det_jp)?, constant(&m.det_js)?);
     let texts: Vec<String> = sing
         .iter()
         .map(|s| formula("f", &s.factor).map(|f| f.text))
@@ -221,11 +255,19 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             pub const JP_TEXT: [&'static str; #jn] = [#(#jp_text),*];
             /// The singularity factors in the article's notation.
             pub const SINGULARITY_TEXT: [&'static str; #k] = [#(#texts),*];
+            /// The multiplicity of each singularity factor in `det J_p`.
+            pub const DET_JP_MULTIPLICITIES: [u32; #k] = [#(#mult_jp),*];
+            /// The multiplicity of each singularity factor in `det J_s`.
+            pub const DET_JS_MULTIPLICITIES: [u32; #k] = [#(#mult_js),*];
+            /// `det J_p = DET_JP_CONSTANT * prod(factor^multiplicity)`.
+            pub const DET_JP_CONSTANT: f64 = #const_jp;
+            /// `det J_s = DET_JS_CONSTANT * prod(factor^multiplicity)`.
+            pub const DET_JS_CONSTANT: f64 = #const_js;
             /// `A` (gain, `det J_p`), `B` (loss, `det J_s` or `det D`), `C` (both).
             pub const SINGULARITY_TYPES: [char; #k] = [#(#kinds),*];
             #(#op_consts)*
             #jp_fn
-            #sing_fn
+            #(#sing_fn)*
             /// The values a forward step reads: the chain's joints, then the leg lengths.
             pub const KNOWN: [&'static str; #kn] = [#(#known_names),*];
             /// The index in `KNOWN` of each active joint.
