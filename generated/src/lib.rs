@@ -3,8 +3,11 @@
 
 pub mod analysis;
 pub mod article;
+pub mod design;
+pub mod figures;
 pub mod inverse;
 pub mod solve;
+pub mod trajectory;
 
 /// Code generated from `models/article_limb.dh` by the build step: Table I (`Lower`),
 /// Table II (`Upper`) and the whole reference limb `T1 C_u^l T2` (`ReferenceLimb`).

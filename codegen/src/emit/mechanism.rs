@@ -68,6 +68,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
     let mut step_names = Vec::new();
     let mut step_names_sc = Vec::new();
     let mut step_text = Vec::new();
+    let mut step_latex = Vec::new();
     for (k, step) in m.forward.iter().enumerate() {
         let mut dag = Dag::new(&known);
         let nodes = step
@@ -96,11 +97,9 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         step_names.push(format_ident!("{}", fname));
         step_names_sc.push(format_ident!("{}_sc", fname));
         for (c, p) in ["a", "b", "c"].iter().zip(&step.coefficients) {
-            step_text.push(format!(
-                "{}: {c} = {}",
-                step.unknown.name(),
-                formula("c", p)?.text
-            ));
+            let f = formula("c", p)?;
+            step_text.push(format!("{}: {c} = {}", step.unknown.name(), f.text));
+            step_latex.push(format!("{}: {c} = {}", step.unknown.name(), f.latex));
         }
     }
     // The leg constraints themselves, over the same known values.
@@ -203,6 +202,13 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         }
         Ok(c)
     };
+    let sing_joints: Vec<TokenStream> = sing
+        .iter()
+        .map(|s| {
+            let row = chain.joints.iter().map(|j| s.factor.involves(j));
+            quote!([#(#row),*])
+        })
+        .collect();
     let mult_jp: Vec<u32> = sing
         .iter()
         .map(|s| multiplicity(&m.det_jp, &s.factor))
@@ -216,12 +222,43 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         .iter()
         .map(|s| formula("f", &s.factor).map(|f| f.text))
         .collect::<Result<_, _>>()?;
+    let latex: Vec<String> = sing
+        .iter()
+        .map(|s| formula("f", &s.factor).map(|f| f.latex))
+        .collect::<Result<_, _>>()?;
+    // a determinant as its factored product, in both notations
+    let product = |f: &crate::cas::Factorization, latex: bool| -> Result<String, CasError> {
+        let mut parts = Vec::new();
+        let unit = crate::cas::Poly::constant(f.unit.clone());
+        if !unit.is_one() {
+            let u = formula("u", &unit)?;
+            parts.push(if latex { u.latex } else { u.text });
+        }
+        for (g, e) in &f.factors {
+            let t = formula("f", g)?;
+            let t = if latex { t.latex } else { t.text };
+            let t = if g.len() > 1 { format!("({t})") } else { t };
+            parts.push(match (*e, latex) {
+                (1, _) => t,
+                (e, false) => format!("{t}^{e}"),
+                (e, true) => format!("{{{t}}}^{{{e}}}"),
+            });
+        }
+        Ok(if parts.is_empty() { "1".into() } else { parts.join(" ") })
+    };
+    let (djp_t, djp_l) = (product(&m.det_jp, false)?, product(&m.det_jp, true)?);
+    let (djs_t, djs_l) = (product(&m.det_js, false)?, product(&m.det_js, true)?);
     let kinds: Vec<char> = sing.iter().map(|s| s.kind).collect();
     let k = Literal::usize_unsuffixed(sing.len());
     let jp_text: Vec<String> =
         m.jp.entries()
             .iter()
             .map(|p| formula("jp", p).map(|f| f.text))
+            .collect::<Result<_, _>>()?;
+    let jp_latex: Vec<String> =
+        m.jp.entries()
+            .iter()
+            .map(|p| formula("jp", p).map(|f| f.latex))
             .collect::<Result<_, _>>()?;
     let jn = Literal::usize_unsuffixed(jp_text.len());
     let active: Vec<String> = m.active.iter().map(|s| s.name().to_string()).collect();
@@ -253,8 +290,20 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             pub const CONSTRAINTS_TEXT: [&'static str; #ln] = [#(#constraints),*];
             /// Entries of `J_p` (row-major) in the article's notation.
             pub const JP_TEXT: [&'static str; #jn] = [#(#jp_text),*];
+            /// Entries of `J_p` in LaTeX.
+            pub const JP_LATEX: [&'static str; #jn] = [#(#jp_latex),*];
+            /// `det J_p`, factored, in the article's notation and in LaTeX.
+            pub const DET_JP_TEXT: &'static str = #djp_t;
+            pub const DET_JP_LATEX: &'static str = #djp_l;
+            /// `det J_s`, factored, in the article's notation and in LaTeX.
+            pub const DET_JS_TEXT: &'static str = #djs_t;
+            pub const DET_JS_LATEX: &'static str = #djs_l;
+            /// The singularity factors in LaTeX.
+            pub const SINGULARITY_LATEX: [&'static str; #k] = [#(#latex),*];
             /// The singularity factors in the article's notation.
             pub const SINGULARITY_TEXT: [&'static str; #k] = [#(#texts),*];
+            /// Whether each singularity factor involves each joint.
+            pub const SINGULARITY_JOINTS: [[bool; #n]; #k] = [#(#sing_joints),*];
             /// The multiplicity of each singularity factor in `det J_p`.
             pub const DET_JP_MULTIPLICITIES: [u32; #k] = [#(#mult_jp),*];
             /// The multiplicity of each singularity factor in `det J_s`.
@@ -276,6 +325,8 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             pub const FORWARD_UNKNOWNS: [usize; #sn] = [#(#unknown_index),*];
             /// `FORWARD_READS[s][t]`: whether step `s` reads the unknown of step `t`.
             pub const FORWARD_READS: [[bool; #sn]; #sn] = [#(#reads),*];
+            /// The coefficient formulas of the forward steps in LaTeX.
+            pub const FORWARD_LATEX: [&'static str; #stn] = [#(#step_latex),*];
             /// The coefficient formulas of the forward steps.
             pub const FORWARD_TEXT: [&'static str; #stn] = [#(#step_text),*];
             /// The forward steps in order (see `FORWARD_UNKNOWNS`).

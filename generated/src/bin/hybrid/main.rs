@@ -1,0 +1,771 @@
+//! `hybrid`: the article's manipulator from the command line. `hybrid paper` reproduces the
+//! article (tables, singularities, figures, trajectory, optimal design); the other commands
+//! serve scripting, with `--json` output whose field names are a stable interface.
+#![forbid(unsafe_code)]
+
+mod input;
+mod output;
+mod plot;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use generated::analysis::{classify, SingularityKind};
+use generated::design::{self, DesignSpace};
+use generated::figures;
+use generated::hybrid::{Hybrid, HybridParams};
+use generated::inverse::{inverse, InverseBranch, InverseOptions, InverseSolutions};
+use generated::solve::{forward_with_poses, ForwardBranch, ForwardSolutions};
+use generated::trajectory::{self, Motion};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "hybrid", version, about = "The 6-DOF hybrid manipulator of Modak and Krishna (Robotica, 2023), derived")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Reproduce the article: Tables III and IV, Eq. 70 and 71, determinants, singularity
+    /// conditions, errata, and every figure as PNG and SVG.
+    Paper {
+        /// Folder for the figures and the trajectory CSV.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Forward kinematics: every joint-space solution and the distinct poses.
+    Fk {
+        /// theta2=..,L2=..,L3=..,L4=..,L5=..,L6=.. (rad, cm)
+        #[arg(long)]
+        active: String,
+        /// Any of L1, b2, b3x, b3z, h1, h2 (cm); the rest from Eq. 68.
+        #[arg(long)]
+        params: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Inverse kinematics of the pose of platform H.
+    Ik {
+        /// r11,r12,r13,px,r21,r22,r23,py,r31,r32,r33,pz
+        #[arg(long, allow_hyphen_values = true)]
+        pose: String,
+        #[arg(long)]
+        params: Option<String>,
+        /// Also the solutions with negative limb lengths.
+        #[arg(long)]
+        negative_lengths: bool,
+        /// Active ranges, e.g. L2=30:80,L3=40:100
+        #[arg(long)]
+        limits: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The derived formulas.
+    Derive {
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+        /// Any of T, Jp, Js, det_Jp, det_Js, constraints, fk, ik, singularities (all if none).
+        names: Vec<String>,
+    },
+    /// Every singularity factor at a configuration, and its type.
+    Singular {
+        /// theta1=..,theta2=..,theta3=..,theta4=..,theta5=..,L4=..
+        #[arg(long, allow_hyphen_values = true)]
+        q: String,
+        #[arg(long)]
+        params: Option<String>,
+        /// A factor within this of zero vanishes (in its own units, cm^degree).
+        #[arg(long, default_value_t = 1e-9)]
+        tol: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The translation of Section 5.3, by IK at every sample, verified by FK.
+    Trajectory {
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Perpendicular distance of the plane of motion from platform M, cm.
+        #[arg(long, default_value_t = 50.0)]
+        distance: f64,
+        /// Speed along the path, cm/s.
+        #[arg(long, default_value_t = 10.0)]
+        speed: f64,
+        /// Samples per second.
+        #[arg(long, default_value_t = 10.0)]
+        rate: f64,
+        /// Active ranges, e.g. L2=30:80; a sample outside is reported with its time.
+        #[arg(long)]
+        limits: Option<String>,
+    },
+    /// The optimal design of Section 7 (Eq. 99-101), beside the article's Eq. 102.
+    Optimize {
+        /// Parameters range over ±spread around Eq. 68.
+        #[arg(long, default_value_t = 0.3)]
+        spread: f64,
+        /// Grid values per parameter.
+        #[arg(long, default_value_t = 11)]
+        param_steps: usize,
+        /// Grid values per active joint of the motion range.
+        #[arg(long, default_value_t = 15)]
+        motion_steps: usize,
+        /// The lower motion range, theta2=lo:hi,L2=lo:hi,L3=lo:hi (defaults in the README).
+        #[arg(long)]
+        lower_motion: Option<String>,
+        /// The upper motion range, L4=lo:hi,L5=lo:hi,L6=lo:hi.
+        #[arg(long)]
+        upper_motion: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Text,
+    Latex,
+    Rust,
+}
+
+/// Eq. 69, the worked example's actives.
+const EQ_69: [f64; 6] = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
+
+/// Eq. 72: the mid-platform pose of Section 5.3's example (as printed, 4 digits).
+#[rustfmt::skip]
+const EQ_72: [f64; 16] = [
+    -0.125, 0.6495, 0.75, 30.0,
+    -0.6495, -0.625, 0.4330, -51.961,
+    0.75, -0.4330, 0.5, 0.0,
+    0.0, 0.0, 0.0, 1.0,
+];
+
+/// Eq. 102: the article's optimal design.
+const EQ_102: HybridParams = HybridParams {
+    L1: 51.90,
+    b2: 65.90,
+    b3x: 20.00,
+    b3z: 62.70,
+    h1: 42.40,
+    h2: 34.80,
+};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Paper { out } => paper(&out),
+        Command::Fk {
+            active,
+            params,
+            json,
+        } => fk(&active, params.as_deref(), json),
+        Command::Ik {
+            pose,
+            params,
+            negative_lengths,
+            limits,
+            json,
+        } => ik(&pose, params.as_deref(), negative_lengths, limits.as_deref(), json),
+        Command::Derive { format, names } => derive(format, &names),
+        Command::Singular {
+            q,
+            params,
+            tol,
+            json,
+        } => singular(&q, params.as_deref(), tol, json),
+        Command::Trajectory {
+            out,
+            distance,
+            speed,
+            rate,
+            limits,
+        } => trajectory_command(&out, distance, speed, rate, limits.as_deref()).map(|_| ()),
+        Command::Optimize {
+            spread,
+            param_steps,
+            motion_steps,
+            lower_motion,
+            upper_motion,
+            json,
+        } => {
+            let motion = [lower_motion.as_deref(), upper_motion.as_deref()];
+            optimize(spread, param_steps, motion_steps, motion, json).map(|_| ())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn print_json(v: &Value) {
+    println!("{}", serde_json::to_string_pretty(v).unwrap_or_default());
+}
+
+fn params_json(p: &HybridParams) -> Value {
+    json!({"L1": p.L1, "b2": p.b2, "b3x": p.b3x, "b3z": p.b3z, "h1": p.h1, "h2": p.h2})
+}
+
+fn rows(t: &nalgebra::Matrix4<f64>) -> Value {
+    json!((0..4)
+        .map(|r| (0..4).map(|c| t[(r, c)]).collect::<Vec<f64>>())
+        .collect::<Vec<_>>())
+}
+
+// ---- fk ----
+
+fn fk_json(fk: &ForwardSolutions) -> Value {
+    let mut solutions = Vec::new();
+    let mut failed = Vec::new();
+    for (k, b) in fk.branches.iter().enumerate() {
+        match b {
+            ForwardBranch::Solved(q) => solutions.push(json!({
+                "branch": k,
+                "theta1": q[0], "theta3": q[2], "theta4": q[3], "theta5": q[4],
+                "pose": fk.pose_of[k],
+            })),
+            ForwardBranch::Infeasible { unknown } => failed.push(json!({
+                "branch": k, "reason": "infeasible", "unknown": Hybrid::KNOWN[*unknown]})),
+            ForwardBranch::Degenerate { unknown } => failed.push(json!({
+                "branch": k, "reason": "degenerate", "unknown": Hybrid::KNOWN[*unknown]})),
+        }
+    }
+    let poses: Vec<Value> = fk.poses[..fk.pose_count]
+        .iter()
+        .map(|t| json!({"T": rows(t)}))
+        .collect();
+    json!({"joint_solutions": solutions, "failed_branches": failed, "poses": poses})
+}
+
+fn fk(active: &str, params: Option<&str>, as_json: bool) -> Result<(), String> {
+    let a = input::all_keys("--active", active, &Hybrid::ACTIVE)?;
+    let p = input::params(params)?;
+    let fk = forward_with_poses(&a, &p);
+    if as_json {
+        print_json(&fk_json(&fk));
+    } else {
+        print_forward(&fk);
+    }
+    Ok(())
+}
+
+fn print_forward(fk: &ForwardSolutions) {
+    println!("  {:>2}  {:>8} {:>8} {:>8} {:>8}   pose", "i", "theta1", "theta3", "theta4", "theta5");
+    for (k, b) in fk.branches.iter().enumerate() {
+        match b {
+            ForwardBranch::Solved(q) => println!(
+                "  {:>2}  {:>8.4} {:>8.4} {:>8.4} {:>8.4}   {}",
+                k + 1,
+                q[0],
+                q[2],
+                q[3],
+                q[4],
+                fk.pose_of[k].map_or(0, |i| i + 1)
+            ),
+            ForwardBranch::Infeasible { unknown } => {
+                println!("  {:>2}  no real solution for {}", k + 1, Hybrid::KNOWN[*unknown])
+            }
+            ForwardBranch::Degenerate { unknown } => println!(
+                "  {:>2}  {} is not determined (degenerate step)",
+                k + 1,
+                Hybrid::KNOWN[*unknown]
+            ),
+        }
+    }
+    println!("  {} distinct poses", fk.pose_count);
+}
+
+// ---- ik ----
+
+fn ik_json(s: &InverseSolutions) -> Value {
+    let mut solutions = Vec::new();
+    let mut rejected = Vec::new();
+    for (k, b) in s.branches[..s.count].iter().enumerate() {
+        match b {
+            InverseBranch::Solved(x) => {
+                let [t1, t2, t3, t4, t5, l4] = x.joints;
+                let [_, l2, l3, _, l5, l6] = x.active;
+                solutions.push(json!({
+                    "theta1": t1, "theta2": t2, "theta3": t3, "L2": l2, "L3": l3,
+                    "theta4": t4, "theta5": t5, "L4": l4, "L5": l5, "L6": l6,
+                    "configuration": x.configuration,
+                }));
+            }
+            InverseBranch::Degenerate { unknown } => rejected.push(json!({
+                "branch": k, "reason": "degenerate", "unknown": unknown})),
+            InverseBranch::OutOfRange { active, value } => rejected.push(json!({
+                "branch": k, "reason": "out of range", "active": active, "value": value})),
+        }
+    }
+    json!({"solutions": solutions, "rejected_branches": rejected, "configurations": s.configurations})
+}
+
+fn ik(
+    pose: &str,
+    params: Option<&str>,
+    negative_lengths: bool,
+    limits: Option<&str>,
+    as_json: bool,
+) -> Result<(), String> {
+    let t = input::pose(pose)?;
+    let p = input::params(params)?;
+    let options = InverseOptions {
+        negative_lengths,
+        limits: input::limits(limits)?,
+    };
+    let s = inverse(&t, &p, &options).map_err(|e| e.to_string())?;
+    if as_json {
+        print_json(&ik_json(&s));
+    } else {
+        print_inverse(&s);
+    }
+    Ok(())
+}
+
+fn print_inverse(s: &InverseSolutions) {
+    println!(
+        "  {:>2}  {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}  config",
+        "i", "theta1", "theta2", "theta3", "L2", "L3", "theta4", "theta5", "L4", "L5", "L6"
+    );
+    for (k, b) in s.branches[..s.count].iter().enumerate() {
+        match b {
+            InverseBranch::Solved(x) => {
+                let [t1, t2, t3, t4, t5, l4] = x.joints;
+                let [_, l2, l3, _, l5, l6] = x.active;
+                println!(
+                    "  {:>2}  {t1:>8.4} {t2:>8.4} {t3:>8.4} {l2:>8.3} {l3:>8.3} {t4:>8.4} {t5:>8.4} {l4:>8.3} {l5:>8.3} {l6:>8.3}  {}",
+                    k + 1,
+                    x.configuration + 1
+                );
+            }
+            InverseBranch::Degenerate { unknown } => {
+                println!("  {:>2}  {unknown} is not determined by the pose", k + 1)
+            }
+            InverseBranch::OutOfRange { active, value } => {
+                println!("  {:>2}  needs {active} = {value:.4}, outside its limits", k + 1)
+            }
+        }
+    }
+    println!("  {} distinct configurations", s.configurations);
+}
+
+// ---- derive ----
+
+const NAMES: [&str; 9] = [
+    "T",
+    "Jp",
+    "Js",
+    "det_Jp",
+    "det_Js",
+    "constraints",
+    "fk",
+    "ik",
+    "singularities",
+];
+
+/// The source of a generated function, with its doc comment.
+fn rust_source(name: &str) -> String {
+    const SOURCE: &str = include_str!(concat!(env!("OUT_DIR"), "/hybrid.rs"));
+    let head = format!("pub fn {name}(");
+    let lines: Vec<&str> = SOURCE.lines().collect();
+    let Some(start) = lines.iter().position(|l| l.trim_start().starts_with(&head)) else {
+        return String::new();
+    };
+    let indent = lines[start].len() - lines[start].trim_start().len();
+    let mut first = start;
+    while first > 0 {
+        let l = lines[first - 1].trim_start();
+        if l.starts_with("///") || l.starts_with("#[") || l.starts_with("/**") || l.starts_with("Operations") || l.ends_with("*/") {
+            first -= 1;
+        } else {
+            break;
+        }
+    }
+    let close = format!("{}}}", " ".repeat(indent));
+    let end = (start..lines.len())
+        .find(|&i| lines[i] == close)
+        .unwrap_or(lines.len() - 1);
+    lines[first..=end].join("\n")
+}
+
+fn derive(format: Format, names: &[String]) -> Result<(), String> {
+    for n in names {
+        if !NAMES.contains(&n.as_str()) {
+            return Err(format!(
+                "unknown formula `{n}`; the names are {}",
+                NAMES.join(", ")
+            ));
+        }
+    }
+    let chosen: Vec<&str> = if names.is_empty() {
+        NAMES.to_vec()
+    } else {
+        names.iter().map(String::as_str).collect()
+    };
+    let latex = matches!(format, Format::Latex);
+    let pick = |t: &'static [&'static str], l: &'static [&'static str]| if latex { l } else { t };
+    for name in chosen {
+        println!("# {name}");
+        if let Format::Rust = format {
+            let fns: Vec<String> = match name {
+                "T" => vec!["transform".into()],
+                "Jp" => vec!["jp".into()],
+                "Js" => vec!["jacobian".into()],
+                "det_Jp" | "det_Js" | "singularities" => vec!["singularity_factors".into()],
+                "constraints" => vec!["constraints".into()],
+                "fk" => (1..=Hybrid::FORWARD_STEPS.len())
+                    .map(|k| format!("forward_step_{k}"))
+                    .collect(),
+                _ => (1..=Hybrid::INVERSE_STEPS)
+                    .map(|k| format!("inverse_step_{k}"))
+                    .collect(),
+            };
+            for f in fns {
+                println!("{}\n", rust_source(&f));
+            }
+            continue;
+        }
+        match name {
+            "T" => {
+                for (k, f) in pick(&Hybrid::TRANSFORM_TEXT, &Hybrid::TRANSFORM_LATEX).iter().enumerate() {
+                    println!("t{}{} = {f}", k / 4 + 1, k % 4 + 1);
+                }
+            }
+            "Jp" => {
+                for (k, f) in pick(&Hybrid::JP_TEXT, &Hybrid::JP_LATEX).iter().enumerate() {
+                    println!("jp{}{} = {f}", k / 6 + 1, k % 6 + 1);
+                }
+            }
+            "Js" => {
+                for (k, f) in pick(&Hybrid::JACOBIAN_TEXT, &Hybrid::JACOBIAN_LATEX).iter().enumerate() {
+                    println!("js{}{} = {f}", k / 6 + 1, k % 6 + 1);
+                }
+            }
+            "det_Jp" => println!("det J_p = {}", if latex { Hybrid::DET_JP_LATEX } else { Hybrid::DET_JP_TEXT }),
+            "det_Js" => println!("det J_s = {}", if latex { Hybrid::DET_JS_LATEX } else { Hybrid::DET_JS_TEXT }),
+            "constraints" => {
+                for (l, f) in Hybrid::LEGS.iter().zip(Hybrid::CONSTRAINTS_TEXT) {
+                    println!("|{l}|^2 - {l}^2 = {f}");
+                }
+            }
+            "fk" => {
+                for f in pick(&Hybrid::FORWARD_TEXT, &Hybrid::FORWARD_LATEX) {
+                    println!("{f}");
+                }
+            }
+            "ik" => {
+                for f in pick(&Hybrid::INVERSE_RELATIONS_TEXT, &Hybrid::INVERSE_RELATIONS_LATEX)
+                    .iter()
+                    .chain(pick(&Hybrid::INVERSE_TEXT, &Hybrid::INVERSE_LATEX))
+                {
+                    println!("{f}");
+                }
+            }
+            _ => {
+                for (f, kind) in pick(&Hybrid::SINGULARITY_TEXT, &Hybrid::SINGULARITY_LATEX)
+                    .iter()
+                    .zip(Hybrid::SINGULARITY_TYPES)
+                {
+                    println!("type {kind}: {f} = 0");
+                }
+            }
+        }
+        println!();
+    }
+    Ok(())
+}
+
+// ---- singular ----
+
+fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<(), String> {
+    if !(tol >= 0.0 && tol.is_finite()) {
+        return Err(format!("--tol: {tol} is not a non-negative number"));
+    }
+    let q = input::all_keys("--q", q, &Hybrid::JOINTS)?;
+    let p = input::params(params)?;
+    // the leg lengths of this configuration
+    let squared = Hybrid::leg_squared(&q, &p);
+    let mut known = [0.0; 10];
+    known[..6].copy_from_slice(&q);
+    for (k, s) in squared.iter().enumerate() {
+        known[6 + k] = s.sqrt();
+    }
+    let active: [f64; 6] = std::array::from_fn(|i| known[Hybrid::ACTIVE_INDEX[i]]);
+    let r = classify(&q, &active, &p, tol);
+    let kind = r.kind.map(|k| match k {
+        SingularityKind::A => "A",
+        SingularityKind::B => "B",
+        SingularityKind::C => "C",
+    });
+    if as_json {
+        let factors: Vec<Value> = (0..r.factors.len())
+            .map(|k| {
+                json!({"factor": Hybrid::SINGULARITY_TEXT[k], "type": Hybrid::SINGULARITY_TYPES[k].to_string(),
+                       "value": r.factors[k], "vanishing": r.vanishing[k]})
+            })
+            .collect();
+        let legs: serde_json::Map<String, Value> = Hybrid::LEGS
+            .iter()
+            .zip(r.legs)
+            .map(|(l, v)| (l.to_string(), json!(v)))
+            .collect();
+        print_json(&json!({"factors": factors, "legs": legs, "type": kind, "tolerance": tol}));
+    } else {
+        for k in 0..r.factors.len() {
+            println!(
+                "  type {}: {:<60} = {:>14.6e}{}",
+                Hybrid::SINGULARITY_TYPES[k],
+                Hybrid::SINGULARITY_TEXT[k],
+                r.factors[k],
+                if r.vanishing[k] { "   vanishes" } else { "" }
+            );
+        }
+        for (l, v) in Hybrid::LEGS.iter().zip(r.legs) {
+            println!("  leg {l} = {v:.6}");
+        }
+        match kind {
+            Some(k) => println!("  singular: type {k}"),
+            None => println!("  regular (no factor within {tol:e})"),
+        }
+    }
+    Ok(())
+}
+
+// ---- trajectory ----
+
+fn motion(distance: f64, speed: f64, rate: f64) -> Motion {
+    Motion {
+        mid_platform: trajectory::nearest_rigid(&nalgebra::Matrix4::from_row_slice(&EQ_72)),
+        distance,
+        legs: vec![-50.0, 100.0],
+        speed,
+        rate,
+    }
+}
+
+/// Computes, verifies and writes the trajectory (CSV and Fig. 8) into `out`.
+fn trajectory_command(
+    out: &Path,
+    distance: f64,
+    speed: f64,
+    rate: f64,
+    limits: Option<&str>,
+) -> Result<Vec<PathBuf>, String> {
+    let limits = input::limits(limits)?;
+    if !distance.is_finite() {
+        return Err("--distance must be finite".into());
+    }
+    let p = HybridParams::default();
+    let samples = trajectory::follow(&motion(distance, speed, rate), &p, limits).map_err(|e| e.to_string())?;
+    let mut staging = output::Staging::new(out)?;
+    staging.write("trajectory.csv", trajectory::csv(&samples).as_bytes())?;
+    let commanded: Vec<[f64; 2]> = samples.iter().map(|s| [s.time, s.commanded]).collect();
+    let measured: Vec<[f64; 2]> = samples.iter().map(|s| [s.time, s.measured]).collect();
+    plot::init_font()?;
+    let stem = staging.path("fig08_trajectory.png");
+    staging.path("fig08_trajectory.svg");
+    plot::both(
+        &stem,
+        &plot::Figure::Lines {
+            title: "Fig. 8: translation along X8, commanded and measured by FK",
+            axes: ["t (s)", "displacement along X8 (cm)"],
+            series: &[
+                figures::Series { label: "commanded".into(), points: commanded },
+                figures::Series { label: "measured (FK of the IK solution)".into(), points: measured },
+            ],
+            points: false,
+        },
+    )?;
+    let worst = samples.iter().map(|s| s.pose_error).fold(0.0, f64::max);
+    let track = samples
+        .iter()
+        .map(|s| (s.measured - s.commanded).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "Trajectory (Section 5.3): {} samples over {:.1} s; FK of every IK solution reproduces the pose to {worst:.1e}, the displacement to {track:.1e} cm.",
+        samples.len(),
+        samples.last().map_or(0.0, |s| s.time)
+    );
+    for s in samples.iter().filter(|s| s.outside.is_some()) {
+        if let Some((name, v)) = s.outside {
+            println!("  t = {:.3} s: {name} = {v:.4} is outside its limits", s.time);
+        }
+    }
+    let files = staging.commit()?;
+    for f in &files {
+        println!("  wrote {}", f.display());
+    }
+    Ok(files)
+}
+
+// ---- optimize ----
+
+fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {percent:>3}%") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(what.to_string());
+    bar
+}
+
+fn optimize(
+    spread: f64,
+    param_steps: usize,
+    motion_steps: usize,
+    motion: [Option<&str>; 2],
+    as_json: bool,
+) -> Result<design::Design, String> {
+    if !(spread > 0.0 && spread < 1.0) {
+        return Err(format!("--spread: {spread} must lie strictly between 0 and 1"));
+    }
+    if param_steps == 0 || motion_steps == 0 || param_steps > 200 || motion_steps > 200 {
+        return Err("--param-steps and --motion-steps must be between 1 and 200".into());
+    }
+    let mut space = DesignSpace::around_the_article(spread, param_steps, motion_steps);
+    let (lower_keys, upper_keys) = (["theta2", "L2", "L3"], ["L4", "L5", "L6"]);
+    for (text, keys, grids, what) in [
+        (motion[0], &lower_keys, &mut space.lower_motion, "--lower-motion"),
+        (motion[1], &upper_keys, &mut space.upper_motion, "--upper-motion"),
+    ] {
+        if let Some(text) = text {
+            for (g, r) in grids.iter_mut().zip(input::ranges(what, text, keys)?) {
+                if let Some((lo, hi)) = r {
+                    *g = design::Grid::new(lo, hi, motion_steps);
+                }
+            }
+        }
+    }
+    let bar = progress_bar(1000, "optimal design");
+    let best = design::optimize(&space, &|f| bar.set_position((f * 1000.0) as u64));
+    bar.finish_and_clear();
+    let article = design::evaluate(&space, &EQ_102);
+    let nominal = design::evaluate(&space, &HybridParams::default());
+    if as_json {
+        let row = |d: &design::Design| json!({"params": params_json(&d.params), "min_lower": d.min_lower, "min_upper": d.min_upper});
+        print_json(&json!({"best": row(&best), "eq_102": row(&article), "eq_68": row(&nominal),
+                           "evaluations": space.evaluations()}));
+    } else {
+        println!(
+            "Optimal design (Eq. 100-101), exhaustive max-min on the grids: {} evaluations of w_m.",
+            space.evaluations()
+        );
+        println!("  {:<12} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}   min w_m lower   min w_m upper", "design", "L1", "b2", "b3x", "b3z", "h1", "h2");
+        for (name, d) in [("found", &best), ("Eq. 102", &article), ("Eq. 68", &nominal)] {
+            let p = d.params;
+            println!(
+                "  {name:<12} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2}   {:>13.4e}   {:>13.4e}",
+                p.L1, p.b2, p.b3x, p.b3z, p.h1, p.h2, d.min_lower, d.min_upper
+            );
+        }
+        println!("  (w_m in m, s, rad; a motion point the design cannot reach counts as 0)");
+    }
+    Ok(best)
+}
+
+// ---- paper ----
+
+fn paper(out: &Path) -> Result<(), String> {
+    let p = HybridParams::default();
+    println!("Forward kinematics for Eq. 69 (Table III):");
+    let fk = forward_with_poses(&EQ_69, &p);
+    print_forward(&fk);
+    let branch = generated::analysis::worked_example_branch();
+    let ForwardBranch::Solved(q4) = fk.branches[branch] else {
+        return Err("the worked example has no forward solution".into());
+    };
+    let t = Hybrid::transform(&q4, &p);
+    println!("\nEq. 70, the pose of Table III's 4th solution:");
+    for r in 0..4 {
+        println!("  [{:>9.4} {:>9.4} {:>9.4} {:>9.3}]", t[(r, 0)], t[(r, 1)], t[(r, 2)], t[(r, 3)]);
+    }
+    println!("\nInverse kinematics of that pose (Table IV):");
+    let ik = inverse(&t, &p, &InverseOptions::default()).map_err(|e| e.to_string())?;
+    print_inverse(&ik);
+    if let Some(s) = ik.solutions().find(|s| (s.joints[2] - q4[2]).abs() > 1.0) {
+        let t2 = Hybrid::frame_f4u(&s.joints, &p).try_inverse().unwrap_or_default() * t;
+        println!(
+            "\nEq. 71, T2 = (T1 C)^-1 T for the other lower configuration: translation [{:.3}, {:.3}, {:.3}]",
+            t2[(0, 3)],
+            t2[(1, 3)],
+            t2[(2, 3)]
+        );
+    }
+    println!("\nDeterminants (Section 6), factored:");
+    println!("  det J_p = {}", Hybrid::DET_JP_TEXT);
+    println!("  det J_s = {}", Hybrid::DET_JS_TEXT);
+    println!("  det D   = {}", Hybrid::LEGS.join(" "));
+    println!("Singularity conditions, one per factor:");
+    for (text, kind) in Hybrid::SINGULARITY_TEXT.iter().zip(Hybrid::SINGULARITY_TYPES) {
+        println!("  type {kind}: {text} = 0");
+    }
+    println!("  type B: a zero leg length, one of {}", Hybrid::LEGS.join(", "));
+    println!("\nErrata (README, section Errata, has the printed forms):");
+    println!("  A8 j_s41 = {}", Hybrid::JACOBIAN_TEXT[18]);
+    println!("  A8 j_s51 = {}", Hybrid::JACOBIAN_TEXT[24]);
+    println!("  Eq. 16 q3: the c3 coefficient of Eq. 15 is {}", Hybrid::FORWARD_TEXT[3]);
+    println!();
+
+    // the design optimization, for Fig. 15 and 16
+    let best = optimize(0.3, 11, 15, [None, None], false)?;
+    println!();
+
+    let mut staging = output::Staging::new(out)?;
+    plot::init_font()?;
+    let n = 121;
+    let bar = progress_bar(9, "figures");
+    let mut figure = |name: &str, fig: plot::Figure| -> Result<(), String> {
+        let stem = staging.path(&format!("{name}.png"));
+        staging.path(&format!("{name}.svg"));
+        plot::both(&stem, &fig)?;
+        bar.inc(1);
+        Ok(())
+    };
+    let f9 = figures::fig9(&p, 721);
+    figure("fig09_singularity_case1", plot::Figure::Lines {
+        title: "Fig. 9: type A case 1 singularity curve (theta2-L2)",
+        axes: ["theta2 (rad)", "L2 (cm)"],
+        series: &f9,
+        points: true,
+    })?;
+    let f10 = figures::fig10(&p, n);
+    figure("fig10_singularity_case2", plot::Figure::Points3d {
+        title: "Fig. 10: type A case 2 singularity surface (theta2-L2-L3)",
+        axes: ["theta2 (rad)", "L2 (cm)", "L3 (cm)"],
+        series: &f10,
+    })?;
+    let f11 = figures::fig11(&p, n);
+    figure("fig11_singularity_s4", plot::Figure::Points3d {
+        title: "Fig. 11: singularity surface s4 = 0, Eq. 85 (L4-L5-L6)",
+        axes: ["L4 (cm)", "L5 (cm)", "L6 (cm)"],
+        series: &f11,
+    })?;
+    let f12 = figures::fig12(&p, n);
+    figure("fig12_singularity_c5", plot::Figure::Points3d {
+        title: "Fig. 12: singularity surfaces c5 = 0, Eq. 96-97 (L4-L5-L6)",
+        axes: ["L4 (cm)", "L5 (cm)", "L6 (cm)"],
+        series: &f12,
+    })?;
+    let maps = [
+        ("fig13_manipulability_lower", "Fig. 13: w_m over the lower actives, Eq. 68 design", figures::lower_map(&p, 61)),
+        ("fig14_manipulability_upper", "Fig. 14: w_m over the upper actives, Eq. 68 design", figures::upper_map(&p, 61)),
+        ("fig15_manipulability_lower_optimal", "Fig. 15: w_m over the lower actives, optimal design", figures::lower_map(&best.params, 61)),
+        ("fig16_manipulability_upper_optimal", "Fig. 16: w_m over the upper actives, optimal design", figures::upper_map(&best.params, 61)),
+    ];
+    for (name, title, map) in &maps {
+        figure(name, plot::Figure::Maps { title, map })?;
+    }
+    bar.finish_and_clear();
+    let files = staging.commit()?;
+    // the trajectory writes its own CSV and Fig. 8
+    let mut all = files;
+    all.extend(trajectory_command(out, 50.0, 10.0, 10.0, None)?);
+    println!("Figures:");
+    for f in all.iter().filter(|f| f.extension().is_some_and(|e| e != "csv")) {
+        println!("  {}", f.display());
+    }
+    Ok(())
+}

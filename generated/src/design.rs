@@ -1,0 +1,200 @@
+//! The optimal design of Section 7: the nested max-min of Eq. 99, split as Eq. 100 (lower
+//! parameters against the lower motion range) and Eq. 101 (upper parameters against the upper
+//! motion range, with the lower optimum).
+//!
+//! Method: an exhaustive search on grids, in parallel. The article discretizes both levels
+//! too; on the grids the result is the exact max-min (no local optimum, no tuning, the same
+//! answer on every run), and the inner minimum, a non-smooth function of the parameters, is
+//! what a gradient or surrogate method handles worst. A point of the motion range the design
+//! cannot reach (no real forward solution in the chosen assembly mode) or where `J_p` is
+//! singular counts as `w_m = 0`: the design fails that motion.
+
+use crate::analysis::manipulability_of_actives;
+use crate::hybrid::HybridParams;
+use rayon::prelude::*;
+
+/// `steps` evenly spaced values from `lo` to `hi` inclusive (`lo` alone when `steps` is 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    pub lo: f64,
+    pub hi: f64,
+    pub steps: usize,
+}
+
+impl Grid {
+    pub fn new(lo: f64, hi: f64, steps: usize) -> Grid {
+        Grid { lo, hi, steps }
+    }
+    pub fn value(&self, i: usize) -> f64 {
+        if self.steps <= 1 {
+            self.lo
+        } else {
+            self.lo + (self.hi - self.lo) * i as f64 / (self.steps - 1) as f64
+        }
+    }
+    pub fn len(&self) -> usize {
+        self.steps.max(1)
+    }
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+}
+
+/// The points of a 3-dimensional grid, in order.
+fn points(g: &[Grid; 3]) -> impl Iterator<Item = [f64; 3]> + '_ {
+    let (n0, n1, n2) = (g[0].len(), g[1].len(), g[2].len());
+    (0..n0 * n1 * n2).map(move |i| {
+        [
+            g[0].value(i / (n1 * n2)),
+            g[1].value(i / n2 % n1),
+            g[2].value(i % n2),
+        ]
+    })
+}
+
+/// The search: parameter grids, motion ranges and the fixed values of the other level.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignSpace {
+    /// `L1, b2, b3x` (Eq. 100).
+    pub lower_params: [Grid; 3],
+    /// `b3z, h1, h2` (Eq. 101).
+    pub upper_params: [Grid; 3],
+    /// `theta2, L2, L3` (rad, cm).
+    pub lower_motion: [Grid; 3],
+    /// `L4, L5, L6` (cm).
+    pub upper_motion: [Grid; 3],
+    /// The actives of the level not being varied (Eq. 69 by default), `[theta2, L2..L6]`.
+    pub fixed_active: [f64; 6],
+    /// `b3z, h1, h2` while Eq. 100 is solved (the article's "heuristic" values; Eq. 68).
+    pub upper_start: [f64; 3],
+    /// The forward branch (assembly mode) the motion is made in.
+    pub branch: usize,
+}
+
+impl DesignSpace {
+    /// ±`spread` around Eq. 68 in `param_steps` values per parameter, and motion ranges near
+    /// Eq. 69 that the Eq. 68 design reaches throughout (`theta2` 1.0-1.3 rad, `L2` 50-56,
+    /// `L3` 76-86, `L4` 58-66, `L5` 60-66, `L6` 64-70 cm) in `motion_steps` values.
+    pub fn around_the_article(spread: f64, param_steps: usize, motion_steps: usize) -> Self {
+        let d = HybridParams::default();
+        let around = |v: f64| Grid::new(v * (1.0 - spread), v * (1.0 + spread), param_steps);
+        let a = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
+        let m = |v: f64, r: f64| Grid::new(v - r, v + r, motion_steps);
+        DesignSpace {
+            lower_params: [around(d.L1), around(d.b2), around(d.b3x)],
+            upper_params: [around(d.b3z), around(d.h1), around(d.h2)],
+            lower_motion: [m(1.15, 0.15), m(53.0, 3.0), m(81.0, 5.0)],
+            upper_motion: [m(62.0, 4.0), m(63.0, 3.0), m(67.0, 3.0)],
+            fixed_active: a,
+            upper_start: [d.b3z, d.h1, d.h2],
+            branch: crate::analysis::worked_example_branch(),
+        }
+    }
+
+    /// Evaluations of `w_m` one run of [`optimize`] makes.
+    pub fn evaluations(&self) -> u64 {
+        let n = |g: &[Grid; 3]| g.iter().map(|x| x.len() as u64).product::<u64>();
+        n(&self.lower_params) * n(&self.lower_motion) + n(&self.upper_params) * n(&self.upper_motion)
+    }
+}
+
+/// The minimum of `w_m` (SI) over the lower motion range.
+pub fn min_over_lower(space: &DesignSpace, p: &HybridParams) -> f64 {
+    points(&space.lower_motion)
+        .map(|[t2, l2, l3]| {
+            let mut a = space.fixed_active;
+            a[0] = t2;
+            a[1] = l2;
+            a[2] = l3;
+            manipulability_of_actives(&a, p, space.branch).unwrap_or(0.0)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The minimum of `w_m` (SI) over the upper motion range.
+pub fn min_over_upper(space: &DesignSpace, p: &HybridParams) -> f64 {
+    points(&space.upper_motion)
+        .map(|[l4, l5, l6]| {
+            let mut a = space.fixed_active;
+            a[3] = l4;
+            a[4] = l5;
+            a[5] = l6;
+            manipulability_of_actives(&a, p, space.branch).unwrap_or(0.0)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The best design found and its figures of merit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Design {
+    pub params: HybridParams,
+    /// The minimum of `w_m` over the lower motion range (Eq. 100's objective).
+    pub min_lower: f64,
+    /// The minimum of `w_m` over the upper motion range (Eq. 101's objective).
+    pub min_upper: f64,
+}
+
+/// Evaluates a given design on the same ranges.
+pub fn evaluate(space: &DesignSpace, p: &HybridParams) -> Design {
+    Design {
+        params: *p,
+        min_lower: min_over_lower(space, p),
+        min_upper: min_over_upper(space, p),
+    }
+}
+
+/// Eq. 100 then Eq. 101, each an exhaustive parallel max-min on the grids; `progress` is
+/// called with the fraction done.
+pub fn optimize(space: &DesignSpace, progress: &(dyn Fn(f64) + Sync)) -> Design {
+    let with_lower = |x: [f64; 3]| HybridParams {
+        L1: x[0],
+        b2: x[1],
+        b3x: x[2],
+        b3z: space.upper_start[0],
+        h1: space.upper_start[1],
+        h2: space.upper_start[2],
+    };
+    let lower: Vec<[f64; 3]> = points(&space.lower_params).collect();
+    let upper: Vec<[f64; 3]> = points(&space.upper_params).collect();
+    let total = (lower.len() + upper.len()) as f64;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let tick = || {
+        let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        progress(n as f64 / total);
+    };
+    // Eq. 100; ties go to the earlier grid point, so the result does not depend on threads
+    let best = |scores: Vec<(usize, f64)>| {
+        scores
+            .into_iter()
+            .fold((0, f64::NEG_INFINITY), |b, s| if s.1 > b.1 { s } else { b })
+    };
+    let scores: Vec<(usize, f64)> = lower
+        .par_iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let w = min_over_lower(space, &with_lower(*x));
+            tick();
+            (i, w)
+        })
+        .collect();
+    let (i, _) = best(scores);
+    let p1 = with_lower(lower[i]);
+    // Eq. 101 with the lower optimum
+    let with_upper = |x: [f64; 3]| HybridParams {
+        b3z: x[0],
+        h1: x[1],
+        h2: x[2],
+        ..p1
+    };
+    let scores: Vec<(usize, f64)> = upper
+        .par_iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let w = min_over_upper(space, &with_upper(*x));
+            tick();
+            (i, w)
+        })
+        .collect();
+    let (j, _) = best(scores);
+    evaluate(space, &with_upper(upper[j]))
+}

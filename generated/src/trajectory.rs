@@ -1,0 +1,191 @@
+//! The planar translation of Section 5.3: platform H moves along `X_8` in a plane at a
+//! perpendicular distance from the mid-platform M, whose pose is held fixed. Every sample is
+//! solved by IK, continued from the previous one, and measured back through FK.
+
+use crate::hybrid::{Hybrid, HybridParams};
+use crate::inverse::{inverse, InverseError, InverseOptions, InverseSolution};
+use crate::solve::{forward_with_poses, ForwardBranch};
+use nalgebra::{Matrix3, Matrix4};
+
+/// The motion: the pose of the mid-platform (frame `4_l`), the distance of the plane of motion
+/// from it, and the legs of the motion along `X_8` (signed displacements, cm).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    pub mid_platform: Matrix4<f64>,
+    pub distance: f64,
+    /// Successive displacements along `X_8`, e.g. `[-50, 100]` (Section 5.3).
+    pub legs: Vec<f64>,
+    /// Speed along the path, cm/s.
+    pub speed: f64,
+    /// Samples per second.
+    pub rate: f64,
+}
+
+/// The nearest rotation to the 3x3 block of `m` (its orthonormal polar factor), keeping the
+/// translation: Eq. 72 is printed to 4 digits, 1e-4 from a rotation.
+pub fn nearest_rigid(m: &Matrix4<f64>) -> Matrix4<f64> {
+    let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into();
+    let svd = r.svd(true, true);
+    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return *m;
+    };
+    let mut out = *m;
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(u * v_t));
+    out.fixed_view_mut::<1, 4>(3, 0)
+        .copy_from(&nalgebra::RowVector4::new(0.0, 0.0, 0.0, 1.0));
+    out
+}
+
+/// One sample of the motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub time: f64,
+    /// The commanded displacement along `X_8` from the start, cm.
+    pub commanded: f64,
+    /// The IK solution followed.
+    pub solution: InverseSolution,
+    /// The displacement along `X_8` of the pose FK gives back for the solution's actives.
+    pub measured: f64,
+    /// The largest entry of `T_fk - T_commanded`.
+    pub pose_error: f64,
+    /// The first active joint outside its limit, if any.
+    pub outside: Option<(&'static str, f64)>,
+}
+
+/// Why the motion cannot be followed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TrajectoryError {
+    /// No IK solution at this time.
+    Inverse { time: f64, error: InverseError },
+    /// FK of the IK solution does not give the commanded pose back.
+    Forward { time: f64 },
+    /// A speed or rate that is not positive and finite.
+    BadTiming,
+}
+
+impl std::fmt::Display for TrajectoryError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TrajectoryError::Inverse { time, error } => write!(f, "at t = {time:.3} s: {error}"),
+            TrajectoryError::Forward { time } => write!(
+                f,
+                "at t = {time:.3} s: the forward kinematics of the IK solution misses the pose"
+            ),
+            TrajectoryError::BadTiming => write!(f, "speed and rate must be positive and finite"),
+        }
+    }
+}
+
+impl std::error::Error for TrajectoryError {}
+
+/// The commanded displacement along the path at time `t`.
+fn displacement(legs: &[f64], s: f64) -> f64 {
+    let mut x = 0.0;
+    let mut left = s;
+    for &l in legs {
+        let step = left.min(l.abs());
+        x += step * l.signum();
+        left -= step;
+        if left <= 0.0 {
+            break;
+        }
+    }
+    x
+}
+
+/// Follows the motion: IK at every sample (the solution nearest the previous actives, the
+/// first from the mid-platform's own lower configuration), FK back, limits checked.
+pub fn follow(
+    motion: &Motion,
+    p: &HybridParams,
+    limits: Option<[(f64, f64); 6]>,
+) -> Result<Vec<Sample>, TrajectoryError> {
+    if !(motion.speed > 0.0 && motion.rate > 0.0)
+        || !motion.speed.is_finite()
+        || !motion.rate.is_finite()
+    {
+        return Err(TrajectoryError::BadTiming);
+    }
+    let length: f64 = motion.legs.iter().map(|l| l.abs()).sum();
+    let duration = length / motion.speed;
+    let n = (duration * motion.rate).round() as usize;
+    // C_u^l from the generated frames: frame_f4u = frame_f4l * C
+    let q0 = [0.0; 6];
+    let c = Hybrid::frame_f4l(&q0, p).try_inverse().unwrap_or_else(Matrix4::identity)
+        * Hybrid::frame_f4u(&q0, p);
+    let options = InverseOptions::default();
+    let mut out = Vec::with_capacity(n + 1);
+    let mut previous: Option<InverseSolution> = None;
+    for i in 0..=n {
+        let time = i as f64 / motion.rate;
+        let commanded = displacement(&motion.legs, (time * motion.speed).min(length));
+        let t2 = Matrix4::new_translation(&nalgebra::Vector3::new(commanded, motion.distance, 0.0));
+        let pose = motion.mid_platform * c * t2;
+        let sols = inverse(&pose, p, &options)
+            .map_err(|error| TrajectoryError::Inverse { time, error })?;
+        let solution = match previous {
+            Some(prev) => sols.solutions().min_by(|a, b| {
+                distance(&a.active, &prev.active).total_cmp(&distance(&b.active, &prev.active))
+            }),
+            // the lower configuration whose frame 4_l is the given mid-platform
+            None => sols.solutions().min_by(|a, b| {
+                let d = |s: &InverseSolution| {
+                    (Hybrid::frame_f4l(&s.joints, p) - motion.mid_platform).abs().max()
+                };
+                d(a).total_cmp(&d(b))
+            }),
+        }
+        .copied()
+        .ok_or(TrajectoryError::Inverse {
+            time,
+            error: InverseError::Singular { unknown: "" },
+        })?;
+        previous = Some(solution);
+        // measured: the pose FK gives for these actives, nearest the commanded one
+        let fk = forward_with_poses(&solution.active, p);
+        let (pose_error, measured_pose) = (0..fk.pose_count)
+            .map(|k| ((fk.poses[k] - pose).abs().max(), fk.poses[k]))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .ok_or(TrajectoryError::Forward { time })?;
+        if !fk.branches.iter().any(|b| matches!(b, ForwardBranch::Solved(_))) || pose_error > 1e-6
+        {
+            return Err(TrajectoryError::Forward { time });
+        }
+        // the displacement along X_8 seen from frame 4_u at the start
+        let seen = (motion.mid_platform * c).try_inverse().unwrap_or_else(Matrix4::identity)
+            * measured_pose;
+        let outside = limits.and_then(|l| {
+            (0..6)
+                .find(|&k| !(l[k].0..=l[k].1).contains(&solution.active[k]))
+                .map(|k| (Hybrid::ACTIVE[k], solution.active[k]))
+        });
+        out.push(Sample {
+            time,
+            commanded,
+            solution,
+            measured: seen[(0, 3)],
+            pose_error,
+            outside,
+        });
+    }
+    Ok(out)
+}
+
+fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+/// The samples as CSV: time, commanded and measured displacement, the actives, the error.
+pub fn csv(samples: &[Sample]) -> String {
+    let mut s = String::from(
+        "t_s,commanded_x8_cm,measured_x8_cm,theta2_rad,L2_cm,L3_cm,L4_cm,L5_cm,L6_cm,pose_error\n",
+    );
+    for x in samples {
+        let a = x.solution.active;
+        s.push_str(&format!(
+            "{:.4},{:.6},{:.6},{:.9},{:.6},{:.6},{:.6},{:.6},{:.6},{:.3e}\n",
+            x.time, x.commanded, x.measured, a[0], a[1], a[2], a[3], a[4], a[5], x.pose_error
+        ));
+    }
+    s
+}
