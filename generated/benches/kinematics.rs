@@ -114,5 +114,51 @@ fn expand_hybrid(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench, expand_hybrid);
+/// The design search's inner loop: `w_m` at many actives (single-branch FK and the factored
+/// determinants), in parallel on every core.
+fn manipulability_throughput(c: &mut Criterion) {
+    use rayon::prelude::*;
+    let p = generated::hybrid::HybridParams::default();
+    let branch = generated::analysis::worked_example_branch();
+    let n = 200_000;
+    let actives: Vec<[f64; 6]> = (0..n)
+        .map(|i| {
+            let t = i as f64 / n as f64;
+            [
+                1.0 + 0.3 * t,
+                50.0 + 6.0 * (7.0 * t).fract(),
+                76.0 + 10.0 * (13.0 * t).fract(),
+                62.0,
+                63.0,
+                67.0,
+            ]
+        })
+        .collect();
+    let mut g = c.benchmark_group("manipulability");
+    g.throughput(criterion::Throughput::Elements(n as u64));
+    g.sample_size(20);
+    g.bench_function("w_m evaluations, rayon on all cores", |b| {
+        b.iter(|| {
+            actives
+                .par_iter()
+                .map(|a| {
+                    generated::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0)
+                })
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("w_m evaluations, one thread", |b| {
+        b.iter(|| {
+            actives
+                .iter()
+                .map(|a| {
+                    generated::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0)
+                })
+                .sum::<f64>()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, expand_hybrid, manipulability_throughput);
 criterion_main!(benches);

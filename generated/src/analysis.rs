@@ -195,8 +195,8 @@ pub fn manipulability_of_actives(
     p: &HybridParams,
     branch: usize,
 ) -> Result<f64, ManipulabilityError> {
-    let (q, sc) =
-        crate::solve::forward_branch(active, p, branch).map_err(ManipulabilityError::Unreachable)?;
+    let (q, sc) = crate::solve::forward_branch_sin_cos(active, p, branch)
+        .map_err(ManipulabilityError::Unreachable)?;
     manipulability_from_factors(&q, &sc, active, p)
         .map(|w| w * 1e4)
         .map_err(|_| ManipulabilityError::GainSingular)

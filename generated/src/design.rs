@@ -94,7 +94,8 @@ impl DesignSpace {
     /// Evaluations of `w_m` one run of [`optimize`] makes.
     pub fn evaluations(&self) -> u64 {
         let n = |g: &[Grid; 3]| g.iter().map(|x| x.len() as u64).product::<u64>();
-        n(&self.lower_params) * n(&self.lower_motion) + n(&self.upper_params) * n(&self.upper_motion)
+        n(&self.lower_params) * n(&self.lower_motion)
+            + n(&self.upper_params) * n(&self.upper_motion)
     }
 }
 

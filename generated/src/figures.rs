@@ -36,7 +36,11 @@ fn factor_roots(k: usize, j: usize, q: &[f64; 6], p: &HybridParams) -> TrigRoots
         q[j] = x;
         Hybrid::singularity_factors(&q, p)[k]
     };
-    let (f0, f1, f2) = (at(0.0), at(std::f64::consts::FRAC_PI_2), at(std::f64::consts::PI));
+    let (f0, f1, f2) = (
+        at(0.0),
+        at(std::f64::consts::FRAC_PI_2),
+        at(std::f64::consts::PI),
+    );
     let (a, c) = ((f0 - f2) / 2.0, (f0 + f2) / 2.0);
     trig_roots(a, f1 - c, c)
 }
@@ -215,7 +219,11 @@ fn sweep(
         })
         .collect();
     Map {
-        axes: [Hybrid::ACTIVE[idx[0]], Hybrid::ACTIVE[idx[1]], Hybrid::ACTIVE[idx[2]]],
+        axes: [
+            Hybrid::ACTIVE[idx[0]],
+            Hybrid::ACTIVE[idx[1]],
+            Hybrid::ACTIVE[idx[2]],
+        ],
         panels,
     }
 }
@@ -227,10 +235,24 @@ const EQ_69: [f64; 6] = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70
 /// actives of Eq. 69.
 pub fn lower_map(p: &HybridParams, n: usize) -> Map {
     let t = std::f64::consts::FRAC_PI_3;
-    sweep(p, EQ_69, [1, 2, 0], [t - 0.2, t, t + 0.2], [(30.0, 70.0), (60.0, 100.0)], n)
+    sweep(
+        p,
+        EQ_69,
+        [1, 2, 0],
+        [t - 0.2, t, t + 0.2],
+        [(30.0, 70.0), (60.0, 100.0)],
+        n,
+    )
 }
 
 /// Fig. 14 (Fig. 16): `w_m` over `L5`, `L6` for three `L4`, the lower actives of Eq. 69.
 pub fn upper_map(p: &HybridParams, n: usize) -> Map {
-    sweep(p, EQ_69, [4, 5, 3], [50.0, 60.0, 70.0], [(40.0, 80.0), (50.0, 90.0)], n)
+    sweep(
+        p,
+        EQ_69,
+        [4, 5, 3],
+        [50.0, 60.0, 70.0],
+        [(40.0, 80.0), (50.0, 90.0)],
+        n,
+    )
 }

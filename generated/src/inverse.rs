@@ -81,9 +81,13 @@ impl std::error::Error for InverseError {}
 /// The largest deviation of `R^T R` from `I` accepted as a rotation.
 pub const RIGID_TOLERANCE: f64 = 1e-6;
 
-/// Below this, a length or a radius of spherical coordinates counts as zero: the angle it
-/// would determine is free.
+/// Below this, a radius of spherical coordinates (of a unit vector) counts as zero: the
+/// angle it would determine is free.
 const DEGENERATE: f64 = 1e-12;
+
+/// Below this times `1 + |p|` (the pose's translation, cm), the translation `T2` counts as
+/// zero: rounding in `(T1 C)^-1 T` is of that order, and `L4` would be noise.
+const DEGENERATE_LENGTH: f64 = 1e-10;
 
 /// Which solutions to return and which active values are admissible.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -245,6 +249,11 @@ pub fn inverse(
         let r = rot.transpose() * (position - origin);
         let w = Hybrid::inverse_step_3(&[r.x, r.y, r.z], p);
         let norm = r.norm();
+        let norm = if norm <= DEGENERATE_LENGTH * (1.0 + position.norm()) {
+            0.0
+        } else {
+            norm
+        };
         for k in (0..count).filter(|k| (k >> 1) & 1 == lower) {
             let upper_sign = if k & 1 == 0 { 1.0 } else { -1.0 };
             let (upper_len, lower_len) = (
@@ -292,7 +301,7 @@ fn branch(
     p: &HybridParams,
     options: &InverseOptions,
 ) -> InverseBranch {
-    if norm <= DEGENERATE {
+    if norm == 0.0 {
         return InverseBranch::Degenerate {
             unknown: Hybrid::JOINTS[UPPER[2]],
         };

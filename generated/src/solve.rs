@@ -286,18 +286,38 @@ pub fn forward_branch(
     p: &HybridParams,
     k: usize,
 ) -> Result<([f64; 6], [[f64; 2]; 6]), ForwardBranch> {
+    branch_solve::<true>(active, p, k)
+}
+
+/// [`forward_branch`] without the angles (left NaN): only their sines and cosines, which
+/// is all the generated `_sc` functions read, at no `atan2` or `acos`.
+#[inline]
+pub fn forward_branch_sin_cos(
+    active: &[f64; 6],
+    p: &HybridParams,
+    k: usize,
+) -> Result<([f64; 6], [[f64; 2]; 6]), ForwardBranch> {
+    branch_solve::<false>(active, p, k)
+}
+
+#[inline(always)]
+fn branch_solve<const ANGLES: bool>(
+    active: &[f64; 6],
+    p: &HybridParams,
+    k: usize,
+) -> Result<([f64; 6], [[f64; 2]; 6]), ForwardBranch> {
     let mut known = [0.0; 10];
     let mut sc = [[0.0, 1.0]; 10];
     for (i, &a) in Hybrid::ACTIVE_INDEX.iter().zip(active) {
         known[*i] = a;
         if *i < Hybrid::REVOLUTE.len() && Hybrid::REVOLUTE[*i] {
-            let (sin, cos) = a.sin_cos();
+            let (sin, cos) = Hybrid::sin_cos(a);
             sc[*i] = [sin, cos];
         }
     }
     for (s, &unknown) in Hybrid::FORWARD_UNKNOWNS.iter().enumerate() {
         let [a, b, c] = Hybrid::FORWARD_STEPS_SC[s](&known, &sc, p);
-        let r = root_sin_cos(a, b, c, (k >> s) & 1 == 1).map_err(|e| match e {
+        let r = root_sin_cos::<ANGLES>(a, b, c, (k >> s) & 1 == 1).map_err(|e| match e {
             TrigRoots::Infeasible => ForwardBranch::Infeasible { unknown },
             _ => ForwardBranch::Degenerate { unknown },
         })?;
@@ -310,29 +330,33 @@ pub fn forward_branch(
     ))
 }
 
-/// One root of [`roots_sin_cos`] (`second`: the `-acos` one), computing only that one.
-#[inline]
-fn root_sin_cos(a: f64, b: f64, c: f64, second: bool) -> Result<[f64; 3], TrigRoots> {
+/// One root of [`roots_sin_cos`] (`second`: the `-acos` one), computing only that one (and
+/// its angle only when `ANGLES`).
+#[inline(always)]
+fn root_sin_cos<const ANGLES: bool>(
+    a: f64,
+    b: f64,
+    c: f64,
+    second: bool,
+) -> Result<[f64; 3], TrigRoots> {
     let r2 = a * a + b * b;
     if r2.is_nan() || r2 <= 0.0 || !r2.is_finite() || !c.is_finite() {
         return Err(TrigRoots::Degenerate);
     }
-    let r = r2.sqrt();
-    let ratio = -c / r;
-    let ratio = if ratio.abs() > 1.0 && ratio.abs() < 1.0 + 1e-12 {
-        ratio.signum()
-    } else {
-        ratio
-    };
-    if ratio.abs() > 1.0 {
+    let disc = r2 - c * c;
+    // a tangent case rounded just past it still counts (as in `trig_roots`)
+    if disc < -2e-12 * r2 {
         return Err(TrigRoots::Infeasible);
     }
-    let d = (r2 - c * c).max(0.0).sqrt();
+    let d = disc.max(0.0).sqrt();
     let inv = 1.0 / r2;
-    let (phi, delta) = (b.atan2(a), ratio.acos());
-    Ok(if second {
-        [wrap(phi - delta), (-b * c - a * d) * inv, (-a * c + b * d) * inv]
+    let sign = if second { -1.0 } else { 1.0 };
+    let (sin, cos) = ((-b * c + sign * a * d) * inv, (-a * c - sign * b * d) * inv);
+    let angle = if ANGLES {
+        let ratio = (-c / r2.sqrt()).clamp(-1.0, 1.0);
+        wrap(b.atan2(a) + sign * ratio.acos())
     } else {
-        [wrap(phi + delta), (-b * c + a * d) * inv, (-a * c - b * d) * inv]
-    })
+        f64::NAN
+    };
+    Ok([angle, sin, cos])
 }

@@ -36,6 +36,20 @@ pub fn nearest_rigid(m: &Matrix4<f64>) -> Matrix4<f64> {
     out
 }
 
+/// The pose of platform M nearest `m` that the lower mechanism can take: the lower joints
+/// fixed by `m`'s orientation (IK of a pose above M), the configuration whose frame `4_l` is
+/// nearest `m`. Eq. 72, printed to 4 digits, is 1e-3 cm from one.
+pub fn reachable_mid_platform(m: &Matrix4<f64>, p: &HybridParams) -> Option<Matrix4<f64>> {
+    let m = nearest_rigid(m);
+    let q0 = [0.0; 6];
+    let c = Hybrid::frame_f4l(&q0, p).try_inverse()? * Hybrid::frame_f4u(&q0, p);
+    let probe = m * c * Matrix4::new_translation(&nalgebra::Vector3::new(0.0, 50.0, 0.0));
+    let sols = inverse(&probe, p, &InverseOptions::default()).ok()?;
+    sols.solutions()
+        .map(|s| Hybrid::frame_f4l(&s.joints, p))
+        .min_by(|a, b| (a - m).abs().max().total_cmp(&(b - m).abs().max()))
+}
+
 /// One sample of the motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
@@ -59,7 +73,9 @@ pub enum TrajectoryError {
     Inverse { time: f64, error: InverseError },
     /// FK of the IK solution does not give the commanded pose back.
     Forward { time: f64 },
-    /// A speed or rate that is not positive and finite.
+    /// No solution keeps platform M at its commanded pose (the branch that would is singular).
+    MidPlatform { time: f64 },
+    /// A speed or rate that is not positive and finite, or too many samples.
     BadTiming,
 }
 
@@ -71,12 +87,22 @@ impl std::fmt::Display for TrajectoryError {
                 f,
                 "at t = {time:.3} s: the forward kinematics of the IK solution misses the pose"
             ),
-            TrajectoryError::BadTiming => write!(f, "speed and rate must be positive and finite"),
+            TrajectoryError::MidPlatform { time } => write!(
+                f,
+                "at t = {time:.3} s: no regular solution keeps platform M at its commanded pose"
+            ),
+            TrajectoryError::BadTiming => write!(
+                f,
+                "speed and rate must be positive and finite, with at most {MAX_SAMPLES} samples"
+            ),
         }
     }
 }
 
 impl std::error::Error for TrajectoryError {}
+
+/// The most samples one motion may have.
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// The commanded displacement along the path at time `t`.
 fn displacement(legs: &[f64], s: f64) -> f64 {
@@ -93,25 +119,29 @@ fn displacement(legs: &[f64], s: f64) -> f64 {
     x
 }
 
-/// Follows the motion: IK at every sample (the solution nearest the previous actives, the
-/// first from the mid-platform's own lower configuration), FK back, limits checked.
+/// Follows the motion: IK at every sample (among the solutions that keep M at its commanded
+/// pose, the one nearest the previous actives), FK back, limits checked.
 pub fn follow(
     motion: &Motion,
     p: &HybridParams,
     limits: Option<[(f64, f64); 6]>,
 ) -> Result<Vec<Sample>, TrajectoryError> {
-    if !(motion.speed > 0.0 && motion.rate > 0.0)
-        || !motion.speed.is_finite()
-        || !motion.rate.is_finite()
-    {
+    let positive = |x: f64| x > 0.0 && x.is_finite();
+    if !(positive(motion.speed) && positive(motion.rate)) {
         return Err(TrajectoryError::BadTiming);
     }
     let length: f64 = motion.legs.iter().map(|l| l.abs()).sum();
     let duration = length / motion.speed;
-    let n = (duration * motion.rate).round() as usize;
+    let samples = (duration * motion.rate).round();
+    if !(samples <= MAX_SAMPLES as f64) {
+        return Err(TrajectoryError::BadTiming);
+    }
+    let n = samples as usize;
     // C_u^l from the generated frames: frame_f4u = frame_f4l * C
     let q0 = [0.0; 6];
-    let c = Hybrid::frame_f4l(&q0, p).try_inverse().unwrap_or_else(Matrix4::identity)
+    let c = Hybrid::frame_f4l(&q0, p)
+        .try_inverse()
+        .unwrap_or_else(Matrix4::identity)
         * Hybrid::frame_f4u(&q0, p);
     let options = InverseOptions::default();
     let mut out = Vec::with_capacity(n + 1);
@@ -123,23 +153,24 @@ pub fn follow(
         let pose = motion.mid_platform * c * t2;
         let sols = inverse(&pose, p, &options)
             .map_err(|error| TrajectoryError::Inverse { time, error })?;
-        let solution = match previous {
-            Some(prev) => sols.solutions().min_by(|a, b| {
-                distance(&a.active, &prev.active).total_cmp(&distance(&b.active, &prev.active))
-            }),
-            // the lower configuration whose frame 4_l is the given mid-platform
-            None => sols.solutions().min_by(|a, b| {
-                let d = |s: &InverseSolution| {
-                    (Hybrid::frame_f4l(&s.joints, p) - motion.mid_platform).abs().max()
-                };
-                d(a).total_cmp(&d(b))
-            }),
-        }
-        .copied()
-        .ok_or(TrajectoryError::Inverse {
-            time,
-            error: InverseError::Singular { unknown: "" },
-        })?;
+        // the solutions that keep the mid-platform where it is commanded, nearest the last
+        let scale = 1e-6 * (1.0 + motion.mid_platform.abs().max());
+        let keeps_m = |s: &&InverseSolution| {
+            (Hybrid::frame_f4l(&s.joints, p) - motion.mid_platform)
+                .abs()
+                .max()
+                <= scale
+        };
+        let solution =
+            sols.solutions()
+                .filter(keeps_m)
+                .min_by(|a, b| match previous {
+                    Some(prev) => distance(&a.active, &prev.active)
+                        .total_cmp(&distance(&b.active, &prev.active)),
+                    None => std::cmp::Ordering::Equal,
+                })
+                .copied()
+                .ok_or(TrajectoryError::MidPlatform { time })?;
         previous = Some(solution);
         // measured: the pose FK gives for these actives, nearest the commanded one
         let fk = forward_with_poses(&solution.active, p);
@@ -147,12 +178,18 @@ pub fn follow(
             .map(|k| ((fk.poses[k] - pose).abs().max(), fk.poses[k]))
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .ok_or(TrajectoryError::Forward { time })?;
-        if !fk.branches.iter().any(|b| matches!(b, ForwardBranch::Solved(_))) || pose_error > 1e-6
+        if !fk
+            .branches
+            .iter()
+            .any(|b| matches!(b, ForwardBranch::Solved(_)))
+            || pose_error > 1e-6
         {
             return Err(TrajectoryError::Forward { time });
         }
         // the displacement along X_8 seen from frame 4_u at the start
-        let seen = (motion.mid_platform * c).try_inverse().unwrap_or_else(Matrix4::identity)
+        let seen = (motion.mid_platform * c)
+            .try_inverse()
+            .unwrap_or_else(Matrix4::identity)
             * measured_pose;
         let outside = limits.and_then(|l| {
             (0..6)

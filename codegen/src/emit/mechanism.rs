@@ -244,7 +244,11 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
                 (e, true) => format!("{{{t}}}^{{{e}}}"),
             });
         }
-        Ok(if parts.is_empty() { "1".into() } else { parts.join(" ") })
+        Ok(if parts.is_empty() {
+            "1".into()
+        } else {
+            parts.join(" ")
+        })
     };
     let (djp_t, djp_l) = (product(&m.det_jp, false)?, product(&m.det_jp, true)?);
     let (djs_t, djs_l) = (product(&m.det_js, false)?, product(&m.det_js, true)?);

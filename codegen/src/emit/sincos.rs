@@ -13,10 +13,11 @@ use quote::quote;
 /// The Rust source of the primitive, emitted into each generated type as `sin_cos`.
 pub fn tokens() -> TokenStream {
     quote! {
-        /// `(sin x, cos x)` with one range reduction; see the generator's `emit::sincos`.
+        /// `(sin x, cos x)` with one range reduction and no branch; see the generator's
+        /// `emit::sincos`. The `_sc` functions take its results.
         #[inline(always)]
         #[allow(dead_code)]
-        fn sin_cos(x: f64) -> (f64, f64) {
+        pub fn sin_cos(x: f64) -> (f64, f64) {
             let ([s], [c]) = Self::sin_cos_lanes([x]);
             (s, c)
         }

@@ -39,7 +39,11 @@ pub fn key_values(what: &str, text: &str, keys: &[&str]) -> Result<Vec<Option<f6
 }
 
 /// All of `keys`, each exactly once.
-pub fn all_keys<const N: usize>(what: &str, text: &str, keys: &[&str; N]) -> Result<[f64; N], String> {
+pub fn all_keys<const N: usize>(
+    what: &str,
+    text: &str,
+    keys: &[&str; N],
+) -> Result<[f64; N], String> {
     let v = key_values(what, text, keys)?;
     let missing: Vec<&str> = keys
         .iter()
@@ -60,7 +64,9 @@ pub fn params(text: Option<&str>) -> Result<HybridParams, String> {
         return Ok(p);
     };
     let v = key_values("--params", text, &generated::hybrid::Hybrid::PARAMETERS)?;
-    let slots = [&mut p.L1, &mut p.b2, &mut p.b3x, &mut p.b3z, &mut p.h1, &mut p.h2];
+    let slots = [
+        &mut p.L1, &mut p.b2, &mut p.b3x, &mut p.b3z, &mut p.h1, &mut p.h2,
+    ];
     for (slot, value) in slots.into_iter().zip(v) {
         if let Some(x) = value {
             *slot = x;

@@ -20,7 +20,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "hybrid", version, about = "The 6-DOF hybrid manipulator of Modak and Krishna (Robotica, 2023), derived")]
+#[command(
+    name = "hybrid",
+    version,
+    about = "The 6-DOF hybrid manipulator of Modak and Krishna (Robotica, 2023), derived"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -165,7 +169,13 @@ fn main() -> ExitCode {
             negative_lengths,
             limits,
             json,
-        } => ik(&pose, params.as_deref(), negative_lengths, limits.as_deref(), json),
+        } => ik(
+            &pose,
+            params.as_deref(),
+            negative_lengths,
+            limits.as_deref(),
+            json,
+        ),
         Command::Derive { format, names } => derive(format, &names),
         Command::Singular {
             q,
@@ -253,7 +263,10 @@ fn fk(active: &str, params: Option<&str>, as_json: bool) -> Result<(), String> {
 }
 
 fn print_forward(fk: &ForwardSolutions) {
-    println!("  {:>2}  {:>8} {:>8} {:>8} {:>8}   pose", "i", "theta1", "theta3", "theta4", "theta5");
+    println!(
+        "  {:>2}  {:>8} {:>8} {:>8} {:>8}   pose",
+        "i", "theta1", "theta3", "theta4", "theta5"
+    );
     for (k, b) in fk.branches.iter().enumerate() {
         match b {
             ForwardBranch::Solved(q) => println!(
@@ -266,7 +279,11 @@ fn print_forward(fk: &ForwardSolutions) {
                 fk.pose_of[k].map_or(0, |i| i + 1)
             ),
             ForwardBranch::Infeasible { unknown } => {
-                println!("  {:>2}  no real solution for {}", k + 1, Hybrid::KNOWN[*unknown])
+                println!(
+                    "  {:>2}  no real solution for {}",
+                    k + 1,
+                    Hybrid::KNOWN[*unknown]
+                )
             }
             ForwardBranch::Degenerate { unknown } => println!(
                 "  {:>2}  {} is not determined (degenerate step)",
@@ -345,7 +362,10 @@ fn print_inverse(s: &InverseSolutions) {
                 println!("  {:>2}  {unknown} is not determined by the pose", k + 1)
             }
             InverseBranch::OutOfRange { active, value } => {
-                println!("  {:>2}  needs {active} = {value:.4}, outside its limits", k + 1)
+                println!(
+                    "  {:>2}  needs {active} = {value:.4}, outside its limits",
+                    k + 1
+                )
             }
         }
     }
@@ -378,7 +398,12 @@ fn rust_source(name: &str) -> String {
     let mut first = start;
     while first > 0 {
         let l = lines[first - 1].trim_start();
-        if l.starts_with("///") || l.starts_with("#[") || l.starts_with("/**") || l.starts_with("Operations") || l.ends_with("*/") {
+        if l.starts_with("///")
+            || l.starts_with("#[")
+            || l.starts_with("/**")
+            || l.starts_with("Operations")
+            || l.ends_with("*/")
+        {
             first -= 1;
         } else {
             break;
@@ -430,7 +455,10 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
         }
         match name {
             "T" => {
-                for (k, f) in pick(&Hybrid::TRANSFORM_TEXT, &Hybrid::TRANSFORM_LATEX).iter().enumerate() {
+                for (k, f) in pick(&Hybrid::TRANSFORM_TEXT, &Hybrid::TRANSFORM_LATEX)
+                    .iter()
+                    .enumerate()
+                {
                     println!("t{}{} = {f}", k / 4 + 1, k % 4 + 1);
                 }
             }
@@ -440,12 +468,29 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                 }
             }
             "Js" => {
-                for (k, f) in pick(&Hybrid::JACOBIAN_TEXT, &Hybrid::JACOBIAN_LATEX).iter().enumerate() {
+                for (k, f) in pick(&Hybrid::JACOBIAN_TEXT, &Hybrid::JACOBIAN_LATEX)
+                    .iter()
+                    .enumerate()
+                {
                     println!("js{}{} = {f}", k / 6 + 1, k % 6 + 1);
                 }
             }
-            "det_Jp" => println!("det J_p = {}", if latex { Hybrid::DET_JP_LATEX } else { Hybrid::DET_JP_TEXT }),
-            "det_Js" => println!("det J_s = {}", if latex { Hybrid::DET_JS_LATEX } else { Hybrid::DET_JS_TEXT }),
+            "det_Jp" => println!(
+                "det J_p = {}",
+                if latex {
+                    Hybrid::DET_JP_LATEX
+                } else {
+                    Hybrid::DET_JP_TEXT
+                }
+            ),
+            "det_Js" => println!(
+                "det J_s = {}",
+                if latex {
+                    Hybrid::DET_JS_LATEX
+                } else {
+                    Hybrid::DET_JS_TEXT
+                }
+            ),
             "constraints" => {
                 for (l, f) in Hybrid::LEGS.iter().zip(Hybrid::CONSTRAINTS_TEXT) {
                     println!("|{l}|^2 - {l}^2 = {f}");
@@ -457,9 +502,12 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                 }
             }
             "ik" => {
-                for f in pick(&Hybrid::INVERSE_RELATIONS_TEXT, &Hybrid::INVERSE_RELATIONS_LATEX)
-                    .iter()
-                    .chain(pick(&Hybrid::INVERSE_TEXT, &Hybrid::INVERSE_LATEX))
+                for f in pick(
+                    &Hybrid::INVERSE_RELATIONS_TEXT,
+                    &Hybrid::INVERSE_RELATIONS_LATEX,
+                )
+                .iter()
+                .chain(pick(&Hybrid::INVERSE_TEXT, &Hybrid::INVERSE_LATEX))
                 {
                     println!("{f}");
                 }
@@ -536,14 +584,17 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
 
 // ---- trajectory ----
 
-fn motion(distance: f64, speed: f64, rate: f64) -> Motion {
-    Motion {
-        mid_platform: trajectory::nearest_rigid(&nalgebra::Matrix4::from_row_slice(&EQ_72)),
+fn motion(distance: f64, speed: f64, rate: f64, p: &HybridParams) -> Result<Motion, String> {
+    let printed = nalgebra::Matrix4::from_row_slice(&EQ_72);
+    let mid_platform = trajectory::reachable_mid_platform(&printed, p)
+        .ok_or("the mid-platform pose of Eq. 72 is not reachable with this design")?;
+    Ok(Motion {
+        mid_platform,
         distance,
         legs: vec![-50.0, 100.0],
         speed,
         rate,
-    }
+    })
 }
 
 /// Computes, verifies and writes the trajectory (CSV and Fig. 8) into `out`.
@@ -559,7 +610,8 @@ fn trajectory_command(
         return Err("--distance must be finite".into());
     }
     let p = HybridParams::default();
-    let samples = trajectory::follow(&motion(distance, speed, rate), &p, limits).map_err(|e| e.to_string())?;
+    let samples = trajectory::follow(&motion(distance, speed, rate, &p)?, &p, limits)
+        .map_err(|e| e.to_string())?;
     let mut staging = output::Staging::new(out)?;
     staging.write("trajectory.csv", trajectory::csv(&samples).as_bytes())?;
     let commanded: Vec<[f64; 2]> = samples.iter().map(|s| [s.time, s.commanded]).collect();
@@ -573,8 +625,14 @@ fn trajectory_command(
             title: "Fig. 8: translation along X8, commanded and measured by FK",
             axes: ["t (s)", "displacement along X8 (cm)"],
             series: &[
-                figures::Series { label: "commanded".into(), points: commanded },
-                figures::Series { label: "measured (FK of the IK solution)".into(), points: measured },
+                figures::Series {
+                    label: "commanded".into(),
+                    points: commanded,
+                },
+                figures::Series {
+                    label: "measured (FK of the IK solution)".into(),
+                    points: measured,
+                },
             ],
             points: false,
         },
@@ -591,7 +649,10 @@ fn trajectory_command(
     );
     for s in samples.iter().filter(|s| s.outside.is_some()) {
         if let Some((name, v)) = s.outside {
-            println!("  t = {:.3} s: {name} = {v:.4} is outside its limits", s.time);
+            println!(
+                "  t = {:.3} s: {name} = {v:.4} is outside its limits",
+                s.time
+            );
         }
     }
     let files = staging.commit()?;
@@ -605,7 +666,8 @@ fn trajectory_command(
 
 fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {percent:>3}%") {
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {percent:>3}%")
+    {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_message(what.to_string());
@@ -620,7 +682,9 @@ fn optimize(
     as_json: bool,
 ) -> Result<design::Design, String> {
     if !(spread > 0.0 && spread < 1.0) {
-        return Err(format!("--spread: {spread} must lie strictly between 0 and 1"));
+        return Err(format!(
+            "--spread: {spread} must lie strictly between 0 and 1"
+        ));
     }
     if param_steps == 0 || motion_steps == 0 || param_steps > 200 || motion_steps > 200 {
         return Err("--param-steps and --motion-steps must be between 1 and 200".into());
@@ -628,8 +692,18 @@ fn optimize(
     let mut space = DesignSpace::around_the_article(spread, param_steps, motion_steps);
     let (lower_keys, upper_keys) = (["theta2", "L2", "L3"], ["L4", "L5", "L6"]);
     for (text, keys, grids, what) in [
-        (motion[0], &lower_keys, &mut space.lower_motion, "--lower-motion"),
-        (motion[1], &upper_keys, &mut space.upper_motion, "--upper-motion"),
+        (
+            motion[0],
+            &lower_keys,
+            &mut space.lower_motion,
+            "--lower-motion",
+        ),
+        (
+            motion[1],
+            &upper_keys,
+            &mut space.upper_motion,
+            "--upper-motion",
+        ),
     ] {
         if let Some(text) = text {
             for (g, r) in grids.iter_mut().zip(input::ranges(what, text, keys)?) {
@@ -646,15 +720,24 @@ fn optimize(
     let nominal = design::evaluate(&space, &HybridParams::default());
     if as_json {
         let row = |d: &design::Design| json!({"params": params_json(&d.params), "min_lower": d.min_lower, "min_upper": d.min_upper});
-        print_json(&json!({"best": row(&best), "eq_102": row(&article), "eq_68": row(&nominal),
-                           "evaluations": space.evaluations()}));
+        print_json(
+            &json!({"best": row(&best), "eq_102": row(&article), "eq_68": row(&nominal),
+                           "evaluations": space.evaluations()}),
+        );
     } else {
         println!(
             "Optimal design (Eq. 100-101), exhaustive max-min on the grids: {} evaluations of w_m.",
             space.evaluations()
         );
-        println!("  {:<12} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}   min w_m lower   min w_m upper", "design", "L1", "b2", "b3x", "b3z", "h1", "h2");
-        for (name, d) in [("found", &best), ("Eq. 102", &article), ("Eq. 68", &nominal)] {
+        println!(
+            "  {:<12} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}   min w_m lower   min w_m upper",
+            "design", "L1", "b2", "b3x", "b3z", "h1", "h2"
+        );
+        for (name, d) in [
+            ("found", &best),
+            ("Eq. 102", &article),
+            ("Eq. 68", &nominal),
+        ] {
             let p = d.params;
             println!(
                 "  {name:<12} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2}   {:>13.4e}   {:>13.4e}",
@@ -680,13 +763,22 @@ fn paper(out: &Path) -> Result<(), String> {
     let t = Hybrid::transform(&q4, &p);
     println!("\nEq. 70, the pose of Table III's 4th solution:");
     for r in 0..4 {
-        println!("  [{:>9.4} {:>9.4} {:>9.4} {:>9.3}]", t[(r, 0)], t[(r, 1)], t[(r, 2)], t[(r, 3)]);
+        println!(
+            "  [{:>9.4} {:>9.4} {:>9.4} {:>9.3}]",
+            t[(r, 0)],
+            t[(r, 1)],
+            t[(r, 2)],
+            t[(r, 3)]
+        );
     }
     println!("\nInverse kinematics of that pose (Table IV):");
     let ik = inverse(&t, &p, &InverseOptions::default()).map_err(|e| e.to_string())?;
     print_inverse(&ik);
     if let Some(s) = ik.solutions().find(|s| (s.joints[2] - q4[2]).abs() > 1.0) {
-        let t2 = Hybrid::frame_f4u(&s.joints, &p).try_inverse().unwrap_or_default() * t;
+        let t2 = Hybrid::frame_f4u(&s.joints, &p)
+            .try_inverse()
+            .unwrap_or_default()
+            * t;
         println!(
             "\nEq. 71, T2 = (T1 C)^-1 T for the other lower configuration: translation [{:.3}, {:.3}, {:.3}]",
             t2[(0, 3)],
@@ -699,14 +791,23 @@ fn paper(out: &Path) -> Result<(), String> {
     println!("  det J_s = {}", Hybrid::DET_JS_TEXT);
     println!("  det D   = {}", Hybrid::LEGS.join(" "));
     println!("Singularity conditions, one per factor:");
-    for (text, kind) in Hybrid::SINGULARITY_TEXT.iter().zip(Hybrid::SINGULARITY_TYPES) {
+    for (text, kind) in Hybrid::SINGULARITY_TEXT
+        .iter()
+        .zip(Hybrid::SINGULARITY_TYPES)
+    {
         println!("  type {kind}: {text} = 0");
     }
-    println!("  type B: a zero leg length, one of {}", Hybrid::LEGS.join(", "));
+    println!(
+        "  type B: a zero leg length, one of {}",
+        Hybrid::LEGS.join(", ")
+    );
     println!("\nErrata (README, section Errata, has the printed forms):");
     println!("  A8 j_s41 = {}", Hybrid::JACOBIAN_TEXT[18]);
     println!("  A8 j_s51 = {}", Hybrid::JACOBIAN_TEXT[24]);
-    println!("  Eq. 16 q3: the c3 coefficient of Eq. 15 is {}", Hybrid::FORWARD_TEXT[3]);
+    println!(
+        "  Eq. 16 q3: the c3 coefficient of Eq. 15 is {}",
+        Hybrid::FORWARD_TEXT[3]
+    );
     println!();
 
     // the design optimization, for Fig. 15 and 16
@@ -725,35 +826,63 @@ fn paper(out: &Path) -> Result<(), String> {
         Ok(())
     };
     let f9 = figures::fig9(&p, 721);
-    figure("fig09_singularity_case1", plot::Figure::Lines {
-        title: "Fig. 9: type A case 1 singularity curve (theta2-L2)",
-        axes: ["theta2 (rad)", "L2 (cm)"],
-        series: &f9,
-        points: true,
-    })?;
+    figure(
+        "fig09_singularity_case1",
+        plot::Figure::Lines {
+            title: "Fig. 9: type A case 1 singularity curve (theta2-L2)",
+            axes: ["theta2 (rad)", "L2 (cm)"],
+            series: &f9,
+            points: true,
+        },
+    )?;
     let f10 = figures::fig10(&p, n);
-    figure("fig10_singularity_case2", plot::Figure::Points3d {
-        title: "Fig. 10: type A case 2 singularity surface (theta2-L2-L3)",
-        axes: ["theta2 (rad)", "L2 (cm)", "L3 (cm)"],
-        series: &f10,
-    })?;
+    figure(
+        "fig10_singularity_case2",
+        plot::Figure::Points3d {
+            title: "Fig. 10: type A case 2 singularity surface (theta2-L2-L3)",
+            axes: ["theta2 (rad)", "L2 (cm)", "L3 (cm)"],
+            series: &f10,
+        },
+    )?;
     let f11 = figures::fig11(&p, n);
-    figure("fig11_singularity_s4", plot::Figure::Points3d {
-        title: "Fig. 11: singularity surface s4 = 0, Eq. 85 (L4-L5-L6)",
-        axes: ["L4 (cm)", "L5 (cm)", "L6 (cm)"],
-        series: &f11,
-    })?;
+    figure(
+        "fig11_singularity_s4",
+        plot::Figure::Points3d {
+            title: "Fig. 11: singularity surface s4 = 0, Eq. 85 (L4-L5-L6)",
+            axes: ["L4 (cm)", "L5 (cm)", "L6 (cm)"],
+            series: &f11,
+        },
+    )?;
     let f12 = figures::fig12(&p, n);
-    figure("fig12_singularity_c5", plot::Figure::Points3d {
-        title: "Fig. 12: singularity surfaces c5 = 0, Eq. 96-97 (L4-L5-L6)",
-        axes: ["L4 (cm)", "L5 (cm)", "L6 (cm)"],
-        series: &f12,
-    })?;
+    figure(
+        "fig12_singularity_c5",
+        plot::Figure::Points3d {
+            title: "Fig. 12: singularity surfaces c5 = 0, Eq. 96-97 (L4-L5-L6)",
+            axes: ["L4 (cm)", "L5 (cm)", "L6 (cm)"],
+            series: &f12,
+        },
+    )?;
     let maps = [
-        ("fig13_manipulability_lower", "Fig. 13: w_m over the lower actives, Eq. 68 design", figures::lower_map(&p, 61)),
-        ("fig14_manipulability_upper", "Fig. 14: w_m over the upper actives, Eq. 68 design", figures::upper_map(&p, 61)),
-        ("fig15_manipulability_lower_optimal", "Fig. 15: w_m over the lower actives, optimal design", figures::lower_map(&best.params, 61)),
-        ("fig16_manipulability_upper_optimal", "Fig. 16: w_m over the upper actives, optimal design", figures::upper_map(&best.params, 61)),
+        (
+            "fig13_manipulability_lower",
+            "Fig. 13: w_m over the lower actives, Eq. 68 design",
+            figures::lower_map(&p, 61),
+        ),
+        (
+            "fig14_manipulability_upper",
+            "Fig. 14: w_m over the upper actives, Eq. 68 design",
+            figures::upper_map(&p, 61),
+        ),
+        (
+            "fig15_manipulability_lower_optimal",
+            "Fig. 15: w_m over the lower actives, optimal design",
+            figures::lower_map(&best.params, 61),
+        ),
+        (
+            "fig16_manipulability_upper_optimal",
+            "Fig. 16: w_m over the upper actives, optimal design",
+            figures::upper_map(&best.params, 61),
+        ),
     ];
     for (name, title, map) in &maps {
         figure(name, plot::Figure::Maps { title, map })?;
@@ -764,7 +893,10 @@ fn paper(out: &Path) -> Result<(), String> {
     let mut all = files;
     all.extend(trajectory_command(out, 50.0, 10.0, 10.0, None)?);
     println!("Figures:");
-    for f in all.iter().filter(|f| f.extension().is_some_and(|e| e != "csv")) {
+    for f in all
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e != "csv"))
+    {
         println!("  {}", f.display());
     }
     Ok(())

@@ -179,7 +179,10 @@ fn points3d<DB: DrawingBackend>(
         .draw()
         .map_err(err)?;
     root.draw(&Text::new(
-        format!("axes: x = {}, y (vertical) = {}, z = {}", axes[0], axes[2], axes[1]),
+        format!(
+            "axes: x = {}, y (vertical) = {}, z = {}",
+            axes[0], axes[2], axes[1]
+        ),
         (20, SIZE.1 as i32 - 30),
         ("sans-serif", 16),
     ))

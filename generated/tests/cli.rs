@@ -1,0 +1,377 @@
+//! The `hybrid` command: every subcommand, its JSON against the library, and bad input.
+
+use generated::hybrid::{Hybrid, HybridParams};
+use generated::inverse::{inverse, InverseBranch, InverseOptions};
+use generated::solve::{forward_with_poses, ForwardBranch};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const EQ_69: [f64; 6] = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
+const ACTIVE: &str = "theta2=1.0471975511965976,L2=49,L3=81,L4=60,L5=59,L6=70";
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hybrid"))
+        .args(args)
+        .output()
+        .expect("the hybrid binary runs")
+}
+
+fn ok_json(args: &[&str]) -> Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+/// Fails with a message containing `want` and a non-zero exit.
+fn fails_with(args: &[&str], want: &str) {
+    let out = run(args);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(want), "{args:?}: `{err}` lacks `{want}`");
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hybrid-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn pose_arg(t: &nalgebra::Matrix4<f64>) -> String {
+    (0..12)
+        .map(|k| format!("{:?}", t[(k / 4, k % 4)]))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+#[test]
+fn fk_json_agrees_with_the_library() {
+    let v = ok_json(&["fk", "--active", ACTIVE, "--json"]);
+    let lib = forward_with_poses(&EQ_69, &HybridParams::default());
+    let sols = v["joint_solutions"].as_array().unwrap();
+    assert_eq!(sols.len(), 16);
+    for s in sols {
+        let k = s["branch"].as_u64().unwrap() as usize;
+        let ForwardBranch::Solved(q) = lib.branches[k] else {
+            panic!("branch {k}")
+        };
+        for (name, i) in [("theta1", 0), ("theta3", 2), ("theta4", 3), ("theta5", 4)] {
+            assert!((s[name].as_f64().unwrap() - q[i]).abs() < 1e-12, "{name}");
+        }
+        assert_eq!(s["pose"].as_u64().map(|x| x as usize), lib.pose_of[k]);
+    }
+    let poses = v["poses"].as_array().unwrap();
+    assert_eq!(poses.len(), lib.pose_count);
+    assert_eq!(poses.len(), 8);
+    for (p, t) in poses.iter().zip(&lib.poses) {
+        for r in 0..4 {
+            for c in 0..4 {
+                assert!((p["T"][r][c].as_f64().unwrap() - t[(r, c)]).abs() < 1e-12);
+            }
+        }
+    }
+    // parameters change the answer the same way in both
+    let v = ok_json(&["fk", "--active", ACTIVE, "--params", "h2=28", "--json"]);
+    let p = HybridParams {
+        h2: 28.0,
+        ..HybridParams::default()
+    };
+    let lib = forward_with_poses(&EQ_69, &p);
+    assert_eq!(v["poses"].as_array().unwrap().len(), lib.pose_count);
+}
+
+#[test]
+fn ik_json_agrees_with_the_library() {
+    let p = HybridParams::default();
+    let q = [-2.7628, EQ_69[0], -2.7336, 1.3481, 2.3901, 60.0];
+    let t = Hybrid::transform(&q, &p);
+    let v = ok_json(&["ik", "--pose", &pose_arg(&t), "--json"]);
+    let lib = inverse(&t, &p, &InverseOptions::default()).unwrap();
+    let sols = v["solutions"].as_array().unwrap();
+    assert_eq!(sols.len(), 4);
+    for (s, l) in sols.iter().zip(lib.solutions()) {
+        let names = ["theta1", "theta2", "theta3", "theta4", "theta5", "L4"];
+        for (name, x) in names.iter().zip(l.joints) {
+            assert!((s[name].as_f64().unwrap() - x).abs() < 1e-12, "{name}");
+        }
+        for (name, x) in ["L2", "L3", "L5", "L6"]
+            .iter()
+            .zip([1, 2, 4, 5].map(|i| l.active[i]))
+        {
+            assert!((s[name].as_f64().unwrap() - x).abs() < 1e-12, "{name}");
+        }
+        assert_eq!(
+            s["configuration"].as_u64().unwrap() as usize,
+            l.configuration
+        );
+    }
+    assert_eq!(v["configurations"].as_u64(), Some(2));
+    let v = ok_json(&[
+        "ik",
+        "--pose",
+        &pose_arg(&t),
+        "--negative-lengths",
+        "--json",
+    ]);
+    assert_eq!(v["solutions"].as_array().unwrap().len(), 16);
+}
+
+#[test]
+fn singular_reports_factors_and_types() {
+    let v = ok_json(&[
+        "singular",
+        "--q",
+        "theta1=-2.7628,theta2=1.0472,theta3=-2.7336,theta4=1.3481,theta5=2.3901,L4=60",
+        "--json",
+    ]);
+    assert!(v["type"].is_null());
+    assert_eq!(
+        v["factors"].as_array().unwrap().len(),
+        Hybrid::SINGULARITY_TEXT.len()
+    );
+    let v = ok_json(&[
+        "singular",
+        "--q",
+        "theta1=-2.7628,theta2=1.0472,theta3=-2.7336,theta4=0,theta5=2.3901,L4=60",
+        "--json",
+    ]);
+    assert_eq!(v["type"], "A");
+    let s4 = v["factors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["factor"] == "s_4")
+        .unwrap();
+    assert_eq!(s4["vanishing"], true);
+    let v = ok_json(&[
+        "singular",
+        "--q",
+        "theta1=0.3,theta2=1.0,theta3=0.2,theta4=0.5,theta5=1.5707963267948966,L4=60",
+        "--json",
+    ]);
+    assert_eq!(v["type"], "C");
+}
+
+#[test]
+fn derive_prints_each_format() {
+    let text = run(&["derive", "det_Js", "Js"]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.contains(&format!("det J_s = {}", Hybrid::DET_JS_TEXT)));
+    assert!(text.contains(&format!("js63 = {}", Hybrid::JACOBIAN_TEXT[32])));
+    let latex = run(&["derive", "--format", "latex", "T"]);
+    let latex = String::from_utf8_lossy(&latex.stdout);
+    assert!(latex.contains(Hybrid::TRANSFORM_LATEX[3]));
+    let rust = run(&["derive", "--format", "rust", "Jp", "ik"]);
+    let rust = String::from_utf8_lossy(&rust.stdout);
+    assert!(rust.contains("pub fn jp("));
+    assert!(rust.contains("pub fn inverse_step_1("));
+    assert!(rust.trim_end().ends_with('}'));
+    fails_with(&["derive", "Jq"], "unknown formula `Jq`");
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    fails_with(
+        &["fk", "--active", "theta2=abc,L2=49,L3=81,L4=60,L5=59,L6=70"],
+        "`abc` is not a number",
+    );
+    fails_with(
+        &["fk", "--active", "theta2=1,L2=49,L3=81,L4=60,L5=59"],
+        "missing L6",
+    );
+    fails_with(
+        &["fk", "--active", &format!("{ACTIVE},L7=3")],
+        "unknown key `L7`",
+    );
+    fails_with(
+        &["fk", "--active", ACTIVE, "--params", "h3=1"],
+        "unknown key `h3`",
+    );
+    fails_with(&["fk", "--active", "theta2=1,theta2=2"], "given twice");
+    // a pose whose rotation is scaled
+    fails_with(
+        &["ik", "--pose", "2,0,0,10,0,2,0,10,0,0,2,10"],
+        "not a rigid transform",
+    );
+    fails_with(&["ik", "--pose", "1,0,0"], "expected 12 numbers");
+    // a pose out of reach of the limbs' strokes
+    let t = Hybrid::transform(
+        &[-2.7628, EQ_69[0], -2.7336, 1.3481, 2.3901, 60.0],
+        &HybridParams::default(),
+    );
+    fails_with(
+        &["ik", "--pose", &pose_arg(&t), "--limits", "L3=0:50"],
+        "out of reach: limb L3",
+    );
+    fails_with(&["singular", "--q", "theta1=1"], "missing");
+    fails_with(&["optimize", "--spread", "2"], "--spread");
+}
+
+#[test]
+fn unwritable_output_folder_writes_nothing() {
+    let dir = scratch("unwritable");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a-file");
+    std::fs::write(&file, b"x").unwrap();
+    let out = file.join("figures");
+    fails_with(
+        &["trajectory", "--out", out.to_str().unwrap()],
+        "cannot create the output folder",
+    );
+    // a trajectory that fails on the way (the platform through M's origin) writes no file
+    let out = dir.join("partial");
+    fails_with(
+        &[
+            "trajectory",
+            "--out",
+            out.to_str().unwrap(),
+            "--distance",
+            "0",
+        ],
+        "at t =",
+    );
+    assert!(!out.exists() || std::fs::read_dir(&out).unwrap().next().is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn is_png(p: &Path) -> bool {
+    std::fs::read(p).is_ok_and(|b| b.starts_with(b"\x89PNG\r\n\x1a\n") && b.len() > 1000)
+}
+
+fn is_svg(p: &Path) -> bool {
+    std::fs::read_to_string(p).is_ok_and(|s| s.contains("<svg") && s.trim_end().ends_with("</svg>"))
+}
+
+#[test]
+fn trajectory_writes_csv_and_figure_8() {
+    let dir = scratch("trajectory");
+    let out = run(&[
+        "trajectory",
+        "--out",
+        dir.to_str().unwrap(),
+        "--rate",
+        "4",
+        "--limits",
+        "L4=0:65",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    // L4 = |(x, 50, 0)| exceeds 65 where |x| > 41.5: those samples are reported with their time
+    assert!(
+        stdout.contains("L4 = ") && stdout.contains("outside its limits"),
+        "{stdout}"
+    );
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 61); // 150 cm at 10 cm/s, 4 samples/s, both ends
+    for r in &rows {
+        let v: Vec<f64> = r.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!(
+            (v[1] - v[2]).abs() < 1e-6,
+            "commanded {} measured {}",
+            v[1],
+            v[2]
+        );
+    }
+    assert!(is_png(&dir.join("fig08_trajectory.png")));
+    assert!(is_svg(&dir.join("fig08_trajectory.svg")));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn optimize_json_agrees_with_the_library() {
+    let v = ok_json(&[
+        "optimize",
+        "--param-steps",
+        "3",
+        "--motion-steps",
+        "3",
+        "--json",
+    ]);
+    let space = generated::design::DesignSpace::around_the_article(0.3, 3, 3);
+    let best = generated::design::optimize(&space, &|_| {});
+    assert!(
+        (v["best"]["min_lower"].as_f64().unwrap() - best.min_lower).abs() <= 1e-9 * best.min_lower
+    );
+    assert!((v["best"]["params"]["L1"].as_f64().unwrap() - best.params.L1).abs() < 1e-12);
+    assert_eq!(v["evaluations"].as_u64(), Some(space.evaluations()));
+    assert!(v["eq_102"]["min_upper"].is_number());
+}
+
+#[test]
+fn paper_prints_the_tables_and_writes_every_figure() {
+    let dir = scratch("paper");
+    let out = run(&["paper", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    // Table III as the library computes it, row by row
+    let lib = forward_with_poses(&EQ_69, &HybridParams::default());
+    for (k, b) in lib.branches.iter().enumerate() {
+        let ForwardBranch::Solved(q) = b else {
+            panic!()
+        };
+        let row = format!(
+            "  {:>2}  {:>8.4} {:>8.4} {:>8.4} {:>8.4}   {}",
+            k + 1,
+            q[0],
+            q[2],
+            q[3],
+            q[4],
+            lib.pose_of[k].unwrap() + 1
+        );
+        assert!(stdout.contains(&row), "missing {row}");
+    }
+    // Table IV likewise
+    let t = Hybrid::transform(
+        &match lib.branches[generated::analysis::worked_example_branch()] {
+            ForwardBranch::Solved(q) => q,
+            _ => panic!(),
+        },
+        &HybridParams::default(),
+    );
+    let ik = inverse(&t, &HybridParams::default(), &InverseOptions::default()).unwrap();
+    for b in &ik.branches[..ik.count] {
+        let InverseBranch::Solved(s) = b else {
+            panic!()
+        };
+        assert!(stdout.contains(&format!("{:>8.3} {:>8.3}", s.active[1], s.active[2])));
+    }
+    assert!(stdout.contains(Hybrid::DET_JS_TEXT));
+    // every figure named exists and is a valid PNG or SVG
+    let named: Vec<&str> = stdout
+        .lines()
+        .map(str::trim)
+        .filter(|l| l.starts_with('/') && (l.ends_with(".png") || l.ends_with(".svg")))
+        .collect();
+    assert_eq!(named.len(), 18, "{named:?}");
+    for f in named {
+        let p = Path::new(f);
+        assert!(
+            if f.ends_with(".png") {
+                is_png(p)
+            } else {
+                is_svg(p)
+            },
+            "{f}"
+        );
+    }
+    // no staging folder is left behind
+    assert!(std::fs::read_dir(&dir).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with('.')));
+    let _ = std::fs::remove_dir_all(&dir);
+}
