@@ -133,7 +133,7 @@ pub fn follow(
     let length: f64 = motion.legs.iter().map(|l| l.abs()).sum();
     let duration = length / motion.speed;
     let samples = (duration * motion.rate).round();
-    if !(samples <= MAX_SAMPLES as f64) {
+    if samples.is_nan() || samples > MAX_SAMPLES as f64 {
         return Err(TrajectoryError::BadTiming);
     }
     let n = samples as usize;
