@@ -22,6 +22,12 @@ pub mod model;
 /// From declaration text to the emitted items of every chain in it (the pipeline shared by
 /// `dh_chain!` and the build step).
 pub fn expand_declaration(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
+    let out = expand(src);
+    cas::Expr::release_unused();
+    out
+}
+
+fn expand(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
     let decl = model::parse_declaration(src)?;
     let mut out = proc_macro2::TokenStream::new();
     for chain in &decl.chains {

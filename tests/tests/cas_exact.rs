@@ -338,3 +338,21 @@ fn latex_and_text_printers() {
         "cos(θ_1 + θ_2)"
     );
 }
+
+#[test]
+fn unused_interned_nodes_are_released() {
+    use codegen::cas::{Expr, Symbol};
+    Expr::release_unused();
+    let before = Expr::interned_count();
+    {
+        let x = Expr::sym(&Symbol::constant("release_probe"));
+        let _big = (0..50).fold(x.clone(), |acc, k| acc * (x.clone() + Expr::int(k)));
+        assert!(Expr::interned_count() > before + 50);
+    }
+    Expr::release_unused();
+    assert!(
+        Expr::interned_count() <= before,
+        "{} > {before}",
+        Expr::interned_count()
+    );
+}

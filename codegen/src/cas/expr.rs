@@ -59,7 +59,10 @@ impl Func {
             _ => return None,
         })
     }
+    /// The function at `args` (NaN for a missing argument).
     pub fn apply(self, args: &[f64]) -> f64 {
+        let arg = |k: usize| args.get(k).copied().unwrap_or(f64::NAN);
+        let args = [arg(0), arg(1)];
         match self {
             Func::Sqrt => args[0].sqrt(),
             Func::Atan2 => args[0].atan2(args[1]),
@@ -136,6 +139,23 @@ impl Expr {
     /// Number of distinct nodes held by this thread's interner.
     pub fn interned_count() -> usize {
         INTERNER.with(|set| set.borrow().len())
+    }
+
+    /// Drops the interned nodes no live `Expr` refers to (the interner keeps every node it
+    /// has made until then). A long-running thread that derives many unrelated expressions
+    /// calls this between them to bound its memory; `expand_declaration` calls it at the end.
+    pub fn release_unused() {
+        INTERNER.with(|set| {
+            let mut set = set.borrow_mut();
+            // a freed parent releases its children, so repeat until nothing changes
+            loop {
+                let before = set.len();
+                set.retain(|rc| Rc::strong_count(rc) > 1);
+                if set.len() == before {
+                    break;
+                }
+            }
+        })
     }
 
     pub fn node(&self) -> &Node {

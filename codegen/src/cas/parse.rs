@@ -168,7 +168,12 @@ pub fn parse(src: &str, table: &SymbolTable) -> Result<Expr, ParseError> {
 
 /// The 1-based line and column (in characters) of a byte offset.
 pub fn position(src: &str, offset: usize) -> (usize, usize) {
-    let before = &src[..offset.min(src.len())];
+    // an offset inside a character counts as that character's start
+    let mut at = offset.min(src.len());
+    while !src.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &src[..at];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
@@ -536,7 +541,9 @@ impl Parser<'_> {
     /// `c1` -> `cos(theta1)`, `s_q3` -> `sin(q3)` when that angle exists.
     fn shorthand(&self, name: &str) -> Option<Expr> {
         let key = normalize(name);
-        let (head, rest) = key.split_at(1.min(key.len()));
+        // split after the first character (not byte: names may be any Unicode identifier)
+        let first = key.chars().next()?;
+        let (head, rest) = key.split_at(first.len_utf8());
         if rest.is_empty() || !(head == "c" || head == "s") {
             return None;
         }

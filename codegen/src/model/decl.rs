@@ -24,6 +24,17 @@ use crate::kinematics::Convention;
 use std::collections::HashMap;
 use std::fmt;
 
+/// The size limits of a declaration (beyond them, derivation time and memory grow past what a
+/// build step should spend; the algebra's own limits are in `cas::limits`).
+pub mod limits {
+    /// Largest declaration text, in bytes.
+    pub const MAX_SOURCE: usize = 1 << 20;
+    /// Most joints in one chain.
+    pub const MAX_JOINTS: usize = 12;
+    /// Most table elements (D-H rows and fixed transforms) in one chain.
+    pub const MAX_ROWS: usize = 24;
+}
+
 /// A value with the byte offset where it was declared.
 #[derive(Clone, Debug)]
 pub struct Spanned<T> {
@@ -229,6 +240,18 @@ fn lex(src: &str) -> Result<Vec<Token>, (usize, String)> {
 
 /// Parses a declaration.
 pub fn parse_declaration(src: &str) -> Result<Declaration, DeclError> {
+    if src.len() > limits::MAX_SOURCE {
+        return Err(error(
+            src,
+            0,
+            1,
+            format!(
+                "the declaration is {} bytes long; at most {} are accepted",
+                src.len(),
+                limits::MAX_SOURCE
+            ),
+        ));
+    }
     let tokens = lex(src).map_err(|(at, m)| error(src, at, 1, m))?;
     let mut p = Parser {
         src,
@@ -723,6 +746,26 @@ impl<'a> Parser<'a> {
         let rows = rows.ok_or_else(|| missing("`table { ... }`"))?;
         if joints.is_empty() {
             return Err(missing("joints (`joints { revolute q1, q2; }`)"));
+        }
+        if joints.len() > limits::MAX_JOINTS {
+            let j = &joints[limits::MAX_JOINTS];
+            return Err(self.err_at(
+                j.offset,
+                j.symbol.name().len(),
+                format!("more than {} joints in one chain", limits::MAX_JOINTS),
+            ));
+        }
+        if rows.len() > limits::MAX_ROWS {
+            return Err(self.err_at(
+                name.offset,
+                name.value.len(),
+                format!(
+                    "chain `{}` has {} table rows; at most {} are accepted",
+                    name.value,
+                    rows.len(),
+                    limits::MAX_ROWS
+                ),
+            ));
         }
         let rows: Vec<Row> = rows
             .into_iter()

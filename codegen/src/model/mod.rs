@@ -7,6 +7,7 @@ mod inverse;
 mod mechanism;
 
 pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain};
+pub use decl::limits;
 pub use decl::{
     parse_declaration, ChainDecl, Column, DeclError, Declaration, InverseSource, InverseStepDecl,
     Joint, Param, Row, Spanned,

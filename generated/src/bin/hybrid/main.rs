@@ -111,6 +111,9 @@ enum Command {
         /// Grid values per parameter.
         #[arg(long, default_value_t = 11)]
         param_steps: usize,
+        /// Explicit parameter ranges instead of ±spread, e.g. L1=40:70,h2=20:35 (cm).
+        #[arg(long)]
+        param_ranges: Option<String>,
         /// Grid values per active joint of the motion range.
         #[arg(long, default_value_t = 15)]
         motion_steps: usize,
@@ -193,13 +196,18 @@ fn main() -> ExitCode {
         Command::Optimize {
             spread,
             param_steps,
+            param_ranges,
             motion_steps,
             lower_motion,
             upper_motion,
             json,
         } => {
-            let motion = [lower_motion.as_deref(), upper_motion.as_deref()];
-            optimize(spread, param_steps, motion_steps, motion, json).map(|_| ())
+            let ranges = [
+                param_ranges.as_deref(),
+                lower_motion.as_deref(),
+                upper_motion.as_deref(),
+            ];
+            optimize(spread, param_steps, motion_steps, ranges, json).map(|_| ())
         }
     };
     match result {
@@ -678,7 +686,7 @@ fn optimize(
     spread: f64,
     param_steps: usize,
     motion_steps: usize,
-    motion: [Option<&str>; 2],
+    ranges: [Option<&str>; 3],
     as_json: bool,
 ) -> Result<design::Design, String> {
     if !(spread > 0.0 && spread < 1.0) {
@@ -690,16 +698,32 @@ fn optimize(
         return Err("--param-steps and --motion-steps must be between 1 and 200".into());
     }
     let mut space = DesignSpace::around_the_article(spread, param_steps, motion_steps);
+    if let Some(text) = ranges[0] {
+        let r = input::ranges("--param-ranges", text, &Hybrid::PARAMETERS)?;
+        // PARAMETERS is L1, b2, b3x (Eq. 100), b3z, h1, h2 (Eq. 101)
+        let grids = space
+            .lower_params
+            .iter_mut()
+            .chain(space.upper_params.iter_mut());
+        for (g, r) in grids.zip(r) {
+            if let Some((lo, hi)) = r {
+                if lo <= 0.0 {
+                    return Err(format!("--param-ranges: {lo} is not a positive length"));
+                }
+                *g = design::Grid::new(lo, hi, param_steps);
+            }
+        }
+    }
     let (lower_keys, upper_keys) = (["theta2", "L2", "L3"], ["L4", "L5", "L6"]);
     for (text, keys, grids, what) in [
         (
-            motion[0],
+            ranges[1],
             &lower_keys,
             &mut space.lower_motion,
             "--lower-motion",
         ),
         (
-            motion[1],
+            ranges[2],
             &upper_keys,
             &mut space.upper_motion,
             "--upper-motion",
@@ -722,7 +746,7 @@ fn optimize(
         let row = |d: &design::Design| json!({"params": params_json(&d.params), "min_lower": d.min_lower, "min_upper": d.min_upper});
         print_json(
             &json!({"best": row(&best), "eq_102": row(&article), "eq_68": row(&nominal),
-                           "evaluations": space.evaluations()}),
+                           "evaluations": space.evaluations(), "space": space_json(&space)}),
         );
     } else {
         println!(
@@ -747,6 +771,23 @@ fn optimize(
         println!("  (w_m in m, s, rad; a motion point the design cannot reach counts as 0)");
     }
     Ok(best)
+}
+
+fn space_json(s: &DesignSpace) -> Value {
+    let grids = |names: [&str; 3], g: &[design::Grid; 3]| -> Value {
+        names
+            .iter()
+            .zip(g)
+            .map(|(n, g)| (n.to_string(), json!([g.lo, g.hi, g.steps])))
+            .collect::<serde_json::Map<String, Value>>()
+            .into()
+    };
+    json!({
+        "lower_params": grids(["L1", "b2", "b3x"], &s.lower_params),
+        "upper_params": grids(["b3z", "h1", "h2"], &s.upper_params),
+        "lower_motion": grids(["theta2", "L2", "L3"], &s.lower_motion),
+        "upper_motion": grids(["L4", "L5", "L6"], &s.upper_motion),
+    })
 }
 
 // ---- paper ----
@@ -811,7 +852,7 @@ fn paper(out: &Path) -> Result<(), String> {
     println!();
 
     // the design optimization, for Fig. 15 and 16
-    let best = optimize(0.3, 11, 15, [None, None], false)?;
+    let best = optimize(0.3, 11, 15, [None, None, None], false)?;
     println!();
 
     let mut staging = output::Staging::new(out)?;

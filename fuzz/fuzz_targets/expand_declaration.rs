@@ -1,0 +1,12 @@
+//! The declaration grammar and the whole pipeline behind it (derivation, emission): any input
+//! must expand or give a `DeclError`, never a panic, a hang or memory blow-up.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(src) = std::str::from_utf8(data) else {
+        return;
+    };
+    let _ = codegen::expand_declaration(src);
+});

@@ -1,0 +1,30 @@
+//! The expression parser and what follows it on success: canonical form, display, printers.
+//! Any input must give a value or a typed error, never a panic, a hang or memory blow-up.
+#![no_main]
+
+use codegen::cas::{canonical, display, print, Symbol, SymbolTable};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(src) = std::str::from_utf8(data) else {
+        return;
+    };
+    let mut symbols: Vec<Symbol> = (1..=5)
+        .map(|k| Symbol::revolute(&format!("theta{k}")))
+        .collect();
+    symbols.push(Symbol::prismatic("L4"));
+    for p in ["L1", "b2", "b3x", "b3z", "h1", "h2"] {
+        symbols.push(Symbol::constant(p));
+    }
+    let table = SymbolTable::with(&symbols);
+    if let Ok(e) = table.parse(src) {
+        let _ = print::text(&e);
+        if let Ok(p) = canonical(&e) {
+            if let Ok(d) = display(&p) {
+                let _ = (print::text(&d), print::latex(&d));
+            }
+        }
+    }
+    // keep the per-thread interner from growing over millions of inputs
+    codegen::cas::Expr::release_unused();
+});
