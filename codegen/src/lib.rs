@@ -21,10 +21,46 @@ pub mod model;
 
 /// From declaration text to the emitted items of every chain in it (the pipeline shared by
 /// `dh_chain!` and the build step).
+///
+/// The whole expansion runs within [`cas::limits::MAX_DECLARATION_WORK`] term products: a
+/// declaration that would take longer is refused with an error at the chain's name.
 pub fn expand_declaration(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
-    let out = expand(src);
+    let mut failed_at = None;
+    let out = cas::limits::with_work_limit(cas::limits::MAX_DECLARATION_WORK, || {
+        expand(src).map_err(|e| {
+            failed_at = Some(e);
+            cas::CasError::Unsupported(String::new())
+        })
+    });
     cas::Expr::release_unused();
-    out
+    match (out, failed_at) {
+        (Ok(t), _) => Ok(t),
+        // over budget: name the first chain
+        (Err(cas::CasError::TooLarge(m)), _) => {
+            let at = model::parse_declaration(src).ok().and_then(|d| {
+                d.chains
+                    .first()
+                    .map(|c| (c.name.offset, c.name.value.clone()))
+            });
+            let (offset, name) = at.unwrap_or((0, String::new()));
+            let (line, column) = cas::position(src, offset);
+            Err(model::DeclError {
+                offset,
+                len: name.len().max(1),
+                line,
+                column,
+                message: format!("chain `{name}`: {m}; simplify the declaration"),
+            })
+        }
+        (Err(_), Some(e)) => Err(e),
+        (Err(e), None) => Err(model::DeclError {
+            offset: 0,
+            len: 1,
+            line: 1,
+            column: 1,
+            message: e.to_string(),
+        }),
+    }
 }
 
 fn expand(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {

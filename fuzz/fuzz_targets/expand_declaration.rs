@@ -8,5 +8,10 @@ fuzz_target!(|data: &[u8]| {
     let Ok(src) = std::str::from_utf8(data) else {
         return;
     };
-    let _ = codegen::expand_declaration(src);
+    // a smaller budget than the library's, so that the instrumented build stays within the
+    // fuzzer's per-input timeout; past it the expansion must fail cleanly
+    let _ = codegen::cas::limits::with_work_limit(50_000, || {
+        let _ = codegen::expand_declaration(src);
+        Ok(())
+    });
 });

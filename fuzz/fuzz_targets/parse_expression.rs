@@ -17,6 +17,15 @@ fuzz_target!(|data: &[u8]| {
         symbols.push(Symbol::constant(p));
     }
     let table = SymbolTable::with(&symbols);
+    let _ = codegen::cas::limits::with_work_limit(20_000, || {
+        run(&table, src);
+        Ok(())
+    });
+    // keep the per-thread interner from growing over millions of inputs
+    codegen::cas::Expr::release_unused();
+});
+
+fn run(table: &SymbolTable, src: &str) {
     if let Ok(e) = table.parse(src) {
         let _ = print::text(&e);
         if let Ok(p) = canonical(&e) {
@@ -25,6 +34,4 @@ fuzz_target!(|data: &[u8]| {
             }
         }
     }
-    // keep the per-thread interner from growing over millions of inputs
-    codegen::cas::Expr::release_unused();
-});
+}

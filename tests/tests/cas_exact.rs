@@ -356,3 +356,26 @@ fn unused_interned_nodes_are_released() {
         Expr::interned_count()
     );
 }
+
+#[test]
+fn a_computation_past_its_work_budget_is_refused() {
+    use codegen::cas::{canonical, limits, CasError, Expr, Symbol};
+    // (x1 + ... + x16)^6 has 54,264 terms: far more work than one expression may take
+    let sum = (1..=16).fold(Expr::zero(), |acc, k| {
+        acc + Expr::sym(&Symbol::constant(&format!("x{k}")))
+    });
+    match canonical(&sum.pow(6)) {
+        Err(CasError::TooLarge(m)) => assert!(m.contains("budget"), "{m}"),
+        other => panic!("expected TooLarge, got {:?}", other.map(|p| p.len())),
+    }
+    // the same computation within a budget that suffices succeeds, and the budget nests
+    let small = (1..=3).fold(Expr::zero(), |acc, k| {
+        acc + Expr::sym(&Symbol::constant(&format!("y{k}")))
+    });
+    let p = limits::with_work_limit(1_000, || canonical(&small.pow(3))).unwrap();
+    assert_eq!(p.len(), 10);
+    assert!(matches!(
+        limits::with_work_limit(5, || canonical(&small.pow(3))),
+        Err(CasError::TooLarge(_))
+    ));
+}

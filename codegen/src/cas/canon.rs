@@ -13,8 +13,12 @@ use std::collections::HashMap;
 
 /// The canonical form of `e`: expanded, trigonometric functions of sums expanded, exact values
 /// at the supported multiples of `pi`, `s^2 -> 1 - c^2`, `r^2 -> p`.
+///
+/// Refused with [`CasError::TooLarge`] past [`super::limits::MAX_EXPRESSION_WORK`].
 pub fn canonical(e: &Expr) -> Result<Poly, CasError> {
-    Canonicalizer::default().run(e)
+    super::limits::with_work_limit(super::limits::MAX_EXPRESSION_WORK, || {
+        Canonicalizer::default().run(e)
+    })
 }
 
 /// Decides `a == b` for the class described in the [module docs](super).

@@ -16,6 +16,10 @@ use std::collections::BTreeMap;
 
 /// A readable form of `p`, proven equal to it through the canonical form.
 pub fn display(p: &Poly) -> Result<Expr, CasError> {
+    super::limits::with_work_limit(super::limits::MAX_EXPRESSION_WORK, || display_within(p))
+}
+
+fn display_within(p: &Poly) -> Result<Expr, CasError> {
     let chosen = choose_trig_basis(p);
     let f = factor(&chosen)?;
     let mut parts = vec![Expr::num(f.unit.clone())];

@@ -71,4 +71,65 @@ pub mod limits {
     pub const MAX_RADICAND: u64 = 1_000_000_000_000;
     /// Largest diagonal block expanded by the determinant.
     pub const MAX_DET_BLOCK: usize = 16;
+    /// Work one `canonical` or `display` call may spend (within any enclosing limit).
+    pub const MAX_EXPRESSION_WORK: u64 = 200_000;
+    /// Term products `expand_declaration` may spend on one declaration (the article's
+    /// manipulator needs about 26,000; one unit is about 2 µs).
+    pub const MAX_DECLARATION_WORK: u64 = 2_000_000;
+
+    use std::cell::Cell;
+
+    thread_local! {
+        static REMAINING: Cell<u64> = const { Cell::new(u64::MAX) };
+        static EXHAUSTED: Cell<bool> = const { Cell::new(false) };
+        static SPENT: Cell<u64> = const { Cell::new(0) };
+    }
+
+    /// Work is counted in term products of polynomial multiplication, plus the terms a
+    /// reduction `s^2 -> 1 - c^2` expands into, plus a quarter per term of an addition.
+    /// Takes `work` term products from the current budget; `false` once it is spent.
+    pub(crate) fn spend(work: u64) -> bool {
+        SPENT.with(|s| s.set(s.get().saturating_add(work)));
+        REMAINING.with(|r| {
+            let left = r.get();
+            if work > left {
+                r.set(0);
+                EXHAUSTED.with(|e| e.set(true));
+                false
+            } else {
+                r.set(left - work);
+                true
+            }
+        })
+    }
+
+    /// Term products spent on this thread so far (for measuring budgets).
+    pub fn work_spent() -> u64 {
+        SPENT.with(|s| s.get())
+    }
+
+    /// Runs `f` with at most `limit` term products of polynomial multiplication (within any
+    /// enclosing limit). Past it the products stop and the result is
+    /// `CasError::TooLarge`, whatever `f` returned: an expression or declaration that would
+    /// take unbounded time is refused instead.
+    pub fn with_work_limit<T>(
+        limit: u64,
+        f: impl FnOnce() -> Result<T, super::CasError>,
+    ) -> Result<T, super::CasError> {
+        let outer = REMAINING.with(|r| r.get());
+        let outer_exhausted = EXHAUSTED.with(|e| e.replace(false));
+        REMAINING.with(|r| r.set(outer.min(limit)));
+        let result = f();
+        let left = REMAINING.with(|r| r.get());
+        let exhausted = EXHAUSTED.with(|e| e.get());
+        let used = outer.min(limit) - left;
+        REMAINING.with(|r| r.set(outer.saturating_sub(used)));
+        EXHAUSTED.with(|e| e.set(outer_exhausted || (exhausted && outer <= limit)));
+        if exhausted {
+            return Err(super::CasError::TooLarge(format!(
+                "the computation exceeds its budget of {limit} term products"
+            )));
+        }
+        result
+    }
 }

@@ -241,6 +241,10 @@ impl Poly {
 
     pub fn add(&self, other: &Poly) -> Poly {
         let (a, b) = (&self.terms, &other.terms);
+        // a merge costs about a quarter of a term product per term
+        if !limits::spend(((a.len() + b.len()) / 4) as u64) {
+            return Poly::zero();
+        }
         let mut out = Vec::with_capacity(a.len() + b.len());
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
@@ -324,6 +328,11 @@ impl Poly {
         if self.is_zero() || other.is_zero() {
             return Poly::zero();
         }
+        // the work budget of the enclosing `limits::with_work_limit`: once it is spent the
+        // products stop (the scope discards whatever they gave and reports `TooLarge`)
+        if !limits::spend(self.len().saturating_mul(other.len()) as u64) {
+            return Poly::zero();
+        }
         if let Some(q) = other.as_constant() {
             return self.scale(&q);
         }
@@ -336,7 +345,12 @@ impl Poly {
                 let m = ma.mul(mb);
                 let c = ca * cb;
                 if reduce && m.needs_reduction() {
-                    for (m, c) in reduce_term(m, c) {
+                    let terms = reduce_term(m, c);
+                    // a reduction can expand one term into many (s^12 -> (1 - c^2)^6)
+                    if !limits::spend(terms.len() as u64) {
+                        return Poly::zero();
+                    }
+                    for (m, c) in terms {
                         *map.entry(m).or_insert_with(Q::zero) += c;
                     }
                 } else {
