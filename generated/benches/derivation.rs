@@ -1,5 +1,6 @@
 //! Derivation speed: the article's `T1 C T2` in canonical form, and Eq. 82 (canonicalizing
 //! and factoring `jp64 jp55 - jp54 jp65` built from the printed J_p entries of A6).
+#![forbid(unsafe_code)]
 
 use codegen::cas::{canonical, factor, Expr, SymbolTable};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};

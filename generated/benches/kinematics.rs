@@ -1,5 +1,6 @@
 //! Generated code against the numeric product of the D-H matrices with nalgebra, and the
 //! expansion time of a 6-DOF declaration.
+#![forbid(unsafe_code)]
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use generated::article_limb::{ReferenceLimb, ReferenceLimbParams};

@@ -1,4 +1,5 @@
 //! The `hybrid` command: every subcommand, its JSON against the library, and bad input.
+#![forbid(unsafe_code)]
 
 use generated::hybrid::{Hybrid, HybridParams};
 use generated::inverse::{inverse, InverseBranch, InverseOptions};

@@ -1,4 +1,5 @@
 //! T = T1 C_u^l T2 of Tables I and II, built with the algebra, against the appendix (A3-A4).
+#![forbid(unsafe_code)]
 
 use codegen::cas::{canonical, display, equal, print};
 use generated::article::{transforms, Symbols};

@@ -1,5 +1,6 @@
 //! Exact results of the algebra: identities, exact values, radicals, derivatives,
 //! collecting, determinants and the equality decision.
+#![forbid(unsafe_code)]
 
 use codegen::cas::{
     canonical, collect, equal, time_derivative, CasError, Expr, Matrix, Poly, Symbol, SymbolTable,

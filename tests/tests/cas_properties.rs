@@ -1,5 +1,6 @@
 //! Property tests of the algebra on random expressions: the canonical form evaluates like the
 //! original, identities give equal canonical forms, and printed text parses back.
+#![forbid(unsafe_code)]
 
 use codegen::cas::{canonical, equal, print, Expr, Symbol, SymbolTable};
 use proptest::prelude::*;

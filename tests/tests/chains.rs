@@ -1,5 +1,6 @@
 //! Generated code for serial chains against independent numeric references: the product of
 //! the D-H matrices in nalgebra, central finite differences, and the appendix (A3-A4).
+#![forbid(unsafe_code)]
 
 use codegen::cas::{canonical, equal};
 use dh_macro::dh_chain;

@@ -1,5 +1,6 @@
 //! Snapshots of what the generator writes for the article's limbs: the Rust (reviewable with
 //! `cargo insta review`) and the formulas. The assertions beside them decide.
+#![forbid(unsafe_code)]
 
 use codegen::cas::equal;
 use codegen::emit::{emit_chain, rust};

@@ -1,4 +1,5 @@
 //! The factorizer on polynomials with known factors, and Eq. 82 from the article's J_p.
+#![forbid(unsafe_code)]
 
 use codegen::cas::{
     canonical, factor, gcd, number, print, Factorization, Poly, Symbol, SymbolTable,

@@ -1,5 +1,6 @@
 //! Inputs the fuzz targets (`fuzz/`) once crashed on, replayed through the same code: each
 //! must now give a value or a typed error.
+#![forbid(unsafe_code)]
 
 use codegen::cas::{canonical, display, print, Symbol, SymbolTable};
 

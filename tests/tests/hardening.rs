@@ -2,6 +2,7 @@
 //! singular sets of Section 6 are finite and correct or reported as singular, bad numbers are
 //! typed errors, oversized declarations are refused, and random chains of both conventions go
 //! through the whole pipeline.
+#![forbid(unsafe_code)]
 
 use codegen::model::{derive_chain, parse_declaration};
 use generated::hybrid::{Hybrid, HybridParams};

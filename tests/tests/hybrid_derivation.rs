@@ -1,5 +1,6 @@
 //! The article's hybrid manipulator derived from `generated/models/hybrid.dh`: leg
 //! constraints, J_p, D, J_s and their determinants, against the appendix and Section 6.
+#![forbid(unsafe_code)]
 
 use codegen::cas::{canonical, equal, print, Poly};
 use codegen::model::{derive_mechanism, parse_declaration, Mechanism};

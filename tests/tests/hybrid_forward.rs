@@ -1,5 +1,6 @@
 //! The forward kinematics of the article's manipulator (Section 3) against Table III and
 //! Eq. 70, with the coefficient formulas against Eq. 16 and 33.
+#![forbid(unsafe_code)]
 
 use codegen::cas::canonical;
 use codegen::model::{derive_mechanism, parse_declaration};

@@ -1,5 +1,6 @@
 //! The inverse kinematics of the article's manipulator (Section 4) against Table IV and
 //! Eq. 71, its derived relations against Eq. 39-64, and its errors.
+#![forbid(unsafe_code)]
 
 use codegen::cas::{canonical, Poly, Symbol};
 use codegen::model::{derive_inverse, parse_declaration, Inverse, InverseStep};

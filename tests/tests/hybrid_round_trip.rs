@@ -1,5 +1,6 @@
 //! FK, then IK, then FK again on 10,000 random designs and configurations: the starting
 //! configuration is among the solutions each time, and every solution closes the legs.
+#![forbid(unsafe_code)]
 
 use generated::hybrid::{Hybrid, HybridParams};
 use generated::inverse::{inverse, InverseOptions};

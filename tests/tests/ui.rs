@@ -1,4 +1,5 @@
 //! Every rejected declaration is a compile error at the offending tokens (trybuild).
+#![forbid(unsafe_code)]
 
 #[test]
 fn malformed_declarations_are_spanned_compile_errors() {
