@@ -269,7 +269,15 @@ impl Expr {
             return self.clone();
         }
         match self.node() {
-            Node::Num(q) if !(q.is_zero() && n < 0) => Expr::num(q_pow(q, n)),
+            // folded only while the result stays small; a larger power stays a node, which
+            // canonicalization refuses (`limits::MAX_NUMBER_BITS`)
+            Node::Num(q)
+                if !(q.is_zero() && n < 0)
+                    && super::limits::number_bits(q).saturating_mul(n.unsigned_abs())
+                        <= super::limits::MAX_NUMBER_BITS =>
+            {
+                Expr::num(q_pow(q, n))
+            }
             Node::Pow(b, m) => match m.checked_mul(n) {
                 Some(k) => b.pow(k),
                 None => Expr::intern(Node::Pow(self.clone(), n)),

@@ -71,6 +71,16 @@ pub mod limits {
     pub const MAX_RADICAND: u64 = 1_000_000_000_000;
     /// Largest diagonal block expanded by the determinant.
     pub const MAX_DET_BLOCK: usize = 16;
+    /// Most digits in a number literal.
+    pub const MAX_NUMBER_DIGITS: usize = 100;
+    /// Largest size, in bits, of a number a power may produce.
+    pub const MAX_NUMBER_BITS: u64 = 16_384;
+
+    /// The size of a rational in bits (numerator and denominator).
+    pub fn number_bits(q: &super::Q) -> u64 {
+        q.numer().bits() + q.denom().bits()
+    }
+
     /// Work one `canonical` or `display` call may spend (within any enclosing limit).
     pub const MAX_EXPRESSION_WORK: u64 = 200_000;
     /// Term products `expand_declaration` may spend on one declaration (the article's

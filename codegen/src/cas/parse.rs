@@ -243,6 +243,16 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
             if digits.is_empty() {
                 return Err(error_at(src, at, "expected digits in a number".into()));
             }
+            if digits.len() > super::limits::MAX_NUMBER_DIGITS {
+                return Err(error_at(
+                    src,
+                    at,
+                    format!(
+                        "a number with more than {} digits",
+                        super::limits::MAX_NUMBER_DIGITS
+                    ),
+                ));
+            }
             let mut exp10: i64 = -i64::from(frac_digits);
             // An exponent only when `e` is followed by digits: `3e_1` is 3 times e_1.
             if i < chars.len() && (chars[i].1 == 'e' || chars[i].1 == 'E') {

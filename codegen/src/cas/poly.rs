@@ -375,6 +375,18 @@ impl Poly {
 
     /// `self^n`, reduced.
     pub fn pow(&self, n: u32) -> Result<Poly, CasError> {
+        let bits = self
+            .terms
+            .iter()
+            .map(|(_, c)| limits::number_bits(c))
+            .max()
+            .unwrap_or(0);
+        if bits.saturating_mul(u64::from(n)) > limits::MAX_NUMBER_BITS {
+            return Err(CasError::TooLarge(format!(
+                "a power whose coefficients would exceed {} bits",
+                limits::MAX_NUMBER_BITS
+            )));
+        }
         if n > limits::MAX_EXPONENT && !self.is_constant() {
             return Err(CasError::TooLarge(format!(
                 "exponent {n} exceeds the limit of {}",
