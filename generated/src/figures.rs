@@ -45,6 +45,18 @@ fn factor_roots(k: usize, j: usize, q: &[f64; 6], p: &HybridParams) -> TrigRoots
     trig_roots(a, f1 - c, c)
 }
 
+/// Point sets labelled `branch 1`, `branch 2`, ...
+fn numbered<const N: usize>(branches: Vec<Vec<[f64; N]>>) -> Vec<Series<N>> {
+    branches
+        .into_iter()
+        .enumerate()
+        .map(|(b, points)| Series {
+            label: format!("branch {}", b + 1),
+            points,
+        })
+        .collect()
+}
+
 fn leg_length(q: &[f64; 6], p: &HybridParams, leg: &str) -> f64 {
     let k = Hybrid::LEGS.iter().position(|l| *l == leg).unwrap_or(0);
     Hybrid::leg_squared(q, p)[k].sqrt()
@@ -66,14 +78,7 @@ pub fn fig9(p: &HybridParams, n: usize) -> Vec<Series<2>> {
             }
         }
     }
-    branches
-        .into_iter()
-        .enumerate()
-        .map(|(b, points)| Series {
-            label: format!("branch {}", b + 1),
-            points,
-        })
-        .collect()
+    numbered(branches)
 }
 
 /// Fig. 10: the type A case 2 singularity (Eq. 81) in `theta2`-`L2`-`L3` space, four
@@ -107,14 +112,7 @@ pub fn fig10(p: &HybridParams, n: usize) -> Vec<Series<3>> {
             }
         }
     }
-    branches
-        .into_iter()
-        .enumerate()
-        .map(|(b, points)| Series {
-            label: format!("branch {}", b + 1),
-            points,
-        })
-        .collect()
+    numbered(branches)
 }
 
 /// Upper legs `(L4, L5, L6)` at `theta4`, `theta5`, `L4`.

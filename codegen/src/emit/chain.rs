@@ -3,7 +3,7 @@
 //! derivation, plus the formulas as text and LaTeX constants.
 
 use super::dag::{Dag, NodeId};
-use super::rust::{function, function_sc, ident, Function, Shape};
+use super::rust::{function, function_and_sc, ident, Function, Shape};
 use crate::cas::{canonical, CasError, Matrix, Poly};
 use crate::kinematics::{dh_transform, Convention, DhRow};
 use crate::model::{formula, Row, SerialChain};
@@ -404,18 +404,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             "The transform of frame `{}` (declared in the table) in the base frame.",
             frame.value
         );
-        fns.push(function(
-            &dag,
-            &Function {
-                name: &fname,
-                doc: &doc,
-                joints: n,
-                params: &params,
-                outputs: &nodes,
-                shape: Shape::Matrix4,
-            },
-        ));
-        fns.push(function_sc(
+        fns.extend(function_and_sc(
             &dag,
             &Function {
                 name: &fname,
@@ -446,18 +435,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             f = frame.value,
             l = frame.value.to_lowercase()
         );
-        fns.push(function(
-            &dag,
-            &Function {
-                name: &fname,
-                doc: &doc,
-                joints: n,
-                params: &params,
-                outputs: &nodes,
-                shape: Shape::Matrix4,
-            },
-        ));
-        fns.push(function_sc(
+        fns.extend(function_and_sc(
             &dag,
             &Function {
                 name: &fname,

@@ -3,7 +3,7 @@
 //! which chooses branches and reports degenerate ones).
 
 use super::dag::Dag;
-use super::rust::{function, function_sc, Function, Shape};
+use super::rust::{function, function_and_sc, Function, Shape};
 use crate::cas::{CasError, Symbol};
 use crate::model::{formula, Inverse, InverseStep, SerialChain};
 use proc_macro2::{Literal, TokenStream};
@@ -136,8 +136,7 @@ pub fn emit_inverse(
                     outputs: &nodes,
                     shape: Shape::Array(2),
                 };
-                items.push(function(&dag, &f));
-                items.push(function_sc(&dag, &f));
+                items.extend(function_and_sc(&dag, &f));
                 let j = index(&a.joint);
                 items.push(quote! {
                     /// The joint this step yields.

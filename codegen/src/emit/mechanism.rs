@@ -2,7 +2,7 @@
 //! singularity factors with their types, next to the chain's own items (`jacobian` is `J_s`).
 
 use super::dag::Dag;
-use super::rust::{function, function_sc, Function, Shape};
+use super::rust::{function, function_and_sc, Function, Shape};
 use crate::cas::CasError;
 use crate::model::{formula, Mechanism};
 use proc_macro2::{Literal, TokenStream};
@@ -57,7 +57,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         outputs: &nodes,
         shape: Shape::Array(nodes.len()),
     };
-    let sing_fn = [function(&dag, &sing_f), function_sc(&dag, &sing_f)];
+    let sing_fn = function_and_sc(&dag, &sing_f);
 
     // The forward steps: coefficient functions of `a cos x + b sin x + c = 0` over the known
     // values (joints, then leg lengths).
@@ -92,8 +92,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             outputs: &nodes,
             shape: Shape::Array(3),
         };
-        step_fns.push(function(&dag, &f));
-        step_fns.push(function_sc(&dag, &f));
+        step_fns.extend(function_and_sc(&dag, &f));
         step_names.push(format_ident!("{}", fname));
         step_names_sc.push(format_ident!("{}_sc", fname));
         for (c, p) in ["a", "b", "c"].iter().zip(&step.coefficients) {
@@ -139,7 +138,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         outputs: &nodes,
         shape: Shape::Array(nodes.len()),
     };
-    let leg_squared_fn = [function(&dag, &f), function_sc(&dag, &f)];
+    let leg_squared_fn = function_and_sc(&dag, &f);
     let leg_joints: Vec<TokenStream> = m
         .legs
         .iter()

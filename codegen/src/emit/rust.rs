@@ -56,6 +56,11 @@ pub fn function_sc(dag: &Dag, f: &Function) -> TokenStream {
     print_function(dag, f, true)
 }
 
+/// The function and its `_sc` variant.
+pub fn function_and_sc(dag: &Dag, f: &Function) -> [TokenStream; 2] {
+    [function(dag, f), function_sc(dag, f)]
+}
+
 fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
     let order = dag.schedule(f.outputs);
     let ops = dag.ops(f.outputs);

@@ -15,13 +15,19 @@ fn number(key: &str, text: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-/// `k1=v1,k2=v2,...` over the allowed keys: every value a finite number, no key unknown or
+/// `k1=v1,k2=v2,...` over the allowed keys, each value read by `value`: no key unknown or
 /// given twice; returns the values in the order of `keys` (`None` where absent).
-pub fn key_values(what: &str, text: &str, keys: &[&str]) -> Result<Vec<Option<f64>>, String> {
+fn items<T: Clone>(
+    what: &str,
+    text: &str,
+    keys: &[&str],
+    form: &str,
+    value: impl Fn(&str, &str, &str) -> Result<T, String>,
+) -> Result<Vec<Option<T>>, String> {
     let mut out = vec![None; keys.len()];
     for item in text.split(',').filter(|s| !s.trim().is_empty()) {
         let Some((k, v)) = item.split_once('=') else {
-            return Err(format!("{what}: `{item}` is not `key=value`"));
+            return Err(format!("{what}: `{item}` is not `{form}`"));
         };
         let k = k.trim();
         let Some(i) = keys.iter().position(|x| *x == k) else {
@@ -33,9 +39,14 @@ pub fn key_values(what: &str, text: &str, keys: &[&str]) -> Result<Vec<Option<f6
         if out[i].is_some() {
             return Err(format!("{what}: `{k}` is given twice"));
         }
-        out[i] = Some(number(k, v)?);
+        out[i] = Some(value(item, k, v)?);
     }
     Ok(out)
+}
+
+/// `k1=v1,k2=v2,...`, every value a finite number.
+pub fn key_values(what: &str, text: &str, keys: &[&str]) -> Result<Vec<Option<f64>>, String> {
+    items(what, text, keys, "key=value", |_, k, v| number(k, v))
 }
 
 /// All of `keys`, each exactly once.
@@ -93,21 +104,7 @@ pub fn pose(text: &str) -> Result<nalgebra::Matrix4<f64>, String> {
 
 /// `name=lo:hi,...` over the allowed keys (each at most once).
 pub fn ranges(what: &str, text: &str, keys: &[&str]) -> Result<Vec<Option<(f64, f64)>>, String> {
-    let mut out = vec![None; keys.len()];
-    for item in text.split(',').filter(|s| !s.trim().is_empty()) {
-        let Some((k, v)) = item.split_once('=') else {
-            return Err(format!("{what}: `{item}` is not `name=lo:hi`"));
-        };
-        let k = k.trim();
-        let Some(i) = keys.iter().position(|x| *x == k) else {
-            return Err(format!(
-                "{what}: unknown key `{k}`; the keys are {}",
-                keys.join(", ")
-            ));
-        };
-        if out[i].is_some() {
-            return Err(format!("{what}: `{k}` is given twice"));
-        }
+    items(what, text, keys, "name=lo:hi", |item, k, v| {
         let Some((lo, hi)) = v.split_once(':') else {
             return Err(format!("{what}: `{item}` is not `name=lo:hi`"));
         };
@@ -115,9 +112,8 @@ pub fn ranges(what: &str, text: &str, keys: &[&str]) -> Result<Vec<Option<(f64, 
         if lo > hi {
             return Err(format!("{what}: `{item}`: the lower end exceeds the upper"));
         }
-        out[i] = Some((lo, hi));
-    }
-    Ok(out)
+        Ok((lo, hi))
+    })
 }
 
 /// Limits for the actives (unlimited where not given).
