@@ -241,8 +241,9 @@ impl Poly {
 
     pub fn add(&self, other: &Poly) -> Poly {
         let (a, b) = (&self.terms, &other.terms);
-        // a merge costs about a quarter of a term product per term
-        if !limits::spend(((a.len() + b.len()) / 4) as u64) {
+        // a merge costs about a quarter of a term product per term, more for long numbers
+        let limbs = self.max_limbs().max(other.max_limbs());
+        if !limits::spend(((a.len() + b.len()) as u64 * (1 + limbs / 8)) / 4) {
             return Poly::zero();
         }
         let mut out = Vec::with_capacity(a.len() + b.len());
@@ -298,6 +299,15 @@ impl Poly {
         Poly { terms }
     }
 
+    /// The longest coefficient, in 64-bit limbs (numerator and denominator).
+    fn max_limbs(&self) -> u64 {
+        self.terms
+            .iter()
+            .map(|(_, c)| limits::number_bits(c) / 64 + 1)
+            .max()
+            .unwrap_or(1)
+    }
+
     /// The reduced product.
     pub fn mul(&self, other: &Poly) -> Poly {
         self.product(other, true)
@@ -330,7 +340,10 @@ impl Poly {
         }
         // the work budget of the enclosing `limits::with_work_limit`: once it is spent the
         // products stop (the scope discards whatever they gave and reports `TooLarge`)
-        if !limits::spend(self.len().saturating_mul(other.len()) as u64) {
+        // a term product costs more with long coefficients (a remainder sequence grows them)
+        let terms = self.len().saturating_mul(other.len()) as u64;
+        let limbs = self.max_limbs().saturating_mul(other.max_limbs());
+        if !limits::spend(terms.saturating_add(terms.saturating_mul(limbs) / 8)) {
             return Poly::zero();
         }
         if let Some(q) = other.as_constant() {
