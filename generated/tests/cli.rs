@@ -307,10 +307,28 @@ fn optimize_json_agrees_with_the_library() {
     assert!(v["eq_102"]["min_upper"].is_number());
 }
 
+/// `hybrid paper` in release mode (built by this test if needed): the printed tables agree
+/// with the library and every figure it names is a valid PNG or SVG.
 #[test]
 fn paper_prints_the_tables_and_writes_every_figure() {
+    // the README's main job as a user runs it: a release build through cargo
     let dir = scratch("paper");
-    let out = run(&["paper", "--out", dir.to_str().unwrap()]);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let out = Command::new(env!("CARGO"))
+        .current_dir(&root)
+        .args([
+            "run",
+            "--release",
+            "--quiet",
+            "--bin",
+            "hybrid",
+            "--",
+            "paper",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .expect("cargo runs");
     assert!(
         out.status.success(),
         "{}",
