@@ -99,30 +99,28 @@ impl DesignSpace {
     }
 }
 
-/// The minimum of `w_m` (SI) over the lower motion range.
-pub fn min_over_lower(space: &DesignSpace, p: &HybridParams) -> f64 {
-    points(&space.lower_motion)
-        .map(|[t2, l2, l3]| {
+/// The minimum of `w_m` (SI) over `motion`, the actives `slots` (indices into
+/// `[theta2, L2, ..., L6]`) swept and the others at `space.fixed_active`.
+fn min_over(space: &DesignSpace, p: &HybridParams, motion: &[Grid; 3], slots: [usize; 3]) -> f64 {
+    points(motion)
+        .map(|x| {
             let mut a = space.fixed_active;
-            a[0] = t2;
-            a[1] = l2;
-            a[2] = l3;
+            for (slot, v) in slots.iter().zip(x) {
+                a[*slot] = v;
+            }
             manipulability_of_actives(&a, p, space.branch).unwrap_or(0.0)
         })
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The minimum of `w_m` (SI) over the lower motion range.
+pub fn min_over_lower(space: &DesignSpace, p: &HybridParams) -> f64 {
+    min_over(space, p, &space.lower_motion, [0, 1, 2])
+}
+
 /// The minimum of `w_m` (SI) over the upper motion range.
 pub fn min_over_upper(space: &DesignSpace, p: &HybridParams) -> f64 {
-    points(&space.upper_motion)
-        .map(|[l4, l5, l6]| {
-            let mut a = space.fixed_active;
-            a[3] = l4;
-            a[4] = l5;
-            a[5] = l6;
-            manipulability_of_actives(&a, p, space.branch).unwrap_or(0.0)
-        })
-        .fold(f64::INFINITY, f64::min)
+    min_over(space, p, &space.upper_motion, [3, 4, 5])
 }
 
 /// The best design found and its figures of merit.
