@@ -1,6 +1,7 @@
 //! The declaration grammar and the whole pipeline behind it (derivation, emission): any input
 //! must expand or give a `DeclError`, never a panic, a hang or memory blow-up.
 #![no_main]
+#![forbid(unsafe_code)]
 
 use libfuzzer_sys::fuzz_target;
 

@@ -1,6 +1,7 @@
 //! The expression parser and what follows it on success: canonical form, display, printers.
 //! Any input must give a value or a typed error, never a panic, a hang or memory blow-up.
 #![no_main]
+#![forbid(unsafe_code)]
 
 use codegen::cas::{canonical, display, print, Symbol, SymbolTable};
 use libfuzzer_sys::fuzz_target;
