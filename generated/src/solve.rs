@@ -22,29 +22,37 @@ pub fn trig_roots(a: f64, b: f64, c: f64) -> TrigRoots {
     }
 }
 
+/// `(r^2, sqrt(r^2 - c^2))` of `a cos x + b sin x + c = 0`, or why it has no roots: the one
+/// feasibility rule of every solver here (`|c| <= (1 + 1e-12) r`, so that a tangent case
+/// rounded just past it counts as tangent). Without a square root before the test, as the
+/// single-branch solve is a hot path.
+#[inline(always)]
+fn solvable(a: f64, b: f64, c: f64) -> Result<(f64, f64), TrigRoots> {
+    const TANGENT: f64 = (1.0 + 1e-12) * (1.0 + 1e-12);
+    let r2 = a * a + b * b;
+    if r2.is_nan() || r2 <= 0.0 || !r2.is_finite() || !c.is_finite() {
+        return Err(TrigRoots::Degenerate);
+    }
+    if c * c > TANGENT * r2 {
+        return Err(TrigRoots::Infeasible);
+    }
+    Ok((r2, (r2 - c * c).max(0.0).sqrt()))
+}
+
+/// `-c / r`, the cosine of the roots' half distance, within `[-1, 1]`.
+#[inline(always)]
+fn half_angle_cos(c: f64, r2: f64) -> f64 {
+    (-c / r2.sqrt()).clamp(-1.0, 1.0)
+}
+
 /// The two roots as `[angle, sin, cos]`, in the order of [`trig_roots`]: the angles
 /// `atan2(b, a) ± acos(-c / r)`, their sines and cosines from `a`, `b`, `c` alone
 /// (`cos x = (-a c ∓ b d) / r^2`, `sin x = (-b c ± a d) / r^2`, `d = sqrt(r^2 - c^2)`), so a
 /// caller that goes on with them needs no `sin_cos`.
 #[inline]
 pub fn roots_sin_cos(a: f64, b: f64, c: f64) -> Result<[[f64; 3]; 2], TrigRoots> {
-    let r2 = a * a + b * b;
-    if r2.is_nan() || r2 <= 0.0 || !r2.is_finite() || !c.is_finite() {
-        return Err(TrigRoots::Degenerate);
-    }
-    let r = r2.sqrt();
-    let ratio = -c / r;
-    // Rounding can push a tangent case just past 1.
-    let ratio = if ratio.abs() > 1.0 && ratio.abs() < 1.0 + 1e-12 {
-        ratio.signum()
-    } else {
-        ratio
-    };
-    if ratio.abs() > 1.0 {
-        return Err(TrigRoots::Infeasible);
-    }
-    let (phi, delta) = (b.atan2(a), ratio.acos());
-    let d = (r2 - c * c).max(0.0).sqrt();
+    let (r2, d) = solvable(a, b, c)?;
+    let (phi, delta) = (b.atan2(a), half_angle_cos(c, r2).acos());
     let inv = 1.0 / r2;
     Ok([
         [
@@ -339,24 +347,26 @@ fn root_sin_cos<const ANGLES: bool>(
     c: f64,
     second: bool,
 ) -> Result<[f64; 3], TrigRoots> {
-    let r2 = a * a + b * b;
-    if r2.is_nan() || r2 <= 0.0 || !r2.is_finite() || !c.is_finite() {
-        return Err(TrigRoots::Degenerate);
-    }
-    let disc = r2 - c * c;
-    // a tangent case rounded just past it still counts (as in `trig_roots`)
-    if disc < -2e-12 * r2 {
-        return Err(TrigRoots::Infeasible);
-    }
-    let d = disc.max(0.0).sqrt();
+    let (r2, d) = solvable(a, b, c)?;
     let inv = 1.0 / r2;
     let sign = if second { -1.0 } else { 1.0 };
     let (sin, cos) = ((-b * c + sign * a * d) * inv, (-a * c - sign * b * d) * inv);
     let angle = if ANGLES {
-        let ratio = (-c / r2.sqrt()).clamp(-1.0, 1.0);
-        wrap(b.atan2(a) + sign * ratio.acos())
+        wrap(b.atan2(a) + sign * half_angle_cos(c, r2).acos())
     } else {
         f64::NAN
     };
     Ok([angle, sin, cos])
+}
+
+/// The actives `[theta2, L2, ..., L6]` of a configuration `q = [theta1..theta5, L4]`: its
+/// chain joints and the (positive) lengths of its legs. Every forward solution of these
+/// actives closes the legs; one of them is `q`.
+pub fn actives_of(q: &[f64; 6], p: &HybridParams) -> [f64; 6] {
+    let mut known = [0.0; 10];
+    known[..6].copy_from_slice(q);
+    for (k, sq) in Hybrid::leg_squared(q, p).iter().enumerate() {
+        known[6 + k] = sq.sqrt();
+    }
+    std::array::from_fn(|i| known[Hybrid::ACTIVE_INDEX[i]])
 }

@@ -36,13 +36,18 @@ pub fn nearest_rigid(m: &Matrix4<f64>) -> Matrix4<f64> {
     out
 }
 
+/// `C_u^l` (Eq. 1) from the generated frames: `frame_f4u = frame_f4l * C` at any joints.
+fn fixed_c(p: &HybridParams) -> Option<Matrix4<f64>> {
+    let q0 = [0.0; 6];
+    Some(Hybrid::frame_f4l(&q0, p).try_inverse()? * Hybrid::frame_f4u(&q0, p))
+}
+
 /// The pose of platform M nearest `m` that the lower mechanism can take: the lower joints
 /// fixed by `m`'s orientation (IK of a pose above M), the configuration whose frame `4_l` is
 /// nearest `m`. Eq. 72, printed to 4 digits, is 1e-3 cm from one.
 pub fn reachable_mid_platform(m: &Matrix4<f64>, p: &HybridParams) -> Option<Matrix4<f64>> {
     let m = nearest_rigid(m);
-    let q0 = [0.0; 6];
-    let c = Hybrid::frame_f4l(&q0, p).try_inverse()? * Hybrid::frame_f4u(&q0, p);
+    let c = fixed_c(p)?;
     let probe = m * c * Matrix4::new_translation(&nalgebra::Vector3::new(0.0, 50.0, 0.0));
     let sols = inverse(&probe, p, &InverseOptions::default()).ok()?;
     sols.solutions()
@@ -137,12 +142,7 @@ pub fn follow(
         return Err(TrajectoryError::BadTiming);
     }
     let n = samples as usize;
-    // C_u^l from the generated frames: frame_f4u = frame_f4l * C
-    let q0 = [0.0; 6];
-    let c = Hybrid::frame_f4l(&q0, p)
-        .try_inverse()
-        .unwrap_or_else(Matrix4::identity)
-        * Hybrid::frame_f4u(&q0, p);
+    let c = fixed_c(p).unwrap_or_else(Matrix4::identity);
     let options = InverseOptions::default();
     let mut out = Vec::with_capacity(n + 1);
     let mut previous: Option<InverseSolution> = None;

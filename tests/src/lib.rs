@@ -15,6 +15,17 @@ pub const WORKED_EXAMPLE_Q: [f64; 6] = [
     60.0,
 ];
 
+/// The distance of two angles on the circle, in `[0, pi]`.
+pub fn angle_diff(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(2.0 * std::f64::consts::PI);
+    d.min(2.0 * std::f64::consts::PI - d)
+}
+
+/// Whether two angles agree within `tol` on the circle.
+pub fn angle_close(a: f64, b: f64, tol: f64) -> bool {
+    angle_diff(a, b) <= tol
+}
+
 /// The symbol table of the article (joint variables and design parameters).
 pub fn article_table() -> SymbolTable {
     SymbolTable::with(&Symbols::new().all())

@@ -7,25 +7,11 @@
 use codegen::model::{derive_chain, parse_declaration};
 use generated::hybrid::{Hybrid, HybridParams};
 use generated::inverse::{inverse, InverseError, InverseOptions};
-use generated::solve::{forward, ForwardBranch};
+use generated::solve::{actives_of, forward, ForwardBranch};
 use nalgebra::Matrix4;
 use proptest::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
-
-fn actives_of(q: &[f64; 6], p: &HybridParams) -> [f64; 6] {
-    let sq = Hybrid::leg_squared(q, p);
-    let mut known = [0.0; 10];
-    known[..6].copy_from_slice(q);
-    for (k, s) in sq.iter().enumerate() {
-        known[6 + k] = s.sqrt();
-    }
-    std::array::from_fn(|i| known[Hybrid::ACTIVE_INDEX[i]])
-}
-
-fn angle_diff(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(2.0 * PI);
-    d.min(2.0 * PI - d)
-}
+use tests::angle_diff;
 
 /// FK and IK at `q`: every reported solution is finite and consistent, the start is found
 /// (to `tol`: a double root at a singular set is only determined to about `sqrt(eps)`), or

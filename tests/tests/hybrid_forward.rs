@@ -7,6 +7,7 @@ use codegen::model::{derive_mechanism, parse_declaration};
 use generated::hybrid::{Hybrid, HybridParams};
 use generated::solve::{forward, trig_roots, ForwardBranch, TrigRoots};
 use std::f64::consts::PI;
+use tests::angle_close;
 use tests::article_table;
 
 /// Table III: (theta1, theta3, theta4, theta5), rad.
@@ -40,11 +41,6 @@ fn solutions() -> Vec<[f64; 6]> {
             other => panic!("branch without a solution: {other:?}"),
         })
         .collect()
-}
-
-fn angle_close(a: f64, b: f64, tol: f64) -> bool {
-    let d = (a - b).rem_euclid(2.0 * PI);
-    d.min(2.0 * PI - d) <= tol
 }
 
 #[test]

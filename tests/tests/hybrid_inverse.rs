@@ -10,6 +10,7 @@ use generated::inverse::{
 };
 use nalgebra::Matrix4;
 use std::f64::consts::PI;
+use tests::angle_close;
 use tests::{article_table, WORKED_EXAMPLE_Q};
 
 const MODEL: &str = include_str!("../../generated/models/hybrid.dh");
@@ -34,11 +35,6 @@ const TABLE_IV: [[f64; 10]; 4] = [
 
 /// Eq. 69.
 const EQ_69: [f64; 6] = [PI / 3.0, 49.0, 81.0, 60.0, 59.0, 70.0];
-
-fn angle_close(a: f64, b: f64, tol: f64) -> bool {
-    let d = (a - b).rem_euclid(2.0 * PI);
-    d.min(2.0 * PI - d) <= tol
-}
 
 /// The exact pose of Table III's 4th solution: the forward solution of Eq. 69 nearest to it.
 fn worked_example_pose() -> (Matrix4<f64>, [f64; 6]) {

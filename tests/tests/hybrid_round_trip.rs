@@ -4,8 +4,9 @@
 
 use generated::hybrid::{Hybrid, HybridParams};
 use generated::inverse::{inverse, InverseOptions};
-use generated::solve::{forward, ForwardBranch};
+use generated::solve::{actives_of, forward, ForwardBranch};
 use std::f64::consts::PI;
+use tests::angle_diff;
 
 /// A deterministic generator (SplitMix64), so a failure names a reproducible sample.
 struct Rng(u64);
@@ -21,11 +22,6 @@ impl Rng {
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.next()
     }
-}
-
-fn angle_diff(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(2.0 * PI);
-    d.min(2.0 * PI - d)
 }
 
 fn joints_close(a: &[f64; 6], b: &[f64; 6], tol: f64) -> bool {
@@ -73,16 +69,6 @@ fn sample(rng: &mut Rng) -> (HybridParams, [f64; 6]) {
         rng.range(20.0, 120.0),
     ];
     (p, q)
-}
-
-fn actives_of(q: &[f64; 6], p: &HybridParams) -> [f64; 6] {
-    let squared = Hybrid::leg_squared(q, p);
-    let mut known = [0.0; 10];
-    known[..6].copy_from_slice(q);
-    for (k, sq) in squared.iter().enumerate() {
-        known[6 + k] = sq.sqrt();
-    }
-    std::array::from_fn(|i| known[Hybrid::ACTIVE_INDEX[i]])
 }
 
 /// Whether every forward step is well conditioned at `q` (its `a^2 + b^2` not small against

@@ -842,12 +842,7 @@ impl<'a> Parser<'a> {
         }
         let mut forward = Vec::new();
         for (unknown, terms) in forward_raw {
-            let Some(j) = joints.iter().find(|j| j.symbol.name() == unknown.value) else {
-                return Err(self.err_on(
-                    &unknown,
-                    format!("`{}` is not a joint of the chain", unknown.value),
-                ));
-            };
+            let unknown = self.joint_named(&joints, &unknown)?;
             let mut list = Vec::new();
             for (sign, t) in terms {
                 let Some(l) = legs.iter().find(|l| l.length.name() == t.value) else {
@@ -862,27 +857,16 @@ impl<'a> Parser<'a> {
                 ));
             }
             forward.push(SolveStep {
-                unknown: Spanned {
-                    value: j.symbol.clone(),
-                    offset: unknown.offset,
-                },
+                unknown,
                 legs: list,
             });
         }
         let mut inverse = Vec::new();
         for (unknowns, source, offset) in inverse_raw {
-            let mut list = Vec::new();
-            for u in unknowns {
-                let Some(j) = joints.iter().find(|j| j.symbol.name() == u.value) else {
-                    return Err(
-                        self.err_on(&u, format!("`{}` is not a joint of the chain", u.value))
-                    );
-                };
-                list.push(Spanned {
-                    value: j.symbol.clone(),
-                    offset: u.offset,
-                });
-            }
+            let list = unknowns
+                .iter()
+                .map(|u| self.joint_named(&joints, u))
+                .collect::<Result<Vec<_>, _>>()?;
             if let InverseSource::Translation(f) = &source {
                 if !frames.iter().any(|(n, _)| n.value == f.value) {
                     return Err(self.err_on(
@@ -915,6 +899,24 @@ impl<'a> Parser<'a> {
             forward,
             inverse,
         })
+    }
+
+    /// The joint a solve step names, or an error at the name.
+    fn joint_named(
+        &self,
+        joints: &[Joint],
+        name: &Spanned<String>,
+    ) -> Result<Spanned<Symbol>, DeclError> {
+        match joints.iter().find(|j| j.symbol.name() == name.value) {
+            Some(j) => Ok(Spanned {
+                value: j.symbol.clone(),
+                offset: name.offset,
+            }),
+            None => Err(self.err_on(
+                name,
+                format!("`{}` is not a joint of the chain", name.value),
+            )),
+        }
     }
 
     /// `{ UNKNOWN from ±LEG ...; ... }` after `solve forward`.

@@ -542,14 +542,7 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
     }
     let q = input::all_keys("--q", q, &Hybrid::JOINTS)?;
     let p = input::params(params)?;
-    // the leg lengths of this configuration
-    let squared = Hybrid::leg_squared(&q, &p);
-    let mut known = [0.0; 10];
-    known[..6].copy_from_slice(&q);
-    for (k, s) in squared.iter().enumerate() {
-        known[6 + k] = s.sqrt();
-    }
-    let active: [f64; 6] = std::array::from_fn(|i| known[Hybrid::ACTIVE_INDEX[i]]);
+    let active = generated::solve::actives_of(&q, &p);
     let r = classify(&q, &active, &p, tol);
     let kind = r.kind.map(|k| match k {
         SingularityKind::A => "A",
