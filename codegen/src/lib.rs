@@ -80,10 +80,14 @@ fn expand(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
         let derived = model::derive_chain(chain).map_err(derive_error)?;
         let code = emit::emit_chain(&derived).map_err(derive_error)?;
         out.extend(code.tokens);
-        if !chain.legs.is_empty() {
-            let mechanism = model::derive_mechanism(chain).map_err(derive_error)?;
-            out.extend(emit::emit_mechanism(&mechanism).map_err(derive_error)?.0);
-        }
+        let mechanism = if chain.legs.is_empty() {
+            None
+        } else {
+            let m = model::derive_mechanism(chain).map_err(derive_error)?;
+            out.extend(emit::emit_mechanism(&m).map_err(derive_error)?.0);
+            out.extend(emit::emit_mechanism_solvers(&m).map_err(derive_error)?.0);
+            Some(m)
+        };
         if !chain.inverse.is_empty() {
             let inverse = model::derive_inverse(chain).map_err(|(offset, e)| {
                 let (line, column) = cas::position(src, offset);
@@ -99,6 +103,10 @@ fn expand(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
                 emit::emit_inverse(&derived, &inverse)
                     .map_err(derive_error)?
                     .0,
+            );
+            out.extend(
+                emit::emit_inverse_solver(&derived, &inverse, mechanism.as_ref())
+                    .map_err(derive_error)?,
             );
         }
     }

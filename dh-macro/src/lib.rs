@@ -33,8 +33,10 @@
 //!
 //! The generated type carries `transform`, `frames`, `jacobian` and, for a square Jacobian,
 //! `det_factors`, each with its operation count in its documentation and as a constant
-//! (`TRANSFORM_OPS`, ...), and the formulas as text and LaTeX constants. The generated code
-//! uses `nalgebra` types, so the calling crate depends on `nalgebra`.
+//! (`TRANSFORM_OPS`, ...), and the formulas as text and LaTeX constants; a closed-loop
+//! mechanism adds `forward`, `inverse`, `actives`, `jp` and `js`. The generated code names
+//! `::dh_runtime` (which re-exports `nalgebra`) by absolute path, so the calling crate depends
+//! on `dh-runtime` and nothing else.
 #![forbid(unsafe_code)]
 
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};

@@ -1,27 +1,48 @@
-//! The article's hybrid manipulator, derived with `codegen`.
+//! Rust generated from the model files in `models/` by the build step (`build.rs`, which calls
+//! `codegen::build`): one module per file, nothing written by hand.
+//!
+//! ```
+//! use generated::hybrid::{Hybrid, HybridParams};
+//!
+//! let p = HybridParams::default(); // Eq. 68
+//! let q = [0.1, 1.1, 0.2, 0.3, 0.4, 60.0];
+//! let active = Hybrid::actives(&q, &p);
+//! let back = Hybrid::forward(&active, &p);
+//! assert!(back.iter().filter_map(|b| b.solved()).any(|s| {
+//!     s.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-9)
+//! }));
+//! ```
 #![forbid(unsafe_code)]
 
-pub mod analysis;
-pub mod article;
-pub mod design;
-pub mod figures;
-pub mod inverse;
-pub mod solve;
-pub mod trajectory;
-
-/// Code generated from `models/article_limb.dh` by the build step: Table I (`Lower`),
-/// Table II (`Upper`) and the whole reference limb `T1 C_u^l T2` (`ReferenceLimb`).
+/// From `models/article_limb.dh`: Table I (`Lower`), Table II (`Upper`) and the whole reference
+/// limb `T1 C_u^l T2` (`ReferenceLimb`).
 pub mod article_limb {
     include!(concat!(env!("OUT_DIR"), "/article_limb.rs"));
 }
 
-/// Code generated from `models/puma560.dh`: the PUMA 560, a reference serial arm.
+/// From `models/puma560.dh`: the PUMA 560, a reference serial arm.
 pub mod puma560 {
     include!(concat!(env!("OUT_DIR"), "/puma560.rs"));
 }
 
-/// Code generated from `models/hybrid.dh`: the article's whole manipulator, its reference limb
-/// with the legs of both parallel mechanisms (`jacobian` is `J_s` at the end effector).
+/// From `models/hybrid.dh`: the article's whole manipulator, its reference limb with the legs
+/// of both parallel mechanisms (`jacobian` and `js` are `J_s` at the end effector).
 pub mod hybrid {
     include!(concat!(env!("OUT_DIR"), "/hybrid.rs"));
+}
+
+/// The generated source text of each module, for tools that show the emitted code.
+pub mod sources {
+    /// `hybrid.rs`, generated from `models/hybrid.dh`.
+    pub const HYBRID: &str = include_str!(concat!(env!("OUT_DIR"), "/hybrid.rs"));
+}
+
+/// From `models/lower.dh`: the article's lower mechanism (1-RRR 2-SPS) alone.
+pub mod lower {
+    include!(concat!(env!("OUT_DIR"), "/lower.rs"));
+}
+
+/// From `models/upper.dh`: the article's upper mechanism (3-UPU) alone on a fixed base.
+pub mod upper {
+    include!(concat!(env!("OUT_DIR"), "/upper.rs"));
 }

@@ -1,8 +1,8 @@
 //! Test support shared by the integration tests: the article's fixtures and symbol table.
 #![forbid(unsafe_code)]
 
+use article::article::Symbols;
 use codegen::cas::{Expr, ParseError, SymbolTable};
-use generated::article::Symbols;
 
 /// Table III's 4th forward solution (Section 5.2.2), `[theta1, ..., theta5, L4]`: the
 /// configuration of the article's worked example of Eq. 70.
@@ -63,3 +63,37 @@ pub fn entry<'a>(entries: &'a [(String, Expr)], name: &str) -> &'a Expr {
 /// The README's examples, compiled and run as doctests.
 #[doc = include_str!("../../README.md")]
 pub mod readme {}
+
+/// The hybrid's generated solvers under the short names the tests use.
+pub mod solvers {
+    use dh_runtime::nalgebra::Matrix4;
+    pub use dh_runtime::{
+        check_rigid, trig_roots, ForwardBranch, InverseBranch, InverseError, InverseOptions,
+        RigidityDefect, TrigRoots,
+    };
+    use generated::hybrid::{Hybrid, HybridParams};
+
+    /// The hybrid's forward solutions.
+    pub type Forward = dh_runtime::ForwardSolutions<6, 16>;
+    /// The hybrid's inverse solutions.
+    pub type Inverse = dh_runtime::InverseSolutions<6, 6, 16>;
+
+    /// All 16 forward branches.
+    pub fn forward(active: &[f64; 6], p: &HybridParams) -> Forward {
+        Hybrid::forward(active, p)
+    }
+
+    /// The actives of a joint vector.
+    pub fn actives_of(q: &[f64; 6], p: &HybridParams) -> [f64; 6] {
+        Hybrid::actives(q, p)
+    }
+
+    /// The inverse solutions with options, or why there are none.
+    pub fn inverse(
+        t: &Matrix4<f64>,
+        p: &HybridParams,
+        options: &InverseOptions<6>,
+    ) -> Result<Inverse, InverseError> {
+        Hybrid::inverse_with(t, p, options).into_result()
+    }
+}

@@ -1,8 +1,8 @@
 //! T = T1 C_u^l T2 of Tables I and II, built with the algebra, against the appendix (A3-A4).
 #![forbid(unsafe_code)]
 
+use article::article::{transforms, Symbols};
 use codegen::cas::{canonical, display, equal, print};
-use generated::article::{transforms, Symbols};
 use tests::{article_table, entry, parse_fixture};
 
 const A3_A4: &str = include_str!("../fixtures/paper/a3_a4.txt");

@@ -5,13 +5,13 @@
 #![forbid(unsafe_code)]
 
 use codegen::model::{derive_chain, parse_declaration};
+use dh_runtime::nalgebra::Matrix4;
 use generated::hybrid::{Hybrid, HybridParams};
-use generated::inverse::{inverse, InverseError, InverseOptions};
-use generated::solve::{actives_of, forward, ForwardBranch};
-use nalgebra::Matrix4;
 use proptest::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
 use tests::angle_diff;
+use tests::solvers::{actives_of, forward, ForwardBranch};
+use tests::solvers::{inverse, InverseError, InverseOptions};
 
 /// FK and IK at `q`: every reported solution is finite and consistent, the start is found
 /// (to `tol`: a double root at a singular set is only determined to about `sqrt(eps)`), or
@@ -37,7 +37,7 @@ fn check_at(q: [f64; 6], tol: f64) {
                     (0..6).all(|k| angle_diff(s[k], q[k]) <= tol || (s[k] - q[k]).abs() <= tol);
             }
             ForwardBranch::Degenerate { .. } => degenerate = true,
-            ForwardBranch::Infeasible { .. } => {}
+            ForwardBranch::Infeasible { .. } | ForwardBranch::OutOfRange { .. } => {}
         }
     }
     assert!(
@@ -136,7 +136,7 @@ fn non_finite_input_is_a_typed_result() {
         Err(InverseError::NotRigid(_))
     ));
     // lengths of zero: type B, reported by the legs, never a NaN
-    let r = generated::analysis::classify(&[0.0; 6], &[0.0; 6], &p, 1e-9);
+    let r = article::analysis::classify(&[0.0; 6], &[0.0; 6], &p, 1e-9);
     assert!(r.factors.iter().all(|f| f.is_finite()));
 }
 

@@ -5,10 +5,10 @@
 use codegen::cas::canonical;
 use codegen::model::{derive_mechanism, parse_declaration};
 use generated::hybrid::{Hybrid, HybridParams};
-use generated::solve::{forward, trig_roots, ForwardBranch, TrigRoots};
 use std::f64::consts::PI;
 use tests::angle_close;
 use tests::article_table;
+use tests::solvers::{forward, trig_roots, ForwardBranch, TrigRoots};
 
 /// Table III: (theta1, theta3, theta4, theta5), rad.
 const TABLE_III: [[f64; 4]; 16] = [
@@ -93,13 +93,13 @@ fn eight_distinct_poses_and_eq_70() {
     }
     assert_eq!(distinct.len(), 8);
     // The library's grouping agrees, and pairs the branches as Section 3.2 says.
-    let grouped = generated::solve::forward_with_poses(&EQ_69, &p);
-    assert_eq!(grouped.pose_count, 8);
+    let (_, grouped) = Hybrid::forward_with_poses(&EQ_69, &p);
+    assert_eq!(grouped.count, 8);
     for i in 0..8 {
         assert_eq!(grouped.pose_of.iter().filter(|x| **x == Some(i)).count(), 2);
     }
     // Eq. 70 is the pose of Table III's 4th solution (theta4 = 1.3481, theta5 = 2.3901).
-    let eq70 = nalgebra::Matrix4::new(
+    let eq70 = dh_runtime::nalgebra::Matrix4::new(
         0.9834, 0.1551, -0.0941, 2.181, 0.1778, -0.9262, 0.3324, -4.249, -0.0355, -0.3436, -0.9384,
         -23.403, 0., 0., 0., 1.,
     );
@@ -121,7 +121,7 @@ fn infeasible_branches_are_reported() {
     let mut active = EQ_69;
     active[1] = 500.0;
     for b in forward(&active, &HybridParams::default()) {
-        assert_eq!(b, ForwardBranch::Infeasible { unknown: 0 });
+        assert_eq!(b, ForwardBranch::Infeasible { unknown: "theta1" });
     }
     assert_eq!(trig_roots(0.0, 0.0, 1.0), TrigRoots::Degenerate);
     assert_eq!(trig_roots(1.0, 0.0, 2.0), TrigRoots::Infeasible);
@@ -193,7 +193,7 @@ fn only_the_corrected_q3_reproduces_table_iii() {
 
 #[test]
 fn manipulability_index_and_its_units() {
-    use generated::analysis::{manipulability, manipulability_si, VelocityError};
+    use article::analysis::{manipulability, manipulability_si, VelocityError};
     let p = HybridParams::default();
     let q = tests::WORKED_EXAMPLE_Q;
     let w = manipulability(&q, &EQ_69, &p).unwrap();
@@ -240,7 +240,7 @@ fn newton_raphson_finds_the_nearby_closed_form_solution() {
     for k in [0, 2, 3, 4] {
         start[k] += 0.05;
     }
-    let (q, iters) = generated::analysis::newton_forward(&EQ_69, &start, &p, 50).unwrap();
+    let (q, iters) = article::analysis::newton_forward(&EQ_69, &start, &p, 50).unwrap();
     assert!(iters < 10, "{iters} iterations");
     let closed = solutions();
     assert!(closed
@@ -261,7 +261,7 @@ fn newton_raphson_finds_the_nearby_closed_form_solution() {
 
 #[test]
 fn singularity_classification_at_a_configuration() {
-    use generated::analysis::{classify, SingularityKind};
+    use article::analysis::{classify, SingularityKind};
     let p = HybridParams::default();
     let q = tests::WORKED_EXAMPLE_Q;
     // The worked example is regular: every factor is far from zero.
@@ -293,18 +293,17 @@ fn singularity_classification_at_a_configuration() {
 
 #[test]
 fn one_branch_and_the_factored_manipulability_agree_with_the_full_forms() {
-    use generated::analysis::{
+    use article::analysis::{
         manipulability, manipulability_from_factors, manipulability_of_actives,
         worked_example_branch,
     };
-    use generated::solve::forward_branch;
     let p = HybridParams::default();
     let all = forward(&EQ_69, &p);
     for (k, b) in all.iter().enumerate() {
         let ForwardBranch::Solved(q) = b else {
             panic!("{b:?}")
         };
-        let (q1, sc) = forward_branch(&EQ_69, &p, k).unwrap();
+        let (q1, sc) = Hybrid::forward_branch(&EQ_69, &p, k).unwrap();
         assert!(q.iter().zip(&q1).all(|(a, b)| (a - b).abs() < 1e-12));
         for (x, [s, c]) in q1.iter().zip(sc).take(5) {
             assert!((x.sin() - s).abs() < 1e-12 && (x.cos() - c).abs() < 1e-12);

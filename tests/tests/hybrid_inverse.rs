@@ -4,13 +4,11 @@
 
 use codegen::cas::{canonical, Poly, Symbol};
 use codegen::model::{derive_inverse, parse_declaration, Inverse, InverseStep};
+use dh_runtime::nalgebra::Matrix4;
 use generated::hybrid::{Hybrid, HybridParams};
-use generated::inverse::{
-    inverse, InverseBranch, InverseError, InverseOptions, InverseSolution, RigidityDefect,
-};
-use nalgebra::Matrix4;
 use std::f64::consts::PI;
 use tests::angle_close;
+use tests::solvers::{inverse, InverseBranch, InverseError, InverseOptions, RigidityDefect};
 use tests::{article_table, WORKED_EXAMPLE_Q};
 
 const MODEL: &str = include_str!("../../generated/models/hybrid.dh");
@@ -39,10 +37,10 @@ const EQ_69: [f64; 6] = [PI / 3.0, 49.0, 81.0, 60.0, 59.0, 70.0];
 /// The exact pose of Table III's 4th solution: the forward solution of Eq. 69 nearest to it.
 fn worked_example_pose() -> (Matrix4<f64>, [f64; 6]) {
     let p = HybridParams::default();
-    let q = generated::solve::forward(&EQ_69, &p)
+    let q = Hybrid::forward(&EQ_69, &p)
         .iter()
         .filter_map(|b| match b {
-            generated::solve::ForwardBranch::Solved(q) => Some(*q),
+            dh_runtime::ForwardBranch::Solved(q) => Some(*q),
             _ => None,
         })
         .find(|q| (0..6).all(|k| angle_close(q[k], WORKED_EXAMPLE_Q[k], 2e-4) || k == 5))
@@ -51,13 +49,13 @@ fn worked_example_pose() -> (Matrix4<f64>, [f64; 6]) {
 }
 
 /// A solution as a row of Table IV.
-fn as_row(s: &InverseSolution) -> [f64; 10] {
+fn as_row(s: &dh_runtime::InverseSolution<6, 6>) -> [f64; 10] {
     let [t1, t2, t3, t4, t5, l4] = s.joints;
     let [_, l2, l3, _, l5, l6] = s.active;
     [t1, t2, t3, l2, l3, t4, t5, l4, l5, l6]
 }
 
-fn matches(s: &InverseSolution, row: &[f64; 10], tol: f64) -> bool {
+fn matches(s: &dh_runtime::InverseSolution<6, 6>, row: &[f64; 10], tol: f64) -> bool {
     let got = as_row(s);
     (0..10).all(|k| match k {
         0 | 1 | 2 | 5 | 6 => angle_close(got[k], row[k], tol),
@@ -69,7 +67,7 @@ fn matches(s: &InverseSolution, row: &[f64; 10], tol: f64) -> bool {
 fn all_4_rows_of_table_iv_in_2_configurations() {
     let (t, _) = worked_example_pose();
     let sols = inverse(&t, &HybridParams::default(), &InverseOptions::default()).unwrap();
-    assert_eq!(sols.count, 4);
+    assert_eq!(sols.iter().count(), 4);
     let found: Vec<_> = sols.solutions().copied().collect();
     assert_eq!(found.len(), 4);
     let mut used = [false; 4];
@@ -81,7 +79,7 @@ fn all_4_rows_of_table_iv_in_2_configurations() {
             .unwrap_or_else(|| panic!("no solution for {row:?} among {found:?}"));
         used[k] = true;
     }
-    assert_eq!(sols.configurations, 2);
+    assert_eq!(sols.configurations(), 2);
     // Rows 1-2 and 3-4 share a configuration.
     let config = |row: &[f64; 10]| {
         found
@@ -101,9 +99,10 @@ fn every_solution_reproduces_the_pose_and_the_legs() {
     let options = InverseOptions {
         negative_lengths: true,
         limits: None,
+        ..Default::default()
     };
     let sols = inverse(&t, &p, &options).unwrap();
-    assert_eq!(sols.count, 16);
+    assert_eq!(sols.iter().count(), 16);
     assert_eq!(sols.solutions().count(), 16);
     let mut negative = 0;
     for s in sols.solutions() {
@@ -163,11 +162,12 @@ fn limits_make_a_pose_out_of_reach_naming_the_limb() {
     let options = InverseOptions {
         negative_lengths: false,
         limits: Some(limits),
+        ..Default::default()
     };
     let sols = inverse(&t, &p, &options).unwrap();
     assert_eq!(sols.solutions().count(), 2);
-    assert_eq!(sols.configurations, 1);
-    let rejected = sols.branches[..4]
+    assert_eq!(sols.configurations(), 1);
+    let rejected = sols.branches()[..4]
         .iter()
         .filter(|b| matches!(b, InverseBranch::OutOfRange { active: "L2", .. }))
         .count();
@@ -177,6 +177,7 @@ fn limits_make_a_pose_out_of_reach_naming_the_limb() {
     let options = InverseOptions {
         negative_lengths: false,
         limits: Some(limits),
+        ..Default::default()
     };
     match inverse(&t, &p, &options) {
         Err(InverseError::OutOfReach {
@@ -252,7 +253,7 @@ fn spherical_degeneracies_are_reported_not_nan() {
     let q = [0.3, 1.0, 0.7, 0.4, PI / 2.0, 55.0];
     let t = Hybrid::transform(&q, &p);
     let sols = inverse(&t, &p, &InverseOptions::default()).unwrap();
-    let degenerate = sols.branches[..4]
+    let degenerate = sols.branches()[..4]
         .iter()
         .filter(|b| **b == InverseBranch::Degenerate { unknown: "theta4" })
         .count();

@@ -3,10 +3,10 @@
 #![forbid(unsafe_code)]
 
 use generated::hybrid::{Hybrid, HybridParams};
-use generated::inverse::{inverse, InverseOptions};
-use generated::solve::{actives_of, forward, ForwardBranch};
 use std::f64::consts::PI;
 use tests::angle_diff;
+use tests::solvers::{actives_of, forward, ForwardBranch};
+use tests::solvers::{inverse, InverseOptions};
 
 /// A deterministic generator (SplitMix64), so a failure names a reproducible sample.
 struct Rng(u64);

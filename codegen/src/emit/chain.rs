@@ -90,7 +90,12 @@ fn cross(dag: &mut Dag, a: [NodeId; 3], b: [NodeId; 3]) -> [NodeId; 3] {
     out
 }
 
-fn check(dag: &Dag, nodes: &[NodeId], want: &[Poly], what: &str) -> Result<(), CasError> {
+pub(super) fn check(
+    dag: &Dag,
+    nodes: &[NodeId],
+    want: &[Poly],
+    what: &str,
+) -> Result<(), CasError> {
     for (k, (&n, w)) in nodes.iter().zip(want).enumerate() {
         if dag.value(n) != w {
             return Err(CasError::Unsupported(format!(
@@ -104,7 +109,7 @@ fn check(dag: &Dag, nodes: &[NodeId], want: &[Poly], what: &str) -> Result<(), C
 }
 
 /// Frames before and after each D-H row, the end transform and the tool point, in `dag`.
-struct Built {
+pub(super) struct Built {
     /// `(before, after, row)` for each D-H row.
     rows: Vec<(Affine, Affine, [crate::cas::Expr; 4])>,
     /// The running transform after each element (row or fixed transform).
@@ -113,7 +118,7 @@ struct Built {
     point: [NodeId; 3],
 }
 
-fn build(dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
+pub(super) fn build(dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
     build_upto(dag, chain, usize::MAX)
 }
 
@@ -251,7 +256,7 @@ fn with_last_row(dag: &mut Dag, m: &Affine) -> Vec<NodeId> {
 }
 
 /// The Jacobian column contributions of each cell: twists about or along the frame axes.
-fn jacobian_nodes(
+pub(super) fn jacobian_nodes(
     dag: &mut Dag,
     chain: &SerialChain,
     built: &Built,
@@ -329,11 +334,11 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     let (dag, t) = fastest_transform(chain)?;
     check(&dag, &t, chain.transform.entries(), "transform")?;
     ops.push(("transform".to_string(), dag.ops(&t)));
-    fns.push(function(
+    fns.extend(function_and_sc(
         &dag,
         &Function {
             name: "transform",
-            doc: "The end transform `base * A1 * ... * An * tool`.",
+            doc: "The end transform `base * A1 * ... * An * tool` from the joints.",
             joints: n,
             params: &params,
             outputs: &t,
@@ -590,7 +595,21 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         "The design parameters of `{}`, supplied at run time.",
         chain.name
     );
-    let sin_cos = super::sincos::tokens();
+    let det_fn = if chain.det_factors.is_some() {
+        quote! {
+            let f = Self::det_factors(q, p);
+            let mut d = Self::DET_UNIT;
+            let mut i = 0;
+            while i < f.len() {
+                d *= f[i].powi(Self::DET_MULTIPLICITIES[i] as i32);
+                i += 1;
+            }
+            Some(d)
+        }
+    } else {
+        quote!(None)
+    };
+    let chain_name = &chain.name;
     let tokens = quote! {
         #[doc = #params_doc]
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -625,7 +644,24 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             #det_consts
             #(#op_consts)*
             #(#fns)*
-            #sin_cos
+        }
+
+        impl ::dh_runtime::Chain<#nj> for #name {
+            type Params = #params;
+            const NAME: &'static str = #chain_name;
+            const JOINTS: [&'static str; #nj] = #name::JOINTS;
+            const REVOLUTE: [bool; #nj] = #name::REVOLUTE;
+            const PARAMETERS: &'static [&'static str] = &#name::PARAMETERS;
+            fn transform(q: &[f64; #nj], p: &#params) -> ::dh_runtime::nalgebra::Matrix4<f64> {
+                #name::transform(q, p)
+            }
+            fn jacobian(q: &[f64; #nj], p: &#params) -> ::dh_runtime::nalgebra::SMatrix<f64, 6, #nj> {
+                #name::jacobian(q, p)
+            }
+            #[allow(unused_variables)]
+            fn jacobian_det(q: &[f64; #nj], p: &#params) -> Option<f64> {
+                #det_fn
+            }
         }
     };
     Ok(ChainCode { tokens, ops })

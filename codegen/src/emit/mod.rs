@@ -10,9 +10,10 @@ mod dag;
 mod inverse;
 mod mechanism;
 pub mod rust;
-pub mod sincos;
+mod solvers;
 
 pub use chain::{emit_chain, ChainCode};
 pub use dag::{Dag, NodeId, Op};
 pub use inverse::emit_inverse;
 pub use mechanism::emit_mechanism;
+pub use solvers::{emit_inverse_solver, emit_mechanism_solvers};

@@ -124,7 +124,9 @@ fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
             coss.push(c_name);
             sincos_done.insert(x, ());
         }
-        stmts.push(quote!(let ([#(#sins),*], [#(#coss),*]) = Self::sin_cos_lanes([#(#args),*]);));
+        stmts.push(
+            quote!(let ([#(#sins),*], [#(#coss),*]) = ::dh_runtime::sin_cos_lanes([#(#args),*]);),
+        );
     }
     for &n in &order {
         match dag.op(n) {
@@ -151,7 +153,7 @@ fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
                 };
                 let (s_name, c_name) = bind_sin_cos(dag, &order, *x, &base, &mut names);
                 let a = arg(&names, *x);
-                stmts.push(quote!(let (#s_name, #c_name) = Self::sin_cos(#a);));
+                stmts.push(quote!(let (#s_name, #c_name) = ::dh_runtime::sin_cos(#a);));
             }
             op => {
                 let name = format_ident!("x{}", n);
@@ -192,22 +194,25 @@ fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
     let params = f.params;
     let (ret, body) = match &f.shape {
         Shape::Matrix4 => (
-            quote!(nalgebra::Matrix4<f64>),
-            quote!(nalgebra::Matrix4::new(#(#outs),*)),
+            quote!(::dh_runtime::nalgebra::Matrix4<f64>),
+            quote!(::dh_runtime::nalgebra::Matrix4::new(#(#outs),*)),
         ),
         Shape::Matrix4Array(k) => {
             let mats: Vec<TokenStream> = outs
                 .chunks(16)
-                .map(|c| quote!(nalgebra::Matrix4::new(#(#c),*)))
+                .map(|c| quote!(::dh_runtime::nalgebra::Matrix4::new(#(#c),*)))
                 .collect();
             let k = Literal::usize_unsuffixed(*k);
-            (quote!([nalgebra::Matrix4<f64>; #k]), quote!([#(#mats),*]))
+            (
+                quote!([::dh_runtime::nalgebra::Matrix4<f64>; #k]),
+                quote!([#(#mats),*]),
+            )
         }
         Shape::Matrix(r, c) => {
             let (r, c) = (Literal::usize_unsuffixed(*r), Literal::usize_unsuffixed(*c));
             (
-                quote!(nalgebra::SMatrix<f64, #r, #c>),
-                quote!(nalgebra::SMatrix::<f64, #r, #c>::from_row_slice(&[#(#outs),*])),
+                quote!(::dh_runtime::nalgebra::SMatrix<f64, #r, #c>),
+                quote!(::dh_runtime::nalgebra::SMatrix::<f64, #r, #c>::from_row_slice(&[#(#outs),*])),
             )
         }
         Shape::Array(k) => {

@@ -35,6 +35,13 @@ pub mod limits {
     pub const MAX_ROWS: usize = 24;
 }
 
+/// The row of the twist `[omega; v]` a task component names.
+pub fn task_row(name: &str) -> Option<usize> {
+    ["wx", "wy", "wz", "vx", "vy", "vz"]
+        .iter()
+        .position(|r| *r == name)
+}
+
 /// A value with the byte offset where it was declared.
 #[derive(Clone, Debug)]
 pub struct Spanned<T> {
@@ -89,6 +96,9 @@ pub struct ChainDecl {
     pub legs: Vec<LegDecl>,
     /// The active joints (chain joints or leg lengths), in the order of the active vector.
     pub active: Vec<Spanned<Symbol>>,
+    /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` the mechanism controls
+    /// (`task { wx, wy, wz }`), when declared; else the rows that do not vanish identically.
+    pub task: Option<Vec<Spanned<usize>>>,
     /// The declared order of the forward solution: each unknown from a sum or difference of
     /// leg constraints.
     pub forward: Vec<SolveStep>,
@@ -451,6 +461,7 @@ impl<'a> Parser<'a> {
         let mut points: Vec<PointDecl> = Vec::new();
         let mut legs: Vec<LegDecl> = Vec::new();
         let mut active: Option<Vec<Spanned<String>>> = None;
+        let mut task: Option<Vec<Spanned<String>>> = None;
         let mut forward_raw: Vec<RawStep> = Vec::new();
         let mut inverse_raw: Vec<RawInverse> = Vec::new();
         loop {
@@ -696,6 +707,28 @@ impl<'a> Parser<'a> {
                     self.punct('}')?;
                     active = Some(list);
                 }
+                "task" => {
+                    dup(self, task.is_some())?;
+                    self.punct('{')?;
+                    let mut list = Vec::new();
+                    while self.peek() != &Tok::Punct('}') {
+                        let row = self.ident("a twist component (`wx`, `wy`, `wz`, `vx`, `vy`, `vz`)")?;
+                        if task_row(&row.value).is_none() {
+                            return Err(self.err_on(&row, format!("unknown twist component `{}`: expected `wx`, `wy`, `wz`, `vx`, `vy` or `vz`", row.value)));
+                        }
+                        if list.iter().any(|r: &Spanned<String>| r.value == row.value) {
+                            return Err(self.err_on(&row, format!("`{}` is named twice", row.value)));
+                        }
+                        list.push(row);
+                        if self.peek() == &Tok::Punct(',') {
+                            self.bump();
+                        } else {
+                            break;
+                        }
+                    }
+                    self.punct('}')?;
+                    task = Some(list);
+                }
                 "solve" => {
                     let kind = self.ident("`forward` or `inverse`")?;
                     match kind.value.as_str() {
@@ -727,7 +760,7 @@ impl<'a> Parser<'a> {
                     tool_point = Some([x, y, z]);
                 }
                 other => {
-                    return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `active` or `solve`")))
+                    return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `active`, `task` or `solve`")))
                 }
             }
         }
@@ -868,10 +901,13 @@ impl<'a> Parser<'a> {
                 .map(|u| self.joint_named(&joints, u))
                 .collect::<Result<Vec<_>, _>>()?;
             if let InverseSource::Translation(f) = &source {
-                if !frames.iter().any(|(n, _)| n.value == f.value) {
+                if f.value != "base" && !frames.iter().any(|(n, _)| n.value == f.value) {
                     return Err(self.err_on(
                         f,
-                        format!("`{}` is not a frame named in the table", f.value),
+                        format!(
+                            "`{}` is neither `base` nor a frame named in the table",
+                            f.value
+                        ),
                     ));
                 }
             }
@@ -896,6 +932,14 @@ impl<'a> Parser<'a> {
             points,
             legs,
             active: active_syms,
+            task: task.map(|t| {
+                t.into_iter()
+                    .map(|r| Spanned {
+                        offset: r.offset,
+                        value: task_row(&r.value).unwrap_or(0),
+                    })
+                    .collect()
+            }),
             forward,
             inverse,
         })

@@ -44,7 +44,9 @@ pub struct Mechanism {
     pub jp: Matrix,
     /// `D = diag(1 or leg length)`.
     pub d: Vec<Poly>,
-    /// The twist `[omega; v]` of the end body at the tool point, by joint.
+    /// The rows of the twist `[omega; v]` the mechanism controls (its task space).
+    pub task_rows: Vec<usize>,
+    /// Those rows of the twist of the end body at the tool point, by joint.
     pub js: Matrix,
     pub det_jp: Factorization,
     pub det_js: Factorization,
@@ -209,8 +211,18 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
             )));
         }
     }
+    if active.len() != n {
+        return Err(CasError::Unsupported(format!(
+            "{} actives for {} joints: `J_p` must be square, so name one active per joint",
+            active.len(),
+            n
+        )));
+    }
     let det_jp = jp.det_factors()?;
-    let js = chain.jacobian.clone();
+    let task_rows = task_rows(decl, &chain.jacobian, n)?;
+    let js = Matrix::from_fn(task_rows.len(), n, |r, c| {
+        chain.jacobian.get(task_rows[r], c).clone()
+    });
     let det_js = js.det_factors()?;
     let det_d = factor(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
     let forward = forward_steps(decl, &legs, &active)?;
@@ -220,12 +232,40 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
         active,
         jp,
         d,
+        task_rows,
         js,
         det_jp,
         det_js,
         det_d,
         forward,
     })
+}
+
+const TWIST: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
+
+/// The task rows: declared, or the rows of the twist that do not vanish identically; as many as
+/// there are joints, so that `J_s` is square.
+fn task_rows(decl: &ChainDecl, twist: &Matrix, n: usize) -> Result<Vec<usize>, CasError> {
+    let rows: Vec<usize> = match &decl.task {
+        Some(t) => t.iter().map(|r| r.value).collect(),
+        None => (0..6)
+            .filter(|&r| (0..n).any(|c| !twist.get(r, c).is_zero()))
+            .collect(),
+    };
+    if rows.len() != n {
+        let names: Vec<&str> = rows.iter().map(|&r| TWIST[r]).collect();
+        return Err(CasError::Unsupported(format!(
+            "the task space has {} rows ({}) for {n} joints; {}",
+            rows.len(),
+            names.join(", "),
+            if decl.task.is_some() {
+                "name one twist component per joint in `task { ... }`"
+            } else {
+                "declare the rows the mechanism controls, e.g. `task { wx, wy, wz }`"
+            }
+        )));
+    }
+    Ok(rows)
 }
 
 /// Collects each declared combination of constraints as `a cos x + b sin x + c` and checks

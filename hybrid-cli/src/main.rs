@@ -7,14 +7,19 @@ mod input;
 mod output;
 mod plot;
 
+use article::analysis::{classify, SingularityKind};
+use article::design::{self, DesignSpace};
+use article::designs::{EQ102 as EQ_102, EQ69_ACTIVE as EQ_69, EQ72_ROWS as EQ_72};
+use article::figures;
 use clap::{Parser, Subcommand, ValueEnum};
-use generated::analysis::{classify, SingularityKind};
-use generated::design::{self, DesignSpace};
-use generated::figures;
+use dh_runtime::{ForwardBranch, ForwardSolutions, InverseBranch, InverseOptions, Poses};
 use generated::hybrid::{Hybrid, HybridParams};
-use generated::inverse::{inverse, InverseBranch, InverseOptions, InverseSolutions};
-use generated::solve::{forward_with_poses, ForwardBranch, ForwardSolutions};
-use generated::trajectory::{self, Motion};
+
+/// The forward solutions with their poses.
+type Fk = (ForwardSolutions<6, 16>, Poses<16>);
+/// The inverse solutions.
+type InverseSolutions = dh_runtime::InverseSolutions<6, 6, 16>;
+use article::trajectory::{self, Motion};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -135,28 +140,6 @@ enum Format {
     Rust,
 }
 
-/// Eq. 69, the worked example's actives.
-const EQ_69: [f64; 6] = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
-
-/// Eq. 72: the mid-platform pose of Section 5.3's example (as printed, 4 digits).
-#[rustfmt::skip]
-const EQ_72: [f64; 16] = [
-    -0.125, 0.6495, 0.75, 30.0,
-    -0.6495, -0.625, 0.4330, -51.961,
-    0.75, -0.4330, 0.5, 0.0,
-    0.0, 0.0, 0.0, 1.0,
-];
-
-/// Eq. 102: the article's optimal design.
-const EQ_102: HybridParams = HybridParams {
-    L1: 51.90,
-    b2: 65.90,
-    b3x: 20.00,
-    b3z: 62.70,
-    h1: 42.40,
-    h2: 34.80,
-};
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -227,7 +210,7 @@ fn params_json(p: &HybridParams) -> Value {
     json!({"L1": p.L1, "b2": p.b2, "b3x": p.b3x, "b3z": p.b3z, "h1": p.h1, "h2": p.h2})
 }
 
-fn rows(t: &nalgebra::Matrix4<f64>) -> Value {
+fn rows(t: &dh_runtime::nalgebra::Matrix4<f64>) -> Value {
     json!((0..4)
         .map(|r| (0..4).map(|c| t[(r, c)]).collect::<Vec<f64>>())
         .collect::<Vec<_>>())
@@ -235,33 +218,36 @@ fn rows(t: &nalgebra::Matrix4<f64>) -> Value {
 
 // ---- fk ----
 
-fn fk_json(fk: &ForwardSolutions) -> Value {
+fn fk_json(fk: &Fk) -> Value {
     let mut solutions = Vec::new();
     let mut failed = Vec::new();
-    for (k, b) in fk.branches.iter().enumerate() {
+    for (k, b) in fk.0.iter().enumerate() {
         match b {
             ForwardBranch::Solved(q) => solutions.push(json!({
                 "branch": k,
                 "theta1": q[0], "theta3": q[2], "theta4": q[3], "theta5": q[4],
-                "pose": fk.pose_of[k],
+                "pose": fk.1.pose_of[k],
             })),
             ForwardBranch::Infeasible { unknown } => failed.push(json!({
-                "branch": k, "reason": "infeasible", "unknown": Hybrid::KNOWN[*unknown]})),
+                "branch": k, "reason": "infeasible", "unknown": unknown})),
             ForwardBranch::Degenerate { unknown } => failed.push(json!({
-                "branch": k, "reason": "degenerate", "unknown": Hybrid::KNOWN[*unknown]})),
+                "branch": k, "reason": "degenerate", "unknown": unknown})),
+            ForwardBranch::OutOfRange { unknown, value } => failed.push(json!({
+                "branch": k, "reason": "out of range", "unknown": unknown, "value": value})),
         }
     }
-    let poses: Vec<Value> = fk.poses[..fk.pose_count]
-        .iter()
-        .map(|t| json!({"T": rows(t)}))
-        .collect();
+    let poses: Vec<Value> =
+        fk.1.distinct()
+            .iter()
+            .map(|t| json!({"T": rows(t)}))
+            .collect();
     json!({"joint_solutions": solutions, "failed_branches": failed, "poses": poses})
 }
 
 fn fk(active: &str, params: Option<&str>, as_json: bool) -> Result<(), String> {
     let a = input::all_keys("--active", active, &Hybrid::ACTIVE)?;
     let p = input::params(params)?;
-    let fk = forward_with_poses(&a, &p);
+    let fk = Hybrid::forward_with_poses(&a, &p);
     if as_json {
         print_json(&fk_json(&fk));
     } else {
@@ -270,12 +256,12 @@ fn fk(active: &str, params: Option<&str>, as_json: bool) -> Result<(), String> {
     Ok(())
 }
 
-fn print_forward(fk: &ForwardSolutions) {
+fn print_forward(fk: &Fk) {
     println!(
         "  {:>2}  {:>8} {:>8} {:>8} {:>8}   pose",
         "i", "theta1", "theta3", "theta4", "theta5"
     );
-    for (k, b) in fk.branches.iter().enumerate() {
+    for (k, b) in fk.0.iter().enumerate() {
         match b {
             ForwardBranch::Solved(q) => println!(
                 "  {:>2}  {:>8.4} {:>8.4} {:>8.4} {:>8.4}   {}",
@@ -284,23 +270,22 @@ fn print_forward(fk: &ForwardSolutions) {
                 q[2],
                 q[3],
                 q[4],
-                fk.pose_of[k].map_or(0, |i| i + 1)
+                fk.1.pose_of[k].map_or(0, |i| i + 1)
             ),
             ForwardBranch::Infeasible { unknown } => {
-                println!(
-                    "  {:>2}  no real solution for {}",
-                    k + 1,
-                    Hybrid::KNOWN[*unknown]
-                )
+                println!("  {:>2}  no real solution for {unknown}", k + 1)
             }
             ForwardBranch::Degenerate { unknown } => println!(
-                "  {:>2}  {} is not determined (degenerate step)",
-                k + 1,
-                Hybrid::KNOWN[*unknown]
+                "  {:>2}  {unknown} is not determined (degenerate step)",
+                k + 1
+            ),
+            ForwardBranch::OutOfRange { unknown, value } => println!(
+                "  {:>2}  {unknown} = {value:.4} is outside its limits",
+                k + 1
             ),
         }
     }
-    println!("  {} distinct poses", fk.pose_count);
+    println!("  {} distinct poses", fk.1.count);
 }
 
 // ---- ik ----
@@ -308,7 +293,7 @@ fn print_forward(fk: &ForwardSolutions) {
 fn ik_json(s: &InverseSolutions) -> Value {
     let mut solutions = Vec::new();
     let mut rejected = Vec::new();
-    for (k, b) in s.branches[..s.count].iter().enumerate() {
+    for (k, b) in s.iter().enumerate() {
         match b {
             InverseBranch::Solved(x) => {
                 let [t1, t2, t3, t4, t5, l4] = x.joints;
@@ -323,9 +308,13 @@ fn ik_json(s: &InverseSolutions) -> Value {
                 "branch": k, "reason": "degenerate", "unknown": unknown})),
             InverseBranch::OutOfRange { active, value } => rejected.push(json!({
                 "branch": k, "reason": "out of range", "active": active, "value": value})),
+            InverseBranch::Unreachable { deviation } => rejected.push(json!({
+                "branch": k, "reason": "unreachable", "deviation": deviation})),
+            InverseBranch::NotRigid(d) => rejected.push(json!({
+                "branch": k, "reason": "not rigid", "defect": d.to_string()})),
         }
     }
-    json!({"solutions": solutions, "rejected_branches": rejected, "configurations": s.configurations})
+    json!({"solutions": solutions, "rejected_branches": rejected, "configurations": s.configurations()})
 }
 
 fn ik(
@@ -340,8 +329,11 @@ fn ik(
     let options = InverseOptions {
         negative_lengths,
         limits: input::limits(limits)?,
+        ..InverseOptions::default()
     };
-    let s = inverse(&t, &p, &options).map_err(|e| e.to_string())?;
+    let s = Hybrid::inverse_with(&t, &p, &options)
+        .into_result()
+        .map_err(|e| e.to_string())?;
     if as_json {
         print_json(&ik_json(&s));
     } else {
@@ -355,7 +347,7 @@ fn print_inverse(s: &InverseSolutions) {
         "  {:>2}  {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}  config",
         "i", "theta1", "theta2", "theta3", "L2", "L3", "theta4", "theta5", "L4", "L5", "L6"
     );
-    for (k, b) in s.branches[..s.count].iter().enumerate() {
+    for (k, b) in s.iter().enumerate() {
         match b {
             InverseBranch::Solved(x) => {
                 let [t1, t2, t3, t4, t5, l4] = x.joints;
@@ -375,9 +367,16 @@ fn print_inverse(s: &InverseSolutions) {
                     k + 1
                 )
             }
+            InverseBranch::Unreachable { deviation } => {
+                println!(
+                    "  {:>2}  cannot reach the pose (off by {deviation:.3e})",
+                    k + 1
+                )
+            }
+            InverseBranch::NotRigid(d) => println!("  {:>2}  the pose is not rigid: {d}", k + 1),
         }
     }
-    println!("  {} distinct configurations", s.configurations);
+    println!("  {} distinct configurations", s.configurations());
 }
 
 // ---- derive ----
@@ -396,7 +395,7 @@ const NAMES: [&str; 9] = [
 
 /// The source of a generated function, with its doc comment.
 fn rust_source(name: &str) -> String {
-    const SOURCE: &str = include_str!(concat!(env!("OUT_DIR"), "/hybrid.rs"));
+    const SOURCE: &str = generated::sources::HYBRID;
     let head = format!("pub fn {name}(");
     let lines: Vec<&str> = SOURCE.lines().collect();
     let Some(start) = lines.iter().position(|l| l.trim_start().starts_with(&head)) else {
@@ -542,7 +541,7 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
     }
     let q = input::all_keys("--q", q, &Hybrid::JOINTS)?;
     let p = input::params(params)?;
-    let active = generated::solve::actives_of(&q, &p);
+    let active = Hybrid::actives(&q, &p);
     let r = classify(&q, &active, &p, tol);
     let kind = r.kind.map(|k| match k {
         SingularityKind::A => "A",
@@ -586,7 +585,7 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
 // ---- trajectory ----
 
 fn motion(distance: f64, speed: f64, rate: f64, p: &HybridParams) -> Result<Motion, String> {
-    let printed = nalgebra::Matrix4::from_row_slice(&EQ_72);
+    let printed = dh_runtime::nalgebra::Matrix4::from_row_slice(&EQ_72);
     let mid_platform = trajectory::reachable_mid_platform(&printed, p)
         .ok_or("the mid-platform pose of Eq. 72 is not reachable with this design")?;
     Ok(Motion {
@@ -788,10 +787,10 @@ fn space_json(s: &DesignSpace) -> Value {
 fn paper(out: &Path) -> Result<(), String> {
     let p = HybridParams::default();
     println!("Forward kinematics for Eq. 69 (Table III):");
-    let fk = forward_with_poses(&EQ_69, &p);
+    let fk = Hybrid::forward_with_poses(&EQ_69, &p);
     print_forward(&fk);
-    let branch = generated::analysis::worked_example_branch();
-    let ForwardBranch::Solved(q4) = fk.branches[branch] else {
+    let branch = article::analysis::worked_example_branch();
+    let ForwardBranch::Solved(q4) = fk.0[branch] else {
         return Err("the worked example has no forward solution".into());
     };
     let t = Hybrid::transform(&q4, &p);
@@ -806,7 +805,9 @@ fn paper(out: &Path) -> Result<(), String> {
         );
     }
     println!("\nInverse kinematics of that pose (Table IV):");
-    let ik = inverse(&t, &p, &InverseOptions::default()).map_err(|e| e.to_string())?;
+    let ik = Hybrid::inverse(&t, &p)
+        .into_result()
+        .map_err(|e| e.to_string())?;
     print_inverse(&ik);
     if let Some(s) = ik.solutions().find(|s| (s.joints[2] - q4[2]).abs() > 1.0) {
         let t2 = Hybrid::frame_f4u(&s.joints, &p)

@@ -87,7 +87,7 @@ pub fn params(text: Option<&str>) -> Result<HybridParams, String> {
 }
 
 /// Twelve numbers, the first three rows of a pose row by row.
-pub fn pose(text: &str) -> Result<nalgebra::Matrix4<f64>, String> {
+pub fn pose(text: &str) -> Result<dh_runtime::nalgebra::Matrix4<f64>, String> {
     let items: Vec<&str> = text.split(',').collect();
     if items.len() != 12 {
         return Err(format!(
@@ -95,7 +95,7 @@ pub fn pose(text: &str) -> Result<nalgebra::Matrix4<f64>, String> {
             items.len()
         ));
     }
-    let mut m = nalgebra::Matrix4::identity();
+    let mut m = dh_runtime::nalgebra::Matrix4::identity();
     for (k, item) in items.iter().enumerate() {
         m[(k / 4, k % 4)] = number(&format!("entry {}", k + 1), item)?;
     }

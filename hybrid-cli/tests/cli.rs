@@ -1,9 +1,9 @@
 //! The `hybrid` command: every subcommand, its JSON against the library, and bad input.
 #![forbid(unsafe_code)]
 
+use dh_runtime::nalgebra;
+use dh_runtime::{ForwardBranch, InverseBranch};
 use generated::hybrid::{Hybrid, HybridParams};
-use generated::inverse::{inverse, InverseBranch, InverseOptions};
-use generated::solve::{forward_with_poses, ForwardBranch};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -52,23 +52,23 @@ fn pose_arg(t: &nalgebra::Matrix4<f64>) -> String {
 #[test]
 fn fk_json_agrees_with_the_library() {
     let v = ok_json(&["fk", "--active", ACTIVE, "--json"]);
-    let lib = forward_with_poses(&EQ_69, &HybridParams::default());
+    let (lib, lib_poses) = Hybrid::forward_with_poses(&EQ_69, &HybridParams::default());
     let sols = v["joint_solutions"].as_array().unwrap();
     assert_eq!(sols.len(), 16);
     for s in sols {
         let k = s["branch"].as_u64().unwrap() as usize;
-        let ForwardBranch::Solved(q) = lib.branches[k] else {
+        let ForwardBranch::Solved(q) = lib[k] else {
             panic!("branch {k}")
         };
         for (name, i) in [("theta1", 0), ("theta3", 2), ("theta4", 3), ("theta5", 4)] {
             assert!((s[name].as_f64().unwrap() - q[i]).abs() < 1e-12, "{name}");
         }
-        assert_eq!(s["pose"].as_u64().map(|x| x as usize), lib.pose_of[k]);
+        assert_eq!(s["pose"].as_u64().map(|x| x as usize), lib_poses.pose_of[k]);
     }
     let poses = v["poses"].as_array().unwrap();
-    assert_eq!(poses.len(), lib.pose_count);
+    assert_eq!(poses.len(), lib_poses.count);
     assert_eq!(poses.len(), 8);
-    for (p, t) in poses.iter().zip(&lib.poses) {
+    for (p, t) in poses.iter().zip(&lib_poses.poses) {
         for r in 0..4 {
             for c in 0..4 {
                 assert!((p["T"][r][c].as_f64().unwrap() - t[(r, c)]).abs() < 1e-12);
@@ -81,8 +81,8 @@ fn fk_json_agrees_with_the_library() {
         h2: 28.0,
         ..HybridParams::default()
     };
-    let lib = forward_with_poses(&EQ_69, &p);
-    assert_eq!(v["poses"].as_array().unwrap().len(), lib.pose_count);
+    let (_, lib_poses) = Hybrid::forward_with_poses(&EQ_69, &p);
+    assert_eq!(v["poses"].as_array().unwrap().len(), lib_poses.count);
 }
 
 #[test]
@@ -91,7 +91,7 @@ fn ik_json_agrees_with_the_library() {
     let q = [-2.7628, EQ_69[0], -2.7336, 1.3481, 2.3901, 60.0];
     let t = Hybrid::transform(&q, &p);
     let v = ok_json(&["ik", "--pose", &pose_arg(&t), "--json"]);
-    let lib = inverse(&t, &p, &InverseOptions::default()).unwrap();
+    let lib = Hybrid::inverse(&t, &p).into_result().unwrap();
     let sols = v["solutions"].as_array().unwrap();
     assert_eq!(sols.len(), 4);
     for (s, l) in sols.iter().zip(lib.solutions()) {
@@ -297,8 +297,8 @@ fn optimize_json_agrees_with_the_library() {
         "3",
         "--json",
     ]);
-    let space = generated::design::DesignSpace::around_the_article(0.3, 3, 3);
-    let best = generated::design::optimize(&space, &|_| {});
+    let space = article::design::DesignSpace::around_the_article(0.3, 3, 3);
+    let best = article::design::optimize(&space, &|_| {});
     assert!(
         (v["best"]["min_lower"].as_f64().unwrap() - best.min_lower).abs() <= 1e-9 * best.min_lower
     );
@@ -336,8 +336,8 @@ fn paper_prints_the_tables_and_writes_every_figure() {
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     // Table III as the library computes it, row by row
-    let lib = forward_with_poses(&EQ_69, &HybridParams::default());
-    for (k, b) in lib.branches.iter().enumerate() {
+    let (lib, lib_poses) = Hybrid::forward_with_poses(&EQ_69, &HybridParams::default());
+    for (k, b) in lib.iter().enumerate() {
         let ForwardBranch::Solved(q) = b else {
             panic!()
         };
@@ -348,20 +348,22 @@ fn paper_prints_the_tables_and_writes_every_figure() {
             q[2],
             q[3],
             q[4],
-            lib.pose_of[k].unwrap() + 1
+            lib_poses.pose_of[k].unwrap() + 1
         );
         assert!(stdout.contains(&row), "missing {row}");
     }
     // Table IV likewise
     let t = Hybrid::transform(
-        &match lib.branches[generated::analysis::worked_example_branch()] {
+        &match lib[article::analysis::worked_example_branch()] {
             ForwardBranch::Solved(q) => q,
             _ => panic!(),
         },
         &HybridParams::default(),
     );
-    let ik = inverse(&t, &HybridParams::default(), &InverseOptions::default()).unwrap();
-    for b in &ik.branches[..ik.count] {
+    let ik = Hybrid::inverse(&t, &HybridParams::default())
+        .into_result()
+        .unwrap();
+    for b in ik.iter() {
         let InverseBranch::Solved(s) = b else {
             panic!()
         };

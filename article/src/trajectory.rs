@@ -2,10 +2,13 @@
 //! perpendicular distance from the mid-platform M, whose pose is held fixed. Every sample is
 //! solved by IK, continued from the previous one, and measured back through FK.
 
-use crate::hybrid::{Hybrid, HybridParams};
-use crate::inverse::{inverse, InverseError, InverseOptions, InverseSolution};
-use crate::solve::{forward_with_poses, ForwardBranch};
-use nalgebra::{Matrix3, Matrix4};
+use dh_runtime::{InverseError, InverseOptions};
+use generated::hybrid::{Hybrid, HybridParams};
+
+/// One joint-space solution of the hybrid's inverse kinematics.
+pub type InverseSolution = dh_runtime::InverseSolution<6, 6>;
+use dh_runtime::nalgebra::{Matrix3, Matrix4};
+use dh_runtime::ForwardBranch;
 
 /// The motion: the pose of the mid-platform (frame `4_l`), the distance of the plane of motion
 /// from it, and the legs of the motion along `X_8` (signed displacements, cm).
@@ -32,7 +35,7 @@ pub fn nearest_rigid(m: &Matrix4<f64>) -> Matrix4<f64> {
     let mut out = *m;
     out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(u * v_t));
     out.fixed_view_mut::<1, 4>(3, 0)
-        .copy_from(&nalgebra::RowVector4::new(0.0, 0.0, 0.0, 1.0));
+        .copy_from(&dh_runtime::nalgebra::RowVector4::new(0.0, 0.0, 0.0, 1.0));
     out
 }
 
@@ -48,8 +51,9 @@ fn fixed_c(p: &HybridParams) -> Option<Matrix4<f64>> {
 pub fn reachable_mid_platform(m: &Matrix4<f64>, p: &HybridParams) -> Option<Matrix4<f64>> {
     let m = nearest_rigid(m);
     let c = fixed_c(p)?;
-    let probe = m * c * Matrix4::new_translation(&nalgebra::Vector3::new(0.0, 50.0, 0.0));
-    let sols = inverse(&probe, p, &InverseOptions::default()).ok()?;
+    let probe =
+        m * c * Matrix4::new_translation(&dh_runtime::nalgebra::Vector3::new(0.0, 50.0, 0.0));
+    let sols = Hybrid::inverse(&probe, p).into_result().ok()?;
     sols.solutions()
         .map(|s| Hybrid::frame_f4l(&s.joints, p))
         .min_by(|a, b| (a - m).abs().max().total_cmp(&(b - m).abs().max()))
@@ -149,9 +153,14 @@ pub fn follow(
     for i in 0..=n {
         let time = i as f64 / motion.rate;
         let commanded = displacement(&motion.legs, (time * motion.speed).min(length));
-        let t2 = Matrix4::new_translation(&nalgebra::Vector3::new(commanded, motion.distance, 0.0));
+        let t2 = Matrix4::new_translation(&dh_runtime::nalgebra::Vector3::new(
+            commanded,
+            motion.distance,
+            0.0,
+        ));
         let pose = motion.mid_platform * c * t2;
-        let sols = inverse(&pose, p, &options)
+        let sols = Hybrid::inverse_with(&pose, p, &options)
+            .into_result()
             .map_err(|error| TrajectoryError::Inverse { time, error })?;
         // the solutions that keep the mid-platform where it is commanded, nearest the last
         let scale = 1e-6 * (1.0 + motion.mid_platform.abs().max());
@@ -173,17 +182,12 @@ pub fn follow(
                 .ok_or(TrajectoryError::MidPlatform { time })?;
         previous = Some(solution);
         // measured: the pose FK gives for these actives, nearest the commanded one
-        let fk = forward_with_poses(&solution.active, p);
-        let (pose_error, measured_pose) = (0..fk.pose_count)
-            .map(|k| ((fk.poses[k] - pose).abs().max(), fk.poses[k]))
+        let (fk, poses) = Hybrid::forward_with_poses(&solution.active, p);
+        let (pose_error, measured_pose) = (0..poses.count)
+            .map(|k| ((poses.poses[k] - pose).abs().max(), poses.poses[k]))
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .ok_or(TrajectoryError::Forward { time })?;
-        if !fk
-            .branches
-            .iter()
-            .any(|b| matches!(b, ForwardBranch::Solved(_)))
-            || pose_error > 1e-6
-        {
+        if !fk.iter().any(|b| matches!(b, ForwardBranch::Solved(_))) || pose_error > 1e-6 {
             return Err(TrajectoryError::Forward { time });
         }
         // the displacement along X_8 seen from frame 4_u at the start

@@ -10,7 +10,7 @@
 //! singular counts as `w_m = 0`: the design fails that motion.
 
 use crate::analysis::manipulability_of_actives;
-use crate::hybrid::HybridParams;
+use generated::hybrid::HybridParams;
 use rayon::prelude::*;
 
 /// `steps` evenly spaced values from `lo` to `hi` inclusive (`lo` alone when `steps` is 1).

@@ -3,9 +3,9 @@
 #![forbid(unsafe_code)]
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use dh_runtime::nalgebra::Matrix4;
 use generated::article_limb::{ReferenceLimb, ReferenceLimbParams};
 use generated::puma560::{Puma560, Puma560Params};
-use nalgebra::Matrix4;
 use std::f64::consts::PI;
 
 #[rustfmt::skip]
@@ -68,11 +68,15 @@ fn bench(c: &mut Criterion) {
     let hp = generated::hybrid::HybridParams::default();
     let active = [PI / 3., 49.0, 81.0, 60.0, 59.0, 70.0];
     c.bench_function("hybrid forward kinematics: all 16 branches", |b| {
-        b.iter(|| generated::solve::forward(black_box(&active), black_box(&hp)))
+        b.iter(|| generated::hybrid::Hybrid::forward(black_box(&active), black_box(&hp)))
     });
     c.bench_function(
         "hybrid forward kinematics: 16 branches with their poses, grouped",
-        |b| b.iter(|| generated::solve::forward_with_poses(black_box(&active), black_box(&hp))),
+        |b| {
+            b.iter(|| {
+                generated::hybrid::Hybrid::forward_with_poses(black_box(&active), black_box(&hp))
+            })
+        },
     );
     // Newton-Raphson from a start 0.05 rad off Table III's 4th solution finds that one only.
     let mut start = [-2.7628, PI / 3., -2.7336, 1.3481, 2.3901, 60.0];
@@ -83,14 +87,13 @@ fn bench(c: &mut Criterion) {
         "hybrid forward kinematics: Newton-Raphson from a nearby start (one solution)",
         |b| {
             b.iter(|| {
-                generated::analysis::newton_forward(black_box(&active), black_box(&start), &hp, 50)
+                article::analysis::newton_forward(black_box(&active), black_box(&start), &hp, 50)
             })
         },
     );
     let pose = generated::hybrid::Hybrid::transform(&ql, &hp);
-    let options = generated::inverse::InverseOptions::default();
     c.bench_function("hybrid inverse kinematics: all 4 solutions", |b| {
-        b.iter(|| generated::inverse::inverse(black_box(&pose), black_box(&hp), &options))
+        b.iter(|| generated::hybrid::Hybrid::inverse(black_box(&pose), black_box(&hp)))
     });
     c.bench_function("hybrid J_p and J_s", |b| {
         b.iter(|| {
@@ -101,7 +104,7 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
-    let model = include_str!("../models/puma560.dh");
+    let model = include_str!("../../generated/models/puma560.dh");
     c.bench_function(
         "expand a 6-DOF declaration (transforms, Jacobian, det factors, code)",
         |b| b.iter(|| codegen::expand_declaration(black_box(model)).unwrap()),
@@ -109,7 +112,7 @@ fn bench(c: &mut Criterion) {
 }
 
 fn expand_hybrid(c: &mut Criterion) {
-    let model = include_str!("../models/hybrid.dh");
+    let model = include_str!("../../generated/models/hybrid.dh");
     c.bench_function("derive and emit models/hybrid.dh", |b| {
         b.iter(|| codegen::expand_declaration(black_box(model)).unwrap())
     });
@@ -120,7 +123,7 @@ fn expand_hybrid(c: &mut Criterion) {
 fn manipulability_throughput(c: &mut Criterion) {
     use rayon::prelude::*;
     let p = generated::hybrid::HybridParams::default();
-    let branch = generated::analysis::worked_example_branch();
+    let branch = article::analysis::worked_example_branch();
     let n = 200_000;
     let actives: Vec<[f64; 6]> = (0..n)
         .map(|i| {
@@ -142,9 +145,7 @@ fn manipulability_throughput(c: &mut Criterion) {
         b.iter(|| {
             actives
                 .par_iter()
-                .map(|a| {
-                    generated::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0)
-                })
+                .map(|a| article::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0))
                 .sum::<f64>()
         })
     });
@@ -152,9 +153,7 @@ fn manipulability_throughput(c: &mut Criterion) {
         b.iter(|| {
             actives
                 .iter()
-                .map(|a| {
-                    generated::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0)
-                })
+                .map(|a| article::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0))
                 .sum::<f64>()
         })
     });

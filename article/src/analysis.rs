@@ -1,9 +1,9 @@
 //! Velocity analysis of the hybrid manipulator (Section 6-7): `J_eq = J_s J_p^-1 D` and the
 //! manipulability index `w_m = |det J_eq|` (Eq. 98).
 
-use crate::hybrid::{Hybrid, HybridParams};
-use crate::solve::ForwardBranch;
-use nalgebra::{Matrix6, SMatrix};
+use dh_runtime::nalgebra::{Matrix6, SMatrix};
+use dh_runtime::ForwardBranch;
+use generated::hybrid::{Hybrid, HybridParams};
 
 /// Why `J_eq` does not exist at a configuration.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,8 +73,8 @@ pub fn newton_forward(
         }
         let jp = Hybrid::jp(&q, p);
         // d(|leg|^2 - L^2)/dq = 2 J_p row
-        let j = nalgebra::Matrix4::from_fn(|a, b| 2.0 * jp[(LEG_ROWS[a], PASSIVE[b])]);
-        let step = j.lu().solve(&nalgebra::Vector4::from(r))?;
+        let j = dh_runtime::nalgebra::Matrix4::from_fn(|a, b| 2.0 * jp[(LEG_ROWS[a], PASSIVE[b])]);
+        let step = j.lu().solve(&dh_runtime::nalgebra::Vector4::from(r))?;
         for (k, &c) in PASSIVE.iter().enumerate() {
             q[c] -= step[k];
         }
@@ -182,7 +182,7 @@ pub fn manipulability_from_factors(
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ManipulabilityError {
     /// The chosen forward branch has no solution there.
-    Unreachable(ForwardBranch),
+    Unreachable(ForwardBranch<6>),
     /// `J_p` is singular there.
     GainSingular,
 }
@@ -195,7 +195,7 @@ pub fn manipulability_of_actives(
     p: &HybridParams,
     branch: usize,
 ) -> Result<f64, ManipulabilityError> {
-    let (q, sc) = crate::solve::forward_branch_sin_cos(active, p, branch)
+    let (q, sc) = Hybrid::forward_branch_sin_cos(active, p, branch)
         .map_err(ManipulabilityError::Unreachable)?;
     manipulability_from_factors(&q, &sc, active, p)
         .map(|w| w * 1e4)
@@ -205,9 +205,8 @@ pub fn manipulability_of_actives(
 /// The forward branch of the article's worked example (Table III's 4th solution, the pose of
 /// Eq. 70): the assembly mode used for its figures and the design optimization.
 pub fn worked_example_branch() -> usize {
-    let active = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
     let target = [-2.7628, -2.7336, 1.3481, 2.3901];
-    let branches = crate::solve::forward(&active, &HybridParams::default());
+    let branches = Hybrid::forward(&crate::designs::EQ69_ACTIVE, &crate::designs::eq68());
     let distance = |q: &[f64; 6]| {
         [q[0], q[2], q[3], q[4]]
             .iter()

@@ -4,8 +4,8 @@
 //! the worked example's assembly mode.
 
 use crate::analysis::manipulability_of_actives;
-use crate::hybrid::{Hybrid, HybridParams};
-use crate::solve::{trig_roots, TrigRoots};
+use dh_runtime::{trig_roots, TrigRoots};
+use generated::hybrid::{Hybrid, HybridParams};
 
 /// A curve or a point set, with a label.
 #[derive(Clone, Debug, PartialEq)]
@@ -226,8 +226,7 @@ fn sweep(
     }
 }
 
-/// Eq. 69: the worked example's actives.
-const EQ_69: [f64; 6] = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
+use crate::designs::EQ69_ACTIVE as EQ_69;
 
 /// Fig. 13 (Fig. 15 for another design): `w_m` over `L2`, `L3` for three `theta2`, the upper
 /// actives of Eq. 69.

@@ -1,12 +1,12 @@
 //! The figures, drawn with plotters into PNG and SVG. The font is embedded (DejaVu Sans, in
-//! `generated/assets/fonts/` with its licence), so nothing depends on the machine's fonts.
+//! `hybrid-cli/assets/fonts/` with its licence), so nothing depends on the machine's fonts.
 
-use generated::figures::{Map, Series};
+use article::figures::{Map, Series};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the embedded font as `sans-serif` (once per process).
 pub fn init_font() -> Result<(), String> {

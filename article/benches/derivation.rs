@@ -2,9 +2,9 @@
 //! and factoring `jp64 jp55 - jp54 jp65` built from the printed J_p entries of A6).
 #![forbid(unsafe_code)]
 
+use article::article::{transforms, Symbols};
 use codegen::cas::{canonical, factor, Expr, SymbolTable};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use generated::article::{transforms, Symbols};
 
 /// Appendix A.2, Eq. A6, as transcribed for the tests (see tests/fixtures/paper/README.md).
 const A6: &str = include_str!("../../tests/fixtures/paper/a6.txt");

@@ -1,0 +1,495 @@
+//! The solvers every mechanism gets from its declaration: `forward`, `inverse`, `actives` and
+//! `js` as calls into `dh_runtime`'s drivers with the generated step functions as data, and
+//! the `dh_runtime` traits, so that no code is written by hand per mechanism.
+
+use super::chain::{build, check, jacobian_nodes};
+use super::dag::Dag;
+use super::rust::{function, Function, Shape};
+use crate::cas::{CasError, Poly, Symbol};
+use crate::model::{Inverse, InverseStep, Mechanism, SerialChain};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+fn lit(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
+}
+
+/// The joints a polynomial involves, as flags over `joints`.
+fn involved(p: &[Poly], joints: &[Symbol]) -> Vec<bool> {
+    joints
+        .iter()
+        .map(|j| p.iter().any(|e| e.involves(j)))
+        .collect()
+}
+
+/// The branch bits each forward step's result depends on: the steps it reads, and theirs.
+fn read_masks(m: &Mechanism) -> Vec<usize> {
+    let mut masks: Vec<usize> = Vec::with_capacity(m.forward.len());
+    for step in &m.forward {
+        let mut mask = 0;
+        for (t, earlier) in m.forward.iter().enumerate().take(masks.len()) {
+            if step
+                .coefficients
+                .iter()
+                .any(|c| c.involves(&earlier.unknown))
+            {
+                mask |= (1 << t) | masks[t];
+            }
+        }
+        masks.push(mask);
+    }
+    masks
+}
+
+/// The branch bits that fix the given joints: the steps solving them and what those read.
+fn joint_mask(m: &Mechanism, masks: &[usize], joints: &[bool]) -> usize {
+    let names = &m.chain.joints;
+    m.forward
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| {
+            names
+                .iter()
+                .zip(joints)
+                .any(|(j, &on)| on && *j == s.unknown)
+        })
+        .fold(0, |acc, (s, _)| acc | (1 << s) | masks[s])
+}
+
+/// `js`, `actives`, `det_jp`, `det_js`, the forward solver and the `Mechanism` and
+/// `ForwardKinematics` impls.
+pub fn emit_mechanism_solvers(
+    m: &Mechanism,
+) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
+    let chain = &m.chain;
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let a = m.active.len();
+    let (nl, al) = (lit(n), lit(a));
+    let mut ops = Vec::new();
+
+    // J_s: the task rows of the structured Jacobian
+    let mut dag = Dag::new(&chain.joints);
+    let built = build(&mut dag, chain)?;
+    let all = jacobian_nodes(&mut dag, chain, &built)?;
+    let rows = m.task_rows.len();
+    let js: Vec<_> = m
+        .task_rows
+        .iter()
+        .flat_map(|&r| all[r * n..(r + 1) * n].to_vec())
+        .collect();
+    check(&dag, &js, m.js.entries(), "J_s")?;
+    ops.push(("js".to_string(), dag.ops(&js)));
+    const TWIST: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
+    let task: Vec<&str> = m.task_rows.iter().map(|&r| TWIST[r]).collect();
+    let js_doc = format!(
+        "`J_s` from the joints: the rows `{}` of the twist `[omega; v]` of the end body at the \
+         tool point (the task space), columns in the order of `JOINTS`.",
+        task.join(", ")
+    );
+    let js_fn = function(
+        &dag,
+        &Function {
+            name: "js",
+            doc: &js_doc,
+            joints: n,
+            params: &params,
+            outputs: &js,
+            shape: Shape::Matrix(rows, n),
+        },
+    );
+
+    let mut known: Vec<Symbol> = chain.joints.clone();
+    known.extend(m.legs.iter().map(|l| l.length.clone()));
+    let kn = lit(known.len());
+    let active_index: Vec<usize> = m
+        .active
+        .iter()
+        .map(|s| known.iter().position(|k| k == s).unwrap_or(0))
+        .collect();
+    let is_angle: Vec<bool> = known
+        .iter()
+        .map(|s| s.kind() == crate::cas::SymbolKind::Revolute)
+        .collect();
+
+    let forward = if m.forward.is_empty() {
+        TokenStream::new()
+    } else {
+        forward_solver(m, &known, &active_index, &is_angle)?
+    };
+    let rows_l = lit(rows);
+    let tokens = quote! {
+        impl #name {
+            /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` that `js` keeps.
+            pub const TASK: [&'static str; #rows_l] = [#(#task),*];
+            #js_fn
+
+            /// The actives (in the order of `ACTIVE`) of a joint vector: its active joints and
+            /// the (positive) lengths of its legs. Every forward solution for these actives
+            /// closes the legs; one of them is `q`.
+            pub fn actives(q: &[f64; #nl], p: &#params) -> [f64; #al] {
+                const INDEX: [usize; #al] = [#(#active_index),*];
+                let legs = Self::leg_squared(q, p);
+                let mut known = [0.0; #kn];
+                let mut i = 0;
+                while i < #kn {
+                    known[i] = if i < #nl { q[i] } else { legs[i - #nl].sqrt() };
+                    i += 1;
+                }
+                let mut out = [0.0; #al];
+                let mut k = 0;
+                while k < #al {
+                    out[k] = known[INDEX[k]];
+                    k += 1;
+                }
+                out
+            }
+
+            /// `det J_p` from the joints, as `DET_JP_CONSTANT` times the singularity factors
+            /// to their multiplicities.
+            pub fn det_jp(q: &[f64; #nl], p: &#params) -> f64 {
+                let f = Self::singularity_factors(q, p);
+                let mut d = Self::DET_JP_CONSTANT;
+                let mut i = 0;
+                while i < f.len() {
+                    d *= f[i].powi(Self::DET_JP_MULTIPLICITIES[i] as i32);
+                    i += 1;
+                }
+                d
+            }
+
+            /// `det J_s` from the joints, as `DET_JS_CONSTANT` times the singularity factors
+            /// to their multiplicities.
+            pub fn det_js(q: &[f64; #nl], p: &#params) -> f64 {
+                let f = Self::singularity_factors(q, p);
+                let mut d = Self::DET_JS_CONSTANT;
+                let mut i = 0;
+                while i < f.len() {
+                    d *= f[i].powi(Self::DET_JS_MULTIPLICITIES[i] as i32);
+                    i += 1;
+                }
+                d
+            }
+        }
+
+        impl ::dh_runtime::Mechanism<#nl, #al> for #name {
+            const ACTIVE: [&'static str; #al] = #name::ACTIVE;
+            fn actives(q: &[f64; #nl], p: &#params) -> [f64; #al] {
+                #name::actives(q, p)
+            }
+            fn jp(q: &[f64; #nl], p: &#params) -> ::dh_runtime::nalgebra::SMatrix<f64, #al, #nl> {
+                #name::jp(q, p)
+            }
+            fn d_diagonal(active: &[f64; #al]) -> [f64; #al] {
+                #name::d_diagonal(active)
+            }
+            fn js(q: &[f64; #nl], p: &#params) -> ::dh_runtime::nalgebra::SMatrix<f64, #al, #nl> {
+                #name::js(q, p)
+            }
+            fn det_jp(q: &[f64; #nl], p: &#params) -> f64 {
+                #name::det_jp(q, p)
+            }
+            fn det_js(q: &[f64; #nl], p: &#params) -> f64 {
+                #name::det_js(q, p)
+            }
+        }
+        #forward
+    };
+    Ok((tokens, ops))
+}
+
+/// The forward plan and the calls into the driver.
+fn forward_solver(
+    m: &Mechanism,
+    known: &[Symbol],
+    active_index: &[usize],
+    is_angle: &[bool],
+) -> Result<TokenStream, CasError> {
+    let chain = &m.chain;
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let (nl, al, kn) = (lit(n), lit(m.active.len()), lit(known.len()));
+    let s = m.forward.len();
+    if s >= 16 {
+        return Err(CasError::TooLarge(format!(
+            "{s} forward steps make 2^{s} branches; at most 15 steps are supported"
+        )));
+    }
+    let (sl, bl) = (lit(s), lit(1usize << s));
+    let masks = read_masks(m);
+    let unknowns: Vec<usize> = m
+        .forward
+        .iter()
+        .map(|st| known.iter().position(|k| *k == st.unknown).unwrap_or(0))
+        .collect();
+    let steps: Vec<_> = (1..=s)
+        .map(|k| format_ident!("forward_step_{}_sc", k))
+        .collect();
+    // poses: split at the last named frame inside the table, when there is one
+    let rows = chain.decl.rows.len();
+    let split = chain
+        .decl
+        .frames
+        .iter()
+        .filter(|(_, k)| *k > 0 && *k < rows)
+        .max_by_key(|(_, k)| *k);
+    let pose = match split {
+        Some((frame, k)) => {
+            let lower = frame.value.to_lowercase();
+            let prefix = format_ident!("frame_{}_sc", lower);
+            let suffix = format_ident!("frame_{}_to_end_sc", lower);
+            let before = crate::model::frame_transform(&chain.decl, *k)?;
+            let after = crate::model::frame_to_end(&chain.decl, *k)?;
+            let pm = joint_mask(m, &masks, &involved(before.entries(), &chain.joints));
+            let sm = joint_mask(m, &masks, &involved(after.entries(), &chain.joints));
+            quote!(::dh_runtime::PoseMap::Split {
+                prefix: Self::#prefix,
+                suffix: Self::#suffix,
+                prefix_mask: #pm,
+                suffix_mask: #sm,
+            })
+        }
+        None => quote!(::dh_runtime::PoseMap::Whole(Self::transform_sc)),
+    };
+    let doc_forward = format!(
+        "Every branch of the forward kinematics for the actives (in the order of `ACTIVE`): \
+         the {s} declared steps, two roots each, make {} branches; branch `k` takes the second \
+         root at step `s` where bit `s` of `k` is set. Each branch is solved or says why not \
+         (infeasible, degenerate, out of range).",
+        1usize << s
+    );
+    Ok(quote! {
+        impl #name {
+            /// The declared forward solution as data for `dh_runtime`'s driver.
+            #[allow(clippy::type_complexity)]
+            pub const FORWARD_PLAN: ::dh_runtime::ForwardPlan<#params, #nl, #kn, #sl, #al> =
+                ::dh_runtime::ForwardPlan {
+                    known: Self::KNOWN,
+                    angle: [#(#is_angle),*],
+                    active_index: [#(#active_index),*],
+                    unknowns: [#(#unknowns),*],
+                    read_masks: [#(#masks),*],
+                    steps: [#(Self::#steps),*],
+                    pose: #pose,
+                };
+
+            #[doc = #doc_forward]
+            pub fn forward(active: &[f64; #al], p: &#params) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
+                Self::FORWARD_PLAN.solve(active, p, &::dh_runtime::ForwardOptions::default())
+            }
+
+            /// [`Self::forward`] with tolerances and joint limits.
+            pub fn forward_with(
+                active: &[f64; #al],
+                p: &#params,
+                options: &::dh_runtime::ForwardOptions<#nl>,
+            ) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
+                Self::FORWARD_PLAN.solve(active, p, options)
+            }
+
+            /// [`Self::forward`] and the end pose of every solved branch, grouped into the
+            /// distinct poses.
+            pub fn forward_with_poses(
+                active: &[f64; #al],
+                p: &#params,
+            ) -> (::dh_runtime::ForwardSolutions<#nl, #bl>, ::dh_runtime::Poses<#bl>) {
+                let s = Self::forward(active, p);
+                let poses = Self::FORWARD_PLAN.poses(&s, p);
+                (s, poses)
+            }
+
+            /// Branch `k` of [`Self::forward`] alone: the joints and their `[sin, cos]`.
+            #[inline]
+            pub fn forward_branch(
+                active: &[f64; #al],
+                p: &#params,
+                k: usize,
+            ) -> Result<([f64; #nl], [[f64; 2]; #nl]), ::dh_runtime::ForwardBranch<#nl>> {
+                Self::FORWARD_PLAN.branch::<true>(active, p, k)
+            }
+
+            /// [`Self::forward_branch`] without the angles (left NaN): only their sines and
+            /// cosines, all that the `_sc` functions read.
+            #[inline]
+            pub fn forward_branch_sin_cos(
+                active: &[f64; #al],
+                p: &#params,
+                k: usize,
+            ) -> Result<([f64; #nl], [[f64; 2]; #nl]), ::dh_runtime::ForwardBranch<#nl>> {
+                Self::FORWARD_PLAN.branch::<false>(active, p, k)
+            }
+        }
+
+        impl ::dh_runtime::ForwardKinematics<#nl, #al> for #name {
+            type Solutions = ::dh_runtime::ForwardSolutions<#nl, #bl>;
+            fn forward(active: &[f64; #al], p: &#params) -> Self::Solutions {
+                #name::forward(active, p)
+            }
+        }
+    })
+}
+
+/// The inverse plan and the calls into the driver.
+pub fn emit_inverse_solver(
+    chain: &SerialChain,
+    inv: &Inverse,
+    mechanism: Option<&Mechanism>,
+) -> Result<TokenStream, CasError> {
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let index = |s: &Symbol| chain.joints.iter().position(|j| j == s).unwrap_or(0);
+    let mut steps = Vec::new();
+    let (mut spherical, mut lengths) = (0usize, 0usize);
+    let (mut has_row, mut has_azimuth, mut has_translation) = (false, false, false);
+    let mut radii = Vec::new();
+    for (k, step) in inv.steps.iter().enumerate() {
+        let f = format_ident!("inverse_step_{}", k + 1);
+        steps.push(match step {
+            InverseStep::Spherical(s) => {
+                spherical += 1;
+                let (polar, azimuth, lone) = (index(&s.polar), index(&s.azimuth), s.lone_is_cos);
+                match (&s.row, &s.frame, &s.radius) {
+                    (Some(row), _, _) => {
+                        has_row = true;
+                        quote!(::dh_runtime::InverseStep::Row {
+                            row: #row, unit: Self::#f, polar: #polar, azimuth: #azimuth, lone_is_cos: #lone,
+                        })
+                    }
+                    (None, Some(frame), Some(radius)) => {
+                        has_translation = true;
+                        lengths += 1;
+                        radii.push(radius.clone());
+                        let radius = index(radius);
+                        let frame = if frame == "base" {
+                            quote!(None)
+                        } else {
+                            let fsc = format_ident!("frame_{}_sc", frame.to_lowercase());
+                            quote!(Some(Self::#fsc))
+                        };
+                        quote!(::dh_runtime::InverseStep::Translation {
+                            frame: #frame, unit: Self::#f, polar: #polar, azimuth: #azimuth,
+                            radius: #radius, lone_is_cos: #lone,
+                        })
+                    }
+                    _ => {
+                        return Err(CasError::Unsupported(format!(
+                            "inverse step {} reads neither a rotation row nor a translation",
+                            k + 1
+                        )))
+                    }
+                }
+            }
+            InverseStep::Azimuth(a) => {
+                has_azimuth = true;
+                let j = index(&a.joint);
+                let fsc = format_ident!("inverse_step_{}_sc", k + 1);
+                quote!(::dh_runtime::InverseStep::Azimuth { joint: #j, cos_sin: Self::#fsc })
+            }
+        });
+    }
+    let (legs_fn, leg_joints, nlegs, active_index, active_names) = match mechanism {
+        Some(m) => {
+            let lj: Vec<TokenStream> = m
+                .legs
+                .iter()
+                .map(|l| {
+                    let row = chain.joints.iter().map(|j| l.squared.involves(j));
+                    quote!([#(#row),*])
+                })
+                .collect();
+            let mut known = chain.joints.clone();
+            known.extend(m.legs.iter().map(|l| l.length.clone()));
+            let ai: Vec<usize> = m
+                .active
+                .iter()
+                .map(|s| known.iter().position(|k| k == s).unwrap_or(0))
+                .collect();
+            let names: Vec<String> = m.active.iter().map(|s| s.name().to_string()).collect();
+            (quote!(Self::leg_squared_sc), lj, m.legs.len(), ai, names)
+        }
+        None => (
+            quote!(|_, _, _| []),
+            Vec::new(),
+            0,
+            (0..n).collect(),
+            chain.joints.iter().map(|j| j.name().to_string()).collect(),
+        ),
+    };
+    let other_legs = mechanism.is_some_and(|m| {
+        m.legs
+            .iter()
+            .any(|l| !radii.iter().any(|r| l.squared.involves(r)))
+    });
+    let most = spherical + lengths + usize::from(other_legs);
+    if most >= 16 {
+        return Err(CasError::TooLarge(format!(
+            "the inverse solution has 2^{most} branches; at most 2^15 are supported"
+        )));
+    }
+    let rotation_done = has_row && has_azimuth;
+    let check = if rotation_done && has_translation {
+        quote!(None)
+    } else {
+        let (r, t) = (!rotation_done, !has_translation);
+        quote!(Some(::dh_runtime::PoseCheck { transform: Self::transform_sc, rotation: #r, translation: #t }))
+    };
+    let a = active_index.len();
+    let (nl, ql, sl, ll, al, bl) = (
+        lit(n),
+        lit(n + 9),
+        lit(steps.len()),
+        lit(nlegs),
+        lit(a),
+        lit(1usize << most),
+    );
+    let doc = format!(
+        "Every branch of the inverse kinematics for the pose of the end frame (a rigid \
+         transform): {} branches, each solved or why not (degenerate, out of range, unreachable, \
+         not rigid). Branch `k` takes the second sign of the spherical angles of step `s` where \
+         its bit is set (the last spherical step is bit 0).",
+        1usize << spherical
+    );
+    Ok(quote! {
+        impl #name {
+            /// The declared inverse solution as data for `dh_runtime`'s driver.
+            #[allow(clippy::type_complexity)]
+            pub const INVERSE_PLAN: ::dh_runtime::InversePlan<#params, #nl, #ql, #sl, #ll, #al> =
+                ::dh_runtime::InversePlan {
+                    joints: Self::JOINTS,
+                    active: [#(#active_names),*],
+                    steps: [#(#steps),*],
+                    leg_squared: #legs_fn,
+                    leg_joints: [#(#leg_joints),*],
+                    active_index: [#(#active_index),*],
+                    check: #check,
+                };
+
+            #[doc = #doc]
+            pub fn inverse(
+                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
+                p: &#params,
+            ) -> ::dh_runtime::InverseSolutions<#nl, #al, #bl> {
+                Self::INVERSE_PLAN.solve(pose, p, &::dh_runtime::InverseOptions::default())
+            }
+
+            /// [`Self::inverse`] with negative lengths, limits of the actives and tolerances.
+            pub fn inverse_with(
+                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
+                p: &#params,
+                options: &::dh_runtime::InverseOptions<#al>,
+            ) -> ::dh_runtime::InverseSolutions<#nl, #al, #bl> {
+                Self::INVERSE_PLAN.solve(pose, p, options)
+            }
+        }
+
+        impl ::dh_runtime::InverseKinematics<#nl, #al> for #name {
+            type Solutions = ::dh_runtime::InverseSolutions<#nl, #al, #bl>;
+            fn inverse(pose: &::dh_runtime::nalgebra::Matrix4<f64>, p: &#params) -> Self::Solutions {
+                #name::inverse(pose, p)
+            }
+        }
+    })
+}

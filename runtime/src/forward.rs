@@ -1,0 +1,361 @@
+//! The forward kinematics of a closed-loop mechanism from its declared steps: each step is
+//! `a cos x + b sin x + c = 0` in one unknown, whose coefficients the generated step function
+//! computes from the actives and the unknowns solved before. Two roots per step make a binary
+//! tree of `2^steps` branches; a step is solved once per distinct choice of the earlier roots
+//! it reads, so branches that differ only in roots a step ignores share its result.
+
+use crate::rigid::affine_mul;
+use crate::trig::{root_sin_cos, roots_sin_cos, sin_cos, NoRoot, TANGENT_TOLERANCE};
+use nalgebra::Matrix4;
+
+/// A step function: `[a, b, c]` from the known values and their `[sin, cos]`.
+pub type StepFn<P, const K: usize> = fn(&[f64; K], &[[f64; 2]; K], &P) -> [f64; 3];
+
+/// A transform from the joints and their `[sin, cos]`.
+pub type TransformFn<P, const J: usize> = fn(&[f64; J], &[[f64; 2]; J], &P) -> Matrix4<f64>;
+
+/// How the end pose of a branch is computed: at once, or as the transform of a named frame
+/// times the transform from it to the end, each computed once per distinct choice of the roots
+/// that fix the joints it reads.
+#[derive(Clone, Copy)]
+pub enum PoseMap<P: 'static, const J: usize> {
+    /// The end transform.
+    Whole(TransformFn<P, J>),
+    /// `prefix * suffix`; `prefix_mask` and `suffix_mask` are the branch bits each depends on.
+    Split {
+        /// The named frame's transform.
+        prefix: TransformFn<P, J>,
+        /// The end seen from the named frame.
+        suffix: TransformFn<P, J>,
+        /// The branch bits the prefix depends on.
+        prefix_mask: usize,
+        /// The branch bits the suffix depends on.
+        suffix_mask: usize,
+    },
+}
+
+/// A mechanism's forward solution as data: what the generated code hands the driver.
+///
+/// `J` joints, `K` known values (the joints, then the leg lengths), `S` steps, `A` actives.
+pub struct ForwardPlan<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize> {
+    /// The names of the known values.
+    pub known: [&'static str; K],
+    /// Whether each known value is an angle (a revolute joint), whose sine and cosine the step
+    /// functions read.
+    pub angle: [bool; K],
+    /// The index in `known` of each active.
+    pub active_index: [usize; A],
+    /// The index in `known` of each step's unknown (always a joint).
+    pub unknowns: [usize; S],
+    /// The branch bits each step's result depends on: the steps it reads, and theirs.
+    pub read_masks: [usize; S],
+    /// The step functions.
+    pub steps: [StepFn<P, K>; S],
+    /// The end pose of a branch.
+    pub pose: PoseMap<P, J>,
+}
+
+/// One branch of the forward kinematics: solved, or the step where it fails and why.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ForwardBranch<const J: usize> {
+    /// The joints, in declaration order.
+    Solved([f64; J]),
+    /// No real root: the actives are outside this branch's workspace.
+    Infeasible {
+        /// The unknown that has no real value.
+        unknown: &'static str,
+    },
+    /// The step's equation vanished identically (a singular configuration): its unknown is
+    /// free.
+    Degenerate {
+        /// The unknown left free.
+        unknown: &'static str,
+    },
+    /// The unknown is outside its limits ([`ForwardOptions::limits`]).
+    OutOfRange {
+        /// The joint outside its limits.
+        unknown: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+impl<const J: usize> ForwardBranch<J> {
+    /// The joints of a solved branch.
+    pub fn solved(&self) -> Option<&[f64; J]> {
+        match self {
+            ForwardBranch::Solved(q) => Some(q),
+            _ => None,
+        }
+    }
+
+    /// The unknown a failed branch names.
+    pub fn unknown(&self) -> Option<&'static str> {
+        match self {
+            ForwardBranch::Solved(_) => None,
+            ForwardBranch::Infeasible { unknown }
+            | ForwardBranch::Degenerate { unknown }
+            | ForwardBranch::OutOfRange { unknown, .. } => Some(unknown),
+        }
+    }
+}
+
+/// What the forward driver accepts: tolerances and limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForwardOptions<const J: usize> {
+    /// Relative slack of the feasibility test `|c| <= (1 + tangent) hypot(a, b)`.
+    pub tangent: f64,
+    /// The admissible range of each joint (angles in `(-pi, pi]`); `None` admits all.
+    pub limits: Option<[(f64, f64); J]>,
+}
+
+impl<const J: usize> Default for ForwardOptions<J> {
+    fn default() -> Self {
+        ForwardOptions {
+            tangent: TANGENT_TOLERANCE,
+            limits: None,
+        }
+    }
+}
+
+/// All `B = 2^steps` branches; branch `k` takes root `bit s of k` at step `s`.
+#[derive(Clone, Copy, Debug)]
+pub struct ForwardSolutions<const J: usize, const B: usize> {
+    branches: [ForwardBranch<J>; B],
+    sc: [[[f64; 2]; J]; B],
+}
+
+impl<const J: usize, const B: usize> ForwardSolutions<J, B> {
+    /// The branches in branch order.
+    pub fn iter(&self) -> std::slice::Iter<'_, ForwardBranch<J>> {
+        self.branches.iter()
+    }
+
+    /// The branches as an array.
+    pub fn branches(&self) -> &[ForwardBranch<J>; B] {
+        &self.branches
+    }
+
+    /// The solved branches: `(branch index, joints)`.
+    pub fn solutions(&self) -> impl Iterator<Item = (usize, &[f64; J])> {
+        self.branches
+            .iter()
+            .enumerate()
+            .filter_map(|(k, b)| b.solved().map(|q| (k, q)))
+    }
+
+    /// `[sin, cos]` of every joint of a solved branch (as the solver found them: no
+    /// `sin_cos` of the returned angles needed).
+    pub fn sin_cos(&self, k: usize) -> Option<&[[f64; 2]; J]> {
+        self.branches.get(k)?.solved()?;
+        self.sc.get(k)
+    }
+}
+
+impl<const J: usize, const B: usize> AsRef<[ForwardBranch<J>]> for ForwardSolutions<J, B> {
+    fn as_ref(&self) -> &[ForwardBranch<J>] {
+        &self.branches
+    }
+}
+
+impl<'a, const J: usize, const B: usize> IntoIterator for &'a ForwardSolutions<J, B> {
+    type Item = &'a ForwardBranch<J>;
+    type IntoIter = std::slice::Iter<'a, ForwardBranch<J>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.branches.iter()
+    }
+}
+
+/// The distinct end poses of the solved branches.
+#[derive(Clone, Copy, Debug)]
+pub struct Poses<const B: usize> {
+    /// For each solved branch, the index of its pose in `poses`.
+    pub pose_of: [Option<usize>; B],
+    /// The distinct poses (the first `count` entries).
+    pub poses: [Matrix4<f64>; B],
+    /// How many distinct poses there are.
+    pub count: usize,
+}
+
+impl<const B: usize> Poses<B> {
+    /// The distinct poses.
+    pub fn distinct(&self) -> &[Matrix4<f64>] {
+        &self.poses[..self.count]
+    }
+}
+
+fn no_root<const J: usize>(e: NoRoot, unknown: &'static str) -> ForwardBranch<J> {
+    match e {
+        NoRoot::Infeasible => ForwardBranch::Infeasible { unknown },
+        NoRoot::Degenerate => ForwardBranch::Degenerate { unknown },
+    }
+}
+
+impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
+    ForwardPlan<P, J, K, S, A>
+{
+    fn start(&self, active: &[f64; A]) -> ([f64; K], [[f64; 2]; K]) {
+        let mut known = [0.0; K];
+        let mut sc = [[0.0, 1.0]; K];
+        for (&i, &a) in self.active_index.iter().zip(active) {
+            known[i] = a;
+            if self.angle[i] {
+                let (s, c) = sin_cos(a);
+                sc[i] = [s, c];
+            }
+        }
+        (known, sc)
+    }
+
+    fn limit(
+        &self,
+        options: &ForwardOptions<J>,
+        unknown: usize,
+        value: f64,
+    ) -> Option<ForwardBranch<J>> {
+        let (lo, hi) = options.limits?.get(unknown).copied()?;
+        (!(lo..=hi).contains(&value)).then_some(ForwardBranch::OutOfRange {
+            unknown: self.known[unknown],
+            value,
+        })
+    }
+
+    /// Every branch for the actives (`B` must be `2^S`).
+    pub fn solve<const B: usize>(
+        &self,
+        active: &[f64; A],
+        p: &P,
+        options: &ForwardOptions<J>,
+    ) -> ForwardSolutions<J, B> {
+        let (start, start_sc) = self.start(active);
+        let mut known = [start; B];
+        let mut sc = [start_sc; B];
+        let mut failed: [Option<ForwardBranch<J>>; B] = [None; B];
+        for s in 0..S.min(usize::BITS as usize - 1) {
+            let (unknown, mask) = (self.unknowns[s], self.read_masks[s]);
+            let width = 1usize << s;
+            if 2 * width > B {
+                break;
+            }
+            let mut outcome: [Option<Result<[[f64; 3]; 2], NoRoot>>; B] = [None; B];
+            for j in 0..width {
+                if failed[j].is_some() {
+                    failed[j + width] = failed[j];
+                    continue;
+                }
+                let roots = *outcome[j & mask].get_or_insert_with(|| {
+                    let [a, b, c] = (self.steps[s])(&known[j], &sc[j], p);
+                    roots_sin_cos(a, b, c, options.tangent)
+                });
+                // children of node j are j (root 0) and j + width (root 1)
+                match roots {
+                    Ok([r0, r1]) => {
+                        known[j + width] = known[j];
+                        sc[j + width] = sc[j];
+                        known[j][unknown] = r0[0];
+                        sc[j][unknown] = [r0[1], r0[2]];
+                        known[j + width][unknown] = r1[0];
+                        sc[j + width][unknown] = [r1[1], r1[2]];
+                        failed[j] = self.limit(options, unknown, r0[0]);
+                        failed[j + width] = self.limit(options, unknown, r1[0]);
+                    }
+                    Err(e) => {
+                        failed[j] = Some(no_root(e, self.known[unknown]));
+                        failed[j + width] = failed[j];
+                    }
+                }
+            }
+        }
+        ForwardSolutions {
+            branches: std::array::from_fn(|k| match failed[k] {
+                Some(e) => e,
+                None => ForwardBranch::Solved(std::array::from_fn(|i| known[k][i])),
+            }),
+            sc: std::array::from_fn(|k| std::array::from_fn(|i| sc[k][i])),
+        }
+    }
+
+    /// The end pose of every solved branch, grouped: two branches share a pose when their
+    /// transforms agree to `1e-9 (1 + |translation|_max)`.
+    pub fn poses<const B: usize>(&self, solutions: &ForwardSolutions<J, B>, p: &P) -> Poses<B> {
+        let mut out = Poses {
+            pose_of: [None; B],
+            poses: [Matrix4::zeros(); B],
+            count: 0,
+        };
+        let mut prefixes: [Option<Matrix4<f64>>; B] = [None; B];
+        let mut suffixes: [Option<Matrix4<f64>>; B] = [None; B];
+        for (k, q) in solutions.solutions() {
+            let sc = &solutions.sc[k];
+            let t = match self.pose {
+                PoseMap::Whole(f) => f(q, sc, p),
+                PoseMap::Split {
+                    prefix,
+                    suffix,
+                    prefix_mask,
+                    suffix_mask,
+                } => {
+                    let a = *prefixes[k & prefix_mask].get_or_insert_with(|| prefix(q, sc, p));
+                    let b = *suffixes[k & suffix_mask].get_or_insert_with(|| suffix(q, sc, p));
+                    affine_mul(&a, &b)
+                }
+            };
+            // rotation entries are at most 1 in size, so the translation sets the scale
+            let scale = 1e-9 * (1.0 + t[12].abs().max(t[13].abs()).max(t[14].abs()));
+            let close = |d: &Matrix4<f64>, i: usize| (d[i] - t[i]).abs() <= scale;
+            // translations first (column-major indices 12..15): distinct poses differ there
+            let same = (0..out.count).find(|&i| {
+                let d = &out.poses[i];
+                close(d, 12) && close(d, 13) && close(d, 14) && (0..12).all(|e| close(d, e))
+            });
+            out.pose_of[k] = Some(same.unwrap_or_else(|| {
+                out.poses[out.count] = t;
+                out.count += 1;
+                out.count - 1
+            }));
+        }
+        out
+    }
+
+    /// One branch only (`k` as in [`ForwardPlan::solve`]), each step solved for the chosen
+    /// root alone: the joints and their `[sin, cos]`, or why the branch fails. Without
+    /// `ANGLES` the angles are left NaN (only their sines and cosines are computed, which is
+    /// all the generated `_sc` functions read).
+    #[inline(always)]
+    pub fn branch<const ANGLES: bool>(
+        &self,
+        active: &[f64; A],
+        p: &P,
+        k: usize,
+    ) -> Result<([f64; J], [[f64; 2]; J]), ForwardBranch<J>> {
+        let (mut known, mut sc) = self.start(active);
+        for s in 0..S {
+            let unknown = self.unknowns[s];
+            let [a, b, c] = (self.steps[s])(&known, &sc, p);
+            let second = s < usize::BITS as usize && (k >> s) & 1 == 1;
+            let r = root_sin_cos::<ANGLES>(a, b, c, second, TANGENT_TOLERANCE)
+                .map_err(|e| no_root(e, self.known[unknown]))?;
+            known[unknown] = r[0];
+            sc[unknown] = [r[1], r[2]];
+        }
+        Ok((
+            std::array::from_fn(|i| known[i]),
+            std::array::from_fn(|i| sc[i]),
+        ))
+    }
+}
+
+impl<const J: usize, const B: usize> std::ops::Index<usize> for ForwardSolutions<J, B> {
+    type Output = ForwardBranch<J>;
+    fn index(&self, k: usize) -> &ForwardBranch<J> {
+        &self.branches[k]
+    }
+}
+
+impl<const J: usize, const B: usize> IntoIterator for ForwardSolutions<J, B> {
+    type Item = ForwardBranch<J>;
+    type IntoIter = std::array::IntoIter<ForwardBranch<J>, B>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.branches.into_iter()
+    }
+}

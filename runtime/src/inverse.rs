@@ -1,0 +1,762 @@
+//! The inverse kinematics of a mechanism whose end transform decouples, from its declared
+//! steps: spherical angles of a row of the rotation, the rotation about the base axis, and the
+//! translation seen from a named frame as a length times spherical angles. Every spherical
+//! step has two signs, and with negative lengths every length two more, so the branches form
+//! a binary tree; a step is computed once per node and shared by the branches below it.
+
+use crate::forward::TransformFn;
+use crate::rigid::{check_rigid, RigidityDefect, RIGID_TOLERANCE};
+use nalgebra::{Matrix3, Matrix4, Vector3};
+
+/// `M^T v` of a spherical step: the unit vector `u` from the vector read.
+pub type UnitFn<P> = fn(&[f64; 3], &P) -> [f64; 3];
+
+/// A function of the joints followed by the given rotation (row-major) and their `[sin, cos]`.
+pub type RotationFn<P, const Q: usize, const N: usize> =
+    fn(&[f64; Q], &[[f64; 2]; Q], &P) -> [f64; N];
+
+/// The squared leg lengths from the joints and their `[sin, cos]`.
+pub type LegsFn<P, const J: usize, const L: usize> = fn(&[f64; J], &[[f64; 2]; J], &P) -> [f64; L];
+
+/// One declared inverse step, as data.
+#[derive(Clone, Copy)]
+pub enum InverseStep<P: 'static, const J: usize, const Q: usize> {
+    /// Row `row` of the rotation is `M u(polar, azimuth)`.
+    Row {
+        /// The row of the given rotation.
+        row: usize,
+        /// `u = M^T v`.
+        unit: UnitFn<P>,
+        /// The joint index of the polar angle.
+        polar: usize,
+        /// The joint index of the azimuth.
+        azimuth: usize,
+        /// Whether `u[0]` is the polar angle's cosine (else its sine).
+        lone_is_cos: bool,
+    },
+    /// `R = Rz(joint) Q'`: `[2 cos, 2 sin]` of the joint from the earlier joints and `R`.
+    Azimuth {
+        /// The joint index.
+        joint: usize,
+        /// `[2 cos joint, 2 sin joint]`.
+        cos_sin: RotationFn<P, Q, 2>,
+    },
+    /// The end translation seen from `frame` (the world when `None`) is `radius * M u`.
+    Translation {
+        /// The frame's transform.
+        frame: Option<TransformFn<P, J>>,
+        /// `M^T r`.
+        unit: UnitFn<P>,
+        /// The joint index of the polar angle.
+        polar: usize,
+        /// The joint index of the azimuth.
+        azimuth: usize,
+        /// The joint index of the length.
+        radius: usize,
+        /// Whether `u[0]` is the polar angle's cosine (else its sine).
+        lone_is_cos: bool,
+    },
+}
+
+/// Which parts of the given pose the steps do not reproduce by construction, so that each
+/// solution is compared with the pose there (a mechanism with fewer than six degrees of
+/// freedom cannot reach every pose).
+#[derive(Clone, Copy)]
+pub struct PoseCheck<P: 'static, const J: usize> {
+    /// The end transform.
+    pub transform: TransformFn<P, J>,
+    /// Compare the rotation.
+    pub rotation: bool,
+    /// Compare the translation.
+    pub translation: bool,
+}
+
+/// A mechanism's inverse solution as data: what the generated code hands the driver.
+///
+/// `J` joints, `Q = J + 9` (the joints, then the rotation), `S` steps, `L` legs, `A` actives.
+pub struct InversePlan<
+    P: 'static,
+    const J: usize,
+    const Q: usize,
+    const S: usize,
+    const L: usize,
+    const A: usize,
+> {
+    /// The joint names.
+    pub joints: [&'static str; J],
+    /// The active names.
+    pub active: [&'static str; A],
+    /// The steps in order.
+    pub steps: [InverseStep<P, J, Q>; S],
+    /// The squared leg lengths.
+    pub leg_squared: LegsFn<P, J, L>,
+    /// Whether each leg's length depends on each joint.
+    pub leg_joints: [[bool; J]; L],
+    /// Each active's index in the joints followed by the legs.
+    pub active_index: [usize; A],
+    /// The comparison with the pose, where the steps do not determine all of it.
+    pub check: Option<PoseCheck<P, J>>,
+}
+
+/// Which solutions to return and which active values are admissible.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InverseOptions<const A: usize> {
+    /// Also the solutions with negative lengths (a leg or a prismatic joint through its
+    /// anchor): each length of a translation step, and the other legs together, take both
+    /// signs.
+    pub negative_lengths: bool,
+    /// The admissible range of each active, in the order of `ACTIVE`.
+    pub limits: Option<[(f64, f64); A]>,
+    /// The largest deviation of `R^T R` from `I` accepted as a rotation.
+    pub rigid_tolerance: f64,
+    /// The largest deviation from the given pose accepted where the steps do not determine
+    /// it (relative to `1 + |translation|`).
+    pub pose_tolerance: f64,
+}
+
+impl<const A: usize> Default for InverseOptions<A> {
+    fn default() -> Self {
+        InverseOptions {
+            negative_lengths: false,
+            limits: None,
+            rigid_tolerance: RIGID_TOLERANCE,
+            pose_tolerance: 1e-9,
+        }
+    }
+}
+
+/// One joint-space solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InverseSolution<const J: usize, const A: usize> {
+    /// The joints, in declaration order.
+    pub joints: [f64; J],
+    /// The actives, in the order of `ACTIVE`.
+    pub active: [f64; A],
+    /// The index of its configuration: solutions with the same actives and the same joints
+    /// of the orientation steps share one.
+    pub configuration: usize,
+}
+
+/// One branch of the inverse kinematics: solved, or why not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum InverseBranch<const J: usize, const A: usize> {
+    /// A solution.
+    Solved(InverseSolution<J, A>),
+    /// The pose does not determine this joint (a radius of spherical coordinates vanished).
+    Degenerate {
+        /// The joint left free.
+        unknown: &'static str,
+    },
+    /// The branch needs this active outside its range.
+    OutOfRange {
+        /// The active outside its range.
+        active: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The mechanism cannot reach the pose: the joints that reproduce the parts the steps
+    /// read leave the rest of the pose off by `deviation`.
+    Unreachable {
+        /// The largest entry of the difference.
+        deviation: f64,
+    },
+    /// The given matrix is not a rigid transform (every branch says so).
+    NotRigid(RigidityDefect),
+}
+
+impl<const J: usize, const A: usize> InverseBranch<J, A> {
+    /// The joints of a solved branch.
+    pub fn solved(&self) -> Option<&[f64; J]> {
+        match self {
+            InverseBranch::Solved(s) => Some(&s.joints),
+            _ => None,
+        }
+    }
+
+    /// The whole solution of a solved branch.
+    pub fn solution(&self) -> Option<&InverseSolution<J, A>> {
+        match self {
+            InverseBranch::Solved(s) => Some(s),
+            _ => None,
+        }
+    }
+}
+
+/// Why the inverse kinematics has no solution to report.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum InverseError {
+    /// The given pose is not a rigid transform.
+    NotRigid(RigidityDefect),
+    /// Every branch needs an active outside its range: the first such one.
+    OutOfReach {
+        /// The active outside its range.
+        active: &'static str,
+        /// Its value.
+        value: f64,
+        /// Its range.
+        range: (f64, f64),
+    },
+    /// Every branch is degenerate: the joint the pose leaves undetermined.
+    Singular {
+        /// The joint left free.
+        unknown: &'static str,
+    },
+    /// The mechanism cannot reach the pose (fewer degrees of freedom than it has).
+    Unreachable {
+        /// The smallest deviation over the branches.
+        deviation: f64,
+    },
+}
+
+impl std::fmt::Display for InverseError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            InverseError::NotRigid(d) => write!(f, "the pose is not a rigid transform: {d}"),
+            InverseError::OutOfReach {
+                active,
+                value,
+                range,
+            } => write!(
+                f,
+                "the pose is out of reach: limb {active} would need {value:.6}, outside \
+                 [{}, {}]",
+                range.0, range.1
+            ),
+            InverseError::Singular { unknown } => write!(
+                f,
+                "the pose is singular: it does not determine {unknown} (a continuum of solutions)"
+            ),
+            InverseError::Unreachable { deviation } => write!(
+                f,
+                "the mechanism cannot reach the pose: the closest solution is off by {deviation:.3e}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for InverseError {}
+
+/// Every branch: the first `count` entries of `branches`.
+#[derive(Clone, Copy, Debug)]
+pub struct InverseSolutions<const J: usize, const A: usize, const B: usize> {
+    branches: [InverseBranch<J, A>; B],
+    count: usize,
+    configurations: usize,
+    limits: Option<[(f64, f64); A]>,
+    names: [&'static str; A],
+}
+
+impl<const J: usize, const A: usize, const B: usize> InverseSolutions<J, A, B> {
+    /// The branches in branch order.
+    pub fn iter(&self) -> std::slice::Iter<'_, InverseBranch<J, A>> {
+        self.branches[..self.count].iter()
+    }
+
+    /// The branches as a slice.
+    pub fn branches(&self) -> &[InverseBranch<J, A>] {
+        &self.branches[..self.count]
+    }
+
+    /// The solved branches, in branch order.
+    pub fn solutions(&self) -> impl Iterator<Item = &InverseSolution<J, A>> {
+        self.iter().filter_map(InverseBranch::solution)
+    }
+
+    /// The number of distinct configurations among the solved branches.
+    pub fn configurations(&self) -> usize {
+        self.configurations
+    }
+
+    /// The solutions, or the reason there is none: not rigid, out of reach (the first active
+    /// outside its range), unreachable, or singular.
+    pub fn into_result(self) -> Result<Self, InverseError> {
+        if self.configurations > 0 {
+            return Ok(self);
+        }
+        let branches = self.branches();
+        if let Some(InverseBranch::NotRigid(d)) = branches.first() {
+            return Err(InverseError::NotRigid(*d));
+        }
+        for b in branches {
+            if let InverseBranch::OutOfRange { active, value } = *b {
+                let i = self.names.iter().position(|n| *n == active);
+                let range = match (self.limits, i) {
+                    (Some(l), Some(i)) => l[i],
+                    _ => (f64::NAN, f64::NAN),
+                };
+                return Err(InverseError::OutOfReach {
+                    active,
+                    value,
+                    range,
+                });
+            }
+        }
+        let worst = branches
+            .iter()
+            .filter_map(|b| match b {
+                InverseBranch::Unreachable { deviation } => Some(*deviation),
+                _ => None,
+            })
+            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))));
+        if let Some(deviation) = worst {
+            return Err(InverseError::Unreachable { deviation });
+        }
+        let unknown = branches
+            .iter()
+            .find_map(|b| match b {
+                InverseBranch::Degenerate { unknown } => Some(*unknown),
+                _ => None,
+            })
+            .unwrap_or("");
+        Err(InverseError::Singular { unknown })
+    }
+}
+
+impl<const J: usize, const A: usize, const B: usize> AsRef<[InverseBranch<J, A>]>
+    for InverseSolutions<J, A, B>
+{
+    fn as_ref(&self) -> &[InverseBranch<J, A>] {
+        self.branches()
+    }
+}
+
+impl<'a, const J: usize, const A: usize, const B: usize> IntoIterator
+    for &'a InverseSolutions<J, A, B>
+{
+    type Item = &'a InverseBranch<J, A>;
+    type IntoIter = std::slice::Iter<'a, InverseBranch<J, A>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+/// Below this, a radius of spherical coordinates (of a unit vector) counts as zero: the
+/// angle it would determine is free.
+const DEGENERATE: f64 = 1e-12;
+
+/// Below this times `1 + |p|` (the pose's translation), a translation seen from a frame counts
+/// as zero: rounding in the frame change is of that order, and the length would be noise.
+const DEGENERATE_LENGTH: f64 = 1e-10;
+
+/// Spherical angles from `u = (lone, f cos az, f sin az)`, `f = sign * |(u1, u2)|`:
+/// `[polar, azimuth]` with their `[sin, cos]`, or `None` when `f` vanishes and the azimuth
+/// is free.
+#[inline]
+fn spherical(u: [f64; 3], lone_is_cos: bool, sign: f64) -> Option<([f64; 2], [[f64; 2]; 2])> {
+    let rho = (u[1] * u[1] + u[2] * u[2]).sqrt();
+    if rho.is_nan() || rho <= DEGENERATE {
+        return None;
+    }
+    let f = sign * rho;
+    let norm = (rho * rho + u[0] * u[0]).sqrt();
+    let (polar, polar_sc) = if lone_is_cos {
+        (f.atan2(u[0]), [f / norm, u[0] / norm])
+    } else {
+        (u[0].atan2(f), [u[0] / norm, f / norm])
+    };
+    let (sa, ca) = (sign * u[2] / rho, sign * u[1] / rho);
+    Some(([polar, sa.atan2(ca)], [polar_sc, [sa, ca]]))
+}
+
+/// The state at a node of the branch tree: the joints (then the rotation) and their sines and
+/// cosines, the branch bits chosen so far and which bits those are.
+#[derive(Clone, Copy)]
+struct Node<const Q: usize> {
+    known: [f64; Q],
+    sc: [[f64; 2]; Q],
+    bits: usize,
+    assigned: usize,
+}
+
+struct Walk<'a, const J: usize, const A: usize, const B: usize> {
+    pose: &'a Matrix4<f64>,
+    options: &'a InverseOptions<A>,
+    out: [InverseBranch<J, A>; B],
+    count: usize,
+    /// The bit of each step's sign, and of each translation step's length.
+    sign_bit: [usize; MAX_STEPS],
+    length_bit: [usize; MAX_STEPS],
+    /// The bit of the sign of the legs no translation length moves.
+    other_bit: usize,
+}
+
+impl<const J: usize, const A: usize, const B: usize> Walk<'_, J, A, B> {
+    fn fail<const Q: usize>(&mut self, node: &Node<Q>, why: InverseBranch<J, A>) {
+        for k in 0..self.count {
+            if k & node.assigned == node.bits {
+                self.out[k] = why;
+            }
+        }
+    }
+}
+
+/// The most steps a plan may have (each step's bits are looked up in small tables).
+pub const MAX_STEPS: usize = 16;
+
+impl<
+        P: 'static,
+        const J: usize,
+        const Q: usize,
+        const S: usize,
+        const L: usize,
+        const A: usize,
+    > InversePlan<P, J, Q, S, L, A>
+{
+    /// Every branch for the pose `t` of the end frame (`B` at least the number of branches
+    /// with negative lengths).
+    pub fn solve<const B: usize>(
+        &self,
+        t: &Matrix4<f64>,
+        p: &P,
+        options: &InverseOptions<A>,
+    ) -> InverseSolutions<J, A, B> {
+        let mut walk = Walk {
+            pose: t,
+            options,
+            out: [InverseBranch::Degenerate { unknown: "" }; B],
+            count: 0,
+            sign_bit: [0; MAX_STEPS],
+            length_bit: [0; MAX_STEPS],
+            other_bit: 0,
+        };
+        // bits: the spherical steps' signs, the last step first; then the lengths
+        let mut next = 0;
+        for s in (0..S.min(MAX_STEPS)).rev() {
+            if !matches!(self.steps[s], InverseStep::Azimuth { .. }) {
+                walk.sign_bit[s] = 1 << next;
+                next += 1;
+            }
+        }
+        if options.negative_lengths {
+            for s in (0..S.min(MAX_STEPS)).rev() {
+                if matches!(self.steps[s], InverseStep::Translation { .. }) {
+                    walk.length_bit[s] = 1 << next;
+                    next += 1;
+                }
+            }
+            if self.other_legs().next().is_some() {
+                walk.other_bit = 1 << next;
+                next += 1;
+            }
+        }
+        walk.count = (1usize << next).min(B);
+        if let Err(d) = check_rigid(t, options.rigid_tolerance) {
+            let out = [InverseBranch::NotRigid(d); B];
+            return InverseSolutions {
+                branches: out,
+                count: walk.count,
+                configurations: 0,
+                limits: options.limits,
+                names: self.active,
+            };
+        }
+        let mut root = Node {
+            known: [0.0; Q],
+            sc: [[0.0, 1.0]; Q],
+            bits: 0,
+            assigned: 0,
+        };
+        for k in 0..9 {
+            if let Some(x) = root.known.get_mut(J + k) {
+                *x = t[(k / 3, k % 3)];
+            }
+        }
+        self.descend(0, root, p, &mut walk);
+        let mut out = InverseSolutions {
+            branches: walk.out,
+            count: walk.count,
+            configurations: 0,
+            limits: options.limits,
+            names: self.active,
+        };
+        self.configurations(&mut out);
+        out
+    }
+
+    fn other_legs(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..L).filter(|&l| {
+            !self.steps.iter().any(|s| match s {
+                InverseStep::Translation { radius, .. } => self.leg_joints[l][*radius],
+                _ => false,
+            })
+        })
+    }
+
+    fn descend<const B: usize>(&self, s: usize, node: Node<Q>, p: &P, walk: &mut Walk<J, A, B>) {
+        let Some(step) = self.steps.get(s) else {
+            self.finish(node, p, walk);
+            return;
+        };
+        let signs = |bit: usize| [(1.0, 0), (-1.0, bit)];
+        let sign_bit = walk.sign_bit.get(s).copied().unwrap_or(0);
+        let length_bit = walk.length_bit.get(s).copied().unwrap_or(0);
+        match *step {
+            InverseStep::Row {
+                row,
+                unit,
+                polar,
+                azimuth,
+                lone_is_cos,
+            } => {
+                let v = [
+                    walk.pose[(row, 0)],
+                    walk.pose[(row, 1)],
+                    walk.pose[(row, 2)],
+                ];
+                let u = unit(&v, p);
+                for (sign, bit) in signs(sign_bit) {
+                    let mut child = node;
+                    child.bits |= bit;
+                    child.assigned |= sign_bit;
+                    match spherical(u, lone_is_cos, sign) {
+                        None => walk.fail(
+                            &child,
+                            InverseBranch::Degenerate {
+                                unknown: self.joints[azimuth],
+                            },
+                        ),
+                        Some((angles, trig)) => {
+                            set(&mut child, polar, angles[0], trig[0]);
+                            set(&mut child, azimuth, angles[1], trig[1]);
+                            self.descend(s + 1, child, p, walk);
+                        }
+                    }
+                }
+            }
+            InverseStep::Azimuth { joint, cos_sin } => {
+                let [c, sn] = cos_sin(&node.known, &node.sc, p);
+                let n = (c * c + sn * sn).sqrt();
+                if n.is_nan() || n <= DEGENERATE {
+                    walk.fail(
+                        &node,
+                        InverseBranch::Degenerate {
+                            unknown: self.joints[joint],
+                        },
+                    );
+                    return;
+                }
+                let mut child = node;
+                set(&mut child, joint, sn.atan2(c), [sn / n, c / n]);
+                self.descend(s + 1, child, p, walk);
+            }
+            InverseStep::Translation {
+                frame,
+                unit,
+                polar,
+                azimuth,
+                radius,
+                lone_is_cos,
+            } => {
+                let position =
+                    Vector3::new(walk.pose[(0, 3)], walk.pose[(1, 3)], walk.pose[(2, 3)]);
+                let r = match frame {
+                    None => position,
+                    Some(f) => {
+                        let q: [f64; J] = std::array::from_fn(|i| node.known[i]);
+                        let sc: [[f64; 2]; J] = std::array::from_fn(|i| node.sc[i]);
+                        let m = f(&q, &sc, p);
+                        let rot: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into();
+                        let origin = Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]);
+                        rot.transpose() * (position - origin)
+                    }
+                };
+                let w = unit(&[r.x, r.y, r.z], p);
+                let norm = r.norm();
+                let degenerate = norm.is_nan() || norm <= DEGENERATE_LENGTH * (1.0 + position.norm());
+                for (len_sign, len_bit) in signs(length_bit) {
+                    if len_bit == 0 && len_sign < 0.0 {
+                        continue;
+                    }
+                    let mut mid = node;
+                    mid.bits |= len_bit;
+                    mid.assigned |= length_bit;
+                    if degenerate {
+                        walk.fail(
+                            &mid,
+                            InverseBranch::Degenerate {
+                                unknown: self.joints[radius],
+                            },
+                        );
+                        continue;
+                    }
+                    let length = len_sign * norm;
+                    let u = [w[0] / length, w[1] / length, w[2] / length];
+                    for (sign, bit) in signs(sign_bit) {
+                        let mut child = mid;
+                        child.bits |= bit;
+                        child.assigned |= sign_bit;
+                        match spherical(u, lone_is_cos, sign) {
+                            None => walk.fail(
+                                &child,
+                                InverseBranch::Degenerate {
+                                    unknown: self.joints[azimuth],
+                                },
+                            ),
+                            Some((angles, trig)) => {
+                                set(&mut child, polar, angles[0], trig[0]);
+                                set(&mut child, azimuth, angles[1], trig[1]);
+                                if let Some(x) = child.known.get_mut(radius) {
+                                    *x = length;
+                                }
+                                self.descend(s + 1, child, p, walk);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// A leaf: the leg lengths (with each sign of the legs no translation length moves, when
+    /// negative lengths are asked for), the actives, the limits and the pose check.
+    fn finish<const B: usize>(&self, node: Node<Q>, p: &P, walk: &mut Walk<J, A, B>) {
+        let joints: [f64; J] = std::array::from_fn(|i| node.known[i]);
+        let sc: [[f64; 2]; J] = std::array::from_fn(|i| node.sc[i]);
+        let squared = (self.leg_squared)(&joints, &sc, p);
+        let signs: &[(bool, usize)] = if walk.other_bit == 0 {
+            &[(false, 0)]
+        } else {
+            &[(false, 0), (true, walk.other_bit)]
+        };
+        for &(other_negative, bit) in signs {
+            let mut leaf = node;
+            leaf.bits |= bit;
+            leaf.assigned |= walk.other_bit;
+            let legs: [f64; L] = std::array::from_fn(|l| {
+                // a leg moved by a translation length takes that length's sign
+                let by_length = self.steps.iter().find_map(|s| match s {
+                    InverseStep::Translation { radius, .. } if self.leg_joints[l][*radius] => {
+                        Some(joints[*radius] < 0.0)
+                    }
+                    _ => None,
+                });
+                let len = squared[l].max(0.0).sqrt();
+                if by_length.unwrap_or(other_negative) {
+                    -len
+                } else {
+                    len
+                }
+            });
+            let active: [f64; A] = std::array::from_fn(|i| {
+                let k = self.active_index[i];
+                if k < J {
+                    joints[k]
+                } else {
+                    legs.get(k - J).copied().unwrap_or(f64::NAN)
+                }
+            });
+            let why = self.reject(&joints, &sc, &active, p, walk);
+            let branch = why.unwrap_or(InverseBranch::Solved(InverseSolution {
+                joints,
+                active,
+                configuration: 0,
+            }));
+            walk.fail(&leaf, branch);
+        }
+    }
+
+    fn reject<const B: usize>(
+        &self,
+        joints: &[f64; J],
+        sc: &[[f64; 2]; J],
+        active: &[f64; A],
+        p: &P,
+        walk: &Walk<J, A, B>,
+    ) -> Option<InverseBranch<J, A>> {
+        if let Some(limits) = &walk.options.limits {
+            for (i, (&value, &(lo, hi))) in active.iter().zip(limits).enumerate() {
+                if !(lo..=hi).contains(&value) {
+                    return Some(InverseBranch::OutOfRange {
+                        active: self.active[i],
+                        value,
+                    });
+                }
+            }
+        }
+        let check = self.check.as_ref()?;
+        let t = (check.transform)(joints, sc, p);
+        let pose = walk.pose;
+        let mut deviation = 0.0f64;
+        for r in 0..3 {
+            if check.rotation {
+                for c in 0..3 {
+                    deviation = deviation.max((t[(r, c)] - pose[(r, c)]).abs());
+                }
+            }
+            if check.translation {
+                deviation = deviation.max((t[(r, 3)] - pose[(r, 3)]).abs());
+            }
+        }
+        let scale = 1.0 + (0..3).fold(0.0f64, |m, r| m.max(pose[(r, 3)].abs()));
+        (deviation.is_nan() || deviation > walk.options.pose_tolerance * scale)
+            .then_some(InverseBranch::Unreachable { deviation })
+    }
+
+    /// Numbers the configurations: equal actives and equal joints of the orientation steps.
+    fn configurations<const B: usize>(&self, out: &mut InverseSolutions<J, A, B>) {
+        let mut orientation = [false; J];
+        for s in &self.steps {
+            match *s {
+                InverseStep::Row { polar, azimuth, .. } => {
+                    orientation[polar.min(J - 1)] = true;
+                    orientation[azimuth.min(J - 1)] = true;
+                }
+                InverseStep::Azimuth { joint, .. } => orientation[joint.min(J - 1)] = true,
+                InverseStep::Translation { .. } => {}
+            }
+        }
+        let mut seen: [Option<InverseSolution<J, A>>; B] = [None; B];
+        let mut n = 0;
+        for k in 0..out.count {
+            let InverseBranch::Solved(s) = &mut out.branches[k] else {
+                continue;
+            };
+            let scale = s
+                .active
+                .iter()
+                .chain(&s.joints)
+                .fold(0.0f64, |m, x| m.max(x.abs()));
+            let tol = 1e-9 * (1.0 + scale);
+            let same = (0..n).find(|&i| {
+                seen[i].is_some_and(|o| {
+                    o.active
+                        .iter()
+                        .zip(&s.active)
+                        .all(|(a, b)| (a - b).abs() <= tol)
+                        && (0..J)
+                            .all(|j| !orientation[j] || (o.joints[j] - s.joints[j]).abs() <= tol)
+                })
+            });
+            s.configuration = same.unwrap_or_else(|| {
+                seen[n] = Some(*s);
+                n += 1;
+                n - 1
+            });
+        }
+        out.configurations = n;
+    }
+}
+
+fn set<const Q: usize>(node: &mut Node<Q>, joint: usize, angle: f64, trig: [f64; 2]) {
+    if let (Some(x), Some(t)) = (node.known.get_mut(joint), node.sc.get_mut(joint)) {
+        *x = angle;
+        *t = trig;
+    }
+}
+
+impl<const J: usize, const A: usize, const B: usize> std::ops::Index<usize>
+    for InverseSolutions<J, A, B>
+{
+    type Output = InverseBranch<J, A>;
+    fn index(&self, k: usize) -> &InverseBranch<J, A> {
+        &self.branches()[k]
+    }
+}
+
+impl<const J: usize, const A: usize, const B: usize> IntoIterator for InverseSolutions<J, A, B> {
+    type Item = InverseBranch<J, A>;
+    type IntoIter = std::iter::Take<std::array::IntoIter<InverseBranch<J, A>, B>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.branches.into_iter().take(self.count)
+    }
+}

@@ -1,0 +1,39 @@
+//! What generated kinematics code calls at run time, and nothing else: one [`sin_cos`], the
+//! roots of `a cos x + b sin x + c = 0`, the rigidity check of a pose, and the drivers that
+//! walk the branch tree of a declared forward or inverse solution. It re-exports
+//! [`nalgebra`], and generated code names everything by absolute path
+//! (`::dh_runtime::nalgebra::Matrix4`), so a crate with generated code needs this one
+//! dependency.
+//!
+//! ```
+//! use dh_runtime::{roots_sin_cos, sin_cos, TANGENT_TOLERANCE};
+//!
+//! // 2 cos x + sin x - 1 = 0: two roots, each with its sine and cosine
+//! let roots = roots_sin_cos(2.0, 1.0, -1.0, TANGENT_TOLERANCE).unwrap();
+//! for [x, s, c] in roots {
+//!     assert!((2.0 * x.cos() + x.sin() - 1.0).abs() < 1e-15);
+//!     let (sx, cx) = sin_cos(x);
+//!     assert!((sx - s).abs() < 1e-15 && (cx - c).abs() < 1e-15);
+//! }
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod forward;
+pub mod inverse;
+pub mod rigid;
+pub mod traits;
+pub mod trig;
+
+pub use forward::{ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap, Poses};
+pub use inverse::{
+    InverseBranch, InverseError, InverseOptions, InversePlan, InverseSolution, InverseSolutions,
+    InverseStep, PoseCheck,
+};
+pub use nalgebra;
+pub use rigid::{check_rigid, RigidityDefect, RIGID_TOLERANCE};
+pub use traits::{Chain, ForwardKinematics, InverseKinematics, Mechanism};
+pub use trig::{
+    root_sin_cos, roots_sin_cos, sin_cos, sin_cos_lanes, trig_roots, wrap, NoRoot, TrigRoots,
+    TANGENT_TOLERANCE,
+};

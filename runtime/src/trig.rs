@@ -1,0 +1,224 @@
+//! `sin_cos` and the roots of `a cos x + b sin x + c = 0`, the primitives every closed-form
+//! step reduces to.
+//!
+//! Range reduction is Cody-Waite with three parts of pi/2 (exact for |x| < 2^20 pi/2); the
+//! kernels are fdlibm's minimax polynomials on [-pi/4, pi/4]. The result is within a few units
+//! in the last place of `f64::sin` and `f64::cos` for |x| < 10^6, stays finite beyond, and is
+//! NaN for NaN or infinite input.
+
+/// `(sin x, cos x)` with one range reduction and no branch (the quadrant selects by bit masks).
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    let ([s], [c]) = sin_cos_lanes([x]);
+    (s, c)
+}
+
+/// [`sin_cos`] of several angles at once, written lane by lane so that the compiler evaluates
+/// them with packed instructions. `N` is a constant, so the loop unrolls into straight-line
+/// code.
+#[inline(always)]
+#[allow(
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::needless_range_loop
+)]
+pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    const INV_PIO2: f64 = 6.36619772367581382433e-01;
+    const PIO2_1: f64 = 1.57079632673412561417e+00;
+    const PIO2_2: f64 = 6.07710050630396597660e-11;
+    const PIO2_3: f64 = 2.02226624871116645580e-21;
+    // Round to nearest by the 1.5 * 2^52 shift: the low bits of the shifted value are the
+    // quadrant, with no call and no branch.
+    const SHIFT: f64 = 6755399441055744.0;
+    let mut s = [0.0; N];
+    let mut c = [0.0; N];
+    for i in 0..N {
+        let shifted = x[i] * INV_PIO2 + SHIFT;
+        let k = shifted - SHIFT;
+        let quadrant = shifted.to_bits();
+        let r = ((x[i] - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+        // Estrin's scheme on fdlibm's kernels for [-pi/4, pi/4].
+        let z = r * r;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let ps = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03)
+            + z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06)
+            + z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+        let pc = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03)
+            + z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07)
+            + z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
+        let sr = (r + (r * z) * ps).to_bits();
+        let cr = ((1.0 - 0.5 * z) + z2 * pc).to_bits();
+        // Quadrant q: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s), by bit selects.
+        let swap = 0u64.wrapping_sub(quadrant & 1);
+        let sin_sign = (quadrant & 2) << 62;
+        let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
+        s[i] = f64::from_bits(((sr & !swap) | (cr & swap)) ^ sin_sign);
+        c[i] = f64::from_bits(((cr & !swap) | (sr & swap)) ^ cos_sign);
+    }
+    (s, c)
+}
+
+/// Why `a cos x + b sin x + c = 0` has no root to report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoRoot {
+    /// `c^2 > a^2 + b^2`: no real angle satisfies the equation.
+    Infeasible,
+    /// `a = b = 0` (or a coefficient is not finite): the equation does not determine the angle.
+    Degenerate,
+}
+
+/// The real roots of `a cos x + b sin x + c = 0` in `(-pi, pi]`, or why there are none.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TrigRoots {
+    /// The two roots (equal at a tangent).
+    Two([f64; 2]),
+    /// `c^2 > a^2 + b^2`: no real angle satisfies the equation.
+    Infeasible,
+    /// `a = b = 0`: the equation does not determine the angle.
+    Degenerate,
+}
+
+/// The relative tolerance of the feasibility test by default: `|c| <= (1 + 1e-12) r`, so that a
+/// tangent case rounded just past it counts as tangent.
+pub const TANGENT_TOLERANCE: f64 = 1e-12;
+
+/// Solves `a cos x + b sin x + c = 0`: `x = atan2(b, a) ± acos(-c / hypot(a, b))`.
+#[inline]
+pub fn trig_roots(a: f64, b: f64, c: f64) -> TrigRoots {
+    match roots_sin_cos(a, b, c, TANGENT_TOLERANCE) {
+        Ok([r0, r1]) => TrigRoots::Two([r0[0], r1[0]]),
+        Err(NoRoot::Infeasible) => TrigRoots::Infeasible,
+        Err(NoRoot::Degenerate) => TrigRoots::Degenerate,
+    }
+}
+
+/// `(r^2, sqrt(r^2 - c^2))`, or why there are no roots; no square root before the test, as the
+/// single-branch solve is a hot path.
+#[inline(always)]
+fn solvable(a: f64, b: f64, c: f64, tangent: f64) -> Result<(f64, f64), NoRoot> {
+    let r2 = a * a + b * b;
+    if r2.is_nan() || r2 <= 0.0 || !r2.is_finite() || !c.is_finite() {
+        return Err(NoRoot::Degenerate);
+    }
+    let slack = (1.0 + tangent) * (1.0 + tangent);
+    if c * c > slack * r2 {
+        return Err(NoRoot::Infeasible);
+    }
+    Ok((r2, (r2 - c * c).max(0.0).sqrt()))
+}
+
+/// `-c / r`, the cosine of the roots' half distance, within `[-1, 1]`.
+#[inline(always)]
+fn half_angle_cos(c: f64, r2: f64) -> f64 {
+    (-c / r2.sqrt()).clamp(-1.0, 1.0)
+}
+
+/// The two roots as `[angle, sin, cos]`, in the order of [`trig_roots`]: the angles
+/// `atan2(b, a) ± acos(-c / r)`, their sines and cosines from `a`, `b`, `c` alone
+/// (`cos x = (-a c ∓ b d) / r^2`, `sin x = (-b c ± a d) / r^2`, `d = sqrt(r^2 - c^2)`), so a
+/// caller that goes on with them needs no `sin_cos`. `tangent` is the relative tolerance of
+/// the feasibility test ([`TANGENT_TOLERANCE`]).
+#[inline]
+pub fn roots_sin_cos(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64; 3]; 2], NoRoot> {
+    let (r2, d) = solvable(a, b, c, tangent)?;
+    let (phi, delta) = (b.atan2(a), half_angle_cos(c, r2).acos());
+    let inv = 1.0 / r2;
+    Ok([
+        [
+            wrap(phi + delta),
+            (-b * c + a * d) * inv,
+            (-a * c - b * d) * inv,
+        ],
+        [
+            wrap(phi - delta),
+            (-b * c - a * d) * inv,
+            (-a * c + b * d) * inv,
+        ],
+    ])
+}
+
+/// One root of [`roots_sin_cos`] (`second`: the `-acos` one), computing only that one, and its
+/// angle only when `ANGLE` (else NaN: a caller that needs the sine and cosine alone skips the
+/// `atan2` and `acos`).
+#[inline(always)]
+pub fn root_sin_cos<const ANGLE: bool>(
+    a: f64,
+    b: f64,
+    c: f64,
+    second: bool,
+    tangent: f64,
+) -> Result<[f64; 3], NoRoot> {
+    let (r2, d) = solvable(a, b, c, tangent)?;
+    let inv = 1.0 / r2;
+    let sign = if second { -1.0 } else { 1.0 };
+    let (sin, cos) = ((-b * c + sign * a * d) * inv, (-a * c - sign * b * d) * inv);
+    let angle = if ANGLE {
+        wrap(b.atan2(a) + sign * half_angle_cos(c, r2).acos())
+    } else {
+        f64::NAN
+    };
+    Ok([angle, sin, cos])
+}
+
+/// Brings `x` in `(-2 pi, 2 pi]` into `(-pi, pi]`.
+#[inline]
+pub fn wrap(x: f64) -> f64 {
+    use std::f64::consts::PI;
+    if x > PI {
+        x - 2.0 * PI
+    } else if x <= -PI {
+        x + 2.0 * PI
+    } else {
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_agrees_with_std() {
+        let mut worst = 0.0f64;
+        let mut x = -1e6;
+        while x < 1e6 {
+            let (s, c) = sin_cos(x);
+            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+            x += 997.123;
+        }
+        for k in -2000..2000 {
+            let x = k as f64 * 0.00371;
+            let (s, c) = sin_cos(x);
+            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+        }
+        assert!(worst < 1e-15, "{worst:e}");
+        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
+    }
+
+    #[test]
+    fn roots_satisfy_the_equation_and_carry_their_sines() {
+        let (a, b, c) = (1.3, -0.4, 0.7);
+        let TrigRoots::Two(r) = trig_roots(a, b, c) else {
+            panic!("feasible")
+        };
+        for x in r {
+            assert!((a * x.cos() + b * x.sin() + c).abs() < 1e-14);
+        }
+        let both = roots_sin_cos(a, b, c, TANGENT_TOLERANCE).unwrap();
+        for (k, root) in both.iter().enumerate() {
+            assert!((root[1] - root[0].sin()).abs() < 1e-15);
+            assert!((root[2] - root[0].cos()).abs() < 1e-15);
+            let one = root_sin_cos::<true>(a, b, c, k == 1, TANGENT_TOLERANCE).unwrap();
+            assert_eq!(&one, root);
+        }
+        assert_eq!(trig_roots(1.0, 0.0, 2.0), TrigRoots::Infeasible);
+        assert_eq!(trig_roots(0.0, 0.0, 2.0), TrigRoots::Degenerate);
+        assert_eq!(trig_roots(f64::NAN, 0.0, 2.0), TrigRoots::Degenerate);
+        // a tangent rounded just past r still counts as tangent
+        let TrigRoots::Two([x, y]) = trig_roots(1.0, 0.0, -(1.0 + 1e-14)) else {
+            panic!("tangent")
+        };
+        assert_eq!(x, y);
+    }
+}
