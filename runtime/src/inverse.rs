@@ -562,7 +562,8 @@ impl<
                 };
                 let w = unit(&[r.x, r.y, r.z], p);
                 let norm = r.norm();
-                let degenerate = norm.is_nan() || norm <= DEGENERATE_LENGTH * (1.0 + position.norm());
+                let degenerate =
+                    norm.is_nan() || norm <= DEGENERATE_LENGTH * (1.0 + position.norm());
                 for (len_sign, len_bit) in signs(length_bit) {
                     if len_bit == 0 && len_sign < 0.0 {
                         continue;

@@ -2,6 +2,8 @@
 #![forbid(unsafe_code)]
 
 use article::article::Symbols;
+pub mod round_trip;
+
 use codegen::cas::{Expr, ParseError, SymbolTable};
 
 /// Table III's 4th forward solution (Section 5.2.2), `[theta1, ..., theta5, L4]`: the
