@@ -194,6 +194,7 @@ fn no_root<const J: usize>(e: NoRoot, unknown: &'static str) -> ForwardBranch<J>
 impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
     ForwardPlan<P, J, K, S, A>
 {
+    #[inline(always)]
     fn start(&self, active: &[f64; A]) -> ([f64; K], [[f64; 2]; K]) {
         let mut known = [0.0; K];
         let mut sc = [[0.0, 1.0]; K];
@@ -220,7 +221,9 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         })
     }
 
-    /// Every branch for the actives (`B` must be `2^S`).
+    /// Every branch for the actives (`B` must be `2^S`). Inlined into the generated caller,
+    /// where the plan is a constant: the step functions are then called directly.
+    #[inline(always)]
     pub fn solve<const B: usize>(
         &self,
         active: &[f64; A],
@@ -277,6 +280,7 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
 
     /// The end pose of every solved branch, grouped: two branches share a pose when their
     /// transforms agree to `1e-9 (1 + |translation|_max)`.
+    #[inline(always)]
     pub fn poses<const B: usize>(&self, solutions: &ForwardSolutions<J, B>, p: &P) -> Poses<B> {
         let mut out = Poses {
             pose_of: [None; B],

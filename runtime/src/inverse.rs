@@ -338,37 +338,80 @@ const DEGENERATE: f64 = 1e-12;
 /// as zero: rounding in the frame change is of that order, and the length would be noise.
 const DEGENERATE_LENGTH: f64 = 1e-10;
 
-/// Spherical angles from `u = (lone, f cos az, f sin az)`, `f = sign * |(u1, u2)|`:
-/// `[polar, azimuth]` with their `[sin, cos]`, or `None` when `f` vanishes and the azimuth
-/// is free.
+/// Spherical angles from `u = (lone, f cos az, f sin az)`, `f = ±|(u1, u2)|`: for each sign,
+/// `[polar, azimuth]` with their `[sin, cos]`, or `None` when `f` vanishes and the azimuth is
+/// free. The second sign's angles follow from the first's (`polar -> -polar` or `pi - polar`,
+/// `azimuth -> azimuth ± pi`), so both cost one pair of `atan2`.
+type Spherical = ([f64; 2], [[f64; 2]; 2]);
+
 #[inline]
-fn spherical(u: [f64; 3], lone_is_cos: bool, sign: f64) -> Option<([f64; 2], [[f64; 2]; 2])> {
+fn spherical_pair(u: [f64; 3], lone_is_cos: bool) -> Option<[Spherical; 2]> {
+    use std::f64::consts::PI;
     let rho = (u[1] * u[1] + u[2] * u[2]).sqrt();
     if rho.is_nan() || rho <= DEGENERATE {
         return None;
     }
-    let f = sign * rho;
     let norm = (rho * rho + u[0] * u[0]).sqrt();
-    let (polar, polar_sc) = if lone_is_cos {
-        (f.atan2(u[0]), [f / norm, u[0] / norm])
+    let (sa, ca) = (u[2] / rho, u[1] / rho);
+    let azimuth = sa.atan2(ca);
+    // atan2(-sa, -ca), within (-pi, pi] as atan2 gives it
+    let azimuth_minus = if azimuth > 0.0 {
+        azimuth - PI
+    } else if azimuth < 0.0 {
+        azimuth + PI
+    } else if sa.is_sign_negative() {
+        PI
     } else {
-        (u[0].atan2(f), [u[0] / norm, f / norm])
+        -PI
     };
-    let (sa, ca) = (sign * u[2] / rho, sign * u[1] / rho);
-    Some(([polar, sa.atan2(ca)], [polar_sc, [sa, ca]]))
+    let (lone, f) = (u[0] / norm, rho / norm);
+    let (plus, minus) = if lone_is_cos {
+        // u0 = cos polar, f = sin polar
+        let polar = rho.atan2(u[0]);
+        (
+            ([polar, azimuth], [[f, lone], [sa, ca]]),
+            ([-polar, azimuth_minus], [[-f, lone], [-sa, -ca]]),
+        )
+    } else {
+        // u0 = sin polar, f = cos polar
+        let polar = u[0].atan2(rho);
+        let mirrored = if u[0].is_sign_negative() {
+            -PI - polar
+        } else {
+            PI - polar
+        };
+        (
+            ([polar, azimuth], [[lone, f], [sa, ca]]),
+            ([mirrored, azimuth_minus], [[lone, -f], [-sa, -ca]]),
+        )
+    };
+    Some([plus, minus])
 }
 
-/// The state at a node of the branch tree: the joints (then the rotation) and their sines and
-/// cosines, the branch bits chosen so far and which bits those are.
+/// A node of the branch tree: the branch bits chosen so far and which bits those are.
 #[derive(Clone, Copy)]
-struct Node<const Q: usize> {
-    known: [f64; Q],
-    sc: [[f64; 2]; Q],
+struct Node {
     bits: usize,
     assigned: usize,
 }
 
-struct Walk<'a, const J: usize, const A: usize, const B: usize> {
+impl Node {
+    fn choose(self, bit: usize, of: usize) -> Node {
+        Node {
+            bits: self.bits | bit,
+            assigned: self.assigned | of,
+        }
+    }
+}
+
+/// The depth-first walk over the tree. The values live here, not in the nodes: each step
+/// writes only its own joints, so a node's values are its ancestors' plus its own, and a
+/// sibling overwrites the same entries.
+struct Walk<'a, const J: usize, const Q: usize, const A: usize, const B: usize> {
+    /// The joints, then the given rotation (row-major).
+    known: [f64; Q],
+    /// `[sin, cos]` of each.
+    sc: [[f64; 2]; Q],
     pose: &'a Matrix4<f64>,
     options: &'a InverseOptions<A>,
     out: [InverseBranch<J, A>; B],
@@ -380,8 +423,8 @@ struct Walk<'a, const J: usize, const A: usize, const B: usize> {
     other_bit: usize,
 }
 
-impl<const J: usize, const A: usize, const B: usize> Walk<'_, J, A, B> {
-    fn fail<const Q: usize>(&mut self, node: &Node<Q>, why: InverseBranch<J, A>) {
+impl<const J: usize, const Q: usize, const A: usize, const B: usize> Walk<'_, J, Q, A, B> {
+    fn fail(&mut self, node: &Node, why: InverseBranch<J, A>) {
         for k in 0..self.count {
             if k & node.assigned == node.bits {
                 self.out[k] = why;
@@ -390,8 +433,24 @@ impl<const J: usize, const A: usize, const B: usize> Walk<'_, J, A, B> {
     }
 }
 
-/// The most steps a plan may have (each step's bits are looked up in small tables).
+/// The most steps a plan may have (the walk has one level per step).
 pub const MAX_STEPS: usize = 16;
+
+/// One walk level per depth: step `$n` with the next level as its continuation.
+macro_rules! levels {
+    ($(($n:expr, $this:ident, $next:ident)),*) => {
+        $(
+            #[inline(always)]
+            fn $this<const B: usize>(&self, node: Node, p: &P, walk: &mut Walk<J, Q, A, B>) {
+                if $n >= S {
+                    self.finish(node, p, walk);
+                } else {
+                    self.step($n, node, p, walk, |n, w| self.$next(n, p, w));
+                }
+            }
+        )*
+    };
+}
 
 impl<
         P: 'static,
@@ -403,7 +462,8 @@ impl<
     > InversePlan<P, J, Q, S, L, A>
 {
     /// Every branch for the pose `t` of the end frame (`B` at least the number of branches
-    /// with negative lengths).
+    /// with negative lengths). Inlined into the generated caller, where the plan is a constant.
+    #[inline(always)]
     pub fn solve<const B: usize>(
         &self,
         t: &Matrix4<f64>,
@@ -411,6 +471,8 @@ impl<
         options: &InverseOptions<A>,
     ) -> InverseSolutions<J, A, B> {
         let mut walk = Walk {
+            known: [0.0; Q],
+            sc: [[0.0, 1.0]; Q],
             pose: t,
             options,
             out: [InverseBranch::Degenerate { unknown: "" }; B],
@@ -450,18 +512,22 @@ impl<
                 names: self.active,
             };
         }
-        let mut root = Node {
-            known: [0.0; Q],
-            sc: [[0.0, 1.0]; Q],
-            bits: 0,
-            assigned: 0,
-        };
         for k in 0..9 {
-            if let Some(x) = root.known.get_mut(J + k) {
+            if let Some(x) = walk.known.get_mut(J + k) {
                 *x = t[(k / 3, k % 3)];
             }
         }
-        self.descend(0, root, p, &mut walk);
+        let root = Node {
+            bits: 0,
+            assigned: 0,
+        };
+        const {
+            assert!(
+                S <= MAX_STEPS,
+                "an inverse plan has at most MAX_STEPS steps"
+            )
+        };
+        self.level_0(root, p, &mut walk);
         let mut out = InverseSolutions {
             branches: walk.out,
             count: walk.count,
@@ -482,7 +548,19 @@ impl<
         })
     }
 
-    fn descend<const B: usize>(&self, s: usize, node: Node<Q>, p: &P, walk: &mut Walk<J, A, B>) {
+    /// Step `s` at `node`, then `next` at each child (the leaf work once the steps run out).
+    /// The levels below chain one `step` per depth with the next level as `next`, each
+    /// inlined: with the plan a constant in the generated caller, every step's kind and
+    /// functions are known where it runs, so the calls are direct and inlined.
+    #[inline(always)]
+    fn step<const B: usize>(
+        &self,
+        s: usize,
+        node: Node,
+        p: &P,
+        walk: &mut Walk<J, Q, A, B>,
+        mut next: impl FnMut(Node, &mut Walk<J, Q, A, B>),
+    ) {
         let Some(step) = self.steps.get(s) else {
             self.finish(node, p, walk);
             return;
@@ -504,27 +582,27 @@ impl<
                     walk.pose[(row, 2)],
                 ];
                 let u = unit(&v, p);
-                for (sign, bit) in signs(sign_bit) {
-                    let mut child = node;
-                    child.bits |= bit;
-                    child.assigned |= sign_bit;
-                    match spherical(u, lone_is_cos, sign) {
+                let pair = spherical_pair(u, lone_is_cos);
+                for (k, (_, bit)) in signs(sign_bit).into_iter().enumerate() {
+                    let child = node.choose(bit, sign_bit);
+                    match pair {
                         None => walk.fail(
                             &child,
                             InverseBranch::Degenerate {
                                 unknown: self.joints[azimuth],
                             },
                         ),
-                        Some((angles, trig)) => {
-                            set(&mut child, polar, angles[0], trig[0]);
-                            set(&mut child, azimuth, angles[1], trig[1]);
-                            self.descend(s + 1, child, p, walk);
+                        Some(both) => {
+                            let (angles, trig) = both[k];
+                            set(walk, polar, angles[0], trig[0]);
+                            set(walk, azimuth, angles[1], trig[1]);
+                            next(child, walk);
                         }
                     }
                 }
             }
             InverseStep::Azimuth { joint, cos_sin } => {
-                let [c, sn] = cos_sin(&node.known, &node.sc, p);
+                let [c, sn] = cos_sin(&walk.known, &walk.sc, p);
                 let n = (c * c + sn * sn).sqrt();
                 if n.is_nan() || n <= DEGENERATE {
                     walk.fail(
@@ -535,9 +613,8 @@ impl<
                     );
                     return;
                 }
-                let mut child = node;
-                set(&mut child, joint, sn.atan2(c), [sn / n, c / n]);
-                self.descend(s + 1, child, p, walk);
+                set(walk, joint, sn.atan2(c), [sn / n, c / n]);
+                next(node, walk);
             }
             InverseStep::Translation {
                 frame,
@@ -552,8 +629,8 @@ impl<
                 let r = match frame {
                     None => position,
                     Some(f) => {
-                        let q: [f64; J] = std::array::from_fn(|i| node.known[i]);
-                        let sc: [[f64; 2]; J] = std::array::from_fn(|i| node.sc[i]);
+                        let q: [f64; J] = std::array::from_fn(|i| walk.known[i]);
+                        let sc: [[f64; 2]; J] = std::array::from_fn(|i| walk.sc[i]);
                         let m = f(&q, &sc, p);
                         let rot: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into();
                         let origin = Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]);
@@ -568,9 +645,7 @@ impl<
                     if len_bit == 0 && len_sign < 0.0 {
                         continue;
                     }
-                    let mut mid = node;
-                    mid.bits |= len_bit;
-                    mid.assigned |= length_bit;
+                    let mid = node.choose(len_bit, length_bit);
                     if degenerate {
                         walk.fail(
                             &mid,
@@ -582,24 +657,24 @@ impl<
                     }
                     let length = len_sign * norm;
                     let u = [w[0] / length, w[1] / length, w[2] / length];
-                    for (sign, bit) in signs(sign_bit) {
-                        let mut child = mid;
-                        child.bits |= bit;
-                        child.assigned |= sign_bit;
-                        match spherical(u, lone_is_cos, sign) {
+                    let pair = spherical_pair(u, lone_is_cos);
+                    for (k, (_, bit)) in signs(sign_bit).into_iter().enumerate() {
+                        let child = mid.choose(bit, sign_bit);
+                        match pair {
                             None => walk.fail(
                                 &child,
                                 InverseBranch::Degenerate {
                                     unknown: self.joints[azimuth],
                                 },
                             ),
-                            Some((angles, trig)) => {
-                                set(&mut child, polar, angles[0], trig[0]);
-                                set(&mut child, azimuth, angles[1], trig[1]);
-                                if let Some(x) = child.known.get_mut(radius) {
+                            Some(both) => {
+                                let (angles, trig) = both[k];
+                                set(walk, polar, angles[0], trig[0]);
+                                set(walk, azimuth, angles[1], trig[1]);
+                                if let Some(x) = walk.known.get_mut(radius) {
                                     *x = length;
                                 }
-                                self.descend(s + 1, child, p, walk);
+                                next(child, walk);
                             }
                         }
                     }
@@ -608,11 +683,36 @@ impl<
         }
     }
 
+    #[inline(always)]
+    fn level_end<const B: usize>(&self, node: Node, p: &P, walk: &mut Walk<J, Q, A, B>) {
+        self.finish(node, p, walk);
+    }
+
+    levels!(
+        (0, level_0, level_1),
+        (1, level_1, level_2),
+        (2, level_2, level_3),
+        (3, level_3, level_4),
+        (4, level_4, level_5),
+        (5, level_5, level_6),
+        (6, level_6, level_7),
+        (7, level_7, level_8),
+        (8, level_8, level_9),
+        (9, level_9, level_10),
+        (10, level_10, level_11),
+        (11, level_11, level_12),
+        (12, level_12, level_13),
+        (13, level_13, level_14),
+        (14, level_14, level_15),
+        (15, level_15, level_end)
+    );
+
     /// A leaf: the leg lengths (with each sign of the legs no translation length moves, when
     /// negative lengths are asked for), the actives, the limits and the pose check.
-    fn finish<const B: usize>(&self, node: Node<Q>, p: &P, walk: &mut Walk<J, A, B>) {
-        let joints: [f64; J] = std::array::from_fn(|i| node.known[i]);
-        let sc: [[f64; 2]; J] = std::array::from_fn(|i| node.sc[i]);
+    #[inline(always)]
+    fn finish<const B: usize>(&self, node: Node, p: &P, walk: &mut Walk<J, Q, A, B>) {
+        let joints: [f64; J] = std::array::from_fn(|i| walk.known[i]);
+        let sc: [[f64; 2]; J] = std::array::from_fn(|i| walk.sc[i]);
         let squared = (self.leg_squared)(&joints, &sc, p);
         let signs: &[(bool, usize)] = if walk.other_bit == 0 {
             &[(false, 0)]
@@ -620,9 +720,7 @@ impl<
             &[(false, 0), (true, walk.other_bit)]
         };
         for &(other_negative, bit) in signs {
-            let mut leaf = node;
-            leaf.bits |= bit;
-            leaf.assigned |= walk.other_bit;
+            let leaf = node.choose(bit, walk.other_bit);
             let legs: [f64; L] = std::array::from_fn(|l| {
                 // a leg moved by a translation length takes that length's sign
                 let by_length = self.steps.iter().find_map(|s| match s {
@@ -662,7 +760,7 @@ impl<
         sc: &[[f64; 2]; J],
         active: &[f64; A],
         p: &P,
-        walk: &Walk<J, A, B>,
+        walk: &Walk<J, Q, A, B>,
     ) -> Option<InverseBranch<J, A>> {
         if let Some(limits) = &walk.options.limits {
             for (i, (&value, &(lo, hi))) in active.iter().zip(limits).enumerate() {
@@ -694,6 +792,7 @@ impl<
     }
 
     /// Numbers the configurations: equal actives and equal joints of the orientation steps.
+    #[inline(always)]
     fn configurations<const B: usize>(&self, out: &mut InverseSolutions<J, A, B>) {
         let mut orientation = [false; J];
         for s in &self.steps {
@@ -706,40 +805,50 @@ impl<
                 InverseStep::Translation { .. } => {}
             }
         }
-        let mut seen: [Option<InverseSolution<J, A>>; B] = [None; B];
+        // the branch index of each configuration's first solution
+        let mut first = [0usize; B];
         let mut n = 0;
         for k in 0..out.count {
-            let InverseBranch::Solved(s) = &mut out.branches[k] else {
+            let InverseBranch::Solved(s) = &out.branches[k] else {
                 continue;
             };
-            let scale = s
-                .active
-                .iter()
-                .chain(&s.joints)
-                .fold(0.0f64, |m, x| m.max(x.abs()));
+            let mut scale = 0.0f64;
+            for x in s.active.iter().chain(&s.joints) {
+                scale = scale.max(x.abs());
+            }
             let tol = 1e-9 * (1.0 + scale);
-            let same = (0..n).find(|&i| {
-                seen[i].is_some_and(|o| {
-                    o.active
-                        .iter()
-                        .zip(&s.active)
-                        .all(|(a, b)| (a - b).abs() <= tol)
-                        && (0..J)
-                            .all(|j| !orientation[j] || (o.joints[j] - s.joints[j]).abs() <= tol)
-                })
-            });
-            s.configuration = same.unwrap_or_else(|| {
-                seen[n] = Some(*s);
+            let mut same = None;
+            for (i, &f) in first.iter().enumerate().take(n) {
+                let InverseBranch::Solved(o) = &out.branches[f] else {
+                    continue;
+                };
+                let equal = (0..A).all(|a| (o.active[a] - s.active[a]).abs() <= tol)
+                    && (0..J).all(|j| !orientation[j] || (o.joints[j] - s.joints[j]).abs() <= tol);
+                if equal {
+                    same = Some(i);
+                    break;
+                }
+            }
+            let c = same.unwrap_or_else(|| {
+                first[n] = k;
                 n += 1;
                 n - 1
             });
+            if let InverseBranch::Solved(s) = &mut out.branches[k] {
+                s.configuration = c;
+            }
         }
         out.configurations = n;
     }
 }
 
-fn set<const Q: usize>(node: &mut Node<Q>, joint: usize, angle: f64, trig: [f64; 2]) {
-    if let (Some(x), Some(t)) = (node.known.get_mut(joint), node.sc.get_mut(joint)) {
+fn set<const J: usize, const Q: usize, const A: usize, const B: usize>(
+    walk: &mut Walk<J, Q, A, B>,
+    joint: usize,
+    angle: f64,
+    trig: [f64; 2],
+) {
+    if let (Some(x), Some(t)) = (walk.known.get_mut(joint), walk.sc.get_mut(joint)) {
         *x = angle;
         *t = trig;
     }
