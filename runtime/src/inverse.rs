@@ -414,7 +414,7 @@ struct Walk<'a, const J: usize, const Q: usize, const A: usize, const B: usize> 
     sc: [[f64; 2]; Q],
     pose: &'a Matrix4<f64>,
     options: &'a InverseOptions<A>,
-    out: [InverseBranch<J, A>; B],
+    out: &'a mut [InverseBranch<J, A>; B],
     count: usize,
     /// The bit of each step's sign, and of each translation step's length.
     sign_bit: [usize; MAX_STEPS],
@@ -425,6 +425,13 @@ struct Walk<'a, const J: usize, const Q: usize, const A: usize, const B: usize> 
 
 impl<const J: usize, const Q: usize, const A: usize, const B: usize> Walk<'_, J, Q, A, B> {
     fn fail(&mut self, node: &Node, why: InverseBranch<J, A>) {
+        if node.assigned + 1 == self.count {
+            // a leaf: one branch
+            if let Some(b) = self.out.get_mut(node.bits) {
+                *b = why;
+            }
+            return;
+        }
         for k in 0..self.count {
             if k & node.assigned == node.bits {
                 self.out[k] = why;
@@ -470,12 +477,19 @@ impl<
         p: &P,
         options: &InverseOptions<A>,
     ) -> InverseSolutions<J, A, B> {
+        let mut out = InverseSolutions {
+            branches: [InverseBranch::Degenerate { unknown: "" }; B],
+            count: 0,
+            configurations: 0,
+            limits: options.limits,
+            names: self.active,
+        };
         let mut walk = Walk {
             known: [0.0; Q],
             sc: [[0.0, 1.0]; Q],
             pose: t,
             options,
-            out: [InverseBranch::Degenerate { unknown: "" }; B],
+            out: &mut out.branches,
             count: 0,
             sign_bit: [0; MAX_STEPS],
             length_bit: [0; MAX_STEPS],
@@ -503,14 +517,9 @@ impl<
         }
         walk.count = (1usize << next).min(B);
         if let Err(d) = check_rigid(t, options.rigid_tolerance) {
-            let out = [InverseBranch::NotRigid(d); B];
-            return InverseSolutions {
-                branches: out,
-                count: walk.count,
-                configurations: 0,
-                limits: options.limits,
-                names: self.active,
-            };
+            walk.out.fill(InverseBranch::NotRigid(d));
+            out.count = walk.count;
+            return out;
         }
         for k in 0..9 {
             if let Some(x) = walk.known.get_mut(J + k) {
@@ -528,13 +537,7 @@ impl<
             )
         };
         self.level_0(root, p, &mut walk);
-        let mut out = InverseSolutions {
-            branches: walk.out,
-            count: walk.count,
-            configurations: 0,
-            limits: options.limits,
-            names: self.active,
-        };
+        out.count = walk.count;
         self.configurations(&mut out);
         out
     }
