@@ -7,16 +7,24 @@ use codegen::kinematics::{chain_transform, constant_transform, Convention, DhRow
 
 /// The symbols of the article: joint variables and design parameters.
 pub struct Symbols {
+    /// `theta1` to `theta5`.
     pub theta: [Symbol; 5],
+    /// `L1` to `L6`.
     pub l: [Symbol; 6],
+    /// `b2` of Eq. 4.
     pub b2: Symbol,
+    /// `b3x` of Eq. 5.
     pub b3x: Symbol,
+    /// `b3z` of Eq. 5.
     pub b3z: Symbol,
+    /// `h1` of Eq. 6-7.
     pub h1: Symbol,
+    /// `h2` of Eq. 23-24.
     pub h2: Symbol,
 }
 
 impl Symbols {
+    /// The article's symbols.
     pub fn new() -> Symbols {
         let theta = std::array::from_fn(|i| Symbol::revolute(&format!("theta{}", i + 1)));
         let l = std::array::from_fn(|i| {
@@ -37,6 +45,7 @@ impl Symbols {
         }
     }
 
+    /// Every symbol, joints first.
     pub fn all(&self) -> Vec<Symbol> {
         let mut v: Vec<Symbol> = self.theta.to_vec();
         v.extend(self.l.iter().cloned());

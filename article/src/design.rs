@@ -16,15 +16,20 @@ use rayon::prelude::*;
 /// `steps` evenly spaced values from `lo` to `hi` inclusive (`lo` alone when `steps` is 1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
+    /// The smallest value.
     pub lo: f64,
+    /// The largest value.
     pub hi: f64,
+    /// How many values (the ends included).
     pub steps: usize,
 }
 
 impl Grid {
+    /// `steps` values from `lo` to `hi`.
     pub fn new(lo: f64, hi: f64, steps: usize) -> Grid {
         Grid { lo, hi, steps }
     }
+    /// Value `i`.
     pub fn value(&self, i: usize) -> f64 {
         if self.steps <= 1 {
             self.lo
@@ -32,9 +37,11 @@ impl Grid {
             self.lo + (self.hi - self.lo) * i as f64 / (self.steps - 1) as f64
         }
     }
+    /// The number of values.
     pub fn len(&self) -> usize {
         self.steps.max(1)
     }
+    /// Whether there is no value.
     pub fn is_empty(&self) -> bool {
         false
     }
@@ -126,6 +133,7 @@ pub fn min_over_upper(space: &DesignSpace, p: &HybridParams) -> f64 {
 /// The best design found and its figures of merit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Design {
+    /// The design.
     pub params: HybridParams,
     /// The minimum of `w_m` over the lower motion range (Eq. 100's objective).
     pub min_lower: f64,

@@ -10,7 +10,9 @@ use generated::hybrid::{Hybrid, HybridParams};
 /// A curve or a point set, with a label.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Series<const N: usize> {
+    /// The legend label.
     pub label: String,
+    /// The points.
     pub points: Vec<[f64; N]>,
 }
 

@@ -13,6 +13,7 @@
 //! assert_eq!(solutions.iter().filter(|b| b.solved().is_some()).count(), 16);
 //! ```
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod analysis;
 pub mod article;

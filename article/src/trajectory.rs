@@ -14,7 +14,9 @@ use dh_runtime::ForwardBranch;
 /// from it, and the legs of the motion along `X_8` (signed displacements, cm).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Motion {
+    /// The pose of platform M (frame 4_l) held during the motion.
     pub mid_platform: Matrix4<f64>,
+    /// The distance from M of the plane H moves in, cm.
     pub distance: f64,
     /// Successive displacements along `X_8`, e.g. `[-50, 100]` (Section 5.3).
     pub legs: Vec<f64>,
@@ -62,6 +64,7 @@ pub fn reachable_mid_platform(m: &Matrix4<f64>, p: &HybridParams) -> Option<Matr
 /// One sample of the motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
+    /// Seconds from the start.
     pub time: f64,
     /// The commanded displacement along `X_8` from the start, cm.
     pub commanded: f64,
@@ -79,11 +82,22 @@ pub struct Sample {
 #[derive(Clone, Debug, PartialEq)]
 pub enum TrajectoryError {
     /// No IK solution at this time.
-    Inverse { time: f64, error: InverseError },
+    Inverse {
+        /// Seconds from the start.
+        time: f64,
+        /// Why the inverse kinematics failed.
+        error: InverseError,
+    },
     /// FK of the IK solution does not give the commanded pose back.
-    Forward { time: f64 },
+    Forward {
+        /// Seconds from the start.
+        time: f64,
+    },
     /// No solution keeps platform M at its commanded pose (the branch that would is singular).
-    MidPlatform { time: f64 },
+    MidPlatform {
+        /// Seconds from the start.
+        time: f64,
+    },
     /// A speed or rate that is not positive and finite, or too many samples.
     BadTiming,
 }

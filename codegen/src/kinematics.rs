@@ -14,9 +14,13 @@ pub enum Convention {
 /// One row of a D-H table.
 #[derive(Clone, Debug)]
 pub struct DhRow {
+    /// Offset along z (`b` in the article, `d` elsewhere).
     pub b: Expr,
+    /// Rotation about z.
     pub theta: Expr,
+    /// Length along x.
     pub a: Expr,
+    /// Twist about x.
     pub alpha: Expr,
 }
 

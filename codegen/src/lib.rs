@@ -13,6 +13,7 @@
 //! assert!(canonical(&one).unwrap().is_one());
 //! ```
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod build;
 pub mod cas;

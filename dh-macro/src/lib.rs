@@ -38,6 +38,7 @@
 //! `::dh_runtime` (which re-exports `nalgebra`) by absolute path, so the calling crate depends
 //! on `dh-runtime` and nothing else.
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
 use quote::quote_spanned;

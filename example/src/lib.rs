@@ -20,6 +20,7 @@
 //! # let _ = (Slider, SliderParams::default());
 //! ```
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 include!(concat!(env!("OUT_DIR"), "/wrist.rs"));
 

@@ -13,6 +13,7 @@
 //! }));
 //! ```
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 /// From `models/article_limb.dh`: Table I (`Lower`), Table II (`Upper`) and the whole reference
 /// limb `T1 C_u^l T2` (`ReferenceLimb`).

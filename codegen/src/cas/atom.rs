@@ -17,12 +17,14 @@ pub enum OpaqueFn {
     Cos,
     /// `1/x` of a non-monomial.
     Recip,
+    /// A function applied to canonical arguments.
     Call(Func),
 }
 
 /// An indivisible quantity of the canonical form.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Atom {
+    /// A symbol: a parameter, a joint variable or a constant.
     Sym(Symbol),
     /// `cos x` of a symbol `x`.
     Cos(Symbol),
@@ -30,6 +32,7 @@ pub enum Atom {
     Sin(Symbol),
     /// `sqrt(p)` of a prime `p`, reduced by `r^2 -> p`.
     Radical(u64),
+    /// The number `pi`, kept exact.
     Pi,
     /// A function applied to canonical arguments; equal arguments make equal atoms.
     Opaque(OpaqueFn, Vec<Poly>),
@@ -61,6 +64,7 @@ thread_local! {
 }
 
 impl AtomId {
+    /// The id of an atom, interned on first use.
     pub fn of(atom: Atom) -> AtomId {
         if let Some(id) = TABLE.with(|t| t.borrow().ids.get(&atom).copied()) {
             return id;
@@ -81,6 +85,7 @@ impl AtomId {
         })
     }
 
+    /// The atom an id stands for.
     pub fn atom(self) -> Rc<Atom> {
         TABLE.with(|t| t.borrow().atoms[self.0 as usize].clone())
     }
@@ -89,6 +94,7 @@ impl AtomId {
         TABLE.with(|t| t.borrow().reductions[self.0 as usize])
     }
 
+    /// Whether the atom is an opaque function application (outside the canonical class).
     pub fn is_opaque(self) -> bool {
         matches!(*self.atom(), Atom::Opaque(..))
     }

@@ -9,7 +9,9 @@ use std::collections::BTreeSet;
 /// The coefficients found by [`collect`], in the order of the monomials asked for.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Collected {
+    /// The monomials collected by, in the order asked for.
     pub monomials: Vec<Poly>,
+    /// The coefficient of each monomial (the last collects the rest when a `1` is asked for).
     pub coefficients: Vec<Poly>,
 }
 

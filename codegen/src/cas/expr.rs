@@ -14,18 +14,28 @@ use std::rc::Rc;
 /// Functions that pass through to emitted code. Only `sqrt` of a constant is reduced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Func {
+    /// `sqrt(x)`.
     Sqrt,
+    /// `atan2(y, x)`.
     Atan2,
+    /// `asin(x)`.
     Asin,
+    /// `acos(x)`.
     Acos,
+    /// `atan(x)`.
     Atan,
+    /// `tan(x)`.
     Tan,
+    /// `abs(x)`.
     Abs,
+    /// `exp(x)`.
     Exp,
+    /// `ln(x)`.
     Ln,
 }
 
 impl Func {
+    /// The function's name as the parser reads it.
     pub fn name(self) -> &'static str {
         match self {
             Func::Sqrt => "sqrt",
@@ -39,12 +49,14 @@ impl Func {
             Func::Ln => "ln",
         }
     }
+    /// How many arguments the function takes.
     pub fn arity(self) -> usize {
         match self {
             Func::Atan2 => 2,
             _ => 1,
         }
     }
+    /// The function a name stands for.
     pub fn from_name(name: &str) -> Option<Func> {
         Some(match name {
             "sqrt" => Func::Sqrt,
@@ -80,14 +92,23 @@ impl Func {
 /// One node of an expression tree.
 #[derive(PartialEq, Eq, Hash, Debug)]
 pub enum Node {
+    /// An exact rational number.
     Num(Q),
+    /// A symbol.
     Sym(Symbol),
+    /// `pi`.
     Pi,
+    /// A sum (flattened, at least two terms).
     Add(Vec<Expr>),
+    /// A product (flattened, at least two factors).
     Mul(Vec<Expr>),
+    /// An integer power.
     Pow(Expr, i64),
+    /// `sin` of an expression.
     Sin(Expr),
+    /// `cos` of an expression.
     Cos(Expr),
+    /// Another function applied to its arguments.
     Call(Func, Vec<Expr>),
 }
 
@@ -158,28 +179,36 @@ impl Expr {
         })
     }
 
+    /// The node this expression is.
     pub fn node(&self) -> &Node {
         &self.0
     }
 
+    /// A rational number.
     pub fn num(q: Q) -> Expr {
         Expr::intern(Node::Num(q))
     }
+    /// An integer.
     pub fn int(n: i64) -> Expr {
         Expr::num(int(n))
     }
+    /// The fraction `n / d`.
     pub fn rational(n: i64, d: i64) -> Expr {
         Expr::num(super::number::ratio(n, d))
     }
+    /// `0`.
     pub fn zero() -> Expr {
         Expr::int(0)
     }
+    /// `1`.
     pub fn one() -> Expr {
         Expr::int(1)
     }
+    /// `pi`.
     pub fn pi() -> Expr {
         Expr::intern(Node::Pi)
     }
+    /// A symbol.
     pub fn sym(s: &Symbol) -> Expr {
         Expr::intern(Node::Sym(s.clone()))
     }
@@ -188,15 +217,18 @@ impl Expr {
         Expr::call(Func::Sqrt, vec![Expr::int(n)])
     }
 
+    /// The number, if the expression is one.
     pub fn as_num(&self) -> Option<&Q> {
         match self.node() {
             Node::Num(q) => Some(q),
             _ => None,
         }
     }
+    /// Whether the expression is the number 0 (structurally; [`crate::cas::equal`] decides equality).
     pub fn is_zero(&self) -> bool {
         self.as_num().is_some_and(|q| q.is_zero())
     }
+    /// Whether the expression is the number 1 (structurally).
     pub fn is_one(&self) -> bool {
         self.as_num().is_some_and(|q| q.is_one())
     }
@@ -286,15 +318,19 @@ impl Expr {
         }
     }
 
+    /// `sin` of the expression.
     pub fn sin(&self) -> Expr {
         Expr::intern(Node::Sin(self.clone()))
     }
+    /// `cos` of the expression.
     pub fn cos(&self) -> Expr {
         Expr::intern(Node::Cos(self.clone()))
     }
+    /// `sqrt` of the expression.
     pub fn sqrt(&self) -> Expr {
         Expr::call(Func::Sqrt, vec![self.clone()])
     }
+    /// A function applied to arguments.
     pub fn call(func: Func, args: Vec<Expr>) -> Expr {
         Expr::intern(Node::Call(func, args))
     }

@@ -15,6 +15,7 @@ use num_traits::{One, Signed, Zero};
 /// `unit * product(factor^multiplicity)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Factorization {
+    /// The constant factor (rational).
     pub unit: Q,
     /// Primitive factors with integer coefficients and positive leading term, in display order.
     pub factors: Vec<(Poly, u32)>,

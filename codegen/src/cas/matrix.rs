@@ -9,6 +9,7 @@ use super::poly::Poly;
 use super::symbol::Symbol;
 use super::{limits, CasError};
 
+/// A dense matrix of canonical polynomials, row-major.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Matrix {
     rows: usize,
@@ -20,11 +21,14 @@ pub struct Matrix {
 /// each block given by its rows and columns in the original matrix.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BlockStructure {
+    /// The sign of the row and column permutation.
     pub sign: i8,
+    /// The diagonal blocks: their rows and columns in the original matrix.
     pub blocks: Vec<(Vec<usize>, Vec<usize>)>,
 }
 
 impl Matrix {
+    /// A matrix from its entries, row-major; an error when their number is not `rows * cols`.
     pub fn new(rows: usize, cols: usize, data: Vec<Poly>) -> Result<Matrix, CasError> {
         if data.len() != rows * cols {
             return Err(CasError::Shape(format!(
@@ -34,6 +38,7 @@ impl Matrix {
         }
         Ok(Matrix { rows, cols, data })
     }
+    /// The matrix whose entry `(r, c)` is `f(r, c)`.
     pub fn from_fn(rows: usize, cols: usize, mut f: impl FnMut(usize, usize) -> Poly) -> Matrix {
         let mut data = Vec::with_capacity(rows * cols);
         for r in 0..rows {
@@ -48,28 +53,36 @@ impl Matrix {
         let data = exprs.iter().map(canonical).collect::<Result<Vec<_>, _>>()?;
         Matrix::new(rows, cols, data)
     }
+    /// The zero matrix.
     pub fn zeros(rows: usize, cols: usize) -> Matrix {
         Matrix::from_fn(rows, cols, |_, _| Poly::zero())
     }
+    /// The identity matrix.
     pub fn identity(n: usize) -> Matrix {
         Matrix::from_fn(n, n, |r, c| if r == c { Poly::one() } else { Poly::zero() })
     }
+    /// The number of rows.
     pub fn rows(&self) -> usize {
         self.rows
     }
+    /// The number of columns.
     pub fn cols(&self) -> usize {
         self.cols
     }
+    /// Entry `(r, c)`.
     pub fn get(&self, r: usize, c: usize) -> &Poly {
         &self.data[r * self.cols + c]
     }
+    /// Sets entry `(r, c)`.
     pub fn set(&mut self, r: usize, c: usize, p: Poly) {
         self.data[r * self.cols + c] = p;
     }
+    /// The entries, row-major.
     pub fn entries(&self) -> &[Poly] {
         &self.data
     }
 
+    /// The product (reduced); an error when the shapes do not match.
     pub fn mul(&self, other: &Matrix) -> Result<Matrix, CasError> {
         if self.cols != other.rows {
             return Err(CasError::Shape(format!(
@@ -83,6 +96,7 @@ impl Matrix {
             })
         }))
     }
+    /// The sum; an error when the shapes do not match.
     pub fn add(&self, other: &Matrix) -> Result<Matrix, CasError> {
         if (self.rows, self.cols) != (other.rows, other.cols) {
             return Err(CasError::Shape(
@@ -93,6 +107,7 @@ impl Matrix {
             self.get(r, c).add(other.get(r, c))
         }))
     }
+    /// The transpose.
     pub fn transpose(&self) -> Matrix {
         Matrix::from_fn(self.cols, self.rows, |r, c| self.get(c, r).clone())
     }
@@ -108,6 +123,7 @@ impl Matrix {
             self.get(r0 + r, c0 + c).clone()
         }))
     }
+    /// The matrix of `f` of every entry.
     pub fn map(&self, f: impl Fn(&Poly) -> Poly) -> Matrix {
         Matrix {
             rows: self.rows,
@@ -115,6 +131,7 @@ impl Matrix {
             data: self.data.iter().map(f).collect(),
         }
     }
+    /// The matrix of `f` of every entry, or the first error.
     pub fn try_map(&self, f: impl Fn(&Poly) -> Result<Poly, CasError>) -> Result<Matrix, CasError> {
         Ok(Matrix {
             rows: self.rows,

@@ -7,7 +7,7 @@
 //! * [`Matrix`]: matrices of canonical polynomials, with a block-triangular determinant.
 //! * [`factor()`]: content, multivariate GCD and square-free decomposition.
 //! * [`collect()`]: coefficients with respect to chosen monomials.
-//! * [`parse()`]: the article's notation into [`Expr`]; [`print`]: text and LaTeX;
+//! * [`parse()`]: the article's notation into [`Expr`]; [`print`](mod@print): text and LaTeX;
 //!   [`display()`]: a readable form (collected, factored) proven equal to its input.
 //!
 //! # Where `equal` is a decision

@@ -7,10 +7,12 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 /// An exact rational over big integers.
 pub type Q = num_rational::BigRational;
 
+/// The rational `n`.
 pub fn int(n: i64) -> Q {
     Q::from_integer(BigInt::from(n))
 }
 
+/// The rational `n / d` (`d` not zero).
 pub fn ratio(n: i64, d: i64) -> Q {
     Q::new(BigInt::from(n), BigInt::from(d))
 }
@@ -70,6 +72,7 @@ pub fn square_free_split(n: &BigInt) -> Option<(BigInt, Vec<u64>)> {
     Some((BigInt::from(k), primes))
 }
 
+/// The nearest `f64` (for emission and evaluation only).
 pub fn to_f64(q: &Q) -> f64 {
     q.to_f64().unwrap_or(f64::NAN)
 }

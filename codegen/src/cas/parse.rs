@@ -38,6 +38,7 @@ impl Default for ParseOptions {
 #[derive(Clone, Debug, Default)]
 pub struct SymbolTable {
     by_key: BTreeMap<String, Symbol>,
+    /// How the parser reads juxtaposition and names.
     pub options: ParseOptions,
 }
 
@@ -57,9 +58,11 @@ pub(crate) fn normalize(name: &str) -> String {
 }
 
 impl SymbolTable {
+    /// An empty table.
     pub fn new() -> SymbolTable {
         SymbolTable::default()
     }
+    /// A table of these symbols.
     pub fn with(symbols: &[Symbol]) -> SymbolTable {
         let mut t = SymbolTable::new();
         for s in symbols {
@@ -67,12 +70,15 @@ impl SymbolTable {
         }
         t
     }
+    /// Adds a symbol (replacing one of the same normalized name).
     pub fn insert(&mut self, s: Symbol) {
         self.by_key.insert(normalize(s.name()), s);
     }
+    /// The symbol a name stands for, if any.
     pub fn get(&self, name: &str) -> Option<&Symbol> {
         self.by_key.get(&normalize(name))
     }
+    /// Every symbol of the table.
     pub fn symbols(&self) -> impl Iterator<Item = &Symbol> {
         self.by_key.values()
     }
@@ -85,9 +91,13 @@ impl SymbolTable {
 /// A parse error with its position (1-based line and column, in characters).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParseError {
+    /// Byte offset of the error in the input.
     pub offset: usize,
+    /// 1-based line.
     pub line: usize,
+    /// 1-based column (in characters).
     pub column: usize,
+    /// What was expected or is wrong.
     pub message: String,
 }
 

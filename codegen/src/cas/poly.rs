@@ -18,9 +18,11 @@ use std::collections::{BTreeSet, HashMap};
 pub struct Mono(pub(crate) Vec<(AtomId, u32)>);
 
 impl Mono {
+    /// The empty monomial, `1`.
     pub fn one() -> Mono {
         Mono(Vec::new())
     }
+    /// `a^e`.
     pub fn atom(a: AtomId, e: u32) -> Mono {
         if e == 0 {
             Mono::one()
@@ -28,18 +30,23 @@ impl Mono {
             Mono(vec![(a, e)])
         }
     }
+    /// Whether this is the empty monomial.
     pub fn is_one(&self) -> bool {
         self.0.is_empty()
     }
+    /// The atoms and their exponents, sorted by atom.
     pub fn factors(&self) -> &[(AtomId, u32)] {
         &self.0
     }
+    /// The exponent of `a`.
     pub fn degree(&self, a: AtomId) -> u32 {
         self.0.iter().find(|(x, _)| *x == a).map_or(0, |(_, e)| *e)
     }
+    /// The sum of the exponents.
     pub fn total_degree(&self) -> u32 {
         self.0.iter().map(|(_, e)| e).sum()
     }
+    /// The product (exponents added, no reduction).
     pub fn mul(&self, other: &Mono) -> Mono {
         let (a, b) = (&self.0, &other.0);
         let mut out = Vec::with_capacity(a.len() + b.len());
@@ -137,12 +144,15 @@ pub struct Poly {
 }
 
 impl Poly {
+    /// The zero polynomial.
     pub fn zero() -> Poly {
         Poly { terms: Vec::new() }
     }
+    /// The polynomial `1`.
     pub fn one() -> Poly {
         Poly::constant(Q::one())
     }
+    /// A constant.
     pub fn constant(q: Q) -> Poly {
         if q.is_zero() {
             Poly::zero()
@@ -152,12 +162,15 @@ impl Poly {
             }
         }
     }
+    /// An integer constant.
     pub fn int(n: i64) -> Poly {
         Poly::constant(int(n))
     }
+    /// One atom.
     pub fn atom(a: AtomId) -> Poly {
         Poly::term(Mono::atom(a, 1), Q::one())
     }
+    /// One term `q m`.
     pub fn term(m: Mono, q: Q) -> Poly {
         if q.is_zero() {
             Poly::zero()
@@ -167,12 +180,15 @@ impl Poly {
             }
         }
     }
+    /// A symbol.
     pub fn sym(s: &Symbol) -> Poly {
         Poly::atom(AtomId::of(Atom::Sym(s.clone())))
     }
+    /// `cos` of a symbol.
     pub fn cos_of(s: &Symbol) -> Poly {
         Poly::atom(AtomId::of(Atom::Cos(s.clone())))
     }
+    /// `sin` of a symbol.
     pub fn sin_of(s: &Symbol) -> Poly {
         Poly::atom(AtomId::of(Atom::Sin(s.clone())))
     }
@@ -192,18 +208,23 @@ impl Poly {
         Poly { terms }
     }
 
+    /// The terms, sorted by monomial, none zero.
     pub fn terms(&self) -> &[(Mono, Q)] {
         &self.terms
     }
+    /// The number of terms.
     pub fn len(&self) -> usize {
         self.terms.len()
     }
+    /// Whether there is no term (the zero polynomial).
     pub fn is_empty(&self) -> bool {
         self.terms.is_empty()
     }
+    /// Whether this is the zero polynomial.
     pub fn is_zero(&self) -> bool {
         self.terms.is_empty()
     }
+    /// Whether this is the polynomial `1`.
     pub fn is_one(&self) -> bool {
         self.as_constant().is_some_and(|q| q.is_one())
     }
@@ -215,22 +236,27 @@ impl Poly {
             _ => None,
         }
     }
+    /// Whether no term has an atom.
     pub fn is_constant(&self) -> bool {
         self.as_constant().is_some()
     }
 
+    /// Every atom that occurs.
     pub fn atoms(&self) -> BTreeSet<AtomId> {
         self.terms
             .iter()
             .flat_map(|(m, _)| m.0.iter().map(|(a, _)| *a))
             .collect()
     }
+    /// Whether an opaque function application occurs (the canonical form is then not unique).
     pub fn has_opaque(&self) -> bool {
         self.atoms().into_iter().any(AtomId::is_opaque)
     }
+    /// Whether the symbol occurs, by itself or inside `cos`, `sin` or an opaque atom.
     pub fn involves(&self, s: &Symbol) -> bool {
         self.atoms().into_iter().any(|a| a.involves(s))
     }
+    /// The largest exponent of `a`.
     pub fn degree(&self, a: AtomId) -> u32 {
         self.terms
             .iter()
@@ -239,6 +265,7 @@ impl Poly {
             .unwrap_or(0)
     }
 
+    /// The sum.
     pub fn add(&self, other: &Poly) -> Poly {
         let (a, b) = (&self.terms, &other.terms);
         // a merge costs about a quarter of a term product per term, more for long numbers
@@ -272,14 +299,17 @@ impl Poly {
         out.extend_from_slice(&b[j..]);
         Poly { terms: out }
     }
+    /// The negation.
     pub fn neg(&self) -> Poly {
         Poly {
             terms: self.terms.iter().map(|(m, q)| (m.clone(), -q)).collect(),
         }
     }
+    /// The difference.
     pub fn sub(&self, other: &Poly) -> Poly {
         self.add(&other.neg())
     }
+    /// Every coefficient times `q`.
     pub fn scale(&self, q: &Q) -> Poly {
         if q.is_zero() {
             return Poly::zero();

@@ -22,24 +22,30 @@ pub struct Symbol {
 }
 
 impl Symbol {
+    /// A symbol of the given kind.
     pub fn new(name: &str, kind: SymbolKind) -> Symbol {
         Symbol {
             name: Rc::from(name),
             kind,
         }
     }
+    /// A design parameter or constant.
     pub fn constant(name: &str) -> Symbol {
         Symbol::new(name, SymbolKind::Constant)
     }
+    /// A revolute joint variable (an angle).
     pub fn revolute(name: &str) -> Symbol {
         Symbol::new(name, SymbolKind::Revolute)
     }
+    /// A prismatic joint variable (a length).
     pub fn prismatic(name: &str) -> Symbol {
         Symbol::new(name, SymbolKind::Prismatic)
     }
+    /// The name.
     pub fn name(&self) -> &str {
         &self.name
     }
+    /// The kind.
     pub fn kind(&self) -> SymbolKind {
         self.kind
     }

@@ -12,6 +12,7 @@ use quote::{format_ident, quote};
 
 /// The emitted items and their operation counts.
 pub struct ChainCode {
+    /// The items: the parameter struct, the chain type and its functions and constants.
     pub tokens: TokenStream,
     /// `(function, operations)`.
     pub ops: Vec<(String, usize)>,
@@ -364,7 +365,9 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         &dag,
         &Function {
             name: "frames",
-            doc: "The transform of every D-H frame in the base frame, `base * A1 * ... * Ai`.",
+            doc:
+                "The transform of every D-H frame in the base frame, `base * A1 * ... * Ai`, from \
+                  the joints `q`.",
             joints: n,
             params: &params,
             outputs: &frames,
@@ -406,7 +409,8 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         );
         fns.push(quote!(#[doc = #cdoc] pub const #cname: usize = #count;));
         let doc = format!(
-            "The transform of frame `{}` (declared in the table) in the base frame.",
+            "The transform of frame `{}` (declared in the table) in the base frame, from the \
+             joints `q`.",
             frame.value
         );
         fns.extend(function_and_sc(
@@ -436,7 +440,8 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         let fname = format!("frame_{}_to_end", frame.value.to_lowercase());
         ops.push((fname.clone(), dag.ops(&nodes)));
         let doc = format!(
-            "The end transform seen from frame `{f}`: `transform = frame_{l}() * frame_{l}_to_end()`.",
+            "The end transform seen from frame `{f}`, from the joints `q`: `transform = \
+             frame_{l}() * frame_{l}_to_end()`.",
             f = frame.value,
             l = frame.value.to_lowercase()
         );
@@ -463,7 +468,8 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         &dag,
         &Function {
             name: "jacobian",
-            doc: "The geometric Jacobian `[omega; v]` of the tool point in the base frame.",
+            doc: "The geometric Jacobian `[omega; v]` of the tool point in the base frame, from \
+                  the joints `q` (columns in the order of `JOINTS`).",
             joints: n,
             params: &params,
             outputs: &j,
@@ -485,7 +491,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             &dag,
             &Function {
                 name: "det_factors",
-                doc: "The value of each factor of `det(J)` (see `DET_FACTORS_TEXT`); \
+                doc: "The value of each factor of `det(J)`, from the joints `q` (see `DET_FACTORS_TEXT`); \
                   `det(J) = DET_UNIT * product(factor^multiplicity)`.",
                 joints: n,
                 params: &params,
@@ -548,6 +554,14 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         .map(|p| p.symbol.name().to_string())
         .collect();
     let fields: Vec<_> = param_names.iter().map(|p| ident(p)).collect();
+    let field_docs: Vec<String> = chain
+        .parameters
+        .iter()
+        .map(|p| match p.default {
+            Some(v) => format!("`{}` (declared default {v}).", p.symbol.name()),
+            None => format!("`{}` (no declared default).", p.symbol.name()),
+        })
+        .collect();
     let nj = Literal::usize_unsuffixed(n);
     let revolute: Vec<bool> = chain
         .joints
@@ -615,7 +629,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         #[derive(Clone, Copy, Debug, PartialEq)]
         #[allow(non_snake_case)]
         pub struct #params {
-            #(pub #fields: f64,)*
+            #(#[doc = #field_docs] pub #fields: f64,)*
         }
         #default_impl
 

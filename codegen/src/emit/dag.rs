@@ -5,6 +5,7 @@ use crate::cas::{canonical, CasError, Expr, Func, Matrix, Node, Poly, Symbol};
 use num_traits::One;
 use std::collections::HashMap;
 
+/// A node of a [`Dag`], by index.
 pub type NodeId = usize;
 
 /// One step of straight-line code.
@@ -19,12 +20,19 @@ pub enum Op {
     /// `sin` of a joint or computed value; paired with `Cos` of the same argument in one
     /// `sin_cos` call.
     Sin(NodeId),
+    /// `cos`, paired with `Sin` of the same argument.
     Cos(NodeId),
+    /// `a + b`.
     Add(NodeId, NodeId),
+    /// `a - b`.
     Sub(NodeId, NodeId),
+    /// `a * b`.
     Mul(NodeId, NodeId),
+    /// `a / b`.
     Div(NodeId, NodeId),
+    /// `-a`.
     Neg(NodeId),
+    /// A function call.
     Call(Func, Vec<NodeId>),
 }
 
@@ -51,15 +59,19 @@ impl Dag {
         }
     }
 
+    /// The operation of a node.
     pub fn op(&self, n: NodeId) -> &Op {
         &self.nodes[n].op
     }
+    /// The exact value of a node.
     pub fn value(&self, n: NodeId) -> &Poly {
         &self.nodes[n].value
     }
+    /// The number of nodes.
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
+    /// Whether there is no node.
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }
@@ -97,10 +109,12 @@ impl Dag {
         self.push(Op::Const(v), value)
     }
 
+    /// A literal.
     pub fn constant(&mut self, q: i64) -> NodeId {
         self.constant_poly(Poly::int(q))
     }
 
+    /// The value of a literal node.
     pub fn is_const(&self, n: NodeId) -> Option<f64> {
         match self.nodes[n].op {
             Op::Const(v) => Some(v),
@@ -120,6 +134,7 @@ impl Dag {
         self.push(op, value)
     }
 
+    /// `a + b`, folded and shared.
     pub fn add(&mut self, a: NodeId, b: NodeId) -> NodeId {
         let value = self.value(a).add(self.value(b));
         if let Some(n) = self.known(&value) {
@@ -134,6 +149,7 @@ impl Dag {
         self.push(Op::Add(a, b), value)
     }
 
+    /// `a - b`, folded and shared.
     pub fn sub(&mut self, a: NodeId, b: NodeId) -> NodeId {
         let value = self.value(a).sub(self.value(b));
         if let Some(n) = self.known(&value) {
@@ -148,6 +164,7 @@ impl Dag {
         self.push(Op::Sub(a, b), value)
     }
 
+    /// `-a`, folded and shared.
     pub fn neg(&mut self, a: NodeId) -> NodeId {
         let value = self.value(a).neg();
         if let Some(n) = self.known(&value) {
@@ -156,6 +173,7 @@ impl Dag {
         self.push(Op::Neg(a), value)
     }
 
+    /// `a * b`, folded and shared.
     pub fn mul(&mut self, a: NodeId, b: NodeId) -> NodeId {
         let value = self.value(a).mul(self.value(b));
         if let Some(n) = self.known(&value) {

@@ -24,9 +24,8 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         &dag,
         &Function {
             name: "jp",
-            doc:
-                "`J_p` of `D dTheta/dt = J_p dq/dt` (rows in the order of `ACTIVE`, columns in the \
-              order of `JOINTS`).",
+            doc: "`J_p` from the joints `q`: `D dTheta/dt = J_p dq/dt`, rows in the order of \
+                  `ACTIVE`, columns in the order of `JOINTS`.",
             joints: n,
             params: &params,
             outputs: &jp,
@@ -49,7 +48,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
     ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
     let sing_f = Function {
         name: "singularity_factors",
-        doc: "The value of every singularity factor in the joint variables (see \
+        doc: "The value of every singularity factor, from the joints `q` (see \
               `SINGULARITY_TEXT` and `SINGULARITY_TYPES`); a configuration is singular where \
               one vanishes. The factors of `det D`, the leg lengths, are in `LEGS`.",
         joints: n,
@@ -295,11 +294,13 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             pub const JP_TEXT: [&'static str; #jn] = [#(#jp_text),*];
             /// Entries of `J_p` in LaTeX.
             pub const JP_LATEX: [&'static str; #jn] = [#(#jp_latex),*];
-            /// `det J_p`, factored, in the article's notation and in LaTeX.
+            /// `det J_p`, factored, in the article's notation.
             pub const DET_JP_TEXT: &'static str = #djp_t;
+            /// `det J_p`, factored, in LaTeX.
             pub const DET_JP_LATEX: &'static str = #djp_l;
-            /// `det J_s`, factored, in the article's notation and in LaTeX.
+            /// `det J_s`, factored, in the article's notation.
             pub const DET_JS_TEXT: &'static str = #djs_t;
+            /// `det J_s`, factored, in LaTeX.
             pub const DET_JS_LATEX: &'static str = #djs_l;
             /// The singularity factors in LaTeX.
             pub const SINGULARITY_LATEX: [&'static str; #k] = [#(#latex),*];
@@ -344,7 +345,8 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             /// Whether each leg's length depends on each joint (rows in the order of `LEGS`).
             pub const LEG_JOINTS: [[bool; #n]; #ln] = [#(#leg_joints),*];
 
-            /// The diagonal of `D`: 1 for an active chain joint, the leg length for a leg.
+            /// The diagonal of `D` from the actives (in the order of `ACTIVE`): 1 for an active
+            /// chain joint, the leg length for a leg.
             #[inline]
             pub fn d_diagonal(active: &[f64; #an]) -> [f64; #an] {
                 const IS_LEG: [bool; #an] = [#(#is_leg),*];

@@ -22,11 +22,17 @@ pub enum Shape {
 
 /// A function to print.
 pub struct Function<'a> {
+    /// The function's name.
     pub name: &'a str,
+    /// Its documentation (the op count is appended).
     pub doc: &'a str,
+    /// The length of its joint array `q`.
     pub joints: usize,
+    /// The parameter struct it takes.
     pub params: &'a Ident,
+    /// The nodes it returns.
     pub outputs: &'a [NodeId],
+    /// How it returns them.
     pub shape: Shape,
 }
 

@@ -8,18 +8,26 @@ use crate::kinematics::{dh_transform, Convention, DhRow};
 /// A derived formula in the article's notation and in LaTeX.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Formula {
+    /// The formula's name (`T14`, `J23`, ...).
     pub name: String,
+    /// In the article's notation.
     pub text: String,
+    /// In LaTeX.
     pub latex: String,
 }
 
 /// A serial chain with everything derived from its declaration, in canonical form.
 #[derive(Clone, Debug)]
 pub struct SerialChain {
+    /// The chain's name.
     pub name: String,
+    /// Its declaration.
     pub decl: ChainDecl,
+    /// Its D-H convention.
     pub convention: Convention,
+    /// The joint variables, in declaration order.
     pub joints: Vec<Symbol>,
+    /// The design parameters.
     pub parameters: Vec<Param>,
     /// `base * A1 * ... * Ai` for each row `i`.
     pub frames: Vec<Matrix>,

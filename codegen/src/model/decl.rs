@@ -45,7 +45,9 @@ pub fn task_row(name: &str) -> Option<usize> {
 /// A value with the byte offset where it was declared.
 #[derive(Clone, Debug)]
 pub struct Spanned<T> {
+    /// The value.
     pub value: T,
+    /// Byte offset in the declaration text.
     pub offset: usize,
 }
 
@@ -54,37 +56,55 @@ pub struct Spanned<T> {
 pub enum Column {
     /// Offset along z (`b` in the article, `d` elsewhere).
     B,
+    /// Rotation about z.
     Theta,
+    /// Length along x.
     A,
+    /// Twist about x.
     Alpha,
 }
 
+/// A design parameter, supplied at run time.
 #[derive(Clone, Debug)]
 pub struct Param {
+    /// Its symbol.
     pub symbol: Symbol,
+    /// Its declared default, if any.
     pub default: Option<f64>,
+    /// Where it is declared.
     pub offset: usize,
 }
 
+/// A joint variable.
 #[derive(Clone, Debug)]
 pub struct Joint {
+    /// Its symbol (revolute or prismatic).
     pub symbol: Symbol,
+    /// Where it is declared.
     pub offset: usize,
 }
 
 /// One `chain` item.
 #[derive(Clone, Debug)]
 pub struct ChainDecl {
+    /// The chain's name.
     pub name: Spanned<String>,
+    /// Distal or proximal D-H.
     pub convention: Convention,
+    /// The order of the table's columns.
     pub columns: [Column; 4],
+    /// The design parameters.
     pub parameters: Vec<Param>,
+    /// The joints, in declaration order.
     pub joints: Vec<Joint>,
     /// D-H rows (cells in `b, theta, a, alpha` order, constants substituted) and fixed
     /// transforms between them.
     pub rows: Vec<Row>,
+    /// A fixed transform before the first row (row-major 4x4).
     pub base: Option<Vec<Expr>>,
+    /// A fixed transform after the last row.
     pub tool: Option<Vec<Expr>>,
+    /// A point in the last frame whose velocity the Jacobian gives.
     pub tool_point: Option<[Expr; 3]>,
     /// The tool point's name (`tool_point NAME: [...]`).
     pub tool_point_name: Option<String>,
@@ -119,7 +139,9 @@ pub enum InverseSource {
 /// `theta4, theta5, L4 from translation F4u;`.
 #[derive(Clone, Debug)]
 pub struct InverseStepDecl {
+    /// The joints the step yields.
     pub unknowns: Vec<Spanned<Symbol>>,
+    /// What it reads from the given transform.
     pub source: InverseSource,
     /// Where the step starts (for errors found while deriving it).
     pub offset: usize,
@@ -154,6 +176,7 @@ pub struct LegDecl {
 /// A row of a table.
 #[derive(Clone, Debug)]
 pub enum Row {
+    /// A D-H row, cells in `b, theta, a, alpha` order.
     Dh(Spanned<[Expr; 4]>),
     /// `fixed: roty(-pi/3);`, a constant transform (row-major 4x4).
     Fixed(Vec<Expr>),
@@ -162,17 +185,22 @@ pub enum Row {
 /// A whole declaration (a model file or a macro invocation).
 #[derive(Clone, Debug)]
 pub struct Declaration {
+    /// The chains, in order.
     pub chains: Vec<ChainDecl>,
 }
 
 /// A declaration error: where and what.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct DeclError {
+    /// Byte offset of the offending text.
     pub offset: usize,
     /// Byte length of the offending text (at least 1).
     pub len: usize,
+    /// 1-based line.
     pub line: usize,
+    /// 1-based column.
     pub column: usize,
+    /// What is wrong.
     pub message: String,
 }
 
@@ -305,6 +333,30 @@ fn error(src: &str, offset: usize, len: usize, message: String) -> DeclError {
 }
 
 /// A parsed `UNKNOWN from ±LEG ...;` before the names are resolved.
+/// The entries of a `chain` item as parsed, before the checks that need all of them.
+#[derive(Default)]
+struct RawChain {
+    convention: Option<Convention>,
+    columns: Option<[Column; 4]>,
+    table: SymbolTable,
+    roles: HashMap<String, Role>,
+    consts: HashMap<Symbol, Expr>,
+    parameters: Vec<Param>,
+    joints: Vec<Joint>,
+    rows: Option<Vec<RawRow>>,
+    base: Option<Vec<Expr>>,
+    tool: Option<Vec<Expr>>,
+    tool_point: Option<[Expr; 3]>,
+    tool_point_name: Option<String>,
+    frames: Vec<(Spanned<String>, usize)>,
+    points: Vec<PointDecl>,
+    legs: Vec<LegDecl>,
+    active: Option<Vec<Spanned<String>>>,
+    task: Option<Vec<Spanned<String>>>,
+    forward_raw: Vec<RawStep>,
+    inverse_raw: Vec<RawInverse>,
+}
+
 type RawStep = (Spanned<String>, Vec<(i64, Spanned<String>)>);
 
 /// A parsed inverse step before the names are resolved: unknowns, source, offset.
@@ -445,325 +497,471 @@ impl<'a> Parser<'a> {
     fn chain(&mut self) -> Result<ChainDecl, DeclError> {
         let name = self.ident("the chain's name")?;
         self.punct('{')?;
-        let mut convention: Option<Convention> = None;
-        let mut columns: Option<[Column; 4]> = None;
-        let mut table = SymbolTable::new();
-        let mut roles: HashMap<String, Role> = HashMap::new();
-        let mut consts: HashMap<Symbol, Expr> = HashMap::new();
-        let mut parameters = Vec::new();
-        let mut joints: Vec<Joint> = Vec::new();
-        let mut rows: Option<Vec<RawRow>> = None;
-        let mut base = None;
-        let mut tool = None;
-        let mut tool_point = None;
-        let mut tool_point_name = None;
-        let mut frames: Vec<(Spanned<String>, usize)> = Vec::new();
-        let mut points: Vec<PointDecl> = Vec::new();
-        let mut legs: Vec<LegDecl> = Vec::new();
-        let mut active: Option<Vec<Spanned<String>>> = None;
-        let mut task: Option<Vec<Spanned<String>>> = None;
-        let mut forward_raw: Vec<RawStep> = Vec::new();
-        let mut inverse_raw: Vec<RawInverse> = Vec::new();
+        let mut raw = RawChain::default();
         loop {
             if self.peek() == &Tok::Punct('}') {
                 self.bump();
                 break;
             }
             let key = self.ident("an entry (`convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`) or `}`")?;
-            let dup = |p: &Self, seen: bool| -> Result<(), DeclError> {
-                if seen {
-                    Err(p.err_at(
-                        key.offset,
-                        key.value.len(),
-                        format!("`{}` is given twice", key.value),
-                    ))
+            self.entry(&key, &mut raw)?;
+        }
+        self.lower(name, raw)
+    }
+
+    /// One entry of a `chain` item (`convention: ...;`, `table { ... }`, ...) into `raw`.
+    fn entry(&mut self, key: &Spanned<String>, raw: &mut RawChain) -> Result<(), DeclError> {
+        let RawChain {
+            convention,
+            table,
+            consts,
+            base,
+            tool,
+            tool_point,
+            tool_point_name,
+            active,
+            forward_raw,
+            inverse_raw,
+            ..
+        } = raw;
+        match key.value.as_str() {
+            "convention" => {
+                self.dup(key, convention.is_some())?;
+                self.punct(':')?;
+                let v = self.ident("`distal` or `proximal`")?;
+                *convention = Some(match v.value.as_str() {
+                    "distal" | "classical" | "standard" => Convention::Distal,
+                    "proximal" | "modified" => Convention::Proximal,
+                    other => {
+                        return Err(self.err_at(
+                            v.offset,
+                            other.len(),
+                            format!("unknown convention `{other}`: expected `distal` (classical) or `proximal` (modified)"),
+                        ))
+                    }
+                });
+                self.punct(';')?;
+            }
+            "columns" => self.columns_entry(key, raw)?,
+            "parameters" | "constants" => self.values_entry(key, raw)?,
+            "joints" => self.joints_entry(raw)?,
+            "table" => self.table_entry(key, raw)?,
+            "base" | "tool" => {
+                self.dup(key, if key.value == "base" { base.is_some() } else { tool.is_some() })?;
+                self.punct(':')?;
+                let t = self.transform(&table, &consts)?;
+                self.punct(';')?;
+                if key.value == "base" {
+                    *base = Some(t);
                 } else {
-                    Ok(())
-                }
-            };
-            match key.value.as_str() {
-                "convention" => {
-                    dup(self, convention.is_some())?;
-                    self.punct(':')?;
-                    let v = self.ident("`distal` or `proximal`")?;
-                    convention = Some(match v.value.as_str() {
-                        "distal" | "classical" | "standard" => Convention::Distal,
-                        "proximal" | "modified" => Convention::Proximal,
-                        other => {
-                            return Err(self.err_at(
-                                v.offset,
-                                other.len(),
-                                format!("unknown convention `{other}`: expected `distal` (classical) or `proximal` (modified)"),
-                            ))
-                        }
-                    });
-                    self.punct(';')?;
-                }
-                "columns" => {
-                    dup(self, columns.is_some())?;
-                    self.punct(':')?;
-                    let mut cols = Vec::new();
-                    loop {
-                        let c = self.ident("a column name (`b`, `d`, `theta`, `a`, `alpha`)")?;
-                        let col = match c.value.as_str() {
-                            "b" | "d" => Column::B,
-                            "theta" => Column::Theta,
-                            "a" => Column::A,
-                            "alpha" => Column::Alpha,
-                            other => {
-                                return Err(self.err_at(
-                                    c.offset,
-                                    other.len(),
-                                    format!("unknown column `{other}`: expected `b` (or `d`), `theta`, `a` or `alpha`"),
-                                ))
-                            }
-                        };
-                        if cols.contains(&col) {
-                            return Err(self.err_on(&c, format!("column `{}` is named twice", c.value)));
-                        }
-                        cols.push(col);
-                        if self.peek() == &Tok::Punct(',') {
-                            self.bump();
-                        } else {
-                            break;
-                        }
-                    }
-                    if cols.len() != 4 {
-                        return Err(self.err_on(&key, format!("`columns` names {} columns; a D-H table has 4 (b, theta, a, alpha in any order)", cols.len())));
-                    }
-                    columns = Some([cols[0], cols[1], cols[2], cols[3]]);
-                    self.punct(';')?;
-                }
-                "parameters" | "constants" => {
-                    let is_param = key.value == "parameters";
-                    self.punct('{')?;
-                    while self.peek() != &Tok::Punct('}') {
-                        let n = self.ident("a name")?;
-                        self.declare(&mut roles, &n, if is_param { Role::Parameter } else { Role::Constant })?;
-                        let value = if self.peek() == &Tok::Punct('=') {
-                            self.bump();
-                            let e = self.expr(&SymbolTable::new(), &HashMap::new(), "a value")?;
-                            let v = canonical(&e)
-                                .ok()
-                                .filter(|p| p.is_constant() || !p.has_opaque())
-                                .and_then(|p| p.eval(&|_| None).ok())
-                                .filter(|v| v.is_finite());
-                            match v {
-                                Some(v) => Some((e, v)),
-                                None => return Err(self.err_on(&n, format!("the value of `{}` is not a finite number", n.value))),
-                            }
-                        } else {
-                            None
-                        };
-                        let sym = Symbol::constant(&n.value);
-                        if is_param {
-                            table.insert(sym.clone());
-                            parameters.push(Param { symbol: sym, default: value.map(|v| v.1), offset: n.offset });
-                        } else {
-                            let Some((e, _)) = value else {
-                                return Err(self.err_on(&n, format!("constant `{}` needs a value (`{} = ...`); a symbol supplied at run time belongs under `parameters`", n.value, n.value)));
-                            };
-                            table.insert(sym.clone());
-                            consts.insert(sym, e);
-                        }
-                        if self.peek() == &Tok::Punct(',') {
-                            self.bump();
-                        } else {
-                            break;
-                        }
-                    }
-                    self.punct('}')?;
-                }
-                "joints" => {
-                    self.punct('{')?;
-                    while self.peek() != &Tok::Punct('}') {
-                        let kind = self.ident("`revolute` or `prismatic`")?;
-                        let k = match kind.value.as_str() {
-                            "revolute" => SymbolKind::Revolute,
-                            "prismatic" => SymbolKind::Prismatic,
-                            other => return Err(self.err_at(kind.offset, other.len(), format!("unknown joint kind `{other}`: expected `revolute` or `prismatic`"))),
-                        };
-                        loop {
-                            let n = self.ident("a joint name")?;
-                            self.declare(&mut roles, &n, Role::Joint)?;
-                            let sym = Symbol::new(&n.value, k);
-                            table.insert(sym.clone());
-                            joints.push(Joint { symbol: sym, offset: n.offset });
-                            if self.peek() == &Tok::Punct(',') {
-                                self.bump();
-                            } else {
-                                break;
-                            }
-                        }
-                        self.punct(';')?;
-                    }
-                    self.punct('}')?;
-                }
-                "table" => {
-                    dup(self, rows.is_some())?;
-                    self.punct('{')?;
-                    let mut list = Vec::new();
-                    while self.peek() != &Tok::Punct('}') {
-                        if self.peek() == &Tok::Ident("frame".into()) {
-                            self.bump();
-                            let n = self.ident("a frame name")?;
-                            if n.value == "base" || n.value == "end" || frames.iter().any(|(f, _)| f.value == n.value) {
-                                return Err(self.err_on(&n, format!("frame `{}` is named twice (`base` and `end` are predefined)", n.value)));
-                            }
-                            frames.push((n, list.len()));
-                            self.punct(';')?;
-                            continue;
-                        }
-                        if self.peek() == &Tok::Ident("fixed".into()) {
-                            self.bump();
-                            self.punct(':')?;
-                            list.push(Err(self.transform(&table, &consts)?));
-                            self.punct(';')?;
-                            continue;
-                        }
-                        let row_at = self.here().0;
-                        let mut cells = vec![self.expr(&table, &consts, "a cell")?];
-                        while self.peek() == &Tok::Punct(',') {
-                            self.bump();
-                            cells.push(self.expr(&table, &consts, "a cell")?);
-                        }
-                        let row_end = self.tokens[self.pos.saturating_sub(1)].end;
-                        if cells.len() != 4 {
-                            return Err(self.err_at(row_at, row_end - row_at, format!("this row has {} cells; a D-H row has 4", cells.len())));
-                        }
-                        list.push(Ok(Spanned { value: cells, offset: row_at }));
-                        if self.peek() != &Tok::Punct('}') {
-                            self.punct(';')?;
-                        }
-                    }
-                    self.punct('}')?;
-                    if !list.iter().any(Result::is_ok) {
-                        return Err(self.err_on(&key, "the table is empty: a chain needs at least one row".into()));
-                    }
-                    rows = Some(list);
-                }
-                "base" | "tool" => {
-                    dup(self, if key.value == "base" { base.is_some() } else { tool.is_some() })?;
-                    self.punct(':')?;
-                    let t = self.transform(&table, &consts)?;
-                    self.punct(';')?;
-                    if key.value == "base" {
-                        base = Some(t);
-                    } else {
-                        tool = Some(t);
-                    }
-                }
-                "points" => {
-                    self.punct('{')?;
-                    while self.peek() != &Tok::Punct('}') {
-                        let n = self.ident("a point name")?;
-                        self.declare(&mut roles, &n, Role::Point)?;
-                        let kw = self.ident("`in`")?;
-                        if kw.value != "in" {
-                            return Err(self.err_on(&kw, format!("expected `in FRAME`, found `{}`", kw.value)));
-                        }
-                        let frame = self.ident("a frame name (`base`, `end` or one named by `frame NAME;` in the table)")?;
-                        self.punct('=')?;
-                        self.punct('[')?;
-                        let x = self.expr(&table, &consts, "a coordinate")?;
-                        self.punct(',')?;
-                        let y = self.expr(&table, &consts, "a coordinate")?;
-                        self.punct(',')?;
-                        let z = self.expr(&table, &consts, "a coordinate")?;
-                        self.punct(']')?;
-                        self.punct(';')?;
-                        points.push(PointDecl { name: n, frame, coords: [x, y, z] });
-                    }
-                    self.punct('}')?;
-                }
-                "legs" => {
-                    self.punct('{')?;
-                    while self.peek() != &Tok::Punct('}') {
-                        let n = self.ident("a leg length name")?;
-                        self.declare(&mut roles, &n, Role::Leg)?;
-                        self.punct('=')?;
-                        let to = self.ident("a point")?;
-                        self.punct('-')?;
-                        let from = self.ident("a point")?;
-                        self.punct(';')?;
-                        let sym = Symbol::prismatic(&n.value);
-                        table.insert(sym.clone());
-                        legs.push(LegDecl { length: sym, to, from, offset: n.offset });
-                    }
-                    self.punct('}')?;
-                }
-                "active" => {
-                    dup(self, active.is_some())?;
-                    self.punct('{')?;
-                    let mut list = Vec::new();
-                    while self.peek() != &Tok::Punct('}') {
-                        list.push(self.ident("a joint or leg length")?);
-                        if self.peek() == &Tok::Punct(',') {
-                            self.bump();
-                        } else {
-                            break;
-                        }
-                    }
-                    self.punct('}')?;
-                    active = Some(list);
-                }
-                "task" => {
-                    dup(self, task.is_some())?;
-                    self.punct('{')?;
-                    let mut list = Vec::new();
-                    while self.peek() != &Tok::Punct('}') {
-                        let row = self.ident("a twist component (`wx`, `wy`, `wz`, `vx`, `vy`, `vz`)")?;
-                        if task_row(&row.value).is_none() {
-                            return Err(self.err_on(&row, format!("unknown twist component `{}`: expected `wx`, `wy`, `wz`, `vx`, `vy` or `vz`", row.value)));
-                        }
-                        if list.iter().any(|r: &Spanned<String>| r.value == row.value) {
-                            return Err(self.err_on(&row, format!("`{}` is named twice", row.value)));
-                        }
-                        list.push(row);
-                        if self.peek() == &Tok::Punct(',') {
-                            self.bump();
-                        } else {
-                            break;
-                        }
-                    }
-                    self.punct('}')?;
-                    task = Some(list);
-                }
-                "solve" => {
-                    let kind = self.ident("`forward` or `inverse`")?;
-                    match kind.value.as_str() {
-                        "forward" => self.forward_block(&mut forward_raw)?,
-                        "inverse" => self.inverse_block(&mut inverse_raw)?,
-                        other => {
-                            return Err(self.err_on(
-                                &kind,
-                                format!("expected `forward` or `inverse`, found `{other}`"),
-                            ))
-                        }
-                    }
-                }
-                "tool_point" => {
-                    dup(self, tool_point.is_some())?;
-                    // an optional name: `tool_point end_effector: [...]`
-                    if let Tok::Ident(_) = self.peek() {
-                        tool_point_name = Some(self.ident("a name")?.value);
-                    }
-                    self.punct(':')?;
-                    self.punct('[')?;
-                    let x = self.expr(&table, &consts, "a coordinate")?;
-                    self.punct(',')?;
-                    let y = self.expr(&table, &consts, "a coordinate")?;
-                    self.punct(',')?;
-                    let z = self.expr(&table, &consts, "a coordinate")?;
-                    self.punct(']')?;
-                    self.punct(';')?;
-                    tool_point = Some([x, y, z]);
-                }
-                other => {
-                    return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `active`, `task` or `solve`")))
+                    *tool = Some(t);
                 }
             }
+            "points" => self.points_entry(raw)?,
+            "legs" => self.legs_entry(raw)?,
+            "active" => {
+                self.dup(key, active.is_some())?;
+                self.punct('{')?;
+                let mut list = Vec::new();
+                while self.peek() != &Tok::Punct('}') {
+                    list.push(self.ident("a joint or leg length")?);
+                    if self.peek() == &Tok::Punct(',') {
+                        self.bump();
+                    } else {
+                        break;
+                    }
+                }
+                self.punct('}')?;
+                *active = Some(list);
+            }
+            "task" => self.task_entry(key, raw)?,
+            "solve" => {
+                let kind = self.ident("`forward` or `inverse`")?;
+                match kind.value.as_str() {
+                    "forward" => self.forward_block(forward_raw)?,
+                    "inverse" => self.inverse_block(inverse_raw)?,
+                    other => {
+                        return Err(self.err_on(
+                            &kind,
+                            format!("expected `forward` or `inverse`, found `{other}`"),
+                        ))
+                    }
+                }
+            }
+            "tool_point" => {
+                self.dup(key, tool_point.is_some())?;
+                // an optional name: `tool_point end_effector: [...]`
+                if let Tok::Ident(_) = self.peek() {
+                    *tool_point_name = Some(self.ident("a name")?.value);
+                }
+                self.punct(':')?;
+                self.punct('[')?;
+                let x = self.expr(&table, &consts, "a coordinate")?;
+                self.punct(',')?;
+                let y = self.expr(&table, &consts, "a coordinate")?;
+                self.punct(',')?;
+                let z = self.expr(&table, &consts, "a coordinate")?;
+                self.punct(']')?;
+                self.punct(';')?;
+                *tool_point = Some([x, y, z]);
+            }
+            other => {
+                return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `active`, `task` or `solve`")))
+            }
         }
+        Ok(())
+    }
+
+    /// An error at `key` when its entry was already given.
+    fn dup(&self, key: &Spanned<String>, seen: bool) -> Result<(), DeclError> {
+        if seen {
+            Err(self.err_at(
+                key.offset,
+                key.value.len(),
+                format!("`{}` is given twice", key.value),
+            ))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// `columns: b, theta, a, alpha;`.
+    fn columns_entry(
+        &mut self,
+        key: &Spanned<String>,
+        raw: &mut RawChain,
+    ) -> Result<(), DeclError> {
+        let RawChain { columns, .. } = raw;
+        self.dup(key, columns.is_some())?;
+        self.punct(':')?;
+        let mut cols = Vec::new();
+        loop {
+            let c = self.ident("a column name (`b`, `d`, `theta`, `a`, `alpha`)")?;
+            let col = match c.value.as_str() {
+                "b" | "d" => Column::B,
+                "theta" => Column::Theta,
+                "a" => Column::A,
+                "alpha" => Column::Alpha,
+                other => return Err(self.err_at(
+                    c.offset,
+                    other.len(),
+                    format!(
+                        "unknown column `{other}`: expected `b` (or `d`), `theta`, `a` or `alpha`"
+                    ),
+                )),
+            };
+            if cols.contains(&col) {
+                return Err(self.err_on(&c, format!("column `{}` is named twice", c.value)));
+            }
+            cols.push(col);
+            if self.peek() == &Tok::Punct(',') {
+                self.bump();
+            } else {
+                break;
+            }
+        }
+        if cols.len() != 4 {
+            return Err(self.err_on(&key, format!("`columns` names {} columns; a D-H table has 4 (b, theta, a, alpha in any order)", cols.len())));
+        }
+        *columns = Some([cols[0], cols[1], cols[2], cols[3]]);
+        self.punct(';')?;
+        Ok(())
+    }
+
+    /// `parameters { ... }` or `constants { ... }`.
+    fn values_entry(&mut self, key: &Spanned<String>, raw: &mut RawChain) -> Result<(), DeclError> {
+        let RawChain {
+            table,
+            roles,
+            consts,
+            parameters,
+            ..
+        } = raw;
+        let is_param = key.value == "parameters";
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let n = self.ident("a name")?;
+            self.declare(
+                roles,
+                &n,
+                if is_param {
+                    Role::Parameter
+                } else {
+                    Role::Constant
+                },
+            )?;
+            let value = if self.peek() == &Tok::Punct('=') {
+                self.bump();
+                let e = self.expr(&SymbolTable::new(), &HashMap::new(), "a value")?;
+                let v = canonical(&e)
+                    .ok()
+                    .filter(|p| p.is_constant() || !p.has_opaque())
+                    .and_then(|p| p.eval(&|_| None).ok())
+                    .filter(|v| v.is_finite());
+                match v {
+                    Some(v) => Some((e, v)),
+                    None => {
+                        return Err(self.err_on(
+                            &n,
+                            format!("the value of `{}` is not a finite number", n.value),
+                        ))
+                    }
+                }
+            } else {
+                None
+            };
+            let sym = Symbol::constant(&n.value);
+            if is_param {
+                table.insert(sym.clone());
+                parameters.push(Param {
+                    symbol: sym,
+                    default: value.map(|v| v.1),
+                    offset: n.offset,
+                });
+            } else {
+                let Some((e, _)) = value else {
+                    return Err(self.err_on(&n, format!("constant `{}` needs a value (`{} = ...`); a symbol supplied at run time belongs under `parameters`", n.value, n.value)));
+                };
+                table.insert(sym.clone());
+                consts.insert(sym, e);
+            }
+            if self.peek() == &Tok::Punct(',') {
+                self.bump();
+            } else {
+                break;
+            }
+        }
+        self.punct('}')?;
+        Ok(())
+    }
+
+    /// `joints { revolute q1; prismatic d2; }`.
+    fn joints_entry(&mut self, raw: &mut RawChain) -> Result<(), DeclError> {
+        let RawChain {
+            table,
+            roles,
+            joints,
+            ..
+        } = raw;
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let kind = self.ident("`revolute` or `prismatic`")?;
+            let k = match kind.value.as_str() {
+                "revolute" => SymbolKind::Revolute,
+                "prismatic" => SymbolKind::Prismatic,
+                other => {
+                    return Err(self.err_at(
+                        kind.offset,
+                        other.len(),
+                        format!("unknown joint kind `{other}`: expected `revolute` or `prismatic`"),
+                    ))
+                }
+            };
+            loop {
+                let n = self.ident("a joint name")?;
+                self.declare(roles, &n, Role::Joint)?;
+                let sym = Symbol::new(&n.value, k);
+                table.insert(sym.clone());
+                joints.push(Joint {
+                    symbol: sym,
+                    offset: n.offset,
+                });
+                if self.peek() == &Tok::Punct(',') {
+                    self.bump();
+                } else {
+                    break;
+                }
+            }
+            self.punct(';')?;
+        }
+        self.punct('}')?;
+        Ok(())
+    }
+
+    /// `table { ... }`: D-H rows, fixed transforms and named frames.
+    fn table_entry(&mut self, key: &Spanned<String>, raw: &mut RawChain) -> Result<(), DeclError> {
+        let RawChain {
+            table,
+            consts,
+            rows,
+            frames,
+            ..
+        } = raw;
+        self.dup(key, rows.is_some())?;
+        self.punct('{')?;
+        let mut list = Vec::new();
+        while self.peek() != &Tok::Punct('}') {
+            if self.peek() == &Tok::Ident("frame".into()) {
+                self.bump();
+                let n = self.ident("a frame name")?;
+                if n.value == "base"
+                    || n.value == "end"
+                    || frames.iter().any(|(f, _)| f.value == n.value)
+                {
+                    return Err(self.err_on(
+                        &n,
+                        format!(
+                            "frame `{}` is named twice (`base` and `end` are predefined)",
+                            n.value
+                        ),
+                    ));
+                }
+                frames.push((n, list.len()));
+                self.punct(';')?;
+                continue;
+            }
+            if self.peek() == &Tok::Ident("fixed".into()) {
+                self.bump();
+                self.punct(':')?;
+                list.push(Err(self.transform(&table, &consts)?));
+                self.punct(';')?;
+                continue;
+            }
+            let row_at = self.here().0;
+            let mut cells = vec![self.expr(&table, &consts, "a cell")?];
+            while self.peek() == &Tok::Punct(',') {
+                self.bump();
+                cells.push(self.expr(&table, &consts, "a cell")?);
+            }
+            let row_end = self.tokens[self.pos.saturating_sub(1)].end;
+            if cells.len() != 4 {
+                return Err(self.err_at(
+                    row_at,
+                    row_end - row_at,
+                    format!("this row has {} cells; a D-H row has 4", cells.len()),
+                ));
+            }
+            list.push(Ok(Spanned {
+                value: cells,
+                offset: row_at,
+            }));
+            if self.peek() != &Tok::Punct('}') {
+                self.punct(';')?;
+            }
+        }
+        self.punct('}')?;
+        if !list.iter().any(Result::is_ok) {
+            return Err(self.err_on(
+                &key,
+                "the table is empty: a chain needs at least one row".into(),
+            ));
+        }
+        *rows = Some(list);
+        Ok(())
+    }
+
+    /// `points { NAME in FRAME = [x, y, z]; }`.
+    fn points_entry(&mut self, raw: &mut RawChain) -> Result<(), DeclError> {
+        let RawChain {
+            table,
+            roles,
+            consts,
+            points,
+            ..
+        } = raw;
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let n = self.ident("a point name")?;
+            self.declare(roles, &n, Role::Point)?;
+            let kw = self.ident("`in`")?;
+            if kw.value != "in" {
+                return Err(self.err_on(&kw, format!("expected `in FRAME`, found `{}`", kw.value)));
+            }
+            let frame = self
+                .ident("a frame name (`base`, `end` or one named by `frame NAME;` in the table)")?;
+            self.punct('=')?;
+            self.punct('[')?;
+            let x = self.expr(&table, &consts, "a coordinate")?;
+            self.punct(',')?;
+            let y = self.expr(&table, &consts, "a coordinate")?;
+            self.punct(',')?;
+            let z = self.expr(&table, &consts, "a coordinate")?;
+            self.punct(']')?;
+            self.punct(';')?;
+            points.push(PointDecl {
+                name: n,
+                frame,
+                coords: [x, y, z],
+            });
+        }
+        self.punct('}')?;
+        Ok(())
+    }
+
+    /// `legs { LENGTH = TO - FROM; }`.
+    fn legs_entry(&mut self, raw: &mut RawChain) -> Result<(), DeclError> {
+        let RawChain {
+            table, roles, legs, ..
+        } = raw;
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let n = self.ident("a leg length name")?;
+            self.declare(roles, &n, Role::Leg)?;
+            self.punct('=')?;
+            let to = self.ident("a point")?;
+            self.punct('-')?;
+            let from = self.ident("a point")?;
+            self.punct(';')?;
+            let sym = Symbol::prismatic(&n.value);
+            table.insert(sym.clone());
+            legs.push(LegDecl {
+                length: sym,
+                to,
+                from,
+                offset: n.offset,
+            });
+        }
+        self.punct('}')?;
+        Ok(())
+    }
+
+    /// `task { wx, wy, wz }`: the rows of the twist the mechanism controls.
+    fn task_entry(&mut self, key: &Spanned<String>, raw: &mut RawChain) -> Result<(), DeclError> {
+        let RawChain { task, .. } = raw;
+        self.dup(key, task.is_some())?;
+        self.punct('{')?;
+        let mut list = Vec::new();
+        while self.peek() != &Tok::Punct('}') {
+            let row = self.ident("a twist component (`wx`, `wy`, `wz`, `vx`, `vy`, `vz`)")?;
+            if task_row(&row.value).is_none() {
+                return Err(self.err_on(&row, format!("unknown twist component `{}`: expected `wx`, `wy`, `wz`, `vx`, `vy` or `vz`", row.value)));
+            }
+            if list.iter().any(|r: &Spanned<String>| r.value == row.value) {
+                return Err(self.err_on(&row, format!("`{}` is named twice", row.value)));
+            }
+            list.push(row);
+            if self.peek() == &Tok::Punct(',') {
+                self.bump();
+            } else {
+                break;
+            }
+        }
+        self.punct('}')?;
+        *task = Some(list);
+        Ok(())
+    }
+
+    /// The checks that need the whole chain, and the lowering into a [`ChainDecl`].
+    fn lower(&self, name: Spanned<String>, raw: RawChain) -> Result<ChainDecl, DeclError> {
+        let RawChain {
+            convention,
+            columns,
+            parameters,
+            joints,
+            rows,
+            base,
+            tool,
+            tool_point,
+            tool_point_name,
+            frames,
+            points,
+            legs,
+            active,
+            task,
+            forward_raw,
+            inverse_raw,
+            ..
+        } = raw;
         let missing = |what: &str| {
             error(
                 self.src,

@@ -16,7 +16,9 @@ use crate::cas::{collect, CasError, Matrix, Poly, Symbol};
 /// `v = M u` for the unit vector `u` of two joint angles (see the module documentation).
 #[derive(Clone, Debug)]
 pub struct SphericalStep {
+    /// The polar angle's joint.
     pub polar: Symbol,
+    /// The azimuth's joint.
     pub azimuth: Symbol,
     /// The prismatic joint the translation is divided by (`None` for a rotation row).
     pub radius: Option<Symbol>,
@@ -32,33 +34,40 @@ pub struct SphericalStep {
     pub basis: [Poly; 3],
     /// `u` in terms of the vector read (`inputs`), before the division by the radius.
     pub unit: [Poly; 3],
+    /// The symbols standing for the vector read.
     pub inputs: [Symbol; 3],
 }
 
 /// `R = Rz(joint) Q'`: the joint from the columns of `R` and `Q'`.
 #[derive(Clone, Debug)]
 pub struct AzimuthStep {
+    /// The joint the step yields.
     pub joint: Symbol,
     /// `Q' = Rz(joint)^T R`, free of `joint`.
     pub rest: Matrix,
     /// `2 cos joint` and `2 sin joint` in the rotation entries and the earlier joints.
     pub cos2: Poly,
+    /// `2 sin joint`, likewise.
     pub sin2: Poly,
     /// Per column `k`: `(|Q'_xy,k|^2, |Q'_xy,k|^2 cos, |Q'_xy,k|^2 sin)`, the one-column
     /// solution, which fails where the weight vanishes.
     pub columns: Vec<[Poly; 3]>,
 }
 
+/// One derived inverse step.
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)] // a handful per model, never moved in a loop
 pub enum InverseStep {
+    /// Spherical angles of a rotation row or of a translation divided by a length.
     Spherical(SphericalStep),
+    /// The rotation about the base axis.
     Azimuth(AzimuthStep),
 }
 
 /// The declared inverse solution, derived.
 #[derive(Clone, Debug)]
 pub struct Inverse {
+    /// The steps in order.
     pub steps: Vec<InverseStep>,
     /// The symbols standing for the given rotation, `q11 ... q33` row-major.
     pub rotation: [Symbol; 9],

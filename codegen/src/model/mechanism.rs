@@ -11,14 +11,18 @@ use crate::kinematics::{dh_transform, DhRow};
 /// frames), and the constraint `|leg|^2 - length^2`.
 #[derive(Clone, Debug)]
 pub struct Leg {
+    /// The leg's length symbol.
     pub length: Symbol,
+    /// `|leg|^2` in the joint variables.
     pub squared: Poly,
+    /// `|leg|^2 - length^2`.
     pub constraint: Poly,
 }
 
 /// A singularity condition: a factor and the determinants it divides.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Singularity {
+    /// The factor (irreducible as far as the factorization goes).
     pub factor: Poly,
     /// `A` (of `det J_p`), `B` (of `det J_s` or `det D`), `C` (of both `det J_p` and `det J_s`).
     pub kind: char,
@@ -28,16 +32,22 @@ pub struct Singularity {
 /// `a`, `b`, `c` in the actives, the parameters and the unknowns solved before.
 #[derive(Clone, Debug)]
 pub struct ForwardStep {
+    /// The joint the step solves for.
     pub unknown: Symbol,
     /// The combined constraint (a sum or difference of leg constraints).
     pub equation: Poly,
+    /// `[a, b, c]`.
     pub coefficients: [Poly; 3],
 }
 
+/// A closed-loop mechanism: a reference chain with legs and actives, and what is derived from them.
 #[derive(Clone, Debug)]
 pub struct Mechanism {
+    /// The reference chain.
     pub chain: SerialChain,
+    /// The legs.
     pub legs: Vec<Leg>,
+    /// The actives: chain joints or leg lengths.
     pub active: Vec<Symbol>,
     /// Rows in the order of `active`: a unit row for an active chain joint, `d/dq (|leg|^2/2)`
     /// for a leg.
@@ -48,8 +58,11 @@ pub struct Mechanism {
     pub task_rows: Vec<usize>,
     /// Those rows of the twist of the end body at the tool point, by joint.
     pub js: Matrix,
+    /// `det J_p` as factors.
     pub det_jp: Factorization,
+    /// `det J_s` as factors.
     pub det_js: Factorization,
+    /// `det D` as factors (the leg lengths).
     pub det_d: Factorization,
     /// The declared forward solution, step by step.
     pub forward: Vec<ForwardStep>,
