@@ -7,7 +7,7 @@ use super::rust::{function, function_and_sc, ident, Function, Shape};
 use crate::cas::{canonical, CasError, Matrix, Poly};
 use crate::kinematics::{dh_transform, Convention, DhRow};
 use crate::model::{formula, Row, SerialChain};
-use proc_macro2::{Literal, TokenStream};
+use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 /// The emitted items and their operation counts.
@@ -322,32 +322,54 @@ fn str_array(items: &[String]) -> TokenStream {
     quote!([#(#items),*])
 }
 
-/// Emits the items for `chain`: `<Name>Params`, `<Name>` with its functions and constants.
-pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
-    let name = format_ident!("{}", chain.name);
-    let params = format_ident!("{}Params", chain.name);
-    let n = chain.joints.len();
-    let mut ops = Vec::new();
-    let mut fns = Vec::new();
+/// The functions emitted so far and their operation counts.
+#[derive(Default)]
+struct Items {
+    fns: Vec<TokenStream>,
+    ops: Vec<(String, usize)>,
+}
 
-    // transform: the association with the shortest critical path among those within 10% of
-    // the fewest operations
+impl Items {
+    /// Checks `nodes` against the derivation `want`, counts their operations and prints the
+    /// function (with its `_sc` variant when `sc`).
+    fn checked(
+        &mut self,
+        dag: &Dag,
+        nodes: &[NodeId],
+        want: &[Poly],
+        what: &str,
+        f: Function,
+        sc: bool,
+    ) -> Result<(), CasError> {
+        check(dag, nodes, want, what)?;
+        self.ops.push((f.name.to_string(), dag.ops(nodes)));
+        if sc {
+            self.fns.extend(function_and_sc(dag, &f));
+        } else {
+            self.fns.push(function(dag, &f));
+        }
+        Ok(())
+    }
+}
+
+/// `transform`: the association with the shortest critical path among those within 10% of
+/// the fewest operations.
+fn transform_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Result<(), CasError> {
     let (dag, t) = fastest_transform(chain)?;
-    check(&dag, &t, chain.transform.entries(), "transform")?;
-    ops.push(("transform".to_string(), dag.ops(&t)));
-    fns.extend(function_and_sc(
-        &dag,
-        &Function {
-            name: "transform",
-            doc: "The end transform `base * A1 * ... * An * tool` from the joints.",
-            joints: n,
-            params: &params,
-            outputs: &t,
-            shape: Shape::Matrix4,
-        },
-    ));
+    let f = Function {
+        name: "transform",
+        doc: "The end transform `base * A1 * ... * An * tool` from the joints.",
+        joints: chain.joints.len(),
+        params,
+        outputs: &t,
+        shape: Shape::Matrix4,
+    };
+    items.checked(&dag, &t, chain.transform.entries(), "transform", f, true)
+}
 
-    // frames
+/// `frames`, and for each named frame its transform and the transform from it to the end.
+fn frame_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Result<(), CasError> {
+    let n = chain.joints.len();
     let mut dag = Dag::new(&chain.joints);
     let built = build(&mut dag, chain)?;
     let mut frames = Vec::new();
@@ -359,176 +381,184 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         .iter()
         .flat_map(|m| m.entries().to_vec())
         .collect();
-    check(&dag, &frames, &want, "frames")?;
-    ops.push(("frames".to_string(), dag.ops(&frames)));
-    fns.push(function(
-        &dag,
-        &Function {
-            name: "frames",
-            doc:
-                "The transform of every D-H frame in the base frame, `base * A1 * ... * Ai`, from \
-                  the joints `q`.",
-            joints: n,
-            params: &params,
-            outputs: &frames,
-            shape: Shape::Matrix4Array(chain.frames.len()),
-        },
-    ));
-
-    // named frames (`frame NAME;` in the table)
+    let f = Function {
+        name: "frames",
+        doc: "The transform of every D-H frame in the base frame, `base * A1 * ... * Ai`, from \
+              the joints `q`.",
+        joints: n,
+        params,
+        outputs: &frames,
+        shape: Shape::Matrix4Array(chain.frames.len()),
+    };
+    items.checked(&dag, &frames, &want, "frames", f, false)?;
     for (frame, k) in &chain.decl.frames {
-        let mut dag = Dag::new(&chain.joints);
-        let built = build_upto(&mut dag, chain, *k)?;
-        let m = match k {
-            0 => fixed_affine(&mut dag, &chain.decl.base)?,
-            _ => built.after_element[k - 1],
-        };
-        let nodes = with_last_row(&mut dag, &m);
-        let want = crate::model::frame_transform(&chain.decl, *k)?;
-        check(&dag, &nodes, want.entries(), &frame.value)?;
-        let fname = format!("frame_{}", frame.value.to_lowercase());
-        ops.push((fname.clone(), dag.ops(&nodes)));
-        // the joints of the rows before the frame, which its transform reads
-        let before = chain.decl.rows[..*k]
-            .iter()
-            .filter_map(|r| match r {
-                Row::Dh(r) => Some(r),
-                Row::Fixed(_) => None,
-            })
-            .flat_map(|r| r.value.iter().cloned())
-            .collect::<Vec<_>>();
-        let count = chain
-            .joints
-            .iter()
-            .rposition(|j| before.iter().any(|e| e.symbols().contains(j)))
-            .map_or(0, |i| i + 1);
-        let cname = format_ident!("FRAME_{}_JOINTS", frame.value.to_uppercase());
-        let cdoc = format!(
-            "`frame_{}` reads the first this many joints only.",
-            frame.value.to_lowercase()
-        );
-        fns.push(quote!(#[doc = #cdoc] pub const #cname: usize = #count;));
-        let doc = format!(
-            "The transform of frame `{}` (declared in the table) in the base frame, from the \
-             joints `q`.",
-            frame.value
-        );
-        fns.extend(function_and_sc(
-            &dag,
-            &Function {
-                name: &fname,
-                doc: &doc,
-                joints: n,
-                params: &params,
-                outputs: &nodes,
-                shape: Shape::Matrix4,
-            },
-        ));
+        named_frame_items(chain, params, &frame.value, *k, items)?;
     }
+    Ok(())
+}
 
-    // from each named frame to the end (with the frame function, a split of the transform)
-    for (frame, k) in &chain.decl.frames {
-        let mut dag = Dag::new(&chain.joints);
-        let local = locals(&mut dag, chain)?;
-        let mut m = affine(&mut dag, &Matrix::identity(4))?;
-        for l in local[*k..].iter().rev() {
-            m = affine_mul(&mut dag, l, &m);
-        }
-        let nodes = with_last_row(&mut dag, &m);
-        let want = crate::model::frame_to_end(&chain.decl, *k)?;
-        check(&dag, &nodes, want.entries(), &frame.value)?;
-        let fname = format!("frame_{}_to_end", frame.value.to_lowercase());
-        ops.push((fname.clone(), dag.ops(&nodes)));
-        let doc = format!(
-            "The end transform seen from frame `{f}`, from the joints `q`: `transform = \
-             frame_{l}() * frame_{l}_to_end()`.",
-            f = frame.value,
-            l = frame.value.to_lowercase()
-        );
-        fns.extend(function_and_sc(
-            &dag,
-            &Function {
-                name: &fname,
-                doc: &doc,
-                joints: n,
-                params: &params,
-                outputs: &nodes,
-                shape: Shape::Matrix4,
-            },
-        ));
+/// `frame_NAME` (the named frame after the first `k` elements) and `frame_NAME_to_end`.
+fn named_frame_items(
+    chain: &SerialChain,
+    params: &Ident,
+    frame: &str,
+    k: usize,
+    items: &mut Items,
+) -> Result<(), CasError> {
+    let n = chain.joints.len();
+    let lower = frame.to_lowercase();
+    let mut dag = Dag::new(&chain.joints);
+    let built = build_upto(&mut dag, chain, k)?;
+    let m = match k {
+        0 => fixed_affine(&mut dag, &chain.decl.base)?,
+        _ => built.after_element[k - 1],
+    };
+    let nodes = with_last_row(&mut dag, &m);
+    let want = crate::model::frame_transform(&chain.decl, k)?;
+    // the joints of the rows before the frame, which its transform reads
+    let before = chain.decl.rows[..k]
+        .iter()
+        .filter_map(|r| match r {
+            Row::Dh(r) => Some(r),
+            Row::Fixed(_) => None,
+        })
+        .flat_map(|r| r.value.iter().cloned())
+        .collect::<Vec<_>>();
+    let count = chain
+        .joints
+        .iter()
+        .rposition(|j| before.iter().any(|e| e.symbols().contains(j)))
+        .map_or(0, |i| i + 1);
+    let cname = format_ident!("FRAME_{}_JOINTS", frame.to_uppercase());
+    let cdoc = format!("`frame_{lower}` reads the first this many joints only.");
+    items
+        .fns
+        .push(quote!(#[doc = #cdoc] pub const #cname: usize = #count;));
+    let fname = format!("frame_{lower}");
+    let doc = format!(
+        "The transform of frame `{frame}` (declared in the table) in the base frame, from the \
+         joints `q`."
+    );
+    let f = Function {
+        name: &fname,
+        doc: &doc,
+        joints: n,
+        params,
+        outputs: &nodes,
+        shape: Shape::Matrix4,
+    };
+    items.checked(&dag, &nodes, want.entries(), frame, f, true)?;
+
+    let mut dag = Dag::new(&chain.joints);
+    let local = locals(&mut dag, chain)?;
+    let mut m = affine(&mut dag, &Matrix::identity(4))?;
+    for l in local[k..].iter().rev() {
+        m = affine_mul(&mut dag, l, &m);
     }
+    let nodes = with_last_row(&mut dag, &m);
+    let want = crate::model::frame_to_end(&chain.decl, k)?;
+    let fname = format!("frame_{lower}_to_end");
+    let doc = format!(
+        "The end transform seen from frame `{frame}`, from the joints `q`: `transform = \
+         frame_{lower}() * frame_{lower}_to_end()`."
+    );
+    let f = Function {
+        name: &fname,
+        doc: &doc,
+        joints: n,
+        params,
+        outputs: &nodes,
+        shape: Shape::Matrix4,
+    };
+    items.checked(&dag, &nodes, want.entries(), frame, f, true)
+}
 
-    // jacobian
+/// `jacobian`: the twist of the tool point, column by column.
+fn jacobian_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Result<(), CasError> {
+    let n = chain.joints.len();
     let mut dag = Dag::new(&chain.joints);
     let built = build(&mut dag, chain)?;
     let j = jacobian_nodes(&mut dag, chain, &built)?;
-    check(&dag, &j, chain.jacobian.entries(), "Jacobian")?;
-    ops.push(("jacobian".to_string(), dag.ops(&j)));
-    fns.push(function(
-        &dag,
-        &Function {
-            name: "jacobian",
-            doc: "The geometric Jacobian `[omega; v]` of the tool point in the base frame, from \
-                  the joints `q` (columns in the order of `JOINTS`).",
-            joints: n,
-            params: &params,
-            outputs: &j,
-            shape: Shape::Matrix(6, n),
-        },
-    ));
+    let f = Function {
+        name: "jacobian",
+        doc: "The geometric Jacobian `[omega; v]` of the tool point in the base frame, from \
+              the joints `q` (columns in the order of `JOINTS`).",
+        joints: n,
+        params,
+        outputs: &j,
+        shape: Shape::Matrix(6, n),
+    };
+    items.checked(&dag, &j, chain.jacobian.entries(), "Jacobian", f, false)
+}
 
-    // determinant factors
-    let mut det_consts = TokenStream::new();
-    if let Some(f) = &chain.det_factors {
-        let mut dag = Dag::new(&chain.joints);
-        let nodes = f
-            .factors
-            .iter()
-            .map(|(p, _)| dag.poly(p))
-            .collect::<Result<Vec<_>, _>>()?;
-        ops.push(("det_factors".to_string(), dag.ops(&nodes)));
-        fns.push(function(
-            &dag,
-            &Function {
-                name: "det_factors",
-                doc: "The value of each factor of `det(J)`, from the joints `q` (see `DET_FACTORS_TEXT`); \
-                  `det(J) = DET_UNIT * product(factor^multiplicity)`.",
-                joints: n,
-                params: &params,
-                outputs: &nodes,
-                shape: Shape::Array(nodes.len()),
-            },
-        ));
-        let texts: Vec<String> = f
-            .factors
-            .iter()
-            .map(|(p, _)| formula("f", p).map(|x| x.text))
-            .collect::<Result<_, _>>()?;
-        let latex: Vec<String> = f
-            .factors
-            .iter()
-            .map(|(p, _)| formula("f", p).map(|x| x.latex))
-            .collect::<Result<_, _>>()?;
-        let mult: Vec<u32> = f.factors.iter().map(|(_, e)| *e).collect();
-        let k = Literal::usize_unsuffixed(mult.len());
-        let unit = Literal::f64_suffixed(crate::cas::number::to_f64(&f.unit).abs());
-        let unit = if f.unit < crate::cas::number::int(0) {
-            quote!(-#unit)
-        } else {
-            quote!(#unit)
-        };
-        let (ta, la) = (str_array(&texts), str_array(&latex));
-        det_consts = quote! {
-            /// The constant factor of `det(J)`.
-            pub const DET_UNIT: f64 = #unit;
-            /// The factors of `det(J)` in the article's notation.
-            pub const DET_FACTORS_TEXT: [&'static str; #k] = #ta;
-            /// The factors of `det(J)` in LaTeX.
-            pub const DET_FACTORS_LATEX: [&'static str; #k] = #la;
-            /// The multiplicity of each factor.
-            pub const DET_MULTIPLICITIES: [u32; #k] = [#(#mult),*];
-        };
-    }
+/// `det_factors` and the constants of a square Jacobian's determinant (none otherwise).
+fn det_items(
+    chain: &SerialChain,
+    params: &Ident,
+    items: &mut Items,
+) -> Result<TokenStream, CasError> {
+    let Some(f) = &chain.det_factors else {
+        return Ok(TokenStream::new());
+    };
+    let mut dag = Dag::new(&chain.joints);
+    let nodes = f
+        .factors
+        .iter()
+        .map(|(p, _)| dag.poly(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let want: Vec<Poly> = f.factors.iter().map(|(p, _)| p.clone()).collect();
+    let func = Function {
+        name: "det_factors",
+        doc: "The value of each factor of `det(J)`, from the joints `q` (see \
+              `DET_FACTORS_TEXT`); `det(J) = DET_UNIT * product(factor^multiplicity)`.",
+        joints: chain.joints.len(),
+        params,
+        outputs: &nodes,
+        shape: Shape::Array(nodes.len()),
+    };
+    items.checked(&dag, &nodes, &want, "det_factors", func, false)?;
+    let texts: Vec<String> = f
+        .factors
+        .iter()
+        .map(|(p, _)| formula("f", p).map(|x| x.text))
+        .collect::<Result<_, _>>()?;
+    let latex: Vec<String> = f
+        .factors
+        .iter()
+        .map(|(p, _)| formula("f", p).map(|x| x.latex))
+        .collect::<Result<_, _>>()?;
+    let mult: Vec<u32> = f.factors.iter().map(|(_, e)| *e).collect();
+    let k = Literal::usize_unsuffixed(mult.len());
+    let unit = Literal::f64_suffixed(crate::cas::number::to_f64(&f.unit).abs());
+    let unit = if f.unit < crate::cas::number::int(0) {
+        quote!(-#unit)
+    } else {
+        quote!(#unit)
+    };
+    let (ta, la) = (str_array(&texts), str_array(&latex));
+    Ok(quote! {
+        /// The constant factor of `det(J)`.
+        pub const DET_UNIT: f64 = #unit;
+        /// The factors of `det(J)` in the article's notation.
+        pub const DET_FACTORS_TEXT: [&'static str; #k] = #ta;
+        /// The factors of `det(J)` in LaTeX.
+        pub const DET_FACTORS_LATEX: [&'static str; #k] = #la;
+        /// The multiplicity of each factor.
+        pub const DET_MULTIPLICITIES: [u32; #k] = [#(#mult),*];
+    })
+}
+
+/// Emits the items for `chain`: `<Name>Params`, `<Name>` with its functions and constants.
+pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let mut items = Items::default();
+    transform_items(chain, &params, &mut items)?;
+    frame_items(chain, &params, &mut items)?;
+    jacobian_items(chain, &params, &mut items)?;
+    let det_consts = det_items(chain, &params, &mut items)?;
+    let Items { fns, ops } = items;
 
     let formulas = chain.formulas()?;
     let pick = |prefix: &str, latex: bool| -> Vec<String> {

@@ -8,68 +8,30 @@ use crate::model::{formula, Mechanism};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-/// The extra items for a mechanism and their operation counts.
-pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
-    let chain = &m.chain;
-    let name = format_ident!("{}", chain.name);
-    let params = format_ident!("{}Params", chain.name);
-    let n = chain.joints.len();
-    let rows = m.active.len();
-    let mut ops = Vec::new();
+/// The forward steps' coefficient functions and their formulas.
+struct StepItems {
+    fns: Vec<TokenStream>,
+    names: Vec<proc_macro2::Ident>,
+    names_sc: Vec<proc_macro2::Ident>,
+    text: Vec<String>,
+    latex: Vec<String>,
+}
 
-    let mut dag = Dag::new(&chain.joints);
-    let jp = dag.matrix(&m.jp)?;
-    ops.push(("jp".to_string(), dag.ops(&jp)));
-    let jp_fn = function(
-        &dag,
-        &Function {
-            name: "jp",
-            doc: "`J_p` from the joints `q`: `D dTheta/dt = J_p dq/dt`, rows in the order of \
-                  `ACTIVE`, columns in the order of `JOINTS`.",
-            joints: n,
-            params: &params,
-            outputs: &jp,
-            shape: Shape::Matrix(rows, n),
-        },
-    );
-
-    // Factors in the joint variables and parameters; those of `det D` are leg lengths.
-    let leg_syms: Vec<_> = m.legs.iter().map(|l| l.length.clone()).collect();
-    let sing: Vec<_> = m
-        .singularities()
-        .into_iter()
-        .filter(|s| !leg_syms.iter().any(|l| s.factor.involves(l)))
-        .collect();
-    let mut dag = Dag::new(&chain.joints);
-    let nodes = sing
-        .iter()
-        .map(|s| dag.poly(&s.factor))
-        .collect::<Result<Vec<_>, _>>()?;
-    ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
-    let sing_f = Function {
-        name: "singularity_factors",
-        doc: "The value of every singularity factor, from the joints `q` (see \
-              `SINGULARITY_TEXT` and `SINGULARITY_TYPES`); a configuration is singular where \
-              one vanishes. The factors of `det D`, the leg lengths, are in `LEGS`.",
-        joints: n,
-        params: &params,
-        outputs: &nodes,
-        shape: Shape::Array(nodes.len()),
-    };
-    let sing_fn = function_and_sc(&dag, &sing_f);
-
-    // The forward steps: coefficient functions of `a cos x + b sin x + c = 0` over the known
-    // values (joints, then leg lengths).
-    let mut known: Vec<crate::cas::Symbol> = chain.joints.clone();
-    known.extend(m.legs.iter().map(|l| l.length.clone()));
-    let kn = Literal::usize_unsuffixed(known.len());
+/// The coefficient functions of `a cos x + b sin x + c = 0` of each forward step, over the
+/// known values (joints, then leg lengths), with their formulas.
+fn forward_step_items(
+    m: &Mechanism,
+    known: &[crate::cas::Symbol],
+    params: &proc_macro2::Ident,
+    ops: &mut Vec<(String, usize)>,
+) -> Result<StepItems, CasError> {
     let mut step_fns = Vec::new();
     let mut step_names = Vec::new();
     let mut step_names_sc = Vec::new();
     let mut step_text = Vec::new();
     let mut step_latex = Vec::new();
     for (k, step) in m.forward.iter().enumerate() {
-        let mut dag = Dag::new(&known);
+        let mut dag = Dag::new(known);
         let nodes = step
             .coefficients
             .iter()
@@ -87,7 +49,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             name: &fname,
             doc: &doc,
             joints: known.len(),
-            params: &params,
+            params,
             outputs: &nodes,
             shape: Shape::Array(3),
         };
@@ -100,8 +62,27 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             step_latex.push(format!("{}: {c} = {}", step.unknown.name(), f.latex));
         }
     }
+    Ok(StepItems {
+        fns: step_fns,
+        names: step_names,
+        names_sc: step_names_sc,
+        text: step_text,
+        latex: step_latex,
+    })
+}
+
+/// `constraints` (over the known values) and `leg_squared` (over the joints) with its `_sc`
+/// variant.
+fn leg_items(
+    m: &Mechanism,
+    known: &[crate::cas::Symbol],
+    params: &proc_macro2::Ident,
+    ops: &mut Vec<(String, usize)>,
+) -> Result<(TokenStream, [TokenStream; 2]), CasError> {
+    let chain = &m.chain;
+    let n = chain.joints.len();
     // The leg constraints themselves, over the same known values.
-    let mut dag = Dag::new(&known);
+    let mut dag = Dag::new(known);
     let nodes = m
         .legs
         .iter()
@@ -115,7 +96,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             doc: "The leg constraints `|leg|^2 - length^2` (zero on a consistent configuration), \
               with `q` the values of `KNOWN`.",
             joints: known.len(),
-            params: &params,
+            params,
             outputs: &nodes,
             shape: Shape::Array(nodes.len()),
         },
@@ -133,47 +114,22 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         doc: "The squared length `|leg|^2` of every leg (in the order of `LEGS`) from the \
               chain's joints.",
         joints: n,
-        params: &params,
+        params,
         outputs: &nodes,
         shape: Shape::Array(nodes.len()),
     };
     let leg_squared_fn = function_and_sc(&dag, &f);
-    let leg_joints: Vec<TokenStream> = m
-        .legs
-        .iter()
-        .map(|l| {
-            let row = chain.joints.iter().map(|j| l.squared.involves(j));
-            quote!([#(#row),*])
-        })
-        .collect();
-    let known_names: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
-    let unknown_index: Vec<usize> = m
-        .forward
-        .iter()
-        .map(|s| known.iter().position(|k| *k == s.unknown).unwrap_or(0))
-        .collect();
-    let active_index: Vec<usize> = m
-        .active
-        .iter()
-        .map(|a| known.iter().position(|k| k == a).unwrap_or(0))
-        .collect();
-    let sn = Literal::usize_unsuffixed(m.forward.len());
-    // which earlier unknowns each forward step reads: branches that differ only in the
-    // others share the step's result
-    let reads: Vec<TokenStream> = m
-        .forward
-        .iter()
-        .map(|step| {
-            let row = m
-                .forward
-                .iter()
-                .map(|t| step.coefficients.iter().any(|c| c.involves(&t.unknown)));
-            quote!([#(#row),*])
-        })
-        .collect();
-    let stn = Literal::usize_unsuffixed(step_text.len());
+    Ok((constraints_fn, leg_squared_fn))
+}
 
-    // det J_p and det J_s from the factor values: constant * prod(factor^multiplicity)
+/// The determinants as factor lists: the singularity factors in both notations, the joints
+/// each involves, their multiplicities in `det J_p` and `det J_s`, the constants and the types.
+fn determinant_items(
+    m: &Mechanism,
+    sing: &[crate::model::Singularity],
+) -> Result<TokenStream, CasError> {
+    let chain = &m.chain;
+    let n = chain.joints.len();
     let multiplicity = |f: &crate::cas::Factorization, x: &crate::cas::Poly| {
         f.factors
             .iter()
@@ -252,6 +208,127 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
     let (djs_t, djs_l) = (product(&m.det_js, false)?, product(&m.det_js, true)?);
     let kinds: Vec<char> = sing.iter().map(|s| s.kind).collect();
     let k = Literal::usize_unsuffixed(sing.len());
+    Ok(quote! {
+        /// `det J_p`, factored, in the article's notation.
+        pub const DET_JP_TEXT: &'static str = #djp_t;
+        /// `det J_p`, factored, in LaTeX.
+        pub const DET_JP_LATEX: &'static str = #djp_l;
+        /// `det J_s`, factored, in the article's notation.
+        pub const DET_JS_TEXT: &'static str = #djs_t;
+        /// `det J_s`, factored, in LaTeX.
+        pub const DET_JS_LATEX: &'static str = #djs_l;
+        /// The singularity factors in LaTeX.
+        pub const SINGULARITY_LATEX: [&'static str; #k] = [#(#latex),*];
+        /// The singularity factors in the article's notation.
+        pub const SINGULARITY_TEXT: [&'static str; #k] = [#(#texts),*];
+        /// Whether each singularity factor involves each joint.
+        pub const SINGULARITY_JOINTS: [[bool; #n]; #k] = [#(#sing_joints),*];
+        /// The multiplicity of each singularity factor in `det J_p`.
+        pub const DET_JP_MULTIPLICITIES: [u32; #k] = [#(#mult_jp),*];
+        /// The multiplicity of each singularity factor in `det J_s`.
+        pub const DET_JS_MULTIPLICITIES: [u32; #k] = [#(#mult_js),*];
+        /// `det J_p = DET_JP_CONSTANT * prod(factor^multiplicity)`.
+        pub const DET_JP_CONSTANT: f64 = #const_jp;
+        /// `det J_s = DET_JS_CONSTANT * prod(factor^multiplicity)`.
+        pub const DET_JS_CONSTANT: f64 = #const_js;
+        /// `A` (gain, `det J_p`), `B` (loss, `det J_s` or `det D`), `C` (both).
+        pub const SINGULARITY_TYPES: [char; #k] = [#(#kinds),*];
+    })
+}
+
+/// The extra items for a mechanism and their operation counts.
+pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
+    let chain = &m.chain;
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let rows = m.active.len();
+    let mut ops = Vec::new();
+
+    let mut dag = Dag::new(&chain.joints);
+    let jp = dag.matrix(&m.jp)?;
+    ops.push(("jp".to_string(), dag.ops(&jp)));
+    let jp_fn = function(
+        &dag,
+        &Function {
+            name: "jp",
+            doc: "`J_p` from the joints `q`: `D dTheta/dt = J_p dq/dt`, rows in the order of \
+                  `ACTIVE`, columns in the order of `JOINTS`.",
+            joints: n,
+            params: &params,
+            outputs: &jp,
+            shape: Shape::Matrix(rows, n),
+        },
+    );
+
+    // Factors in the joint variables and parameters; those of `det D` are leg lengths.
+    let leg_syms: Vec<_> = m.legs.iter().map(|l| l.length.clone()).collect();
+    let sing: Vec<_> = m
+        .singularities()
+        .into_iter()
+        .filter(|s| !leg_syms.iter().any(|l| s.factor.involves(l)))
+        .collect();
+    let mut dag = Dag::new(&chain.joints);
+    let nodes = sing
+        .iter()
+        .map(|s| dag.poly(&s.factor))
+        .collect::<Result<Vec<_>, _>>()?;
+    ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
+    let sing_f = Function {
+        name: "singularity_factors",
+        doc: "The value of every singularity factor, from the joints `q` (see \
+              `SINGULARITY_TEXT` and `SINGULARITY_TYPES`); a configuration is singular where \
+              one vanishes. The factors of `det D`, the leg lengths, are in `LEGS`.",
+        joints: n,
+        params: &params,
+        outputs: &nodes,
+        shape: Shape::Array(nodes.len()),
+    };
+    let sing_fn = function_and_sc(&dag, &sing_f);
+
+    let mut known: Vec<crate::cas::Symbol> = chain.joints.clone();
+    known.extend(m.legs.iter().map(|l| l.length.clone()));
+    let kn = Literal::usize_unsuffixed(known.len());
+    let steps = forward_step_items(m, &known, &params, &mut ops)?;
+    let (step_fns, step_names, step_names_sc) = (&steps.fns, &steps.names, &steps.names_sc);
+    let (step_text, step_latex) = (&steps.text, &steps.latex);
+    let (constraints_fn, leg_squared_fn) = leg_items(m, &known, &params, &mut ops)?;
+    let leg_joints: Vec<TokenStream> = m
+        .legs
+        .iter()
+        .map(|l| {
+            let row = chain.joints.iter().map(|j| l.squared.involves(j));
+            quote!([#(#row),*])
+        })
+        .collect();
+    let known_names: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
+    let unknown_index: Vec<usize> = m
+        .forward
+        .iter()
+        .map(|s| known.iter().position(|k| *k == s.unknown).unwrap_or(0))
+        .collect();
+    let active_index: Vec<usize> = m
+        .active
+        .iter()
+        .map(|a| known.iter().position(|k| k == a).unwrap_or(0))
+        .collect();
+    let sn = Literal::usize_unsuffixed(m.forward.len());
+    // which earlier unknowns each forward step reads: branches that differ only in the
+    // others share the step's result
+    let reads: Vec<TokenStream> = m
+        .forward
+        .iter()
+        .map(|step| {
+            let row = m
+                .forward
+                .iter()
+                .map(|t| step.coefficients.iter().any(|c| c.involves(&t.unknown)));
+            quote!([#(#row),*])
+        })
+        .collect();
+    let stn = Literal::usize_unsuffixed(step_text.len());
+
+    let det_consts = determinant_items(m, &sing)?;
     let jp_text: Vec<String> =
         m.jp.entries()
             .iter()
@@ -294,30 +371,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             pub const JP_TEXT: [&'static str; #jn] = [#(#jp_text),*];
             /// Entries of `J_p` in LaTeX.
             pub const JP_LATEX: [&'static str; #jn] = [#(#jp_latex),*];
-            /// `det J_p`, factored, in the article's notation.
-            pub const DET_JP_TEXT: &'static str = #djp_t;
-            /// `det J_p`, factored, in LaTeX.
-            pub const DET_JP_LATEX: &'static str = #djp_l;
-            /// `det J_s`, factored, in the article's notation.
-            pub const DET_JS_TEXT: &'static str = #djs_t;
-            /// `det J_s`, factored, in LaTeX.
-            pub const DET_JS_LATEX: &'static str = #djs_l;
-            /// The singularity factors in LaTeX.
-            pub const SINGULARITY_LATEX: [&'static str; #k] = [#(#latex),*];
-            /// The singularity factors in the article's notation.
-            pub const SINGULARITY_TEXT: [&'static str; #k] = [#(#texts),*];
-            /// Whether each singularity factor involves each joint.
-            pub const SINGULARITY_JOINTS: [[bool; #n]; #k] = [#(#sing_joints),*];
-            /// The multiplicity of each singularity factor in `det J_p`.
-            pub const DET_JP_MULTIPLICITIES: [u32; #k] = [#(#mult_jp),*];
-            /// The multiplicity of each singularity factor in `det J_s`.
-            pub const DET_JS_MULTIPLICITIES: [u32; #k] = [#(#mult_js),*];
-            /// `det J_p = DET_JP_CONSTANT * prod(factor^multiplicity)`.
-            pub const DET_JP_CONSTANT: f64 = #const_jp;
-            /// `det J_s = DET_JS_CONSTANT * prod(factor^multiplicity)`.
-            pub const DET_JS_CONSTANT: f64 = #const_js;
-            /// `A` (gain, `det J_p`), `B` (loss, `det J_s` or `det D`), `C` (both).
-            pub const SINGULARITY_TYPES: [char; #k] = [#(#kinds),*];
+            #det_consts
             #(#op_consts)*
             #jp_fn
             #(#sing_fn)*

@@ -549,7 +549,7 @@ impl<'a> Parser<'a> {
             "base" | "tool" => {
                 self.dup(key, if key.value == "base" { base.is_some() } else { tool.is_some() })?;
                 self.punct(':')?;
-                let t = self.transform(&table, &consts)?;
+                let t = self.transform(table, consts)?;
                 self.punct(';')?;
                 if key.value == "base" {
                     *base = Some(t);
@@ -596,11 +596,11 @@ impl<'a> Parser<'a> {
                 }
                 self.punct(':')?;
                 self.punct('[')?;
-                let x = self.expr(&table, &consts, "a coordinate")?;
+                let x = self.expr(table, consts, "a coordinate")?;
                 self.punct(',')?;
-                let y = self.expr(&table, &consts, "a coordinate")?;
+                let y = self.expr(table, consts, "a coordinate")?;
                 self.punct(',')?;
-                let z = self.expr(&table, &consts, "a coordinate")?;
+                let z = self.expr(table, consts, "a coordinate")?;
                 self.punct(']')?;
                 self.punct(';')?;
                 *tool_point = Some([x, y, z]);
@@ -642,13 +642,15 @@ impl<'a> Parser<'a> {
                 "theta" => Column::Theta,
                 "a" => Column::A,
                 "alpha" => Column::Alpha,
-                other => return Err(self.err_at(
-                    c.offset,
-                    other.len(),
-                    format!(
+                other => {
+                    return Err(self.err_at(
+                        c.offset,
+                        other.len(),
+                        format!(
                         "unknown column `{other}`: expected `b` (or `d`), `theta`, `a` or `alpha`"
                     ),
-                )),
+                    ))
+                }
             };
             if cols.contains(&col) {
                 return Err(self.err_on(&c, format!("column `{}` is named twice", c.value)));
@@ -661,7 +663,7 @@ impl<'a> Parser<'a> {
             }
         }
         if cols.len() != 4 {
-            return Err(self.err_on(&key, format!("`columns` names {} columns; a D-H table has 4 (b, theta, a, alpha in any order)", cols.len())));
+            return Err(self.err_on(key, format!("`columns` names {} columns; a D-H table has 4 (b, theta, a, alpha in any order)", cols.len())));
         }
         *columns = Some([cols[0], cols[1], cols[2], cols[3]]);
         self.punct(';')?;
@@ -813,15 +815,15 @@ impl<'a> Parser<'a> {
             if self.peek() == &Tok::Ident("fixed".into()) {
                 self.bump();
                 self.punct(':')?;
-                list.push(Err(self.transform(&table, &consts)?));
+                list.push(Err(self.transform(table, consts)?));
                 self.punct(';')?;
                 continue;
             }
             let row_at = self.here().0;
-            let mut cells = vec![self.expr(&table, &consts, "a cell")?];
+            let mut cells = vec![self.expr(table, consts, "a cell")?];
             while self.peek() == &Tok::Punct(',') {
                 self.bump();
-                cells.push(self.expr(&table, &consts, "a cell")?);
+                cells.push(self.expr(table, consts, "a cell")?);
             }
             let row_end = self.tokens[self.pos.saturating_sub(1)].end;
             if cells.len() != 4 {
@@ -842,7 +844,7 @@ impl<'a> Parser<'a> {
         self.punct('}')?;
         if !list.iter().any(Result::is_ok) {
             return Err(self.err_on(
-                &key,
+                key,
                 "the table is empty: a chain needs at least one row".into(),
             ));
         }
@@ -871,11 +873,11 @@ impl<'a> Parser<'a> {
                 .ident("a frame name (`base`, `end` or one named by `frame NAME;` in the table)")?;
             self.punct('=')?;
             self.punct('[')?;
-            let x = self.expr(&table, &consts, "a coordinate")?;
+            let x = self.expr(table, consts, "a coordinate")?;
             self.punct(',')?;
-            let y = self.expr(&table, &consts, "a coordinate")?;
+            let y = self.expr(table, consts, "a coordinate")?;
             self.punct(',')?;
-            let z = self.expr(&table, &consts, "a coordinate")?;
+            let z = self.expr(table, consts, "a coordinate")?;
             self.punct(']')?;
             self.punct(';')?;
             points.push(PointDecl {
