@@ -160,5 +160,42 @@ fn manipulability_throughput(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, expand_hybrid, manipulability_throughput);
+/// The solvers the lower and upper mechanisms get from their declarations alone.
+fn mechanisms(c: &mut Criterion) {
+    use generated::lower::{LowerMechanism, LowerMechanismParams};
+    use generated::upper::{UpperMechanism, UpperMechanismParams};
+    let (pl, pu) = (
+        LowerMechanismParams::default(),
+        UpperMechanismParams::default(),
+    );
+    let (ql, qu) = ([-2.7628, PI / 3., -2.7336], [1.3481, 2.3901, 60.0]);
+    let (al, au) = (
+        LowerMechanism::actives(&ql, &pl),
+        UpperMechanism::actives(&qu, &pu),
+    );
+    let (tl, tu) = (
+        LowerMechanism::transform(&ql, &pl),
+        UpperMechanism::transform(&qu, &pu),
+    );
+    c.bench_function("lower mechanism forward kinematics: all 4 branches", |b| {
+        b.iter(|| LowerMechanism::forward(black_box(&al), black_box(&pl)))
+    });
+    c.bench_function("lower mechanism inverse kinematics: all branches", |b| {
+        b.iter(|| LowerMechanism::inverse(black_box(&tl), black_box(&pl)))
+    });
+    c.bench_function("upper mechanism forward kinematics: all 4 branches", |b| {
+        b.iter(|| UpperMechanism::forward(black_box(&au), black_box(&pu)))
+    });
+    c.bench_function("upper mechanism inverse kinematics: all branches", |b| {
+        b.iter(|| UpperMechanism::inverse(black_box(&tu), black_box(&pu)))
+    });
+}
+
+criterion_group!(
+    benches,
+    bench,
+    mechanisms,
+    expand_hybrid,
+    manipulability_throughput
+);
 criterion_main!(benches);
