@@ -122,7 +122,26 @@ impl<const J: usize> Default for ForwardOptions<J> {
 #[derive(Clone, Copy, Debug)]
 pub struct ForwardSolutions<const J: usize, const B: usize> {
     branches: [ForwardBranch<J>; B],
-    sc: [[[f64; 2]; J]; B],
+}
+
+/// The solved tree: every branch's known values with their `[sin, cos]`, and the step where it
+/// failed, if any.
+struct Tree<const J: usize, const K: usize, const B: usize> {
+    known: [[f64; K]; B],
+    sc: [[[f64; 2]; K]; B],
+    failed: [Option<ForwardBranch<J>>; B],
+}
+
+impl<const J: usize, const K: usize, const B: usize> Tree<J, K, B> {
+    #[inline(always)]
+    fn solutions(&self) -> ForwardSolutions<J, B> {
+        ForwardSolutions {
+            branches: std::array::from_fn(|k| match self.failed[k] {
+                Some(e) => e,
+                None => ForwardBranch::Solved(std::array::from_fn(|i| self.known[k][i])),
+            }),
+        }
+    }
 }
 
 impl<const J: usize, const B: usize> ForwardSolutions<J, B> {
@@ -142,13 +161,6 @@ impl<const J: usize, const B: usize> ForwardSolutions<J, B> {
             .iter()
             .enumerate()
             .filter_map(|(k, b)| b.solved().map(|q| (k, q)))
-    }
-
-    /// `[sin, cos]` of every joint of a solved branch (as the solver found them: no
-    /// `sin_cos` of the returned angles needed).
-    pub fn sin_cos(&self, k: usize) -> Option<&[[f64; 2]; J]> {
-        self.branches.get(k)?.solved()?;
-        self.sc.get(k)
     }
 }
 
@@ -230,6 +242,31 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         p: &P,
         options: &ForwardOptions<J>,
     ) -> ForwardSolutions<J, B> {
+        self.tree::<B>(active, p, options).solutions()
+    }
+
+    /// [`ForwardPlan::solve`] and the end pose of every solved branch, grouped: two branches
+    /// share a pose when their transforms agree to `1e-9 (1 + |translation|_max)`. The poses
+    /// are computed from the sines and cosines the solver found, each factor of a split once
+    /// per distinct choice of the roots it depends on.
+    #[inline(always)]
+    pub fn solve_with_poses<const B: usize>(
+        &self,
+        active: &[f64; A],
+        p: &P,
+        options: &ForwardOptions<J>,
+    ) -> (ForwardSolutions<J, B>, Poses<B>) {
+        let tree = self.tree::<B>(active, p, options);
+        (tree.solutions(), self.poses(&tree, p))
+    }
+
+    #[inline(always)]
+    fn tree<const B: usize>(
+        &self,
+        active: &[f64; A],
+        p: &P,
+        options: &ForwardOptions<J>,
+    ) -> Tree<J, K, B> {
         let (start, start_sc) = self.start(active);
         let mut known = [start; B];
         let mut sc = [start_sc; B];
@@ -253,8 +290,12 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
                 // children of node j are j (root 0) and j + width (root 1)
                 match roots {
                     Ok([r0, r1]) => {
-                        known[j + width] = known[j];
-                        sc[j + width] = sc[j];
+                        // the children share the parent's joints; the actives (the known
+                        // values past the joints) are the same in every branch already
+                        for i in 0..J.min(K) {
+                            known[j + width][i] = known[j][i];
+                            sc[j + width][i] = sc[j][i];
+                        }
                         known[j][unknown] = r0[0];
                         sc[j][unknown] = [r0[1], r0[2]];
                         known[j + width][unknown] = r1[0];
@@ -269,19 +310,11 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
                 }
             }
         }
-        ForwardSolutions {
-            branches: std::array::from_fn(|k| match failed[k] {
-                Some(e) => e,
-                None => ForwardBranch::Solved(std::array::from_fn(|i| known[k][i])),
-            }),
-            sc: std::array::from_fn(|k| std::array::from_fn(|i| sc[k][i])),
-        }
+        Tree { known, sc, failed }
     }
 
-    /// The end pose of every solved branch, grouped: two branches share a pose when their
-    /// transforms agree to `1e-9 (1 + |translation|_max)`.
     #[inline(always)]
-    pub fn poses<const B: usize>(&self, solutions: &ForwardSolutions<J, B>, p: &P) -> Poses<B> {
+    fn poses<const B: usize>(&self, tree: &Tree<J, K, B>, p: &P) -> Poses<B> {
         let mut out = Poses {
             pose_of: [None; B],
             poses: [Matrix4::zeros(); B],
@@ -289,8 +322,10 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         };
         let mut prefixes: [Option<Matrix4<f64>>; B] = [None; B];
         let mut suffixes: [Option<Matrix4<f64>>; B] = [None; B];
-        for (k, q) in solutions.solutions() {
-            let sc = &solutions.sc[k];
+        for k in (0..B).filter(|&k| tree.failed[k].is_none()) {
+            let q: [f64; J] = std::array::from_fn(|i| tree.known[k][i]);
+            let sc: [[f64; 2]; J] = std::array::from_fn(|i| tree.sc[k][i]);
+            let (q, sc) = (&q, &sc);
             let t = match self.pose {
                 PoseMap::Whole(f) => f(q, sc, p),
                 PoseMap::Split {
@@ -332,15 +367,27 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         p: &P,
         k: usize,
     ) -> Result<([f64; J], [[f64; 2]; J]), ForwardBranch<J>> {
-        let (mut known, mut sc) = self.start(active);
+        let mut known = [0.0; K];
+        let mut sc = [[0.0, 1.0]; K];
+        for (&i, &a) in self.active_index.iter().zip(active) {
+            if let (Some(x), Some(t)) = (known.get_mut(i), sc.get_mut(i)) {
+                *x = a;
+                if self.angle[i] {
+                    let (s, c) = sin_cos(a);
+                    *t = [s, c];
+                }
+            }
+        }
         for s in 0..S {
             let unknown = self.unknowns[s];
             let [a, b, c] = (self.steps[s])(&known, &sc, p);
             let second = s < usize::BITS as usize && (k >> s) & 1 == 1;
             let r = root_sin_cos::<ANGLES>(a, b, c, second, TANGENT_TOLERANCE)
                 .map_err(|e| no_root(e, self.known[unknown]))?;
-            known[unknown] = r[0];
-            sc[unknown] = [r[1], r[2]];
+            if let (Some(x), Some(t)) = (known.get_mut(unknown), sc.get_mut(unknown)) {
+                *x = r[0];
+                *t = [r[1], r[2]];
+            }
         }
         Ok((
             std::array::from_fn(|i| known[i]),

@@ -452,7 +452,7 @@ macro_rules! levels {
                 if $n >= S {
                     self.finish(node, p, walk);
                 } else {
-                    self.step($n, node, p, walk, |n, w| self.$next(n, p, w));
+                    self.step($n, node, p, walk, #[inline(always)] |n, w| self.$next(n, p, w));
                 }
             }
         )*
@@ -757,6 +757,7 @@ impl<
         }
     }
 
+    #[inline(always)]
     fn reject<const B: usize>(
         &self,
         joints: &[f64; J],

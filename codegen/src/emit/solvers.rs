@@ -264,8 +264,8 @@ fn forward_solver(
         impl #name {
             /// The declared forward solution as data for `dh_runtime`'s driver.
             #[allow(clippy::type_complexity)]
-            pub const FORWARD_PLAN: ::dh_runtime::ForwardPlan<#params, #nl, #kn, #sl, #al> =
-                ::dh_runtime::ForwardPlan {
+            pub const FORWARD_PLAN: &'static ::dh_runtime::ForwardPlan<#params, #nl, #kn, #sl, #al> =
+                &::dh_runtime::ForwardPlan {
                     known: Self::KNOWN,
                     angle: [#(#is_angle),*],
                     active_index: [#(#active_index),*],
@@ -295,9 +295,7 @@ fn forward_solver(
                 active: &[f64; #al],
                 p: &#params,
             ) -> (::dh_runtime::ForwardSolutions<#nl, #bl>, ::dh_runtime::Poses<#bl>) {
-                let s = Self::forward(active, p);
-                let poses = Self::FORWARD_PLAN.poses(&s, p);
-                (s, poses)
+                Self::FORWARD_PLAN.solve_with_poses(active, p, &::dh_runtime::ForwardOptions::default())
             }
 
             /// Branch `k` of [`Self::forward`] alone: the joints and their `[sin, cos]`.
@@ -456,8 +454,8 @@ pub fn emit_inverse_solver(
         impl #name {
             /// The declared inverse solution as data for `dh_runtime`'s driver.
             #[allow(clippy::type_complexity)]
-            pub const INVERSE_PLAN: ::dh_runtime::InversePlan<#params, #nl, #ql, #sl, #ll, #al> =
-                ::dh_runtime::InversePlan {
+            pub const INVERSE_PLAN: &'static ::dh_runtime::InversePlan<#params, #nl, #ql, #sl, #ll, #al> =
+                &::dh_runtime::InversePlan {
                     joints: Self::JOINTS,
                     active: [#(#active_names),*],
                     steps: [#(#steps),*],
