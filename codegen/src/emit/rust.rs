@@ -234,7 +234,7 @@ fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
         );
         return quote! {
             #[doc = #doc]
-            #[inline]
+            #[inline(always)]
             #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
             pub fn #name(q: &[f64; #joints], sc: &[[f64; 2]; #joints], p: &#params) -> #ret {
                 #(#stmts)*
