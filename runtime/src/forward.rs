@@ -5,11 +5,15 @@
 //! it reads, so branches that differ only in roots a step ignores share its result.
 
 use crate::rigid::affine_mul;
-use crate::trig::{root_sin_cos, roots_sin_cos, sin_cos, NoRoot, TANGENT_TOLERANCE};
+use crate::trig::{root_sin_cos, roots_sin_cos, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::Matrix4;
 
 /// A step function: `[a, b, c]` from the known values and their `[sin, cos]`.
 pub type StepFn<P, const K: usize> = fn(&[f64; K], &[[f64; 2]; K], &P) -> [f64; 3];
+
+/// The known values and their `[sin, cos]` before the first step: the actives in their places,
+/// the sine and cosine of each active angle (straight-line generated code).
+pub type StartFn<const A: usize, const K: usize> = fn(&[f64; A]) -> ([f64; K], [[f64; 2]; K]);
 
 /// A transform from the joints and their `[sin, cos]`.
 pub type TransformFn<P, const J: usize> = fn(&[f64; J], &[[f64; 2]; J], &P) -> Matrix4<f64>;
@@ -49,6 +53,8 @@ pub struct ForwardPlan<P: 'static, const J: usize, const K: usize, const S: usiz
     pub unknowns: [usize; S],
     /// The branch bits each step's result depends on: the steps it reads, and theirs.
     pub read_masks: [usize; S],
+    /// The known values before the first step.
+    pub start: StartFn<A, K>,
     /// The step functions.
     pub steps: [StepFn<P, K>; S],
     /// The end pose of a branch.
@@ -208,16 +214,7 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
 {
     #[inline(always)]
     fn start(&self, active: &[f64; A]) -> ([f64; K], [[f64; 2]; K]) {
-        let mut known = [0.0; K];
-        let mut sc = [[0.0, 1.0]; K];
-        for (&i, &a) in self.active_index.iter().zip(active) {
-            known[i] = a;
-            if self.angle[i] {
-                let (s, c) = sin_cos(a);
-                sc[i] = [s, c];
-            }
-        }
-        (known, sc)
+        (self.start)(active)
     }
 
     fn limit(
@@ -367,17 +364,7 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         p: &P,
         k: usize,
     ) -> Result<([f64; J], [[f64; 2]; J]), ForwardBranch<J>> {
-        let mut known = [0.0; K];
-        let mut sc = [[0.0, 1.0]; K];
-        for (&i, &a) in self.active_index.iter().zip(active) {
-            if let (Some(x), Some(t)) = (known.get_mut(i), sc.get_mut(i)) {
-                *x = a;
-                if self.angle[i] {
-                    let (s, c) = sin_cos(a);
-                    *t = [s, c];
-                }
-            }
-        }
+        let (mut known, mut sc) = (self.start)(active);
         for s in 0..S {
             let unknown = self.unknowns[s];
             let [a, b, c] = (self.steps[s])(&known, &sc, p);

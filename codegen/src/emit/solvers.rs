@@ -218,6 +218,19 @@ fn forward_solver(
         )));
     }
     let (sl, bl) = (lit(s), lit(1usize << s));
+    let placements: Vec<TokenStream> = active_index
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            let angle = is_angle.get(i).copied().unwrap_or(false);
+            let (k, i) = (lit(k), lit(i));
+            if angle {
+                quote!(known[#i] = active[#k]; let (s, c) = ::dh_runtime::sin_cos(active[#k]); sc[#i] = [s, c];)
+            } else {
+                quote!(known[#i] = active[#k];)
+            }
+        })
+        .collect();
     let masks = read_masks(m);
     let unknowns: Vec<usize> = m
         .forward
@@ -262,6 +275,18 @@ fn forward_solver(
     );
     Ok(quote! {
         impl #name {
+            /// The known values (the joints, then the legs) and their `[sin, cos]` before the
+            /// first forward step: the actives in their places, the sine and cosine of each
+            /// active angle.
+            #[inline(always)]
+            #[allow(unused_mut, clippy::all)]
+            pub fn forward_start(active: &[f64; #al]) -> ([f64; #kn], [[f64; 2]; #kn]) {
+                let mut known = [0.0; #kn];
+                let mut sc = [[0.0, 1.0]; #kn];
+                #(#placements)*
+                (known, sc)
+            }
+
             /// The declared forward solution as data for `dh_runtime`'s driver.
             #[allow(clippy::type_complexity)]
             pub const FORWARD_PLAN: &'static ::dh_runtime::ForwardPlan<#params, #nl, #kn, #sl, #al> =
@@ -269,6 +294,7 @@ fn forward_solver(
                     known: Self::KNOWN,
                     angle: [#(#is_angle),*],
                     active_index: [#(#active_index),*],
+                    start: Self::forward_start,
                     unknowns: [#(#unknowns),*],
                     read_masks: [#(#masks),*],
                     steps: [#(Self::#steps),*],
