@@ -66,7 +66,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| Puma560::jacobian(black_box(&q), black_box(&p)))
     });
     let hp = generated::hybrid::HybridParams::default();
-    let active = [PI / 3., 49.0, 81.0, 60.0, 59.0, 70.0];
+    let active = article::designs::EQ69_ACTIVE;
     c.bench_function("hybrid forward kinematics: all 16 branches", |b| {
         b.iter(|| generated::hybrid::Hybrid::forward(black_box(&active), black_box(&hp)))
     });

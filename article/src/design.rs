@@ -85,7 +85,7 @@ impl DesignSpace {
     pub fn around_the_article(spread: f64, param_steps: usize, motion_steps: usize) -> Self {
         let d = HybridParams::default();
         let around = |v: f64| Grid::new(v * (1.0 - spread), v * (1.0 + spread), param_steps);
-        let a = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
+        let a = crate::designs::EQ69_ACTIVE;
         let m = |v: f64, r: f64| Grid::new(v - r, v + r, motion_steps);
         DesignSpace {
             lower_params: [around(d.L1), around(d.b2), around(d.b3x)],

@@ -8,7 +8,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const EQ_69: [f64; 6] = [std::f64::consts::FRAC_PI_3, 49.0, 81.0, 60.0, 59.0, 70.0];
+use article::designs::EQ69_ACTIVE as EQ_69;
 const ACTIVE: &str = "theta2=1.0471975511965976,L2=49,L3=81,L4=60,L5=59,L6=70";
 
 fn run(args: &[&str]) -> Output {

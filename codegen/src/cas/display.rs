@@ -15,11 +15,32 @@ use num_traits::One;
 use std::collections::BTreeMap;
 
 /// A readable form of `p`, proven equal to it through the canonical form.
+///
+/// The factored and collected form gets three quarters of the budget; past that, the
+/// expanded canonical form is shown instead (also checked equal), so that a polynomial the
+/// algebra could build can always be displayed.
 pub fn display(p: &Poly) -> Result<Expr, CasError> {
-    super::limits::with_work_limit(super::limits::MAX_EXPRESSION_WORK, || display_within(p))
+    let budget = super::limits::MAX_EXPRESSION_WORK;
+    super::limits::with_work_limit(budget, || {
+        match super::limits::with_work_limit(budget / 4 * 3, || readable(p)) {
+            Err(CasError::TooLarge(_)) => expanded(p),
+            other => other,
+        }
+    })
 }
 
-fn display_within(p: &Poly) -> Result<Expr, CasError> {
+/// The canonical form as an expression, checked equal.
+fn expanded(p: &Poly) -> Result<Expr, CasError> {
+    let e = p.to_expr();
+    if canonical(&e)? != *p {
+        return Err(CasError::Unsupported(format!(
+            "the display form {e} differs from its input"
+        )));
+    }
+    Ok(e)
+}
+
+fn readable(p: &Poly) -> Result<Expr, CasError> {
     let chosen = choose_trig_basis(p);
     let f = factor(&chosen)?;
     let mut parts = vec![Expr::num(f.unit.clone())];
