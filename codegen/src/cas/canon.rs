@@ -62,11 +62,13 @@ impl Canonicalizer {
                 acc
             }
             Node::Mul(fs) => {
+                // every factor is canonicalized, even after a zero one: `0 * (1/0)` is an
+                // error, not 0
                 let mut acc = Poly::one();
                 for f in fs {
-                    acc = acc.try_mul(&self.run(f)?)?;
-                    if acc.is_zero() {
-                        break;
+                    let g = self.run(f)?;
+                    if !acc.is_zero() {
+                        acc = acc.try_mul(&g)?;
                     }
                 }
                 acc
@@ -117,6 +119,14 @@ fn inverse(p: &Poly) -> Result<Poly, CasError> {
         }
         if radicals_only {
             return Ok(Poly::term(m.clone(), scale.recip()));
+        }
+        // 1/(q/x) = x/q: the reciprocal atom exists only for a nonzero x
+        if let [(a, 1)] = m.factors() {
+            if let Atom::Opaque(OpaqueFn::Recip, args) = &*a.atom() {
+                if let [x] = args.as_slice() {
+                    return Ok(x.scale(&q.recip()));
+                }
+            }
         }
     }
     Ok(opaque(OpaqueFn::Recip, vec![p.clone()]))

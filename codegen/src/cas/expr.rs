@@ -280,7 +280,13 @@ impl Expr {
             }
         }
         if coeff.is_zero() {
-            return Expr::zero();
+            // `0 * x` is 0 only where `x` is defined: a factor that may divide by zero stays,
+            // so that canonicalization can refuse it
+            if !out.iter().any(Expr::may_divide) {
+                return Expr::zero();
+            }
+            out.insert(0, Expr::zero());
+            return Expr::intern(Node::Mul(out));
         }
         if !coeff.is_one() || out.is_empty() {
             out.insert(0, Expr::num(coeff));
@@ -295,6 +301,10 @@ impl Expr {
     /// is rejected by canonicalization).
     pub fn pow(&self, n: i64) -> Expr {
         if n == 0 {
+            // `x^0` is 1 only where `x` is defined
+            if self.may_divide() {
+                return Expr::intern(Node::Pow(self.clone(), 0));
+            }
             return Expr::one();
         }
         if n == 1 {
@@ -310,12 +320,35 @@ impl Expr {
             {
                 Expr::num(q_pow(q, n))
             }
-            Node::Pow(b, m) => match m.checked_mul(n) {
+            // `(b^m)^n = b^(m n)` except for two negative exponents, which would drop the
+            // condition `b != 0` (`(b^-1)^-1` is not `b` where `b = 0`)
+            Node::Pow(b, m) if !(*m < 0 && n < 0) => match m.checked_mul(n) {
                 Some(k) => b.pow(k),
                 None => Expr::intern(Node::Pow(self.clone(), n)),
             },
             _ => Expr::intern(Node::Pow(self.clone(), n)),
         }
+    }
+
+    /// Whether the expression contains a negative power or a function call, so that it may be
+    /// undefined somewhere (a division by zero, `sqrt` of a negative). Walks the tree with an
+    /// explicit stack: no recursion whose depth the input sets.
+    pub fn may_divide(&self) -> bool {
+        let mut stack = vec![self.clone()];
+        let mut seen = std::collections::HashSet::new();
+        while let Some(e) = stack.pop() {
+            if !seen.insert(e.clone()) {
+                continue;
+            }
+            match e.node() {
+                Node::Num(_) | Node::Sym(_) | Node::Pi => {}
+                Node::Pow(_, n) if *n < 0 => return true,
+                Node::Call(..) => return true,
+                Node::Pow(b, _) | Node::Sin(b) | Node::Cos(b) => stack.push(b.clone()),
+                Node::Add(xs) | Node::Mul(xs) => stack.extend(xs.iter().cloned()),
+            }
+        }
+        false
     }
 
     /// `sin` of the expression.

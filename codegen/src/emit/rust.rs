@@ -38,7 +38,17 @@ pub struct Function<'a> {
 
 /// A valid identifier for a symbol name (raw when it is a keyword).
 pub fn ident(name: &str) -> Ident {
-    syn::parse_str::<Ident>(name).unwrap_or_else(|_| Ident::new_raw(name, Span::call_site()))
+    if let Ok(id) = syn::parse_str::<Ident>(name) {
+        return id;
+    }
+    // keywords as raw identifiers; the few that cannot be raw (`self`, `crate`, ...) are
+    // refused by the declaration parser, and get a suffix here rather than a panic
+    if matches!(name, "self" | "Self" | "super" | "crate" | "_")
+        || syn::parse_str::<Ident>(&format!("r#{name}")).is_err()
+    {
+        return format_ident!("{}_", name.replace(|c: char| !c.is_alphanumeric(), "_"));
+    }
+    Ident::new_raw(name, Span::call_site())
 }
 
 fn literal(v: f64) -> TokenStream {

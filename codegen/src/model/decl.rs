@@ -19,7 +19,7 @@
 //! }
 //! ```
 
-use crate::cas::{canonical, parse, position, Expr, Symbol, SymbolKind, SymbolTable};
+use crate::cas::{canonical, parse, position, CasError, Expr, Symbol, SymbolKind, SymbolTable};
 use crate::kinematics::Convention;
 use std::collections::HashMap;
 use std::fmt;
@@ -34,6 +34,9 @@ pub mod limits {
     /// Most table elements (D-H rows and fixed transforms) in one chain.
     pub const MAX_ROWS: usize = 24;
 }
+
+/// Names Rust accepts in no identifier position, not even as raw identifiers.
+const RESERVED: [&str; 5] = ["self", "Self", "super", "crate", "_"];
 
 /// The row of the twist `[omega; v]` a task component names.
 pub fn task_row(name: &str) -> Option<usize> {
@@ -491,11 +494,22 @@ impl<'a> Parser<'a> {
             };
             self.err_at(start + e.offset, len, format!("{}{hint}", e.message))
         })?;
-        Ok(if consts.is_empty() { e } else { e.subs(consts) })
+        let e = if consts.is_empty() { e } else { e.subs(consts) };
+        // an expression that is undefined somewhere (`x/(h1 - h1)`) means nothing: refuse it
+        // here, at its text, rather than derive from it
+        if e.may_divide() {
+            if let Err(err @ (CasError::DivisionByZero | CasError::SqrtOfNegative(_))) =
+                canonical(&e)
+            {
+                return Err(self.err_at(start, text.len().max(1), format!("{what}: {err}")));
+            }
+        }
+        Ok(e)
     }
 
     fn chain(&mut self) -> Result<ChainDecl, DeclError> {
         let name = self.ident("the chain's name")?;
+        self.rust_name(&name)?;
         self.punct('{')?;
         let mut raw = RawChain::default();
         loop {
@@ -1241,6 +1255,7 @@ impl<'a> Parser<'a> {
         n: &Spanned<String>,
         role: Role,
     ) -> Result<(), DeclError> {
+        self.rust_name(n)?;
         if let Some(prev) = roles.get(&n.value) {
             let what = if *prev == role && role == Role::Joint {
                 format!("joint `{}` is declared twice", n.value)
@@ -1250,6 +1265,23 @@ impl<'a> Parser<'a> {
             return Err(self.err_on(n, what));
         }
         roles.insert(n.value.clone(), role);
+        Ok(())
+    }
+
+    /// An error at `n` when it cannot name a Rust item or binding: the generated code uses
+    /// every declared name as an identifier, and `self`, `Self`, `super`, `crate` and `_`
+    /// cannot be one, even raw.
+    fn rust_name(&self, n: &Spanned<String>) -> Result<(), DeclError> {
+        if RESERVED.contains(&n.value.as_str()) {
+            return Err(self.err_on(
+                n,
+                format!(
+                    "`{}` is reserved in Rust and cannot name anything in a declaration; \
+                     choose another name",
+                    n.value
+                ),
+            ));
+        }
         Ok(())
     }
 
