@@ -24,93 +24,114 @@ pub mod model;
 /// From declaration text to the emitted items of every chain in it (the pipeline shared by
 /// `dh_chain!` and the build step).
 ///
-/// The whole expansion runs within [`cas::limits::MAX_DECLARATION_WORK`] term products: a
-/// declaration that would take longer is refused with an error at the chain's name.
+/// Each chain is derived within [`cas::limits::MAX_CHAIN_WORK`] term products and the whole
+/// declaration within [`cas::limits::MAX_DECLARATION_WORK`]: a chain that would take longer is
+/// refused with an error at its name.
 pub fn expand_declaration(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
-    let mut failed_at = None;
-    let out = cas::limits::with_work_limit(cas::limits::MAX_DECLARATION_WORK, || {
-        expand(src).map_err(|e| {
-            failed_at = Some(e);
-            cas::CasError::Unsupported(String::new())
-        })
-    });
+    let out = expand(src);
     cas::Expr::release_unused();
-    match (out, failed_at) {
-        (Ok(t), _) => Ok(t),
-        // over budget: name the first chain
-        (Err(cas::CasError::TooLarge(m)), _) => {
-            let at = model::parse_declaration(src).ok().and_then(|d| {
-                d.chains
-                    .first()
-                    .map(|c| (c.name.offset, c.name.value.clone()))
-            });
-            let (offset, name) = at.unwrap_or((0, String::new()));
-            let (line, column) = cas::position(src, offset);
-            Err(model::DeclError {
-                offset,
-                len: name.len().max(1),
-                line,
-                column,
-                message: format!("chain `{name}`: {m}; simplify the declaration"),
-            })
-        }
-        (Err(_), Some(e)) => Err(e),
-        (Err(e), None) => Err(model::DeclError {
-            offset: 0,
-            len: 1,
-            line: 1,
-            column: 1,
-            message: e.to_string(),
-        }),
+    out
+}
+
+/// A declaration error, or a budget spent (reported at the chain that spent it).
+enum Failure {
+    Decl(model::DeclError),
+    Cas(cas::CasError),
+}
+
+impl From<cas::CasError> for Failure {
+    fn from(e: cas::CasError) -> Failure {
+        Failure::Cas(e)
     }
 }
 
 fn expand(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
-    let decl = model::parse_declaration(src)?;
+    let at_start = |e: cas::CasError| model::DeclError {
+        offset: 0,
+        len: 1,
+        line: 1,
+        column: 1,
+        message: e.to_string(),
+    };
+    let decl = match cas::limits::with_work_limit(cas::limits::MAX_DECLARATION_WORK, || {
+        model::parse_declaration(src).map_err(Failure::Decl)
+    }) {
+        Ok(d) => d,
+        Err(Failure::Decl(e)) => return Err(e),
+        Err(Failure::Cas(e)) => return Err(at_start(e)),
+    };
     let mut out = proc_macro2::TokenStream::new();
+    let mut total = 0u64;
     for chain in &decl.chains {
-        let derive_error = |e: cas::CasError| {
+        let at_chain = |message: String| {
             let (line, column) = cas::position(src, chain.name.offset);
             model::DeclError {
                 offset: chain.name.offset,
-                len: chain.name.value.len(),
+                len: chain.name.value.len().max(1),
                 line,
                 column,
-                message: format!("chain `{}`: {e}", chain.name.value),
+                message: format!("chain `{}`: {message}", chain.name.value),
             }
         };
-        let derived = model::derive_chain(chain).map_err(derive_error)?;
-        let code = emit::emit_chain(&derived).map_err(derive_error)?;
-        out.extend(code.tokens);
-        let mechanism = if chain.legs.is_empty() {
-            None
-        } else {
-            let m = model::derive_mechanism(chain).map_err(derive_error)?;
-            out.extend(emit::emit_mechanism(&m).map_err(derive_error)?.0);
-            out.extend(emit::emit_mechanism_solvers(&m).map_err(derive_error)?.0);
-            Some(m)
-        };
-        if !chain.inverse.is_empty() {
-            let inverse = model::derive_inverse(chain).map_err(|(offset, e)| {
+        let left = cas::limits::MAX_DECLARATION_WORK.saturating_sub(total);
+        let before = cas::limits::work_spent();
+        let limit = cas::limits::MAX_CHAIN_WORK.min(left);
+        let code = cas::limits::with_work_limit(limit, || expand_chain(src, chain));
+        total = total.saturating_add(cas::limits::work_spent().saturating_sub(before));
+        match code {
+            Ok(t) => out.extend(t),
+            Err(Failure::Decl(e)) => return Err(e),
+            Err(Failure::Cas(cas::CasError::TooLarge(m)))
+                if limit < cas::limits::MAX_CHAIN_WORK =>
+            {
+                return Err(at_chain(format!(
+                    "{m}; the chains before it spent the declaration's budget of {} term \
+                     products, so split the declaration",
+                    cas::limits::MAX_DECLARATION_WORK
+                )))
+            }
+            Err(Failure::Cas(cas::CasError::TooLarge(m))) => {
+                return Err(at_chain(format!("{m}; simplify the declaration")))
+            }
+            Err(Failure::Cas(e)) => return Err(at_chain(e.to_string())),
+        }
+    }
+    Ok(out)
+}
+
+/// One chain: derived, emitted, with its mechanism and its inverse solution.
+fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::TokenStream, Failure> {
+    let mut out = proc_macro2::TokenStream::new();
+    let derived = model::derive_chain(chain)?;
+    out.extend(emit::emit_chain(&derived)?.tokens);
+    let mechanism = if chain.legs.is_empty() {
+        None
+    } else {
+        let m = model::derive_mechanism(chain)?;
+        out.extend(emit::emit_mechanism(&m)?.0);
+        out.extend(emit::emit_mechanism_solvers(&m)?.0);
+        Some(m)
+    };
+    if !chain.inverse.is_empty() {
+        let inverse = model::derive_inverse(chain).map_err(|(offset, e)| match e {
+            cas::CasError::TooLarge(_) => Failure::Cas(e),
+            e => {
                 let (line, column) = cas::position(src, offset);
-                model::DeclError {
+                Failure::Decl(model::DeclError {
                     offset,
                     len: 1,
                     line,
                     column,
                     message: format!("inverse solution of `{}`: {e}", chain.name.value),
-                }
-            })?;
-            out.extend(
-                emit::emit_inverse(&derived, &inverse)
-                    .map_err(derive_error)?
-                    .0,
-            );
-            out.extend(
-                emit::emit_inverse_solver(&derived, &inverse, mechanism.as_ref())
-                    .map_err(derive_error)?,
-            );
-        }
+                })
+            }
+        })?;
+        out.extend(emit::emit_inverse(&derived, &inverse)?.0);
+        out.extend(emit::emit_inverse_solver(
+            &derived,
+            &inverse,
+            mechanism.as_ref(),
+        )?);
     }
     Ok(out)
 }

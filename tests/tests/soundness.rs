@@ -81,3 +81,64 @@ fn a_table_cell_that_divides_by_zero_is_an_error_at_the_cell() {
     assert!(e.message.contains("division by zero"), "{e}");
     assert_eq!(&src[e.offset..e.offset + e.len], "L1*(h1-h1)/(h1-h1)");
 }
+
+const HYBRID: &str = include_str!("../../generated/models/hybrid.dh");
+
+#[test]
+fn a_panic_inside_a_budget_does_not_leave_it_spent() {
+    use codegen::cas::{limits, CasError};
+    for _ in 0..3 {
+        let caught = std::panic::catch_unwind(|| {
+            let _: Result<(), CasError> = limits::with_work_limit(10, || {
+                let _ = limits::with_work_limit(5, || -> Result<(), CasError> {
+                    panic!("a host's panic inside the algebra")
+                });
+                Ok(())
+            });
+        });
+        assert!(caught.is_err());
+    }
+    // the thread's budget is whole again: the unmodified article model still expands
+    expand_declaration(HYBRID).unwrap();
+}
+
+#[test]
+fn factoring_is_bounded_and_never_partial() {
+    use codegen::cas::{canonical, factor, CasError, Symbol, SymbolTable};
+    let table = SymbolTable::with(&[Symbol::constant("x"), Symbol::constant("y")]);
+    let text: Vec<String> = (1..=28).map(|k| format!("(x^{k} + y^{k})")).collect();
+    let p = canonical(&table.parse(&text.join("*")).unwrap());
+    match p.and_then(|p| factor(&p).map(|f| (p, f))) {
+        // when it completes, the product is exact
+        Ok((p, f)) => assert_eq!(f.product(), p),
+        Err(e) => assert!(matches!(e, CasError::TooLarge(_)), "{e}"),
+    }
+}
+
+#[test]
+fn the_budget_is_per_chain() {
+    let chain = |k: usize| {
+        format!(
+            "chain Arm{k} {{ convention: distal; columns: theta, d, a, alpha; \
+             parameters {{ a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318 }} \
+             joints {{ revolute q1, q2, q3, q4, q5, q6; }} \
+             table {{ q1, 0, 0, pi/2; q2, 0, a2, 0; q3, d3, a3, -pi/2; \
+             q4, d4, 0, pi/2; q5, 0, 0, -pi/2; q6, 0, 0, 0; }} }}\n"
+        )
+    };
+    let one = chain(0);
+    let before = codegen::cas::limits::work_spent();
+    expand_declaration(&one).unwrap();
+    let each = codegen::cas::limits::work_spent() - before;
+    assert!(each < 100_000, "{each}");
+    // enough such chains to need more than one chain's budget together: each gets its own
+    let n = (codegen::cas::limits::MAX_CHAIN_WORK / each.max(1) + 2) as usize;
+    assert!((n as u64) * each < codegen::cas::limits::MAX_DECLARATION_WORK);
+    let many: String = (0..n).map(chain).collect();
+    expand_declaration(&many).unwrap();
+    // past the declaration's budget, the chain that runs out is named
+    let too_many: String = (0..3 * n).map(chain).collect();
+    let e = expand_declaration(&too_many).unwrap_err();
+    assert!(e.message.contains("split the declaration"), "{e}");
+    assert!(e.message.starts_with("chain `Arm"), "{e}");
+}

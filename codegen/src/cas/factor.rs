@@ -62,6 +62,14 @@ impl Factorization {
 
 /// Factors `p`; see the module docs.
 pub fn factor(p: &Poly) -> Result<Factorization, CasError> {
+    super::limits::with_work_limit(FACTOR_WORK, || factor_within(p))
+}
+
+/// Work one `factor` call may spend (within any enclosing limit): factoring either completes
+/// within it or is refused with `TooLarge`, never left partial.
+pub const FACTOR_WORK: u64 = 2_000_000;
+
+fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
     if p.is_zero() {
         return Ok(Factorization {
             unit: Q::zero(),
@@ -125,23 +133,13 @@ fn factor_order_key(f: &Poly) -> ((u8, String, u8), String) {
 /// The greatest common divisor in the free ring, primitive, with the sign that prints fewer
 /// minus signs.
 pub fn gcd(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
-    Ok(primitive(&gcd_fast(a, b)?).1)
+    super::limits::with_work_limit(FACTOR_WORK, || Ok(primitive(&gcd_fast(a, b)?).1))
 }
 
-/// Term products one gcd may spend in remainder sequences before it gives up.
-const GCD_WORK: usize = 2_000_000;
-
-thread_local! {
-    static WORK_LEFT: std::cell::Cell<usize> = const { std::cell::Cell::new(GCD_WORK) };
-}
-
-/// Charges `n` term products to the current gcd; false once the budget is spent.
+/// Charges `n` term products to the enclosing work budget; false once it is spent (the
+/// remainder sequences then stop, and the enclosing `with_work_limit` reports `TooLarge`).
 fn charge(n: usize) -> bool {
-    WORK_LEFT.with(|w| {
-        let left = w.get().saturating_sub(n);
-        w.set(left);
-        left > 0
-    })
+    super::limits::spend(n as u64)
 }
 
 /// The gcd up to a constant factor (sign normalized by the internal term order), or
@@ -153,12 +151,11 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
     if b.is_zero() {
         return Ok(primitive_fast(a).1);
     }
-    WORK_LEFT.with(|w| w.set(GCD_WORK));
     let (ma, mb) = (monomial_content(a), monomial_content(b));
     let g = gcd_rec(&divide_mono(a, &ma), &divide_mono(b, &mb));
-    if WORK_LEFT.with(|w| w.get()) == 0 {
+    if super::limits::exhausted() {
         return Err(CasError::TooLarge(format!(
-            "the gcd of a {}-term and a {}-term polynomial exceeds the work limit of {GCD_WORK} term products",
+            "the gcd of a {}-term and a {}-term polynomial exceeds the work budget",
             a.len(),
             b.len()
         )));
@@ -374,8 +371,12 @@ fn square_free(f: &Poly) -> Result<Vec<(Poly, u32)>, CasError> {
     let Some(x) = f.atoms().into_iter().next() else {
         return Ok(Vec::new());
     };
-    WORK_LEFT.with(|w| w.set(GCD_WORK));
     let c = content_in(f, x);
+    if super::limits::exhausted() {
+        return Err(CasError::TooLarge(
+            "square-free decomposition exceeds the work budget".into(),
+        ));
+    }
     let pp = f
         .div_exact(&c)
         .ok_or_else(|| CasError::Unsupported("content division failed".into()))?;
@@ -389,15 +390,14 @@ fn yun(f: &Poly, x: AtomId) -> Result<Vec<(Poly, u32)>, CasError> {
     let fail =
         || CasError::Unsupported("exact division failed in square-free decomposition".into());
     let fp = f.formal_derivative(x);
-    // Past the work limit a gcd is taken as 1: the factor stays unsplit, the product exact.
-    let g = gcd_fast(f, &fp).unwrap_or_else(|_| Poly::one());
+    let g = gcd_fast(f, &fp)?;
     let mut b = f.div_exact(&g).ok_or_else(fail)?;
     let c = fp.div_exact(&g).ok_or_else(fail)?;
     let mut d = c.sub(&b.formal_derivative(x));
     let mut out = Vec::new();
     let mut i = 1;
     while !b.is_constant() {
-        let a = gcd_fast(&b, &d).unwrap_or_else(|_| Poly::one());
+        let a = gcd_fast(&b, &d)?;
         b = b.div_exact(&a).ok_or_else(fail)?;
         let c = d.div_exact(&a).ok_or_else(fail)?;
         d = c.sub(&b.formal_derivative(x));

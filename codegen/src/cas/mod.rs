@@ -83,9 +83,11 @@ pub mod limits {
 
     /// Work one `canonical` or `display` call may spend (within any enclosing limit).
     pub const MAX_EXPRESSION_WORK: u64 = 200_000;
-    /// Term products `expand_declaration` may spend on one declaration (the article's
-    /// manipulator needs about 26,000; one unit is about 2 µs).
-    pub const MAX_DECLARATION_WORK: u64 = 2_000_000;
+    /// Term products `expand_declaration` may spend on one chain (the article's manipulator
+    /// needs about 60,000; one unit is about 2 µs).
+    pub const MAX_CHAIN_WORK: u64 = 2_000_000;
+    /// Term products `expand_declaration` may spend on all the chains of one declaration.
+    pub const MAX_DECLARATION_WORK: u64 = 4_000_000;
 
     use std::cell::Cell;
 
@@ -118,27 +120,70 @@ pub mod limits {
         SPENT.with(|s| s.get())
     }
 
+    /// Whether the innermost budget is spent.
+    pub(crate) fn exhausted() -> bool {
+        EXHAUSTED.with(|e| e.get())
+    }
+
+    /// An entered budget scope. Leaving it, by return or by unwinding, restores the enclosing
+    /// budget less what was spent inside: a panic caught by the host (a proc-macro server
+    /// reuses its threads) never leaves the thread's budget spent.
+    struct Scope {
+        outer: u64,
+        outer_exhausted: bool,
+        limit: u64,
+        left: bool,
+    }
+
+    impl Scope {
+        fn enter(limit: u64) -> Scope {
+            let outer = REMAINING.with(|r| r.get());
+            let outer_exhausted = EXHAUSTED.with(|e| e.replace(false));
+            REMAINING.with(|r| r.set(outer.min(limit)));
+            Scope {
+                outer,
+                outer_exhausted,
+                limit,
+                left: false,
+            }
+        }
+
+        /// Restores the enclosing budget; whether this scope's was spent.
+        fn leave(&mut self) -> bool {
+            let left = REMAINING.with(|r| r.get());
+            let exhausted = EXHAUSTED.with(|e| e.get());
+            let used = self.outer.min(self.limit).saturating_sub(left);
+            REMAINING.with(|r| r.set(self.outer.saturating_sub(used)));
+            EXHAUSTED
+                .with(|e| e.set(self.outer_exhausted || (exhausted && self.outer <= self.limit)));
+            self.left = true;
+            exhausted
+        }
+    }
+
+    impl Drop for Scope {
+        fn drop(&mut self) {
+            if !self.left {
+                self.leave();
+            }
+        }
+    }
+
     /// Runs `f` with at most `limit` term products of polynomial multiplication (within any
     /// enclosing limit). Past it the products stop and the result is
     /// `CasError::TooLarge`, whatever `f` returned: an expression or declaration that would
-    /// take unbounded time is refused instead.
-    pub fn with_work_limit<T>(
+    /// take unbounded time is refused instead. The enclosing budget is restored however `f`
+    /// ends, a panic included.
+    pub fn with_work_limit<T, E: From<super::CasError>>(
         limit: u64,
-        f: impl FnOnce() -> Result<T, super::CasError>,
-    ) -> Result<T, super::CasError> {
-        let outer = REMAINING.with(|r| r.get());
-        let outer_exhausted = EXHAUSTED.with(|e| e.replace(false));
-        REMAINING.with(|r| r.set(outer.min(limit)));
+        f: impl FnOnce() -> Result<T, E>,
+    ) -> Result<T, E> {
+        let mut scope = Scope::enter(limit);
         let result = f();
-        let left = REMAINING.with(|r| r.get());
-        let exhausted = EXHAUSTED.with(|e| e.get());
-        let used = outer.min(limit) - left;
-        REMAINING.with(|r| r.set(outer.saturating_sub(used)));
-        EXHAUSTED.with(|e| e.set(outer_exhausted || (exhausted && outer <= limit)));
-        if exhausted {
-            return Err(super::CasError::TooLarge(format!(
+        if scope.leave() {
+            return Err(E::from(super::CasError::TooLarge(format!(
                 "the computation exceeds its budget of {limit} term products"
-            )));
+            ))));
         }
         result
     }
