@@ -38,9 +38,12 @@ pub enum Atom {
     Opaque(OpaqueFn, Vec<Poly>),
 }
 
-/// The id of an interned [`Atom`]; valid on the thread that made it.
+/// The id of an interned [`Atom`]; valid on the thread that made it, so neither it nor
+/// anything holding it ([`super::Poly`], [`super::Mono`], [`super::Matrix`],
+/// [`super::Factorization`]) can be sent to another thread: the marker makes them `!Send` and
+/// `!Sync`, and sending one is a compile error rather than a value that changes its meaning.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct AtomId(pub(crate) u32);
+pub struct AtomId(pub(crate) u32, std::marker::PhantomData<*const ()>);
 
 /// How an atom's square reduces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,7 +79,7 @@ impl AtomId {
         };
         TABLE.with(|t| {
             let mut t = t.borrow_mut();
-            let id = AtomId(t.atoms.len() as u32);
+            let id = AtomId(t.atoms.len() as u32, std::marker::PhantomData);
             let rc = Rc::new(atom);
             t.atoms.push(rc.clone());
             t.reductions.push(reduction);
