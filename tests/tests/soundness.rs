@@ -142,3 +142,64 @@ fn the_budget_is_per_chain() {
     assert!(e.message.contains("split the declaration"), "{e}");
     assert!(e.message.starts_with("chain `Arm"), "{e}");
 }
+
+/// The article's model with one piece of text replaced.
+fn hybrid_with(from: &str, to: &str) -> String {
+    assert!(HYBRID.contains(from), "{from}");
+    HYBRID.replacen(from, to, 1)
+}
+
+/// The error for `src`, and the text it points at.
+fn error_at(src: &str) -> (String, String) {
+    let e = expand_declaration(src).unwrap_err();
+    (e.message.clone(), src[e.offset..e.offset + e.len].to_string())
+}
+
+#[test]
+fn declarations_that_cannot_mean_what_they_say_are_errors_at_their_text() {
+    let cases = [
+        // a zero-length leg, and two legs between the same points
+        (
+            hybrid_with("L2 = M2 - B2;", "L2 = B2 - B2;"),
+            "joins point `B2` to itself",
+            "B2",
+        ),
+        (
+            hybrid_with("L3 = M3 - B3;", "L3 = B2 - M2;"),
+            "joins the same points as leg `L2`",
+            "B2",
+        ),
+        // a repeated active, an active solved for, a joint solved twice
+        (
+            hybrid_with("active { theta2, L2,", "active { theta2, L2, L2,"),
+            "`L2` is named twice in `active`",
+            "L2",
+        ),
+        (
+            hybrid_with("theta1 from L2;", "theta2 from L2;"),
+            "`theta2` is active",
+            "theta2",
+        ),
+        (
+            hybrid_with("theta3 from L3;", "theta1 from L3;"),
+            "`theta1` is solved for twice",
+            "theta1",
+        ),
+        (
+            hybrid_with("theta1 from orientation;", "theta2 from orientation;"),
+            "`theta2` is solved for twice",
+            "theta2",
+        ),
+        // a step whose constraint cannot give its unknown: at the step, not the chain
+        (
+            hybrid_with("theta1 from L2;", "theta1 from L5;"),
+            "forward solution of `Hybrid`",
+            "theta1",
+        ),
+    ];
+    for (src, message, at) in cases {
+        let (m, text) = error_at(&src);
+        assert!(m.contains(message), "{message}: got {m}");
+        assert_eq!(text, at, "{message}: {m}");
+    }
+}

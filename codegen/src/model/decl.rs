@@ -1066,8 +1066,38 @@ impl<'a> Parser<'a> {
                 }
             }
         }
-        let mut active_syms = Vec::new();
+        for (k, leg) in legs.iter().enumerate() {
+            if leg.to.value == leg.from.value {
+                return Err(self.err_on(
+                    &leg.from,
+                    format!(
+                        "leg `{}` joins point `{}` to itself: its length is always zero",
+                        leg.length.name(),
+                        leg.to.value
+                    ),
+                ));
+            }
+            let same = legs[..k].iter().find(|l| {
+                (l.to.value == leg.to.value && l.from.value == leg.from.value)
+                    || (l.to.value == leg.from.value && l.from.value == leg.to.value)
+            });
+            if let Some(l) = same {
+                return Err(self.err_on(
+                    &leg.to,
+                    format!(
+                        "leg `{}` joins the same points as leg `{}`: the two constraints are \
+                         one",
+                        leg.length.name(),
+                        l.length.name()
+                    ),
+                ));
+            }
+        }
+        let mut active_syms: Vec<Spanned<Symbol>> = Vec::new();
         for a in active.unwrap_or_default() {
+            if active_syms.iter().any(|s| s.value.name() == a.value) {
+                return Err(self.err_on(&a, format!("`{}` is named twice in `active`", a.value)));
+            }
             let sym = joints
                 .iter()
                 .map(|j| &j.symbol)
@@ -1087,9 +1117,26 @@ impl<'a> Parser<'a> {
                 }
             }
         }
-        let mut forward = Vec::new();
+        let mut forward: Vec<SolveStep> = Vec::new();
         for (unknown, terms) in forward_raw {
             let unknown = self.joint_named(&joints, &unknown)?;
+            if active_syms.iter().any(|a| a.value == unknown.value) {
+                return Err(self.err_at(
+                    unknown.offset,
+                    unknown.value.name().len(),
+                    format!(
+                        "`{}` is active: its value is given, not solved for",
+                        unknown.value.name()
+                    ),
+                ));
+            }
+            if forward.iter().any(|s| s.unknown.value == unknown.value) {
+                return Err(self.err_at(
+                    unknown.offset,
+                    unknown.value.name().len(),
+                    format!("`{}` is solved for twice", unknown.value.name()),
+                ));
+            }
             let mut list = Vec::new();
             for (sign, t) in terms {
                 let Some(l) = legs.iter().find(|l| l.length.name() == t.value) else {
@@ -1108,12 +1155,25 @@ impl<'a> Parser<'a> {
                 legs: list,
             });
         }
-        let mut inverse = Vec::new();
+        let mut inverse: Vec<InverseStepDecl> = Vec::new();
         for (unknowns, source, offset) in inverse_raw {
             let list = unknowns
                 .iter()
                 .map(|u| self.joint_named(&joints, u))
                 .collect::<Result<Vec<_>, _>>()?;
+            for (k, u) in list.iter().enumerate() {
+                let earlier = inverse
+                    .iter()
+                    .flat_map(|s| s.unknowns.iter())
+                    .chain(&list[..k]);
+                if earlier.clone().any(|e| e.value == u.value) {
+                    return Err(self.err_at(
+                        u.offset,
+                        u.value.name().len(),
+                        format!("`{}` is solved for twice", u.value.name()),
+                    ));
+                }
+            }
             if let InverseSource::Translation(f) = &source {
                 if f.value != "base" && !frames.iter().any(|(n, _)| n.value == f.value) {
                     return Err(self.err_on(

@@ -174,9 +174,22 @@ fn point_in(
 
 /// Derives a mechanism from a chain declaration with points, legs and actives.
 pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
+    derive_mechanism_spanned(decl).map_err(|(_, e)| e)
+}
+
+/// [`derive_mechanism`], with each error's byte offset in the declaration: the forward step
+/// it is about, or the chain's name.
+pub fn derive_mechanism_spanned(decl: &ChainDecl) -> Result<Mechanism, (usize, CasError)> {
+    let at_chain = |e: CasError| (decl.name.offset, e);
+    let (chain, legs, active) = legs_and_actives(decl).map_err(at_chain)?;
+    let forward = forward_steps(decl, &legs, &active)?;
+    finish(decl, chain, legs, active, forward).map_err(at_chain)
+}
+
+/// The chain, its legs and its actives.
+fn legs_and_actives(decl: &ChainDecl) -> Result<(SerialChain, Vec<Leg>, Vec<Symbol>), CasError> {
     let chain = derive_chain(decl)?;
     let elems = elements(decl)?;
-    let half = Poly::constant(crate::cas::number::ratio(1, 2));
     let mut legs = Vec::new();
     for leg in &decl.legs {
         let frame_of = |n: &str| {
@@ -205,6 +218,18 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
         });
     }
     let active: Vec<Symbol> = decl.active.iter().map(|a| a.value.clone()).collect();
+    Ok((chain, legs, active))
+}
+
+/// `J_p`, `D`, the task rows, `J_s` and the determinants.
+fn finish(
+    decl: &ChainDecl,
+    chain: SerialChain,
+    legs: Vec<Leg>,
+    active: Vec<Symbol>,
+    forward: Vec<ForwardStep>,
+) -> Result<Mechanism, CasError> {
+    let half = Poly::constant(crate::cas::number::ratio(1, 2));
     let n = chain.joints.len();
     let mut jp = Matrix::zeros(active.len(), n);
     let mut d = Vec::with_capacity(active.len());
@@ -238,7 +263,6 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
     });
     let det_js = js.det_factors()?;
     let det_d = factor(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
-    let forward = forward_steps(decl, &legs, &active)?;
     Ok(Mechanism {
         chain,
         legs,
@@ -287,10 +311,26 @@ fn forward_steps(
     decl: &ChainDecl,
     legs: &[Leg],
     active: &[Symbol],
-) -> Result<Vec<ForwardStep>, CasError> {
+) -> Result<Vec<ForwardStep>, (usize, CasError)> {
     let mut known: Vec<Symbol> = active.to_vec();
     let mut out = Vec::new();
     for step in &decl.forward {
+        let at = |e: CasError| (step.unknown.offset, e);
+        let (step_out, x) = forward_step(decl, legs, &known, step).map_err(at)?;
+        known.push(x);
+        out.push(step_out);
+    }
+    Ok(out)
+}
+
+/// One declared forward step, collected and checked.
+fn forward_step(
+    decl: &ChainDecl,
+    legs: &[Leg],
+    known: &[Symbol],
+    step: &super::decl::SolveStep,
+) -> Result<(ForwardStep, Symbol), CasError> {
+    {
         let x = &step.unknown.value;
         let mut equation = Poly::zero();
         for (sign, l) in &step.legs {
@@ -325,14 +365,20 @@ fn forward_steps(
                 }
             }
         }
-        known.push(x.clone());
-        out.push(ForwardStep {
-            unknown: x.clone(),
-            equation,
-            coefficients,
-        });
+        if coefficients[0].is_zero() && coefficients[1].is_zero() {
+            return Err(CasError::Unsupported(format!(
+                "the combined constraint does not involve `{x}`: it cannot determine it"
+            )));
+        }
+        Ok((
+            ForwardStep {
+                unknown: x.clone(),
+                equation,
+                coefficients,
+            },
+            x.clone(),
+        ))
     }
-    Ok(out)
 }
 
 impl Mechanism {

@@ -14,5 +14,6 @@ pub use decl::{
 };
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
 pub use mechanism::{
-    derive_mechanism, frame_to_end, frame_transform, ForwardStep, Leg, Mechanism, Singularity,
+    derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,
+    Mechanism, Singularity,
 };
