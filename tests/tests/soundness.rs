@@ -152,7 +152,10 @@ fn hybrid_with(from: &str, to: &str) -> String {
 /// The error for `src`, and the text it points at.
 fn error_at(src: &str) -> (String, String) {
     let e = expand_declaration(src).unwrap_err();
-    (e.message.clone(), src[e.offset..e.offset + e.len].to_string())
+    (
+        e.message.clone(),
+        src[e.offset..e.offset + e.len].to_string(),
+    )
 }
 
 #[test]
@@ -201,5 +204,32 @@ fn declarations_that_cannot_mean_what_they_say_are_errors_at_their_text() {
         let (m, text) = error_at(&src);
         assert!(m.contains(message), "{message}: got {m}");
         assert_eq!(text, at, "{message}: {m}");
+    }
+}
+
+#[test]
+fn long_inputs_get_a_result_or_a_typed_error() {
+    use codegen::cas::{canonical, Symbol, SymbolTable};
+    let table = SymbolTable::with(&[Symbol::constant("x"), Symbol::constant("y")]);
+    // 30,000 factors (60 KB): parsed in linear time, one monomial
+    let product = vec!["x"; 30_000].join("*");
+    let p = canonical(&table.parse(&product).unwrap()).unwrap();
+    assert_eq!(p.len(), 1);
+    assert_eq!(p.terms()[0].0.total_degree(), 30_000);
+    // 300 hundred-digit literals multiplied, and a sum of 300 reciprocals of them: the folded
+    // number would have tens of thousands of digits, which is refused where it is written
+    let n = |k: usize| format!("{}{:03}", "7".repeat(97), k);
+    let big_product: Vec<String> = (0..300).map(n).collect();
+    let err = table.parse(&big_product.join("*")).unwrap_err();
+    assert!(err.message.contains("bits"), "{err:?}");
+    let big_sum: Vec<String> = (0..300).map(|k| format!("1/{}", n(k))).collect();
+    let err = table.parse(&big_sum.join(" + ")).unwrap_err();
+    assert!(err.message.contains("bits"), "{err:?}");
+    // a megabyte of additions
+    let sum = vec!["x + y"; 170_000].join(" + ");
+    assert!(sum.len() > 1 << 20);
+    match table.parse(&sum) {
+        Ok(e) => assert!(canonical(&e).is_ok()),
+        Err(e) => assert!(!e.message.is_empty()),
     }
 }

@@ -90,7 +90,7 @@ impl Func {
 }
 
 /// One node of an expression tree.
-#[derive(PartialEq, Eq, Hash, Debug)]
+#[derive(PartialEq, Eq, Debug)]
 pub enum Node {
     /// An exact rational number.
     Num(Q),
@@ -110,6 +110,27 @@ pub enum Node {
     Cos(Expr),
     /// Another function applied to its arguments.
     Call(Func, Vec<Expr>),
+}
+
+impl Hash for Node {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        std::mem::discriminant(self).hash(state);
+        match self {
+            Node::Num(q) => super::number::hash_q(q, state),
+            Node::Sym(s) => s.hash(state),
+            Node::Pi => {}
+            Node::Add(xs) | Node::Mul(xs) => xs.hash(state),
+            Node::Pow(b, n) => {
+                b.hash(state);
+                n.hash(state);
+            }
+            Node::Sin(x) | Node::Cos(x) => x.hash(state),
+            Node::Call(f, xs) => {
+                f.hash(state);
+                xs.hash(state);
+            }
+        }
+    }
 }
 
 /// An interned expression. Cloning is cheap; `==` compares structure in O(1).

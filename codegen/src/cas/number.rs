@@ -7,6 +7,15 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 /// An exact rational over big integers.
 pub type Q = num_rational::BigRational;
 
+/// Hashes a rational by its reduced numerator and denominator. `BigRational`'s own `Hash`
+/// walks the continued fraction recursively, one frame per partial quotient, which an input
+/// with long numbers can drive past any stack.
+pub fn hash_q<H: std::hash::Hasher>(q: &Q, state: &mut H) {
+    use std::hash::Hash;
+    q.numer().hash(state);
+    q.denom().hash(state);
+}
+
 /// The rational `n`.
 pub fn int(n: i64) -> Q {
     Q::from_integer(BigInt::from(n))

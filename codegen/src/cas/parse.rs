@@ -363,6 +363,7 @@ impl Parser<'_> {
     }
 
     fn sum(&mut self) -> Result<Expr, ParseError> {
+        let start = self.offset();
         self.enter()?;
         let mut terms = vec![self.signed()?];
         loop {
@@ -379,7 +380,9 @@ impl Parser<'_> {
             }
         }
         self.depth -= 1;
-        Ok(Expr::add_all(terms))
+        let e = Expr::add_all(terms);
+        self.small_numbers(&e, start)?;
+        Ok(e)
     }
 
     fn signed(&mut self) -> Result<Expr, ParseError> {
@@ -399,30 +402,62 @@ impl Parser<'_> {
         }
     }
 
+    /// A product of factors, built once at the end: folding factor by factor would copy and
+    /// intern every prefix (quadratic in the number of factors).
     fn product(&mut self) -> Result<Expr, ParseError> {
-        let mut acc = self.power()?;
+        let start = self.offset();
+        let mut factors = vec![self.power()?];
         loop {
             match self.peek() {
                 Tok::Star => {
                     self.bump();
-                    let rhs = self.factor_operand()?;
-                    acc = acc * rhs;
+                    factors.push(self.factor_operand()?);
                 }
                 Tok::Slash => {
                     self.bump();
                     let at = self.offset();
                     let rhs = self.factor_operand()?;
-                    acc = acc
-                        .checked_div(&rhs)
-                        .map_err(|_| error_at(self.src, at, "division by zero".into()))?;
+                    if rhs.is_zero() {
+                        return Err(error_at(self.src, at, "division by zero".into()));
+                    }
+                    factors.push(rhs.pow(-1));
                 }
-                t if t.starts_factor() => {
-                    let rhs = self.power()?;
-                    acc = acc * rhs;
-                }
-                _ => return Ok(acc),
+                t if t.starts_factor() => factors.push(self.power()?),
+                _ => break,
             }
         }
+        let e = if factors.len() == 1 {
+            factors.pop().unwrap_or_else(Expr::one)
+        } else {
+            Expr::mul_all(factors)
+        };
+        self.small_numbers(&e, start)?;
+        Ok(e)
+    }
+
+    /// An error when folding made a number longer than the algebra accepts.
+    fn small_numbers(&self, e: &Expr, at: usize) -> Result<(), ParseError> {
+        let too_long = |q: &crate::cas::number::Q| {
+            super::limits::number_bits(q) > super::limits::MAX_NUMBER_BITS
+        };
+        let long = match e.node() {
+            crate::cas::Node::Num(q) => too_long(q),
+            crate::cas::Node::Mul(xs) | crate::cas::Node::Add(xs) => {
+                xs.iter().any(|x| x.as_num().is_some_and(too_long))
+            }
+            _ => false,
+        };
+        if long {
+            return Err(error_at(
+                self.src,
+                at,
+                format!(
+                    "the numbers here fold into one of more than {} bits",
+                    super::limits::MAX_NUMBER_BITS
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The operand after `*` or `/`, which may carry a sign (`a * -b`).

@@ -138,9 +138,19 @@ impl Mono {
 }
 
 /// A polynomial over Q in atoms; see the module docs.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Poly {
     terms: Vec<(Mono, Q)>,
+}
+
+impl std::hash::Hash for Poly {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.terms.len().hash(state);
+        for (m, q) in &self.terms {
+            m.hash(state);
+            super::number::hash_q(q, state);
+        }
+    }
 }
 
 impl Poly {
