@@ -13,6 +13,6 @@ fuzz_target!(|data: &[u8]| {
     // fuzzer's per-input timeout; past it the expansion must fail cleanly
     let _ = codegen::cas::limits::with_work_limit(50_000, || {
         let _ = codegen::expand_declaration(src);
-        Ok(())
+        Ok::<(), codegen::cas::CasError>(())
     });
 });

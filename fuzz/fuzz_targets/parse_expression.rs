@@ -20,7 +20,7 @@ fuzz_target!(|data: &[u8]| {
     let table = SymbolTable::with(&symbols);
     let _ = codegen::cas::limits::with_work_limit(20_000, || {
         run(&table, src);
-        Ok(())
+        Ok::<(), codegen::cas::CasError>(())
     });
     // keep the per-thread interner from growing over millions of inputs
     codegen::cas::Expr::release_unused();
