@@ -17,13 +17,17 @@ fuzz_target!(|data: &[u8]| {
     for p in ["L1", "b2", "b3x", "b3z", "h1", "h2"] {
         symbols.push(Symbol::constant(p));
     }
-    let table = SymbolTable::with(&symbols);
-    let _ = codegen::cas::limits::with_work_limit(20_000, || {
-        run(&table, src);
-        Ok::<(), codegen::cas::CasError>(())
+    // each input on its own thread: the algebra's tables are per thread and the atom table is
+    // never released, so a thread that lives for millions of inputs would grow without bound
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            let table = SymbolTable::with(&symbols);
+            let _ = codegen::cas::limits::with_work_limit(20_000, || {
+                run(&table, src);
+                Ok::<(), codegen::cas::CasError>(())
+            });
+        });
     });
-    // keep the per-thread interner from growing over millions of inputs
-    codegen::cas::Expr::release_unused();
 });
 
 fn run(table: &SymbolTable, src: &str) {

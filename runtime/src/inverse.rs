@@ -586,23 +586,8 @@ impl<
                 ];
                 let u = unit(&v, p);
                 let pair = spherical_pair(u, lone_is_cos);
-                for (k, (_, bit)) in signs(sign_bit).into_iter().enumerate() {
-                    let child = node.choose(bit, sign_bit);
-                    match pair {
-                        None => walk.fail(
-                            &child,
-                            InverseBranch::Degenerate {
-                                unknown: self.joints[azimuth],
-                            },
-                        ),
-                        Some(both) => {
-                            let (angles, trig) = both[k];
-                            set(walk, polar, angles[0], trig[0]);
-                            set(walk, azimuth, angles[1], trig[1]);
-                            next(child, walk);
-                        }
-                    }
-                }
+                let joints = (polar, azimuth, None);
+                self.spherical_children(pair, node, sign_bit, joints, walk, &mut next);
             }
             InverseStep::Azimuth { joint, cos_sin } => {
                 let [c, sn] = cos_sin(&walk.known, &walk.sc, p);
@@ -661,28 +646,46 @@ impl<
                     let length = len_sign * norm;
                     let u = [w[0] / length, w[1] / length, w[2] / length];
                     let pair = spherical_pair(u, lone_is_cos);
-                    for (k, (_, bit)) in signs(sign_bit).into_iter().enumerate() {
-                        let child = mid.choose(bit, sign_bit);
-                        match pair {
-                            None => walk.fail(
-                                &child,
-                                InverseBranch::Degenerate {
-                                    unknown: self.joints[azimuth],
-                                },
-                            ),
-                            Some(both) => {
-                                let (angles, trig) = both[k];
-                                set(walk, polar, angles[0], trig[0]);
-                                set(walk, azimuth, angles[1], trig[1]);
-                                if let Some(x) = walk.known.get_mut(radius) {
-                                    *x = length;
-                                }
-                                next(child, walk);
-                            }
-                        }
-                    }
+                    let joints = (polar, azimuth, Some((radius, length)));
+                    self.spherical_children(pair, mid, sign_bit, joints, walk, &mut next);
                 }
             }
+        }
+    }
+
+    /// The two children of a spherical step, one per sign (`sign_bit` set for the second):
+    /// each gets its polar angle, azimuth (and length), then `next`; both are degenerate when
+    /// the azimuth is free.
+    #[inline(always)]
+    fn spherical_children<const B: usize>(
+        &self,
+        pair: Option<[Spherical; 2]>,
+        node: Node,
+        sign_bit: usize,
+        (polar, azimuth, radius): (usize, usize, Option<(usize, f64)>),
+        walk: &mut Walk<J, Q, A, B>,
+        next: &mut impl FnMut(Node, &mut Walk<J, Q, A, B>),
+    ) {
+        for (k, bit) in [0, sign_bit].into_iter().enumerate() {
+            let child = node.choose(bit, sign_bit);
+            let Some(both) = pair else {
+                walk.fail(
+                    &child,
+                    InverseBranch::Degenerate {
+                        unknown: self.joints[azimuth],
+                    },
+                );
+                continue;
+            };
+            let (angles, trig) = both[k];
+            set(walk, polar, angles[0], trig[0]);
+            set(walk, azimuth, angles[1], trig[1]);
+            if let Some((r, length)) = radius {
+                if let Some(x) = walk.known.get_mut(r) {
+                    *x = length;
+                }
+            }
+            next(child, walk);
         }
     }
 

@@ -414,33 +414,28 @@ pub fn emit_inverse_solver(
             }
         });
     }
-    let (legs_fn, leg_joints, nlegs, active_index, active_names) = match mechanism {
-        Some(m) => {
-            let lj: Vec<TokenStream> = m
-                .legs
-                .iter()
-                .map(|l| {
-                    let row = chain.joints.iter().map(|j| l.squared.involves(j));
-                    quote!([#(#row),*])
-                })
-                .collect();
-            let mut known = chain.joints.clone();
-            known.extend(m.legs.iter().map(|l| l.length.clone()));
-            let ai: Vec<usize> = m
-                .active
-                .iter()
-                .map(|s| known.iter().position(|k| k == s).unwrap_or(0))
-                .collect();
-            let names: Vec<String> = m.active.iter().map(|s| s.name().to_string()).collect();
-            (quote!(Self::leg_squared_sc), lj, m.legs.len(), ai, names)
-        }
-        None => (
-            quote!(|_, _, _| []),
-            Vec::new(),
-            0,
-            (0..n).collect(),
-            chain.joints.iter().map(|j| j.name().to_string()).collect(),
+    // a mechanism's legs and actives are its emitted constants; a serial chain's actives are
+    // its joints
+    let (legs_fn, leg_joints, nlegs, active_index, active_names, a) = match mechanism {
+        Some(m) => (
+            quote!(Self::leg_squared_sc),
+            quote!(Self::LEG_JOINTS),
+            m.legs.len(),
+            quote!(Self::ACTIVE_INDEX),
+            quote!(Self::ACTIVE),
+            m.active.len(),
         ),
+        None => {
+            let index = 0..n;
+            (
+                quote!(|_, _, _| []),
+                quote!([]),
+                0,
+                quote!([#(#index),*]),
+                quote!(Self::JOINTS),
+                n,
+            )
+        }
     };
     let other_legs = mechanism.is_some_and(|m| {
         m.legs
@@ -460,7 +455,6 @@ pub fn emit_inverse_solver(
         let (r, t) = (!rotation_done, !has_translation);
         quote!(Some(::dh_runtime::PoseCheck { transform: Self::transform_sc, rotation: #r, translation: #t }))
     };
-    let a = active_index.len();
     let (nl, ql, sl, ll, al, bl) = (
         lit(n),
         lit(n + 9),
@@ -483,11 +477,11 @@ pub fn emit_inverse_solver(
             pub const INVERSE_PLAN: &'static ::dh_runtime::InversePlan<#params, #nl, #ql, #sl, #ll, #al> =
                 &::dh_runtime::InversePlan {
                     joints: Self::JOINTS,
-                    active: [#(#active_names),*],
+                    active: #active_names,
                     steps: [#(#steps),*],
                     leg_squared: #legs_fn,
-                    leg_joints: [#(#leg_joints),*],
-                    active_index: [#(#active_index),*],
+                    leg_joints: #leg_joints,
+                    active_index: #active_index,
                     check: #check,
                 };
 
