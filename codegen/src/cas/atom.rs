@@ -60,6 +60,9 @@ struct Table {
     atoms: Vec<Rc<Atom>>,
     reductions: Vec<Reduction>,
     ids: HashMap<Rc<Atom>, AtomId>,
+    /// The display key of an opaque atom, printed once: sorting compares keys many times, and
+    /// printing a large argument each time took minutes.
+    opaque_keys: HashMap<u32, Rc<str>>,
 }
 
 thread_local! {
@@ -149,7 +152,15 @@ impl AtomId {
             }
             Atom::Cos(s) => (6, natural_key(s.name()), 0),
             Atom::Sin(s) => (6, natural_key(s.name()), 1),
-            Atom::Opaque(..) => (7, super::print::text(&self.to_expr()), 0),
+            Atom::Opaque(..) => {
+                let cached = TABLE.with(|t| t.borrow().opaque_keys.get(&self.0).cloned());
+                let key = cached.unwrap_or_else(|| {
+                    let key: Rc<str> = super::print::text(&self.to_expr()).into();
+                    TABLE.with(|t| t.borrow_mut().opaque_keys.insert(self.0, key.clone()));
+                    key
+                });
+                (7, key.to_string(), 0)
+            }
         }
     }
 }
