@@ -10,18 +10,11 @@ fuzz_target!(|data: &[u8]| {
     let Ok(src) = std::str::from_utf8(data) else {
         return;
     };
-    let mut symbols: Vec<Symbol> = (1..=5)
-        .map(|k| Symbol::revolute(&format!("theta{k}")))
-        .collect();
-    symbols.push(Symbol::prismatic("L4"));
-    for p in ["L1", "b2", "b3x", "b3z", "h1", "h2"] {
-        symbols.push(Symbol::constant(p));
-    }
     // each input on its own thread: the algebra's tables are per thread and the atom table is
     // never released, so a thread that lives for millions of inputs would grow without bound
     std::thread::scope(|scope| {
         scope.spawn(|| {
-            let table = SymbolTable::with(&symbols);
+            let table = SymbolTable::with(&symbols());
             let _ = codegen::cas::limits::with_work_limit(20_000, || {
                 run(&table, src);
                 Ok::<(), codegen::cas::CasError>(())
@@ -29,6 +22,18 @@ fuzz_target!(|data: &[u8]| {
         });
     });
 });
+
+/// The article's symbols.
+fn symbols() -> Vec<Symbol> {
+    let mut symbols: Vec<Symbol> = (1..=5)
+        .map(|k| Symbol::revolute(&format!("theta{k}")))
+        .collect();
+    symbols.push(Symbol::prismatic("L4"));
+    for p in ["L1", "b2", "b3x", "b3z", "h1", "h2"] {
+        symbols.push(Symbol::constant(p));
+    }
+    symbols
+}
 
 fn run(table: &SymbolTable, src: &str) {
     if let Ok(e) = table.parse(src) {
