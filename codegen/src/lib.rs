@@ -27,9 +27,15 @@ pub mod model;
 /// Each chain is derived within [`cas::limits::MAX_CHAIN_WORK`] term products and the whole
 /// declaration within [`cas::limits::MAX_DECLARATION_WORK`]: a chain that would take longer is
 /// refused with an error at its name.
+///
+/// A call holds no memory of the algebra after it returns: the expressions and the atoms it
+/// interned are released (its output is tokens, so nothing refers to them), and a host that
+/// expands declarations for ever on one thread (a proc-macro server) stays bounded.
 pub fn expand_declaration(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
+    let atoms = cas::atom::AtomScope::enter();
     let out = expand(src);
     cas::Expr::release_unused();
+    drop(atoms);
     out
 }
 

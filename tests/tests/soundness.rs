@@ -233,3 +233,26 @@ fn long_inputs_get_a_result_or_a_typed_error() {
         Err(e) => assert!(!e.message.is_empty()),
     }
 }
+
+#[test]
+fn a_long_lived_host_holds_no_atoms_between_expansions() {
+    use codegen::cas::{atom_count, canonical, Symbol, SymbolTable};
+    // a value the host keeps across the expansions keeps its meaning
+    let table = SymbolTable::with(&[Symbol::constant("kept")]);
+    let kept = canonical(&table.parse("kept^2 + 1").unwrap()).unwrap();
+    let before = atom_count();
+    for k in 0..300 {
+        // distinct names each time: every expansion interns new atoms
+        let src = chain_with(&format!("q{k}"), &format!("p{k}"));
+        expand_declaration(&src).unwrap();
+        // and a failing one too
+        let bad = src.replace(&format!("p{k}, 0;"), &format!("p{k} * unknown{k}, 0;"));
+        assert!(expand_declaration(&bad).is_err());
+    }
+    assert_eq!(atom_count(), before);
+    assert_eq!(codegen::cas::print::text(&kept.to_expr()), "kept^2 + 1");
+    assert_eq!(
+        kept,
+        canonical(&table.parse("1 + kept kept").unwrap()).unwrap()
+    );
+}

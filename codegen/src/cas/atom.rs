@@ -69,6 +69,44 @@ thread_local! {
     static TABLE: RefCell<Table> = RefCell::new(Table::default());
 }
 
+/// The number of atoms interned on this thread (for measuring memory in long-lived hosts).
+pub fn atom_count() -> usize {
+    TABLE.with(|t| t.borrow().atoms.len())
+}
+
+/// A scope whose atoms are released when it ends: every atom interned inside it is dropped
+/// from the thread's table. Sound only where no value holding one of those atoms outlives the
+/// scope, as in [`crate::expand_declaration`], whose output is tokens: its ids are then free to
+/// be given to other atoms, and no live value refers to them.
+pub(crate) struct AtomScope {
+    mark: usize,
+}
+
+impl AtomScope {
+    /// Marks the table's current end.
+    pub(crate) fn enter() -> AtomScope {
+        AtomScope { mark: atom_count() }
+    }
+}
+
+impl Drop for AtomScope {
+    fn drop(&mut self) {
+        TABLE.with(|t| {
+            let mut t = t.borrow_mut();
+            if t.atoms.len() <= self.mark {
+                return;
+            }
+            let gone: Vec<Rc<Atom>> = t.atoms.drain(self.mark..).collect();
+            for a in &gone {
+                t.ids.remove(a);
+            }
+            let mark = self.mark;
+            t.reductions.truncate(mark);
+            t.opaque_keys.retain(|&k, _| (k as usize) < mark);
+        });
+    }
+}
+
 impl AtomId {
     /// The id of an atom, interned on first use.
     pub fn of(atom: Atom) -> AtomId {

@@ -364,6 +364,12 @@ impl Expr {
             match e.node() {
                 Node::Num(_) | Node::Sym(_) | Node::Pi => {}
                 Node::Pow(_, n) if *n < 0 => return true,
+                // the root of a non-negative number is defined
+                Node::Call(Func::Sqrt, args)
+                    if args.len() == 1
+                        && args[0]
+                            .as_num()
+                            .is_some_and(|q| !num_traits::Signed::is_negative(q)) => {}
                 Node::Call(..) => return true,
                 Node::Pow(b, _) | Node::Sin(b) | Node::Cos(b) => stack.push(b.clone()),
                 Node::Add(xs) | Node::Mul(xs) => stack.extend(xs.iter().cloned()),

@@ -26,7 +26,7 @@
 //! its canonical arguments. Equal canonical forms still prove equality, but different ones do
 //! not prove inequality, so [`equal`] returns [`CasError::Undecidable`] instead of `false`.
 
-mod atom;
+pub(crate) mod atom;
 mod canon;
 mod collect;
 mod diff;
@@ -41,7 +41,7 @@ mod poly;
 pub mod print;
 mod symbol;
 
-pub use atom::{Atom, AtomId, OpaqueFn};
+pub use atom::{atom_count, Atom, AtomId, OpaqueFn};
 pub use canon::{canonical, equal};
 pub use collect::{collect, Collected};
 pub use diff::time_derivative;

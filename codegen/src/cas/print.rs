@@ -169,7 +169,14 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
             });
         }
         Node::Pow(b, n) => {
-            write(b, style, 2, out);
+            // a power of a power (kept where folding would drop `b != 0`) needs its brackets,
+            // and so does a root: `√2^2` reads as `√(2^2)`
+            let nested = matches!(b.node(), Node::Pow(..) | Node::Call(Func::Sqrt, _));
+            if nested {
+                wrap(true, style, out, |out| write(b, style, 0, out));
+            } else {
+                write(b, style, 2, out);
+            }
             match style {
                 Style::Text if *n < 0 => out.push_str(&format!("^({n})")),
                 Style::Text => out.push_str(&format!("^{n}")),
