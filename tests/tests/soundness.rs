@@ -256,3 +256,54 @@ fn a_long_lived_host_holds_no_atoms_between_expansions() {
         canonical(&table.parse("1 + kept kept").unwrap()).unwrap()
     );
 }
+
+/// Each number of the README's Limits paragraph, at and just past it.
+#[test]
+fn the_limits_the_readme_states_hold() {
+    use codegen::cas::{canonical, CasError, Matrix, Poly, Symbol, SymbolTable};
+    let table = SymbolTable::with(&[
+        Symbol::revolute("theta1"),
+        Symbol::constant("a"),
+        Symbol::constant("b"),
+    ]);
+    let canon = |s: &str| {
+        table
+            .parse(s)
+            .and_then(|e| Ok(canonical(&e)))
+            .map_err(|e| e.message)
+    };
+    let too_large = |r: Result<Result<Poly, CasError>, String>| match r {
+        Ok(Err(CasError::TooLarge(_))) | Err(_) => true,
+        _ => false,
+    };
+    // exponents up to 64
+    assert!(matches!(canon("a^64"), Ok(Ok(_))));
+    assert!(too_large(canon("a^65")));
+    // angle multiples up to 64 inside sin and cos are expanded; past that the cosine stays an
+    // opaque atom (outside the class where equality is decided)
+    assert!(matches!(canon("cos(64 theta1)"), Ok(Ok(p)) if !p.has_opaque()));
+    assert!(matches!(canon("cos(65 theta1)"), Ok(Ok(p)) if p.has_opaque()));
+    // number literals of at most 100 digits
+    assert!(matches!(canon(&"7".repeat(100)), Ok(Ok(_))));
+    assert!(canon(&"7".repeat(101)).is_err());
+    // powers of numbers up to 16,384 bits
+    assert!(matches!(canon("2^64"), Ok(Ok(_))));
+    assert!(too_large(canon(&format!("{}^64", "9".repeat(90)))));
+    // parser nesting of 200 levels
+    assert!(canon(&format!("{}a{}", "(".repeat(150), ")".repeat(150))).is_ok());
+    assert!(canon(&format!("{}a{}", "(".repeat(250), ")".repeat(250))).is_err());
+    // radicands up to 10^12
+    assert!(matches!(canon("sqrt(999999999989)"), Ok(Ok(_))));
+    assert!(too_large(canon("sqrt(1000000000039)")));
+    // determinant blocks up to 16x16: a dense 17x17 block is refused
+    let dense = |n: usize| {
+        Matrix::from_fn(n, n, |r, c| {
+            Poly::sym(&Symbol::constant(&format!("m{r}_{c}")))
+        })
+    };
+    assert!(matches!(
+        dense(17).det_factors(),
+        Err(CasError::TooLarge(_))
+    ));
+    assert!(dense(3).det_factors().is_ok());
+}
