@@ -266,15 +266,10 @@ fn the_limits_the_readme_states_hold() {
         Symbol::constant("a"),
         Symbol::constant("b"),
     ]);
-    let canon = |s: &str| {
-        table
-            .parse(s)
-            .and_then(|e| Ok(canonical(&e)))
-            .map_err(|e| e.message)
-    };
-    let too_large = |r: Result<Result<Poly, CasError>, String>| match r {
-        Ok(Err(CasError::TooLarge(_))) | Err(_) => true,
-        _ => false,
+    let canon = |s: &str| table.parse(s).map(|e| canonical(&e)).map_err(|e| e.message);
+    // refused: by the parser (an error at the text) or by canonicalization (`TooLarge`)
+    let too_large = |r: Result<Result<Poly, CasError>, String>| {
+        matches!(r, Ok(Err(CasError::TooLarge(_))) | Err(_))
     };
     // exponents up to 64
     assert!(matches!(canon("a^64"), Ok(Ok(_))));
