@@ -431,3 +431,52 @@ fn both_front_ends_generate_the_same_chain() {
         generated::puma560::Puma560::TRANSFORM_TEXT
     );
 }
+
+dh_chain! {
+    // A planar 3R arm: its twist has three rows that vanish identically (wx, wy, vz).
+    chain Planar3 {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { l1 = 1.0, l2 = 0.8, l3 = 0.3 }
+        joints { revolute q1, q2, q3; }
+        table {
+            q1, 0, l1, 0;
+            q2, 0, l2, 0;
+            q3, 0, l3, 0;
+        }
+    }
+}
+
+#[test]
+fn a_planar_chain_gets_the_determinant_of_its_planar_jacobian() {
+    use dh_runtime::Chain;
+    assert_eq!(Planar3::DET_ROWS, ["wz", "vx", "vy"]);
+    // the elbow: det = l1 l2 sin(q2), whatever the wrist
+    assert_eq!(
+        Planar3::DET_FACTORS_TEXT.len(),
+        3,
+        "{:?}",
+        Planar3::DET_FACTORS_TEXT
+    );
+    assert!(
+        Planar3::DET_FACTORS_TEXT.contains(&"sin(q_2)"),
+        "{:?}",
+        Planar3::DET_FACTORS_TEXT
+    );
+    let p = Planar3Params::default();
+    for q in [[0.3, 1.1, -0.4], [1.0, -0.2, 2.0], [0.0, 0.0, 0.5]] {
+        let j = Planar3::jacobian(&q, &p);
+        let planar = dh_runtime::nalgebra::Matrix3::from_fn(|r, c| j[([2, 3, 4][r], c)]);
+        let det = <Planar3 as Chain<3>>::jacobian_det(&q, &p).unwrap();
+        assert!((det - planar.determinant()).abs() < 1e-12, "{det}");
+        assert!((det - p.l1 * p.l2 * q[1].sin()).abs() < 1e-12);
+    }
+    // Table II alone only translates its end: its Jacobian's velocity rows give Eq. 75's
+    // upper block
+    assert_eq!(generated::article_limb::Upper::DET_ROWS, ["vx", "vy", "vz"]);
+    assert_eq!(
+        generated::article_limb::Upper::DET_FACTORS_TEXT,
+        ["L_4", "c_5"]
+    );
+    assert_eq!(generated::article_limb::Upper::DET_MULTIPLICITIES, [2, 1]);
+}

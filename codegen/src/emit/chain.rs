@@ -536,7 +536,13 @@ fn det_items(
         quote!(#unit)
     };
     let (ta, la) = (str_array(&texts), str_array(&latex));
+    const TWIST: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
+    let rows: Vec<&str> = chain.det_rows.iter().map(|&r| TWIST[r]).collect();
+    let rn = Literal::usize_unsuffixed(rows.len());
     Ok(quote! {
+        /// The rows of the Jacobian `det(J)` is taken over (those that do not vanish
+        /// identically, for a chain of fewer than six joints).
+        pub const DET_ROWS: [&'static str; #rn] = [#(#rows),*];
         /// The constant factor of `det(J)`.
         pub const DET_UNIT: f64 = #unit;
         /// The factors of `det(J)` in the article's notation.

@@ -37,7 +37,10 @@ pub struct SerialChain {
     pub tool_point: [Poly; 3],
     /// `[omega; v]` of the tool point, 6 x joints.
     pub jacobian: Matrix,
-    /// The determinant of a square Jacobian as factors.
+    /// The rows of the Jacobian its determinant is taken over: all six for six joints, the rows
+    /// that do not vanish identically for fewer (a planar chain); empty when there is none.
+    pub det_rows: Vec<usize>,
+    /// The determinant of the Jacobian's `det_rows` as factors.
     pub det_factors: Option<Factorization>,
 }
 
@@ -80,10 +83,24 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
     });
     let joints: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
     let jacobian = geometric_jacobian(&transform, &tool_point, &joints)?;
-    let det_factors = if jacobian.rows() == jacobian.cols() {
-        Some(jacobian.det_factors()?)
+    let n = joints.len();
+    // a chain of fewer than six joints has a determinant where exactly as many rows of its
+    // twist do not vanish identically (a planar chain: wz, vx, vy)
+    let nonzero: Vec<usize> = (0..6)
+        .filter(|&r| (0..n).any(|c| !jacobian.get(r, c).is_zero()))
+        .collect();
+    let det_rows: Vec<usize> = if n == 6 {
+        (0..6).collect()
+    } else if nonzero.len() == n {
+        nonzero
     } else {
+        Vec::new()
+    };
+    let det_factors = if det_rows.is_empty() {
         None
+    } else {
+        let square = Matrix::from_fn(n, n, |r, c| jacobian.get(det_rows[r], c).clone());
+        Some(square.det_factors()?)
     };
     Ok(SerialChain {
         name: decl.name.value.clone(),
@@ -95,6 +112,7 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         transform,
         tool_point,
         jacobian,
+        det_rows,
         det_factors,
     })
 }
