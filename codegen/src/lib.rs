@@ -113,24 +113,25 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
     let mechanism = if chain.legs.is_empty() {
         None
     } else {
-        let m = model::derive_mechanism_spanned(chain).map_err(|(offset, e)| match e {
-            cas::CasError::TooLarge(_) => Failure::Cas(e),
-            e if offset == chain.name.offset => Failure::Cas(e),
-            e => {
-                let (line, column) = cas::position(src, offset);
-                let len = src[offset..]
-                    .find(|c: char| !(c.is_alphanumeric() || c == '_'))
-                    .unwrap_or(1)
-                    .max(1);
-                Failure::Decl(model::DeclError {
-                    offset,
-                    len,
-                    line,
-                    column,
-                    message: format!("forward solution of `{}`: {e}", chain.name.value),
-                })
-            }
-        })?;
+        let m =
+            model::derive_mechanism_spanned(derived.clone()).map_err(|(offset, e)| match e {
+                cas::CasError::TooLarge(_) => Failure::Cas(e),
+                e if offset == chain.name.offset => Failure::Cas(e),
+                e => {
+                    let (line, column) = cas::position(src, offset);
+                    let len = src[offset..]
+                        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                        .unwrap_or(1)
+                        .max(1);
+                    Failure::Decl(model::DeclError {
+                        offset,
+                        len,
+                        line,
+                        column,
+                        message: format!("forward solution of `{}`: {e}", chain.name.value),
+                    })
+                }
+            })?;
         out.extend(emit::emit_mechanism(&m)?.0);
         out.extend(emit::emit_mechanism_solvers(&m)?.0);
         Some(m)

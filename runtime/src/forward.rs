@@ -44,11 +44,6 @@ pub enum PoseMap<P: 'static, const J: usize> {
 pub struct ForwardPlan<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize> {
     /// The names of the known values.
     pub known: [&'static str; K],
-    /// Whether each known value is an angle (a revolute joint), whose sine and cosine the step
-    /// functions read.
-    pub angle: [bool; K],
-    /// The index in `known` of each active.
-    pub active_index: [usize; A],
     /// The index in `known` of each step's unknown (always a joint).
     pub unknowns: [usize; S],
     /// The branch bits each step's result depends on: the steps it reads, and theirs.
@@ -212,11 +207,6 @@ fn no_root<const J: usize>(e: NoRoot, unknown: &'static str) -> ForwardBranch<J>
 impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
     ForwardPlan<P, J, K, S, A>
 {
-    #[inline(always)]
-    fn start(&self, active: &[f64; A]) -> ([f64; K], [[f64; 2]; K]) {
-        (self.start)(active)
-    }
-
     fn limit(
         &self,
         options: &ForwardOptions<J>,
@@ -264,7 +254,7 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         p: &P,
         options: &ForwardOptions<J>,
     ) -> Tree<J, K, B> {
-        let (start, start_sc) = self.start(active);
+        let (start, start_sc) = (self.start)(active);
         let mut known = [start; B];
         let mut sc = [start_sc; B];
         let mut failed: [Option<ForwardBranch<J>>; B] = [None; B];

@@ -536,8 +536,11 @@ fn det_items(
         quote!(#unit)
     };
     let (ta, la) = (str_array(&texts), str_array(&latex));
-    const TWIST: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
-    let rows: Vec<&str> = chain.det_rows.iter().map(|&r| TWIST[r]).collect();
+    let rows: Vec<&str> = chain
+        .det_rows
+        .iter()
+        .map(|&r| crate::model::TWIST_ROWS[r])
+        .collect();
     let rn = Literal::usize_unsuffixed(rows.len());
     Ok(quote! {
         /// The rows of the Jacobian `det(J)` is taken over (those that do not vanish

@@ -6,7 +6,7 @@ use super::chain::{build, check, jacobian_nodes};
 use super::dag::Dag;
 use super::rust::{function, Function, Shape};
 use crate::cas::{CasError, Poly, Symbol};
-use crate::model::{Inverse, InverseStep, Mechanism, SerialChain};
+use crate::model::{Inverse, InverseStep, Mechanism, SerialChain, TWIST_ROWS};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -81,8 +81,7 @@ pub fn emit_mechanism_solvers(
         .collect();
     check(&dag, &js, m.js.entries(), "J_s")?;
     ops.push(("js".to_string(), dag.ops(&js)));
-    const TWIST: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
-    let task: Vec<&str> = m.task_rows.iter().map(|&r| TWIST[r]).collect();
+    let task: Vec<&str> = m.task_rows.iter().map(|&r| TWIST_ROWS[r]).collect();
     let js_doc = format!(
         "`J_s` from the joints: the rows `{}` of the twist `[omega; v]` of the end body at the \
          tool point (the task space), columns in the order of `JOINTS`.",
@@ -292,8 +291,6 @@ fn forward_solver(
             pub const FORWARD_PLAN: &'static ::dh_runtime::ForwardPlan<#params, #nl, #kn, #sl, #al> =
                 &::dh_runtime::ForwardPlan {
                     known: Self::KNOWN,
-                    angle: [#(#is_angle),*],
-                    active_index: [#(#active_index),*],
                     start: Self::forward_start,
                     unknowns: [#(#unknowns),*],
                     read_masks: [#(#masks),*],

@@ -38,11 +38,12 @@ pub mod limits {
 /// Names Rust accepts in no identifier position, not even as raw identifiers.
 const RESERVED: [&str; 5] = ["self", "Self", "super", "crate", "_"];
 
+/// The names of the rows of the twist `[omega; v]`, as `task { ... }` and `DET_ROWS` say them.
+pub const TWIST_ROWS: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
+
 /// The row of the twist `[omega; v]` a task component names.
 pub fn task_row(name: &str) -> Option<usize> {
-    ["wx", "wy", "wz", "vx", "vy", "vz"]
-        .iter()
-        .position(|r| *r == name)
+    TWIST_ROWS.iter().position(|r| *r == name)
 }
 
 /// A value with the byte offset where it was declared.

@@ -174,21 +174,22 @@ fn point_in(
 
 /// Derives a mechanism from a chain declaration with points, legs and actives.
 pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
-    derive_mechanism_spanned(decl).map_err(|(_, e)| e)
+    derive_mechanism_spanned(derive_chain(decl)?).map_err(|(_, e)| e)
 }
 
-/// [`derive_mechanism`], with each error's byte offset in the declaration: the forward step
-/// it is about, or the chain's name.
-pub fn derive_mechanism_spanned(decl: &ChainDecl) -> Result<Mechanism, (usize, CasError)> {
+/// A mechanism on its derived chain (which the caller has already, so it is not derived
+/// twice), with each error's byte offset in the declaration: the forward step it is about, or
+/// the chain's name.
+pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize, CasError)> {
+    let decl = chain.decl.clone();
     let at_chain = |e: CasError| (decl.name.offset, e);
-    let (chain, legs, active) = legs_and_actives(decl).map_err(at_chain)?;
-    let forward = forward_steps(decl, &legs, &active)?;
-    finish(decl, chain, legs, active, forward).map_err(at_chain)
+    let (legs, active) = legs_and_actives(&decl).map_err(at_chain)?;
+    let forward = forward_steps(&decl, &legs, &active)?;
+    finish(&decl, chain, legs, active, forward).map_err(at_chain)
 }
 
-/// The chain, its legs and its actives.
-fn legs_and_actives(decl: &ChainDecl) -> Result<(SerialChain, Vec<Leg>, Vec<Symbol>), CasError> {
-    let chain = derive_chain(decl)?;
+/// The legs and the actives.
+fn legs_and_actives(decl: &ChainDecl) -> Result<(Vec<Leg>, Vec<Symbol>), CasError> {
     let elems = elements(decl)?;
     let mut legs = Vec::new();
     for leg in &decl.legs {
@@ -218,7 +219,7 @@ fn legs_and_actives(decl: &ChainDecl) -> Result<(SerialChain, Vec<Leg>, Vec<Symb
         });
     }
     let active: Vec<Symbol> = decl.active.iter().map(|a| a.value.clone()).collect();
-    Ok((chain, legs, active))
+    Ok((legs, active))
 }
 
 /// `J_p`, `D`, the task rows, `J_s` and the determinants.
@@ -278,8 +279,6 @@ fn finish(
     })
 }
 
-const TWIST: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
-
 /// The task rows: declared, or the rows of the twist that do not vanish identically; as many as
 /// there are joints, so that `J_s` is square.
 fn task_rows(decl: &ChainDecl, twist: &Matrix, n: usize) -> Result<Vec<usize>, CasError> {
@@ -290,7 +289,7 @@ fn task_rows(decl: &ChainDecl, twist: &Matrix, n: usize) -> Result<Vec<usize>, C
             .collect(),
     };
     if rows.len() != n {
-        let names: Vec<&str> = rows.iter().map(|&r| TWIST[r]).collect();
+        let names: Vec<&str> = rows.iter().map(|&r| super::decl::TWIST_ROWS[r]).collect();
         return Err(CasError::Unsupported(format!(
             "the task space has {} rows ({}) for {n} joints; {}",
             rows.len(),

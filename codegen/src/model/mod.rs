@@ -10,7 +10,7 @@ pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain}
 pub use decl::limits;
 pub use decl::{
     parse_declaration, ChainDecl, Column, DeclError, Declaration, InverseSource, InverseStepDecl,
-    Joint, Param, Row, Spanned,
+    Joint, Param, Row, Spanned, TWIST_ROWS,
 };
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
 pub use mechanism::{
