@@ -136,6 +136,28 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         out.extend(emit::emit_mechanism_solvers(&m)?.0);
         Some(m)
     };
+    let arm = chain.legs.is_empty() && chain.inverse.is_empty() && chain.joints.len() == 6;
+    if arm || chain.inverse_requested {
+        // a six-joint arm gets its closed-form inverse where the table decouples; where it
+        // does not, the reason is a documented constant rather than an error, unless the
+        // declaration asks for the inverse (`solve inverse;`)
+        match model::derive_arm_inverse(chain) {
+            Ok(inverse) => out.extend(emit::emit_arm_inverse(&derived, &inverse)?.0),
+            Err(e @ cas::CasError::TooLarge(_)) => return Err(Failure::Cas(e)),
+            Err(e) if chain.inverse_requested => return Err(Failure::Cas(e)),
+            Err(e) => {
+                let name = quote::format_ident!("{}", chain.name.value);
+                let why = format!("The table has no closed-form inverse here: {e}.");
+                let why_doc = why.clone();
+                out.extend(quote::quote! {
+                    impl #name {
+                        #[doc = #why_doc]
+                        pub const INVERSE_UNAVAILABLE: &'static str = #why;
+                    }
+                });
+            }
+        }
+    }
     if !chain.inverse.is_empty() {
         let inverse = model::derive_inverse(chain).map_err(|(offset, e)| match e {
             cas::CasError::TooLarge(_) => Failure::Cas(e),

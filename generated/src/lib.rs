@@ -26,6 +26,26 @@ pub mod puma560 {
     include!(concat!(env!("OUT_DIR"), "/puma560.rs"));
 }
 
+/// From `models/irb140.dh`: the ABB IRB 140 (a spherical wrist).
+pub mod irb140 {
+    include!(concat!(env!("OUT_DIR"), "/irb140.rs"));
+}
+
+/// From `models/kr5.dh`: the KUKA KR5 (a spherical wrist, offsets at the shoulder).
+pub mod kr5 {
+    include!(concat!(env!("OUT_DIR"), "/kr5.rs"));
+}
+
+/// From `models/stanford.dh`: the Stanford arm (a prismatic third joint, a spherical wrist).
+pub mod stanford {
+    include!(concat!(env!("OUT_DIR"), "/stanford.rs"));
+}
+
+/// From `models/ur5.dh`: the Universal Robots UR5 (three parallel axes).
+pub mod ur5 {
+    include!(concat!(env!("OUT_DIR"), "/ur5.rs"));
+}
+
 /// From `models/hybrid.dh`: the article's whole manipulator, its reference limb with the legs
 /// of both parallel mechanisms (`jacobian` and `js` are `J_s` at the end effector).
 pub mod hybrid {

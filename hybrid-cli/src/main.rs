@@ -12,7 +12,9 @@ use article::design::{self, DesignSpace};
 use article::designs::{EQ102 as EQ_102, EQ69_ACTIVE as EQ_69, EQ72_ROWS as EQ_72};
 use article::figures;
 use clap::{Parser, Subcommand, ValueEnum};
-use dh_runtime::{ForwardBranch, ForwardSolutions, InverseBranch, InverseOptions, Poses};
+use dh_runtime::{
+    CoupledSolution, ForwardBranch, ForwardSolutions, InverseBranch, InverseOptions, Poses,
+};
 use generated::hybrid::{Hybrid, HybridParams};
 
 /// The forward solutions with their poses.
@@ -295,7 +297,8 @@ fn ik_json(s: &InverseSolutions) -> Value {
     let mut rejected = Vec::new();
     for (k, b) in s.iter().enumerate() {
         match b {
-            InverseBranch::Solved(x) => {
+            InverseBranch::Solved(x)
+            | InverseBranch::Coupled(CoupledSolution { solution: x, .. }) => {
                 let [t1, t2, t3, t4, t5, l4] = x.joints;
                 let [_, l2, l3, _, l5, l6] = x.active;
                 solutions.push(json!({
@@ -312,6 +315,8 @@ fn ik_json(s: &InverseSolutions) -> Value {
                 "branch": k, "reason": "unreachable", "deviation": deviation})),
             InverseBranch::NotRigid(d) => rejected.push(json!({
                 "branch": k, "reason": "not rigid", "defect": d.to_string()})),
+            InverseBranch::Infeasible { unknown } => rejected.push(json!({
+                "branch": k, "reason": "infeasible", "unknown": unknown})),
         }
     }
     json!({"solutions": solutions, "rejected_branches": rejected, "configurations": s.configurations()})
@@ -349,7 +354,8 @@ fn print_inverse(s: &InverseSolutions) {
     );
     for (k, b) in s.iter().enumerate() {
         match b {
-            InverseBranch::Solved(x) => {
+            InverseBranch::Solved(x)
+            | InverseBranch::Coupled(CoupledSolution { solution: x, .. }) => {
                 let [t1, t2, t3, t4, t5, l4] = x.joints;
                 let [_, l2, l3, _, l5, l6] = x.active;
                 println!(
@@ -374,6 +380,9 @@ fn print_inverse(s: &InverseSolutions) {
                 )
             }
             InverseBranch::NotRigid(d) => println!("  {:>2}  the pose is not rigid: {d}", k + 1),
+            InverseBranch::Infeasible { unknown } => {
+                println!("  {:>2}  no real {unknown}: out of reach", k + 1)
+            }
         }
     }
     println!("  {} distinct configurations", s.configurations());

@@ -112,6 +112,10 @@ pub struct InverseOptions<const A: usize> {
     /// The largest deviation from the given pose accepted where the steps do not determine
     /// it (relative to `1 + |translation|`).
     pub pose_tolerance: f64,
+    /// A configuration to stay near (a serial arm's: its joints): a joint the pose leaves
+    /// free takes its value here, and each revolute joint of a solution is the one of its
+    /// values `x + 2 pi k` nearest to it (within the limits).
+    pub preferred: Option<[f64; A]>,
 }
 
 impl<const A: usize> Default for InverseOptions<A> {
@@ -121,6 +125,7 @@ impl<const A: usize> Default for InverseOptions<A> {
             limits: None,
             rigid_tolerance: RIGID_TOLERANCE,
             pose_tolerance: 1e-9,
+            preferred: None,
         }
     }
 }
@@ -162,21 +167,66 @@ pub enum InverseBranch<const J: usize, const A: usize> {
     },
     /// The given matrix is not a rigid transform (every branch says so).
     NotRigid(RigidityDefect),
+    /// No real value of this joint satisfies its equation: the pose is out of the reach of
+    /// this branch.
+    Infeasible {
+        /// The joint with no real value.
+        unknown: &'static str,
+    },
+    /// A solution at a singular pose: `free` is not determined by the pose, and moving it
+    /// moves the other joints by `moves` times as much (at a wrist singularity, `[.., 1, 0,
+    /// -1]`: the sum of the two wrist angles is what the pose fixes). The solution is the
+    /// one with `free` at its preferred value (zero when none is given).
+    Coupled(CoupledSolution<J, A>),
+}
+
+/// A solution of a pose that leaves one joint free.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoupledSolution<const J: usize, const A: usize> {
+    /// One consistent solution.
+    pub solution: InverseSolution<J, A>,
+    /// The joint the pose leaves free.
+    pub free: &'static str,
+    /// How every joint moves per unit of the free one, along the solutions of the pose.
+    pub moves: [f64; J],
+}
+
+impl<const J: usize, const A: usize> CoupledSolution<J, A> {
+    /// `(joint, sign)` when exactly one other joint moves with the free one, by `-sign` per
+    /// unit: then `free + sign * joint` is what the pose determines (`+1`: the sum).
+    pub fn determined(&self, names: &[&'static str; J]) -> Option<(&'static str, f64)> {
+        let free = names.iter().position(|n| *n == self.free)?;
+        let moving: Vec<usize> = (0..J)
+            .filter(|&j| j != free && self.moves[j].abs() > 1e-6)
+            .collect();
+        match moving.as_slice() {
+            [j] if (self.moves[*j].abs() - 1.0).abs() < 1e-6 => {
+                Some((names[*j], -self.moves[*j].signum()))
+            }
+            _ => None,
+        }
+    }
 }
 
 impl<const J: usize, const A: usize> InverseBranch<J, A> {
-    /// The joints of a solved branch.
+    /// The joints of a solved branch (a coupled one included: one consistent choice).
     pub fn solved(&self) -> Option<&[f64; J]> {
+        self.solution().map(|s| &s.joints)
+    }
+
+    /// The whole solution of a solved branch (a coupled one included).
+    pub fn solution(&self) -> Option<&InverseSolution<J, A>> {
         match self {
-            InverseBranch::Solved(s) => Some(&s.joints),
+            InverseBranch::Solved(s) => Some(s),
+            InverseBranch::Coupled(c) => Some(&c.solution),
             _ => None,
         }
     }
 
-    /// The whole solution of a solved branch.
-    pub fn solution(&self) -> Option<&InverseSolution<J, A>> {
+    pub(crate) fn solution_mut(&mut self) -> Option<&mut InverseSolution<J, A>> {
         match self {
             InverseBranch::Solved(s) => Some(s),
+            InverseBranch::Coupled(c) => Some(&mut c.solution),
             _ => None,
         }
     }
@@ -206,6 +256,11 @@ pub enum InverseError {
         /// The smallest deviation over the branches.
         deviation: f64,
     },
+    /// The pose is out of reach: this joint has no real value on any branch.
+    Infeasible {
+        /// The first joint with no real value.
+        unknown: &'static str,
+    },
 }
 
 impl std::fmt::Display for InverseError {
@@ -230,6 +285,10 @@ impl std::fmt::Display for InverseError {
                 f,
                 "the mechanism cannot reach the pose: the closest solution is off by {deviation:.3e}"
             ),
+            InverseError::Infeasible { unknown } => write!(
+                f,
+                "the pose is out of reach: no real value of {unknown} satisfies its equation"
+            ),
         }
     }
 }
@@ -239,11 +298,11 @@ impl std::error::Error for InverseError {}
 /// Every branch: the first `count` entries of `branches`.
 #[derive(Clone, Copy, Debug)]
 pub struct InverseSolutions<const J: usize, const A: usize, const B: usize> {
-    branches: [InverseBranch<J, A>; B],
-    count: usize,
-    configurations: usize,
-    limits: Option<[(f64, f64); A]>,
-    names: [&'static str; A],
+    pub(crate) branches: [InverseBranch<J, A>; B],
+    pub(crate) count: usize,
+    pub(crate) configurations: usize,
+    pub(crate) limits: Option<[(f64, f64); A]>,
+    pub(crate) names: [&'static str; A],
 }
 
 impl<const J: usize, const A: usize, const B: usize> InverseSolutions<J, A, B> {
@@ -265,6 +324,24 @@ impl<const J: usize, const A: usize, const B: usize> InverseSolutions<J, A, B> {
     /// The number of distinct configurations among the solved branches.
     pub fn configurations(&self) -> usize {
         self.configurations
+    }
+
+    /// The solution nearest to `q` (the largest joint difference, angles compared modulo
+    /// `2 pi` when `revolute`), if there is one.
+    pub fn nearest(&self, q: &[f64; J], revolute: &[bool; J]) -> Option<&InverseSolution<J, A>> {
+        let distance = |s: &InverseSolution<J, A>| {
+            (0..J).fold(0.0f64, |m, j| {
+                let d = s.joints[j] - q[j];
+                let d = if revolute[j] {
+                    crate::trig::wrap(d.rem_euclid(2.0 * std::f64::consts::PI))
+                } else {
+                    d
+                };
+                m.max(d.abs())
+            })
+        };
+        self.solutions()
+            .min_by(|a, b| distance(a).total_cmp(&distance(b)))
     }
 
     /// The solutions, or the reason there is none: not rigid, out of reach (the first active
@@ -300,6 +377,12 @@ impl<const J: usize, const A: usize, const B: usize> InverseSolutions<J, A, B> {
             .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))));
         if let Some(deviation) = worst {
             return Err(InverseError::Unreachable { deviation });
+        }
+        if let Some(unknown) = branches.iter().find_map(|b| match b {
+            InverseBranch::Infeasible { unknown } => Some(*unknown),
+            _ => None,
+        }) {
+            return Err(InverseError::Infeasible { unknown });
         }
         let unknown = branches
             .iter()

@@ -19,16 +19,18 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod arm;
 pub mod forward;
 pub mod inverse;
 pub mod rigid;
 pub mod traits;
 pub mod trig;
 
+pub use arm::{ArmPlan, ArmStep, MAX_ARM_STEPS};
 pub use forward::{ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap, Poses};
 pub use inverse::{
-    InverseBranch, InverseError, InverseOptions, InversePlan, InverseSolution, InverseSolutions,
-    InverseStep, PoseCheck,
+    CoupledSolution, InverseBranch, InverseError, InverseOptions, InversePlan, InverseSolution,
+    InverseSolutions, InverseStep, PoseCheck,
 };
 pub use nalgebra;
 pub use rigid::{check_rigid, RigidityDefect, RIGID_TOLERANCE};

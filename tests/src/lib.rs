@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 
 use article::article::Symbols;
+pub mod arm_round_trip;
 pub mod round_trip;
 
 use codegen::cas::{Expr, ParseError, SymbolTable};

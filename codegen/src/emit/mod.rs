@@ -5,6 +5,7 @@
 //! steps whose value is a constant vanish, and every output is proven equal to the derivation
 //! it stands for. [`rust`] prints a `Dag` as a Rust function with `quote`.
 
+mod arm_inverse;
 mod chain;
 mod dag;
 mod inverse;
@@ -12,6 +13,7 @@ mod mechanism;
 pub mod rust;
 mod solvers;
 
+pub use arm_inverse::emit_arm_inverse;
 pub use chain::{emit_chain, ChainCode};
 pub use dag::{Dag, NodeId, Op};
 pub use inverse::emit_inverse;

@@ -128,6 +128,9 @@ pub struct ChainDecl {
     pub forward: Vec<SolveStep>,
     /// The declared order of the inverse solution.
     pub inverse: Vec<InverseStepDecl>,
+    /// `solve inverse;`: the closed-form inverse found from the table, an error where the
+    /// table does not decouple (without it, a six-joint arm gets it where it exists).
+    pub inverse_requested: bool,
 }
 
 /// What an inverse step reads from the given end transform.
@@ -359,6 +362,7 @@ struct RawChain {
     task: Option<Vec<Spanned<String>>>,
     forward_raw: Vec<RawStep>,
     inverse_raw: Vec<RawInverse>,
+    inverse_requested: bool,
 }
 
 type RawStep = (Spanned<String>, Vec<(i64, Spanned<String>)>);
@@ -537,6 +541,7 @@ impl<'a> Parser<'a> {
             active,
             forward_raw,
             inverse_raw,
+            inverse_requested,
             ..
         } = raw;
         match key.value.as_str() {
@@ -594,6 +599,12 @@ impl<'a> Parser<'a> {
                 let kind = self.ident("`forward` or `inverse`")?;
                 match kind.value.as_str() {
                     "forward" => self.forward_block(forward_raw)?,
+                    "inverse" if self.peek() == &Tok::Punct(';') => {
+                        // `solve inverse;`: the closed-form inverse, found from the table
+                        self.dup(&kind, *inverse_requested)?;
+                        self.bump();
+                        *inverse_requested = true;
+                    }
                     "inverse" => self.inverse_block(inverse_raw)?,
                     other => {
                         return Err(self.err_on(
@@ -977,6 +988,7 @@ impl<'a> Parser<'a> {
             task,
             forward_raw,
             inverse_raw,
+            inverse_requested,
             ..
         } = raw;
         let missing = |what: &str| {
@@ -1217,6 +1229,7 @@ impl<'a> Parser<'a> {
             }),
             forward,
             inverse,
+            inverse_requested,
         })
     }
 

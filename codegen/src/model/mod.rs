@@ -1,11 +1,13 @@
 //! Kinematic models: the declaration grammar shared by `dh_chain!` and the build step, and
 //! what is derived from a declaration.
 
+mod arm_inverse;
 mod chain;
 mod decl;
 mod inverse;
 mod mechanism;
 
+pub use arm_inverse::{derive_arm_inverse, ArmInverse, ArmStep, ArmStepKind};
 pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain};
 pub use decl::limits;
 pub use decl::{

@@ -1,0 +1,169 @@
+//! Rust for the closed-form inverse of a serial arm: one coefficient function per derived
+//! step, the plan that hands them to `dh_runtime`'s driver, and `inverse` / `inverse_with`.
+
+use super::dag::Dag;
+use super::rust::{function_and_sc, Function, Shape};
+use crate::cas::{display, CasError};
+use crate::model::{ArmInverse, ArmStepKind, SerialChain};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+fn lit(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
+}
+
+/// The items of the arm's inverse and the operation count of each step.
+pub fn emit_arm_inverse(
+    chain: &SerialChain,
+    inv: &ArmInverse,
+) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let mut inputs = chain.joints.clone();
+    inputs.extend(inv.pose.iter().cloned());
+    let q = inputs.len();
+    let mut items = Vec::new();
+    let mut steps = Vec::new();
+    let mut ops = Vec::new();
+    let mut texts = Vec::new();
+    let mut two_roots = 0usize;
+    for (k, step) in inv.steps.iter().enumerate() {
+        let fname = format!("inverse_step_{}", k + 1);
+        let mut dag = Dag::new(&inputs);
+        let nodes = step
+            .coefficients
+            .iter()
+            .map(|p| dag.poly(p))
+            .collect::<Result<Vec<_>, _>>()?;
+        ops.push((fname.clone(), dag.ops(&nodes)));
+        let joint = step.joint.name();
+        let (what, form) = match step.kind {
+            ArmStepKind::Trig => ("two roots", format!("a cos {joint} + b sin {joint} + c = 0: [a, b, c]")),
+            ArmStepKind::Pair => (
+                "one root",
+                format!("a1 cos {joint} + b1 sin {joint} + c1 = 0, a2 cos {joint} + b2 sin {joint} + c2 = 0: [a1, b1, c1, a2, b2, c2]"),
+            ),
+            ArmStepKind::Linear => ("one root", format!("a {joint} + b = 0: [a, b]")),
+            ArmStepKind::Quadratic => ("two roots", format!("a {joint}^2 + b {joint} + c = 0: [a, b, c]")),
+        };
+        if matches!(step.kind, ArmStepKind::Trig | ArmStepKind::Quadratic) {
+            two_roots += 1;
+        }
+        let vanishing = match &step.on_poses {
+            Some(p) => format!(
+                " On the poses the arm reaches, its {} is `{}`: where that vanishes the step leaves `{joint}` free.",
+                match step.kind {
+                    ArmStepKind::Pair => "determinant",
+                    ArmStepKind::Trig => "`a^2 + b^2`",
+                    _ => "leading coefficient",
+                },
+                display(p)?
+            ),
+            None => String::new(),
+        };
+        let doc = format!(
+            "Step {} of the inverse ({what}): `{form}`, from {}, in the joints before it and the \
+             pose (`q` holds the joints, then the rotation row-major, then the translation).{vanishing}",
+            k + 1,
+            step.sources.join(" and ")
+        );
+        texts.push(format!(
+            "{joint}: {form}, from {}",
+            step.sources.join(" and ")
+        ));
+        let f = Function {
+            name: &fname,
+            doc: &doc,
+            joints: q,
+            params: &params,
+            outputs: &nodes,
+            shape: Shape::Array(nodes.len()),
+        };
+        items.extend(function_and_sc(&dag, &f));
+        let j = chain
+            .joints
+            .iter()
+            .position(|s| *s == step.joint)
+            .unwrap_or(0);
+        let fsc = format_ident!("{}_sc", fname);
+        steps.push(match step.kind {
+            ArmStepKind::Trig => quote!(::dh_runtime::ArmStep::Trig { joint: #j, coefficients: Self::#fsc }),
+            ArmStepKind::Pair => {
+                let l = step.length_scaled;
+                quote!(::dh_runtime::ArmStep::Pair { joint: #j, coefficients: Self::#fsc, length_scaled: #l })
+            }
+            ArmStepKind::Linear => quote!(::dh_runtime::ArmStep::Linear { joint: #j, coefficients: Self::#fsc }),
+            ArmStepKind::Quadratic => quote!(::dh_runtime::ArmStep::Quadratic { joint: #j, coefficients: Self::#fsc }),
+        });
+    }
+    let total: usize = ops.iter().map(|(_, k)| k).sum();
+    let op_consts = ops.iter().map(|(f, k)| {
+        let c = format_ident!("{}_OPS", f.to_uppercase());
+        let doc = format!("Operations in `{f}`.");
+        quote!(#[doc = #doc] pub const #c: usize = #k;)
+    });
+    let (nl, ql, sl, bl, tn) = (
+        lit(n),
+        lit(q),
+        lit(steps.len()),
+        lit(1usize << two_roots),
+        lit(texts.len()),
+    );
+    let branches = 1usize << two_roots;
+    let doc = format!(
+        "Every branch of the closed-form inverse kinematics for the pose of the end frame (a \
+         rigid transform): {branches} branches, each solved, coupled (a singular pose: one \
+         consistent solution and how the joints move with the free one), infeasible (out of \
+         reach), out of range or not rigid. Branch `k` takes the second root of two-root step \
+         `s` where its bit is set (the last such step is bit 0)."
+    );
+    let tokens = quote! {
+        impl #name {
+            /// The derived steps of the inverse, one line each: the joint, the equations, where
+            /// they come from.
+            pub const INVERSE_TEXT: [&'static str; #tn] = [#(#texts),*];
+            /// Operations in all the inverse's step functions together (each runs once per
+            /// node of the branch tree).
+            pub const INVERSE_OPS: usize = #total;
+            #(#op_consts)*
+            #(#items)*
+
+            /// The derived inverse as data for `dh_runtime`'s driver.
+            #[allow(clippy::type_complexity)]
+            pub const INVERSE_PLAN: &'static ::dh_runtime::ArmPlan<#params, #nl, #ql, #sl> =
+                &::dh_runtime::ArmPlan {
+                    joints: Self::JOINTS,
+                    revolute: Self::REVOLUTE,
+                    steps: [#(#steps),*],
+                    transform: Self::transform_sc,
+                };
+
+            #[doc = #doc]
+            pub fn inverse(
+                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
+                p: &#params,
+            ) -> ::dh_runtime::InverseSolutions<#nl, #nl, #bl> {
+                Self::INVERSE_PLAN.solve(pose, p, &::dh_runtime::InverseOptions::default())
+            }
+
+            /// [`Self::inverse`] with joint limits, a preferred configuration (the free
+            /// joint's value at a singular pose, and the turn of each angle) and tolerances.
+            pub fn inverse_with(
+                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
+                p: &#params,
+                options: &::dh_runtime::InverseOptions<#nl>,
+            ) -> ::dh_runtime::InverseSolutions<#nl, #nl, #bl> {
+                Self::INVERSE_PLAN.solve(pose, p, options)
+            }
+        }
+
+        impl ::dh_runtime::InverseKinematics<#nl, #nl> for #name {
+            type Solutions = ::dh_runtime::InverseSolutions<#nl, #nl, #bl>;
+            fn inverse(pose: &::dh_runtime::nalgebra::Matrix4<f64>, p: &#params) -> Self::Solutions {
+                #name::inverse(pose, p)
+            }
+        }
+    };
+    Ok((tokens, ops))
+}
