@@ -22,6 +22,10 @@ pub enum ArmStep<P: 'static, const Q: usize> {
         joint: usize,
         /// `[a, b, c]`.
         coefficients: RotationFn<P, Q, 3>,
+        /// Whether the equation is in lengths (a translation entry: units of length; a
+        /// squared length: its square) rather than rotation entries, which sets the scale
+        /// against which `c` counts as zero where `a = b = 0`.
+        length_scaled: bool,
     },
     /// `a1 cos x + b1 sin x + c1 = 0` and `a2 cos x + b2 sin x + c2 = 0`: one root.
     Pair {

@@ -88,7 +88,10 @@ pub fn emit_arm_inverse(
             .unwrap_or(0);
         let fsc = format_ident!("{}_sc", fname);
         steps.push(match step.kind {
-            ArmStepKind::Trig => quote!(::dh_runtime::ArmStep::Trig { joint: #j, coefficients: Self::#fsc }),
+            ArmStepKind::Trig => {
+                let l = step.length_scaled;
+                quote!(::dh_runtime::ArmStep::Trig { joint: #j, coefficients: Self::#fsc, length_scaled: #l })
+            }
             ArmStepKind::Pair => {
                 let l = step.length_scaled;
                 quote!(::dh_runtime::ArmStep::Pair { joint: #j, coefficients: Self::#fsc, length_scaled: #l })

@@ -21,6 +21,7 @@ use super::mechanism::elements;
 use crate::cas::number::to_f64;
 use crate::cas::{collect, AtomId, CasError, Matrix, Mono, Poly, Symbol, SymbolKind};
 use std::collections::HashMap;
+use std::rc::Rc;
 
 /// How a step finds its joint.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -72,6 +73,8 @@ struct Equation {
     poly: Poly,
     source: String,
     length_scaled: bool,
+    /// Whether it involves each joint.
+    joints: Vec<bool>,
 }
 
 fn unsupported(msg: String) -> CasError {
@@ -176,6 +179,7 @@ fn equations(
                             poly,
                             source: format!("entry ({}, {}) of {split}", r + 1, c + 1),
                             length_scaled: c == 3,
+                            joints: Vec::new(),
                         });
                     }
                 }
@@ -191,6 +195,7 @@ fn equations(
                     poly,
                     source: format!("the squared length of the translation of {split}"),
                     length_scaled: true,
+                    joints: Vec::new(),
                 });
             }
         }
@@ -202,11 +207,12 @@ fn size(ps: &[Poly]) -> usize {
     ps.iter().map(Poly::len).sum()
 }
 
-/// `a cos x + b sin x + c` with `a`, `b`, `c` free of `x`.
+/// `a cos x + b sin x + c` with `a`, `b`, `c` free of `x` (`collect` splits the terms, so
+/// the recombination is checked only for the steps chosen, in [`confirm`]).
 fn trig_form(e: &Equation, x: &Symbol) -> Option<Vec<Poly>> {
     let basis = [Poly::cos_of(x), Poly::sin_of(x), Poly::one()];
     let col = collect(&e.poly, &basis).ok()?;
-    if col.recombine() != e.poly || col.coefficients.iter().any(|c| c.involves(x)) {
+    if col.coefficients.iter().any(|c| c.involves(x)) {
         return None;
     }
     Some(col.coefficients)
@@ -398,6 +404,40 @@ fn behaviour(values: &[Vec<f64>], scale: &[Vec<f64>]) -> Behaviour {
     }
 }
 
+/// `a cos x + b sin x + c` of an equation, with `a`, `b` at the samples.
+struct TrigForm {
+    coefficients: Vec<Poly>,
+    sampled: [Vec<Vec<f64>>; 2],
+}
+
+/// The trig form of each (equation, joint) met so far: the search asks again at every stage.
+type FormCache = HashMap<(usize, usize), Option<Rc<TrigForm>>>;
+
+/// The form, or `None` where the equation is not one or its `a`, `b` vanish on the poses (it
+/// says nothing of `x` there).
+fn trig_form_sampled(
+    e: &Equation,
+    x: &Symbol,
+    samples: &mut Samples,
+) -> Result<Option<TrigForm>, CasError> {
+    let Some(c) = trig_form(e, x) else {
+        return Ok(None);
+    };
+    if c[0].is_zero() && c[1].is_zero() {
+        return Ok(None);
+    }
+    let sampled = [samples.eval(&c[0])?, samples.eval(&c[1])?];
+    let vanishes = sampled[0]
+        .iter()
+        .flatten()
+        .zip(sampled[1].iter().flatten())
+        .all(|(a, b)| a.abs() + b.abs() < 1e-9);
+    Ok((!vanishes).then_some(TrigForm {
+        coefficients: c,
+        sampled,
+    }))
+}
+
 /// A step and how it ranks (lower first): a determinant constant on the poses, one that can
 /// vanish (the fewer joints it depends on, the better: a singular set, not an accident of the
 /// equations chosen), two roots; then the size of the coefficients.
@@ -405,9 +445,10 @@ type Ranked = ((u8, usize, usize), ArmStep);
 
 /// The best step for `x` from the equations in which it is the only unknown left.
 fn best_step(
-    x: &Symbol,
-    equations: &[&Equation],
+    (joint, x): (usize, &Symbol),
+    equations: &[(usize, &Equation)],
     samples: &mut Samples,
+    cache: &mut FormCache,
 ) -> Result<Option<Ranked>, CasError> {
     let step = |kind, coefficients: Vec<Poly>, determinant, used: &[&Equation]| ArmStep {
         joint: x.clone(),
@@ -430,7 +471,7 @@ fn best_step(
             .collect::<Vec<Vec<f64>>>()
     };
     if x.kind() == SymbolKind::Prismatic {
-        for e in equations {
+        for &(_, e) in equations {
             let Some(c) = polynomial_form(e, x) else {
                 continue;
             };
@@ -462,34 +503,28 @@ fn best_step(
         }
         return Ok(best);
     }
-    // each form with its `a`, `b` at the samples; a form whose `a`, `b` vanish on the poses
-    // is no equation for `x`
-    type Form<'a> = (&'a Equation, Vec<Poly>, [Vec<Vec<f64>>; 2]);
-    let mut forms: Vec<Form> = Vec::new();
-    for e in equations {
-        let Some(c) = trig_form(e, x) else {
-            continue;
+    let mut forms: Vec<(&Equation, Rc<TrigForm>)> = Vec::new();
+    for &(k, e) in equations {
+        let form = match cache.get(&(k, joint)) {
+            Some(f) => f.clone(),
+            None => {
+                let f = trig_form_sampled(e, x, samples)?.map(Rc::new);
+                cache.insert((k, joint), f.clone());
+                f
+            }
         };
-        if c[0].is_zero() && c[1].is_zero() {
-            continue;
+        if let Some(f) = form {
+            forms.push((e, f));
         }
-        let ab = [samples.eval(&c[0])?, samples.eval(&c[1])?];
-        let both: Vec<Vec<f64>> = ab[0]
-            .iter()
-            .zip(&ab[1])
-            .map(|(a, b)| a.iter().zip(b).map(|(a, b)| a.abs() + b.abs()).collect())
-            .collect();
-        if behaviour(&both, &both).zero && both.iter().flatten().all(|x| *x < 1e-9) {
-            continue;
-        }
-        forms.push((e, c, ab));
     }
-    for (i, (e, c, ab)) in forms.iter().enumerate() {
+    for (i, (e, f)) in forms.iter().enumerate() {
+        let (c, ab) = (&f.coefficients, &f.sampled);
         offer(
             (2, 0, size(c)),
             step(ArmStepKind::Trig, c.clone(), None, &[e]),
         );
-        for (g, d, cd) in &forms[i + 1..] {
+        for (g, h) in &forms[i + 1..] {
+            let (d, cd) = (&h.coefficients, &h.sampled);
             let mut det = vec![vec![0.0; ab[0][0].len()]; ab[0].len()];
             let mut scale = det.clone();
             for k in 0..det.len() {
@@ -503,18 +538,10 @@ fn best_step(
             if b.zero {
                 continue;
             }
-            let symbolic = c[0].mul(&d[1]).sub(&d[0].mul(&c[1]));
             let mut coefficients = c.clone();
             coefficients.extend(d.iter().cloned());
-            let rank = (
-                u8::from(!b.constant),
-                b.depends,
-                size(&coefficients) + symbolic.len(),
-            );
-            offer(
-                rank,
-                step(ArmStepKind::Pair, coefficients, Some(symbolic), &[e, g]),
-            );
+            let rank = (u8::from(!b.constant), b.depends, size(&coefficients));
+            offer(rank, step(ArmStepKind::Pair, coefficients, None, &[e, g]));
         }
     }
     Ok(best)
@@ -523,8 +550,31 @@ fn best_step(
 /// Confirms exactly what the samples suggested for the chosen step: its equation determines
 /// the joint on the poses (a determinant, a leading coefficient, or `a`, `b` not identically
 /// zero there). Returns the determinant on the poses (or `a^2 + b^2` for two roots).
-fn confirm(step: &ArmStep, on_poses: &OnPoses) -> Result<Poly, CasError> {
+fn confirm(step: &ArmStep, equations: &[&Equation], on_poses: &OnPoses) -> Result<Poly, CasError> {
     let c = &step.coefficients;
+    // each equation is its coefficients times `cos x`, `sin x`, `1` (or the powers of x)
+    let x = &step.joint;
+    let basis = match step.kind {
+        ArmStepKind::Trig | ArmStepKind::Pair => {
+            vec![Poly::cos_of(x), Poly::sin_of(x), Poly::one()]
+        }
+        ArmStepKind::Linear => vec![Poly::sym(x), Poly::one()],
+        ArmStepKind::Quadratic => vec![Poly::sym(x).mul(&Poly::sym(x)), Poly::sym(x), Poly::one()],
+    };
+    for (k, e) in equations.iter().enumerate() {
+        let part = &c[k * basis.len()..(k + 1) * basis.len()];
+        let back = basis
+            .iter()
+            .zip(part)
+            .fold(Poly::zero(), |acc, (m, c)| acc.add(&m.mul(c)));
+        if back != e.poly {
+            return Err(unsupported(format!(
+                "the coefficients found for `{}` do not recombine to {}",
+                x.name(),
+                e.source
+            )));
+        }
+    }
     let value = match step.kind {
         ArmStepKind::Pair => {
             let (a1, b1, a2, b2) = (
@@ -607,6 +657,12 @@ pub fn derive_arm_inverse(decl: &ChainDecl) -> Result<ArmInverse, CasError> {
     let on_poses = OnPoses::new(&pose, &fk);
     let mut samples = Samples::new(decl, &joints, &pose, &fk)?;
     let mut known: Vec<Symbol> = Vec::new();
+    let mut solved = vec![false; joints.len()];
+    let mut cache = FormCache::new();
+    let mut all = all;
+    for e in &mut all {
+        e.joints = joints.iter().map(|j| e.poly.involves(j)).collect();
+    }
     let mut steps = Vec::new();
     while known.len() < joints.len() {
         let mut best: Option<((u8, usize, usize), usize, ArmStep)> = None;
@@ -614,16 +670,15 @@ pub fn derive_arm_inverse(decl: &ChainDecl) -> Result<ArmInverse, CasError> {
             if known.contains(x) {
                 continue;
             }
-            let alone: Vec<&Equation> = all
+            let alone: Vec<(usize, &Equation)> = all
                 .iter()
-                .filter(|e| {
-                    e.poly.involves(x)
-                        && joints
-                            .iter()
-                            .all(|j| j == x || known.contains(j) || !e.poly.involves(j))
+                .enumerate()
+                .filter(|(_, e)| {
+                    e.joints[index]
+                        && (0..joints.len()).all(|j| j == index || solved[j] || !e.joints[j])
                 })
                 .collect();
-            if let Some((rank, s)) = best_step(x, &alone, &mut samples)? {
+            if let Some((rank, s)) = best_step((index, x), &alone, &mut samples, &mut cache)? {
                 if best
                     .as_ref()
                     .is_none_or(|(r, i, _)| (rank, index) < (*r, *i))
@@ -660,7 +715,18 @@ pub fn derive_arm_inverse(decl: &ChainDecl) -> Result<ArmInverse, CasError> {
             )));
         };
         let mut step = step;
-        step.on_poses = Some(confirm(&step, &on_poses)?);
+        let used: Vec<&Equation> = all
+            .iter()
+            .filter(|e| step.sources.contains(&e.source))
+            .collect();
+        step.on_poses = Some(confirm(&step, &used, &on_poses)?);
+        if step.kind == ArmStepKind::Pair {
+            let c = &step.coefficients;
+            step.determinant = Some(c[0].mul(&c[4]).sub(&c[3].mul(&c[1])));
+        }
+        if let Some(i) = joints.iter().position(|j| *j == step.joint) {
+            solved[i] = true;
+        }
         known.push(step.joint.clone());
         steps.push(step);
     }
