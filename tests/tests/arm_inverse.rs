@@ -6,6 +6,7 @@ use generated::kr5::{Kr5, Kr5Params};
 use generated::puma560::{Puma560, Puma560Params};
 use generated::stanford::{Stanford, StanfordParams};
 use generated::ur5::{Ur5, Ur5Params};
+use dh_runtime::{InverseBranch, InverseError, InverseOptions};
 use std::f64::consts::PI;
 use tests::arm_round_trip::{arm_round_trip, ArmRun};
 use tests::round_trip::Rng;
@@ -62,4 +63,248 @@ fn stanford_round_trip() {
 fn ur5_round_trip() {
     let run = arm_round_trip::<Ur5>(5, SAMPLES, 1.0, angles, &Ur5Params::default());
     report("UR5", &run);
+}
+
+/// PUMA 560 joint limits (Robotics Toolbox for Python, `Puma560.py`), in radians.
+const PUMA_LIMITS: [(f64, f64); 6] = [
+    (-2.792_526_803_190_927, 2.792_526_803_190_927),
+    (-1.919_862_177_193_762_6, 1.919_862_177_193_762_6),
+    (-0.907_571_211_037_051_4, 4.014_257_279_586_958),
+    (-4.642_575_810_304_916, 1.745_329_251_994_33),
+    (-1.745_329_251_994_33, 1.745_329_251_994_33),
+    (-4.642_575_810_304_916, 4.642_575_810_304_916),
+];
+
+fn angle_close(a: f64, b: f64) -> bool {
+    tests::angle_diff(a, b) < 1e-9
+}
+
+#[test]
+fn a_generic_puma_pose_has_eight_distinct_solutions() {
+    let p = Puma560Params::default();
+    let q = [0.3, -0.5, 0.4, 0.7, 1.1, -0.2];
+    let t = Puma560::transform(&q, &p);
+    let ik = Puma560::inverse(&t, &p);
+    assert_eq!(ik.branches().len(), 8);
+    assert_eq!(ik.configurations(), 8);
+    assert!(ik.iter().all(|b| matches!(b, InverseBranch::Solved(_))));
+    // the wrist flip of each arm configuration: q4 + pi, -q5, q6 + pi
+    let found: Vec<[f64; 6]> = ik.solutions().map(|s| s.joints).collect();
+    let flip = [q[0], q[1], q[2], q[3] + PI, -q[4], q[5] + PI];
+    for want in [q, flip] {
+        assert!(found
+            .iter()
+            .any(|s| (0..6).all(|k| angle_close(s[k], want[k]))));
+    }
+}
+
+#[test]
+fn at_the_wrist_singularity_the_sum_or_difference_of_the_wrist_angles_is_determined() {
+    let p = Puma560Params::default();
+    for (q5, sign) in [(0.0, 1.0), (PI, -1.0)] {
+        let q = [0.3, -0.5, 0.4, 0.7, q5, -0.2];
+        let t = Puma560::transform(&q, &p);
+        let ik = Puma560::inverse(&t, &p);
+        let coupled: Vec<_> = ik
+            .iter()
+            .filter_map(|b| match b {
+                InverseBranch::Coupled(c) => Some(*c),
+                _ => None,
+            })
+            .collect();
+        assert!(!coupled.is_empty(), "{:?}", ik.branches());
+        for c in &coupled {
+            assert_eq!(c.free, "q4");
+            // q5 = 0: q4 + q6 is fixed; q5 = pi: q4 - q6
+            assert_eq!(c.determined(&Puma560::JOINTS), Some(("q6", sign)), "{c:?}");
+            let s = c.solution.joints;
+            assert!((Puma560::transform(&s, &p) - t).abs().max() < 1e-9);
+            assert_eq!(s[3], 0.0, "the free joint takes zero without a preference");
+        }
+        let found = coupled.iter().any(|c| {
+            let s = c.solution.joints;
+            angle_close(s[3] + sign * s[5], q[3] + sign * q[5])
+        });
+        assert!(found, "{coupled:?}");
+        // with the start preferred, the free joint takes its value and the start comes back
+        let options = InverseOptions {
+            preferred: Some(q),
+            ..InverseOptions::default()
+        };
+        let ik = Puma560::inverse_with(&t, &p, &options);
+        assert!(ik
+            .solutions()
+            .any(|s| (0..6).all(|k| angle_close(s.joints[k], q[k]))));
+    }
+}
+
+#[test]
+fn a_pose_out_of_reach_is_infeasible_on_every_branch() {
+    let p = Puma560Params::default();
+    let mut t = Puma560::transform(&[0.0; 6], &p);
+    t[(0, 3)] = 5.0;
+    let ik = Puma560::inverse(&t, &p);
+    assert!(ik
+        .iter()
+        .all(|b| matches!(b, InverseBranch::Infeasible { .. })));
+    assert!(matches!(
+        ik.into_result(),
+        Err(InverseError::Infeasible { .. })
+    ));
+}
+
+#[test]
+fn limits_and_a_preferred_configuration_choose_among_the_solutions() {
+    let p = Puma560Params::default();
+    let q = [0.3, -0.5, 0.4, 0.7, 1.1, -0.2];
+    let t = Puma560::transform(&q, &p);
+    let options = InverseOptions {
+        limits: Some(PUMA_LIMITS),
+        ..InverseOptions::default()
+    };
+    let ik = Puma560::inverse_with(&t, &p, &options);
+    let outside = ik
+        .iter()
+        .filter(|b| matches!(b, InverseBranch::OutOfRange { .. }))
+        .count();
+    assert!(outside > 0 && outside < 8, "{:?}", ik.branches());
+    for s in ik.solutions() {
+        assert!(s
+            .joints
+            .iter()
+            .zip(&PUMA_LIMITS)
+            .all(|(x, (lo, hi))| (lo..=hi).contains(&x)));
+    }
+    // a preferred configuration past a turn: each angle is the representative nearest it
+    let turned = q.map(|x| x + 2.0 * PI);
+    let options = InverseOptions {
+        preferred: Some(turned),
+        ..InverseOptions::default()
+    };
+    let ik = Puma560::inverse_with(&t, &p, &options);
+    let near = ik.nearest(&turned, &Puma560::REVOLUTE).unwrap();
+    assert!((0..6).all(|k| (near.joints[k] - turned[k]).abs() < 1e-9));
+}
+
+#[test]
+fn a_matrix_that_is_not_a_rotation_is_refused() {
+    let p = Puma560Params::default();
+    let mut t = Puma560::transform(&[0.1; 6], &p);
+    t[(0, 0)] *= 1.1;
+    let ik = Puma560::inverse(&t, &p);
+    assert!(ik.iter().all(|b| matches!(b, InverseBranch::NotRigid(_))));
+}
+
+#[test]
+fn the_stanford_arm_reports_its_negative_extensions_out_of_range() {
+    let p = StanfordParams::default();
+    let q = [0.4, -0.9, 0.8, 0.3, 0.7, -1.2];
+    let t = Stanford::transform(&q, &p);
+    let mut limits = [(-PI, PI); 6];
+    limits[2] = (0.3048, 1.27);
+    let options = InverseOptions {
+        limits: Some(limits),
+        ..InverseOptions::default()
+    };
+    let ik = Stanford::inverse_with(&t, &p, &options);
+    let solved: Vec<_> = ik.solutions().collect();
+    assert_eq!(solved.len(), 4, "{:?}", ik.branches());
+    assert!(ik.iter().any(|b| matches!(
+        b,
+        InverseBranch::OutOfRange { active: "d3", value } if *value < 0.0
+    )));
+}
+
+#[test]
+fn the_ur5_wrist_singularity_gives_one_consistent_solution() {
+    let p = Ur5Params::default();
+    let q = [0.3, -0.5, 0.4, 0.7, 0.0, -0.2];
+    let t = Ur5::transform(&q, &p);
+    let ik = Ur5::inverse(&t, &p);
+    let coupled: Vec<_> = ik
+        .iter()
+        .filter_map(|b| match b {
+            InverseBranch::Coupled(c) => Some(*c),
+            _ => None,
+        })
+        .collect();
+    assert!(!coupled.is_empty(), "{:?}", ik.branches());
+    for c in coupled {
+        assert!((Ur5::transform(&c.solution.joints, &p) - t).abs().max() < 1e-9);
+        // moving the free joint moves others with it
+        assert!(c.moves.iter().filter(|m| m.abs() > 1e-6).count() >= 2, "{c:?}");
+    }
+}
+
+/// A PUMA 560 whose wrist axes do not meet (offsets at joint 5): no closed form.
+const SKEWED_WRIST: &str = "
+chain Skewed {
+    convention: distal;
+    columns: theta, d, a, alpha;
+    parameters { a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318, d5 = 0.05, a5 = 0.04 }
+    joints { revolute q1, q2, q3, q4, q5, q6; }
+    table {
+        q1, 0,  0,  pi/2;
+        q2, 0,  a2, 0;
+        q3, d3, a3, -pi/2;
+        q4, d4, 0,  pi/2;
+        q5, d5, a5, -pi/2;
+        q6, 0,  0,  0;
+    }
+    SOLVE
+}";
+
+#[test]
+fn a_table_that_does_not_decouple_is_an_error_only_where_the_inverse_is_asked_for() {
+    let asked = SKEWED_WRIST.replace("SOLVE", "solve inverse;");
+    let err = codegen::expand_declaration(&asked).unwrap_err();
+    assert!(
+        err.message.contains("chain `Skewed`") && err.message.contains("does not decouple"),
+        "{}",
+        err.message
+    );
+    assert!(err.message.contains("spherical wrist or three parallel axes"));
+    // without the request the chain still compiles and says why it has no inverse
+    let quiet = SKEWED_WRIST.replace("SOLVE", "");
+    let code = codegen::expand_declaration(&quiet).unwrap().to_string();
+    assert!(code.contains("INVERSE_UNAVAILABLE") && code.contains("does not decouple"));
+    assert!(!code.contains("INVERSE_PLAN"));
+    // asked for twice, or on a chain of three joints
+    let twice = SKEWED_WRIST.replace("SOLVE", "solve inverse; solve inverse;");
+    let err = codegen::expand_declaration(&twice).unwrap_err();
+    assert!(err.message.contains("given twice"), "{}", err.message);
+    let short = "chain Three { convention: distal; columns: theta, d, a, alpha; \
+                 joints { revolute q1, q2, q3; } table { q1, 0, 1, 0; q2, 0, 1, 0; q3, 0, 1, 0; } \
+                 solve inverse; }";
+    let err = codegen::expand_declaration(short).unwrap_err();
+    assert!(err.message.contains("six joints"), "{}", err.message);
+}
+
+dh_macro::dh_chain! {
+    // the UR5 on a turned, raised base with a tool: the base and the tool move across the
+    // equations like any other element
+    chain MountedUr5 {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { d1 = 0.089459, a2 = -0.425, a3 = -0.39225, d4 = 0.10915, d5 = 0.09465, d6 = 0.0823 }
+        joints { revolute q1, q2, q3, q4, q5, q6; }
+        base: trans(0.2, 0, 0.5) * rotz(pi/2);
+        table {
+            q1, d1, 0,  pi/2;
+            q2, 0,  a2, 0;
+            q3, 0,  a3, 0;
+            q4, d4, 0,  pi/2;
+            q5, d5, 0,  -pi/2;
+            q6, d6, 0,  0;
+        }
+        tool: trans(0, 0.03, 0.15) * rotx(pi/2);
+        solve inverse;
+    }
+}
+
+#[test]
+fn a_declared_arm_with_base_and_tool_solves_itself() {
+    let run = arm_round_trip::<MountedUr5>(6, 10_000, 1.0, angles, &MountedUr5Params::default());
+    report("UR5 with base and tool", &run);
+    assert!(run.solutions as f64 / run.samples as f64 > 7.0);
 }
