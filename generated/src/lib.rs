@@ -36,6 +36,12 @@ pub mod kr5 {
     include!(concat!(env!("OUT_DIR"), "/kr5.rs"));
 }
 
+/// From `models/opw.dh`: the ortho-parallel arm of OPW kinematics in its own geometry (the
+/// PUMA 560's lengths by default), for comparisons with OPW solvers.
+pub mod opw {
+    include!(concat!(env!("OUT_DIR"), "/opw.rs"));
+}
+
 /// From `models/stanford.dh`: the Stanford arm (a prismatic third joint, a spherical wrist).
 pub mod stanford {
     include!(concat!(env!("OUT_DIR"), "/stanford.rs"));

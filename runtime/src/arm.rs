@@ -2,26 +2,32 @@
 //! yields one joint from equations in the pose and the joints before it, with two roots
 //! (`a cos x + b sin x + c = 0`, a quadratic in a prismatic joint) or one (a pair of such
 //! equations solved for `cos x` and `sin x`, a linear equation). The two-root steps make a
-//! binary tree; each step runs once per node and is shared by the branches below it.
+//! binary tree; each step runs once per node and is shared by the branches below it, and the
+//! tree is walked one depth at a time, so the nodes of a depth (independent of each other)
+//! are computed side by side.
 
 use crate::forward::TransformFn;
 use crate::inverse::{
-    CoupledSolution, InverseBranch, InverseOptions, InverseSolution, InverseSolutions, RotationFn,
+    CoupledSolution, InverseBranch, InverseOptions, InverseSolution, InverseSolutions,
 };
 use crate::rigid::check_rigid;
-use crate::trig::{roots_sin_cos, wrap, NoRoot, TANGENT_TOLERANCE};
+use crate::trig::{atan2, roots_sin_cos_fast, wrap, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::Matrix4;
 
-/// One derived step, as data. The coefficient functions read the joints, then the pose
-/// (rotation row-major, then translation), with `[sin, cos]` of each.
+/// A step's coefficients from the joints followed by the pose (rotation row-major, then
+/// translation) and `[sin, cos]` of the joints.
+pub type ArmFn<P, const Q: usize, const J: usize, const N: usize> =
+    fn(&[f64; Q], &[[f64; 2]; J], &P) -> [f64; N];
+
+/// One derived step, as data.
 #[derive(Clone, Copy)]
-pub enum ArmStep<P: 'static, const Q: usize> {
+pub enum ArmStep<P: 'static, const Q: usize, const J: usize> {
     /// `a cos x + b sin x + c = 0`: `[a, b, c]`, two roots.
     Trig {
         /// The joint index.
         joint: usize,
         /// `[a, b, c]`.
-        coefficients: RotationFn<P, Q, 3>,
+        coefficients: ArmFn<P, Q, J, 3>,
         /// Whether the equation is in lengths (a translation entry: units of length; a
         /// squared length: its square) rather than rotation entries, which sets the scale
         /// against which `c` counts as zero where `a = b = 0`.
@@ -32,7 +38,7 @@ pub enum ArmStep<P: 'static, const Q: usize> {
         /// The joint index.
         joint: usize,
         /// `[a1, b1, c1, a2, b2, c2]`.
-        coefficients: RotationFn<P, Q, 6>,
+        coefficients: ArmFn<P, Q, J, 6>,
         /// Whether the equations are lengths (their determinant is compared with the squared
         /// size of the pose's translation) rather than rotation entries.
         length_scaled: bool,
@@ -42,18 +48,18 @@ pub enum ArmStep<P: 'static, const Q: usize> {
         /// The joint index.
         joint: usize,
         /// `[a, b]`.
-        coefficients: RotationFn<P, Q, 2>,
+        coefficients: ArmFn<P, Q, J, 2>,
     },
     /// `a x^2 + b x + c = 0` for a prismatic joint: two roots.
     Quadratic {
         /// The joint index.
         joint: usize,
         /// `[a, b, c]`.
-        coefficients: RotationFn<P, Q, 3>,
+        coefficients: ArmFn<P, Q, J, 3>,
     },
 }
 
-impl<P: 'static, const Q: usize> ArmStep<P, Q> {
+impl<P: 'static, const Q: usize, const J: usize> ArmStep<P, Q, J> {
     fn joint(&self) -> usize {
         match *self {
             ArmStep::Trig { joint, .. }
@@ -77,7 +83,7 @@ pub struct ArmPlan<P: 'static, const J: usize, const Q: usize, const S: usize> {
     /// Whether each joint is revolute.
     pub revolute: [bool; J],
     /// The steps in order, one per joint.
-    pub steps: [ArmStep<P, Q>; S],
+    pub steps: [ArmStep<P, Q, J>; S],
     /// The end transform, to check each solution against the pose.
     pub transform: TransformFn<P, J>,
 }
@@ -89,6 +95,7 @@ pub const MAX_ARM_STEPS: usize = 8;
 const SINGULAR: f64 = 1e-20;
 
 /// What one step gives at a node.
+#[derive(Clone, Copy)]
 enum Outcome {
     /// The values with `[sin, cos]` (the second equal to the first for one root).
     Roots([(f64, [f64; 2]); 2]),
@@ -98,55 +105,16 @@ enum Outcome {
     Infeasible,
 }
 
-/// A node of the branch tree: the branch bits chosen so far, which bits those are, and the
-/// first step whose joint the pose left free on the way here.
-#[derive(Clone, Copy)]
-struct Node {
-    bits: usize,
-    assigned: usize,
-    free: Option<usize>,
-}
-
-struct Walk<'a, const J: usize, const Q: usize, const B: usize> {
-    known: [f64; Q],
-    sc: [[f64; 2]; Q],
-    pose: &'a Matrix4<f64>,
-    options: &'a InverseOptions<J>,
-    out: &'a mut [InverseBranch<J, J>; B],
+/// The nodes of one depth of the tree, each with the values of the joints solved above it:
+/// node `i` has children `2 i` and `2 i + 1` at a two-root step, `i` at a one-root step.
+struct Frontier<const J: usize, const Q: usize, const B: usize> {
     count: usize,
-    bit: [usize; MAX_ARM_STEPS],
-}
-
-impl<const J: usize, const Q: usize, const B: usize> Walk<'_, J, Q, B> {
-    fn fail(&mut self, node: &Node, why: InverseBranch<J, J>) {
-        for k in 0..self.count {
-            if k & node.assigned == node.bits {
-                self.out[k] = why;
-            }
-        }
-    }
-
-    fn set(&mut self, joint: usize, value: (f64, [f64; 2])) {
-        if let (Some(x), Some(t)) = (self.known.get_mut(joint), self.sc.get_mut(joint)) {
-            *x = value.0;
-            *t = value.1;
-        }
-    }
-}
-
-macro_rules! levels {
-    ($(($n:expr, $this:ident, $next:ident)),*) => {
-        $(
-            #[inline(always)]
-            fn $this<const B: usize>(&self, node: Node, p: &P, walk: &mut Walk<J, Q, B>) {
-                if $n >= S {
-                    self.finish(node, p, walk);
-                } else {
-                    self.level($n, node, p, walk, #[inline(always)] |n, w| self.$next(n, p, w));
-                }
-            }
-        )*
-    };
+    known: [[f64; Q]; B],
+    sc: [[[f64; 2]; J]; B],
+    /// The joint with no real value above the node, if any (its branches are infeasible).
+    dead: [Option<usize>; B],
+    /// The first step whose joint the pose left free above the node.
+    free: [Option<usize>; B],
 }
 
 impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q, S> {
@@ -173,34 +141,40 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             limits: options.limits,
             names: self.joints,
         };
-        let mut walk = Walk {
-            known: [0.0; Q],
-            sc: [[0.0, 1.0]; Q],
-            pose: t,
-            options,
-            out: &mut out.branches,
-            count: 0,
-            bit: [0; MAX_ARM_STEPS],
-        };
-        let (bits, two_roots) = self.branch_bits();
-        walk.bit = bits;
-        walk.count = (1usize << two_roots).min(B);
+        let (_, two_roots) = self.branch_bits();
+        out.count = (1usize << two_roots).min(B);
         if let Err(d) = check_rigid(t, options.rigid_tolerance) {
-            walk.out.fill(InverseBranch::NotRigid(d));
-            out.count = walk.count;
+            out.branches[..out.count].fill(InverseBranch::NotRigid(d));
             return out;
         }
+        let mut f = Frontier {
+            count: 1,
+            known: [[0.0; Q]; B],
+            sc: [[[0.0, 1.0]; J]; B],
+            dead: [None; B],
+            free: [None; B],
+        };
         for k in 0..12 {
             let (r, c) = if k < 9 { (k / 3, k % 3) } else { (k - 9, 3) };
-            walk.known[J + k] = t[(r, c)];
+            f.known[0][J + k] = t[(r, c)];
         }
-        let root = Node {
-            bits: 0,
-            assigned: 0,
-            free: None,
-        };
-        self.level_0(root, p, &mut walk);
-        out.count = walk.count;
+        let scale = pose_scale(t);
+        self.level::<0, B>(&mut f, p, scale, options);
+        self.level::<1, B>(&mut f, p, scale, options);
+        self.level::<2, B>(&mut f, p, scale, options);
+        self.level::<3, B>(&mut f, p, scale, options);
+        self.level::<4, B>(&mut f, p, scale, options);
+        self.level::<5, B>(&mut f, p, scale, options);
+        self.level::<6, B>(&mut f, p, scale, options);
+        self.level::<7, B>(&mut f, p, scale, options);
+        for i in 0..out.count.min(f.count) {
+            out.branches[i] = match f.dead[i] {
+                Some(j) => InverseBranch::Infeasible {
+                    unknown: self.joints[j],
+                },
+                None => self.finish(i, &f, t, p, scale, options),
+            };
+        }
         self.configurations(&mut out);
         out
     }
@@ -233,14 +207,14 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         &self,
         s: usize,
         known: &[f64; Q],
-        sc: &[[f64; 2]; Q],
+        sc: &[[f64; 2]; J],
         p: &P,
         scale: f64,
     ) -> Outcome {
         match self.steps[s] {
             ArmStep::Trig { coefficients, .. } => {
                 let [a, b, c] = coefficients(known, sc, p);
-                match roots_sin_cos(a, b, c, TANGENT_TOLERANCE) {
+                match roots_sin_cos_fast(a, b, c, TANGENT_TOLERANCE) {
                     Ok([r0, r1]) => {
                         Outcome::Roots([(r0[0], [r0[1], r0[2]]), (r1[0], [r1[1], r1[2]])])
                     }
@@ -259,9 +233,12 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 if det.is_nan() || det.abs() <= SINGULAR * size * size {
                     return Outcome::Free;
                 }
-                let (c, s) = ((b1 * c2 - b2 * c1) / det, (a2 * c1 - a1 * c2) / det);
-                let n = (c * c + s * s).sqrt();
-                let one = (s.atan2(c), [s / n, c / n]);
+                // cos x = X / det, sin x = Y / det: the angle and the unit vector need only
+                // X and Y with the determinant's sign
+                let sign = 1.0f64.copysign(det);
+                let (x, y) = (sign * (b1 * c2 - b2 * c1), sign * (a2 * c1 - a1 * c2));
+                let inv = 1.0 / (x * x + y * y).sqrt();
+                let one = (atan2(y, x), [y * inv, x * inv]);
                 Outcome::Roots([one, one])
             }
             ArmStep::Linear { coefficients, .. } => {
@@ -300,120 +277,118 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         }
     }
 
+    /// Step `N` at every node of the frontier (all first, then the children).
     #[inline(always)]
-    fn level<const B: usize>(
+    fn level<const N: usize, const B: usize>(
         &self,
-        s: usize,
-        node: Node,
+        f: &mut Frontier<J, Q, B>,
         p: &P,
-        walk: &mut Walk<J, Q, B>,
-        mut next: impl FnMut(Node, &mut Walk<J, Q, B>),
+        scale: f64,
+        options: &InverseOptions<J>,
     ) {
-        let joint = self.steps[s].joint();
-        let bit = walk.bit.get(s).copied().unwrap_or(0);
-        let outcome = self.outcome(s, &walk.known, &walk.sc, p, pose_scale(walk.pose));
-        let children: &[usize] = if bit == 0 { &[0] } else { &[0, 1] };
-        for &k in children {
-            let child = Node {
-                bits: node.bits | if k == 1 { bit } else { 0 },
-                assigned: node.assigned | bit,
-                free: node.free,
-            };
-            match outcome {
-                Outcome::Roots(r) => walk.set(joint, r[k]),
-                Outcome::Infeasible => {
-                    walk.fail(
-                        &child,
-                        InverseBranch::Infeasible {
-                            unknown: self.joints[joint],
-                        },
-                    );
-                    continue;
-                }
-                Outcome::Free => {
-                    let value = self.free_value(joint, walk.options);
-                    walk.set(joint, value);
-                    let child = Node {
-                        free: child.free.or(Some(s)),
-                        ..child
-                    };
-                    next(child, walk);
-                    continue;
-                }
-            }
-            next(child, walk);
+        if N >= S {
+            return;
         }
-    }
-
-    levels!(
-        (0, level_0, level_1),
-        (1, level_1, level_2),
-        (2, level_2, level_3),
-        (3, level_3, level_4),
-        (4, level_4, level_5),
-        (5, level_5, level_6),
-        (6, level_6, level_7),
-        (7, level_7, level_end)
-    );
-
-    #[inline(always)]
-    fn level_end<const B: usize>(&self, node: Node, p: &P, walk: &mut Walk<J, Q, B>) {
-        self.finish(node, p, walk);
+        let joint = self.steps[N].joint();
+        let n = f.count.min(B);
+        let mut outcomes = [Outcome::Infeasible; B];
+        for (i, o) in outcomes.iter_mut().enumerate().take(n) {
+            if f.dead[i].is_none() {
+                *o = self.outcome(N, &f.known[i], &f.sc[i], p, scale);
+            }
+        }
+        let two = self.steps[N].two_roots() && 2 * n <= B;
+        for i in (0..n).rev() {
+            let children: &[usize] = if two { &[1, 0] } else { &[0] };
+            for &k in children {
+                let c = if two { 2 * i + k } else { i };
+                if c != i {
+                    f.known[c] = f.known[i];
+                    f.sc[c] = f.sc[i];
+                    f.dead[c] = f.dead[i];
+                    f.free[c] = f.free[i];
+                }
+                if f.dead[c].is_some() {
+                    continue;
+                }
+                let value = match outcomes[i] {
+                    Outcome::Roots(r) => r[k],
+                    Outcome::Infeasible => {
+                        f.dead[c] = Some(joint);
+                        continue;
+                    }
+                    Outcome::Free => {
+                        f.free[c] = f.free[c].or(Some(N));
+                        self.free_value(joint, options)
+                    }
+                };
+                f.known[c][joint] = value.0;
+                f.sc[c][joint] = value.1;
+            }
+        }
+        if two {
+            f.count = 2 * n;
+        }
     }
 
     /// A leaf: the preferred representatives, the limits, the pose check, and at a singular
     /// pose how the other joints move with the free one.
     #[inline(always)]
-    fn finish<const B: usize>(&self, node: Node, p: &P, walk: &mut Walk<J, Q, B>) {
-        let mut joints: [f64; J] = std::array::from_fn(|i| walk.known[i]);
-        let sc: [[f64; 2]; J] = std::array::from_fn(|i| walk.sc[i]);
-        if let Some(q) = walk.options.preferred {
+    fn finish<const B: usize>(
+        &self,
+        i: usize,
+        f: &Frontier<J, Q, B>,
+        pose: &Matrix4<f64>,
+        p: &P,
+        scale: f64,
+        options: &InverseOptions<J>,
+    ) -> InverseBranch<J, J> {
+        let mut joints: [f64; J] = std::array::from_fn(|j| f.known[i][j]);
+        let sc = f.sc[i];
+        if let Some(q) = options.preferred {
             for j in 0..J {
                 if self.revolute[j] {
-                    joints[j] = nearest_turn(joints[j], q[j], walk.options.limits.map(|l| l[j]));
+                    joints[j] = nearest_turn(joints[j], q[j], options.limits.map(|l| l[j]));
                 }
             }
         }
-        if let Some(limits) = &walk.options.limits {
+        if let Some(limits) = &options.limits {
             for (j, (&value, &(lo, hi))) in joints.iter().zip(limits).enumerate() {
                 if !(lo..=hi).contains(&value) {
-                    walk.fail(
-                        &node,
-                        InverseBranch::OutOfRange {
-                            active: self.joints[j],
-                            value,
-                        },
-                    );
-                    return;
+                    return InverseBranch::OutOfRange {
+                        active: self.joints[j],
+                        value,
+                    };
                 }
             }
         }
-        let t = (self.transform)(&joints, &sc, p);
-        let pose = walk.pose;
-        let mut deviation = 0.0f64;
-        for r in 0..3 {
-            for c in 0..4 {
-                deviation = deviation.max((t[(r, c)] - pose[(r, c)]).abs());
+        // an infinite tolerance skips the check (the steps are exact: a rigid pose the steps
+        // solve is reached; the check guards against rounding and poses that are not)
+        if options.pose_tolerance.is_finite() {
+            let t = (self.transform)(&joints, &sc, p);
+            let mut deviation = 0.0f64;
+            for r in 0..3 {
+                for c in 0..4 {
+                    deviation = deviation.max((t[(r, c)] - pose[(r, c)]).abs());
+                }
             }
-        }
-        if deviation.is_nan() || deviation > walk.options.pose_tolerance * pose_scale(pose) {
-            walk.fail(&node, InverseBranch::Unreachable { deviation });
-            return;
+            if deviation.is_nan() || deviation > options.pose_tolerance * scale {
+                return InverseBranch::Unreachable { deviation };
+            }
         }
         let solution = InverseSolution {
             joints,
             active: joints,
             configuration: 0,
         };
-        let branch = match node.free {
+        match f.free[i] {
             None => InverseBranch::Solved(solution),
             Some(s) => InverseBranch::Coupled(CoupledSolution {
                 solution,
                 free: self.joints[self.steps[s].joint()],
-                moves: self.moves(s, node.bits, &walk.known, &walk.sc, p, pose_scale(pose)),
+                moves: self.moves(s, i, &f.known[i], &f.sc[i], p, scale),
             }),
-        };
-        walk.fail(&node, branch);
+        }
     }
 
     /// How the joints move per unit of the joint of step `free`: the steps after it run
@@ -424,7 +399,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         free: usize,
         bits: usize,
         known: &[f64; Q],
-        sc: &[[f64; 2]; Q],
+        sc: &[[f64; 2]; J],
         p: &P,
         scale: f64,
     ) -> [f64; J] {

@@ -26,7 +26,7 @@ pub mod rigid;
 pub mod traits;
 pub mod trig;
 
-pub use arm::{ArmPlan, ArmStep, MAX_ARM_STEPS};
+pub use arm::{ArmFn, ArmPlan, ArmStep, MAX_ARM_STEPS};
 pub use forward::{ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap, Poses};
 pub use inverse::{
     CoupledSolution, InverseBranch, InverseError, InverseOptions, InversePlan, InverseSolution,
@@ -36,6 +36,6 @@ pub use nalgebra;
 pub use rigid::{check_rigid, RigidityDefect, RIGID_TOLERANCE};
 pub use traits::{Chain, ForwardKinematics, InverseKinematics, Mechanism};
 pub use trig::{
-    root_sin_cos, roots_sin_cos, sin_cos, sin_cos_lanes, trig_roots, wrap, NoRoot, TrigRoots,
-    TANGENT_TOLERANCE,
+    atan2, root_sin_cos, roots_sin_cos, roots_sin_cos_fast, sin_cos, sin_cos_lanes, trig_roots,
+    wrap, NoRoot, TrigRoots, TANGENT_TOLERANCE,
 };

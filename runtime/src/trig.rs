@@ -138,6 +138,17 @@ pub fn roots_sin_cos(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64; 3]; 
     ])
 }
 
+/// [`roots_sin_cos`] with each angle from its own sine and cosine by [`atan2`]: the same
+/// roots to a few units in the last place, for half the time of `atan2` and `acos`.
+#[inline]
+pub fn roots_sin_cos_fast(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64; 3]; 2], NoRoot> {
+    let (r2, d) = solvable(a, b, c, tangent)?;
+    let inv = 1.0 / r2;
+    let (s0, c0) = ((-b * c + a * d) * inv, (-a * c - b * d) * inv);
+    let (s1, c1) = ((-b * c - a * d) * inv, (-a * c + b * d) * inv);
+    Ok([[atan2(s0, c0), s0, c0], [atan2(s1, c1), s1, c1]])
+}
+
 /// One root of [`roots_sin_cos`] (`second`: the `-acos` one), computing only that one, and its
 /// angle only when `ANGLE` (else NaN: a caller that needs the sine and cosine alone skips the
 /// `atan2` and `acos`).
@@ -159,6 +170,64 @@ pub fn root_sin_cos<const ANGLE: bool>(
         f64::NAN
     };
     Ok([angle, sin, cos])
+}
+
+/// `atan(n / d)` for `0 <= n <= d`: Moshier's reduction (past `n / d = 0.66`, `pi/4 +
+/// atan((n - d) / (n + d))`) and his rational approximation of degree 4/5 in the square
+/// (Cephes `atan.c`), good to about one unit in the last place; one division for the ratio.
+#[inline(always)]
+fn atan_ratio(n: f64, d: f64) -> f64 {
+    const P: [f64; 5] = [
+        -8.750_608_600_031_904e-1,
+        -1.615_753_718_733_365e1,
+        -7.500_855_792_314_705e1,
+        -1.228_866_684_490_136_2e2,
+        -6.485_021_904_942_025e1,
+    ];
+    const Q: [f64; 5] = [
+        2.485_846_490_142_306_3e1,
+        1.650_270_098_316_988_6e2,
+        4.328_810_604_912_902_6e2,
+        4.853_903_996_359_137e2,
+        1.945_506_571_482_614e2,
+    ];
+    // pi/4 split into its double and the rest
+    const QUARTER_PI: f64 = std::f64::consts::FRAC_PI_4;
+    const QUARTER_PI_LO: f64 = 3.061_616_997_868_383e-17;
+    let (base, lo, x) = if n > 0.66 * d {
+        (QUARTER_PI, QUARTER_PI_LO, (n - d) / (n + d))
+    } else {
+        (0.0, 0.0, n / d)
+    };
+    let z = x * x;
+    let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    base + (x * (z * p / q) + lo + x)
+}
+
+/// `y.atan2(x)` in a few nanoseconds: `atan` of the smaller over the larger magnitude, then
+/// the octant. Agrees with [`f64::atan2`] to a few units in the last place; zeros,
+/// infinities and NaN go to [`f64::atan2`] itself.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let (ax, ay) = (x.abs(), y.abs());
+    if !(ax.is_finite() && ay.is_finite()) || (ax == 0.0 && ay == 0.0) {
+        return y.atan2(x);
+    }
+    // the half-pi constants' rounding error, so that `pi/2 - small` keeps its last bits
+    const HALF_PI_LO: f64 = 6.123_233_995_736_766e-17;
+    let r = if ay > ax {
+        (FRAC_PI_2 - atan_ratio(ax, ay)) + HALF_PI_LO
+    } else {
+        atan_ratio(ay, ax)
+    };
+    let r = if x.is_sign_negative() {
+        (PI - r) + 2.0 * HALF_PI_LO
+    } else {
+        r
+    };
+    r.copysign(y)
 }
 
 /// Brings `x` in `(-2 pi, 2 pi]` into `(-pi, pi]`.
@@ -197,6 +266,46 @@ mod tests {
     }
 
     #[test]
+    fn atan2_agrees_with_std() {
+        let mut worst = 0.0f64;
+        let mut state = 0x1234_5678_9abc_def0u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 0..1_000_000 {
+            let scale = 10f64.powi((k % 21) - 10);
+            let (y, x) = (next() * scale, next());
+            let (a, b) = (atan2(y, x), y.atan2(x));
+            let ulp = f64::EPSILON * b.abs().max(f64::MIN_POSITIVE);
+            worst = worst.max((a - b).abs() / ulp);
+        }
+        assert!(worst <= 4.0, "{worst} ulp");
+        for (y, x) in [
+            (0.0, 0.0),
+            (-0.0, 0.0),
+            (0.0, -0.0),
+            (-0.0, -0.0),
+            (1.0, 0.0),
+            (-1.0, -0.0),
+            (f64::INFINITY, 1.0),
+            (1.0, f64::NEG_INFINITY),
+            (1.0, 1.0),
+            (-1.0, -1.0),
+        ] {
+            let (a, b) = (atan2(y, x), y.atan2(x));
+            assert!(
+                (a - b).abs() <= 2.0 * f64::EPSILON * b.abs(),
+                "{y} {x}: {a} {b}"
+            );
+            assert_eq!(a.is_sign_negative(), b.is_sign_negative(), "{y} {x}");
+        }
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
+    }
+
+    #[test]
     fn roots_satisfy_the_equation_and_carry_their_sines() {
         let (a, b, c) = (1.3, -0.4, 0.7);
         let TrigRoots::Two(r) = trig_roots(a, b, c) else {
@@ -211,6 +320,8 @@ mod tests {
             assert!((root[2] - root[0].cos()).abs() < 1e-15);
             let one = root_sin_cos::<true>(a, b, c, k == 1, TANGENT_TOLERANCE).unwrap();
             assert_eq!(&one, root);
+            let fast = roots_sin_cos_fast(a, b, c, TANGENT_TOLERANCE).unwrap()[k];
+            assert!((fast[0] - root[0]).abs() < 1e-15 && fast[1..] == root[1..]);
         }
         assert_eq!(trig_roots(1.0, 0.0, 2.0), TrigRoots::Infeasible);
         assert_eq!(trig_roots(0.0, 0.0, 2.0), TrigRoots::Degenerate);

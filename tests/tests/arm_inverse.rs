@@ -1,12 +1,12 @@
 //! The closed-form inverse of five industrial arms, derived from their tables alone.
 #![forbid(unsafe_code)]
 
+use dh_runtime::{InverseBranch, InverseError, InverseOptions};
 use generated::irb140::{Irb140, Irb140Params};
 use generated::kr5::{Kr5, Kr5Params};
 use generated::puma560::{Puma560, Puma560Params};
 use generated::stanford::{Stanford, StanfordParams};
 use generated::ur5::{Ur5, Ur5Params};
-use dh_runtime::{InverseBranch, InverseError, InverseOptions};
 use std::f64::consts::PI;
 use tests::arm_round_trip::{arm_round_trip, ArmRun};
 use tests::round_trip::Rng;
@@ -232,7 +232,10 @@ fn the_ur5_wrist_singularity_gives_one_consistent_solution() {
     for c in coupled {
         assert!((Ur5::transform(&c.solution.joints, &p) - t).abs().max() < 1e-9);
         // moving the free joint moves others with it
-        assert!(c.moves.iter().filter(|m| m.abs() > 1e-6).count() >= 2, "{c:?}");
+        assert!(
+            c.moves.iter().filter(|m| m.abs() > 1e-6).count() >= 2,
+            "{c:?}"
+        );
     }
 }
 
@@ -263,7 +266,9 @@ fn a_table_that_does_not_decouple_is_an_error_only_where_the_inverse_is_asked_fo
         "{}",
         err.message
     );
-    assert!(err.message.contains("spherical wrist or three parallel axes"));
+    assert!(err
+        .message
+        .contains("spherical wrist or three parallel axes"));
     // without the request the chain still compiles and says why it has no inverse
     let quiet = SKEWED_WRIST.replace("SOLVE", "");
     let code = codegen::expand_declaration(&quiet).unwrap().to_string();

@@ -2,7 +2,7 @@
 //! step, the plan that hands them to `dh_runtime`'s driver, and `inverse` / `inverse_with`.
 
 use super::dag::Dag;
-use super::rust::{function_and_sc, Function, Shape};
+use super::rust::{function, function_sc_of_first, Function, Shape};
 use crate::cas::{display, CasError};
 use crate::model::{ArmInverse, ArmStepKind, SerialChain};
 use proc_macro2::{Literal, TokenStream};
@@ -80,7 +80,8 @@ pub fn emit_arm_inverse(
             outputs: &nodes,
             shape: Shape::Array(nodes.len()),
         };
-        items.extend(function_and_sc(&dag, &f));
+        items.push(function(&dag, &f));
+        items.push(function_sc_of_first(&dag, &f, n));
         let j = chain
             .joints
             .iter()

@@ -62,14 +62,20 @@ fn literal(v: f64) -> TokenStream {
 
 /// The function's tokens.
 pub fn function(dag: &Dag, f: &Function) -> TokenStream {
-    print_function(dag, f, false)
+    print_function(dag, f, false, None)
 }
 
 /// The `NAME_sc` variant of the function: it also takes `sc[i] = [sin q_i, cos q_i]`, so a
 /// caller that has them (a solver that found the angle from its sine and cosine) pays for
 /// no `sin_cos`; entries of `sc` for prismatic joints are not read.
 pub fn function_sc(dag: &Dag, f: &Function) -> TokenStream {
-    print_function(dag, f, true)
+    print_function(dag, f, true, None)
+}
+
+/// [`function_sc`] whose `sc` holds only the first `sc_len` inputs (the angles; the inputs
+/// after them are never angles, so their sines and cosines are not passed).
+pub fn function_sc_of_first(dag: &Dag, f: &Function, sc_len: usize) -> TokenStream {
+    print_function(dag, f, true, Some(sc_len))
 }
 
 /// The function and its `_sc` variant.
@@ -77,7 +83,12 @@ pub fn function_and_sc(dag: &Dag, f: &Function) -> [TokenStream; 2] {
     [function(dag, f), function_sc(dag, f)]
 }
 
-fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
+fn print_function(
+    dag: &Dag,
+    f: &Function,
+    trig_inputs: bool,
+    sc_len: Option<usize>,
+) -> TokenStream {
     let order = dag.schedule(f.outputs);
     let ops = dag.ops(f.outputs);
     let mut names: HashMap<NodeId, TokenStream> = HashMap::new();
@@ -207,6 +218,7 @@ fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
     }
     let outs: Vec<TokenStream> = f.outputs.iter().map(|&n| arg(&names, n)).collect();
     let joints = Literal::usize_unsuffixed(f.joints);
+    let sc_len = Literal::usize_unsuffixed(sc_len.unwrap_or(f.joints));
     let params = f.params;
     let (ret, body) = match &f.shape {
         Shape::Matrix4 => (
@@ -246,7 +258,7 @@ fn print_function(dag: &Dag, f: &Function, trig_inputs: bool) -> TokenStream {
             #[doc = #doc]
             #[inline(always)]
             #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
-            pub fn #name(q: &[f64; #joints], sc: &[[f64; 2]; #joints], p: &#params) -> #ret {
+            pub fn #name(q: &[f64; #joints], sc: &[[f64; 2]; #sc_len], p: &#params) -> #ret {
                 #(#stmts)*
                 #body
             }

@@ -1,0 +1,120 @@
+//! All solutions of the closed-form inverse beside rs-opw-kinematics on the same poses, and
+//! beside one Newton-Raphson solve from a nearby start.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use dh_runtime::nalgebra::Matrix4;
+use generated::opw::{Opw, OpwParams};
+use generated::puma560::{Puma560, Puma560Params};
+use generated::ur5::{Ur5, Ur5Params};
+use rs_opw_kinematics::glam::{DMat3, DQuat, DVec3};
+use rs_opw_kinematics::kinematic_traits::Kinematics;
+use rs_opw_kinematics::kinematics_impl::OPWKinematics;
+use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
+use rs_opw_kinematics::pose::Pose;
+use std::f64::consts::PI;
+use tests::newton::newton;
+use tests::round_trip::Rng;
+
+const POSES: usize = 64;
+
+fn configurations(seed: u64) -> Vec<[f64; 6]> {
+    let mut rng = Rng(seed);
+    (0..POSES)
+        .map(|_| std::array::from_fn(|_| rng.range(-PI, PI)))
+        .collect()
+}
+
+fn pose_of(t: &Matrix4<f64>) -> Pose {
+    let m = DMat3::from_cols(
+        DVec3::new(t[(0, 0)], t[(1, 0)], t[(2, 0)]),
+        DVec3::new(t[(0, 1)], t[(1, 1)], t[(2, 1)]),
+        DVec3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]),
+    );
+    Pose::from_parts(
+        DVec3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]),
+        DQuat::from_mat3(&m),
+    )
+}
+
+fn nearby(q: &[f64; 6]) -> [f64; 6] {
+    q.map(|x| x + 0.05)
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("arm inverse, per pose");
+    // the PUMA 560 in OPW's geometry: both solvers on the same poses
+    let p = OpwParams::default();
+    let qs = configurations(1);
+    let poses: Vec<Matrix4<f64>> = qs.iter().map(|q| Opw::transform(q, &p)).collect();
+    let opw_poses: Vec<Pose> = poses.iter().map(pose_of).collect();
+    let robot = OPWKinematics::new(Parameters {
+        a1: p.a1,
+        a2: p.a2,
+        b: p.b,
+        c1: p.c1,
+        c2: p.c2,
+        c3: p.c3,
+        c4: p.c4,
+        ..Parameters::new()
+    });
+    let mut k = 0;
+    g.bench_function("PUMA 560 (OPW geometry), derived, all 8", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            black_box(Opw::inverse(black_box(&poses[k]), &p))
+        })
+    });
+    let unchecked = dh_runtime::InverseOptions {
+        pose_tolerance: f64::INFINITY,
+        ..dh_runtime::InverseOptions::default()
+    };
+    g.bench_function(
+        "PUMA 560 (OPW geometry), derived, all 8, no pose check",
+        |b| {
+            b.iter(|| {
+                k = (k + 1) % POSES;
+                black_box(Opw::inverse_with(black_box(&poses[k]), &p, &unchecked))
+            })
+        },
+    );
+    g.bench_function("PUMA 560 (OPW geometry), rs-opw-kinematics, all 8", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            black_box(robot.inverse(black_box(&opw_poses[k])))
+        })
+    });
+    g.bench_function("PUMA 560 (OPW geometry), Newton-Raphson, one", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            black_box(newton::<Opw>(black_box(&poses[k]), nearby(&qs[k]), &p))
+        })
+    });
+    // the Robotics Toolbox tables
+    let p = Puma560Params::default();
+    let poses: Vec<Matrix4<f64>> = qs.iter().map(|q| Puma560::transform(q, &p)).collect();
+    g.bench_function("PUMA 560 (D-H table), derived, all 8", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            black_box(Puma560::inverse(black_box(&poses[k]), &p))
+        })
+    });
+    let p = Ur5Params::default();
+    let qs = configurations(2);
+    let poses: Vec<Matrix4<f64>> = qs.iter().map(|q| Ur5::transform(q, &p)).collect();
+    g.bench_function("UR5, derived, all 8", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            black_box(Ur5::inverse(black_box(&poses[k]), &p))
+        })
+    });
+    g.bench_function("UR5, Newton-Raphson, one", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            black_box(newton::<Ur5>(black_box(&poses[k]), nearby(&qs[k]), &p))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

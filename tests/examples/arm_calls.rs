@@ -1,0 +1,75 @@
+//! Calls one inverse solver N times on fixed poses, for instruction counts under
+//! `valgrind --tool=callgrind`: `arm_calls SOLVER N` (SOLVER: derived, opw, puma, ur5, newton).
+
+use dh_runtime::nalgebra::Matrix4;
+use generated::opw::{Opw, OpwParams};
+use generated::puma560::{Puma560, Puma560Params};
+use generated::ur5::{Ur5, Ur5Params};
+use rs_opw_kinematics::glam::{DMat3, DQuat, DVec3};
+use rs_opw_kinematics::kinematic_traits::Kinematics;
+use rs_opw_kinematics::kinematics_impl::OPWKinematics;
+use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
+use rs_opw_kinematics::pose::Pose;
+use std::hint::black_box;
+use tests::round_trip::Rng;
+
+fn pose_of(t: &Matrix4<f64>) -> Pose {
+    let m = DMat3::from_cols(
+        DVec3::new(t[(0, 0)], t[(1, 0)], t[(2, 0)]),
+        DVec3::new(t[(0, 1)], t[(1, 1)], t[(2, 1)]),
+        DVec3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]),
+    );
+    Pose::from_parts(
+        DVec3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]),
+        DQuat::from_mat3(&m),
+    )
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let solver = args.get(1).map(String::as_str).unwrap_or("derived");
+    let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
+    let mut rng = Rng(1);
+    let qs: Vec<[f64; 6]> = (0..64)
+        .map(|_| std::array::from_fn(|_| rng.range(-std::f64::consts::PI, std::f64::consts::PI)))
+        .collect();
+    let p = OpwParams::default();
+    let poses: Vec<Matrix4<f64>> = qs.iter().map(|q| Opw::transform(q, &p)).collect();
+    let opw_poses: Vec<Pose> = poses.iter().map(pose_of).collect();
+    let robot = OPWKinematics::new(Parameters {
+        a1: p.a1,
+        a2: p.a2,
+        b: p.b,
+        c1: p.c1,
+        c2: p.c2,
+        c3: p.c3,
+        c4: p.c4,
+        ..Parameters::new()
+    });
+    let pp = Puma560Params::default();
+    let puma: Vec<Matrix4<f64>> = qs.iter().map(|q| Puma560::transform(q, &pp)).collect();
+    let up = Ur5Params::default();
+    let ur5: Vec<Matrix4<f64>> = qs.iter().map(|q| Ur5::transform(q, &up)).collect();
+    let mut found = 0usize;
+    for k in 0..n {
+        let i = k % 64;
+        found += match solver {
+            "derived" => black_box(Opw::inverse(&poses[i], &p)).solutions().count(),
+            "opw" => black_box(robot.inverse(&opw_poses[i])).len(),
+            "puma" => black_box(Puma560::inverse(&puma[i], &pp))
+                .solutions()
+                .count(),
+            "ur5" => black_box(Ur5::inverse(&ur5[i], &up)).solutions().count(),
+            "newton" => {
+                black_box(tests::newton::newton::<Opw>(
+                    &poses[i],
+                    qs[i].map(|x| x + 0.05),
+                    &p,
+                ))
+                .1
+            }
+            _ => 0,
+        };
+    }
+    println!("{solver}: {found}");
+}
