@@ -313,3 +313,63 @@ fn a_declared_arm_with_base_and_tool_solves_itself() {
     report("UR5 with base and tool", &run);
     assert!(run.solutions as f64 / run.samples as f64 > 7.0);
 }
+
+/// The nearest solution's distance from `q` (angles on the circle), and whether every branch
+/// that gave a solution reproduces the pose.
+fn nearest_solution(q: &[f64; 6], p: &Puma560Params) -> f64 {
+    let t = Puma560::transform(q, p);
+    let ik = Puma560::inverse(&t, p);
+    let scale = 1.0 + (0..3).fold(0.0f64, |m, r| m.max(t[(r, 3)].abs()));
+    ik.solutions()
+        .map(|s| {
+            assert!((Puma560::transform(&s.joints, p) - t).abs().max() <= 1e-9 * scale);
+            (0..6).fold(0.0f64, |m, k| m.max(tests::angle_diff(s.joints[k], q[k])))
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn near_every_singular_set_the_start_comes_back() {
+    let p = Puma560Params::default();
+    // the wrist (q5 = 0) and the arm factor of det J, approached from 1e-1 to 1e-12
+    let base = [0.3, -0.5, 0.4, 0.7, 1.1, -0.2];
+    let arm = |q3: f64| {
+        let mut q = base;
+        q[2] = q3;
+        Puma560::det_factors(&q, &p)[1]
+    };
+    // a root of the arm factor along q3, by bisection
+    let (mut lo, mut hi) = (-PI, -PI);
+    let mut k = 0;
+    while arm(lo) * arm(hi) > 0.0 && k < 720 {
+        lo = hi;
+        hi = -PI + (k + 1) as f64 * PI / 360.0;
+        k += 1;
+    }
+    assert!(arm(lo) * arm(hi) <= 0.0, "the arm factor has a root in q3");
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if arm(lo) * arm(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let elbow = 0.5 * (lo + hi);
+    for e in 1..=12 {
+        let d = 10f64.powi(-e);
+        let mut wrist = base;
+        wrist[4] = d;
+        let mut stretched = base;
+        stretched[2] = elbow + d;
+        for q in [wrist, stretched] {
+            let miss = nearest_solution(&q, &p);
+            // 1e-9 rad where at least 1e-6 from the set; a solution reproducing the pose always
+            if d >= 1e-6 {
+                assert!(miss < 1e-9, "{d:e} from a singular set: off by {miss:e}");
+            } else {
+                assert!(miss.is_finite(), "{d:e}: no solution");
+            }
+        }
+    }
+}
