@@ -116,5 +116,28 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The derivation: a whole arm declaration (transforms, Jacobian, det factors, inverse,
+/// code), and the inverse's search alone.
+fn derivation(c: &mut Criterion) {
+    let mut g = c.benchmark_group("arm derivation");
+    g.sample_size(20);
+    for (name, model) in [
+        (
+            "PUMA 560",
+            include_str!("../../generated/models/puma560.dh"),
+        ),
+        ("UR5", include_str!("../../generated/models/ur5.dh")),
+    ] {
+        g.bench_function(format!("{name}: expand the declaration"), |b| {
+            b.iter(|| codegen::expand_declaration(black_box(model)).unwrap())
+        });
+        let decl = codegen::model::parse_declaration(model).unwrap();
+        g.bench_function(format!("{name}: derive the inverse alone"), |b| {
+            b.iter(|| codegen::model::derive_arm_inverse(black_box(&decl.chains[0])).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, derivation);
 criterion_main!(benches);

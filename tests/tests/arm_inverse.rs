@@ -28,6 +28,14 @@ fn report(name: &str, run: &ArmRun) {
         run.filtered_worst,
         run.solutions as f64 / run.samples as f64
     );
+    // unfiltered, a handful of misses at most (each within 1e-6 of a singular set), and no
+    // arm of these loses more than one branch in eight on average (the shoulder offsets of the
+    // IRB 140 and KR5 put some second shoulder solutions out of reach)
+    assert!(run.misses <= 5, "{name}: {run:?}");
+    assert!(
+        run.solutions as f64 >= 7.0 * run.samples as f64,
+        "{name}: {run:?}"
+    );
 }
 
 #[test]
