@@ -141,13 +141,22 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         // a six-joint arm gets its closed-form inverse where the table decouples; where it
         // does not, the reason is a documented constant rather than an error, unless the
         // declaration asks for the inverse (`solve inverse;`)
-        match model::derive_arm_inverse(chain) {
+        let search = cas::limits::with_work_limit(model::limits::MAX_ARM_INVERSE_WORK, || {
+            model::derive_arm_inverse(chain)
+        });
+        match search {
             Ok(inverse) => out.extend(emit::emit_arm_inverse(&derived, &inverse)?.0),
-            Err(e @ cas::CasError::TooLarge(_)) => return Err(Failure::Cas(e)),
             Err(e) if chain.inverse_requested => return Err(Failure::Cas(e)),
             Err(e) => {
                 let name = quote::format_ident!("{}", chain.name.value);
-                let why = format!("The table has no closed-form inverse here: {e}.");
+                let why = match e {
+                    cas::CasError::TooLarge(m) => format!(
+                        "The search for a closed-form inverse was stopped: {m} (`{}` term \
+                         products for the search)",
+                        model::limits::MAX_ARM_INVERSE_WORK
+                    ),
+                    e => format!("The table has no closed-form inverse here: {e}."),
+                };
                 let why_doc = why.clone();
                 out.extend(quote::quote! {
                     impl #name {

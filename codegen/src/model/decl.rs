@@ -33,6 +33,9 @@ pub mod limits {
     pub const MAX_JOINTS: usize = 12;
     /// Most table elements (D-H rows and fixed transforms) in one chain.
     pub const MAX_ROWS: usize = 24;
+    /// The work budget (term products) of the search for an arm's closed-form inverse, within
+    /// its chain's: an arm that does not fit has no inverse rather than no code.
+    pub const MAX_ARM_INVERSE_WORK: u64 = 1_000_000;
 }
 
 /// Names Rust accepts in no identifier position, not even as raw identifiers.
