@@ -408,3 +408,54 @@ fn an_arm_whose_search_exceeds_its_budget_still_compiles_without_an_inverse() {
     let err = codegen::expand_declaration(&src.replace("SOLVE", "solve inverse;")).unwrap_err();
     assert!(err.message.contains("budget"), "{}", err.message);
 }
+
+dh_macro::dh_chain! {
+    // keywords for joints and a parameter named like the solver's own pose symbols
+    chain Keywords {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { pose_x = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318 }
+        joints { revolute type, fn, loop, q4, q5, q6; }
+        table {
+            type, 0,  0,      pi/2;
+            fn,   0,  pose_x, 0;
+            loop, d3, a3,     -pi/2;
+            q4,   d4, 0,      pi/2;
+            q5,   0,  0,      -pi/2;
+            q6,   0,  0,      0;
+        }
+        solve inverse;
+    }
+}
+
+#[test]
+fn keywords_and_clashing_names_do_not_disturb_the_inverse() {
+    let run = arm_round_trip::<Keywords>(7, 2_000, 1.0, angles, &KeywordsParams::default());
+    report("PUMA with keyword joints", &run);
+    assert_eq!(Keywords::JOINTS[0], "type");
+}
+
+#[test]
+fn poses_of_extreme_or_undefined_numbers_give_reasons_not_nan() {
+    let p = Puma560Params::default();
+    let good = Puma560::transform(&[0.3, -0.5, 0.4, 0.7, 1.1, -0.2], &p);
+    for (r, c, v) in [
+        (0, 3, f64::NAN),
+        (1, 3, f64::INFINITY),
+        (2, 3, 1e200),
+        (0, 3, 1e-300),
+        (0, 0, f64::NAN),
+    ] {
+        let mut t = good;
+        t[(r, c)] = v;
+        let ik = Puma560::inverse(&t, &p);
+        assert_eq!(ik.branches().len(), 8);
+        for s in ik.solutions() {
+            assert!(s.joints.iter().all(|x| x.is_finite()), "{v}: {s:?}");
+            assert!((Puma560::transform(&s.joints, &p) - t).abs().max() < 1e-6);
+        }
+        if !v.is_finite() || v.abs() > 1e3 {
+            assert!(ik.solutions().next().is_none(), "{v}: {:?}", ik.branches());
+        }
+    }
+}
