@@ -167,15 +167,29 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         self.level::<5, B>(&mut f, p, scale, options);
         self.level::<6, B>(&mut f, p, scale, options);
         self.level::<7, B>(&mut f, p, scale, options);
+        // each solution's configuration: the first solution with the same joints numbers it
+        let mut representatives = [[0.0; J]; B];
+        let mut configurations = 0;
         for i in 0..out.count.min(f.count) {
-            out.branches[i] = match f.dead[i] {
+            let mut branch = match f.dead[i] {
                 Some(j) => InverseBranch::Infeasible {
                     unknown: self.joints[j],
                 },
                 None => self.finish(i, &f, t, p, scale, options),
             };
+            if let Some(s) = branch.solution_mut() {
+                let known = representatives[..configurations]
+                    .iter()
+                    .position(|r| same_configuration(r, &s.joints));
+                s.configuration = known.unwrap_or_else(|| {
+                    representatives[configurations] = s.joints;
+                    configurations += 1;
+                    configurations - 1
+                });
+            }
+            out.branches[i] = branch;
         }
-        self.configurations(&mut out);
+        out.configurations = configurations;
         out
     }
 
@@ -429,32 +443,13 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             ((d / DELTA) * 1e4).round() / 1e4
         })
     }
+}
 
-    /// Numbers the configurations: solutions with equal joints share one.
-    fn configurations<const B: usize>(&self, out: &mut InverseSolutions<J, J, B>) {
-        let mut first = [0usize; B];
-        let mut n = 0;
-        for k in 0..out.count {
-            let Some(s) = out.branches[k].solution().copied() else {
-                continue;
-            };
-            let tol = 1e-9 * (1.0 + s.joints.iter().fold(0.0f64, |m, x| m.max(x.abs())));
-            let same = first.iter().take(n).position(|&f| {
-                out.branches[f]
-                    .solution()
-                    .is_some_and(|o| (0..J).all(|j| (o.joints[j] - s.joints[j]).abs() <= tol))
-            });
-            let c = same.unwrap_or_else(|| {
-                first[n] = k;
-                n += 1;
-                n - 1
-            });
-            if let Some(s) = out.branches[k].solution_mut() {
-                s.configuration = c;
-            }
-        }
-        out.configurations = n;
-    }
+/// Whether two solutions are one configuration: equal joints to `1e-9 (1 + |q|)`.
+#[inline(always)]
+fn same_configuration<const J: usize>(a: &[f64; J], b: &[f64; J]) -> bool {
+    let tol = 1e-9 * (1.0 + b.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
 }
 
 /// `1 + |p|`: the scale of lengths in the pose.
