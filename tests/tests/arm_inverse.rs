@@ -459,3 +459,22 @@ fn poses_of_extreme_or_undefined_numbers_give_reasons_not_nan() {
         }
     }
 }
+
+#[test]
+fn the_operation_counts_are_the_readme_s() {
+    // README, "Inverse kinematics of an arm"
+    assert_eq!(Puma560::INVERSE_OPS, 111);
+    assert_eq!(Irb140::INVERSE_OPS, 156);
+    assert_eq!(Kr5::INVERSE_OPS, 132);
+    assert_eq!(Stanford::INVERSE_OPS, 85);
+    assert_eq!(Ur5::INVERSE_OPS, 175);
+    // the steps found, in order, and their kinds
+    assert!(Puma560::INVERSE_TEXT[0].starts_with("q1: a cos q1 + b sin q1 + c = 0"));
+    assert!(
+        Puma560::INVERSE_TEXT[1].starts_with("q3:")
+            && Puma560::INVERSE_TEXT[1].contains("squared length")
+    );
+    let order: Vec<&str> = Ur5::INVERSE_TEXT.iter().map(|t| &t[..2]).collect();
+    assert_eq!(order, ["q1", "q5", "q6", "q3", "q2", "q4"]);
+    assert!(Stanford::INVERSE_TEXT[2].starts_with("d3: a d3 + b = 0"));
+}
