@@ -321,6 +321,14 @@ impl<const J: usize, const A: usize, const B: usize> InverseSolutions<J, A, B> {
         self.iter().filter_map(InverseBranch::solution)
     }
 
+    /// The coupled branches (singular poses), in branch order.
+    pub fn coupled(&self) -> impl Iterator<Item = &CoupledSolution<J, A>> {
+        self.iter().filter_map(|b| match b {
+            InverseBranch::Coupled(c) => Some(c),
+            _ => None,
+        })
+    }
+
     /// The number of distinct configurations among the solved branches.
     pub fn configurations(&self) -> usize {
         self.configurations

@@ -6,13 +6,12 @@ use dh_runtime::nalgebra::Matrix4;
 use generated::opw::{Opw, OpwParams};
 use generated::puma560::{Puma560, Puma560Params};
 use generated::ur5::{Ur5, Ur5Params};
-use rs_opw_kinematics::glam::{DMat3, DQuat, DVec3};
 use rs_opw_kinematics::kinematic_traits::Kinematics;
 use rs_opw_kinematics::kinematics_impl::OPWKinematics;
-use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
 use rs_opw_kinematics::pose::Pose;
 use std::f64::consts::PI;
 use tests::newton::newton;
+use tests::opw::{parameters, pose_of};
 use tests::round_trip::Rng;
 
 const POSES: usize = 64;
@@ -22,18 +21,6 @@ fn configurations(seed: u64) -> Vec<[f64; 6]> {
     (0..POSES)
         .map(|_| std::array::from_fn(|_| rng.range(-PI, PI)))
         .collect()
-}
-
-fn pose_of(t: &Matrix4<f64>) -> Pose {
-    let m = DMat3::from_cols(
-        DVec3::new(t[(0, 0)], t[(1, 0)], t[(2, 0)]),
-        DVec3::new(t[(0, 1)], t[(1, 1)], t[(2, 1)]),
-        DVec3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]),
-    );
-    Pose::from_parts(
-        DVec3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]),
-        DQuat::from_mat3(&m),
-    )
 }
 
 fn nearby(q: &[f64; 6]) -> [f64; 6] {
@@ -47,16 +34,7 @@ fn bench(c: &mut Criterion) {
     let qs = configurations(1);
     let poses: Vec<Matrix4<f64>> = qs.iter().map(|q| Opw::transform(q, &p)).collect();
     let opw_poses: Vec<Pose> = poses.iter().map(pose_of).collect();
-    let robot = OPWKinematics::new(Parameters {
-        a1: p.a1,
-        a2: p.a2,
-        b: p.b,
-        c1: p.c1,
-        c2: p.c2,
-        c3: p.c3,
-        c4: p.c4,
-        ..Parameters::new()
-    });
+    let robot = OPWKinematics::new(parameters(&p));
     let mut k = 0;
     g.bench_function("PUMA 560 (OPW geometry), derived, all 8", |b| {
         b.iter(|| {

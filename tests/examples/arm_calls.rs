@@ -5,25 +5,12 @@ use dh_runtime::nalgebra::Matrix4;
 use generated::opw::{Opw, OpwParams};
 use generated::puma560::{Puma560, Puma560Params};
 use generated::ur5::{Ur5, Ur5Params};
-use rs_opw_kinematics::glam::{DMat3, DQuat, DVec3};
 use rs_opw_kinematics::kinematic_traits::Kinematics;
 use rs_opw_kinematics::kinematics_impl::OPWKinematics;
-use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
 use rs_opw_kinematics::pose::Pose;
 use std::hint::black_box;
+use tests::opw::{parameters, pose_of};
 use tests::round_trip::Rng;
-
-fn pose_of(t: &Matrix4<f64>) -> Pose {
-    let m = DMat3::from_cols(
-        DVec3::new(t[(0, 0)], t[(1, 0)], t[(2, 0)]),
-        DVec3::new(t[(0, 1)], t[(1, 1)], t[(2, 1)]),
-        DVec3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]),
-    );
-    Pose::from_parts(
-        DVec3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]),
-        DQuat::from_mat3(&m),
-    )
-}
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -36,16 +23,7 @@ fn main() {
     let p = OpwParams::default();
     let poses: Vec<Matrix4<f64>> = qs.iter().map(|q| Opw::transform(q, &p)).collect();
     let opw_poses: Vec<Pose> = poses.iter().map(pose_of).collect();
-    let robot = OPWKinematics::new(Parameters {
-        a1: p.a1,
-        a2: p.a2,
-        b: p.b,
-        c1: p.c1,
-        c2: p.c2,
-        c3: p.c3,
-        c4: p.c4,
-        ..Parameters::new()
-    });
+    let robot = OPWKinematics::new(parameters(&p));
     let pp = Puma560Params::default();
     let puma: Vec<Matrix4<f64>> = qs.iter().map(|q| Puma560::transform(q, &pp)).collect();
     let up = Ur5Params::default();

@@ -4,6 +4,7 @@
 use article::article::Symbols;
 pub mod arm_round_trip;
 pub mod newton;
+pub mod opw;
 pub mod round_trip;
 
 use codegen::cas::{Expr, ParseError, SymbolTable};

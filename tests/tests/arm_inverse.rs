@@ -113,13 +113,7 @@ fn at_the_wrist_singularity_the_sum_or_difference_of_the_wrist_angles_is_determi
         let q = [0.3, -0.5, 0.4, 0.7, q5, -0.2];
         let t = Puma560::transform(&q, &p);
         let ik = Puma560::inverse(&t, &p);
-        let coupled: Vec<_> = ik
-            .iter()
-            .filter_map(|b| match b {
-                InverseBranch::Coupled(c) => Some(*c),
-                _ => None,
-            })
-            .collect();
+        let coupled: Vec<_> = ik.coupled().copied().collect();
         assert!(!coupled.is_empty(), "{:?}", ik.branches());
         for c in &coupled {
             assert_eq!(c.free, "q4");
@@ -229,13 +223,7 @@ fn the_ur5_wrist_singularity_gives_one_consistent_solution() {
     let q = [0.3, -0.5, 0.4, 0.7, 0.0, -0.2];
     let t = Ur5::transform(&q, &p);
     let ik = Ur5::inverse(&t, &p);
-    let coupled: Vec<_> = ik
-        .iter()
-        .filter_map(|b| match b {
-            InverseBranch::Coupled(c) => Some(*c),
-            _ => None,
-        })
-        .collect();
+    let coupled: Vec<_> = ik.coupled().copied().collect();
     assert!(!coupled.is_empty(), "{:?}", ik.branches());
     for c in coupled {
         assert!((Ur5::transform(&c.solution.joints, &p) - t).abs().max() < 1e-9);

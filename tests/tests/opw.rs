@@ -3,61 +3,23 @@
 #![forbid(unsafe_code)]
 
 use generated::opw::{Opw, OpwParams};
-use rs_opw_kinematics::glam::{DMat3, DQuat, DVec3};
 use rs_opw_kinematics::kinematic_traits::Kinematics;
 use rs_opw_kinematics::kinematics_impl::OPWKinematics;
 use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
-use rs_opw_kinematics::pose::Pose;
 use std::f64::consts::PI;
+use tests::opw::{parameters, params_of, pose_of};
 use tests::round_trip::Rng;
-
-fn opw_parameters(p: &OpwParams) -> Parameters {
-    Parameters {
-        a1: p.a1,
-        a2: p.a2,
-        b: p.b,
-        c1: p.c1,
-        c2: p.c2,
-        c3: p.c3,
-        c4: p.c4,
-        ..Parameters::new()
-    }
-}
-
-fn pose_of(t: &dh_runtime::nalgebra::Matrix4<f64>) -> Pose {
-    let m = DMat3::from_cols(
-        DVec3::new(t[(0, 0)], t[(1, 0)], t[(2, 0)]),
-        DVec3::new(t[(0, 1)], t[(1, 1)], t[(2, 1)]),
-        DVec3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]),
-    );
-    Pose::from_parts(
-        DVec3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]),
-        DQuat::from_mat3(&m),
-    )
-}
 
 /// The PUMA 560's lengths and OPW's own ABB IRB 2400/10 (without its joint offset).
 fn designs() -> [OpwParams; 2] {
-    let irb = Parameters::irb2400_10();
-    [
-        OpwParams::default(),
-        OpwParams {
-            a1: irb.a1,
-            a2: irb.a2,
-            b: irb.b,
-            c1: irb.c1,
-            c2: irb.c2,
-            c3: irb.c3,
-            c4: irb.c4,
-        },
-    ]
+    [OpwParams::default(), params_of(&Parameters::irb2400_10())]
 }
 
 #[test]
 fn the_declared_geometry_is_opw_forward() {
     let mut rng = Rng(11);
     for p in designs() {
-        let robot = OPWKinematics::new(opw_parameters(&p));
+        let robot = OPWKinematics::new(parameters(&p));
         for _ in 0..1000 {
             let q: [f64; 6] = std::array::from_fn(|_| rng.range(-PI, PI));
             let t = Opw::transform(&q, &p);
@@ -74,7 +36,7 @@ fn both_solvers_find_the_same_solutions_on_the_same_poses() {
     let mut rng = Rng(12);
     let (mut ours_total, mut theirs_total) = (0usize, 0usize);
     for p in designs() {
-        let robot = OPWKinematics::new(opw_parameters(&p));
+        let robot = OPWKinematics::new(parameters(&p));
         for _ in 0..10_000 {
             let q: [f64; 6] = std::array::from_fn(|_| rng.range(-PI, PI));
             let t = Opw::transform(&q, &p);
