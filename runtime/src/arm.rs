@@ -147,17 +147,18 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             out.branches[..out.count].fill(InverseBranch::NotRigid(d));
             return out;
         }
+        let mut known = [0.0; Q];
+        for k in 0..12 {
+            let (r, c) = if k < 9 { (k / 3, k % 3) } else { (k - 9, 3) };
+            known[J + k] = t[(r, c)];
+        }
         let mut f = Frontier {
             count: 1,
-            known: [[0.0; Q]; B],
+            known: [known; B],
             sc: [[[0.0, 1.0]; J]; B],
             dead: [None; B],
             free: [None; B],
         };
-        for k in 0..12 {
-            let (r, c) = if k < 9 { (k / 3, k % 3) } else { (k - 9, 3) };
-            f.known[0][J + k] = t[(r, c)];
-        }
         let scale = pose_scale(t);
         self.level::<0, B>(&mut f, p, scale, options);
         self.level::<1, B>(&mut f, p, scale, options);
@@ -317,7 +318,9 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             for &k in children {
                 let c = if two { 2 * i + k } else { i };
                 if c != i {
-                    f.known[c] = f.known[i];
+                    // the pose part is the same in every node: the joints alone move
+                    let (lo, hi) = f.known.split_at_mut(c);
+                    hi[0][..J].copy_from_slice(&lo[i][..J]);
                     f.sc[c] = f.sc[i];
                     f.dead[c] = f.dead[i];
                     f.free[c] = f.free[i];
