@@ -6,6 +6,9 @@
 mod input;
 mod output;
 mod plot;
+mod stdout;
+
+use stdout::say;
 
 use article::analysis::{classify, SingularityKind};
 use article::design::{self, DesignSpace};
@@ -23,6 +26,7 @@ type Fk = (ForwardSolutions<6, 16>, Poses<16>);
 type InverseSolutions = dh_runtime::InverseSolutions<6, 6, 16>;
 use article::trajectory::{self, Motion};
 use serde_json::{json, Value};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -88,7 +92,7 @@ enum Command {
         #[arg(long)]
         params: Option<String>,
         /// A factor within this of zero vanishes (in its own units, cm^degree).
-        #[arg(long, default_value_t = 1e-9)]
+        #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
         tol: f64,
         #[arg(long)]
         json: bool,
@@ -98,13 +102,13 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
         /// Perpendicular distance of the plane of motion from platform M, cm.
-        #[arg(long, default_value_t = 50.0)]
+        #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
         distance: f64,
         /// Speed along the path, cm/s.
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
         speed: f64,
         /// Samples per second.
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
         rate: f64,
         /// Active ranges, e.g. L2=30:80; a sample outside is reported with its time.
         #[arg(long)]
@@ -113,7 +117,7 @@ enum Command {
     /// The optimal design of Section 7 (Eq. 99-101), beside the article's Eq. 102.
     Optimize {
         /// Parameters range over ±spread around Eq. 68.
-        #[arg(long, default_value_t = 0.3)]
+        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
         spread: f64,
         /// Grid values per parameter.
         #[arg(long, default_value_t = 11)]
@@ -195,17 +199,18 @@ fn main() -> ExitCode {
             optimize(spread, param_steps, motion_steps, ranges, json).map(|_| ())
         }
     };
-    match result {
+    match result.and_then(|()| stdout::finish()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // stderr may be gone too: nothing more to say then
+            let _ = writeln!(std::io::stderr(), "error: {e}");
             ExitCode::FAILURE
         }
     }
 }
 
 fn print_json(v: &Value) {
-    println!("{}", serde_json::to_string_pretty(v).unwrap_or_default());
+    say!("{}", serde_json::to_string_pretty(v).unwrap_or_default());
 }
 
 fn params_json(p: &HybridParams) -> Value {
@@ -259,13 +264,17 @@ fn fk(active: &str, params: Option<&str>, as_json: bool) -> Result<(), String> {
 }
 
 fn print_forward(fk: &Fk) {
-    println!(
+    say!(
         "  {:>2}  {:>8} {:>8} {:>8} {:>8}   pose",
-        "i", "theta1", "theta3", "theta4", "theta5"
+        "i",
+        "theta1",
+        "theta3",
+        "theta4",
+        "theta5"
     );
     for (k, b) in fk.0.iter().enumerate() {
         match b {
-            ForwardBranch::Solved(q) => println!(
+            ForwardBranch::Solved(q) => say!(
                 "  {:>2}  {:>8.4} {:>8.4} {:>8.4} {:>8.4}   {}",
                 k + 1,
                 q[0],
@@ -275,19 +284,19 @@ fn print_forward(fk: &Fk) {
                 fk.1.pose_of[k].map_or(0, |i| i + 1)
             ),
             ForwardBranch::Infeasible { unknown } => {
-                println!("  {:>2}  no real solution for {unknown}", k + 1)
+                say!("  {:>2}  no real solution for {unknown}", k + 1)
             }
-            ForwardBranch::Degenerate { unknown } => println!(
+            ForwardBranch::Degenerate { unknown } => say!(
                 "  {:>2}  {unknown} is not determined (degenerate step)",
                 k + 1
             ),
-            ForwardBranch::OutOfRange { unknown, value } => println!(
+            ForwardBranch::OutOfRange { unknown, value } => say!(
                 "  {:>2}  {unknown} = {value:.4} is outside its limits",
                 k + 1
             ),
         }
     }
-    println!("  {} distinct poses", fk.1.count);
+    say!("  {} distinct poses", fk.1.count);
 }
 
 // ---- ik ----
@@ -348,9 +357,19 @@ fn ik(
 }
 
 fn print_inverse(s: &InverseSolutions) {
-    println!(
+    say!(
         "  {:>2}  {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}  config",
-        "i", "theta1", "theta2", "theta3", "L2", "L3", "theta4", "theta5", "L4", "L5", "L6"
+        "i",
+        "theta1",
+        "theta2",
+        "theta3",
+        "L2",
+        "L3",
+        "theta4",
+        "theta5",
+        "L4",
+        "L5",
+        "L6"
     );
     for (k, b) in s.iter().enumerate() {
         match b {
@@ -358,34 +377,34 @@ fn print_inverse(s: &InverseSolutions) {
             | InverseBranch::Coupled(CoupledSolution { solution: x, .. }) => {
                 let [t1, t2, t3, t4, t5, l4] = x.joints;
                 let [_, l2, l3, _, l5, l6] = x.active;
-                println!(
+                say!(
                     "  {:>2}  {t1:>8.4} {t2:>8.4} {t3:>8.4} {l2:>8.3} {l3:>8.3} {t4:>8.4} {t5:>8.4} {l4:>8.3} {l5:>8.3} {l6:>8.3}  {}",
                     k + 1,
                     x.configuration + 1
                 );
             }
             InverseBranch::Degenerate { unknown } => {
-                println!("  {:>2}  {unknown} is not determined by the pose", k + 1)
+                say!("  {:>2}  {unknown} is not determined by the pose", k + 1)
             }
             InverseBranch::OutOfRange { active, value } => {
-                println!(
+                say!(
                     "  {:>2}  needs {active} = {value:.4}, outside its limits",
                     k + 1
                 )
             }
             InverseBranch::Unreachable { deviation } => {
-                println!(
+                say!(
                     "  {:>2}  cannot reach the pose (off by {deviation:.3e})",
                     k + 1
                 )
             }
-            InverseBranch::NotRigid(d) => println!("  {:>2}  the pose is not rigid: {d}", k + 1),
+            InverseBranch::NotRigid(d) => say!("  {:>2}  the pose is not rigid: {d}", k + 1),
             InverseBranch::Infeasible { unknown } => {
-                println!("  {:>2}  no real {unknown}: out of reach", k + 1)
+                say!("  {:>2}  no real {unknown}: out of reach", k + 1)
             }
         }
     }
-    println!("  {} distinct configurations", s.configurations());
+    say!("  {} distinct configurations", s.configurations());
 }
 
 // ---- derive ----
@@ -449,7 +468,7 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
     let latex = matches!(format, Format::Latex);
     let pick = |t: &'static [&'static str], l: &'static [&'static str]| if latex { l } else { t };
     for name in chosen {
-        println!("# {name}");
+        say!("# {name}");
         if let Format::Rust = format {
             let fns: Vec<String> = match name {
                 "T" => vec!["transform".into()],
@@ -465,7 +484,7 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                     .collect(),
             };
             for f in fns {
-                println!("{}\n", rust_source(&f));
+                say!("{}\n", rust_source(&f));
             }
             continue;
         }
@@ -475,12 +494,12 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                     .iter()
                     .enumerate()
                 {
-                    println!("t{}{} = {f}", k / 4 + 1, k % 4 + 1);
+                    say!("t{}{} = {f}", k / 4 + 1, k % 4 + 1);
                 }
             }
             "Jp" => {
                 for (k, f) in pick(&Hybrid::JP_TEXT, &Hybrid::JP_LATEX).iter().enumerate() {
-                    println!("jp{}{} = {f}", k / 6 + 1, k % 6 + 1);
+                    say!("jp{}{} = {f}", k / 6 + 1, k % 6 + 1);
                 }
             }
             "Js" => {
@@ -488,10 +507,10 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                     .iter()
                     .enumerate()
                 {
-                    println!("js{}{} = {f}", k / 6 + 1, k % 6 + 1);
+                    say!("js{}{} = {f}", k / 6 + 1, k % 6 + 1);
                 }
             }
-            "det_Jp" => println!(
+            "det_Jp" => say!(
                 "det J_p = {}",
                 if latex {
                     Hybrid::DET_JP_LATEX
@@ -499,7 +518,7 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                     Hybrid::DET_JP_TEXT
                 }
             ),
-            "det_Js" => println!(
+            "det_Js" => say!(
                 "det J_s = {}",
                 if latex {
                     Hybrid::DET_JS_LATEX
@@ -509,12 +528,12 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
             ),
             "constraints" => {
                 for (l, f) in Hybrid::LEGS.iter().zip(Hybrid::CONSTRAINTS_TEXT) {
-                    println!("|{l}|^2 - {l}^2 = {f}");
+                    say!("|{l}|^2 - {l}^2 = {f}");
                 }
             }
             "fk" => {
                 for f in pick(&Hybrid::FORWARD_TEXT, &Hybrid::FORWARD_LATEX) {
-                    println!("{f}");
+                    say!("{f}");
                 }
             }
             "ik" => {
@@ -525,7 +544,7 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                 .iter()
                 .chain(pick(&Hybrid::INVERSE_TEXT, &Hybrid::INVERSE_LATEX))
                 {
-                    println!("{f}");
+                    say!("{f}");
                 }
             }
             _ => {
@@ -533,11 +552,11 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                     .iter()
                     .zip(Hybrid::SINGULARITY_TYPES)
                 {
-                    println!("type {kind}: {f} = 0");
+                    say!("type {kind}: {f} = 0");
                 }
             }
         }
-        println!();
+        say!();
     }
     Ok(())
 }
@@ -572,7 +591,7 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
         print_json(&json!({"factors": factors, "legs": legs, "type": kind, "tolerance": tol}));
     } else {
         for k in 0..r.factors.len() {
-            println!(
+            say!(
                 "  type {}: {:<60} = {:>14.6e}{}",
                 Hybrid::SINGULARITY_TYPES[k],
                 Hybrid::SINGULARITY_TEXT[k],
@@ -581,11 +600,11 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
             );
         }
         for (l, v) in Hybrid::LEGS.iter().zip(r.legs) {
-            println!("  leg {l} = {v:.6}");
+            say!("  leg {l} = {v:.6}");
         }
         match kind {
-            Some(k) => println!("  singular: type {k}"),
-            None => println!("  regular (no factor within {tol:e})"),
+            Some(k) => say!("  singular: type {k}"),
+            None => say!("  regular (no factor within {tol:e})"),
         }
     }
     Ok(())
@@ -651,14 +670,14 @@ fn trajectory_command(
         .iter()
         .map(|s| (s.measured - s.commanded).abs())
         .fold(0.0, f64::max);
-    println!(
+    say!(
         "Trajectory (Section 5.3): {} samples over {:.1} s; FK of every IK solution reproduces the pose to {worst:.1e}, the displacement to {track:.1e} cm.",
         samples.len(),
         samples.last().map_or(0.0, |s| s.time)
     );
     for s in samples.iter().filter(|s| s.outside.is_some()) {
         if let Some((name, v)) = s.outside {
-            println!(
+            say!(
                 "  t = {:.3} s: {name} = {v:.4} is outside its limits",
                 s.time
             );
@@ -666,7 +685,7 @@ fn trajectory_command(
     }
     let files = staging.commit()?;
     for f in &files {
-        println!("  wrote {}", f.display());
+        say!("  wrote {}", f.display());
     }
     Ok(files)
 }
@@ -750,13 +769,19 @@ fn optimize(
                            "evaluations": space.evaluations(), "space": space_json(&space)}),
         );
     } else {
-        println!(
+        say!(
             "Optimal design (Eq. 100-101), exhaustive max-min on the grids: {} evaluations of w_m.",
             space.evaluations()
         );
-        println!(
+        say!(
             "  {:<12} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}   min w_m lower   min w_m upper",
-            "design", "L1", "b2", "b3x", "b3z", "h1", "h2"
+            "design",
+            "L1",
+            "b2",
+            "b3x",
+            "b3z",
+            "h1",
+            "h2"
         );
         for (name, d) in [
             ("found", &best),
@@ -764,12 +789,12 @@ fn optimize(
             ("Eq. 68", &nominal),
         ] {
             let p = d.params;
-            println!(
+            say!(
                 "  {name:<12} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2}   {:>13.4e}   {:>13.4e}",
                 p.L1, p.b2, p.b3x, p.b3z, p.h1, p.h2, d.min_lower, d.min_upper
             );
         }
-        println!("  (w_m in m, s, rad; a motion point the design cannot reach counts as 0)");
+        say!("  (w_m in m, s, rad; a motion point the design cannot reach counts as 0)");
     }
     Ok(best)
 }
@@ -795,7 +820,7 @@ fn space_json(s: &DesignSpace) -> Value {
 
 fn paper(out: &Path) -> Result<(), String> {
     let p = HybridParams::default();
-    println!("Forward kinematics for Eq. 69 (Table III):");
+    say!("Forward kinematics for Eq. 69 (Table III):");
     let fk = Hybrid::forward_with_poses(&EQ_69, &p);
     print_forward(&fk);
     let branch = article::analysis::worked_example_branch();
@@ -803,9 +828,9 @@ fn paper(out: &Path) -> Result<(), String> {
         return Err("the worked example has no forward solution".into());
     };
     let t = Hybrid::transform(&q4, &p);
-    println!("\nEq. 70, the pose of Table III's 4th solution:");
+    say!("\nEq. 70, the pose of Table III's 4th solution:");
     for r in 0..4 {
-        println!(
+        say!(
             "  [{:>9.4} {:>9.4} {:>9.4} {:>9.3}]",
             t[(r, 0)],
             t[(r, 1)],
@@ -813,7 +838,7 @@ fn paper(out: &Path) -> Result<(), String> {
             t[(r, 3)]
         );
     }
-    println!("\nInverse kinematics of that pose (Table IV):");
+    say!("\nInverse kinematics of that pose (Table IV):");
     let ik = Hybrid::inverse(&t, &p)
         .into_result()
         .map_err(|e| e.to_string())?;
@@ -823,40 +848,40 @@ fn paper(out: &Path) -> Result<(), String> {
             .try_inverse()
             .unwrap_or_default()
             * t;
-        println!(
+        say!(
             "\nEq. 71, T2 = (T1 C)^-1 T for the other lower configuration: translation [{:.3}, {:.3}, {:.3}]",
             t2[(0, 3)],
             t2[(1, 3)],
             t2[(2, 3)]
         );
     }
-    println!("\nDeterminants (Section 6), factored:");
-    println!("  det J_p = {}", Hybrid::DET_JP_TEXT);
-    println!("  det J_s = {}", Hybrid::DET_JS_TEXT);
-    println!("  det D   = {}", Hybrid::LEGS.join(" "));
-    println!("Singularity conditions, one per factor:");
+    say!("\nDeterminants (Section 6), factored:");
+    say!("  det J_p = {}", Hybrid::DET_JP_TEXT);
+    say!("  det J_s = {}", Hybrid::DET_JS_TEXT);
+    say!("  det D   = {}", Hybrid::LEGS.join(" "));
+    say!("Singularity conditions, one per factor:");
     for (text, kind) in Hybrid::SINGULARITY_TEXT
         .iter()
         .zip(Hybrid::SINGULARITY_TYPES)
     {
-        println!("  type {kind}: {text} = 0");
+        say!("  type {kind}: {text} = 0");
     }
-    println!(
+    say!(
         "  type B: a zero leg length, one of {}",
         Hybrid::LEGS.join(", ")
     );
-    println!("\nErrata (README, section Errata, has the printed forms):");
-    println!("  A8 j_s41 = {}", Hybrid::JACOBIAN_TEXT[18]);
-    println!("  A8 j_s51 = {}", Hybrid::JACOBIAN_TEXT[24]);
-    println!(
+    say!("\nErrata (README, section Errata, has the printed forms):");
+    say!("  A8 j_s41 = {}", Hybrid::JACOBIAN_TEXT[18]);
+    say!("  A8 j_s51 = {}", Hybrid::JACOBIAN_TEXT[24]);
+    say!(
         "  Eq. 16 q3: the c3 coefficient of Eq. 15 is {}",
         Hybrid::FORWARD_TEXT[3]
     );
-    println!();
+    say!();
 
     // the design optimization, for Fig. 15 and 16
     let best = optimize(0.3, 11, 15, [None, None, None], false)?;
-    println!();
+    say!();
 
     let mut staging = output::Staging::new(out)?;
     plot::init_font()?;
@@ -936,12 +961,12 @@ fn paper(out: &Path) -> Result<(), String> {
     // the trajectory writes its own CSV and Fig. 8
     let mut all = files;
     all.extend(trajectory_command(out, 50.0, 10.0, 10.0, None)?);
-    println!("Figures:");
+    say!("Figures:");
     for f in all
         .iter()
         .filter(|f| f.extension().is_some_and(|e| e != "csv"))
     {
-        println!("  {}", f.display());
+        say!("  {}", f.display());
     }
     Ok(())
 }

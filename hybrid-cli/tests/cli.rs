@@ -396,3 +396,74 @@ fn paper_prints_the_tables_and_writes_every_figure() {
         .starts_with('.')));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_full_disk_is_an_error_and_a_closed_pipe_is_not() {
+    use std::process::Stdio;
+    // stdout on a full disk: a message and status 1, no panic
+    if let Ok(full) = std::fs::File::create("/dev/full") {
+        for args in [&["fk", "--active", ACTIVE][..], &["derive"][..]] {
+            let out = Command::new(env!("CARGO_BIN_EXE_hybrid"))
+                .args(args)
+                .stdout(full.try_clone().unwrap())
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+            assert!(err.contains("writing standard output"), "{err}");
+            assert!(!err.contains("panicked"), "{err}");
+        }
+    }
+    // a reader that has gone (`| head -1`, `| (exit 0)`): status 0, no panic; the read end is
+    // closed before the command writes, so every write meets the closed pipe
+    for args in [&["derive"][..], &["fk", "--active", ACTIVE][..]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_hybrid"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+#[test]
+fn negative_numbers_are_values_not_flags() {
+    let dir = scratch("negative-distance");
+    let out = run(&[
+        "trajectory",
+        "--out",
+        dir.to_str().unwrap(),
+        "--distance",
+        "-50",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("fig08_trajectory.png").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+    fails_with(
+        &[
+            "singular",
+            "--q",
+            "theta1=0,theta2=1,theta3=0,theta4=0.2,theta5=0.1,L4=60",
+            "--tol",
+            "-1",
+        ],
+        "--tol: -1 is not a non-negative number",
+    );
+    fails_with(
+        &["trajectory", "--speed", "-5"],
+        "speed and rate must be positive",
+    );
+    fails_with(
+        &["optimize", "--spread", "-0.2"],
+        "--spread: -0.2 must lie strictly between 0 and 1",
+    );
+}
