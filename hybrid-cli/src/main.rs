@@ -430,16 +430,20 @@ fn rust_source(name: &str) -> String {
         return String::new();
     };
     let indent = lines[start].len() - lines[start].trim_start().len();
+    // its attributes and documentation: `///` lines, `#[...]`, and a `/** ... */` block whole
     let mut first = start;
     while first > 0 {
         let l = lines[first - 1].trim_start();
-        if l.starts_with("///")
-            || l.starts_with("#[")
-            || l.starts_with("/**")
-            || l.starts_with("Operations")
-            || l.ends_with("*/")
-        {
+        if l.starts_with("///") || l.starts_with("#[") {
             first -= 1;
+        } else if l.ends_with("*/") {
+            let opening = (0..first)
+                .rev()
+                .find(|&k| lines[k].trim_start().starts_with("/*"));
+            match opening {
+                Some(k) => first = k,
+                None => break,
+            }
         } else {
             break;
         }
@@ -468,13 +472,16 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
     let latex = matches!(format, Format::Latex);
     let pick = |t: &'static [&'static str], l: &'static [&'static str]| if latex { l } else { t };
     for name in chosen {
-        say!("# {name}");
         if let Format::Rust = format {
+            // Rust: a comment for the name, the functions in an `impl` block as generated
+            say!("// {name}");
             let fns: Vec<String> = match name {
                 "T" => vec!["transform".into()],
                 "Jp" => vec!["jp".into()],
                 "Js" => vec!["jacobian".into()],
-                "det_Jp" | "det_Js" | "singularities" => vec!["singularity_factors".into()],
+                "det_Jp" => vec!["det_jp".into()],
+                "det_Js" => vec!["det_js".into()],
+                "singularities" => vec!["singularity_factors".into()],
                 "constraints" => vec!["constraints".into()],
                 "fk" => (1..=Hybrid::FORWARD_STEPS.len())
                     .map(|k| format!("forward_step_{k}"))
@@ -483,11 +490,14 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
                     .map(|k| format!("inverse_step_{k}"))
                     .collect(),
             };
+            say!("impl Hybrid {{");
             for f in fns {
                 say!("{}\n", rust_source(&f));
             }
+            say!("}}\n");
             continue;
         }
+        say!("# {name}");
         match name {
             "T" => {
                 for (k, f) in pick(&Hybrid::TRANSFORM_TEXT, &Hybrid::TRANSFORM_LATEX)

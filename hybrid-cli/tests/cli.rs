@@ -467,3 +467,35 @@ fn negative_numbers_are_values_not_flags() {
         "--spread: -0.2 must lie strictly between 0 and 1",
     );
 }
+
+#[test]
+fn derive_in_rust_is_rust() {
+    let out = run(&["derive", "--format", "rust"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let file = syn::parse_file(&text).unwrap_or_else(|e| panic!("not Rust: {e}"));
+    // one `impl Hybrid` per name, each with the functions of its formula
+    let functions = |name: &str| -> Vec<String> {
+        let out = run(&["derive", "--format", "rust", name]);
+        let file = syn::parse_file(std::str::from_utf8(&out.stdout).unwrap()).unwrap();
+        file.items
+            .iter()
+            .flat_map(|item| match item {
+                syn::Item::Impl(i) => i
+                    .items
+                    .iter()
+                    .filter_map(|f| match f {
+                        syn::ImplItem::Fn(f) => Some(f.sig.ident.to_string()),
+                        _ => None,
+                    })
+                    .collect(),
+                _ => Vec::new(),
+            })
+            .collect()
+    };
+    assert_eq!(file.items.len(), 9);
+    assert_eq!(functions("det_Jp"), ["det_jp"]);
+    assert_eq!(functions("det_Js"), ["det_js"]);
+    assert_eq!(functions("singularities"), ["singularity_factors"]);
+    assert_eq!(functions("T"), ["transform"]);
+}
