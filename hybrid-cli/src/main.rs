@@ -648,9 +648,9 @@ fn trajectory_command(
         return Err("--distance must be finite".into());
     }
     let p = HybridParams::default();
+    let mut staging = output::Staging::new(out)?;
     let samples = trajectory::follow(&motion(distance, speed, rate, &p)?, &p, limits)
         .map_err(|e| e.to_string())?;
-    let mut staging = output::Staging::new(out)?;
     staging.write("trajectory.csv", trajectory::csv(&samples).as_bytes())?;
     let commanded: Vec<[f64; 2]> = samples.iter().map(|s| [s.time, s.commanded]).collect();
     let measured: Vec<[f64; 2]> = samples.iter().map(|s| [s.time, s.measured]).collect();
@@ -829,6 +829,9 @@ fn space_json(s: &DesignSpace) -> Value {
 // ---- paper ----
 
 fn paper(out: &Path) -> Result<(), String> {
+    // the output folder first: a folder that cannot be written fails before the work
+    let mut staging = output::Staging::new(out)?;
+    say!("Results go to {}/", out.display());
     let p = HybridParams::default();
     say!("Forward kinematics for Eq. 69 (Table III):");
     let fk = Hybrid::forward_with_poses(&EQ_69, &p);
@@ -893,7 +896,6 @@ fn paper(out: &Path) -> Result<(), String> {
     let best = optimize(0.3, 11, 15, [None, None, None], false)?;
     say!();
 
-    let mut staging = output::Staging::new(out)?;
     plot::init_font()?;
     let n = 121;
     let bar = progress_bar(9, "figures");

@@ -35,15 +35,53 @@ impl Staging {
         std::fs::write(&p, contents).map_err(|e| format!("cannot write {name}: {e}"))
     }
 
-    /// Moves every file into the output folder; returns their final paths.
+    /// Moves every file into the output folder; returns their final paths. All or nothing:
+    /// a name the folder blocks (a folder of that name) is refused before anything moves, and
+    /// should a move still fail, the files moved before it go back and the files they replaced
+    /// are restored.
     pub fn commit(self) -> Result<Vec<PathBuf>, String> {
-        let mut out = Vec::new();
         for f in &self.files {
             let to = self.dir.join(f);
-            std::fs::rename(self.staging.join(f), &to)
-                .map_err(|e| format!("cannot move {f} into {}: {e}", self.dir.display()))?;
-            out.push(to);
+            if to.is_dir() {
+                return Err(format!(
+                    "cannot write {}: a folder of that name is in the way; nothing was written",
+                    to.display()
+                ));
+            }
         }
+        let previous = self.staging.join(".previous");
+        std::fs::create_dir_all(&previous)
+            .map_err(|e| format!("cannot write into {}: {e}", self.staging.display()))?;
+        let mut moved: Vec<(&String, bool)> = Vec::new();
+        for f in &self.files {
+            let to = self.dir.join(f);
+            let replaced = to.exists();
+            let step = (|| {
+                if replaced {
+                    std::fs::rename(&to, previous.join(f))?;
+                }
+                std::fs::rename(self.staging.join(f), &to).inspect_err(|_| {
+                    if replaced {
+                        let _ = std::fs::rename(previous.join(f), &to);
+                    }
+                })
+            })();
+            if let Err(e) = step {
+                for (g, had) in moved.iter().rev() {
+                    let back = self.dir.join(g);
+                    let _ = std::fs::rename(&back, self.staging.join(g));
+                    if *had {
+                        let _ = std::fs::rename(previous.join(g), &back);
+                    }
+                }
+                return Err(format!(
+                    "cannot move {f} into {}: {e}; nothing was written",
+                    self.dir.display()
+                ));
+            }
+            moved.push((f, replaced));
+        }
+        let out = self.files.iter().map(|f| self.dir.join(f)).collect();
         let _ = std::fs::remove_dir_all(&self.staging);
         Ok(out)
     }

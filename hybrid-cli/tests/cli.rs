@@ -499,3 +499,41 @@ fn derive_in_rust_is_rust() {
     assert_eq!(functions("singularities"), ["singularity_factors"]);
     assert_eq!(functions("T"), ["transform"]);
 }
+
+#[test]
+fn a_blocked_result_name_writes_nothing_and_keeps_the_old_files() {
+    let dir = scratch("blocked");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("fig08_trajectory.svg").join("inside")).unwrap();
+    std::fs::write(dir.join("trajectory.csv"), "old").unwrap();
+    let out = run(&["trajectory", "--out", dir.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("fig08_trajectory.svg") && err.contains("nothing was written"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("trajectory.csv")).unwrap(),
+        "old"
+    );
+    assert!(!dir.join("fig08_trajectory.png").exists());
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_written_fails_before_the_work() {
+    let out = run(&["paper", "--out", "/proc/hybrid-nope"]);
+    assert!(!out.status.success());
+    assert!(
+        out.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot create the output folder"));
+}
