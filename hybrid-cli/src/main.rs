@@ -58,6 +58,7 @@ enum Command {
         /// Any of L1, b2, b3x, b3z, h1, h2 (cm); the rest from Eq. 68.
         #[arg(long)]
         params: Option<String>,
+        /// Print JSON (the fields the README documents) instead of text.
         #[arg(long)]
         json: bool,
     },
@@ -66,6 +67,7 @@ enum Command {
         /// r11,r12,r13,px,r21,r22,r23,py,r31,r32,r33,pz
         #[arg(long, allow_hyphen_values = true)]
         pose: String,
+        /// Any of L1, b2, b3x, b3z, h1, h2 (cm); the rest from Eq. 68.
         #[arg(long)]
         params: Option<String>,
         /// Also the solutions with negative limb lengths.
@@ -74,11 +76,21 @@ enum Command {
         /// Active ranges, e.g. L2=30:80,L3=40:100
         #[arg(long)]
         limits: Option<String>,
+        /// Accept a rotation whose `R^T R` is off the identity by up to this (a pose printed
+        /// to a few digits); the default is 1e-6.
+        #[arg(long, default_value_t = dh_runtime::RIGID_TOLERANCE, allow_negative_numbers = true)]
+        rigid_tolerance: f64,
+        /// Replace the rotation by the nearest rotation matrix (and say how far it moved)
+        /// before solving, for a pose printed to a few digits.
+        #[arg(long)]
+        orthonormalize: bool,
+        /// Print JSON (the fields the README documents) instead of text.
         #[arg(long)]
         json: bool,
     },
     /// The derived formulas.
     Derive {
+        /// text (the article's notation), latex, or rust (the generated functions).
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
         /// Any of T, Jp, Js, det_Jp, det_Js, constraints, fk, ik, singularities (all if none).
@@ -89,16 +101,19 @@ enum Command {
         /// theta1=..,theta2=..,theta3=..,theta4=..,theta5=..,L4=..
         #[arg(long, allow_hyphen_values = true)]
         q: String,
+        /// Any of L1, b2, b3x, b3z, h1, h2 (cm); the rest from Eq. 68.
         #[arg(long)]
         params: Option<String>,
         /// A factor within this of zero vanishes (in its own units, cm^degree).
         #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
         tol: f64,
+        /// Print JSON (the fields the README documents) instead of text.
         #[arg(long)]
         json: bool,
     },
     /// The translation of Section 5.3, by IK at every sample, verified by FK.
     Trajectory {
+        /// Folder for trajectory.csv and Fig. 8.
         #[arg(long, default_value = "out")]
         out: PathBuf,
         /// Perpendicular distance of the plane of motion from platform M, cm.
@@ -134,6 +149,7 @@ enum Command {
         /// The upper motion range, L4=lo:hi,L5=lo:hi,L6=lo:hi.
         #[arg(long)]
         upper_motion: Option<String>,
+        /// Print JSON (the fields the README documents) instead of text.
         #[arg(long)]
         json: bool,
     },
@@ -160,14 +176,18 @@ fn main() -> ExitCode {
             params,
             negative_lengths,
             limits,
+            rigid_tolerance,
+            orthonormalize,
             json,
-        } => ik(
-            &pose,
-            params.as_deref(),
+        } => ik(&IkRequest {
+            pose: &pose,
+            params: params.as_deref(),
             negative_lengths,
-            limits.as_deref(),
+            limits: limits.as_deref(),
+            rigid_tolerance,
+            orthonormalize,
             json,
-        ),
+        }),
         Command::Derive { format, names } => derive(format, &names),
         Command::Singular {
             q,
@@ -331,24 +351,71 @@ fn ik_json(s: &InverseSolutions) -> Value {
     json!({"solutions": solutions, "rejected_branches": rejected, "configurations": s.configurations()})
 }
 
-fn ik(
-    pose: &str,
-    params: Option<&str>,
+/// What `hybrid ik` was asked.
+struct IkRequest<'a> {
+    pose: &'a str,
+    params: Option<&'a str>,
     negative_lengths: bool,
-    limits: Option<&str>,
-    as_json: bool,
-) -> Result<(), String> {
-    let t = input::pose(pose)?;
-    let p = input::params(params)?;
+    limits: Option<&'a str>,
+    rigid_tolerance: f64,
+    orthonormalize: bool,
+    json: bool,
+}
+
+/// The nearest rotation matrix to `t`'s rotation (`U V^T` of its singular value
+/// decomposition), and how far the entries moved; a reflection is refused.
+fn orthonormalized(
+    t: &dh_runtime::nalgebra::Matrix4<f64>,
+) -> Result<(dh_runtime::nalgebra::Matrix4<f64>, f64), String> {
+    use dh_runtime::nalgebra::Matrix3;
+    let r: Matrix3<f64> = t.fixed_view::<3, 3>(0, 0).into();
+    let svd = r.svd(true, true);
+    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return Err("the rotation has no singular value decomposition (a non-finite entry)".into());
+    };
+    let nearest = u * v_t;
+    if nearest.determinant() < 0.0 {
+        return Err("the rotation is a reflection (determinant -1): no rotation is near it".into());
+    }
+    let moved = (nearest - r).abs().max();
+    let mut out = *t;
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&nearest);
+    Ok((out, moved))
+}
+
+fn ik(req: &IkRequest) -> Result<(), String> {
+    let mut t = input::pose(req.pose)?;
+    let p = input::params(req.params)?;
+    if !(req.rigid_tolerance.is_finite() && req.rigid_tolerance >= 0.0) {
+        return Err(format!(
+            "--rigid-tolerance: {} is not a non-negative number",
+            req.rigid_tolerance
+        ));
+    }
+    if req.orthonormalize {
+        let (nearest, moved) = orthonormalized(&t)?;
+        t = nearest;
+        let _ = writeln!(
+            std::io::stderr(),
+            "note: the rotation was replaced by the nearest rotation matrix (entries moved by up to {moved:.1e})"
+        );
+    }
     let options = InverseOptions {
-        negative_lengths,
-        limits: input::limits(limits)?,
+        negative_lengths: req.negative_lengths,
+        limits: input::limits(req.limits)?,
+        rigid_tolerance: req.rigid_tolerance,
         ..InverseOptions::default()
     };
     let s = Hybrid::inverse_with(&t, &p, &options)
         .into_result()
-        .map_err(|e| e.to_string())?;
-    if as_json {
+        .map_err(|e| match e {
+            dh_runtime::InverseError::NotRigid(_) => format!(
+                "{e}; a pose printed to a few digits is accepted with --orthonormalize or a \
+                 larger --rigid-tolerance"
+            ),
+            e => e.to_string(),
+        })?;
+    if req.json {
         print_json(&ik_json(&s));
     } else {
         print_inverse(&s);
@@ -887,8 +954,8 @@ fn paper(out: &Path) -> Result<(), String> {
     say!("  A8 j_s41 = {}", Hybrid::JACOBIAN_TEXT[18]);
     say!("  A8 j_s51 = {}", Hybrid::JACOBIAN_TEXT[24]);
     say!(
-        "  Eq. 16 q3: the c3 coefficient of Eq. 15 is {}",
-        Hybrid::FORWARD_TEXT[3]
+        "  Eq. 16 q3, the c3 coefficient of Eq. 15 (the `a` of the theta3 step): {}",
+        Hybrid::FORWARD_TEXT[3].trim_start_matches("theta3: ")
     );
     say!();
 

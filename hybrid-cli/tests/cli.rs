@@ -537,3 +537,53 @@ fn an_output_folder_that_cannot_be_written_fails_before_the_work() {
     );
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot create the output folder"));
 }
+
+#[test]
+fn a_pose_printed_to_four_digits_is_solved_when_asked() {
+    // Eq. 70 as the article prints it: the rotation to 4 digits, the translation to 3
+    let p = HybridParams::default();
+    let q = [-2.7628, EQ_69[0], -2.7336, 1.3481, 2.3901, 60.0];
+    let t = Hybrid::transform(&q, &p);
+    let printed: Vec<String> = (0..3)
+        .flat_map(|r| (0..4).map(move |c| (r, c)))
+        .map(|(r, c)| {
+            if c < 3 {
+                format!("{:.4}", t[(r, c)])
+            } else {
+                format!("{:.3}", t[(r, c)])
+            }
+        })
+        .collect();
+    let pose = printed.join(",");
+    fails_with(&["ik", "--pose", &pose], "--orthonormalize");
+    for extra in [
+        &["--orthonormalize"][..],
+        &["--rigid-tolerance", "1e-3"][..],
+    ] {
+        let mut args = vec!["ik", "--pose", &pose, "--json"];
+        args.extend_from_slice(extra);
+        let out = run(&args);
+        assert!(
+            out.status.success(),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["solutions"].as_array().unwrap().len(), 4, "{extra:?}");
+    }
+    let out = run(&["ik", "--pose", &pose, "--orthonormalize"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nearest rotation matrix"));
+    fails_with(
+        &["ik", "--pose", &pose, "--rigid-tolerance", "-1"],
+        "--rigid-tolerance",
+    );
+    fails_with(
+        &[
+            "ik",
+            "--pose",
+            "-1,0,0,10,0,1,0,10,0,0,1,10",
+            "--orthonormalize",
+        ],
+        "reflection",
+    );
+}
