@@ -29,10 +29,11 @@ impl Grid {
     pub fn new(lo: f64, hi: f64, steps: usize) -> Grid {
         Grid { lo, hi, steps }
     }
-    /// Value `i`.
+    /// Value `i`; a grid of one value is the middle of its range (the design a range is
+    /// centred on, such as Eq. 68).
     pub fn value(&self, i: usize) -> f64 {
         if self.steps <= 1 {
-            self.lo
+            0.5 * (self.lo + self.hi)
         } else {
             self.lo + (self.hi - self.lo) * i as f64 / (self.steps - 1) as f64
         }

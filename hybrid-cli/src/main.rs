@@ -769,10 +769,24 @@ fn trajectory_command(
 
 // ---- optimize ----
 
+/// The most evaluations `optimize` runs (about half an hour on two cores).
+const MAX_EVALUATIONS: u64 = 100_000_000_000;
+
+/// Seconds as a rough duration for a person.
+fn duration_text(seconds: f64) -> String {
+    match seconds {
+        s if s < 90.0 => format!("{s:.0} s"),
+        s if s < 5400.0 => format!("{:.0} minutes", s / 60.0),
+        s if s < 172_800.0 => format!("{:.0} hours", s / 3600.0),
+        s => format!("{:.0} days", s / 86_400.0),
+    }
+}
+
 fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {percent:>3}%")
-    {
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{msg:>24} [{bar:40}] {percent:>3}% (about {eta} left)",
+    ) {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_message(what.to_string());
@@ -834,9 +848,31 @@ fn optimize(
             }
         }
     }
+    // about 50 million evaluations a second on two cores (README, Measured)
+    let evaluations = space.evaluations();
+    let estimate = duration_text(evaluations as f64 / 5e7);
+    if evaluations > MAX_EVALUATIONS {
+        return Err(format!(
+            "{evaluations} evaluations of w_m would take about {estimate}; this command runs at \
+             most {MAX_EVALUATIONS} (lower --param-steps or --motion-steps)"
+        ));
+    }
+    if evaluations > 1_000_000_000 {
+        let _ = writeln!(
+            std::io::stderr(),
+            "{evaluations} evaluations of w_m: about {estimate}"
+        );
+    }
     let bar = progress_bar(1000, "optimal design");
     let best = design::optimize(&space, &|f| bar.set_position((f * 1000.0) as u64));
     bar.finish_and_clear();
+    if !(best.min_lower > 0.0 && best.min_upper > 0.0) {
+        return Err(
+            "no design on the grids reaches the whole motion range (the best has min w_m = 0): \
+             narrow --lower-motion or --upper-motion, or widen the parameter ranges"
+                .into(),
+        );
+    }
     let article = design::evaluate(&space, &EQ_102);
     let nominal = design::evaluate(&space, &HybridParams::default());
     if as_json {

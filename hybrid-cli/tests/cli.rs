@@ -587,3 +587,48 @@ fn a_pose_printed_to_four_digits_is_solved_when_asked() {
         "reflection",
     );
 }
+
+#[test]
+fn the_design_search_says_what_it_cannot_do() {
+    // weeks of work is refused with the estimate, before any of it
+    fails_with(
+        &["optimize", "--param-steps", "200", "--motion-steps", "200"],
+        "evaluations of w_m would take about",
+    );
+    // one grid value is the middle of its range: Eq. 68 itself
+    let v = ok_json(&[
+        "optimize",
+        "--param-steps",
+        "1",
+        "--motion-steps",
+        "3",
+        "--json",
+    ]);
+    let d = HybridParams::default();
+    for (k, want) in [
+        ("L1", d.L1),
+        ("b2", d.b2),
+        ("b3x", d.b3x),
+        ("b3z", d.b3z),
+        ("h1", d.h1),
+        ("h2", d.h2),
+    ] {
+        assert!(
+            (v["best"]["params"][k].as_f64().unwrap() - want).abs() < 1e-12,
+            "{k}"
+        );
+    }
+    // a motion range no design reaches is an error, not a design with w_m = 0
+    fails_with(
+        &[
+            "optimize",
+            "--param-steps",
+            "3",
+            "--motion-steps",
+            "3",
+            "--upper-motion",
+            "L4=1:2,L5=1:2,L6=1:2",
+        ],
+        "no design on the grids reaches the whole motion range",
+    );
+}
