@@ -237,6 +237,21 @@ fn params_json(p: &HybridParams) -> Value {
     json!({"L1": p.L1, "b2": p.b2, "b3x": p.b3x, "b3z": p.b3z, "h1": p.h1, "h2": p.h2})
 }
 
+/// A pose as position, roll-pitch-yaw (`R = Rz(yaw) Ry(pitch) Rx(roll)`, rad) and unit
+/// quaternion `[w, x, y, z]`.
+fn pose_parts(t: &dh_runtime::nalgebra::Matrix4<f64>) -> ([f64; 3], [f64; 3], [f64; 4]) {
+    use dh_runtime::nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+    let r: Matrix3<f64> = t.fixed_view::<3, 3>(0, 0).into();
+    let rotation = Rotation3::from_matrix_unchecked(r);
+    let (roll, pitch, yaw) = rotation.euler_angles();
+    let q = UnitQuaternion::from_rotation_matrix(&rotation);
+    (
+        [t[(0, 3)], t[(1, 3)], t[(2, 3)]],
+        [roll, pitch, yaw],
+        [q.w, q.i, q.j, q.k],
+    )
+}
+
 fn rows(t: &dh_runtime::nalgebra::Matrix4<f64>) -> Value {
     json!((0..4)
         .map(|r| (0..4).map(|c| t[(r, c)]).collect::<Vec<f64>>())
@@ -266,7 +281,10 @@ fn fk_json(fk: &Fk) -> Value {
     let poses: Vec<Value> =
         fk.1.distinct()
             .iter()
-            .map(|t| json!({"T": rows(t)}))
+            .map(|t| {
+                let (position, rpy, quaternion) = pose_parts(t);
+                json!({"T": rows(t), "position": position, "rpy": rpy, "quaternion": quaternion})
+            })
             .collect();
     json!({"joint_solutions": solutions, "failed_branches": failed, "poses": poses})
 }
@@ -317,6 +335,14 @@ fn print_forward(fk: &Fk) {
         }
     }
     say!("  {} distinct poses", fk.1.count);
+    for (k, t) in fk.1.distinct().iter().enumerate() {
+        let (p, rpy, q) = pose_parts(t);
+        say!(
+            "  pose {}: position ({:.4}, {:.4}, {:.4}) cm, roll-pitch-yaw ({:.4}, {:.4}, {:.4}) rad, quaternion ({:.4}, {:.4}, {:.4}, {:.4})",
+            k + 1,
+            p[0], p[1], p[2], rpy[0], rpy[1], rpy[2], q[0], q[1], q[2], q[3]
+        );
+    }
 }
 
 // ---- ik ----

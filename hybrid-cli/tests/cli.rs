@@ -632,3 +632,35 @@ fn the_design_search_says_what_it_cannot_do() {
         "no design on the grids reaches the whole motion range",
     );
 }
+
+#[test]
+fn fk_poses_come_as_position_roll_pitch_yaw_and_quaternion() {
+    use nalgebra::{Quaternion, Rotation3, UnitQuaternion};
+    let v = ok_json(&["fk", "--active", ACTIVE, "--json"]);
+    let poses = v["poses"].as_array().unwrap();
+    assert_eq!(poses.len(), 8);
+    for pose in poses {
+        let t: Vec<Vec<f64>> = serde_json::from_value(pose["T"].clone()).unwrap();
+        let num = |k: &str, i: usize| pose[k][i].as_f64().unwrap();
+        for (i, row) in t.iter().take(3).enumerate() {
+            assert_eq!(num("position", i), row[3]);
+        }
+        let from_rpy = Rotation3::from_euler_angles(num("rpy", 0), num("rpy", 1), num("rpy", 2));
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(
+            num("quaternion", 0),
+            num("quaternion", 1),
+            num("quaternion", 2),
+            num("quaternion", 3),
+        ));
+        let from_q = q.to_rotation_matrix();
+        for r in 0..3 {
+            for c in 0..3 {
+                assert!((from_rpy[(r, c)] - t[r][c]).abs() < 1e-12);
+                assert!((from_q[(r, c)] - t[r][c]).abs() < 1e-12);
+            }
+        }
+    }
+    let text = String::from_utf8(run(&["fk", "--active", ACTIVE]).stdout).unwrap();
+    assert_eq!(text.matches("  pose ").count(), 8);
+    assert!(text.contains("roll-pitch-yaw") && text.contains("quaternion"));
+}
