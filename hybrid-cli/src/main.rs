@@ -679,6 +679,16 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
         SingularityKind::B => "B",
         SingularityKind::C => "C",
     });
+    // the velocity transmission: undefined where J_p is singular (type A)
+    let velocity = article::analysis::j_eq(&q, &active, &p).ok().map(|j| {
+        let s = j.svd(false, false).singular_values;
+        let (hi, lo) = (s.max(), s.min());
+        (
+            j.determinant(),
+            if lo > 0.0 { hi / lo } else { f64::INFINITY },
+        )
+    });
+    let w_m = article::analysis::manipulability_si(&q, &active, &p).ok();
     if as_json {
         let factors: Vec<Value> = (0..r.factors.len())
             .map(|k| {
@@ -691,7 +701,11 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
             .zip(r.legs)
             .map(|(l, v)| (l.to_string(), json!(v)))
             .collect();
-        print_json(&json!({"factors": factors, "legs": legs, "type": kind, "tolerance": tol}));
+        print_json(
+            &json!({"factors": factors, "legs": legs, "type": kind, "tolerance": tol,
+            "det_j_eq": velocity.map(|v| v.0), "condition_j_eq": velocity.map(|v| v.1),
+            "w_m_si": w_m}),
+        );
     } else {
         for k in 0..r.factors.len() {
             say!(
@@ -704,6 +718,16 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
         }
         for (l, v) in Hybrid::LEGS.iter().zip(r.legs) {
             say!("  leg {l} = {v:.6}");
+        }
+        match velocity {
+            Some((det, condition)) => {
+                say!("  det J_eq = {det:.6e} (cm, rad), condition number of J_eq {condition:.4e}");
+                say!(
+                    "  w_m = {:.6e} (m, s, rad; Eq. 98)",
+                    w_m.unwrap_or(f64::NAN)
+                );
+            }
+            None => say!("  J_eq is undefined here: J_p is singular (type A)"),
         }
         match kind {
             Some(k) => say!("  singular: type {k}"),

@@ -664,3 +664,32 @@ fn fk_poses_come_as_position_roll_pitch_yaw_and_quaternion() {
     assert_eq!(text.matches("  pose ").count(), 8);
     assert!(text.contains("roll-pitch-yaw") && text.contains("quaternion"));
 }
+
+#[test]
+fn singular_reports_the_velocity_transmission() {
+    let p = HybridParams::default();
+    let q = [-2.7628, EQ_69[0], -2.7336, 1.3481, 2.3901, 60.0];
+    let arg = |q: &[f64; 6]| {
+        format!(
+            "theta1={:?},theta2={:?},theta3={:?},theta4={:?},theta5={:?},L4={:?}",
+            q[0], q[1], q[2], q[3], q[4], q[5]
+        )
+    };
+    let v = ok_json(&["singular", "--q", &arg(&q), "--json"]);
+    let active = Hybrid::actives(&q, &p);
+    let j = article::analysis::j_eq(&q, &active, &p).unwrap();
+    let w_m = article::analysis::manipulability_si(&q, &active, &p).unwrap();
+    assert!(
+        (v["det_j_eq"].as_f64().unwrap() - j.determinant()).abs() <= 1e-12 * j.determinant().abs()
+    );
+    assert!((v["w_m_si"].as_f64().unwrap() - w_m).abs() <= 1e-12 * w_m);
+    let s = j.svd(false, false).singular_values;
+    let condition = v["condition_j_eq"].as_f64().unwrap();
+    assert!((condition - s.max() / s.min()).abs() <= 1e-9 * condition && condition > 1.0);
+    // at s4 = 0 (type A) J_eq does not exist
+    let mut a = q;
+    a[3] = 0.0;
+    let v = ok_json(&["singular", "--q", &arg(&a), "--json"]);
+    assert!(v["det_j_eq"].is_null() && v["w_m_si"].is_null());
+    assert_eq!(v["type"], "A");
+}
