@@ -3,6 +3,7 @@
 //! serve scripting, with `--json` output whose field names are a stable interface.
 #![forbid(unsafe_code)]
 
+mod batch;
 mod input;
 mod output;
 mod plot;
@@ -53,8 +54,12 @@ enum Command {
     /// Forward kinematics: every joint-space solution and the distinct poses.
     Fk {
         /// theta2=..,L2=..,L3=..,L4=..,L5=..,L6=.. (rad, cm)
-        #[arg(long)]
-        active: String,
+        #[arg(long, required_unless_present = "batch")]
+        active: Option<String>,
+        /// Many actives, one per line of this file (`-`: standard input): key=value text,
+        /// six numbers in the order above, or a JSON object or array; one JSON line each.
+        #[arg(long, conflicts_with = "active")]
+        batch: Option<String>,
         /// Any of L1, b2, b3x, b3z, h1, h2 (cm); the rest from Eq. 68.
         #[arg(long)]
         params: Option<String>,
@@ -65,8 +70,12 @@ enum Command {
     /// Inverse kinematics of the pose of platform H.
     Ik {
         /// r11,r12,r13,px,r21,r22,r23,py,r31,r32,r33,pz
-        #[arg(long, allow_hyphen_values = true)]
-        pose: String,
+        #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
+        pose: Option<String>,
+        /// Many poses, one per line of this file (`-`: standard input): 12 numbers as for
+        /// --pose or a JSON array of them; one JSON line each.
+        #[arg(long, conflicts_with = "pose")]
+        batch: Option<String>,
         /// Any of L1, b2, b3x, b3z, h1, h2 (cm); the rest from Eq. 68.
         #[arg(long)]
         params: Option<String>,
@@ -99,8 +108,12 @@ enum Command {
     /// Every singularity factor at a configuration, and its type.
     Singular {
         /// theta1=..,theta2=..,theta3=..,theta4=..,theta5=..,L4=..
-        #[arg(long, allow_hyphen_values = true)]
-        q: String,
+        #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
+        q: Option<String>,
+        /// Many configurations, one per line of this file (`-`: standard input): key=value
+        /// text, six numbers in the order above, or a JSON object or array; one JSON line each.
+        #[arg(long, conflicts_with = "q")]
+        batch: Option<String>,
         /// Any of L1, b2, b3x, b3z, h1, h2 (cm); the rest from Eq. 68.
         #[arg(long)]
         params: Option<String>,
@@ -168,33 +181,72 @@ fn main() -> ExitCode {
         Command::Paper { out } => paper(&out),
         Command::Fk {
             active,
+            batch,
             params,
             json,
-        } => fk(&active, params.as_deref(), json),
+        } => match batch {
+            Some(source) => each_line(&source, |line| {
+                let active = batch::as_key_values(line, &Hybrid::ACTIVE)?;
+                let a = input::all_keys("--active", &active, &Hybrid::ACTIVE)?;
+                let p = input::params(params.as_deref())?;
+                Ok(fk_json(&Hybrid::forward_with_poses(&a, &p)))
+            }),
+            None => fk(
+                active.as_deref().unwrap_or_default(),
+                params.as_deref(),
+                json,
+            ),
+        },
         Command::Ik {
             pose,
+            batch,
             params,
             negative_lengths,
             limits,
             rigid_tolerance,
             orthonormalize,
             json,
-        } => ik(&IkRequest {
-            pose: &pose,
-            params: params.as_deref(),
-            negative_lengths,
-            limits: limits.as_deref(),
-            rigid_tolerance,
-            orthonormalize,
-            json,
-        }),
+        } => {
+            let request = IkRequest {
+                pose: pose.as_deref().unwrap_or_default(),
+                params: params.as_deref(),
+                negative_lengths,
+                limits: limits.as_deref(),
+                rigid_tolerance,
+                orthonormalize,
+                json,
+            };
+            match batch {
+                Some(source) => each_line(&source, |line| {
+                    let pose = batch::as_pose(line)?;
+                    let one = IkRequest {
+                        pose: &pose,
+                        ..request
+                    };
+                    Ok(ik_json(&solve_ik(&one)?))
+                }),
+                None => ik(&request),
+            }
+        }
         Command::Derive { format, names } => derive(format, &names),
         Command::Singular {
             q,
+            batch,
             params,
             tol,
             json,
-        } => singular(&q, params.as_deref(), tol, json),
+        } => match batch {
+            Some(source) => each_line(&source, |line| {
+                let q = batch::as_key_values(line, &Hybrid::JOINTS)?;
+                Ok(singular_report(&q, params.as_deref(), tol)?.json())
+            }),
+            None => singular(
+                q.as_deref().unwrap_or_default(),
+                params.as_deref(),
+                tol,
+                json,
+            ),
+        },
         Command::Trajectory {
             out,
             distance,
@@ -378,6 +430,7 @@ fn ik_json(s: &InverseSolutions) -> Value {
 }
 
 /// What `hybrid ik` was asked.
+#[derive(Clone, Copy)]
 struct IkRequest<'a> {
     pose: &'a str,
     params: Option<&'a str>,
@@ -409,7 +462,8 @@ fn orthonormalized(
     Ok((out, moved))
 }
 
-fn ik(req: &IkRequest) -> Result<(), String> {
+/// The inverse kinematics of a request.
+fn solve_ik(req: &IkRequest) -> Result<InverseSolutions, String> {
     let mut t = input::pose(req.pose)?;
     let p = input::params(req.params)?;
     if !(req.rigid_tolerance.is_finite() && req.rigid_tolerance >= 0.0) {
@@ -432,7 +486,7 @@ fn ik(req: &IkRequest) -> Result<(), String> {
         rigid_tolerance: req.rigid_tolerance,
         ..InverseOptions::default()
     };
-    let s = Hybrid::inverse_with(&t, &p, &options)
+    Hybrid::inverse_with(&t, &p, &options)
         .into_result()
         .map_err(|e| match e {
             dh_runtime::InverseError::NotRigid(_) => format!(
@@ -440,11 +494,36 @@ fn ik(req: &IkRequest) -> Result<(), String> {
                  larger --rigid-tolerance"
             ),
             e => e.to_string(),
-        })?;
+        })
+}
+
+fn ik(req: &IkRequest) -> Result<(), String> {
+    let s = solve_ik(req)?;
     if req.json {
         print_json(&ik_json(&s));
     } else {
         print_inverse(&s);
+    }
+    Ok(())
+}
+
+/// Runs `one` on every line of the batch `source`, printing one compact JSON line per input
+/// (`{"line": n, "error": ...}` for one that fails); fails when any line did.
+fn each_line(source: &str, one: impl Fn(&str) -> Result<Value, String>) -> Result<(), String> {
+    let lines = batch::lines(source)?;
+    let mut failed = 0;
+    for (n, line) in &lines {
+        let v = one(line).unwrap_or_else(|e| {
+            failed += 1;
+            json!({"line": n, "error": e})
+        });
+        say!("{}", serde_json::to_string(&v).unwrap_or_default());
+    }
+    if failed > 0 {
+        return Err(format!(
+            "{failed} of {} batch lines failed (see their `error`)",
+            lines.len()
+        ));
     }
     Ok(())
 }
@@ -666,7 +745,17 @@ fn derive(format: Format, names: &[String]) -> Result<(), String> {
 
 // ---- singular ----
 
-fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<(), String> {
+/// What `singular` reports at a configuration.
+struct SingularReport {
+    r: article::analysis::SingularityReport,
+    kind: Option<&'static str>,
+    /// `det J_eq` and its condition number, where `J_p` is regular.
+    velocity: Option<(f64, f64)>,
+    w_m: Option<f64>,
+    tol: f64,
+}
+
+fn singular_report(q: &str, params: Option<&str>, tol: f64) -> Result<SingularReport, String> {
     if !(tol >= 0.0 && tol.is_finite()) {
         return Err(format!("--tol: {tol} is not a non-negative number"));
     }
@@ -689,7 +778,18 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
         )
     });
     let w_m = article::analysis::manipulability_si(&q, &active, &p).ok();
-    if as_json {
+    Ok(SingularReport {
+        r,
+        kind,
+        velocity,
+        w_m,
+        tol,
+    })
+}
+
+impl SingularReport {
+    fn json(&self) -> Value {
+        let r = &self.r;
         let factors: Vec<Value> = (0..r.factors.len())
             .map(|k| {
                 json!({"factor": Hybrid::SINGULARITY_TEXT[k], "type": Hybrid::SINGULARITY_TYPES[k].to_string(),
@@ -701,38 +801,44 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
             .zip(r.legs)
             .map(|(l, v)| (l.to_string(), json!(v)))
             .collect();
-        print_json(
-            &json!({"factors": factors, "legs": legs, "type": kind, "tolerance": tol,
-            "det_j_eq": velocity.map(|v| v.0), "condition_j_eq": velocity.map(|v| v.1),
-            "w_m_si": w_m}),
+        json!({"factors": factors, "legs": legs, "type": self.kind, "tolerance": self.tol,
+            "det_j_eq": self.velocity.map(|v| v.0), "condition_j_eq": self.velocity.map(|v| v.1),
+            "w_m_si": self.w_m})
+    }
+}
+
+fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<(), String> {
+    let report = singular_report(q, params, tol)?;
+    if as_json {
+        print_json(&report.json());
+        return Ok(());
+    }
+    let r = &report.r;
+    for k in 0..r.factors.len() {
+        say!(
+            "  type {}: {:<60} = {:>14.6e}{}",
+            Hybrid::SINGULARITY_TYPES[k],
+            Hybrid::SINGULARITY_TEXT[k],
+            r.factors[k],
+            if r.vanishing[k] { "   vanishes" } else { "" }
         );
-    } else {
-        for k in 0..r.factors.len() {
+    }
+    for (l, v) in Hybrid::LEGS.iter().zip(r.legs) {
+        say!("  leg {l} = {v:.6}");
+    }
+    match report.velocity {
+        Some((det, condition)) => {
+            say!("  det J_eq = {det:.6e} (cm, rad), condition number of J_eq {condition:.4e}");
             say!(
-                "  type {}: {:<60} = {:>14.6e}{}",
-                Hybrid::SINGULARITY_TYPES[k],
-                Hybrid::SINGULARITY_TEXT[k],
-                r.factors[k],
-                if r.vanishing[k] { "   vanishes" } else { "" }
+                "  w_m = {:.6e} (m, s, rad; Eq. 98)",
+                report.w_m.unwrap_or(f64::NAN)
             );
         }
-        for (l, v) in Hybrid::LEGS.iter().zip(r.legs) {
-            say!("  leg {l} = {v:.6}");
-        }
-        match velocity {
-            Some((det, condition)) => {
-                say!("  det J_eq = {det:.6e} (cm, rad), condition number of J_eq {condition:.4e}");
-                say!(
-                    "  w_m = {:.6e} (m, s, rad; Eq. 98)",
-                    w_m.unwrap_or(f64::NAN)
-                );
-            }
-            None => say!("  J_eq is undefined here: J_p is singular (type A)"),
-        }
-        match kind {
-            Some(k) => say!("  singular: type {k}"),
-            None => say!("  regular (no factor within {tol:e})"),
-        }
+        None => say!("  J_eq is undefined here: J_p is singular (type A)"),
+    }
+    match report.kind {
+        Some(k) => say!("  singular: type {k}"),
+        None => say!("  regular (no factor within {tol:e})"),
     }
     Ok(())
 }

@@ -693,3 +693,83 @@ fn singular_reports_the_velocity_transmission() {
     assert!(v["det_j_eq"].is_null() && v["w_m_si"].is_null());
     assert_eq!(v["type"], "A");
 }
+
+/// Runs with `input` on standard input.
+fn run_with_input(args: &[&str], input: &str) -> Output {
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hybrid"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn batch_input_gives_one_json_line_per_input() {
+    let one = ok_json(&["fk", "--active", ACTIVE, "--json"]);
+    // ACTIVE in each form a line may take
+    let input = format!(
+        "{ACTIVE}\n# a comment, then a blank line\n\n1.0471975511965976,49,81,60,59,70\n\
+         {{\"theta2\":1.0471975511965976,\"L2\":49,\"L3\":81,\"L4\":60,\"L5\":59,\"L6\":70}}\n\
+         [1.0471975511965976,49,81,60,59,70]\n1,2,3\n"
+    );
+    let dir = scratch("batch");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("actives.txt");
+    std::fs::write(&file, &input).unwrap();
+    for out in [
+        run(&["fk", "--batch", file.to_str().unwrap()]),
+        run_with_input(&["fk", "--batch", "-"], &input),
+    ] {
+        assert_eq!(out.status.code(), Some(1), "one line is bad");
+        let lines: Vec<Value> = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        assert_eq!(lines.len(), 5);
+        for v in &lines[..4] {
+            assert_eq!(v, &one);
+        }
+        assert_eq!(lines[4]["line"], 7);
+        assert!(lines[4]["error"]
+            .as_str()
+            .unwrap()
+            .contains("expected 6 values"));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("1 of 5 batch lines failed"));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    // poses and configurations from standard input
+    let p = HybridParams::default();
+    let q = [-2.7628, EQ_69[0], -2.7336, 1.3481, 2.3901, 60.0];
+    let t = Hybrid::transform(&q, &p);
+    let out = run_with_input(&["ik", "--batch", "-"], &format!("{}\n", pose_arg(&t)));
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v, ok_json(&["ik", "--pose", &pose_arg(&t), "--json"]));
+    let out = run_with_input(
+        &["singular", "--batch", "-"],
+        "0,1,0,0.2,0.1,60\n0,1,0,0,0.1,60\n",
+    );
+    assert!(out.status.success());
+    let kinds: Vec<Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str::<Value>(l).unwrap()["type"].clone())
+        .collect();
+    assert_eq!(kinds, [Value::Null, Value::from("A")]);
+    fails_with(
+        &["fk", "--batch", "/nonexistent/actives"],
+        "--batch /nonexistent/actives",
+    );
+}
