@@ -1,5 +1,5 @@
 //! Standard output that never panics: `println!` panics when the reader has gone (`| head`)
-//! or the disk is full (`> /dev/full`). Lines go through [`say!`]; the first failure stops
+//! or the disk is full (`> /dev/full`). Lines go through `say!`; the first failure stops
 //! the printing, and [`finish`] reports it once the command is done.
 
 use std::cell::Cell;
@@ -33,7 +33,7 @@ pub fn finish() -> Result<(), String> {
     }
 }
 
-/// `println!` through [`line`].
+/// `println!` through [`line()`].
 macro_rules! say {
     () => {
         $crate::stdout::line(format_args!(""))
