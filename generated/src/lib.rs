@@ -47,6 +47,16 @@ pub mod stanford {
     include!(concat!(env!("OUT_DIR"), "/stanford.rs"));
 }
 
+/// From `models/ur3.dh`: the Universal Robots UR3 (three parallel axes).
+pub mod ur3 {
+    include!(concat!(env!("OUT_DIR"), "/ur3.rs"));
+}
+
+/// From `models/ur10.dh`: the Universal Robots UR10 (three parallel axes).
+pub mod ur10 {
+    include!(concat!(env!("OUT_DIR"), "/ur10.rs"));
+}
+
 /// From `models/ur5.dh`: the Universal Robots UR5 (three parallel axes).
 pub mod ur5 {
     include!(concat!(env!("OUT_DIR"), "/ur5.rs"));

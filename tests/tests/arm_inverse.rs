@@ -6,6 +6,8 @@ use generated::irb140::{Irb140, Irb140Params};
 use generated::kr5::{Kr5, Kr5Params};
 use generated::puma560::{Puma560, Puma560Params};
 use generated::stanford::{Stanford, StanfordParams};
+use generated::ur10::{Ur10, Ur10Params};
+use generated::ur3::{Ur3, Ur3Params};
 use generated::ur5::{Ur5, Ur5Params};
 use std::f64::consts::PI;
 use tests::arm_round_trip::{arm_round_trip, ArmRun};
@@ -17,7 +19,12 @@ fn angles(r: &mut Rng) -> [f64; 6] {
     std::array::from_fn(|_| r.range(-PI, PI))
 }
 
-fn report(name: &str, run: &ArmRun) {
+/// Prints the run and checks it: a handful of misses at most (each within 1e-6 of a singular
+/// set, the filtered samples having none), and at least `per_pose` solutions per pose on
+/// average. Every genuine solution satisfies every equation, so it is on some branch; fewer
+/// than 8 is the geometry (with a shoulder offset, or for the UR arms, the second shoulder
+/// solution is out of reach for part of the workspace), and the bound catches a branch lost.
+fn report(name: &str, run: &ArmRun, per_pose: f64) {
     eprintln!(
         "{name}: {} samples, {} misses (worst {:.1e}); {} at least 1e-6 from a singular set, {} misses (worst {:.1e}); {:.2} solutions per pose",
         run.samples,
@@ -28,12 +35,9 @@ fn report(name: &str, run: &ArmRun) {
         run.filtered_worst,
         run.solutions as f64 / run.samples as f64
     );
-    // unfiltered, a handful of misses at most (each within 1e-6 of a singular set), and no
-    // arm of these loses more than one branch in eight on average (the shoulder offsets of the
-    // IRB 140 and KR5 put some second shoulder solutions out of reach)
     assert!(run.misses <= 5, "{name}: {run:?}");
     assert!(
-        run.solutions as f64 >= 7.0 * run.samples as f64,
+        run.solutions as f64 >= per_pose * run.samples as f64,
         "{name}: {run:?}"
     );
 }
@@ -41,19 +45,19 @@ fn report(name: &str, run: &ArmRun) {
 #[test]
 fn puma560_round_trip() {
     let run = arm_round_trip::<Puma560>(1, SAMPLES, 1.0, angles, &Puma560Params::default());
-    report("PUMA 560", &run);
+    report("PUMA 560", &run, 8.0);
 }
 
 #[test]
 fn irb140_round_trip() {
     let run = arm_round_trip::<Irb140>(2, SAMPLES, 1.0, angles, &Irb140Params::default());
-    report("IRB 140", &run);
+    report("IRB 140", &run, 7.3);
 }
 
 #[test]
 fn kr5_round_trip() {
     let run = arm_round_trip::<Kr5>(3, SAMPLES, 1.5, angles, &Kr5Params::default());
-    report("KR5", &run);
+    report("KR5", &run, 7.1);
 }
 
 #[test]
@@ -64,13 +68,21 @@ fn stanford_round_trip() {
         q
     };
     let run = arm_round_trip::<Stanford>(4, SAMPLES, 1.5, sample, &StanfordParams::default());
-    report("Stanford", &run);
+    report("Stanford", &run, 8.0);
+}
+
+#[test]
+fn ur3_and_ur10_round_trips() {
+    let run = arm_round_trip::<Ur3>(8, 20_000, 0.6, angles, &Ur3Params::default());
+    report("UR3", &run, 6.75);
+    let run = arm_round_trip::<Ur10>(9, 20_000, 1.5, angles, &Ur10Params::default());
+    report("UR10", &run, 7.15);
 }
 
 #[test]
 fn ur5_round_trip() {
     let run = arm_round_trip::<Ur5>(5, SAMPLES, 1.0, angles, &Ur5Params::default());
-    report("UR5", &run);
+    report("UR5", &run, 7.1);
 }
 
 /// PUMA 560 joint limits (Robotics Toolbox for Python, `Puma560.py`), in radians.
@@ -306,8 +318,7 @@ dh_macro::dh_chain! {
 #[test]
 fn a_declared_arm_with_base_and_tool_solves_itself() {
     let run = arm_round_trip::<MountedUr5>(6, 10_000, 1.0, angles, &MountedUr5Params::default());
-    report("UR5 with base and tool", &run);
-    assert!(run.solutions as f64 / run.samples as f64 > 7.0);
+    report("UR5 with base and tool", &run, 7.1);
 }
 
 /// The nearest solution's distance from `q` (angles on the circle), and whether every branch
@@ -419,7 +430,7 @@ dh_macro::dh_chain! {
 #[test]
 fn keywords_and_clashing_names_do_not_disturb_the_inverse() {
     let run = arm_round_trip::<Keywords>(7, 2_000, 1.0, angles, &KeywordsParams::default());
-    report("PUMA with keyword joints", &run);
+    report("PUMA with keyword joints", &run, 8.0);
     assert_eq!(Keywords::JOINTS[0], "type");
 }
 
@@ -456,6 +467,8 @@ fn the_operation_counts_are_the_readme_s() {
     assert_eq!(Kr5::INVERSE_OPS, 132);
     assert_eq!(Stanford::INVERSE_OPS, 85);
     assert_eq!(Ur5::INVERSE_OPS, 175);
+    assert_eq!(Ur3::INVERSE_OPS, 175);
+    assert_eq!(Ur10::INVERSE_OPS, 175);
     // the steps found, in order, and their kinds
     assert!(Puma560::INVERSE_TEXT[0].starts_with("q1: a cos q1 + b sin q1 + c = 0"));
     assert!(
