@@ -1,0 +1,141 @@
+//! The equations of an arm: for every split of its elements into `L M R`, the twelve entries
+//! of `L^-1 T R^-1 = M` and the squared length of its translation, each exact because every
+//! element's inverse is checked exactly.
+
+use crate::cas::{CasError, Matrix, Poly, Symbol};
+use crate::model::decl::ChainDecl;
+
+/// One scalar equation `poly = 0` of a split.
+pub(super) struct Equation {
+    pub(super) poly: Poly,
+    pub(super) source: String,
+    pub(super) length_scaled: bool,
+    /// Whether it involves each joint.
+    pub(super) joints: Vec<bool>,
+}
+
+pub(super) fn unsupported(msg: String) -> CasError {
+    CasError::Unsupported(msg)
+}
+
+/// `[R^T, -R^T t]`, checked to be the inverse exactly.
+fn rigid_inverse(m: &Matrix, what: &str) -> Result<Matrix, CasError> {
+    let mut inv = Matrix::identity(4);
+    for r in 0..3 {
+        for c in 0..3 {
+            inv.set(r, c, m.get(c, r).clone());
+        }
+        let t = (0..3).fold(Poly::zero(), |acc, k| {
+            acc.sub(&m.get(k, r).mul(m.get(k, 3)))
+        });
+        inv.set(r, 3, t);
+    }
+    let product = inv.mul(m)?;
+    if product != Matrix::identity(4) {
+        return Err(unsupported(format!(
+            "{what} is not a rigid transform exactly (its rotation is not orthogonal), so the \
+             inverse kinematics cannot move it across"
+        )));
+    }
+    Ok(inv)
+}
+
+/// Names for the pose symbols that no joint or parameter uses.
+pub(super) fn pose_symbols(decl: &ChainDecl) -> [Symbol; 12] {
+    let taken = |n: &str| {
+        decl.parameters.iter().any(|p| p.symbol.name() == n)
+            || decl.joints.iter().any(|j| j.symbol.name() == n)
+    };
+    let mut prefix = String::from("pose_");
+    while (0..12).any(|k| taken(&format!("{prefix}{}", pose_name(k)))) {
+        prefix.push('_');
+    }
+    std::array::from_fn(|k| Symbol::constant(&format!("{prefix}{}", pose_name(k))))
+}
+
+fn pose_name(k: usize) -> String {
+    if k < 9 {
+        format!("r{}{}", k / 3 + 1, k % 3 + 1)
+    } else {
+        ["x", "y", "z"][k - 9].to_string()
+    }
+}
+
+/// Every equation of every split of the elements.
+pub(super) fn equations(
+    elems: &[Matrix],
+    names: &[String],
+    pose: &[Symbol; 12],
+) -> Result<Vec<Equation>, CasError> {
+    let n = elems.len();
+    let t = Matrix::from_fn(4, 4, |r, c| match (r, c) {
+        (3, 3) => Poly::one(),
+        (3, _) => Poly::zero(),
+        (r, 3) => Poly::sym(&pose[9 + r]),
+        (r, c) => Poly::sym(&pose[3 * r + c]),
+    });
+    let inverses = elems
+        .iter()
+        .zip(names)
+        .map(|(e, name)| rigid_inverse(e, name))
+        .collect::<Result<Vec<_>, _>>()?;
+    // T R^-1 for each start m of R
+    let mut t_right = vec![t.clone(); n + 1];
+    for m in (0..n).rev() {
+        t_right[m] = t_right[m + 1].mul(&inverses[m])?;
+    }
+    let mut out = Vec::new();
+    let mut left_inv = Matrix::identity(4);
+    for k in 0..n {
+        if k > 0 {
+            left_inv = inverses[k - 1].mul(&left_inv)?;
+        }
+        let mut middle = Matrix::identity(4);
+        for m in k + 1..=n {
+            middle = middle.mul(&elems[m - 1])?;
+            let lhs = left_inv.mul(&t_right[m])?;
+            let split = format!(
+                "{}T{} = {}",
+                names[..k]
+                    .iter()
+                    .rev()
+                    .map(|s| format!("{s}^-1 "))
+                    .collect::<String>(),
+                names[m..]
+                    .iter()
+                    .rev()
+                    .map(|s| format!(" {s}^-1"))
+                    .collect::<String>(),
+                names[k..m].join(" ")
+            );
+            for r in 0..3 {
+                for c in 0..4 {
+                    let poly = lhs.get(r, c).sub(middle.get(r, c));
+                    if !poly.is_zero() {
+                        out.push(Equation {
+                            poly,
+                            source: format!("entry ({}, {}) of {split}", r + 1, c + 1),
+                            length_scaled: c == 3,
+                            joints: Vec::new(),
+                        });
+                    }
+                }
+            }
+            let square = |m: &Matrix| {
+                (0..3).fold(Poly::zero(), |acc, r| {
+                    acc.add(&m.get(r, 3).mul(m.get(r, 3)))
+                })
+            };
+            let poly = square(&lhs).sub(&square(&middle));
+            if !poly.is_zero() {
+                out.push(Equation {
+                    poly,
+                    source: format!("the squared length of the translation of {split}"),
+                    length_scaled: true,
+                    joints: Vec::new(),
+                });
+            }
+        }
+    }
+    Ok(out)
+}
