@@ -10,7 +10,7 @@ use crate::forward::TransformFn;
 use crate::inverse::{
     CoupledSolution, InverseBranch, InverseOptions, InverseSolution, InverseSolutions,
 };
-use crate::rigid::check_rigid;
+use crate::rigid::{check_rigid, length_scale, pose_deviation};
 use crate::trig::{atan2, roots_sin_cos_fast, wrap, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::Matrix4;
 
@@ -159,7 +159,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             dead: [None; B],
             free: [None; B],
         };
-        let scale = pose_scale(t);
+        let scale = length_scale(t);
         self.level::<0, B>(&mut f, p, scale, options);
         self.level::<1, B>(&mut f, p, scale, options);
         self.level::<2, B>(&mut f, p, scale, options);
@@ -227,14 +227,26 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         scale: f64,
     ) -> Outcome {
         match self.steps[s] {
-            ArmStep::Trig { coefficients, .. } => {
+            ArmStep::Trig {
+                coefficients,
+                length_scaled,
+                ..
+            } => {
                 let [a, b, c] = coefficients(known, sc, p);
                 match roots_sin_cos_fast(a, b, c, TANGENT_TOLERANCE) {
                     Ok([r0, r1]) => {
                         Outcome::Roots([(r0[0], [r0[1], r0[2]]), (r1[0], [r1[1], r1[2]])])
                     }
                     Err(NoRoot::Infeasible) => Outcome::Infeasible,
-                    Err(NoRoot::Degenerate) => Outcome::Free,
+                    // `0 = c`: any angle where `c` vanishes too, none otherwise
+                    Err(NoRoot::Degenerate) => {
+                        let size = if length_scaled { scale * scale } else { 1.0 };
+                        if c.abs() <= 1e-9 * size {
+                            Outcome::Free
+                        } else {
+                            Outcome::Infeasible
+                        }
+                    }
                 }
             }
             ArmStep::Pair {
@@ -383,12 +395,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         // solve is reached; the check guards against rounding and poses that are not)
         if options.pose_tolerance.is_finite() {
             let t = (self.transform)(&joints, &sc, p);
-            let mut deviation = 0.0f64;
-            for r in 0..3 {
-                for c in 0..4 {
-                    deviation = deviation.max((t[(r, c)] - pose[(r, c)]).abs());
-                }
-            }
+            let deviation = pose_deviation(&t, pose, true, true);
             if deviation.is_nan() || deviation > options.pose_tolerance * scale {
                 return InverseBranch::Unreachable { deviation };
             }
@@ -453,11 +460,6 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
 fn same_configuration<const J: usize>(a: &[f64; J], b: &[f64; J]) -> bool {
     let tol = 1e-9 * (1.0 + b.iter().fold(0.0f64, |m, x| m.max(x.abs())));
     a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
-}
-
-/// `1 + |p|`: the scale of lengths in the pose.
-fn pose_scale(pose: &Matrix4<f64>) -> f64 {
-    1.0 + (0..3).fold(0.0f64, |m, r| m.max(pose[(r, 3)].abs()))
 }
 
 /// `x + 2 pi k` nearest to `preferred`, within `limits` when some such value is.

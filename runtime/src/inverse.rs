@@ -5,7 +5,7 @@
 //! a binary tree; a step is computed once per node and shared by the branches below it.
 
 use crate::forward::TransformFn;
-use crate::rigid::{check_rigid, RigidityDefect, RIGID_TOLERANCE};
+use crate::rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID_TOLERANCE};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 /// `M^T v` of a spherical step: the unit vector `u` from the vector read.
@@ -872,19 +872,8 @@ impl<
         }
         let check = self.check.as_ref()?;
         let t = (check.transform)(joints, sc, p);
-        let pose = walk.pose;
-        let mut deviation = 0.0f64;
-        for r in 0..3 {
-            if check.rotation {
-                for c in 0..3 {
-                    deviation = deviation.max((t[(r, c)] - pose[(r, c)]).abs());
-                }
-            }
-            if check.translation {
-                deviation = deviation.max((t[(r, 3)] - pose[(r, 3)]).abs());
-            }
-        }
-        let scale = 1.0 + (0..3).fold(0.0f64, |m, r| m.max(pose[(r, 3)].abs()));
+        let deviation = pose_deviation(&t, walk.pose, check.rotation, check.translation);
+        let scale = length_scale(walk.pose);
         (deviation.is_nan() || deviation > walk.options.pose_tolerance * scale)
             .then_some(InverseBranch::Unreachable { deviation })
     }

@@ -33,7 +33,7 @@ pub use inverse::{
     InverseSolutions, InverseStep, PoseCheck,
 };
 pub use nalgebra;
-pub use rigid::{check_rigid, RigidityDefect, RIGID_TOLERANCE};
+pub use rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID_TOLERANCE};
 pub use traits::{Chain, ForwardKinematics, InverseKinematics, Mechanism};
 pub use trig::{
     atan2, root_sin_cos, roots_sin_cos, roots_sin_cos_fast, sin_cos, sin_cos_lanes, trig_roots,

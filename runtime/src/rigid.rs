@@ -54,6 +54,34 @@ pub fn check_rigid(t: &Matrix4<f64>, tolerance: f64) -> Result<(), RigidityDefec
     Ok(())
 }
 
+/// `1 + |p|` (the largest translation entry): the scale of lengths in a pose, which
+/// tolerances on lengths are relative to.
+pub fn length_scale(pose: &Matrix4<f64>) -> f64 {
+    1.0 + (0..3).fold(0.0f64, |m, r| m.max(pose[(r, 3)].abs()))
+}
+
+/// The largest entry of `t - pose` over the rotation and/or the translation (NaN when an
+/// entry is): how far a solution's transform is from the pose it solves.
+pub fn pose_deviation(
+    t: &Matrix4<f64>,
+    pose: &Matrix4<f64>,
+    rotation: bool,
+    translation: bool,
+) -> f64 {
+    let mut deviation = 0.0f64;
+    for r in 0..3 {
+        let columns = if rotation { 0 } else { 3 }..if translation { 4 } else { 3 };
+        for c in columns {
+            let d = (t[(r, c)] - pose[(r, c)]).abs();
+            if d.is_nan() {
+                return f64::NAN;
+            }
+            deviation = deviation.max(d);
+        }
+    }
+    deviation
+}
+
 /// `a * b` for rigid transforms (last rows `0 0 0 1`), without the last row's products.
 #[inline]
 pub fn affine_mul(a: &Matrix4<f64>, b: &Matrix4<f64>) -> Matrix4<f64> {

@@ -479,3 +479,19 @@ fn the_operation_counts_are_the_readme_s() {
     assert_eq!(order, ["q1", "q5", "q6", "q3", "q2", "q4"]);
     assert!(Stanford::INVERSE_TEXT[2].starts_with("d3: a d3 + b = 0"));
 }
+
+#[test]
+fn an_equation_that_reads_zero_equals_c_is_infeasible_unless_c_vanishes() {
+    // the PUMA's wrist centre on the base axis: q1's equation is `0 cos q1 + 0 sin q1 + d3 =
+    // 0` (the shoulder offset keeps the wrist centre d3 from that axis), so no q1 exists
+    let p = Puma560Params::default();
+    let mut t = dh_runtime::nalgebra::Matrix4::identity();
+    t[(2, 3)] = 0.5;
+    let ik = Puma560::inverse(&t, &p);
+    assert!(
+        ik.iter()
+            .all(|b| *b == InverseBranch::Infeasible { unknown: "q1" }),
+        "{:?}",
+        ik.branches()
+    );
+}
