@@ -50,8 +50,6 @@ pub struct ArmStep {
     /// `[a, b, c]` (trig, quadratic), `[a1, b1, c1, a2, b2, c2]` (pair), `[a, b]` (linear),
     /// in the pose entries, the parameters and the joints of earlier steps.
     pub coefficients: Vec<Poly>,
-    /// The determinant of a pair (`a1 b2 - a2 b1`), the leading coefficient of a linear step.
-    pub determinant: Option<Poly>,
     /// Where the equations come from, for the documentation.
     pub sources: Vec<String>,
     /// The determinant (or, for two roots, `a^2 + b^2`; for a prismatic joint the leading
@@ -143,11 +141,10 @@ fn best_step(
     samples: &mut Samples,
     cache: &mut FormCache,
 ) -> Result<Option<Ranked>, CasError> {
-    let step = |kind, coefficients: Vec<Poly>, determinant, used: &[&Equation]| ArmStep {
+    let step = |kind, coefficients: Vec<Poly>, used: &[&Equation]| ArmStep {
         joint: x.clone(),
         kind,
         coefficients,
-        determinant,
         sources: used.iter().map(|e| e.source.clone()).collect(),
         on_poses: None,
         length_scaled: used.iter().any(|e| e.length_scaled),
@@ -177,18 +174,12 @@ fn best_step(
             }
             if c.len() == 2 {
                 let rank = (u8::from(!b.constant), b.depends, cost);
-                let s = step(
-                    ArmStepKind::Linear,
-                    vec![c[1].clone(), c[0].clone()],
-                    Some(c[1].clone()),
-                    &[e],
-                );
+                let s = step(ArmStepKind::Linear, vec![c[1].clone(), c[0].clone()], &[e]);
                 offer(rank, s);
             } else {
                 let s = step(
                     ArmStepKind::Quadratic,
                     vec![c[2].clone(), c[1].clone(), c[0].clone()],
-                    None,
                     &[e],
                 );
                 offer((2, 0, cost), s);
@@ -212,10 +203,7 @@ fn best_step(
     }
     for (i, (e, f)) in forms.iter().enumerate() {
         let (c, ab) = (&f.coefficients, &f.sampled);
-        offer(
-            (2, 0, size(c)),
-            step(ArmStepKind::Trig, c.clone(), None, &[e]),
-        );
+        offer((2, 0, size(c)), step(ArmStepKind::Trig, c.clone(), &[e]));
         for (g, h) in &forms[i + 1..] {
             let (d, cd) = (&h.coefficients, &h.sampled);
             let mut det = vec![vec![0.0; ab[0][0].len()]; ab[0].len()];
@@ -234,7 +222,7 @@ fn best_step(
             let mut coefficients = c.clone();
             coefficients.extend(d.iter().cloned());
             let rank = (u8::from(!b.constant), b.depends, size(&coefficients));
-            offer(rank, step(ArmStepKind::Pair, coefficients, None, &[e, g]));
+            offer(rank, step(ArmStepKind::Pair, coefficients, &[e, g]));
         }
     }
     Ok(best)
@@ -343,24 +331,22 @@ pub fn derive_arm_inverse(decl: &ChainDecl) -> Result<ArmInverse, CasError> {
             )));
         }
     }
-    let all = equations(&elems, &names, &pose)?;
+    let mut all = equations(&elems, &names, &pose)?;
+    for e in &mut all {
+        e.joints = joints.iter().map(|j| e.poly.involves(j)).collect();
+    }
     let fk = elems
         .iter()
         .try_fold(Matrix::identity(4), |acc, e| acc.mul(e))?;
     let on_poses = OnPoses::new(&pose, &fk);
     let mut samples = Samples::new(decl, &joints, &pose, &fk)?;
-    let mut known: Vec<Symbol> = Vec::new();
     let mut solved = vec![false; joints.len()];
     let mut cache = FormCache::new();
-    let mut all = all;
-    for e in &mut all {
-        e.joints = joints.iter().map(|j| e.poly.involves(j)).collect();
-    }
-    let mut steps = Vec::new();
-    while known.len() < joints.len() {
+    let mut steps: Vec<ArmStep> = Vec::new();
+    while steps.len() < joints.len() {
         let mut best: Option<((u8, usize, usize), usize, ArmStep)> = None;
         for (index, x) in joints.iter().enumerate() {
-            if known.contains(x) {
+            if solved[index] {
                 continue;
             }
             let alone: Vec<(usize, &Equation)> = all
@@ -380,11 +366,12 @@ pub fn derive_arm_inverse(decl: &ChainDecl) -> Result<ArmInverse, CasError> {
                 }
             }
         }
-        let Some((_, _, step)) = best else {
-            let left: Vec<&str> = joints
-                .iter()
-                .filter(|j| !known.contains(j))
-                .map(Symbol::name)
+        let Some((_, _, mut step)) = best else {
+            let quoted = |j: &Symbol| format!("`{}`", j.name());
+            let found: Vec<String> = steps.iter().map(|s| quoted(&s.joint)).collect();
+            let left: Vec<String> = (0..joints.len())
+                .filter(|&j| !solved[j])
+                .map(|j| quoted(&joints[j]))
                 .collect();
             return Err(unsupported(format!(
                 "the table does not decouple: after {} no equation of a split `L^-1 T R^-1 = M` \
@@ -392,35 +379,24 @@ pub fn derive_arm_inverse(decl: &ChainDecl) -> Result<ArmInverse, CasError> {
                  `a cos x + b sin x + c = 0` (or a polynomial of degree at most 2 in a \
                  prismatic joint); closed forms exist for a spherical wrist or three parallel \
                  axes",
-                if known.is_empty() {
+                if found.is_empty() {
                     "nothing".to_string()
                 } else {
-                    known
-                        .iter()
-                        .map(|j| format!("`{}`", j.name()))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    found.join(", ")
                 },
-                left.iter()
-                    .map(|j| format!("`{j}`"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                left.join(", ")
             )));
         };
-        let mut step = step;
-        let used: Vec<&Equation> = all
+        // the equations in the order of the step's coefficients
+        let used: Vec<&Equation> = step
+            .sources
             .iter()
-            .filter(|e| step.sources.contains(&e.source))
+            .filter_map(|source| all.iter().find(|e| e.source == *source))
             .collect();
         step.on_poses = Some(confirm(&step, &used, &on_poses)?);
-        if step.kind == ArmStepKind::Pair {
-            let c = &step.coefficients;
-            step.determinant = Some(c[0].mul(&c[4]).sub(&c[3].mul(&c[1])));
-        }
         if let Some(i) = joints.iter().position(|j| *j == step.joint) {
             solved[i] = true;
         }
-        known.push(step.joint.clone());
         steps.push(step);
     }
     Ok(ArmInverse { steps, pose })
