@@ -2,15 +2,11 @@
 //! step, the plan that hands them to `dh_runtime`'s driver, and `inverse` / `inverse_with`.
 
 use super::dag::Dag;
-use super::rust::{function, function_sc_of_first, Function, Shape};
+use super::rust::{function, function_sc_of_first, lit, Function, Shape};
 use crate::cas::{display, CasError};
 use crate::model::{ArmInverse, ArmStepKind, SerialChain};
-use proc_macro2::{Literal, TokenStream};
+use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
-
-fn lit(n: usize) -> Literal {
-    Literal::usize_unsuffixed(n)
-}
 
 /// The items of the arm's inverse and the operation count of each step.
 pub fn emit_arm_inverse(

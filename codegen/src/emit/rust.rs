@@ -51,6 +51,11 @@ pub fn ident(name: &str) -> Ident {
     Ident::new_raw(name, Span::call_site())
 }
 
+/// An unsuffixed integer literal (an array length, an index).
+pub(crate) fn lit(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
+}
+
 fn literal(v: f64) -> TokenStream {
     let lit = Literal::f64_suffixed(v.abs());
     if v.is_sign_negative() && v != 0.0 {

@@ -4,15 +4,11 @@
 
 use super::chain::{build, check, jacobian_nodes};
 use super::dag::Dag;
-use super::rust::{function, Function, Shape};
+use super::rust::{function, lit, Function, Shape};
 use crate::cas::{CasError, Poly, Symbol};
 use crate::model::{Inverse, InverseStep, Mechanism, SerialChain, TWIST_ROWS};
-use proc_macro2::{Literal, TokenStream};
+use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
-
-fn lit(n: usize) -> Literal {
-    Literal::usize_unsuffixed(n)
-}
 
 /// The joints a polynomial involves, as flags over `joints`.
 fn involved(p: &[Poly], joints: &[Symbol]) -> Vec<bool> {
