@@ -142,7 +142,7 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         // does not, the reason is a documented constant rather than an error, unless the
         // declaration asks for the inverse (`solve inverse;`)
         let search = cas::limits::with_work_limit(model::limits::MAX_ARM_INVERSE_WORK, || {
-            model::derive_arm_inverse(chain)
+            model::derive_arm_inverse(&derived)
         });
         match search {
             Ok(inverse) => out.extend(emit::emit_arm_inverse(&derived, &inverse)?.0),
@@ -157,10 +157,9 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
                     ),
                     e => format!("The table has no closed-form inverse here: {e}."),
                 };
-                let why_doc = why.clone();
                 out.extend(quote::quote! {
                     impl #name {
-                        #[doc = #why_doc]
+                        #[doc = #why]
                         pub const INVERSE_UNAVAILABLE: &'static str = #why;
                     }
                 });

@@ -110,8 +110,9 @@ fn derivation(c: &mut Criterion) {
             b.iter(|| codegen::expand_declaration(black_box(model)).unwrap())
         });
         let decl = codegen::model::parse_declaration(model).unwrap();
+        let chain = codegen::model::derive_chain(&decl.chains[0]).unwrap();
         g.bench_function(format!("{name}: derive the inverse alone"), |b| {
-            b.iter(|| codegen::model::derive_arm_inverse(black_box(&decl.chains[0])).unwrap())
+            b.iter(|| codegen::model::derive_arm_inverse(black_box(&chain)).unwrap())
         });
     }
     g.finish();

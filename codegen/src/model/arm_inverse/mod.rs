@@ -19,7 +19,7 @@
 mod equations;
 mod poses;
 
-use super::decl::ChainDecl;
+use super::chain::SerialChain;
 use super::mechanism::elements;
 use crate::cas::{collect, CasError, Matrix, Poly, Symbol, SymbolKind};
 use equations::{equations, pose_symbols, unsupported, Equation};
@@ -283,7 +283,8 @@ fn confirm(step: &ArmStep, equations: &[&Equation], on_poses: &OnPoses) -> Resul
 }
 
 /// Derives the closed-form inverse of a serial chain, or says why there is none.
-pub fn derive_arm_inverse(decl: &ChainDecl) -> Result<ArmInverse, CasError> {
+pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
+    let decl = &chain.decl;
     if !decl.legs.is_empty() {
         return Err(unsupported(
             "a closed-loop mechanism's inverse comes from its declared steps".into(),
@@ -335,11 +336,10 @@ pub fn derive_arm_inverse(decl: &ChainDecl) -> Result<ArmInverse, CasError> {
     for e in &mut all {
         e.joints = joints.iter().map(|j| e.poly.involves(j)).collect();
     }
-    let fk = elems
-        .iter()
-        .try_fold(Matrix::identity(4), |acc, e| acc.mul(e))?;
-    let on_poses = OnPoses::new(&pose, &fk);
-    let mut samples = Samples::new(decl, &joints, &pose, &fk)?;
+    // the end transform the chain's derivation already has: base, rows and tool
+    let fk = &chain.transform;
+    let on_poses = OnPoses::new(&pose, fk);
+    let mut samples = Samples::new(decl, &joints, &pose, fk)?;
     let mut solved = vec![false; joints.len()];
     let mut cache = FormCache::new();
     let mut steps: Vec<ArmStep> = Vec::new();
