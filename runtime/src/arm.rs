@@ -20,7 +20,6 @@ pub type ArmFn<P, const Q: usize, const J: usize, const N: usize> =
     fn(&[f64; Q], &[[f64; 2]; J], &P) -> [f64; N];
 
 /// One derived step, as data.
-#[derive(Clone, Copy)]
 pub enum ArmStep<P: 'static, const Q: usize, const J: usize> {
     /// `a cos x + b sin x + c = 0`: `[a, b, c]`, two roots.
     Trig {
@@ -42,6 +41,8 @@ pub enum ArmStep<P: 'static, const Q: usize, const J: usize> {
         /// Whether the equations are lengths (their determinant is compared with the squared
         /// size of the pose's translation) rather than rotation entries.
         length_scaled: bool,
+        /// Its value at some nodes from a sibling's, where the derivation proved it.
+        mirror: Option<Mirror>,
     },
     /// `a x + b = 0` for a prismatic joint.
     Linear {
@@ -58,6 +59,43 @@ pub enum ArmStep<P: 'static, const Q: usize, const J: usize> {
         coefficients: ArmFn<P, Q, J, 3>,
     },
 }
+
+/// A one-root step's value at the nodes below an earlier two-root step's second root,
+/// from its value at the matching node below the first (derived: the equations there are
+/// its own with the signs of `cos x`, `sin x` changed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mirror {
+    /// The bit in which a node's index differs from its partner's (set at the second root).
+    pub partner: usize,
+    /// `cos x` at the node is `cos` times the partner's.
+    pub cos: f64,
+    /// `sin x` at the node is `sin` times the partner's.
+    pub sin: f64,
+}
+
+impl Mirror {
+    /// The value from the partner's: `x`, `-x`, `pi - x` or `x + pi`, in `(-pi, pi]`.
+    #[inline(always)]
+    fn apply(&self, (x, [s, c]): (f64, [f64; 2])) -> (f64, [f64; 2]) {
+        use std::f64::consts::PI;
+        let angle = match (self.cos > 0.0, self.sin > 0.0) {
+            (true, true) => x,
+            (true, false) => -x,
+            (false, true) => wrap(PI - x),
+            (false, false) => wrap(x + PI),
+        };
+        (angle, [self.sin * s, self.cos * c])
+    }
+}
+
+// by hand: a derive would ask `P: Copy`, though a step holds only function pointers
+impl<P: 'static, const Q: usize, const J: usize> Clone for ArmStep<P, Q, J> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<P: 'static, const Q: usize, const J: usize> Copy for ArmStep<P, Q, J> {}
 
 impl<P: 'static, const Q: usize, const J: usize> ArmStep<P, Q, J> {
     fn joint(&self) -> usize {
@@ -195,6 +233,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
     }
 
     /// The branch bit of each two-root step (the last such step is bit 0) and their number.
+    #[inline(always)]
     fn branch_bits(&self) -> ([usize; MAX_ARM_STEPS], usize) {
         let mut bits = [0; MAX_ARM_STEPS];
         let mut next = 0;
@@ -319,10 +358,27 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         let joint = self.steps[N].joint();
         let n = f.count.min(B);
         let mut outcomes = [Outcome::Infeasible; B];
-        for (i, o) in outcomes.iter_mut().enumerate().take(n) {
-            if f.dead[i].is_none() {
-                *o = self.outcome(N, &f.known[i], &f.sc[i], p, scale);
+        let mirror = match self.steps[N] {
+            ArmStep::Pair { mirror, .. } => mirror,
+            _ => None,
+        };
+        for i in 0..n {
+            if f.dead[i].is_some() {
+                continue;
             }
+            // a mirrored node takes its partner's root (computed first: its index is lower),
+            // unless a singular pose left a joint free on either side
+            if let Some(m) = mirror.filter(|m| i & m.partner != 0) {
+                let partner = i ^ m.partner;
+                if let (Outcome::Roots([r, _]), None, None) =
+                    (outcomes[partner], f.free[i], f.free[partner])
+                {
+                    let r = m.apply(r);
+                    outcomes[i] = Outcome::Roots([r, r]);
+                    continue;
+                }
+            }
+            outcomes[i] = self.outcome(N, &f.known[i], &f.sc[i], p, scale);
         }
         let two = self.steps[N].two_roots() && 2 * n <= B;
         for i in (0..n).rev() {

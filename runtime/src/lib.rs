@@ -26,7 +26,7 @@ pub mod rigid;
 pub mod traits;
 pub mod trig;
 
-pub use arm::{ArmFn, ArmPlan, ArmStep, MAX_ARM_STEPS};
+pub use arm::{ArmFn, ArmPlan, ArmStep, Mirror, MAX_ARM_STEPS};
 pub use forward::{ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap, Poses};
 pub use inverse::{
     CoupledSolution, InverseBranch, InverseError, InverseOptions, InversePlan, InverseSolution,

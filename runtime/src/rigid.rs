@@ -62,24 +62,30 @@ pub fn length_scale(pose: &Matrix4<f64>) -> f64 {
 
 /// The largest entry of `t - pose` over the rotation and/or the translation (NaN when an
 /// entry is): how far a solution's transform is from the pose it solves.
+#[inline]
 pub fn pose_deviation(
     t: &Matrix4<f64>,
     pose: &Matrix4<f64>,
     rotation: bool,
     translation: bool,
 ) -> f64 {
+    // branch-free: the largest difference, and whether any was NaN
     let mut deviation = 0.0f64;
-    for r in 0..3 {
-        let columns = if rotation { 0 } else { 3 }..if translation { 4 } else { 3 };
-        for c in columns {
+    let mut nan = false;
+    let first = if rotation { 0 } else { 3 };
+    let last = if translation { 4 } else { 3 };
+    for c in first..last {
+        for r in 0..3 {
             let d = (t[(r, c)] - pose[(r, c)]).abs();
-            if d.is_nan() {
-                return f64::NAN;
-            }
+            nan |= d.is_nan();
             deviation = deviation.max(d);
         }
     }
-    deviation
+    if nan {
+        f64::NAN
+    } else {
+        deviation
+    }
 }
 
 /// `a * b` for rigid transforms (last rows `0 0 0 1`), without the last row's products.

@@ -146,7 +146,20 @@ pub fn roots_sin_cos_fast(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64;
     let inv = 1.0 / r2;
     let (s0, c0) = ((-b * c + a * d) * inv, (-a * c - b * d) * inv);
     let (s1, c1) = ((-b * c - a * d) * inv, (-a * c + b * d) * inv);
-    Ok([[atan2(s0, c0), s0, c0], [atan2(s1, c1), s1, c1]])
+    let x0 = atan2(s0, c0);
+    // a missing term (mostly a derived constant zero, so the tests fold away) relates the
+    // roots: `b = 0`: `±x` (exact, `atan2` being odd in `y`); `c = 0`: `x + pi`; `a = 0`:
+    // `pi - x`
+    let x1 = if b == 0.0 {
+        -x0
+    } else if c == 0.0 {
+        wrap(x0 + std::f64::consts::PI)
+    } else if a == 0.0 {
+        wrap(std::f64::consts::PI - x0)
+    } else {
+        atan2(s1, c1)
+    };
+    Ok([[x0, s0, c0], [x1, s1, c1]])
 }
 
 /// One root of [`roots_sin_cos`] (`second`: the `-acos` one), computing only that one, and its

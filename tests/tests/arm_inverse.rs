@@ -1,7 +1,7 @@
 //! The closed-form inverse of five industrial arms, derived from their tables alone.
 #![forbid(unsafe_code)]
 
-use dh_runtime::{InverseBranch, InverseError, InverseOptions};
+use dh_runtime::{ArmPlan, ArmStep, InverseBranch, InverseError, InverseOptions, Mirror};
 use generated::irb140::{Irb140, Irb140Params};
 use generated::kr5::{Kr5, Kr5Params};
 use generated::puma560::{Puma560, Puma560Params};
@@ -494,4 +494,108 @@ fn an_equation_that_reads_zero_equals_c_is_infeasible_unless_c_vanishes() {
         "{:?}",
         ik.branches()
     );
+}
+
+/// The plan with every mirror removed: each node's steps computed from its own equations.
+fn without_mirrors<P, const J: usize, const Q: usize, const S: usize>(
+    plan: &ArmPlan<P, J, Q, S>,
+) -> ArmPlan<P, J, Q, S> {
+    ArmPlan {
+        joints: plan.joints,
+        revolute: plan.revolute,
+        steps: plan.steps.map(|s| match s {
+            ArmStep::Pair {
+                joint,
+                coefficients,
+                length_scaled,
+                ..
+            } => ArmStep::Pair {
+                joint,
+                coefficients,
+                length_scaled,
+                mirror: None,
+            },
+            other => other,
+        }),
+        transform: plan.transform,
+    }
+}
+
+fn mirrors<P, const J: usize, const Q: usize, const S: usize>(
+    plan: &ArmPlan<P, J, Q, S>,
+) -> Vec<(&'static str, Mirror)> {
+    plan.steps
+        .iter()
+        .filter_map(|s| match s {
+            ArmStep::Pair {
+                joint,
+                mirror: Some(m),
+                ..
+            } => Some((plan.joints[*joint], *m)),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn the_wrist_flip_is_derived_and_agrees_with_solving_each_branch() {
+    // the algebra finds the textbook flip: at q5's second root (-q5), q4 + pi and q6 + pi
+    let flip = Mirror {
+        partner: 1,
+        cos: -1.0,
+        sin: -1.0,
+    };
+    assert_eq!(mirrors(Puma560::INVERSE_PLAN), [("q4", flip), ("q6", flip)]);
+    assert_eq!(
+        mirrors(Stanford::INVERSE_PLAN),
+        [("q4", flip), ("q6", flip)]
+    );
+    // the UR5's q2, q4 follow q3, which has no mirror: only q6 flips with q5
+    assert_eq!(mirrors(Ur5::INVERSE_PLAN), [("q6", flip)]);
+    assert!(Puma560::INVERSE_TEXT[4]
+        .contains("q4 = q4 + pi (of its value at the first root) at the second root of q5"));
+    // every branch equals the one solved from its own equations, to rounding, generic and
+    // at the wrist singularity (where the mirrored nodes solve for themselves)
+    let (p, plain) = (
+        Puma560Params::default(),
+        without_mirrors(Puma560::INVERSE_PLAN),
+    );
+    let (u, plain_ur5) = (Ur5Params::default(), without_mirrors(Ur5::INVERSE_PLAN));
+    let options = InverseOptions::default();
+    let mut rng = Rng(41);
+    let mut compared = 0;
+    for k in 0..20_000 {
+        let mut q = angles(&mut rng);
+        if k % 10 == 0 {
+            q[4] = 0.0;
+        }
+        let pairs = [
+            (
+                Puma560::inverse(&Puma560::transform(&q, &p), &p),
+                plain.solve::<8>(&Puma560::transform(&q, &p), &p, &options),
+            ),
+            (
+                Ur5::inverse(&Ur5::transform(&q, &u), &u),
+                plain_ur5.solve::<8>(&Ur5::transform(&q, &u), &u, &options),
+            ),
+        ];
+        for (fast, slow) in &pairs {
+            for (a, b) in fast.iter().zip(slow.iter()) {
+                match (a.solution(), b.solution()) {
+                    (Some(a), Some(b)) => {
+                        for j in 0..6 {
+                            assert!(
+                                tests::angle_diff(a.joints[j], b.joints[j]) < 1e-12,
+                                "{q:?}: joint {j}: {a:?} != {b:?}"
+                            );
+                        }
+                        compared += 1;
+                    }
+                    (None, None) => {}
+                    _ => panic!("{q:?}: {a:?} against {b:?}"),
+                }
+            }
+        }
+    }
+    assert!(compared > 250_000, "{compared}");
 }

@@ -4,7 +4,7 @@
 use super::dag::Dag;
 use super::rust::{function, function_sc_of_first, lit, Function, Shape};
 use crate::cas::{display, CasError};
-use crate::model::{ArmInverse, ArmStepKind, SerialChain};
+use crate::model::{describe_mirror, ArmInverse, ArmStepKind, SerialChain};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
@@ -64,8 +64,35 @@ pub fn emit_arm_inverse(
             k + 1,
             step.sources.join(" and ")
         );
+        // the mirrored nodes: the partner differs in the bit of the two-root step mirrored
+        let mirror = step.mirror.map(|m| {
+            let between = inv.steps[m.of + 1..k]
+                .iter()
+                .filter(|s| matches!(s.kind, ArmStepKind::Trig | ArmStepKind::Quadratic))
+                .count();
+            let of = inv.steps[m.of].joint.name().to_string();
+            let formula = describe_mirror(joint, m.cos, m.sin);
+            (
+                1usize << between,
+                f64::from(m.cos),
+                f64::from(m.sin),
+                of,
+                formula,
+            )
+        });
+        let (mirrored, doc) = match &mirror {
+            Some((_, _, _, of, formula)) => (
+                format!("; {joint} = {formula} (of its value at the first root) at the second root of {of}"),
+                format!(
+                    "{doc} At the second root of `{of}`, `{joint}` is `{formula}` of its value at \
+                     the first: its equations with that root's signs substituted are its own in \
+                     that value, so the driver skips this step there."
+                ),
+            ),
+            None => (String::new(), doc),
+        };
         texts.push(format!(
-            "{joint}: {form}, from {}",
+            "{joint}: {form}, from {}{mirrored}",
             step.sources.join(" and ")
         ));
         let f = Function {
@@ -91,7 +118,13 @@ pub fn emit_arm_inverse(
             }
             ArmStepKind::Pair => {
                 let l = step.length_scaled;
-                quote!(::dh_runtime::ArmStep::Pair { joint: #j, coefficients: Self::#fsc, length_scaled: #l })
+                let mirror = match &mirror {
+                    Some((partner, cos, sin, _, _)) => {
+                        quote!(Some(::dh_runtime::Mirror { partner: #partner, cos: #cos, sin: #sin }))
+                    }
+                    None => quote!(None),
+                };
+                quote!(::dh_runtime::ArmStep::Pair { joint: #j, coefficients: Self::#fsc, length_scaled: #l, mirror: #mirror })
             }
             ArmStepKind::Linear => quote!(::dh_runtime::ArmStep::Linear { joint: #j, coefficients: Self::#fsc }),
             ArmStepKind::Quadratic => quote!(::dh_runtime::ArmStep::Quadratic { joint: #j, coefficients: Self::#fsc }),

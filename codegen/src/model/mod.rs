@@ -7,7 +7,9 @@ mod decl;
 mod inverse;
 mod mechanism;
 
-pub use arm_inverse::{derive_arm_inverse, ArmInverse, ArmStep, ArmStepKind};
+pub use arm_inverse::{
+    derive_arm_inverse, describe_mirror, ArmInverse, ArmStep, ArmStepKind, StepMirror,
+};
 pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain};
 pub use decl::limits;
 pub use decl::{

@@ -17,12 +17,14 @@
 //! can vanish, so a singular set (the wrist's `s_5 = 0`) is met by as few steps as possible.
 
 mod equations;
+mod mirror;
 mod poses;
 
 use super::chain::SerialChain;
 use super::mechanism::elements;
 use crate::cas::{collect, CasError, Matrix, Poly, Symbol, SymbolKind};
 use equations::{equations, pose_symbols, unsupported, Equation};
+pub use mirror::{describe as describe_mirror, StepMirror};
 use poses::{behaviour, OnPoses, Samples};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -59,6 +61,8 @@ pub struct ArmStep {
     /// Whether the equations are lengths (the translation) rather than rotation entries,
     /// which sets the scale a vanishing determinant is measured against.
     pub length_scaled: bool,
+    /// Its value at the second root of an earlier two-root step, from its value at the first.
+    pub mirror: Option<StepMirror>,
 }
 
 /// The derived inverse.
@@ -148,6 +152,7 @@ fn best_step(
         sources: used.iter().map(|e| e.source.clone()).collect(),
         on_poses: None,
         length_scaled: used.iter().any(|e| e.length_scaled),
+        mirror: None,
     };
     let mut best: Option<Ranked> = None;
     let mut offer = |rank: (u8, usize, usize), s: ArmStep| {
@@ -399,5 +404,6 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
         }
         steps.push(step);
     }
+    mirror::find_mirrors(&mut steps);
     Ok(ArmInverse { steps, pose })
 }
