@@ -42,6 +42,12 @@ pub mod opw {
     include!(concat!(env!("OUT_DIR"), "/opw.rs"));
 }
 
+/// From `models/offset_arm.dh`: a PUMA-like arm with constant angles off the multiples of
+/// `pi/12` (a shoulder offset, a turned flange, a tilted tool).
+pub mod offset_arm {
+    include!(concat!(env!("OUT_DIR"), "/offset_arm.rs"));
+}
+
 /// From `models/stanford.dh`: the Stanford arm (a prismatic third joint, a spherical wrist).
 pub mod stanford {
     include!(concat!(env!("OUT_DIR"), "/stanford.rs"));

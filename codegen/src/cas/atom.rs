@@ -116,6 +116,11 @@ impl AtomId {
         let reduction = match &atom {
             Atom::Radical(p) => Reduction::Radical(*p),
             Atom::Sin(s) => Reduction::Sin(AtomId::of(Atom::Cos(s.clone()))),
+            // a constant angle's sine and cosine (`sin(3/10)`, `sin(pi/5)`): `s^2 = 1 - c^2`
+            // holds for any argument
+            Atom::Opaque(OpaqueFn::Sin, args) => {
+                Reduction::Sin(AtomId::of(Atom::Opaque(OpaqueFn::Cos, args.clone())))
+            }
             _ => Reduction::None,
         };
         TABLE.with(|t| {

@@ -4,7 +4,7 @@ use super::atom::{Atom, AtomId, OpaqueFn};
 use super::expr::{Expr, Func, Node};
 use super::number::{int, ratio, square_free_split, Q};
 use super::poly::{Mono, Poly};
-use super::symbol::Symbol;
+use super::symbol::{Symbol, SymbolKind};
 use super::{limits, CasError};
 use num_bigint::BigInt;
 use num_integer::Integer;
@@ -166,9 +166,12 @@ fn sqrt(p: &Poly) -> Result<Poly, CasError> {
     Ok(Poly::term(mono, Q::new(k, q.denom().clone())))
 }
 
-/// `(cos a, sin a)` for a canonical argument `a`.
+/// `(cos a, sin a)` for a canonical argument `a`: `a = k1 x1 + ... + r pi + C` expands into
+/// the sines and cosines of the symbols, the exact values at multiples of `pi/12`, and, for
+/// the rest `C` that no joint enters (`3/10`, `pi/5`, `beta/2`), the atoms `cos C`, `sin C`
+/// (related by `sin^2 = 1 - cos^2`, constant in time).
 fn trig(a: &Poly) -> Result<(Poly, Poly), CasError> {
-    let Some((angles, pi_multiple)) = affine_angles(a) else {
+    let Some((angles, pi_multiple, rest)) = affine_angles(a) else {
         return Ok((
             opaque(OpaqueFn::Cos, vec![a.clone()]),
             opaque(OpaqueFn::Sin, vec![a.clone()]),
@@ -186,6 +189,17 @@ fn trig(a: &Poly) -> Result<(Poly, Poly), CasError> {
             z = complex_mul(&z, &(c.clone(), si.clone()));
         }
     }
+    if !rest.is_zero() {
+        // one atom pair per angle up to its sign: cos(-C) = cos C, sin(-C) = -sin C
+        let (arg, sign) = if rest.leading_sign_positive() {
+            (rest, false)
+        } else {
+            (rest.neg(), true)
+        };
+        let c = opaque(OpaqueFn::Cos, vec![arg.clone()]);
+        let si = opaque(OpaqueFn::Sin, vec![arg]);
+        z = complex_mul(&z, &(c, if sign { si.neg() } else { si }));
+    }
     Ok(z)
 }
 
@@ -196,31 +210,55 @@ fn complex_mul(x: &(Poly, Poly), y: &(Poly, Poly)) -> (Poly, Poly) {
     )
 }
 
-/// Splits `a = k1 x1 + ... + kn xn + r pi` with small integers `ki`; `None` otherwise.
-fn affine_angles(a: &Poly) -> Option<(Vec<(Symbol, i64)>, Q)> {
+/// An angle split as `k1 x1 + ... + kn xn`, `r` of `r pi`, and the rest `C`.
+type AngleParts = (Vec<(Symbol, i64)>, Q, Poly);
+
+/// Splits `a = k1 x1 + ... + kn xn + r pi + C` with small integers `ki` and `C` free of
+/// joints (and of the symbols taken as angles); `None` where a joint enters otherwise.
+fn affine_angles(a: &Poly) -> Option<AngleParts> {
     let mut angles = Vec::new();
     let mut r = Q::zero();
+    let mut rest = Vec::new();
     for (m, q) in a.terms() {
-        let [(atom, 1)] = m.factors() else {
-            return None;
+        let single = match m.factors() {
+            [(atom, 1)] => Some(atom.atom()),
+            _ => None,
         };
-        match &*atom.atom() {
-            Atom::Pi => r += q,
-            Atom::Sym(s) => {
-                if !q.is_integer() {
-                    return None;
-                }
+        match single.as_deref() {
+            Some(Atom::Pi) => r += q,
+            Some(Atom::Sym(s)) if q.is_integer() => {
                 let k = q.to_integer().to_i64()?;
                 if k.unsigned_abs() > u64::from(limits::MAX_ANGLE_MULTIPLE) {
                     return None;
                 }
                 angles.push((s.clone(), k));
             }
-            _ => return None,
+            _ => rest.push((m.clone(), q.clone())),
         }
     }
+    let rest = Poly::from_terms(rest);
+    let moves = |s: &Symbol| s.kind() != SymbolKind::Constant;
+    if rest.atoms().iter().any(|atom| match &*atom.atom() {
+        Atom::Sym(s) | Atom::Cos(s) | Atom::Sin(s) => moves(s),
+        _ => atom.is_opaque() && rest_moves(*atom, &moves),
+    }) {
+        return None;
+    }
     angles.sort();
-    Some((angles, r))
+    Some((angles, r, rest))
+}
+
+/// Whether an opaque atom's arguments involve a symbol that is not a constant.
+fn rest_moves(atom: AtomId, moves: &dyn Fn(&Symbol) -> bool) -> bool {
+    match &*atom.atom() {
+        Atom::Opaque(_, args) => args.iter().any(|p| {
+            p.atoms().iter().any(|a| match &*a.atom() {
+                Atom::Sym(s) | Atom::Cos(s) | Atom::Sin(s) => moves(s),
+                _ => rest_moves(*a, moves),
+            })
+        }),
+        _ => false,
+    }
 }
 
 /// `(cos r pi, sin r pi)`: exact when `12 r` is an integer that is a multiple of 2 or 3
@@ -234,13 +272,29 @@ fn pi_values(r: &Q) -> (Poly, Poly) {
             return (cos_twelfths(m), cos_twelfths((m - 6).rem_euclid(24)));
         }
     }
-    // One atom per angle: reduce r into [0, 2) so cos(-6pi/5) and cos(4pi/5) coincide.
-    let two = int(2);
-    let r = r - &two * (r / &two).floor();
+    // One atom pair per angle up to symmetry: r into [0, 2), then `2 - r` (cos even, sin
+    // odd) and `1 - r` (cos odd, sin even) bring it into (0, 1/2), so that cos(-pi/5),
+    // cos(9pi/5) and -cos(4pi/5) are one atom
+    let (one, two) = (int(1), int(2));
+    let mut r = r - &two * (r / &two).floor();
+    let mut sin_sign = false;
+    let mut cos_sign = false;
+    if r > one {
+        r = &two - &r;
+        sin_sign = true;
+    }
+    if &r * &two > one {
+        r = &one - &r;
+        cos_sign = true;
+    }
     let arg = Poly::term(Mono::atom(AtomId::of(Atom::Pi), 1), r);
-    (
+    let (c, s) = (
         opaque(OpaqueFn::Cos, vec![arg.clone()]),
         opaque(OpaqueFn::Sin, vec![arg]),
+    );
+    (
+        if cos_sign { c.neg() } else { c },
+        if sin_sign { s.neg() } else { s },
     )
 }
 

@@ -253,6 +253,10 @@ impl Dag {
         if let (Some(&sn), Some(&cn)) = (self.by_value.get(&s), self.by_value.get(&c)) {
             return Ok((sn, cn));
         }
+        // a constant angle (`0.3`, `pi/5`): its sine and cosine are literals
+        if self.is_const(x).is_some() {
+            return Ok((self.constant_poly(s), self.constant_poly(c)));
+        }
         let sn = match self.known(&s) {
             Some(n) => n,
             None => self.push(Op::Sin(x), s),
