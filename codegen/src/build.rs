@@ -74,12 +74,15 @@ pub fn model_files(models: &Path) -> Result<Vec<PathBuf>, BuildError> {
 
 /// The Rust source for one model file's text (`origin` names it in the header).
 pub fn compile_source(src: &str, origin: &Path) -> Result<String, BuildError> {
-    let tokens = crate::expand_declaration(src).map_err(|e| BuildError::Declaration {
-        path: origin.to_path_buf(),
-        line: e.line,
-        column: e.column,
-        message: e.message,
-    })?;
+    let dir = origin.parent().unwrap_or(Path::new("."));
+    let load = crate::model::read_relative_to(dir);
+    let tokens =
+        crate::expand_declaration_with(src, &load).map_err(|e| BuildError::Declaration {
+            path: origin.to_path_buf(),
+            line: e.line,
+            column: e.column,
+            message: e.message,
+        })?;
     Ok(format!(
         "// Generated from {} by codegen::build; do not edit.\n{}",
         origin.display(),

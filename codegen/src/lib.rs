@@ -31,9 +31,21 @@ pub mod model;
 /// A call holds no memory of the algebra after it returns: the expressions and the atoms it
 /// interned are released (its output is tokens, so nothing refers to them), and a host that
 /// expands declarations for ever on one thread (a proc-macro server) stays bounded.
+///
+/// A URDF file the declaration names is read relative to the current directory; see
+/// [`expand_declaration_with`].
 pub fn expand_declaration(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
+    expand_declaration_with(src, &model::read_relative_to(std::path::Path::new(".")))
+}
+
+/// [`expand_declaration`], reading the files the declaration names with `load` (the build
+/// step reads them beside the model file, `dh_chain!` in the crate's folder).
+pub fn expand_declaration_with(
+    src: &str,
+    load: model::FileLoader<'_>,
+) -> Result<proc_macro2::TokenStream, model::DeclError> {
     let atoms = cas::atom::AtomScope::enter();
-    let out = expand(src);
+    let out = expand(src, load);
     cas::Expr::release_unused();
     drop(atoms);
     out
@@ -51,7 +63,10 @@ impl From<cas::CasError> for Failure {
     }
 }
 
-fn expand(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
+fn expand(
+    src: &str,
+    load: model::FileLoader<'_>,
+) -> Result<proc_macro2::TokenStream, model::DeclError> {
     let at_start = |e: cas::CasError| model::DeclError {
         offset: 0,
         len: 1,
@@ -60,7 +75,7 @@ fn expand(src: &str) -> Result<proc_macro2::TokenStream, model::DeclError> {
         message: e.to_string(),
     };
     let decl = match cas::limits::with_work_limit(cas::limits::MAX_DECLARATION_WORK, || {
-        model::parse_declaration(src).map_err(Failure::Decl)
+        model::parse_declaration_with(src, load).map_err(Failure::Decl)
     }) {
         Ok(d) => d,
         Err(Failure::Decl(e)) => return Err(e),

@@ -50,8 +50,24 @@ pub fn dh_chain(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     let mut src = String::new();
     let mut spans = Vec::new();
     flatten(&input, &mut src, &mut spans);
-    match codegen::expand_declaration(&src) {
-        Ok(tokens) => tokens.into(),
+    // files the declaration names (a URDF) are read in the invoking crate's folder, and
+    // included as bytes so that editing one rebuilds the crate
+    let dir = std::path::PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
+    let read = std::cell::RefCell::new(Vec::new());
+    let load = |name: &str| {
+        let text = codegen::model::read_relative_to(&dir)(name)?;
+        read.borrow_mut().push(dir.join(name).display().to_string());
+        Ok(text)
+    };
+    match codegen::expand_declaration_with(&src, &load) {
+        Ok(mut tokens) => {
+            for path in read.into_inner() {
+                tokens.extend(quote::quote!(
+                    const _: &[u8] = include_bytes!(#path);
+                ));
+            }
+            tokens.into()
+        }
         Err(e) => {
             let span = span_at(&spans, e.offset);
             let message = e.message;

@@ -68,6 +68,11 @@ pub mod ur5 {
     include!(concat!(env!("OUT_DIR"), "/ur5.rs"));
 }
 
+/// From `models/ur5_urdf.dh`: the UR5 read from its URDF file (`models/ur5.urdf`).
+pub mod ur5_urdf {
+    include!(concat!(env!("OUT_DIR"), "/ur5_urdf.rs"));
+}
+
 /// From `models/hybrid.dh`: the article's whole manipulator, its reference limb with the legs
 /// of both parallel mechanisms (`jacobian` and `js` are `J_s` at the end effector).
 pub mod hybrid {

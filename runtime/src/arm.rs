@@ -436,6 +436,13 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                     joints[j] = nearest_turn(joints[j], q[j], options.limits.map(|l| l[j]));
                 }
             }
+        } else if let Some(limits) = &options.limits {
+            // without a preference, an angle outside its range may still have a turn inside
+            for j in 0..J {
+                if self.revolute[j] {
+                    joints[j] = nearest_turn(joints[j], joints[j], Some(limits[j]));
+                }
+            }
         }
         if let Some(limits) = &options.limits {
             for (j, (&value, &(lo, hi))) in joints.iter().zip(limits).enumerate() {

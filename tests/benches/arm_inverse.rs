@@ -115,6 +115,13 @@ fn derivation(c: &mut Criterion) {
             b.iter(|| codegen::model::derive_arm_inverse(black_box(&chain)).unwrap())
         });
     }
+    // the same arm from its URDF file (joints read, quarter turns snapped, limits kept)
+    let models = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/models"));
+    let load = codegen::model::read_relative_to(models);
+    let model = include_str!("../../generated/models/ur5_urdf.dh");
+    g.bench_function("UR5 from its URDF: expand the declaration", |b| {
+        b.iter(|| codegen::expand_declaration_with(black_box(model), &load).unwrap())
+    });
     g.finish();
 }
 

@@ -151,6 +151,15 @@ pub fn emit_arm_inverse(
          reach), out of range or not rigid. Branch `k` takes the second root of two-root step \
          `s` where its bit is set (the last such step is bit 0)."
     );
+    // declared joint limits (a URDF's) are the inverse's by default
+    let defaults = if chain.decl.limits.is_some() {
+        quote!(::dh_runtime::InverseOptions {
+            limits: Some(Self::JOINT_LIMITS),
+            ..::dh_runtime::InverseOptions::default()
+        })
+    } else {
+        quote!(::dh_runtime::InverseOptions::default())
+    };
     let tokens = quote! {
         impl #name {
             /// The derived steps of the inverse, one line each: the joint, the equations, where
@@ -177,7 +186,7 @@ pub fn emit_arm_inverse(
                 pose: &::dh_runtime::nalgebra::Matrix4<f64>,
                 p: &#params,
             ) -> ::dh_runtime::InverseSolutions<#nl, #nl, #bl> {
-                Self::INVERSE_PLAN.solve(pose, p, &::dh_runtime::InverseOptions::default())
+                Self::INVERSE_PLAN.solve(pose, p, &#defaults)
             }
 
             /// [`Self::inverse`] with joint limits, a preferred configuration (the free

@@ -663,6 +663,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         quote!(None)
     };
     let chain_name = &chain.name;
+    let origin = urdf_items(chain);
     let tokens = quote! {
         #[doc = #params_doc]
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -695,6 +696,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             /// Entries of the Jacobian in LaTeX.
             pub const JACOBIAN_LATEX: [&'static str; #jn] = #jl;
             #det_consts
+            #origin
             #(#op_consts)*
             #(#fns)*
         }
@@ -718,4 +720,50 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         }
     };
     Ok(ChainCode { tokens, ops })
+}
+
+/// `f64` bounds as Rust: infinities by name.
+fn bound(x: f64) -> TokenStream {
+    if x == f64::INFINITY {
+        quote!(f64::INFINITY)
+    } else if x == f64::NEG_INFINITY {
+        quote!(f64::NEG_INFINITY)
+    } else {
+        quote!(#x)
+    }
+}
+
+/// `JOINT_LIMITS` where the declaration gives ranges, and a URDF chain's origin and snaps.
+fn urdf_items(chain: &SerialChain) -> TokenStream {
+    let mut out = TokenStream::new();
+    if let Some(limits) = &chain.decl.limits {
+        let n = limits.len();
+        let pairs = limits.iter().map(|&(lo, hi)| {
+            let (lo, hi) = (bound(lo), bound(hi));
+            quote!((#lo, #hi))
+        });
+        out.extend(quote! {
+            /// Each joint's range `(lower, upper)`, as declared (a URDF's `limit`; a continuous
+            /// joint is unbounded); the inverse kinematics keeps to them by default.
+            #[allow(clippy::approx_constant)]
+            pub const JOINT_LIMITS: [(f64, f64); #n] = [#(#pairs),*];
+        });
+    }
+    if let Some(u) = &chain.decl.urdf {
+        let doc = format!(
+            "Where the chain comes from: the URDF file `{}`, from link `{}` to link `{}`.",
+            u.file, u.links.0, u.links.1
+        );
+        let source = format!("{} {} {}", u.file, u.links.0, u.links.1);
+        let n = u.snaps.len();
+        let snaps = &u.snaps;
+        out.extend(quote! {
+            #[doc = #doc]
+            pub const URDF_SOURCE: &'static str = #source;
+            /// The angles the declaration's `snap` brought to multiples of `pi/12`, one line
+            /// each: which, from what, by how much.
+            pub const URDF_SNAPS: [&'static str; #n] = [#(#snaps),*];
+        });
+    }
+    out
 }

@@ -134,6 +134,21 @@ pub struct ChainDecl {
     /// `solve inverse;`: the closed-form inverse found from the table, an error where the
     /// table does not decouple (without it, a six-joint arm gets it where it exists).
     pub inverse_requested: bool,
+    /// Each joint's range, where the declaration gives them (a URDF's limits).
+    pub limits: Option<Vec<(f64, f64)>>,
+    /// Where the chain came from a URDF file: the file and the angles snapped.
+    pub urdf: Option<UrdfOrigin>,
+}
+
+/// A chain read from a URDF file: which, and what was snapped.
+#[derive(Clone, Debug)]
+pub struct UrdfOrigin {
+    /// The file as the declaration names it, with the base and tip links.
+    pub file: String,
+    /// `base` and `tip` links.
+    pub links: (String, String),
+    /// Each angle snapped to a multiple of `pi/12`, one line each.
+    pub snaps: Vec<String>,
 }
 
 /// What an inverse step reads from the given end transform.
@@ -227,6 +242,8 @@ enum Tok {
     Ident(String),
     Number(String),
     Punct(char),
+    /// A `"..."` string (a file name), without its quotes.
+    Str(String),
     End,
 }
 
@@ -267,6 +284,21 @@ fn lex(src: &str) -> Result<Vec<Token>, (usize, String)> {
                 start: at,
                 end: end_of(i),
             });
+        } else if c == '"' {
+            let body = i + 1;
+            i = body;
+            while i < bytes.len() && bytes[i].1 != '"' && bytes[i].1 != '\n' {
+                i += 1;
+            }
+            if bytes.get(i).map(|b| b.1) != Some('"') {
+                return Err((at, "a string without its closing `\"`".into()));
+            }
+            out.push(Token {
+                tok: Tok::Str(src[end_of(body)..end_of(i)].to_string()),
+                start: at,
+                end: end_of(i + 1),
+            });
+            i += 1;
         } else if "{}[]();:,=*/+-^√π·".contains(c) {
             i += 1;
             out.push(Token {
@@ -286,8 +318,33 @@ fn lex(src: &str) -> Result<Vec<Token>, (usize, String)> {
     Ok(out)
 }
 
-/// Parses a declaration.
+/// Reads a file a declaration names (a URDF file), by the name written in the declaration.
+pub type FileLoader<'a> = &'a dyn Fn(&str) -> Result<String, String>;
+
+/// Reads files relative to the current directory.
+pub fn read_relative_to(dir: &std::path::Path) -> impl Fn(&str) -> Result<String, String> + '_ {
+    move |name: &str| {
+        let path = dir.join(name);
+        let meta = std::fs::metadata(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        if meta.len() > limits::MAX_SOURCE as u64 * 16 {
+            return Err(format!(
+                "{} is {} bytes long; at most {} are read",
+                path.display(),
+                meta.len(),
+                limits::MAX_SOURCE * 16
+            ));
+        }
+        std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
+    }
+}
+
+/// Parses a declaration; a URDF file it names is read relative to the current directory.
 pub fn parse_declaration(src: &str) -> Result<Declaration, DeclError> {
+    parse_declaration_with(src, &read_relative_to(std::path::Path::new(".")))
+}
+
+/// Parses a declaration, reading the files it names with `load`.
+pub fn parse_declaration_with(src: &str, load: FileLoader<'_>) -> Result<Declaration, DeclError> {
     if src.len() > limits::MAX_SOURCE {
         return Err(error(
             src,
@@ -305,6 +362,7 @@ pub fn parse_declaration(src: &str) -> Result<Declaration, DeclError> {
         src,
         tokens,
         pos: 0,
+        load,
     };
     let mut chains: Vec<ChainDecl> = Vec::new();
     while p.peek() != &Tok::End {
@@ -380,6 +438,7 @@ struct Parser<'a> {
     src: &'a str,
     tokens: Vec<Token>,
     pos: usize,
+    load: FileLoader<'a>,
 }
 
 /// What a name in a chain stands for, to reject clashes.
@@ -424,6 +483,7 @@ impl<'a> Parser<'a> {
             Tok::Ident(s) => format!("`{s}`"),
             Tok::Number(s) => format!("`{s}`"),
             Tok::Punct(c) => format!("`{c}`"),
+            Tok::Str(s) => format!("`\"{s}\"`"),
             Tok::End => "the end of the declaration".into(),
         }
     }
@@ -519,6 +579,9 @@ impl<'a> Parser<'a> {
         let name = self.ident("the chain's name")?;
         self.rust_name(&name)?;
         self.punct('{')?;
+        if self.peek() == &Tok::Ident("urdf".into()) {
+            return self.urdf_chain(name);
+        }
         let mut raw = RawChain::default();
         loop {
             if self.peek() == &Tok::Punct('}') {
@@ -529,6 +592,123 @@ impl<'a> Parser<'a> {
             self.entry(&key, &mut raw)?;
         }
         self.lower(name, raw)
+    }
+
+    /// A string literal.
+    fn string(&mut self, expected: &str) -> Result<Spanned<String>, DeclError> {
+        match self.peek().clone() {
+            Tok::Str(s) => {
+                let offset = self.bump().start;
+                Ok(Spanned { value: s, offset })
+            }
+            _ => Err(self.err_here(expected)),
+        }
+    }
+
+    /// `KEY: "value"`.
+    fn string_entry(&mut self, key: &str) -> Result<Spanned<String>, DeclError> {
+        let k = self.ident(&format!("`{key}`"))?;
+        if k.value != key {
+            return Err(self.err_on(&k, format!("expected `{key}`, found `{}`", k.value)));
+        }
+        self.punct(':')?;
+        self.string(&format!("the {key} as a string (`\"...\"`)"))
+    }
+
+    /// A chain read from a URDF file: `urdf: "arm.urdf", base: "base_link", tip: "tool0";`,
+    /// then optionally `snap: 0.0001;` (angles within that many radians of a multiple of
+    /// `pi/12` become it) and `solve inverse;`.
+    fn urdf_chain(&mut self, name: Spanned<String>) -> Result<ChainDecl, DeclError> {
+        let file = self.string_entry("urdf")?;
+        self.punct(',')?;
+        let base = self.string_entry("base")?;
+        self.punct(',')?;
+        let tip = self.string_entry("tip")?;
+        self.punct(';')?;
+        let (mut snap, mut inverse_requested) = (None, false);
+        loop {
+            if self.peek() == &Tok::Punct('}') {
+                self.bump();
+                break;
+            }
+            let key =
+                self.ident("`snap`, `solve inverse;` or `}` (a URDF chain's table is the file's)")?;
+            match key.value.as_str() {
+                "snap" => {
+                    self.dup(&key, snap.is_some())?;
+                    self.punct(':')?;
+                    let (at, len) = self.here();
+                    let tol = match self.peek().clone() {
+                        Tok::Number(n) => n.parse::<f64>().ok().filter(|t| (0.0..0.1).contains(t)),
+                        _ => None,
+                    };
+                    let Some(tol) = tol else {
+                        return Err(self.err_at(at, len, "expected a tolerance in radians below 0.1 (`snap: 0.0001;`)".into()));
+                    };
+                    self.bump();
+                    self.punct(';')?;
+                    snap = Some(tol);
+                }
+                "solve" => {
+                    let kind = self.ident("`inverse`")?;
+                    if kind.value != "inverse" || self.peek() != &Tok::Punct(';') {
+                        return Err(self.err_on(&kind, "a URDF chain takes `solve inverse;` (the closed-form inverse, found from its joints)".into()));
+                    }
+                    self.dup(&kind, inverse_requested)?;
+                    self.bump();
+                    inverse_requested = true;
+                }
+                other => {
+                    return Err(self.err_on(&key, format!("unknown entry `{other}` of a URDF chain: expected `snap` or `solve inverse;` (its joints and table come from the file)")))
+                }
+            }
+        }
+        let at_file =
+            |p: &Self, message: String| p.err_at(file.offset, file.value.len() + 2, message);
+        let text = (self.load)(&file.value)
+            .map_err(|e| at_file(self, format!("cannot read the URDF file: {e}")))?;
+        let chain = super::urdf::urdf_chain(&text, &base.value, &tip.value, snap, file.offset)
+            .map_err(|e| at_file(self, format!("{}: {e}", file.value)))?;
+        if chain.joints.len() > limits::MAX_JOINTS || chain.rows.len() > limits::MAX_ROWS {
+            return Err(at_file(self, format!(
+                "{}: {} joints and {} table elements between `{}` and `{}`; a chain has at most {} and {}",
+                file.value, chain.joints.len(), chain.rows.len(), base.value, tip.value, limits::MAX_JOINTS, limits::MAX_ROWS
+            )));
+        }
+        for j in &chain.joints {
+            if j.symbol.name() == name.value {
+                return Err(at_file(
+                    self,
+                    format!("joint `{}` has the chain's name", j.symbol.name()),
+                ));
+            }
+        }
+        Ok(ChainDecl {
+            name,
+            convention: Convention::Distal,
+            columns: [Column::B, Column::Theta, Column::A, Column::Alpha],
+            parameters: Vec::new(),
+            joints: chain.joints,
+            rows: chain.rows,
+            base: None,
+            tool: chain.tool,
+            tool_point: None,
+            tool_point_name: None,
+            frames: Vec::new(),
+            points: Vec::new(),
+            legs: Vec::new(),
+            active: Vec::new(),
+            task: None,
+            forward: Vec::new(),
+            inverse: Vec::new(),
+            inverse_requested,
+            limits: Some(chain.limits),
+            urdf: Some(UrdfOrigin {
+                file: file.value,
+                links: (base.value, tip.value),
+                snaps: chain.snaps,
+            }),
+        })
     }
 
     /// One entry of a `chain` item (`convention: ...;`, `table { ... }`, ...) into `raw`.
@@ -1233,6 +1413,8 @@ impl<'a> Parser<'a> {
             forward,
             inverse,
             inverse_requested,
+            limits: None,
+            urdf: None,
         })
     }
 
@@ -1410,7 +1592,7 @@ impl<'a> Parser<'a> {
     }
 }
 
-fn identity() -> Vec<Expr> {
+pub(super) fn identity() -> Vec<Expr> {
     (0..16)
         .map(|k| {
             if k % 5 == 0 {
@@ -1422,7 +1604,7 @@ fn identity() -> Vec<Expr> {
         .collect()
 }
 
-fn rotation(axis: &str, e: &Expr) -> Vec<Expr> {
+pub(super) fn rotation(axis: &str, e: &Expr) -> Vec<Expr> {
     let (c, s) = (e.cos(), e.sin());
     let mut m = identity();
     let (i, j) = match axis {
@@ -1437,7 +1619,7 @@ fn rotation(axis: &str, e: &Expr) -> Vec<Expr> {
     m
 }
 
-fn mat_mul(a: &[Expr], b: &[Expr]) -> Vec<Expr> {
+pub(super) fn mat_mul(a: &[Expr], b: &[Expr]) -> Vec<Expr> {
     (0..16)
         .map(|k| {
             let (r, c) = (k / 4, k % 4);

@@ -6,6 +6,7 @@ mod chain;
 mod decl;
 mod inverse;
 mod mechanism;
+mod urdf;
 
 pub use arm_inverse::{
     derive_arm_inverse, describe_mirror, ArmInverse, ArmStep, ArmStepKind, StepMirror,
@@ -13,11 +14,13 @@ pub use arm_inverse::{
 pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain};
 pub use decl::limits;
 pub use decl::{
-    parse_declaration, ChainDecl, Column, DeclError, Declaration, InverseSource, InverseStepDecl,
-    Joint, Param, Row, Spanned, TWIST_ROWS,
+    parse_declaration, parse_declaration_with, read_relative_to, ChainDecl, Column, DeclError,
+    Declaration, FileLoader, InverseSource, InverseStepDecl, Joint, Param, Row, Spanned,
+    UrdfOrigin, TWIST_ROWS,
 };
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
 pub use mechanism::{
     derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,
     Mechanism, Singularity,
 };
+pub use urdf::{urdf_chain, UrdfChain};

@@ -1,0 +1,214 @@
+//! URDF in: chains read from URDF files against the `k` crate's forward kinematics and
+//! Jacobian (an independent reader of the same files), the UR5's closed-form inverse from its
+//! URDF, and the errors a bad file or declaration gets.
+#![forbid(unsafe_code)]
+
+use dh_macro::dh_chain;
+use dh_runtime::nalgebra::{Matrix4, SMatrix};
+use generated::ur5_urdf::{Ur5Urdf, Ur5UrdfParams};
+use std::f64::consts::PI;
+use tests::arm_round_trip::arm_round_trip;
+use tests::round_trip::Rng;
+
+dh_chain! {
+    // a non-axis-aligned axis, a general one, rpy offsets off the multiples of pi/12, a
+    // prismatic joint along -x, a continuous joint, fixed joints, a branch off the chain
+    chain Skewed {
+        urdf: "urdf/skewed.urdf", base: "world", tip: "tip";
+    }
+}
+
+/// The `k` crate's chain from `base` to `tip` of a URDF file in this crate.
+fn k_chain(file: &str, tip: &str) -> k::SerialChain<f64> {
+    let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
+    let chain = k::Chain::<f64>::from_urdf_file(&path).unwrap();
+    let end = chain.find_link(tip).unwrap();
+    k::SerialChain::from_end(end)
+}
+
+/// `k`'s end transform and Jacobian (reordered to `[omega; v]`) at `q`.
+fn k_at(chain: &k::SerialChain<f64>, q: &[f64]) -> ([f64; 16], Vec<[f64; 6]>) {
+    chain.set_joint_positions_unchecked(q);
+    chain.update_transforms();
+    let t = chain.end_transform().to_homogeneous();
+    let j = k::jacobian(chain);
+    let columns = (0..q.len())
+        .map(|c| std::array::from_fn(|r| j[((r + 3) % 6, c)]))
+        .collect();
+    (std::array::from_fn(|i| t[(i / 4, i % 4)]), columns)
+}
+
+fn agree<const N: usize>(
+    t: &Matrix4<f64>,
+    j: &SMatrix<f64, 6, N>,
+    (kt, kj): &([f64; 16], Vec<[f64; 6]>),
+) -> f64 {
+    let mut worst = 0.0f64;
+    for i in 0..16 {
+        worst = worst.max((t[(i / 4, i % 4)] - kt[i]).abs());
+    }
+    for (c, col) in kj.iter().enumerate() {
+        for r in 0..6 {
+            worst = worst.max((j[(r, c)] - col[r]).abs());
+        }
+    }
+    worst
+}
+
+#[test]
+fn a_skewed_urdf_chain_agrees_with_the_k_crate() {
+    let chain = k_chain("urdf/skewed.urdf", "tip");
+    assert_eq!(chain.dof(), 4);
+    assert_eq!(Skewed::JOINTS, ["j1", "j2_slide", "j3", "j4"]);
+    assert_eq!(Skewed::REVOLUTE, [true, false, true, true]);
+    let p = SkewedParams {};
+    let mut rng = Rng(31);
+    let mut worst = 0.0f64;
+    for _ in 0..2000 {
+        let q = [
+            rng.range(-PI, PI),
+            rng.range(-0.5, 1.0),
+            rng.range(-PI, PI),
+            rng.range(-PI, PI),
+        ];
+        worst = worst.max(agree(
+            &Skewed::transform(&q, &p),
+            &Skewed::jacobian(&q, &p),
+            &k_at(&chain, &q),
+        ));
+    }
+    // the fixed transforms are exact rational rotations within about 1e-15 of the file's
+    assert!(worst < 1e-13, "{worst}");
+    // limits come along; the continuous joint is unbounded
+    assert_eq!(Skewed::JOINT_LIMITS[0], (-2.0, 2.5));
+    assert_eq!(Skewed::JOINT_LIMITS[1], (0.0, 0.5));
+    assert_eq!(Skewed::JOINT_LIMITS[2], (f64::NEG_INFINITY, f64::INFINITY));
+    assert!(Skewed::URDF_SNAPS.is_empty());
+}
+
+#[test]
+fn the_ur5_from_its_urdf_is_the_ur5_and_solves_itself() {
+    let chain = k_chain("../generated/models/ur5.urdf", "ee_link");
+    let p = Ur5UrdfParams {};
+    let mut rng = Rng(32);
+    let mut worst = 0.0f64;
+    for _ in 0..2000 {
+        let q: [f64; 6] = std::array::from_fn(|_| rng.range(-PI, PI));
+        // k reads 1.570796 as it is; the chain snapped it to pi/2, 3.3e-7 away
+        worst = worst.max(agree(
+            &Ur5Urdf::transform(&q, &p),
+            &Ur5Urdf::jacobian(&q, &p),
+            &k_at(&chain, &q),
+        ));
+    }
+    assert!(worst < 2e-6, "{worst}");
+    assert_eq!(Ur5Urdf::URDF_SNAPS.len(), 3);
+    assert!(Ur5Urdf::URDF_SNAPS[0].contains("`shoulder_lift_joint` origin pitch: 1.570796 -> pi/2"));
+    // its inverse is found from the file alone, and round-trips within the URDF's limits
+    assert!(Ur5Urdf::INVERSE_TEXT.len() == 6);
+    let run = arm_round_trip::<Ur5Urdf>(
+        33,
+        20_000,
+        1.0,
+        |r| std::array::from_fn(|_| r.range(-PI, PI)),
+        &p,
+    );
+    assert_eq!(run.filtered_misses, 0, "{run:?}");
+    assert!(run.solutions as f64 >= 7.0 * run.samples as f64, "{run:?}");
+    // the elbow's limit is +-pi: a solution outside it comes back out of range, not wrapped
+    let q = [0.3, -1.0, 1.2, 0.4, 0.9, -0.5];
+    let ik = Ur5Urdf::inverse(&Ur5Urdf::transform(&q, &p), &p);
+    let elbow = Ur5Urdf::JOINT_LIMITS[2];
+    assert!(ik
+        .solutions()
+        .all(|s| (elbow.0..=elbow.1).contains(&s.joints[2])));
+}
+
+/// Expands a declaration whose files are the given texts.
+fn expand(decl: &str, files: &[(&str, &str)]) -> Result<String, codegen::model::DeclError> {
+    let load = |name: &str| {
+        files
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| t.to_string())
+            .ok_or_else(|| format!("{name}: no such file"))
+    };
+    codegen::expand_declaration_with(decl, &load).map(|t| t.to_string())
+}
+
+const TWO_LINKS: &str = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="f" type="floating"><parent link="b"/><child link="c"/></joint></robot>"#;
+
+#[test]
+fn a_bad_file_or_declaration_is_an_error_at_the_file_name() {
+    let decl =
+        |tip: &str| format!("chain R {{\n    urdf: \"r.urdf\", base: \"a\", tip: \"{tip}\";\n}}");
+    let ok = expand(&decl("b"), &[("r.urdf", TWO_LINKS)]).unwrap();
+    assert!(ok.contains("JOINT_LIMITS"));
+    let cases = [
+        (
+            decl("b"),
+            vec![],
+            "cannot read the URDF file: r.urdf: no such file",
+        ),
+        (
+            decl("b"),
+            vec![("r.urdf", "<robot")],
+            "the URDF does not read",
+        ),
+        (
+            decl("zz"),
+            vec![("r.urdf", TWO_LINKS)],
+            "the tip link `zz` is not in the URDF (its links include a, b, c)",
+        ),
+        (
+            decl("c"),
+            vec![("r.urdf", TWO_LINKS)],
+            "joint `f` is Floating",
+        ),
+        (
+            "chain R {\n    urdf: \"r.urdf\", base: \"b\", tip: \"a\";\n}".to_string(),
+            vec![("r.urdf", TWO_LINKS)],
+            "the tip link `a` is not below the base link `b`",
+        ),
+        (
+            "chain R {\n    urdf: \"r.urdf\", base: \"a\", tip: \"b\";\n    table { }\n}"
+                .to_string(),
+            vec![("r.urdf", TWO_LINKS)],
+            "unknown entry `table` of a URDF chain",
+        ),
+        (
+            "chain R {\n    urdf: \"r.urdf\", base: \"a\", tip: \"b\";\n    snap: 2;\n}"
+                .to_string(),
+            vec![("r.urdf", TWO_LINKS)],
+            "expected a tolerance in radians below 0.1",
+        ),
+        (
+            "chain R {\n    urdf: \"r.urdf, base: \"a\";\n}".to_string(),
+            vec![],
+            "a string without its closing",
+        ),
+    ];
+    for (text, files, want) in cases {
+        let e = expand(&text, &files).unwrap_err();
+        assert!(e.message.contains(want), "{}: {}", want, e.message);
+        // at the file's name (line 2) or the entry it is about, never at the start
+        assert!(e.line >= 2, "{}: line {}", e.message, e.line);
+    }
+    // a joint chain longer than a chain may be is refused with the counts
+    let mut long = String::from(r#"<robot name="r"><link name="l0"/>"#);
+    for k in 1..=13 {
+        long.push_str(&format!(
+            r#"<link name="l{k}"/><joint name="q{k}" type="continuous"><parent link="l{}"/><child link="l{k}"/><axis xyz="0 0 1"/></joint>"#,
+            k - 1
+        ));
+    }
+    long.push_str("</robot>");
+    let e = expand(
+        "chain R {\n    urdf: \"r.urdf\", base: \"l0\", tip: \"l13\";\n}",
+        &[("r.urdf", &long)],
+    )
+    .unwrap_err();
+    assert!(e.message.contains("13 joints"), "{}", e.message);
+}
