@@ -142,6 +142,18 @@ enum Command {
         #[arg(long)]
         limits: Option<String>,
     },
+    /// Any model file's serial chain as URDF (for ROS, MoveIt, Pinocchio, PyBullet), on
+    /// standard output or into a file; parameters take their declared defaults.
+    Urdf {
+        /// The model file (`.dh`); a URDF file it names is read beside it.
+        model: std::path::PathBuf,
+        /// The chain to write, where the file declares several (the first by default).
+        #[arg(long)]
+        chain: Option<String>,
+        /// Write here instead of standard output (the folder is created).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+    },
     /// The optimal design of Section 7 (Eq. 99-101), beside the article's Eq. 102.
     Optimize {
         /// Parameters range over ±spread around Eq. 68.
@@ -254,6 +266,7 @@ fn main() -> ExitCode {
             rate,
             limits,
         } => trajectory_command(&out, distance, speed, rate, limits.as_deref()).map(|_| ()),
+        Command::Urdf { model, chain, out } => urdf(&model, chain.as_deref(), out.as_deref()),
         Command::Optimize {
             spread,
             param_steps,
@@ -625,6 +638,47 @@ fn rust_source(name: &str) -> String {
         .find(|&i| lines[i] == close)
         .unwrap_or(lines.len() - 1);
     lines[first..=end].join("\n")
+}
+
+/// `hybrid urdf MODEL`: the chain's URDF.
+fn urdf(
+    model: &std::path::Path,
+    chain: Option<&str>,
+    out: Option<&std::path::Path>,
+) -> Result<(), String> {
+    let src = std::fs::read_to_string(model).map_err(|e| format!("{}: {e}", model.display()))?;
+    let dir = model.parent().unwrap_or(std::path::Path::new("."));
+    let load = codegen::model::read_relative_to(dir);
+    let decl = codegen::model::parse_declaration_with(&src, &load)
+        .map_err(|e| format!("{}:{}:{}: {}", model.display(), e.line, e.column, e.message))?;
+    let names: Vec<&str> = decl.chains.iter().map(|c| c.name.value.as_str()).collect();
+    let chosen = match chain {
+        None => decl.chains.first(),
+        Some(n) => decl.chains.iter().find(|c| c.name.value == n),
+    }
+    .ok_or_else(|| {
+        format!(
+            "{} declares no chain `{}`; its chains are {}",
+            model.display(),
+            chain.unwrap_or(""),
+            names.join(", ")
+        )
+    })?;
+    let text = codegen::emit::urdf::chain_urdf(chosen)
+        .map_err(|e| format!("chain `{}`: {e}", chosen.name.value))?;
+    match out {
+        None => {
+            say!("{}", text.trim_end());
+            Ok(())
+        }
+        Some(path) => {
+            if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+                std::fs::create_dir_all(parent)
+                    .map_err(|e| format!("{}: {e}", parent.display()))?;
+            }
+            std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+        }
+    }
 }
 
 fn derive(format: Format, names: &[String]) -> Result<(), String> {

@@ -773,3 +773,42 @@ fn batch_input_gives_one_json_line_per_input() {
         "--batch /nonexistent/actives",
     );
 }
+
+#[test]
+fn urdf_writes_any_serial_model_and_refuses_a_closed_loop() {
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/models");
+    let out = run(&["urdf", &format!("{models}/puma560.dh")]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("<robot name=\"Puma560\">"));
+    assert_eq!(text.matches("type=\"continuous\"").count(), 6);
+    // into a file in a folder that does not exist yet; the UR5 from its URDF keeps its limits
+    let dir = std::env::temp_dir().join(format!("hybrid-urdf-{}", std::process::id()));
+    let file = dir.join("deep/ur5.urdf");
+    let out = run(&[
+        "urdf",
+        &format!("{models}/ur5_urdf.dh"),
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let written = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(written.matches("type=\"revolute\"").count(), 6);
+    assert!(written.contains("lower=\"-3.14159265\""));
+    let _ = std::fs::remove_dir_all(&dir);
+    // what cannot be written says why, with status 1
+    let out = run(&["urdf", &format!("{models}/hybrid.dh")]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("URDF describes trees"));
+    let out = run(&["urdf", &format!("{models}/puma560.dh"), "--chain", "Nope"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("its chains are Puma560"));
+}

@@ -196,3 +196,49 @@ fn the_offset_arm_gets_its_factored_determinant_and_its_inverse() {
     assert!(run.misses <= 2, "{run:?}");
     assert!(run.solutions as f64 >= 7.9 * run.samples as f64, "{run:?}");
 }
+
+dh_chain! {
+    // Franka Emika Panda, modified (proximal) D-H as Franka publishes it: seven joints
+    chain Panda {
+        convention: proximal;
+        columns: a, d, alpha, theta;
+        joints { revolute q1, q2, q3, q4, q5, q6, q7; }
+        table {
+            0, 0.333, 0, q1;
+            0, 0, -pi/2, q2;
+            0, 0.316, pi/2, q3;
+            0.0825, 0, pi/2, q4;
+            -0.0825, 0.384, -pi/2, q5;
+            0, 0, pi/2, q6;
+            0.088, 0, pi/2, q7;
+        }
+        tool: trans(0, 0, 0.107);
+    }
+}
+
+#[test]
+fn a_redundant_arm_gets_its_manipulability() {
+    let p = PandaParams {};
+    let mut rng = Rng(13);
+    for _ in 0..500 {
+        let q: [f64; 7] = std::array::from_fn(|_| rng.range(-PI, PI));
+        let j = Panda::jacobian(&q, &p);
+        let want = (j * j.transpose()).determinant().max(0.0).sqrt();
+        let w = Panda::manipulability(&q, &p);
+        assert!((w - want).abs() <= 1e-12 * (1.0 + want), "{w} {want}");
+        // a short chain's: sqrt(det(J^T J))
+        let q3 = [q[0], q[1], q[2]];
+        let jt = Twisted::jacobian(&q3, &TwistedParams::default());
+        let want = (jt.transpose() * jt).determinant().max(0.0).sqrt();
+        let w = Twisted::manipulability(&q3, &TwistedParams::default());
+        assert!((w - want).abs() <= 1e-12 * (1.0 + want), "{w} {want}");
+    }
+    // stretched out with q2 = q4 = q6 = 0 the axes of q1, q3, q5 and q7 line up: singular
+    let straight = [0.4, 0.0, -0.3, 0.0, 0.7, 0.0, 0.2];
+    assert!(Panda::manipulability(&straight, &p) < 1e-9);
+    // a six-joint arm's is |det J|
+    let pa = OffsetArmParams::default();
+    let q6 = [0.1, 0.5, -0.4, 0.3, 1.0, -0.2];
+    let det = OffsetArm::jacobian(&q6, &pa).determinant().abs();
+    assert!((OffsetArm::manipulability(&q6, &pa) - det).abs() <= 1e-12);
+}

@@ -212,3 +212,90 @@ fn a_bad_file_or_declaration_is_an_error_at_the_file_name() {
     .unwrap_err();
     assert!(e.message.contains("13 joints"), "{}", e.message);
 }
+
+/// The `k` crate's end transform of a URDF text (written to a file for it to read).
+fn k_of_text(text: &str, tag: &str) -> k::SerialChain<f64> {
+    let dir = std::env::temp_dir().join(format!("urdf-out-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("robot.urdf");
+    std::fs::write(&path, text).unwrap();
+    let chain = k::Chain::<f64>::from_urdf_file(&path).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    k::SerialChain::from_end(chain.find_link("tool").unwrap())
+}
+
+fn declared(src: &str) -> codegen::model::ChainDecl {
+    codegen::model::parse_declaration(src)
+        .unwrap()
+        .chains
+        .remove(0)
+}
+
+#[test]
+fn any_serial_declaration_is_written_as_urdf_that_others_read_as_the_same_arm() {
+    use generated::offset_arm::{OffsetArm, OffsetArmParams};
+    use generated::puma560::{Puma560, Puma560Params};
+    use generated::stanford::{Stanford, StanfordParams};
+    let mut rng = Rng(34);
+    let mut worst = 0.0f64;
+    // distal rows, a prismatic joint with a tool point, constant angles and a tilted tool
+    let puma = codegen::emit::urdf::chain_urdf(&declared(include_str!(
+        "../../generated/models/puma560.dh"
+    )))
+    .unwrap();
+    let stanford = codegen::emit::urdf::chain_urdf(&declared(include_str!(
+        "../../generated/models/stanford.dh"
+    )))
+    .unwrap();
+    let offset = codegen::emit::urdf::chain_urdf(&declared(include_str!(
+        "../../generated/models/offset_arm.dh"
+    )))
+    .unwrap();
+    let (kp, ks, ko) = (
+        k_of_text(&puma, "p"),
+        k_of_text(&stanford, "s"),
+        k_of_text(&offset, "o"),
+    );
+    for _ in 0..500 {
+        let q: [f64; 6] = std::array::from_fn(|_| rng.range(-PI, PI));
+        let gap = |t: &Matrix4<f64>, chain: &k::SerialChain<f64>, q: &[f64]| {
+            let (kt, _) = k_at(chain, q);
+            (0..16).fold(0.0f64, |m, i| m.max((t[(i / 4, i % 4)] - kt[i]).abs()))
+        };
+        worst = worst.max(gap(
+            &Puma560::transform(&q, &Puma560Params::default()),
+            &kp,
+            &q,
+        ));
+        worst = worst.max(gap(
+            &OffsetArm::transform(&q, &OffsetArmParams::default()),
+            &ko,
+            &q,
+        ));
+        let mut qs = q;
+        qs[2] = rng.range(0.3, 1.2);
+        worst = worst.max(gap(
+            &Stanford::transform(&qs, &StanfordParams::default()),
+            &ks,
+            &qs,
+        ));
+    }
+    assert!(worst < 1e-13, "{worst}");
+    // the PUMA's URDF read back by this crate is an arm whose inverse is found again
+    let back = expand(
+        "chain Back {\n    urdf: \"puma.urdf\", base: \"base\", tip: \"tool\";\n    snap: 0.000000001;\n    solve inverse;\n}",
+        &[("puma.urdf", &puma)],
+    )
+    .unwrap();
+    assert!(back.contains("INVERSE_PLAN"));
+    // what URDF cannot say is an error saying so
+    let coupled = "chain C { convention: distal; columns: theta, d, a, alpha; joints { revolute q1, q2; } table { q1, 0, 1, 0; 2*q1 + q2, 0, 1, 0; } }";
+    let e = codegen::emit::urdf::chain_urdf(&declared(coupled)).unwrap_err();
+    assert!(e.contains("joint `q1` enters its row as"), "{e}");
+    let unset = "chain U { convention: distal; columns: theta, d, a, alpha; parameters { l } joints { revolute q1; } table { q1, 0, l, 0; } }";
+    let e = codegen::emit::urdf::chain_urdf(&declared(unset)).unwrap_err();
+    assert!(e.contains("give it a default"), "{e}");
+    let hybrid = declared(include_str!("../../generated/models/hybrid.dh"));
+    let e = codegen::emit::urdf::chain_urdf(&hybrid).unwrap_err();
+    assert!(e.contains("closed-loop mechanism"), "{e}");
+}

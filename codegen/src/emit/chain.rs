@@ -699,6 +699,15 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             #origin
             #(#op_consts)*
             #(#fns)*
+
+            /// Yoshikawa's manipulability of the tool point from the joints `q`:
+            /// `sqrt(det(J J^T))` for six joints or more (`|det J|` for six), `sqrt(det(J^T
+            /// J))` for fewer; branch-free, zero on the singular set. For a redundant arm it
+            /// stands in for the factored determinant, which has one per 6x6 minor.
+            #[inline]
+            pub fn manipulability(q: &[f64; #nj], p: &#params) -> f64 {
+                ::dh_runtime::manipulability(&Self::jacobian(q, p))
+            }
         }
 
         impl ::dh_runtime::Chain<#nj> for #name {

@@ -12,6 +12,7 @@ mod inverse;
 mod mechanism;
 pub mod rust;
 mod solvers;
+pub mod urdf;
 
 pub use arm_inverse::emit_arm_inverse;
 pub use chain::{emit_chain, ChainCode};
