@@ -292,6 +292,9 @@ fn any_serial_declaration_is_written_as_urdf_that_others_read_as_the_same_arm() 
     let coupled = "chain C { convention: distal; columns: theta, d, a, alpha; joints { revolute q1, q2; } table { q1, 0, 1, 0; 2*q1 + q2, 0, 1, 0; } }";
     let e = codegen::emit::urdf::chain_urdf(&declared(coupled)).unwrap_err();
     assert!(e.contains("joint `q1` enters its row as"), "{e}");
+    let twice = "chain T { convention: distal; columns: theta, d, a, alpha; joints { revolute q1; } table { q1, 0, 1, 0; -q1, 0, 1, 0; } }";
+    let e = codegen::emit::urdf::chain_urdf(&declared(twice)).unwrap_err();
+    assert!(e.contains("joint `q1` moves two rows"), "{e}");
     let unset = "chain U { convention: distal; columns: theta, d, a, alpha; parameters { l } joints { revolute q1; } table { q1, 0, l, 0; } }";
     let e = codegen::emit::urdf::chain_urdf(&declared(unset)).unwrap_err();
     assert!(e.contains("give it a default"), "{e}");

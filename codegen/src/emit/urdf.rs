@@ -155,6 +155,7 @@ pub fn chain_urdf(decl: &ChainDecl) -> Result<String, String> {
     let _ = writeln!(xml, "<robot name=\"{name}\">");
     let _ = writeln!(xml, "  <link name=\"base\"/>");
     let mut parent = "base".to_string();
+    let mut seen: Vec<Symbol> = Vec::new();
     for (index, row) in decl.rows.iter().enumerate() {
         let cells = match row {
             Row::Fixed(m) => {
@@ -164,7 +165,17 @@ pub fn chain_urdf(decl: &ChainDecl) -> Result<String, String> {
             Row::Dh(cells) => &cells.value,
         };
         let (b, theta, a, alpha) = (&cells[0], &cells[1], &cells[2], &cells[3]);
-        let Some((cell, sign, joint)) = row_joint(cells, &joints)? else {
+        let found = row_joint(cells, &joints)?;
+        if let Some((_, _, j)) = &found {
+            if seen.contains(j) {
+                return Err(format!(
+                    "joint `{}` moves two rows; URDF has no coupled joints",
+                    j.name()
+                ));
+            }
+            seen.push(j.clone());
+        }
+        let Some((cell, sign, joint)) = found else {
             pending = mul(
                 &pending,
                 &dh(
