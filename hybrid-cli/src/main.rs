@@ -154,6 +154,18 @@ enum Command {
         #[arg(long)]
         out: Option<std::path::PathBuf>,
     },
+    /// Any model file's chain as MJCF (MuJoCo), closed loops as `connect` equalities, legs
+    /// as ball + slide joints, actives with position actuators.
+    Mjcf {
+        /// The model file (`.dh`); a URDF file it names is read beside it.
+        model: std::path::PathBuf,
+        /// The chain to write, where the file declares several (the first by default).
+        #[arg(long)]
+        chain: Option<String>,
+        /// Write here instead of standard output (the folder is created).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+    },
     /// The optimal design of Section 7 (Eq. 99-101), beside the article's Eq. 102.
     Optimize {
         /// Parameters range over ±spread around Eq. 68.
@@ -266,7 +278,17 @@ fn main() -> ExitCode {
             rate,
             limits,
         } => trajectory_command(&out, distance, speed, rate, limits.as_deref()).map(|_| ()),
-        Command::Urdf { model, chain, out } => urdf(&model, chain.as_deref(), out.as_deref()),
+        Command::Urdf { model, chain, out } => export(
+            &model,
+            chain.as_deref(),
+            out.as_deref(),
+            codegen::emit::urdf::chain_urdf,
+        ),
+        Command::Mjcf { model, chain, out } => {
+            export(&model, chain.as_deref(), out.as_deref(), |d| {
+                codegen::emit::mjcf::chain_mjcf(d, 100.0, 1e3)
+            })
+        }
         Command::Optimize {
             spread,
             param_steps,
@@ -640,11 +662,12 @@ fn rust_source(name: &str) -> String {
     lines[first..=end].join("\n")
 }
 
-/// `hybrid urdf MODEL`: the chain's URDF.
-fn urdf(
+/// `hybrid urdf MODEL` / `hybrid mjcf MODEL`: the chain written by `write`.
+fn export(
     model: &std::path::Path,
     chain: Option<&str>,
     out: Option<&std::path::Path>,
+    write: impl Fn(&codegen::model::ChainDecl) -> Result<String, String>,
 ) -> Result<(), String> {
     let src = std::fs::read_to_string(model).map_err(|e| format!("{}: {e}", model.display()))?;
     let dir = model.parent().unwrap_or(std::path::Path::new("."));
@@ -664,8 +687,7 @@ fn urdf(
             names.join(", ")
         )
     })?;
-    let text = codegen::emit::urdf::chain_urdf(chosen)
-        .map_err(|e| format!("chain `{}`: {e}", chosen.name.value))?;
+    let text = write(chosen).map_err(|e| format!("chain `{}`: {e}", chosen.name.value))?;
     match out {
         None => {
             say!("{}", text.trim_end());

@@ -10,8 +10,10 @@ mod chain;
 mod dag;
 mod inverse;
 mod mechanism;
+pub mod mjcf;
 pub mod rust;
 mod solvers;
+pub mod tree;
 pub mod urdf;
 
 pub use arm_inverse::emit_arm_inverse;

@@ -1,0 +1,275 @@
+//! MJCF out: a declaration as a MuJoCo model, closed loops included. The chain is a tree of
+//! bodies, one per joint (a hinge or slide about its `z` axis, with the row's constant part
+//! before the joint as the body's pose, as in URDF); a joint that moves a second row (the
+//! `-theta5` of a UPU limb) is a second hinge held to the first by a `joint` equality. Each
+//! leg is a ball joint at its first point and a slide along the leg, whose tip site is held
+//! to its second point by a `connect` equality; every active has a position actuator. Points
+//! are sites in their frames' bodies, so a script can read them. Parameters take their
+//! defaults; lengths keep the declaration's unit.
+
+use super::tree::{escape, identity, num, point, tree, M4};
+use crate::model::ChainDecl;
+use std::collections::HashMap;
+use std::fmt::Write;
+
+/// A body of the tree.
+struct Body {
+    name: String,
+    parent: Option<usize>,
+    /// Pose in the parent's frame (the world's for `None`).
+    pose: M4,
+    /// `(name, type, axis, sign)`.
+    joint: Option<(String, &'static str, usize, f64)>,
+    /// `(name, position, orientation)` in the body's frame.
+    sites: Vec<(String, [f64; 3], Option<[f64; 4]>)>,
+}
+
+/// `w x y z` of a rotation matrix (Shepperd's method).
+fn quaternion(m: &M4) -> [f64; 4] {
+    let t = m[0][0] + m[1][1] + m[2][2];
+    let q = if t > 0.0 {
+        let s = (t + 1.0).sqrt() * 2.0;
+        [
+            0.25 * s,
+            (m[2][1] - m[1][2]) / s,
+            (m[0][2] - m[2][0]) / s,
+            (m[1][0] - m[0][1]) / s,
+        ]
+    } else if m[0][0] > m[1][1] && m[0][0] > m[2][2] {
+        let s = (1.0 + m[0][0] - m[1][1] - m[2][2]).sqrt() * 2.0;
+        [
+            (m[2][1] - m[1][2]) / s,
+            0.25 * s,
+            (m[0][1] + m[1][0]) / s,
+            (m[0][2] + m[2][0]) / s,
+        ]
+    } else if m[1][1] > m[2][2] {
+        let s = (1.0 + m[1][1] - m[0][0] - m[2][2]).sqrt() * 2.0;
+        [
+            (m[0][2] - m[2][0]) / s,
+            (m[0][1] + m[1][0]) / s,
+            0.25 * s,
+            (m[1][2] + m[2][1]) / s,
+        ]
+    } else {
+        let s = (1.0 + m[2][2] - m[0][0] - m[1][1]).sqrt() * 2.0;
+        [
+            (m[1][0] - m[0][1]) / s,
+            (m[0][2] + m[2][0]) / s,
+            (m[1][2] + m[2][1]) / s,
+            0.25 * s,
+        ]
+    };
+    let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    q.map(|x| x / n)
+}
+
+/// The declaration as MJCF text. `joint_damping` damps every joint (the loops settle), `kp`
+/// is the actuators' stiffness.
+pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<String, String> {
+    let t = tree(decl)?;
+    let mut bodies: Vec<Body> = Vec::new();
+    let mut couplings: Vec<(String, String)> = Vec::new();
+    let mut first: HashMap<String, String> = HashMap::new();
+    for (k, j) in t.joints.iter().enumerate() {
+        let base = j.symbol.name().to_string();
+        let name = if j.repeat {
+            let n = format!("{base}_{}", k + 1);
+            couplings.push((n.clone(), first[&base].clone()));
+            n
+        } else {
+            first.insert(base.clone(), base.clone());
+            base
+        };
+        bodies.push(Body {
+            name: format!("{name}_body"),
+            parent: k.checked_sub(1),
+            pose: j.pose,
+            joint: Some((
+                name,
+                if j.revolute { "hinge" } else { "slide" },
+                j.axis,
+                j.sign,
+            )),
+            sites: Vec::new(),
+        });
+    }
+    // points as sites in their frames' bodies, and the end frame's origin
+    let mut world_sites: Vec<(String, [f64; 3], Option<[f64; 4]>)> = Vec::new();
+    let mut site_body: HashMap<String, (Option<usize>, [f64; 3])> = HashMap::new();
+    for p in &decl.points {
+        let at = point(decl, &t, &p.name.value)?;
+        site_body.insert(p.name.value.clone(), at);
+        let site = (escape(&p.name.value), at.1, None);
+        match at.0 {
+            Some(b) => bodies[b].sites.push(site),
+            None => world_sites.push(site),
+        }
+    }
+    // the end frame, turned as it is (a script reads the pose there)
+    let end = (
+        "end".to_string(),
+        [t.end.1[0][3], t.end.1[1][3], t.end.1[2][3]],
+        Some(quaternion(&t.end.1)),
+    );
+    match t.end.0 {
+        Some(b) => bodies[b].sites.push(end),
+        None => world_sites.push(end),
+    }
+    // legs: a ball at the first point, a slide along the leg, the tip held to the second
+    let mut connects = Vec::new();
+    for leg in &decl.legs {
+        let (body, at) = site_body
+            .get(&leg.from.value)
+            .copied()
+            .ok_or_else(|| format!("leg `{}`: no point `{}`", leg.length.name(), leg.from.value))?;
+        let name = escape(leg.length.name());
+        let mut pose = identity();
+        pose[0][3] = at[0];
+        pose[1][3] = at[1];
+        pose[2][3] = at[2];
+        bodies.push(Body {
+            name: format!("{name}_ball"),
+            parent: body,
+            pose,
+            joint: Some((format!("{name}_ball"), "ball", 2, 1.0)),
+            sites: Vec::new(),
+        });
+        let ball = bodies.len() - 1;
+        bodies.push(Body {
+            name: format!("{name}_rod"),
+            parent: Some(ball),
+            pose: identity(),
+            joint: Some((name.clone(), "slide", 2, 1.0)),
+            sites: vec![(format!("{name}_tip"), [0.0; 3], None)],
+        });
+        connects.push((format!("{name}_tip"), escape(&leg.to.value)));
+    }
+    let mut xml = String::new();
+    let model = escape(&decl.name.value);
+    let _ = writeln!(xml, "<mujoco model=\"{model}\">");
+    let _ = writeln!(
+        xml,
+        "  <!-- written by codegen::emit::mjcf: lengths in the declaration's unit -->"
+    );
+    let _ = writeln!(xml, "  <compiler angle=\"radian\"/>");
+    let _ = writeln!(
+        xml,
+        "  <option timestep=\"0.0001\" gravity=\"0 0 0\" integrator=\"implicitfast\"/>"
+    );
+    let _ = writeln!(xml, "  <default>");
+    let _ = writeln!(
+        xml,
+        "    <joint damping=\"{}\" armature=\"0.01\"/>",
+        num(joint_damping)
+    );
+    let _ = writeln!(xml, "    <equality solref=\"0.0005 1\"/>");
+    let _ = writeln!(xml, "    <site size=\"0.5\"/>");
+    let _ = writeln!(xml, "  </default>");
+    let _ = writeln!(xml, "  <worldbody>");
+    for site in &world_sites {
+        write_site(&mut xml, "    ", site);
+    }
+    write_bodies(&mut xml, &bodies, None, 2);
+    let _ = writeln!(xml, "  </worldbody>");
+    let _ = writeln!(xml, "  <equality>");
+    for (tip, point) in &connects {
+        let _ = writeln!(xml, "    <connect site1=\"{tip}\" site2=\"{point}\"/>");
+    }
+    for (second, of) in &couplings {
+        let _ = writeln!(
+            xml,
+            "    <joint joint1=\"{}\" joint2=\"{}\" polycoef=\"0 1 0 0 0\"/>",
+            escape(second),
+            escape(of)
+        );
+    }
+    let _ = writeln!(xml, "  </equality>");
+    let _ = writeln!(xml, "  <actuator>");
+    for a in &decl.active {
+        let n = escape(a.value.name());
+        let _ = writeln!(
+            xml,
+            "    <position name=\"{n}\" joint=\"{n}\" kp=\"{}\"/>",
+            num(kp)
+        );
+    }
+    let _ = writeln!(xml, "  </actuator>");
+    let _ = writeln!(xml, "</mujoco>");
+    Ok(xml)
+}
+
+fn write_bodies(xml: &mut String, bodies: &[Body], parent: Option<usize>, depth: usize) {
+    let pad = "  ".repeat(depth);
+    for (i, b) in bodies
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.parent == parent)
+    {
+        let p = [b.pose[0][3], b.pose[1][3], b.pose[2][3]];
+        let q = quaternion(&b.pose);
+        let _ = writeln!(
+            xml,
+            "{pad}<body name=\"{}\" pos=\"{} {} {}\" quat=\"{} {} {} {}\">",
+            escape(&b.name),
+            num(p[0]),
+            num(p[1]),
+            num(p[2]),
+            num(q[0]),
+            num(q[1]),
+            num(q[2]),
+            num(q[3])
+        );
+        // light bodies: a kinematic model, whose damped loops then settle in a simulated
+        // second or two
+        let _ = writeln!(
+            xml,
+            "{pad}  <inertial pos=\"0 0 0\" mass=\"0.001\" diaginertia=\"0.001 0.001 0.001\"/>"
+        );
+        if let Some((name, kind, axis, sign)) = &b.joint {
+            if *kind == "ball" {
+                let _ = writeln!(
+                    xml,
+                    "{pad}  <joint name=\"{}\" type=\"ball\"/>",
+                    escape(name)
+                );
+            } else {
+                let mut a = [0.0; 3];
+                a[*axis] = *sign;
+                let _ = writeln!(
+                    xml,
+                    "{pad}  <joint name=\"{}\" type=\"{kind}\" axis=\"{} {} {}\"/>",
+                    escape(name),
+                    num(a[0]),
+                    num(a[1]),
+                    num(a[2])
+                );
+            }
+        }
+        for site in &b.sites {
+            write_site(xml, &format!("{pad}  "), site);
+        }
+        write_bodies(xml, bodies, Some(i), depth + 1);
+        let _ = writeln!(xml, "{pad}</body>");
+    }
+}
+
+fn write_site(xml: &mut String, pad: &str, (name, p, q): &(String, [f64; 3], Option<[f64; 4]>)) {
+    let turn = match q {
+        Some(q) => format!(
+            " quat=\"{} {} {} {}\"",
+            num(q[0]),
+            num(q[1]),
+            num(q[2]),
+            num(q[3])
+        ),
+        None => String::new(),
+    };
+    let _ = writeln!(
+        xml,
+        "{pad}<site name=\"{name}\" pos=\"{} {} {}\"{turn}/>",
+        num(p[0]),
+        num(p[1]),
+        num(p[2])
+    );
+}
