@@ -145,7 +145,7 @@ enum Command {
     /// Any model file's serial chain as URDF (for ROS, MoveIt, Pinocchio, PyBullet), on
     /// standard output or into a file; parameters take their declared defaults.
     Urdf {
-        /// The model file (`.dh`); a URDF file it names is read beside it.
+        /// The model file (`.dh`; a URDF file it names is read beside it).
         model: std::path::PathBuf,
         /// The chain to write, where the file declares several (the first by default).
         #[arg(long)]
@@ -157,8 +157,9 @@ enum Command {
     /// Any model file's chain as MJCF (MuJoCo), closed loops as `connect` equalities, legs
     /// as ball + slide joints, actives with position actuators.
     Mjcf {
-        /// The model file (`.dh`); a URDF file it names is read beside it.
-        model: std::path::PathBuf,
+        /// The model file (`.dh`; a URDF file it names is read beside it); the article's
+        /// manipulator when none is given.
+        model: Option<std::path::PathBuf>,
         /// The chain to write, where the file declares several (the first by default).
         #[arg(long)]
         chain: Option<String>,
@@ -279,13 +280,13 @@ fn main() -> ExitCode {
             limits,
         } => trajectory_command(&out, distance, speed, rate, limits.as_deref()).map(|_| ()),
         Command::Urdf { model, chain, out } => export(
-            &model,
+            Some(&model),
             chain.as_deref(),
             out.as_deref(),
             codegen::emit::urdf::chain_urdf,
         ),
         Command::Mjcf { model, chain, out } => {
-            export(&model, chain.as_deref(), out.as_deref(), |d| {
+            export(model.as_deref(), chain.as_deref(), out.as_deref(), |d| {
                 codegen::emit::mjcf::chain_mjcf(d, 100.0, 1e3)
             })
         }
@@ -664,12 +665,20 @@ fn rust_source(name: &str) -> String {
 
 /// `hybrid urdf MODEL` / `hybrid mjcf MODEL`: the chain written by `write`.
 fn export(
-    model: &std::path::Path,
+    model: Option<&std::path::Path>,
     chain: Option<&str>,
     out: Option<&std::path::Path>,
     write: impl Fn(&codegen::model::ChainDecl) -> Result<String, String>,
 ) -> Result<(), String> {
-    let src = std::fs::read_to_string(model).map_err(|e| format!("{}: {e}", model.display()))?;
+    // the article's manipulator, as the build step compiled it, when no file is named
+    const HYBRID: &str = include_str!("../../generated/models/hybrid.dh");
+    let (src, model) = match model {
+        Some(m) => (
+            std::fs::read_to_string(m).map_err(|e| format!("{}: {e}", m.display()))?,
+            m,
+        ),
+        None => (HYBRID.to_string(), std::path::Path::new("hybrid.dh")),
+    };
     let dir = model.parent().unwrap_or(std::path::Path::new("."));
     let load = codegen::model::read_relative_to(dir);
     let decl = codegen::model::parse_declaration_with(&src, &load)

@@ -775,7 +775,7 @@ fn batch_input_gives_one_json_line_per_input() {
 }
 
 #[test]
-fn urdf_writes_any_serial_model_and_refuses_a_closed_loop() {
+fn urdf_and_mjcf_write_any_model_and_urdf_refuses_a_closed_loop() {
     let models = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/models");
     let out = run(&["urdf", &format!("{models}/puma560.dh")]);
     assert!(
@@ -808,6 +808,12 @@ fn urdf_writes_any_serial_model_and_refuses_a_closed_loop() {
     let out = run(&["urdf", &format!("{models}/hybrid.dh")]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("URDF describes trees"));
+    // the article's manipulator as MJCF by default, the same as from its model file
+    let default = run(&["mjcf"]);
+    let named = run(&["mjcf", &format!("{models}/hybrid.dh")]);
+    assert!(default.status.success() && named.status.success());
+    assert_eq!(default.stdout, named.stdout);
+    assert!(String::from_utf8_lossy(&default.stdout).contains("<mujoco model=\"Hybrid\">"));
     let out = run(&["urdf", &format!("{models}/puma560.dh"), "--chain", "Nope"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("its chains are Puma560"));
