@@ -324,6 +324,9 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
         elems.push(Matrix::from_exprs(4, 4, t)?);
         names.push("T_tool".to_string());
     }
+    // a constant element (a fixed transform, a row without a joint) joins the next one (the
+    // last joins the one before): fewer elements, fewer splits to search, the same equations
+    let (elems, names) = merge_constants(elems, names, &joints)?;
     for j in &joints {
         let holders = elems
             .iter()
@@ -406,4 +409,44 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     }
     mirror::find_mirrors(&mut steps);
     Ok(ArmInverse { steps, pose })
+}
+
+/// `elements` with each constant one multiplied into the one before (as a D-H row's
+/// constant part follows its joint), those before the first joint into the first; the names
+/// joined (`A2 F1`).
+fn merge_constants(
+    elements: Vec<Matrix>,
+    names: Vec<String>,
+    joints: &[Symbol],
+) -> Result<(Vec<Matrix>, Vec<String>), CasError> {
+    let moves = |m: &Matrix| {
+        m.entries()
+            .iter()
+            .any(|p| joints.iter().any(|j| p.involves(j)))
+    };
+    let mut out: Vec<(Matrix, String)> = Vec::new();
+    let mut leading: Option<(Matrix, String)> = None;
+    for (m, n) in elements.into_iter().zip(names) {
+        if moves(&m) {
+            let (m, n) = match leading.take() {
+                Some((c, cn)) => (c.mul(&m)?, format!("{cn} {n}")),
+                None => (m, n),
+            };
+            out.push((m, n));
+        } else {
+            match out.pop() {
+                Some((p, pn)) => out.push((p.mul(&m)?, format!("{pn} {n}"))),
+                None => {
+                    leading = Some(match leading.take() {
+                        Some((c, cn)) => (c.mul(&m)?, format!("{cn} {n}")),
+                        None => (m, n),
+                    })
+                }
+            }
+        }
+    }
+    if let Some(c) = leading {
+        out.push(c);
+    }
+    Ok(out.into_iter().unzip())
 }
