@@ -3,6 +3,7 @@
 
 use article::article::Symbols;
 pub mod arm_round_trip;
+pub mod frames;
 pub mod newton;
 pub mod opw;
 pub mod round_trip;

@@ -9,6 +9,7 @@ use generated::article_limb::{
 };
 use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
 use std::f64::consts::PI;
+use tests::frames::{distal, proximal, rx, ry, rz, tr};
 use tests::{article_table, entry, parse_fixture};
 
 dh_chain! {
@@ -60,34 +61,6 @@ dh_chain! {
         base: trans(0.1, 0, 0.2) * rotz(pi/6);
         tool: rotx(pi/4) * trans(0, 0, 0.12);
     }
-}
-
-fn rz(t: f64) -> Matrix4<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix4::new(c, -s, 0., 0., s, c, 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.)
-}
-fn rx(t: f64) -> Matrix4<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix4::new(1., 0., 0., 0., 0., c, -s, 0., 0., s, c, 0., 0., 0., 0., 1.)
-}
-fn ry(t: f64) -> Matrix4<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix4::new(c, 0., s, 0., 0., 1., 0., 0., -s, 0., c, 0., 0., 0., 0., 1.)
-}
-fn tr(x: f64, y: f64, z: f64) -> Matrix4<f64> {
-    let mut m = Matrix4::identity();
-    m[(0, 3)] = x;
-    m[(1, 3)] = y;
-    m[(2, 3)] = z;
-    m
-}
-/// Distal row (b, theta, a, alpha).
-fn distal(b: f64, theta: f64, a: f64, alpha: f64) -> Matrix4<f64> {
-    rz(theta) * tr(0., 0., b) * tr(a, 0., 0.) * rx(alpha)
-}
-/// Proximal row (alpha, a, theta, d).
-fn proximal(alpha: f64, a: f64, theta: f64, d: f64) -> Matrix4<f64> {
-    rx(alpha) * tr(a, 0., 0.) * rz(theta) * tr(0., 0., d)
 }
 
 struct Rng(u64);

@@ -10,6 +10,7 @@ use dh_runtime::nalgebra::{Matrix4, Vector3};
 use generated::offset_arm::{OffsetArm, OffsetArmParams};
 use std::f64::consts::PI;
 use tests::arm_round_trip::arm_round_trip;
+use tests::frames::{distal, rx, ry, tr};
 use tests::round_trip::Rng;
 
 dh_chain! {
@@ -27,29 +28,6 @@ dh_chain! {
             q3 - 0.0427, 0.2, 0.1, beta/2;
         }
     }
-}
-
-fn rz(t: f64) -> Matrix4<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix4::new(c, -s, 0., 0., s, c, 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.)
-}
-fn rx(t: f64) -> Matrix4<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix4::new(1., 0., 0., 0., 0., c, -s, 0., 0., s, c, 0., 0., 0., 0., 1.)
-}
-fn ry(t: f64) -> Matrix4<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix4::new(c, 0., s, 0., 0., 1., 0., 0., -s, 0., c, 0., 0., 0., 0., 1.)
-}
-fn tr(x: f64, y: f64, z: f64) -> Matrix4<f64> {
-    let mut m = Matrix4::identity();
-    m[(0, 3)] = x;
-    m[(1, 3)] = y;
-    m[(2, 3)] = z;
-    m
-}
-fn distal(b: f64, theta: f64, a: f64, alpha: f64) -> Matrix4<f64> {
-    rz(theta) * tr(0., 0., b) * tr(a, 0., 0.) * rx(alpha)
 }
 
 fn twisted_ref(q: &[f64; 3], p: &TwistedParams) -> Matrix4<f64> {
