@@ -1,11 +1,15 @@
 """The declared closed-loop models checked in an independent simulator (MuJoCo).
 
-`hybrid mjcf` writes the lower mechanism and the whole manipulator as MJCF; this script drives
-their actuators to the active values of the article's Section 5.2 example (Eq. 69), starts the
-passive joints 0.05 rad off a closed-form forward solution, lets the loops settle, and compares
-the joints with that solution (`hybrid fk --json`) and the loops' closure.
+`hybrid mjcf` writes the lower mechanism and the whole manipulator as MJCF; this script locks
+their actives at the values of the article's Section 5.2 example (Eq. 69) by joint equalities
+(the MJCF's position actuators switched off: a lock is exact at rest), starts the passive joints
+0.05 rad off a closed-form forward solution, lets the loops settle, and compares the joints with
+that solution (`hybrid fk --json`), the loops' closure, the platform's pose with the forward
+kinematics' and the joints with the inverse kinematics of that pose (`hybrid ik --json`); then
+it commands the samples of the Section 5.3 trajectory one after another. Exit status 1 when
+an agreement is worse than 1e-9 (rad, cm).
 
-    python scripts/mujoco_check.py target/release/hybrid generated/models
+    python scripts/mujoco_check.py target/debug/hybrid generated/models
 """
 import csv
 import json
@@ -53,7 +57,7 @@ def aim_legs(m, d):
     mujoco.mj_kinematics(m, d)
 
 
-def settle(m, d, passive, seconds=10.0):
+def settle(m, d, seconds=10.0):
     """Steps until the joints stop moving (every speed below 1e-12); returns the simulated
     time."""
     steps = int(seconds / m.opt.timestep)
@@ -111,7 +115,7 @@ def check(hybrid, models, name, passive, tolerance):
     active = ",".join(f"{k}={v!r}" for k, v in ACTIVE.items())
     fk = json.loads(run([hybrid, "fk", "--active", active, "--json"]))
     place(m, d, lock, ACTIVE, fk["joint_solutions"][0], passive, OFF)
-    t = settle(m, d, passive)
+    t = settle(m, d)
     # the nearest closed-form solution (the start was 0.05 off branch 0's)
     def error(s):
         return max(abs(d.qpos[m.joint(j).qposadr[0]] - s[j]) for j in passive)
@@ -162,7 +166,7 @@ def trajectory(hybrid, models, tolerance):
     for sample, fk in zip(samples, fks):
         for a, k in lock.items():
             m.eq_data[k][0] = sample[a]
-        slowest = max(slowest, settle(m, d, passive, seconds=5.0))
+        slowest = max(slowest, settle(m, d, seconds=5.0))
         p, r = d.site_xpos[end], d.site_xmat[end].reshape(3, 3)
         gap = min(max(np.max(np.abs(np.array(q["T"])[:3, 3] - p)),
                       np.max(np.abs(np.array(q["T"])[:3, :3] - r)) * 100.0) for q in fk["poses"])
