@@ -1,7 +1,7 @@
 //! Numeric rigid transforms and D-H rows in nalgebra: the independent references the
 //! generated transforms are checked against.
 
-use dh_runtime::nalgebra::Matrix4;
+use dh_runtime::nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
 
 /// A rotation about z.
 pub fn rz(t: f64) -> Matrix4<f64> {
@@ -33,4 +33,35 @@ pub fn distal(b: f64, theta: f64, a: f64, alpha: f64) -> Matrix4<f64> {
 /// A proximal row (alpha, a, theta, d).
 pub fn proximal(alpha: f64, a: f64, theta: f64, d: f64) -> Matrix4<f64> {
     rx(alpha) * tr(a, 0., 0.) * rz(theta) * tr(0., 0., d)
+}
+
+/// The Jacobian `[omega; v]` of the point `local` of the end frame by central differences
+/// (`omega` from `dR R^T`).
+pub fn fd_jacobian<const N: usize>(
+    t: impl Fn(&[f64; N]) -> Matrix4<f64>,
+    q: &[f64; N],
+    local: Vector3<f64>,
+) -> SMatrix<f64, 6, N> {
+    let h = 1e-6;
+    let mut j = SMatrix::<f64, 6, N>::zeros();
+    let r0: Matrix3<f64> = t(q).fixed_view::<3, 3>(0, 0).into();
+    for k in 0..N {
+        let (mut qp, mut qm) = (*q, *q);
+        qp[k] += h;
+        qm[k] -= h;
+        let (tp, tm) = (t(&qp), t(&qm));
+        let dr: Matrix3<f64> =
+            (tp.fixed_view::<3, 3>(0, 0) - tm.fixed_view::<3, 3>(0, 0)) / (2. * h);
+        let w = dr * r0.transpose();
+        let point =
+            |m: &Matrix4<f64>| m.fixed_view::<3, 3>(0, 0) * local + m.fixed_view::<3, 1>(0, 3);
+        let v = (point(&tp) - point(&tm)) / (2. * h);
+        j[(0, k)] = w[(2, 1)];
+        j[(1, k)] = w[(0, 2)];
+        j[(2, k)] = w[(1, 0)];
+        for i in 0..3 {
+            j[(3 + i, k)] = v[i];
+        }
+    }
+    j
 }

@@ -7,9 +7,9 @@ use dh_macro::dh_chain;
 use generated::article_limb::{
     Lower, LowerParams, ReferenceLimb, ReferenceLimbParams, Upper, UpperParams,
 };
-use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
+use nalgebra::{Matrix4, Vector3};
 use std::f64::consts::PI;
-use tests::frames::{distal, proximal, rx, ry, rz, tr};
+use tests::frames::{distal, fd_jacobian, proximal, rx, ry, rz, tr};
 use tests::{article_table, entry, parse_fixture};
 
 dh_chain! {
@@ -195,35 +195,6 @@ fn frames_are_the_partial_products() {
 }
 
 /// Central differences of a transform: `[omega; v]` of the point `local` (in the last frame).
-fn fd_jacobian<const N: usize>(
-    t: impl Fn(&[f64; N]) -> Matrix4<f64>,
-    q: &[f64; N],
-    local: Vector3<f64>,
-) -> SMatrix<f64, 6, N> {
-    let h = 1e-6;
-    let mut j = SMatrix::<f64, 6, N>::zeros();
-    let r0: Matrix3<f64> = t(q).fixed_view::<3, 3>(0, 0).into();
-    for k in 0..N {
-        let (mut qp, mut qm) = (*q, *q);
-        qp[k] += h;
-        qm[k] -= h;
-        let (tp, tm) = (t(&qp), t(&qm));
-        let dr: Matrix3<f64> =
-            (tp.fixed_view::<3, 3>(0, 0) - tm.fixed_view::<3, 3>(0, 0)) / (2. * h);
-        let w = dr * r0.transpose();
-        let point =
-            |m: &Matrix4<f64>| m.fixed_view::<3, 3>(0, 0) * local + m.fixed_view::<3, 1>(0, 3);
-        let v = (point(&tp) - point(&tm)) / (2. * h);
-        j[(0, k)] = w[(2, 1)];
-        j[(1, k)] = w[(0, 2)];
-        j[(2, k)] = w[(1, 0)];
-        for i in 0..3 {
-            j[(3 + i, k)] = v[i];
-        }
-    }
-    j
-}
-
 #[test]
 fn jacobians_agree_with_central_differences() {
     let mut rng = Rng(3);

@@ -10,7 +10,7 @@ use dh_runtime::nalgebra::{Matrix4, Vector3};
 use generated::offset_arm::{OffsetArm, OffsetArmParams};
 use std::f64::consts::PI;
 use tests::arm_round_trip::arm_round_trip;
-use tests::frames::{distal, rx, ry, tr};
+use tests::frames::{distal, fd_jacobian, rx, ry, tr};
 use tests::round_trip::Rng;
 
 dh_chain! {
@@ -52,33 +52,6 @@ fn close(a: &Matrix4<f64>, b: &Matrix4<f64>) -> bool {
     (a - b).abs().max() <= 1e-13 * (1.0 + b.abs().max())
 }
 
-/// Central differences of the end frame: angular rows from `dR R^T`, then the origin's.
-fn fd_jacobian<const N: usize>(
-    t: impl Fn(&[f64; N]) -> Matrix4<f64>,
-    q: &[f64; N],
-) -> dh_runtime::nalgebra::SMatrix<f64, 6, N> {
-    let h = 1e-6;
-    let mut j = dh_runtime::nalgebra::SMatrix::<f64, 6, N>::zeros();
-    let r0 = t(q).fixed_view::<3, 3>(0, 0).into_owned();
-    for k in 0..N {
-        let (mut qp, mut qm) = (*q, *q);
-        qp[k] += h;
-        qm[k] -= h;
-        let (tp, tm) = (t(&qp), t(&qm));
-        let w =
-            (tp.fixed_view::<3, 3>(0, 0) - tm.fixed_view::<3, 3>(0, 0)) / (2. * h) * r0.transpose();
-        let v: Vector3<f64> =
-            (tp.fixed_view::<3, 1>(0, 3) - tm.fixed_view::<3, 1>(0, 3)) / (2. * h);
-        j[(0, k)] = w[(2, 1)];
-        j[(1, k)] = w[(0, 2)];
-        j[(2, k)] = w[(1, 0)];
-        for i in 0..3 {
-            j[(3 + i, k)] = v[i];
-        }
-    }
-    j
-}
-
 #[test]
 fn transforms_and_jacobians_equal_the_numeric_references() {
     let mut rng = Rng(11);
@@ -95,14 +68,14 @@ fn transforms_and_jacobians_equal_the_numeric_references() {
             &Twisted::transform(&q3, &other),
             &twisted_ref(&q3, &other)
         ));
-        let fd = fd_jacobian(|q| twisted_ref(q, &other), &q3);
+        let fd = fd_jacobian(|q| twisted_ref(q, &other), &q3, Vector3::zeros());
         assert!((Twisted::jacobian(&q3, &other) - fd).abs().max() < 1e-7);
         let q6: [f64; 6] = std::array::from_fn(|_| rng.range(-PI, PI));
         assert!(close(
             &OffsetArm::transform(&q6, &pa),
             &offset_arm_ref(&q6, &pa)
         ));
-        let fd = fd_jacobian(|q| offset_arm_ref(q, &pa), &q6);
+        let fd = fd_jacobian(|q| offset_arm_ref(q, &pa), &q6, Vector3::zeros());
         assert!((OffsetArm::jacobian(&q6, &pa) - fd).abs().max() < 1e-7);
     }
 }

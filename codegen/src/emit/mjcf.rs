@@ -20,9 +20,11 @@ struct Body {
     pose: M4,
     /// `(name, type, axis, sign)`.
     joint: Option<(String, &'static str, usize, f64)>,
-    /// `(name, position, orientation)` in the body's frame.
-    sites: Vec<(String, [f64; 3], Option<[f64; 4]>)>,
+    sites: Vec<Site>,
 }
+
+/// A site: `(name, position, orientation)` in its body's frame.
+type Site = (String, [f64; 3], Option<[f64; 4]>);
 
 /// `w x y z` of a rotation matrix (Shepperd's method).
 fn quaternion(m: &M4) -> [f64; 4] {
@@ -69,16 +71,15 @@ fn quaternion(m: &M4) -> [f64; 4] {
 pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<String, String> {
     let t = tree(decl)?;
     let mut bodies: Vec<Body> = Vec::new();
+    // (second hinge, the joint it repeats): the first occurrence keeps the joint's name
     let mut couplings: Vec<(String, String)> = Vec::new();
-    let mut first: HashMap<String, String> = HashMap::new();
     for (k, j) in t.joints.iter().enumerate() {
         let base = j.symbol.name().to_string();
         let name = if j.repeat {
             let n = format!("{base}_{}", k + 1);
-            couplings.push((n.clone(), first[&base].clone()));
+            couplings.push((n.clone(), base));
             n
         } else {
-            first.insert(base.clone(), base.clone());
             base
         };
         bodies.push(Body {
@@ -95,27 +96,24 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
         });
     }
     // points as sites in their frames' bodies, and the end frame's origin
-    let mut world_sites: Vec<(String, [f64; 3], Option<[f64; 4]>)> = Vec::new();
+    let mut world_sites: Vec<Site> = Vec::new();
+    let mut place = |body: Option<usize>, site: Site, bodies: &mut Vec<Body>| match body {
+        Some(b) => bodies[b].sites.push(site),
+        None => world_sites.push(site),
+    };
     let mut site_body: HashMap<String, (Option<usize>, [f64; 3])> = HashMap::new();
     for p in &decl.points {
         let at = point(decl, &t, &p.name.value)?;
         site_body.insert(p.name.value.clone(), at);
-        let site = (escape(&p.name.value), at.1, None);
-        match at.0 {
-            Some(b) => bodies[b].sites.push(site),
-            None => world_sites.push(site),
-        }
+        place(at.0, (escape(&p.name.value), at.1, None), &mut bodies);
     }
     // the end frame, turned as it is (a script reads the pose there)
-    let end = (
-        "end".to_string(),
-        [t.end.1[0][3], t.end.1[1][3], t.end.1[2][3]],
-        Some(quaternion(&t.end.1)),
+    let end = [t.end.1[0][3], t.end.1[1][3], t.end.1[2][3]];
+    place(
+        t.end.0,
+        ("end".to_string(), end, Some(quaternion(&t.end.1))),
+        &mut bodies,
     );
-    match t.end.0 {
-        Some(b) => bodies[b].sites.push(end),
-        None => world_sites.push(end),
-    }
     // legs: a ball at the first point, a slide along the leg, the tip held to the second
     let mut connects = Vec::new();
     for leg in &decl.legs {
@@ -254,7 +252,7 @@ fn write_bodies(xml: &mut String, bodies: &[Body], parent: Option<usize>, depth:
     }
 }
 
-fn write_site(xml: &mut String, pad: &str, (name, p, q): &(String, [f64; 3], Option<[f64; 4]>)) {
+fn write_site(xml: &mut String, pad: &str, (name, p, q): &Site) {
     let turn = match q {
         Some(q) => format!(
             " quat=\"{} {} {} {}\"",

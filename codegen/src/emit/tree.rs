@@ -105,13 +105,17 @@ fn cell_joint(
     Ok(found)
 }
 
-/// The tree of a declaration.
-pub fn tree(decl: &ChainDecl) -> Result<Tree, String> {
-    let defaults: HashMap<Symbol, f64> = decl
-        .parameters
+/// The parameters' declared defaults: the values the numeric tree is built at.
+fn defaults(decl: &ChainDecl) -> HashMap<Symbol, f64> {
+    decl.parameters
         .iter()
         .filter_map(|p| p.default.map(|d| (p.symbol.clone(), d)))
-        .collect();
+        .collect()
+}
+
+/// The tree of a declaration.
+pub fn tree(decl: &ChainDecl) -> Result<Tree, String> {
+    let defaults = defaults(decl);
     let symbols: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
     let value = |e: &Expr| -> Result<f64, String> {
         e.eval(&|s| {
@@ -217,11 +221,7 @@ pub fn point(
         .find(|p| p.name.value == name)
         .ok_or_else(|| format!("no point `{name}`"))?;
     let (joint, pose) = frame(decl, tree, &p.frame.value)?;
-    let defaults: HashMap<Symbol, f64> = decl
-        .parameters
-        .iter()
-        .filter_map(|p| p.default.map(|d| (p.symbol.clone(), d)))
-        .collect();
+    let defaults = defaults(decl);
     let mut local = [0.0; 3];
     for (k, c) in p.coords.iter().enumerate() {
         local[k] = c

@@ -179,11 +179,12 @@ fn fold(m: Vec<Expr>, what: &str) -> Result<Vec<Expr>, String> {
     // k = n / d with integers n and one denominator d = 2^50 (k to about 1e-15): the entries
     // `((d^2 - n.n) I + 2 d [n]x + 2 n n^T) / (d^2 + n.n)` then share one denominator of
     // about 31 digits, which keeps the exact arithmetic downstream fast
-    let d = BigInt::from(1u64 << 50);
+    const DENOMINATOR: u64 = 1 << 50;
+    let d = BigInt::from(DENOMINATOR);
     let n: Vec<BigInt> = k
         .iter()
         .map(|&x| {
-            let scaled = (x * (1u64 << 50) as f64).round();
+            let scaled = (x * DENOMINATOR as f64).round();
             if scaled.is_finite() && scaled.abs() < 1e30 {
                 Ok(BigInt::from(scaled as i128))
             } else {
