@@ -362,6 +362,8 @@ fn fk_json(fk: &Fk) -> Value {
                 "branch": k, "reason": "infeasible", "unknown": unknown})),
             ForwardBranch::Degenerate { unknown } => failed.push(json!({
                 "branch": k, "reason": "degenerate", "unknown": unknown})),
+            ForwardBranch::NotFinite { unknown } => failed.push(json!({
+                "branch": k, "reason": "not finite", "unknown": unknown})),
             ForwardBranch::OutOfRange { unknown, value } => failed.push(json!({
                 "branch": k, "reason": "out of range", "unknown": unknown, "value": value})),
         }
@@ -414,6 +416,10 @@ fn print_forward(fk: &Fk) {
             }
             ForwardBranch::Degenerate { unknown } => say!(
                 "  {:>2}  {unknown} is not determined (degenerate step)",
+                k + 1
+            ),
+            ForwardBranch::NotFinite { unknown } => say!(
+                "  {:>2}  {unknown}: the step overflows (an input beyond about 1e150)",
                 k + 1
             ),
             ForwardBranch::OutOfRange { unknown, value } => say!(

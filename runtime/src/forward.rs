@@ -15,6 +15,10 @@ pub type StepFn<P, const K: usize> = fn(&[f64; K], &[[f64; 2]; K], &P) -> [f64; 
 /// the sine and cosine of each active angle (straight-line generated code).
 pub type StartFn<const A: usize, const K: usize> = fn(&[f64; A]) -> ([f64; K], [[f64; 2]; K]);
 
+/// The actives of a joint vector (the generated `actives`): how a branch that took a
+/// tangent root is checked.
+pub type ActivesFn<P, const J: usize, const A: usize> = fn(&[f64; J], &P) -> [f64; A];
+
 /// A transform from the joints and their `[sin, cos]`.
 pub type TransformFn<P, const J: usize> = fn(&[f64; J], &[[f64; 2]; J], &P) -> Matrix4<f64>;
 
@@ -54,6 +58,8 @@ pub struct ForwardPlan<P: 'static, const J: usize, const K: usize, const S: usiz
     pub steps: [StepFn<P, K>; S],
     /// The end pose of a branch.
     pub pose: PoseMap<P, J>,
+    /// The actives of a joint vector, to check the branches that took a tangent root.
+    pub actives: ActivesFn<P, J, A>,
 }
 
 /// One branch of the forward kinematics: solved, or the step where it fails and why.
@@ -70,6 +76,12 @@ pub enum ForwardBranch<const J: usize> {
     /// free.
     Degenerate {
         /// The unknown left free.
+        unknown: &'static str,
+    },
+    /// The step's coefficients are not finite numbers: an active or parameter is not finite,
+    /// or so large that its square overflows `f64` (beyond about `1e150`).
+    NotFinite {
+        /// The unknown of that step.
         unknown: &'static str,
     },
     /// The unknown is outside its limits ([`ForwardOptions::limits`]).
@@ -96,6 +108,7 @@ impl<const J: usize> ForwardBranch<J> {
             ForwardBranch::Solved(_) => None,
             ForwardBranch::Infeasible { unknown }
             | ForwardBranch::Degenerate { unknown }
+            | ForwardBranch::NotFinite { unknown }
             | ForwardBranch::OutOfRange { unknown, .. } => Some(unknown),
         }
     }
@@ -104,8 +117,14 @@ impl<const J: usize> ForwardBranch<J> {
 /// What the forward driver accepts: tolerances and limits.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ForwardOptions<const J: usize> {
-    /// Relative slack of the feasibility test `|c| <= (1 + tangent) hypot(a, b)`.
+    /// Relative slack of the feasibility test `|c| <= (1 + tangent) hypot(a, b)`. A step
+    /// inside the slack but past `|c| = hypot(a, b)` takes the double root, and its branch is
+    /// kept only if its joints give back the actives to `closure`: rounding may put a true
+    /// tangent (a configuration on the workspace boundary) on either side.
     pub tangent: f64,
+    /// How closely (relative, `|a' - a| <= closure (1 + |a|)`) the joints of a branch that
+    /// took a tangent root must give back the actives.
+    pub closure: f64,
     /// The admissible range of each joint (angles in `(-pi, pi]`); `None` admits all.
     pub limits: Option<[(f64, f64); J]>,
 }
@@ -113,11 +132,24 @@ pub struct ForwardOptions<const J: usize> {
 impl<const J: usize> Default for ForwardOptions<J> {
     fn default() -> Self {
         ForwardOptions {
-            tangent: TANGENT_TOLERANCE,
+            tangent: FORWARD_TANGENT_TOLERANCE,
+            closure: FORWARD_CLOSURE_TOLERANCE,
             limits: None,
         }
     }
 }
+
+/// The forward driver's tangent slack by default: wide, since every branch that uses it is
+/// checked against the actives ([`ForwardOptions::closure`]).
+pub const FORWARD_TANGENT_TOLERANCE: f64 = 1e-7;
+
+/// The closure a tangent branch must reach by default ([`ForwardOptions::closure`]).
+pub const FORWARD_CLOSURE_TOLERANCE: f64 = 1e-12;
+
+/// Below this times the squared size of the actives (`(1 + max |a|)^2`: the steps are in
+/// lengths or their squares), the `c` of a step with `a = b = 0` counts as zero: the unknown
+/// is free. Above, `c = 0` is false: the branch is infeasible.
+const DEGENERATE_TOLERANCE: f64 = 1e-9;
 
 /// All `B = 2^steps` branches; branch `k` takes root `bit s of k` at step `s`.
 #[derive(Clone, Copy, Debug)]
@@ -197,11 +229,36 @@ impl<const B: usize> Poses<B> {
     }
 }
 
-fn no_root<const J: usize>(e: NoRoot, unknown: &'static str) -> ForwardBranch<J> {
-    match e {
-        NoRoot::Infeasible => ForwardBranch::Infeasible { unknown },
-        NoRoot::Degenerate => ForwardBranch::Degenerate { unknown },
+/// Why a step has no root: `c` and the squared size of the actives tell a vanished
+/// equation (`0 = 0`, the unknown free) from a false one (`c = 0`, infeasible) and from one
+/// that could not be evaluated.
+fn no_root<const J: usize>(
+    e: NoRoot,
+    [a, b, c]: [f64; 3],
+    size: f64,
+    unknown: &'static str,
+) -> ForwardBranch<J> {
+    if !(a.is_finite() && b.is_finite() && c.is_finite()) {
+        return ForwardBranch::NotFinite { unknown };
     }
+    match e {
+        NoRoot::Degenerate if c.abs() <= DEGENERATE_TOLERANCE * size => {
+            ForwardBranch::Degenerate { unknown }
+        }
+        NoRoot::Degenerate | NoRoot::Infeasible => ForwardBranch::Infeasible { unknown },
+    }
+}
+
+/// `(1 + max |a|)^2`: the squared size of the actives.
+fn squared_size<const A: usize>(active: &[f64; A]) -> f64 {
+    let m = 1.0 + active.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    m * m
+}
+
+/// Whether `a cos x + b sin x + c = 0` was solved past its tangent (inside the slack).
+#[inline(always)]
+fn past_tangent([a, b, c]: [f64; 3]) -> bool {
+    c * c > a * a + b * b
 }
 
 impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
@@ -258,21 +315,25 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         let mut known = [start; B];
         let mut sc = [start_sc; B];
         let mut failed: [Option<ForwardBranch<J>>; B] = [None; B];
+        // the branches that took a root past its tangent, to be checked at the end
+        let mut tangent: [Option<usize>; B] = [None; B];
+        let size = squared_size(active);
         for s in 0..S.min(usize::BITS as usize - 1) {
             let (unknown, mask) = (self.unknowns[s], self.read_masks[s]);
             let width = 1usize << s;
             if 2 * width > B {
                 break;
             }
-            let mut outcome: [Option<Result<[[f64; 3]; 2], NoRoot>>; B] = [None; B];
+            type Roots = Result<[[f64; 3]; 2], NoRoot>;
+            let mut outcome: [Option<([f64; 3], Roots)>; B] = [None; B];
             for j in 0..width {
                 if failed[j].is_some() {
                     failed[j + width] = failed[j];
                     continue;
                 }
-                let roots = *outcome[j & mask].get_or_insert_with(|| {
+                let (coefficients, roots) = *outcome[j & mask].get_or_insert_with(|| {
                     let [a, b, c] = (self.steps[s])(&known[j], &sc[j], p);
-                    roots_sin_cos(a, b, c, options.tangent)
+                    ([a, b, c], roots_sin_cos(a, b, c, options.tangent))
                 });
                 // children of node j are j (root 0) and j + width (root 1)
                 match roots {
@@ -289,15 +350,54 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
                         sc[j + width][unknown] = [r1[1], r1[2]];
                         failed[j] = self.limit(options, unknown, r0[0]);
                         failed[j + width] = self.limit(options, unknown, r1[0]);
+                        let past = tangent[j].or(past_tangent(coefficients).then_some(unknown));
+                        tangent[j] = past;
+                        tangent[j + width] = past;
                     }
                     Err(e) => {
-                        failed[j] = Some(no_root(e, self.known[unknown]));
+                        let why = no_root(e, coefficients, size, self.known[unknown]);
+                        // past a tangent, the branch's first infeasible step is that one
+                        failed[j] = Some(match (why, tangent[j]) {
+                            (ForwardBranch::Infeasible { .. }, Some(u)) => {
+                                ForwardBranch::Infeasible {
+                                    unknown: self.known[u],
+                                }
+                            }
+                            _ => why,
+                        });
                         failed[j + width] = failed[j];
                     }
                 }
             }
         }
+        for k in 0..B {
+            if let (Some(unknown), None) = (tangent[k], failed[k]) {
+                failed[k] = self.unclosed(&known[k], unknown, active, p, options);
+            }
+        }
         Tree { known, sc, failed }
+    }
+
+    /// A branch that took a tangent root (for `unknown`), checked: infeasible there unless
+    /// its joints give back the actives to [`ForwardOptions::closure`].
+    #[cold]
+    fn unclosed(
+        &self,
+        known: &[f64; K],
+        unknown: usize,
+        active: &[f64; A],
+        p: &P,
+        options: &ForwardOptions<J>,
+    ) -> Option<ForwardBranch<J>> {
+        let q: [f64; J] = std::array::from_fn(|i| known.get(i).copied().unwrap_or(0.0));
+        let back = (self.actives)(&q, p);
+        let closed = back
+            .iter()
+            .zip(active)
+            .all(|(x, a)| (x - a).abs() <= options.closure * (1.0 + a.abs()));
+        (!closed).then(|| ForwardBranch::Infeasible {
+            unknown: self.known[unknown],
+        })
     }
 
     #[inline(always)]
@@ -359,8 +459,9 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
             let unknown = self.unknowns[s];
             let [a, b, c] = (self.steps[s])(&known, &sc, p);
             let second = s < usize::BITS as usize && (k >> s) & 1 == 1;
-            let r = root_sin_cos::<ANGLES>(a, b, c, second, TANGENT_TOLERANCE)
-                .map_err(|e| no_root(e, self.known[unknown]))?;
+            let r = root_sin_cos::<ANGLES>(a, b, c, second, TANGENT_TOLERANCE).map_err(|e| {
+                no_root(e, [a, b, c], squared_size(active), self.known[unknown])
+            })?;
             if let (Some(x), Some(t)) = (known.get_mut(unknown), sc.get_mut(unknown)) {
                 *x = r[0];
                 *t = [r[1], r[2]];

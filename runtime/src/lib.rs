@@ -28,7 +28,10 @@ pub mod traits;
 pub mod trig;
 
 pub use arm::{ArmFn, ArmPlan, ArmStep, Mirror, MAX_ARM_STEPS};
-pub use forward::{ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap, Poses};
+pub use forward::{
+    ActivesFn, ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap, Poses,
+    FORWARD_CLOSURE_TOLERANCE, FORWARD_TANGENT_TOLERANCE,
+};
 pub use inverse::{
     CoupledSolution, InverseBranch, InverseError, InverseOptions, InversePlan, InverseSolution,
     InverseSolutions, InverseStep, PoseCheck,

@@ -93,59 +93,99 @@ pub fn trig_roots(a: f64, b: f64, c: f64) -> TrigRoots {
     }
 }
 
-/// `(r^2, sqrt(r^2 - c^2))`, or why there are no roots; no square root before the test, as the
-/// single-branch solve is a hot path.
+/// A solvable equation: its coefficients (scaled by a positive factor where squaring them
+/// would overflow or underflow, which changes no root), `r^2 = a^2 + b^2` and
+/// `d = sqrt(r^2 - c^2)` (zero at a tangent, and where `c^2` rounded just past `r^2`).
+#[derive(Clone, Copy)]
+struct Solvable {
+    a: f64,
+    b: f64,
+    c: f64,
+    r2: f64,
+    d: f64,
+}
+
+/// The equation ready to solve, or why there are no roots; no square root before the test,
+/// as the single-branch solve is a hot path.
 #[inline(always)]
-fn solvable(a: f64, b: f64, c: f64, tangent: f64) -> Result<(f64, f64), NoRoot> {
-    let r2 = a * a + b * b;
-    if r2.is_nan() || r2 <= 0.0 || !r2.is_finite() || !c.is_finite() {
+fn solvable(a: f64, b: f64, c: f64, tangent: f64) -> Result<Solvable, NoRoot> {
+    let (r2, c2) = (a * a + b * b, c * c);
+    // squares within range (NaN fails the test too): the common case
+    if !(r2 >= f64::MIN_POSITIVE && r2 <= 1e300 && c2 <= 1e300) {
+        return rescaled(a, b, c, tangent);
+    }
+    let slack = (1.0 + tangent) * (1.0 + tangent);
+    if c2 > slack * r2 {
+        return Err(NoRoot::Infeasible);
+    }
+    Ok(Solvable {
+        a,
+        b,
+        c,
+        r2,
+        d: (r2 - c2).max(0.0).sqrt(),
+    })
+}
+
+/// [`solvable`] for coefficients whose squares leave the range of `f64`: divided by the
+/// largest first, so that huge or tiny (but finite) coefficients keep their roots.
+#[cold]
+fn rescaled(a: f64, b: f64, c: f64, tangent: f64) -> Result<Solvable, NoRoot> {
+    let m = a.abs().max(b.abs()).max(c.abs());
+    if !m.is_finite() || a.is_nan() || b.is_nan() || c.is_nan() || m == 0.0 {
         return Err(NoRoot::Degenerate);
+    }
+    let (a, b, c) = (a / m, b / m, c / m);
+    let r2 = a * a + b * b;
+    if r2 == 0.0 {
+        // `a = b = 0` (or too small beside `c` to square): no angle is singled out
+        return if a == 0.0 && b == 0.0 {
+            Err(NoRoot::Degenerate)
+        } else {
+            Err(NoRoot::Infeasible)
+        };
     }
     let slack = (1.0 + tangent) * (1.0 + tangent);
     if c * c > slack * r2 {
         return Err(NoRoot::Infeasible);
     }
-    Ok((r2, (r2 - c * c).max(0.0).sqrt()))
+    Ok(Solvable {
+        a,
+        b,
+        c,
+        r2,
+        d: (r2 - c * c).max(0.0).sqrt(),
+    })
 }
 
-/// `-c / r`, the cosine of the roots' half distance, within `[-1, 1]`.
+/// The two roots' `[sin, cos]`: `cos x = (-a c ∓ b d) / r^2`, `sin x = (-b c ± a d) / r^2`.
 #[inline(always)]
-fn half_angle_cos(c: f64, r2: f64) -> f64 {
-    (-c / r2.sqrt()).clamp(-1.0, 1.0)
+fn root_pair(e: &Solvable) -> [[f64; 2]; 2] {
+    let Solvable { a, b, c, r2, d } = *e;
+    let inv = 1.0 / r2;
+    [
+        [(-b * c + a * d) * inv, (-a * c - b * d) * inv],
+        [(-b * c - a * d) * inv, (-a * c + b * d) * inv],
+    ]
 }
 
-/// The two roots as `[angle, sin, cos]`, in the order of [`trig_roots`]: the angles
-/// `atan2(b, a) ± acos(-c / r)`, their sines and cosines from `a`, `b`, `c` alone
-/// (`cos x = (-a c ∓ b d) / r^2`, `sin x = (-b c ± a d) / r^2`, `d = sqrt(r^2 - c^2)`), so a
-/// caller that goes on with them needs no `sin_cos`. `tangent` is the relative tolerance of
-/// the feasibility test ([`TANGENT_TOLERANCE`]).
+/// The two roots as `[angle, sin, cos]`, in the order of [`trig_roots`]: `atan2(b, a) ±
+/// acos(-c / r)`. Each angle is the `atan2` of its own sine and cosine, computed from `a`,
+/// `b`, `c` alone, so the three agree to the last bits even at a double root (where the
+/// angle itself is fixed only to about `sqrt(eps)`) and a caller that goes on with them
+/// needs no `sin_cos`. `tangent` is the relative tolerance of the feasibility test
+/// ([`TANGENT_TOLERANCE`]).
 #[inline]
 pub fn roots_sin_cos(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64; 3]; 2], NoRoot> {
-    let (r2, d) = solvable(a, b, c, tangent)?;
-    let (phi, delta) = (b.atan2(a), half_angle_cos(c, r2).acos());
-    let inv = 1.0 / r2;
-    Ok([
-        [
-            wrap(phi + delta),
-            (-b * c + a * d) * inv,
-            (-a * c - b * d) * inv,
-        ],
-        [
-            wrap(phi - delta),
-            (-b * c - a * d) * inv,
-            (-a * c + b * d) * inv,
-        ],
-    ])
+    let [[s0, c0], [s1, c1]] = root_pair(&solvable(a, b, c, tangent)?);
+    Ok([[s0.atan2(c0), s0, c0], [s1.atan2(c1), s1, c1]])
 }
 
-/// [`roots_sin_cos`] with each angle from its own sine and cosine by [`atan2`]: the same
-/// roots to a few units in the last place, for half the time of `atan2` and `acos`.
+/// [`roots_sin_cos`] with the fast [`atan2`], and the second angle from the first where a
+/// term is missing.
 #[inline]
 pub fn roots_sin_cos_fast(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64; 3]; 2], NoRoot> {
-    let (r2, d) = solvable(a, b, c, tangent)?;
-    let inv = 1.0 / r2;
-    let (s0, c0) = ((-b * c + a * d) * inv, (-a * c - b * d) * inv);
-    let (s1, c1) = ((-b * c - a * d) * inv, (-a * c + b * d) * inv);
+    let [[s0, c0], [s1, c1]] = root_pair(&solvable(a, b, c, tangent)?);
     let x0 = atan2(s0, c0);
     // a missing term (mostly a derived constant zero, so the tests fold away) relates the
     // roots: `b = 0`: `±x` (exact, `atan2` being odd in `y`); `c = 0`: `x + pi`; `a = 0`:
@@ -164,7 +204,7 @@ pub fn roots_sin_cos_fast(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64;
 
 /// One root of [`roots_sin_cos`] (`second`: the `-acos` one), computing only that one, and its
 /// angle only when `ANGLE` (else NaN: a caller that needs the sine and cosine alone skips the
-/// `atan2` and `acos`).
+/// `atan2`).
 #[inline(always)]
 pub fn root_sin_cos<const ANGLE: bool>(
     a: f64,
@@ -173,15 +213,11 @@ pub fn root_sin_cos<const ANGLE: bool>(
     second: bool,
     tangent: f64,
 ) -> Result<[f64; 3], NoRoot> {
-    let (r2, d) = solvable(a, b, c, tangent)?;
+    let Solvable { a, b, c, r2, d } = solvable(a, b, c, tangent)?;
     let inv = 1.0 / r2;
     let sign = if second { -1.0 } else { 1.0 };
     let (sin, cos) = ((-b * c + sign * a * d) * inv, (-a * c - sign * b * d) * inv);
-    let angle = if ANGLE {
-        wrap(b.atan2(a) + sign * half_angle_cos(c, r2).acos())
-    } else {
-        f64::NAN
-    };
+    let angle = if ANGLE { sin.atan2(cos) } else { f64::NAN };
     Ok([angle, sin, cos])
 }
 

@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 
 use article::article::Symbols;
+pub mod accuracy;
 pub mod arm_round_trip;
 pub mod frames;
 pub mod newton;

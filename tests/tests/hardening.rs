@@ -103,9 +103,10 @@ fn at_and_around_every_singular_set() {
             let k = (0..5).find(|&k| q[k] != base[k]).unwrap_or(0);
             q[k] += delta;
             // Near a singular set the actives determine the passive joints poorly (a double
-            // root, or a coefficient that vanishes there): near c5 = 0, theta5 comes from a
-            // double root to about 1e-9 and theta4 divides by c5, so the forward error grows
-            // like 1e-9 / distance while the residuals (checked in `check_at`) stay at rounding.
+            // root, or a coefficient that vanishes there): near c5 = 0, where det J_p vanishes
+            // as c5^2, the forward error grows like 1e-14 / c5^2 (`tests/hybrid_accuracy.rs`),
+            // elsewhere about as 1e-9 / distance, while the residuals (checked in `check_at`)
+            // stay at rounding.
             let tol = if delta == 0.0 {
                 1e-2
             } else {

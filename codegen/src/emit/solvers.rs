@@ -292,6 +292,7 @@ fn forward_solver(
                     read_masks: [#(#masks),*],
                     steps: [#(Self::#steps),*],
                     pose: #pose,
+                    actives: Self::actives,
                 };
 
             #[doc = #doc_forward]
