@@ -450,10 +450,14 @@ fn ik_json(s: &InverseSolutions) -> Value {
             | InverseBranch::Coupled(CoupledSolution { solution: x, .. }) => {
                 let [t1, t2, t3, t4, t5, l4] = x.joints;
                 let [_, l2, l3, _, l5, l6] = x.active;
+                let free = match b {
+                    InverseBranch::Coupled(c) => Value::from(c.free),
+                    _ => Value::Null,
+                };
                 solutions.push(json!({
                     "theta1": t1, "theta2": t2, "theta3": t3, "L2": l2, "L3": l3,
                     "theta4": t4, "theta5": t5, "L4": l4, "L5": l5, "L6": l6,
-                    "configuration": x.configuration,
+                    "configuration": x.configuration, "free": free,
                 }));
             }
             InverseBranch::Degenerate { unknown } => rejected.push(json!({
@@ -591,8 +595,12 @@ fn print_inverse(s: &InverseSolutions) {
             | InverseBranch::Coupled(CoupledSolution { solution: x, .. }) => {
                 let [t1, t2, t3, t4, t5, l4] = x.joints;
                 let [_, l2, l3, _, l5, l6] = x.active;
+                let free = match b {
+                    InverseBranch::Coupled(c) => format!("  ({} free: any value)", c.free),
+                    _ => String::new(),
+                };
                 say!(
-                    "  {:>2}  {t1:>8.4} {t2:>8.4} {t3:>8.4} {l2:>8.3} {l3:>8.3} {t4:>8.4} {t5:>8.4} {l4:>8.3} {l5:>8.3} {l6:>8.3}  {}",
+                    "  {:>2}  {t1:>8.4} {t2:>8.4} {t3:>8.4} {l2:>8.3} {l3:>8.3} {t4:>8.4} {t5:>8.4} {l4:>8.3} {l5:>8.3} {l6:>8.3}  {}{free}",
                     k + 1,
                     x.configuration + 1
                 );

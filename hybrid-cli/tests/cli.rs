@@ -818,3 +818,27 @@ fn urdf_and_mjcf_write_any_model_and_urdf_refuses_a_closed_loop() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("its chains are Puma560"));
 }
+
+/// At `c5 = 0` the pose fixes the actives; `ik` reports them and says `theta4` is free.
+#[test]
+fn ik_at_c5_zero_reports_the_actives_and_the_free_joint() {
+    let p = HybridParams::default();
+    let q = [0.4, 1.1, -0.6, 0.9, std::f64::consts::FRAC_PI_2, 55.0];
+    let t = Hybrid::transform(&q, &p);
+    let active = Hybrid::actives(&q, &p);
+    let v = ok_json(&["ik", "--pose", &pose_arg(&t), "--json"]);
+    let sols = v["solutions"].as_array().unwrap();
+    let start = sols
+        .iter()
+        .find(|s| (s["L5"].as_f64().unwrap() - active[4]).abs() < 1e-9)
+        .expect("the start's actives");
+    assert_eq!(start["free"], "theta4");
+    for (name, k) in [("L2", 1), ("L3", 2), ("L5", 4), ("L6", 5)] {
+        assert!(
+            (start[name].as_f64().unwrap() - active[k]).abs() < 1e-9,
+            "{name}"
+        );
+    }
+    let out = run(&["ik", "--pose", &pose_arg(&t)]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("theta4 free: any value"));
+}

@@ -459,9 +459,8 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
             let unknown = self.unknowns[s];
             let [a, b, c] = (self.steps[s])(&known, &sc, p);
             let second = s < usize::BITS as usize && (k >> s) & 1 == 1;
-            let r = root_sin_cos::<ANGLES>(a, b, c, second, TANGENT_TOLERANCE).map_err(|e| {
-                no_root(e, [a, b, c], squared_size(active), self.known[unknown])
-            })?;
+            let r = root_sin_cos::<ANGLES>(a, b, c, second, TANGENT_TOLERANCE)
+                .map_err(|e| no_root(e, [a, b, c], squared_size(active), self.known[unknown]))?;
             if let (Some(x), Some(t)) = (known.get_mut(unknown), sc.get_mut(unknown)) {
                 *x = r[0];
                 *t = [r[1], r[2]];

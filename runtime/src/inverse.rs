@@ -435,6 +435,24 @@ const DEGENERATE_LENGTH: f64 = 1e-10;
 /// `azimuth -> azimuth ± pi`), so both cost one pair of `atan2`.
 type Spherical = ([f64; 2], [[f64; 2]; 2]);
 
+/// The two children of a spherical step at its pole (`u` along the axis, so the azimuth is
+/// undetermined): the polar angle the pole fixes and the azimuth `azimuth`, the same for both
+/// signs.
+fn pole_pair(u: [f64; 3], lone_is_cos: bool, azimuth: f64) -> [Spherical; 2] {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let (sa, ca) = (azimuth.sin(), azimuth.cos());
+    let one = if lone_is_cos {
+        // u0 = cos polar = ±1
+        let polar = if u[0] >= 0.0 { 0.0 } else { PI };
+        ([polar, azimuth], [[0.0, polar.cos()], [sa, ca]])
+    } else {
+        // u0 = sin polar = ±1
+        let polar = FRAC_PI_2.copysign(u[0]);
+        ([polar, azimuth], [[1f64.copysign(u[0]), 0.0], [sa, ca]])
+    };
+    [one, one]
+}
+
 #[inline]
 fn spherical_pair(u: [f64; 3], lone_is_cos: bool) -> Option<[Spherical; 2]> {
     use std::f64::consts::PI;
@@ -484,6 +502,8 @@ fn spherical_pair(u: [f64; 3], lone_is_cos: bool) -> Option<[Spherical; 2]> {
 struct Node {
     bits: usize,
     assigned: usize,
+    /// The joint the pose left free above this node (an azimuth at its pole), if any.
+    free: Option<usize>,
 }
 
 impl Node {
@@ -491,6 +511,7 @@ impl Node {
         Node {
             bits: self.bits | bit,
             assigned: self.assigned | of,
+            free: self.free,
         }
     }
 }
@@ -512,6 +533,8 @@ struct Walk<'a, const J: usize, const Q: usize, const A: usize, const B: usize> 
     length_bit: [usize; MAX_STEPS],
     /// The bit of the sign of the legs no translation length moves.
     other_bit: usize,
+    /// The value an azimuth the pose leaves free takes.
+    free_value: f64,
 }
 
 impl<const J: usize, const Q: usize, const A: usize, const B: usize> Walk<'_, J, Q, A, B> {
@@ -575,16 +598,82 @@ impl<
             limits: options.limits,
             names: self.active,
         };
+        out.count = self.walk(t, p, options, 0.0, &mut out.branches);
+        if out
+            .branches
+            .iter()
+            .any(|b| matches!(b, InverseBranch::Coupled(_)))
+        {
+            self.moves(t, p, options, &mut out.branches);
+        }
+        self.configurations(&mut out);
+        out
+    }
+
+    /// A singular pose left an azimuth free: how every joint moves per unit of it, from the
+    /// same branches solved again with the free joint moved (rounded off: the exact ratios
+    /// are small integers). A branch whose actives move with it is degenerate in that joint
+    /// instead: the pose does not determine the actuators there.
+    #[cold]
+    fn moves<const B: usize>(
+        &self,
+        t: &Matrix4<f64>,
+        p: &P,
+        options: &InverseOptions<A>,
+        branches: &mut [InverseBranch<J, A>; B],
+    ) {
+        const DELTA: f64 = 1e-6;
+        let mut moved = [InverseBranch::Degenerate { unknown: "" }; B];
+        self.walk(t, p, options, DELTA, &mut moved);
+        for (b, m) in branches.iter_mut().zip(&moved) {
+            let InverseBranch::Coupled(c) = b else {
+                continue;
+            };
+            // the actuators must not move with the free joint: else the pose does not
+            // determine them, and the branch is degenerate in it
+            let fixed = match m {
+                InverseBranch::Coupled(d) => c
+                    .solution
+                    .active
+                    .iter()
+                    .zip(&d.solution.active)
+                    .all(|(x, y)| (x - y).abs() <= 1e-3 * DELTA * (1.0 + x.abs())),
+                _ => false,
+            };
+            match m {
+                InverseBranch::Coupled(d) if fixed => {
+                    c.moves = std::array::from_fn(|i| {
+                        let delta = d.solution.joints[i] - c.solution.joints[i];
+                        ((delta / DELTA) * 1e4).round() / 1e4
+                    });
+                }
+                _ => *b = InverseBranch::Degenerate { unknown: c.free },
+            }
+        }
+    }
+
+    /// Walks the tree into `branches` with a free azimuth at `free_value`; the number of
+    /// branches.
+    #[inline(always)]
+    fn walk<const B: usize>(
+        &self,
+        t: &Matrix4<f64>,
+        p: &P,
+        options: &InverseOptions<A>,
+        free_value: f64,
+        branches: &mut [InverseBranch<J, A>; B],
+    ) -> usize {
         let mut walk = Walk {
             known: [0.0; Q],
             sc: [[0.0, 1.0]; Q],
             pose: t,
             options,
-            out: &mut out.branches,
+            out: branches,
             count: 0,
             sign_bit: [0; MAX_STEPS],
             length_bit: [0; MAX_STEPS],
             other_bit: 0,
+            free_value,
         };
         // bits: the spherical steps' signs, the last step first; then the lengths
         let mut next = 0;
@@ -609,8 +698,7 @@ impl<
         walk.count = (1usize << next).min(B);
         if let Err(d) = check_rigid(t, options.rigid_tolerance) {
             walk.out.fill(InverseBranch::NotRigid(d));
-            out.count = walk.count;
-            return out;
+            return walk.count;
         }
         for k in 0..9 {
             if let Some(x) = walk.known.get_mut(J + k) {
@@ -620,6 +708,7 @@ impl<
         let root = Node {
             bits: 0,
             assigned: 0,
+            free: None,
         };
         const {
             assert!(
@@ -628,9 +717,7 @@ impl<
             )
         };
         self.level_0(root, p, &mut walk);
-        out.count = walk.count;
-        self.configurations(&mut out);
-        out
+        walk.count
     }
 
     fn other_legs(&self) -> impl Iterator<Item = usize> + '_ {
@@ -676,9 +763,8 @@ impl<
                     walk.pose[(row, 2)],
                 ];
                 let u = unit(&v, p);
-                let pair = spherical_pair(u, lone_is_cos);
                 let joints = (polar, azimuth, None);
-                self.spherical_children(pair, node, sign_bit, joints, walk, &mut next);
+                self.spherical_children((u, lone_is_cos), node, sign_bit, joints, walk, &mut next);
             }
             InverseStep::Azimuth { joint, cos_sin } => {
                 let [c, sn] = cos_sin(&walk.known, &walk.sc, p);
@@ -736,9 +822,15 @@ impl<
                     }
                     let length = len_sign * norm;
                     let u = [w[0] / length, w[1] / length, w[2] / length];
-                    let pair = spherical_pair(u, lone_is_cos);
                     let joints = (polar, azimuth, Some((radius, length)));
-                    self.spherical_children(pair, mid, sign_bit, joints, walk, &mut next);
+                    self.spherical_children(
+                        (u, lone_is_cos),
+                        mid,
+                        sign_bit,
+                        joints,
+                        walk,
+                        &mut next,
+                    );
                 }
             }
         }
@@ -750,16 +842,22 @@ impl<
     #[inline(always)]
     fn spherical_children<const B: usize>(
         &self,
-        pair: Option<[Spherical; 2]>,
+        (u, lone_is_cos): ([f64; 3], bool),
         node: Node,
         sign_bit: usize,
         (polar, azimuth, radius): (usize, usize, Option<(usize, f64)>),
         walk: &mut Walk<J, Q, A, B>,
         next: &mut impl FnMut(Node, &mut Walk<J, Q, A, B>),
     ) {
+        let pair = spherical_pair(u, lone_is_cos);
+        let pole = (pair.is_none() && u.iter().all(|x| x.is_finite())).then_some(u);
         for (k, bit) in [0, sign_bit].into_iter().enumerate() {
-            let child = node.choose(bit, sign_bit);
-            let Some(both) = pair else {
+            let mut child = node.choose(bit, sign_bit);
+            // at the pole the azimuth is free: it takes `walk.free_value` and the branch
+            // says so (the polar angle and everything else the pose still determines)
+            let Some(both) =
+                pair.or_else(|| pole.map(|u| pole_pair(u, lone_is_cos, walk.free_value)))
+            else {
                 walk.fail(
                     &child,
                     InverseBranch::Degenerate {
@@ -768,6 +866,9 @@ impl<
                 );
                 continue;
             };
+            if pair.is_none() {
+                child.free = child.free.or(Some(azimuth));
+            }
             let (angles, trig) = both[k];
             set(walk, polar, angles[0], trig[0]);
             set(walk, azimuth, angles[1], trig[1]);
@@ -842,11 +943,20 @@ impl<
                 }
             });
             let why = self.reject(&joints, &sc, &active, p, walk);
-            let branch = why.unwrap_or(InverseBranch::Solved(InverseSolution {
+            let solution = InverseSolution {
                 joints,
                 active,
                 configuration: 0,
-            }));
+            };
+            let branch = why.unwrap_or(match node.free {
+                None => InverseBranch::Solved(solution),
+                // the moves are filled in once every branch is known
+                Some(j) => InverseBranch::Coupled(CoupledSolution {
+                    solution,
+                    free: self.joints[j],
+                    moves: [0.0; J],
+                }),
+            });
             walk.fail(&leaf, branch);
         }
     }

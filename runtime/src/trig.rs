@@ -111,7 +111,7 @@ struct Solvable {
 fn solvable(a: f64, b: f64, c: f64, tangent: f64) -> Result<Solvable, NoRoot> {
     let (r2, c2) = (a * a + b * b, c * c);
     // squares within range (NaN fails the test too): the common case
-    if !(r2 >= f64::MIN_POSITIVE && r2 <= 1e300 && c2 <= 1e300) {
+    if !((f64::MIN_POSITIVE..=1e300).contains(&r2) && c2 <= 1e300) {
         return rescaled(a, b, c, tangent);
     }
     let slack = (1.0 + tangent) * (1.0 + tangent);

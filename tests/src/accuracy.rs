@@ -4,8 +4,8 @@
 //! solution's closure (its actives given back) is measured.
 
 use crate::round_trip::Rng;
-use generated::hybrid::{Hybrid, HybridParams};
 use dh_runtime::nalgebra::Matrix6;
+use generated::hybrid::{Hybrid, HybridParams};
 use std::f64::consts::PI;
 
 /// What [`unfiltered`] measured.
@@ -121,10 +121,10 @@ pub fn unfiltered(seed: u64, n: usize) -> Accuracy {
         let bound = rounding_bound(&q, &p);
         let well_posed = bound <= 1e-10;
         m.well_posed += usize::from(well_posed);
-        if !(best <= 1e-9) {
+        if best > 1e-9 {
             m.fk_misses += 1;
             m.fk_worst = m.fk_worst.max(best);
-            m.fk_unexplained += usize::from(!(best <= 4.0 * bound));
+            m.fk_unexplained += usize::from(best > 4.0 * bound);
             m.well_posed_misses += usize::from(well_posed);
         }
         let t = Hybrid::transform(&q, &p);
@@ -134,7 +134,7 @@ pub fn unfiltered(seed: u64, n: usize) -> Accuracy {
             best = best.min(joint_error(&s.joints, &q));
             m.ik_worst_closure = m.ik_worst_closure.max(closure(&s.joints, &s.active, &p));
         }
-        if !(best <= 1e-9) {
+        if best > 1e-9 {
             m.ik_misses += 1;
             m.ik_worst = m.ik_worst.max(best);
         }

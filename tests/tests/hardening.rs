@@ -37,7 +37,9 @@ fn check_at(q: [f64; 6], tol: f64) {
                     (0..6).all(|k| angle_diff(s[k], q[k]) <= tol || (s[k] - q[k]).abs() <= tol);
             }
             ForwardBranch::Degenerate { .. } => degenerate = true,
-            ForwardBranch::Infeasible { .. } | ForwardBranch::OutOfRange { .. } => {}
+            ForwardBranch::Infeasible { .. }
+            | ForwardBranch::OutOfRange { .. }
+            | ForwardBranch::NotFinite { .. } => {}
         }
     }
     assert!(

@@ -168,3 +168,40 @@ fn theta4_near_c5_zero_is_as_accurate_as_rounding_allows() {
         println!("c5 about {distance:e}: worst forward error {worst:.2e}");
     }
 }
+
+/// At `c5 = 0` the pose fixes the six actives and every joint but `theta4` (the upper
+/// mechanism's azimuth at its pole): the inverse reports them, with `theta4` free.
+#[test]
+fn ik_at_c5_zero_reports_the_actives_with_theta4_free() {
+    let p = HybridParams::default();
+    for q in [
+        [0.4, 1.1, -0.6, 0.9, FRAC_PI_2, 55.0],
+        [-1.2, 2.0, 0.7, -2.1, -FRAC_PI_2, 80.0],
+        [2.5, -0.8, 1.9, 0.3, FRAC_PI_2, 35.0],
+    ] {
+        let t = Hybrid::transform(&q, &p);
+        let active = Hybrid::actives(&q, &p);
+        let ik = Hybrid::inverse(&t, &p);
+        let coupled: Vec<_> = ik.coupled().collect();
+        assert!(!coupled.is_empty(), "{q:?}: {:?}", ik.as_ref());
+        let start = coupled.iter().find(|c| {
+            (0..6)
+                .all(|k| (c.solution.active[k] - active[k]).abs() <= 1e-9 * (1.0 + active[k].abs()))
+        });
+        let start =
+            start.unwrap_or_else(|| panic!("{q:?}: the start's actives are not among {coupled:?}"));
+        assert_eq!(start.free, "theta4");
+        // theta4 alone moves with itself; the free value reproduces the pose
+        assert_eq!(start.moves, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0], "{q:?}");
+        // every branch, coupled or not (the mirrored lower assembly is not at the pole),
+        // reproduces the pose and closes its legs
+        for s in ik.solutions() {
+            let back = Hybrid::transform(&s.joints, &p);
+            assert!(
+                (back - t).abs().max() <= 1e-9 * (1.0 + t.abs().max()),
+                "{q:?}"
+            );
+            assert!(closure(&s.joints, &s.active, &p) <= 1e-12);
+        }
+    }
+}

@@ -249,16 +249,17 @@ fn spherical_degeneracies_are_reported_not_nan() {
         Some(InverseError::Singular { unknown: "theta3" })
     );
     // c5 = 0 (theta5 = pi/2): T2 points along z_4u and theta4 is free in the branches of
-    // that lower configuration; the other lower configuration sees another T2 and solves.
+    // that lower configuration, though the actives are fixed (a coupled branch with theta4
+    // free); the other lower configuration sees another T2 and solves.
     let q = [0.3, 1.0, 0.7, 0.4, PI / 2.0, 55.0];
     let t = Hybrid::transform(&q, &p);
     let sols = inverse(&t, &p, &InverseOptions::default()).unwrap();
-    let degenerate = sols.branches()[..4]
+    let coupled = sols.branches()[..4]
         .iter()
-        .filter(|b| **b == InverseBranch::Degenerate { unknown: "theta4" })
+        .filter(|b| matches!(b, InverseBranch::Coupled(c) if c.free == "theta4"))
         .count();
-    assert_eq!(degenerate, 2);
-    assert_eq!(sols.solutions().count(), 2);
+    assert_eq!(coupled, 2);
+    assert_eq!(sols.solutions().count(), 4);
     for s in sols.solutions() {
         assert!((Hybrid::transform(&s.joints, &p) - t).abs().max() < 1e-9);
     }
