@@ -78,19 +78,24 @@ pub fn closure(q: &[f64; 6], a: &[f64; 6], p: &HybridParams) -> f64 {
         .fold(0.0f64, f64::max)
 }
 
-/// A design within ±40% of Eq. 68 and a configuration anywhere in the joint ranges
-/// (`theta5` in `[-pi/2, pi/2]`, `L4` in `[20, 120]`).
-pub fn sample(rng: &mut Rng) -> (HybridParams, [f64; 6]) {
+/// A design within ±40% of Eq. 68.
+pub fn design(rng: &mut Rng) -> HybridParams {
     let d = HybridParams::default();
     let mut f = || rng.range(0.6, 1.4);
-    let p = HybridParams {
+    HybridParams {
         L1: d.L1 * f(),
         b2: d.b2 * f(),
         b3x: d.b3x * f(),
         b3z: d.b3z * f(),
         h1: d.h1 * f(),
         h2: d.h2 * f(),
-    };
+    }
+}
+
+/// A [`design`] and a configuration anywhere in the joint ranges (`theta5` in
+/// `[-pi/2, pi/2]`, `L4` in `[20, 120]`).
+pub fn sample(rng: &mut Rng) -> (HybridParams, [f64; 6]) {
+    let p = design(rng);
     let q = [
         rng.range(-PI, PI),
         rng.range(-PI, PI),

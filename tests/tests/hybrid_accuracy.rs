@@ -13,6 +13,13 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, PI};
 use tests::accuracy::{closure, joint_error, rounding_bound, sample, unfiltered};
 use tests::round_trip::Rng;
 
+/// The forward error: the distance of `q` to the nearest solution.
+fn nearest(fk: &dh_runtime::ForwardSolutions<6, 16>, q: &[f64; 6]) -> f64 {
+    fk.solutions()
+        .map(|(_, x)| joint_error(x, q))
+        .fold(f64::INFINITY, f64::min)
+}
+
 #[test]
 fn unfiltered_fk_and_ik_on_100000_samples() {
     let m = unfiltered(0xACC0_2026, 100_000);
@@ -39,10 +46,7 @@ fn a_tangent_rounded_past_itself_is_solved() {
         q[4] = q[4].clamp(-1.4, 1.4);
         let active = Hybrid::actives(&q, &p);
         let fk = Hybrid::forward(&active, &p);
-        let best = fk
-            .solutions()
-            .map(|(_, x)| joint_error(x, &q))
-            .fold(f64::INFINITY, f64::min);
+        let best = nearest(&fk, &q);
         // a double root is determined to about sqrt(eps) times the scale
         assert!(best <= 1e-5, "sample {s}: {q:?} {p:?}: {best:e} {fk:?}");
         for (_, x) in fk.solutions() {
@@ -150,10 +154,7 @@ fn theta4_near_c5_zero_is_as_accurate_as_rounding_allows() {
             ];
             let active = Hybrid::actives(&q, &p);
             let fk = Hybrid::forward(&active, &p);
-            let best = fk
-                .solutions()
-                .map(|(_, x)| joint_error(x, &q))
-                .fold(f64::INFINITY, f64::min);
+            let best = nearest(&fk, &q);
             let allowed = if distance >= 1e-4 {
                 4.0 * rounding_bound(&q, &p).max(1e-15)
             } else {

@@ -4,25 +4,11 @@
 
 use generated::hybrid::{Hybrid, HybridParams};
 use std::f64::consts::PI;
+use tests::accuracy::design;
 use tests::angle_diff;
+use tests::round_trip::Rng;
 use tests::solvers::{actives_of, forward, ForwardBranch};
 use tests::solvers::{inverse, InverseOptions};
-
-/// A deterministic generator (SplitMix64), so a failure names a reproducible sample.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 fn joints_close(a: &[f64; 6], b: &[f64; 6], tol: f64) -> bool {
     (0..6).all(|k| {
@@ -50,21 +36,12 @@ fn leg_residuals(q: &[f64; 6], active: &[f64; 6], p: &HybridParams) -> f64 {
 /// Section 6 (the factors `s2`, `s4`, `c5` and the forward steps' `a^2 + b^2` bounded from
 /// zero), where the roots of every step are well conditioned.
 fn sample(rng: &mut Rng) -> (HybridParams, [f64; 6]) {
-    let d = HybridParams::default();
-    let mut f = || rng.range(0.6, 1.4);
-    let p = HybridParams {
-        L1: d.L1 * f(),
-        b2: d.b2 * f(),
-        b3x: d.b3x * f(),
-        b3z: d.b3z * f(),
-        h1: d.h1 * f(),
-        h2: d.h2 * f(),
-    };
+    let p = design(rng);
     let q = [
         rng.range(-PI, PI),
-        rng.range(0.2, PI - 0.2) * if rng.next() < 0.5 { 1.0 } else { -1.0 },
+        rng.range(0.2, PI - 0.2) * if rng.uniform() < 0.5 { 1.0 } else { -1.0 },
         rng.range(-PI, PI),
-        rng.range(0.2, PI - 0.2) * if rng.next() < 0.5 { 1.0 } else { -1.0 },
+        rng.range(0.2, PI - 0.2) * if rng.uniform() < 0.5 { 1.0 } else { -1.0 },
         rng.range(-PI / 2.0 + 0.2, PI / 2.0 - 0.2),
         rng.range(20.0, 120.0),
     ];
