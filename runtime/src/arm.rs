@@ -8,7 +8,8 @@
 
 use crate::forward::TransformFn;
 use crate::inverse::{
-    CoupledSolution, InverseBranch, InverseOptions, InverseSolution, InverseSolutions,
+    unit_rate, CoupledSolution, InverseBranch, InverseOptions, InverseSolution, InverseSolutions,
+    FREE_STEP,
 };
 use crate::rigid::{check_rigid, length_scale, pose_deviation};
 use crate::trig::{atan2, roots_sin_cos_fast, wrap, NoRoot, TANGENT_TOLERANCE};
@@ -490,11 +491,10 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         p: &P,
         scale: f64,
     ) -> [f64; J] {
-        const DELTA: f64 = 1e-6;
         let (mut known, mut sc) = (*known, *sc);
         let joint = self.steps[free].joint();
         let before: [f64; J] = std::array::from_fn(|i| known[i]);
-        known[joint] += DELTA;
+        known[joint] += FREE_STEP;
         sc[joint] = [known[joint].sin(), known[joint].cos()];
         let (order, _) = self.branch_bits();
         for (s, step) in self.steps.iter().enumerate().skip(free + 1) {
@@ -511,9 +511,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         }
         std::array::from_fn(|i| {
             let d = known[i] - before[i];
-            let d = if self.revolute[i] { wrap(d) } else { d };
-            // the exact ratios are small integers; round off the finite difference
-            ((d / DELTA) * 1e4).round() / 1e4
+            unit_rate(if self.revolute[i] { wrap(d) } else { d })
         })
     }
 }

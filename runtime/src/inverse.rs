@@ -429,6 +429,16 @@ const DEGENERATE: f64 = 1e-12;
 /// as zero: rounding in the frame change is of that order, and the length would be noise.
 const DEGENERATE_LENGTH: f64 = 1e-10;
 
+/// The step by which a free joint is moved to see how the others move with it.
+pub(crate) const FREE_STEP: f64 = 1e-6;
+
+/// How far a joint moves per unit of the free one, from its move `delta` over
+/// [`FREE_STEP`]: the exact ratios are small integers, so the finite difference is rounded
+/// off.
+pub(crate) fn unit_rate(delta: f64) -> f64 {
+    ((delta / FREE_STEP) * 1e4).round() / 1e4
+}
+
 /// Spherical angles from `u = (lone, f cos az, f sin az)`, `f = ±|(u1, u2)|`: for each sign,
 /// `[polar, azimuth]` with their `[sin, cos]`, or `None` when `f` vanishes and the azimuth is
 /// free. The second sign's angles follow from the first's (`polar -> -polar` or `pi - polar`,
@@ -622,9 +632,8 @@ impl<
         options: &InverseOptions<A>,
         branches: &mut [InverseBranch<J, A>; B],
     ) {
-        const DELTA: f64 = 1e-6;
         let mut moved = [InverseBranch::Degenerate { unknown: "" }; B];
-        self.walk(t, p, options, DELTA, &mut moved);
+        self.walk(t, p, options, FREE_STEP, &mut moved);
         for (b, m) in branches.iter_mut().zip(&moved) {
             let InverseBranch::Coupled(c) = b else {
                 continue;
@@ -637,14 +646,13 @@ impl<
                     .active
                     .iter()
                     .zip(&d.solution.active)
-                    .all(|(x, y)| (x - y).abs() <= 1e-3 * DELTA * (1.0 + x.abs())),
+                    .all(|(x, y)| (x - y).abs() <= 1e-3 * FREE_STEP * (1.0 + x.abs())),
                 _ => false,
             };
             match m {
                 InverseBranch::Coupled(d) if fixed => {
                     c.moves = std::array::from_fn(|i| {
-                        let delta = d.solution.joints[i] - c.solution.joints[i];
-                        ((delta / DELTA) * 1e4).round() / 1e4
+                        unit_rate(d.solution.joints[i] - c.solution.joints[i])
                     });
                 }
                 _ => *b = InverseBranch::Degenerate { unknown: c.free },

@@ -112,39 +112,33 @@ fn solvable(a: f64, b: f64, c: f64, tangent: f64) -> Result<Solvable, NoRoot> {
     let (r2, c2) = (a * a + b * b, c * c);
     // squares within range (NaN fails the test too): the common case
     if !((f64::MIN_POSITIVE..=1e300).contains(&r2) && c2 <= 1e300) {
-        return rescaled(a, b, c, tangent);
+        let (a, b, c) = rescaled(a, b, c)?;
+        return feasible(a, b, c, a * a + b * b, tangent);
     }
-    let slack = (1.0 + tangent) * (1.0 + tangent);
-    if c2 > slack * r2 {
-        return Err(NoRoot::Infeasible);
-    }
-    Ok(Solvable {
-        a,
-        b,
-        c,
-        r2,
-        d: (r2 - c2).max(0.0).sqrt(),
-    })
+    feasible(a, b, c, r2, tangent)
 }
 
-/// [`solvable`] for coefficients whose squares leave the range of `f64`: divided by the
-/// largest first, so that huge or tiny (but finite) coefficients keep their roots.
+/// Coefficients whose squares leave the range of `f64`, divided by the largest, so that huge
+/// or tiny (but finite) ones keep their roots; or why there are none.
 #[cold]
-fn rescaled(a: f64, b: f64, c: f64, tangent: f64) -> Result<Solvable, NoRoot> {
+fn rescaled(a: f64, b: f64, c: f64) -> Result<(f64, f64, f64), NoRoot> {
     let m = a.abs().max(b.abs()).max(c.abs());
     if !m.is_finite() || a.is_nan() || b.is_nan() || c.is_nan() || m == 0.0 {
         return Err(NoRoot::Degenerate);
     }
     let (a, b, c) = (a / m, b / m, c / m);
-    let r2 = a * a + b * b;
-    if r2 == 0.0 {
-        // `a = b = 0` (or too small beside `c` to square): no angle is singled out
-        return if a == 0.0 && b == 0.0 {
-            Err(NoRoot::Degenerate)
-        } else {
-            Err(NoRoot::Infeasible)
-        };
+    if a == 0.0 && b == 0.0 {
+        // `a = b = 0`: no angle is singled out
+        return Err(NoRoot::Degenerate);
     }
+    // `a`, `b` too small beside `c` to square: `r^2` rounds to zero and the test below
+    // finds the equation infeasible
+    Ok((a, b, c))
+}
+
+/// The feasibility test `c^2 <= (1 + tangent)^2 r^2`, then `d`.
+#[inline(always)]
+fn feasible(a: f64, b: f64, c: f64, r2: f64, tangent: f64) -> Result<Solvable, NoRoot> {
     let slack = (1.0 + tangent) * (1.0 + tangent);
     if c * c > slack * r2 {
         return Err(NoRoot::Infeasible);
