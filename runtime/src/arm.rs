@@ -3,8 +3,8 @@
 //! (`a cos x + b sin x + c = 0`, a quadratic in a prismatic joint) or one (a pair of such
 //! equations solved for `cos x` and `sin x`, a linear equation). The two-root steps make a
 //! binary tree; each step runs once per node and is shared by the branches below it, and the
-//! tree is walked one depth at a time, so the nodes of a depth (independent of each other)
-//! are computed side by side.
+//! tree is walked depth first, each depth its own instantiation (so the plan, a constant,
+//! folds into straight code).
 
 use crate::forward::TransformFn;
 use crate::inverse::{
@@ -137,23 +137,58 @@ const SINGULAR: f64 = 1e-20;
 #[derive(Clone, Copy)]
 enum Outcome {
     /// The values with `[sin, cos]` (the second equal to the first for one root).
-    Roots([(f64, [f64; 2]); 2]),
+    Roots([Root; 2]),
     /// The step does not determine its joint (a singular pose).
     Free,
     /// No real value.
     Infeasible,
 }
 
-/// The nodes of one depth of the tree, each with the values of the joints solved above it:
-/// node `i` has children `2 i` and `2 i + 1` at a two-root step, `i` at a one-root step.
-struct Frontier<const J: usize, const Q: usize, const B: usize> {
-    count: usize,
-    known: [[f64; Q]; B],
-    sc: [[[f64; 2]; J]; B],
-    /// The joint with no real value above the node, if any (its branches are infeasible).
-    dead: [Option<usize>; B],
-    /// The first step whose joint the pose left free above the node.
-    free: [Option<usize>; B],
+/// A joint's value with its `[sin, cos]`.
+type Root = (f64, [f64; 2]);
+
+/// A depth of the tree, as a type: the walk's steps are instantiated one per depth, so each
+/// step's coefficient function is a constant the compiler inlines.
+trait Depth {
+    const N: usize;
+    type Next: Depth;
+}
+
+macro_rules! depths {
+    ($($name:ident = $n:literal -> $next:ident;)*) => {$(
+        struct $name;
+        impl Depth for $name {
+            const N: usize = $n;
+            type Next = $next;
+        }
+    )*};
+}
+
+depths! {
+    D0 = 0 -> D1;
+    D1 = 1 -> D2;
+    D2 = 2 -> D3;
+    D3 = 3 -> D4;
+    D4 = 4 -> D5;
+    D5 = 5 -> D6;
+    D6 = 6 -> D7;
+    D7 = 7 -> D8;
+    D8 = 8 -> D8;
+}
+
+/// The state of the depth-first walk: the values of the joints solved on the way down (each
+/// step reads only the joints above it, so one array serves every node), and the roots a
+/// mirrored step's later nodes take from their partners.
+struct Walk<'a, P, const J: usize, const Q: usize, const S: usize, const B: usize> {
+    known: [f64; Q],
+    sc: [[f64; 2]; J],
+    /// The root of a mirrored step at each node, where it was solved with nothing free.
+    mirrored: [[Option<Root>; B]; S],
+    pose: &'a Matrix4<f64>,
+    p: &'a P,
+    scale: f64,
+    options: &'a InverseOptions<J>,
+    branches: [InverseBranch<J, J>; B],
 }
 
 impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q, S> {
@@ -173,50 +208,33 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             );
             assert!(Q == J + 12, "the known values are the joints and the pose");
         };
-        let mut out = InverseSolutions {
-            branches: [InverseBranch::Degenerate { unknown: "" }; B],
-            count: 0,
-            configurations: 0,
-            limits: options.limits,
-            names: self.joints,
-        };
-        let (_, two_roots) = self.branch_bits();
-        out.count = (1usize << two_roots).min(B);
+        let count = (1usize << self.branch_bits().1).min(B);
+        let mut branches = [InverseBranch::Degenerate { unknown: "" }; B];
         if let Err(d) = check_rigid(t, options.rigid_tolerance) {
-            out.branches[..out.count].fill(InverseBranch::NotRigid(d));
-            return out;
+            branches[..count].fill(InverseBranch::NotRigid(d));
+            return self.solutions(branches, count, options);
         }
         let mut known = [0.0; Q];
         for k in 0..12 {
             let (r, c) = if k < 9 { (k / 3, k % 3) } else { (k - 9, 3) };
             known[J + k] = t[(r, c)];
         }
-        let mut f = Frontier {
-            count: 1,
-            known: [known; B],
-            sc: [[[0.0, 1.0]; J]; B],
-            dead: [None; B],
-            free: [None; B],
+        let mut w = Walk {
+            known,
+            sc: [[0.0, 1.0]; J],
+            mirrored: [[None; B]; S],
+            pose: t,
+            p,
+            scale: length_scale(t),
+            options,
+            branches,
         };
-        let scale = length_scale(t);
-        self.level::<0, B>(&mut f, p, scale, options);
-        self.level::<1, B>(&mut f, p, scale, options);
-        self.level::<2, B>(&mut f, p, scale, options);
-        self.level::<3, B>(&mut f, p, scale, options);
-        self.level::<4, B>(&mut f, p, scale, options);
-        self.level::<5, B>(&mut f, p, scale, options);
-        self.level::<6, B>(&mut f, p, scale, options);
-        self.level::<7, B>(&mut f, p, scale, options);
+        self.node::<D0, B>(&mut w, 0, None);
+        let mut branches = w.branches;
         // each solution's configuration: the first solution with the same joints numbers it
         let mut representatives = [[0.0; J]; B];
         let mut configurations = 0;
-        for i in 0..out.count.min(f.count) {
-            let mut branch = match f.dead[i] {
-                Some(j) => InverseBranch::Infeasible {
-                    unknown: self.joints[j],
-                },
-                None => self.finish(i, &f, t, p, scale, options),
-            };
+        for branch in &mut branches[..count] {
             if let Some(s) = branch.solution_mut() {
                 let known = representatives[..configurations]
                     .iter()
@@ -227,10 +245,27 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                     configurations - 1
                 });
             }
-            out.branches[i] = branch;
         }
+        let mut out = self.solutions(branches, count, options);
         out.configurations = configurations;
         out
+    }
+
+    /// The result around its branches.
+    #[inline(always)]
+    fn solutions<const B: usize>(
+        &self,
+        branches: [InverseBranch<J, J>; B],
+        count: usize,
+        options: &InverseOptions<J>,
+    ) -> InverseSolutions<J, J, B> {
+        InverseSolutions {
+            branches,
+            count,
+            configurations: 0,
+            limits: options.limits,
+            names: self.joints,
+        }
     }
 
     /// The branch bit of each two-root step (the last such step is bit 0) and their number.
@@ -344,76 +379,71 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         }
     }
 
-    /// Step `N` at every node of the frontier (all first, then the children).
+    /// The node `i` of depth `D` (its index: the roots taken at the two-root steps above it,
+    /// the last such step's in bit 0), then the subtree below it; a leaf is finished.
+    /// `free` is the first step above whose joint the pose left free.
     #[inline(always)]
-    fn level<const N: usize, const B: usize>(
+    fn node<D: Depth, const B: usize>(
         &self,
-        f: &mut Frontier<J, Q, B>,
-        p: &P,
-        scale: f64,
-        options: &InverseOptions<J>,
+        w: &mut Walk<'_, P, J, Q, S, B>,
+        i: usize,
+        free: Option<usize>,
     ) {
-        if N >= S {
+        let n = D::N;
+        if n >= S {
+            if i < B {
+                w.branches[i] = self.finish(w, i, free);
+            }
             return;
         }
-        let joint = self.steps[N].joint();
-        let n = f.count.min(B);
-        let mut outcomes = [Outcome::Infeasible; B];
-        let mirror = match self.steps[N] {
+        let step = self.steps[n];
+        let joint = step.joint();
+        let two = step.two_roots();
+        let mirror = match step {
             ArmStep::Pair { mirror, .. } => mirror,
             _ => None,
         };
-        for i in 0..n {
-            if f.dead[i].is_some() {
-                continue;
-            }
-            // a mirrored node takes its partner's root (computed first: its index is lower),
-            // unless a singular pose left a joint free on either side
-            if let Some(m) = mirror.filter(|m| i & m.partner != 0) {
-                let partner = i ^ m.partner;
-                if let (Outcome::Roots([r, _]), None, None) =
-                    (outcomes[partner], f.free[i], f.free[partner])
-                {
-                    let r = m.apply(r);
-                    outcomes[i] = Outcome::Roots([r, r]);
-                    continue;
+        // a mirrored node takes its partner's root (visited first: its index is lower),
+        // unless a singular pose left a joint free on either side
+        let partner = mirror
+            .filter(|m| i & m.partner != 0 && free.is_none())
+            .and_then(|m| w.mirrored[n][i ^ m.partner].map(|r| m.apply(r)));
+        let outcome = match partner {
+            Some(r) => Outcome::Roots([r, r]),
+            None => self.outcome(n, &w.known, &w.sc, w.p, w.scale),
+        };
+        let roots = match outcome {
+            Outcome::Roots(r) => {
+                if mirror.is_some() && free.is_none() && i < B {
+                    w.mirrored[n][i] = Some(r[0]);
                 }
+                r
             }
-            outcomes[i] = self.outcome(N, &f.known[i], &f.sc[i], p, scale);
-        }
-        let two = self.steps[N].two_roots() && 2 * n <= B;
-        for i in (0..n).rev() {
-            let children: &[usize] = if two { &[1, 0] } else { &[0] };
-            for &k in children {
-                let c = if two { 2 * i + k } else { i };
-                if c != i {
-                    // the pose part is the same in every node: the joints alone move
-                    let (lo, hi) = f.known.split_at_mut(c);
-                    hi[0][..J].copy_from_slice(&lo[i][..J]);
-                    f.sc[c] = f.sc[i];
-                    f.dead[c] = f.dead[i];
-                    f.free[c] = f.free[i];
-                }
-                if f.dead[c].is_some() {
-                    continue;
-                }
-                let value = match outcomes[i] {
-                    Outcome::Roots(r) => r[k],
-                    Outcome::Infeasible => {
-                        f.dead[c] = Some(joint);
-                        continue;
-                    }
-                    Outcome::Free => {
-                        f.free[c] = f.free[c].or(Some(N));
-                        self.free_value(joint, options)
-                    }
-                };
-                f.known[c][joint] = value.0;
-                f.sc[c][joint] = value.1;
+            Outcome::Infeasible => {
+                // every leaf below: the indices with this node's bits above the ones to come
+                let below = self.branch_bits().0[n..]
+                    .iter()
+                    .filter(|&&b| b != 0)
+                    .count();
+                let (lo, hi) = (i << below, (i + 1) << below);
+                let unknown = self.joints[joint];
+                w.branches[lo.min(B)..hi.min(B)].fill(InverseBranch::Infeasible { unknown });
+                return;
             }
-        }
-        if two {
-            f.count = 2 * n;
+            Outcome::Free => {
+                let value = self.free_value(joint, w.options);
+                [value, value]
+            }
+        };
+        let free = match outcome {
+            Outcome::Free => free.or(Some(n)),
+            _ => free,
+        };
+        for (k, root) in roots.iter().enumerate().take(if two { 2 } else { 1 }) {
+            w.known[joint] = root.0;
+            w.sc[joint] = root.1;
+            let child = if two { 2 * i + k } else { i };
+            self.node::<D::Next, B>(w, child, free);
         }
     }
 
@@ -422,15 +452,13 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
     #[inline(always)]
     fn finish<const B: usize>(
         &self,
+        w: &Walk<'_, P, J, Q, S, B>,
         i: usize,
-        f: &Frontier<J, Q, B>,
-        pose: &Matrix4<f64>,
-        p: &P,
-        scale: f64,
-        options: &InverseOptions<J>,
+        free: Option<usize>,
     ) -> InverseBranch<J, J> {
-        let mut joints: [f64; J] = std::array::from_fn(|j| f.known[i][j]);
-        let sc = f.sc[i];
+        let (options, p, scale) = (w.options, w.p, w.scale);
+        let mut joints: [f64; J] = std::array::from_fn(|j| w.known[j]);
+        let sc = w.sc;
         if let Some(q) = options.preferred {
             for j in 0..J {
                 if self.revolute[j] {
@@ -459,7 +487,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         // solve is reached; the check guards against rounding and poses that are not)
         if options.pose_tolerance.is_finite() {
             let t = (self.transform)(&joints, &sc, p);
-            let deviation = pose_deviation(&t, pose, true, true);
+            let deviation = pose_deviation(&t, w.pose, true, true);
             if deviation.is_nan() || deviation > options.pose_tolerance * scale {
                 return InverseBranch::Unreachable { deviation };
             }
@@ -469,12 +497,12 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             active: joints,
             configuration: 0,
         };
-        match f.free[i] {
+        match free {
             None => InverseBranch::Solved(solution),
             Some(s) => InverseBranch::Coupled(CoupledSolution {
                 solution,
                 free: self.joints[self.steps[s].joint()],
-                moves: self.moves(s, i, &f.known[i], &f.sc[i], p, scale),
+                moves: self.moves(s, i, &w.known, &w.sc, p, scale),
             }),
         }
     }

@@ -74,9 +74,11 @@ pub fn pose_deviation(
     let mut nan = false;
     let first = if rotation { 0 } else { 3 };
     let last = if translation { 4 } else { 3 };
+    // column-major: entry (r, c) is at 4 c + r
+    let (t, pose) = (t.as_slice(), pose.as_slice());
     for c in first..last {
         for r in 0..3 {
-            let d = (t[(r, c)] - pose[(r, c)]).abs();
+            let d = (t[4 * c + r] - pose[4 * c + r]).abs();
             nan |= d.is_nan();
             deviation = deviation.max(d);
         }
