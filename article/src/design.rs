@@ -80,23 +80,52 @@ pub struct DesignSpace {
 }
 
 impl DesignSpace {
-    /// ±`spread` around Eq. 68 in `param_steps` values per parameter, and motion ranges near
-    /// Eq. 69 that the Eq. 68 design reaches throughout (`theta2` 1.0-1.3 rad, `L2` 50-56,
-    /// `L3` 76-86, `L4` 58-66, `L5` 60-66, `L6` 64-70 cm) in `motion_steps` values.
+    /// ±`spread` around Eq. 68 in `param_steps` values per parameter, each range widened to
+    /// take in the article's optimum (Eq. 102, whose `b3x = 20` lies 42% below Eq. 68's), and
+    /// motion ranges near Eq. 69 that the Eq. 68 design reaches throughout (`theta2` 1.0-1.3
+    /// rad, `L2` 50-56, `L3` 76-86, `L4` 58-66, `L5` 60-66, `L6` 64-70 cm) in `motion_steps`
+    /// values.
     pub fn around_the_article(spread: f64, param_steps: usize, motion_steps: usize) -> Self {
         let d = HybridParams::default();
-        let around = |v: f64| Grid::new(v * (1.0 - spread), v * (1.0 + spread), param_steps);
+        let e = crate::designs::EQ102;
+        // a grid of one value is Eq. 68 itself (the middle of an unwidened range)
+        let widen = param_steps > 1;
+        let around = |v: f64, article: f64| {
+            let (lo, hi) = (v * (1.0 - spread), v * (1.0 + spread));
+            match widen {
+                true => Grid::new(lo.min(article), hi.max(article), param_steps),
+                false => Grid::new(lo, hi, param_steps),
+            }
+        };
         let a = crate::designs::EQ69_ACTIVE;
         let m = |v: f64, r: f64| Grid::new(v - r, v + r, motion_steps);
         DesignSpace {
-            lower_params: [around(d.L1), around(d.b2), around(d.b3x)],
-            upper_params: [around(d.b3z), around(d.h1), around(d.h2)],
+            lower_params: [around(d.L1, e.L1), around(d.b2, e.b2), around(d.b3x, e.b3x)],
+            upper_params: [around(d.b3z, e.b3z), around(d.h1, e.h1), around(d.h2, e.h2)],
             lower_motion: [m(1.15, 0.15), m(53.0, 3.0), m(81.0, 5.0)],
             upper_motion: [m(62.0, 4.0), m(63.0, 3.0), m(67.0, 3.0)],
             fixed_active: a,
             upper_start: [d.b3z, d.h1, d.h2],
             branch: crate::analysis::worked_example_branch(),
         }
+    }
+
+    /// The parameters of `p` at an end of their search range (`L1, b2, b3x, b3z, h1, h2`
+    /// order): an optimum there may lie outside the box.
+    pub fn on_edges(&self, p: &HybridParams) -> Vec<&'static str> {
+        let values = [p.L1, p.b2, p.b3x, p.b3z, p.h1, p.h2];
+        let grids = self.lower_params.iter().chain(&self.upper_params);
+        ["L1", "b2", "b3x", "b3z", "h1", "h2"]
+            .into_iter()
+            .zip(grids.zip(values))
+            .filter(|(_, (g, v))| {
+                g.len() > 1 && {
+                    let tol = 1e-9 * (1.0 + g.hi.abs());
+                    (v - g.lo).abs() <= tol || (v - g.hi).abs() <= tol
+                }
+            })
+            .map(|(name, _)| name)
+            .collect()
     }
 
     /// Evaluations of `w_m` one run of [`optimize`] makes.

@@ -72,6 +72,11 @@ pub struct Sample {
     pub solution: InverseSolution,
     /// The displacement along `X_8` of the pose FK gives back for the solution's actives.
     pub measured: f64,
+    /// The commanded position of H along `X_8`, `Y_8`, `Z_8` (frame `4_u`'s axes, which
+    /// frame 8 keeps), cm: the displacement, the distance from M, 0.
+    pub commanded_position: [f64; 3],
+    /// The position FK gives back, on the same axes, cm.
+    pub measured_position: [f64; 3],
     /// The largest entry of `T_fk - T_commanded`.
     pub pose_error: f64,
     /// The first active joint outside its limit, if any.
@@ -219,6 +224,8 @@ pub fn follow(
             commanded,
             solution,
             measured: seen[(0, 3)],
+            commanded_position: [commanded, motion.distance, 0.0],
+            measured_position: [seen[(0, 3)], seen[(1, 3)], seen[(2, 3)]],
             pose_error,
             outside,
         });
@@ -233,13 +240,25 @@ fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 /// The samples as CSV: time, commanded and measured displacement, the actives, the error.
 pub fn csv(samples: &[Sample]) -> String {
     let mut s = String::from(
-        "t_s,commanded_x8_cm,measured_x8_cm,theta2_rad,L2_cm,L3_cm,L4_cm,L5_cm,L6_cm,pose_error\n",
+        "t_s,commanded_x8_cm,measured_x8_cm,theta2_rad,L2_cm,L3_cm,L4_cm,L5_cm,L6_cm,pose_error,\
+         measured_y8_cm,measured_z8_cm\n",
     );
     for x in samples {
         let a = x.solution.active;
         s.push_str(&format!(
-            "{:.4},{:.6},{:.6},{:.9},{:.6},{:.6},{:.6},{:.6},{:.6},{:.3e}\n",
-            x.time, x.commanded, x.measured, a[0], a[1], a[2], a[3], a[4], a[5], x.pose_error
+            "{:.4},{:.6},{:.6},{:.9},{:.6},{:.6},{:.6},{:.6},{:.6},{:.3e},{:.6},{:.6}\n",
+            x.time,
+            x.commanded,
+            x.measured,
+            a[0],
+            a[1],
+            a[2],
+            a[3],
+            a[4],
+            a[5],
+            x.pose_error,
+            x.measured_position[1],
+            x.measured_position[2]
         ));
     }
     s

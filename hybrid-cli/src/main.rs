@@ -974,27 +974,50 @@ fn trajectory_command(
     let samples = trajectory::follow(&motion(distance, speed, rate, &p)?, &p, limits)
         .map_err(|e| e.to_string())?;
     staging.write("trajectory.csv", trajectory::csv(&samples).as_bytes())?;
-    let commanded: Vec<[f64; 2]> = samples.iter().map(|s| [s.time, s.commanded]).collect();
-    let measured: Vec<[f64; 2]> = samples.iter().map(|s| [s.time, s.measured]).collect();
     plot::init_font()?;
     let stem = staging.path("fig08_trajectory.png");
     staging.path("fig08_trajectory.svg");
+    // each axis of frame 8: commanded (wide) under measured (dashed), so both stay visible
+    let axis = |k: usize, measured: bool| figures::Series {
+        label: format!(
+            "{} {}",
+            ["X8", "Y8", "Z8"][k],
+            if measured {
+                "measured (FK of the IK solution)"
+            } else {
+                "commanded"
+            }
+        ),
+        points: samples
+            .iter()
+            .map(|s| {
+                let p = if measured {
+                    s.measured_position
+                } else {
+                    s.commanded_position
+                };
+                [s.time, p[k]]
+            })
+            .collect(),
+    };
+    let series: Vec<(figures::Series<2>, usize, bool)> = (0..3)
+        .flat_map(|k| [(axis(k, false), k, false), (axis(k, true), k, true)])
+        .collect();
+    let layers = series
+        .iter()
+        .map(|(s, k, measured)| plot::Layer {
+            series: s,
+            color: Some(*k),
+            line: true,
+            dashed: *measured,
+        })
+        .collect();
     plot::both(
         &stem,
         &plot::Figure::Lines {
-            title: "Fig. 8: translation along X8, commanded and measured by FK",
-            axes: ["t (s)", "displacement along X8 (cm)"],
-            series: &[
-                figures::Series {
-                    label: "commanded".into(),
-                    points: commanded,
-                },
-                figures::Series {
-                    label: "measured (FK of the IK solution)".into(),
-                    points: measured,
-                },
-            ],
-            points: false,
+            title: "Fig. 8: position of H on the axes of frame 8 (cm), commanded and measured",
+            axes: ["t (s)", "position of H (cm)"],
+            layers,
         },
     )?;
     let worst = samples.iter().map(|s| s.pose_error).fold(0.0, f64::max);
@@ -1134,7 +1157,8 @@ fn optimize(
         let row = |d: &design::Design| json!({"params": params_json(&d.params), "min_lower": d.min_lower, "min_upper": d.min_upper});
         print_json(
             &json!({"best": row(&best), "eq_102": row(&article), "eq_68": row(&nominal),
-                           "evaluations": space.evaluations(), "space": space_json(&space)}),
+                           "evaluations": space.evaluations(), "space": space_json(&space),
+                           "best_on_edges": space.on_edges(&best.params)}),
         );
     } else {
         say!(
@@ -1163,6 +1187,14 @@ fn optimize(
             );
         }
         say!("  (w_m in m, s, rad; a motion point the design cannot reach counts as 0)");
+        let edges = space.on_edges(&best.params);
+        if !edges.is_empty() {
+            say!(
+                "  warning: {} of the found design lie on the search box's edge; the optimum may \
+                 lie outside (widen --param-ranges or --spread)",
+                edges.join(", ")
+            );
+        }
     }
     Ok(best)
 }
@@ -1256,7 +1288,7 @@ fn paper(out: &Path) -> Result<(), String> {
 
     plot::init_font()?;
     let n = 121;
-    let bar = progress_bar(9, "figures");
+    let bar = progress_bar(10, "figures");
     let mut figure = |name: &str, fig: plot::Figure| -> Result<(), String> {
         let stem = staging.path(&format!("{name}.png"));
         staging.path(&format!("{name}.svg"));
@@ -1270,17 +1302,35 @@ fn paper(out: &Path) -> Result<(), String> {
         plot::Figure::Lines {
             title: "Fig. 9: type A case 1 singularity curve (theta2-L2)",
             axes: ["theta2 (rad)", "L2 (cm)"],
-            series: &f9,
-            points: true,
+            layers: f9
+                .iter()
+                .enumerate()
+                .map(|(k, s)| plot::Layer::points(s, k))
+                .collect(),
         },
     )?;
     let f10 = figures::fig10(&p, n);
+    let f10_all = figures::overall(&f10, "all four branches");
     figure(
         "fig10_singularity_case2",
         plot::Figure::Points3d {
             title: "Fig. 10: type A case 2 singularity surface (theta2-L2-L3)",
             axes: ["theta2 (rad)", "L2 (cm)", "L3 (cm)"],
-            series: &f10,
+            panels: vec![
+                plot::Panel3d {
+                    caption: "the four branches",
+                    layers: f10
+                        .iter()
+                        .enumerate()
+                        .map(|(k, s)| plot::Layer::points(s, k))
+                        .collect(),
+                },
+                plot::Panel3d {
+                    caption: "the overall surface",
+                    layers: vec![plot::Layer::points(&f10_all, 0)],
+                },
+            ],
+            note: "theta2 over the same range as Fig. 9",
         },
     )?;
     let f11 = figures::fig11(&p, n);
@@ -1289,18 +1339,30 @@ fn paper(out: &Path) -> Result<(), String> {
         plot::Figure::Points3d {
             title: "Fig. 11: singularity surface s4 = 0, Eq. 85 (L4-L5-L6)",
             axes: ["L4 (cm)", "L5 (cm)", "L6 (cm)"],
-            series: &f11,
+            panels: vec![plot::Panel3d {
+                caption: "one surface",
+                layers: f11.iter().map(|s| plot::Layer::points(s, 0)).collect(),
+            }],
+            note: "",
         },
     )?;
     let f12 = figures::fig12(&p, n);
+    let f12_printed = figures::fig12_printed_surfaces(&p, 61);
+    let mut layers: Vec<plot::Layer<3>> = f12_printed.iter().map(plot::Layer::context).collect();
+    layers.extend(f12.iter().enumerate().map(|(k, s)| plot::Layer::line(s, k)));
     figure(
         "fig12_singularity_c5",
         plot::Figure::Points3d {
-            title: "Fig. 12: singularity surfaces c5 = 0, Eq. 96-97 (L4-L5-L6)",
+            title: "Fig. 12 (corrected): the singular set c5 = 0 is two curves (L4-L5-L6)",
             axes: ["L4 (cm)", "L5 (cm)", "L6 (cm)"],
-            series: &f12,
+            panels: vec![plot::Panel3d {
+                caption: "L5^2, L6^2 = L4^2 -+ sqrt(3)(h1 - h2) L4 + 3 (h1 - h2)^2",
+                layers,
+            }],
+            note: "grey: Eq. 96-97 as printed; off the curves Eq. 32 has no root with c5 = 0 (README, Errata)",
         },
     )?;
+    let eq102 = EQ_102;
     let maps = [
         (
             "fig13_manipulability_lower",
@@ -1313,18 +1375,58 @@ fn paper(out: &Path) -> Result<(), String> {
             figures::upper_map(&p, 61),
         ),
         (
-            "fig15_manipulability_lower_optimal",
-            "Fig. 15: w_m over the lower actives, optimal design",
+            "fig15_manipulability_lower_eq102",
+            "Fig. 15: w_m over the lower actives, the article's optimum (Eq. 102)",
+            figures::lower_map(&eq102, 61),
+        ),
+        (
+            "fig16_manipulability_upper_eq102",
+            "Fig. 16: w_m over the upper actives, the article's optimum (Eq. 102)",
+            figures::upper_map(&eq102, 61),
+        ),
+        (
+            "fig15_manipulability_lower_found",
+            "Fig. 15: w_m over the lower actives, the design found by `optimize`",
             figures::lower_map(&best.params, 61),
         ),
         (
-            "fig16_manipulability_upper_optimal",
-            "Fig. 16: w_m over the upper actives, optimal design",
+            "fig16_manipulability_upper_found",
+            "Fig. 16: w_m over the upper actives, the design found by `optimize`",
             figures::upper_map(&best.params, 61),
         ),
     ];
+    // one colour scale for all lower maps and one for all upper maps, so 15-16 compare with 13-14
+    let scale = |upper: bool| {
+        let ranges = maps
+            .iter()
+            .filter(|(name, _, _)| name.contains("upper") == upper)
+            .filter_map(|(_, _, m)| m.w_range());
+        let (lo, hi) = ranges.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (lo, hi)| {
+            (a.min(lo), b.max(hi))
+        });
+        if lo <= hi && lo > 0.0 {
+            (lo.log10(), hi.log10())
+        } else {
+            (0.0, 1.0)
+        }
+    };
+    let (lower_scale, upper_scale) = (scale(false), scale(true));
     for (name, title, map) in &maps {
-        figure(name, plot::Figure::Maps { title, map })?;
+        let upper = name.contains("upper");
+        let units = if upper {
+            ["cm", "cm", "cm"]
+        } else {
+            ["cm", "cm", "rad"]
+        };
+        figure(
+            name,
+            plot::Figure::Maps {
+                title,
+                map,
+                units,
+                scale: if upper { upper_scale } else { lower_scale },
+            },
+        )?;
     }
     bar.finish_and_clear();
     let files = staging.commit()?;

@@ -376,7 +376,7 @@ fn paper_prints_the_tables_and_writes_every_figure() {
         .map(str::trim)
         .filter(|l| l.starts_with('/') && (l.ends_with(".png") || l.ends_with(".svg")))
         .collect();
-    assert_eq!(named.len(), 18, "{named:?}");
+    assert_eq!(named.len(), 22, "{named:?}");
     for f in named {
         let p = Path::new(f);
         assert!(
