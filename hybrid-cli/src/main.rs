@@ -7,6 +7,7 @@ mod batch;
 mod input;
 mod output;
 mod plot;
+mod show;
 mod stdout;
 
 use stdout::say;
@@ -167,6 +168,37 @@ enum Command {
         #[arg(long)]
         out: Option<std::path::PathBuf>,
     },
+    /// A picture of the manipulator (links, legs, platforms, D-H frames) in a configuration,
+    /// as PNG, SVG or GIF; with --trajectory, Section 5.3's motion as an animated GIF or, into
+    /// a PNG or SVG, a strip of six frames. Without --q or --active: the worked example.
+    Show {
+        /// The joints theta1=..,theta2=..,theta3=..,theta4=..,theta5=..,L4=.. (rad, cm).
+        #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["active", "trajectory"])]
+        q: Option<String>,
+        /// The actives theta2=..,L2=..,L3=..,L4=..,L5=..,L6=..; the joints are the forward
+        /// solution of --branch.
+        #[arg(long, allow_hyphen_values = true, conflicts_with = "trajectory")]
+        active: Option<String>,
+        /// The forward branch (1-16, as `fk` numbers them) for --active; by default the
+        /// worked example's assembly mode.
+        #[arg(long)]
+        branch: Option<usize>,
+        /// Show the trajectory of Section 5.3 (with the defaults of `trajectory`).
+        #[arg(long)]
+        trajectory: bool,
+        /// Frames of the animation (evenly spaced samples of the trajectory).
+        #[arg(long, default_value_t = 51)]
+        frames: usize,
+        /// Where the picture is seen from.
+        #[arg(long, value_enum, default_value_t = show::View::Iso)]
+        view: show::View,
+        /// The file to write: .png, .svg or .gif (its folder is created).
+        #[arg(long, default_value = "hybrid.png")]
+        out: PathBuf,
+        /// Any of L1, b2, b3x, b3z, h1, h2 (cm); the rest from Eq. 68.
+        #[arg(long)]
+        params: Option<String>,
+    },
     /// The optimal design of Section 7 (Eq. 99-101), beside the article's Eq. 102.
     Optimize {
         /// Parameters range over ±spread around Eq. 68.
@@ -289,6 +321,27 @@ fn main() -> ExitCode {
             export(model.as_deref(), chain.as_deref(), out.as_deref(), |d| {
                 codegen::emit::mjcf::chain_mjcf(d, 100.0, 1e3)
             })
+        }
+        Command::Show {
+            q,
+            active,
+            branch,
+            trajectory,
+            frames,
+            view,
+            out,
+            params,
+        } => {
+            let request = ShowRequest {
+                q: q.as_deref(),
+                active: active.as_deref(),
+                branch,
+                trajectory,
+                frames,
+                view,
+                params: params.as_deref(),
+            };
+            show_command(&out, &request)
         }
         Command::Optimize {
             spread,
@@ -1214,6 +1267,119 @@ fn space_json(s: &DesignSpace) -> Value {
         "lower_motion": grids(["theta2", "L2", "L3"], &s.lower_motion),
         "upper_motion": grids(["L4", "L5", "L6"], &s.upper_motion),
     })
+}
+
+// ---- show ----
+
+/// What `show` is asked to draw.
+struct ShowRequest<'a> {
+    q: Option<&'a str>,
+    active: Option<&'a str>,
+    branch: Option<usize>,
+    trajectory: bool,
+    frames: usize,
+    view: show::View,
+    params: Option<&'a str>,
+}
+
+/// The joints of the forward branch `branch` (1-based) at the actives, or the first solved one
+/// named in the error.
+fn joints_of_actives(
+    a: &[f64; 6],
+    p: &HybridParams,
+    branch: Option<usize>,
+) -> Result<[f64; 6], String> {
+    let fk = Hybrid::forward(a, p);
+    let n = fk.iter().count();
+    let k = match branch {
+        Some(b) if (1..=n).contains(&b) => b - 1,
+        Some(b) => return Err(format!("--branch {b}: the branches are 1 to {n}")),
+        None => article::analysis::worked_example_branch(),
+    };
+    match fk[k] {
+        ForwardBranch::Solved(q) => Ok(q),
+        other => {
+            let solved: Vec<String> = (0..n)
+                .filter(|&i| matches!(fk[i], ForwardBranch::Solved(_)))
+                .map(|i| (i + 1).to_string())
+                .collect();
+            Err(format!(
+                "branch {} has no assembly at these actives ({other:?}); {}",
+                k + 1,
+                if solved.is_empty() {
+                    "no branch has one".to_string()
+                } else {
+                    format!("choose --branch {}", solved.join(", "))
+                }
+            ))
+        }
+    }
+}
+
+fn show_command(out: &Path, r: &ShowRequest) -> Result<(), String> {
+    show::extension(out)?;
+    let p = input::params(r.params)?;
+    let name = out
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or_else(|| format!("--out {}: not a file name", out.display()))?
+        .to_string();
+    let dir = match out.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    plot::init_font()?;
+    let mut staging = output::Staging::new(&dir)?;
+    let path = staging.path(&name);
+    if r.trajectory {
+        if r.frames == 0 || r.frames > 1000 {
+            return Err("--frames must be between 1 and 1000".into());
+        }
+        let samples = trajectory::follow(&motion(50.0, 10.0, 10.0, &p)?, &p, None)
+            .map_err(|e| e.to_string())?;
+        let picks = r.frames.min(samples.len());
+        let scenes: Vec<(show::Scene, String)> = (0..picks)
+            .map(|k| {
+                let s = &samples[k * (samples.len() - 1) / (picks - 1).max(1)];
+                let caption = format!(
+                    "Section 5.3, t = {:.1} s: H at {:+.1} cm along X8",
+                    s.time, s.commanded
+                );
+                (show::Scene::at(&s.solution.joints, &p), caption)
+            })
+            .collect();
+        // the frames play at the motion's own speed
+        let span = samples.last().map_or(0.0, |s| s.time);
+        let delay = (1000.0 * span / picks.max(2).saturating_sub(1) as f64).round() as u32;
+        show::animation(&path, &scenes, r.view, delay)?;
+    } else {
+        let (q, what) = match (r.q, r.active) {
+            (Some(text), _) => (
+                input::all_keys("--q", text, &Hybrid::JOINTS)?,
+                "joints".to_string(),
+            ),
+            (None, Some(text)) => {
+                let a = input::all_keys("--active", text, &Hybrid::ACTIVE)?;
+                (joints_of_actives(&a, &p, r.branch)?, "actives".to_string())
+            }
+            (None, None) => (
+                joints_of_actives(&EQ_69, &p, r.branch)?,
+                "the worked example (Eq. 69)".to_string(),
+            ),
+        };
+        if q.iter().any(|x| !x.is_finite()) {
+            return Err("the joints must be finite".into());
+        }
+        let caption = format!(
+            "{what}: theta1..5 = {:.3} {:.3} {:.3} {:.3} {:.3} rad, L4 = {:.2} cm",
+            q[0], q[1], q[2], q[3], q[4], q[5]
+        );
+        show::picture(&path, &show::Scene::at(&q, &p), r.view, &caption)?;
+    }
+    for f in staging.commit()? {
+        say!("wrote {}", f.display());
+    }
+    Ok(())
 }
 
 // ---- paper ----

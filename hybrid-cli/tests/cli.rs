@@ -842,3 +842,127 @@ fn ik_at_c5_zero_reports_the_actives_and_the_free_joint() {
     let out = run(&["ik", "--pose", &pose_arg(&t)]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("theta4 free: any value"));
 }
+
+/// The page position of each labelled point in an SVG that `show` wrote.
+fn labels(svg: &str) -> Vec<(String, f64, f64)> {
+    let mut out = Vec::new();
+    for part in svg.split("<text ").skip(1) {
+        let attr = |name: &str| -> Option<f64> {
+            let start = part.find(&format!("{name}=\""))? + name.len() + 2;
+            part[start..].split('"').next()?.parse().ok()
+        };
+        let text = part
+            .split('>')
+            .nth(1)
+            .and_then(|t| t.split('<').next())
+            .map(str::trim)
+            .unwrap_or("");
+        if let (Some(x), Some(y)) = (attr("x"), attr("y")) {
+            out.push((text.to_string(), x, y));
+        }
+    }
+    out
+}
+
+#[test]
+fn show_draws_a_configuration_from_each_view_and_the_trajectory() {
+    let dir = scratch("show");
+    let p = HybridParams::default();
+    let at = |view: &str| -> Vec<(String, f64, f64)> {
+        let out = dir.join(format!("{view}.svg"));
+        let o = run(&["show", "--view", view, "--out", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        labels(&std::fs::read_to_string(&out).unwrap())
+    };
+    let find = |l: &[(String, f64, f64)], name: &str| {
+        l.iter()
+            .find(|(n, _, _)| n == name)
+            .map(|(_, x, y)| (*x, *y))
+            .unwrap_or_else(|| panic!("{name} is labelled"))
+    };
+    // B2 = (b2, 0, 0) and B3 = (b3x, 0, b3z): level from the front, apart from above, and
+    // with equal scales on the page (to the pixel)
+    let front = at("front");
+    let (b2, b3) = (find(&front, "B2"), find(&front, "B3"));
+    assert!((b2.1 - b3.1).abs() < 1.0, "{b2:?} {b3:?}");
+    let top = at("top");
+    let (b2, b3) = (find(&top, "B2"), find(&top, "B3"));
+    let ratio = (b2.0 - b3.0).abs() / (b2.1 - b3.1).abs();
+    let want = (p.b2 - p.b3x).abs() / p.b3z;
+    assert!((ratio - want).abs() < 0.05, "{ratio} vs {want}");
+    for name in Hybrid::POINTS {
+        find(&front, name);
+    }
+    // PNG, and from actives with a chosen branch; a branch without an assembly is refused
+    let png = dir.join("a.png");
+    let o = run(&[
+        "show",
+        "--active",
+        ACTIVE,
+        "--branch",
+        "3",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(is_png(&png));
+    let far = "theta2=1.0471975511965976,L2=200,L3=81,L4=60,L5=59,L6=70";
+    fails_with(
+        &["show", "--active", far, "--out", png.to_str().unwrap()],
+        "no assembly",
+    );
+    fails_with(
+        &["show", "--branch", "17", "--out", png.to_str().unwrap()],
+        "1 to 16",
+    );
+    fails_with(
+        &["show", "--out", dir.join("a.jpg").to_str().unwrap()],
+        ".png, .svg or .gif",
+    );
+    let q = "theta1=0.1,theta2=1,theta3=0.2,theta4=0.3,theta5=0.4,L4=60";
+    let o = run(&[
+        "show",
+        "--q",
+        q,
+        "--view",
+        "side",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    // the trajectory: a GIF of the frames asked for, or a strip of six
+    let gif = dir.join("t.gif");
+    let o = run(&[
+        "show",
+        "--trajectory",
+        "--frames",
+        "12",
+        "--out",
+        gif.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&gif).unwrap();
+    assert!(bytes.starts_with(b"GIF89a"));
+    // one graphic control extension per frame
+    let frames = bytes
+        .windows(3)
+        .filter(|w| w == &[0x21, 0xF9, 0x04])
+        .count();
+    assert!((12..=13).contains(&frames), "{frames}");
+    let strip = dir.join("strip.svg");
+    let o = run(&["show", "--trajectory", "--out", strip.to_str().unwrap()]);
+    assert!(o.status.success());
+    let text = std::fs::read_to_string(&strip).unwrap();
+    assert_eq!(text.matches("Section 5.3, t =").count(), 6);
+    fails_with(
+        &[
+            "show",
+            "--trajectory",
+            "--frames",
+            "0",
+            "--out",
+            gif.to_str().unwrap(),
+        ],
+        "--frames",
+    );
+}

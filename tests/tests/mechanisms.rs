@@ -232,3 +232,49 @@ fn a_pose_a_three_dof_mechanism_cannot_take_is_unreachable() {
         .iter()
         .all(|b| *b == InverseBranch::NotRigid(RigidityDefect::Reflection)));
 }
+
+/// The emitted `points` are the declared points in the base frame: each leg's length is the
+/// distance of the points `LEG_ENDS` names, and a point declared in the base frame is where
+/// it was declared.
+#[test]
+fn the_points_place_every_leg() {
+    use generated::hybrid::{Hybrid, HybridParams};
+    let mut rng = Rng(7);
+    let p = HybridParams::default();
+    for _ in 0..1000 {
+        let q: [f64; 6] = std::array::from_fn(|k| {
+            if k == 5 {
+                rng.range(20.0, 90.0)
+            } else {
+                rng.range(-PI, PI)
+            }
+        });
+        let points = Hybrid::points(&q, &p);
+        let squared = Hybrid::leg_squared(&q, &p);
+        for (k, [from, to]) in Hybrid::LEG_ENDS.iter().enumerate() {
+            let d: f64 = (0..3)
+                .map(|r| (points[*to][r] - points[*from][r]).powi(2))
+                .sum();
+            assert!(
+                (d - squared[k]).abs() <= 1e-9 * (1.0 + squared[k]),
+                "{}",
+                Hybrid::LEGS[k]
+            );
+        }
+        let b2 = Hybrid::POINTS.iter().position(|n| *n == "B2").unwrap();
+        assert_eq!(Hybrid::POINT_FRAMES[b2], "base");
+        assert_eq!(points[b2], [p.b2, 0.0, 0.0]);
+        // a point of the end frame moves with it
+        let h2 = Hybrid::POINTS.iter().position(|n| *n == "H2").unwrap();
+        let t = Hybrid::transform(&q, &p);
+        let local = t.try_inverse().unwrap()
+            * dh_runtime::nalgebra::Vector4::new(points[h2][0], points[h2][1], points[h2][2], 1.0);
+        let want = [1.5 * p.h2, 0.0, 3f64.sqrt() / 2.0 * p.h2];
+        for r in 0..3 {
+            assert!((local[r] - want[r]).abs() < 1e-9, "{local:?}");
+        }
+    }
+    let lower = LowerMechanism::POINTS.len();
+    assert_eq!(LowerMechanism::LEG_ENDS.len(), LowerMechanism::LEGS.len());
+    assert!(lower >= 2);
+}

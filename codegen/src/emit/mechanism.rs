@@ -122,6 +122,33 @@ fn leg_items(
     Ok((constraints_fn, leg_squared_fn))
 }
 
+/// `points`: every declared point in the base frame from the chain's joints (for drawing the
+/// mechanism), with its `_sc` variant.
+fn point_items(
+    m: &Mechanism,
+    params: &proc_macro2::Ident,
+    ops: &mut Vec<(String, usize)>,
+) -> Result<[TokenStream; 2], CasError> {
+    let mut dag = Dag::new(&m.chain.joints);
+    let nodes = m
+        .points
+        .iter()
+        .flat_map(|p| p.position.iter())
+        .map(|c| dag.poly(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    ops.push(("points".to_string(), dag.ops(&nodes)));
+    let f = Function {
+        name: "points",
+        doc: "Every declared point (in the order of `POINTS`) in the base frame, from the \
+              chain's joints: with the frames, what a picture of the mechanism needs.",
+        joints: m.chain.joints.len(),
+        params,
+        outputs: &nodes,
+        shape: Shape::Points(m.points.len()),
+    };
+    Ok(function_and_sc(&dag, &f))
+}
+
 /// The determinants as factor lists: the singularity factors in both notations, the joints
 /// each involves, their multiplicities in `det J_p` and `det J_s`, the constants and the types.
 fn determinant_items(
@@ -293,6 +320,18 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
     let (step_fns, step_names, step_names_sc) = (&steps.fns, &steps.names, &steps.names_sc);
     let (step_text, step_latex) = (&steps.text, &steps.latex);
     let (constraints_fn, leg_squared_fn) = leg_items(m, &known, &params, &mut ops)?;
+    let points_fn = point_items(m, &params, &mut ops)?;
+    let point_names: Vec<&str> = m.points.iter().map(|p| p.name.as_str()).collect();
+    let point_frames: Vec<&str> = m.points.iter().map(|p| p.frame.as_str()).collect();
+    let pn = Literal::usize_unsuffixed(point_names.len());
+    let leg_ends: Vec<TokenStream> = m
+        .leg_ends
+        .iter()
+        .map(|[a, b]| {
+            let (a, b) = (Literal::usize_unsuffixed(*a), Literal::usize_unsuffixed(*b));
+            quote!([#a, #b])
+        })
+        .collect();
     let leg_joints: Vec<TokenStream> = m
         .legs
         .iter()
@@ -398,6 +437,13 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             #(#leg_squared_fn)*
             /// Whether each leg's length depends on each joint (rows in the order of `LEGS`).
             pub const LEG_JOINTS: [[bool; #n]; #ln] = [#(#leg_joints),*];
+            /// The declared points, in the order `points` returns them.
+            pub const POINTS: [&'static str; #pn] = [#(#point_names),*];
+            /// The frame each point is declared in (`base`, `end` or a frame of the table).
+            pub const POINT_FRAMES: [&'static str; #pn] = [#(#point_frames),*];
+            /// The points each leg joins, `[from, to]` as indices into `POINTS` (order of `LEGS`).
+            pub const LEG_ENDS: [[usize; 2]; #ln] = [#(#leg_ends),*];
+            #(#points_fn)*
 
             /// The diagonal of `D` from the actives (in the order of `ACTIVE`): 1 for an active
             /// chain joint, the leg length for a leg.

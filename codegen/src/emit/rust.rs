@@ -18,6 +18,8 @@ pub enum Shape {
     Matrix(usize, usize),
     /// `[f64; n]`.
     Array(usize),
+    /// `[[f64; 3]; n]` from `3 n` outputs (points in space).
+    Points(usize),
 }
 
 /// A function to print.
@@ -251,6 +253,11 @@ fn print_function(
         Shape::Array(k) => {
             let k = Literal::usize_unsuffixed(*k);
             (quote!([f64; #k]), quote!([#(#outs),*]))
+        }
+        Shape::Points(k) => {
+            let points: Vec<TokenStream> = outs.chunks(3).map(|c| quote!([#(#c),*])).collect();
+            let k = Literal::usize_unsuffixed(*k);
+            (quote!([[f64; 3]; #k]), quote!([#(#points),*]))
         }
     };
     if trig_inputs {

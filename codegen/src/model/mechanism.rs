@@ -40,6 +40,17 @@ pub struct ForwardStep {
     pub coefficients: [Poly; 3],
 }
 
+/// A declared point of a mechanism.
+#[derive(Clone, Debug)]
+pub struct Point {
+    /// Its name.
+    pub name: String,
+    /// The frame it is declared in (`base`, `end` or a frame of the table).
+    pub frame: String,
+    /// Its position in the base frame.
+    pub position: [Poly; 3],
+}
+
 /// A closed-loop mechanism: a reference chain with legs and actives, and what is derived from them.
 #[derive(Clone, Debug)]
 pub struct Mechanism {
@@ -66,6 +77,10 @@ pub struct Mechanism {
     pub det_d: Factorization,
     /// The declared forward solution, step by step.
     pub forward: Vec<ForwardStep>,
+    /// Every declared point, in the declared order.
+    pub points: Vec<Point>,
+    /// The points each leg joins (`[from, to]`, indices into `points`), in the order of `legs`.
+    pub leg_ends: Vec<[usize; 2]>,
 }
 
 /// The transform of every element of the table (rows and fixed transforms) and the tool.
@@ -264,6 +279,30 @@ fn finish(
     });
     let det_js = js.det_factors()?;
     let det_d = factor(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
+    let elems = elements(decl)?;
+    let points = decl
+        .points
+        .iter()
+        .map(|p| {
+            Ok(Point {
+                name: p.name.value.clone(),
+                frame: p.frame.value.clone(),
+                position: point_in(decl, &elems, &p.name.value, None)?,
+            })
+        })
+        .collect::<Result<Vec<_>, CasError>>()?;
+    let index = |name: &str| decl.points.iter().position(|p| p.name.value == name);
+    let leg_ends = decl
+        .legs
+        .iter()
+        .map(|l| match (index(&l.from.value), index(&l.to.value)) {
+            (Some(a), Some(b)) => Ok([a, b]),
+            _ => Err(CasError::Unsupported(format!(
+                "leg `{}` joins an undeclared point",
+                l.length
+            ))),
+        })
+        .collect::<Result<Vec<_>, CasError>>()?;
     Ok(Mechanism {
         chain,
         legs,
@@ -276,6 +315,8 @@ fn finish(
         det_js,
         det_d,
         forward,
+        points,
+        leg_ends,
     })
 }
 

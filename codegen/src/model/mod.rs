@@ -21,6 +21,6 @@ pub use decl::{
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
 pub use mechanism::{
     derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,
-    Mechanism, Singularity,
+    Mechanism, Point, Singularity,
 };
 pub use urdf::{urdf_chain, UrdfChain};
