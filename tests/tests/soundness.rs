@@ -302,3 +302,53 @@ fn the_limits_the_readme_states_hold() {
     ));
     assert!(dense(3).det_factors().is_ok());
 }
+
+/// Direct use of the algebra in a long-lived host: `equal` and `display` release the atoms
+/// they make, `released` releases what its closure made, and a value that escapes a release
+/// never takes the meaning of the atom that reuses its slot.
+#[test]
+fn direct_use_of_the_algebra_stays_bounded_and_released_atoms_keep_no_meaning() {
+    use codegen::cas::{atom_count, canonical, display, equal, print, released};
+    use codegen::cas::{Symbol, SymbolTable};
+    let parse = |s: &str| {
+        // every name a constant: the names below are made up as they go
+        let names = s
+            .split(|c: char| !c.is_ascii_alphanumeric() && c != '_')
+            .filter(|w| w.starts_with(|c: char| c.is_ascii_alphabetic()))
+            .filter(|w| !["sin", "cos", "sqrt"].contains(w))
+            .map(Symbol::constant)
+            .collect::<Vec<_>>();
+        SymbolTable::with(&names).parse(s).unwrap()
+    };
+    let kept = canonical(&parse("kept_a * sin(kept_b)^2")).unwrap();
+    let before = atom_count();
+    for k in 0..20_000 {
+        // distinct names and opaque atoms every time
+        let a = parse(&format!("(x{k} + sqrt(y{k}))^2"));
+        let b = parse(&format!("x{k}^2 + 2 x{k} sqrt(y{k}) + sqrt(y{k})^2"));
+        assert_eq!(equal(&a, &b), Ok(true));
+        let p = released(|| print::text(&display(&canonical(&a).unwrap()).unwrap()));
+        assert!(p.contains(&format!("x_{k}")), "{p}");
+    }
+    assert_eq!(atom_count(), before, "no atom is kept");
+    // the values made before keep their meaning
+    assert_eq!(
+        kept,
+        canonical(&parse("kept_a (1 - cos(kept_b)^2)")).unwrap()
+    );
+    // a value that escapes `released` reads as released and aliases nothing
+    let escaped = released(|| canonical(&parse("escaped + sin(gone)")).unwrap());
+    assert_eq!(atom_count(), before);
+    let fresh = canonical(&parse("other + sin(taken)")).unwrap();
+    assert!(
+        atom_count() > before,
+        "the new atoms take the released slots"
+    );
+    assert_ne!(escaped, fresh);
+    assert_ne!(escaped, canonical(&parse("escaped + sin(gone)")).unwrap());
+    let text = print::text(&escaped.to_expr());
+    assert!(text.contains("released_atom"), "{text}");
+    // its square is not reduced by the live sine's rule (`s^2 -> 1 - c^2` of another atom)
+    let sq = escaped.mul(&escaped);
+    assert!(!print::text(&sq.to_expr()).contains("taken"));
+}

@@ -38,12 +38,23 @@ pub enum Atom {
     Opaque(OpaqueFn, Vec<Poly>),
 }
 
-/// The id of an interned [`Atom`]; valid on the thread that made it, so neither it nor
+/// The id of an interned [`Atom`]: its slot in the thread's table and the generation the slot
+/// had when the atom was put there. Valid on the thread that made it, so neither it nor
 /// anything holding it ([`super::Poly`], [`super::Mono`], [`super::Matrix`],
 /// [`super::Factorization`]) can be sent to another thread: the marker makes them `!Send` and
 /// `!Sync`, and sending one is a compile error rather than a value that changes its meaning.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct AtomId(pub(crate) u32, std::marker::PhantomData<*const ()>);
+/// An id whose atom was released (see [`released`]) never stands for another atom: its slot's
+/// generation has moved on, and it reads as the symbol `released_atom`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct AtomId(u32, u32, std::marker::PhantomData<*const ()>);
+
+// by hand: the slot alone (equal ids have equal slots, and two live ids never share one), as
+// monomials are hashed in every polynomial map
+impl std::hash::Hash for AtomId {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        state.write_u32(self.0);
+    }
+}
 
 /// How an atom's square reduces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,6 +70,12 @@ pub(crate) enum Reduction {
 struct Table {
     atoms: Vec<Rc<Atom>>,
     reductions: Vec<Reduction>,
+    /// The generation of each slot's atom.
+    generations: Vec<u32>,
+    /// The generation new atoms get: one more after every release.
+    generation: u32,
+    /// What a released atom reads as.
+    released: Option<Rc<Atom>>,
     ids: HashMap<Rc<Atom>, AtomId>,
     /// The display key of an opaque atom, printed once: sorting compares keys many times, and
     /// printing a large argument each time took minutes.
@@ -75,9 +92,9 @@ pub fn atom_count() -> usize {
 }
 
 /// A scope whose atoms are released when it ends: every atom interned inside it is dropped
-/// from the thread's table. Sound only where no value holding one of those atoms outlives the
-/// scope, as in [`crate::expand_declaration`], whose output is tokens: its ids are then free to
-/// be given to other atoms, and no live value refers to them.
+/// from the thread's table. A value made inside that outlives the scope does not change its
+/// meaning: its released atoms' ids carry a generation no slot has any more, so they equal no
+/// live atom and read as `released_atom`. Scopes nest (they end in the reverse order).
 pub(crate) struct AtomScope {
     mark: usize,
 }
@@ -93,6 +110,10 @@ impl Drop for AtomScope {
     fn drop(&mut self) {
         TABLE.with(|t| {
             let mut t = t.borrow_mut();
+            // a generation that cannot advance any more keeps its atoms: an id is never reused
+            let Some(next) = t.generation.checked_add(1) else {
+                return;
+            };
             if t.atoms.len() <= self.mark {
                 return;
             }
@@ -102,9 +123,20 @@ impl Drop for AtomScope {
             }
             let mark = self.mark;
             t.reductions.truncate(mark);
+            t.generations.truncate(mark);
+            t.generation = next;
             t.opaque_keys.retain(|&k, _| (k as usize) < mark);
         });
     }
+}
+
+/// Runs `f` and then releases every atom it interned, so that a host which uses the algebra
+/// for ever on one thread (a server, a proc-macro) stays bounded. What `f` returns should hold
+/// no value of the algebra (text, numbers, `bool`, an [`Expr`] are fine): a [`Poly`] it
+/// returns is not wrong, but its new atoms read as `released_atom` and equal nothing live.
+pub fn released<T>(f: impl FnOnce() -> T) -> T {
+    let _scope = AtomScope::enter();
+    f()
 }
 
 impl AtomId {
@@ -125,22 +157,47 @@ impl AtomId {
         };
         TABLE.with(|t| {
             let mut t = t.borrow_mut();
-            let id = AtomId(t.atoms.len() as u32, std::marker::PhantomData);
+            let generation = t.generation;
+            let id = AtomId(t.atoms.len() as u32, generation, std::marker::PhantomData);
             let rc = Rc::new(atom);
             t.atoms.push(rc.clone());
             t.reductions.push(reduction);
+            t.generations.push(generation);
             t.ids.insert(rc, id);
             id
         })
     }
 
-    /// The atom an id stands for.
+    /// A number that tells this id apart from every other live one (its slot).
+    pub(crate) fn slot_number(self) -> u32 {
+        self.0
+    }
+
+    /// The slot of a live id, `None` for a released one.
+    fn slot(self, t: &Table) -> Option<usize> {
+        let i = self.0 as usize;
+        (t.generations.get(i) == Some(&self.1)).then_some(i)
+    }
+
+    /// The atom an id stands for (`released_atom` once it has been released).
     pub fn atom(self) -> Rc<Atom> {
-        TABLE.with(|t| t.borrow().atoms[self.0 as usize].clone())
+        TABLE.with(|t| {
+            let mut t = t.borrow_mut();
+            match self.slot(&t) {
+                Some(i) => t.atoms[i].clone(),
+                None => t
+                    .released
+                    .get_or_insert_with(|| Rc::new(Atom::Sym(Symbol::constant("released_atom"))))
+                    .clone(),
+            }
+        })
     }
 
     pub(crate) fn reduction(self) -> Reduction {
-        TABLE.with(|t| t.borrow().reductions[self.0 as usize])
+        TABLE.with(|t| {
+            let t = t.borrow();
+            self.slot(&t).map_or(Reduction::None, |i| t.reductions[i])
+        })
     }
 
     /// Whether the atom is an opaque function application (outside the canonical class).

@@ -27,7 +27,10 @@ pub fn canonical(e: &Expr) -> Result<Poly, CasError> {
 /// `Ok(false)` when they differ and contain no opaque atom, and
 /// [`CasError::Undecidable`] when they differ only through opaque atoms.
 pub fn equal(a: &Expr, b: &Expr) -> Result<bool, CasError> {
-    super::limits::with_work_limit(super::limits::MAX_EXPRESSION_WORK, || equal_within(a, b))
+    // the answer holds no atom: the ones made on the way are released
+    super::atom::released(|| {
+        super::limits::with_work_limit(super::limits::MAX_EXPRESSION_WORK, || equal_within(a, b))
+    })
 }
 
 fn equal_within(a: &Expr, b: &Expr) -> Result<bool, CasError> {

@@ -21,11 +21,14 @@ use std::collections::BTreeMap;
 /// algebra could build can always be displayed.
 pub fn display(p: &Poly) -> Result<Expr, CasError> {
     let budget = super::limits::MAX_EXPRESSION_WORK;
-    super::limits::with_work_limit(budget, || {
-        match super::limits::with_work_limit(budget / 4 * 3, || readable(p)) {
-            Err(CasError::TooLarge(_)) => expanded(p),
-            other => other,
-        }
+    // an expression holds no atom: the ones made on the way are released
+    super::atom::released(|| {
+        super::limits::with_work_limit(budget, || {
+            match super::limits::with_work_limit(budget / 4 * 3, || readable(p)) {
+                Err(CasError::TooLarge(_)) => expanded(p),
+                other => other,
+            }
+        })
     })
 }
 

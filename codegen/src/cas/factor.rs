@@ -206,7 +206,7 @@ fn coprime_in(a: &Poly, b: &Poly, x: AtomId) -> bool {
     for attempt in 0..3u64 {
         let value = |y: AtomId| -> u64 {
             // A deterministic spread of values per atom and attempt.
-            let h = (u64::from(y.0) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            let h = (u64::from(y.slot_number()) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
                 ^ (attempt.wrapping_mul(0xD1B5_4A32_D192_ED03) + 17);
             h % MODULUS
         };

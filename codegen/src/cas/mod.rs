@@ -41,7 +41,7 @@ mod poly;
 pub mod print;
 mod symbol;
 
-pub use atom::{atom_count, Atom, AtomId, OpaqueFn};
+pub use atom::{atom_count, released, Atom, AtomId, OpaqueFn};
 pub use canon::{canonical, equal};
 pub use collect::{collect, Collected};
 pub use diff::time_derivative;

@@ -1,0 +1,29 @@
+//! Expands a model file N times, for instruction counts of the derivation under
+//! `valgrind --tool=callgrind`: `expand_calls MODEL.dh N`.
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let path = args
+        .get(1)
+        .map(String::as_str)
+        .unwrap_or("generated/models/puma560.dh");
+    let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let src = match std::fs::read_to_string(path) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{path}: {e}");
+            std::process::exit(1);
+        }
+    };
+    let mut tokens = 0;
+    for _ in 0..n {
+        match codegen::expand_declaration(&src) {
+            Ok(t) => tokens += t.into_iter().count(),
+            Err(e) => {
+                eprintln!("{path}: {e}");
+                std::process::exit(1);
+            }
+        }
+    }
+    println!("{tokens} top-level tokens");
+}
