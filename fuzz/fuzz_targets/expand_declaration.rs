@@ -10,15 +10,10 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     // a smaller budget than the library's, so that the instrumented build stays within the
-    // fuzzer's per-input timeout; past it the expansion must fail cleanly
-    // each input on its own thread, so that the per-thread atom table (never released) is
-    // dropped with it
-    std::thread::scope(|scope| {
-        scope.spawn(|| {
-            let _ = codegen::cas::limits::with_work_limit(50_000, || {
-                let _ = codegen::expand_declaration(src);
-                Ok::<(), codegen::cas::CasError>(())
-            });
-        });
+    // fuzzer's per-input timeout; past it the expansion must fail cleanly. One thread for
+    // every input, as a proc-macro server: the expansion releases what it interned.
+    let _ = codegen::cas::limits::with_work_limit(50_000, || {
+        let _ = codegen::expand_declaration(src);
+        Ok::<(), codegen::cas::CasError>(())
     });
 });

@@ -10,17 +10,16 @@ fuzz_target!(|data: &[u8]| {
     let Ok(src) = std::str::from_utf8(data) else {
         return;
     };
-    // each input on its own thread: the algebra's tables are per thread and the atom table is
-    // never released, so a thread that lives for millions of inputs would grow without bound
-    std::thread::scope(|scope| {
-        scope.spawn(|| {
-            let table = SymbolTable::with(&symbols());
-            let _ = codegen::cas::limits::with_work_limit(20_000, || {
-                run(&table, src);
-                Ok::<(), codegen::cas::CasError>(())
-            });
+    // one thread for every input, as a long-lived host uses the algebra: `released` and
+    // `release_unused` must keep the tables bounded (the fuzzer's RSS limit checks it)
+    let table = SymbolTable::with(&symbols());
+    codegen::cas::released(|| {
+        let _ = codegen::cas::limits::with_work_limit(20_000, || {
+            run(&table, src);
+            Ok::<(), codegen::cas::CasError>(())
         });
     });
+    codegen::cas::Expr::release_unused();
 });
 
 /// The article's symbols.
