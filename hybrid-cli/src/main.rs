@@ -1528,39 +1528,35 @@ fn paper(out: &Path) -> Result<(), String> {
             note: "grey: Eq. 96-97 as printed; off the curves Eq. 32 has no root with c5 = 0 (README, Errata)",
         },
     )?;
-    let eq102 = EQ_102;
-    let maps = [
+    // the nominal design, the article's optimum and the one found, each over both levels
+    let designs = [
+        ("", "Eq. 68 design", p, [13, 14]),
         (
-            "fig13_manipulability_lower",
-            "Fig. 13: w_m over the lower actives, Eq. 68 design",
-            figures::lower_map(&p, 61),
+            "_eq102",
+            "the article's optimum (Eq. 102)",
+            EQ_102,
+            [15, 16],
         ),
         (
-            "fig14_manipulability_upper",
-            "Fig. 14: w_m over the upper actives, Eq. 68 design",
-            figures::upper_map(&p, 61),
-        ),
-        (
-            "fig15_manipulability_lower_eq102",
-            "Fig. 15: w_m over the lower actives, the article's optimum (Eq. 102)",
-            figures::lower_map(&eq102, 61),
-        ),
-        (
-            "fig16_manipulability_upper_eq102",
-            "Fig. 16: w_m over the upper actives, the article's optimum (Eq. 102)",
-            figures::upper_map(&eq102, 61),
-        ),
-        (
-            "fig15_manipulability_lower_found",
-            "Fig. 15: w_m over the lower actives, the design found by `optimize`",
-            figures::lower_map(&best.params, 61),
-        ),
-        (
-            "fig16_manipulability_upper_found",
-            "Fig. 16: w_m over the upper actives, the design found by `optimize`",
-            figures::upper_map(&best.params, 61),
+            "_found",
+            "the design found by `optimize`",
+            best.params,
+            [15, 16],
         ),
     ];
+    let mut maps = Vec::new();
+    for (suffix, what, params, [lower, upper]) in &designs {
+        maps.push((
+            format!("fig{lower}_manipulability_lower{suffix}"),
+            format!("Fig. {lower}: w_m over the lower actives, {what}"),
+            figures::lower_map(params, 61),
+        ));
+        maps.push((
+            format!("fig{upper}_manipulability_upper{suffix}"),
+            format!("Fig. {upper}: w_m over the upper actives, {what}"),
+            figures::upper_map(params, 61),
+        ));
+    }
     // one colour scale for all lower maps and one for all upper maps, so 15-16 compare with 13-14
     let scale = |upper: bool| {
         let ranges = maps

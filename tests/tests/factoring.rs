@@ -147,3 +147,21 @@ proptest! {
         }
     }
 }
+
+/// A product a random search found (`f^2 g`, 27 terms in five atoms) that once ran past the
+/// factoring budget.
+#[test]
+fn a_random_product_that_ran_past_the_budget_factors() {
+    let t = article_table();
+    let f = poly(&t, "3 h1^2 h2 L4 c1 - 2 h1^2 L4^2 b2^2 c1 + 2 h2^2 L4^2 b2");
+    let g = poly(
+        &t,
+        "-3 h1 h2^2 L4 b2^2 c1^2 - 2 h1 h2^2 b2^2 c1 + 3 h1^2 h2 L4^2 b2^2",
+    );
+    let p = f.pow(2).unwrap().mul(&g);
+    let fac = factor(&p).unwrap();
+    assert_eq!(fac.product(), p);
+    let fk = f.pow(2).unwrap();
+    let d = gcd(&p, &fk).unwrap();
+    assert!(fk.div_exact(&d).is_some_and(|q| q.is_constant()));
+}

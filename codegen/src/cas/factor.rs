@@ -142,6 +142,9 @@ fn charge(n: usize) -> bool {
     super::limits::spend(n as u64)
 }
 
+/// Work the remainder sequences get before the heuristic gcd is tried.
+const QUICK_GCD_WORK: u64 = 20_000;
+
 /// The gcd up to a constant factor (sign normalized by the internal term order), or
 /// [`CasError::TooLarge`] when its remainder sequences exceed the work limit.
 fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
@@ -152,7 +155,21 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
         return Ok(primitive_fast(a).1);
     }
     let (ma, mb) = (monomial_content(a), monomial_content(b));
-    let g = gcd_rec(&divide_mono(a, &ma), &divide_mono(b, &mb));
+    let (a, b) = (divide_mono(a, &ma), divide_mono(b, &mb));
+    // remainder sequences first, within a small budget: fastest where they do not swell; where
+    // they do (many atoms), the heuristic, and the remainder sequences again if it gives up
+    let quick =
+        super::limits::with_work_limit(QUICK_GCD_WORK, || Ok::<_, CasError>(gcd_rec(&a, &b)));
+    let g = match quick {
+        Ok(g) => g,
+        Err(_) => {
+            match super::heuristic_gcd::heuristic_gcd(&primitive_fast(&a).1, &primitive_fast(&b).1)
+            {
+                Some(g) => g,
+                None => gcd_rec(&a, &b),
+            }
+        }
+    };
     if super::limits::exhausted() {
         return Err(CasError::TooLarge(format!(
             "the gcd of a {}-term and a {}-term polynomial exceeds the work budget",

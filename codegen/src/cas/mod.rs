@@ -34,6 +34,7 @@ mod display;
 mod error;
 mod expr;
 mod factor;
+mod heuristic_gcd;
 mod matrix;
 pub mod number;
 mod parse;
