@@ -16,9 +16,14 @@ pub struct Series<const N: usize> {
     pub points: Vec<[f64; N]>,
 }
 
+/// Value `i` of `n` from `lo` to `hi` inclusive.
+fn grid_value(lo: f64, hi: f64, n: usize, i: usize) -> f64 {
+    lo + (hi - lo) * i as f64 / (n.max(2) - 1) as f64
+}
+
 /// `n` values from `lo` to `hi` inclusive.
 fn linspace(lo: f64, hi: f64, n: usize) -> impl Iterator<Item = f64> + Clone {
-    (0..n).map(move |i| lo + (hi - lo) * i as f64 / (n.max(2) - 1) as f64)
+    (0..n).map(move |i| grid_value(lo, hi, n, i))
 }
 
 /// The index of the type-A factor that involves exactly the joints `with` among the first
@@ -255,7 +260,7 @@ impl Map {
     /// The value of the first (`axis` 0) or second swept active at grid index `i`.
     pub fn value(&self, axis: usize, i: usize) -> f64 {
         let (lo, hi) = self.ranges[axis];
-        lo + (hi - lo) * i as f64 / (self.n.max(2) - 1) as f64
+        grid_value(lo, hi, self.n, i)
     }
 
     /// The reachable points of panel `k` as `[x, y, w_m]`.

@@ -44,10 +44,8 @@ pub fn expand_declaration_with(
     src: &str,
     load: model::FileLoader<'_>,
 ) -> Result<proc_macro2::TokenStream, model::DeclError> {
-    let atoms = cas::atom::AtomScope::enter();
-    let out = expand(src, load);
+    let out = cas::released(|| expand(src, load));
     cas::Expr::release_unused();
-    drop(atoms);
     out
 }
 

@@ -32,6 +32,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// The trajectory of Section 5.3 by default: distance from M (cm), speed (cm/s), samples per
+/// second (`trajectory`, `show --trajectory` and `paper`).
+const SECTION_5_3: (f64, f64, f64) = (50.0, 10.0, 10.0);
+
 #[derive(Parser)]
 #[command(
     name = "hybrid",
@@ -131,13 +135,13 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
         /// Perpendicular distance of the plane of motion from platform M, cm.
-        #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = SECTION_5_3.0, allow_negative_numbers = true)]
         distance: f64,
         /// Speed along the path, cm/s.
-        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = SECTION_5_3.1, allow_negative_numbers = true)]
         speed: f64,
         /// Samples per second.
-        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = SECTION_5_3.2, allow_negative_numbers = true)]
         rate: f64,
         /// Active ranges, e.g. L2=30:80; a sample outside is reported with its time.
         #[arg(long)]
@@ -1335,7 +1339,8 @@ fn show_command(out: &Path, r: &ShowRequest) -> Result<(), String> {
         if r.frames == 0 || r.frames > 1000 {
             return Err("--frames must be between 1 and 1000".into());
         }
-        let samples = trajectory::follow(&motion(50.0, 10.0, 10.0, &p)?, &p, None)
+        let (distance, speed, rate) = SECTION_5_3;
+        let samples = trajectory::follow(&motion(distance, speed, rate, &p)?, &p, None)
             .map_err(|e| e.to_string())?;
         let picks = r.frames.min(samples.len());
         let scenes: Vec<(show::Scene, String)> = (0..picks)
@@ -1594,7 +1599,8 @@ fn paper(out: &Path) -> Result<(), String> {
     let files = staging.commit()?;
     // the trajectory writes its own CSV and Fig. 8
     let mut all = files;
-    all.extend(trajectory_command(out, 50.0, 10.0, 10.0, None)?);
+    let (distance, speed, rate) = SECTION_5_3;
+    all.extend(trajectory_command(out, distance, speed, rate, None)?);
     say!("Figures:");
     for f in all
         .iter()

@@ -15,14 +15,16 @@ pub fn init_font() -> Result<(), String> {
 }
 
 const SIZE: (u32, u32) = (960, 720);
-const COLORS: [RGBColor; 4] = [
+/// The series colours (blue, red, green, purple), shared with `show`.
+pub(crate) const COLORS: [RGBColor; 4] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
 ];
 
-fn err<E: std::fmt::Debug>(e: E) -> String {
+/// A plotters error as the command's message.
+pub(crate) fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing failed: {e:?}")
 }
 

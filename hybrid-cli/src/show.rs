@@ -3,6 +3,7 @@
 //! GIF or a strip of frames. Everything drawn comes from the generated functions: the D-H
 //! frames, the declared points and the legs that join them.
 
+use crate::plot::{err, COLORS};
 use dh_runtime::nalgebra::Matrix4;
 use generated::hybrid::{Hybrid, HybridParams};
 use plotters::coord::Shift;
@@ -47,9 +48,7 @@ impl View {
 
 /// The manipulator at one configuration, in the base frame (cm).
 pub struct Scene {
-    /// The base origin, then the origin of every D-H frame (the reference limb B1 M1 H1).
-    limb: Vec<[f64; 3]>,
-    /// Every D-H frame, for its axes.
+    /// Every D-H frame: their origins after the base's make the reference limb B1 M1 H1.
     frames: Vec<Matrix4<f64>>,
     /// The declared points.
     points: Vec<[f64; 3]>,
@@ -65,8 +64,6 @@ impl Scene {
     /// The scene at joints `q`.
     pub fn at(q: &[f64; 6], p: &HybridParams) -> Scene {
         let frames: Vec<Matrix4<f64>> = Hybrid::frames(q, p).to_vec();
-        let mut limb = vec![[0.0; 3]];
-        limb.extend(frames.iter().map(origin));
         let points = Hybrid::points(q, p).to_vec();
         // the frame each point is declared in: its origin closes the platform's polygon
         let frame_origin = |name: &str| match name {
@@ -103,19 +100,21 @@ impl Scene {
             }
         }
         Scene {
-            limb,
             frames,
             points,
             platforms,
         }
     }
 
+    /// The reference limb: the base origin, then the origin of every D-H frame.
+    fn limb(&self) -> impl Iterator<Item = [f64; 3]> + '_ {
+        std::iter::once([0.0; 3]).chain(self.frames.iter().map(origin))
+    }
+
     fn all_points(&self) -> impl Iterator<Item = [f64; 3]> + '_ {
-        self.limb
-            .iter()
-            .chain(&self.points)
-            .chain(self.platforms.iter().flatten())
-            .copied()
+        self.limb()
+            .chain(self.points.iter().copied())
+            .chain(self.platforms.iter().flatten().copied())
     }
 }
 
@@ -150,15 +149,8 @@ fn page<'a>(
     ((cx - hw, cx + hw), (cy - hh, cy + hh))
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> String {
-    format!("drawing failed: {e:?}")
-}
-
-const AXIS_COLORS: [RGBColor; 3] = [
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(31, 119, 180),
-];
+/// The colours of a frame's x, y and z axes: red, green, blue.
+const AXIS_COLORS: [RGBColor; 3] = [COLORS[1], COLORS[2], COLORS[0]];
 
 /// Draws one scene into `area` with the page range `range` and a caption.
 fn draw_scene<DB: DrawingBackend>(
@@ -204,7 +196,7 @@ fn draw_scene<DB: DrawingBackend>(
     }
     chart
         .draw_series([PathElement::new(
-            scene.limb.iter().map(|&p| pr(p)).collect::<Vec<_>>(),
+            scene.limb().map(pr).collect::<Vec<_>>(),
             BLACK.stroke_width(3),
         )])
         .map_err(err)?;
@@ -222,12 +214,7 @@ fn draw_scene<DB: DrawingBackend>(
         }
     }
     chart
-        .draw_series(
-            scene
-                .limb
-                .iter()
-                .map(|&p| Circle::new(pr(p), 3, BLACK.filled())),
-        )
+        .draw_series(scene.limb().map(|p| Circle::new(pr(p), 3, BLACK.filled())))
         .map_err(err)?;
     if labels {
         for (k, &p) in scene.points.iter().enumerate() {

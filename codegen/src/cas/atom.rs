@@ -95,13 +95,13 @@ pub fn atom_count() -> usize {
 /// from the thread's table. A value made inside that outlives the scope does not change its
 /// meaning: its released atoms' ids carry a generation no slot has any more, so they equal no
 /// live atom and read as `released_atom`. Scopes nest (they end in the reverse order).
-pub(crate) struct AtomScope {
+struct AtomScope {
     mark: usize,
 }
 
 impl AtomScope {
     /// Marks the table's current end.
-    pub(crate) fn enter() -> AtomScope {
+    fn enter() -> AtomScope {
         AtomScope { mark: atom_count() }
     }
 }

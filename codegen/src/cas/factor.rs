@@ -445,7 +445,7 @@ fn divide_mono(p: &Poly, m: &Mono) -> Poly {
     )
 }
 
-fn content_q(p: &Poly) -> Q {
+pub(super) fn content_q(p: &Poly) -> Q {
     p.terms().iter().fold(Q::zero(), |g, (_, q)| q_gcd(&g, q))
 }
 

@@ -72,18 +72,14 @@ pub(crate) fn heuristic_gcd(a: &Poly, b: &Poly) -> Option<Poly> {
 
 /// `(content, p / content)` for a polynomial with integer coefficients; `None` otherwise.
 fn integer_primitive(p: &Poly) -> Option<(BigInt, Poly)> {
-    let mut c = BigInt::zero();
-    for (_, q) in p.terms() {
-        if !q.is_integer() {
-            return None;
-        }
-        c = c.gcd(q.numer());
+    if !p.terms().iter().all(|(_, q)| q.is_integer()) {
+        return None;
     }
+    let c = super::factor::content_q(p);
     if c.is_zero() {
-        return Some((c, Poly::zero()));
+        return Some((BigInt::zero(), Poly::zero()));
     }
-    let inv = Q::new(BigInt::one(), c.clone());
-    Some((c, p.scale(&inv)))
+    Some((c.numer().clone(), p.scale(&c.recip())))
 }
 
 fn max_norm(p: &Poly) -> BigInt {

@@ -198,14 +198,19 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
 pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize, CasError)> {
     let decl = chain.decl.clone();
     let at_chain = |e: CasError| (decl.name.offset, e);
-    let (legs, active) = legs_and_actives(&decl).map_err(at_chain)?;
+    // the table's elements once, for the legs and for the points
+    let elems = elements(&decl).map_err(at_chain)?;
+    let (legs, active) = legs_and_actives(&decl, &elems).map_err(at_chain)?;
     let forward = forward_steps(&decl, &legs, &active)?;
-    finish(&decl, chain, legs, active, forward).map_err(at_chain)
+    let points = declared_points(&decl, &elems).map_err(at_chain)?;
+    finish(&decl, chain, legs, active, forward, points).map_err(at_chain)
 }
 
 /// The legs and the actives.
-fn legs_and_actives(decl: &ChainDecl) -> Result<(Vec<Leg>, Vec<Symbol>), CasError> {
-    let elems = elements(decl)?;
+fn legs_and_actives(
+    decl: &ChainDecl,
+    elems: &[Matrix],
+) -> Result<(Vec<Leg>, Vec<Symbol>), CasError> {
     let mut legs = Vec::new();
     for leg in &decl.legs {
         let frame_of = |n: &str| {
@@ -220,8 +225,8 @@ fn legs_and_actives(decl: &ChainDecl) -> Result<(Vec<Leg>, Vec<Symbol>), CasErro
             (Some(a), Some(b)) => Some(a.min(b)),
             _ => None,
         };
-        let to = point_in(decl, &elems, &leg.to.value, common)?;
-        let from = point_in(decl, &elems, &leg.from.value, common)?;
+        let to = point_in(decl, elems, &leg.to.value, common)?;
+        let from = point_in(decl, elems, &leg.from.value, common)?;
         let squared = (0..3).fold(Poly::zero(), |acc, k| {
             let d = to[k].sub(&from[k]);
             acc.add(&d.mul(&d))
@@ -237,6 +242,37 @@ fn legs_and_actives(decl: &ChainDecl) -> Result<(Vec<Leg>, Vec<Symbol>), CasErro
     Ok((legs, active))
 }
 
+/// Every declared point in the base frame, and the points each leg joins.
+fn declared_points(
+    decl: &ChainDecl,
+    elems: &[Matrix],
+) -> Result<(Vec<Point>, Vec<[usize; 2]>), CasError> {
+    let points = decl
+        .points
+        .iter()
+        .map(|p| {
+            Ok(Point {
+                name: p.name.value.clone(),
+                frame: p.frame.value.clone(),
+                position: point_in(decl, elems, &p.name.value, None)?,
+            })
+        })
+        .collect::<Result<Vec<_>, CasError>>()?;
+    let index = |name: &str| decl.points.iter().position(|p| p.name.value == name);
+    let leg_ends = decl
+        .legs
+        .iter()
+        .map(|l| match (index(&l.from.value), index(&l.to.value)) {
+            (Some(a), Some(b)) => Ok([a, b]),
+            _ => Err(CasError::Unsupported(format!(
+                "leg `{}` joins an undeclared point",
+                l.length
+            ))),
+        })
+        .collect::<Result<Vec<_>, CasError>>()?;
+    Ok((points, leg_ends))
+}
+
 /// `J_p`, `D`, the task rows, `J_s` and the determinants.
 fn finish(
     decl: &ChainDecl,
@@ -244,6 +280,7 @@ fn finish(
     legs: Vec<Leg>,
     active: Vec<Symbol>,
     forward: Vec<ForwardStep>,
+    (points, leg_ends): (Vec<Point>, Vec<[usize; 2]>),
 ) -> Result<Mechanism, CasError> {
     let half = Poly::constant(crate::cas::number::ratio(1, 2));
     let n = chain.joints.len();
@@ -279,30 +316,6 @@ fn finish(
     });
     let det_js = js.det_factors()?;
     let det_d = factor(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
-    let elems = elements(decl)?;
-    let points = decl
-        .points
-        .iter()
-        .map(|p| {
-            Ok(Point {
-                name: p.name.value.clone(),
-                frame: p.frame.value.clone(),
-                position: point_in(decl, &elems, &p.name.value, None)?,
-            })
-        })
-        .collect::<Result<Vec<_>, CasError>>()?;
-    let index = |name: &str| decl.points.iter().position(|p| p.name.value == name);
-    let leg_ends = decl
-        .legs
-        .iter()
-        .map(|l| match (index(&l.from.value), index(&l.to.value)) {
-            (Some(a), Some(b)) => Ok([a, b]),
-            _ => Err(CasError::Unsupported(format!(
-                "leg `{}` joins an undeclared point",
-                l.length
-            ))),
-        })
-        .collect::<Result<Vec<_>, CasError>>()?;
     Ok(Mechanism {
         chain,
         legs,
