@@ -6,12 +6,12 @@
 //! tree is walked depth first, each depth its own instantiation (so the plan, a constant,
 //! folds into straight code).
 
-use crate::forward::TransformFn;
 use crate::inverse::{
     unit_rate, CoupledSolution, InverseBranch, InverseOptions, InverseSolution, InverseSolutions,
     FREE_STEP,
 };
-use crate::rigid::{check_rigid, length_scale, pose_deviation};
+use crate::lanes::{Lanes, TransformLanesFn};
+use crate::rigid::{check_rigid, length_scale};
 use crate::trig::{atan2, roots_sin_cos_fast, wrap, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::Matrix4;
 
@@ -123,8 +123,8 @@ pub struct ArmPlan<P: 'static, const J: usize, const Q: usize, const S: usize> {
     pub revolute: [bool; J],
     /// The steps in order, one per joint.
     pub steps: [ArmStep<P, Q, J>; S],
-    /// The end transform, to check each solution against the pose.
-    pub transform: TransformFn<P, J>,
+    /// The end transform of four solutions at once, to check them against the pose.
+    pub transform_lanes: TransformLanesFn<P, J>,
 }
 
 /// The most steps a plan may have (the walk has one level per step).
@@ -184,11 +184,12 @@ struct Walk<'a, P, const J: usize, const Q: usize, const S: usize, const B: usiz
     sc: [[f64; 2]; J],
     /// The root of a mirrored step at each node, where it was solved with nothing free.
     mirrored: [[Option<Root>; B]; S],
-    pose: &'a Matrix4<f64>,
     p: &'a P,
     scale: f64,
     options: &'a InverseOptions<J>,
-    branches: [InverseBranch<J, J>; B],
+    branches: &'a mut [InverseBranch<J, J>; B],
+    /// The sines and cosines at each leaf, for the pose check after the walk.
+    leaf_sc: [[[f64; 2]; J]; B],
 }
 
 impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q, S> {
@@ -209,10 +210,17 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             assert!(Q == J + 12, "the known values are the joints and the pose");
         };
         let count = (1usize << self.branch_bits().1).min(B);
-        let mut branches = [InverseBranch::Degenerate { unknown: "" }; B];
+        // the result is built in place: its branches are most of its size
+        let mut out = InverseSolutions {
+            branches: [InverseBranch::Degenerate { unknown: "" }; B],
+            count,
+            configurations: 0,
+            limits: options.limits,
+            names: self.joints,
+        };
         if let Err(d) = check_rigid(t, options.rigid_tolerance) {
-            branches[..count].fill(InverseBranch::NotRigid(d));
-            return self.solutions(branches, count, options);
+            out.branches[..count].fill(InverseBranch::NotRigid(d));
+            return out;
         }
         let mut known = [0.0; Q];
         for k in 0..12 {
@@ -223,18 +231,23 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             known,
             sc: [[0.0, 1.0]; J],
             mirrored: [[None; B]; S],
-            pose: t,
             p,
             scale: length_scale(t),
             options,
-            branches,
+            branches: &mut out.branches,
+            leaf_sc: [[[0.0, 1.0]; J]; B],
         };
         self.node::<D0, B>(&mut w, 0, None);
-        let mut branches = w.branches;
+        // an infinite tolerance skips the check (the steps are exact: a rigid pose the steps
+        // solve is reached; the check guards against rounding and poses that are not)
+        if options.pose_tolerance.is_finite() {
+            let leaf_sc = w.leaf_sc;
+            self.check_poses(&mut out.branches[..count], &leaf_sc, t, p, options);
+        }
         // each solution's configuration: the first solution with the same joints numbers it
         let mut representatives = [[0.0; J]; B];
         let mut configurations = 0;
-        for branch in &mut branches[..count] {
+        for branch in &mut out.branches[..count] {
             if let Some(s) = branch.solution_mut() {
                 let known = representatives[..configurations]
                     .iter()
@@ -246,26 +259,8 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 });
             }
         }
-        let mut out = self.solutions(branches, count, options);
         out.configurations = configurations;
         out
-    }
-
-    /// The result around its branches.
-    #[inline(always)]
-    fn solutions<const B: usize>(
-        &self,
-        branches: [InverseBranch<J, J>; B],
-        count: usize,
-        options: &InverseOptions<J>,
-    ) -> InverseSolutions<J, J, B> {
-        InverseSolutions {
-            branches,
-            count,
-            configurations: 0,
-            limits: options.limits,
-            names: self.joints,
-        }
     }
 
     /// The branch bit of each two-root step (the last such step is bit 0) and their number.
@@ -393,6 +388,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         if n >= S {
             if i < B {
                 w.branches[i] = self.finish(w, i, free);
+                w.leaf_sc[i] = w.sc;
             }
             return;
         }
@@ -447,8 +443,8 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         }
     }
 
-    /// A leaf: the preferred representatives, the limits, the pose check, and at a singular
-    /// pose how the other joints move with the free one.
+    /// A leaf: the preferred representatives, the limits, and at a singular pose how the
+    /// other joints move with the free one (the pose check follows for all leaves at once).
     #[inline(always)]
     fn finish<const B: usize>(
         &self,
@@ -458,7 +454,6 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
     ) -> InverseBranch<J, J> {
         let (options, p, scale) = (w.options, w.p, w.scale);
         let mut joints: [f64; J] = std::array::from_fn(|j| w.known[j]);
-        let sc = w.sc;
         if let Some(q) = options.preferred {
             for j in 0..J {
                 if self.revolute[j] {
@@ -483,15 +478,6 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 }
             }
         }
-        // an infinite tolerance skips the check (the steps are exact: a rigid pose the steps
-        // solve is reached; the check guards against rounding and poses that are not)
-        if options.pose_tolerance.is_finite() {
-            let t = (self.transform)(&joints, &sc, p);
-            let deviation = pose_deviation(&t, w.pose, true, true);
-            if deviation.is_nan() || deviation > options.pose_tolerance * scale {
-                return InverseBranch::Unreachable { deviation };
-            }
-        }
         let solution = InverseSolution {
             joints,
             active: joints,
@@ -504,6 +490,55 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 free: self.joints[self.steps[s].joint()],
                 moves: self.moves(s, i, &w.known, &w.sc, p, scale),
             }),
+        }
+    }
+
+    /// Each solution's transform against the pose, four solutions at a time: a solution
+    /// off the pose by more than the tolerance (relative to the pose's length scale) is
+    /// [`InverseBranch::Unreachable`].
+    #[inline(always)]
+    fn check_poses(
+        &self,
+        branches: &mut [InverseBranch<J, J>],
+        leaf_sc: &[[[f64; 2]; J]],
+        pose: &Matrix4<f64>,
+        p: &P,
+        options: &InverseOptions<J>,
+    ) {
+        let tolerance = options.pose_tolerance * length_scale(pose);
+        // the pose's first three rows, row-major, as the lanes' transform gives them
+        let target: [f64; 12] = std::array::from_fn(|k| pose[(k / 4, k % 4)]);
+        for (chunk, scs) in branches.chunks_mut(4).zip(leaf_sc.chunks(4)) {
+            let mut q = [Lanes::splat(0.0); J];
+            let mut sc = [[Lanes::splat(0.0), Lanes::splat(1.0)]; J];
+            for (lane, (branch, s)) in chunk.iter().zip(scs).enumerate() {
+                if let Some(solution) = branch.solution() {
+                    for j in 0..J {
+                        q[j].0[lane] = solution.joints[j];
+                        sc[j][0].0[lane] = s[j][0];
+                        sc[j][1].0[lane] = s[j][1];
+                    }
+                }
+            }
+            let t = (self.transform_lanes)(&q, &sc, p);
+            // the largest difference (`maxpd`, which passes over NaN) and their sum, which a
+            // NaN difference makes NaN
+            let (mut deviation, mut sum) = (Lanes::splat(0.0), Lanes::splat(0.0));
+            for (entry, want) in t.iter().zip(target) {
+                let d = (*entry - Lanes::splat(want)).map(f64::abs);
+                deviation = deviation.zip(d, |m, d| if d > m { d } else { m });
+                sum = sum + d;
+            }
+            for (lane, branch) in chunk.iter_mut().enumerate() {
+                let deviation = if sum.0[lane].is_nan() {
+                    f64::NAN
+                } else {
+                    deviation.0[lane]
+                };
+                if branch.solution().is_some() && (deviation.is_nan() || deviation > tolerance) {
+                    *branch = InverseBranch::Unreachable { deviation };
+                }
+            }
         }
     }
 

@@ -22,6 +22,7 @@
 pub mod arm;
 pub mod forward;
 pub mod inverse;
+pub mod lanes;
 pub mod manipulability;
 pub mod rigid;
 pub mod traits;
@@ -36,6 +37,7 @@ pub use inverse::{
     CoupledSolution, InverseBranch, InverseError, InverseOptions, InversePlan, InverseSolution,
     InverseSolutions, InverseStep, PoseCheck,
 };
+pub use lanes::{Lanes, TransformLanesFn};
 pub use manipulability::manipulability;
 pub use nalgebra;
 pub use rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID_TOLERANCE};

@@ -1,6 +1,6 @@
 //! Whether a 4x4 matrix is a rigid transform: the first check of every inverse solution.
 
-use nalgebra::{Matrix3, Matrix4};
+use nalgebra::Matrix4;
 
 /// Why a matrix is not a rigid transform.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,19 +36,45 @@ impl std::fmt::Display for RigidityDefect {
 pub const RIGID_TOLERANCE: f64 = 1e-6;
 
 /// Checks that `t` is a rigid transform, `R^T R` within `tolerance` of the identity.
+///
+/// Written on the column-major slice, with the six distinct entries of the symmetric
+/// `R^T R`: it runs before every inverse solve, where nalgebra's iterators and full
+/// product cost as much as a step.
+#[inline]
 pub fn check_rigid(t: &Matrix4<f64>, tolerance: f64) -> Result<(), RigidityDefect> {
-    if t.iter().any(|x| !x.is_finite()) {
+    let m = t.as_slice();
+    // a NaN or an infinity makes `0 * x` NaN
+    let mut poison = 0.0;
+    for x in m {
+        poison += 0.0 * x;
+    }
+    if poison != 0.0 {
         return Err(RigidityDefect::NonFinite);
     }
-    if t[(3, 0)] != 0.0 || t[(3, 1)] != 0.0 || t[(3, 2)] != 0.0 || t[(3, 3)] != 1.0 {
+    // column-major: entry (r, c) is at 4 c + r; the last row is 3, 7, 11, 15
+    if m[3] != 0.0 || m[7] != 0.0 || m[11] != 0.0 || m[15] != 1.0 {
         return Err(RigidityDefect::LastRow);
     }
-    let r: Matrix3<f64> = t.fixed_view::<3, 3>(0, 0).into();
-    let deviation = (r.transpose() * r - Matrix3::identity()).abs().max();
+    let column = |c: usize| [m[4 * c], m[4 * c + 1], m[4 * c + 2]];
+    let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    let (x, y, z) = (column(0), column(1), column(2));
+    let deviation = (dot(x, x) - 1.0)
+        .abs()
+        .max((dot(y, y) - 1.0).abs())
+        .max((dot(z, z) - 1.0).abs())
+        .max(dot(x, y).abs())
+        .max(dot(x, z).abs())
+        .max(dot(y, z).abs());
     if deviation.is_nan() || deviation > tolerance {
         return Err(RigidityDefect::NotOrthonormal { deviation });
     }
-    if r.determinant() < 0.0 {
+    // det R = x . (y x z)
+    let cross = [
+        y[1] * z[2] - y[2] * z[1],
+        y[2] * z[0] - y[0] * z[2],
+        y[0] * z[1] - y[1] * z[0],
+    ];
+    if dot(x, cross) < 0.0 {
         return Err(RigidityDefect::Reflection);
     }
     Ok(())

@@ -1,5 +1,6 @@
 //! Calls one inverse solver N times on fixed poses, for instruction counts under
-//! `valgrind --tool=callgrind`: `arm_calls SOLVER N` (SOLVER: derived, opw, puma, ur5, newton).
+//! `valgrind --tool=callgrind`: `arm_calls SOLVER N` (SOLVER: derived, opw, puma,
+//! puma-unchecked, ur5, newton).
 
 use dh_runtime::nalgebra::Matrix4;
 use generated::opw::{Opw, OpwParams};
@@ -37,6 +38,16 @@ fn main() {
             "puma" => black_box(Puma560::inverse(&puma[i], &pp))
                 .solutions()
                 .count(),
+            "puma-unchecked" => black_box(Puma560::inverse_with(
+                &puma[i],
+                &pp,
+                &dh_runtime::InverseOptions {
+                    pose_tolerance: f64::INFINITY,
+                    ..Default::default()
+                },
+            ))
+            .solutions()
+            .count(),
             "ur5" => black_box(Ur5::inverse(&ur5[i], &up)).solutions().count(),
             "newton" => {
                 black_box(tests::newton::newton::<Opw>(

@@ -517,7 +517,7 @@ fn without_mirrors<P, const J: usize, const Q: usize, const S: usize>(
             },
             other => other,
         }),
-        transform: plan.transform,
+        transform_lanes: plan.transform_lanes,
     }
 }
 
@@ -598,4 +598,90 @@ fn the_wrist_flip_is_derived_and_agrees_with_solving_each_branch() {
         }
     }
     assert!(compared > 250_000, "{compared}");
+}
+
+/// The transform over four lanes (the driver's pose check) against the scalar transform,
+/// lane by lane, for every arm: each lane its own configuration.
+#[test]
+fn the_four_lane_transform_is_the_transform_in_each_lane() {
+    use dh_runtime::Lanes;
+    fn agree<P>(
+        name: &str,
+        lanes: dh_runtime::TransformLanesFn<P, 6>,
+        scalar: fn(&[f64; 6], &P) -> dh_runtime::nalgebra::Matrix4<f64>,
+        p: &P,
+    ) {
+        let mut r = Rng(17);
+        for _ in 0..200 {
+            let qs: [[f64; 6]; 4] = std::array::from_fn(|_| angles(&mut r));
+            let q: [Lanes<4>; 6] = std::array::from_fn(|j| Lanes(qs.map(|c| c[j])));
+            let sc: [[Lanes<4>; 2]; 6] = std::array::from_fn(|j| {
+                [Lanes(qs.map(|c| c[j].sin())), Lanes(qs.map(|c| c[j].cos()))]
+            });
+            let t = lanes(&q, &sc, p);
+            for (lane, c) in qs.iter().enumerate() {
+                let want = scalar(c, p);
+                for (k, entry) in t.iter().enumerate() {
+                    let (row, col) = (k / 4, k % 4);
+                    assert!(
+                        (entry.0[lane] - want[(row, col)]).abs() < 1e-12,
+                        "{name}: lane {lane}, entry ({row}, {col})"
+                    );
+                }
+            }
+        }
+    }
+    agree(
+        "PUMA 560",
+        Puma560::transform_lanes::<4>,
+        Puma560::transform,
+        &Puma560Params::default(),
+    );
+    agree(
+        "Stanford",
+        Stanford::transform_lanes::<4>,
+        Stanford::transform,
+        &StanfordParams::default(),
+    );
+    agree(
+        "UR5",
+        Ur5::transform_lanes::<4>,
+        Ur5::transform,
+        &Ur5Params::default(),
+    );
+    agree(
+        "IRB140",
+        Irb140::transform_lanes::<4>,
+        Irb140::transform,
+        &Irb140Params::default(),
+    );
+}
+
+/// A pose rigid to the default tolerance (1e-6) but off every reachable pose by about 1e-7:
+/// the steps solve it, and the check after them reports each branch `Unreachable` with how
+/// far off it is; an infinite tolerance skips the check.
+#[test]
+fn a_pose_the_steps_solve_but_the_arm_cannot_reach_is_unreachable() {
+    let p = Puma560Params::default();
+    let mut t = Puma560::transform(&[0.3, -0.5, 0.4, 0.7, 1.1, -0.2], &p);
+    // a shear of the rotation's third column: R^T R moves by about 2e-7
+    t[(0, 2)] += 2e-7;
+    assert!(dh_runtime::check_rigid(&t, dh_runtime::RIGID_TOLERANCE).is_ok());
+    let ik = Puma560::inverse(&t, &p);
+    assert_eq!(ik.solutions().count(), 0, "{:?}", ik.branches());
+    let unreachable = ik
+        .iter()
+        .filter(|b| matches!(b, InverseBranch::Unreachable { deviation } if *deviation > 1e-8 && *deviation < 1e-5))
+        .count();
+    assert!(unreachable >= 4, "{:?}", ik.branches());
+    let unchecked = InverseOptions {
+        pose_tolerance: f64::INFINITY,
+        ..InverseOptions::default()
+    };
+    assert_eq!(
+        Puma560::inverse_with(&t, &p, &unchecked)
+            .solutions()
+            .count(),
+        8
+    );
 }

@@ -217,7 +217,7 @@ fn locals(dag: &mut Dag, chain: &SerialChain) -> Result<Vec<Affine>, CasError> {
 /// The end transform as `prefix * suffix`: elements `0..k` multiplied left to right (origins
 /// moved along the frame axes), the rest right to left. Every split `k` is tried; the one
 /// with the shortest critical path wins among those within 10% of the fewest operations.
-fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError> {
+pub(crate) fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError> {
     let elements = chain.decl.rows.len() + usize::from(chain.decl.tool.is_some());
     let mut candidates = Vec::new();
     for k in (0..=elements).rev() {

@@ -292,6 +292,138 @@ fn print_function(
     }
 }
 
+/// `NAME_lanes`: [`function_sc`] of a [`Shape::Matrix4`] function over
+/// `::dh_runtime::Lanes<L>`, returning the first three rows row-major, so that `L`
+/// evaluations run as packed instructions (the arm driver's check of its solutions).
+pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
+    let order = dag.schedule(f.outputs);
+    let lanes = quote!(::dh_runtime::Lanes::<L>);
+    let mut names: HashMap<NodeId, TokenStream> = HashMap::new();
+    let mut stmts = Vec::new();
+    let mut sincos_done: HashMap<NodeId, ()> = HashMap::new();
+    let arg = |names: &HashMap<NodeId, TokenStream>, n: NodeId| -> TokenStream {
+        match dag.op(n) {
+            Op::Const(v) => {
+                let v = literal(*v);
+                quote!(#lanes::splat(#v))
+            }
+            _ => names
+                .get(&n)
+                .cloned()
+                .unwrap_or_else(|| quote!(#lanes::splat(f64::NAN))),
+        }
+    };
+    for &n in &order {
+        match dag.op(n) {
+            Op::Const(_) => {}
+            Op::Joint(i, s) => {
+                let (name, idx) = (ident(s.name()), Literal::usize_unsuffixed(*i));
+                stmts.push(quote!(let #name = q[#idx];));
+                names.insert(n, quote!(#name));
+            }
+            Op::Param(s) => {
+                let name = ident(s.name());
+                stmts.push(quote!(let #name = #lanes::splat(p.#name);));
+                names.insert(n, quote!(#name));
+            }
+            Op::Sin(x) | Op::Cos(x) => {
+                if sincos_done.insert(*x, ()).is_some() {
+                    continue;
+                }
+                if let Op::Joint(i, sym) = dag.op(*x) {
+                    let idx = Literal::usize_unsuffixed(*i);
+                    let (s_name, c_name) = bind_sin_cos(dag, &order, *x, sym.name(), &mut names);
+                    if s_name.to_string() != "_" {
+                        stmts.push(quote!(let #s_name = sc[#idx][0];));
+                    }
+                    if c_name.to_string() != "_" {
+                        stmts.push(quote!(let #c_name = sc[#idx][1];));
+                    }
+                    continue;
+                }
+                let base = match dag.op(*x) {
+                    Op::Param(s) => s.name().to_string(),
+                    _ => format!("x{x}"),
+                };
+                let (s_name, c_name) = bind_sin_cos(dag, &order, *x, &base, &mut names);
+                let a = arg(&names, *x);
+                stmts.push(quote!(let (#s_name, #c_name) = #a.sin_cos();));
+            }
+            op => {
+                let name = format_ident!("x{}", n);
+                let value = match op {
+                    Op::Add(a, b) => {
+                        let (a, b) = (arg(&names, *a), arg(&names, *b));
+                        quote!(#a + #b)
+                    }
+                    Op::Sub(a, b) => {
+                        let (a, b) = (arg(&names, *a), arg(&names, *b));
+                        quote!(#a - #b)
+                    }
+                    Op::Mul(a, b) => {
+                        let (a, b) = (arg(&names, *a), arg(&names, *b));
+                        quote!(#a * #b)
+                    }
+                    Op::Div(a, b) => {
+                        let (a, b) = (arg(&names, *a), arg(&names, *b));
+                        quote!(#a / #b)
+                    }
+                    Op::Neg(a) => {
+                        let a = arg(&names, *a);
+                        quote!(-#a)
+                    }
+                    Op::Call(func, args) => {
+                        let args: Vec<TokenStream> = args.iter().map(|a| arg(&names, *a)).collect();
+                        lane_call(*func, &args)
+                    }
+                    _ => quote!(#lanes::splat(f64::NAN)),
+                };
+                stmts.push(quote!(let #name = #value;));
+                names.insert(n, quote!(#name));
+            }
+        }
+    }
+    let outs: Vec<TokenStream> = f.outputs.iter().take(12).map(|&n| arg(&names, n)).collect();
+    let joints = Literal::usize_unsuffixed(f.joints);
+    let params = f.params;
+    let name = format_ident!("{}_lanes", f.name);
+    let doc = format!(
+        "`{}_sc` of `L` configurations at once, one per lane: the first three rows, row-major.",
+        f.name
+    );
+    quote! {
+        #[doc = #doc]
+        #[inline(always)]
+        #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
+        pub fn #name<const L: usize>(
+            q: &[::dh_runtime::Lanes<L>; #joints],
+            sc: &[[::dh_runtime::Lanes<L>; 2]; #joints],
+            p: &#params,
+        ) -> [::dh_runtime::Lanes<L>; 12] {
+            #(#stmts)*
+            [#(#outs),*]
+        }
+    }
+}
+
+fn lane_call(f: Func, args: &[TokenStream]) -> TokenStream {
+    let a = &args[0];
+    match f {
+        Func::Atan2 => {
+            let b = &args[1];
+            quote!(#a.zip(#b, f64::atan2))
+        }
+        Func::Sqrt => quote!(#a.map(f64::sqrt)),
+        Func::Asin => quote!(#a.map(f64::asin)),
+        Func::Acos => quote!(#a.map(f64::acos)),
+        Func::Atan => quote!(#a.map(f64::atan)),
+        Func::Tan => quote!(#a.map(f64::tan)),
+        Func::Abs => quote!(#a.map(f64::abs)),
+        Func::Exp => quote!(#a.map(f64::exp)),
+        Func::Ln => quote!(#a.map(f64::ln)),
+    }
+}
+
 /// Names the `sin` and `cos` nodes of argument `x` in the schedule (`_` for a missing half).
 fn bind_sin_cos(
     dag: &Dag,
