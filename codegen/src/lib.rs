@@ -122,7 +122,8 @@ fn expand(
 fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::TokenStream, Failure> {
     let mut out = proc_macro2::TokenStream::new();
     let derived = model::derive_chain(chain)?;
-    out.extend(emit::emit_chain(&derived)?.tokens);
+    let code = emit::emit_chain(&derived)?;
+    out.extend(code.tokens);
     let mechanism = if chain.legs.is_empty() {
         None
     } else {
@@ -158,7 +159,9 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
             model::derive_arm_inverse(&derived)
         });
         match search {
-            Ok(inverse) => out.extend(emit::emit_arm_inverse(&derived, &inverse)?.0),
+            Ok(inverse) => {
+                out.extend(emit::emit_arm_inverse(&derived, &inverse, &code.transform_lanes)?.0)
+            }
             Err(e) if chain.inverse_requested => return Err(Failure::Cas(e)),
             Err(e) => {
                 let name = quote::format_ident!("{}", chain.name.value);

@@ -16,6 +16,37 @@ pub fn hash_q<H: std::hash::Hasher>(q: &Q, state: &mut H) {
     q.denom().hash(state);
 }
 
+/// `a * b`. Most coefficients of a kinematic expansion are integers, and `Ratio`'s product
+/// reduces by two gcds even then; integers multiply directly.
+#[inline]
+pub fn q_mul(a: &Q, b: &Q) -> Q {
+    if a.is_integer() && b.is_integer() {
+        Q::from_integer(a.numer() * b.numer())
+    } else {
+        a * b
+    }
+}
+
+/// `a + b`, integers added directly (see [`q_mul`]).
+#[inline]
+pub fn q_add(a: &Q, b: &Q) -> Q {
+    if a.is_integer() && b.is_integer() {
+        Q::from_integer(a.numer() + b.numer())
+    } else {
+        a + b
+    }
+}
+
+/// `*a += b`, integers added directly (see [`q_mul`]).
+#[inline]
+pub fn q_add_assign(a: &mut Q, b: &Q) {
+    if a.is_integer() && b.is_integer() {
+        *a = Q::from_integer(a.numer() + b.numer());
+    } else {
+        *a += b;
+    }
+}
+
 /// The rational `n`.
 pub fn int(n: i64) -> Q {
     Q::from_integer(BigInt::from(n))

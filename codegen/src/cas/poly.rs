@@ -6,7 +6,7 @@
 
 use super::atom::{Atom, AtomId, Reduction};
 use super::expr::Expr;
-use super::number::{int, to_f64, Q};
+use super::number::{int, q_add, q_add_assign, q_mul, to_f64, Q};
 use super::symbol::Symbol;
 use super::{limits, CasError};
 use num_traits::{One, Signed, Zero};
@@ -205,17 +205,7 @@ impl Poly {
 
     /// Builds a polynomial from terms in any order, merging equal monomials.
     pub fn from_terms<I: IntoIterator<Item = (Mono, Q)>>(terms: I) -> Poly {
-        let mut map: HashMap<Mono, Q> = HashMap::new();
-        for (m, q) in terms {
-            *map.entry(m).or_insert_with(Q::zero) += q;
-        }
-        Poly::from_map(map)
-    }
-
-    fn from_map(map: HashMap<Mono, Q>) -> Poly {
-        let mut terms: Vec<(Mono, Q)> = map.into_iter().filter(|(_, q)| !q.is_zero()).collect();
-        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        Poly { terms }
+        Poly::from_unsorted(terms.into_iter().collect())
     }
 
     /// The terms, sorted by monomial, none zero.
@@ -296,7 +286,7 @@ impl Poly {
                     j += 1;
                 }
                 Ordering::Equal => {
-                    let q = &a[i].1 + &b[j].1;
+                    let q = q_add(&a[i].1, &b[j].1);
                     if !q.is_zero() {
                         out.push((a[i].0.clone(), q));
                     }
@@ -325,7 +315,11 @@ impl Poly {
             return Poly::zero();
         }
         Poly {
-            terms: self.terms.iter().map(|(m, c)| (m.clone(), c * q)).collect(),
+            terms: self
+                .terms
+                .iter()
+                .map(|(m, c)| (m.clone(), q_mul(c, q)))
+                .collect(),
         }
     }
     /// Multiplies by a monomial (free ring: no reduction).
@@ -392,26 +386,47 @@ impl Poly {
         if let Some(q) = self.as_constant() {
             return other.scale(&q);
         }
-        let mut map: HashMap<Mono, Q> = HashMap::with_capacity(self.len() * other.len());
+        // every term product, then sorted and merged: no hashing (whose cost and whose
+        // collisions an input could drive), and the merge is the one `from_terms` needs
+        let mut terms: Vec<(Mono, Q)> = Vec::with_capacity(self.len() * other.len());
         for (ma, ca) in &self.terms {
             for (mb, cb) in &other.terms {
                 let m = ma.mul(mb);
-                let c = ca * cb;
+                let c = q_mul(ca, cb);
                 if reduce && m.needs_reduction() {
-                    let terms = reduce_term(m, c);
+                    let reduced = reduce_term(m, c);
                     // a reduction can expand one term into many (s^12 -> (1 - c^2)^6)
-                    if !limits::spend(terms.len() as u64) {
+                    if !limits::spend(reduced.len() as u64) {
                         return Poly::zero();
                     }
-                    for (m, c) in terms {
-                        *map.entry(m).or_insert_with(Q::zero) += c;
-                    }
+                    terms.extend(reduced);
                 } else {
-                    *map.entry(m).or_insert_with(Q::zero) += c;
+                    terms.push((m, c));
                 }
             }
         }
-        Poly::from_map(map)
+        Poly::from_unsorted(terms)
+    }
+
+    /// Sorts terms by monomial and merges equal ones, dropping zeros.
+    fn from_unsorted(mut terms: Vec<(Mono, Q)>) -> Poly {
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        let mut out: Vec<(Mono, Q)> = Vec::with_capacity(terms.len());
+        for (m, q) in terms {
+            match out.last_mut() {
+                Some((last, sum)) if *last == m => q_add_assign(sum, &q),
+                _ => {
+                    if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
+                        out.pop();
+                    }
+                    out.push((m, q));
+                }
+            }
+        }
+        if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
+            out.pop();
+        }
+        Poly { terms: out }
     }
 
     /// Reduces a polynomial of the free ring (e.g. a product of factors) to canonical form.
@@ -623,7 +638,7 @@ fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
             let sign = if j % 2 == 0 { Q::one() } else { -Q::one() };
             let cm = Mono::atom(cos, 2 * j);
             for (m, q) in &out {
-                next.push((m.mul(&cm), q * &binom * &sign));
+                next.push((m.mul(&cm), q_mul(&q_mul(q, &binom), &sign)));
             }
             binom = binom * int((k - j) as i64) / int((j + 1) as i64);
         }

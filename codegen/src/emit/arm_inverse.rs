@@ -1,18 +1,19 @@
 //! Rust for the closed-form inverse of a serial arm: one coefficient function per derived
 //! step, the plan that hands them to `dh_runtime`'s driver, and `inverse` / `inverse_with`.
 
-use super::chain::fastest_transform;
 use super::dag::Dag;
-use super::rust::{function, function_lanes, function_sc_of_first, lit, Function, Shape};
+use super::rust::{function, function_sc_of_first, lit, Function, Shape};
 use crate::cas::{display, CasError};
 use crate::model::{describe_mirror, ArmInverse, ArmStepKind, SerialChain};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-/// The items of the arm's inverse and the operation count of each step.
+/// The items of the arm's inverse and the operation count of each step; `transform_lanes`
+/// is the chain's ([`super::ChainCode::transform_lanes`]), which its driver checks with.
 pub fn emit_arm_inverse(
     chain: &SerialChain,
     inv: &ArmInverse,
+    transform_lanes: &TokenStream,
 ) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
@@ -161,21 +162,6 @@ pub fn emit_arm_inverse(
     } else {
         quote!(::dh_runtime::InverseOptions::default())
     };
-    // the end transform over lanes, which the driver checks four solutions with (its ops are
-    // those of `transform`, counted there); checked against the derivation like `transform`
-    let (dag, t) = fastest_transform(chain)?;
-    super::chain::check(&dag, &t, chain.transform.entries(), "transform_lanes")?;
-    let lanes = function_lanes(
-        &dag,
-        &Function {
-            name: "transform",
-            doc: "",
-            joints: n,
-            params: &params,
-            outputs: &t,
-            shape: Shape::Matrix4,
-        },
-    );
     let tokens = quote! {
         impl #name {
             /// The derived steps of the inverse, one line each: the joint, the equations, where
@@ -186,7 +172,7 @@ pub fn emit_arm_inverse(
             pub const INVERSE_OPS: usize = #total;
             #(#op_consts)*
             #(#items)*
-            #lanes
+            #transform_lanes
 
             /// The derived inverse as data for `dh_runtime`'s driver.
             #[allow(clippy::type_complexity)]

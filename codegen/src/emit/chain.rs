@@ -3,7 +3,7 @@
 //! derivation, plus the formulas as text and LaTeX constants.
 
 use super::dag::{Dag, NodeId};
-use super::rust::{function, function_and_sc, ident, Function, Shape};
+use super::rust::{function, function_and_sc, function_lanes, ident, Function, Shape};
 use crate::cas::{canonical, CasError, Matrix, Poly};
 use crate::kinematics::{dh_transform, Convention, DhRow};
 use crate::model::{formula, Row, SerialChain};
@@ -16,6 +16,9 @@ pub struct ChainCode {
     pub tokens: TokenStream,
     /// `(function, operations)`.
     pub ops: Vec<(String, usize)>,
+    /// `transform_lanes` (an item of the chain type's `impl`), for the arm inverse's driver,
+    /// which emits it with the inverse.
+    pub transform_lanes: TokenStream,
 }
 
 /// A 3x4 affine transform as nodes (the last row is `[0, 0, 0, 1]`).
@@ -217,7 +220,7 @@ fn locals(dag: &mut Dag, chain: &SerialChain) -> Result<Vec<Affine>, CasError> {
 /// The end transform as `prefix * suffix`: elements `0..k` multiplied left to right (origins
 /// moved along the frame axes), the rest right to left. Every split `k` is tried; the one
 /// with the shortest critical path wins among those within 10% of the fewest operations.
-pub(crate) fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError> {
+fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError> {
     let elements = chain.decl.rows.len() + usize::from(chain.decl.tool.is_some());
     let mut candidates = Vec::new();
     for k in (0..=elements).rev() {
@@ -327,6 +330,7 @@ fn str_array(items: &[String]) -> TokenStream {
 struct Items {
     fns: Vec<TokenStream>,
     ops: Vec<(String, usize)>,
+    transform_lanes: TokenStream,
 }
 
 impl Items {
@@ -364,6 +368,7 @@ fn transform_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Re
         outputs: &t,
         shape: Shape::Matrix4,
     };
+    items.transform_lanes = function_lanes(&dag, &f);
     items.checked(&dag, &t, chain.transform.entries(), "transform", f, true)
 }
 
@@ -567,7 +572,11 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     frame_items(chain, &params, &mut items)?;
     jacobian_items(chain, &params, &mut items)?;
     let det_consts = det_items(chain, &params, &mut items)?;
-    let Items { fns, ops } = items;
+    let Items {
+        fns,
+        ops,
+        transform_lanes,
+    } = items;
 
     let formulas = chain.formulas()?;
     let pick = |prefix: &str, latex: bool| -> Vec<String> {
@@ -728,7 +737,11 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             }
         }
     };
-    Ok(ChainCode { tokens, ops })
+    Ok(ChainCode {
+        tokens,
+        ops,
+        transform_lanes,
+    })
 }
 
 /// `f64` bounds as Rust: infinities by name.

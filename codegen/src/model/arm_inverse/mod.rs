@@ -154,11 +154,11 @@ fn best_step(
         length_scaled: used.iter().any(|e| e.length_scaled),
         mirror: None,
     };
+    // a step is built (its coefficients cloned) only when it ranks better than the best so
+    // far: the pairs alone are quadratic in the equations
     let mut best: Option<Ranked> = None;
-    let mut offer = |rank: (u8, usize, usize), s: ArmStep| {
-        if best.as_ref().is_none_or(|(r, _)| rank < *r) {
-            best = Some((rank, s));
-        }
+    let better = |best: &Option<Ranked>, rank: (u8, usize, usize)| {
+        best.as_ref().is_none_or(|(r, _)| rank < *r)
     };
     let abs = |v: &[Vec<f64>]| {
         v.iter()
@@ -179,15 +179,17 @@ fn best_step(
             }
             if c.len() == 2 {
                 let rank = (u8::from(!b.constant), b.depends, cost);
-                let s = step(ArmStepKind::Linear, vec![c[1].clone(), c[0].clone()], &[e]);
-                offer(rank, s);
-            } else {
+                if better(&best, rank) {
+                    let s = step(ArmStepKind::Linear, vec![c[1].clone(), c[0].clone()], &[e]);
+                    best = Some((rank, s));
+                }
+            } else if better(&best, (2, 0, cost)) {
                 let s = step(
                     ArmStepKind::Quadratic,
                     vec![c[2].clone(), c[1].clone(), c[0].clone()],
                     &[e],
                 );
-                offer((2, 0, cost), s);
+                best = Some(((2, 0, cost), s));
             }
         }
         return Ok(best);
@@ -208,7 +210,10 @@ fn best_step(
     }
     for (i, (e, f)) in forms.iter().enumerate() {
         let (c, ab) = (&f.coefficients, &f.sampled);
-        offer((2, 0, size(c)), step(ArmStepKind::Trig, c.clone(), &[e]));
+        let rank = (2, 0, size(c));
+        if better(&best, rank) {
+            best = Some((rank, step(ArmStepKind::Trig, c.clone(), &[e])));
+        }
         for (g, h) in &forms[i + 1..] {
             let (d, cd) = (&h.coefficients, &h.sampled);
             let mut det = vec![vec![0.0; ab[0][0].len()]; ab[0].len()];
@@ -224,10 +229,12 @@ fn best_step(
             if b.zero {
                 continue;
             }
-            let mut coefficients = c.clone();
-            coefficients.extend(d.iter().cloned());
-            let rank = (u8::from(!b.constant), b.depends, size(&coefficients));
-            offer(rank, step(ArmStepKind::Pair, coefficients, &[e, g]));
+            let rank = (u8::from(!b.constant), b.depends, size(c) + size(d));
+            if better(&best, rank) {
+                let mut coefficients = c.clone();
+                coefficients.extend(d.iter().cloned());
+                best = Some((rank, step(ArmStepKind::Pair, coefficients, &[e, g])));
+            }
         }
     }
     Ok(best)

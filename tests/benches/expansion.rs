@@ -1,0 +1,43 @@
+//! The whole derivation of a declaration (transforms, Jacobians, factored determinants,
+//! solvers, code): the article's manipulator beside the serial arms, in one run, so that
+//! each arm's time can be read against the hybrid's.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+
+fn expansion(c: &mut Criterion) {
+    let mut g = c.benchmark_group("expansion");
+    g.sample_size(10);
+    let models = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/models"));
+    let load = codegen::model::read_relative_to(models);
+    for (name, model) in [
+        (
+            "hybrid (the article's)",
+            include_str!("../../generated/models/hybrid.dh"),
+        ),
+        (
+            "PUMA 560",
+            include_str!("../../generated/models/puma560.dh"),
+        ),
+        ("IRB140", include_str!("../../generated/models/irb140.dh")),
+        ("KR5", include_str!("../../generated/models/kr5.dh")),
+        (
+            "Stanford",
+            include_str!("../../generated/models/stanford.dh"),
+        ),
+        ("UR5", include_str!("../../generated/models/ur5.dh")),
+        (
+            "offset arm",
+            include_str!("../../generated/models/offset_arm.dh"),
+        ),
+        ("Jaco", include_str!("models/jaco.dh")),
+        ("Panda (7 joints)", include_str!("models/panda.dh")),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| codegen::expand_declaration_with(black_box(model), &load).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, expansion);
+criterion_main!(benches);
