@@ -9,6 +9,7 @@ use super::expr::Expr;
 use super::number::{int, q_add, q_add_assign, q_mul, to_f64, Q};
 use super::symbol::Symbol;
 use super::{limits, CasError};
+use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 use std::cmp::Ordering;
 use std::collections::{BTreeSet, HashMap};
@@ -250,11 +251,23 @@ impl Poly {
     }
     /// Whether an opaque function application occurs (the canonical form is then not unique).
     pub fn has_opaque(&self) -> bool {
-        self.atoms().into_iter().any(AtomId::is_opaque)
+        self.distinct_atoms().into_iter().any(AtomId::is_opaque)
     }
     /// Whether the symbol occurs, by itself or inside `cos`, `sin` or an opaque atom.
     pub fn involves(&self, s: &Symbol) -> bool {
-        self.atoms().into_iter().any(|a| a.involves(s))
+        self.distinct_atoms().into_iter().any(|a| a.involves(s))
+    }
+    /// Every atom that occurs, once: a sorted vector, cheaper than [`Poly::atoms`]'s set for
+    /// the questions asked of each atom in turn.
+    fn distinct_atoms(&self) -> Vec<AtomId> {
+        let mut atoms: Vec<AtomId> = self
+            .terms
+            .iter()
+            .flat_map(|(m, _)| m.0.iter().map(|(a, _)| *a))
+            .collect();
+        atoms.sort_unstable();
+        atoms.dedup();
+        atoms
     }
     /// The largest exponent of `a`.
     pub fn degree(&self, a: AtomId) -> u32 {
@@ -632,15 +645,22 @@ fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
     }
     let mut out = vec![(Mono(base), c)];
     for (cos, k) in sin_excess {
+        // s^2k = (1 - c^2)^k: the binomials in integers (exact division at each step), not
+        // rationals, whose every product and quotient reduces by gcds
         let mut next = Vec::with_capacity(out.len() * (k as usize + 1));
-        let mut binom = Q::one();
+        let mut binom = BigInt::one();
         for j in 0..=k {
-            let sign = if j % 2 == 0 { Q::one() } else { -Q::one() };
+            let signed = if j % 2 == 0 {
+                binom.clone()
+            } else {
+                -binom.clone()
+            };
+            let coefficient = Q::from_integer(signed);
             let cm = Mono::atom(cos, 2 * j);
             for (m, q) in &out {
-                next.push((m.mul(&cm), q_mul(&q_mul(q, &binom), &sign)));
+                next.push((m.mul(&cm), q_mul(q, &coefficient)));
             }
-            binom = binom * int((k - j) as i64) / int((j + 1) as i64);
+            binom = binom * (k - j) / (j + 1);
         }
         out = next;
     }
