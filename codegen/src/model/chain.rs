@@ -125,13 +125,19 @@ pub fn geometric_jacobian(
     joints: &[Symbol],
 ) -> Result<Matrix, CasError> {
     let r = t.block(0, 0, 3, 3)?;
-    let rt = r.transpose();
     let mut j = Matrix::zeros(6, joints.len());
     for (c, q) in joints.iter().enumerate() {
-        let w = r.diff(q)?.mul(&rt)?;
-        j.set(0, c, w.get(2, 1).clone());
-        j.set(1, c, w.get(0, 2).clone());
-        j.set(2, c, w.get(1, 0).clone());
+        // omega^ = (dR/dq) R^T is skew: only the three entries that make omega are computed,
+        // each the dot product of a row of dR/dq with a row of R
+        let dr = r.diff(q)?;
+        let entry = |a: usize, b: usize| {
+            (0..3).fold(Poly::zero(), |acc, k| {
+                acc.add(&dr.get(a, k).mul(r.get(b, k)))
+            })
+        };
+        j.set(0, c, entry(2, 1));
+        j.set(1, c, entry(0, 2));
+        j.set(2, c, entry(1, 0));
         for (k, pk) in p.iter().enumerate() {
             j.set(3 + k, c, pk.diff(q)?);
         }

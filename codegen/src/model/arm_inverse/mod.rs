@@ -349,7 +349,12 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     }
     let mut all = equations(&elems, &names, &pose)?;
     for e in &mut all {
-        e.joints = joints.iter().map(|j| e.poly.involves(j)).collect();
+        // the atoms once per equation, then each joint against them
+        let atoms = e.poly.atoms();
+        e.joints = joints
+            .iter()
+            .map(|j| atoms.iter().any(|a| a.involves(j)))
+            .collect();
     }
     // the end transform the chain's derivation already has: base, rows and tool
     let fk = &chain.transform;
