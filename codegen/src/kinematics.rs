@@ -1,6 +1,6 @@
 //! Kinematic building blocks on top of the algebra: Denavit-Hartenberg transforms.
 
-use crate::cas::{CasError, Expr, Matrix};
+use crate::cas::{canonical, CasError, Expr, Matrix, Poly};
 
 /// The Denavit-Hartenberg convention of a chain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,27 +26,28 @@ pub struct DhRow {
 
 /// The 4x4 homogeneous transform of one D-H row, in canonical form.
 pub fn dh_transform(convention: Convention, row: &DhRow) -> Result<Matrix, CasError> {
-    let (ct, st) = (row.theta.cos(), row.theta.sin());
-    let (ca, sa) = (row.alpha.cos(), row.alpha.sin());
-    let (a, b) = (&row.a, &row.b);
-    let z = Expr::zero();
-    let one = Expr::one();
+    // each cell's cosine and sine canonicalized once, then multiplied as polynomials: the
+    // products' canonical forms are the same, and a cell's trig expansion is the costly part
+    let (ct, st) = (canonical(&row.theta.cos())?, canonical(&row.theta.sin())?);
+    let (ca, sa) = (canonical(&row.alpha.cos())?, canonical(&row.alpha.sin())?);
+    let (a, b) = (canonical(&row.a)?, canonical(&row.b)?);
+    let (z, one) = (Poly::zero(), Poly::one());
     #[rustfmt::skip]
     let entries = match convention {
         Convention::Distal => vec![
-            ct.clone(), -(&st * &ca), &st * &sa, a * &ct,
-            st.clone(), &ct * &ca, -(&ct * &sa), a * &st,
+            ct.clone(), st.try_mul(&ca)?.neg(), st.try_mul(&sa)?, a.try_mul(&ct)?,
+            st.clone(), ct.try_mul(&ca)?, ct.try_mul(&sa)?.neg(), a.try_mul(&st)?,
             z.clone(), sa.clone(), ca.clone(), b.clone(),
-            z.clone(), z.clone(), z.clone(), one,
+            z.clone(), z.clone(), z, one,
         ],
         Convention::Proximal => vec![
-            ct.clone(), -st.clone(), z.clone(), a.clone(),
-            &st * &ca, &ct * &ca, -sa.clone(), -(b * &sa),
-            &st * &sa, &ct * &sa, ca.clone(), b * &ca,
-            z.clone(), z.clone(), z.clone(), one,
+            ct.clone(), st.neg(), z.clone(), a,
+            st.try_mul(&ca)?, ct.try_mul(&ca)?, sa.neg(), b.try_mul(&sa)?.neg(),
+            st.try_mul(&sa)?, ct.try_mul(&sa)?, ca.clone(), b.try_mul(&ca)?,
+            z.clone(), z.clone(), z, one,
         ],
     };
-    Matrix::from_exprs(4, 4, &entries)
+    Matrix::new(4, 4, entries)
 }
 
 /// The product of the transforms of a whole table.
