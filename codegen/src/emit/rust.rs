@@ -191,33 +191,7 @@ fn print_function(
             }
             op => {
                 let name = format_ident!("x{}", n);
-                let value = match op {
-                    Op::Add(a, b) => {
-                        let (a, b) = (arg(&names, *a), arg(&names, *b));
-                        quote!(#a + #b)
-                    }
-                    Op::Sub(a, b) => {
-                        let (a, b) = (arg(&names, *a), arg(&names, *b));
-                        quote!(#a - #b)
-                    }
-                    Op::Mul(a, b) => {
-                        let (a, b) = (arg(&names, *a), arg(&names, *b));
-                        quote!(#a * #b)
-                    }
-                    Op::Div(a, b) => {
-                        let (a, b) = (arg(&names, *a), arg(&names, *b));
-                        quote!(#a / #b)
-                    }
-                    Op::Neg(a) => {
-                        let a = arg(&names, *a);
-                        quote!(-#a)
-                    }
-                    Op::Call(func, args) => {
-                        let args: Vec<TokenStream> = args.iter().map(|a| arg(&names, *a)).collect();
-                        call(*func, &args)
-                    }
-                    _ => quote!(f64::NAN),
-                };
+                let value = arithmetic(op, &|x| arg(&names, x), call, quote!(f64::NAN));
                 stmts.push(quote!(let #name = #value;));
                 names.insert(n, quote!(#name));
             }
@@ -351,33 +325,12 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
             }
             op => {
                 let name = format_ident!("x{}", n);
-                let value = match op {
-                    Op::Add(a, b) => {
-                        let (a, b) = (arg(&names, *a), arg(&names, *b));
-                        quote!(#a + #b)
-                    }
-                    Op::Sub(a, b) => {
-                        let (a, b) = (arg(&names, *a), arg(&names, *b));
-                        quote!(#a - #b)
-                    }
-                    Op::Mul(a, b) => {
-                        let (a, b) = (arg(&names, *a), arg(&names, *b));
-                        quote!(#a * #b)
-                    }
-                    Op::Div(a, b) => {
-                        let (a, b) = (arg(&names, *a), arg(&names, *b));
-                        quote!(#a / #b)
-                    }
-                    Op::Neg(a) => {
-                        let a = arg(&names, *a);
-                        quote!(-#a)
-                    }
-                    Op::Call(func, args) => {
-                        let args: Vec<TokenStream> = args.iter().map(|a| arg(&names, *a)).collect();
-                        lane_call(*func, &args)
-                    }
-                    _ => quote!(#lanes::splat(f64::NAN)),
-                };
+                let value = arithmetic(
+                    op,
+                    &|x| arg(&names, x),
+                    lane_call,
+                    quote!(#lanes::splat(f64::NAN)),
+                );
                 stmts.push(quote!(let #name = #value;));
                 names.insert(n, quote!(#name));
             }
@@ -421,6 +374,43 @@ fn lane_call(f: Func, args: &[TokenStream]) -> TokenStream {
         Func::Abs => quote!(#a.map(f64::abs)),
         Func::Exp => quote!(#a.map(f64::exp)),
         Func::Ln => quote!(#a.map(f64::ln)),
+    }
+}
+
+/// An arithmetic node's value from its arguments' tokens, a call printed by `call`; `nan`
+/// for a node that is none (the scalar and the lane printers share it).
+fn arithmetic(
+    op: &Op,
+    arg: &dyn Fn(NodeId) -> TokenStream,
+    call: fn(Func, &[TokenStream]) -> TokenStream,
+    nan: TokenStream,
+) -> TokenStream {
+    match op {
+        Op::Add(a, b) => {
+            let (a, b) = (arg(*a), arg(*b));
+            quote!(#a + #b)
+        }
+        Op::Sub(a, b) => {
+            let (a, b) = (arg(*a), arg(*b));
+            quote!(#a - #b)
+        }
+        Op::Mul(a, b) => {
+            let (a, b) = (arg(*a), arg(*b));
+            quote!(#a * #b)
+        }
+        Op::Div(a, b) => {
+            let (a, b) = (arg(*a), arg(*b));
+            quote!(#a / #b)
+        }
+        Op::Neg(a) => {
+            let a = arg(*a);
+            quote!(-#a)
+        }
+        Op::Call(func, args) => {
+            let args: Vec<TokenStream> = args.iter().map(|a| arg(*a)).collect();
+            call(*func, &args)
+        }
+        _ => nan,
     }
 }
 
