@@ -380,3 +380,26 @@ fn a_computation_past_its_work_budget_is_refused() {
         Err(CasError::TooLarge(_))
     ));
 }
+
+/// A product of more term products than the sorted path takes (2^16) merges in a map as it
+/// goes; it equals the sum of two products small enough to be sorted, term for term, with the
+/// sines reduced alike.
+#[test]
+fn a_large_product_merges_as_the_small_ones_do() {
+    let sum = |prefix: &str, n: usize| {
+        (0..n).fold(Poly::zero(), |acc, k| {
+            let s = Symbol::revolute(&format!("{prefix}{k}"));
+            // sin^2 terms, so that the reduction s^2 -> 1 - c^2 runs in both paths
+            acc.add(&Poly::sin_of(&s).mul(&Poly::sin_of(&s)))
+                .add(&Poly::sym(&Symbol::constant(&format!("{prefix}c{k}"))))
+        })
+    };
+    let p = sum("u", 150); // 300 terms
+    let (q1, q2) = (sum("v", 60), sum("w", 60)); // 120 terms each
+    let q = q1.add(&q2);
+    assert!(p.len() * q.len() > 1 << 16 && p.len() * q1.len() < 1 << 16);
+    let whole = p.mul(&q);
+    let parts = p.mul(&q1).add(&p.mul(&q2));
+    assert_eq!(whole, parts);
+    assert!(whole.terms().windows(2).all(|w| w[0].0 < w[1].0));
+}

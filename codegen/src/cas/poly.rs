@@ -138,6 +138,10 @@ impl Mono {
     }
 }
 
+/// The most term products a product sorts (about 6 MB of terms); larger ones merge equal
+/// monomials in a map as they come.
+const SORTED_PRODUCT: usize = 1 << 16;
+
 /// A polynomial over Q in atoms; see the module docs.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Poly {
@@ -399,9 +403,13 @@ impl Poly {
         if let Some(q) = self.as_constant() {
             return other.scale(&q);
         }
-        // every term product, then sorted and merged: no hashing (whose cost and whose
-        // collisions an input could drive), and the merge is the one `from_terms` needs
-        let mut terms: Vec<(Mono, Q)> = Vec::with_capacity(self.len() * other.len());
+        // up to `SORTED_PRODUCT` term products: all of them, then sorted and merged (faster
+        // than hashing). Past it a map merges equal monomials as they come, so that memory
+        // stays with the distinct monomials rather than every term product
+        let work = self.len().saturating_mul(other.len());
+        let mut terms: Vec<(Mono, Q)> = Vec::with_capacity(work.min(SORTED_PRODUCT));
+        let mut map: HashMap<Mono, Q> = HashMap::new();
+        let merged = work > SORTED_PRODUCT;
         for (ma, ca) in &self.terms {
             for (mb, cb) in &other.terms {
                 let m = ma.mul(mb);
@@ -412,11 +420,22 @@ impl Poly {
                     if !limits::spend(reduced.len() as u64) {
                         return Poly::zero();
                     }
-                    terms.extend(reduced);
+                    if merged {
+                        for (m, c) in reduced {
+                            q_add_assign(map.entry(m).or_insert_with(Q::zero), &c);
+                        }
+                    } else {
+                        terms.extend(reduced);
+                    }
+                } else if merged {
+                    q_add_assign(map.entry(m).or_insert_with(Q::zero), &c);
                 } else {
                     terms.push((m, c));
                 }
             }
+        }
+        if merged {
+            terms.extend(map.into_iter().filter(|(_, q)| !q.is_zero()));
         }
         Poly::from_unsorted(terms)
     }
