@@ -241,8 +241,8 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         // an infinite tolerance skips the check (the steps are exact: a rigid pose the steps
         // solve is reached; the check guards against rounding and poses that are not)
         if options.pose_tolerance.is_finite() {
-            let leaf_sc = w.leaf_sc;
-            self.check_poses(&mut out.branches[..count], &leaf_sc, t, p, options);
+            let tolerance = options.pose_tolerance * w.scale;
+            self.check_poses(&mut w.branches[..count], &w.leaf_sc, t, p, tolerance);
         }
         // each solution's configuration: the first solution with the same joints numbers it
         let mut representatives = [[0.0; J]; B];
@@ -494,8 +494,8 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
     }
 
     /// Each solution's transform against the pose, four solutions at a time: a solution
-    /// off the pose by more than the tolerance (relative to the pose's length scale) is
-    /// [`InverseBranch::Unreachable`].
+    /// off the pose by more than `tolerance` (the relative tolerance times the pose's length
+    /// scale) is [`InverseBranch::Unreachable`].
     #[inline(always)]
     fn check_poses(
         &self,
@@ -503,9 +503,8 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         leaf_sc: &[[[f64; 2]; J]],
         pose: &Matrix4<f64>,
         p: &P,
-        options: &InverseOptions<J>,
+        tolerance: f64,
     ) {
-        let tolerance = options.pose_tolerance * length_scale(pose);
         // the pose's first three rows, row-major, as the lanes' transform gives them
         let target: [f64; 12] = std::array::from_fn(|k| pose[(k / 4, k % 4)]);
         for (chunk, scs) in branches.chunks_mut(4).zip(leaf_sc.chunks(4)) {
