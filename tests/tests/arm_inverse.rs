@@ -338,42 +338,70 @@ fn nearest_solution(q: &[f64; 6], p: &Puma560Params) -> f64 {
 #[test]
 fn near_every_singular_set_the_start_comes_back() {
     let p = Puma560Params::default();
-    // the wrist (q5 = 0) and the arm factor of det J, approached from 1e-1 to 1e-12
+    // the wrist (q5 = 0), the elbow and the shoulder factors of det J, approached from 1e-1
+    // to 1e-12
     let base = [0.3, -0.5, 0.4, 0.7, 1.1, -0.2];
-    let arm = |q3: f64| {
-        let mut q = base;
-        q[2] = q3;
-        Puma560::det_factors(&q, &p)[1]
-    };
-    // a root of the arm factor along q3, by bisection
-    let (mut lo, mut hi) = (-PI, -PI);
-    let mut k = 0;
-    while arm(lo) * arm(hi) > 0.0 && k < 720 {
-        lo = hi;
-        hi = -PI + (k + 1) as f64 * PI / 360.0;
-        k += 1;
-    }
-    assert!(arm(lo) * arm(hi) <= 0.0, "the arm factor has a root in q3");
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if arm(lo) * arm(mid) <= 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
+    let text = Puma560::DET_FACTORS_TEXT;
+    let elbow = text
+        .iter()
+        .position(|t| t.contains("q_3") && !t.contains("q_2"))
+        .expect("an elbow factor in q3 alone");
+    let shoulder = text
+        .iter()
+        .position(|t| t.contains("q_3") && t.contains("q_2"))
+        .expect("a shoulder factor in q2 and q3");
+    let mut sets = Vec::new();
+    for factor in [elbow, shoulder] {
+        let value = |q3: f64| {
+            let mut q = base;
+            q[2] = q3;
+            Puma560::det_factors(&q, &p)[factor]
+        };
+        // a root of the factor along q3, by bisection
+        let (mut lo, mut hi) = (-PI, -PI);
+        let mut k = 0;
+        while value(lo) * value(hi) > 0.0 && k < 720 {
+            lo = hi;
+            hi = -PI + (k + 1) as f64 * PI / 360.0;
+            k += 1;
         }
+        assert!(
+            value(lo) * value(hi) <= 0.0,
+            "{} has a root in q3",
+            text[factor]
+        );
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if value(lo) * value(mid) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        sets.push(0.5 * (lo + hi));
     }
-    let elbow = 0.5 * (lo + hi);
     for e in 1..=12 {
         let d = 10f64.powi(-e);
         let mut wrist = base;
         wrist[4] = d;
-        let mut stretched = base;
-        stretched[2] = elbow + d;
-        for q in [wrist, stretched] {
+        // the shoulder: q1 comes out near the limit of its conditioning, and the 2x2 system for
+        // q2, whose determinant is the shoulder factor, amplifies that error to 1.2e-9 at 1e-5
+        // and 8.8e-9 at 1e-6: 1e-9 holds from 1e-4 on (the README's Limits say so)
+        let shoulder_tolerance = if d >= 1e-4 { 1e-9 } else { 1e-8 };
+        let mut near = vec![(wrist, 1e-9)];
+        for (root, tolerance) in sets.iter().zip([1e-9, shoulder_tolerance]) {
+            let mut q = base;
+            q[2] = root + d;
+            near.push((q, tolerance));
+        }
+        for (q, tolerance) in near {
             let miss = nearest_solution(&q, &p);
             // 1e-9 rad where at least 1e-6 from the set; a solution reproducing the pose always
             if d >= 1e-6 {
-                assert!(miss < 1e-9, "{d:e} from a singular set: off by {miss:e}");
+                assert!(
+                    miss < tolerance,
+                    "{d:e} from a singular set: off by {miss:e}"
+                );
             } else {
                 assert!(miss.is_finite(), "{d:e}: no solution");
             }

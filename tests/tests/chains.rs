@@ -264,6 +264,20 @@ fn determinant_factors_multiply_to_the_determinant() {
     assert_eq!(Puma560::TOOL_POINT, "origin");
     // The wrist singularity s5 = 0 is one of the factors, found by the block structure.
     assert!(Puma560::DET_FACTORS_TEXT.contains(&"sin(q_5)"));
+    // a_2, the elbow, the shoulder and the wrist, each proved irreducible, named by what is in
+    // it
+    const { assert!(Puma560::DET_FACTORS_PROVED) };
+    let mut involve = Puma560::DET_FACTORS_INVOLVE.to_vec();
+    involve.sort_unstable();
+    assert_eq!(
+        involve,
+        [
+            "joints q2, q3; parameters a2, a3, d4",
+            "joints q3; parameters a3, d4",
+            "joints q5",
+            "parameters a2",
+        ]
+    );
 }
 
 #[test]

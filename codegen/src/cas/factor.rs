@@ -7,6 +7,7 @@
 
 use super::atom::AtomId;
 use super::expr::Expr;
+use super::modular::{gcd_degree_mod, image_mod, MODULUS};
 use super::number::{q_gcd, Q};
 use super::poly::{Mono, Poly};
 use super::CasError;
@@ -19,6 +20,9 @@ pub struct Factorization {
     pub unit: Q,
     /// Primitive factors with integer coefficients and positive leading term, in display order.
     pub factors: Vec<(Poly, u32)>,
+    /// Whether every factor is proved irreducible in the ring of trigonometric polynomials
+    /// (see [`super::factor_trig`]); the free-ring [`factor`] does not try.
+    pub proved: bool,
 }
 
 impl Factorization {
@@ -74,6 +78,7 @@ fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
         return Ok(Factorization {
             unit: Q::zero(),
             factors: Vec::new(),
+            proved: true,
         });
     }
     let mc = monomial_content(p);
@@ -101,6 +106,7 @@ fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
     let mut out = Factorization {
         unit: Q::one(),
         factors: merged,
+        proved: false,
     };
     // p = unit * product, so the unit is the ratio of any one coefficient.
     let product = out.product_free();
@@ -120,7 +126,7 @@ fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
 }
 
 /// Radicals first, then factors by their first atom in display order.
-fn factor_order_key(f: &Poly) -> ((u8, String, u8), String) {
+pub(super) fn factor_order_key(f: &Poly) -> ((u8, String, u8), String) {
     let first = f
         .atoms()
         .into_iter()
@@ -238,86 +244,8 @@ fn coprime_in(a: &Poly, b: &Poly, x: AtomId) -> bool {
     false
 }
 
-/// The Mersenne prime 2^61 - 1.
-const MODULUS: u64 = (1 << 61) - 1;
-
-fn mul_mod(a: u64, b: u64) -> u64 {
-    ((u128::from(a) * u128::from(b)) % u128::from(MODULUS)) as u64
-}
-
-fn pow_mod(mut a: u64, mut e: u64) -> u64 {
-    let mut acc = 1;
-    while e > 0 {
-        if e & 1 == 1 {
-            acc = mul_mod(acc, a);
-        }
-        a = mul_mod(a, a);
-        e >>= 1;
-    }
-    acc
-}
-
-fn inv_mod(a: u64) -> u64 {
-    pow_mod(a, MODULUS - 2)
-}
-
-/// A rational modulo the prime (`None` when the denominator vanishes there).
-fn q_mod(q: &Q) -> Option<u64> {
-    use num_bigint::BigInt;
-    let m = BigInt::from(MODULUS);
-    let reduce = |n: &BigInt| -> u64 {
-        let r = ((n % &m) + &m) % &m;
-        u64::try_from(r).unwrap_or(0)
-    };
-    let d = reduce(q.denom());
-    (d != 0).then(|| mul_mod(reduce(q.numer()), inv_mod(d)))
-}
-
-/// The coefficients (by degree in `x`) of `p` modulo the prime, other atoms replaced by
-/// `value`.
-fn image_mod(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> u64) -> Option<Vec<u64>> {
-    let mut out = vec![0u64; p.degree(x) as usize + 1];
-    for (m, q) in p.terms() {
-        let mut t = q_mod(q)?;
-        for &(y, e) in m.factors() {
-            if y != x {
-                t = mul_mod(t, pow_mod(value(y), u64::from(e)));
-            }
-        }
-        let slot = &mut out[m.degree(x) as usize];
-        *slot = (*slot + t) % MODULUS;
-    }
-    while out.last() == Some(&0) {
-        out.pop();
-    }
-    Some(out)
-}
-
-/// The degree of the gcd of two univariate polynomials modulo the prime (Euclid).
-fn gcd_degree_mod(mut a: Vec<u64>, mut b: Vec<u64>) -> usize {
-    if a.len() < b.len() {
-        std::mem::swap(&mut a, &mut b);
-    }
-    while !b.is_empty() {
-        let inv_lead = inv_mod(b[b.len() - 1]);
-        while a.len() >= b.len() && !a.is_empty() {
-            let shift = a.len() - b.len();
-            let f = mul_mod(a[a.len() - 1], inv_lead);
-            for (k, bk) in b.iter().enumerate() {
-                let v = (a[k + shift] + MODULUS - mul_mod(f, *bk)) % MODULUS;
-                a[k + shift] = v;
-            }
-            while a.last() == Some(&0) {
-                a.pop();
-            }
-        }
-        std::mem::swap(&mut a, &mut b);
-    }
-    a.len().saturating_sub(1)
-}
-
 /// The gcd of the coefficients of `p` as a polynomial in `x`.
-fn content_in(p: &Poly, x: AtomId) -> Poly {
+pub(super) fn content_in(p: &Poly, x: AtomId) -> Poly {
     let mut g = Poly::zero();
     for c in p.coefficients_in(x).into_iter().filter(|c| !c.is_zero()) {
         g = if g.is_zero() {

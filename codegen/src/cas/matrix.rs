@@ -3,10 +3,11 @@
 
 use super::canon::canonical;
 use super::expr::Expr;
-use super::factor::{factor, Factorization};
+use super::factor::Factorization;
 use super::number::Q;
 use super::poly::Poly;
 use super::symbol::Symbol;
+use super::trig_factor::factor_trig;
 use super::{limits, CasError};
 
 /// A dense matrix of canonical polynomials, row-major.
@@ -216,9 +217,11 @@ impl Matrix {
         let (sign, dets) = self.det_blocks()?;
         let mut unit = Q::from_integer(i64::from(sign).into());
         let mut factors: Vec<(Poly, u32)> = Vec::new();
+        let mut proved = true;
         for d in &dets {
-            let f = factor(d)?;
+            let f = factor_trig(d)?;
             unit *= &f.unit;
+            proved &= f.proved;
             for (p, e) in f.factors {
                 match factors.iter_mut().find(|(g, _)| *g == p) {
                     Some(slot) => slot.1 += e,
@@ -229,7 +232,11 @@ impl Matrix {
         if unit == Q::from_integer(0.into()) {
             factors.clear();
         }
-        let mut out = Factorization { unit, factors };
+        let mut out = Factorization {
+            unit,
+            factors,
+            proved,
+        };
         out.factors.sort_by_cached_key(|(f, _)| {
             let first = f.atoms().into_iter().map(|a| a.display_key()).min();
             (first, super::print::text(&f.to_expr()))

@@ -35,12 +35,15 @@ mod error;
 mod expr;
 mod factor;
 mod heuristic_gcd;
+mod kronecker;
 mod matrix;
+mod modular;
 pub mod number;
 mod parse;
 mod poly;
 pub mod print;
 mod symbol;
+mod trig_factor;
 
 pub use atom::{atom_count, released, Atom, AtomId, OpaqueFn};
 pub use canon::{canonical, equal};
@@ -57,6 +60,7 @@ pub use parse::position;
 pub use parse::{parse, ParseError, ParseOptions, SymbolTable};
 pub use poly::{Mono, Poly};
 pub use symbol::{Symbol, SymbolKind};
+pub use trig_factor::{factor_trig, factor_trig_within, TRIG_FACTOR_WORK};
 
 /// Limits that keep a single operation from exhausting memory or time.
 pub mod limits {

@@ -547,7 +547,16 @@ fn det_items(
         .map(|&r| crate::model::TWIST_ROWS[r])
         .collect();
     let rn = Literal::usize_unsuffixed(rows.len());
+    let involves: Vec<String> = f.factors.iter().map(|(p, _)| involved(p)).collect();
+    let involves = str_array(&involves);
+    let proved = f.proved;
     Ok(quote! {
+        /// What each factor depends on, so what its vanishing constrains: the joints and the
+        /// parameters in it.
+        pub const DET_FACTORS_INVOLVE: [&'static str; #k] = #involves;
+        /// Whether every factor is proved irreducible in the ring of trigonometric polynomials
+        /// (`false`: past the factoring budget, some factor may split further).
+        pub const DET_FACTORS_PROVED: bool = #proved;
         /// The rows of the Jacobian `det(J)` is taken over (those that do not vanish
         /// identically, for a chain of fewer than six joints).
         pub const DET_ROWS: [&'static str; #rn] = [#(#rows),*];
@@ -560,6 +569,30 @@ fn det_items(
         /// The multiplicity of each factor.
         pub const DET_MULTIPLICITIES: [u32; #k] = [#(#mult),*];
     })
+}
+
+/// `joints q2, q3; parameters a2, d4`: the symbols of a factor by kind.
+fn involved(p: &Poly) -> String {
+    let symbols = p.to_expr().symbols();
+    let names = |joint: bool| -> Vec<String> {
+        let mut v: Vec<String> = symbols
+            .iter()
+            .filter(|s| s.is_joint() == joint)
+            .map(|s| s.name().to_string())
+            .collect();
+        v.sort();
+        v.dedup();
+        v
+    };
+    let (joints, params) = (names(true), names(false));
+    let mut parts = Vec::new();
+    if !joints.is_empty() {
+        parts.push(format!("joints {}", joints.join(", ")));
+    }
+    if !params.is_empty() {
+        parts.push(format!("parameters {}", params.join(", ")));
+    }
+    parts.join("; ")
 }
 
 /// Emits the items for `chain`: `<Name>Params`, `<Name>` with its functions and constants.

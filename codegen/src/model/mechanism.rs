@@ -4,7 +4,7 @@
 
 use super::chain::{derive_chain, SerialChain};
 use super::decl::{ChainDecl, Row};
-use crate::cas::{canonical, collect, factor, CasError, Factorization, Matrix, Poly, Symbol};
+use crate::cas::{canonical, collect, factor_trig, CasError, Factorization, Matrix, Poly, Symbol};
 use crate::kinematics::{dh_transform, DhRow};
 
 /// One leg: its length symbol, the squared distance of its points (in the earlier of their
@@ -315,7 +315,7 @@ fn finish(
         chain.jacobian.get(task_rows[r], c).clone()
     });
     let det_js = js.det_factors()?;
-    let det_d = factor(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
+    let det_d = factor_trig(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
     Ok(Mechanism {
         chain,
         legs,

@@ -1,0 +1,366 @@
+//! Univariate polynomials modulo the prime `2^61 - 1`: the images that prove a gcd trivial
+//! and a factor irreducible. Coefficients are listed from degree 0 up, with no trailing zero.
+
+use super::atom::AtomId;
+use super::number::Q;
+use super::poly::Poly;
+
+/// The Mersenne prime 2^61 - 1.
+pub(super) const MODULUS: u64 = (1 << 61) - 1;
+
+fn mul_mod(a: u64, b: u64) -> u64 {
+    ((u128::from(a) * u128::from(b)) % u128::from(MODULUS)) as u64
+}
+
+fn add_mod(a: u64, b: u64) -> u64 {
+    (a + b) % MODULUS
+}
+
+fn sub_mod(a: u64, b: u64) -> u64 {
+    (a + MODULUS - b) % MODULUS
+}
+
+fn pow_mod(mut a: u64, mut e: u64) -> u64 {
+    let mut acc = 1;
+    while e > 0 {
+        if e & 1 == 1 {
+            acc = mul_mod(acc, a);
+        }
+        a = mul_mod(a, a);
+        e >>= 1;
+    }
+    acc
+}
+
+fn inv_mod(a: u64) -> u64 {
+    pow_mod(a, MODULUS - 2)
+}
+
+/// A rational modulo the prime (`None` when the denominator vanishes there).
+fn q_mod(q: &Q) -> Option<u64> {
+    use num_bigint::BigInt;
+    let m = BigInt::from(MODULUS);
+    let reduce = |n: &BigInt| -> u64 {
+        let r = ((n % &m) + &m) % &m;
+        u64::try_from(r).unwrap_or(0)
+    };
+    let d = reduce(q.denom());
+    (d != 0).then(|| mul_mod(reduce(q.numer()), inv_mod(d)))
+}
+
+/// The coefficients (by degree in `x`) of `p` modulo the prime, other atoms replaced by
+/// `value`.
+pub(super) fn image_mod(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> u64) -> Option<Vec<u64>> {
+    let mut out = vec![0u64; p.degree(x) as usize + 1];
+    for (m, q) in p.terms() {
+        let mut t = q_mod(q)?;
+        for &(y, e) in m.factors() {
+            if y != x {
+                t = mul_mod(t, pow_mod(value(y), u64::from(e)));
+            }
+        }
+        let slot = &mut out[m.degree(x) as usize];
+        *slot = add_mod(*slot, t);
+    }
+    trim(&mut out);
+    Some(out)
+}
+
+fn trim(a: &mut Vec<u64>) {
+    while a.last() == Some(&0) {
+        a.pop();
+    }
+}
+
+/// `a mod b` (`b` not zero).
+fn rem(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
+    let inv_lead = inv_mod(b[b.len() - 1]);
+    while a.len() >= b.len() && !a.is_empty() {
+        let shift = a.len() - b.len();
+        let f = mul_mod(a[a.len() - 1], inv_lead);
+        for (k, bk) in b.iter().enumerate() {
+            a[k + shift] = sub_mod(a[k + shift], mul_mod(f, *bk));
+        }
+        trim(&mut a);
+    }
+    a
+}
+
+/// `a / b` for `b` dividing `a`.
+fn quotient(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
+    if a.len() < b.len() {
+        return Vec::new();
+    }
+    let inv_lead = inv_mod(b[b.len() - 1]);
+    let mut q = vec![0u64; a.len() - b.len() + 1];
+    while a.len() >= b.len() && !a.is_empty() {
+        let shift = a.len() - b.len();
+        let f = mul_mod(a[a.len() - 1], inv_lead);
+        q[shift] = f;
+        for (k, bk) in b.iter().enumerate() {
+            a[k + shift] = sub_mod(a[k + shift], mul_mod(f, *bk));
+        }
+        trim(&mut a);
+    }
+    q
+}
+
+/// The monic gcd (Euclid).
+fn gcd(mut a: Vec<u64>, mut b: Vec<u64>) -> Vec<u64> {
+    while !b.is_empty() {
+        let r = rem(a, &b);
+        a = b;
+        b = r;
+    }
+    monic(a)
+}
+
+fn monic(a: Vec<u64>) -> Vec<u64> {
+    match a.last() {
+        Some(&lead) => {
+            let inv = inv_mod(lead);
+            a.into_iter().map(|c| mul_mod(c, inv)).collect()
+        }
+        None => a,
+    }
+}
+
+/// The degree of the gcd of two univariate polynomials modulo the prime.
+pub(super) fn gcd_degree_mod(a: Vec<u64>, b: Vec<u64>) -> usize {
+    gcd(a, b).len().saturating_sub(1)
+}
+
+fn mul_rem(a: &[u64], b: &[u64], f: &[u64]) -> Vec<u64> {
+    if a.is_empty() || b.is_empty() {
+        return Vec::new();
+    }
+    let mut out = vec![0u64; a.len() + b.len() - 1];
+    for (i, &x) in a.iter().enumerate() {
+        for (j, &y) in b.iter().enumerate() {
+            out[i + j] = add_mod(out[i + j], mul_mod(x, y));
+        }
+    }
+    trim(&mut out);
+    rem(out, f)
+}
+
+/// `h^MODULUS mod f`.
+fn pow_prime_rem(h: &[u64], f: &[u64]) -> Vec<u64> {
+    let mut acc = vec![1u64];
+    let mut base = rem(h.to_vec(), f);
+    let mut e = MODULUS;
+    while e > 0 {
+        if e & 1 == 1 {
+            acc = mul_rem(&acc, &base, f);
+        }
+        base = mul_rem(&base, &base, f);
+        e >>= 1;
+    }
+    acc
+}
+
+fn derivative(a: &[u64]) -> Vec<u64> {
+    let mut out: Vec<u64> = a
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, &c)| mul_mod(c, k as u64 % MODULUS))
+        .collect();
+    trim(&mut out);
+    out
+}
+
+/// The degrees of the irreducible factors of a square-free `f` of degree at least one, or
+/// `None` when `f` is not square-free modulo the prime.
+pub(super) fn factor_degrees(f: &[u64]) -> Option<Vec<usize>> {
+    factor_mod(f).map(|fs| fs.iter().map(|g| g.len() - 1).collect())
+}
+
+/// The monic irreducible factors of a square-free `f` of degree at least one: distinct-degree
+/// factorization, then Cantor and Zassenhaus's equal-degree splitting with a fixed sequence of
+/// trial polynomials (deterministic). `None` when `f` is not square-free modulo the prime.
+pub(super) fn factor_mod(f: &[u64]) -> Option<Vec<Vec<u64>>> {
+    let mut f = monic(f.to_vec());
+    if f.len() < 2 || gcd(f.clone(), derivative(&f)).len() != 1 {
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut h = vec![0u64, 1];
+    let mut d = 1;
+    while 2 * d < f.len() {
+        h = pow_prime_rem(&h, &f);
+        let mut hx = h.clone();
+        hx.resize(hx.len().max(2), 0);
+        hx[1] = sub_mod(hx[1], 1);
+        trim(&mut hx);
+        let g = gcd(f.clone(), hx);
+        if g.len() > 1 {
+            f = quotient(f, &g);
+            h = rem(h, &f);
+            split_equal_degree(g, d, &mut out);
+        }
+        d += 1;
+    }
+    if f.len() > 1 {
+        out.push(f);
+    }
+    Some(out)
+}
+
+/// Splits a monic product of distinct irreducibles of degree `d` into them.
+fn split_equal_degree(f: Vec<u64>, d: usize, out: &mut Vec<Vec<u64>>) {
+    let mut todo = vec![f];
+    let mut seed: u64 = 0x853C_49E6_748F_EA9B;
+    while let Some(f) = todo.pop() {
+        if f.len() - 1 == d {
+            out.push(f);
+            continue;
+        }
+        loop {
+            // a trial polynomial of degree below deg f
+            let a: Vec<u64> = (0..f.len() - 1)
+                .map(|_| {
+                    seed = seed
+                        .wrapping_mul(6_364_136_223_846_793_005)
+                        .wrapping_add(1_442_695_040_888_963_407);
+                    (seed >> 3) % MODULUS
+                })
+                .collect();
+            let mut a = a;
+            trim(&mut a);
+            if a.len() < 2 {
+                continue;
+            }
+            // a^((p^d - 1) / 2) = (a^(1 + p + ... + p^(d-1)))^((p - 1) / 2)
+            let mut frob = a.clone();
+            let mut norm = a.clone();
+            for _ in 1..d {
+                frob = pow_prime_rem(&frob, &f);
+                norm = mul_rem(&norm, &frob, &f);
+            }
+            let mut b = pow_rem(&norm, (MODULUS - 1) / 2, &f);
+            if b.is_empty() {
+                b.push(0);
+            }
+            b[0] = sub_mod(b[0], 1);
+            trim(&mut b);
+            let g = gcd(f.clone(), b);
+            if g.len() > 1 && g.len() < f.len() {
+                let rest = quotient(f.clone(), &g);
+                todo.push(g);
+                todo.push(monic(rest));
+                break;
+            }
+        }
+    }
+}
+
+fn pow_rem(h: &[u64], mut e: u64, f: &[u64]) -> Vec<u64> {
+    let mut acc = vec![1u64];
+    let mut base = rem(h.to_vec(), f);
+    while e > 0 {
+        if e & 1 == 1 {
+            acc = mul_rem(&acc, &base, f);
+        }
+        base = mul_rem(&base, &base, f);
+        e >>= 1;
+    }
+    acc
+}
+
+/// A polynomial with integer coefficients modulo the prime.
+pub(super) fn reduce_integers(f: &[num_bigint::BigInt]) -> Vec<u64> {
+    use num_bigint::BigInt;
+    let m = BigInt::from(MODULUS);
+    let mut out: Vec<u64> = f
+        .iter()
+        .map(|n| u64::try_from(((n % &m) + &m) % &m).unwrap_or(0))
+        .collect();
+    trim(&mut out);
+    out
+}
+
+/// `c * product(factors)` modulo the prime, each coefficient lifted to `(-p/2, p/2]`.
+pub(super) fn lifted_product(c: u64, factors: &[&Vec<u64>]) -> Vec<i64> {
+    let mut acc = vec![c % MODULUS];
+    for f in factors {
+        let mut out = vec![0u64; acc.len() + f.len() - 1];
+        for (i, &x) in acc.iter().enumerate() {
+            for (j, &y) in f.iter().enumerate() {
+                out[i + j] = add_mod(out[i + j], mul_mod(x, y));
+            }
+        }
+        acc = out;
+    }
+    acc.into_iter()
+        .map(|v| {
+            if v > MODULUS / 2 {
+                -((MODULUS - v) as i64)
+            } else {
+                v as i64
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn degrees_of_known_factorizations() {
+        // (x - 1)(x - 2)(x^2 + 1) has two linear factors modulo 2^61 - 1 (-1 is not a square
+        // modulo a prime 3 mod 4, so x^2 + 1 stays whole)
+        let m = MODULUS;
+        let f = vec![2, m - 3, 3, m - 3, 1];
+        let mut d = factor_degrees(&f).unwrap();
+        d.sort_unstable();
+        assert_eq!(d, vec![1, 1, 2]);
+        // x^2 is not square-free
+        assert_eq!(factor_degrees(&[0, 0, 1]), None);
+        // x^3 - 2: 2^61 - 1 = 1 mod 3, so the cube roots of 2 may or may not exist; the
+        // degrees always add up to 3
+        let d = factor_degrees(&[m - 2, 0, 0, 1]).unwrap();
+        assert_eq!(d.iter().sum::<usize>(), 3);
+    }
+
+    #[test]
+    fn modular_factors_multiply_back() {
+        let m = MODULUS;
+        // (x - 1)(x - 2)(x - 3)(x + 5)(x^2 + 1)
+        let linear = |r: u64| vec![(m - r) % m, 1];
+        let mut f = vec![1u64];
+        for g in [
+            linear(1),
+            linear(2),
+            linear(3),
+            linear(m - 5),
+            vec![1, 0, 1],
+        ] {
+            let mut out = vec![0u64; f.len() + g.len() - 1];
+            for (i, &x) in f.iter().enumerate() {
+                for (j, &y) in g.iter().enumerate() {
+                    out[i + j] = add_mod(out[i + j], mul_mod(x, y));
+                }
+            }
+            f = out;
+        }
+        let factors = factor_mod(&f).unwrap();
+        let mut degrees: Vec<usize> = factors.iter().map(|g| g.len() - 1).collect();
+        degrees.sort_unstable();
+        assert_eq!(degrees, vec![1, 1, 1, 1, 2]);
+        let refs: Vec<&Vec<u64>> = factors.iter().collect();
+        let back = lifted_product(1, &refs);
+        let expect: Vec<i64> = f
+            .iter()
+            .map(|&v| {
+                if v > m / 2 {
+                    -((m - v) as i64)
+                } else {
+                    v as i64
+                }
+            })
+            .collect();
+        assert_eq!(back, expect);
+    }
+}

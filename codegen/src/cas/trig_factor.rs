@@ -1,0 +1,476 @@
+//! Factoring in the ring of trigonometric polynomials, where `c^2 + s^2 = 1` for each angle.
+//!
+//! That ring is not a unique factorization domain (`s^2 = (1 - c)(1 + c)`), so the free-ring
+//! factoring of [`super::factor()`] misses every factorization that needs the relation: PUMA
+//! 560's `(d_4 c_3 + a_3 s_3)(a_2 c_2 + a_3 c_23 - d_4 s_23)` expands into one polynomial with
+//! no factor in the free ring. The half-angle substitution `c = (1 - t^2)/(1 + t^2)`,
+//! `s = 2t/(1 + t^2)` (scaled by `(1 + t^2)^d` for an angle of degree `d`) maps the ring into
+//! polynomials in `t`, a unique factorization domain. There the factors are found by content
+//! in every variable and square-free decomposition, and each is proved irreducible (below).
+//! A factor of odd degree in some `t` is no trigonometric polynomial on its own (`t` stands for
+//! `sin(q/2)`); the fewest such factors whose degrees are even together are grouped, and each
+//! group (`sin(q/2) cos(q/2) = s/2`) is mapped back to sines and cosines. A group that has no
+//! smaller even part is irreducible in the trigonometric ring.
+//!
+//! Proof of irreducibility, per factor `g` of the image (content one in every variable): it
+//! is linear in some variable, or at points modulo the prime `2^61 - 1` where its leading
+//! coefficient in `x` survives and it stays square-free, the degrees of the factors of its
+//! univariate images admit no factor of `g` (a factorization of `g` would factor every such
+//! image with the same degrees). Radicals (`sqrt(3)`) are indeterminates here: a factor may
+//! still split over the field the radical generates.
+
+use super::atom::{Atom, AtomId, OpaqueFn, Reduction};
+use super::factor::{content_in, factor, factor_order_key, primitive, Factorization};
+use super::kronecker::{factor_complete, split_quadratic};
+use super::modular::{factor_degrees, image_mod, MODULUS};
+use super::number::Q;
+use super::poly::{Mono, Poly};
+use super::symbol::Symbol;
+use super::{limits, CasError};
+use num_traits::{One, Zero};
+use std::collections::BTreeMap;
+
+/// Work the trigonometric factoring of one polynomial may spend before the free-ring
+/// factorization is returned instead (marked as not proved).
+pub const TRIG_FACTOR_WORK: u64 = 4_000_000;
+
+/// Factors `p` in the ring of trigonometric polynomials (see the module docs). Within its
+/// budget every factor is proved irreducible there and [`Factorization::proved`] is set;
+/// past the budget the free-ring factorization is returned with `proved` unset. The reduced
+/// product of the factors is checked to equal `p` either way.
+pub fn factor_trig(p: &Poly) -> Result<Factorization, CasError> {
+    factor_trig_within(p, TRIG_FACTOR_WORK)
+}
+
+/// [`factor_trig`] with `work` term products for the trigonometric factoring instead of
+/// [`TRIG_FACTOR_WORK`].
+pub fn factor_trig_within(p: &Poly, work: u64) -> Result<Factorization, CasError> {
+    match limits::with_work_limit(work, || trig_within(p)) {
+        Ok(f) => Ok(f),
+        Err(CasError::TooLarge(_)) => factor(p),
+        Err(e) => Err(e),
+    }
+}
+
+/// An angle of the polynomial: its cosine and sine atoms, the variable `t = tan(q/2)` that
+/// stands for them in the image, and its degree (the most `c` and `s` in a term).
+struct Angle {
+    cos: AtomId,
+    sin: AtomId,
+    tan: AtomId,
+    degree: u32,
+}
+
+/// The most angles a polynomial may have (their parities are bits of a `u64`).
+const MAX_ANGLES: usize = 64;
+
+fn angles_of(p: &Poly) -> Vec<Angle> {
+    let mut pairs: BTreeMap<AtomId, AtomId> = BTreeMap::new();
+    for a in p.atoms() {
+        if let Reduction::Sin(c) = a.reduction() {
+            pairs.insert(c, a);
+            continue;
+        }
+        let sin = match &*a.atom() {
+            Atom::Cos(s) => Atom::Sin(s.clone()),
+            Atom::Opaque(OpaqueFn::Cos, args) => Atom::Opaque(OpaqueFn::Sin, args.clone()),
+            _ => continue,
+        };
+        pairs.entry(a).or_insert_with(|| AtomId::of(sin));
+    }
+    pairs
+        .into_iter()
+        .enumerate()
+        .map(|(k, (cos, sin))| Angle {
+            cos,
+            sin,
+            // a name no declaration can spell, one per position: the table stays bounded
+            tan: AtomId::of(Atom::Sym(Symbol::constant(&format!("tan_half·{k}")))),
+            degree: p
+                .terms()
+                .iter()
+                .map(|(m, _)| m.degree(cos) + m.degree(sin))
+                .max()
+                .unwrap_or(0),
+        })
+        .collect()
+}
+
+fn trig_within(p: &Poly) -> Result<Factorization, CasError> {
+    if p.is_zero() {
+        return factor(p);
+    }
+    let angles = angles_of(p);
+    if angles.len() > MAX_ANGLES || angles.iter().any(|a| p.atoms().contains(&a.tan)) {
+        return factor(p);
+    }
+    let image = half_angle_image(p, &angles)?;
+    let free = factor(&image)?;
+    let mut parts: Vec<Part> = Vec::new();
+    let mut proved = true;
+    for (f, e) in &free.factors {
+        for g in split_by_support(f)?
+            .into_iter()
+            .flat_map(|g| irreducible_factors(g, &mut proved))
+        {
+            let parity = parity_of(&g, &angles);
+            match parts.iter_mut().find(|x| x.poly.as_ref() == Some(&g)) {
+                Some(x) => x.multiplicity += e,
+                None => parts.push(Part {
+                    poly: Some(g),
+                    multiplicity: *e,
+                    parity,
+                }),
+            }
+        }
+    }
+    // degree lost at t = infinity: factors `cos(q/2)` of the homogeneous image
+    for (i, a) in angles.iter().enumerate() {
+        let deficit = 2 * a.degree - image.degree(a.tan);
+        if deficit > 0 {
+            parts.push(Part {
+                poly: None,
+                multiplicity: deficit,
+                parity: 1 << i,
+            });
+        }
+    }
+    if limits::exhausted() {
+        return Err(CasError::TooLarge("trigonometric factoring".into()));
+    }
+    let mut factors: Vec<(Poly, u32)> = Vec::new();
+    for (members, multiplicity) in group(&parts) {
+        let back = map_back(&members, &parts, &angles)?;
+        let (_, f) = primitive(&back);
+        if f.is_constant() {
+            continue;
+        }
+        match factors.iter_mut().find(|(g, _)| *g == f) {
+            Some(slot) => slot.1 += multiplicity,
+            None => factors.push((f, multiplicity)),
+        }
+    }
+    factors.sort_by_cached_key(|(f, _)| factor_order_key(f));
+    let mut out = Factorization {
+        unit: Q::one(),
+        factors,
+        proved,
+    };
+    let product = out.product();
+    let (pm, pq) = &p.terms()[0];
+    out.unit = product
+        .terms()
+        .iter()
+        .find(|(m, _)| m == pm)
+        .map_or(Q::zero(), |(_, fq)| pq / fq);
+    if limits::exhausted() {
+        return Err(CasError::TooLarge("trigonometric factoring".into()));
+    }
+    if out.product() != *p {
+        return Err(CasError::Unsupported(format!(
+            "trigonometric factorization check failed for {}",
+            p.to_expr()
+        )));
+    }
+    Ok(out)
+}
+
+/// A factor of the image (`None`: `cos(q/2)` of the angle its parity names), how often it
+/// divides, and which angles it has odd degree in.
+struct Part {
+    poly: Option<Poly>,
+    multiplicity: u32,
+    parity: u64,
+}
+
+fn parity_of(g: &Poly, angles: &[Angle]) -> u64 {
+    angles
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| g.degree(a.tan) % 2 == 1)
+        .fold(0, |m, (i, _)| m | (1 << i))
+}
+
+/// `(1 + t^2)^d p(c, s)` with `c = 1 - t^2`, `s = 2t` over that power, for each angle.
+fn half_angle_image(p: &Poly, angles: &[Angle]) -> Result<Poly, CasError> {
+    let powers = |a: &Angle, sign: i64| -> Vec<Poly> {
+        let t2 = Poly::term(Mono::atom(a.tan, 2), Q::from_integer(sign.into()));
+        let base = Poly::one().add(&t2);
+        let mut out = vec![Poly::one()];
+        for k in 0..a.degree as usize {
+            out.push(out[k].mul_free(&base));
+        }
+        out
+    };
+    let minus: Vec<Vec<Poly>> = angles.iter().map(|a| powers(a, -1)).collect();
+    let plus: Vec<Vec<Poly>> = angles.iter().map(|a| powers(a, 1)).collect();
+    let mut terms: Vec<(Mono, Q)> = Vec::new();
+    for (m, q) in p.terms() {
+        let rest = Mono(
+            m.factors()
+                .iter()
+                .copied()
+                .filter(|(x, _)| !angles.iter().any(|a| a.cos == *x || a.sin == *x))
+                .collect(),
+        );
+        let mut term = Poly::term(rest, q.clone());
+        for (i, a) in angles.iter().enumerate() {
+            let (c, s) = (m.degree(a.cos), m.degree(a.sin));
+            if c + s > a.degree {
+                return Err(CasError::Unsupported("angle degree".into()));
+            }
+            let two_t = Poly::term(
+                Mono::atom(a.tan, s),
+                Q::from_integer((1i64 << s.min(62)).into()),
+            );
+            term = term
+                .mul_free(&minus[i][c as usize])
+                .mul_free(&two_t)
+                .mul_free(&plus[i][(a.degree - c - s) as usize]);
+        }
+        if limits::exhausted() {
+            return Err(CasError::TooLarge("half-angle image".into()));
+        }
+        terms.extend(term.terms().iter().cloned());
+    }
+    Ok(Poly::from_terms(terms))
+}
+
+/// Splits `f` into factors that each have content one in every variable (the gcd of their
+/// coefficients as a polynomial in it).
+fn split_by_support(f: &Poly) -> Result<Vec<Poly>, CasError> {
+    let mut out = Vec::new();
+    let mut todo = vec![primitive(f).1];
+    while let Some(f) = todo.pop() {
+        if limits::exhausted() {
+            return Err(CasError::TooLarge("content splitting".into()));
+        }
+        let split = f.atoms().into_iter().find_map(|x| {
+            let c = content_in(&f, x);
+            (!c.is_constant()).then(|| f.div_exact(&c).map(|rest| (c, rest)))
+        });
+        match split {
+            Some(Some((c, rest))) => {
+                todo.push(primitive(&c).1);
+                todo.push(primitive(&rest).1);
+            }
+            Some(None) => {
+                return Err(CasError::Unsupported("content division failed".into()));
+            }
+            None => {
+                if !f.is_constant() {
+                    out.push(f);
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The irreducible factors of `g` (content one in every variable): `g` itself when it is proved
+/// irreducible, else its complete factorization; `g` with `proved` cleared when that is out of
+/// reach.
+fn irreducible_factors(g: Poly, proved: &mut bool) -> Vec<Poly> {
+    if proved_irreducible(&g) {
+        return vec![g];
+    }
+    match split_quadratic(&g) {
+        Some(Some((f, h))) => return vec![f, h],
+        Some(None) => return vec![g],
+        None => {}
+    }
+    match factor_complete(&g) {
+        Some(fs) => fs,
+        None => {
+            *proved = false;
+            vec![g]
+        }
+    }
+}
+
+/// Whether `g` (content one in every variable) is proved irreducible; see the module docs.
+pub(super) fn proved_irreducible(g: &Poly) -> bool {
+    let atoms = g.atoms();
+    let degrees: Vec<(u32, AtomId)> = atoms.iter().map(|&x| (g.degree(x), x)).collect();
+    if degrees.iter().any(|&(d, _)| d == 1) {
+        return true;
+    }
+    let Some(&(n, x)) = degrees.iter().filter(|(d, _)| *d > 1).min() else {
+        return false;
+    };
+    let n = n as usize;
+    // possible[k]: a factor of degree k in `x` is not ruled out yet
+    let mut possible = vec![true; n + 1];
+    for attempt in 0..40u64 {
+        let value = |y: AtomId| -> u64 {
+            let h = (u64::from(y.slot_number()) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                ^ (attempt.wrapping_mul(0xD1B5_4A32_D192_ED03) + 0x2545_F491);
+            h % MODULUS
+        };
+        let Some(image) = image_mod(g, x, &value) else {
+            return false;
+        };
+        if image.len() != n + 1 {
+            continue; // the leading coefficient vanished at this point
+        }
+        let Some(degrees) = factor_degrees(&image) else {
+            continue;
+        };
+        let mut sums = vec![false; n + 1];
+        sums[0] = true;
+        for d in degrees {
+            for k in (d..=n).rev() {
+                sums[k] |= sums[k - d];
+            }
+        }
+        for (p, s) in possible.iter_mut().zip(&sums) {
+            *p &= *s;
+        }
+        if possible[1..n].iter().all(|p| !p) {
+            return true;
+        }
+    }
+    false
+}
+
+/// Groups the parts into factors of even degree in every angle: each even part alone, two odd
+/// parts of the same parity together, an odd part with itself when it divides twice, and
+/// otherwise the fewest parts whose parities cancel. Returns `(members with counts,
+/// multiplicity)`.
+fn group(parts: &[Part]) -> Vec<(Vec<(usize, u32)>, u32)> {
+    let mut out = Vec::new();
+    let mut left: Vec<u32> = parts.iter().map(|p| p.multiplicity).collect();
+    for i in 0..parts.len() {
+        if parts[i].parity == 0 {
+            out.push((vec![(i, 1)], left[i]));
+            left[i] = 0;
+        }
+    }
+    for i in 0..parts.len() {
+        while left[i] > 0 {
+            let partner = (0..parts.len())
+                .find(|&j| j != i && left[j] > 0 && parts[j].parity == parts[i].parity);
+            if let Some(j) = partner {
+                let k = left[i].min(left[j]);
+                out.push((vec![(i, 1), (j, 1)], k));
+                left[i] -= k;
+                left[j] -= k;
+                continue;
+            }
+            if left[i] >= 2 {
+                out.push((vec![(i, 2)], left[i] / 2));
+                left[i] %= 2;
+                continue;
+            }
+            let others: Vec<usize> = (0..parts.len())
+                .filter(|&j| j != i && left[j] > 0)
+                .collect();
+            let members = smallest_cancelling(parts[i].parity, &others, parts);
+            left[i] -= 1;
+            let mut group = vec![(i, 1)];
+            for j in members {
+                left[j] -= 1;
+                group.push((j, 1));
+            }
+            out.push((group, 1));
+        }
+    }
+    out
+}
+
+/// The fewest of `others` whose parities together equal `target` (all of them if no smaller
+/// set does: the parities of all parts cancel, as the image has even degree in every angle).
+fn smallest_cancelling(target: u64, others: &[usize], parts: &[Part]) -> Vec<usize> {
+    let n = others.len();
+    if n <= 16 {
+        let mut best: Option<u32> = None;
+        for mask in 1u32..(1 << n) {
+            let parity = (0..n)
+                .filter(|k| mask & (1 << k) != 0)
+                .fold(0, |acc, k| acc ^ parts[others[k]].parity);
+            if parity == target && best.is_none_or(|b| mask.count_ones() < b.count_ones()) {
+                best = Some(mask);
+            }
+        }
+        if let Some(mask) = best {
+            return (0..n)
+                .filter(|k| mask & (1 << k) != 0)
+                .map(|k| others[k])
+                .collect();
+        }
+    }
+    others.to_vec()
+}
+
+/// The trigonometric polynomial of a group: `t^a` of an angle whose group degree is `2k`
+/// becomes `sin(q/2)^a cos(q/2)^(2k - a)`, in `c` and `s`.
+fn map_back(members: &[(usize, u32)], parts: &[Part], angles: &[Angle]) -> Result<Poly, CasError> {
+    let mut g = Poly::one();
+    let mut half_degree = vec![0u32; angles.len()];
+    for &(i, count) in members {
+        let part = &parts[i];
+        match &part.poly {
+            Some(f) => {
+                for _ in 0..count {
+                    g = g.mul_free(f);
+                }
+                for (k, a) in angles.iter().enumerate() {
+                    half_degree[k] += count * f.degree(a.tan);
+                }
+            }
+            None => {
+                let k = part.parity.trailing_zeros() as usize;
+                half_degree[k] += count;
+            }
+        }
+    }
+    // sin(q/2)^a cos(q/2)^(2k - a) for each angle and a <= 2k
+    let half = Q::new(1.into(), 2.into());
+    let mut tables: Vec<Vec<Poly>> = Vec::with_capacity(angles.len());
+    for (a, &d) in angles.iter().zip(&half_degree) {
+        let k = d / 2;
+        let c = Poly::atom(a.cos);
+        let sin2 = Poly::one().sub(&c).scale(&half);
+        let cos2 = Poly::one().add(&c).scale(&half);
+        let sc = Poly::atom(a.sin).scale(&half);
+        let table = (0..=2 * k)
+            .map(|e| {
+                let (pairs, odd) = (e / 2, e % 2 == 1);
+                let mut v = sin2.pow(pairs)?.mul(&cos2.pow(k - pairs - u32::from(odd))?);
+                if odd {
+                    v = v.mul(&sc);
+                }
+                Ok(v)
+            })
+            .collect::<Result<Vec<_>, CasError>>()?;
+        tables.push(table);
+    }
+    // collect the terms by their exponents of t, then map each exponent vector once
+    let mut by_exponents: BTreeMap<Vec<u32>, Vec<(Mono, Q)>> = BTreeMap::new();
+    for (m, q) in g.terms() {
+        let exps: Vec<u32> = angles.iter().map(|a| m.degree(a.tan)).collect();
+        let rest = Mono(
+            m.factors()
+                .iter()
+                .copied()
+                .filter(|(x, _)| !angles.iter().any(|a| a.tan == *x))
+                .collect(),
+        );
+        by_exponents
+            .entry(exps)
+            .or_default()
+            .push((rest, q.clone()));
+    }
+    let mut out = Poly::zero();
+    for (exps, terms) in by_exponents {
+        let mut v = Poly::from_terms(terms);
+        for (k, e) in exps.iter().enumerate() {
+            let Some(factor) = tables[k].get(*e as usize) else {
+                return Err(CasError::Unsupported("half-angle degree".into()));
+            };
+            v = v.mul(factor);
+        }
+        out = out.add(&v);
+    }
+    Ok(out)
+}

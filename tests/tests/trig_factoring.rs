@@ -1,0 +1,211 @@
+//! Factoring in the ring of trigonometric polynomials (`c^2 + s^2 = 1`): the determinants of
+//! the model arms split into their singularities, hand-picked cases that need the relation, and
+//! random products that factor back into proved irreducibles.
+#![forbid(unsafe_code)]
+
+use codegen::cas::{
+    canonical, factor, factor_trig, factor_trig_within, print, Factorization, Poly, Symbol,
+    SymbolTable, TRIG_FACTOR_WORK,
+};
+use codegen::model::{derive_chain, parse_declaration};
+use proptest::prelude::*;
+
+fn table() -> SymbolTable {
+    let mut symbols: Vec<Symbol> = (1..=6)
+        .map(|k| Symbol::revolute(&format!("q{k}")))
+        .collect();
+    for name in ["a1", "a2", "a3", "d1", "d4", "d5", "d6", "b", "r"] {
+        symbols.push(Symbol::constant(name));
+    }
+    SymbolTable::with(&symbols)
+}
+
+fn poly(src: &str) -> Poly {
+    canonical(&table().parse(src).unwrap()).unwrap()
+}
+
+/// The factors, each made primitive with the sign `factor_trig` picks, with multiplicities.
+fn factors_of(f: &Factorization) -> Vec<(String, u32)> {
+    let mut v: Vec<(String, u32)> = f
+        .factors
+        .iter()
+        .map(|(g, e)| (print::text(&g.to_expr()), *e))
+        .collect();
+    v.sort();
+    v
+}
+
+/// The expected factors, each normalized as `factor_trig` normalizes a lone factor.
+fn expected(items: &[(&str, u32)]) -> Vec<(String, u32)> {
+    let mut v: Vec<(String, u32)> = items
+        .iter()
+        .map(|(s, e)| {
+            let f = factor_trig(&poly(s)).unwrap();
+            assert_eq!(f.factors.len(), 1, "{s} is one factor");
+            (print::text(&f.factors[0].0.to_expr()), *e)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+fn det_factors(model: &str) -> Factorization {
+    let decl = parse_declaration(model).unwrap();
+    derive_chain(&decl.chains[0]).unwrap().det_factors.unwrap()
+}
+
+#[test]
+fn the_model_arms_split_into_their_singularities() {
+    let elbow = "a3 sin(q3) + d4 cos(q3)";
+    let puma = det_factors(include_str!("../../generated/models/puma560.dh"));
+    assert!(puma.proved);
+    assert_eq!(
+        factors_of(&puma),
+        expected(&[
+            ("a2", 1),
+            (elbow, 1),
+            // the shoulder: the wrist centre's distance from the first axis
+            ("a2 cos(q2) + a3 cos(q2 + q3) - d4 sin(q2 + q3)", 1),
+            ("sin(q5)", 1),
+        ])
+    );
+    let kr5 = det_factors(include_str!("../../generated/models/kr5.dh"));
+    assert!(kr5.proved);
+    assert_eq!(
+        factors_of(&kr5),
+        expected(&[
+            ("a2", 1),
+            (elbow, 1),
+            ("a1 + a2 cos(q2) + a3 cos(q2 - q3) + d4 sin(q2 - q3)", 1),
+            ("sin(q5)", 1),
+        ])
+    );
+    for model in [
+        include_str!("../../generated/models/ur5.dh"),
+        include_str!("../../generated/models/ur3.dh"),
+        include_str!("../../generated/models/ur10.dh"),
+    ] {
+        let ur = det_factors(model);
+        assert!(ur.proved);
+        assert_eq!(
+            factors_of(&ur),
+            expected(&[
+                ("a2", 1),
+                ("a3", 1),
+                // the elbow
+                ("sin(q3)", 1),
+                // the wrist centre over the first axis
+                ("a2 cos(q2) + a3 cos(q2 + q3) + d5 sin(q2 + q3 + q4)", 1),
+                ("sin(q5)", 1),
+            ])
+        );
+    }
+}
+
+#[test]
+fn factorizations_that_need_the_relation() {
+    let cases: &[(&str, &[(&str, u32)])] = &[
+        // cos 2q = (c - s)(c + s)
+        (
+            "cos(q1)^2 - sin(q1)^2",
+            &[("cos(q1) - sin(q1)", 1), ("cos(q1) + sin(q1)", 1)],
+        ),
+        // s^2 stays a square of one factor, not (1 - c)(1 + c)
+        ("sin(q1)^2", &[("sin(q1)", 2)]),
+        ("1 - cos(q1)", &[("1 - cos(q1)", 1)]),
+        (
+            "cos(q1)^2 - 1/4",
+            &[("2 cos(q1) - 1", 1), ("2 cos(q1) + 1", 1)],
+        ),
+        // a sum of angles is irreducible; a product of two splits
+        ("cos(q1 + q2)", &[("cos(q1 + q2)", 1)]),
+        (
+            "cos(q1 + q2) cos(q1 - q2)",
+            &[("cos(q1 + q2)", 1), ("cos(q1 - q2)", 1)],
+        ),
+        (
+            "(a2 cos(q1) + a3 sin(q1))^2 (b - cos(q2 + q3)) sin(q2)",
+            &[
+                ("a2 cos(q1) + a3 sin(q1)", 2),
+                ("b - cos(q2 + q3)", 1),
+                ("sin(q2)", 1),
+            ],
+        ),
+        // a radical stays an indeterminate: sqrt(3) c + s is one factor
+        (
+            "(sqrt(3) cos(q1) + sin(q1)) r",
+            &[("sqrt(3) cos(q1) + sin(q1)", 1), ("r", 1)],
+        ),
+    ];
+    for (input, want) in cases {
+        let p = poly(input);
+        let f = factor_trig(&p).unwrap();
+        assert!(f.proved, "{input}");
+        assert_eq!(f.product(), p, "{input}");
+        assert_eq!(factors_of(&f), expected(want), "{input}");
+    }
+    // the free ring cannot see them
+    assert_eq!(
+        factor(&poly("cos(q1)^2 - sin(q1)^2"))
+            .unwrap()
+            .factors
+            .len(),
+        1
+    );
+}
+
+#[test]
+fn past_its_budget_the_free_factorization_comes_back_marked_unproved() {
+    let p = poly("(a3 sin(q3) + d4 cos(q3)) (a2 cos(q2) + a3 cos(q2 + q3) - d4 sin(q2 + q3)) b");
+    let full = factor_trig_within(&p, TRIG_FACTOR_WORK).unwrap();
+    assert!(full.proved);
+    assert_eq!(full.factors.len(), 3);
+    let short = factor_trig_within(&p, 100).unwrap();
+    assert!(!short.proved);
+    assert_eq!(short.product(), p);
+    assert_eq!(short.factors, factor(&p).unwrap().factors);
+    assert_eq!(short.factors.len(), 2, "b and one merged factor");
+}
+
+/// A random trigonometric polynomial of degree at most one in each of two angles.
+fn small_trig() -> impl Strategy<Value = Poly> {
+    let atoms = || {
+        vec![
+            Poly::one(),
+            Poly::cos_of(&Symbol::revolute("q1")),
+            Poly::sin_of(&Symbol::revolute("q1")),
+            Poly::cos_of(&Symbol::revolute("q2")),
+            Poly::sin_of(&Symbol::revolute("q2")),
+            Poly::sym(&Symbol::constant("b")),
+        ]
+    };
+    prop::collection::vec((-3i64..=3, 0usize..6, 0usize..6), 1..4).prop_map(move |terms| {
+        let a = atoms();
+        terms.iter().fold(Poly::zero(), |acc, (c, i, j)| {
+            acc.add(&Poly::int(*c).mul(&a[*i]).mul(&a[*j]))
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, max_shrink_time: 20_000, ..ProptestConfig::default() })]
+
+    /// A product of random factors factors back to itself; where the factors are proved
+    /// irreducible, each factored again is itself alone, and where they are not (a factor of
+    /// degree three or more in every variable of its image, past the Kronecker bound) the
+    /// result is still a factorization.
+    #[test]
+    fn random_products_factor_into_irreducibles(f in small_trig(), g in small_trig(), k in 1u32..=2) {
+        let p = f.pow(k).unwrap().mul(&g);
+        let fac = factor_trig(&p).unwrap();
+        prop_assert_eq!(fac.product(), p.clone());
+        if fac.proved {
+            for (h, _) in &fac.factors {
+                let again = factor_trig(h).unwrap();
+                prop_assert_eq!(again.factors.len(), 1);
+                prop_assert_eq!(&again.factors[0].0, h);
+                prop_assert_eq!(again.factors[0].1, 1);
+            }
+        }
+    }
+}
