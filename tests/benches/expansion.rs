@@ -39,5 +39,17 @@ fn expansion(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, expansion);
+/// Factoring PUMA 560's determinant in the trigonometric ring, to read beside SymPy's
+/// `factor` on its half-angle image (`tests/benches/sympy_factor.py`).
+fn factoring(c: &mut Criterion) {
+    let decl = codegen::model::parse_declaration(include_str!("../../generated/models/puma560.dh"))
+        .unwrap();
+    let chain = codegen::model::derive_chain(&decl.chains[0]).unwrap();
+    let det = chain.det_factors.unwrap().product();
+    c.bench_function("factor_trig PUMA 560 det J", |b| {
+        b.iter(|| codegen::cas::factor_trig(black_box(&det)).unwrap())
+    });
+}
+
+criterion_group!(benches, expansion, factoring);
 criterion_main!(benches);

@@ -10,7 +10,7 @@ use generated::ur10::{Ur10, Ur10Params};
 use generated::ur3::{Ur3, Ur3Params};
 use generated::ur5::{Ur5, Ur5Params};
 use std::f64::consts::PI;
-use tests::arm_round_trip::{arm_round_trip, ArmRun};
+use tests::arm_round_trip::{arm_round_trip, singular_distance, ArmRun, FILTER};
 use tests::round_trip::Rng;
 
 const SAMPLES: usize = 100_000;
@@ -384,26 +384,26 @@ fn near_every_singular_set_the_start_comes_back() {
         let d = 10f64.powi(-e);
         let mut wrist = base;
         wrist[4] = d;
-        // the shoulder: q1 comes out near the limit of its conditioning, and the 2x2 system for
-        // q2, whose determinant is the shoulder factor, amplifies that error to 1.2e-9 at 1e-5
-        // and 8.8e-9 at 1e-6: 1e-9 holds from 1e-4 on (the README's Limits say so)
-        let shoulder_tolerance = if d >= 1e-4 { 1e-9 } else { 1e-8 };
-        let mut near = vec![(wrist, 1e-9)];
-        for (root, tolerance) in sets.iter().zip([1e-9, shoulder_tolerance]) {
+        let mut near = vec![wrist];
+        for root in &sets {
             let mut q = base;
             q[2] = root + d;
-            near.push((q, tolerance));
+            near.push(q);
         }
-        for (q, tolerance) in near {
+        for q in near {
             let miss = nearest_solution(&q, &p);
-            // 1e-9 rad where at least 1e-6 from the set; a solution reproducing the pose always
-            if d >= 1e-6 {
+            // 1e-9 rad where at least 1e-6 from every singular set, by the measure of the
+            // round trips (the Jacobian's smallest singular value: a point 1e-5 from the
+            // shoulder set along q3 is much nearer the singular set where it meets the
+            // elbow's); a solution reproducing the pose always
+            let distance = singular_distance(&Puma560::jacobian(&q, &p), 1.0);
+            if distance >= FILTER {
                 assert!(
-                    miss < tolerance,
-                    "{d:e} from a singular set: off by {miss:e}"
+                    miss < 1e-9,
+                    "{distance:e} from a singular set: off by {miss:e}"
                 );
             } else {
-                assert!(miss.is_finite(), "{d:e}: no solution");
+                assert!(miss.is_finite(), "{distance:e}: no solution");
             }
         }
     }
