@@ -155,9 +155,10 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         // a six-joint arm gets its closed-form inverse where the table decouples; where it
         // does not, the reason is a documented constant rather than an error, unless the
         // declaration asks for the inverse (`solve inverse;`)
-        let search = cas::limits::with_work_limit(model::limits::MAX_ARM_INVERSE_WORK, || {
-            model::derive_arm_inverse(&derived)
-        });
+        // at most half of what the chain has left, so that a search that runs out leaves the
+        // chain its emission
+        let work = model::limits::MAX_ARM_INVERSE_WORK.min(cas::limits::remaining() / 2);
+        let search = cas::limits::with_work_limit(work, || model::derive_arm_inverse(&derived));
         match search {
             Ok(inverse) => {
                 out.extend(emit::emit_arm_inverse(&derived, &inverse, &code.transform_lanes)?.0)
@@ -167,9 +168,8 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
                 let name = quote::format_ident!("{}", chain.name.value);
                 let why = match e {
                     cas::CasError::TooLarge(m) => format!(
-                        "The search for a closed-form inverse was stopped: {m} (`{}` term \
-                         products for the search)",
-                        model::limits::MAX_ARM_INVERSE_WORK
+                        "The search for a closed-form inverse was stopped: {m} (`{work}` term \
+                         products for the search)"
                     ),
                     e => format!("The table has no closed-form inverse here: {e}."),
                 };

@@ -949,7 +949,8 @@ impl SingularReport {
         let factors: Vec<Value> = (0..r.factors.len())
             .map(|k| {
                 json!({"factor": Hybrid::SINGULARITY_TEXT[k], "type": Hybrid::SINGULARITY_TYPES[k].to_string(),
-                       "value": r.factors[k], "vanishing": r.vanishing[k]})
+                       "value": r.factors[k], "vanishing": r.vanishing[k],
+                       "involves": Hybrid::SINGULARITY_INVOLVE[k]})
             })
             .collect();
         let legs: serde_json::Map<String, Value> = Hybrid::LEGS
@@ -972,10 +973,11 @@ fn singular(q: &str, params: Option<&str>, tol: f64, as_json: bool) -> Result<()
     let r = &report.r;
     for k in 0..r.factors.len() {
         say!(
-            "  type {}: {:<60} = {:>14.6e}{}",
+            "  type {}: {:<60} = {:>14.6e}  ({}){}",
             Hybrid::SINGULARITY_TYPES[k],
             Hybrid::SINGULARITY_TEXT[k],
             r.factors[k],
+            Hybrid::SINGULARITY_INVOLVE[k],
             if r.vanishing[k] { "   vanishes" } else { "" }
         );
     }

@@ -148,6 +148,7 @@ fn singular_reports_factors_and_types() {
         .find(|f| f["factor"] == "s_4")
         .unwrap();
     assert_eq!(s4["vanishing"], true);
+    assert_eq!(s4["involves"], "joints theta4");
     let v = ok_json(&[
         "singular",
         "--q",

@@ -272,6 +272,20 @@ mod generated_code {
         assert_eq!(kind("c_5"), Some('C'));
         assert_eq!(kind("L_4"), Some('C'));
         assert!(!Hybrid::SINGULARITY_TEXT.contains(&"√3"));
+        // each factor named by what is in it, all proved irreducible
+        const { assert!(Hybrid::SINGULARITY_PROVED) };
+        let involve = |text: &str| {
+            Hybrid::SINGULARITY_TEXT
+                .iter()
+                .position(|t| *t == text)
+                .map(|k| Hybrid::SINGULARITY_INVOLVE[k])
+        };
+        assert_eq!(
+            involve("L_1 c_1 - √3 h_1 s_1 s_2"),
+            Some("joints theta1, theta2; parameters L1, h1")
+        );
+        assert_eq!(involve("h_1 - h_2"), Some("parameters h1, h2"));
+        assert_eq!(involve("c_5"), Some("joints theta5"));
         // At theta4 = 0 the s4 factor vanishes.
         let f = Hybrid::singularity_factors(
             &[0.3, 1.1, -0.4, 0.0, 0.2, 55.0],

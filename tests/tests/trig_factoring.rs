@@ -131,6 +131,24 @@ fn factorizations_that_need_the_relation() {
                 ("sin(q2)", 1),
             ],
         ),
+        // same support, degree three and more in every variable of the half-angle image
+        (
+            "(b^2 + cos(q1) cos(q2)) (b cos(q2) - cos(q1))",
+            &[("b^2 + cos(q1) cos(q2)", 1), ("b cos(q2) - cos(q1)", 1)],
+        ),
+        (
+            "(b^2 + cos(q1) cos(q2)) (b^3 - cos(q1) sin(q2)) (b - 1)",
+            &[
+                ("b^2 + cos(q1) cos(q2)", 1),
+                ("b^3 - cos(q1) sin(q2)", 1),
+                ("b - 1", 1),
+            ],
+        ),
+        // the substitution's own content (1 + t^2 divides the images of 1 + t1^2 and 1 + t2^2)
+        (
+            "(b - sin(q1) sin(q2)) (cos(q1) - cos(q2) - b^2)",
+            &[("b - sin(q1) sin(q2)", 1), ("cos(q1) - cos(q2) - b^2", 1)],
+        ),
         // a radical stays an indeterminate: sqrt(3) c + s is one factor
         (
             "(sqrt(3) cos(q1) + sin(q1)) r",
@@ -187,24 +205,60 @@ fn small_trig() -> impl Strategy<Value = Poly> {
     })
 }
 
+/// A random trigonometric polynomial of degree up to three in each of three angles and two
+/// parameters.
+fn wide_trig() -> impl Strategy<Value = Poly> {
+    let atoms = || {
+        let mut v: Vec<Poly> = vec![
+            Poly::one(),
+            Poly::sym(&Symbol::constant("b")),
+            Poly::sym(&Symbol::constant("r")),
+        ];
+        for q in ["q1", "q2", "q3"] {
+            v.push(Poly::cos_of(&Symbol::revolute(q)));
+            v.push(Poly::sin_of(&Symbol::revolute(q)));
+        }
+        v
+    };
+    prop::collection::vec((-3i64..=3, 0usize..9, 0usize..9, 0usize..9), 1..5).prop_map(
+        move |terms| {
+            let a = atoms();
+            terms.iter().fold(Poly::zero(), |acc, (c, i, j, k)| {
+                acc.add(&Poly::int(*c).mul(&a[*i]).mul(&a[*j]).mul(&a[*k]))
+            })
+        },
+    )
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, max_shrink_time: 20_000, ..ProptestConfig::default() })]
 
-    /// A product of random factors factors back to itself; where the factors are proved
-    /// irreducible, each factored again is itself alone, and where they are not (a factor of
-    /// degree three or more in every variable of its image, past the Kronecker bound) the
-    /// result is still a factorization.
+    /// A product of random factors factors back to itself, into factors proved irreducible:
+    /// each factored again is itself alone.
     #[test]
     fn random_products_factor_into_irreducibles(f in small_trig(), g in small_trig(), k in 1u32..=2) {
         let p = f.pow(k).unwrap().mul(&g);
         let fac = factor_trig(&p).unwrap();
         prop_assert_eq!(fac.product(), p.clone());
+        prop_assert!(fac.proved, "{} = {}", print::text(&p.to_expr()), print::text(&fac.to_expr()));
+        for (h, _) in &fac.factors {
+            let again = factor_trig(h).unwrap();
+            prop_assert_eq!(again.factors.len(), 1);
+            prop_assert_eq!(&again.factors[0].0, h);
+            prop_assert_eq!(again.factors[0].1, 1);
+        }
+    }
+
+    /// Larger products, some past the factoring budget: the product always comes back, and a
+    /// result marked proved has factors that do not split again.
+    #[test]
+    fn larger_products_factor_back(f in wide_trig(), g in wide_trig(), k in 1u32..=2) {
+        let p = f.pow(k).unwrap().mul(&g);
+        let fac = factor_trig(&p).unwrap();
+        prop_assert_eq!(fac.product(), p.clone());
         if fac.proved {
             for (h, _) in &fac.factors {
-                let again = factor_trig(h).unwrap();
-                prop_assert_eq!(again.factors.len(), 1);
-                prop_assert_eq!(&again.factors[0].0, h);
-                prop_assert_eq!(again.factors[0].1, 1);
+                prop_assert_eq!(factor_trig(h).unwrap().factors.len(), 1);
             }
         }
     }

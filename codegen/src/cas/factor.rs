@@ -73,7 +73,7 @@ pub fn factor(p: &Poly) -> Result<Factorization, CasError> {
 /// within it or is refused with `TooLarge`, never left partial.
 pub const FACTOR_WORK: u64 = 2_000_000;
 
-fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
+pub(super) fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
     if p.is_zero() {
         return Ok(Factorization {
             unit: Q::zero(),
@@ -313,7 +313,9 @@ fn square_free(f: &Poly) -> Result<Vec<(Poly, u32)>, CasError> {
     if f.is_constant() {
         return Ok(Vec::new());
     }
-    let Some(x) = f.atoms().into_iter().next() else {
+    // the variable of least degree: its content takes the factors without it, and the
+    // remainder sequences in it are shortest
+    let Some(x) = f.atoms().into_iter().min_by_key(|&x| (f.degree(x), x)) else {
         return Ok(Vec::new());
     };
     let c = content_in(f, x);

@@ -1,16 +1,19 @@
 //! Complete factoring over the rationals of a polynomial that no cheaper test splits or proves
-//! irreducible: Kronecker's substitution `x_j -> y^(e_j)` (mixed radix, so that distinct
-//! monomials of bounded degree stay distinct) maps it to one variable; that image is factored
-//! over the integers by Zassenhaus's method (square-free parts, factors modulo the prime
-//! `2^61 - 1`, and recombination of those factors, which the prime's size makes exact while
-//! the factors' coefficients stay below its half by Mignotte's bound); then sub-products of the
-//! image's factors are mapped back and tried as exact divisors. Every factor of the input maps
-//! to a product of the image's irreducible factors, so trying them all, fewest first, finds
-//! every factor. Out of reach (`None`): a substitution of degree above
-//! [`MAX_IMAGE_DEGREE`], coefficients too large for the prime, or too many combinations.
+//! irreducible. One variable `x` is kept; Kronecker's substitution `y_k -> y^(e_k)` (mixed
+//! radix, so that distinct monomials of bounded degree stay distinct) maps the others to one
+//! variable `y`; that image in `x` and `y` is factored by Hensel lifting (see
+//! [`super::hensel`]); then products of the image's factors are mapped back and tried as exact
+//! divisors, fewest first. Every factor of the input maps to a product of the image's
+//! irreducible factors, so every factor is found. One variable alone is factored over the
+//! integers by Zassenhaus's method: factors modulo the prime `2^61 - 1`, recombined, which the
+//! prime's size makes exact while the factors' coefficients stay below its half (Mignotte's
+//! bound). Out of reach (`None`): an image of degree above [`MAX_IMAGE_DEGREE`] in `y`, a
+//! content the substitution created, coefficients too large for the prime, or too many
+//! combinations.
 
 use super::atom::{Atom, AtomId};
-use super::factor::{factor, primitive};
+use super::factor::primitive;
+use super::hensel::{self, Bi, Uni};
 use super::modular::{factor_mod, lifted_product, reduce_integers, MODULUS};
 use super::number::Q;
 use super::poly::{Mono, Poly};
@@ -27,83 +30,99 @@ const MAX_COMBINATIONS: usize = 1 << 14;
 /// The irreducible factors of `g` (primitive, square-free, content one in every variable), or
 /// `None` when out of reach (see the module docs).
 pub(super) fn factor_complete(g: &Poly) -> Option<Vec<Poly>> {
-    let vars: Vec<AtomId> = g.atoms().into_iter().collect();
-    let mut weights = Vec::with_capacity(vars.len());
-    let mut radix: u64 = 1;
-    for &x in &vars {
-        weights.push(radix);
-        radix = radix.checked_mul(u64::from(g.degree(x)) + 1)?;
+    let mut vars: Vec<AtomId> = g.atoms().into_iter().collect();
+    if vars.len() == 1 {
+        return integer_factors(g, vars[0]);
     }
-    if radix - 1 > u64::from(MAX_IMAGE_DEGREE) {
-        return None;
-    }
-    let y = AtomId::of(Atom::Sym(Symbol::constant("kronecker·y")));
-    if vars.contains(&y) {
-        return None;
-    }
-    let image = Poly::from_terms(g.terms().iter().map(|(m, q)| {
-        let e: u64 = vars
-            .iter()
-            .zip(&weights)
-            .map(|(&x, w)| u64::from(m.degree(x)) * w)
-            .sum();
-        (Mono::atom(y, e as u32), q.clone())
-    }));
-    // the image's irreducible factors over the integers, with multiplicities
-    let mut pieces: Vec<(Poly, u32)> = Vec::new();
-    for (s, e) in factor(&image).ok()?.factors {
-        if s.degree(y) == 1 {
-            pieces.push((s, e));
+    vars.sort_by_key(|&x| (g.degree(x), x));
+    for &x in vars.iter().take(3) {
+        let others: Vec<AtomId> = vars.iter().copied().filter(|&v| v != x).collect();
+        let mut weights = Vec::with_capacity(others.len());
+        let mut radix: u64 = 1;
+        for &v in &others {
+            weights.push(radix);
+            radix = radix.saturating_mul(u64::from(g.degree(v)) + 1);
+        }
+        if radix - 1 > u64::from(MAX_IMAGE_DEGREE) {
             continue;
         }
-        for f in integer_factors(&s, y)? {
-            pieces.push((f, e));
+        let image = to_bi(g, x, &others, &weights);
+        // the substitution may create a content in y (1 + t^2 and 1 + t^10 share 1 + t^2):
+        // its factors are pieces too
+        let content = content_in_x(&image);
+        let Some(mut pieces) = bivariate_factors(&hensel::divide_rows(&image, &content)) else {
+            continue;
+        };
+        if content.len() > 1 {
+            let Some(parts) = univariate_factors(&content) else {
+                continue;
+            };
+            pieces.extend(
+                parts
+                    .into_iter()
+                    .map(|f| f.into_iter().map(|c| vec![c]).collect()),
+            );
         }
-    }
-    // sub-products of the pieces, fewest first, tried as divisors of what is left of `g`
-    let decode = |p: &Poly| -> Poly {
-        Poly::from_terms(p.terms().iter().map(|(m, q)| {
-            let mut e = u64::from(m.degree(y));
-            let mut factors = Vec::with_capacity(vars.len());
-            for (k, &x) in vars.iter().enumerate() {
-                let base = weights.get(k + 1).map_or(u64::MAX, |w| w / weights[k]);
-                let digit = e % base;
-                e /= base;
-                if digit > 0 {
-                    factors.push((x, digit as u32));
+        let decode = |p: &Bi| -> Poly {
+            let mut terms = Vec::new();
+            for (j, row) in p.iter().enumerate() {
+                let mut factors = Vec::with_capacity(others.len() + 1);
+                let mut e = j as u64;
+                for (k, &v) in others.iter().enumerate() {
+                    let base = weights.get(k + 1).map_or(u64::MAX, |w| w / weights[k]);
+                    let digit = e % base;
+                    e /= base;
+                    if digit > 0 {
+                        factors.push((v, digit as u32));
+                    }
+                }
+                for (i, q) in row.iter().enumerate().filter(|(_, q)| !q.is_zero()) {
+                    let mut f = factors.clone();
+                    if i > 0 {
+                        f.push((x, i as u32));
+                    }
+                    f.sort_unstable();
+                    terms.push((Mono(f), q.clone()));
                 }
             }
-            (Mono(factors), q.clone())
-        }))
-    };
-    let mut left: Vec<u32> = pieces.iter().map(|(_, e)| *e).collect();
-    let combinations: usize = left
-        .iter()
-        .try_fold(1usize, |acc, &e| acc.checked_mul(e as usize + 1))?;
-    if combinations > MAX_COMBINATIONS {
-        return None;
+            Poly::from_terms(terms)
+        };
+        return recombine(g, &pieces, |subset| {
+            let product = subset
+                .iter()
+                .skip(1)
+                .fold(subset[0].clone(), |acc, f| hensel::product(&acc, f));
+            decode(&product)
+        });
     }
-    let mut rest = g.clone();
+    None
+}
+
+/// The factors of `whole` among the products of `pieces` (each used at most once), fewest
+/// first, tried as exact divisors; what is left is the last factor.
+fn recombine<T>(whole: &Poly, pieces: &[T], product: impl Fn(&[&T]) -> Poly) -> Option<Vec<Poly>> {
+    let mut left: Vec<usize> = (0..pieces.len()).collect();
+    let mut rest = whole.clone();
     let mut out = Vec::new();
     let mut size = 1;
-    while size < left.iter().sum::<u32>() {
-        let found = sub_multisets(&left, size).into_iter().find_map(|counts| {
-            let mut product = Poly::one();
-            for (k, &c) in counts.iter().enumerate() {
-                for _ in 0..c {
-                    product = product.mul_free(&pieces[k].0);
-                }
-            }
-            let candidate = primitive(&decode(&product)).1;
+    let mut tried = 0usize;
+    while 2 * size <= left.len() {
+        tried = tried.saturating_add(binomial(left.len(), size));
+        if tried > MAX_COMBINATIONS {
+            return None;
+        }
+        let found = subsets(left.len(), size).into_iter().find_map(|subset| {
+            let chosen: Vec<&T> = subset.iter().map(|&k| &pieces[left[k]]).collect();
+            let candidate = primitive(&product(&chosen)).1;
             if candidate.is_constant() {
                 return None;
             }
-            rest.div_exact(&candidate).map(|q| (counts, candidate, q))
+            rest.div_exact(&candidate).map(|q| (subset, candidate, q))
         });
         match found {
-            Some((counts, candidate, q)) => {
-                for (l, c) in left.iter_mut().zip(&counts) {
-                    *l -= c;
+            Some((subset, candidate, q)) => {
+                for &k in subset.iter().rev() {
+                    left.remove(k);
                 }
                 out.push(candidate);
                 rest = q;
@@ -118,25 +137,156 @@ pub(super) fn factor_complete(g: &Poly) -> Option<Vec<Poly>> {
     Some(out)
 }
 
-/// Every way to take `size` pieces from `left[k]` copies of each piece.
-fn sub_multisets(left: &[u32], size: u32) -> Vec<Vec<u32>> {
-    let mut out = Vec::new();
-    let mut counts = vec![0u32; left.len()];
-    fn walk(k: usize, need: u32, left: &[u32], counts: &mut Vec<u32>, out: &mut Vec<Vec<u32>>) {
-        if k == left.len() {
-            if need == 0 {
-                out.push(counts.clone());
-            }
-            return;
+/// `g` as a polynomial in `x` and `y`, each of `others` replaced by `y^weight`.
+fn to_bi(g: &Poly, x: AtomId, others: &[AtomId], weights: &[u64]) -> Bi {
+    let mut out: Bi = Vec::new();
+    for (m, q) in g.terms() {
+        let j: u64 = others
+            .iter()
+            .zip(weights)
+            .map(|(&v, w)| u64::from(m.degree(v)) * w)
+            .sum();
+        let (j, i) = (j as usize, m.degree(x) as usize);
+        if out.len() <= j {
+            out.resize(j + 1, Vec::new());
         }
-        for c in 0..=left[k].min(need) {
-            counts[k] = c;
-            walk(k + 1, need - c, left, counts, out);
+        if out[j].len() <= i {
+            out[j].resize(i + 1, Q::zero());
         }
-        counts[k] = 0;
+        out[j][i] += q;
     }
-    walk(0, size, left, &mut counts, &mut out);
     out
+}
+
+/// The gcd of the coefficients in `x` (polynomials in `y`), monic.
+fn content_in_x(p: &Bi) -> Uni {
+    let n = p.iter().map(Vec::len).max().unwrap_or(0);
+    let mut g: Uni = Vec::new();
+    for i in 0..n {
+        let column: Uni = p
+            .iter()
+            .map(|row| row.get(i).cloned().unwrap_or_else(Q::zero))
+            .collect();
+        g = hensel::gcd(&g, &column);
+        if g.len() == 1 {
+            break;
+        }
+    }
+    g
+}
+
+/// The irreducible factors over the rationals of a polynomial in one variable, each as often
+/// as it divides (square-free parts first, then each over the integers).
+fn univariate_factors(u: &Uni) -> Option<Vec<Uni>> {
+    let t = AtomId::of(Atom::Sym(Symbol::constant("hensel·y")));
+    let poly = Poly::from_terms(
+        u.iter()
+            .enumerate()
+            .filter(|(_, q)| !q.is_zero())
+            .map(|(i, q)| (Mono::atom(t, i as u32), q.clone())),
+    );
+    let mut out = Vec::new();
+    for (f, e) in super::factor::factor(&poly).ok()?.factors {
+        for g in integer_factors(&f, t)? {
+            let coefficients: Uni = g
+                .coefficients_in(t)
+                .iter()
+                .map(|c| c.as_constant().unwrap_or_else(Q::zero))
+                .collect();
+            for _ in 0..e {
+                out.push(coefficients.clone());
+            }
+        }
+    }
+    Some(out)
+}
+
+/// The irreducible factors of `p` (content one in `x`) in `x` and `y`, or `None` when no point
+/// of the first few keeps its image square-free with its degree, or the image's factors are out
+/// of reach.
+fn bivariate_factors(p: &Bi) -> Option<Vec<Bi>> {
+    let (xa, ya) = (
+        AtomId::of(Atom::Sym(Symbol::constant("hensel·x"))),
+        AtomId::of(Atom::Sym(Symbol::constant("hensel·y"))),
+    );
+    let to_poly = |b: &Bi| -> Poly {
+        Poly::from_terms(b.iter().enumerate().flat_map(|(j, row)| {
+            row.iter()
+                .enumerate()
+                .filter(|(_, q)| !q.is_zero())
+                .map(move |(i, q)| {
+                    let mut f = Vec::new();
+                    if i > 0 {
+                        f.push((xa, i as u32));
+                    }
+                    if j > 0 {
+                        f.push((ya, j as u32));
+                    }
+                    f.sort_unstable();
+                    (Mono(f), q.clone())
+                })
+        }))
+    };
+    let from_poly = |q: &Poly| -> Bi {
+        let mut out: Bi = Vec::new();
+        for (m, c) in q.terms() {
+            let (i, j) = (m.degree(xa) as usize, m.degree(ya) as usize);
+            if out.len() <= j {
+                out.resize(j + 1, Vec::new());
+            }
+            if out[j].len() <= i {
+                out[j].resize(i + 1, Q::zero());
+            }
+            out[j][i] += c;
+        }
+        out
+    };
+    let n = p.iter().map(Vec::len).max().unwrap_or(0).saturating_sub(1);
+    for a in [0i64, 1, -1, 2, -2, 3, -3, 5, -5, 7] {
+        let a = Q::from_integer(a.into());
+        let h = hensel::shift(p, &a);
+        let lead = hensel::leading(&h);
+        let image = h.first().cloned().unwrap_or_default();
+        if lead.first().is_none_or(Q::is_zero) || image.len() != n + 1 {
+            continue;
+        }
+        if hensel::gcd(&image, &hensel::derivative(&image)).len() != 1 {
+            continue;
+        }
+        // the image's factors over the integers, monic
+        let image_poly = Poly::from_terms(
+            image
+                .iter()
+                .enumerate()
+                .filter(|(_, q)| !q.is_zero())
+                .map(|(i, q)| (Mono::atom(xa, i as u32), q.clone())),
+        );
+        let factors = integer_factors(&image_poly, xa)?;
+        if factors.len() == 1 {
+            return Some(vec![p.clone()]);
+        }
+        let w: Vec<Uni> = factors
+            .iter()
+            .map(|f| hensel::make_monic(&from_poly(f).swap_remove(0)))
+            .collect();
+        let d = hensel::y_degree(&h) + lead.len() + 1;
+        let lifted = hensel::lift(&hensel::monic(&h, d), &w, d)?;
+        let whole = to_poly(&h);
+        let found = recombine(&whole, &lifted, |subset| {
+            let c = hensel::candidate(&lead, subset, d);
+            let c = to_poly(&c);
+            let content = super::factor::content_in(&c, xa);
+            c.div_exact(&content).unwrap_or(c)
+        })?;
+        let minus_a = -a;
+        return Some(
+            found
+                .iter()
+                .map(|f| hensel::shift(&from_poly(f), &minus_a))
+                .collect(),
+        );
+    }
+    None
 }
 
 /// The irreducible factors over the integers of a square-free, primitive `s` in `y` alone.

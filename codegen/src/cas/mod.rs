@@ -34,6 +34,7 @@ mod display;
 mod error;
 mod expr;
 mod factor;
+mod hensel;
 mod heuristic_gcd;
 mod kronecker;
 mod matrix;
@@ -118,6 +119,11 @@ pub mod limits {
                 true
             }
         })
+    }
+
+    /// What is left of the innermost budget.
+    pub(crate) fn remaining() -> u64 {
+        REMAINING.with(|r| r.get())
     }
 
     /// Term products spent on this thread so far (for measuring budgets).

@@ -20,7 +20,9 @@
 //! still split over the field the radical generates.
 
 use super::atom::{Atom, AtomId, OpaqueFn, Reduction};
-use super::factor::{content_in, factor, factor_order_key, primitive, Factorization};
+use super::factor::{
+    content_in, factor, factor_order_key, factor_within, primitive, Factorization,
+};
 use super::kronecker::{factor_complete, split_quadratic};
 use super::modular::{factor_degrees, image_mod, MODULUS};
 use super::number::Q;
@@ -43,8 +45,11 @@ pub fn factor_trig(p: &Poly) -> Result<Factorization, CasError> {
 }
 
 /// [`factor_trig`] with `work` term products for the trigonometric factoring instead of
-/// [`TRIG_FACTOR_WORK`].
+/// [`TRIG_FACTOR_WORK`] (and never more than half of the enclosing budget's rest).
 pub fn factor_trig_within(p: &Poly, work: u64) -> Result<Factorization, CasError> {
+    // at most half of what is left, so that running out here leaves the enclosing budget
+    // enough for the free-ring factorization
+    let work = work.min(limits::remaining() / 2);
     match limits::with_work_limit(work, || trig_within(p)) {
         Ok(f) => Ok(f),
         Err(CasError::TooLarge(_)) => factor(p),
@@ -105,7 +110,7 @@ fn trig_within(p: &Poly) -> Result<Factorization, CasError> {
         return factor(p);
     }
     let image = half_angle_image(p, &angles)?;
-    let free = factor(&image)?;
+    let free = factor_within(&image)?;
     let mut parts: Vec<Part> = Vec::new();
     let mut proved = true;
     for (f, e) in &free.factors {

@@ -572,7 +572,7 @@ fn det_items(
 }
 
 /// `joints q2, q3; parameters a2, d4`: the symbols of a factor by kind.
-fn involved(p: &Poly) -> String {
+pub(crate) fn involved(p: &Poly) -> String {
     let symbols = p.to_expr().symbols();
     let names = |joint: bool| -> Vec<String> {
         let mut v: Vec<String> = symbols

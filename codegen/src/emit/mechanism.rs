@@ -235,7 +235,19 @@ fn determinant_items(
     let (djs_t, djs_l) = (product(&m.det_js, false)?, product(&m.det_js, true)?);
     let kinds: Vec<char> = sing.iter().map(|s| s.kind).collect();
     let k = Literal::usize_unsuffixed(sing.len());
+    let involves: Vec<String> = sing
+        .iter()
+        .map(|s| super::chain::involved(&s.factor))
+        .collect();
+    let proved = m.det_jp.proved && m.det_js.proved && m.det_d.proved;
     Ok(quote! {
+        /// What each singularity factor depends on, so what its vanishing constrains: the
+        /// joints and the parameters in it.
+        pub const SINGULARITY_INVOLVE: [&'static str; #k] = [#(#involves),*];
+        /// Whether every factor of `det J_p`, `det J_s` and `det D` is proved irreducible in
+        /// the ring of trigonometric polynomials (`false`: past the factoring budget, a factor
+        /// may split further).
+        pub const SINGULARITY_PROVED: bool = #proved;
         /// `det J_p`, factored, in the article's notation.
         pub const DET_JP_TEXT: &'static str = #djp_t;
         /// `det J_p`, factored, in LaTeX.
