@@ -249,6 +249,11 @@ proptest! {
         }
     }
 
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, max_shrink_time: 20_000, ..ProptestConfig::default() })]
+
     /// Larger products, some past the factoring budget: the product always comes back, and a
     /// result marked proved has factors that do not split again.
     #[test]

@@ -173,13 +173,28 @@ fn derivative(a: &[u64]) -> Vec<u64> {
 /// The degrees of the irreducible factors of a square-free `f` of degree at least one, or
 /// `None` when `f` is not square-free modulo the prime.
 pub(super) fn factor_degrees(f: &[u64]) -> Option<Vec<usize>> {
-    factor_mod(f).map(|fs| fs.iter().map(|g| g.len() - 1).collect())
+    let parts = distinct_degree(f)?;
+    Some(
+        parts
+            .iter()
+            .flat_map(|(g, d)| std::iter::repeat_n(*d, (g.len() - 1) / d))
+            .collect(),
+    )
 }
 
 /// The monic irreducible factors of a square-free `f` of degree at least one: distinct-degree
 /// factorization, then Cantor and Zassenhaus's equal-degree splitting with a fixed sequence of
 /// trial polynomials (deterministic). `None` when `f` is not square-free modulo the prime.
 pub(super) fn factor_mod(f: &[u64]) -> Option<Vec<Vec<u64>>> {
+    let mut out = Vec::new();
+    for (g, d) in distinct_degree(f)? {
+        split_equal_degree(g, d, &mut out);
+    }
+    Some(out)
+}
+
+/// `(product of the irreducible factors of degree d, d)` for each degree that occurs.
+fn distinct_degree(f: &[u64]) -> Option<Vec<(Vec<u64>, usize)>> {
     let mut f = monic(f.to_vec());
     if f.len() < 2 || gcd(f.clone(), derivative(&f)).len() != 1 {
         return None;
@@ -197,12 +212,13 @@ pub(super) fn factor_mod(f: &[u64]) -> Option<Vec<Vec<u64>>> {
         if g.len() > 1 {
             f = quotient(f, &g);
             h = rem(h, &f);
-            split_equal_degree(g, d, &mut out);
+            out.push((g, d));
         }
         d += 1;
     }
     if f.len() > 1 {
-        out.push(f);
+        let d = f.len() - 1;
+        out.push((f, d));
     }
     Some(out)
 }

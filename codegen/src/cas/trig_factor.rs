@@ -66,6 +66,10 @@ struct Angle {
     degree: u32,
 }
 
+/// Points tried in the modular proof of irreducibility before the complete factoring is asked
+/// instead (an irreducible factor is mostly proved at the first few; a reducible one never).
+const IRREDUCIBILITY_ATTEMPTS: u64 = 8;
+
 /// The most angles a polynomial may have (their parities are bits of a `u64`).
 const MAX_ANGLES: usize = 64;
 
@@ -300,13 +304,17 @@ pub(super) fn proved_irreducible(g: &Poly) -> bool {
     if degrees.iter().any(|&(d, _)| d == 1) {
         return true;
     }
+    // one variable alone: its complete factorization is as cheap
+    if degrees.len() < 2 {
+        return false;
+    }
     let Some(&(n, x)) = degrees.iter().filter(|(d, _)| *d > 1).min() else {
         return false;
     };
     let n = n as usize;
     // possible[k]: a factor of degree k in `x` is not ruled out yet
     let mut possible = vec![true; n + 1];
-    for attempt in 0..40u64 {
+    for attempt in 0..IRREDUCIBILITY_ATTEMPTS {
         let value = |y: AtomId| -> u64 {
             let h = (u64::from(y.slot_number()) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
                 ^ (attempt.wrapping_mul(0xD1B5_4A32_D192_ED03) + 0x2545_F491);
