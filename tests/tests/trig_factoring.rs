@@ -185,6 +185,33 @@ fn past_its_budget_the_free_factorization_comes_back_marked_unproved() {
     assert_eq!(short.factors.len(), 2, "b and one merged factor");
 }
 
+#[test]
+fn high_degrees_and_many_angles_still_multiply_back() {
+    // degree 60 in one angle (120 in its half-angle tangent), and 70 angles (past the 64 the
+    // pairing handles): each comes back as a checked factorization
+    let high = poly("(cos(q1)^30 - 1/3) (sin(q2) + 2) (cos(q1)^30 + b)");
+    let f = factor_trig(&high).unwrap();
+    assert_eq!(f.product(), high);
+    let table = SymbolTable::with(
+        &(0..70)
+            .map(|k| Symbol::revolute(&format!("x{k}")))
+            .chain([Symbol::constant("b")])
+            .collect::<Vec<_>>(),
+    );
+    let sum = (0..70)
+        .map(|k| format!("cos(x{k})"))
+        .collect::<Vec<_>>()
+        .join(" + ");
+    let many = canonical(&table.parse(&format!("b ({sum})")).unwrap()).unwrap();
+    let f = factor_trig(&many).unwrap();
+    assert_eq!(f.product(), many);
+    assert!(
+        !f.proved,
+        "70 angles are past the pairing, so the free factorization comes back"
+    );
+    assert_eq!(f.factors.len(), 2);
+}
+
 /// A random trigonometric polynomial of degree at most one in each of two angles.
 fn small_trig() -> impl Strategy<Value = Poly> {
     let atoms = || {

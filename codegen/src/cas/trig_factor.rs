@@ -70,6 +70,10 @@ struct Angle {
 /// instead (an irreducible factor is mostly proved at the first few; a reducible one never).
 const IRREDUCIBILITY_ATTEMPTS: u64 = 8;
 
+/// The highest degree the modular proof of irreducibility works in (its cost grows as the
+/// cube, and is not counted in the work budget).
+const MAX_PROOF_DEGREE: usize = 32;
+
 /// The most angles a polynomial may have (their parities are bits of a `u64`).
 const MAX_ANGLES: usize = 64;
 
@@ -312,6 +316,9 @@ pub(super) fn proved_irreducible(g: &Poly) -> bool {
         return false;
     };
     let n = n as usize;
+    if n > MAX_PROOF_DEGREE {
+        return false;
+    }
     // possible[k]: a factor of degree k in `x` is not ruled out yet
     let mut possible = vec![true; n + 1];
     for attempt in 0..IRREDUCIBILITY_ATTEMPTS {
