@@ -9,7 +9,7 @@ pub mod newton;
 pub mod opw;
 pub mod round_trip;
 
-use codegen::cas::{Expr, ParseError, SymbolTable};
+use codegen::cas::{print, Expr, Factorization, ParseError, SymbolTable};
 
 /// Table III's 4th forward solution (Section 5.2.2), `[theta1, ..., theta5, L4]`: the
 /// configuration of the article's worked example of Eq. 70.
@@ -65,6 +65,17 @@ pub fn entry<'a>(entries: &'a [(String, Expr)], name: &str) -> &'a Expr {
         .find(|(n, _)| n == name)
         .unwrap_or_else(|| panic!("fixture has no entry {name}"))
         .1
+}
+
+/// The factors of a factorization as sorted `(text, multiplicity)` pairs.
+pub fn factor_texts(f: &Factorization) -> Vec<(String, u32)> {
+    let mut v: Vec<(String, u32)> = f
+        .factors
+        .iter()
+        .map(|(g, e)| (print::text(&g.to_expr()), *e))
+        .collect();
+    v.sort();
+    v
 }
 
 /// The README's examples, compiled and run as doctests.

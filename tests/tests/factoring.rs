@@ -1,27 +1,14 @@
 //! The factorizer on polynomials with known factors, and Eq. 82 from the article's J_p.
 #![forbid(unsafe_code)]
 
-use codegen::cas::{
-    canonical, factor, gcd, number, print, Factorization, Poly, Symbol, SymbolTable,
-};
+use codegen::cas::{canonical, factor, gcd, number, print, Poly, Symbol, SymbolTable};
 use proptest::prelude::*;
-use tests::{article_table, entry, parse_fixture};
+use tests::{article_table, entry, factor_texts, parse_fixture};
 
 const A6: &str = include_str!("../fixtures/paper/a6.txt");
 
 fn poly(t: &SymbolTable, s: &str) -> Poly {
     canonical(&t.parse(s).unwrap()).unwrap()
-}
-
-/// The factors as sorted `(text, multiplicity)` pairs.
-fn factor_list(f: &Factorization) -> Vec<(String, u32)> {
-    let mut v: Vec<(String, u32)> = f
-        .factors
-        .iter()
-        .map(|(g, e)| (print::text(&g.to_expr()), *e))
-        .collect();
-    v.sort();
-    v
 }
 
 fn sorted(items: &[(&str, u32)]) -> Vec<(String, u32)> {
@@ -38,7 +25,7 @@ fn repeated_factors_come_back() {
     assert_eq!(f.product(), p);
     assert_eq!(f.unit, number::int(1));
     assert_eq!(
-        factor_list(&f),
+        factor_texts(&f),
         sorted(&[("h_1 - h_2", 2), ("L_4", 2), ("c_5", 2), ("s_4", 1)])
     );
 }
@@ -93,7 +80,7 @@ fn eq_82_from_the_printed_jp_entries() {
     assert_eq!(f.product(), p);
     assert_eq!(f.unit, number::ratio(-3, 2));
     assert_eq!(
-        factor_list(&f),
+        factor_texts(&f),
         sorted(&[
             ("√3", 1),
             ("h_1 - h_2", 2),

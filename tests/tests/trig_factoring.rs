@@ -9,6 +9,7 @@ use codegen::cas::{
 };
 use codegen::model::{derive_chain, parse_declaration};
 use proptest::prelude::*;
+use tests::factor_texts;
 
 fn table() -> SymbolTable {
     let mut symbols: Vec<Symbol> = (1..=6)
@@ -22,17 +23,6 @@ fn table() -> SymbolTable {
 
 fn poly(src: &str) -> Poly {
     canonical(&table().parse(src).unwrap()).unwrap()
-}
-
-/// The factors, each made primitive with the sign `factor_trig` picks, with multiplicities.
-fn factors_of(f: &Factorization) -> Vec<(String, u32)> {
-    let mut v: Vec<(String, u32)> = f
-        .factors
-        .iter()
-        .map(|(g, e)| (print::text(&g.to_expr()), *e))
-        .collect();
-    v.sort();
-    v
 }
 
 /// The expected factors, each normalized as `factor_trig` normalizes a lone factor.
@@ -60,7 +50,7 @@ fn the_model_arms_split_into_their_singularities() {
     let puma = det_factors(include_str!("../../generated/models/puma560.dh"));
     assert!(puma.proved);
     assert_eq!(
-        factors_of(&puma),
+        factor_texts(&puma),
         expected(&[
             ("a2", 1),
             (elbow, 1),
@@ -72,7 +62,7 @@ fn the_model_arms_split_into_their_singularities() {
     let kr5 = det_factors(include_str!("../../generated/models/kr5.dh"));
     assert!(kr5.proved);
     assert_eq!(
-        factors_of(&kr5),
+        factor_texts(&kr5),
         expected(&[
             ("a2", 1),
             (elbow, 1),
@@ -88,7 +78,7 @@ fn the_model_arms_split_into_their_singularities() {
         let ur = det_factors(model);
         assert!(ur.proved);
         assert_eq!(
-            factors_of(&ur),
+            factor_texts(&ur),
             expected(&[
                 ("a2", 1),
                 ("a3", 1),
@@ -160,7 +150,7 @@ fn factorizations_that_need_the_relation() {
         let f = factor_trig(&p).unwrap();
         assert!(f.proved, "{input}");
         assert_eq!(f.product(), p, "{input}");
-        assert_eq!(factors_of(&f), expected(want), "{input}");
+        assert_eq!(factor_texts(&f), expected(want), "{input}");
     }
     // the free ring cannot see them
     assert_eq!(

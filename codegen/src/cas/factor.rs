@@ -91,7 +91,18 @@ pub(super) fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
     for (f, e) in square_free(&primitive_fast(&rest).1)? {
         factors.push((primitive(&f).1, e));
     }
-    // Merge equal factors and order them for display.
+    checked(p, factors, false, false)
+}
+
+/// The factorization of `p` with these factors (merged, constants dropped, in display order),
+/// its unit the ratio of one coefficient, checked: the product (reduced when `reduced`, else
+/// in the free ring) equals `p`.
+pub(super) fn checked(
+    p: &Poly,
+    factors: Vec<(Poly, u32)>,
+    proved: bool,
+    reduced: bool,
+) -> Result<Factorization, CasError> {
     let mut merged: Vec<(Poly, u32)> = Vec::new();
     for (f, e) in factors {
         if f.is_constant() {
@@ -106,17 +117,26 @@ pub(super) fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
     let mut out = Factorization {
         unit: Q::one(),
         factors: merged,
-        proved: false,
+        proved,
+    };
+    let product = |f: &Factorization| {
+        if reduced {
+            f.product()
+        } else {
+            f.product_free()
+        }
     };
     // p = unit * product, so the unit is the ratio of any one coefficient.
-    let product = out.product_free();
     let (pm, pq) = &p.terms()[0];
-    out.unit = product
+    out.unit = product(&out)
         .terms()
         .iter()
         .find(|(m, _)| m == pm)
         .map_or(Q::zero(), |(_, fq)| pq / fq);
-    if out.product_free() != *p {
+    if super::limits::exhausted() {
+        return Err(CasError::TooLarge("factoring exceeds its budget".into()));
+    }
+    if product(&out) != *p {
         return Err(CasError::Unsupported(format!(
             "factorization check failed for {}",
             p.to_expr()

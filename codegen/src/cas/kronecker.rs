@@ -313,55 +313,19 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
         return None;
     }
     let modular = factor_mod(&reduce_integers(&coefficients))?;
-    let mut left: Vec<usize> = (0..modular.len()).collect();
-    let mut rest = s;
-    let mut out = Vec::new();
-    let mut size = 1;
-    let mut tried = 0usize;
-    while 2 * size <= left.len() {
-        let lead = rest.coefficients_in(y).last()?.as_constant()?;
-        let lead = u64::try_from(
-            ((lead.numer() % BigInt::from(MODULUS)) + BigInt::from(MODULUS))
-                % BigInt::from(MODULUS),
+    // a factor A times lc(s) / lc(A) is lc(s) times a product of the monic modular factors,
+    // its coefficients within the bound: the product lifted to (-p/2, p/2] is that exactly
+    let lead = *reduce_integers(&coefficients[n..]).first()?;
+    recombine(&s, &modular, |chosen| {
+        let lifted = lifted_product(lead, chosen);
+        Poly::from_terms(
+            lifted
+                .iter()
+                .enumerate()
+                .filter(|&(_, &c)| c != 0)
+                .map(|(k, &c)| (Mono::atom(y, k as u32), Q::from_integer(c.into()))),
         )
-        .ok()?;
-        tried += binomial(left.len(), size);
-        if tried > MAX_COMBINATIONS {
-            return None;
-        }
-        let mut found = None;
-        for subset in subsets(left.len(), size) {
-            let chosen: Vec<&Vec<u64>> = subset.iter().map(|&k| &modular[left[k]]).collect();
-            let lifted = lifted_product(lead, &chosen);
-            let candidate = primitive(&Poly::from_terms(
-                lifted
-                    .iter()
-                    .enumerate()
-                    .filter(|&(_, &c)| c != 0)
-                    .map(|(k, &c)| (Mono::atom(y, k as u32), Q::from_integer(c.into()))),
-            ))
-            .1;
-            if let Some(q) = rest.div_exact(&candidate) {
-                found = Some((subset, candidate, q));
-                break;
-            }
-        }
-        match found {
-            Some((subset, candidate, q)) => {
-                for &k in subset.iter().rev() {
-                    left.remove(k);
-                }
-                out.push(candidate);
-                rest = q;
-            }
-            None => size += 1,
-        }
-    }
-    let rest = primitive(&rest).1;
-    if !rest.is_constant() {
-        out.push(rest);
-    }
-    Some(out)
+    })
 }
 
 /// The subsets of `0..n` of `size` elements, each in increasing order.

@@ -146,17 +146,7 @@ fn mul_rem(a: &[u64], b: &[u64], f: &[u64]) -> Vec<u64> {
 
 /// `h^MODULUS mod f`.
 fn pow_prime_rem(h: &[u64], f: &[u64]) -> Vec<u64> {
-    let mut acc = vec![1u64];
-    let mut base = rem(h.to_vec(), f);
-    let mut e = MODULUS;
-    while e > 0 {
-        if e & 1 == 1 {
-            acc = mul_rem(&acc, &base, f);
-        }
-        base = mul_rem(&base, &base, f);
-        e >>= 1;
-    }
-    acc
+    pow_rem(h, MODULUS, f)
 }
 
 fn derivative(a: &[u64]) -> Vec<u64> {

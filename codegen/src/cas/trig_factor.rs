@@ -20,16 +20,13 @@
 //! still split over the field the radical generates.
 
 use super::atom::{Atom, AtomId, OpaqueFn, Reduction};
-use super::factor::{
-    content_in, factor, factor_order_key, factor_within, primitive, Factorization,
-};
+use super::factor::{checked, content_in, factor, factor_within, primitive, Factorization};
 use super::kronecker::{factor_complete, split_quadratic};
 use super::modular::{factor_degrees, image_mod, MODULUS};
 use super::number::Q;
 use super::poly::{Mono, Poly};
 use super::symbol::Symbol;
 use super::{limits, CasError};
-use num_traits::{One, Zero};
 use std::collections::BTreeMap;
 
 /// Work the trigonometric factoring of one polynomial may spend before the free-ring
@@ -154,38 +151,9 @@ fn trig_within(p: &Poly) -> Result<Factorization, CasError> {
     let mut factors: Vec<(Poly, u32)> = Vec::new();
     for (members, multiplicity) in group(&parts) {
         let back = map_back(&members, &parts, &angles)?;
-        let (_, f) = primitive(&back);
-        if f.is_constant() {
-            continue;
-        }
-        match factors.iter_mut().find(|(g, _)| *g == f) {
-            Some(slot) => slot.1 += multiplicity,
-            None => factors.push((f, multiplicity)),
-        }
+        factors.push((primitive(&back).1, multiplicity));
     }
-    factors.sort_by_cached_key(|(f, _)| factor_order_key(f));
-    let mut out = Factorization {
-        unit: Q::one(),
-        factors,
-        proved,
-    };
-    let product = out.product();
-    let (pm, pq) = &p.terms()[0];
-    out.unit = product
-        .terms()
-        .iter()
-        .find(|(m, _)| m == pm)
-        .map_or(Q::zero(), |(_, fq)| pq / fq);
-    if limits::exhausted() {
-        return Err(CasError::TooLarge("trigonometric factoring".into()));
-    }
-    if out.product() != *p {
-        return Err(CasError::Unsupported(format!(
-            "trigonometric factorization check failed for {}",
-            p.to_expr()
-        )));
-    }
-    Ok(out)
+    checked(p, factors, proved, true)
 }
 
 /// A factor of the image (`None`: `cos(q/2)` of the angle its parity names), how often it
