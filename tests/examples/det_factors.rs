@@ -64,7 +64,10 @@ fn plain(p: &Poly) -> String {
                     Atom::Sym(s) => s.name().to_string(),
                     Atom::Cos(s) => format!("c_{}", s.name()),
                     Atom::Sin(s) => format!("s_{}", s.name()),
-                    other => format!("{other:?}"),
+                    Atom::Radical(r) => format!("sqrt({r})"),
+                    Atom::Pi => "pi".into(),
+                    // a constant angle's cosine or sine, or a function outside the class
+                    _ => format!("({})", codegen::cas::print::text(&a.to_expr())),
                 };
                 parts.push(format!("{name}**{e}"));
             }
