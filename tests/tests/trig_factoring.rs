@@ -4,8 +4,8 @@
 #![forbid(unsafe_code)]
 
 use codegen::cas::{
-    canonical, factor, factor_trig, factor_trig_within, print, Factorization, Poly, Symbol,
-    SymbolTable, TRIG_FACTOR_WORK,
+    canonical, factor, factor_trig, factor_trig_within, print, CasError, Factorization, Poly,
+    Symbol, SymbolTable, TRIG_FACTOR_WORK,
 };
 use codegen::model::{derive_chain, parse_declaration};
 use proptest::prelude::*;
@@ -42,6 +42,19 @@ fn expected(items: &[(&str, u32)]) -> Vec<(String, u32)> {
 fn det_factors(model: &str) -> Factorization {
     let decl = parse_declaration(model).unwrap();
     derive_chain(&decl.chains[0]).unwrap().det_factors.unwrap()
+}
+
+#[test]
+fn the_jaco_determinant_is_irreducible_over_the_field_of_its_radical() {
+    // 60 degree twists put sqrt(3) into it: its large factor is proved irreducible over
+    // Q(sqrt(3)) by the images of its norm, not only with sqrt(3) as an indeterminate
+    let jaco = det_factors(include_str!("../benches/models/jaco.dh"));
+    assert!(jaco.proved);
+    assert_eq!(jaco.factors.len(), 2, "D_2 and one factor");
+    assert!(jaco
+        .factors
+        .iter()
+        .any(|(f, _)| print::text(&f.to_expr()).contains('√')));
 }
 
 #[test]
@@ -139,10 +152,80 @@ fn factorizations_that_need_the_relation() {
             "(b - sin(q1) sin(q2)) (cos(q1) - cos(q2) - b^2)",
             &[("b - sin(q1) sin(q2)", 1), ("cos(q1) - cos(q2) - b^2", 1)],
         ),
-        // a radical stays an indeterminate: sqrt(3) c + s is one factor
+        // over Q(sqrt(3)): the image of sqrt(3) c + s splits into two odd factors, which
+        // pair back into it
         (
             "(sqrt(3) cos(q1) + sin(q1)) r",
             &[("sqrt(3) cos(q1) + sin(q1)", 1), ("r", 1)],
+        ),
+        // c^2 - 3 b^2 splits once sqrt(3) occurs
+        (
+            "(cos(q1)^2 - 3 b^2) (b + sqrt(3))",
+            &[
+                ("cos(q1) - sqrt(3) b", 1),
+                ("cos(q1) + sqrt(3) b", 1),
+                ("b + sqrt(3)", 1),
+            ],
+        ),
+        // the field's unit sqrt(3) between the split factors goes back into one of them
+        (
+            "(cos(q1) - sqrt(3) b) (sqrt(3) cos(q1) + b)",
+            &[("cos(q1) - sqrt(3) b", 1), ("sqrt(3) cos(q1) + b", 1)],
+        ),
+        // products whose reduced form hides both factors from the free ring (each has the
+        // radical): a content over the field, a quadratic, a norm factor quadratic in b
+        (
+            "(2 sin(q1) - 3 cos(q2) + 2 sqrt(3)) (sqrt(3) b + cos(q1) (sin(q1) - 1)) cos(q1)",
+            &[
+                ("2 sin(q1) - 3 cos(q2) + 2 sqrt(3)", 1),
+                ("sqrt(3) b + cos(q1) sin(q1) - cos(q1)", 1),
+                ("cos(q1)", 1),
+            ],
+        ),
+        (
+            "(sin(q1) cos(q2) - sqrt(3) b + 1) (b + sqrt(3) cos(q1) + cos(q2))",
+            &[
+                ("sin(q1) cos(q2) - sqrt(3) b + 1", 1),
+                ("b + sqrt(3) cos(q1) + cos(q2)", 1),
+            ],
+        ),
+        (
+            "(b^2 + sqrt(3) cos(q2)) (cos(q1)^2 - b - sqrt(3) cos(q2))",
+            &[
+                ("b^2 + sqrt(3) cos(q2)", 1),
+                ("cos(q1)^2 - b - sqrt(3) cos(q2)", 1),
+            ],
+        ),
+        (
+            "(sqrt(3) b + cos(q1) cos(q2)) (cos(q1) - b^2 + sqrt(3) cos(q2))",
+            &[
+                ("sqrt(3) b + cos(q1) cos(q2)", 1),
+                ("cos(q1) - b^2 + sqrt(3) cos(q2)", 1),
+            ],
+        ),
+        // a square over the field, its unit sqrt(3) a factor of its own
+        (
+            "sqrt(3) b^2 + 6 b cos(q2) + 3 sqrt(3) cos(q2)^2",
+            &[("b + sqrt(3) cos(q2)", 2), ("sqrt(3)", 1)],
+        ),
+        // 4 c^2 - 3 is (2 c - sqrt(3))(2 c + sqrt(3)) and also 1 - 4 s^2: the split over the
+        // rationals is kept, each factor irreducible over the field too
+        (
+            "(4 cos(q1)^2 - 3) (sin(q2) + sqrt(3))",
+            &[
+                ("2 sin(q1) - 1", 1),
+                ("2 sin(q1) + 1", 1),
+                ("sin(q2) + sqrt(3)", 1),
+            ],
+        ),
+        // two angles: cos(q1)^2 - 3 cos(q2)^2 splits only over the field
+        (
+            "(cos(q1)^2 - 3 cos(q2)^2) (b - sqrt(3))",
+            &[
+                ("cos(q1) - sqrt(3) cos(q2)", 1),
+                ("cos(q1) + sqrt(3) cos(q2)", 1),
+                ("b - sqrt(3)", 1),
+            ],
         ),
     ];
     for (input, want) in cases {
@@ -222,6 +305,27 @@ fn small_trig() -> impl Strategy<Value = Poly> {
     })
 }
 
+/// A random trigonometric polynomial of degree at most one in each of two angles, with
+/// `sqrt(3)` among its coefficients.
+fn radical_trig() -> impl Strategy<Value = Poly> {
+    let atoms = || {
+        vec![
+            Poly::one(),
+            poly("sqrt(3)"),
+            Poly::cos_of(&Symbol::revolute("q1")),
+            Poly::sin_of(&Symbol::revolute("q1")),
+            Poly::cos_of(&Symbol::revolute("q2")),
+            Poly::sym(&Symbol::constant("b")),
+        ]
+    };
+    prop::collection::vec((-3i64..=3, 0usize..6, 0usize..6), 1..4).prop_map(move |terms| {
+        let a = atoms();
+        terms.iter().fold(Poly::zero(), |acc, (c, i, j)| {
+            acc.add(&Poly::int(*c).mul(&a[*i]).mul(&a[*j]))
+        })
+    })
+}
+
 /// A random trigonometric polynomial of degree up to three in each of three angles and two
 /// parameters.
 fn wide_trig() -> impl Strategy<Value = Poly> {
@@ -266,17 +370,37 @@ proptest! {
         }
     }
 
+
+    /// Over `Q(sqrt(3))` too: the product comes back, and a result marked proved has factors
+    /// that do not split again.
+    #[test]
+    fn products_over_the_radical_factor_into_irreducibles(f in radical_trig(), g in radical_trig()) {
+        let p = f.mul(&g);
+        let fac = factor_trig(&p).unwrap();
+        prop_assert_eq!(fac.product(), p.clone());
+        prop_assert!(fac.proved, "{} = {}", print::text(&p.to_expr()), print::text(&fac.to_expr()));
+        for (h, _) in &fac.factors {
+            prop_assert_eq!(factor_trig(h).unwrap().factors.len(), 1, "{}", print::text(&h.to_expr()));
+        }
+    }
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 16, max_shrink_time: 20_000, ..ProptestConfig::default() })]
 
-    /// Larger products, some past the factoring budget: the product always comes back, and a
-    /// result marked proved has factors that do not split again.
+    /// Larger products, some past the factoring budget: the product comes back (or, where
+    /// even the free-ring factoring is past its budget, `TooLarge`), and a result marked
+    /// proved has factors that do not split again.
     #[test]
     fn larger_products_factor_back(f in wide_trig(), g in wide_trig(), k in 1u32..=2) {
         let p = f.pow(k).unwrap().mul(&g);
-        let fac = factor_trig(&p).unwrap();
+        let fac = match factor_trig(&p) {
+            Ok(fac) => fac,
+            Err(e) => {
+                prop_assert!(matches!(e, CasError::TooLarge(_)), "{e}");
+                return Ok(());
+            }
+        };
         prop_assert_eq!(fac.product(), p.clone());
         if fac.proved {
             for (h, _) in &fac.factors {

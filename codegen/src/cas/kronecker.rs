@@ -22,7 +22,7 @@ use num_bigint::BigInt;
 use num_traits::{ToPrimitive, Zero};
 
 /// The highest degree of the one-variable image tried.
-pub(super) const MAX_IMAGE_DEGREE: u32 = 48;
+pub(super) const MAX_IMAGE_DEGREE: u32 = 96;
 
 /// The most sub-products tried at either stage.
 const MAX_COMBINATIONS: usize = 1 << 14;
@@ -380,7 +380,10 @@ pub(super) fn split_quadratic(g: &Poly) -> Option<Option<(Poly, Poly)>> {
 }
 
 /// The exact square root of `d` (free ring), if it has one, with a positive leading term.
-fn square_root(d: &Poly) -> Option<Poly> {
+/// Each step fixes the leading term of `d - root^2`; the terms come in decreasing order, and
+/// none of a root squares below the least monomial of `d` (that one is the least term of the
+/// root, squared) or has more than half the degree of `d` in an atom, which ends the search.
+pub(super) fn square_root(d: &Poly) -> Option<Poly> {
     if d.is_zero() {
         return Some(Poly::zero());
     }
@@ -402,14 +405,23 @@ fn square_root(d: &Poly) -> Option<Poly> {
     let first = lead_root(d.lex_leading()?)?;
     let mut root = Poly::term(first.0.clone(), first.1.clone());
     let twice_first = Poly::term(first.0, first.1 * Q::from_integer(2.into()));
-    // each step fixes the leading term of d - root^2: a root has at most as many terms as d
-    for _ in 0..=d.len() {
+    let least = d
+        .terms()
+        .iter()
+        .map(|(m, _)| m)
+        .min_by(|a, b| a.lex_cmp(b))?;
+    loop {
         let rest = d.sub(&root.mul_free(&root));
         let Some(lead) = rest.lex_leading() else {
             return Some(root);
         };
         let next = Poly::term(lead.0.clone(), lead.1.clone()).div_exact(&twice_first)?;
+        let (m, _) = next.lex_leading()?;
+        let outside = m.factors().iter().any(|&(a, e)| 2 * e > d.degree(a))
+            || m.mul(m).lex_cmp(least) == std::cmp::Ordering::Less;
+        if outside || super::limits::exhausted() {
+            return None;
+        }
         root = root.add(&next);
     }
-    None
 }

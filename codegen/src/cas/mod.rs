@@ -43,6 +43,7 @@ pub mod number;
 mod parse;
 mod poly;
 pub mod print;
+mod radical_field;
 mod symbol;
 mod trig_factor;
 

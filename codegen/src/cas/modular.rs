@@ -66,6 +66,30 @@ pub(super) fn image_mod(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> u64) -> O
     Some(out)
 }
 
+/// `a^2 - p b^2` modulo the prime: the image of the norm `(A + r B)(A - r B)`, `r = sqrt(p)`,
+/// from the images of `A` and `B` (no square root of `p` modulo the prime is needed).
+pub(super) fn norm_image(a: &[u64], b: &[u64], p: u64) -> Vec<u64> {
+    let square = |f: &[u64]| {
+        let mut out = vec![0u64; (2 * f.len()).saturating_sub(1)];
+        for (i, &x) in f.iter().enumerate() {
+            for (j, &y) in f.iter().enumerate() {
+                out[i + j] = add_mod(out[i + j], mul_mod(x, y));
+            }
+        }
+        out
+    };
+    let (mut out, b2) = (square(a), square(b));
+    if out.len() < b2.len() {
+        out.resize(b2.len(), 0);
+    }
+    let p = p % MODULUS;
+    for (slot, y) in out.iter_mut().zip(b2) {
+        *slot = sub_mod(*slot, mul_mod(p, y));
+    }
+    trim(&mut out);
+    out
+}
+
 fn trim(a: &mut Vec<u64>) {
     while a.last() == Some(&0) {
         a.pop();

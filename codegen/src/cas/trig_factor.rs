@@ -16,8 +16,10 @@
 //! is linear in some variable, or at points modulo the prime `2^61 - 1` where its leading
 //! coefficient in `x` survives and it stays square-free, the degrees of the factors of its
 //! univariate images admit no factor of `g` (a factorization of `g` would factor every such
-//! image with the same degrees). Radicals (`sqrt(3)`) are indeterminates here: a factor may
-//! still split over the field the radical generates.
+//! image with the same degrees). Radicals (`sqrt(3)`) are indeterminates in that free ring;
+//! each factor is then factored over the field the radical generates
+//! ([`super::radical_field`]) before the pairing. The free-ring factors of the input are
+//! taken first, each with an image of its own (smaller than the whole's).
 
 use super::atom::{Atom, AtomId, OpaqueFn, Reduction};
 use super::factor::{checked, content_in, factor, factor_within, primitive, Factorization};
@@ -25,6 +27,7 @@ use super::kronecker::{factor_complete, split_quadratic};
 use super::modular::{factor_degrees, image_mod, MODULUS};
 use super::number::Q;
 use super::poly::{Mono, Poly};
+use super::radical_field::{associate, over_radicals, radicals_of, with_unit, OverField};
 use super::symbol::Symbol;
 use super::{limits, CasError};
 use std::collections::BTreeMap;
@@ -106,31 +109,68 @@ fn angles_of(p: &Poly) -> Vec<Angle> {
         .collect()
 }
 
+/// Work the complete factoring of one factor may take (and never more than half of what is
+/// left) before the factor is left whole, not proved.
+const COMPLETE_WORK: u64 = 1_000_000;
+
+/// Work the free-ring factoring of `p` may take before the trigonometric one.
+const PRE_SPLIT_WORK: u64 = 200_000;
+
+/// The free-ring factors of `p` first (cheap, and a smaller image for each), then each
+/// factored in the trigonometric ring.
 fn trig_within(p: &Poly) -> Result<Factorization, CasError> {
     if p.is_zero() {
         return factor(p);
     }
+    // the radicals of `p` extend the field for every factor
+    let radicals = radicals_of(p);
+    // within a small budget of its own: where it runs out, the image of `p` whole
+    let free = match limits::with_work_limit(PRE_SPLIT_WORK, || factor_within(p)) {
+        Ok(free) if !matches!(free.factors.as_slice(), [(_, 1)]) => free,
+        _ => return trig_one(p, &radicals),
+    };
+    let mut factors = Vec::new();
+    let mut proved = true;
+    for (f, e) in &free.factors {
+        let one = trig_one(f, &radicals)?;
+        proved &= one.proved;
+        factors.extend(one.factors.into_iter().map(|(g, k)| (g, k * e)));
+    }
+    checked(p, factors, proved, true)
+}
+
+/// The factoring of `p` in the trigonometric ring over the field of `radicals` (see the
+/// module docs).
+fn trig_one(p: &Poly, radicals: &[AtomId]) -> Result<Factorization, CasError> {
     let angles = angles_of(p);
     if angles.len() > MAX_ANGLES || angles.iter().any(|a| p.atoms().contains(&a.tan)) {
         return factor(p);
     }
     let image = half_angle_image(p, &angles)?;
     let free = factor_within(&image)?;
-    let mut parts: Vec<Part> = Vec::new();
+    // the parts over Q (radicals as indeterminates), and over the field of the radicals
+    let (mut parts, mut field_parts) = (Vec::new(), Vec::new());
     let mut proved = true;
+    let mut split = false;
     for (f, e) in &free.factors {
-        for g in split_by_support(f)?
-            .into_iter()
-            .flat_map(|g| irreducible_factors(g, &mut proved))
-        {
-            let parity = parity_of(&g, &angles);
-            match parts.iter_mut().find(|x| x.poly.as_ref() == Some(&g)) {
-                Some(x) => x.multiplicity += e,
-                None => parts.push(Part {
-                    poly: Some(g),
-                    multiplicity: *e,
-                    parity,
-                }),
+        let mut irreducible = Vec::new();
+        for g in split_by_support(f)? {
+            irreducible.extend(irreducible_factors(g, &mut proved));
+        }
+        for g in irreducible {
+            add_part(&mut parts, g.clone(), *e, &angles);
+            match over_radicals(&g, radicals) {
+                OverField::Irreducible => add_part(&mut field_parts, g, *e, &angles),
+                OverField::Split(pieces) => {
+                    split = true;
+                    for piece in pieces {
+                        add_part(&mut field_parts, piece, *e, &angles);
+                    }
+                }
+                OverField::Unknown => {
+                    proved = false;
+                    add_part(&mut field_parts, g, *e, &angles);
+                }
             }
         }
     }
@@ -138,22 +178,58 @@ fn trig_within(p: &Poly) -> Result<Factorization, CasError> {
     for (i, a) in angles.iter().enumerate() {
         let deficit = 2 * a.degree - image.degree(a.tan);
         if deficit > 0 {
-            parts.push(Part {
-                poly: None,
-                multiplicity: deficit,
-                parity: 1 << i,
-            });
+            for list in [&mut parts, &mut field_parts] {
+                list.push(Part {
+                    poly: None,
+                    multiplicity: deficit,
+                    parity: 1 << i,
+                });
+            }
         }
     }
     if limits::exhausted() {
         return Err(CasError::TooLarge("trigonometric factoring".into()));
     }
+    let factors = grouped(&parts, &angles)?;
+    let [r] = radicals else {
+        return checked(p, factors, proved, true);
+    };
+    if !split {
+        return checked(p, factors, proved, true);
+    }
+    // over the field: each factor as the rational grouping has it where they agree, and the
+    // field's unit taken into one simple factor
+    let field_factors: Vec<(Poly, u32)> = grouped(&field_parts, &angles)?
+        .into_iter()
+        .map(|(h, e)| (associate(&h, &factors, *r), e))
+        .collect();
+    match with_unit(p, field_factors, *r) {
+        Some(field_factors) => checked(p, field_factors, proved, true),
+        None => checked(p, factors, false, true),
+    }
+}
+
+/// Adds `g` to the parts, or its multiplicity to the equal part.
+fn add_part(parts: &mut Vec<Part>, g: Poly, multiplicity: u32, angles: &[Angle]) {
+    let parity = parity_of(&g, angles);
+    match parts.iter_mut().find(|x| x.poly.as_ref() == Some(&g)) {
+        Some(x) => x.multiplicity += multiplicity,
+        None => parts.push(Part {
+            poly: Some(g),
+            multiplicity,
+            parity,
+        }),
+    }
+}
+
+/// The parts grouped into trigonometric polynomials (see [`group`]) and mapped back.
+fn grouped(parts: &[Part], angles: &[Angle]) -> Result<Vec<(Poly, u32)>, CasError> {
     let mut factors: Vec<(Poly, u32)> = Vec::new();
-    for (members, multiplicity) in group(&parts) {
-        let back = map_back(&members, &parts, &angles)?;
+    for (members, multiplicity) in group(parts) {
+        let back = map_back(&members, parts, angles)?;
         factors.push((primitive(&back).1, multiplicity));
     }
-    checked(p, factors, proved, true)
+    Ok(factors)
 }
 
 /// A factor of the image (`None`: `cos(q/2)` of the angle its parity names), how often it
@@ -219,7 +295,7 @@ fn half_angle_image(p: &Poly, angles: &[Angle]) -> Result<Poly, CasError> {
 
 /// Splits `f` into factors that each have content one in every variable (the gcd of their
 /// coefficients as a polynomial in it).
-fn split_by_support(f: &Poly) -> Result<Vec<Poly>, CasError> {
+pub(super) fn split_by_support(f: &Poly) -> Result<Vec<Poly>, CasError> {
     let mut out = Vec::new();
     let mut todo = vec![primitive(f).1];
     while let Some(f) = todo.pop() {
@@ -251,7 +327,7 @@ fn split_by_support(f: &Poly) -> Result<Vec<Poly>, CasError> {
 /// The irreducible factors of `g` (content one in every variable): `g` itself when it is proved
 /// irreducible, else its complete factorization; `g` with `proved` cleared when that is out of
 /// reach.
-fn irreducible_factors(g: Poly, proved: &mut bool) -> Vec<Poly> {
+pub(super) fn irreducible_factors(g: Poly, proved: &mut bool) -> Vec<Poly> {
     if proved_irreducible(&g) {
         return vec![g];
     }
@@ -260,9 +336,11 @@ fn irreducible_factors(g: Poly, proved: &mut bool) -> Vec<Poly> {
         Some(None) => return vec![g],
         None => {}
     }
-    match factor_complete(&g) {
-        Some(fs) => fs,
-        None => {
+    // within a budget of its own: out of it, `g` is left whole and not proved
+    let work = COMPLETE_WORK.min(limits::remaining() / 2);
+    match limits::with_work_limit(work, || Ok::<_, CasError>(factor_complete(&g))) {
+        Ok(Some(fs)) => fs,
+        _ => {
             *proved = false;
             vec![g]
         }
@@ -280,11 +358,27 @@ pub(super) fn proved_irreducible(g: &Poly) -> bool {
     if degrees.len() < 2 {
         return false;
     }
-    let Some(&(n, x)) = degrees.iter().filter(|(d, _)| *d > 1).min() else {
-        return false;
-    };
-    let n = n as usize;
-    if n > MAX_PROOF_DEGREE {
+    // each variable in turn, lowest degree first: a proof in any one is a proof
+    let mut order: Vec<(u32, AtomId)> = degrees
+        .into_iter()
+        .filter(|&(d, _)| d > 1 && d as usize <= MAX_PROOF_DEGREE)
+        .collect();
+    order.sort();
+    order
+        .into_iter()
+        .any(|(n, x)| proved_by_degree_patterns(n as usize, |value| image_mod(g, x, value)))
+}
+
+/// Whether the univariate images of a polynomial of degree `n` in some variable, `image_at`
+/// points modulo the prime, prove it irreducible: at each point where the degree survives and
+/// the image is square-free, the degrees of the image's factors are those of a split of the
+/// image that a factorization of the polynomial would give; none admitting a factor of
+/// degree `1..n` is a proof.
+pub(super) fn proved_by_degree_patterns(
+    n: usize,
+    image_at: impl Fn(&dyn Fn(AtomId) -> u64) -> Option<Vec<u64>>,
+) -> bool {
+    if n > 2 * MAX_PROOF_DEGREE {
         return false;
     }
     // possible[k]: a factor of degree k in `x` is not ruled out yet
@@ -295,7 +389,7 @@ pub(super) fn proved_irreducible(g: &Poly) -> bool {
                 ^ (attempt.wrapping_mul(0xD1B5_4A32_D192_ED03) + 0x2545_F491);
             h % MODULUS
         };
-        let Some(image) = image_mod(g, x, &value) else {
+        let Some(image) = image_at(&value) else {
             return false;
         };
         if image.len() != n + 1 {
@@ -400,7 +494,7 @@ fn map_back(members: &[(usize, u32)], parts: &[Part], angles: &[Angle]) -> Resul
         match &part.poly {
             Some(f) => {
                 for _ in 0..count {
-                    g = g.mul_free(f);
+                    g = g.mul(f); // reduced: factors over the field of a radical share it
                 }
                 for (k, a) in angles.iter().enumerate() {
                     half_degree[k] += count * f.degree(a.tan);

@@ -1,0 +1,655 @@
+//! Factoring over the field a radical generates (`K = Q(sqrt(3))`), by Trager's norm method.
+//!
+//! The free-ring factoring takes each radical `r = sqrt(p)` as an indeterminate, so a factor
+//! it proves irreducible may still split once `r^2 = p` (`x^2 - 3 y^2 = (x - r y)(x + r y)`,
+//! and the half-angle image of `sqrt(3) c + s` is `-(t - r)(r t + 1)`). The norm `N(g)`, the
+//! product of `g` and its conjugate (`r -> -r`), is a polynomial over `Q`, and `g = G H` over
+//! `K` gives `N(g) = N(G) N(H)`, both of positive degree: an irreducible norm proves `g`
+//! irreducible over `K`. When the norm is square-free, its irreducible factors `N_i` over `Q`
+//! give the irreducible factors `gcd(g, N_i)` of `g` over `K` (Trager). The norm of a rational
+//! `g` is `g^2`; a shift `x -> x + m r` (an automorphism of `K[x]`) makes it square-free first.
+//! With several radicals (`sqrt(2)`, `sqrt(3)`) the norm over all of them still proves
+//! irreducibility, but a factor whose norm splits is left whole and reported as not proved.
+
+use super::atom::{AtomId, Reduction};
+use super::factor::{factor_within, gcd, primitive};
+use super::kronecker::square_root;
+use super::limits;
+use super::modular::{image_mod, norm_image};
+use super::number::Q;
+use super::poly::{Mono, Poly};
+use super::trig_factor::{irreducible_factors, proved_by_degree_patterns, split_by_support};
+use super::CasError;
+
+/// Shifts `x -> x + m r` tried until the norm is square-free (`0` only where `g` has `r`).
+const SHIFTS: [i64; 4] = [0, 1, 2, 3];
+
+/// What the field of the radicals does to a factor irreducible in the free ring.
+#[derive(Debug)]
+pub(super) enum OverField {
+    /// Irreducible over the field too (or a unit of it, `sqrt(3)` alone).
+    Irreducible,
+    /// Its irreducible factors over the field, each with a rational leading coefficient.
+    Split(Vec<Poly>),
+    /// Not decided: no shift gave a square-free norm, the norm did not factor within reach,
+    /// or it split over several radicals.
+    Unknown,
+}
+
+/// The radicals among the atoms of `p`.
+pub(super) fn radicals_of(p: &Poly) -> Vec<AtomId> {
+    p.atoms()
+        .into_iter()
+        .filter(|a| matches!(a.reduction(), Reduction::Radical(_)))
+        .collect()
+}
+
+/// Work the factoring over the field may spend on one factor before it is left whole as not
+/// proved (and never more than half of what is left).
+const FIELD_WORK: u64 = 1_000_000;
+
+/// Factors `g` (irreducible with the `radicals` as indeterminates, content one) over the
+/// field they generate (see the module docs).
+pub(super) fn over_radicals(g: &Poly, radicals: &[AtomId]) -> OverField {
+    if radicals.is_empty() {
+        return OverField::Irreducible;
+    }
+    let work = FIELD_WORK.min(limits::remaining() / 2);
+    limits::with_work_limit(work, || {
+        Ok::<_, CasError>(over_radicals_within(g, radicals))
+    })
+    .unwrap_or(OverField::Unknown)
+}
+
+fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
+    let Some(x) = g
+        .atoms()
+        .into_iter()
+        .filter(|a| !radicals.contains(a))
+        .min_by_key(|&a| (g.degree(a), a))
+    else {
+        return OverField::Irreducible;
+    };
+    let rational = !radicals.iter().any(|&r| g.degree(r) > 0);
+    let theta = radicals
+        .iter()
+        .fold(Poly::zero(), |acc, &r| acc.add(&Poly::atom(r)));
+    if let [r] = radicals {
+        let field = Field { r: *r };
+        // the cheap proof first: the norm's images modulo the prime, and no content over `K`
+        if !rational && proved_by_norm_images(g, x, *r) && field.content_is_unit(g, x) {
+            return OverField::Irreducible;
+        }
+        // a content over `K` the free ring did not see (both factors have `r`)
+        if !field.content_is_unit(g, x) {
+            let content = field.content(g, x);
+            if !field.is_unit(&content) && !limits::exhausted() {
+                return match field.div(g, &content) {
+                    Some(rest) => split_into(&[content, rest], *r),
+                    None => OverField::Unknown,
+                };
+            }
+        }
+        if let Some(result) = quadratic_over(g, *r) {
+            return result;
+        }
+    }
+    for m in SHIFTS {
+        if m == 0 && rational {
+            continue;
+        }
+        let shift = Poly::atom(x).add(&theta.scale(&Q::from_integer(m.into())));
+        let shifted = substitute(g, x, &shift);
+        if let [r] = radicals {
+            // the cheap proof, after a shift
+            let field = Field { r: *r };
+            if m > 0 && proved_by_norm_images(&shifted, x, *r) && field.content_is_unit(&shifted, x)
+            {
+                return OverField::Irreducible;
+            }
+        }
+        let n = radicals
+            .iter()
+            .fold(shifted.clone(), |n, &r| n.mul(&conjugate(&n, r)));
+        if limits::exhausted() {
+            return OverField::Unknown;
+        }
+        let Some(norm_factors) = factors_over_q(&n) else {
+            if limits::exhausted() {
+                return OverField::Unknown;
+            }
+            if m == 0 {
+                // `g` itself may be no square-free over `K` ((x - r)^2 = x^2 - 2 r x + 3)
+                if let [r] = radicals {
+                    if let Some(split) = square_part(g, x, *r) {
+                        return split;
+                    }
+                }
+            }
+            continue; // not square-free: the next shift
+        };
+        let [r] = radicals else {
+            return if norm_factors.len() == 1 {
+                OverField::Irreducible
+            } else {
+                OverField::Unknown
+            };
+        };
+        if norm_factors.len() == 1 {
+            return OverField::Irreducible;
+        }
+        let field = Field { r: *r };
+        let back = Poly::atom(x).sub(&theta.scale(&Q::from_integer(m.into())));
+        // `N_i = G conj(G)`: where it is quadratic in a variable, `G` is one of its two
+        // linear factors over `K`, found without a gcd; of the others all but the last by a
+        // gcd, the last as the cofactor
+        let mut found = Vec::new();
+        let mut rest = Vec::new();
+        for ni in &norm_factors {
+            match quadratic_factor_dividing(ni, &shifted, *r) {
+                Some(piece) => found.push(piece),
+                None => rest.push(ni),
+            }
+        }
+        if let Some((_, first)) = rest.split_last() {
+            for ni in first {
+                found.push(field.gcd(&shifted, ni));
+            }
+            let known = found.iter().fold(Poly::one(), |acc, f| acc.mul(f));
+            match field.div(&shifted, &known) {
+                Some(cofactor) => found.push(cofactor),
+                None => return OverField::Unknown,
+            }
+        }
+        let mut pieces = Vec::new();
+        for piece in found {
+            if field.is_unit(&piece) || limits::exhausted() {
+                return OverField::Unknown;
+            }
+            pieces.push(field.normalized(&substitute(&piece, x, &back)));
+        }
+        // the pieces multiply back to `g` up to a unit of the field
+        let product = pieces.iter().fold(Poly::one(), |acc, f| acc.mul(f));
+        return match field.div(g, &product) {
+            Some(u) if field.is_unit(&u) && !limits::exhausted() => OverField::Split(pieces),
+            _ => OverField::Unknown,
+        };
+    }
+    OverField::Unknown
+}
+
+/// A `g` of degree two in some variable `x`, with no content in `x` over `K = Q(r)`: it splits
+/// exactly when its discriminant `D` is a square in `K[...]` (a unique factorization domain),
+/// into the primitive parts of `2 A x + B - S` and the cofactor. `S = (T + r U) / 2` with
+/// `T = S + conj(S)`, `r U = S - conj(S)` rational: `T^2 = D + conj(D) + 2 M`,
+/// `p U^2 = D + conj(D) - 2 M`, `M = S conj(S)` the square root of the norm of `D`. `None`
+/// where no variable has degree two or the content is not a unit.
+fn quadratic_over(g: &Poly, r: AtomId) -> Option<OverField> {
+    let field = Field { r };
+    let x = g
+        .atoms()
+        .into_iter()
+        .find(|&x| x != r && g.degree(x) == 2)?;
+    if !field.content_is_unit(g, x) {
+        return None;
+    }
+    let c = g.coefficients_in(x);
+    let d = c[1]
+        .mul(&c[1])
+        .sub(&c[2].mul(&c[0]).scale(&Q::from_integer(4.into())));
+    let Some(s) = field.square_root(&d) else {
+        return Some(OverField::Irreducible);
+    };
+    let linear =
+        Poly::from_coefficients(x, &[c[1].sub(&s), c[2].scale(&Q::from_integer(2.into()))]);
+    let f = field.normalized(&field.primitive_in(&linear, x));
+    let h = field.normalized(&field.div(g, &f)?);
+    Some(OverField::Split(vec![f, h]))
+}
+
+/// The factor over `K = Q(r)` of `n` (rational, irreducible over `Q`, of degree two in some
+/// variable) that divides `g`, if one of its two linear factors does.
+fn quadratic_factor_dividing(n: &Poly, g: &Poly, r: AtomId) -> Option<Poly> {
+    let field = Field { r };
+    let y = n.atoms().into_iter().find(|&y| n.degree(y) == 2)?;
+    let c = n.coefficients_in(y);
+    let d = c[1]
+        .mul(&c[1])
+        .sub(&c[2].mul(&c[0]).scale(&Q::from_integer(4.into())));
+    let s = field.square_root(&d)?;
+    let two_a = c[2].scale(&Q::from_integer(2.into()));
+    [c[1].sub(&s), c[1].add(&s)].into_iter().find_map(|b| {
+        let linear = Poly::from_coefficients(y, &[b, two_a.clone()]);
+        let f = field.primitive_in(&linear, y);
+        field.div(g, &f).map(|_| f)
+    })
+}
+
+/// Where `g` has a repeated factor `d = gcd(g, dg/dx)` over `K = Q(r)`: `g = d (g / d)`, each
+/// factored over `K` in turn; `None` when `g` is square-free over `K`.
+fn square_part(g: &Poly, x: AtomId, r: AtomId) -> Option<OverField> {
+    let field = Field { r };
+    let d = field.gcd(g, &g.formal_derivative(x));
+    if field.is_unit(&d) || limits::exhausted() {
+        return None;
+    }
+    let rest = field.div(g, &d)?;
+    Some(split_into(&[d, rest], r))
+}
+
+/// The factors over `K = Q(r)` of the product of `parts`, each factored in turn (units
+/// dropped).
+fn split_into(parts: &[Poly], r: AtomId) -> OverField {
+    let field = Field { r };
+    let mut pieces = Vec::new();
+    for part in parts {
+        if field.is_unit(part) {
+            continue;
+        }
+        match over_radicals_within(part, &[r]) {
+            OverField::Irreducible => pieces.push(field.normalized(part)),
+            OverField::Split(more) => pieces.extend(more),
+            OverField::Unknown => return OverField::Unknown,
+        }
+    }
+    OverField::Split(pieces)
+}
+
+/// Whether the images of the norm `A^2 - p B^2` of `g = A + r B` modulo the prime prove the
+/// norm free of factors of positive degree in `x` (see
+/// [`super::trig_factor::proved_by_degree_patterns`]).
+fn proved_by_norm_images(g: &Poly, x: AtomId, r: AtomId) -> bool {
+    let Reduction::Radical(p) = r.reduction() else {
+        return false;
+    };
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for (m, q) in g.terms() {
+        if m.degree(r) == 0 {
+            a.push((m.clone(), q.clone()));
+        } else {
+            let rest = Mono(
+                m.factors()
+                    .iter()
+                    .copied()
+                    .filter(|(y, _)| *y != r)
+                    .collect(),
+            );
+            b.push((rest, q.clone()));
+        }
+    }
+    let (a, b) = (Poly::from_terms(a), Poly::from_terms(b));
+    proved_by_degree_patterns(2 * g.degree(x) as usize, |value| {
+        Some(norm_image(
+            &image_mod(&a, x, value)?,
+            &image_mod(&b, x, value)?,
+            p,
+        ))
+    })
+}
+
+/// `h` as the factor among `candidates` it is associated to over `K = Q(r)` (the rational
+/// grouping's form, so that what the field does not change prints as before), else in its
+/// normal form.
+pub(super) fn associate(h: &Poly, candidates: &[(Poly, u32)], r: AtomId) -> Poly {
+    let field = Field { r };
+    candidates
+        .iter()
+        .find(|(f, _)| field.div(f, h).is_some_and(|u| field.is_unit(&u)))
+        .map_or_else(|| field.normalized(h), |(f, _)| f.clone())
+}
+
+/// The factors with the unit of `K = Q(r)` that `p / product` leaves, where it is irrational,
+/// multiplied into a factor that divides once, or else a factor of its own; `None` when the
+/// product does not divide `p`.
+pub(super) fn with_unit(
+    p: &Poly,
+    mut factors: Vec<(Poly, u32)>,
+    r: AtomId,
+) -> Option<Vec<(Poly, u32)>> {
+    let field = Field { r };
+    let mut product = Poly::one();
+    for (f, e) in &factors {
+        product = product.mul(&f.pow(*e).ok()?);
+    }
+    let unit = field.div(p, &product)?;
+    if !field.is_unit(&unit) {
+        return None;
+    }
+    if unit.is_constant() {
+        return Some(factors);
+    }
+    match factors
+        .iter_mut()
+        .filter(|(_, e)| *e == 1)
+        .max_by_key(|(f, _)| f.degree(r))
+    {
+        Some(slot) => slot.0 = primitive(&slot.0.mul(&unit)).1,
+        // every factor repeats: the unit stays a factor of its own (`sqrt(3)`)
+        None => factors.push((primitive(&unit).1, 1)),
+    }
+    Some(factors)
+}
+
+/// `g` with `x` replaced by `value` (Horner's rule, reduced).
+fn substitute(g: &Poly, x: AtomId, value: &Poly) -> Poly {
+    g.coefficients_in(x)
+        .iter()
+        .rev()
+        .fold(Poly::zero(), |acc, c| acc.mul(value).add(c))
+}
+
+/// `g` with the sign of the radical `r` flipped.
+fn conjugate(g: &Poly, r: AtomId) -> Poly {
+    Poly::from_terms(g.terms().iter().map(|(m, q)| {
+        let q = if m.degree(r) % 2 == 1 {
+            -q.clone()
+        } else {
+            q.clone()
+        };
+        (m.clone(), q)
+    }))
+}
+
+/// The irreducible factors over `Q` of a square-free `n`, each proved; `None` when `n` is not
+/// square-free or a factor is out of reach.
+fn factors_over_q(n: &Poly) -> Option<Vec<Poly>> {
+    let free = factor_within(n).ok()?;
+    if free.factors.iter().any(|(_, e)| *e > 1) {
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut proved = true;
+    for (f, _) in &free.factors {
+        for g in split_by_support(f).ok()? {
+            out.extend(irreducible_factors(g, &mut proved));
+        }
+    }
+    (proved && !out.is_empty()).then_some(out)
+}
+
+/// Arithmetic in `K[x, ...]`, `K = Q(r)`: polynomials reduced by `r^2 = p`.
+struct Field {
+    r: AtomId,
+}
+
+impl Field {
+    /// Whether `a` is a nonzero constant of the field.
+    fn is_unit(&self, a: &Poly) -> bool {
+        !a.is_zero() && a.atoms().iter().all(|&x| x == self.r)
+    }
+
+    /// `a / d` over the field, if `d` divides `a`: `a conj(d) / N(d)` with `N(d)` rational.
+    fn div(&self, a: &Poly, d: &Poly) -> Option<Poly> {
+        let c = conjugate(d, self.r);
+        a.mul(&c).div_exact(&d.mul(&c))
+    }
+
+    /// `a` times the unit that makes its leading coefficient (lexicographic, the radical
+    /// aside) rational, primitive over `Q`, or that times `r` where its coefficients are
+    /// smaller: one representative of its associates.
+    fn normalized(&self, a: &Poly) -> Poly {
+        let strip = |m: &Mono| {
+            Mono(
+                m.factors()
+                    .iter()
+                    .copied()
+                    .filter(|(x, _)| *x != self.r)
+                    .collect(),
+            )
+        };
+        let Some(lead) = a
+            .terms()
+            .iter()
+            .map(|(m, _)| strip(m))
+            .max_by(|x, y| x.lex_cmp(y))
+        else {
+            return a.clone();
+        };
+        let lc = Poly::from_terms(
+            a.terms()
+                .iter()
+                .filter(|(m, _)| strip(m) == lead)
+                .map(|(m, q)| (Mono::atom(self.r, m.degree(self.r)), q.clone())),
+        );
+        let rational_lead = primitive(&a.mul(&conjugate(&lc, self.r))).1;
+        // `3 b - r c` is `r (r b - c)`: of it and its `r` multiple, the smaller coefficients
+        let times_r = primitive(&rational_lead.mul(&Poly::atom(self.r))).1;
+        let height = |p: &Poly| -> usize {
+            p.terms()
+                .iter()
+                .map(|(_, q)| (q.numer().bits() + q.denom().bits()) as usize)
+                .sum()
+        };
+        if height(&times_r) < height(&rational_lead) {
+            times_r
+        } else {
+            rational_lead
+        }
+    }
+
+    /// The square root of `d` in `K[...]`, if it has one (see [`quadratic_over`]).
+    fn square_root(&self, d: &Poly) -> Option<Poly> {
+        let Reduction::Radical(p) = self.r.reduction() else {
+            return None;
+        };
+        let conj = conjugate(d, self.r);
+        let trace = d.add(&conj);
+        let m = square_root(&d.mul(&conj))?;
+        let half = Q::new(1.into(), 2.into());
+        let root = Poly::atom(self.r);
+        for sign in [1i64, -1] {
+            let twice_m = m.scale(&Q::from_integer((2 * sign).into()));
+            let Some(t) = square_root(&trace.add(&twice_m)) else {
+                continue;
+            };
+            let Some(u) = square_root(&trace.sub(&twice_m).scale(&Q::new(1.into(), p.into())))
+            else {
+                continue;
+            };
+            for s in [t.add(&root.mul(&u)), t.sub(&root.mul(&u))] {
+                let s = s.scale(&half);
+                if s.mul(&s) == *d {
+                    return Some(s);
+                }
+            }
+        }
+        None
+    }
+
+    /// The gcd over the field, up to a unit: primitive remainder sequences with contents over
+    /// `K[other variables]`, as in the free ring.
+    fn gcd(&self, a: &Poly, b: &Poly) -> Poly {
+        if a.is_zero() {
+            return b.clone();
+        }
+        if b.is_zero() {
+            return a.clone();
+        }
+        if self.is_unit(a) || self.is_unit(b) || !limits::spend(1) {
+            return Poly::one();
+        }
+        let vars = |p: &Poly| {
+            let mut v = p.atoms();
+            v.remove(&self.r);
+            v
+        };
+        let (va, vb) = (vars(a), vars(b));
+        if let Some(&y) = va.symmetric_difference(&vb).next() {
+            return if a.degree(y) > 0 {
+                self.gcd(&self.content(a, y), b)
+            } else {
+                self.gcd(a, &self.content(b, y))
+            };
+        }
+        let Some(x) = va
+            .iter()
+            .copied()
+            .min_by_key(|&x| (a.degree(x) + b.degree(x), x))
+        else {
+            return Poly::one();
+        };
+        let (ca, cb) = (self.content(a, x), self.content(b, x));
+        let (Some(pa), Some(pb)) = (self.div(a, &ca), self.div(b, &cb)) else {
+            return Poly::one();
+        };
+        self.gcd(&ca, &cb).mul(&self.prs(pa, pb, x))
+    }
+
+    /// Whether the content of `p` in `x` is a unit: cheaply where the norms of two
+    /// coefficients are coprime over `Q` (a common factor `c` over `K` would leave `N(c)` in
+    /// both), else by the gcd over `K`.
+    fn content_is_unit(&self, p: &Poly, x: AtomId) -> bool {
+        let coefficients: Vec<Poly> = p
+            .coefficients_in(x)
+            .into_iter()
+            .filter(|c| !c.is_zero())
+            .collect();
+        if coefficients.iter().any(|c| self.is_unit(c)) {
+            return true;
+        }
+        let norms: Vec<Poly> = coefficients
+            .iter()
+            .map(|c| c.mul(&conjugate(c, self.r)))
+            .collect();
+        let mut common: Option<Poly> = None;
+        for n in &norms {
+            let next = match &common {
+                None => n.clone(),
+                Some(g) => match gcd(g, n) {
+                    Ok(g) => g,
+                    Err(_) => break,
+                },
+            };
+            if next.is_constant() {
+                return true;
+            }
+            common = Some(next);
+        }
+        self.is_unit(&self.content(p, x))
+    }
+
+    /// The gcd of the coefficients of `p` in `x`.
+    fn content(&self, p: &Poly, x: AtomId) -> Poly {
+        let mut g = Poly::zero();
+        for c in p.coefficients_in(x).into_iter().filter(|c| !c.is_zero()) {
+            g = self.gcd(&g, &c);
+            if self.is_unit(&g) || limits::exhausted() {
+                return Poly::one();
+            }
+        }
+        g
+    }
+
+    /// `p` divided by its content in `x`, primitive over `Q`.
+    fn primitive_in(&self, p: &Poly, x: AtomId) -> Poly {
+        let c = self.content(p, x);
+        primitive(&self.div(p, &c).unwrap_or_else(|| p.clone())).1
+    }
+
+    /// The gcd of two polynomials primitive in `x`.
+    fn prs(&self, mut a: Poly, mut b: Poly, x: AtomId) -> Poly {
+        if a.degree(x) < b.degree(x) {
+            std::mem::swap(&mut a, &mut b);
+        }
+        loop {
+            let r = self.prem(&a, &b, x);
+            if r.is_zero() || limits::exhausted() {
+                return self.primitive_in(&b, x);
+            }
+            if r.degree(x) == 0 {
+                return Poly::one();
+            }
+            a = b;
+            b = self.primitive_in(&r, x);
+        }
+    }
+
+    /// The pseudo-remainder of `a` by `b` in `x`, reduced.
+    fn prem(&self, a: &Poly, b: &Poly, x: AtomId) -> Poly {
+        let mut ac = a.coefficients_in(x);
+        let bc = b.coefficients_in(x);
+        let db = bc.len() - 1;
+        let lb = &bc[db];
+        while ac.len() > db && !ac.iter().all(Poly::is_zero) {
+            let da = ac.len() - 1;
+            let la = ac[da].clone();
+            let shift = da - db;
+            for (k, slot) in ac.iter_mut().enumerate() {
+                let mut v = lb.mul(slot);
+                if k >= shift {
+                    v = v.sub(&la.mul(&bc[k - shift]));
+                }
+                *slot = v;
+            }
+            while ac.last().is_some_and(Poly::is_zero) {
+                ac.pop();
+            }
+            if limits::exhausted() {
+                return Poly::zero();
+            }
+        }
+        Poly::from_coefficients(x, &ac)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cas::atom::Atom;
+    use crate::cas::symbol::Symbol;
+
+    fn sym(name: &str) -> Poly {
+        Poly::atom(AtomId::of(Atom::Sym(Symbol::constant(name))))
+    }
+
+    fn int(n: i64) -> Q {
+        Q::from_integer(n.into())
+    }
+
+    fn split(g: &Poly, r: &Poly) -> Vec<Poly> {
+        match over_radicals(g, &radicals_of(r)) {
+            OverField::Split(pieces) => pieces,
+            other => panic!("{g:?}: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_difference_of_squares_splits_over_the_radical() {
+        let (x, y, r) = (sym("x"), sym("y"), Poly::atom(AtomId::of(Atom::Radical(3))));
+        let g = x.mul(&x).sub(&y.mul(&y).scale(&int(3)));
+        let pieces = split(&g, &r);
+        assert_eq!(pieces.len(), 2);
+        let product = pieces[0].mul(&pieces[1]);
+        assert_eq!(product, g);
+        // x^2 - 2 y^2 stays irreducible over Q(sqrt 3)
+        let h = x.mul(&x).sub(&y.mul(&y).scale(&int(2)));
+        assert!(matches!(
+            over_radicals(&h, &radicals_of(&r)),
+            OverField::Irreducible
+        ));
+    }
+
+    #[test]
+    fn a_factor_with_the_radical_splits_or_is_proved_by_its_norm() {
+        let (x, y, r) = (sym("x"), sym("y"), Poly::atom(AtomId::of(Atom::Radical(3))));
+        // x^2 + r x y + y^2: norm x^4 - x^2 y^2 + y^4, irreducible
+        let g = x.mul(&x).add(&r.mul(&x).mul(&y)).add(&y.mul(&y));
+        assert!(matches!(
+            over_radicals(&g, &radicals_of(&r)),
+            OverField::Irreducible
+        ));
+        // r t^2 - 2 t - r = -(t - r)(r t + 1): the half-angle image of sqrt(3) c + s
+        let t = sym("t");
+        let image = r.mul(&t).mul(&t).sub(&t.scale(&int(2))).sub(&r);
+        let pieces = split(&image, &r);
+        assert_eq!(pieces.len(), 2);
+        for p in &pieces {
+            assert_eq!(p.degree(t.atoms().into_iter().next().unwrap()), 1);
+        }
+        // two variables: (x + r y + 1)(x - r y + r), free-ring irreducible once reduced
+        let f1 = x.add(&r.mul(&y)).add(&Poly::one());
+        let f2 = x.sub(&r.mul(&y)).add(&r);
+        let pieces = split(&f1.mul(&f2), &r);
+        assert_eq!(pieces.len(), 2);
+    }
+}
