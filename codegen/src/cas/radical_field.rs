@@ -15,7 +15,7 @@ use super::atom::{AtomId, Reduction};
 use super::factor::{factor_within, gcd, primitive};
 use super::kronecker::square_root;
 use super::limits;
-use super::modular::{image_mod, norm_image};
+use super::modular::{gcd_degree_mod, image_mod, norm_image, MODULUS};
 use super::number::Q;
 use super::poly::{Mono, Poly};
 use super::trig_factor::{irreducible_factors, proved_by_degree_patterns, split_by_support};
@@ -507,6 +507,14 @@ impl Field {
         if coefficients.iter().any(|c| self.is_unit(c)) {
             return true;
         }
+        // the two shortest coefficients' norms coprime, by their images modulo the prime
+        let mut by_size: Vec<&Poly> = coefficients.iter().collect();
+        by_size.sort_by_key(|c| c.len());
+        if let [a, b, ..] = by_size.as_slice() {
+            if self.norms_coprime(a, b) {
+                return true;
+            }
+        }
         let norms: Vec<Poly> = coefficients
             .iter()
             .map(|c| c.mul(&conjugate(c, self.r)))
@@ -526,6 +534,54 @@ impl Field {
             common = Some(next);
         }
         self.is_unit(&self.content(p, x))
+    }
+
+    /// Whether `N(a)` and `N(b)` are proved coprime over `Q`: a common factor involves some
+    /// variable `y` of both, and would then divide their univariate images in `y` (at a point
+    /// modulo the prime where the leading coefficients survive); a constant gcd of those
+    /// images, for every such `y`, rules that out. The images of a norm come from those of
+    /// `A` and `B` in `A + r B`, with no symbolic norm.
+    fn norms_coprime(&self, a: &Poly, b: &Poly) -> bool {
+        let Reduction::Radical(p) = self.r.reduction() else {
+            return false;
+        };
+        let parts = |f: &Poly| {
+            let (mut even, mut odd) = (Vec::new(), Vec::new());
+            for (m, q) in f.terms() {
+                if m.degree(self.r) == 0 {
+                    even.push((m.clone(), q.clone()));
+                } else {
+                    let rest = m.factors().iter().copied().filter(|(y, _)| *y != self.r);
+                    odd.push((Mono(rest.collect()), q.clone()));
+                }
+            }
+            (Poly::from_terms(even), Poly::from_terms(odd))
+        };
+        let (pa, pb) = (parts(a), parts(b));
+        let shared: Vec<AtomId> = a
+            .atoms()
+            .intersection(&b.atoms())
+            .copied()
+            .filter(|&y| y != self.r)
+            .collect();
+        shared.iter().all(|&y| {
+            (0..3u64).any(|attempt| {
+                let value = |v: AtomId| -> u64 {
+                    let h = (u64::from(v.slot_number()) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                        ^ (attempt.wrapping_mul(0xD1B5_4A32_D192_ED03) + 0x6A09_E667);
+                    h % MODULUS
+                };
+                let image = |(even, odd): &(Poly, Poly), degree: u32| {
+                    let n =
+                        norm_image(&image_mod(even, y, &value)?, &image_mod(odd, y, &value)?, p);
+                    (n.len() == 2 * degree as usize + 1).then_some(n)
+                };
+                match (image(&pa, a.degree(y)), image(&pb, b.degree(y))) {
+                    (Some(na), Some(nb)) => gcd_degree_mod(na, nb) == 0,
+                    _ => false,
+                }
+            })
+        })
     }
 
     /// The gcd of the coefficients of `p` in `x`.
