@@ -40,15 +40,26 @@ fn expansion(c: &mut Criterion) {
 }
 
 /// Factoring PUMA 560's determinant in the trigonometric ring, to read beside SymPy's
-/// `factor` on its half-angle image (`tests/benches/sympy_factor.py`).
+/// `factor` on its half-angle image (`tests/benches/sympy_factor.py`), and the Jaco's, whose
+/// large factor is proved irreducible over `Q(sqrt(3))`.
 fn factoring(c: &mut Criterion) {
-    let decl = codegen::model::parse_declaration(include_str!("../../generated/models/puma560.dh"))
-        .unwrap();
-    let chain = codegen::model::derive_chain(&decl.chains[0]).unwrap();
-    let det = chain.det_factors.unwrap().product();
-    c.bench_function("factor_trig PUMA 560 det J", |b| {
-        b.iter(|| codegen::cas::factor_trig(black_box(&det)).unwrap())
-    });
+    for (name, model) in [
+        (
+            "factor_trig PUMA 560 det J",
+            include_str!("../../generated/models/puma560.dh"),
+        ),
+        (
+            "factor_trig Jaco det J (over Q(sqrt(3)))",
+            include_str!("models/jaco.dh"),
+        ),
+    ] {
+        let decl = codegen::model::parse_declaration(model).unwrap();
+        let chain = codegen::model::derive_chain(&decl.chains[0]).unwrap();
+        let det = chain.det_factors.unwrap().product();
+        c.bench_function(name, |b| {
+            b.iter(|| codegen::cas::factor_trig(black_box(&det)).unwrap())
+        });
+    }
 }
 
 criterion_group!(benches, expansion, factoring);
