@@ -358,7 +358,8 @@ pub(super) fn proved_irreducible(g: &Poly) -> bool {
     if degrees.len() < 2 {
         return false;
     }
-    // each variable in turn, lowest degree first: a proof in any one is a proof
+    // the variables of lowest degree in turn (at most three: the proof is not counted in
+    // the work budget): a proof in any one is a proof
     let mut order: Vec<(u32, AtomId)> = degrees
         .into_iter()
         .filter(|&(d, _)| d > 1 && d as usize <= MAX_PROOF_DEGREE)
@@ -366,6 +367,7 @@ pub(super) fn proved_irreducible(g: &Poly) -> bool {
     order.sort();
     order
         .into_iter()
+        .take(3)
         .any(|(n, x)| proved_by_degree_patterns(n as usize, |value| image_mod(g, x, value)))
 }
 
