@@ -285,9 +285,20 @@ fn high_degrees_and_many_angles_still_multiply_back() {
     assert_eq!(f.factors.len(), 2);
 }
 
-/// A random trigonometric polynomial of degree at most one in each of two angles.
+/// Sums of up to three integer multiples of products of two of `atoms`.
+fn sums_of_pairs(atoms: fn() -> Vec<Poly>) -> impl Strategy<Value = Poly> {
+    let n = atoms().len();
+    prop::collection::vec((-3i64..=3, 0..n, 0..n), 1..4).prop_map(move |terms| {
+        let a = atoms();
+        terms.iter().fold(Poly::zero(), |acc, (c, i, j)| {
+            acc.add(&Poly::int(*c).mul(&a[*i]).mul(&a[*j]))
+        })
+    })
+}
+
+/// A random trigonometric polynomial of degree at most two in each of two angles.
 fn small_trig() -> impl Strategy<Value = Poly> {
-    let atoms = || {
+    sums_of_pairs(|| {
         vec![
             Poly::one(),
             Poly::cos_of(&Symbol::revolute("q1")),
@@ -296,19 +307,12 @@ fn small_trig() -> impl Strategy<Value = Poly> {
             Poly::sin_of(&Symbol::revolute("q2")),
             Poly::sym(&Symbol::constant("b")),
         ]
-    };
-    prop::collection::vec((-3i64..=3, 0usize..6, 0usize..6), 1..4).prop_map(move |terms| {
-        let a = atoms();
-        terms.iter().fold(Poly::zero(), |acc, (c, i, j)| {
-            acc.add(&Poly::int(*c).mul(&a[*i]).mul(&a[*j]))
-        })
     })
 }
 
-/// A random trigonometric polynomial of degree at most one in each of two angles, with
-/// `sqrt(3)` among its coefficients.
+/// The same with `sqrt(3)` among the coefficients.
 fn radical_trig() -> impl Strategy<Value = Poly> {
-    let atoms = || {
+    sums_of_pairs(|| {
         vec![
             Poly::one(),
             poly("sqrt(3)"),
@@ -317,12 +321,6 @@ fn radical_trig() -> impl Strategy<Value = Poly> {
             Poly::cos_of(&Symbol::revolute("q2")),
             Poly::sym(&Symbol::constant("b")),
         ]
-    };
-    prop::collection::vec((-3i64..=3, 0usize..6, 0usize..6), 1..4).prop_map(move |terms| {
-        let a = atoms();
-        terms.iter().fold(Poly::zero(), |acc, (c, i, j)| {
-            acc.add(&Poly::int(*c).mul(&a[*i]).mul(&a[*j]))
-        })
     })
 }
 

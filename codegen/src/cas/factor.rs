@@ -286,7 +286,7 @@ fn prs(mut a: Poly, mut b: Poly, x: AtomId) -> Poly {
         std::mem::swap(&mut a, &mut b);
     }
     loop {
-        let r = prem(&a, &b, x);
+        let r = pseudo_remainder(&a, &b, x, false);
         if r.is_zero() {
             let c = content_in(&b, x);
             return primitive_fast(&b.div_exact(&c).unwrap_or(b)).1;
@@ -300,8 +300,10 @@ fn prs(mut a: Poly, mut b: Poly, x: AtomId) -> Poly {
     }
 }
 
-/// The pseudo-remainder of `a` by `b` as polynomials in `x`.
-fn prem(a: &Poly, b: &Poly, x: AtomId) -> Poly {
+/// The pseudo-remainder of `a` by `b` as polynomials in `x`, with the reduced products
+/// (`r^2 = p`: over the field of a radical) when `reduced`, else in the free ring.
+pub(super) fn pseudo_remainder(a: &Poly, b: &Poly, x: AtomId, reduced: bool) -> Poly {
+    let times = |f: &Poly, g: &Poly| if reduced { f.mul(g) } else { f.mul_free(g) };
     let mut ac = a.coefficients_in(x);
     let bc = b.coefficients_in(x);
     let db = bc.len() - 1;
@@ -315,9 +317,9 @@ fn prem(a: &Poly, b: &Poly, x: AtomId) -> Poly {
             return Poly::zero();
         }
         for (k, slot) in ac.iter_mut().enumerate() {
-            let mut v = lb.mul_free(slot);
+            let mut v = times(lb, slot);
             if k >= shift {
-                v = v.sub(&la.mul_free(&bc[k - shift]));
+                v = v.sub(&times(&la, &bc[k - shift]));
             }
             *slot = v;
         }

@@ -12,7 +12,7 @@
 //! irreducibility, but a factor whose norm splits is left whole and reported as not proved.
 
 use super::atom::{AtomId, Reduction};
-use super::factor::{factor_within, gcd, primitive};
+use super::factor::{factor_within, gcd, primitive, pseudo_remainder};
 use super::kronecker::square_root;
 use super::limits;
 use super::modular::{gcd_degree_mod, image_mod, norm_image, MODULUS};
@@ -608,7 +608,7 @@ impl Field {
             std::mem::swap(&mut a, &mut b);
         }
         loop {
-            let r = self.prem(&a, &b, x);
+            let r = pseudo_remainder(&a, &b, x, true);
             if r.is_zero() || limits::exhausted() {
                 return self.primitive_in(&b, x);
             }
@@ -618,33 +618,6 @@ impl Field {
             a = b;
             b = self.primitive_in(&r, x);
         }
-    }
-
-    /// The pseudo-remainder of `a` by `b` in `x`, reduced.
-    fn prem(&self, a: &Poly, b: &Poly, x: AtomId) -> Poly {
-        let mut ac = a.coefficients_in(x);
-        let bc = b.coefficients_in(x);
-        let db = bc.len() - 1;
-        let lb = &bc[db];
-        while ac.len() > db && !ac.iter().all(Poly::is_zero) {
-            let da = ac.len() - 1;
-            let la = ac[da].clone();
-            let shift = da - db;
-            for (k, slot) in ac.iter_mut().enumerate() {
-                let mut v = lb.mul(slot);
-                if k >= shift {
-                    v = v.sub(&la.mul(&bc[k - shift]));
-                }
-                *slot = v;
-            }
-            while ac.last().is_some_and(Poly::is_zero) {
-                ac.pop();
-            }
-            if limits::exhausted() {
-                return Poly::zero();
-            }
-        }
-        Poly::from_coefficients(x, &ac)
     }
 }
 
