@@ -36,10 +36,11 @@ use std::collections::BTreeMap;
 /// factorization is returned instead (marked as not proved).
 pub const TRIG_FACTOR_WORK: u64 = 4_000_000;
 
-/// Factors `p` in the ring of trigonometric polynomials (see the module docs). Within its
-/// budget every factor is proved irreducible there and [`Factorization::proved`] is set;
-/// past the budget the free-ring factorization is returned with `proved` unset. The reduced
-/// product of the factors is checked to equal `p` either way.
+/// Factors `p` in the ring of trigonometric polynomials over the rationals extended by its
+/// radical (see the module docs). Within its budget every factor is proved irreducible there
+/// and [`Factorization::proved`] is set; a factor out of reach is left whole with `proved`
+/// unset, and past the whole budget the free-ring factorization is returned with `proved`
+/// unset. The reduced product of the factors is checked to equal `p` either way.
 pub fn factor_trig(p: &Poly) -> Result<Factorization, CasError> {
     factor_trig_within(p, TRIG_FACTOR_WORK)
 }
