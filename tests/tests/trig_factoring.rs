@@ -203,6 +203,14 @@ fn factorizations_that_need_the_relation() {
                 ("cos(q1) - b^2 + sqrt(3) cos(q2)", 1),
             ],
         ),
+        // two norm factors, neither quadratic: one gcd over the field, one cofactor
+        (
+            "(2 cos(q1) cos(q2) + sqrt(3)) (3 sqrt(3) cos(q1) - sin(q1) + 2 cos(q2)^2)",
+            &[
+                ("2 cos(q1) cos(q2) + sqrt(3)", 1),
+                ("3 sqrt(3) cos(q1) - sin(q1) + 2 cos(q2)^2", 1),
+            ],
+        ),
         // a square over the field, its unit sqrt(3) a factor of its own
         (
             "sqrt(3) b^2 + 6 b cos(q2) + 3 sqrt(3) cos(q2)^2",

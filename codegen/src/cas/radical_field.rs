@@ -151,6 +151,8 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
                 None => rest.push(ni),
             }
         }
+        // the gcds with the shortest, the longest as the cofactor
+        rest.sort_by_key(|n| n.len());
         if let Some((_, first)) = rest.split_last() {
             for ni in first {
                 found.push(field.gcd(&shifted, ni));
