@@ -418,3 +418,18 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_split_over_two_radicals_at_once_is_left_whole_and_not_proved() {
+    // with sqrt(2) and sqrt(3) both in it, cos(q1)^2 - 2 b^2 splits over Q(sqrt(2), sqrt(3)),
+    // which is not built: it comes back whole, the product exact, `proved` unset
+    let p = poly("(cos(q1)^2 - 2 b^2) (b + sqrt(2)) (b + sqrt(3))");
+    let f = factor_trig(&p).unwrap();
+    assert_eq!(f.product(), p);
+    assert!(!f.proved);
+    let whole = &factor_trig(&poly("cos(q1)^2 - 2 b^2")).unwrap().factors[0].0;
+    assert!(f.factors.iter().any(|(g, _)| g == whole));
+    // with one radical the same factor is proved irreducible over its field
+    let one = poly("(cos(q1)^2 - 2 b^2) (b + sqrt(3))");
+    assert!(factor_trig(&one).unwrap().proved);
+}
