@@ -152,15 +152,27 @@ fn x_degree(p: &Bi) -> usize {
         .saturating_sub(1)
 }
 
+/// The coefficient of `x^i`, as a polynomial in `y` (untrimmed).
+pub(super) fn column(p: &Bi, i: usize) -> Uni {
+    p.iter()
+        .map(|row| row.get(i).cloned().unwrap_or_else(Q::zero))
+        .collect()
+}
+
+/// The coefficient of `x^i y^j`, the rows and columns grown to hold it.
+pub(super) fn slot(p: &mut Bi, i: usize, j: usize) -> &mut Q {
+    if p.len() <= j {
+        p.resize(j + 1, Vec::new());
+    }
+    if p[j].len() <= i {
+        p[j].resize(i + 1, Q::zero());
+    }
+    &mut p[j][i]
+}
+
 /// The leading coefficient in `x`, as a polynomial in `y`.
 fn lead_x(p: &Bi) -> Uni {
-    let n = x_degree(p);
-    let mut out: Uni = p
-        .iter()
-        .map(|r| r.get(n).cloned().unwrap_or_else(Q::zero))
-        .collect();
-    trim(&mut out);
-    out
+    trimmed(column(p, x_degree(p)))
 }
 
 /// The inverse of a power series with nonzero constant term, modulo `y^d`.
@@ -297,19 +309,9 @@ pub(super) fn divide_rows(p: &Bi, d: &Uni) -> Bi {
     let n = p.iter().map(Vec::len).max().unwrap_or(0);
     let mut out: Bi = Vec::new();
     for i in 0..n {
-        let column: Uni = p
-            .iter()
-            .map(|row| row.get(i).cloned().unwrap_or_else(Q::zero))
-            .collect();
-        let q = div_rem(&trimmed(column), d).0;
+        let q = div_rem(&trimmed(column(p, i)), d).0;
         for (j, c) in q.into_iter().enumerate() {
-            if out.len() <= j {
-                out.resize(j + 1, Vec::new());
-            }
-            if out[j].len() <= i {
-                out[j].resize(i + 1, Q::zero());
-            }
-            out[j][i] = c;
+            *slot(&mut out, i, j) = c;
         }
     }
     trim_bi(&mut out);

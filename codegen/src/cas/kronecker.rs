@@ -146,14 +146,7 @@ fn to_bi(g: &Poly, x: AtomId, others: &[AtomId], weights: &[u64]) -> Bi {
             .zip(weights)
             .map(|(&v, w)| u64::from(m.degree(v)) * w)
             .sum();
-        let (j, i) = (j as usize, m.degree(x) as usize);
-        if out.len() <= j {
-            out.resize(j + 1, Vec::new());
-        }
-        if out[j].len() <= i {
-            out[j].resize(i + 1, Q::zero());
-        }
-        out[j][i] += q;
+        *hensel::slot(&mut out, m.degree(x) as usize, j as usize) += q;
     }
     out
 }
@@ -163,11 +156,7 @@ fn content_in_x(p: &Bi) -> Uni {
     let n = p.iter().map(Vec::len).max().unwrap_or(0);
     let mut g: Uni = Vec::new();
     for i in 0..n {
-        let column: Uni = p
-            .iter()
-            .map(|row| row.get(i).cloned().unwrap_or_else(Q::zero))
-            .collect();
-        g = hensel::gcd(&g, &column);
+        g = hensel::gcd(&g, &hensel::column(p, i));
         if g.len() == 1 {
             break;
         }
@@ -230,14 +219,7 @@ fn bivariate_factors(p: &Bi) -> Option<Vec<Bi>> {
     let from_poly = |q: &Poly| -> Bi {
         let mut out: Bi = Vec::new();
         for (m, c) in q.terms() {
-            let (i, j) = (m.degree(xa) as usize, m.degree(ya) as usize);
-            if out.len() <= j {
-                out.resize(j + 1, Vec::new());
-            }
-            if out[j].len() <= i {
-                out[j].resize(i + 1, Q::zero());
-            }
-            out[j][i] += c;
+            *hensel::slot(&mut out, m.degree(xa) as usize, m.degree(ya) as usize) += c;
         }
         out
     };
