@@ -76,12 +76,13 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
         .fold(Poly::zero(), |acc, &r| acc.add(&Poly::atom(r)));
     if let [r] = radicals {
         let field = Field { r: *r };
+        let unit_content = field.content_is_unit(g, x);
         // the cheap proof first: the norm's images modulo the prime, and no content over `K`
-        if !rational && proved_by_norm_images(g, x, *r) && field.content_is_unit(g, x) {
+        if unit_content && !rational && proved_by_norm_images(g, x, *r) {
             return OverField::Irreducible;
         }
         // a content over `K` the free ring did not see (both factors have `r`)
-        if !field.content_is_unit(g, x) {
+        if !unit_content {
             let content = field.content(g, x);
             if !field.is_unit(&content) && !limits::exhausted() {
                 return match field.div(g, &content) {
@@ -195,16 +196,10 @@ fn quadratic_over(g: &Poly, r: AtomId) -> Option<OverField> {
     if !field.content_is_unit(g, x) {
         return None;
     }
-    let c = g.coefficients_in(x);
-    let d = c[1]
-        .mul(&c[1])
-        .sub(&c[2].mul(&c[0]).scale(&Q::from_integer(4.into())));
-    let Some(s) = field.square_root(&d) else {
+    let Some(f) = field.linear_factors(g, x).and_then(|mut fs| fs.next()) else {
         return Some(OverField::Irreducible);
     };
-    let linear =
-        Poly::from_coefficients(x, &[c[1].sub(&s), c[2].scale(&Q::from_integer(2.into()))]);
-    let f = field.normalized(&field.primitive_in(&linear, x));
+    let f = field.normalized(&f);
     let h = field.normalized(&field.div(g, &f)?);
     Some(OverField::Split(vec![f, h]))
 }
@@ -214,17 +209,9 @@ fn quadratic_over(g: &Poly, r: AtomId) -> Option<OverField> {
 fn quadratic_factor_dividing(n: &Poly, g: &Poly, r: AtomId) -> Option<Poly> {
     let field = Field { r };
     let y = n.atoms().into_iter().find(|&y| n.degree(y) == 2)?;
-    let c = n.coefficients_in(y);
-    let d = c[1]
-        .mul(&c[1])
-        .sub(&c[2].mul(&c[0]).scale(&Q::from_integer(4.into())));
-    let s = field.square_root(&d)?;
-    let two_a = c[2].scale(&Q::from_integer(2.into()));
-    [c[1].sub(&s), c[1].add(&s)].into_iter().find_map(|b| {
-        let linear = Poly::from_coefficients(y, &[b, two_a.clone()]);
-        let f = field.primitive_in(&linear, y);
-        field.div(g, &f).map(|_| f)
-    })
+    field
+        .linear_factors(n, y)?
+        .find(|f| field.div(g, f).is_some())
 }
 
 /// Where `g` has a repeated factor `d = gcd(g, dg/dx)` over `K = Q(r)`: `g = d (g / d)`, each
@@ -370,6 +357,7 @@ fn factors_over_q(n: &Poly) -> Option<Vec<Poly>> {
 }
 
 /// Arithmetic in `K[x, ...]`, `K = Q(r)`: polynomials reduced by `r^2 = p`.
+#[derive(Clone, Copy)]
 struct Field {
     r: AtomId,
 }
@@ -427,6 +415,23 @@ impl Field {
         } else {
             rational_lead
         }
+    }
+
+    /// The primitive parts of `2 A x + B - S` and `2 A x + B + S` (each made when asked for)
+    /// for `g = A x^2 + B x + C` over the field, `S` the square root of the discriminant;
+    /// `None` when it has none there.
+    fn linear_factors(self, g: &Poly, x: AtomId) -> Option<impl Iterator<Item = Poly>> {
+        let c = g.coefficients_in(x);
+        let d = c[1]
+            .mul(&c[1])
+            .sub(&c[2].mul(&c[0]).scale(&Q::from_integer(4.into())));
+        let s = self.square_root(&d)?;
+        let two_a = c[2].scale(&Q::from_integer(2.into()));
+        Some(
+            [c[1].sub(&s), c[1].add(&s)].into_iter().map(move |b| {
+                self.primitive_in(&Poly::from_coefficients(x, &[b, two_a.clone()]), x)
+            }),
+        )
     }
 
     /// The square root of `d` in `K[...]`, if it has one (see [`quadratic_over`]).

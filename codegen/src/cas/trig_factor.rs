@@ -192,12 +192,10 @@ fn trig_one(p: &Poly, radicals: &[AtomId]) -> Result<Factorization, CasError> {
         return Err(CasError::TooLarge("trigonometric factoring".into()));
     }
     let factors = grouped(&parts, &angles)?;
-    let [r] = radicals else {
+    // only a factor over one radical splits
+    let ([r], true) = (radicals, split) else {
         return checked(p, factors, proved, true);
     };
-    if !split {
-        return checked(p, factors, proved, true);
-    }
     // over the field: each factor as the rational grouping has it where they agree, and the
     // field's unit taken into one simple factor
     let field_factors: Vec<(Poly, u32)> = grouped(&field_parts, &angles)?
