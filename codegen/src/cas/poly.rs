@@ -648,7 +648,7 @@ fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
     for &(a, e) in &m.0 {
         match a.reduction() {
             Reduction::Radical(p) if e >= 2 => {
-                c *= super::number::q_pow(&int(p as i64), (e / 2) as i64);
+                c = q_mul(&c, &super::number::q_pow(&int(p as i64), (e / 2) as i64));
                 if e % 2 == 1 {
                     base.push((a, 1));
                 }

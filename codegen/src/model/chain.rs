@@ -53,22 +53,35 @@ fn fixed(entries: &Option<Vec<crate::cas::Expr>>) -> Result<Matrix, CasError> {
 
 /// Derives a serial chain from its declaration.
 pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
-    let mut t = fixed(&decl.base)?;
-    let mut frames = Vec::with_capacity(decl.rows.len());
+    // the elements in order (base, rows, fixed transforms, tool) with the product before each
+    let mut elements = Vec::with_capacity(decl.rows.len() + 2);
+    if decl.base.is_some() {
+        elements.push(fixed(&decl.base)?);
+    }
+    let mut row_ends = Vec::with_capacity(decl.rows.len());
     for row in &decl.rows {
         match row {
             Row::Dh(row) => {
                 let [b, theta, a, alpha] = row.value.clone();
-                t = t.mul(&dh_transform(
+                elements.push(dh_transform(
                     decl.convention,
                     &DhRow { b, theta, a, alpha },
-                )?)?;
-                frames.push(t.clone());
+                )?);
+                row_ends.push(elements.len());
             }
-            Row::Fixed(m) => t = t.mul(&Matrix::from_exprs(4, 4, m)?)?,
+            Row::Fixed(m) => elements.push(Matrix::from_exprs(4, 4, m)?),
         }
     }
-    let transform = t.mul(&fixed(&decl.tool)?)?;
+    if decl.tool.is_some() {
+        elements.push(fixed(&decl.tool)?);
+    }
+    let mut prefixes = vec![Matrix::identity(4)];
+    for e in &elements {
+        let next = prefixes[prefixes.len() - 1].mul(e)?;
+        prefixes.push(next);
+    }
+    let frames: Vec<Matrix> = row_ends.iter().map(|&k| prefixes[k].clone()).collect();
+    let transform = prefixes[elements.len()].clone();
     let local = match &decl.tool_point {
         Some(p) => p
             .iter()
@@ -82,7 +95,10 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         })
     });
     let joints: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
-    let jacobian = geometric_jacobian(&transform, &tool_point, &joints)?;
+    let jacobian = match element_jacobian(&elements, &prefixes, &tool_point, &joints)? {
+        Some(j) => j,
+        None => geometric_jacobian(&transform, &tool_point, &joints)?,
+    };
     let n = joints.len();
     // a chain of fewer than six joints has a determinant where exactly as many rows of its
     // twist do not vanish identically (a planar chain: wz, vx, vy)
@@ -115,6 +131,68 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         det_rows,
         det_factors,
     })
+}
+
+/// The rotation block of a transform.
+fn rotation(m: &Matrix) -> Result<Matrix, CasError> {
+    m.block(0, 0, 3, 3)
+}
+
+/// [`geometric_jacobian`] by the product rule over the elements `E_k` of the chain:
+/// `omega = sum_k P_k vee(dR_k/dq R_k^T)`, with `P_k` the rotation before `E_k`. Where every
+/// element's rotation is orthogonal exactly, this is `vee(dR/dq R^T)` of the whole rotation
+/// in the ring where `cos^2 + sin^2 = 1`, whose canonical form is unique, so the polynomials
+/// are the same; but each product is of one element's few terms, and a D-H row's
+/// `vee(dR R^T)` is a unit axis, so `omega` is a column of `P_k` with no product at all.
+/// `None` when some element's rotation is not orthogonal exactly (a fixed transform written
+/// with rounded entries): the whole rotation's derivative then defines `omega`.
+fn element_jacobian(
+    elements: &[Matrix],
+    prefixes: &[Matrix],
+    p: &[Poly; 3],
+    joints: &[Symbol],
+) -> Result<Option<Matrix>, CasError> {
+    let rotations = elements
+        .iter()
+        .map(rotation)
+        .collect::<Result<Vec<_>, _>>()?;
+    for r in &rotations {
+        if r.mul(&r.transpose())? != Matrix::identity(3) {
+            return Ok(None);
+        }
+    }
+    let mut j = Matrix::zeros(6, joints.len());
+    for (c, q) in joints.iter().enumerate() {
+        let mut omega = [Poly::zero(), Poly::zero(), Poly::zero()];
+        for (k, r) in rotations.iter().enumerate() {
+            if !r.entries().iter().any(|e| e.involves(q)) {
+                continue;
+            }
+            // the skew `dR R^T` of the element alone: its three entries that make `omega`
+            let dr = r.diff(q)?;
+            let entry = |a: usize, b: usize| {
+                (0..3).fold(Poly::zero(), |acc, i| {
+                    acc.add(&dr.get(a, i).mul(r.get(b, i)))
+                })
+            };
+            let local = [entry(2, 1), entry(0, 2), entry(1, 0)];
+            let before = &prefixes[k];
+            for (row, w) in omega.iter_mut().enumerate() {
+                for (i, l) in local.iter().enumerate() {
+                    if !l.is_zero() {
+                        *w = w.add(&before.get(row, i).mul(l));
+                    }
+                }
+            }
+        }
+        for (row, w) in omega.into_iter().enumerate() {
+            j.set(row, c, w);
+        }
+        for (k, pk) in p.iter().enumerate() {
+            j.set(3 + k, c, pk.diff(q)?);
+        }
+    }
+    Ok(Some(j))
 }
 
 /// Column `j`: `omega = vee(dR/dq_j R^T)`, `v = dp/dq_j`. Exact for joints that appear in
@@ -185,4 +263,48 @@ pub fn formula(name: &str, p: &Poly) -> Result<Formula, CasError> {
         text: print::text(&e),
         latex: print::latex(&e),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The element-wise Jacobian is the whole rotation's, polynomial for polynomial: with
+    /// constant angles, a coupled joint (in two rows), a prismatic joint, fixed transforms,
+    /// base and tool, in both conventions; and a rotation that is not orthogonal exactly
+    /// falls back to the whole rotation's derivative.
+    #[test]
+    fn element_jacobian_is_the_whole_rotations() {
+        let chains = [
+            "chain A { convention: distal; columns: theta, d, a, alpha;
+               parameters { a2 = 0.4, d4 = 0.4 }
+               joints { revolute q1, q2, q3; prismatic d5; revolute q6; }
+               base: trans(0, 0, 0.5) * rotz(0.2);
+               table { q1, 0, 0, pi/2; q2 - 0.0427, 0, a2, 0; -q2 + q3, 0, 0.02, -pi/2;
+                       q1, d4 + d5, 0, 0.3; fixed: roty(-pi/5); q6 + 5*pi/9, 0, 0, 0; }
+               tool: rotx(0.3) * trans(0, 0, 0.1); }",
+            "chain B { convention: proximal; columns: alpha, a, theta, d;
+               joints { revolute q1, q2, q3; }
+               table { 0, 0, q1, 0; pi/2, 0.1, q2, 0; 0, 0.3, q3, 0.05; } }",
+        ];
+        for src in chains {
+            let decl = crate::model::parse_declaration(src).unwrap();
+            let chain = derive_chain(&decl.chains[0]).unwrap();
+            let whole =
+                geometric_jacobian(&chain.transform, &chain.tool_point, &chain.joints).unwrap();
+            assert_eq!(chain.jacobian, whole, "{src}");
+        }
+        let skewed = Matrix::from_fn(4, 4, |r, c| match (r, c) {
+            (0, 0) | (1, 1) => Poly::constant(crate::cas::number::ratio(7071, 10000)),
+            (0, 1) => Poly::constant(crate::cas::number::ratio(-7071, 10000)),
+            (1, 0) => Poly::constant(crate::cas::number::ratio(7071, 10000)),
+            (r, c) if r == c => Poly::one(),
+            _ => Poly::zero(),
+        });
+        let prefixes = [Matrix::identity(4), skewed.clone()];
+        let zero = [Poly::zero(), Poly::zero(), Poly::zero()];
+        assert!(element_jacobian(&[skewed], &prefixes, &zero, &[])
+            .unwrap()
+            .is_none());
+    }
 }

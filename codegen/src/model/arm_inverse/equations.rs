@@ -2,6 +2,7 @@
 //! of `L^-1 T R^-1 = M` and the squared length of its translation, each exact because every
 //! element's inverse is checked exactly.
 
+use crate::cas::number::int;
 use crate::cas::{CasError, Matrix, Poly, Symbol};
 use crate::model::decl::ChainDecl;
 
@@ -84,12 +85,37 @@ pub(super) fn equations(
     for m in (0..n).rev() {
         t_right[m] = t_right[m + 1].mul(&inverses[m])?;
     }
+    let translation = |m: &Matrix| {
+        [
+            m.get(0, 3).clone(),
+            m.get(1, 3).clone(),
+            m.get(2, 3).clone(),
+        ]
+    };
+    let dot = |a: &[Poly; 3], b: &[Poly; 3]| {
+        (0..3).fold(Poly::zero(), |acc, r| acc.add(&a[r].mul(&b[r])))
+    };
+    // |t(L^-1 X)|^2 = |t(X) - t(L)|^2 for a rigid L (every element's inverse is checked), so
+    // the squared length of each split's left side comes from |t(X)|^2 once per right end,
+    // |t(L)|^2 once per left end and one dot product, the same polynomial as squaring
+    // `L^-1 X`'s long translation
+    let right_squares: Vec<Poly> = t_right
+        .iter()
+        .map(|x| {
+            let t = translation(x);
+            dot(&t, &t)
+        })
+        .collect();
     let mut out = Vec::new();
     let mut left_inv = Matrix::identity(4);
+    let mut left = Matrix::identity(4);
     for k in 0..n {
         if k > 0 {
             left_inv = inverses[k - 1].mul(&left_inv)?;
+            left = left.mul(&elems[k - 1])?;
         }
+        let left_t = translation(&left);
+        let left_square = dot(&left_t, &left_t);
         let mut middle = Matrix::identity(4);
         for m in k + 1..=n {
             middle = middle.mul(&elems[m - 1])?;
@@ -121,12 +147,11 @@ pub(super) fn equations(
                     }
                 }
             }
-            let square = |m: &Matrix| {
-                (0..3).fold(Poly::zero(), |acc, r| {
-                    acc.add(&m.get(r, 3).mul(m.get(r, 3)))
-                })
-            };
-            let poly = square(&lhs).sub(&square(&middle));
+            let middle_t = translation(&middle);
+            let lhs_square = right_squares[m]
+                .sub(&dot(&translation(&t_right[m]), &left_t).scale(&int(2)))
+                .add(&left_square);
+            let poly = lhs_square.sub(&dot(&middle_t, &middle_t));
             if !poly.is_zero() {
                 out.push(Equation {
                     poly,

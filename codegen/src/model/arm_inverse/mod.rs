@@ -25,7 +25,7 @@ use super::mechanism::elements;
 use crate::cas::{collect, CasError, Matrix, Poly, Symbol, SymbolKind};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
-use poses::{behaviour, OnPoses, Samples};
+use poses::{behaviour, OnPoses, Sampled, Samples};
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -102,7 +102,7 @@ fn polynomial_form(e: &Equation, x: &Symbol) -> Option<Vec<Poly>> {
 /// `a cos x + b sin x + c` of an equation, with `a`, `b` at the samples.
 struct TrigForm {
     coefficients: Vec<Poly>,
-    sampled: [Vec<Vec<f64>>; 2],
+    sampled: [Sampled; 2],
 }
 
 /// The trig form of each (equation, joint) met so far: the search asks again at every stage.
@@ -123,9 +123,9 @@ fn trig_form_sampled(
     }
     let sampled = [samples.eval(&c[0])?, samples.eval(&c[1])?];
     let vanishes = sampled[0]
+        .values
         .iter()
-        .flatten()
-        .zip(sampled[1].iter().flatten())
+        .zip(&sampled[1].values)
         .all(|(a, b)| a.abs() + b.abs() < 1e-9);
     Ok((!vanishes).then_some(TrigForm {
         coefficients: c,
@@ -160,11 +160,6 @@ fn best_step(
     let better = |best: &Option<Ranked>, rank: (u8, usize, usize)| {
         best.as_ref().is_none_or(|(r, _)| rank < *r)
     };
-    let abs = |v: &[Vec<f64>]| {
-        v.iter()
-            .map(|r| r.iter().map(|x| x.abs()).collect())
-            .collect::<Vec<Vec<f64>>>()
-    };
     if x.kind() == SymbolKind::Prismatic {
         for &(_, e) in equations {
             let Some(c) = polynomial_form(e, x) else {
@@ -173,7 +168,8 @@ fn best_step(
             let cost = size(&c);
             let lead = c.last().cloned().unwrap_or_else(Poly::zero);
             let values = samples.eval(&lead)?;
-            let b = behaviour(&values, &abs(&values));
+            let size: Vec<f64> = values.values.iter().map(|x| x.abs()).collect();
+            let b = behaviour(&values, &size);
             if b.zero {
                 continue;
             }
@@ -208,22 +204,26 @@ fn best_step(
             forms.push((e, f));
         }
     }
+    // the pairs' determinants at the samples, in two buffers for all of them
+    let mut det = match forms.first() {
+        Some((_, f)) => f.sampled[0].clone(),
+        None => return Ok(best),
+    };
+    let mut scale = det.values.clone();
     for (i, (e, f)) in forms.iter().enumerate() {
-        let (c, ab) = (&f.coefficients, &f.sampled);
+        let (c, [a_at, b_at]) = (&f.coefficients, &f.sampled);
         let rank = (2, 0, size(c));
         if better(&best, rank) {
             best = Some((rank, step(ArmStepKind::Trig, c.clone(), &[e])));
         }
         for (g, h) in &forms[i + 1..] {
-            let (d, cd) = (&h.coefficients, &h.sampled);
-            let mut det = vec![vec![0.0; ab[0][0].len()]; ab[0].len()];
-            let mut scale = det.clone();
-            for k in 0..det.len() {
-                for v in 0..det[k].len() {
-                    let (p, q) = (ab[0][k][v] * cd[1][k][v], cd[0][k][v] * ab[1][k][v]);
-                    det[k][v] = p - q;
-                    scale[k][v] = p.abs() + q.abs();
-                }
+            let (d, [a2_at, b2_at]) = (&h.coefficients, &h.sampled);
+            let points = a_at.values.iter().zip(&b_at.values);
+            let points = points.zip(a2_at.values.iter().zip(&b2_at.values));
+            for ((((a1, b1), (a2, b2)), d), s) in points.zip(&mut det.values).zip(&mut scale) {
+                let (p, q) = (a1 * b2, a2 * b1);
+                *d = p - q;
+                *s = p.abs() + q.abs();
             }
             let b = behaviour(&det, &scale);
             if b.zero {

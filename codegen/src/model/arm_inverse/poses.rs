@@ -54,9 +54,13 @@ impl OnPoses {
 /// its pose, and the same with one joint moved at a time (which tells the joints a
 /// determinant depends on over the poses). The chosen step is then confirmed exactly.
 pub(super) struct Samples {
-    /// `points[k][0]` is configuration `k`; `points[k][1 + j]` has joint `j` moved.
-    points: Vec<Vec<HashMap<AtomId, f64>>>,
-    values: Vec<Vec<HashMap<String, f64>>>,
+    /// The symbols' values at each point: point `k * variants + v` is configuration `k`
+    /// (`v = 0`) or it with joint `v - 1` moved.
+    values: Vec<HashMap<String, f64>>,
+    /// Each atom met so far at every point.
+    atoms: HashMap<AtomId, Vec<f64>>,
+    /// The configuration and its one-joint moves.
+    variants: usize,
 }
 
 const SAMPLES: usize = 3;
@@ -107,44 +111,59 @@ impl Samples {
                     v.insert(pose[k].name().to_string(), x);
                 }
             }
-            values.push(row);
+            values.extend(row);
         }
-        let points = values
-            .iter()
-            .map(|r| r.iter().map(|_| HashMap::new()).collect())
-            .collect();
-        Ok(Samples { points, values })
+        Ok(Samples {
+            values,
+            atoms: HashMap::new(),
+            variants: joints.len() + 1,
+        })
     }
 
-    /// `p` at every sample: `[k][variant]`.
-    pub(super) fn eval(&mut self, p: &Poly) -> Result<Vec<Vec<f64>>, CasError> {
-        let mut out = Vec::with_capacity(self.values.len());
-        for (row, cache_row) in self.values.iter().zip(&mut self.points) {
-            let mut r = Vec::with_capacity(row.len());
-            for (v, cache) in row.iter().zip(cache_row.iter_mut()) {
-                let mut acc = 0.0;
-                for (mono, q) in p.terms() {
-                    let mut t = to_f64(q);
-                    for &(a, e) in mono.factors() {
-                        let x = match cache.get(&a) {
-                            Some(x) => *x,
-                            None => {
-                                let lookup = |s: &Symbol| v.get(s.name()).copied();
-                                let x = a.to_expr().eval(&lookup)?;
-                                cache.insert(a, x);
-                                x
-                            }
-                        };
-                        t *= x.powi(e as i32);
-                    }
-                    acc += t;
-                }
-                r.push(acc);
-            }
-            out.push(r);
+    /// `a` at every point, evaluated the first time it is met.
+    fn atom(&mut self, a: AtomId) -> Result<&[f64], CasError> {
+        if !self.atoms.contains_key(&a) {
+            let e = a.to_expr();
+            let at = self
+                .values
+                .iter()
+                .map(|v| e.eval(&|s: &Symbol| v.get(s.name()).copied()))
+                .collect::<Result<Vec<f64>, _>>()?;
+            self.atoms.insert(a, at);
         }
-        Ok(out)
+        Ok(&self.atoms[&a])
     }
+
+    /// `p` at every point (`k * variants + v`): each term's coefficient once, each factor's
+    /// values by one lookup.
+    pub(super) fn eval(&mut self, p: &Poly) -> Result<Sampled, CasError> {
+        let n = self.values.len();
+        let mut sum = vec![0.0; n];
+        let mut term = vec![0.0; n];
+        for (mono, q) in p.terms() {
+            term.fill(to_f64(q));
+            for &(a, e) in mono.factors() {
+                for (t, x) in term.iter_mut().zip(self.atom(a)?) {
+                    *t *= x.powi(e as i32);
+                }
+            }
+            for (s, t) in sum.iter_mut().zip(&term) {
+                *s += t;
+            }
+        }
+        Ok(Sampled {
+            values: sum,
+            variants: self.variants,
+        })
+    }
+}
+
+/// A quantity at every sample point: `values[k * variants + v]` at configuration `k`
+/// (`v = 0`) or it with joint `v - 1` moved.
+#[derive(Clone)]
+pub(super) struct Sampled {
+    pub(super) values: Vec<f64>,
+    pub(super) variants: usize,
 }
 
 /// How a sampled quantity behaves over the poses.
@@ -155,26 +174,23 @@ pub(super) struct Behaviour {
     pub(super) depends: usize,
 }
 
-/// `values[k][variant]` with `scale[k][variant]` the size of the terms it was made of.
-pub(super) fn behaviour(values: &[Vec<f64>], scale: &[Vec<f64>]) -> Behaviour {
-    let tol = |k: usize, v: usize| 1e-9 * (1.0 + scale[k][v]);
-    let zero = values
+/// `values` with `scale` the size of the terms it was made of, at the same points.
+pub(super) fn behaviour(values: &Sampled, scale: &[f64]) -> Behaviour {
+    let (x, w) = (&values.values, values.variants);
+    let tol = |i: usize| 1e-9 * (1.0 + scale[i]);
+    let zero = x.iter().enumerate().all(|(i, v)| v.abs() <= tol(i));
+    let first = x[0];
+    let constant = x
         .iter()
         .enumerate()
-        .all(|(k, r)| r.iter().enumerate().all(|(v, x)| x.abs() <= tol(k, v)));
-    let first = values[0][0];
-    let constant = values.iter().enumerate().all(|(k, r)| {
-        r.iter()
-            .enumerate()
-            .all(|(v, x)| (x - first).abs() <= tol(k, v))
-    });
-    let variants = values[0].len();
-    let depends = (1..variants)
+        .all(|(i, v)| (v - first).abs() <= tol(i));
+    let configurations = x.len() / w;
+    let depends = (1..w)
         .filter(|&j| {
-            values
-                .iter()
-                .enumerate()
-                .any(|(k, r)| (r[j] - r[0]).abs() > tol(k, j).max(tol(k, 0)))
+            (0..configurations).any(|k| {
+                let (moved, base) = (k * w + j, k * w);
+                (x[moved] - x[base]).abs() > tol(moved).max(tol(base))
+            })
         })
         .count();
     Behaviour {
