@@ -4,8 +4,8 @@
 use super::expr::{Expr, Func};
 use super::poly::Poly;
 use super::symbol::{Symbol, SymbolKind};
+use rustc_hash::FxHashMap;
 use std::cell::RefCell;
-use std::collections::HashMap;
 use std::rc::Rc;
 
 /// The function of an opaque atom.
@@ -76,10 +76,10 @@ struct Table {
     generation: u32,
     /// What a released atom reads as.
     released: Option<Rc<Atom>>,
-    ids: HashMap<Rc<Atom>, AtomId>,
+    ids: FxHashMap<Rc<Atom>, AtomId>,
     /// The display key of an opaque atom, printed once: sorting compares keys many times, and
     /// printing a large argument each time took minutes.
-    opaque_keys: HashMap<u32, Rc<str>>,
+    opaque_keys: FxHashMap<u32, Rc<str>>,
 }
 
 thread_local! {

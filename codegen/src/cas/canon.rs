@@ -9,7 +9,7 @@ use super::{limits, CasError};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{Signed, ToPrimitive, Zero};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// The canonical form of `e`: expanded, trigonometric functions of sums expanded, exact values
 /// at the supported multiples of `pi`, `s^2 -> 1 - c^2`, `r^2 -> p`.
@@ -49,7 +49,7 @@ fn equal_within(a: &Expr, b: &Expr) -> Result<bool, CasError> {
 
 #[derive(Default)]
 struct Canonicalizer {
-    memo: HashMap<Expr, Poly>,
+    memo: FxHashMap<Expr, Poly>,
 }
 
 impl Canonicalizer {

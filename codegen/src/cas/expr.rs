@@ -138,7 +138,7 @@ impl Hash for Node {
 pub struct Expr(Rc<Node>);
 
 thread_local! {
-    static INTERNER: RefCell<HashSet<Rc<Node>>> = RefCell::new(HashSet::new());
+    static INTERNER: RefCell<rustc_hash::FxHashSet<Rc<Node>>> = RefCell::new(rustc_hash::FxHashSet::default());
 }
 
 impl PartialEq for Expr {
@@ -406,11 +406,15 @@ impl Expr {
 
     /// Substitutes expressions for symbols.
     pub fn subs(&self, map: &HashMap<Symbol, Expr>) -> Expr {
-        let mut memo = HashMap::new();
+        let mut memo = rustc_hash::FxHashMap::default();
         self.subs_memo(map, &mut memo)
     }
 
-    fn subs_memo(&self, map: &HashMap<Symbol, Expr>, memo: &mut HashMap<Expr, Expr>) -> Expr {
+    fn subs_memo(
+        &self,
+        map: &HashMap<Symbol, Expr>,
+        memo: &mut rustc_hash::FxHashMap<Expr, Expr>,
+    ) -> Expr {
         if let Some(e) = memo.get(self) {
             return e.clone();
         }

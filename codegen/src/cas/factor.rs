@@ -359,6 +359,11 @@ fn square_free(f: &Poly) -> Result<Vec<(Poly, u32)>, CasError> {
 fn yun(f: &Poly, x: AtomId) -> Result<Vec<(Poly, u32)>, CasError> {
     let fail =
         || CasError::Unsupported("exact division failed in square-free decomposition".into());
+    // primitive and linear in `x`: irreducible, so square-free (the gcd with the derivative
+    // would take the content in `x` again)
+    if f.degree(x) == 1 {
+        return Ok(vec![(f.clone(), 1)]);
+    }
     let fp = f.formal_derivative(x);
     let g = gcd_fast(f, &fp)?;
     let mut b = f.div_exact(&g).ok_or_else(fail)?;

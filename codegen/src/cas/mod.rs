@@ -51,7 +51,7 @@ pub use atom::{atom_count, released, Atom, AtomId, OpaqueFn};
 pub use canon::{canonical, equal};
 pub use collect::{collect, Collected};
 pub use diff::time_derivative;
-pub use display::display;
+pub use display::{display, with_display_cache};
 pub use error::CasError;
 pub(crate) use expr::arity_error;
 pub use expr::{Expr, Func, Node};

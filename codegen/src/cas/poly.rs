@@ -11,8 +11,9 @@ use super::symbol::Symbol;
 use super::{limits, CasError};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
+use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
 
 /// A monomial: atoms with positive exponents, sorted by id.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -408,7 +409,7 @@ impl Poly {
         // stays with the distinct monomials rather than every term product
         let work = self.len().saturating_mul(other.len());
         let mut terms: Vec<(Mono, Q)> = Vec::with_capacity(work.min(SORTED_PRODUCT));
-        let mut map: HashMap<Mono, Q> = HashMap::new();
+        let mut map: FxHashMap<Mono, Q> = FxHashMap::default();
         let merged = work > SORTED_PRODUCT;
         for (ma, ca) in &self.terms {
             for (mb, cb) in &other.terms {
@@ -583,7 +584,7 @@ impl Poly {
 
     /// Evaluates with f64 arithmetic.
     pub fn eval(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Result<f64, CasError> {
-        let mut cache: HashMap<AtomId, f64> = HashMap::new();
+        let mut cache: FxHashMap<AtomId, f64> = FxHashMap::default();
         let mut acc = 0.0;
         for (m, q) in &self.terms {
             let mut t = to_f64(q);

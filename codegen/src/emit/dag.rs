@@ -3,7 +3,7 @@
 use crate::cas::print::split_sign;
 use crate::cas::{canonical, CasError, Expr, Func, Matrix, Node, Poly, Symbol};
 use num_traits::One;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// A node of a [`Dag`], by index.
 pub type NodeId = usize;
@@ -46,7 +46,7 @@ struct NodeData {
 #[derive(Clone, Debug, Default)]
 pub struct Dag {
     nodes: Vec<NodeData>,
-    by_value: HashMap<Poly, NodeId>,
+    by_value: FxHashMap<Poly, NodeId>,
     joints: Vec<Symbol>,
 }
 
@@ -430,7 +430,7 @@ impl Dag {
     /// `sin_cos` pair counted once.
     pub fn ops(&self, outputs: &[NodeId]) -> usize {
         let order = self.schedule(outputs);
-        let mut sincos_args = std::collections::HashSet::new();
+        let mut sincos_args = rustc_hash::FxHashSet::default();
         let mut n = 0;
         for id in order {
             match &self.nodes[id].op {

@@ -5,7 +5,7 @@ use super::dag::{Dag, NodeId, Op};
 use crate::cas::Func;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// How a function returns its outputs (row-major).
 #[derive(Clone, Debug)]
@@ -98,10 +98,10 @@ fn print_function(
 ) -> TokenStream {
     let order = dag.schedule(f.outputs);
     let ops = dag.ops(f.outputs);
-    let mut names: HashMap<NodeId, TokenStream> = HashMap::new();
+    let mut names: FxHashMap<NodeId, TokenStream> = FxHashMap::default();
     let mut stmts = Vec::new();
-    let mut sincos_done: HashMap<NodeId, ()> = HashMap::new();
-    let arg = |names: &HashMap<NodeId, TokenStream>, n: NodeId| -> TokenStream {
+    let mut sincos_done: FxHashMap<NodeId, ()> = FxHashMap::default();
+    let arg = |names: &FxHashMap<NodeId, TokenStream>, n: NodeId| -> TokenStream {
         match dag.op(n) {
             Op::Const(v) => literal(*v),
             _ => names.get(&n).cloned().unwrap_or_else(|| quote!(f64::NAN)),
@@ -272,10 +272,10 @@ fn print_function(
 pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
     let order = dag.schedule(f.outputs);
     let lanes = quote!(::dh_runtime::Lanes::<L>);
-    let mut names: HashMap<NodeId, TokenStream> = HashMap::new();
+    let mut names: FxHashMap<NodeId, TokenStream> = FxHashMap::default();
     let mut stmts = Vec::new();
-    let mut sincos_done: HashMap<NodeId, ()> = HashMap::new();
-    let arg = |names: &HashMap<NodeId, TokenStream>, n: NodeId| -> TokenStream {
+    let mut sincos_done: FxHashMap<NodeId, ()> = FxHashMap::default();
+    let arg = |names: &FxHashMap<NodeId, TokenStream>, n: NodeId| -> TokenStream {
         match dag.op(n) {
             Op::Const(v) => {
                 let v = literal(*v);
@@ -420,7 +420,7 @@ fn bind_sin_cos(
     order: &[NodeId],
     x: NodeId,
     base: &str,
-    names: &mut HashMap<NodeId, TokenStream>,
+    names: &mut FxHashMap<NodeId, TokenStream>,
 ) -> (TokenStream, TokenStream) {
     let (mut s_name, mut c_name) = (quote!(_), quote!(_));
     for &m in order {

@@ -26,7 +26,7 @@ use crate::cas::{collect, CasError, Matrix, Poly, Symbol, SymbolKind};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
 use poses::{behaviour, OnPoses, Sampled, Samples};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::rc::Rc;
 
 /// How a step finds its joint.
@@ -106,7 +106,7 @@ struct TrigForm {
 }
 
 /// The trig form of each (equation, joint) met so far: the search asks again at every stage.
-type FormCache = HashMap<(usize, usize), Option<Rc<TrigForm>>>;
+type FormCache = FxHashMap<(usize, usize), Option<Rc<TrigForm>>>;
 
 /// The form, or `None` where the equation is not one or its `a`, `b` vanish on the poses (it
 /// says nothing of `x` there).
@@ -361,7 +361,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     let on_poses = OnPoses::new(&pose, fk);
     let mut samples = Samples::new(decl, &joints, &pose, fk)?;
     let mut solved = vec![false; joints.len()];
-    let mut cache = FormCache::new();
+    let mut cache = FormCache::default();
     let mut steps: Vec<ArmStep> = Vec::new();
     while steps.len() < joints.len() {
         let mut best: Option<((u8, usize, usize), usize, ArmStep)> = None;

@@ -6,7 +6,7 @@
 use crate::cas::number::to_f64;
 use crate::cas::{AtomId, CasError, Matrix, Mono, Poly, Symbol};
 use crate::model::decl::ChainDecl;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// `p` with the pose symbols replaced by the end transform's entries: its value at every
 /// pose the arm reaches, as a polynomial in the joints. The pose symbols are not independent
@@ -56,9 +56,9 @@ impl OnPoses {
 pub(super) struct Samples {
     /// The symbols' values at each point: point `k * variants + v` is configuration `k`
     /// (`v = 0`) or it with joint `v - 1` moved.
-    values: Vec<HashMap<String, f64>>,
+    values: Vec<FxHashMap<String, f64>>,
     /// Each atom met so far at every point.
-    atoms: HashMap<AtomId, Vec<f64>>,
+    atoms: FxHashMap<AtomId, Vec<f64>>,
     /// The configuration and its one-joint moves.
     variants: usize,
 }
@@ -82,7 +82,7 @@ impl Samples {
         };
         let mut values = Vec::new();
         for _ in 0..SAMPLES {
-            let mut base = HashMap::new();
+            let mut base = FxHashMap::default();
             for p in &decl.parameters {
                 let d = p.default.unwrap_or(1.0);
                 base.insert(
@@ -115,7 +115,7 @@ impl Samples {
         }
         Ok(Samples {
             values,
-            atoms: HashMap::new(),
+            atoms: FxHashMap::default(),
             variants: joints.len() + 1,
         })
     }
