@@ -135,6 +135,25 @@ proptest! {
     }
 }
 
+/// A product a random search found (`f^2 g`, 18 terms in five atoms) whose square-free
+/// decomposition ran past the factoring budget: the gcd with a derivative swelled in the
+/// remainder sequences and the heuristic gcd's numbers grew past its limit. The modular gcd
+/// finds it.
+#[test]
+fn a_random_square_whose_gcd_swelled_factors() {
+    let t = article_table();
+    let f = poly(&t, "-3 h1^2 h2^2 L4^2 - h1^2 h2^2 b2 c1 - 3 L4 b2^2 c1");
+    let g = poly(&t, "-1 + 3 h1^2 c1^2 - 3 h2^2 L4^2 b2^2 c1");
+    let p = f.pow(2).unwrap().mul(&g);
+    let fac = factor(&p).unwrap();
+    assert_eq!(fac.product(), p);
+    let exponents: Vec<u32> = fac.factors.iter().map(|(_, e)| *e).collect();
+    assert_eq!(fac.factors.len(), 2, "{:?}", fac.factors);
+    assert!(exponents.contains(&2) && exponents.contains(&1));
+    let squared = &fac.factors.iter().find(|(_, e)| *e == 2).unwrap().0;
+    assert!(f.div_exact(squared).is_some_and(|q| q.is_constant()));
+}
+
 /// A product a random search found (`f^2 g`, 27 terms in five atoms) that once ran past the
 /// factoring budget.
 #[test]

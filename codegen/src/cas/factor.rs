@@ -172,6 +172,9 @@ fn charge(n: usize) -> bool {
 /// Work the remainder sequences get before the heuristic gcd is tried.
 const QUICK_GCD_WORK: u64 = 20_000;
 
+/// Work the heuristic gcd gets before the remainder sequences and the modular gcd.
+const HEURISTIC_GCD_WORK: u64 = 100_000;
+
 /// The gcd up to a constant factor (sign normalized by the internal term order), or
 /// [`CasError::TooLarge`] when its remainder sequences exceed the work limit.
 fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
@@ -190,10 +193,17 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
     let g = match quick {
         Ok(g) => g,
         Err(_) => {
-            match super::heuristic_gcd::heuristic_gcd(&primitive_fast(&a).1, &primitive_fast(&b).1)
-            {
-                Some(g) => g,
-                None => gcd_rec(&a, &b),
+            // within a budget of its own: where its numbers grow it gives up, and the
+            // remainder sequences (with the modular gcd) get the rest
+            let heuristic = super::limits::with_work_limit(HEURISTIC_GCD_WORK, || {
+                Ok::<_, CasError>(super::heuristic_gcd::heuristic_gcd(
+                    &primitive_fast(&a).1,
+                    &primitive_fast(&b).1,
+                ))
+            });
+            match heuristic {
+                Ok(Some(g)) => g,
+                _ => gcd_rec(&a, &b),
             }
         }
     };
@@ -239,7 +249,14 @@ fn gcd_rec(a: &Poly, b: &Poly) -> Poly {
     let pa = a.div_exact(&ca).unwrap_or_else(|| a.clone());
     let pb = b.div_exact(&cb).unwrap_or_else(|| b.clone());
     let c = gcd_rec(&ca, &cb);
-    primitive_fast(&c.mul_free(&prs(pa, pb, x))).1
+    // past degree one the remainder sequences can swell; the modular gcd's images do not
+    let g = if pa.degree(x).min(pb.degree(x)) >= 2 && pa.len().min(pb.len()) >= 2 {
+        super::modular_gcd::modular_gcd(&pa, &pb, x)
+    } else {
+        None
+    };
+    let g = g.unwrap_or_else(|| prs(pa, pb, x));
+    primitive_fast(&c.mul_free(&g)).1
 }
 
 /// A proof that `gcd(a, b)` does not involve `x`: at a point for the other atoms where both

@@ -39,6 +39,7 @@ mod heuristic_gcd;
 mod kronecker;
 mod matrix;
 mod modular;
+mod modular_gcd;
 pub mod number;
 mod parse;
 mod poly;

@@ -8,19 +8,19 @@ use super::poly::Poly;
 /// The Mersenne prime 2^61 - 1.
 pub(super) const MODULUS: u64 = (1 << 61) - 1;
 
-fn mul_mod(a: u64, b: u64) -> u64 {
+pub(super) fn mul_mod(a: u64, b: u64) -> u64 {
     ((u128::from(a) * u128::from(b)) % u128::from(MODULUS)) as u64
 }
 
-fn add_mod(a: u64, b: u64) -> u64 {
+pub(super) fn add_mod(a: u64, b: u64) -> u64 {
     (a + b) % MODULUS
 }
 
-fn sub_mod(a: u64, b: u64) -> u64 {
+pub(super) fn sub_mod(a: u64, b: u64) -> u64 {
     (a + MODULUS - b) % MODULUS
 }
 
-fn pow_mod(mut a: u64, mut e: u64) -> u64 {
+pub(super) fn pow_mod(mut a: u64, mut e: u64) -> u64 {
     let mut acc = 1;
     while e > 0 {
         if e & 1 == 1 {
@@ -32,12 +32,12 @@ fn pow_mod(mut a: u64, mut e: u64) -> u64 {
     acc
 }
 
-fn inv_mod(a: u64) -> u64 {
+pub(super) fn inv_mod(a: u64) -> u64 {
     pow_mod(a, MODULUS - 2)
 }
 
 /// A rational modulo the prime (`None` when the denominator vanishes there).
-fn q_mod(q: &Q) -> Option<u64> {
+pub(super) fn q_mod(q: &Q) -> Option<u64> {
     use num_bigint::BigInt;
     let m = BigInt::from(MODULUS);
     let reduce = |n: &BigInt| -> u64 {
@@ -90,7 +90,7 @@ pub(super) fn norm_image(a: &[u64], b: &[u64], p: u64) -> Vec<u64> {
     out
 }
 
-fn trim(a: &mut Vec<u64>) {
+pub(super) fn trim(a: &mut Vec<u64>) {
     while a.last() == Some(&0) {
         a.pop();
     }
@@ -111,7 +111,7 @@ fn rem(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
 }
 
 /// `a / b` for `b` dividing `a`.
-fn quotient(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
+pub(super) fn quotient(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
     if a.len() < b.len() {
         return Vec::new();
     }
@@ -130,7 +130,7 @@ fn quotient(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
 }
 
 /// The monic gcd (Euclid).
-fn gcd(mut a: Vec<u64>, mut b: Vec<u64>) -> Vec<u64> {
+pub(super) fn gcd(mut a: Vec<u64>, mut b: Vec<u64>) -> Vec<u64> {
     while !b.is_empty() {
         let r = rem(a, &b);
         a = b;
