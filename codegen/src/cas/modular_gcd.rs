@@ -226,15 +226,17 @@ fn gcd_mod(a: &Mp, b: &Mp, k: usize) -> Option<Mp> {
     let (cb, b) = split_content(b, k);
     let content = gcd_uni(ca, cb);
     let lead = |p: &Mp| in_variable(p, k).into_iter().next().map(|(_, u)| u);
-    let gamma = gcd_uni(lead(&a)?, lead(&b)?);
+    let (lead_a, lead_b) = (lead(&a)?, lead(&b)?);
+    let gamma = gcd_uni(lead_a.clone(), lead_b.clone());
     let bound = (gamma.len() - 1) + degree_in(&a, k).min(degree_in(&b, k));
     // Newton interpolation of the images, each scaled to leading coefficient gamma(alpha)
     let mut h: Option<(Mp, Vec<u32>)> = None;
     let mut q: Vec<u64> = vec![1];
     let mut points = 0usize;
     for alpha in 1..=MAX_POINTS {
+        // where a leading coefficient vanishes the image's degree drops: not a lucky point
         let g_alpha = value_at(&gamma, alpha);
-        if g_alpha == 0 {
+        if g_alpha == 0 || value_at(&lead_a, alpha) == 0 || value_at(&lead_b, alpha) == 0 {
             continue;
         }
         let (ea, eb) = (evaluate(&a, k, alpha), evaluate(&b, k, alpha));
@@ -256,7 +258,7 @@ fn gcd_mod(a: &Mp, b: &Mp, k: usize) -> Option<Mp> {
                 }
                 let diff = sorted(diff);
                 if !diff.is_empty() {
-                    let w = mul_mod(1, inv_mod(value_at(&q, alpha)));
+                    let w = inv_mod(value_at(&q, alpha));
                     let scaled: Mp = diff.into_iter().map(|(e, c)| (e, mul_mod(c, w))).collect();
                     let step = times_univariate(&scaled, &q, k);
                     let mut sum: FxHashMap<Vec<u32>, u64> = current.drain(..).collect();
