@@ -107,19 +107,23 @@ pub(super) fn equations(
         })
         .collect();
     let mut out = Vec::new();
-    let mut left_inv = Matrix::identity(4);
     let mut left = Matrix::identity(4);
+    // `L^-1 T R^-1` for the current left end, for each right end: moving the left end on is
+    // one product with a single element's inverse, whose entries are short
+    let mut sides = t_right.clone();
     for k in 0..n {
         if k > 0 {
-            left_inv = inverses[k - 1].mul(&left_inv)?;
             left = left.mul(&elems[k - 1])?;
+            for side in &mut sides[k + 1..] {
+                *side = inverses[k - 1].mul(side)?;
+            }
         }
         let left_t = translation(&left);
         let left_square = dot(&left_t, &left_t);
         let mut middle = Matrix::identity(4);
         for m in k + 1..=n {
             middle = middle.mul(&elems[m - 1])?;
-            let lhs = left_inv.mul(&t_right[m])?;
+            let lhs = &sides[m];
             let split = format!(
                 "{}T{} = {}",
                 names[..k]

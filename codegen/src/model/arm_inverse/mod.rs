@@ -218,6 +218,12 @@ fn best_step(
         }
         for (g, h) in &forms[i + 1..] {
             let (d, [a2_at, b2_at]) = (&h.coefficients, &h.sampled);
+            // no pair ranks better than a constant determinant of its size: past the best
+            // so far, its samples need not be looked at
+            let cost = size(c) + size(d);
+            if !better(&best, (0, 0, cost)) {
+                continue;
+            }
             let points = a_at.values.iter().zip(&b_at.values);
             let points = points.zip(a2_at.values.iter().zip(&b2_at.values));
             for ((((a1, b1), (a2, b2)), d), s) in points.zip(&mut det.values).zip(&mut scale) {
@@ -229,7 +235,7 @@ fn best_step(
             if b.zero {
                 continue;
             }
-            let rank = (u8::from(!b.constant), b.depends, size(c) + size(d));
+            let rank = (u8::from(!b.constant), b.depends, cost);
             if better(&best, rank) {
                 let mut coefficients = c.clone();
                 coefficients.extend(d.iter().cloned());
