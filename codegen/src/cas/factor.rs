@@ -187,9 +187,11 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
     let (ma, mb) = (monomial_content(a), monomial_content(b));
     let (a, b) = (divide_mono(a, &ma), divide_mono(b, &mb));
     // remainder sequences first, within a small budget: fastest where they do not swell; where
-    // they do (many atoms), the heuristic, and the remainder sequences again if it gives up
-    let quick =
-        super::limits::with_work_limit(QUICK_GCD_WORK, || Ok::<_, CasError>(gcd_rec(&a, &b)));
+    // they do (many atoms), the heuristic, and if it gives up the remainder sequences again
+    // with the modular gcd tried first past degree one
+    let quick = super::limits::with_work_limit(QUICK_GCD_WORK, || {
+        Ok::<_, CasError>(gcd_rec(&a, &b, false))
+    });
     let g = match quick {
         Ok(g) => g,
         Err(_) => {
@@ -203,7 +205,7 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
             });
             match heuristic {
                 Ok(Some(g)) => g,
-                _ => gcd_rec(&a, &b),
+                _ => gcd_rec(&a, &b, true),
             }
         }
     };
@@ -217,7 +219,7 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
     Ok(primitive_fast(&g.mul_mono(&ma.gcd(&mb))).1)
 }
 
-fn gcd_rec(a: &Poly, b: &Poly) -> Poly {
+fn gcd_rec(a: &Poly, b: &Poly, modular: bool) -> Poly {
     if a.is_constant() || b.is_constant() || !charge(1) {
         return Poly::one();
     }
@@ -240,17 +242,17 @@ fn gcd_rec(a: &Poly, b: &Poly) -> Poly {
     // Variables of only one side cannot occur in the gcd: take contents in them first.
     if let Some(&y) = aa.symmetric_difference(&ba).next() {
         return if a.degree(y) > 0 {
-            gcd_rec(&content_in(a, y), b)
+            gcd_rec(&content_with(a, y, modular), b, modular)
         } else {
-            gcd_rec(a, &content_in(b, y))
+            gcd_rec(a, &content_with(b, y, modular), modular)
         };
     }
-    let (ca, cb) = (content_in(a, x), content_in(b, x));
+    let (ca, cb) = (content_with(a, x, modular), content_with(b, x, modular));
     let pa = a.div_exact(&ca).unwrap_or_else(|| a.clone());
     let pb = b.div_exact(&cb).unwrap_or_else(|| b.clone());
-    let c = gcd_rec(&ca, &cb);
+    let c = gcd_rec(&ca, &cb, modular);
     // past degree one the remainder sequences can swell; the modular gcd's images do not
-    let g = if pa.degree(x).min(pb.degree(x)) >= 2 && pa.len().min(pb.len()) >= 2 {
+    let g = if modular && pa.degree(x).min(pb.degree(x)) >= 2 && pa.len().min(pb.len()) >= 2 {
         super::modular_gcd::modular_gcd(&pa, &pb, x)
     } else {
         None
@@ -284,12 +286,17 @@ fn coprime_in(a: &Poly, b: &Poly, x: AtomId) -> bool {
 
 /// The gcd of the coefficients of `p` as a polynomial in `x`.
 pub(super) fn content_in(p: &Poly, x: AtomId) -> Poly {
+    content_with(p, x, false)
+}
+
+/// [`content_in`], its gcds with the modular gcd when `modular`.
+fn content_with(p: &Poly, x: AtomId, modular: bool) -> Poly {
     let mut g = Poly::zero();
     for c in p.coefficients_in(x).into_iter().filter(|c| !c.is_zero()) {
         g = if g.is_zero() {
             primitive_fast(&c).1
         } else {
-            gcd_rec(&g, &c)
+            gcd_rec(&g, &c, modular)
         };
         if g.is_one() {
             break;
