@@ -332,6 +332,20 @@ fn radical_trig() -> impl Strategy<Value = Poly> {
     })
 }
 
+/// The same with `sqrt(2)` and `sqrt(3)` among the coefficients.
+fn two_radical_trig() -> impl Strategy<Value = Poly> {
+    sums_of_pairs(|| {
+        vec![
+            Poly::one(),
+            poly("sqrt(2)"),
+            poly("sqrt(3)"),
+            Poly::cos_of(&Symbol::revolute("q1")),
+            Poly::sin_of(&Symbol::revolute("q1")),
+            Poly::sym(&Symbol::constant("b")),
+        ]
+    })
+}
+
 /// A random trigonometric polynomial of degree up to three in each of three angles and two
 /// parameters.
 fn wide_trig() -> impl Strategy<Value = Poly> {
@@ -395,6 +409,38 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, max_shrink_time: 20_000, ..ProptestConfig::default() })]
+
+    /// Over `Q(sqrt(2), sqrt(3))`: the product comes back, and in a result marked proved no
+    /// factor splits again over the field of the radicals in the product (each is factored
+    /// beside a linear factor for each of them, which brings it in).
+    #[test]
+    fn products_over_two_radicals_factor_into_irreducibles(f in two_radical_trig(), g in two_radical_trig()) {
+        let p = f.mul(&g);
+        let fac = factor_trig(&p).unwrap();
+        prop_assert_eq!(fac.product(), p.clone());
+        if !fac.proved {
+            return Ok(());
+        }
+        // the field is that of the radicals in `p`: a linear factor for each brings it in
+        let radicals = poly("sqrt(2) + sqrt(3)");
+        let present: Vec<&str> = ["sqrt(2)", "sqrt(3)"]
+            .into_iter()
+            .filter(|r| poly(r).atoms().is_subset(&p.atoms()))
+            .collect();
+        let probe = present.iter().fold(Poly::one(), |acc, r| acc.mul(&poly(&format!("r + {r}"))));
+        for (h, _) in &fac.factors {
+            // a unit of the field (`√2`) stands as a factor of its own
+            let unit = h.atoms().iter().all(|a| radicals.atoms().contains(a));
+            if !unit {
+                let again = factor_trig(&h.mul(&probe)).unwrap();
+                prop_assert_eq!(again.factors.len(), 1 + present.len(), "{}", print::text(&h.to_expr()));
+            }
+        }
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig { cases: 16, max_shrink_time: 20_000, ..ProptestConfig::default() })]
 
     /// Larger products, some past the factoring budget: the product comes back (or, where
@@ -420,16 +466,39 @@ proptest! {
 }
 
 #[test]
-fn a_split_over_two_radicals_at_once_is_left_whole_and_not_proved() {
-    // with sqrt(2) and sqrt(3) both in it, cos(q1)^2 - 2 b^2 splits over Q(sqrt(2), sqrt(3)),
-    // which is not built: it comes back whole, the product exact, `proved` unset
+fn a_split_over_two_radicals_at_once() {
+    let texts = |f: &codegen::cas::Factorization| -> Vec<String> {
+        f.factors
+            .iter()
+            .map(|(g, e)| format!("{}^{e}", print::text(&g.to_expr())))
+            .collect()
+    };
+    // with sqrt(2) and sqrt(3) both in it, cos(q1)^2 - 2 b^2 splits over Q(sqrt(2), sqrt(3))
+    // (the norm over both radicals factored, each factor a gcd over the field of degree 4)
     let p = poly("(cos(q1)^2 - 2 b^2) (b + sqrt(2)) (b + sqrt(3))");
     let f = factor_trig(&p).unwrap();
     assert_eq!(f.product(), p);
-    assert!(!f.proved);
-    let whole = &factor_trig(&poly("cos(q1)^2 - 2 b^2")).unwrap().factors[0].0;
-    assert!(f.factors.iter().any(|(g, _)| g == whole));
-    // with one radical the same factor is proved irreducible over its field
+    assert!(f.proved, "{:?}", texts(&f));
+    assert_eq!(
+        texts(&f),
+        [
+            "b + √2^1",
+            "√2 b + cos(q_1)^1",
+            "√2 b - cos(q_1)^1",
+            "b + √3^1"
+        ]
+    );
+    // a factor with both radicals in it: the product of b - sqrt(2) - sqrt(3) and
+    // b + sqrt(2) - sqrt(3), rational in sqrt(2), comes back as the two
+    let q = poly("(b - sqrt(2) - sqrt(3)) (b + sqrt(2) - sqrt(3)) (cos(q1) + sqrt(2))");
+    let f = factor_trig(&q).unwrap();
+    assert_eq!(f.product(), q);
+    assert!(f.proved, "{:?}", texts(&f));
+    assert_eq!(
+        texts(&f),
+        ["b + √2 - √3^1", "cos(q_1) + √2^1", "√2 - b + √3^1"]
+    );
+    // with one radical the rational factor is proved irreducible over its field
     let one = poly("(cos(q1)^2 - 2 b^2) (b + sqrt(3))");
     assert!(factor_trig(&one).unwrap().proved);
 }

@@ -21,7 +21,7 @@ pub struct Factorization {
     /// Primitive factors with integer coefficients and positive leading term, in display order.
     pub factors: Vec<(Poly, u32)>,
     /// Whether every factor is proved irreducible in the ring of trigonometric polynomials
-    /// over the rationals extended by the input's radical, or is a unit of that field (see
+    /// over the rationals extended by the input's radicals, or is a unit of that field (see
     /// [`super::factor_trig`]); the free-ring [`factor`] does not try.
     pub proved: bool,
 }

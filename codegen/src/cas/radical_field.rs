@@ -8,8 +8,10 @@
 //! irreducible over `K`. When the norm is square-free, its irreducible factors `N_i` over `Q`
 //! give the irreducible factors `gcd(g, N_i)` of `g` over `K` (Trager). The norm of a rational
 //! `g` is `g^2`; a shift `x -> x + m r` (an automorphism of `K[x]`) makes it square-free first.
-//! With several radicals (`sqrt(2)`, `sqrt(3)`) the norm over all of them still proves
-//! irreducibility, but a factor whose norm splits is left whole and reported as not proved.
+//! With several radicals (`sqrt(2)`, `sqrt(3)`) the norm is over all of them (the product of
+//! the `2^k` conjugates, a shift by `m (r_1 + ... + r_k)`, a primitive element), and the gcds
+//! and divisions are over `Q(r_1, ..., r_k)`, a divisor's other conjugates making its norm
+//! rational; the quadratic shortcut and the cheap content test are for one radical only.
 
 use super::atom::{AtomId, Reduction};
 use super::factor::{factor_within, gcd, primitive, pseudo_remainder};
@@ -31,8 +33,8 @@ pub(super) enum OverField {
     Irreducible,
     /// Its irreducible factors over the field, each with a rational leading coefficient.
     Split(Vec<Poly>),
-    /// Not decided: no shift gave a square-free norm, the norm did not factor within reach,
-    /// or it split over several radicals.
+    /// Not decided: no shift gave a square-free norm, or the norm or a gcd over the field did
+    /// not finish within reach.
     Unknown,
 }
 
@@ -74,23 +76,27 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
     let theta = radicals
         .iter()
         .fold(Poly::zero(), |acc, &r| acc.add(&Poly::atom(r)));
+    let Some(field) = Field::of_all(radicals) else {
+        return OverField::Irreducible;
+    };
+    let unit_content = field.content_is_unit(g, x);
+    // the cheap proof first: the norm's images modulo the prime, and no content over `K`
     if let [r] = radicals {
-        let field = Field { r: *r };
-        let unit_content = field.content_is_unit(g, x);
-        // the cheap proof first: the norm's images modulo the prime, and no content over `K`
         if unit_content && !rational && proved_by_norm_images(g, x, *r) {
             return OverField::Irreducible;
         }
-        // a content over `K` the free ring did not see (both factors have `r`)
-        if !unit_content {
-            let content = field.content(g, x);
-            if !field.is_unit(&content) && !limits::exhausted() {
-                return match field.div(g, &content) {
-                    Some(rest) => split_into(&[content, rest], *r),
-                    None => OverField::Unknown,
-                };
-            }
+    }
+    // a content over `K` the free ring did not see (both factors have a radical)
+    if !unit_content {
+        let content = field.content(g, x);
+        if !field.is_unit(&content) && !limits::exhausted() {
+            return match field.div(g, &content) {
+                Some(rest) => split_into(&[content, rest], radicals),
+                None => OverField::Unknown,
+            };
         }
+    }
+    if let [r] = radicals {
         if let Some(result) = quadratic_over(g, *r) {
             return result;
         }
@@ -103,7 +109,7 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
         let shifted = substitute(g, x, &shift);
         if let [r] = radicals {
             // the cheap proof, after a shift
-            let field = Field { r: *r };
+            let field = Field::of(r);
             if m > 0 && proved_by_norm_images(&shifted, x, *r) && field.content_is_unit(&shifted, x)
             {
                 return OverField::Irreducible;
@@ -121,25 +127,18 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
             }
             if m == 0 {
                 // `g` itself may be no square-free over `K` ((x - r)^2 = x^2 - 2 r x + 3)
-                if let [r] = radicals {
-                    if let Some(split) = square_part(g, x, *r) {
-                        return split;
-                    }
+                if let Some(split) = square_part(g, x, radicals) {
+                    return split;
                 }
             }
             continue; // not square-free: the next shift
         };
-        let [r] = radicals else {
-            return if norm_factors.len() == 1 {
-                OverField::Irreducible
-            } else {
-                OverField::Unknown
-            };
-        };
         if norm_factors.len() == 1 {
             return OverField::Irreducible;
         }
-        let field = Field { r: *r };
+        let Some(field) = Field::of_all(radicals) else {
+            return OverField::Unknown;
+        };
         let back = Poly::atom(x).sub(&theta.scale(&Q::from_integer(m.into())));
         // `N_i = G conj(G)`: where it is quadratic in a variable, `G` is one of its two
         // linear factors over `K`, found without a gcd; of the others all but the last by a
@@ -147,7 +146,11 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
         let mut found = Vec::new();
         let mut rest = Vec::new();
         for ni in &norm_factors {
-            match quadratic_factor_dividing(ni, &shifted, *r) {
+            let quadratic = match radicals {
+                [r] => quadratic_factor_dividing(ni, &shifted, *r),
+                _ => None,
+            };
+            match quadratic {
                 Some(piece) => found.push(piece),
                 None => rest.push(ni),
             }
@@ -188,7 +191,7 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
 /// `p U^2 = D + conj(D) - 2 M`, `M = S conj(S)` the square root of the norm of `D`. `None`
 /// where no variable has degree two or the content is not a unit.
 fn quadratic_over(g: &Poly, r: AtomId) -> Option<OverField> {
-    let field = Field { r };
+    let field = Field::of(&r);
     let x = g
         .atoms()
         .into_iter()
@@ -207,35 +210,37 @@ fn quadratic_over(g: &Poly, r: AtomId) -> Option<OverField> {
 /// The factor over `K = Q(r)` of `n` (rational, irreducible over `Q`, of degree two in some
 /// variable) that divides `g`, if one of its two linear factors does.
 fn quadratic_factor_dividing(n: &Poly, g: &Poly, r: AtomId) -> Option<Poly> {
-    let field = Field { r };
+    let field = Field::of(&r);
     let y = n.atoms().into_iter().find(|&y| n.degree(y) == 2)?;
     field
         .linear_factors(n, y)?
         .find(|f| field.div(g, f).is_some())
 }
 
-/// Where `g` has a repeated factor `d = gcd(g, dg/dx)` over `K = Q(r)`: `g = d (g / d)`, each
+/// Where `g` has a repeated factor `d = gcd(g, dg/dx)` over `K` (the radicals' field): `g = d (g / d)`, each
 /// factored over `K` in turn; `None` when `g` is square-free over `K`.
-fn square_part(g: &Poly, x: AtomId, r: AtomId) -> Option<OverField> {
-    let field = Field { r };
+fn square_part(g: &Poly, x: AtomId, radicals: &[AtomId]) -> Option<OverField> {
+    let field = Field::of_all(radicals)?;
     let d = field.gcd(g, &g.formal_derivative(x));
     if field.is_unit(&d) || limits::exhausted() {
         return None;
     }
     let rest = field.div(g, &d)?;
-    Some(split_into(&[d, rest], r))
+    Some(split_into(&[d, rest], radicals))
 }
 
-/// The factors over `K = Q(r)` of the product of `parts`, each factored in turn (units
-/// dropped).
-fn split_into(parts: &[Poly], r: AtomId) -> OverField {
-    let field = Field { r };
+/// The factors over `K` (the radicals' field) of the product of `parts`, each factored in
+/// turn (units dropped).
+fn split_into(parts: &[Poly], radicals: &[AtomId]) -> OverField {
+    let Some(field) = Field::of_all(radicals) else {
+        return OverField::Unknown;
+    };
     let mut pieces = Vec::new();
     for part in parts {
         if field.is_unit(part) {
             continue;
         }
-        match over_radicals_within(part, &[r]) {
+        match over_radicals_within(part, radicals) {
             OverField::Irreducible => pieces.push(field.normalized(part)),
             OverField::Split(more) => pieces.extend(more),
             OverField::Unknown => return OverField::Unknown,
@@ -279,23 +284,26 @@ fn proved_by_norm_images(g: &Poly, x: AtomId, r: AtomId) -> bool {
 /// `h` as the factor among `candidates` it is associated to over `K = Q(r)` (the rational
 /// grouping's form, so that what the field does not change prints as before), else in its
 /// normal form.
-pub(super) fn associate(h: &Poly, candidates: &[(Poly, u32)], r: AtomId) -> Poly {
-    let field = Field { r };
+pub(super) fn associate(h: &Poly, candidates: &[(Poly, u32)], radicals: &[AtomId]) -> Poly {
+    let Some(field) = Field::of_all(radicals) else {
+        return h.clone();
+    };
     candidates
         .iter()
         .find(|(f, _)| field.div(f, h).is_some_and(|u| field.is_unit(&u)))
         .map_or_else(|| field.normalized(h), |(f, _)| f.clone())
 }
 
-/// The factors with the unit of `K = Q(r)` that `p / product` leaves, where it is irrational,
+/// The factors with the unit of `K` (the radicals' field) that `p / product` leaves, where it
+/// is irrational,
 /// multiplied into a factor that divides once, or else a factor of its own; `None` when the
 /// product does not divide `p`.
 pub(super) fn with_unit(
     p: &Poly,
     mut factors: Vec<(Poly, u32)>,
-    r: AtomId,
+    radicals: &[AtomId],
 ) -> Option<Vec<(Poly, u32)>> {
-    let field = Field { r };
+    let field = Field::of_all(radicals)?;
     let mut product = Poly::one();
     for (f, e) in &factors {
         product = product.mul(&f.pow(*e).ok()?);
@@ -310,7 +318,7 @@ pub(super) fn with_unit(
     match factors
         .iter_mut()
         .filter(|(_, e)| *e == 1)
-        .max_by_key(|(f, _)| f.degree(r))
+        .max_by_key(|(f, _)| radicals.iter().map(|&r| f.degree(r)).sum::<u32>())
     {
         Some(slot) => slot.0 = primitive(&slot.0.mul(&unit)).1,
         // every factor repeats: the unit stays a factor of its own (`sqrt(3)`)
@@ -356,21 +364,56 @@ fn factors_over_q(n: &Poly) -> Option<Vec<Poly>> {
     (proved && !out.is_empty()).then_some(out)
 }
 
-/// Arithmetic in `K[x, ...]`, `K = Q(r)`: polynomials reduced by `r^2 = p`.
+/// Arithmetic in `K[x, ...]`, `K = Q(r_1, ..., r_k)`: polynomials reduced by `r_i^2 = p_i`.
+/// `r` is the first radical: the square roots and norm images work with one radical only.
 #[derive(Clone, Copy)]
-struct Field {
+struct Field<'a> {
     r: AtomId,
+    all: &'a [AtomId],
 }
 
-impl Field {
-    /// Whether `a` is a nonzero constant of the field.
-    fn is_unit(&self, a: &Poly) -> bool {
-        !a.is_zero() && a.atoms().iter().all(|&x| x == self.r)
+impl<'a> Field<'a> {
+    /// The field of one radical.
+    fn of(r: &'a AtomId) -> Field<'a> {
+        Field {
+            r: *r,
+            all: std::slice::from_ref(r),
+        }
     }
 
-    /// `a / d` over the field, if `d` divides `a`: `a conj(d) / N(d)` with `N(d)` rational.
+    /// The field of several radicals (at least one).
+    fn of_all(all: &'a [AtomId]) -> Option<Field<'a>> {
+        Some(Field {
+            r: *all.first()?,
+            all,
+        })
+    }
+
+    /// Whether `a` is a nonzero constant of the field.
+    fn is_unit(&self, a: &Poly) -> bool {
+        !a.is_zero() && a.atoms().iter().all(|x| self.all.contains(x))
+    }
+
+    /// The product of the conjugates of `d` other than `d` itself (every nonempty set of the
+    /// radicals' signs flipped): `d` times it is the norm, free of the radicals.
+    fn conjugates(&self, d: &Poly) -> Poly {
+        let mut product = Poly::one();
+        for signs in 1..(1usize << self.all.len()) {
+            let flipped = self
+                .all
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| signs >> i & 1 == 1)
+                .fold(d.clone(), |c, (_, &r)| conjugate(&c, r));
+            product = product.mul(&flipped);
+        }
+        product
+    }
+
+    /// `a / d` over the field, if `d` divides `a`: `a c / N(d)` with `c` the other
+    /// conjugates of `d` and `N(d) = d c` free of the radicals.
     fn div(&self, a: &Poly, d: &Poly) -> Option<Poly> {
-        let c = conjugate(d, self.r);
+        let c = self.conjugates(d);
         a.mul(&c).div_exact(&d.mul(&c))
     }
 
@@ -383,7 +426,16 @@ impl Field {
                 m.factors()
                     .iter()
                     .copied()
-                    .filter(|(x, _)| *x != self.r)
+                    .filter(|(x, _)| !self.all.contains(x))
+                    .collect(),
+            )
+        };
+        let radical_part = |m: &Mono| {
+            Mono(
+                m.factors()
+                    .iter()
+                    .copied()
+                    .filter(|(x, _)| self.all.contains(x))
                     .collect(),
             )
         };
@@ -399,9 +451,12 @@ impl Field {
             a.terms()
                 .iter()
                 .filter(|(m, _)| strip(m) == lead)
-                .map(|(m, q)| (Mono::atom(self.r, m.degree(self.r)), q.clone())),
+                .map(|(m, q)| (radical_part(m), q.clone())),
         );
-        let rational_lead = primitive(&a.mul(&conjugate(&lc, self.r))).1;
+        let rational_lead = primitive(&a.mul(&self.conjugates(&lc))).1;
+        if self.all.len() > 1 {
+            return rational_lead;
+        }
         // `3 b - r c` is `r (r b - c)`: of it and its `r` multiple, the smaller coefficients
         let times_r = primitive(&rational_lead.mul(&Poly::atom(self.r))).1;
         let height = |p: &Poly| -> usize {
@@ -420,7 +475,7 @@ impl Field {
     /// The primitive parts of `2 A x + B - S` and `2 A x + B + S` (each made when asked for)
     /// for `g = A x^2 + B x + C` over the field, `S` the square root of the discriminant;
     /// `None` when it has none there.
-    fn linear_factors(self, g: &Poly, x: AtomId) -> Option<impl Iterator<Item = Poly>> {
+    fn linear_factors(self, g: &Poly, x: AtomId) -> Option<impl Iterator<Item = Poly> + 'a> {
         let c = g.coefficients_in(x);
         let d = c[1]
             .mul(&c[1])
@@ -477,7 +532,7 @@ impl Field {
         }
         let vars = |p: &Poly| {
             let mut v = p.atoms();
-            v.remove(&self.r);
+            v.retain(|x| !self.all.contains(x));
             v
         };
         let (va, vb) = (vars(a), vars(b));
@@ -517,14 +572,14 @@ impl Field {
         // the two shortest coefficients' norms coprime, by their images modulo the prime
         let mut by_size: Vec<&Poly> = coefficients.iter().collect();
         by_size.sort_by_key(|c| c.len());
-        if let [a, b, ..] = by_size.as_slice() {
+        if let ([a, b, ..], 1) = (by_size.as_slice(), self.all.len()) {
             if self.norms_coprime(a, b) {
                 return true;
             }
         }
         let norms: Vec<Poly> = coefficients
             .iter()
-            .map(|c| c.mul(&conjugate(c, self.r)))
+            .map(|c| c.mul(&self.conjugates(c)))
             .collect();
         let mut common: Option<Poly> = None;
         for n in &norms {

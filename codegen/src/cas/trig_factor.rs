@@ -17,7 +17,7 @@
 //! coefficient in `x` survives and it stays square-free, the degrees of the factors of its
 //! univariate images admit no factor of `g` (a factorization of `g` would factor every such
 //! image with the same degrees). Radicals (`sqrt(3)`) are indeterminates in that free ring;
-//! each factor is then factored over the field the radical generates
+//! each factor is then factored over the field the radicals generate
 //! ([`super::radical_field`]) before the pairing. The free-ring factors of the input are
 //! taken first, each with an image of its own (smaller than the whole's).
 
@@ -37,7 +37,7 @@ use std::collections::BTreeMap;
 pub const TRIG_FACTOR_WORK: u64 = 4_000_000;
 
 /// Factors `p` in the ring of trigonometric polynomials over the rationals extended by its
-/// radical (see the module docs). Within its budget every factor is proved irreducible there
+/// radicals (see the module docs). Within its budget every factor is proved irreducible there
 /// and [`Factorization::proved`] is set; a factor out of reach is left whole with `proved`
 /// unset, and past the whole budget the free-ring factorization is returned with `proved`
 /// unset. The reduced product of the factors is checked to equal `p` either way.
@@ -192,17 +192,16 @@ fn trig_one(p: &Poly, radicals: &[AtomId]) -> Result<Factorization, CasError> {
         return Err(CasError::TooLarge("trigonometric factoring".into()));
     }
     let factors = grouped(&parts, &angles)?;
-    // only a factor over one radical splits
-    let ([r], true) = (radicals, split) else {
+    if !split {
         return checked(p, factors, proved, true);
-    };
+    }
     // over the field: each factor as the rational grouping has it where they agree, and the
     // field's unit taken into one simple factor
     let field_factors: Vec<(Poly, u32)> = grouped(&field_parts, &angles)?
         .into_iter()
-        .map(|(h, e)| (associate(&h, &factors, *r), e))
+        .map(|(h, e)| (associate(&h, &factors, radicals), e))
         .collect();
-    match with_unit(p, field_factors, *r) {
+    match with_unit(p, field_factors, radicals) {
         Some(field_factors) => checked(p, field_factors, proved, true),
         None => checked(p, factors, false, true),
     }
