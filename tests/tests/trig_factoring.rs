@@ -396,15 +396,7 @@ proptest! {
     /// the field past its budget and come back not proved).
     #[test]
     fn products_over_the_radical_factor_into_irreducibles(f in radical_trig(), g in radical_trig()) {
-        let p = f.mul(&g);
-        let fac = factor_trig(&p).unwrap();
-        prop_assert_eq!(fac.product(), p.clone());
-        if !fac.proved {
-            return Ok(());
-        }
-        for (h, _) in &fac.factors {
-            prop_assert_eq!(factor_trig(h).unwrap().factors.len(), 1, "{}", print::text(&h.to_expr()));
-        }
+        stays_whole_over_its_field(&f.mul(&g))?;
     }
 }
 
@@ -416,28 +408,42 @@ proptest! {
     /// beside a linear factor for each of them, which brings it in).
     #[test]
     fn products_over_two_radicals_factor_into_irreducibles(f in two_radical_trig(), g in two_radical_trig()) {
-        let p = f.mul(&g);
-        let fac = factor_trig(&p).unwrap();
-        prop_assert_eq!(fac.product(), p.clone());
-        if !fac.proved {
-            return Ok(());
-        }
-        // the field is that of the radicals in `p`: a linear factor for each brings it in
-        let radicals = poly("sqrt(2) + sqrt(3)");
-        let present: Vec<&str> = ["sqrt(2)", "sqrt(3)"]
-            .into_iter()
-            .filter(|r| poly(r).atoms().is_subset(&p.atoms()))
-            .collect();
-        let probe = present.iter().fold(Poly::one(), |acc, r| acc.mul(&poly(&format!("r + {r}"))));
-        for (h, _) in &fac.factors {
-            // a unit of the field (`√2`) stands as a factor of its own
-            let unit = h.atoms().iter().all(|a| radicals.atoms().contains(a));
-            if !unit {
-                let again = factor_trig(&h.mul(&probe)).unwrap();
-                prop_assert_eq!(again.factors.len(), 1 + present.len(), "{}", print::text(&h.to_expr()));
-            }
+        stays_whole_over_its_field(&f.mul(&g))?;
+    }
+}
+
+/// The factoring of `p` comes back to `p`, and where it is marked proved no factor splits
+/// again over the field of the radicals in `p` (each is factored beside a linear factor for
+/// each of them, which brings that field in even where the factor lacks a radical).
+fn stays_whole_over_its_field(p: &Poly) -> Result<(), TestCaseError> {
+    let fac = factor_trig(p).unwrap();
+    prop_assert_eq!(fac.product(), p.clone());
+    if !fac.proved {
+        return Ok(());
+    }
+    // the field is that of the radicals in `p`: a linear factor for each brings it in
+    let radicals = poly("sqrt(2) + sqrt(3)");
+    let present: Vec<&str> = ["sqrt(2)", "sqrt(3)"]
+        .into_iter()
+        .filter(|r| poly(r).atoms().is_subset(&p.atoms()))
+        .collect();
+    let probe = present
+        .iter()
+        .fold(Poly::one(), |acc, r| acc.mul(&poly(&format!("r + {r}"))));
+    for (h, _) in &fac.factors {
+        // a unit of the field (`√2`) stands as a factor of its own
+        let unit = h.atoms().iter().all(|a| radicals.atoms().contains(a));
+        if !unit {
+            let again = factor_trig(&h.mul(&probe)).unwrap();
+            prop_assert_eq!(
+                again.factors.len(),
+                1 + present.len(),
+                "{}",
+                print::text(&h.to_expr())
+            );
         }
     }
+    Ok(())
 }
 
 proptest! {
@@ -473,31 +479,31 @@ fn a_split_over_two_radicals_at_once() {
             .map(|(g, e)| format!("{}^{e}", print::text(&g.to_expr())))
             .collect()
     };
-    // with sqrt(2) and sqrt(3) both in it, cos(q1)^2 - 2 b^2 splits over Q(sqrt(2), sqrt(3))
-    // (the norm over both radicals factored, each factor a gcd over the field of degree 4)
-    let p = poly("(cos(q1)^2 - 2 b^2) (b + sqrt(2)) (b + sqrt(3))");
-    let f = factor_trig(&p).unwrap();
-    assert_eq!(f.product(), p);
-    assert!(f.proved, "{:?}", texts(&f));
-    assert_eq!(
-        texts(&f),
-        [
-            "b + √2^1",
-            "√2 b + cos(q_1)^1",
-            "√2 b - cos(q_1)^1",
-            "b + √3^1"
-        ]
-    );
-    // a factor with both radicals in it: the product of b - sqrt(2) - sqrt(3) and
-    // b + sqrt(2) - sqrt(3), rational in sqrt(2), comes back as the two
-    let q = poly("(b - sqrt(2) - sqrt(3)) (b + sqrt(2) - sqrt(3)) (cos(q1) + sqrt(2))");
-    let f = factor_trig(&q).unwrap();
-    assert_eq!(f.product(), q);
-    assert!(f.proved, "{:?}", texts(&f));
-    assert_eq!(
-        texts(&f),
-        ["b + √2 - √3^1", "cos(q_1) + √2^1", "√2 - b + √3^1"]
-    );
+    let cases: [(&str, &[&str]); 2] = [
+        // cos(q1)^2 - 2 b^2 splits over Q(sqrt(2), sqrt(3)): the norm over both radicals
+        // factored, each factor a gcd over the field of degree 4
+        (
+            "(cos(q1)^2 - 2 b^2) (b + sqrt(2)) (b + sqrt(3))",
+            &[
+                "b + √2^1",
+                "√2 b + cos(q_1)^1",
+                "√2 b - cos(q_1)^1",
+                "b + √3^1",
+            ],
+        ),
+        // a factor with both radicals in its factors: (b - sqrt(3))^2 - 2, free of sqrt(2)
+        (
+            "(b - sqrt(2) - sqrt(3)) (b + sqrt(2) - sqrt(3)) (cos(q1) + sqrt(2))",
+            &["b + √2 - √3^1", "cos(q_1) + √2^1", "√2 - b + √3^1"],
+        ),
+    ];
+    for (src, want) in cases {
+        let p = poly(src);
+        let f = factor_trig(&p).unwrap();
+        assert_eq!(f.product(), p);
+        assert!(f.proved, "{:?}", texts(&f));
+        assert_eq!(texts(&f), want);
+    }
     // with one radical the rational factor is proved irreducible over its field
     let one = poly("(cos(q1)^2 - 2 b^2) (b + sqrt(3))");
     assert!(factor_trig(&one).unwrap().proved);
