@@ -206,7 +206,8 @@ fn degree_in(p: &Mp, k: usize) -> usize {
 /// The gcd of `a` and `b` (nonzero, in variables `0..=k`) modulo the prime, up to a
 /// constant; `None` when the points run out or the work budget is spent.
 fn gcd_mod(a: &Mp, b: &Mp, k: usize) -> Option<Mp> {
-    if !super::limits::spend((a.len() + b.len()) as u64) {
+    // charged by the exponents handled: each term carries one per variable
+    if !super::limits::spend(((a.len() + b.len()) * (k + 1)) as u64) {
         return None;
     }
     if k == 0 {
