@@ -39,6 +39,19 @@ pub(super) fn inv_mod(a: u64) -> u64 {
 /// A rational modulo the prime (`None` when the denominator vanishes there).
 pub(super) fn q_mod(q: &Q) -> Option<u64> {
     use num_bigint::BigInt;
+    use num_traits::ToPrimitive;
+    // machine words for the usual small coefficient, and no inverse for an integer
+    if let (Some(n), Some(d)) = (q.numer().to_i64(), q.denom().to_i64()) {
+        let reduce = |v: i64| i128::from(v).rem_euclid(i128::from(MODULUS)) as u64;
+        let n = reduce(n);
+        return match d {
+            1 => Some(n),
+            _ => {
+                let d = reduce(d);
+                (d != 0).then(|| mul_mod(n, inv_mod(d)))
+            }
+        };
+    }
     let m = BigInt::from(MODULUS);
     let reduce = |n: &BigInt| -> u64 {
         let r = ((n % &m) + &m) % &m;
@@ -336,6 +349,40 @@ pub(super) fn lifted_product(c: u64, factors: &[&Vec<u64>]) -> Vec<i64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The residue of a rational: `q_mod(n / d) * d = n` modulo the prime, for machine-word
+    /// and big parts, negative numerators and a denominator that is a multiple of the prime.
+    #[test]
+    fn residues_of_rationals() {
+        use num_bigint::BigInt;
+        let m = BigInt::from(MODULUS);
+        let residue = |n: &BigInt| -> u64 { u64::try_from(((n % &m) + &m) % &m).unwrap() };
+        let big: BigInt = BigInt::from(i64::MAX) * BigInt::from(1_000_003) + BigInt::from(17);
+        let cases = [
+            (BigInt::from(0), BigInt::from(1)),
+            (BigInt::from(-7), BigInt::from(1)),
+            (BigInt::from(i64::MIN), BigInt::from(3)),
+            (BigInt::from(2159), BigInt::from(5000)),
+            (BigInt::from(-1), BigInt::from(i64::MAX)),
+            (big.clone(), BigInt::from(9)),
+            (BigInt::from(5), big.clone()),
+            (-big, BigInt::from(2)),
+        ];
+        for (n, d) in cases {
+            let q = Q::new(n.clone(), d.clone());
+            let r = q_mod(&q).unwrap();
+            let (qn, qd) = (residue(q.numer()), residue(q.denom()));
+            assert_eq!(mul_mod(r, qd), qn, "{q}");
+        }
+        assert_eq!(q_mod(&Q::new(BigInt::from(1), BigInt::from(MODULUS))), None);
+        assert_eq!(
+            q_mod(&Q::new(
+                BigInt::from(MODULUS) * 2 + 1,
+                BigInt::from(MODULUS)
+            )),
+            None
+        );
+    }
 
     #[test]
     fn degrees_of_known_factorizations() {

@@ -91,7 +91,13 @@ impl Dag {
         if let Some(q) = value.as_constant() {
             return Some(self.constant_poly(Poly::constant(q)));
         }
-        if !value.has_opaque() && value.atoms().iter().all(|a| is_constant_atom(*a)) {
+        // radicals and `pi` alone (no opaque atom among them): a literal; the first other atom
+        // ends the walk
+        let constant = value
+            .terms()
+            .iter()
+            .all(|(m, _)| m.factors().iter().all(|&(a, _)| is_constant_atom(a)));
+        if constant {
             return Some(self.constant_poly(value.clone()));
         }
         let neg = value.neg();
