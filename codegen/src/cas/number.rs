@@ -70,13 +70,7 @@ pub fn q_add(a: &Q, b: &Q) -> Q {
 /// `*a += b`, integers and small rationals in machine words (see [`q_mul`]).
 #[inline]
 pub fn q_add_assign(a: &mut Q, b: &Q) {
-    if a.is_integer() && b.is_integer() {
-        *a = Q::from_integer(a.numer() + b.numer());
-    } else if small(a).is_some() && small(b).is_some() {
-        *a = q_add(a, b);
-    } else {
-        *a += b;
-    }
+    *a = q_add(a, b);
 }
 
 /// The rational `n`.

@@ -421,24 +421,17 @@ impl<'a> Field<'a> {
     /// aside) rational, primitive over `Q`, or that times `r` where its coefficients are
     /// smaller: one representative of its associates.
     fn normalized(&self, a: &Poly) -> Poly {
-        let strip = |m: &Mono| {
+        // a monomial's factors without the radicals, and its radical part
+        let part = |m: &Mono, radical: bool| {
             Mono(
                 m.factors()
                     .iter()
                     .copied()
-                    .filter(|(x, _)| !self.all.contains(x))
+                    .filter(|(x, _)| self.all.contains(x) == radical)
                     .collect(),
             )
         };
-        let radical_part = |m: &Mono| {
-            Mono(
-                m.factors()
-                    .iter()
-                    .copied()
-                    .filter(|(x, _)| self.all.contains(x))
-                    .collect(),
-            )
-        };
+        let strip = |m: &Mono| part(m, false);
         let Some(lead) = a
             .terms()
             .iter()
@@ -451,7 +444,7 @@ impl<'a> Field<'a> {
             a.terms()
                 .iter()
                 .filter(|(m, _)| strip(m) == lead)
-                .map(|(m, q)| (radical_part(m), q.clone())),
+                .map(|(m, q)| (part(m, true), q.clone())),
         );
         let rational_lead = primitive(&a.mul(&self.conjugates(&lc))).1;
         if self.all.len() > 1 {

@@ -133,6 +133,35 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
     })
 }
 
+/// `vee((dR/dq) R^T)` of a rotation `R`: the product is skew, so only the three entries that
+/// make `omega` are computed, each the dot product of a row of `dR/dq` with a row of `R`.
+fn omega_of(r: &Matrix, q: &Symbol) -> Result<[Poly; 3], CasError> {
+    let dr = r.diff(q)?;
+    let entry = |a: usize, b: usize| {
+        (0..3).fold(Poly::zero(), |acc, k| {
+            acc.add(&dr.get(a, k).mul(r.get(b, k)))
+        })
+    };
+    Ok([entry(2, 1), entry(0, 2), entry(1, 0)])
+}
+
+/// Column `c` of the Jacobian: `omega`, then `v = dp/dq` of the tool point `p`.
+fn set_twist(
+    j: &mut Matrix,
+    c: usize,
+    omega: [Poly; 3],
+    p: &[Poly; 3],
+    q: &Symbol,
+) -> Result<(), CasError> {
+    for (row, w) in omega.into_iter().enumerate() {
+        j.set(row, c, w);
+    }
+    for (k, pk) in p.iter().enumerate() {
+        j.set(3 + k, c, pk.diff(q)?);
+    }
+    Ok(())
+}
+
 /// The rotation block of a transform.
 fn rotation(m: &Matrix) -> Result<Matrix, CasError> {
     m.block(0, 0, 3, 3)
@@ -168,14 +197,7 @@ fn element_jacobian(
             if !r.entries().iter().any(|e| e.involves(q)) {
                 continue;
             }
-            // the skew `dR R^T` of the element alone: its three entries that make `omega`
-            let dr = r.diff(q)?;
-            let entry = |a: usize, b: usize| {
-                (0..3).fold(Poly::zero(), |acc, i| {
-                    acc.add(&dr.get(a, i).mul(r.get(b, i)))
-                })
-            };
-            let local = [entry(2, 1), entry(0, 2), entry(1, 0)];
+            let local = omega_of(r, q)?;
             let before = &prefixes[k];
             for (row, w) in omega.iter_mut().enumerate() {
                 for (i, l) in local.iter().enumerate() {
@@ -185,12 +207,7 @@ fn element_jacobian(
                 }
             }
         }
-        for (row, w) in omega.into_iter().enumerate() {
-            j.set(row, c, w);
-        }
-        for (k, pk) in p.iter().enumerate() {
-            j.set(3 + k, c, pk.diff(q)?);
-        }
+        set_twist(&mut j, c, omega, p, q)?;
     }
     Ok(Some(j))
 }
@@ -202,23 +219,10 @@ pub fn geometric_jacobian(
     p: &[Poly; 3],
     joints: &[Symbol],
 ) -> Result<Matrix, CasError> {
-    let r = t.block(0, 0, 3, 3)?;
+    let r = rotation(t)?;
     let mut j = Matrix::zeros(6, joints.len());
     for (c, q) in joints.iter().enumerate() {
-        // omega^ = (dR/dq) R^T is skew: only the three entries that make omega are computed,
-        // each the dot product of a row of dR/dq with a row of R
-        let dr = r.diff(q)?;
-        let entry = |a: usize, b: usize| {
-            (0..3).fold(Poly::zero(), |acc, k| {
-                acc.add(&dr.get(a, k).mul(r.get(b, k)))
-            })
-        };
-        j.set(0, c, entry(2, 1));
-        j.set(1, c, entry(0, 2));
-        j.set(2, c, entry(1, 0));
-        for (k, pk) in p.iter().enumerate() {
-            j.set(3 + k, c, pk.diff(q)?);
-        }
+        set_twist(&mut j, c, omega_of(&r, q)?, p, q)?;
     }
     Ok(j)
 }
