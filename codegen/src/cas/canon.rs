@@ -8,7 +8,7 @@ use super::symbol::{Symbol, SymbolKind};
 use super::{limits, CasError};
 use num_bigint::BigInt;
 use num_integer::Integer;
-use num_traits::{Signed, ToPrimitive, Zero};
+use num_traits::{ToPrimitive, Zero};
 use rustc_hash::FxHashMap;
 
 /// The canonical form of `e`: expanded, trigonometric functions of sums expanded, exact values
@@ -159,7 +159,7 @@ fn sqrt(p: &Poly) -> Result<Poly, CasError> {
         )));
     };
     let mono = Mono({
-        let mut v: Vec<(AtomId, u32)> = primes
+        let mut v: crate::cas::poly::Factors = primes
             .into_iter()
             .map(|p| (AtomId::of(Atom::Radical(p)), 1))
             .collect();

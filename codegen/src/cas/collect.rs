@@ -1,7 +1,8 @@
 //! Coefficients of a polynomial with respect to chosen monomials, e.g. a constraint written
 //! as `p1 c1 + p2 s1 + p3`.
 
-use super::poly::{Mono, Poly};
+use super::number::Q;
+use super::poly::{Factors, Mono, Poly};
 use super::CasError;
 use num_traits::One;
 use std::collections::BTreeSet;
@@ -49,10 +50,13 @@ pub fn collect(p: &Poly, monomials: &[Poly]) -> Result<Collected, CasError> {
         .iter()
         .flat_map(|m| m.factors().iter().map(|f| f.0))
         .collect();
-    let mut parts: Vec<Vec<(Mono, num_rational::BigRational)>> = vec![Vec::new(); keys.len()];
+    let mut parts: Vec<Vec<(Mono, Q)>> = vec![Vec::new(); keys.len()];
     for (m, q) in p.terms() {
-        let (inside, outside): (Vec<_>, Vec<_>) =
-            m.factors().iter().partition(|(a, _)| chosen.contains(a));
+        let (inside, outside): (Factors, Factors) = m
+            .factors()
+            .iter()
+            .copied()
+            .partition(|(a, _)| chosen.contains(a));
         let inside = Mono(inside);
         let Some(k) = keys.iter().position(|key| *key == inside) else {
             return Err(CasError::NotCollectable(format!(

@@ -116,7 +116,7 @@ impl Hash for Node {
     fn hash<H: Hasher>(&self, state: &mut H) {
         std::mem::discriminant(self).hash(state);
         match self {
-            Node::Num(q) => super::number::hash_q(q, state),
+            Node::Num(q) => q.hash(state),
             Node::Sym(s) => s.hash(state),
             Node::Pi => {}
             Node::Add(xs) | Node::Mul(xs) => xs.hash(state),
@@ -366,10 +366,7 @@ impl Expr {
                 Node::Pow(_, n) if *n < 0 => return true,
                 // the root of a non-negative number is defined
                 Node::Call(Func::Sqrt, args)
-                    if args.len() == 1
-                        && args[0]
-                            .as_num()
-                            .is_some_and(|q| !num_traits::Signed::is_negative(q)) => {}
+                    if args.len() == 1 && args[0].as_num().is_some_and(|q| !q.is_negative()) => {}
                 Node::Call(..) => return true,
                 Node::Pow(b, _) | Node::Sin(b) | Node::Cos(b) => stack.push(b.clone()),
                 Node::Add(xs) | Node::Mul(xs) => stack.extend(xs.iter().cloned()),

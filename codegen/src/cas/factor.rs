@@ -11,7 +11,7 @@ use super::modular::{gcd_degree_mod, image_mod, MODULUS};
 use super::number::{q_gcd, Q};
 use super::poly::{Mono, Poly};
 use super::CasError;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Zero};
 
 /// `unit * product(factor^multiplicity)`.
 #[derive(Clone, Debug, PartialEq)]

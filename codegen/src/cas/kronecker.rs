@@ -16,7 +16,7 @@ use super::factor::primitive;
 use super::hensel::{self, Bi, Uni};
 use super::modular::{factor_mod, lifted_product, reduce_integers, MODULUS};
 use super::number::Q;
-use super::poly::{Mono, Poly};
+use super::poly::{Factors, Mono, Poly};
 use super::symbol::Symbol;
 use num_bigint::BigInt;
 use num_traits::{ToPrimitive, Zero};
@@ -66,7 +66,7 @@ pub(super) fn factor_complete(g: &Poly) -> Option<Vec<Poly>> {
         let decode = |p: &Bi| -> Poly {
             let mut terms = Vec::new();
             for (j, row) in p.iter().enumerate() {
-                let mut factors = Vec::with_capacity(others.len() + 1);
+                let mut factors = Factors::new();
                 let mut e = j as u64;
                 for (k, &v) in others.iter().enumerate() {
                     let base = weights.get(k + 1).map_or(u64::MAX, |w| w / weights[k]);
@@ -204,7 +204,7 @@ fn bivariate_factors(p: &Bi) -> Option<Vec<Bi>> {
                 .enumerate()
                 .filter(|(_, q)| !q.is_zero())
                 .map(move |(i, q)| {
-                    let mut f = Vec::new();
+                    let mut f = Factors::new();
                     if i > 0 {
                         f.push((xa, i as u32));
                     }
@@ -374,14 +374,14 @@ pub(super) fn square_root(d: &Poly) -> Option<Poly> {
             return None;
         }
         let (n, k) = (q.numer().sqrt(), q.denom().sqrt());
-        if &(&n * &n) != q.numer() || &(&k * &k) != q.denom() {
+        if &n * &n != q.numer() || &k * &k != q.denom() {
             return None;
         }
         let factors = m
             .factors()
             .iter()
             .map(|&(a, e)| (e % 2 == 0).then_some((a, e / 2)))
-            .collect::<Option<Vec<_>>>()?;
+            .collect::<Option<Factors>>()?;
         Some((Mono(factors), Q::new(n, k)))
     };
     let first = lead_root(d.lex_leading()?)?;

@@ -92,9 +92,7 @@ impl Matrix {
             )));
         }
         Ok(Matrix::from_fn(self.rows, other.cols, |r, c| {
-            (0..self.cols).fold(Poly::zero(), |acc, k| {
-                acc.add(&self.get(r, k).mul(other.get(k, c)))
-            })
+            Poly::dot((0..self.cols).map(|k| (self.get(r, k), other.get(k, c))))
         }))
     }
     /// The sum; an error when the shapes do not match.

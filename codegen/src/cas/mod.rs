@@ -45,6 +45,7 @@ mod parse;
 mod poly;
 pub mod print;
 mod radical_field;
+mod rational;
 mod symbol;
 mod trig_factor;
 

@@ -39,9 +39,8 @@ pub(super) fn inv_mod(a: u64) -> u64 {
 /// A rational modulo the prime (`None` when the denominator vanishes there).
 pub(super) fn q_mod(q: &Q) -> Option<u64> {
     use num_bigint::BigInt;
-    use num_traits::ToPrimitive;
     // machine words for the usual small coefficient, and no inverse for an integer
-    if let (Some(n), Some(d)) = (q.numer().to_i64(), q.denom().to_i64()) {
+    if let Some((n, d)) = q.small_parts() {
         let reduce = |v: i64| i128::from(v).rem_euclid(i128::from(MODULUS)) as u64;
         let n = reduce(n);
         return match d {
@@ -57,8 +56,8 @@ pub(super) fn q_mod(q: &Q) -> Option<u64> {
         let r = ((n % &m) + &m) % &m;
         u64::try_from(r).unwrap_or(0)
     };
-    let d = reduce(q.denom());
-    (d != 0).then(|| mul_mod(reduce(q.numer()), inv_mod(d)))
+    let d = reduce(&q.denom());
+    (d != 0).then(|| mul_mod(reduce(&q.numer()), inv_mod(d)))
 }
 
 /// The coefficients (by degree in `x`) of `p` modulo the prime, other atoms replaced by
@@ -371,7 +370,7 @@ mod tests {
         for (n, d) in cases {
             let q = Q::new(n.clone(), d.clone());
             let r = q_mod(&q).unwrap();
-            let (qn, qd) = (residue(q.numer()), residue(q.denom()));
+            let (qn, qd) = (residue(&q.numer()), residue(&q.denom()));
             assert_eq!(mul_mod(r, qd), qn, "{q}");
         }
         assert_eq!(q_mod(&Q::new(BigInt::from(1), BigInt::from(MODULUS))), None);

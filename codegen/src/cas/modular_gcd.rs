@@ -17,7 +17,7 @@ use super::modular::{
     sub_mod, trim, MODULUS,
 };
 use super::number::Q;
-use super::poly::{Mono, Poly};
+use super::poly::{Factors, Mono, Poly};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::Signed;
@@ -72,7 +72,7 @@ pub(super) fn modular_gcd(a: &Poly, b: &Poly, x: AtomId) -> Option<Poly> {
         } else {
             i128::from(v)
         };
-        let mut factors: Vec<(AtomId, u32)> = vars
+        let mut factors: Factors = vars
             .iter()
             .zip(e)
             .filter(|(_, &k)| k > 0)

@@ -6,30 +6,35 @@
 
 use super::atom::{Atom, AtomId, Reduction};
 use super::expr::Expr;
-use super::number::{int, q_add, q_add_assign, q_mul, to_f64, Q};
+use super::number::{int, to_f64, Q};
 use super::symbol::Symbol;
 use super::{limits, CasError};
 use num_bigint::BigInt;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Zero};
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 use std::cmp::Ordering;
 use std::collections::BTreeSet;
 
+/// The factors of a monomial, inline up to six atoms: nearly every monomial of a kinematic
+/// expansion is that short, so copying a polynomial does not allocate one buffer a term.
+pub(crate) type Factors = SmallVec<[(AtomId, u32); 6]>;
+
 /// A monomial: atoms with positive exponents, sorted by id.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Mono(pub(crate) Vec<(AtomId, u32)>);
+pub struct Mono(pub(crate) Factors);
 
 impl Mono {
     /// The empty monomial, `1`.
     pub fn one() -> Mono {
-        Mono(Vec::new())
+        Mono(Factors::new())
     }
     /// `a^e`.
     pub fn atom(a: AtomId, e: u32) -> Mono {
         if e == 0 {
             Mono::one()
         } else {
-            Mono(vec![(a, e)])
+            Mono(smallvec::smallvec![(a, e)])
         }
     }
     /// Whether this is the empty monomial.
@@ -51,7 +56,8 @@ impl Mono {
     /// The product (exponents added, no reduction).
     pub fn mul(&self, other: &Mono) -> Mono {
         let (a, b) = (&self.0, &other.0);
-        let mut out = Vec::with_capacity(a.len() + b.len());
+        // the common atoms merge, so the product is often short enough to stay inline
+        let mut out = Factors::new();
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
             match a[i].0.cmp(&b[j].0) {
@@ -76,7 +82,7 @@ impl Mono {
     }
     /// `self / other` when `other` divides `self`.
     pub fn div(&self, other: &Mono) -> Option<Mono> {
-        let mut out = Vec::with_capacity(self.0.len());
+        let mut out = Factors::new();
         let mut j = 0;
         for &(a, e) in &self.0 {
             let d = if j < other.0.len() && other.0[j].0 == a {
@@ -132,7 +138,7 @@ impl Mono {
             .any(|&(a, e)| e >= 2 && a.reduction() != Reduction::None)
     }
     /// The atoms in display order with their exponents.
-    pub fn display_factors(&self) -> Vec<(AtomId, u32)> {
+    pub fn display_factors(&self) -> Factors {
         let mut v = self.0.clone();
         v.sort_by_cached_key(|(a, _)| a.display_key());
         v
@@ -154,7 +160,7 @@ impl std::hash::Hash for Poly {
         self.terms.len().hash(state);
         for (m, q) in &self.terms {
             m.hash(state);
-            super::number::hash_q(q, state);
+            q.hash(state);
         }
     }
 }
@@ -285,7 +291,18 @@ impl Poly {
 
     /// The sum.
     pub fn add(&self, other: &Poly) -> Poly {
+        self.merge(other, false)
+    }
+    /// `self + other`, or `self - other` when `negate`: one merge of the sorted terms.
+    fn merge(&self, other: &Poly, negate: bool) -> Poly {
         let (a, b) = (&self.terms, &other.terms);
+        let other_term = |t: &(Mono, Q)| {
+            if negate {
+                (t.0.clone(), -&t.1)
+            } else {
+                t.clone()
+            }
+        };
         // a merge costs about a quarter of a term product per term, more for long numbers
         let limbs = self.max_limbs().max(other.max_limbs());
         if !limits::spend(((a.len() + b.len()) as u64 * (1 + limbs / 8)) / 4) {
@@ -300,11 +317,15 @@ impl Poly {
                     i += 1;
                 }
                 Ordering::Greater => {
-                    out.push(b[j].clone());
+                    out.push(other_term(&b[j]));
                     j += 1;
                 }
                 Ordering::Equal => {
-                    let q = q_add(&a[i].1, &b[j].1);
+                    let q = if negate {
+                        &a[i].1 - &b[j].1
+                    } else {
+                        &a[i].1 + &b[j].1
+                    };
                     if !q.is_zero() {
                         out.push((a[i].0.clone(), q));
                     }
@@ -314,7 +335,7 @@ impl Poly {
             }
         }
         out.extend_from_slice(&a[i..]);
-        out.extend_from_slice(&b[j..]);
+        out.extend(b[j..].iter().map(other_term));
         Poly { terms: out }
     }
     /// The negation.
@@ -325,7 +346,7 @@ impl Poly {
     }
     /// The difference.
     pub fn sub(&self, other: &Poly) -> Poly {
-        self.add(&other.neg())
+        self.merge(other, true)
     }
     /// Every coefficient times `q`.
     pub fn scale(&self, q: &Q) -> Poly {
@@ -333,11 +354,7 @@ impl Poly {
             return Poly::zero();
         }
         Poly {
-            terms: self
-                .terms
-                .iter()
-                .map(|(m, c)| (m.clone(), q_mul(c, q)))
-                .collect(),
+            terms: self.terms.iter().map(|(m, c)| (m.clone(), c * q)).collect(),
         }
     }
     /// Multiplies by a monomial (free ring: no reduction).
@@ -387,15 +404,7 @@ impl Poly {
     }
 
     fn product(&self, other: &Poly, reduce: bool) -> Poly {
-        if self.is_zero() || other.is_zero() {
-            return Poly::zero();
-        }
-        // the work budget of the enclosing `limits::with_work_limit`: once it is spent the
-        // products stop (the scope discards whatever they gave and reports `TooLarge`)
-        // a term product costs more with long coefficients (a remainder sequence grows them)
-        let terms = self.len().saturating_mul(other.len()) as u64;
-        let limbs = self.max_limbs().saturating_mul(other.max_limbs());
-        if !limits::spend(terms.saturating_add(terms.saturating_mul(limbs) / 8)) {
+        if self.is_zero() || other.is_zero() || !Poly::charge(self, other) {
             return Poly::zero();
         }
         if let Some(q) = other.as_constant() {
@@ -404,34 +413,66 @@ impl Poly {
         if let Some(q) = self.as_constant() {
             return other.scale(&q);
         }
+        Poly::sum_of_products(&[(self, other)], reduce)
+    }
+
+    /// Spends the work of `a b` from the enclosing `limits::with_work_limit`; `false` once it
+    /// is spent (the products then stop, and the scope discards whatever they gave and reports
+    /// `TooLarge`). A term product costs more with long coefficients (a remainder sequence
+    /// grows them).
+    fn charge(a: &Poly, b: &Poly) -> bool {
+        let terms = a.len().saturating_mul(b.len()) as u64;
+        let limbs = a.max_limbs().saturating_mul(b.max_limbs());
+        limits::spend(terms.saturating_add(terms.saturating_mul(limbs) / 8))
+    }
+
+    /// `sum_k a_k b_k` (reduced): every term product into one buffer, sorted and merged
+    /// once, rather than a polynomial a product and a merge a sum.
+    pub fn dot<'a>(pairs: impl IntoIterator<Item = (&'a Poly, &'a Poly)>) -> Poly {
+        let pairs: Vec<(&Poly, &Poly)> = pairs
+            .into_iter()
+            .filter(|(a, b)| !a.is_zero() && !b.is_zero())
+            .collect();
+        if !pairs.iter().all(|(a, b)| Poly::charge(a, b)) {
+            return Poly::zero();
+        }
+        Poly::sum_of_products(&pairs, true)
+    }
+
+    /// The term products of `pairs`, merged (their work already charged).
+    fn sum_of_products(pairs: &[(&Poly, &Poly)], reduce: bool) -> Poly {
+        let work = pairs.iter().fold(0usize, |w, (a, b)| {
+            w.saturating_add(a.len().saturating_mul(b.len()))
+        });
         // up to `SORTED_PRODUCT` term products: all of them, then sorted and merged (faster
         // than hashing). Past it a map merges equal monomials as they come, so that memory
         // stays with the distinct monomials rather than every term product
-        let work = self.len().saturating_mul(other.len());
         let mut terms: Vec<(Mono, Q)> = Vec::with_capacity(work.min(SORTED_PRODUCT));
         let mut map: FxHashMap<Mono, Q> = FxHashMap::default();
         let merged = work > SORTED_PRODUCT;
-        for (ma, ca) in &self.terms {
-            for (mb, cb) in &other.terms {
-                let m = ma.mul(mb);
-                let c = q_mul(ca, cb);
-                if reduce && m.needs_reduction() {
-                    let reduced = reduce_term(m, c);
-                    // a reduction can expand one term into many (s^12 -> (1 - c^2)^6)
-                    if !limits::spend(reduced.len() as u64) {
-                        return Poly::zero();
-                    }
-                    if merged {
-                        for (m, c) in reduced {
-                            q_add_assign(map.entry(m).or_insert_with(Q::zero), &c);
+        for (a, b) in pairs {
+            for (ma, ca) in &a.terms {
+                for (mb, cb) in &b.terms {
+                    let m = ma.mul(mb);
+                    let c = ca * cb;
+                    if reduce && m.needs_reduction() {
+                        let reduced = reduce_term(m, c);
+                        // a reduction can expand one term into many (s^12 -> (1 - c^2)^6)
+                        if !limits::spend(reduced.len() as u64) {
+                            return Poly::zero();
                         }
+                        if merged {
+                            for (m, c) in reduced {
+                                *map.entry(m).or_insert_with(Q::zero) += &c;
+                            }
+                        } else {
+                            terms.extend(reduced);
+                        }
+                    } else if merged {
+                        *map.entry(m).or_insert_with(Q::zero) += &c;
                     } else {
-                        terms.extend(reduced);
+                        terms.push((m, c));
                     }
-                } else if merged {
-                    q_add_assign(map.entry(m).or_insert_with(Q::zero), &c);
-                } else {
-                    terms.push((m, c));
                 }
             }
         }
@@ -447,7 +488,7 @@ impl Poly {
         let mut out: Vec<(Mono, Q)> = Vec::with_capacity(terms.len());
         for (m, q) in terms {
             match out.last_mut() {
-                Some((last, sum)) if *last == m => q_add_assign(sum, &q),
+                Some((last, sum)) if *last == m => *sum += &q,
                 _ => {
                     if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
                         out.pop();
@@ -644,12 +685,12 @@ pub(crate) fn mono_expr(m: &Mono, q: &Q) -> Expr {
 
 /// Applies `r^2 -> p` and `s^2 -> 1 - c^2` to one term.
 fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
-    let mut base = Vec::with_capacity(m.0.len());
+    let mut base = Factors::new();
     let mut sin_excess: Vec<(AtomId, u32)> = Vec::new();
     for &(a, e) in &m.0 {
         match a.reduction() {
             Reduction::Radical(p) if e >= 2 => {
-                c = q_mul(&c, &super::number::q_pow(&int(p as i64), (e / 2) as i64));
+                c *= &super::number::q_pow(&int(p as i64), (e / 2) as i64);
                 if e % 2 == 1 {
                     base.push((a, 1));
                 }
@@ -678,7 +719,7 @@ fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
             let coefficient = Q::from_integer(signed);
             let cm = Mono::atom(cos, 2 * j);
             for (m, q) in &out {
-                next.push((m.mul(&cm), q_mul(q, &coefficient)));
+                next.push((m.mul(&cm), q * &coefficient));
             }
             binom = binom * (k - j) / (j + 1);
         }

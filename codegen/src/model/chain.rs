@@ -137,11 +137,7 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
 /// make `omega` are computed, each the dot product of a row of `dR/dq` with a row of `R`.
 fn omega_of(r: &Matrix, q: &Symbol) -> Result<[Poly; 3], CasError> {
     let dr = r.diff(q)?;
-    let entry = |a: usize, b: usize| {
-        (0..3).fold(Poly::zero(), |acc, k| {
-            acc.add(&dr.get(a, k).mul(r.get(b, k)))
-        })
-    };
+    let entry = |a: usize, b: usize| Poly::dot((0..3).map(|k| (dr.get(a, k), r.get(b, k))));
     Ok([entry(2, 1), entry(0, 2), entry(1, 0)])
 }
 

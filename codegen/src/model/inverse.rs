@@ -142,7 +142,7 @@ fn spherical_fit(w: &[Poly; 3], b: &Symbol, c: &Symbol) -> Option<Fit> {
 fn orthogonal(m: &[[Poly; 3]; 3]) -> bool {
     (0..3).all(|i| {
         (0..3).all(|j| {
-            let dot = (0..3).fold(Poly::zero(), |acc, k| acc.add(&m[i][k].mul(&m[j][k])));
+            let dot = Poly::dot((0..3).map(|k| (&m[i][k], &m[j][k])));
             if i == j {
                 dot.is_one()
             } else {
@@ -352,8 +352,7 @@ pub fn derive_inverse(decl: &ChainDecl) -> Result<Inverse, (usize, CasError)> {
 /// `M^T v` for symbols `v`.
 fn transpose_apply(m: &[[Poly; 3]; 3], v: &[Symbol; 3]) -> [Poly; 3] {
     std::array::from_fn(|j| {
-        (0..3).fold(Poly::zero(), |acc, k| {
-            acc.add(&m[k][j].mul(&Poly::sym(&v[k])))
-        })
+        let v: [Poly; 3] = std::array::from_fn(|k| Poly::sym(&v[k]));
+        Poly::dot((0..3).map(|k| (&m[k][j], &v[k])))
     })
 }

@@ -227,10 +227,8 @@ fn legs_and_actives(
         };
         let to = point_in(decl, elems, &leg.to.value, common)?;
         let from = point_in(decl, elems, &leg.from.value, common)?;
-        let squared = (0..3).fold(Poly::zero(), |acc, k| {
-            let d = to[k].sub(&from[k]);
-            acc.add(&d.mul(&d))
-        });
+        let d: [Poly; 3] = std::array::from_fn(|k| to[k].sub(&from[k]));
+        let squared = Poly::dot(d.iter().zip(&d));
         let l = Poly::sym(&leg.length);
         legs.push(Leg {
             length: leg.length.clone(),

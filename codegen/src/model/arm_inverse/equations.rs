@@ -26,9 +26,7 @@ fn rigid_inverse(m: &Matrix, what: &str) -> Result<Matrix, CasError> {
         for c in 0..3 {
             inv.set(r, c, m.get(c, r).clone());
         }
-        let t = (0..3).fold(Poly::zero(), |acc, k| {
-            acc.sub(&m.get(k, r).mul(m.get(k, 3)))
-        });
+        let t = Poly::dot((0..3).map(|k| (m.get(k, r), m.get(k, 3)))).neg();
         inv.set(r, 3, t);
     }
     let product = inv.mul(m)?;
@@ -92,9 +90,7 @@ pub(super) fn equations(
             m.get(2, 3).clone(),
         ]
     };
-    let dot = |a: &[Poly; 3], b: &[Poly; 3]| {
-        (0..3).fold(Poly::zero(), |acc, r| acc.add(&a[r].mul(&b[r])))
-    };
+    let dot = |a: &[Poly; 3], b: &[Poly; 3]| Poly::dot(a.iter().zip(b));
     // |t(L^-1 X)|^2 = |t(X) - t(L)|^2 for a rigid L (every element's inverse is checked), so
     // the squared length of each split's left side comes from |t(X)|^2 once per right end,
     // |t(L)|^2 once per left end and one dot product, the same polynomial as squaring

@@ -262,10 +262,7 @@ fn confirm(step: &ArmStep, equations: &[&Equation], on_poses: &OnPoses) -> Resul
     };
     for (k, e) in equations.iter().enumerate() {
         let part = &c[k * basis.len()..(k + 1) * basis.len()];
-        let back = basis
-            .iter()
-            .zip(part)
-            .fold(Poly::zero(), |acc, (m, c)| acc.add(&m.mul(c)));
+        let back = Poly::dot(basis.iter().zip(part));
         if back != e.poly {
             return Err(unsupported(format!(
                 "the coefficients found for `{}` do not recombine to {}",

@@ -36,14 +36,15 @@ impl OnPoses {
         let mut out = Poly::zero();
         for (mono, q) in p.terms() {
             let mut term = Poly::one();
-            let mut rest = Vec::new();
+            // the factors left keep their order, so they stay a sorted monomial
+            let mut rest = Mono::one();
             for &(a, e) in mono.factors() {
                 match self.atoms.iter().find(|(b, _)| *b == a) {
                     Some((_, value)) => term = term.try_mul(&value.pow(e)?)?,
-                    None => rest.push((a, e)),
+                    None => rest.0.push((a, e)),
                 }
             }
-            let rest = Poly::term(Mono(rest), q.clone());
+            let rest = Poly::term(rest, q.clone());
             out = out.add(&term.try_mul(&rest)?);
         }
         Ok(out)
