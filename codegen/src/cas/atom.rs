@@ -66,6 +66,10 @@ pub(crate) enum Reduction {
     Sin(AtomId),
 }
 
+/// How an atom sorts for display: a class, a name with its digit runs padded, and `cos`
+/// before `sin` of one angle.
+pub type DisplayKey = (u8, Rc<str>, u8);
+
 #[derive(Default)]
 struct Table {
     atoms: Vec<Rc<Atom>>,
@@ -77,9 +81,9 @@ struct Table {
     /// What a released atom reads as.
     released: Option<Rc<Atom>>,
     ids: FxHashMap<Rc<Atom>, AtomId>,
-    /// The display key of an opaque atom, printed once: sorting compares keys many times, and
-    /// printing a large argument each time took minutes.
-    opaque_keys: FxHashMap<u32, Rc<str>>,
+    /// Each atom's display key, made once: sorting compares keys many times (and printing a
+    /// large opaque argument each time took minutes).
+    display_keys: FxHashMap<(u32, u32), DisplayKey>,
 }
 
 thread_local! {
@@ -125,7 +129,7 @@ impl Drop for AtomScope {
             t.reductions.truncate(mark);
             t.generations.truncate(mark);
             t.generation = next;
-            t.opaque_keys.retain(|&k, _| (k as usize) < mark);
+            t.display_keys.retain(|&(k, _), _| (k as usize) < mark);
         });
     }
 }
@@ -237,10 +241,21 @@ impl AtomId {
     /// A key that orders atoms the way the article writes them: radicals, `pi`, parameters,
     /// lengths, angles, rates, then `c_k` and `s_k` by angle, then opaque atoms. It depends on
     /// content only, so printed output does not depend on the order atoms were made in.
-    pub fn display_key(self) -> (u8, String, u8) {
+    pub fn display_key(self) -> DisplayKey {
+        // by slot and generation, so a stale id never reads the key of its slot's next atom
+        let id = (self.0, self.1);
+        if let Some(key) = TABLE.with(|t| t.borrow().display_keys.get(&id).cloned()) {
+            return key;
+        }
+        let key = self.make_display_key();
+        TABLE.with(|t| t.borrow_mut().display_keys.insert(id, key.clone()));
+        key
+    }
+
+    fn make_display_key(self) -> DisplayKey {
         match &*self.atom() {
-            Atom::Radical(p) => (0, format!("{p:020}"), 0),
-            Atom::Pi => (1, String::new(), 0),
+            Atom::Radical(p) => (0, format!("{p:020}").into(), 0),
+            Atom::Pi => (1, "".into(), 0),
             Atom::Sym(s) => {
                 let rank = match s.kind() {
                     SymbolKind::Constant => 2,
@@ -248,19 +263,11 @@ impl AtomId {
                     SymbolKind::Revolute => 4,
                     SymbolKind::Rate => 5,
                 };
-                (rank, natural_key(s.name()), 0)
+                (rank, natural_key(s.name()).into(), 0)
             }
-            Atom::Cos(s) => (6, natural_key(s.name()), 0),
-            Atom::Sin(s) => (6, natural_key(s.name()), 1),
-            Atom::Opaque(..) => {
-                let cached = TABLE.with(|t| t.borrow().opaque_keys.get(&self.0).cloned());
-                let key = cached.unwrap_or_else(|| {
-                    let key: Rc<str> = super::print::text(&self.to_expr()).into();
-                    TABLE.with(|t| t.borrow_mut().opaque_keys.insert(self.0, key.clone()));
-                    key
-                });
-                (7, key.to_string(), 0)
-            }
+            Atom::Cos(s) => (6, natural_key(s.name()).into(), 0),
+            Atom::Sin(s) => (6, natural_key(s.name()).into(), 1),
+            Atom::Opaque(..) => (7, super::print::text(&self.to_expr()).into(), 0),
         }
     }
 }

@@ -5,7 +5,7 @@
 //! has every factor of it in the free ring, so the factors are canonical too and their reduced
 //! product is the input. [`factor`] checks that product before it returns.
 
-use super::atom::AtomId;
+use super::atom::{AtomId, DisplayKey};
 use super::expr::Expr;
 use super::modular::{gcd_degree_mod, image_mod, MODULUS};
 use super::number::{q_gcd, Q};
@@ -129,7 +129,8 @@ pub(super) fn checked(
     };
     // p = unit * product, so the unit is the ratio of any one coefficient.
     let (pm, pq) = &p.terms()[0];
-    out.unit = product(&out)
+    let monic = product(&out);
+    out.unit = monic
         .terms()
         .iter()
         .find(|(m, _)| m == pm)
@@ -137,7 +138,7 @@ pub(super) fn checked(
     if super::limits::exhausted() {
         return Err(CasError::TooLarge("factoring exceeds its budget".into()));
     }
-    if product(&out) != *p {
+    if monic.scale(&out.unit) != *p {
         return Err(CasError::Unsupported(format!(
             "factorization check failed for {}",
             p.to_expr()
@@ -147,7 +148,7 @@ pub(super) fn checked(
 }
 
 /// Radicals first, then factors by their first atom in display order.
-pub(super) fn factor_order_key(f: &Poly) -> ((u8, String, u8), String) {
+pub(super) fn factor_order_key(f: &Poly) -> (DisplayKey, String) {
     let first = f
         .atoms()
         .into_iter()

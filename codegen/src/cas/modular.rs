@@ -8,16 +8,39 @@ use super::poly::Poly;
 /// The Mersenne prime 2^61 - 1.
 pub(super) const MODULUS: u64 = (1 << 61) - 1;
 
+/// `a b mod p` for `a, b < p`: as `2^61 = 1 (mod p)`, the product's high bits fold onto its
+/// low ones, with no 128-bit division.
+#[inline]
 pub(super) fn mul_mod(a: u64, b: u64) -> u64 {
-    ((u128::from(a) * u128::from(b)) % u128::from(MODULUS)) as u64
+    let x = u128::from(a) * u128::from(b);
+    // x < 2^122, so each part is below 2^61 and their sum below 2p
+    let folded = (x as u64 & MODULUS) + (x >> 61) as u64;
+    if folded >= MODULUS {
+        folded - MODULUS
+    } else {
+        folded
+    }
 }
 
+/// `a + b mod p` for `a, b < p`.
+#[inline]
 pub(super) fn add_mod(a: u64, b: u64) -> u64 {
-    (a + b) % MODULUS
+    let s = a + b;
+    if s >= MODULUS {
+        s - MODULUS
+    } else {
+        s
+    }
 }
 
+/// `a - b mod p` for `a, b < p`.
+#[inline]
 pub(super) fn sub_mod(a: u64, b: u64) -> u64 {
-    (a + MODULUS - b) % MODULUS
+    if a >= b {
+        a - b
+    } else {
+        a + MODULUS - b
+    }
 }
 
 pub(super) fn pow_mod(mut a: u64, mut e: u64) -> u64 {
@@ -348,6 +371,33 @@ pub(super) fn lifted_product(c: u64, factors: &[&Vec<u64>]) -> Vec<i64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The folded arithmetic agrees with 128-bit remainders on residues at the edges.
+    #[test]
+    fn folded_arithmetic_matches_remainders() {
+        let p = u128::from(MODULUS);
+        let edges = [0, 1, 2, 3, 1 << 60, (1 << 61) - 3, MODULUS - 2, MODULUS - 1];
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let randoms = (0..64).map(|_| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % MODULUS
+        });
+        let values: Vec<u64> = edges.into_iter().chain(randoms).collect();
+        for &a in &values {
+            for &b in &values {
+                let (a128, b128) = (u128::from(a), u128::from(b));
+                assert_eq!(u128::from(mul_mod(a, b)), a128 * b128 % p, "{a} * {b}");
+                assert_eq!(u128::from(add_mod(a, b)), (a128 + b128) % p, "{a} + {b}");
+                assert_eq!(
+                    u128::from(sub_mod(a, b)),
+                    (a128 + p - b128) % p,
+                    "{a} - {b}"
+                );
+            }
+        }
+    }
 
     /// The residue of a rational: `q_mod(n / d) * d = n` modulo the prime, for machine-word
     /// and big parts, negative numerators and a denominator that is a multiple of the prime.

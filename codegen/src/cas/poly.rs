@@ -4,7 +4,7 @@
 //! `sin` atom and no radical with exponent above one; [`Poly::mul`] keeps polynomials reduced,
 //! [`Poly::mul_free`] multiplies in the free polynomial ring (used by factoring).
 
-use super::atom::{Atom, AtomId, Reduction};
+use super::atom::{Atom, AtomId, DisplayKey, Reduction};
 use super::expr::Expr;
 use super::number::{int, to_f64, Q};
 use super::symbol::Symbol;
@@ -21,8 +21,17 @@ use std::collections::BTreeSet;
 pub(crate) type Factors = SmallVec<[(AtomId, u32); 6]>;
 
 /// A monomial: atoms with positive exponents, sorted by id.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Mono(pub(crate) Factors);
+
+// by hand: the factors are `Copy`, so a clone is one copy of the slice rather than
+// `SmallVec`'s element-by-element extend
+impl Clone for Mono {
+    #[inline]
+    fn clone(&self) -> Mono {
+        Mono(Factors::from_slice(&self.0))
+    }
+}
 
 impl Mono {
     /// The empty monomial, `1`.
@@ -663,7 +672,7 @@ impl Poly {
 
 /// Orders terms for display: by atoms in display order, higher powers first; radicals and
 /// `pi` are treated as part of the coefficient.
-pub(crate) fn display_sort_key(m: &Mono) -> Vec<((u8, String, u8), std::cmp::Reverse<u32>)> {
+pub(crate) fn display_sort_key(m: &Mono) -> Vec<(DisplayKey, std::cmp::Reverse<u32>)> {
     let mut key: Vec<_> =
         m.0.iter()
             .map(|(a, e)| (a.display_key(), std::cmp::Reverse(*e)))
@@ -671,7 +680,7 @@ pub(crate) fn display_sort_key(m: &Mono) -> Vec<((u8, String, u8), std::cmp::Rev
             .collect();
     key.sort();
     // A monomial that lacks an atom sorts after one that has it.
-    key.push(((u8::MAX, String::new(), 0), std::cmp::Reverse(0)));
+    key.push(((u8::MAX, "".into(), 0), std::cmp::Reverse(0)));
     key
 }
 

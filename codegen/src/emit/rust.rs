@@ -3,7 +3,7 @@
 
 use super::dag::{Dag, NodeId, Op};
 use crate::cas::Func;
-use proc_macro2::{Ident, Literal, Span, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use rustc_hash::FxHashMap;
 
@@ -234,6 +234,7 @@ fn print_function(
             (quote!([[f64; 3]; #k]), quote!([#(#points),*]))
         }
     };
+    let block = block(stmts, body);
     if trig_inputs {
         let name = format_ident!("{}_sc", f.name);
         let doc = format!(
@@ -244,10 +245,7 @@ fn print_function(
             #[doc = #doc]
             #[inline(always)]
             #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
-            pub fn #name(q: &[f64; #joints], sc: &[[f64; 2]; #sc_len], p: &#params) -> #ret {
-                #(#stmts)*
-                #body
-            }
+            pub fn #name(q: &[f64; #joints], sc: &[[f64; 2]; #sc_len], p: &#params) -> #ret #block
         };
     }
     let name = format_ident!("{}", f.name);
@@ -259,11 +257,17 @@ fn print_function(
         #[doc = #doc]
         #[inline]
         #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
-        pub fn #name(q: &[f64; #joints], p: &#params) -> #ret {
-            #(#stmts)*
-            #body
-        }
+        pub fn #name(q: &[f64; #joints], p: &#params) -> #ret #block
     }
+}
+
+/// `{ stmts tail }`, the statements moved in: interpolating them into `quote!` would copy
+/// every token of a function body, and a group is passed on by reference.
+fn block(stmts: Vec<TokenStream>, tail: TokenStream) -> Group {
+    let mut body = TokenStream::new();
+    body.extend(stmts);
+    body.extend(tail);
+    Group::new(Delimiter::Brace, body)
 }
 
 /// `NAME_lanes`: [`function_sc`] of a [`Shape::Matrix4`] function over
@@ -340,6 +344,7 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
     let joints = Literal::usize_unsuffixed(f.joints);
     let params = f.params;
     let name = format_ident!("{}_lanes", f.name);
+    let block = block(stmts, quote!([#(#outs),*]));
     let doc = format!(
         "`{}_sc` of `L` configurations at once, one per lane: the first three rows, row-major.",
         f.name
@@ -352,10 +357,7 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
             q: &[::dh_runtime::Lanes<L>; #joints],
             sc: &[[::dh_runtime::Lanes<L>; 2]; #joints],
             p: &#params,
-        ) -> [::dh_runtime::Lanes<L>; 12] {
-            #(#stmts)*
-            [#(#outs),*]
-        }
+        ) -> [::dh_runtime::Lanes<L>; 12] #block
     }
 }
 
