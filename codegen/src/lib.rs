@@ -159,19 +159,36 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         // chain its emission
         let work = model::limits::MAX_ARM_INVERSE_WORK.min(cas::limits::remaining() / 2);
         let search = cas::limits::with_work_limit(work, || model::derive_arm_inverse(&derived));
-        match search {
-            Ok(inverse) => {
-                out.extend(emit::emit_arm_inverse(&derived, &inverse, &code.transform_lanes)?.0)
+        // an inverse found can still be too large to write out (its coefficients displayed,
+        // its code checked): that too leaves the chain its emission, within the same share
+        let emitted = search.map_err(|e| (e, "search")).and_then(|inverse| {
+            let work = model::limits::MAX_ARM_INVERSE_WORK.min(cas::limits::remaining() / 2);
+            cas::limits::with_work_limit(work, || {
+                emit::emit_arm_inverse(&derived, &inverse, &code.transform_lanes)
+            })
+            .map_err(|e| (e, "code"))
+        });
+        match emitted {
+            Ok(tokens) => out.extend(tokens.0),
+            // a failed check of the written code is an error whether or not it was asked for
+            Err((e, stage))
+                if chain.inverse_requested
+                    || (stage == "code" && !matches!(e, cas::CasError::TooLarge(_))) =>
+            {
+                return Err(Failure::Cas(e))
             }
-            Err(e) if chain.inverse_requested => return Err(Failure::Cas(e)),
-            Err(e) => {
+            Err((e, stage)) => {
                 let name = quote::format_ident!("{}", chain.name.value);
-                let why = match e {
-                    cas::CasError::TooLarge(m) => format!(
+                let why = match (e, stage) {
+                    (cas::CasError::TooLarge(m), "search") => format!(
                         "The search for a closed-form inverse was stopped: {m} (`{work}` term \
                          products for the search)"
                     ),
-                    e => format!("The table has no closed-form inverse here: {e}."),
+                    (cas::CasError::TooLarge(m), _) => format!(
+                        "The closed-form inverse was found, but writing its code was stopped: \
+                         {m}"
+                    ),
+                    (e, _) => format!("The table has no closed-form inverse here: {e}."),
                 };
                 out.extend(quote::quote! {
                     impl #name {

@@ -491,12 +491,12 @@ fn poses_of_extreme_or_undefined_numbers_give_reasons_not_nan() {
 fn the_operation_counts_are_the_readme_s() {
     // README, "Inverse kinematics of an arm"
     assert_eq!(Puma560::INVERSE_OPS, 111);
-    assert_eq!(Irb140::INVERSE_OPS, 156);
+    assert_eq!(Irb140::INVERSE_OPS, 153);
     assert_eq!(Kr5::INVERSE_OPS, 132);
     assert_eq!(Stanford::INVERSE_OPS, 85);
-    assert_eq!(Ur5::INVERSE_OPS, 175);
-    assert_eq!(Ur3::INVERSE_OPS, 175);
-    assert_eq!(Ur10::INVERSE_OPS, 175);
+    assert_eq!(Ur5::INVERSE_OPS, 130);
+    assert_eq!(Ur3::INVERSE_OPS, 130);
+    assert_eq!(Ur10::INVERSE_OPS, 130);
     // the steps found, in order, and their kinds
     assert!(Puma560::INVERSE_TEXT[0].starts_with("q1: a cos q1 + b sin q1 + c = 0"));
     assert!(

@@ -1,6 +1,6 @@
 //! The equations of an arm: for every split of its elements into `L M R`, the twelve entries
-//! of `L^-1 T R^-1 = M` and the squared length of its translation, each exact because every
-//! element's inverse is checked exactly.
+//! of `L^-1 T R^-1 = M` and the squared length of its translation, each exact on the poses
+//! because every element's inverse is checked exactly (and the pose's rotation is one).
 
 use crate::cas::number::int;
 use crate::cas::{CasError, Matrix, Poly, Symbol};
@@ -93,15 +93,33 @@ pub(super) fn equations(
     let dot = |a: &[Poly; 3], b: &[Poly; 3]| Poly::dot(a.iter().zip(b));
     // |t(L^-1 X)|^2 = |t(X) - t(L)|^2 for a rigid L (every element's inverse is checked), so
     // the squared length of each split's left side comes from |t(X)|^2 once per right end,
-    // |t(L)|^2 once per left end and one dot product, the same polynomial as squaring
-    // `L^-1 X`'s long translation
-    let right_squares: Vec<Poly> = t_right
-        .iter()
-        .map(|x| {
-            let t = translation(x);
-            dot(&t, &t)
-        })
-        .collect();
+    // |t(L)|^2 once per left end and one dot product.
+    //
+    // For X = T R^-1, t(X) = t + P v with P, t the pose's rotation and translation and v the
+    // translation of R^-1. On a pose, P is a rotation, so
+    //     |t(X)|^2 = |t|^2 + 2 (P^T t) . v + |v|^2:
+    // the pose enters linearly, where squaring t(X) term by term would carry `v^T P^T P v`
+    // (every product of two rotation entries) into the equation and its coefficients
+    let pose_t = [
+        t.get(0, 3).clone(),
+        t.get(1, 3).clone(),
+        t.get(2, 3).clone(),
+    ];
+    let pose_square = dot(&pose_t, &pose_t);
+    // P^T t: the pose's translation in the end frame
+    let pose_back: [Poly; 3] =
+        std::array::from_fn(|j| Poly::dot((0..3).map(|i| (t.get(i, j), &pose_t[i]))));
+    let mut right_inverse = Matrix::identity(4);
+    let mut right_squares = vec![Poly::zero(); n + 1];
+    for m in (0..=n).rev() {
+        if m < n {
+            right_inverse = right_inverse.mul(&inverses[m])?;
+        }
+        let v = translation(&right_inverse);
+        right_squares[m] = pose_square
+            .add(&dot(&pose_back, &v).scale(&int(2)))
+            .add(&dot(&v, &v));
+    }
     let mut out = Vec::new();
     let mut left = Matrix::identity(4);
     // `L^-1 T R^-1` for the current left end, for each right end: moving the left end on is

@@ -4,8 +4,8 @@
 //! elements into `L M R`, `L^-1 T R^-1 = M` gives twelve scalar equations, and the squared
 //! length of its translation one more (`|t(L^-1 T R^-1)|^2 = |t(M)|^2`, which no rotation at
 //! either end of `M` enters: the wrist centre's distance for a spherical wrist, the law of
-//! cosines for three parallel axes). Each equation is exact, because `E^-1 E = I` is checked
-//! exactly for every element. The search then takes the joints one at a time, each from
+//! cosines for three parallel axes). Each equation is exact on the poses, because `E^-1 E = I`
+//! is checked exactly for every element and the pose's rotation is orthogonal. The search then takes the joints one at a time, each from
 //! equations in which it is the only unknown left:
 //!
 //! - two equations `a_i cos x + b_i sin x + c_i = 0` whose determinant `a_1 b_2 - a_2 b_1` is
