@@ -87,7 +87,7 @@ pub mod limits {
 
     /// The size of a rational in bits (numerator and denominator).
     pub fn number_bits(q: &super::Q) -> u64 {
-        q.numer().bits() + q.denom().bits()
+        q.bits()
     }
 
     /// Work one `canonical` or `display` call may spend (within any enclosing limit).

@@ -1,7 +1,6 @@
 //! Exact rationals and the integer helpers the algebra needs.
 
 use num_bigint::BigInt;
-use num_integer::Integer;
 use num_traits::{One, ToPrimitive, Zero};
 
 pub use super::rational::Q;
@@ -39,7 +38,7 @@ pub fn q_gcd(a: &Q, b: &Q) -> Q {
     if b.is_zero() {
         return a.abs();
     }
-    Q::new(a.numer().gcd(&b.numer()), a.denom().lcm(&b.denom()))
+    a.gcd_nonzero(b)
 }
 
 /// Splits `n > 0` into `(k, primes)` with `n = k^2 * product(primes)`, primes distinct.

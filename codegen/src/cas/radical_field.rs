@@ -452,12 +452,7 @@ impl<'a> Field<'a> {
         }
         // `3 b - r c` is `r (r b - c)`: of it and its `r` multiple, the smaller coefficients
         let times_r = primitive(&rational_lead.mul(&Poly::atom(self.r))).1;
-        let height = |p: &Poly| -> usize {
-            p.terms()
-                .iter()
-                .map(|(_, q)| (q.numer().bits() + q.denom().bits()) as usize)
-                .sum()
-        };
+        let height = |p: &Poly| -> usize { p.terms().iter().map(|(_, q)| q.bits() as usize).sum() };
         if height(&times_r) < height(&rational_lead) {
             times_r
         } else {

@@ -171,6 +171,33 @@ impl Q {
         }
     }
 
+    /// The size in bits of the numerator's magnitude plus the denominator's.
+    pub fn bits(&self) -> u64 {
+        match &self.0 {
+            Repr::Small(n, d) => {
+                u64::from(64 - n.unsigned_abs().leading_zeros())
+                    + u64::from(64 - d.unsigned_abs().leading_zeros())
+            }
+            Repr::Big(r) => r.numer().bits() + r.denom().bits(),
+        }
+    }
+
+    /// `gcd(numerators) / lcm(denominators)` of two nonzero rationals: the largest rational
+    /// both are integer multiples of.
+    pub(crate) fn gcd_nonzero(&self, other: &Q) -> Q {
+        if let (Repr::Small(n1, d1), Repr::Small(n2, d2)) = (&self.0, &other.0) {
+            let g = gcd_i64(*n1, *n2) as i128;
+            let l = *d1 as i128 / gcd_i64(*d1, *d2) as i128 * *d2 as i128;
+            // gcd(g, l) = 1 as g divides coprime-to-their-denominators numerators
+            return Q::from_reduced_i128(g, l);
+        }
+        use num_integer::Integer;
+        Q::new(
+            self.numer().gcd(&other.numer()),
+            self.denom().lcm(&other.denom()),
+        )
+    }
+
     /// Whether the denominator is one.
     #[inline]
     pub fn is_integer(&self) -> bool {
@@ -553,6 +580,7 @@ mod tests {
             assert_eq!(a.to_f64(), ra.to_f64());
             assert_eq!(a.floor().to_big(), ra.floor());
             assert_eq!(a.to_integer(), ra.to_integer());
+            assert_eq!(a.bits(), ra.numer().bits() + ra.denom().bits());
             if !ra.is_zero() {
                 canonical(&a.recip(), &ra.recip());
             }
@@ -565,6 +593,12 @@ mod tests {
                 }
                 assert_eq!(a.cmp(b), ra.cmp(rb), "{ra} <=> {rb}");
                 assert_eq!(a == b, ra == rb);
+                if !ra.is_zero() && !rb.is_zero() {
+                    use num_integer::Integer;
+                    let g =
+                        BigRational::new(ra.numer().gcd(rb.numer()), ra.denom().lcm(rb.denom()));
+                    canonical(&a.gcd_nonzero(b), &g);
+                }
             }
         }
     }

@@ -26,8 +26,7 @@ use crate::cas::{collect, CasError, Matrix, Poly, Symbol, SymbolKind};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
 use poses::{behaviour, OnPoses, Sampled, Samples};
-use rustc_hash::FxHashMap;
-use std::rc::Rc;
+use rustc_hash::FxHashSet;
 
 /// How a step finds its joint.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -105,8 +104,23 @@ struct TrigForm {
     sampled: [Sampled; 2],
 }
 
-/// The trig form of each (equation, joint) met so far: the search asks again at every stage.
-type FormCache = FxHashMap<(usize, usize), Option<Rc<TrigForm>>>;
+/// Where a candidate stands among a joint's: a single equation `k` at `(k, 0)`, the pair
+/// `k < l` at `(k, l)`. The best step is the least (rank, position), so the choice does not
+/// depend on the order the candidates are looked at.
+type Position = (usize, usize);
+
+/// What the search knows of one revolute joint from the stages so far. An equation in which
+/// the joint is the only unknown left stays so as more joints are solved, so each stage
+/// looks only at the equations new to it (alone and in pairs with every one before), and the
+/// best of the earlier ones stands.
+#[derive(Default)]
+struct TrigCandidates<'a> {
+    /// The equations looked at (by index), whether or not they gave a form.
+    looked: FxHashSet<usize>,
+    /// Those that gave one: index, equation, form and the size of its coefficients.
+    forms: Vec<(usize, &'a Equation, TrigForm, usize)>,
+    best: Option<((u8, usize, usize), Position, ArmStep)>,
+}
 
 /// The form, or `None` where the equation is not one or its `a`, `b` vanish on the poses (it
 /// says nothing of `x` there).
@@ -139,11 +153,11 @@ fn trig_form_sampled(
 type Ranked = ((u8, usize, usize), ArmStep);
 
 /// The best step for `x` from the equations in which it is the only unknown left.
-fn best_step(
-    (joint, x): (usize, &Symbol),
-    equations: &[(usize, &Equation)],
+fn best_step<'a>(
+    x: &Symbol,
+    equations: &[(usize, &'a Equation)],
     samples: &mut Samples,
-    cache: &mut FormCache,
+    known: &mut TrigCandidates<'a>,
 ) -> Result<Option<Ranked>, CasError> {
     let step = |kind, coefficients: Vec<Poly>, used: &[&Equation]| ArmStep {
         joint: x.clone(),
@@ -190,40 +204,64 @@ fn best_step(
         }
         return Ok(best);
     }
-    let mut forms: Vec<(&Equation, Rc<TrigForm>)> = Vec::new();
+    let old = known.forms.len();
     for &(k, e) in equations {
-        let form = match cache.get(&(k, joint)) {
-            Some(f) => f.clone(),
-            None => {
-                let f = trig_form_sampled(e, x, samples)?.map(Rc::new);
-                cache.insert((k, joint), f.clone());
-                f
+        if known.looked.insert(k) {
+            if let Some(f) = trig_form_sampled(e, x, samples)? {
+                let cost = size(&f.coefficients);
+                known.forms.push((k, e, f, cost));
             }
-        };
-        if let Some(f) = form {
-            forms.push((e, f));
         }
     }
+    let beats =
+        |best: &Option<((u8, usize, usize), Position, ArmStep)>,
+         rank: (u8, usize, usize),
+         at: Position| { best.as_ref().is_none_or(|(r, p, _)| (rank, at) < (*r, *p)) };
+    for (k, e, f, cost) in &known.forms[old..] {
+        let rank = (2, 0, *cost);
+        if beats(&known.best, rank, (*k, 0)) {
+            let s = step(ArmStepKind::Trig, f.coefficients.clone(), &[e]);
+            known.best = Some((rank, (*k, 0), s));
+        }
+    }
+    // The pairs with a new equation, by their cost: no pair ranks better than a constant
+    // determinant of its cost, so once that cannot beat the best so far, neither can any pair
+    // after it.
+    let mut by_cost: Vec<usize> = (0..known.forms.len()).collect();
+    by_cost.sort_by_key(|&i| (known.forms[i].3, known.forms[i].0));
+    let cannot_beat = |best: &Option<((u8, usize, usize), Position, ArmStep)>, cost| {
+        best.as_ref().is_some_and(|(r, _, _)| (0, 0, cost) > *r)
+    };
+    let forms = &known.forms;
+    let mut best = known.best.take();
     // the pairs' determinants at the samples, in two buffers for all of them
     let mut det = match forms.first() {
-        Some((_, f)) => f.sampled[0].clone(),
-        None => return Ok(best),
+        Some((_, _, f, _)) => f.sampled[0].clone(),
+        None => return Ok(None),
     };
     let mut scale = det.values.clone();
-    for (i, (e, f)) in forms.iter().enumerate() {
-        let (c, [a_at, b_at]) = (&f.coefficients, &f.sampled);
-        let rank = (2, 0, size(c));
-        if better(&best, rank) {
-            best = Some((rank, step(ArmStepKind::Trig, c.clone(), &[e])));
+    for (a, &first) in by_cost.iter().enumerate() {
+        // the cheapest pair left pairs this one with the next: past the best, all are
+        if let Some(&next) = by_cost.get(a + 1) {
+            if cannot_beat(&best, forms[first].3 + forms[next].3) {
+                break;
+            }
         }
-        for (g, h) in &forms[i + 1..] {
-            let (d, [a2_at, b2_at]) = (&h.coefficients, &h.sampled);
-            // no pair ranks better than a constant determinant of its size: past the best
-            // so far, its samples need not be looked at
-            let cost = size(c) + size(d);
-            if !better(&best, (0, 0, cost)) {
+        for &second in &by_cost[a + 1..] {
+            let cost = forms[first].3 + forms[second].3;
+            if cannot_beat(&best, cost) {
+                break;
+            }
+            if first < old && second < old {
                 continue;
             }
+            let (i, j) = if forms[first].0 < forms[second].0 {
+                (first, second)
+            } else {
+                (second, first)
+            };
+            let ((k, e, f, _), (l, g, h, _)) = (&forms[i], &forms[j]);
+            let ([a_at, b_at], [a2_at, b2_at]) = (&f.sampled, &h.sampled);
             let points = a_at.values.iter().zip(&b_at.values);
             let points = points.zip(a2_at.values.iter().zip(&b2_at.values));
             for ((((a1, b1), (a2, b2)), d), s) in points.zip(&mut det.values).zip(&mut scale) {
@@ -236,14 +274,16 @@ fn best_step(
                 continue;
             }
             let rank = (u8::from(!b.constant), b.depends, cost);
-            if better(&best, rank) {
-                let mut coefficients = c.clone();
-                coefficients.extend(d.iter().cloned());
-                best = Some((rank, step(ArmStepKind::Pair, coefficients, &[e, g])));
+            if beats(&best, rank, (*k, *l)) {
+                let mut coefficients = f.coefficients.clone();
+                coefficients.extend(h.coefficients.iter().cloned());
+                let s = step(ArmStepKind::Pair, coefficients, &[e, g]);
+                best = Some((rank, (*k, *l), s));
             }
         }
     }
-    Ok(best)
+    known.best = best;
+    Ok(known.best.as_ref().map(|(rank, _, s)| (*rank, s.clone())))
 }
 
 /// Confirms exactly what the samples suggested for the chosen step: its equation determines
@@ -364,7 +404,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     let on_poses = OnPoses::new(&pose, fk);
     let mut samples = Samples::new(decl, &joints, &pose, fk)?;
     let mut solved = vec![false; joints.len()];
-    let mut cache = FormCache::default();
+    let mut known: Vec<TrigCandidates> = joints.iter().map(|_| TrigCandidates::default()).collect();
     let mut steps: Vec<ArmStep> = Vec::new();
     while steps.len() < joints.len() {
         let mut best: Option<((u8, usize, usize), usize, ArmStep)> = None;
@@ -380,7 +420,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
                         && (0..joints.len()).all(|j| j == index || solved[j] || !e.joints[j])
                 })
                 .collect();
-            if let Some((rank, s)) = best_step((index, x), &alone, &mut samples, &mut cache)? {
+            if let Some((rank, s)) = best_step(x, &alone, &mut samples, &mut known[index])? {
                 if best
                     .as_ref()
                     .is_none_or(|(r, i, _)| (rank, index) < (*r, *i))

@@ -175,23 +175,25 @@ pub(super) struct Behaviour {
     pub(super) depends: usize,
 }
 
-/// `values` with `scale` the size of the terms it was made of, at the same points.
+/// `values` with `scale` the size of the terms it was made of, at the same points. The
+/// search asks this of every pair of equations, so it is one pass for `zero` and `constant`
+/// and one over the moves for `depends`.
 pub(super) fn behaviour(values: &Sampled, scale: &[f64]) -> Behaviour {
-    let (x, w) = (&values.values, values.variants);
-    let tol = |i: usize| 1e-9 * (1.0 + scale[i]);
-    let zero = x.iter().enumerate().all(|(i, v)| v.abs() <= tol(i));
+    let (x, w) = (&values.values[..], values.variants);
+    let scale = &scale[..x.len()];
+    let tol = |s: f64| 1e-9 * (1.0 + s);
     let first = x[0];
-    let constant = x
-        .iter()
-        .enumerate()
-        .all(|(i, v)| (v - first).abs() <= tol(i));
-    let configurations = x.len() / w;
+    let (mut zero, mut constant) = (true, true);
+    for (v, s) in x.iter().zip(scale) {
+        let t = tol(*s);
+        zero &= v.abs() <= t;
+        constant &= (v - first).abs() <= t;
+    }
     let depends = (1..w)
         .filter(|&j| {
-            (0..configurations).any(|k| {
-                let (moved, base) = (k * w + j, k * w);
-                (x[moved] - x[base]).abs() > tol(moved).max(tol(base))
-            })
+            x.chunks_exact(w)
+                .zip(scale.chunks_exact(w))
+                .any(|(xs, ss)| (xs[j] - xs[0]).abs() > tol(ss[j]).max(tol(ss[0])))
         })
         .count();
     Behaviour {
