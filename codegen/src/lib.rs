@@ -44,7 +44,7 @@ pub fn expand_declaration_with(
     src: &str,
     load: model::FileLoader<'_>,
 ) -> Result<proc_macro2::TokenStream, model::DeclError> {
-    let out = cas::released(|| cas::with_display_cache(|| expand(src, load)));
+    let out = cas::released(|| cas::with_expansion_memo(|| expand(src, load)));
     cas::Expr::release_unused();
     out
 }

@@ -183,6 +183,11 @@ impl AtomId {
         (t.generations.get(i) == Some(&self.1)).then_some(i)
     }
 
+    /// Whether the id's atom is still interned (not released).
+    pub(crate) fn is_live(self) -> bool {
+        TABLE.with(|t| self.slot(&t.borrow()).is_some())
+    }
+
     /// The atom an id stands for (`released_atom` once it has been released).
     pub fn atom(self) -> Rc<Atom> {
         TABLE.with(|t| {

@@ -12,8 +12,6 @@ use super::number::Q;
 use super::poly::{Mono, Poly};
 use super::CasError;
 use num_traits::One;
-use rustc_hash::FxHashMap;
-use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 /// A readable form of `p`, proven equal to it through the canonical form.
@@ -22,7 +20,7 @@ use std::collections::BTreeMap;
 /// expanded canonical form is shown instead (also checked equal), so that a polynomial the
 /// algebra could build can always be displayed.
 pub fn display(p: &Poly) -> Result<Expr, CasError> {
-    if let Some(e) = CACHE.with(|c| c.borrow().as_ref().and_then(|m| m.get(p).cloned())) {
+    if let Some(e) = super::memo::display_of(p) {
         return Ok(e);
     }
     let budget = super::limits::MAX_EXPRESSION_WORK;
@@ -35,34 +33,8 @@ pub fn display(p: &Poly) -> Result<Expr, CasError> {
             }
         })
     })?;
-    CACHE.with(|c| {
-        if let Some(m) = c.borrow_mut().as_mut() {
-            m.insert(p.clone(), e.clone());
-        }
-    });
+    super::memo::keep_display(p, &e);
     Ok(e)
-}
-
-thread_local! {
-    /// The display forms made in the enclosing [`with_display_cache`] scope.
-    static CACHE: RefCell<Option<FxHashMap<Poly, Expr>>> = const { RefCell::new(None) };
-}
-
-/// Runs `f` with [`display`]'s forms kept for reuse: an expansion shows the same polynomial
-/// in its formulas, its code and its solvers (the hybrid's 415 displays are of 113
-/// polynomials). The forms are dropped when `f` ends, by return or by unwinding, so a
-/// long-lived host keeps none.
-pub fn with_display_cache<T>(f: impl FnOnce() -> T) -> T {
-    struct Restore(Option<FxHashMap<Poly, Expr>>);
-    impl Drop for Restore {
-        fn drop(&mut self) {
-            let previous = self.0.take();
-            CACHE.with(|c| *c.borrow_mut() = previous);
-        }
-    }
-    let previous = CACHE.with(|c| c.borrow_mut().replace(FxHashMap::default()));
-    let _restore = Restore(previous);
-    f()
 }
 
 /// The canonical form as an expression, checked equal.

@@ -347,6 +347,25 @@ impl Poly {
         out.extend(b[j..].iter().map(other_term));
         Poly { terms: out }
     }
+    /// A hash that a polynomial and its negation share, so that one lookup finds either.
+    pub fn hash_up_to_sign(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = rustc_hash::FxHasher::default();
+        for (m, q) in &self.terms {
+            m.hash(&mut h);
+            q.hash_magnitude(&mut h);
+        }
+        h.finish()
+    }
+    /// Whether `self = -other`, without making the negation.
+    pub fn is_negation_of(&self, other: &Poly) -> bool {
+        self.terms.len() == other.terms.len()
+            && self
+                .terms
+                .iter()
+                .zip(&other.terms)
+                .all(|((m, p), (n, q))| m == n && (p + q).is_zero())
+    }
     /// The negation.
     pub fn neg(&self) -> Poly {
         Poly {

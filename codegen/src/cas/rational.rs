@@ -313,6 +313,28 @@ impl Hash for Q {
     }
 }
 
+impl Q {
+    /// Hashes `|self|`: a value and its negation hash alike (whichever representation each
+    /// has, as `i64::MIN`'s negation is boxed).
+    pub fn hash_magnitude<H: Hasher>(&self, state: &mut H) {
+        let (n, d) = match &self.0 {
+            Repr::Small(n, d) => (Some(n.unsigned_abs()), Some(*d as u64)),
+            Repr::Big(r) => (r.numer().magnitude().to_u64(), r.denom().to_u64()),
+        };
+        match (n, d) {
+            (Some(n), Some(d)) => {
+                state.write_u64(n);
+                state.write_u64(d);
+            }
+            _ => {
+                let r = self.to_big();
+                r.numer().magnitude().hash(state);
+                r.denom().hash(state);
+            }
+        }
+    }
+}
+
 impl PartialOrd for Q {
     fn partial_cmp(&self, other: &Q) -> Option<Ordering> {
         Some(self.cmp(other))
@@ -581,6 +603,12 @@ mod tests {
             assert_eq!(a.floor().to_big(), ra.floor());
             assert_eq!(a.to_integer(), ra.to_integer());
             assert_eq!(a.bits(), ra.numer().bits() + ra.denom().bits());
+            let hash = |q: &Q| {
+                let mut h = std::collections::hash_map::DefaultHasher::new();
+                q.hash_magnitude(&mut h);
+                h.finish()
+            };
+            assert_eq!(hash(a), hash(&-a), "{ra}");
             if !ra.is_zero() {
                 canonical(&a.recip(), &ra.recip());
             }

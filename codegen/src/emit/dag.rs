@@ -2,8 +2,8 @@
 
 use crate::cas::print::split_sign;
 use crate::cas::{canonical, CasError, Expr, Func, Matrix, Node, Poly, Symbol};
+use hashbrown::HashTable;
 use num_traits::One;
-use rustc_hash::FxHashMap;
 
 /// A node of a [`Dag`], by index.
 pub type NodeId = usize;
@@ -46,7 +46,9 @@ struct NodeData {
 #[derive(Clone, Debug, Default)]
 pub struct Dag {
     nodes: Vec<NodeData>,
-    by_value: FxHashMap<Poly, NodeId>,
+    /// Each node by its value's hash up to sign, so that one lookup finds a value or its
+    /// negation without making the negation, and no value is held twice.
+    by_value: HashTable<(u64, NodeId)>,
     joints: Vec<Symbol>,
 }
 
@@ -78,14 +80,36 @@ impl Dag {
 
     fn push(&mut self, op: Op, value: Poly) -> NodeId {
         let id = self.nodes.len();
-        self.by_value.insert(value.clone(), id);
+        let hash = value.hash_up_to_sign();
+        let nodes = &self.nodes;
+        match self
+            .by_value
+            .find_mut(hash, |&(_, n)| nodes[n].value == value)
+        {
+            Some(slot) => slot.1 = id,
+            None => {
+                self.by_value.insert_unique(hash, (hash, id), |&(h, _)| h);
+            }
+        }
         self.nodes.push(NodeData { op, value });
         id
     }
 
+    /// The node whose value is `value`.
+    fn find(&self, value: &Poly) -> Option<NodeId> {
+        self.find_hashed(value, value.hash_up_to_sign())
+    }
+
+    fn find_hashed(&self, value: &Poly, hash: u64) -> Option<NodeId> {
+        self.by_value
+            .find(hash, |&(_, n)| self.nodes[n].value == *value)
+            .map(|&(_, n)| n)
+    }
+
     /// A node for a value that is already known, a constant, or the negation of a known one.
     fn known(&mut self, value: &Poly) -> Option<NodeId> {
-        if let Some(&n) = self.by_value.get(value) {
+        let hash = value.hash_up_to_sign();
+        if let Some(n) = self.find_hashed(value, hash) {
             return Some(n);
         }
         if let Some(q) = value.as_constant() {
@@ -100,15 +124,15 @@ impl Dag {
         if constant {
             return Some(self.constant_poly(value.clone()));
         }
-        let neg = value.neg();
-        if let Some(&n) = self.by_value.get(&neg) {
-            return Some(self.push(Op::Neg(n), value.clone()));
-        }
-        None
+        let negation = self
+            .by_value
+            .find(hash, |&(_, n)| self.nodes[n].value.is_negation_of(value))
+            .map(|&(_, n)| n);
+        negation.map(|n| self.push(Op::Neg(n), value.clone()))
     }
 
     fn constant_poly(&mut self, value: Poly) -> NodeId {
-        if let Some(&n) = self.by_value.get(&value) {
+        if let Some(n) = self.find(&value) {
             return n;
         }
         let v = value.eval(&|_| None).unwrap_or(f64::NAN);
@@ -130,7 +154,7 @@ impl Dag {
 
     fn symbol(&mut self, s: &Symbol) -> NodeId {
         let value = Poly::sym(s);
-        if let Some(&n) = self.by_value.get(&value) {
+        if let Some(n) = self.find(&value) {
             return n;
         }
         let op = match self.joints.iter().position(|j| j == s) {
@@ -253,10 +277,16 @@ impl Dag {
 
     /// `(sin x, cos x)` of a node, one `sin_cos` call.
     pub fn sin_cos(&mut self, x: NodeId) -> Result<(NodeId, NodeId), CasError> {
-        let arg = self.value(x).to_expr();
-        let s = canonical(&arg.sin())?;
-        let c = canonical(&arg.cos())?;
-        if let (Some(&sn), Some(&cn)) = (self.by_value.get(&s), self.by_value.get(&c)) {
+        let (s, c) = match crate::cas::memo::sin_cos_of(self.value(x)) {
+            Some(sc) => sc,
+            None => {
+                let arg = self.value(x).to_expr();
+                let sc = (canonical(&arg.sin())?, canonical(&arg.cos())?);
+                crate::cas::memo::keep_sin_cos(self.value(x), &sc);
+                sc
+            }
+        };
+        if let (Some(sn), Some(cn)) = (self.find(&s), self.find(&c)) {
             return Ok((sn, cn));
         }
         // a constant angle (`0.3`, `pi/5`): its sine and cosine are literals
