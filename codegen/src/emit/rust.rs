@@ -58,13 +58,32 @@ pub(crate) fn lit(n: usize) -> Literal {
     Literal::usize_unsuffixed(n)
 }
 
-fn literal(v: f64) -> TokenStream {
+/// A literal's source text (`0.5f64`, `(-0.5f64)`).
+fn literal(v: f64) -> String {
     let lit = Literal::f64_suffixed(v.abs());
     if v.is_sign_negative() && v != 0.0 {
-        quote!((-#lit))
+        format!("(-{lit})")
     } else {
-        quote!(#lit)
+        lit.to_string()
     }
+}
+
+/// A symbol's identifier as source text (raw when it is a keyword).
+fn ident_text(name: &str) -> String {
+    ident(name).to_string()
+}
+
+/// `{ body }` from the body's source text, lexed once. A function body is written as text
+/// and lexed in one go: building each statement as tokens and splicing them together cost
+/// more than the rest of the printing, and a proc-macro host lexes a string in one call where
+/// it would take one call per token. Text that does not lex (a printer bug, not an input)
+/// becomes a `compile_error!` rather than a panic.
+fn block(body: &str) -> Group {
+    let tokens = body.parse::<TokenStream>().unwrap_or_else(|e| {
+        let msg = format!("internal: the printed function body does not lex: {e}");
+        quote!(::core::compile_error!(#msg);)
+    });
+    Group::new(Delimiter::Brace, tokens)
 }
 
 /// The function's tokens.
@@ -96,15 +115,16 @@ fn print_function(
     trig_inputs: bool,
     sc_len: Option<usize>,
 ) -> TokenStream {
+    use std::fmt::Write;
     let order = dag.schedule(f.outputs);
     let ops = dag.ops(f.outputs);
-    let mut names: FxHashMap<NodeId, TokenStream> = FxHashMap::default();
-    let mut stmts = Vec::new();
+    let mut names: FxHashMap<NodeId, String> = FxHashMap::default();
+    let mut body = String::new();
     let mut sincos_done: FxHashMap<NodeId, ()> = FxHashMap::default();
-    let arg = |names: &FxHashMap<NodeId, TokenStream>, n: NodeId| -> TokenStream {
+    let arg = |names: &FxHashMap<NodeId, String>, n: NodeId| -> String {
         match dag.op(n) {
             Op::Const(v) => literal(*v),
-            _ => names.get(&n).cloned().unwrap_or_else(|| quote!(f64::NAN)),
+            _ => names.get(&n).cloned().unwrap_or_else(|| "f64::NAN".into()),
         }
     };
     // sin_cos of input angles all at once (packed), before anything else.
@@ -122,16 +142,15 @@ fn print_function(
             let Op::Joint(i, sym) = dag.op(x) else {
                 return true;
             };
-            let idx = Literal::usize_unsuffixed(*i);
-            let name = ident(sym.name());
-            stmts.push(quote!(let #name = q[#idx];));
-            names.insert(x, quote!(#name));
+            let name = ident_text(sym.name());
+            let _ = write!(body, "let {name} = q[{i}];");
+            names.insert(x, name);
             let (s_name, c_name) = bind_sin_cos(dag, &order, x, sym.name(), &mut names);
-            if s_name.to_string() != "_" {
-                stmts.push(quote!(let #s_name = sc[#idx][0];));
+            if s_name != "_" {
+                let _ = write!(body, "let {s_name} = sc[{i}][0];");
             }
-            if c_name.to_string() != "_" {
-                stmts.push(quote!(let #c_name = sc[#idx][1];));
+            if c_name != "_" {
+                let _ = write!(body, "let {c_name} = sc[{i}][1];");
             }
             sincos_done.insert(x, ());
             false
@@ -143,23 +162,24 @@ fn print_function(
             let (Op::Joint(_, sym) | Op::Param(sym)) = dag.op(x) else {
                 continue;
             };
-            let name = ident(sym.name());
-            stmts.push(match dag.op(x) {
-                Op::Joint(i, _) => {
-                    let idx = Literal::usize_unsuffixed(*i);
-                    quote!(let #name = q[#idx];)
-                }
-                _ => quote!(let #name = p.#name;),
-            });
-            names.insert(x, quote!(#name));
-            args.push(quote!(#name));
+            let name = ident_text(sym.name());
+            let _ = match dag.op(x) {
+                Op::Joint(i, _) => write!(body, "let {name} = q[{i}];"),
+                _ => write!(body, "let {name} = p.{name};"),
+            };
+            names.insert(x, name.clone());
+            args.push(name);
             let (s_name, c_name) = bind_sin_cos(dag, &order, x, sym.name(), &mut names);
             sins.push(s_name);
             coss.push(c_name);
             sincos_done.insert(x, ());
         }
-        stmts.push(
-            quote!(let ([#(#sins),*], [#(#coss),*]) = ::dh_runtime::sin_cos_lanes([#(#args),*]);),
+        let _ = write!(
+            body,
+            "let ([{}], [{}]) = ::dh_runtime::sin_cos_lanes([{}]);",
+            sins.join(", "),
+            coss.join(", "),
+            args.join(", ")
         );
     }
     for &n in &order {
@@ -167,15 +187,14 @@ fn print_function(
             Op::Const(_) => {}
             Op::Joint(..) | Op::Param(_) if names.contains_key(&n) => {}
             Op::Joint(i, s) => {
-                let name = ident(s.name());
-                let idx = Literal::usize_unsuffixed(*i);
-                stmts.push(quote!(let #name = q[#idx];));
-                names.insert(n, quote!(#name));
+                let name = ident_text(s.name());
+                let _ = write!(body, "let {name} = q[{i}];");
+                names.insert(n, name);
             }
             Op::Param(s) => {
-                let name = ident(s.name());
-                stmts.push(quote!(let #name = p.#name;));
-                names.insert(n, quote!(#name));
+                let name = ident_text(s.name());
+                let _ = write!(body, "let {name} = p.{name};");
+                names.insert(n, name);
             }
             Op::Sin(x) | Op::Cos(x) => {
                 if sincos_done.insert(*x, ()).is_some() {
@@ -187,54 +206,63 @@ fn print_function(
                 };
                 let (s_name, c_name) = bind_sin_cos(dag, &order, *x, &base, &mut names);
                 let a = arg(&names, *x);
-                stmts.push(quote!(let (#s_name, #c_name) = ::dh_runtime::sin_cos(#a);));
+                let _ = write!(
+                    body,
+                    "let ({s_name}, {c_name}) = ::dh_runtime::sin_cos({a});"
+                );
             }
             op => {
-                let name = format_ident!("x{}", n);
-                let value = arithmetic(op, &|x| arg(&names, x), call, quote!(f64::NAN));
-                stmts.push(quote!(let #name = #value;));
-                names.insert(n, quote!(#name));
+                let value = arithmetic(op, &|x| arg(&names, x), call, "f64::NAN");
+                let _ = write!(body, "let x{n} = {value};");
+                names.insert(n, format!("x{n}"));
             }
         }
     }
-    let outs: Vec<TokenStream> = f.outputs.iter().map(|&n| arg(&names, n)).collect();
+    let outs: Vec<String> = f.outputs.iter().map(|&n| arg(&names, n)).collect();
     let joints = Literal::usize_unsuffixed(f.joints);
     let sc_len = Literal::usize_unsuffixed(sc_len.unwrap_or(f.joints));
     let params = f.params;
-    let (ret, body) = match &f.shape {
+    let (ret, tail) = match &f.shape {
         Shape::Matrix4 => (
             quote!(::dh_runtime::nalgebra::Matrix4<f64>),
-            quote!(::dh_runtime::nalgebra::Matrix4::new(#(#outs),*)),
+            format!("::dh_runtime::nalgebra::Matrix4::new({})", outs.join(", ")),
         ),
         Shape::Matrix4Array(k) => {
-            let mats: Vec<TokenStream> = outs
+            let mats: Vec<String> = outs
                 .chunks(16)
-                .map(|c| quote!(::dh_runtime::nalgebra::Matrix4::new(#(#c),*)))
+                .map(|c| format!("::dh_runtime::nalgebra::Matrix4::new({})", c.join(", ")))
                 .collect();
             let k = Literal::usize_unsuffixed(*k);
             (
                 quote!([::dh_runtime::nalgebra::Matrix4<f64>; #k]),
-                quote!([#(#mats),*]),
+                format!("[{}]", mats.join(", ")),
             )
         }
-        Shape::Matrix(r, c) => {
-            let (r, c) = (Literal::usize_unsuffixed(*r), Literal::usize_unsuffixed(*c));
-            (
-                quote!(::dh_runtime::nalgebra::SMatrix<f64, #r, #c>),
-                quote!(::dh_runtime::nalgebra::SMatrix::<f64, #r, #c>::from_row_slice(&[#(#outs),*])),
-            )
-        }
+        Shape::Matrix(r, c) => (
+            {
+                let (r, c) = (Literal::usize_unsuffixed(*r), Literal::usize_unsuffixed(*c));
+                quote!(::dh_runtime::nalgebra::SMatrix<f64, #r, #c>)
+            },
+            format!(
+                "::dh_runtime::nalgebra::SMatrix::<f64, {r}, {c}>::from_row_slice(&[{}])",
+                outs.join(", ")
+            ),
+        ),
         Shape::Array(k) => {
             let k = Literal::usize_unsuffixed(*k);
-            (quote!([f64; #k]), quote!([#(#outs),*]))
+            (quote!([f64; #k]), format!("[{}]", outs.join(", ")))
         }
         Shape::Points(k) => {
-            let points: Vec<TokenStream> = outs.chunks(3).map(|c| quote!([#(#c),*])).collect();
+            let points: Vec<String> = outs
+                .chunks(3)
+                .map(|c| format!("[{}]", c.join(", ")))
+                .collect();
             let k = Literal::usize_unsuffixed(*k);
-            (quote!([[f64; 3]; #k]), quote!([#(#points),*]))
+            (quote!([[f64; 3]; #k]), format!("[{}]", points.join(", ")))
         }
     };
-    let block = block(stmts, body);
+    body.push_str(&tail);
+    let block = block(&body);
     if trig_inputs {
         let name = format_ident!("{}_sc", f.name);
         let doc = format!(
@@ -261,61 +289,47 @@ fn print_function(
     }
 }
 
-/// `{ stmts tail }`, the statements moved in: interpolating them into `quote!` would copy
-/// every token of a function body, and a group is passed on by reference.
-fn block(stmts: Vec<TokenStream>, tail: TokenStream) -> Group {
-    let mut body = TokenStream::new();
-    body.extend(stmts);
-    body.extend(tail);
-    Group::new(Delimiter::Brace, body)
-}
-
 /// `NAME_lanes`: [`function_sc`] of a [`Shape::Matrix4`] function over
 /// `::dh_runtime::Lanes<L>`, returning the first three rows row-major, so that `L`
 /// evaluations run as packed instructions (the arm driver's check of its solutions).
 pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
+    use std::fmt::Write;
     let order = dag.schedule(f.outputs);
-    let lanes = quote!(::dh_runtime::Lanes::<L>);
-    let mut names: FxHashMap<NodeId, TokenStream> = FxHashMap::default();
-    let mut stmts = Vec::new();
+    let lanes = "::dh_runtime::Lanes::<L>";
+    let mut names: FxHashMap<NodeId, String> = FxHashMap::default();
+    let mut body = String::new();
     let mut sincos_done: FxHashMap<NodeId, ()> = FxHashMap::default();
-    let arg = |names: &FxHashMap<NodeId, TokenStream>, n: NodeId| -> TokenStream {
+    let nan = format!("{lanes}::splat(f64::NAN)");
+    let arg = |names: &FxHashMap<NodeId, String>, n: NodeId| -> String {
         match dag.op(n) {
-            Op::Const(v) => {
-                let v = literal(*v);
-                quote!(#lanes::splat(#v))
-            }
-            _ => names
-                .get(&n)
-                .cloned()
-                .unwrap_or_else(|| quote!(#lanes::splat(f64::NAN))),
+            Op::Const(v) => format!("{lanes}::splat({})", literal(*v)),
+            _ => names.get(&n).cloned().unwrap_or_else(|| nan.clone()),
         }
     };
     for &n in &order {
         match dag.op(n) {
             Op::Const(_) => {}
             Op::Joint(i, s) => {
-                let (name, idx) = (ident(s.name()), Literal::usize_unsuffixed(*i));
-                stmts.push(quote!(let #name = q[#idx];));
-                names.insert(n, quote!(#name));
+                let name = ident_text(s.name());
+                let _ = write!(body, "let {name} = q[{i}];");
+                names.insert(n, name);
             }
             Op::Param(s) => {
-                let name = ident(s.name());
-                stmts.push(quote!(let #name = #lanes::splat(p.#name);));
-                names.insert(n, quote!(#name));
+                let name = ident_text(s.name());
+                let _ = write!(body, "let {name} = {lanes}::splat(p.{name});");
+                names.insert(n, name);
             }
             Op::Sin(x) | Op::Cos(x) => {
                 if sincos_done.insert(*x, ()).is_some() {
                     continue;
                 }
                 if let Op::Joint(i, sym) = dag.op(*x) {
-                    let idx = Literal::usize_unsuffixed(*i);
                     let (s_name, c_name) = bind_sin_cos(dag, &order, *x, sym.name(), &mut names);
-                    if s_name.to_string() != "_" {
-                        stmts.push(quote!(let #s_name = sc[#idx][0];));
+                    if s_name != "_" {
+                        let _ = write!(body, "let {s_name} = sc[{i}][0];");
                     }
-                    if c_name.to_string() != "_" {
-                        stmts.push(quote!(let #c_name = sc[#idx][1];));
+                    if c_name != "_" {
+                        let _ = write!(body, "let {c_name} = sc[{i}][1];");
                     }
                     continue;
                 }
@@ -325,26 +339,21 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
                 };
                 let (s_name, c_name) = bind_sin_cos(dag, &order, *x, &base, &mut names);
                 let a = arg(&names, *x);
-                stmts.push(quote!(let (#s_name, #c_name) = #a.sin_cos();));
+                let _ = write!(body, "let ({s_name}, {c_name}) = {a}.sin_cos();");
             }
             op => {
-                let name = format_ident!("x{}", n);
-                let value = arithmetic(
-                    op,
-                    &|x| arg(&names, x),
-                    lane_call,
-                    quote!(#lanes::splat(f64::NAN)),
-                );
-                stmts.push(quote!(let #name = #value;));
-                names.insert(n, quote!(#name));
+                let value = arithmetic(op, &|x| arg(&names, x), lane_call, &nan);
+                let _ = write!(body, "let x{n} = {value};");
+                names.insert(n, format!("x{n}"));
             }
         }
     }
-    let outs: Vec<TokenStream> = f.outputs.iter().take(12).map(|&n| arg(&names, n)).collect();
+    let outs: Vec<String> = f.outputs.iter().take(12).map(|&n| arg(&names, n)).collect();
+    let _ = write!(body, "[{}]", outs.join(", "));
+    let block = block(&body);
     let joints = Literal::usize_unsuffixed(f.joints);
     let params = f.params;
     let name = format_ident!("{}_lanes", f.name);
-    let block = block(stmts, quote!([#(#outs),*]));
     let doc = format!(
         "`{}_sc` of `L` configurations at once, one per lane: the first three rows, row-major.",
         f.name
@@ -361,58 +370,40 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
     }
 }
 
-fn lane_call(f: Func, args: &[TokenStream]) -> TokenStream {
+fn lane_call(f: Func, args: &[String]) -> String {
     let a = &args[0];
     match f {
-        Func::Atan2 => {
-            let b = &args[1];
-            quote!(#a.zip(#b, f64::atan2))
-        }
-        Func::Sqrt => quote!(#a.map(f64::sqrt)),
-        Func::Asin => quote!(#a.map(f64::asin)),
-        Func::Acos => quote!(#a.map(f64::acos)),
-        Func::Atan => quote!(#a.map(f64::atan)),
-        Func::Tan => quote!(#a.map(f64::tan)),
-        Func::Abs => quote!(#a.map(f64::abs)),
-        Func::Exp => quote!(#a.map(f64::exp)),
-        Func::Ln => quote!(#a.map(f64::ln)),
+        Func::Atan2 => format!("{a}.zip({}, f64::atan2)", args[1]),
+        Func::Sqrt => format!("{a}.map(f64::sqrt)"),
+        Func::Asin => format!("{a}.map(f64::asin)"),
+        Func::Acos => format!("{a}.map(f64::acos)"),
+        Func::Atan => format!("{a}.map(f64::atan)"),
+        Func::Tan => format!("{a}.map(f64::tan)"),
+        Func::Abs => format!("{a}.map(f64::abs)"),
+        Func::Exp => format!("{a}.map(f64::exp)"),
+        Func::Ln => format!("{a}.map(f64::ln)"),
     }
 }
 
-/// An arithmetic node's value from its arguments' tokens, a call printed by `call`; `nan`
-/// for a node that is none (the scalar and the lane printers share it).
+/// An arithmetic node's value from its arguments' text, a call printed by `call`; `nan` for
+/// a node that is none (the scalar and the lane printers share it).
 fn arithmetic(
     op: &Op,
-    arg: &dyn Fn(NodeId) -> TokenStream,
-    call: fn(Func, &[TokenStream]) -> TokenStream,
-    nan: TokenStream,
-) -> TokenStream {
+    arg: &dyn Fn(NodeId) -> String,
+    call: fn(Func, &[String]) -> String,
+    nan: &str,
+) -> String {
     match op {
-        Op::Add(a, b) => {
-            let (a, b) = (arg(*a), arg(*b));
-            quote!(#a + #b)
-        }
-        Op::Sub(a, b) => {
-            let (a, b) = (arg(*a), arg(*b));
-            quote!(#a - #b)
-        }
-        Op::Mul(a, b) => {
-            let (a, b) = (arg(*a), arg(*b));
-            quote!(#a * #b)
-        }
-        Op::Div(a, b) => {
-            let (a, b) = (arg(*a), arg(*b));
-            quote!(#a / #b)
-        }
-        Op::Neg(a) => {
-            let a = arg(*a);
-            quote!(-#a)
-        }
+        Op::Add(a, b) => format!("{} + {}", arg(*a), arg(*b)),
+        Op::Sub(a, b) => format!("{} - {}", arg(*a), arg(*b)),
+        Op::Mul(a, b) => format!("{} * {}", arg(*a), arg(*b)),
+        Op::Div(a, b) => format!("{} / {}", arg(*a), arg(*b)),
+        Op::Neg(a) => format!("-{}", arg(*a)),
         Op::Call(func, args) => {
-            let args: Vec<TokenStream> = args.iter().map(|a| arg(*a)).collect();
+            let args: Vec<String> = args.iter().map(|a| arg(*a)).collect();
             call(*func, &args)
         }
-        _ => nan,
+        _ => nan.to_string(),
     }
 }
 
@@ -422,19 +413,17 @@ fn bind_sin_cos(
     order: &[NodeId],
     x: NodeId,
     base: &str,
-    names: &mut FxHashMap<NodeId, TokenStream>,
-) -> (TokenStream, TokenStream) {
-    let (mut s_name, mut c_name) = (quote!(_), quote!(_));
+    names: &mut FxHashMap<NodeId, String>,
+) -> (String, String) {
+    let (mut s_name, mut c_name) = ("_".to_string(), "_".to_string());
     for &m in order {
         match dag.op(m) {
             Op::Sin(y) if *y == x => {
-                let id = format_ident!("s_{}", base);
-                s_name = quote!(#id);
+                s_name = format_ident!("s_{}", base).to_string();
                 names.insert(m, s_name.clone());
             }
             Op::Cos(y) if *y == x => {
-                let id = format_ident!("c_{}", base);
-                c_name = quote!(#id);
+                c_name = format_ident!("c_{}", base).to_string();
                 names.insert(m, c_name.clone());
             }
             _ => {}
@@ -443,21 +432,18 @@ fn bind_sin_cos(
     (s_name, c_name)
 }
 
-fn call(f: Func, args: &[TokenStream]) -> TokenStream {
+fn call(f: Func, args: &[String]) -> String {
     let a = &args[0];
     match f {
-        Func::Sqrt => quote!(#a.sqrt()),
-        Func::Atan2 => {
-            let b = &args[1];
-            quote!(#a.atan2(#b))
-        }
-        Func::Asin => quote!(#a.asin()),
-        Func::Acos => quote!(#a.acos()),
-        Func::Atan => quote!(#a.atan()),
-        Func::Tan => quote!(#a.tan()),
-        Func::Abs => quote!(#a.abs()),
-        Func::Exp => quote!(#a.exp()),
-        Func::Ln => quote!(#a.ln()),
+        Func::Sqrt => format!("{a}.sqrt()"),
+        Func::Atan2 => format!("{a}.atan2({})", args[1]),
+        Func::Asin => format!("{a}.asin()"),
+        Func::Acos => format!("{a}.acos()"),
+        Func::Atan => format!("{a}.atan()"),
+        Func::Tan => format!("{a}.tan()"),
+        Func::Abs => format!("{a}.abs()"),
+        Func::Exp => format!("{a}.exp()"),
+        Func::Ln => format!("{a}.ln()"),
     }
 }
 
