@@ -9,6 +9,7 @@
 //! so equality and hashing compare representations.
 
 use num_bigint::BigInt;
+use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::cmp::Ordering;
@@ -28,51 +29,10 @@ enum Repr {
     Big(Box<BigRational>),
 }
 
-/// `gcd(a, b)` of magnitudes (binary, no division).
-#[inline]
-fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    if a == 0 {
-        return b;
-    }
-    if b == 0 {
-        return a;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
-    }
-}
-
-/// `gcd(a, b)` of two `i64` magnitudes, as a `u64`.
+/// `gcd(|a|, |b|)` of two `i64`s (Stein's binary gcd, no division).
 #[inline]
 fn gcd_i64(a: i64, b: i64) -> u64 {
-    let (mut a, mut b) = (a.unsigned_abs(), b.unsigned_abs());
-    if a == 0 {
-        return b;
-    }
-    if b == 0 {
-        return a;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
-    }
+    a.unsigned_abs().gcd(&b.unsigned_abs())
 }
 
 impl Q {
@@ -93,7 +53,7 @@ impl Q {
     fn from_i128(n: i128, d: i128) -> Q {
         // the callers' values come from products of `i64`s, so they stay above `i128::MIN`
         // and negate safely
-        let g = gcd_u128(n.unsigned_abs(), d.unsigned_abs()) as i128;
+        let g = n.unsigned_abs().gcd(&d.unsigned_abs()) as i128;
         let (n, d) = (n / g, d / g);
         if d < 0 {
             Q::from_reduced_i128(-n, -d)
@@ -622,7 +582,6 @@ mod tests {
                 assert_eq!(a.cmp(b), ra.cmp(rb), "{ra} <=> {rb}");
                 assert_eq!(a == b, ra == rb);
                 if !ra.is_zero() && !rb.is_zero() {
-                    use num_integer::Integer;
                     let g =
                         BigRational::new(ra.numer().gcd(rb.numer()), ra.denom().lcm(rb.denom()));
                     canonical(&a.gcd_nonzero(b), &g);
