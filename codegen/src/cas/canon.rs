@@ -180,6 +180,12 @@ fn trig(a: &Poly) -> Result<(Poly, Poly), CasError> {
             opaque(OpaqueFn::Sin, vec![a.clone()]),
         ));
     };
+    // one angle, once, and nothing else (a joint's `cos q`, the usual case): its own atoms
+    if let ([(s, k @ (1 | -1))], true, true) = (&angles[..], pi_multiple.is_zero(), rest.is_zero())
+    {
+        let si = Poly::sin_of(s);
+        return Ok((Poly::cos_of(s), if *k < 0 { si.neg() } else { si }));
+    }
     let mut z = pi_values(&pi_multiple);
     for (s, k) in angles {
         let c = Poly::cos_of(&s);
