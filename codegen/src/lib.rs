@@ -119,6 +119,12 @@ fn expand(
 }
 
 /// One chain: derived, emitted, with its mechanism and its inverse solution.
+/// Where a chain's arm inverse stopped: its search, or writing the code of the one it found.
+enum ArmInverseFailure {
+    Search(cas::CasError),
+    Code(cas::CasError),
+}
+
 fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::TokenStream, Failure> {
     let mut out = proc_macro2::TokenStream::new();
     let derived = model::derive_chain(chain)?;
@@ -157,38 +163,44 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         // declaration asks for the inverse (`solve inverse;`)
         // at most half of what the chain has left, so that a search that runs out leaves the
         // chain its emission
-        let work = model::limits::MAX_ARM_INVERSE_WORK.min(cas::limits::remaining() / 2);
+        let share = || model::limits::MAX_ARM_INVERSE_WORK.min(cas::limits::remaining() / 2);
+        let work = share();
         let search = cas::limits::with_work_limit(work, || model::derive_arm_inverse(&derived));
         // an inverse found can still be too large to write out (its coefficients displayed,
         // its code checked): that too leaves the chain its emission, within the same share
-        let emitted = search.map_err(|e| (e, "search")).and_then(|inverse| {
-            let work = model::limits::MAX_ARM_INVERSE_WORK.min(cas::limits::remaining() / 2);
-            cas::limits::with_work_limit(work, || {
-                emit::emit_arm_inverse(&derived, &inverse, &code.transform_lanes)
-            })
-            .map_err(|e| (e, "code"))
-        });
+        let emitted = search
+            .map_err(ArmInverseFailure::Search)
+            .and_then(|inverse| {
+                cas::limits::with_work_limit(share(), || {
+                    emit::emit_arm_inverse(&derived, &inverse, &code.transform_lanes)
+                })
+                .map_err(ArmInverseFailure::Code)
+            });
         match emitted {
             Ok(tokens) => out.extend(tokens.0),
-            // a failed check of the written code is an error whether or not it was asked for
-            Err((e, stage))
-                if chain.inverse_requested
-                    || (stage == "code" && !matches!(e, cas::CasError::TooLarge(_))) =>
+            Err(ArmInverseFailure::Search(e) | ArmInverseFailure::Code(e))
+                if chain.inverse_requested =>
             {
                 return Err(Failure::Cas(e))
             }
-            Err((e, stage)) => {
+            // a failed check of the written code is an error whether or not it was asked for
+            Err(ArmInverseFailure::Code(e)) if !matches!(e, cas::CasError::TooLarge(_)) => {
+                return Err(Failure::Cas(e))
+            }
+            Err(failure) => {
                 let name = quote::format_ident!("{}", chain.name.value);
-                let why = match (e, stage) {
-                    (cas::CasError::TooLarge(m), "search") => format!(
+                let why = match failure {
+                    ArmInverseFailure::Search(cas::CasError::TooLarge(m)) => format!(
                         "The search for a closed-form inverse was stopped: {m} (`{work}` term \
                          products for the search)"
                     ),
-                    (cas::CasError::TooLarge(m), _) => format!(
+                    ArmInverseFailure::Code(cas::CasError::TooLarge(m)) => format!(
                         "The closed-form inverse was found, but writing its code was stopped: \
                          {m}"
                     ),
-                    (e, _) => format!("The table has no closed-form inverse here: {e}."),
+                    ArmInverseFailure::Search(e) | ArmInverseFailure::Code(e) => {
+                        format!("The table has no closed-form inverse here: {e}.")
+                    }
                 };
                 out.extend(quote::quote! {
                     impl #name {

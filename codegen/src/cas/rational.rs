@@ -151,7 +151,6 @@ impl Q {
             // gcd(g, l) = 1 as g divides coprime-to-their-denominators numerators
             return Q::from_reduced_i128(g, l);
         }
-        use num_integer::Integer;
         Q::new(
             self.numer().gcd(&other.numer()),
             self.denom().lcm(&other.denom()),
@@ -247,6 +246,27 @@ impl Q {
         }
     }
 
+    /// Hashes `|self|`: a value and its negation hash alike, whichever representation each
+    /// has (`i64::MIN`'s negation is boxed, and hashes as the words its small twin does).
+    pub fn hash_magnitude<H: Hasher>(&self, state: &mut H) {
+        match &self.0 {
+            Repr::Small(n, d) => {
+                state.write_u64(n.unsigned_abs());
+                state.write_u64(*d as u64);
+            }
+            Repr::Big(r) => match (r.numer().magnitude().to_u64(), r.denom().to_u64()) {
+                (Some(n), Some(d)) => {
+                    state.write_u64(n);
+                    state.write_u64(d);
+                }
+                _ => {
+                    r.numer().magnitude().hash(state);
+                    r.denom().hash(state);
+                }
+            },
+        }
+    }
+
     /// The value as an `i64`, when it is an integer that fits.
     pub fn to_i64(&self) -> Option<i64> {
         match self.0 {
@@ -267,28 +287,6 @@ impl Hash for Q {
             }
             Repr::Big(r) => {
                 r.numer().hash(state);
-                r.denom().hash(state);
-            }
-        }
-    }
-}
-
-impl Q {
-    /// Hashes `|self|`: a value and its negation hash alike (whichever representation each
-    /// has, as `i64::MIN`'s negation is boxed).
-    pub fn hash_magnitude<H: Hasher>(&self, state: &mut H) {
-        let (n, d) = match &self.0 {
-            Repr::Small(n, d) => (Some(n.unsigned_abs()), Some(*d as u64)),
-            Repr::Big(r) => (r.numer().magnitude().to_u64(), r.denom().to_u64()),
-        };
-        match (n, d) {
-            (Some(n), Some(d)) => {
-                state.write_u64(n);
-                state.write_u64(d);
-            }
-            _ => {
-                let r = self.to_big();
-                r.numer().magnitude().hash(state);
                 r.denom().hash(state);
             }
         }

@@ -370,18 +370,12 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
     }
 }
 
+/// A call over lanes: each function is `f64`'s method of the same name, lane by lane.
 fn lane_call(f: Func, args: &[String]) -> String {
-    let a = &args[0];
+    let (a, name) = (&args[0], f.name());
     match f {
-        Func::Atan2 => format!("{a}.zip({}, f64::atan2)", args[1]),
-        Func::Sqrt => format!("{a}.map(f64::sqrt)"),
-        Func::Asin => format!("{a}.map(f64::asin)"),
-        Func::Acos => format!("{a}.map(f64::acos)"),
-        Func::Atan => format!("{a}.map(f64::atan)"),
-        Func::Tan => format!("{a}.map(f64::tan)"),
-        Func::Abs => format!("{a}.map(f64::abs)"),
-        Func::Exp => format!("{a}.map(f64::exp)"),
-        Func::Ln => format!("{a}.map(f64::ln)"),
+        Func::Atan2 => format!("{a}.zip({}, f64::{name})", args[1]),
+        _ => format!("{a}.map(f64::{name})"),
     }
 }
 
@@ -432,19 +426,10 @@ fn bind_sin_cos(
     (s_name, c_name)
 }
 
+/// A call: each function is `f64`'s method of the same name (`atan2` taking the second
+/// argument).
 fn call(f: Func, args: &[String]) -> String {
-    let a = &args[0];
-    match f {
-        Func::Sqrt => format!("{a}.sqrt()"),
-        Func::Atan2 => format!("{a}.atan2({})", args[1]),
-        Func::Asin => format!("{a}.asin()"),
-        Func::Acos => format!("{a}.acos()"),
-        Func::Atan => format!("{a}.atan()"),
-        Func::Tan => format!("{a}.tan()"),
-        Func::Abs => format!("{a}.abs()"),
-        Func::Exp => format!("{a}.exp()"),
-        Func::Ln => format!("{a}.ln()"),
-    }
+    format!("{}.{}({})", args[0], f.name(), args[1..].join(", "))
 }
 
 /// Formats tokens of items as a Rust source file.

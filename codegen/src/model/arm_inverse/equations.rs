@@ -100,11 +100,7 @@ pub(super) fn equations(
     //     |t(X)|^2 = |t|^2 + 2 (P^T t) . v + |v|^2:
     // the pose enters linearly, where squaring t(X) term by term would carry `v^T P^T P v`
     // (every product of two rotation entries) into the equation and its coefficients
-    let pose_t = [
-        t.get(0, 3).clone(),
-        t.get(1, 3).clone(),
-        t.get(2, 3).clone(),
-    ];
+    let pose_t = translation(&t);
     let pose_square = dot(&pose_t, &pose_t);
     // P^T t: the pose's translation in the end frame
     let pose_back: [Poly; 3] =

@@ -109,6 +109,12 @@ struct TrigForm {
 /// depend on the order the candidates are looked at.
 type Position = (usize, usize);
 
+/// How a step ranks, lower first (see `Ranked`).
+type Rank = (u8, usize, usize);
+
+/// The best candidate so far, with its rank and position.
+type Best = Option<(Rank, Position, ArmStep)>;
+
 /// What the search knows of one revolute joint from the stages so far. An equation in which
 /// the joint is the only unknown left stays so as more joints are solved, so each stage
 /// looks only at the equations new to it (alone and in pairs with every one before), and the
@@ -119,7 +125,7 @@ struct TrigCandidates<'a> {
     looked: FxHashSet<usize>,
     /// Those that gave one: index, equation, form and the size of its coefficients.
     forms: Vec<(usize, &'a Equation, TrigForm, usize)>,
-    best: Option<((u8, usize, usize), Position, ArmStep)>,
+    best: Best,
 }
 
 /// The form, or `None` where the equation is not one or its `a`, `b` vanish on the poses (it
@@ -150,7 +156,7 @@ fn trig_form_sampled(
 /// A step and how it ranks (lower first): a determinant constant on the poses, one that can
 /// vanish (the fewer joints it depends on, the better: a singular set, not an accident of the
 /// equations chosen), two roots; then the size of the coefficients.
-type Ranked = ((u8, usize, usize), ArmStep);
+type Ranked = (Rank, ArmStep);
 
 /// The best step for `x` from the equations in which it is the only unknown left.
 fn best_step<'a>(
@@ -171,9 +177,7 @@ fn best_step<'a>(
     // a step is built (its coefficients cloned) only when it ranks better than the best so
     // far: the pairs alone are quadratic in the equations
     let mut best: Option<Ranked> = None;
-    let better = |best: &Option<Ranked>, rank: (u8, usize, usize)| {
-        best.as_ref().is_none_or(|(r, _)| rank < *r)
-    };
+    let better = |best: &Option<Ranked>, rank: Rank| best.as_ref().is_none_or(|(r, _)| rank < *r);
     if x.kind() == SymbolKind::Prismatic {
         for &(_, e) in equations {
             let Some(c) = polynomial_form(e, x) else {
@@ -213,10 +217,9 @@ fn best_step<'a>(
             }
         }
     }
-    let beats =
-        |best: &Option<((u8, usize, usize), Position, ArmStep)>,
-         rank: (u8, usize, usize),
-         at: Position| { best.as_ref().is_none_or(|(r, p, _)| (rank, at) < (*r, *p)) };
+    let beats = |best: &Best, rank: Rank, at: Position| {
+        best.as_ref().is_none_or(|(r, p, _)| (rank, at) < (*r, *p))
+    };
     for (k, e, f, cost) in &known.forms[old..] {
         let rank = (2, 0, *cost);
         if beats(&known.best, rank, (*k, 0)) {
@@ -229,9 +232,7 @@ fn best_step<'a>(
     // after it.
     let mut by_cost: Vec<usize> = (0..known.forms.len()).collect();
     by_cost.sort_by_key(|&i| (known.forms[i].3, known.forms[i].0));
-    let cannot_beat = |best: &Option<((u8, usize, usize), Position, ArmStep)>, cost| {
-        best.as_ref().is_some_and(|(r, _, _)| (0, 0, cost) > *r)
-    };
+    let cannot_beat = |best: &Best, cost| best.as_ref().is_some_and(|(r, _, _)| (0, 0, cost) > *r);
     let forms = &known.forms;
     let mut best = known.best.take();
     // the pairs' determinants at the samples, in two buffers for all of them
