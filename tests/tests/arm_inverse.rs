@@ -411,36 +411,46 @@ fn near_every_singular_set_the_start_comes_back() {
 
 #[test]
 fn an_arm_whose_inverse_exceeds_its_budget_still_compiles_without_one() {
-    // a UR5 whose every length is a sum of `n` parameters: the chain fits its budget, but with
-    // seven the inverse's code does not (its search does), and with eight its search does not
-    for (n, reason) in [
-        (7, "writing its code was stopped"),
-        (8, "search for a closed-form inverse was stopped"),
-    ] {
-        let sum = (0..n)
+    // a UR5 whose every length is a sum of parameters (`rows` of them) and a tool whose offset
+    // is a sum of `tool` of them: the chain fits its budget, but with seven in the rows the
+    // inverse's code does not (its search does), and with four in the rows and five in the
+    // tool the chain leaves its search too little
+    let sum = |n: usize| {
+        (0..n)
             .map(|k| format!("k{k}"))
             .collect::<Vec<_>>()
-            .join(" + ");
-        let params = (0..n)
+            .join(" + ")
+    };
+    for (rows, tool, reason) in [
+        (7, 0, "writing its code was stopped"),
+        (4, 5, "search for a closed-form inverse was stopped"),
+    ] {
+        let params = (0..rows.max(tool))
             .map(|k| format!("k{k} = 0.0{}", k + 1))
             .collect::<Vec<_>>()
             .join(", ");
+        let (s, t) = (sum(rows), sum(tool));
+        let tool = if tool > 0 {
+            format!("tool: rotx(0.3) * roty(0.2) * trans({t}, {t}, {t});")
+        } else {
+            String::new()
+        };
         let src = format!(
             "chain Big {{ convention: distal; columns: theta, d, a, alpha; parameters {{ {params} }}
              joints {{ revolute q1, q2, q3, q4, q5, q6; }}
-             table {{ q1, {sum}, 0, pi/2; q2, 0, {sum}, 0; q3, 0, {sum}, 0; q4, {sum}, 0, pi/2;
-                      q5, {sum}, 0, -pi/2; q6, {sum}, 0, 0; }} SOLVE }}"
+             table {{ q1, {s}, 0, pi/2; q2, 0, {s}, 0; q3, 0, {s}, 0; q4, {s}, 0, pi/2;
+                      q5, {s}, 0, -pi/2; q6, {s}, 0, 0; }} {tool} SOLVE }}"
         );
         let code = codegen::expand_declaration(&src.replace("SOLVE", ""))
             .unwrap()
             .to_string();
         assert!(
             code.contains("INVERSE_UNAVAILABLE") && code.contains(reason),
-            "{n}"
+            "{rows}, {reason}"
         );
         assert!(code.contains("pub fn jacobian"));
         let err = codegen::expand_declaration(&src.replace("SOLVE", "solve inverse;")).unwrap_err();
-        assert!(err.message.contains("budget"), "{n}: {}", err.message);
+        assert!(err.message.contains("budget"), "{rows}: {}", err.message);
     }
 }
 

@@ -47,6 +47,7 @@ fn equal_within(a: &Expr, b: &Expr) -> Result<bool, CasError> {
     }
 }
 
+/// One traversal: the forms of the shared nodes met so far (an expression is a DAG).
 #[derive(Default)]
 struct Canonicalizer {
     memo: FxHashMap<Expr, Poly>,
@@ -54,8 +55,11 @@ struct Canonicalizer {
 
 impl Canonicalizer {
     fn run(&mut self, e: &Expr) -> Result<Poly, CasError> {
-        if let Some(p) = self.memo.get(e) {
-            return Ok(p.clone());
+        let shared = e.is_shared();
+        if shared {
+            if let Some(p) = self.memo.get(e) {
+                return Ok(p.clone());
+            }
         }
         let p = match e.node() {
             Node::Num(q) => Poly::constant(q.clone()),
@@ -101,7 +105,9 @@ impl Canonicalizer {
                 opaque(OpaqueFn::Call(*f), args)
             }
         };
-        self.memo.insert(e.clone(), p.clone());
+        if shared {
+            self.memo.insert(e.clone(), p.clone());
+        }
         Ok(p)
     }
 }

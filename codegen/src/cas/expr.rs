@@ -178,6 +178,13 @@ impl Expr {
         })
     }
 
+    /// Whether anything besides the interner and one holder refers to this node. A node that
+    /// is not shared has one parent (or is the root), so a traversal from the root that
+    /// remembers the shared nodes meets it once, and need not remember it.
+    pub(crate) fn is_shared(&self) -> bool {
+        Rc::strong_count(&self.0) > 2
+    }
+
     /// Number of distinct nodes held by this thread's interner.
     pub fn interned_count() -> usize {
         INTERNER.with(|set| set.borrow().len())

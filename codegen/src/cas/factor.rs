@@ -7,7 +7,7 @@
 
 use super::atom::{AtomId, DisplayKey};
 use super::expr::Expr;
-use super::modular::{gcd_degree_mod, image_mod, MODULUS};
+use super::modular::{add_mod, gcd_degree_mod, inv_mod, mul_mod, pow_mod, q_mod, trim, MODULUS};
 use super::number::{q_gcd, Q};
 use super::poly::{Mono, Poly};
 use super::CasError;
@@ -114,7 +114,7 @@ pub(super) fn checked(
             None => merged.push((f, e)),
         }
     }
-    merged.sort_by_cached_key(|(f, _)| factor_order_key(f));
+    sort_for_display(&mut merged);
     let mut out = Factorization {
         unit: Q::one(),
         factors: merged,
@@ -147,15 +147,35 @@ pub(super) fn checked(
     Ok(out)
 }
 
-/// Radicals first, then factors by their first atom in display order.
-pub(super) fn factor_order_key(f: &Poly) -> (DisplayKey, String) {
-    let first = f
-        .atoms()
-        .into_iter()
-        .map(AtomId::display_key)
-        .min()
-        .unwrap_or_default();
-    (first, super::print::text(&f.to_expr()))
+/// Radicals first, then factors by their first atom in display order, then by their text:
+/// the text is printed only for factors whose first atoms tie.
+pub(super) fn sort_for_display(factors: &mut [(Poly, u32)]) {
+    if factors.len() < 2 {
+        return;
+    }
+    let first = |f: &Poly| {
+        f.atoms()
+            .into_iter()
+            .map(AtomId::display_key)
+            .min()
+            .unwrap_or_default()
+    };
+    let mut keyed: Vec<(DisplayKey, Option<String>, (Poly, u32))> = factors
+        .iter_mut()
+        .map(|f| (first(&f.0), None, std::mem::take(f)))
+        .collect();
+    let tied: Vec<bool> = (0..keyed.len())
+        .map(|i| (0..keyed.len()).any(|j| j != i && keyed[j].0 == keyed[i].0))
+        .collect();
+    for (k, tie) in keyed.iter_mut().zip(tied) {
+        if tie {
+            k.1 = Some(super::print::text(&k.2 .0.to_expr()));
+        }
+    }
+    keyed.sort_by(|a, b| (&a.0, &a.1).cmp(&(&b.0, &b.1)));
+    for (slot, (_, _, f)) in factors.iter_mut().zip(keyed) {
+        *slot = f;
+    }
 }
 
 /// The greatest common divisor in the free ring, primitive, with the sign that prints fewer
@@ -227,10 +247,12 @@ fn gcd_rec(a: &Poly, b: &Poly, modular: bool) -> Poly {
     // The variables the gcd can involve: present in both, and not ruled out by a
     // univariate image.
     let (aa, ba) = (a.atoms(), b.atoms());
-    let candidates: Vec<AtomId> = aa
-        .intersection(&ba)
-        .copied()
-        .filter(|&x| !coprime_in(a, b, x))
+    let shared: Vec<AtomId> = aa.intersection(&ba).copied().collect();
+    let candidates: Vec<AtomId> = shared
+        .iter()
+        .zip(coprime_in_each(a, b, &shared))
+        .filter(|(_, coprime)| !coprime)
+        .map(|(&x, _)| x)
         .collect();
     // Prefer the variable of lowest degree: the shortest remainder sequence.
     let Some(x) = candidates
@@ -262,11 +284,17 @@ fn gcd_rec(a: &Poly, b: &Poly, modular: bool) -> Poly {
     primitive_fast(&c.mul_free(&g)).1
 }
 
-/// A proof that `gcd(a, b)` does not involve `x`: at a point for the other atoms where both
-/// leading coefficients in `x` survive (modulo a prime), the univariate images have a constant
-/// gcd modulo that prime. Reduction modulo a prime can only raise the degree of a gcd, so
-/// `true` is a proof; `false` means "not proven", never "shares a factor".
-fn coprime_in(a: &Poly, b: &Poly, x: AtomId) -> bool {
+/// For each atom `x` of `xs`, a proof that `gcd(a, b)` does not involve `x`: at a point for
+/// the other atoms where both leading coefficients in `x` survive (modulo a prime), the
+/// univariate images have a constant gcd modulo that prime. Reduction modulo a prime can only
+/// raise the degree of a gcd, so `true` is a proof; `false` means "not proven", never "shares
+/// a factor".
+///
+/// Each term is evaluated at the point once, for all of `xs`: the image in `x` takes the
+/// term's value divided by `x`'s part.
+fn coprime_in_each(a: &Poly, b: &Poly, xs: &[AtomId]) -> Vec<bool> {
+    let mut proved = vec![false; xs.len()];
+    let mut decided = vec![false; xs.len()];
     for attempt in 0..3u64 {
         let value = |y: AtomId| -> u64 {
             // A deterministic spread of values per atom and attempt.
@@ -274,15 +302,54 @@ fn coprime_in(a: &Poly, b: &Poly, x: AtomId) -> bool {
                 ^ (attempt.wrapping_mul(0xD1B5_4A32_D192_ED03) + 17);
             h % MODULUS
         };
-        let (Some(ua), Some(ub)) = (image_mod(a, x, &value), image_mod(b, x, &value)) else {
-            return false;
+        let (Some(va), Some(vb)) = (term_values(a, &value), term_values(b, &value)) else {
+            return proved;
         };
-        if ua.len() as u32 != a.degree(x) + 1 || ub.len() as u32 != b.degree(x) + 1 {
-            continue; // a leading coefficient vanished at this point
+        for (k, &x) in xs.iter().enumerate() {
+            if decided[k] {
+                continue;
+            }
+            let vx = value(x);
+            if vx == 0 {
+                continue; // the term's value cannot be divided by x's part here
+            }
+            let inverse = inv_mod(vx);
+            let image = |p: &Poly, values: &[u64]| {
+                let mut out = vec![0u64; p.degree(x) as usize + 1];
+                for ((m, _), &v) in p.terms().iter().zip(values) {
+                    let e = m.degree(x);
+                    let slot = &mut out[e as usize];
+                    *slot = add_mod(*slot, mul_mod(v, pow_mod(inverse, u64::from(e))));
+                }
+                trim(&mut out);
+                out
+            };
+            let (ua, ub) = (image(a, &va), image(b, &vb));
+            if ua.len() as u32 != a.degree(x) + 1 || ub.len() as u32 != b.degree(x) + 1 {
+                continue; // a leading coefficient vanished at this point
+            }
+            decided[k] = true;
+            proved[k] = gcd_degree_mod(ua, ub) == 0;
         }
-        return gcd_degree_mod(ua, ub) == 0;
+        if decided.iter().all(|&d| d) {
+            break;
+        }
     }
-    false
+    proved
+}
+
+/// Each term of `p` at the point modulo the prime (`None` where a denominator vanishes).
+fn term_values(p: &Poly, value: &dyn Fn(AtomId) -> u64) -> Option<Vec<u64>> {
+    p.terms()
+        .iter()
+        .map(|(m, q)| {
+            let mut t = q_mod(q)?;
+            for &(y, e) in m.factors() {
+                t = mul_mod(t, pow_mod(value(y), u64::from(e)));
+            }
+            Some(t)
+        })
+        .collect()
 }
 
 /// The gcd of the coefficients of `p` as a polynomial in `x`.

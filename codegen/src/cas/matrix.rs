@@ -144,7 +144,12 @@ impl Matrix {
     }
     /// Evaluates every entry (row-major).
     pub fn eval(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Result<Vec<f64>, CasError> {
-        self.data.iter().map(|p| p.eval(value)).collect()
+        // the entries share their atoms: each is evaluated once
+        let mut cache = rustc_hash::FxHashMap::default();
+        self.data
+            .iter()
+            .map(|p| p.eval_with(value, &mut cache))
+            .collect()
     }
 
     fn square(&self) -> Result<usize, CasError> {

@@ -55,8 +55,21 @@ pub(super) fn pow_mod(mut a: u64, mut e: u64) -> u64 {
     acc
 }
 
+/// The inverse modulo the prime (0 for 0, as `a^(p-2)` gives), by the extended Euclidean
+/// algorithm: a few steps for the small denominators coefficients have, where the power
+/// takes 120 products.
 pub(super) fn inv_mod(a: u64) -> u64 {
-    pow_mod(a, MODULUS - 2)
+    let (mut r0, mut r1) = (MODULUS, a % MODULUS);
+    let (mut t0, mut t1) = (0i128, 1i128);
+    while r1 != 0 {
+        let q = r0 / r1;
+        (r0, r1) = (r1, r0 - q * r1);
+        (t0, t1) = (t1, t0 - i128::from(q) * t1);
+    }
+    if r0 != 1 {
+        return 0;
+    }
+    t0.rem_euclid(i128::from(MODULUS)) as u64
 }
 
 /// A rational modulo the prime (`None` when the denominator vanishes there).
@@ -395,6 +408,11 @@ mod tests {
                     (a128 + p - b128) % p,
                     "{a} - {b}"
                 );
+            }
+            // the Euclidean inverse is Fermat's
+            assert_eq!(inv_mod(a), pow_mod(a, MODULUS - 2), "1 / {a}");
+            if a != 0 {
+                assert_eq!(mul_mod(a, inv_mod(a)), 1, "{a} / {a}");
             }
         }
     }

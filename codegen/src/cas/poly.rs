@@ -653,7 +653,16 @@ impl Poly {
 
     /// Evaluates with f64 arithmetic.
     pub fn eval(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Result<f64, CasError> {
-        let mut cache: FxHashMap<AtomId, f64> = FxHashMap::default();
+        self.eval_with(value, &mut FxHashMap::default())
+    }
+
+    /// [`Poly::eval`] with the atoms' values kept in `cache`, for several polynomials at one
+    /// point.
+    pub(crate) fn eval_with(
+        &self,
+        value: &dyn Fn(&Symbol) -> Option<f64>,
+        cache: &mut FxHashMap<AtomId, f64>,
+    ) -> Result<f64, CasError> {
         let mut acc = 0.0;
         for (m, q) in &self.terms {
             let mut t = to_f64(q);

@@ -39,6 +39,38 @@ fn rigid_inverse(m: &Matrix, what: &str) -> Result<Matrix, CasError> {
     Ok(inv)
 }
 
+/// `|t(E_i ... E_{j-1})|^2` at `[i][j]` for `i <= j`, each from the one before it: for a
+/// rigid `M` and the next element `E`,
+///     |t(M E)|^2 = |t(M)|^2 - 2 t(M^-1) . t(E) + |t(E)|^2,
+///     t((M E)^-1) = R(E)^T t(M^-1) + t(E^-1),
+/// products of a long polynomial with an element's short entries, where squaring `t(M E)`
+/// multiplies two long ones. The same polynomials: every element's inverse is exact.
+fn squared_lengths(elems: &[Matrix], inverses: &[Matrix]) -> Vec<Vec<Poly>> {
+    let n = elems.len();
+    let column =
+        |m: &Matrix, c: usize| -> [Poly; 3] { std::array::from_fn(|r| m.get(r, c).clone()) };
+    let dot = |a: &[Poly; 3], b: &[Poly; 3]| Poly::dot(a.iter().zip(b));
+    let mut out = Vec::with_capacity(n + 1);
+    for i in 0..=n {
+        let mut row = vec![Poly::zero(); n + 1];
+        // t(M^-1) for M = E_i ... E_{j-1}
+        let mut back: [Poly; 3] = std::array::from_fn(|_| Poly::zero());
+        for j in i..n {
+            let (e, inv) = (&elems[j], &inverses[j]);
+            let t_e = column(e, 3);
+            row[j + 1] = row[j]
+                .sub(&dot(&back, &t_e).scale(&int(2)))
+                .add(&dot(&t_e, &t_e));
+            let t_inv = column(inv, 3);
+            back = std::array::from_fn(|r| {
+                Poly::dot((0..3).map(|c| (inv.get(r, c), &back[c]))).add(&t_inv[r])
+            });
+        }
+        out.push(row);
+    }
+    out
+}
+
 /// Names for the pose symbols that no joint or parameter uses.
 pub(super) fn pose_symbols(decl: &ChainDecl) -> [Symbol; 12] {
     let taken = |n: &str| {
@@ -100,6 +132,7 @@ pub(super) fn equations(
     //     |t(X)|^2 = |t|^2 + 2 (P^T t) . v + |v|^2:
     // the pose enters linearly, where squaring t(X) term by term would carry `v^T P^T P v`
     // (every product of two rotation entries) into the equation and its coefficients
+    let squares = squared_lengths(elems, &inverses);
     let pose_t = translation(&t);
     let pose_square = dot(&pose_t, &pose_t);
     // P^T t: the pose's translation in the end frame
@@ -112,9 +145,10 @@ pub(super) fn equations(
             right_inverse = right_inverse.mul(&inverses[m])?;
         }
         let v = translation(&right_inverse);
+        // |v|^2 = |t(R)|^2, R rigid
         right_squares[m] = pose_square
             .add(&dot(&pose_back, &v).scale(&int(2)))
-            .add(&dot(&v, &v));
+            .add(&squares[m][n]);
     }
     let mut out = Vec::new();
     let mut left = Matrix::identity(4);
@@ -129,7 +163,7 @@ pub(super) fn equations(
             }
         }
         let left_t = translation(&left);
-        let left_square = dot(&left_t, &left_t);
+        let left_square = &squares[0][k];
         let mut middle = Matrix::identity(4);
         for m in k + 1..=n {
             middle = middle.mul(&elems[m - 1])?;
@@ -161,11 +195,10 @@ pub(super) fn equations(
                     }
                 }
             }
-            let middle_t = translation(&middle);
             let lhs_square = right_squares[m]
                 .sub(&dot(&translation(&t_right[m]), &left_t).scale(&int(2)))
-                .add(&left_square);
-            let poly = lhs_square.sub(&dot(&middle_t, &middle_t));
+                .add(left_square);
+            let poly = lhs_square.sub(&squares[k][m]);
             if !poly.is_zero() {
                 out.push(Equation {
                     poly,
@@ -177,4 +210,46 @@ pub(super) fn equations(
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The recurrence gives the squared length of every run of elements, computed directly,
+    /// on an arm with offsets, a constant twist that is no multiple of `pi/12` and a prismatic
+    /// joint.
+    #[test]
+    fn squared_lengths_are_the_squares_of_the_translations() {
+        let src = "chain Offsets {
+            convention: distal;
+            columns: theta, d, a, alpha;
+            parameters { a2 = 0.4, d3 = 0.15, d4 = 0.43 }
+            joints { revolute q1, q2, q3; prismatic q4; revolute q5; }
+            table {
+                q1, 0.2, 0.1, pi/2;
+                q2 + 0.3, 0, a2, 0.3;
+                q3, d3, 0.02, -pi/2;
+                0, q4, 0, pi/5;
+                q5, d4, a2, 0;
+            }
+        }";
+        let decl = crate::model::parse_declaration(src).unwrap();
+        let elems = crate::model::mechanism::elements(&decl.chains[0]).unwrap();
+        let inverses: Vec<Matrix> = elems
+            .iter()
+            .map(|e| rigid_inverse(e, "element").unwrap())
+            .collect();
+        let squares = squared_lengths(&elems, &inverses);
+        for (i, row) in squares.iter().enumerate() {
+            let mut run = Matrix::identity(4);
+            assert!(row[i].is_zero());
+            for (j, e) in elems.iter().enumerate().skip(i) {
+                run = run.mul(e).unwrap();
+                let t: Vec<&Poly> = (0..3).map(|r| run.get(r, 3)).collect();
+                let direct = Poly::dot(t.iter().copied().zip(t.iter().copied()));
+                assert_eq!(row[j + 1], direct, "elements {i}..{j}");
+            }
+        }
+    }
 }

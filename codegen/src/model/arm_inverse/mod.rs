@@ -26,7 +26,7 @@ use crate::cas::{collect, CasError, Matrix, Poly, Symbol, SymbolKind};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
 use poses::{behaviour, OnPoses, Sampled, Samples};
-use rustc_hash::FxHashSet;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 /// How a step finds its joint.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -391,7 +391,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
             )));
         }
     }
-    let mut all = equations(&elems, &names, &pose)?;
+    let mut all = without_repeats(equations(&elems, &names, &pose)?);
     for e in &mut all {
         // the atoms once per equation, then each joint against them
         let atoms = e.poly.atoms();
@@ -465,6 +465,26 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     }
     mirror::find_mirrors(&mut steps);
     Ok(ArmInverse { steps, pose })
+}
+
+/// The equations with each one that repeats an earlier one (or its negation) dropped: about
+/// half of an arm's splits give an equation another split gave. A repeat has the same form
+/// and cost as the first and comes after it, and a pair with the first is degenerate, so it
+/// never ranks better; without it, the pairs the search looks at are about a quarter.
+fn without_repeats(all: Vec<Equation>) -> Vec<Equation> {
+    let mut seen: FxHashMap<u64, Vec<usize>> = FxHashMap::default();
+    let mut out: Vec<Equation> = Vec::with_capacity(all.len());
+    for e in all {
+        let same = seen.entry(e.poly.hash_up_to_sign()).or_default();
+        let repeat = same
+            .iter()
+            .any(|&k| out[k].poly == e.poly || out[k].poly.is_negation_of(&e.poly));
+        if !repeat {
+            same.push(out.len());
+            out.push(e);
+        }
+    }
+    out
 }
 
 /// `elements` with each constant one multiplied into the one before (as a D-H row's
