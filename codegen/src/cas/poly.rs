@@ -279,7 +279,7 @@ impl Poly {
     }
     /// Every atom that occurs, once: a sorted vector, cheaper than [`Poly::atoms`]'s set for
     /// the questions asked of each atom in turn.
-    fn distinct_atoms(&self) -> Vec<AtomId> {
+    pub(crate) fn distinct_atoms(&self) -> Vec<AtomId> {
         let mut atoms: Vec<AtomId> = self
             .terms
             .iter()
@@ -380,6 +380,9 @@ impl Poly {
     pub fn scale(&self, q: &Q) -> Poly {
         if q.is_zero() {
             return Poly::zero();
+        }
+        if q.is_one() {
+            return self.clone();
         }
         Poly {
             terms: self.terms.iter().map(|(m, c)| (m.clone(), c * q)).collect(),
@@ -723,7 +726,7 @@ pub(crate) fn mono_expr(m: &Mono, q: &Q) -> Expr {
 /// Applies `r^2 -> p` and `s^2 -> 1 - c^2` to one term.
 fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
     let mut base = Factors::new();
-    let mut sin_excess: Vec<(AtomId, u32)> = Vec::new();
+    let mut sin_excess: SmallVec<[(AtomId, u32); 4]> = SmallVec::new();
     for &(a, e) in &m.0 {
         match a.reduction() {
             Reduction::Radical(p) if e >= 2 => {
@@ -743,9 +746,24 @@ fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
     }
     let mut out = vec![(Mono(base), c)];
     for (cos, k) in sin_excess {
+        let mut next = Vec::with_capacity(out.len() * (k as usize + 1));
+        if k <= 60 {
+            // the binomials of (1 - c^2)^k in machine words (C(60, 30) < 2^60)
+            let mut binom: i64 = 1;
+            for j in 0..=k {
+                let coefficient = int(if j % 2 == 0 { binom } else { -binom });
+                let cm = Mono::atom(cos, 2 * j);
+                for (m, q) in &out {
+                    next.push((m.mul(&cm), q * &coefficient));
+                }
+                // exact: C(k, j) (k - j) is divisible by j + 1
+                binom = (i128::from(binom) * i128::from(k - j) / i128::from(j + 1)) as i64;
+            }
+            out = next;
+            continue;
+        }
         // s^2k = (1 - c^2)^k: the binomials in integers (exact division at each step), not
         // rationals, whose every product and quotient reduces by gcds
-        let mut next = Vec::with_capacity(out.len() * (k as usize + 1));
         let mut binom = BigInt::one();
         for j in 0..=k {
             let signed = if j % 2 == 0 {
@@ -787,5 +805,32 @@ impl std::ops::Neg for &Poly {
     type Output = Poly;
     fn neg(self) -> Poly {
         Poly::neg(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `s^2k` reduces to `(1 - c^2)^k` on both sides of the machine-word binomials (k <= 60)
+    /// and with an odd power of `s` left over.
+    #[test]
+    fn sine_powers_reduce_to_binomials() {
+        let x = Symbol::revolute("x");
+        let (s, c) = (Poly::sin_of(&x), Poly::cos_of(&x));
+        let one_minus_c2 = Poly::one().sub(&c.mul_free(&c));
+        for k in [1u32, 2, 7, 30, 60, 61, 62] {
+            let mut want = Poly::one();
+            for _ in 0..k {
+                want = want.mul_free(&one_minus_c2);
+            }
+            let power = Poly::term(Mono::atom(*s.atoms().iter().next().unwrap(), 2 * k), int(3));
+            assert_eq!(power.reduced(), want.scale(&int(3)), "s^{}", 2 * k);
+            let odd = Poly::term(
+                Mono::atom(*s.atoms().iter().next().unwrap(), 2 * k + 1),
+                int(1),
+            );
+            assert_eq!(odd.reduced(), want.mul_free(&s), "s^{}", 2 * k + 1);
+        }
     }
 }

@@ -135,13 +135,12 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
         Node::Pi => out.push_str(if style == Style::Latex { "\\pi" } else { "π" }),
         Node::Add(terms) => wrap(prec >= 1, style, out, |out| {
             // A positive term first: `s_1 c_3 - c_1 c_2 s_3`, not `-c_1 c_2 s_3 + s_1 c_3`.
-            let mut order: Vec<&Expr> = terms.iter().collect();
-            if let Some(j) = order.iter().position(|t| !split_sign(t).0) {
+            let mut order: Vec<(bool, Expr)> = terms.iter().map(split_sign).collect();
+            if let Some(j) = order.iter().position(|(neg, _)| !neg) {
                 let first = order.remove(j);
                 order.insert(0, first);
             }
-            for (i, t) in order.into_iter().enumerate() {
-                let (neg, abs) = split_sign(t);
+            for (i, (neg, abs)) in order.into_iter().enumerate() {
                 match (i, neg) {
                     (0, true) => out.push('-'),
                     (0, false) => {}

@@ -106,14 +106,28 @@ impl Dag {
             .map(|&(_, n)| n)
     }
 
+    /// A new node whose value no node has (as [`Dag::lookup`] just found): no probe, and the
+    /// hash it computed.
+    fn push_unique(&mut self, op: Op, value: Poly, hash: u64) -> NodeId {
+        let id = self.nodes.len();
+        self.by_value.insert_unique(hash, (hash, id), |&(h, _)| h);
+        self.nodes.push(NodeData { op, value });
+        id
+    }
+
     /// A node for a value that is already known, a constant, or the negation of a known one.
     fn known(&mut self, value: &Poly) -> Option<NodeId> {
+        self.lookup(value).ok()
+    }
+
+    /// [`Dag::known`], or the value's hash when no node has the value.
+    fn lookup(&mut self, value: &Poly) -> Result<NodeId, u64> {
         let hash = value.hash_up_to_sign();
         if let Some(n) = self.find_hashed(value, hash) {
-            return Some(n);
+            return Ok(n);
         }
         if let Some(q) = value.as_constant() {
-            return Some(self.constant_poly(Poly::constant(q)));
+            return Ok(self.constant_poly(Poly::constant(q)));
         }
         // radicals and `pi` alone (no opaque atom among them): a literal; the first other atom
         // ends the walk
@@ -122,13 +136,16 @@ impl Dag {
             .iter()
             .all(|(m, _)| m.factors().iter().all(|&(a, _)| is_constant_atom(a)));
         if constant {
-            return Some(self.constant_poly(value.clone()));
+            return Ok(self.constant_poly(value.clone()));
         }
         let negation = self
             .by_value
             .find(hash, |&(_, n)| self.nodes[n].value.is_negation_of(value))
             .map(|&(_, n)| n);
-        negation.map(|n| self.push(Op::Neg(n), value.clone()))
+        match negation {
+            Some(n) => Ok(self.push_unique(Op::Neg(n), value.clone(), hash)),
+            None => Err(hash),
+        }
     }
 
     fn constant_poly(&mut self, value: Poly) -> NodeId {
@@ -167,48 +184,51 @@ impl Dag {
     /// `a + b`, folded and shared.
     pub fn add(&mut self, a: NodeId, b: NodeId) -> NodeId {
         let value = self.value(a).add(self.value(b));
-        if let Some(n) = self.known(&value) {
-            return n;
-        }
+        let hash = match self.lookup(&value) {
+            Ok(n) => return n,
+            Err(hash) => hash,
+        };
         if self.is_zero(a) {
             return b;
         }
         if self.is_zero(b) {
             return a;
         }
-        self.push(Op::Add(a, b), value)
+        self.push_unique(Op::Add(a, b), value, hash)
     }
 
     /// `a - b`, folded and shared.
     pub fn sub(&mut self, a: NodeId, b: NodeId) -> NodeId {
         let value = self.value(a).sub(self.value(b));
-        if let Some(n) = self.known(&value) {
-            return n;
-        }
+        let hash = match self.lookup(&value) {
+            Ok(n) => return n,
+            Err(hash) => hash,
+        };
         if self.is_zero(b) {
             return a;
         }
         if self.is_zero(a) {
             return self.neg(b);
         }
-        self.push(Op::Sub(a, b), value)
+        self.push_unique(Op::Sub(a, b), value, hash)
     }
 
     /// `-a`, folded and shared.
     pub fn neg(&mut self, a: NodeId) -> NodeId {
         let value = self.value(a).neg();
-        if let Some(n) = self.known(&value) {
-            return n;
+        match self.lookup(&value) {
+            Ok(n) => n,
+            Err(hash) => self.push_unique(Op::Neg(a), value, hash),
         }
-        self.push(Op::Neg(a), value)
     }
 
     /// `a * b`, folded and shared.
     pub fn mul(&mut self, a: NodeId, b: NodeId) -> NodeId {
         let value = self.value(a).mul(self.value(b));
-        if let Some(n) = self.known(&value) {
-            return n;
-        }
+        let hash = match self.lookup(&value) {
+            Ok(n) => return n,
+            Err(hash) => hash,
+        };
         for (x, y) in [(a, b), (b, a)] {
             if let Some(q) = self.value(x).as_constant() {
                 if q.is_one() {
@@ -219,7 +239,7 @@ impl Dag {
                 }
             }
         }
-        self.push(Op::Mul(a, b), value)
+        self.push_unique(Op::Mul(a, b), value, hash)
     }
 
     fn is_zero(&self, n: NodeId) -> bool {

@@ -5,7 +5,7 @@ use super::dag::{Dag, NodeId, Op};
 use crate::cas::Func;
 use proc_macro2::{Delimiter, Group, Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 /// How a function returns its outputs (row-major).
 #[derive(Clone, Debug)]
@@ -68,9 +68,26 @@ fn literal(v: f64) -> String {
     }
 }
 
-/// A symbol's identifier as source text (raw when it is a keyword).
+/// A symbol's identifier as source text (raw when it is a keyword). Every function prints
+/// its joints and parameters, so the few names are kept (per thread, at most a few hundred:
+/// a long-lived host does not grow without bound).
 fn ident_text(name: &str) -> String {
-    ident(name).to_string()
+    thread_local! {
+        static TEXTS: std::cell::RefCell<FxHashMap<String, String>> =
+            std::cell::RefCell::new(FxHashMap::default());
+    }
+    TEXTS.with(|texts| {
+        let mut texts = texts.borrow_mut();
+        if let Some(t) = texts.get(name) {
+            return t.clone();
+        }
+        if texts.len() >= 512 {
+            texts.clear();
+        }
+        let t = ident(name).to_string();
+        texts.insert(name.to_string(), t.clone());
+        t
+    })
 }
 
 /// `{ body }` from the body's source text, lexed once. A function body is written as text
@@ -79,64 +96,66 @@ fn ident_text(name: &str) -> String {
 /// it would take one call per token. Text that does not lex (a printer bug, not an input)
 /// becomes a `compile_error!` rather than a panic.
 fn block(body: &str) -> Group {
-    let tokens = body.parse::<TokenStream>().unwrap_or_else(|e| {
-        let msg = format!("internal: the printed function body does not lex: {e}");
-        quote!(::core::compile_error!(#msg);)
-    });
-    Group::new(Delimiter::Brace, tokens)
+    Group::new(Delimiter::Brace, lex(body))
 }
 
 /// The function's tokens.
 pub fn function(dag: &Dag, f: &Function) -> TokenStream {
-    print_function(dag, f, false, None)
+    let [plain] = print_functions(dag, f, [Variant::Plain]);
+    plain
 }
 
 /// The `NAME_sc` variant of the function: it also takes `sc[i] = [sin q_i, cos q_i]`, so a
 /// caller that has them (a solver that found the angle from its sine and cosine) pays for
 /// no `sin_cos`; entries of `sc` for prismatic joints are not read.
 pub fn function_sc(dag: &Dag, f: &Function) -> TokenStream {
-    print_function(dag, f, true, None)
+    let [sc] = print_functions(dag, f, [Variant::Sc(None)]);
+    sc
 }
 
 /// [`function_sc`] whose `sc` holds only the first `sc_len` inputs (the angles; the inputs
 /// after them are never angles, so their sines and cosines are not passed).
 pub fn function_sc_of_first(dag: &Dag, f: &Function, sc_len: usize) -> TokenStream {
-    print_function(dag, f, true, Some(sc_len))
+    let [sc] = print_functions(dag, f, [Variant::Sc(Some(sc_len))]);
+    sc
 }
 
-/// The function and its `_sc` variant.
+/// The function and its `_sc` variant: the two differ only in how the joints' sines and
+/// cosines are bound, so the rest of the body is printed and lexed once.
 pub fn function_and_sc(dag: &Dag, f: &Function) -> [TokenStream; 2] {
-    [function(dag, f), function_sc(dag, f)]
+    print_functions(dag, f, [Variant::Plain, Variant::Sc(None)])
 }
 
-fn print_function(
-    dag: &Dag,
-    f: &Function,
-    trig_inputs: bool,
-    sc_len: Option<usize>,
-) -> TokenStream {
+/// How a printed function gets its joints' sines and cosines.
+#[derive(Clone, Copy)]
+enum Variant {
+    /// One packed `sin_cos` of the angles.
+    Plain,
+    /// Given in `sc` (of the first `n` inputs when `Some(n)`).
+    Sc(Option<usize>),
+}
+
+/// The names a body has bound so far: each node's, and the angles whose sine and cosine are.
+#[derive(Default, PartialEq)]
+struct Bound {
+    names: FxHashMap<NodeId, String>,
+    sin_cos: FxHashSet<NodeId>,
+}
+
+/// The statements that bind the angles' sines and cosines (the joints' from `sc` for an
+/// `_sc` variant), packed into one `sin_cos_lanes` call, before anything else.
+fn prologue(dag: &Dag, order: &[NodeId], sc_given: bool, bound: &mut Bound) -> String {
     use std::fmt::Write;
-    let order = dag.schedule(f.outputs);
-    let ops = dag.ops(f.outputs);
-    let mut names: FxHashMap<NodeId, String> = FxHashMap::default();
     let mut body = String::new();
-    let mut sincos_done: FxHashMap<NodeId, ()> = FxHashMap::default();
-    let arg = |names: &FxHashMap<NodeId, String>, n: NodeId| -> String {
-        match dag.op(n) {
-            Op::Const(v) => literal(*v),
-            _ => names.get(&n).cloned().unwrap_or_else(|| "f64::NAN".into()),
-        }
-    };
-    // sin_cos of input angles all at once (packed), before anything else.
     let mut lane_args: Vec<NodeId> = Vec::new();
-    for &n in &order {
+    for &n in order {
         if let Op::Sin(x) | Op::Cos(x) = dag.op(n) {
             if matches!(dag.op(*x), Op::Joint(..) | Op::Param(_)) && !lane_args.contains(x) {
                 lane_args.push(*x);
             }
         }
     }
-    if trig_inputs {
+    if sc_given {
         // joint angles: sine and cosine given
         lane_args.retain(|&x| {
             let Op::Joint(i, sym) = dag.op(x) else {
@@ -144,15 +163,15 @@ fn print_function(
             };
             let name = ident_text(sym.name());
             let _ = write!(body, "let {name} = q[{i}];");
-            names.insert(x, name);
-            let (s_name, c_name) = bind_sin_cos(dag, &order, x, sym.name(), &mut names);
+            bound.names.insert(x, name);
+            let (s_name, c_name) = bind_sin_cos(dag, order, x, sym.name(), &mut bound.names);
             if s_name != "_" {
                 let _ = write!(body, "let {s_name} = sc[{i}][0];");
             }
             if c_name != "_" {
                 let _ = write!(body, "let {c_name} = sc[{i}][1];");
             }
-            sincos_done.insert(x, ());
+            bound.sin_cos.insert(x);
             false
         });
     }
@@ -167,12 +186,12 @@ fn print_function(
                 Op::Joint(i, _) => write!(body, "let {name} = q[{i}];"),
                 _ => write!(body, "let {name} = p.{name};"),
             };
-            names.insert(x, name.clone());
+            bound.names.insert(x, name.clone());
             args.push(name);
-            let (s_name, c_name) = bind_sin_cos(dag, &order, x, sym.name(), &mut names);
+            let (s_name, c_name) = bind_sin_cos(dag, order, x, sym.name(), &mut bound.names);
             sins.push(s_name);
             coss.push(c_name);
-            sincos_done.insert(x, ());
+            bound.sin_cos.insert(x);
         }
         let _ = write!(
             body,
@@ -182,7 +201,21 @@ fn print_function(
             args.join(", ")
         );
     }
-    for &n in &order {
+    body
+}
+
+/// The rest of the body, after the prologue bound `bound`: one statement per node, then the
+/// value returned.
+fn statements(dag: &Dag, order: &[NodeId], f: &Function, mut bound: Bound) -> String {
+    use std::fmt::Write;
+    let mut body = String::new();
+    let write_arg = |names: &FxHashMap<NodeId, String>, out: &mut String, n: NodeId| match dag.op(n)
+    {
+        Op::Const(v) => out.push_str(&literal(*v)),
+        _ => out.push_str(names.get(&n).map_or("f64::NAN", String::as_str)),
+    };
+    let names = &mut bound.names;
+    for &n in order {
         match dag.op(n) {
             Op::Const(_) => {}
             Op::Joint(..) | Op::Param(_) if names.contains_key(&n) => {}
@@ -197,73 +230,133 @@ fn print_function(
                 names.insert(n, name);
             }
             Op::Sin(x) | Op::Cos(x) => {
-                if sincos_done.insert(*x, ()).is_some() {
+                if !bound.sin_cos.insert(*x) {
                     continue;
                 }
                 let base = match dag.op(*x) {
                     Op::Joint(_, s) | Op::Param(s) => s.name().to_string(),
                     _ => format!("x{x}"),
                 };
-                let (s_name, c_name) = bind_sin_cos(dag, &order, *x, &base, &mut names);
-                let a = arg(&names, *x);
-                let _ = write!(
-                    body,
-                    "let ({s_name}, {c_name}) = ::dh_runtime::sin_cos({a});"
-                );
+                let (s_name, c_name) = bind_sin_cos(dag, order, *x, &base, names);
+                let _ = write!(body, "let ({s_name}, {c_name}) = ::dh_runtime::sin_cos(");
+                write_arg(names, &mut body, *x);
+                body.push_str(");");
             }
             op => {
-                let value = arithmetic(op, &|x| arg(&names, x), call, "f64::NAN");
-                let _ = write!(body, "let x{n} = {value};");
+                let _ = write!(body, "let x{n} = ");
+                arithmetic(
+                    op,
+                    &mut body,
+                    &|out, x| write_arg(names, out, x),
+                    call,
+                    "f64::NAN",
+                );
+                body.push(';');
                 names.insert(n, format!("x{n}"));
             }
         }
     }
-    let outs: Vec<String> = f.outputs.iter().map(|&n| arg(&names, n)).collect();
-    let joints = Literal::usize_unsuffixed(f.joints);
-    let sc_len = Literal::usize_unsuffixed(sc_len.unwrap_or(f.joints));
-    let params = f.params;
-    let (ret, tail) = match &f.shape {
-        Shape::Matrix4 => (
-            quote!(::dh_runtime::nalgebra::Matrix4<f64>),
-            format!("::dh_runtime::nalgebra::Matrix4::new({})", outs.join(", ")),
-        ),
-        Shape::Matrix4Array(k) => {
+    let outs: Vec<String> = f
+        .outputs
+        .iter()
+        .map(|&n| {
+            let mut out = String::new();
+            write_arg(names, &mut out, n);
+            out
+        })
+        .collect();
+    let value = match &f.shape {
+        Shape::Matrix4 => format!("::dh_runtime::nalgebra::Matrix4::new({})", outs.join(", ")),
+        Shape::Matrix4Array(_) => {
             let mats: Vec<String> = outs
                 .chunks(16)
                 .map(|c| format!("::dh_runtime::nalgebra::Matrix4::new({})", c.join(", ")))
                 .collect();
-            let k = Literal::usize_unsuffixed(*k);
-            (
-                quote!([::dh_runtime::nalgebra::Matrix4<f64>; #k]),
-                format!("[{}]", mats.join(", ")),
-            )
+            format!("[{}]", mats.join(", "))
         }
-        Shape::Matrix(r, c) => (
-            {
-                let (r, c) = (Literal::usize_unsuffixed(*r), Literal::usize_unsuffixed(*c));
-                quote!(::dh_runtime::nalgebra::SMatrix<f64, #r, #c>)
-            },
-            format!(
-                "::dh_runtime::nalgebra::SMatrix::<f64, {r}, {c}>::from_row_slice(&[{}])",
-                outs.join(", ")
-            ),
+        Shape::Matrix(r, c) => format!(
+            "::dh_runtime::nalgebra::SMatrix::<f64, {r}, {c}>::from_row_slice(&[{}])",
+            outs.join(", ")
         ),
-        Shape::Array(k) => {
-            let k = Literal::usize_unsuffixed(*k);
-            (quote!([f64; #k]), format!("[{}]", outs.join(", ")))
-        }
-        Shape::Points(k) => {
+        Shape::Array(_) => format!("[{}]", outs.join(", ")),
+        Shape::Points(_) => {
             let points: Vec<String> = outs
                 .chunks(3)
                 .map(|c| format!("[{}]", c.join(", ")))
                 .collect();
-            let k = Literal::usize_unsuffixed(*k);
-            (quote!([[f64; 3]; #k]), format!("[{}]", points.join(", ")))
+            format!("[{}]", points.join(", "))
         }
     };
-    body.push_str(&tail);
-    let block = block(&body);
-    if trig_inputs {
+    body.push_str(&value);
+    body
+}
+
+/// Source text as tokens; text that does not lex (a printer bug, not an input) becomes a
+/// `compile_error!` rather than a panic.
+fn lex(text: &str) -> TokenStream {
+    text.parse::<TokenStream>().unwrap_or_else(|e| {
+        let msg = format!("internal: the printed function body does not lex: {e}");
+        quote!(::core::compile_error!(#msg);)
+    })
+}
+
+/// The function in each variant. The statements after the prologue are the same in every
+/// variant (the prologues bind the same names), so they are printed and lexed once.
+fn print_functions<const N: usize>(
+    dag: &Dag,
+    f: &Function,
+    variants: [Variant; N],
+) -> [TokenStream; N] {
+    let order = dag.schedule(f.outputs);
+    let ops = dag.ops(f.outputs);
+    let mut bound = None;
+    let prologues = variants.map(|v| {
+        let mut b = Bound::default();
+        let text = prologue(dag, &order, matches!(v, Variant::Sc(_)), &mut b);
+        debug_assert!(bound.as_ref().is_none_or(|first| *first == b));
+        bound.get_or_insert(b);
+        lex(&text)
+    });
+    let mut rest = Some(lex(&statements(dag, &order, f, bound.unwrap_or_default())));
+    let mut prologues = prologues.into_iter().enumerate();
+    variants.map(|v| {
+        let (k, mut body) = prologues.next().unwrap_or_default();
+        // the last variant takes the statements, the others a copy
+        let statements = if k + 1 == N {
+            rest.take()
+        } else {
+            rest.clone()
+        };
+        body.extend(statements.unwrap_or_default());
+        signature(f, v, ops, Group::new(Delimiter::Brace, body))
+    })
+}
+
+/// The function's signature, docs and attributes around its body.
+fn signature(f: &Function, variant: Variant, ops: usize, block: Group) -> TokenStream {
+    let joints = Literal::usize_unsuffixed(f.joints);
+    let params = f.params;
+    let ret = match &f.shape {
+        Shape::Matrix4 => quote!(::dh_runtime::nalgebra::Matrix4<f64>),
+        Shape::Matrix4Array(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!([::dh_runtime::nalgebra::Matrix4<f64>; #k])
+        }
+        Shape::Matrix(r, c) => {
+            let (r, c) = (Literal::usize_unsuffixed(*r), Literal::usize_unsuffixed(*c));
+            quote!(::dh_runtime::nalgebra::SMatrix<f64, #r, #c>)
+        }
+        Shape::Array(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!([f64; #k])
+        }
+        Shape::Points(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!([[f64; 3]; #k])
+        }
+    };
+    if let Variant::Sc(sc_len) = variant {
+        let sc_len = Literal::usize_unsuffixed(sc_len.unwrap_or(f.joints));
         let name = format_ident!("{}_sc", f.name);
         let doc = format!(
             "`{}` with the sines and cosines of the joints given: `sc[i] = [sin q_i, cos q_i]`.\n\nOperations: {ops}, no `sin_cos` of a joint.",
@@ -300,11 +393,17 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
     let mut body = String::new();
     let mut sincos_done: FxHashMap<NodeId, ()> = FxHashMap::default();
     let nan = format!("{lanes}::splat(f64::NAN)");
-    let arg = |names: &FxHashMap<NodeId, String>, n: NodeId| -> String {
-        match dag.op(n) {
-            Op::Const(v) => format!("{lanes}::splat({})", literal(*v)),
-            _ => names.get(&n).cloned().unwrap_or_else(|| nan.clone()),
+    let write_arg = |names: &FxHashMap<NodeId, String>, out: &mut String, n: NodeId| match dag.op(n)
+    {
+        Op::Const(v) => {
+            let _ = write!(out, "{lanes}::splat({})", literal(*v));
         }
+        _ => out.push_str(names.get(&n).map_or(nan.as_str(), String::as_str)),
+    };
+    let arg = |names: &FxHashMap<NodeId, String>, n: NodeId| -> String {
+        let mut out = String::new();
+        write_arg(names, &mut out, n);
+        out
     };
     for &n in &order {
         match dag.op(n) {
@@ -342,8 +441,15 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
                 let _ = write!(body, "let ({s_name}, {c_name}) = {a}.sin_cos();");
             }
             op => {
-                let value = arithmetic(op, &|x| arg(&names, x), lane_call, &nan);
-                let _ = write!(body, "let x{n} = {value};");
+                let _ = write!(body, "let x{n} = ");
+                arithmetic(
+                    op,
+                    &mut body,
+                    &|out, x| write_arg(&names, out, x),
+                    lane_call,
+                    &nan,
+                );
+                body.push(';');
                 names.insert(n, format!("x{n}"));
             }
         }
@@ -379,25 +485,42 @@ fn lane_call(f: Func, args: &[String]) -> String {
     }
 }
 
-/// An arithmetic node's value from its arguments' text, a call printed by `call`; `nan` for
-/// a node that is none (the scalar and the lane printers share it).
+/// Writes an arithmetic node's value from its arguments (each written by `arg`), a call
+/// printed by `call`; `nan` for a node that is none (the scalar and the lane printers share
+/// it).
 fn arithmetic(
     op: &Op,
-    arg: &dyn Fn(NodeId) -> String,
+    out: &mut String,
+    arg: &dyn Fn(&mut String, NodeId),
     call: fn(Func, &[String]) -> String,
     nan: &str,
-) -> String {
+) {
+    let mut binary = |a: NodeId, sign: &str, b: NodeId| {
+        arg(out, a);
+        out.push_str(sign);
+        arg(out, b);
+    };
     match op {
-        Op::Add(a, b) => format!("{} + {}", arg(*a), arg(*b)),
-        Op::Sub(a, b) => format!("{} - {}", arg(*a), arg(*b)),
-        Op::Mul(a, b) => format!("{} * {}", arg(*a), arg(*b)),
-        Op::Div(a, b) => format!("{} / {}", arg(*a), arg(*b)),
-        Op::Neg(a) => format!("-{}", arg(*a)),
-        Op::Call(func, args) => {
-            let args: Vec<String> = args.iter().map(|a| arg(*a)).collect();
-            call(*func, &args)
+        Op::Add(a, b) => binary(*a, " + ", *b),
+        Op::Sub(a, b) => binary(*a, " - ", *b),
+        Op::Mul(a, b) => binary(*a, " * ", *b),
+        Op::Div(a, b) => binary(*a, " / ", *b),
+        Op::Neg(a) => {
+            out.push('-');
+            arg(out, *a);
         }
-        _ => nan.to_string(),
+        Op::Call(func, args) => {
+            let args: Vec<String> = args
+                .iter()
+                .map(|&a| {
+                    let mut text = String::new();
+                    arg(&mut text, a);
+                    text
+                })
+                .collect();
+            out.push_str(&call(*func, &args));
+        }
+        _ => out.push_str(nan),
     }
 }
 
@@ -409,15 +532,16 @@ fn bind_sin_cos(
     base: &str,
     names: &mut FxHashMap<NodeId, String>,
 ) -> (String, String) {
+    // `base` is a declared name or `x<n>`: with the prefix, an identifier and no keyword
     let (mut s_name, mut c_name) = ("_".to_string(), "_".to_string());
     for &m in order {
         match dag.op(m) {
             Op::Sin(y) if *y == x => {
-                s_name = format_ident!("s_{}", base).to_string();
+                s_name = format!("s_{base}");
                 names.insert(m, s_name.clone());
             }
             Op::Cos(y) if *y == x => {
-                c_name = format_ident!("c_{}", base).to_string();
+                c_name = format!("c_{base}");
                 names.insert(m, c_name.clone());
             }
             _ => {}

@@ -187,7 +187,7 @@ fn best_step<'a>(
             let lead = c.last().cloned().unwrap_or_else(Poly::zero);
             let values = samples.eval(&lead)?;
             let size: Vec<f64> = values.values.iter().map(|x| x.abs()).collect();
-            let b = behaviour(&values, &size);
+            let b = behaviour(&values, &size, |_| usize::MAX);
             if b.zero {
                 continue;
             }
@@ -270,7 +270,16 @@ fn best_step<'a>(
                 *d = p - q;
                 *s = p.abs() + q.abs();
             }
-            let b = behaviour(&det, &scale);
+            // the joints a determinant depends on matter only against a best of the same kind
+            let most = |constant: bool| match &best {
+                Some(((kind, depends, _), _, _)) => match u8::from(!constant).cmp(kind) {
+                    std::cmp::Ordering::Greater => 0,
+                    std::cmp::Ordering::Equal => *depends,
+                    std::cmp::Ordering::Less => usize::MAX,
+                },
+                None => usize::MAX,
+            };
+            let b = behaviour(&det, &scale, most);
             if b.zero {
                 continue;
             }
@@ -394,7 +403,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     let mut all = without_repeats(equations(&elems, &names, &pose)?);
     for e in &mut all {
         // the atoms once per equation, then each joint against them
-        let atoms = e.poly.atoms();
+        let atoms = e.poly.distinct_atoms();
         e.joints = joints
             .iter()
             .map(|j| atoms.iter().any(|a| a.involves(j)))

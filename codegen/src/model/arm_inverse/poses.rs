@@ -177,8 +177,13 @@ pub(super) struct Behaviour {
 
 /// `values` with `scale` the size of the terms it was made of, at the same points. The
 /// search asks this of every pair of equations, so it is one pass for `zero` and `constant`
-/// and one over the moves for `depends`.
-pub(super) fn behaviour(values: &Sampled, scale: &[f64]) -> Behaviour {
+/// and one over the moves for `depends`, which stops counting past `most(constant)`: the
+/// count past which the candidate cannot rank better (reported as `most + 1`).
+pub(super) fn behaviour(
+    values: &Sampled,
+    scale: &[f64],
+    most: impl Fn(bool) -> usize,
+) -> Behaviour {
     let (x, w) = (&values.values[..], values.variants);
     let scale = &scale[..x.len()];
     let tol = |s: f64| 1e-9 * (1.0 + s);
@@ -189,13 +194,18 @@ pub(super) fn behaviour(values: &Sampled, scale: &[f64]) -> Behaviour {
         zero &= v.abs() <= t;
         constant &= (v - first).abs() <= t;
     }
-    let depends = (1..w)
-        .filter(|&j| {
-            x.chunks_exact(w)
-                .zip(scale.chunks_exact(w))
-                .any(|(xs, ss)| (xs[j] - xs[0]).abs() > tol(ss[j]).max(tol(ss[0])))
-        })
-        .count();
+    let most = most(constant);
+    let mut depends = 0;
+    for j in 1..w {
+        if depends > most {
+            break;
+        }
+        let moves = x
+            .chunks_exact(w)
+            .zip(scale.chunks_exact(w))
+            .any(|(xs, ss)| (xs[j] - xs[0]).abs() > tol(ss[j]).max(tol(ss[0])));
+        depends += usize::from(moves);
+    }
     Behaviour {
         zero,
         constant,
