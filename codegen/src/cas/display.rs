@@ -12,7 +12,6 @@ use super::number::Q;
 use super::poly::{Mono, Poly};
 use super::CasError;
 use num_traits::One;
-use std::collections::BTreeMap;
 
 /// A readable form of `p`, proven equal to it through the canonical form.
 ///
@@ -100,26 +99,30 @@ fn horner(p: &Poly) -> Expr {
     if !c.is_one() {
         return Expr::mul_all([Expr::num(c), horner(&q)]);
     }
-    let mut counts: BTreeMap<AtomId, usize> = BTreeMap::new();
+    // how many terms each atom is in, in the order of the atoms (a handful per polynomial)
+    let mut counts: Vec<(AtomId, usize)> = Vec::new();
     for (m, _) in q.terms() {
         for (a, _) in m.factors() {
-            *counts.entry(*a).or_default() += 1;
+            match counts.iter_mut().find(|(b, _)| b == a) {
+                Some(slot) => slot.1 += 1,
+                None => counts.push((*a, 1)),
+            }
         }
     }
-    let best = counts.iter().filter(|(_, n)| **n >= 2).max_by(|x, y| {
-        x.1.cmp(y.1)
+    counts.sort_unstable_by_key(|&(a, _)| a);
+    let best = counts.iter().filter(|(_, n)| *n >= 2).max_by(|x, y| {
+        x.1.cmp(&y.1)
             .then_with(|| y.0.display_key().cmp(&x.0.display_key()))
     });
-    let Some((&a, _)) = best else {
+    let Some(&(a, _)) = best else {
         return q.to_expr();
     };
-    let mut with = Vec::new();
-    let mut without = Vec::new();
-    for (m, q) in q.terms() {
+    let (mut with, mut without) = (Vec::new(), Vec::new());
+    for (m, c) in q.into_terms() {
         if m.degree(a) > 0 {
-            with.push((m.clone(), q.clone()));
+            with.push((m, c));
         } else {
-            without.push((m.clone(), q.clone()));
+            without.push((m, c));
         }
     }
     let k = with.iter().map(|(m, _)| m.degree(a)).min().unwrap_or(1);

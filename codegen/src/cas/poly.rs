@@ -233,6 +233,10 @@ impl Poly {
     pub fn terms(&self) -> &[(Mono, Q)] {
         &self.terms
     }
+    /// The terms, moved out.
+    pub fn into_terms(self) -> Vec<(Mono, Q)> {
+        self.terms
+    }
     /// The number of terms.
     pub fn len(&self) -> usize {
         self.terms.len()

@@ -22,7 +22,7 @@ mod poses;
 
 use super::chain::SerialChain;
 use super::mechanism::elements;
-use crate::cas::{collect, CasError, Matrix, Poly, Symbol, SymbolKind};
+use crate::cas::{collect, AtomId, CasError, Matrix, Poly, Symbol, SymbolKind};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
 use poses::{behaviour, OnPoses, Sampled, Samples};
@@ -401,13 +401,21 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
         }
     }
     let mut all = without_repeats(equations(&elems, &names, &pose)?);
+    // which joints each atom involves, once per atom; an equation involves their union
+    let mut involved: FxHashMap<AtomId, Vec<bool>> = FxHashMap::default();
     for e in &mut all {
-        // the atoms once per equation, then each joint against them
-        let atoms = e.poly.distinct_atoms();
-        e.joints = joints
-            .iter()
-            .map(|j| atoms.iter().any(|a| a.involves(j)))
-            .collect();
+        let mut flags = vec![false; joints.len()];
+        for (m, _) in e.poly.terms() {
+            for &(a, _) in m.factors() {
+                let of_atom = involved
+                    .entry(a)
+                    .or_insert_with(|| joints.iter().map(|j| a.involves(j)).collect());
+                for (f, &i) in flags.iter_mut().zip(of_atom.iter()) {
+                    *f |= i;
+                }
+            }
+        }
+        e.joints = flags;
     }
     // the end transform the chain's derivation already has: base, rows and tool
     let fk = &chain.transform;

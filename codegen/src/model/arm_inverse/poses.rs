@@ -144,8 +144,15 @@ impl Samples {
         for (mono, q) in p.terms() {
             term.fill(to_f64(q));
             for &(a, e) in mono.factors() {
-                for (t, x) in term.iter_mut().zip(self.atom(a)?) {
-                    *t *= x.powi(e as i32);
+                let values = self.atom(a)?;
+                if e == 1 {
+                    for (t, x) in term.iter_mut().zip(values) {
+                        *t *= x;
+                    }
+                } else {
+                    for (t, x) in term.iter_mut().zip(values) {
+                        *t *= x.powi(e as i32);
+                    }
                 }
             }
             for (s, t) in sum.iter_mut().zip(&term) {
