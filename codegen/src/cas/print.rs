@@ -73,8 +73,32 @@ pub fn latex(e: &Expr) -> String {
     s
 }
 
-/// The name of a symbol in the article's notation.
+/// The name of a symbol in the article's notation. Every printed formula names its symbols,
+/// so the few names are kept (per thread, at most a few hundred: a long-lived host does not
+/// grow without bound).
 pub fn symbol_name(s: &Symbol, latex: bool) -> String {
+    type Key = (String, bool, bool);
+    thread_local! {
+        static NAMES: std::cell::RefCell<rustc_hash::FxHashMap<Key, String>> =
+            std::cell::RefCell::new(rustc_hash::FxHashMap::default());
+    }
+    let key = (s.name().to_string(), s.kind() == SymbolKind::Rate, latex);
+    NAMES.with(|names| {
+        let mut names = names.borrow_mut();
+        if let Some(n) = names.get(&key) {
+            return n.clone();
+        }
+        if names.len() >= 512 {
+            names.clear();
+        }
+        let n = notation(s, latex);
+        names.insert(key, n.clone());
+        n
+    })
+}
+
+/// [`symbol_name`], made.
+fn notation(s: &Symbol, latex: bool) -> String {
     let (name, dot) = match s.name().strip_suffix("_dot") {
         Some(base) if s.kind() == SymbolKind::Rate => (base, true),
         _ => (s.name(), false),
@@ -304,13 +328,24 @@ fn write_product(e: &Expr, style: Style, out: &mut String) {
             rest.push(f);
         }
     }
-    let num = Q::from_integer(coeff.numer().clone());
-    let den = coeff.denom().clone();
-    let has_den = !den.is_one();
+    // the numerator and denominator as text, in machine words for the usual small ones
+    let (num, num_is_one, den) = match coeff.small_parts() {
+        Some((n, d)) => (n.to_string(), n == 1, (d != 1).then(|| d.to_string())),
+        None => {
+            let (n, d) = (coeff.numer(), coeff.denom());
+            (
+                n.to_string(),
+                n.is_one(),
+                (!d.is_one()).then(|| d.to_string()),
+            )
+        }
+    };
+    let has_den = den.is_some();
+    let den = den.unwrap_or_default();
     let mut coeff_text = String::new();
-    let show_num = !num.is_one() || (radicals.is_empty() && (has_den || rest.is_empty()));
+    let show_num = !num_is_one || (radicals.is_empty() && (has_den || rest.is_empty()));
     if show_num {
-        coeff_text.push_str(&num.to_string());
+        coeff_text.push_str(&num);
     }
     for r in &radicals {
         let mut s = String::new();

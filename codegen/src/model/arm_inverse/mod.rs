@@ -22,7 +22,7 @@ mod poses;
 
 use super::chain::SerialChain;
 use super::mechanism::elements;
-use crate::cas::{collect, AtomId, CasError, Matrix, Poly, Symbol, SymbolKind};
+use crate::cas::{Atom, AtomId, CasError, Matrix, Mono, Poly, Symbol, SymbolKind, Q};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
 use poses::{behaviour, OnPoses, Sampled, Samples};
@@ -77,15 +77,39 @@ fn size(ps: &[Poly]) -> usize {
     ps.iter().map(Poly::len).sum()
 }
 
-/// `a cos x + b sin x + c` with `a`, `b`, `c` free of `x` (`collect` splits the terms, so
-/// the recombination is checked only for the steps chosen, in [`confirm`]).
+/// `a cos x + b sin x + c` with `a`, `b`, `c` free of `x`, read off the terms: each is `cos x`
+/// or `sin x` (to the first power, not both) times a monomial free of `x`, or free of `x`
+/// (the recombination is checked only for the steps chosen, in [`confirm`]).
 fn trig_form(e: &Equation, x: &Symbol) -> Option<Vec<Poly>> {
-    let basis = [Poly::cos_of(x), Poly::sin_of(x), Poly::one()];
-    let col = collect(&e.poly, &basis).ok()?;
-    if col.coefficients.iter().any(|c| c.involves(x)) {
-        return None;
+    let (cos, sin) = (
+        AtomId::of(Atom::Cos(x.clone())),
+        AtomId::of(Atom::Sin(x.clone())),
+    );
+    let mut free: FxHashMap<AtomId, bool> = FxHashMap::default();
+    let mut parts: [Vec<(Mono, Q)>; 3] = Default::default();
+    for (m, q) in e.poly.terms() {
+        let (dc, ds) = (m.degree(cos), m.degree(sin));
+        let part = match (dc, ds) {
+            (1, 0) => 0,
+            (0, 1) => 1,
+            (0, 0) => 2,
+            _ => return None,
+        };
+        let rest = Mono(
+            m.factors()
+                .iter()
+                .copied()
+                .filter(|&(a, _)| a != cos && a != sin)
+                .collect(),
+        );
+        for &(a, _) in rest.factors() {
+            if !*free.entry(a).or_insert_with(|| !a.involves(x)) {
+                return None;
+            }
+        }
+        parts[part].push((rest, q.clone()));
     }
-    Some(col.coefficients)
+    Some(parts.into_iter().map(Poly::from_terms).collect())
 }
 
 /// The coefficients in a prismatic `x`, constant term first, when of degree 1 or 2.
