@@ -93,8 +93,7 @@ fn ident_text(name: &str) -> String {
 /// `{ body }` from the body's source text, lexed once. A function body is written as text
 /// and lexed in one go: building each statement as tokens and splicing them together cost
 /// more than the rest of the printing, and a proc-macro host lexes a string in one call where
-/// it would take one call per token. Text that does not lex (a printer bug, not an input)
-/// becomes a `compile_error!` rather than a panic.
+/// it would take one call per token.
 fn block(body: &str) -> Group {
     Group::new(Delimiter::Brace, lex(body))
 }
