@@ -484,6 +484,7 @@ impl Poly {
         // stays with the distinct monomials rather than every term product
         let mut terms: Vec<(Mono, Q)> = Vec::with_capacity(work.min(SORTED_PRODUCT));
         let mut map: FxHashMap<Mono, Q> = FxHashMap::default();
+        let mut scratch: Vec<(Mono, Q)> = Vec::new();
         let merged = work > SORTED_PRODUCT;
         for (a, b) in pairs {
             for (ma, ca) in &a.terms {
@@ -491,17 +492,22 @@ impl Poly {
                     let m = ma.mul(mb);
                     let c = ca * cb;
                     if reduce && m.needs_reduction() {
-                        let reduced = reduce_term(m, c);
                         // a reduction can expand one term into many (s^12 -> (1 - c^2)^6)
-                        if !limits::spend(reduced.len() as u64) {
-                            return Poly::zero();
-                        }
                         if merged {
-                            for (m, c) in reduced {
+                            scratch.clear();
+                            reduce_term(m, c, &mut scratch);
+                            if !limits::spend(scratch.len() as u64) {
+                                return Poly::zero();
+                            }
+                            for (m, c) in scratch.drain(..) {
                                 *map.entry(m).or_insert_with(Q::zero) += &c;
                             }
                         } else {
-                            terms.extend(reduced);
+                            let before = terms.len();
+                            reduce_term(m, c, &mut terms);
+                            if !limits::spend((terms.len() - before) as u64) {
+                                return Poly::zero();
+                            }
                         }
                     } else if merged {
                         *map.entry(m).or_insert_with(Q::zero) += &c;
@@ -520,22 +526,31 @@ impl Poly {
     /// Sorts terms by monomial and merges equal ones, dropping zeros.
     fn from_unsorted(mut terms: Vec<(Mono, Q)>) -> Poly {
         terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        let mut out: Vec<(Mono, Q)> = Vec::with_capacity(terms.len());
-        for (m, q) in terms {
-            match out.last_mut() {
-                Some((last, sum)) if *last == m => *sum += &q,
-                _ => {
-                    if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
-                        out.pop();
-                    }
-                    out.push((m, q));
-                }
+        // merged in place: `terms[..kept]` holds the merged terms so far, none zero but
+        // perhaps the last
+        let mut kept = 0;
+        for next in 0..terms.len() {
+            if kept > 0 && terms[kept - 1].0 == terms[next].0 {
+                let (merged, rest) = terms.split_at_mut(next);
+                merged[kept - 1].1 += &rest[0].1;
+                continue;
             }
+            if kept > 0 && terms[kept - 1].1.is_zero() {
+                kept -= 1;
+            }
+            terms.swap(kept, next);
+            kept += 1;
         }
-        if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
-            out.pop();
+        if kept > 0 && terms[kept - 1].1.is_zero() {
+            kept -= 1;
         }
-        Poly { terms: out }
+        terms.truncate(kept);
+        // a product's buffer holds every term product: past twice the merged terms, the
+        // rest is given back
+        if terms.capacity() > 2 * terms.len() + 8 {
+            terms.shrink_to_fit();
+        }
+        Poly { terms }
     }
 
     /// Reduces a polynomial of the free ring (e.g. a product of factors) to canonical form.
@@ -543,11 +558,11 @@ impl Poly {
         if !self.terms.iter().any(|(m, _)| m.needs_reduction()) {
             return self.clone();
         }
-        Poly::from_terms(
-            self.terms
-                .iter()
-                .flat_map(|(m, c)| reduce_term(m.clone(), c.clone())),
-        )
+        let mut terms = Vec::with_capacity(self.terms.len());
+        for (m, c) in &self.terms {
+            reduce_term(m.clone(), c.clone(), &mut terms);
+        }
+        Poly::from_unsorted(terms)
     }
 
     /// `self^n`, reduced.
@@ -728,7 +743,7 @@ pub(crate) fn mono_expr(m: &Mono, q: &Q) -> Expr {
 }
 
 /// Applies `r^2 -> p` and `s^2 -> 1 - c^2` to one term.
-fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
+fn reduce_term(m: Mono, mut c: Q, into: &mut Vec<(Mono, Q)>) {
     let mut base = Factors::new();
     let mut sin_excess: SmallVec<[(AtomId, u32); 4]> = SmallVec::new();
     for &(a, e) in &m.0 {
@@ -748,20 +763,25 @@ fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
             _ => base.push((a, e)),
         }
     }
-    let mut out = vec![(Mono(base), c)];
+    let base = Mono(base);
+    match sin_excess[..] {
+        [] => {
+            into.push((base, c));
+            return;
+        }
+        // one sine's excess, the usual case: its binomials straight into the output
+        [(cos, k)] if k <= 60 => {
+            push_binomials(&base, &c, cos, k, into);
+            return;
+        }
+        _ => {}
+    }
+    let mut out = vec![(base, c)];
     for (cos, k) in sin_excess {
         let mut next = Vec::with_capacity(out.len() * (k as usize + 1));
         if k <= 60 {
-            // the binomials of (1 - c^2)^k in machine words (C(60, 30) < 2^60)
-            let mut binom: i64 = 1;
-            for j in 0..=k {
-                let coefficient = int(if j % 2 == 0 { binom } else { -binom });
-                let cm = Mono::atom(cos, 2 * j);
-                for (m, q) in &out {
-                    next.push((m.mul(&cm), q * &coefficient));
-                }
-                // exact: C(k, j) (k - j) is divisible by j + 1
-                binom = (i128::from(binom) * i128::from(k - j) / i128::from(j + 1)) as i64;
+            for (m, q) in &out {
+                push_binomials(m, q, cos, k, &mut next);
             }
             out = next;
             continue;
@@ -784,7 +804,18 @@ fn reduce_term(m: Mono, mut c: Q) -> Vec<(Mono, Q)> {
         }
         out = next;
     }
-    out
+    into.extend(out);
+}
+
+/// `q m (1 - c^2)^k` term by term, the binomials in machine words (`C(60, 30) < 2^60`).
+fn push_binomials(m: &Mono, q: &Q, cos: AtomId, k: u32, into: &mut Vec<(Mono, Q)>) {
+    let mut binom: i64 = 1;
+    for j in 0..=k {
+        let coefficient = int(if j % 2 == 0 { binom } else { -binom });
+        into.push((m.mul(&Mono::atom(cos, 2 * j)), q * &coefficient));
+        // exact: C(k, j) (k - j) is divisible by j + 1
+        binom = (i128::from(binom) * i128::from(k - j) / i128::from(j + 1)) as i64;
+    }
 }
 
 impl std::ops::Add for &Poly {
