@@ -66,23 +66,30 @@ impl Canonicalizer {
             Node::Sym(s) => Poly::sym(s),
             Node::Pi => Poly::atom(AtomId::of(Atom::Pi)),
             Node::Add(ts) => {
-                let mut acc = Poly::zero();
+                // the first term's form is the start, not a copy added to zero
+                let mut acc: Option<Poly> = None;
                 for t in ts {
-                    acc = acc.add(&self.run(t)?);
+                    let p = self.run(t)?;
+                    acc = Some(match acc {
+                        None => p,
+                        Some(a) => a.add(&p),
+                    });
                 }
-                acc
+                acc.unwrap_or_else(Poly::zero)
             }
             Node::Mul(fs) => {
                 // every factor is canonicalized, even after a zero one: `0 * (1/0)` is an
                 // error, not 0
-                let mut acc = Poly::one();
+                let mut acc: Option<Poly> = None;
                 for f in fs {
                     let g = self.run(f)?;
-                    if !acc.is_zero() {
-                        acc = acc.try_mul(&g)?;
-                    }
+                    acc = Some(match acc {
+                        None => g,
+                        Some(a) if a.is_zero() => a,
+                        Some(a) => a.try_mul(&g)?,
+                    });
                 }
-                acc
+                acc.unwrap_or_else(Poly::one)
             }
             Node::Pow(b, n) => {
                 let base = self.run(b)?;
