@@ -7,7 +7,7 @@
 
 use super::atom::{AtomId, DisplayKey};
 use super::expr::Expr;
-use super::modular::{add_mod, gcd_degree_mod, inv_mod, mul_mod, pow_mod, q_mod, trim, MODULUS};
+use super::modular::{add_mod, gcd_degree_mod, inv_mod, mul_mod, pow_mod, term_mod, trim, MODULUS};
 use super::number::{q_gcd, Q};
 use super::poly::{Mono, Poly};
 use super::CasError;
@@ -342,13 +342,7 @@ fn coprime_in_each(a: &Poly, b: &Poly, xs: &[AtomId]) -> Vec<bool> {
 fn term_values(p: &Poly, value: &dyn Fn(AtomId) -> u64) -> Option<Vec<u64>> {
     p.terms()
         .iter()
-        .map(|(m, q)| {
-            let mut t = q_mod(q)?;
-            for &(y, e) in m.factors() {
-                t = mul_mod(t, pow_mod(value(y), u64::from(e)));
-            }
-            Some(t)
-        })
+        .map(|(m, q)| term_mod(m, q, value, None))
         .collect()
 }
 

@@ -1,6 +1,7 @@
 //! Forms kept for the rest of one expansion: an expansion shows the same polynomial in its
-//! formulas, its code and its solvers (the hybrid's 415 displays are of 113 polynomials), and
-//! its code takes the sine and cosine of a few angles hundreds of times (350 calls, 5 angles).
+//! formulas, its code and its solvers (the hybrid's 415 displays are of 113 polynomials), its
+//! code takes the sine and cosine of a few angles hundreds of times (350 calls, 5 angles), and
+//! every formula and function names the same few symbols.
 //!
 //! The forms hold atoms, which are valid only until the expansion releases them, so they are
 //! kept in a scope ([`with_expansion_memo`]) and dropped when it ends, by return or by
@@ -15,6 +16,16 @@ use std::cell::RefCell;
 struct Memo {
     displays: FxHashMap<Poly, Expr>,
     sin_cos: FxHashMap<Poly, (Poly, Poly)>,
+    names: FxHashMap<NameForm, FxHashMap<String, String>>,
+}
+
+/// How a symbol's name is written.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+pub(crate) enum NameForm {
+    /// As a Rust identifier (raw for a keyword).
+    Identifier,
+    /// In the article's notation, as text or LaTeX, of a rate (`_dot`) or not.
+    Notation { latex: bool, rate: bool },
 }
 
 thread_local! {
@@ -65,6 +76,29 @@ pub(crate) fn keep_sin_cos(x: &Poly, sin_cos: &(Poly, Poly)) {
             m.sin_cos.insert(x.clone(), sin_cos.clone());
         }
     });
+}
+
+/// `name` written in `form`: made by `make` the first time in the scope (outside a scope,
+/// every time).
+pub(crate) fn name_text(form: NameForm, name: &str, make: impl FnOnce() -> String) -> String {
+    let kept = MEMO.with(|m| {
+        m.borrow()
+            .as_ref()
+            .and_then(|m| m.names.get(&form)?.get(name).cloned())
+    });
+    if let Some(text) = kept {
+        return text;
+    }
+    let text = make();
+    MEMO.with(|m| {
+        if let Some(m) = m.borrow_mut().as_mut() {
+            m.names
+                .entry(form)
+                .or_default()
+                .insert(name.to_string(), text.clone());
+        }
+    });
+    text
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 
 use super::atom::AtomId;
 use super::number::Q;
-use super::poly::Poly;
+use super::poly::{Mono, Poly};
 
 /// The Mersenne prime 2^61 - 1.
 pub(super) const MODULUS: u64 = (1 << 61) - 1;
@@ -101,17 +101,29 @@ pub(super) fn q_mod(q: &Q) -> Option<u64> {
 pub(super) fn image_mod(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> u64) -> Option<Vec<u64>> {
     let mut out = vec![0u64; p.degree(x) as usize + 1];
     for (m, q) in p.terms() {
-        let mut t = q_mod(q)?;
-        for &(y, e) in m.factors() {
-            if y != x {
-                t = mul_mod(t, pow_mod(value(y), u64::from(e)));
-            }
-        }
+        let t = term_mod(m, q, value, Some(x))?;
         let slot = &mut out[m.degree(x) as usize];
         *slot = add_mod(*slot, t);
     }
     trim(&mut out);
     Some(out)
+}
+
+/// The term `q m` modulo the prime, its atoms replaced by `value` (but for `skip`, left out);
+/// `None` when the denominator vanishes there.
+pub(super) fn term_mod(
+    m: &Mono,
+    q: &Q,
+    value: &dyn Fn(AtomId) -> u64,
+    skip: Option<AtomId>,
+) -> Option<u64> {
+    let mut t = q_mod(q)?;
+    for &(y, e) in m.factors() {
+        if Some(y) != skip {
+            t = mul_mod(t, pow_mod(value(y), u64::from(e)));
+        }
+    }
+    Some(t)
 }
 
 /// `a^2 - p b^2` modulo the prime: the image of the norm `(A + r B)(A - r B)`, `r = sqrt(p)`,

@@ -73,28 +73,15 @@ pub fn latex(e: &Expr) -> String {
     s
 }
 
-/// The name of a symbol in the article's notation. Every printed formula names its symbols,
-/// so the few names are kept (per thread, at most a few hundred: a long-lived host does not
-/// grow without bound).
+/// The name of a symbol in the article's notation (made once per expansion: every printed
+/// formula names its symbols).
 pub fn symbol_name(s: &Symbol, latex: bool) -> String {
-    type Key = (String, bool, bool);
-    thread_local! {
-        static NAMES: std::cell::RefCell<rustc_hash::FxHashMap<Key, String>> =
-            std::cell::RefCell::new(rustc_hash::FxHashMap::default());
-    }
-    let key = (s.name().to_string(), s.kind() == SymbolKind::Rate, latex);
-    NAMES.with(|names| {
-        let mut names = names.borrow_mut();
-        if let Some(n) = names.get(&key) {
-            return n.clone();
-        }
-        if names.len() >= 512 {
-            names.clear();
-        }
-        let n = notation(s, latex);
-        names.insert(key, n.clone());
-        n
-    })
+    let rate = s.kind() == SymbolKind::Rate;
+    super::memo::name_text(
+        super::memo::NameForm::Notation { latex, rate },
+        s.name(),
+        || notation(s, latex),
+    )
 }
 
 /// [`symbol_name`], made.

@@ -68,26 +68,11 @@ fn literal(v: f64) -> String {
     }
 }
 
-/// A symbol's identifier as source text (raw when it is a keyword). Every function prints
-/// its joints and parameters, so the few names are kept (per thread, at most a few hundred:
-/// a long-lived host does not grow without bound).
+/// A symbol's identifier as source text (raw when it is a keyword), made once per expansion:
+/// every function prints its joints and parameters.
 fn ident_text(name: &str) -> String {
-    thread_local! {
-        static TEXTS: std::cell::RefCell<FxHashMap<String, String>> =
-            std::cell::RefCell::new(FxHashMap::default());
-    }
-    TEXTS.with(|texts| {
-        let mut texts = texts.borrow_mut();
-        if let Some(t) = texts.get(name) {
-            return t.clone();
-        }
-        if texts.len() >= 512 {
-            texts.clear();
-        }
-        let t = ident(name).to_string();
-        texts.insert(name.to_string(), t.clone());
-        t
-    })
+    use crate::cas::memo::{name_text, NameForm};
+    name_text(NameForm::Identifier, name, || ident(name).to_string())
 }
 
 /// `{ body }` from the body's source text, lexed once. A function body is written as text
