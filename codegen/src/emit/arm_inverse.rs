@@ -2,7 +2,9 @@
 //! step, the plan that hands them to `dh_runtime`'s driver, and `inverse` / `inverse_with`.
 
 use super::dag::Dag;
-use super::rust::{function, function_sc_of_first, lit, Function, Shape};
+use super::rust::{
+    function, function_sc_of_first, lit, string_literal, to_literals, Function, Shape,
+};
 use crate::cas::{display, CasError};
 use crate::model::{describe_mirror, ArmInverse, ArmStepKind, SerialChain};
 use proc_macro2::TokenStream;
@@ -136,6 +138,7 @@ pub fn emit_arm_inverse(
     let op_consts = ops.iter().map(|(f, k)| {
         let c = format_ident!("{}_OPS", f.to_uppercase());
         let doc = format!("Operations in `{f}`.");
+        let doc = string_literal(&doc);
         quote!(#[doc = #doc] pub const #c: usize = #k;)
     });
     let (nl, ql, sl, bl, tn) = (
@@ -153,6 +156,7 @@ pub fn emit_arm_inverse(
          reach), out of range or not rigid. Branch `k` takes the second root of two-root step \
          `s` where its bit is set (the last such step is bit 0)."
     );
+    let doc = string_literal(&doc);
     // declared joint limits (a URDF's) are the inverse's by default
     let defaults = if chain.decl.limits.is_some() {
         quote!(::dh_runtime::InverseOptions {
@@ -162,6 +166,7 @@ pub fn emit_arm_inverse(
     } else {
         quote!(::dh_runtime::InverseOptions::default())
     };
+    let texts = to_literals(&texts);
     let tokens = quote! {
         impl #name {
             /// The derived steps of the inverse, one line each: the joint, the equations, where

@@ -3,7 +3,9 @@
 //! derivation, plus the formulas as text and LaTeX constants.
 
 use super::dag::{Dag, NodeId};
-use super::rust::{function, function_and_sc, function_lanes, ident, Function, Shape};
+use super::rust::{
+    function, function_and_sc, function_lanes, ident, string_literal, to_literals, Function, Shape,
+};
 use crate::cas::{canonical, CasError, Matrix, Poly};
 use crate::kinematics::{dh_transform, Convention, DhRow};
 use crate::model::{formula, Row, SerialChain};
@@ -322,6 +324,7 @@ pub(super) fn jacobian_nodes(
 }
 
 fn str_array(items: &[String]) -> TokenStream {
+    let items = to_literals(items);
     quote!([#(#items),*])
 }
 
@@ -550,6 +553,7 @@ fn det_items(
     let involves: Vec<String> = f.factors.iter().map(|(p, _)| involved(p)).collect();
     let involves = str_array(&involves);
     let proved = f.proved;
+    let rows = to_literals(&rows);
     Ok(quote! {
         /// What each factor depends on, so what its vanishing constrains: the joints and the
         /// parameters in it.
@@ -675,6 +679,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     let op_consts = ops.iter().map(|(f, k)| {
         let c = format_ident!("{}_OPS", f.to_uppercase());
         let doc = format!("Operations in `{f}`.");
+        let doc = string_literal(&doc);
         quote!(#[doc = #doc] pub const #c: usize = #k;)
     });
     let point_name = chain
@@ -809,6 +814,7 @@ fn urdf_items(chain: &SerialChain) -> TokenStream {
             "Where the chain comes from: the URDF file `{}`, from link `{}` to link `{}`.",
             u.file, u.links.0, u.links.1
         );
+        let doc = string_literal(&doc);
         let source = format!("{} {} {}", u.file, u.links.0, u.links.1);
         let n = u.snaps.len();
         let snaps = &u.snaps;

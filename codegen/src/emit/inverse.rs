@@ -3,7 +3,7 @@
 //! which chooses branches and reports degenerate ones).
 
 use super::dag::Dag;
-use super::rust::{function, function_and_sc, Function, Shape};
+use super::rust::{function, function_and_sc, string_literal, to_literals, Function, Shape};
 use crate::cas::{CasError, Symbol};
 use crate::model::{formula, Inverse, InverseStep, SerialChain};
 use proc_macro2::{Literal, TokenStream};
@@ -162,8 +162,13 @@ pub fn emit_inverse(
     let op_consts = ops.iter().map(|(f, k)| {
         let c = format_ident!("{}_OPS", f.to_uppercase());
         let doc = format!("Operations in `{f}`.");
+        let doc = string_literal(&doc);
         quote!(#[doc = #doc] pub const #c: usize = #k;)
     });
+    let rt = to_literals(&rt);
+    let rl = to_literals(&rl);
+    let st = to_literals(&st);
+    let sl = to_literals(&sl);
     let tokens = quote! {
         impl #name {
             /// The number of declared inverse steps.

@@ -2,7 +2,7 @@
 //! singularity factors with their types, next to the chain's own items (`jacobian` is `J_s`).
 
 use super::dag::Dag;
-use super::rust::{function, function_and_sc, Function, Shape};
+use super::rust::{function, function_and_sc, string_literal, to_literals, Function, Shape};
 use crate::cas::CasError;
 use crate::model::{formula, Mechanism};
 use proc_macro2::{Literal, TokenStream};
@@ -240,6 +240,13 @@ fn determinant_items(
         .map(|s| super::chain::involved(&s.factor))
         .collect();
     let proved = m.det_jp.proved && m.det_js.proved && m.det_d.proved;
+    let involves = to_literals(&involves);
+    let djp_t = string_literal(&djp_t);
+    let djp_l = string_literal(&djp_l);
+    let djs_t = string_literal(&djs_t);
+    let djs_l = string_literal(&djs_l);
+    let latex = to_literals(&latex);
+    let texts = to_literals(&texts);
     Ok(quote! {
         /// What each singularity factor depends on, so what its vanishing constrains: the
         /// joints and the parameters in it.
@@ -408,8 +415,14 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
     let op_consts = ops.iter().map(|(f, k)| {
         let c = format_ident!("{}_OPS", f.to_uppercase());
         let doc = format!("Operations in `{f}`.");
+        let doc = string_literal(&doc);
         quote!(#[doc = #doc] pub const #c: usize = #k;)
     });
+    let constraints = to_literals(&constraints);
+    let jp_text = to_literals(&jp_text);
+    let jp_latex = to_literals(&jp_latex);
+    let step_latex = to_literals(step_latex);
+    let step_text = to_literals(step_text);
     let tokens = quote! {
         impl #name {
             /// The active joints, in the order of the rows of `jp` and of `D`.

@@ -2,6 +2,7 @@
 //! angle, literals inline, no branches and no allocation.
 
 use super::dag::{Dag, NodeId, Op};
+use super::lex::lex;
 use crate::cas::Func;
 use proc_macro2::{Delimiter, Group, Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -56,6 +57,35 @@ pub fn ident(name: &str) -> Ident {
 /// An unsuffixed integer literal (an array length, an index).
 pub(crate) fn lit(n: usize) -> Literal {
     Literal::usize_unsuffixed(n)
+}
+
+/// A string literal with the same text as `Literal::string(s)`. That escapes every character
+/// through `char::escape_debug` (a Unicode table lookup each), which made the formula and doc
+/// strings cost as much as lexing the function bodies; printable ASCII needs only `\\`, `"`
+/// and the line breaks escaped, so such text is quoted here and read back as one literal.
+pub(crate) fn string_literal(s: &str) -> Literal {
+    let plain = |b: &u8| (0x20..0x7f).contains(b) && *b != b'\\' && *b != b'"';
+    let mut quoted = String::with_capacity(s.len() + 2 + s.len() / 8);
+    quoted.push('"');
+    let mut rest = s;
+    while let Some(k) = rest.bytes().position(|b| !plain(&b)) {
+        quoted.push_str(&rest[..k]);
+        quoted.push_str(match rest.as_bytes()[k] {
+            b'\\' => "\\\\",
+            b'"' => "\\\"",
+            b'\n' => "\\n",
+            _ => return Literal::string(s),
+        });
+        rest = &rest[k + 1..];
+    }
+    quoted.push_str(rest);
+    quoted.push('"');
+    quoted.parse().unwrap_or_else(|_| Literal::string(s))
+}
+
+/// [`string_literal`] of each item, for an array of strings.
+pub(crate) fn to_literals(items: &[impl AsRef<str>]) -> Vec<Literal> {
+    items.iter().map(|s| string_literal(s.as_ref())).collect()
 }
 
 /// A literal's source text (`0.5f64`, `(-0.5f64)`).
@@ -275,15 +305,6 @@ fn statements(dag: &Dag, order: &[NodeId], f: &Function, mut bound: Bound) -> St
     body
 }
 
-/// Source text as tokens; text that does not lex (a printer bug, not an input) becomes a
-/// `compile_error!` rather than a panic.
-fn lex(text: &str) -> TokenStream {
-    text.parse::<TokenStream>().unwrap_or_else(|e| {
-        let msg = format!("internal: the printed function body does not lex: {e}");
-        quote!(::core::compile_error!(#msg);)
-    })
-}
-
 /// The function in each variant. The statements after the prologue are the same in every
 /// variant (the prologues bind the same names), so they are printed and lexed once.
 fn print_functions<const N: usize>(
@@ -346,6 +367,7 @@ fn signature(f: &Function, variant: Variant, ops: usize, block: Group) -> TokenS
             "`{}` with the sines and cosines of the joints given: `sc[i] = [sin q_i, cos q_i]`.\n\nOperations: {ops}, no `sin_cos` of a joint.",
             f.name
         );
+        let doc = string_literal(&doc);
         return quote! {
             #[doc = #doc]
             #[inline(always)]
@@ -358,6 +380,7 @@ fn signature(f: &Function, variant: Variant, ops: usize, block: Group) -> TokenS
         "{}\n\nOperations: {ops} (each +, -, *, /, negation and call; one `sin_cos` per angle).",
         f.doc
     );
+    let doc = string_literal(&doc);
     quote! {
         #[doc = #doc]
         #[inline]
@@ -448,6 +471,7 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
         "`{}_sc` of `L` configurations at once, one per lane: the first three rows, row-major.",
         f.name
     );
+    let doc = string_literal(&doc);
     quote! {
         #[doc = #doc]
         #[inline(always)]
@@ -545,5 +569,49 @@ pub fn pretty(items: &TokenStream) -> String {
     match syn::parse2::<syn::File>(items.clone()) {
         Ok(file) => prettyplease::unparse(&file),
         Err(_) => items.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn string_literals_read_as_the_escaped_ones() {
+        let cases = [
+            "",
+            "c_1 c_2 - s_1 s_2",
+            "-\\left(c_{1} + \\frac{a}{b}\\right)",
+            "say \"q\" and 'q'",
+            "two\n\nparagraphs\n",
+            "\\",
+            "\"",
+            "tab\there",
+            "carriage\rreturn",
+            "nul\0 and \u{7f}",
+            "θ₁ = atan2(y, x) · √2",
+            "\u{301}combining first",
+            "ends with a backslash \\",
+        ];
+        for s in cases {
+            assert_eq!(
+                string_literal(s).to_string(),
+                Literal::string(s).to_string(),
+                "{s:?}"
+            );
+        }
+        // every printable ASCII character and the line break, each alone and in a run
+        let all: String = (0x20u8..0x7f).map(char::from).chain(['\n']).collect();
+        for c in all.chars() {
+            let s = c.to_string();
+            assert_eq!(
+                string_literal(&s).to_string(),
+                Literal::string(&s).to_string()
+            );
+        }
+        assert_eq!(
+            string_literal(&all).to_string(),
+            Literal::string(&all).to_string()
+        );
     }
 }

@@ -4,7 +4,7 @@
 
 use super::chain::{build, check, jacobian_nodes};
 use super::dag::Dag;
-use super::rust::{function, lit, Function, Shape};
+use super::rust::{function, lit, string_literal, to_literals, Function, Shape};
 use crate::cas::{CasError, Poly, Symbol};
 use crate::model::{Inverse, InverseStep, Mechanism, SerialChain, TWIST_ROWS};
 use proc_macro2::TokenStream;
@@ -114,6 +114,7 @@ pub fn emit_mechanism_solvers(
         forward_solver(m, &known, &active_index, &is_angle)?
     };
     let rows_l = lit(rows);
+    let task = to_literals(&task);
     let tokens = quote! {
         impl #name {
             /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` that `js` keeps.
@@ -268,6 +269,7 @@ fn forward_solver(
          (infeasible, degenerate, out of range).",
         1usize << s
     );
+    let doc_forward = string_literal(&doc_forward);
     Ok(quote! {
         impl #name {
             /// The known values (the joints, then the legs) and their `[sin, cos]` before the
@@ -464,6 +466,7 @@ pub fn emit_inverse_solver(
          its bit is set (the last spherical step is bit 0).",
         1usize << spherical
     );
+    let doc = string_literal(&doc);
     Ok(quote! {
         impl #name {
             /// The declared inverse solution as data for `dh_runtime`'s driver.
