@@ -11,12 +11,13 @@ use super::expr::Expr;
 use super::poly::Poly;
 use rustc_hash::FxHashMap;
 use std::cell::RefCell;
+use std::rc::Rc;
 
 #[derive(Default)]
 struct Memo {
     displays: FxHashMap<Poly, Expr>,
     sin_cos: FxHashMap<Poly, (Poly, Poly)>,
-    names: FxHashMap<NameForm, FxHashMap<String, String>>,
+    names: FxHashMap<NameForm, FxHashMap<String, Rc<str>>>,
 }
 
 /// How a symbol's name is written.
@@ -79,8 +80,8 @@ pub(crate) fn keep_sin_cos(x: &Poly, sin_cos: &(Poly, Poly)) {
 }
 
 /// `name` written in `form`: made by `make` the first time in the scope (outside a scope,
-/// every time).
-pub(crate) fn name_text(form: NameForm, name: &str, make: impl FnOnce() -> String) -> String {
+/// every time). Shared, so that printing a name does not copy it.
+pub(crate) fn name_text(form: NameForm, name: &str, make: impl FnOnce() -> String) -> Rc<str> {
     let kept = MEMO.with(|m| {
         m.borrow()
             .as_ref()
@@ -89,7 +90,7 @@ pub(crate) fn name_text(form: NameForm, name: &str, make: impl FnOnce() -> Strin
     if let Some(text) = kept {
         return text;
     }
-    let text = make();
+    let text: Rc<str> = make().into();
     MEMO.with(|m| {
         if let Some(m) = m.borrow_mut().as_mut() {
             m.names

@@ -5,6 +5,7 @@ use super::expr::{Expr, Func, Node};
 use super::number::Q;
 use super::symbol::{Symbol, SymbolKind};
 use num_traits::{One, Signed};
+use std::fmt::Write;
 
 const GREEK: &[(&str, &str)] = &[
     ("alpha", "α"),
@@ -75,7 +76,7 @@ pub fn latex(e: &Expr) -> String {
 
 /// The name of a symbol in the article's notation (made once per expansion: every printed
 /// formula names its symbols).
-pub fn symbol_name(s: &Symbol, latex: bool) -> String {
+pub fn symbol_name(s: &Symbol, latex: bool) -> std::rc::Rc<str> {
     let rate = s.kind() == SymbolKind::Rate;
     super::memo::name_text(
         super::memo::NameForm::Notation { latex, rate },
@@ -146,36 +147,43 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
         Node::Pi => out.push_str(if style == Style::Latex { "\\pi" } else { "π" }),
         Node::Add(terms) => wrap(prec >= 1, style, out, |out| {
             // A positive term first: `s_1 c_3 - c_1 c_2 s_3`, not `-c_1 c_2 s_3 + s_1 c_3`.
-            let mut order: Vec<(bool, Expr)> = terms.iter().map(split_sign).collect();
-            if let Some(j) = order.iter().position(|(neg, _)| !neg) {
-                let first = order.remove(j);
-                order.insert(0, first);
-            }
-            for (i, (neg, abs)) in order.into_iter().enumerate() {
-                match (i, neg) {
-                    (0, true) => out.push('-'),
-                    (0, false) => {}
-                    (_, true) => out.push_str(" - "),
-                    (_, false) => out.push_str(" + "),
+            let first = terms.iter().position(|t| !is_negative(t)).unwrap_or(0);
+            let rest = terms.iter().enumerate().filter(|&(i, _)| i != first);
+            for (i, t) in std::iter::once((first, &terms[first])).chain(rest) {
+                let neg = is_negative(t);
+                match (i == first, neg) {
+                    (true, true) => out.push('-'),
+                    (true, false) => {}
+                    (false, true) => out.push_str(" - "),
+                    (false, false) => out.push_str(" + "),
                 }
-                write(&abs, style, 1, out);
+                match (neg, t.node()) {
+                    (true, Node::Num(q)) => write_rational(&-q, style, out),
+                    (true, Node::Mul(fs)) => write_product(fs, true, style, out),
+                    _ => write(t, style, 1, out),
+                }
             }
         }),
-        Node::Mul(_) => {
-            let (neg, abs) = split_sign(e);
+        Node::Mul(fs) => {
+            let neg = is_negative(e);
             // -(a - b) prints as b - a: the minus distributed when that leaves a positive term.
-            if let (true, Node::Add(terms)) = (neg, abs.node()) {
-                if terms.iter().any(|t| split_sign(t).0) {
-                    let negated = Expr::add_all(terms.iter().map(|t| -t));
-                    write(&negated, style, prec, out);
-                    return;
+            if let (true, [_, sum]) = (
+                neg && fs[0].as_num().is_some_and(|q| *q == -Q::one()),
+                &fs[..],
+            ) {
+                if let Node::Add(terms) = sum.node() {
+                    if terms.iter().any(is_negative) {
+                        let negated = Expr::add_all(terms.iter().map(|t| -t));
+                        write(&negated, style, prec, out);
+                        return;
+                    }
                 }
             }
             wrap((neg && prec >= 1) || prec >= 2, style, out, |out| {
                 if neg {
                     out.push('-');
                 }
-                write_product(&abs, style, out);
+                write_product(fs, neg, style, out);
             });
         }
         Node::Pow(b, n) => {
@@ -188,9 +196,9 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
                 write(b, style, 2, out);
             }
             match style {
-                Style::Text if *n < 0 => out.push_str(&format!("^({n})")),
-                Style::Text => out.push_str(&format!("^{n}")),
-                Style::Latex => out.push_str(&format!("^{{{n}}}")),
+                Style::Text if *n < 0 => _ = write!(out, "^({n})"),
+                Style::Text => _ = write!(out, "^{n}"),
+                Style::Latex => _ = write!(out, "^{{{n}}}"),
             }
         }
         Node::Sin(a) | Node::Cos(a) => {
@@ -265,7 +273,7 @@ fn wrap(paren: bool, style: Style, out: &mut String, body: impl FnOnce(&mut Stri
 
 fn write_rational(q: &Q, style: Style, out: &mut String) {
     if q.is_integer() || style == Style::Text {
-        out.push_str(&q.to_string());
+        let _ = write!(out, "{q}");
     } else {
         let sign = if q.is_negative() { "-" } else { "" };
         out.push_str(&format!(
@@ -292,75 +300,91 @@ pub(crate) fn split_sign(e: &Expr) -> (bool, Expr) {
     }
 }
 
+/// Whether `e` prints with a leading minus: [`split_sign`] without building `-e`.
+fn is_negative(e: &Expr) -> bool {
+    match e.node() {
+        Node::Num(q) => q.is_negative(),
+        Node::Mul(fs) => fs[0].as_num().is_some_and(Q::is_negative),
+        _ => false,
+    }
+}
+
 fn is_radical(e: &Expr) -> bool {
     matches!(e.node(), Node::Call(Func::Sqrt, a) if a.len() == 1 && a[0].as_num().is_some_and(|q| q.is_integer() && q.is_positive()))
 }
 
-/// A product with a non-negative coefficient: `3√3/2` grouped as one coefficient, then the
-/// other factors.
-fn write_product(e: &Expr, style: Style, out: &mut String) {
-    let factors: Vec<Expr> = match e.node() {
-        Node::Mul(fs) => fs.clone(),
-        _ => vec![e.clone()],
-    };
+/// A product's factors, its coefficient (the numeric factors' product) negated when `negate`
+/// so that it is not negative: `3√3/2` grouped as one coefficient, then the other factors.
+/// Written in place: the formulas print thousands of products.
+fn write_product(factors: &[Expr], negate: bool, style: Style, out: &mut String) {
     let mut coeff = Q::one();
-    let mut radicals = Vec::new();
-    let mut rest = Vec::new();
-    for f in factors {
-        if let Some(q) = f.as_num() {
-            coeff *= q;
-        } else if is_radical(&f) {
-            radicals.push(f);
-        } else {
-            rest.push(f);
-        }
+    for q in factors.iter().filter_map(Expr::as_num) {
+        coeff *= q;
     }
-    // the numerator and denominator as text, in machine words for the usual small ones
-    let (num, num_is_one, den) = match coeff.small_parts() {
-        Some((n, d)) => (n.to_string(), n == 1, (d != 1).then(|| d.to_string())),
-        None => {
-            let (n, d) = (coeff.numer(), coeff.denom());
-            (
-                n.to_string(),
-                n.is_one(),
-                (!d.is_one()).then(|| d.to_string()),
-            )
-        }
+    if negate {
+        coeff = -coeff;
+    }
+    let radicals = || factors.iter().filter(|f| is_radical(f));
+    let rest = || {
+        factors
+            .iter()
+            .filter(|f| f.as_num().is_none() && !is_radical(f))
     };
-    let has_den = den.is_some();
-    let den = den.unwrap_or_default();
-    let mut coeff_text = String::new();
-    let show_num = !num_is_one || (radicals.is_empty() && (has_den || rest.is_empty()));
-    if show_num {
-        coeff_text.push_str(&num);
-    }
-    for r in &radicals {
-        let mut s = String::new();
-        write(r, style, 2, &mut s);
-        coeff_text.push_str(&s);
-    }
-    let mut written = String::new();
+    let (has_radicals, has_rest) = (radicals().next().is_some(), rest().next().is_some());
+    let (num_is_one, has_den) = match coeff.small_parts() {
+        Some((n, d)) => (n == 1, d != 1),
+        None => (coeff.numer().is_one(), !coeff.denom().is_one()),
+    };
+    let write_part = |out: &mut String, numerator: bool| {
+        let _ = match (coeff.small_parts(), numerator) {
+            (Some((n, _)), true) => write!(out, "{n}"),
+            (Some((_, d)), false) => write!(out, "{d}"),
+            (None, true) => write!(out, "{}", coeff.numer()),
+            (None, false) => write!(out, "{}", coeff.denom()),
+        };
+    };
+    let start = out.len();
     if has_den {
         match style {
-            Style::Text if !rest.is_empty() => written.push_str(&format!("({coeff_text}/{den})")),
-            Style::Text => written.push_str(&format!("{coeff_text}/{den}")),
-            Style::Latex => written.push_str(&format!("\\frac{{{coeff_text}}}{{{den}}}")),
+            Style::Text if has_rest => out.push('('),
+            Style::Text => {}
+            Style::Latex => out.push_str("\\frac{"),
         }
-    } else {
-        written.push_str(&coeff_text);
+    }
+    if !num_is_one || (!has_radicals && (has_den || !has_rest)) {
+        write_part(out, true);
+    }
+    for r in radicals() {
+        write(r, style, 2, out);
+    }
+    if has_den {
+        match style {
+            Style::Text => {
+                out.push('/');
+                write_part(out, false);
+                if has_rest {
+                    out.push(')');
+                }
+            }
+            Style::Latex => {
+                out.push_str("}{");
+                write_part(out, false);
+                out.push('}');
+            }
+        }
     }
     // An integer coefficient is written against its factor (`3h_1`); elsewhere factors are
     // separated by a space unless a parenthesis already separates them.
-    let mut glue_free = radicals.is_empty() && !has_den;
-    for f in &rest {
-        let mut piece = String::new();
-        write(f, style, 1, &mut piece);
-        let paren = written.ends_with(')') || piece.starts_with('(') || piece.starts_with("\\left");
-        if !(written.is_empty() || glue_free || (paren && style == Style::Text)) {
-            written.push(' ');
+    let mut glue_free = !has_radicals && !has_den;
+    for f in rest() {
+        let at = out.len();
+        let after_paren = out[start..].ends_with(')');
+        write(f, style, 1, out);
+        let piece = &out[at..];
+        let paren = after_paren || piece.starts_with('(') || piece.starts_with("\\left");
+        if !(at == start || glue_free || (paren && style == Style::Text)) {
+            out.insert(at, ' ');
         }
-        written.push_str(&piece);
         glue_free = false;
     }
-    out.push_str(&written);
 }

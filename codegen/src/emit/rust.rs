@@ -102,7 +102,7 @@ fn literal(v: f64) -> String {
 /// every function prints its joints and parameters.
 fn ident_text(name: &str) -> String {
     use crate::cas::memo::{name_text, NameForm};
-    name_text(NameForm::Identifier, name, || ident(name).to_string())
+    name_text(NameForm::Identifier, name, || ident(name).to_string()).to_string()
 }
 
 /// `{ body }` from the body's source text, lexed once. A function body is written as text
