@@ -7,7 +7,7 @@ use super::rust::{
     function, function_and_sc, function_lanes, ident, string_literal, to_literals, Function, Shape,
 };
 use crate::cas::{canonical, CasError, Matrix, Poly};
-use crate::kinematics::{dh_transform, Convention, DhRow};
+use crate::kinematics::Convention;
 use crate::model::{formula, Row, SerialChain};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -142,27 +142,18 @@ fn build_upto(dag: &mut Dag, chain: &SerialChain, upto: usize) -> Result<Built, 
     let mut t = fixed_affine(dag, &decl.base)?;
     let mut rows = Vec::new();
     let mut after_element = Vec::new();
-    for row in decl.rows.iter().take(upto) {
+    for (row, m) in decl.rows.iter().zip(&chain.rows).take(upto) {
         match row {
             Row::Dh(r) => {
-                let [b, theta, a, alpha] = r.value.clone();
-                let m = dh_transform(
-                    decl.convention,
-                    &DhRow {
-                        b: b.clone(),
-                        theta,
-                        a: a.clone(),
-                        alpha,
-                    },
-                )?;
-                let local = affine(dag, &m)?;
-                let (a, b) = (dag.poly(&canonical(&a)?)?, dag.poly(&canonical(&b)?)?);
+                let [b, _, a, _] = &r.value;
+                let local = affine(dag, m)?;
+                let (a, b) = (dag.poly(&canonical(a)?)?, dag.poly(&canonical(b)?)?);
                 let next = dh_step(dag, &t, &local, a, b, decl.convention);
                 rows.push((t, next, r.value.clone()));
                 t = next;
             }
-            Row::Fixed(m) => {
-                let local = affine(dag, &Matrix::from_exprs(4, 4, m)?)?;
+            Row::Fixed(_) => {
+                let local = affine(dag, m)?;
                 t = affine_mul(dag, &t, &local);
             }
         }
@@ -203,15 +194,8 @@ fn build_upto(dag: &mut Dag, chain: &SerialChain, upto: usize) -> Result<Built, 
 fn locals(dag: &mut Dag, chain: &SerialChain) -> Result<Vec<Affine>, CasError> {
     let decl = &chain.decl;
     let mut out = Vec::new();
-    for row in &decl.rows {
-        let m = match row {
-            Row::Dh(r) => {
-                let [b, theta, a, alpha] = r.value.clone();
-                dh_transform(decl.convention, &DhRow { b, theta, a, alpha })?
-            }
-            Row::Fixed(m) => Matrix::from_exprs(4, 4, m)?,
-        };
-        out.push(affine(dag, &m)?);
+    for m in &chain.rows {
+        out.push(affine(dag, m)?);
     }
     if let Some(tool) = &decl.tool {
         out.push(affine(dag, &Matrix::from_exprs(4, 4, tool)?)?);

@@ -29,6 +29,9 @@ pub struct SerialChain {
     pub joints: Vec<Symbol>,
     /// The design parameters.
     pub parameters: Vec<Param>,
+    /// The transform of each row of the table (D-H or fixed), in order: made once here for
+    /// the emitters and the inverse, which use them again and again.
+    pub rows: Vec<Matrix>,
     /// `base * A1 * ... * Ai` for each row `i`.
     pub frames: Vec<Matrix>,
     /// `base * A1 * ... * An * tool`.
@@ -59,17 +62,18 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         elements.push(fixed(&decl.base)?);
     }
     let mut row_ends = Vec::with_capacity(decl.rows.len());
+    let mut rows = Vec::with_capacity(decl.rows.len());
     for row in &decl.rows {
-        match row {
+        rows.push(match row {
             Row::Dh(row) => {
                 let [b, theta, a, alpha] = row.value.clone();
-                elements.push(dh_transform(
-                    decl.convention,
-                    &DhRow { b, theta, a, alpha },
-                )?);
-                row_ends.push(elements.len());
+                dh_transform(decl.convention, &DhRow { b, theta, a, alpha })?
             }
-            Row::Fixed(m) => elements.push(Matrix::from_exprs(4, 4, m)?),
+            Row::Fixed(m) => Matrix::from_exprs(4, 4, m)?,
+        });
+        elements.push(rows[rows.len() - 1].clone());
+        if matches!(row, Row::Dh(_)) {
+            row_ends.push(elements.len());
         }
     }
     if decl.tool.is_some() {
@@ -124,6 +128,7 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         convention: decl.convention,
         joints,
         parameters: decl.parameters.clone(),
+        rows,
         frames,
         transform,
         tool_point,

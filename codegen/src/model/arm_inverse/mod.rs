@@ -21,7 +21,6 @@ mod mirror;
 mod poses;
 
 use super::chain::SerialChain;
-use super::mechanism::elements;
 use crate::cas::{Atom, AtomId, CasError, Matrix, Mono, Poly, Symbol, SymbolKind, Q};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
@@ -400,8 +399,8 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
         elems.push(Matrix::from_exprs(4, 4, b)?);
         names.push("B".to_string());
     }
-    for (k, e) in elements(decl)?.into_iter().enumerate() {
-        elems.push(e);
+    for (k, e) in chain.rows.iter().enumerate() {
+        elems.push(e.clone());
         names.push(format!("A{}", k + 1));
     }
     if let Some(t) = &decl.tool {
