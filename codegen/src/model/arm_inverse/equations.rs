@@ -11,8 +11,8 @@ pub(super) struct Equation {
     pub(super) poly: Poly,
     pub(super) source: String,
     pub(super) length_scaled: bool,
-    /// Whether it involves each joint.
-    pub(super) joints: Vec<bool>,
+    /// The joints it involves, bit `j` for joint `j` (an arm has six).
+    pub(super) joints: u64,
 }
 
 pub(super) fn unsupported(msg: String) -> CasError {
@@ -190,7 +190,7 @@ pub(super) fn equations(
                             poly,
                             source: format!("entry ({}, {}) of {split}", r + 1, c + 1),
                             length_scaled: c == 3,
-                            joints: Vec::new(),
+                            joints: 0,
                         });
                     }
                 }
@@ -204,7 +204,7 @@ pub(super) fn equations(
                     poly,
                     source: format!("the squared length of the translation of {split}"),
                     length_scaled: true,
-                    joints: Vec::new(),
+                    joints: 0,
                 });
             }
         }

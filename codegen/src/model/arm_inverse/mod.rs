@@ -424,18 +424,18 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
         }
     }
     let mut all = without_repeats(equations(&elems, &names, &pose)?);
-    // which joints each atom involves, once per atom; an equation involves their union
-    let mut involved: FxHashMap<AtomId, Vec<bool>> = FxHashMap::default();
+    // which joints each atom involves (bit `j` for joint `j`), once per atom; an equation
+    // involves their union
+    let mut involved: FxHashMap<AtomId, u64> = FxHashMap::default();
     for e in &mut all {
-        let mut flags = vec![false; joints.len()];
+        let mut flags = 0;
         for (m, _) in e.poly.terms() {
             for &(a, _) in m.factors() {
-                let of_atom = involved
-                    .entry(a)
-                    .or_insert_with(|| joints.iter().map(|j| a.involves(j)).collect());
-                for (f, &i) in flags.iter_mut().zip(of_atom.iter()) {
-                    *f |= i;
-                }
+                flags |= *involved.entry(a).or_insert_with(|| {
+                    (joints.iter().enumerate())
+                        .filter(|(_, j)| a.involves(j))
+                        .fold(0, |mask, (k, _)| mask | 1 << k)
+                });
             }
         }
         e.joints = flags;
@@ -449,6 +449,9 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     let mut steps: Vec<ArmStep> = Vec::new();
     while steps.len() < joints.len() {
         let mut best: Option<((u8, usize, usize), usize, ArmStep)> = None;
+        let solved_mask = (0..joints.len())
+            .filter(|&j| solved[j])
+            .fold(0u64, |mask, j| mask | 1 << j);
         for (index, x) in joints.iter().enumerate() {
             if solved[index] {
                 continue;
@@ -456,10 +459,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
             let alone: Vec<(usize, &Equation)> = all
                 .iter()
                 .enumerate()
-                .filter(|(_, e)| {
-                    e.joints[index]
-                        && (0..joints.len()).all(|j| j == index || solved[j] || !e.joints[j])
-                })
+                .filter(|(_, e)| e.joints & !solved_mask == 1 << index)
                 .collect();
             if let Some((rank, s)) = best_step(x, &alone, &mut samples, &mut known[index])? {
                 if best
