@@ -464,12 +464,22 @@ impl Poly {
     /// `sum_k a_k b_k` (reduced): every term product into one buffer, sorted and merged
     /// once, rather than a polynomial a product and a merge a sum.
     pub fn dot<'a>(pairs: impl IntoIterator<Item = (&'a Poly, &'a Poly)>) -> Poly {
-        let pairs: Vec<(&Poly, &Poly)> = pairs
+        let pairs: SmallVec<[(&Poly, &Poly); 4]> = pairs
             .into_iter()
             .filter(|(a, b)| !a.is_zero() && !b.is_zero())
             .collect();
         if !pairs.iter().all(|(a, b)| Poly::charge(a, b)) {
             return Poly::zero();
+        }
+        // one product by a number (a rigid transform's entries are often 0 and ±1): a scaled
+        // copy, already reduced and in order
+        if let [(a, b)] = pairs[..] {
+            if let Some(q) = a.as_constant() {
+                return b.scale(&q);
+            }
+            if let Some(q) = b.as_constant() {
+                return a.scale(&q);
+            }
         }
         Poly::sum_of_products(&pairs, true)
     }

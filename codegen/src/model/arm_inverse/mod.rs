@@ -443,7 +443,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     // the end transform the chain's derivation already has: base, rows and tool
     let fk = &chain.transform;
     let on_poses = OnPoses::new(&pose, fk);
-    let mut samples = Samples::new(decl, &joints, &pose, fk)?;
+    let mut samples = Samples::new(decl, &joints, &pose, &elems)?;
     let mut solved = vec![false; joints.len()];
     let mut known: Vec<TrigCandidates> = joints.iter().map(|_| TrigCandidates::default()).collect();
     let mut steps: Vec<ArmStep> = Vec::new();

@@ -51,6 +51,26 @@ impl OnPoses {
     }
 }
 
+/// `E_0 E_1 ... E_n` at a point, row-major: the product of the elements' values, where the
+/// end transform's polynomials are each far longer than an element's entries.
+fn end_transform_at(
+    elems: &[Matrix],
+    value: &dyn Fn(&Symbol) -> Option<f64>,
+) -> Result<[f64; 16], CasError> {
+    let mut m = [0.0; 16];
+    for k in 0..4 {
+        m[5 * k] = 1.0;
+    }
+    for e in elems {
+        let v = e.eval(value)?;
+        m = std::array::from_fn(|i| {
+            let (r, c) = (i / 4, i % 4);
+            (0..4).map(|k| m[4 * r + k] * v[4 * k + c]).sum()
+        });
+    }
+    Ok(m)
+}
+
 /// Sample poses the arm reaches, to rank candidate steps quickly: each a configuration with
 /// its pose, and the same with one joint moved at a time (which tells the joints a
 /// determinant depends on over the poses). The chosen step is then confirmed exactly.
@@ -71,7 +91,7 @@ impl Samples {
         decl: &ChainDecl,
         joints: &[Symbol],
         pose: &[Symbol; 12],
-        fk: &Matrix,
+        elems: &[Matrix],
     ) -> Result<Samples, CasError> {
         // a fixed sequence: the ranking, hence the emitted code, is deterministic
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
@@ -102,7 +122,7 @@ impl Samples {
             }
             for v in &mut row {
                 let lookup = |s: &Symbol| v.get(s.name()).copied();
-                let m = fk.eval(&lookup)?;
+                let m = end_transform_at(elems, &lookup)?;
                 for k in 0..12 {
                     let x = if k < 9 {
                         m[4 * (k / 3) + k % 3]
