@@ -178,6 +178,28 @@ fn oversized_declarations_are_refused_with_a_clear_error() {
     assert!(e.message.contains("bytes long"), "{}", e.message);
 }
 
+/// An exact constant past the range of `f64` (here `10^420`) is emitted as
+/// `f64::INFINITY`: the literal it used to be made into panicked.
+#[test]
+fn a_constant_past_the_float_range_expands_without_a_panic() {
+    let src = "chain Big { convention: distal; columns: theta, d, a, alpha; joints { revolute q1, q2; } table { q1, 10^60*10^60*10^60*10^60*10^60*10^60*10^60, 0, pi/2; q2, 0, 1, 0; } }";
+    let tokens = codegen::expand_declaration(src).expect("the chain expands");
+    let text = tokens.to_string();
+    assert!(text.contains("f64 :: INFINITY"), "{text}");
+    // a planar arm whose determinant's numeric factor is past the range as well
+    let big = "10^60*10^60*10^60*10^60*10^60*10^60*10^60";
+    let src = format!(
+        "chain Planar {{ convention: distal; columns: theta, d, a, alpha; joints {{ revolute q1, q2, q3; }} table {{ q1, 0, {big}, 0; q2, 0, {big}, 0; q3, 0, 1, 0; }} }}"
+    );
+    let text = codegen::expand_declaration(&src)
+        .expect("the planar chain expands")
+        .to_string();
+    assert!(
+        text.contains("DET_UNIT : f64 = f64 :: INFINITY"),
+        "{text}"
+    );
+}
+
 /// One numeric D-H matrix.
 fn dh(distal: bool, b: f64, theta: f64, a: f64, alpha: f64) -> Matrix4<f64> {
     let (ct, st, ca, sa) = (theta.cos(), theta.sin(), alpha.cos(), alpha.sin());

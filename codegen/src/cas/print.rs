@@ -121,19 +121,13 @@ fn notation(s: &Symbol, latex: bool) -> String {
     }
 }
 
-/// `c_k`/`s_k` for `theta_k`, the symbol's own subscripted name otherwise.
-fn trig_shorthand(arg: &Expr, style: Style) -> Option<String> {
+/// The subscript `k` of `c_k`/`s_k` for `theta_k`; `None` for any other argument.
+fn trig_shorthand(arg: &Expr) -> Option<&str> {
     let Node::Sym(s) = arg.node() else {
         return None;
     };
     let (base, sub) = split_name(s.name());
-    if base != "theta" || sub.is_empty() || !sub.chars().all(|c| c.is_ascii_digit()) {
-        return None;
-    }
-    Some(match style {
-        Style::Text => format!("_{sub}"),
-        Style::Latex => format!("_{{{sub}}}"),
-    })
+    (base == "theta" && !sub.is_empty() && sub.chars().all(|c| c.is_ascii_digit())).then_some(sub)
 }
 
 // Precedence levels: 0 sum, 1 product, 2 power base.
@@ -207,15 +201,18 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
             } else {
                 "c"
             };
-            if let Some(sub) = trig_shorthand(a, style) {
+            if let Some(sub) = trig_shorthand(a) {
                 out.push_str(letter);
-                out.push_str(&sub);
+                match style {
+                    Style::Text => _ = write!(out, "_{sub}"),
+                    Style::Latex => _ = write!(out, "_{{{sub}}}"),
+                }
             } else {
                 let name = if letter == "s" { "sin" } else { "cos" };
-                match style {
-                    Style::Text => out.push_str(name),
-                    Style::Latex => out.push_str(&format!("\\{name}")),
+                if style == Style::Latex {
+                    out.push('\\');
                 }
+                out.push_str(name);
                 wrap(true, style, out, |out| write(a, style, 0, out));
             }
         }
@@ -223,7 +220,7 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
             let arg = &args[0];
             match (style, arg.as_num()) {
                 (Style::Text, Some(q)) if q.is_integer() && !q.is_negative() => {
-                    out.push_str(&format!("√{q}"))
+                    _ = write!(out, "√{q}")
                 }
                 (Style::Text, _) => {
                     out.push('√');
@@ -239,7 +236,7 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
         Node::Call(f, args) => {
             match style {
                 Style::Text => out.push_str(f.name()),
-                Style::Latex => out.push_str(&format!("\\operatorname{{{}}}", f.name())),
+                Style::Latex => _ = write!(out, "\\operatorname{{{}}}", f.name()),
             }
             wrap(true, style, out, |out| {
                 for (i, a) in args.iter().enumerate() {
@@ -276,11 +273,7 @@ fn write_rational(q: &Q, style: Style, out: &mut String) {
         let _ = write!(out, "{q}");
     } else {
         let sign = if q.is_negative() { "-" } else { "" };
-        out.push_str(&format!(
-            "{sign}\\frac{{{}}}{{{}}}",
-            q.numer().abs(),
-            q.denom()
-        ));
+        let _ = write!(out, "{sign}\\frac{{{}}}{{{}}}", q.numer().abs(), q.denom());
     }
 }
 

@@ -4,7 +4,8 @@
 
 use super::dag::{Dag, NodeId};
 use super::rust::{
-    function, function_and_sc, function_lanes, ident, string_literal, to_literals, Function, Shape,
+    float_tokens, function, function_and_sc, function_lanes, ident, string_literal, to_literals,
+    Function, Shape,
 };
 use crate::cas::{canonical, CasError, Matrix, Poly};
 use crate::kinematics::Convention;
@@ -521,12 +522,7 @@ fn det_items(
         .collect::<Result<_, _>>()?;
     let mult: Vec<u32> = f.factors.iter().map(|(_, e)| *e).collect();
     let k = Literal::usize_unsuffixed(mult.len());
-    let unit = Literal::f64_suffixed(crate::cas::number::to_f64(&f.unit).abs());
-    let unit = if f.unit < crate::cas::number::int(0) {
-        quote!(-#unit)
-    } else {
-        quote!(#unit)
-    };
+    let unit = float_tokens(crate::cas::number::to_f64(&f.unit));
     let (ta, la) = (str_array(&texts), str_array(&latex));
     let rows: Vec<&str> = chain
         .det_rows
@@ -641,14 +637,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     let defaults: Option<Vec<f64>> = chain.parameters.iter().map(|p| p.default).collect();
     let default_impl = match defaults {
         Some(values) => {
-            let values = values.iter().map(|v| {
-                let lit = Literal::f64_suffixed(v.abs());
-                if *v < 0.0 {
-                    quote!(-#lit)
-                } else {
-                    quote!(#lit)
-                }
-            });
+            let values = values.iter().map(|&v| float_tokens(v));
             quote! {
                 impl Default for #params {
                     /// The values given in the declaration.
@@ -768,12 +757,10 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
 
 /// `f64` bounds as Rust: infinities by name.
 fn bound(x: f64) -> TokenStream {
-    if x == f64::INFINITY {
-        quote!(f64::INFINITY)
-    } else if x == f64::NEG_INFINITY {
-        quote!(f64::NEG_INFINITY)
-    } else {
+    if x.is_finite() {
         quote!(#x)
+    } else {
+        float_tokens(x)
     }
 }
 

@@ -5,7 +5,7 @@ use super::dag::{Dag, NodeId, Op};
 use super::lex::lex;
 use crate::cas::Func;
 use proc_macro2::{Delimiter, Group, Ident, Literal, Span, TokenStream};
-use quote::{format_ident, quote};
+use quote::{format_ident, quote, ToTokens};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// How a function returns its outputs (row-major).
@@ -88,13 +88,32 @@ pub(crate) fn to_literals(items: &[impl AsRef<str>]) -> Vec<Literal> {
     items.iter().map(|s| string_literal(s.as_ref())).collect()
 }
 
-/// A literal's source text (`0.5f64`, `(-0.5f64)`).
-fn literal(v: f64) -> String {
-    let lit = Literal::f64_suffixed(v.abs());
-    if v.is_sign_negative() && v != 0.0 {
-        format!("(-{lit})")
-    } else {
-        lit.to_string()
+/// A constant's source text (`0.5f64`, `(-0.5f64)`), written into `out`: the text
+/// `Literal::f64_suffixed` gives, without making the literal. A value past `f64`'s range (an
+/// exact constant too large for it) is `f64::INFINITY`, which the literal would refuse.
+fn write_literal(out: &mut String, v: f64) {
+    use std::fmt::Write;
+    let _ = match (v.is_finite(), v.is_sign_negative() && v != 0.0) {
+        (true, false) => write!(out, "{}f64", v.abs()),
+        (true, true) => write!(out, "(-{}f64)", -v),
+        (false, _) if v.is_nan() => write!(out, "f64::NAN"),
+        (false, false) => write!(out, "f64::INFINITY"),
+        (false, true) => write!(out, "(-f64::INFINITY)"),
+    };
+}
+
+/// A constant as tokens (`0.5f64`, `-0.5f64`), `f64::INFINITY` or `f64::NAN` outside the
+/// range, where `Literal::f64_suffixed` would panic.
+pub(crate) fn float_tokens(v: f64) -> TokenStream {
+    match (v.is_finite(), v.is_sign_negative() && v != 0.0) {
+        (true, false) => Literal::f64_suffixed(v.abs()).into_token_stream(),
+        (true, true) => {
+            let lit = Literal::f64_suffixed(-v);
+            quote!(-#lit)
+        }
+        (false, _) if v.is_nan() => quote!(f64::NAN),
+        (false, false) => quote!(f64::INFINITY),
+        (false, true) => quote!(f64::NEG_INFINITY),
     }
 }
 
@@ -225,7 +244,7 @@ fn statements(dag: &Dag, order: &[NodeId], f: &Function, mut bound: Bound) -> St
     let mut body = String::new();
     let write_arg = |names: &FxHashMap<NodeId, String>, out: &mut String, n: NodeId| match dag.op(n)
     {
-        Op::Const(v) => out.push_str(&literal(*v)),
+        Op::Const(v) => write_literal(out, *v),
         _ => out.push_str(names.get(&n).map_or("f64::NAN", String::as_str)),
     };
     let names = &mut bound.names;
@@ -403,7 +422,9 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
     let write_arg = |names: &FxHashMap<NodeId, String>, out: &mut String, n: NodeId| match dag.op(n)
     {
         Op::Const(v) => {
-            let _ = write!(out, "{lanes}::splat({})", literal(*v));
+            let _ = write!(out, "{lanes}::splat(");
+            write_literal(out, *v);
+            out.push(')');
         }
         _ => out.push_str(names.get(&n).map_or(nan.as_str(), String::as_str)),
     };
@@ -613,5 +634,34 @@ mod tests {
             string_literal(&all).to_string(),
             Literal::string(&all).to_string()
         );
+    }
+
+    #[test]
+    fn constants_print_as_their_literals() {
+        let text = |v: f64| {
+            let mut out = String::new();
+            write_literal(&mut out, v);
+            out
+        };
+        for v in [
+            0.0,
+            -0.0,
+            1.0,
+            60.0,
+            0.5,
+            1e-300,
+            1e300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ] {
+            assert_eq!(text(v), Literal::f64_suffixed(v.abs()).to_string(), "{v}");
+            if v != 0.0 {
+                assert_eq!(text(-v), format!("(-{})", Literal::f64_suffixed(v)), "{v}");
+            }
+        }
+        // outside the range: constants of `f64`, not literals (which would panic)
+        assert_eq!(text(f64::INFINITY), "f64::INFINITY");
+        assert_eq!(text(f64::NEG_INFINITY), "(-f64::INFINITY)");
+        assert_eq!(text(f64::NAN), "f64::NAN");
     }
 }
