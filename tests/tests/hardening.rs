@@ -194,10 +194,7 @@ fn a_constant_past_the_float_range_expands_without_a_panic() {
     let text = codegen::expand_declaration(&src)
         .expect("the planar chain expands")
         .to_string();
-    assert!(
-        text.contains("DET_UNIT : f64 = f64 :: INFINITY"),
-        "{text}"
-    );
+    assert!(text.contains("DET_UNIT : f64 = f64 :: INFINITY"), "{text}");
 }
 
 /// One numeric D-H matrix.

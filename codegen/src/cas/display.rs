@@ -7,7 +7,7 @@
 use super::atom::{Atom, AtomId};
 use super::canon::canonical;
 use super::expr::Expr;
-use super::factor::{factor, primitive};
+use super::factor::{factor, primitive_owned};
 use super::number::Q;
 use super::poly::{Mono, Poly};
 use super::CasError;
@@ -51,8 +51,8 @@ fn readable(p: &Poly) -> Result<Expr, CasError> {
     let chosen = choose_trig_basis(p);
     let f = factor(&chosen)?;
     let mut parts = vec![Expr::num(f.unit.clone())];
-    for (g, e) in &f.factors {
-        parts.push(horner(g).pow(*e as i64));
+    for (g, e) in f.factors {
+        parts.push(horner(g).pow(e as i64));
     }
     let e = Expr::mul_all(parts);
     if canonical(&e)? != *p {
@@ -91,13 +91,13 @@ fn choose_trig_basis(p: &Poly) -> Poly {
 }
 
 /// A nested form collected by the most frequent atom, with numeric content pulled out.
-fn horner(p: &Poly) -> Expr {
+fn horner(p: Poly) -> Expr {
     if p.len() <= 1 {
         return p.to_expr();
     }
-    let (c, q) = primitive(p);
+    let (c, q) = primitive_owned(p);
     if !c.is_one() {
-        return Expr::mul_all([Expr::num(c), horner(&q)]);
+        return Expr::mul_all([Expr::num(c), horner(q)]);
     }
     // how many terms each atom is in, in the order of the atoms (a handful per polynomial)
     let mut counts: Vec<(AtomId, usize)> = Vec::new();
@@ -130,11 +130,11 @@ fn horner(p: &Poly) -> Expr {
         with.into_iter()
             .map(|(m, q)| (m.div(&Mono::atom(a, k)).unwrap_or_default(), q)),
     );
-    let collected = Expr::mul_all([horner(&inner), a.to_expr().pow(i64::from(k))]);
+    let collected = Expr::mul_all([horner(inner), a.to_expr().pow(i64::from(k))]);
     if without.is_empty() {
         collected
     } else {
-        Expr::add_all([collected, horner(&Poly::from_terms(without))])
+        Expr::add_all([collected, horner(Poly::from_terms(without))])
     }
 }
 

@@ -508,14 +508,35 @@ fn primitive_fast(p: &Poly) -> (Q, Poly) {
 /// `(c, p / c)` with at least as many positive as negative terms in `p / c`, and the first
 /// term in display order positive on a tie: the sign that prints fewer minus signs.
 pub(crate) fn primitive(p: &Poly) -> (Q, Poly) {
-    let mut c = content_q(p);
+    let c = signed_content(p);
+    let q = if c.is_zero() {
+        Poly::zero()
+    } else {
+        p.scale(&c.recip())
+    };
+    (if c.is_zero() { Q::one() } else { c }, q)
+}
+
+/// [`primitive`] of an owned polynomial: returned as it is when already primitive.
+pub(crate) fn primitive_owned(p: Poly) -> (Q, Poly) {
+    let c = signed_content(&p);
+    if c.is_one() {
+        return (c, p);
+    }
+    primitive(&p)
+}
+
+/// The content of `p` with the sign that leaves most coefficients positive (zero for zero).
+fn signed_content(p: &Poly) -> Q {
+    let c = content_q(p);
     if c.is_zero() {
-        return (Q::one(), Poly::zero());
+        return c;
     }
     let negative = p.terms().iter().filter(|(_, q)| q.is_negative()).count();
     let flip = 2 * negative > p.len() || (2 * negative == p.len() && !p.leading_sign_positive());
     if flip {
-        c = -c;
+        -c
+    } else {
+        c
     }
-    (c.clone(), p.scale(&c.recip()))
 }

@@ -18,7 +18,10 @@ use std::collections::BTreeSet;
 
 /// The factors of a monomial, inline up to six atoms: nearly every monomial of a kinematic
 /// expansion is that short, so copying a polynomial does not allocate one buffer a term.
-pub(crate) type Factors = SmallVec<[(AtomId, u32); 6]>;
+pub(crate) type Factors = SmallVec<[(AtomId, u32); INLINE_FACTORS]>;
+
+/// How many factors a monomial holds without allocating.
+const INLINE_FACTORS: usize = 6;
 
 /// A monomial: atoms with positive exponents, sorted by id.
 #[derive(Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -64,9 +67,49 @@ impl Mono {
     }
     /// The product (exponents added, no reduction).
     pub fn mul(&self, other: &Mono) -> Mono {
-        let (a, b) = (&self.0, &other.0);
-        // the common atoms merge, so the product is often short enough to stay inline
-        let mut out = Factors::new();
+        let (a, b) = (&self.0[..], &other.0[..]);
+        let (Some(&first), false) = (a.first(), b.is_empty()) else {
+            return if a.is_empty() {
+                other.clone()
+            } else {
+                self.clone()
+            };
+        };
+        // merged in a buffer on the stack and copied once (the common atoms merge, so the
+        // product is often short enough to stay inline); pushing each factor would check
+        // the small vector's capacity and storage every time
+        let mut buf = [first; 2 * INLINE_FACTORS];
+        if a.len() + b.len() > buf.len() {
+            return Mono::merged(a, b, Factors::with_capacity(a.len() + b.len()));
+        }
+        let (mut i, mut j, mut k) = (0, 0, 0);
+        while i < a.len() && j < b.len() {
+            buf[k] = match a[i].0.cmp(&b[j].0) {
+                Ordering::Less => {
+                    i += 1;
+                    a[i - 1]
+                }
+                Ordering::Greater => {
+                    j += 1;
+                    b[j - 1]
+                }
+                Ordering::Equal => {
+                    i += 1;
+                    j += 1;
+                    (a[i - 1].0, a[i - 1].1 + b[j - 1].1)
+                }
+            };
+            k += 1;
+        }
+        for &f in a[i..].iter().chain(&b[j..]) {
+            buf[k] = f;
+            k += 1;
+        }
+        Mono(Factors::from_slice(&buf[..k]))
+    }
+
+    /// The product of the sorted factors `a` and `b`, pushed onto `out`.
+    fn merged(a: &[(AtomId, u32)], b: &[(AtomId, u32)], mut out: Factors) -> Mono {
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
             match a[i].0.cmp(&b[j].0) {
@@ -856,6 +899,33 @@ impl std::ops::Neg for &Poly {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Monomial products on the stack and, past twelve factors, in a vector, against the
+    /// exponents added atom by atom.
+    #[test]
+    fn monomial_products_add_exponents() {
+        let atoms: Vec<AtomId> = (0..20)
+            .map(|k| AtomId::of(Atom::Sym(Symbol::constant(&format!("m{k}")))))
+            .collect();
+        let mono = |picks: &[(usize, u32)]| {
+            let mut f: Vec<(AtomId, u32)> = picks.iter().map(|&(k, e)| (atoms[k], e)).collect();
+            f.sort_unstable_by_key(|&(a, _)| a);
+            Mono(f.into_iter().collect())
+        };
+        for n in 0..=10 {
+            for m in [0, 1, 3, 6, 10] {
+                let a: Vec<(usize, u32)> = (0..n).map(|k| (2 * k, 1 + k as u32)).collect();
+                let b: Vec<(usize, u32)> = (0..m).map(|k| (k, 2)).collect();
+                let mut want = std::collections::BTreeMap::new();
+                for &(k, e) in a.iter().chain(&b) {
+                    *want.entry(atoms[k]).or_insert(0) += e;
+                }
+                let want = Mono(want.into_iter().collect());
+                assert_eq!(mono(&a).mul(&mono(&b)), want, "{n} x {m}");
+                assert_eq!(mono(&b).mul(&mono(&a)), want, "{m} x {n}");
+            }
+        }
+    }
 
     /// `s^2k` reduces to `(1 - c^2)^k` on both sides of the machine-word binomials (k <= 60)
     /// and with an odd power of `s` left over.
