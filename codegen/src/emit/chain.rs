@@ -407,7 +407,7 @@ fn named_frame_items(
         _ => built.after_element[k - 1],
     };
     let nodes = with_last_row(&mut dag, &m);
-    let want = crate::model::frame_transform(&chain.decl, k)?;
+    let want = crate::model::frame_transform(chain, k)?;
     // the joints of the rows before the frame, which its transform reads
     let before = chain.decl.rows[..k]
         .iter()
@@ -449,7 +449,7 @@ fn named_frame_items(
         m = affine_mul(&mut dag, l, &m);
     }
     let nodes = with_last_row(&mut dag, &m);
-    let want = crate::model::frame_to_end(&chain.decl, k)?;
+    let want = crate::model::frame_to_end(chain, k)?;
     let fname = format!("frame_{lower}_to_end");
     let doc = format!(
         "The end transform seen from frame `{frame}`, from the joints `q`: `transform = \

@@ -249,8 +249,8 @@ fn forward_solver(
             let lower = frame.value.to_lowercase();
             let prefix = format_ident!("frame_{}_sc", lower);
             let suffix = format_ident!("frame_{}_to_end_sc", lower);
-            let before = crate::model::frame_transform(&chain.decl, *k)?;
-            let after = crate::model::frame_to_end(&chain.decl, *k)?;
+            let before = crate::model::frame_transform(chain, *k)?;
+            let after = crate::model::frame_to_end(chain, *k)?;
             let pm = joint_mask(m, &masks, &involved(before.entries(), &chain.joints));
             let sm = joint_mask(m, &masks, &involved(after.entries(), &chain.joints));
             quote!(::dh_runtime::PoseMap::Split {

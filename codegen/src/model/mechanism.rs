@@ -137,9 +137,9 @@ pub(super) fn relative(
 }
 
 /// The transform of the frame after the first `k` elements of the table, in the base frame.
-pub fn frame_transform(decl: &ChainDecl, k: usize) -> Result<Matrix, CasError> {
-    let elems = elements(decl)?;
-    let mut m = relative(decl, &elems, None, Some(k.min(decl.rows.len())))?;
+pub fn frame_transform(chain: &SerialChain, k: usize) -> Result<Matrix, CasError> {
+    let (decl, elems) = (&chain.decl, &chain.rows);
+    let mut m = relative(decl, elems, None, Some(k.min(decl.rows.len())))?;
     if k >= decl.rows.len() {
         // `relative` adds the tool at the end; a frame named last is before the tool
         if decl.tool.is_some() {
@@ -147,7 +147,7 @@ pub fn frame_transform(decl: &ChainDecl, k: usize) -> Result<Matrix, CasError> {
                 Some(b) => Matrix::from_exprs(4, 4, b)?,
                 None => Matrix::identity(4),
             };
-            for e in &elems {
+            for e in elems {
                 base = base.mul(e)?;
             }
             m = base;
@@ -157,9 +157,9 @@ pub fn frame_transform(decl: &ChainDecl, k: usize) -> Result<Matrix, CasError> {
 }
 
 /// The end transform (tool included) seen from the frame after the first `k` elements.
-pub fn frame_to_end(decl: &ChainDecl, k: usize) -> Result<Matrix, CasError> {
-    let elems = elements(decl)?;
-    relative(decl, &elems, Some(k), Some(decl.rows.len()))
+pub fn frame_to_end(chain: &SerialChain, k: usize) -> Result<Matrix, CasError> {
+    let decl = &chain.decl;
+    relative(decl, &chain.rows, Some(k), Some(decl.rows.len()))
 }
 
 fn point_in(
@@ -198,8 +198,8 @@ pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
 pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize, CasError)> {
     let decl = chain.decl.clone();
     let at_chain = |e: CasError| (decl.name.offset, e);
-    // the table's elements once, for the legs and for the points
-    let elems = elements(&decl).map_err(at_chain)?;
+    // the table's elements, made once by the chain's derivation, for the legs and the points
+    let elems = chain.rows.clone();
     let (legs, active) = legs_and_actives(&decl, &elems).map_err(at_chain)?;
     let forward = forward_steps(&decl, &legs, &active)?;
     let points = declared_points(&decl, &elems).map_err(at_chain)?;
