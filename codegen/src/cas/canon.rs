@@ -55,7 +55,9 @@ struct Canonicalizer {
 
 impl Canonicalizer {
     fn run(&mut self, e: &Expr) -> Result<Poly, CasError> {
-        let shared = e.is_shared();
+        // a leaf is made as quickly as it is looked up, so only shared inner nodes are kept
+        let leaf = matches!(e.node(), Node::Num(_) | Node::Sym(_) | Node::Pi);
+        let shared = !leaf && e.is_shared();
         if shared {
             if let Some(p) = self.memo.get(e) {
                 return Ok(p.clone());
