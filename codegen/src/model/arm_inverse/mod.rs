@@ -24,7 +24,7 @@ use super::chain::SerialChain;
 use crate::cas::{Atom, AtomId, CasError, Matrix, Mono, Poly, Symbol, SymbolKind, Q};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
-use poses::{behaviour, OnPoses, Sampled, Samples};
+use poses::{behaviour, pair_behaviour, OnPoses, Sampled, Samples};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// How a step finds its joint.
@@ -285,14 +285,6 @@ fn best_step<'a>(
                 (second, first)
             };
             let ((k, e, f, _), (l, g, h, _)) = (&forms[i], &forms[j]);
-            let ([a_at, b_at], [a2_at, b2_at]) = (&f.sampled, &h.sampled);
-            let points = a_at.values.iter().zip(&b_at.values);
-            let points = points.zip(a2_at.values.iter().zip(&b2_at.values));
-            for ((((a1, b1), (a2, b2)), d), s) in points.zip(&mut det.values).zip(&mut scale) {
-                let (p, q) = (a1 * b2, a2 * b1);
-                *d = p - q;
-                *s = p.abs() + q.abs();
-            }
             // the joints a determinant depends on matter only against a best of the same kind
             let most = |constant: bool| match &best {
                 Some(((kind, depends, _), _, _)) => match u8::from(!constant).cmp(kind) {
@@ -302,7 +294,7 @@ fn best_step<'a>(
                 },
                 None => usize::MAX,
             };
-            let b = behaviour(&det, &scale, most);
+            let b = pair_behaviour(&f.sampled, &h.sampled, &mut det, &mut scale, most);
             if b.zero {
                 continue;
             }

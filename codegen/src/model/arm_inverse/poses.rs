@@ -239,3 +239,29 @@ pub(super) fn behaviour(
         depends,
     }
 }
+
+/// [`behaviour`] of the determinant `a_1 b_2 - a_2 b_1` of two forms' `[a, b]` at the
+/// samples, `scale` the sizes of its two products; both are written into the buffers `det`
+/// and `scale` (the same length as the samples) by index, which the search's pairs repay.
+pub(super) fn pair_behaviour(
+    [a1, b1]: &[Sampled; 2],
+    [a2, b2]: &[Sampled; 2],
+    det: &mut Sampled,
+    scale: &mut [f64],
+    most: impl Fn(bool) -> usize,
+) -> Behaviour {
+    let n = det.values.len();
+    let (a1, b1, a2, b2) = (
+        &a1.values[..n],
+        &b1.values[..n],
+        &a2.values[..n],
+        &b2.values[..n],
+    );
+    let (d, s) = (&mut det.values[..n], &mut scale[..n]);
+    for k in 0..n {
+        let (p, q) = (a1[k] * b2[k], a2[k] * b1[k]);
+        d[k] = p - q;
+        s[k] = p.abs() + q.abs();
+    }
+    behaviour(det, scale, most)
+}
