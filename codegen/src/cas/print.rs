@@ -142,8 +142,11 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
         Node::Add(terms) => wrap(prec >= 1, style, out, |out| {
             // A positive term first: `s_1 c_3 - c_1 c_2 s_3`, not `-c_1 c_2 s_3 + s_1 c_3`.
             let first = terms.iter().position(|t| !is_negative(t)).unwrap_or(0);
+            let Some(head) = terms.get(first) else {
+                return;
+            };
             let rest = terms.iter().enumerate().filter(|&(i, _)| i != first);
-            for (i, t) in std::iter::once((first, &terms[first])).chain(rest) {
+            for (i, t) in std::iter::once((first, head)).chain(rest) {
                 let neg = is_negative(t);
                 match (i == first, neg) {
                     (true, true) => out.push('-'),
