@@ -508,13 +508,7 @@ fn primitive_fast(p: &Poly) -> (Q, Poly) {
 /// `(c, p / c)` with at least as many positive as negative terms in `p / c`, and the first
 /// term in display order positive on a tie: the sign that prints fewer minus signs.
 pub(crate) fn primitive(p: &Poly) -> (Q, Poly) {
-    let c = signed_content(p);
-    let q = if c.is_zero() {
-        Poly::zero()
-    } else {
-        p.scale(&c.recip())
-    };
-    (if c.is_zero() { Q::one() } else { c }, q)
+    divided_by_content(p, signed_content(p))
 }
 
 /// [`primitive`] of an owned polynomial: returned as it is when already primitive.
@@ -523,7 +517,16 @@ pub(crate) fn primitive_owned(p: Poly) -> (Q, Poly) {
     if c.is_one() {
         return (c, p);
     }
-    primitive(&p)
+    divided_by_content(&p, c)
+}
+
+/// `(c, p / c)` for `p`'s signed content `c`; `(1, 0)` for zero.
+fn divided_by_content(p: &Poly, c: Q) -> (Q, Poly) {
+    if c.is_zero() {
+        return (Q::one(), Poly::zero());
+    }
+    let q = p.scale(&c.recip());
+    (c, q)
 }
 
 /// The content of `p` with the sign that leaves most coefficients positive (zero for zero).

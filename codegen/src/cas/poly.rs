@@ -75,13 +75,17 @@ impl Mono {
                 self.clone()
             };
         };
-        // merged in a buffer on the stack and copied once (the common atoms merge, so the
-        // product is often short enough to stay inline); pushing each factor would check
-        // the small vector's capacity and storage every time
-        let mut buf = [first; 2 * INLINE_FACTORS];
-        if a.len() + b.len() > buf.len() {
-            return Mono::merged(a, b, Factors::with_capacity(a.len() + b.len()));
-        }
+        // merged in a buffer on the stack (past twelve factors, on the heap) and copied once:
+        // pushing each factor would check the small vector's capacity and storage every time
+        let n = a.len() + b.len();
+        let mut stack = [first; 2 * INLINE_FACTORS];
+        let mut heap = Vec::new();
+        let buf: &mut [(AtomId, u32)] = if n <= stack.len() {
+            &mut stack
+        } else {
+            heap.resize(n, first);
+            &mut heap
+        };
         let (mut i, mut j, mut k) = (0, 0, 0);
         while i < a.len() && j < b.len() {
             buf[k] = match a[i].0.cmp(&b[j].0) {
@@ -106,31 +110,6 @@ impl Mono {
             k += 1;
         }
         Mono(Factors::from_slice(&buf[..k]))
-    }
-
-    /// The product of the sorted factors `a` and `b`, pushed onto `out`.
-    fn merged(a: &[(AtomId, u32)], b: &[(AtomId, u32)], mut out: Factors) -> Mono {
-        let (mut i, mut j) = (0, 0);
-        while i < a.len() && j < b.len() {
-            match a[i].0.cmp(&b[j].0) {
-                Ordering::Less => {
-                    out.push(a[i]);
-                    i += 1;
-                }
-                Ordering::Greater => {
-                    out.push(b[j]);
-                    j += 1;
-                }
-                Ordering::Equal => {
-                    out.push((a[i].0, a[i].1 + b[j].1));
-                    i += 1;
-                    j += 1;
-                }
-            }
-        }
-        out.extend_from_slice(&a[i..]);
-        out.extend_from_slice(&b[j..]);
-        Mono(out)
     }
     /// `self / other` when `other` divides `self`.
     pub fn div(&self, other: &Mono) -> Option<Mono> {

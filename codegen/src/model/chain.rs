@@ -3,7 +3,7 @@
 
 use super::decl::{ChainDecl, Param, Row};
 use crate::cas::{display, print, CasError, Factorization, Matrix, Poly, Symbol};
-use crate::kinematics::{dh_transform, Convention, DhRow};
+use crate::kinematics::Convention;
 
 /// A derived formula in the article's notation and in LaTeX.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,17 +61,10 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
     if decl.base.is_some() {
         elements.push(fixed(&decl.base)?);
     }
+    let rows = super::mechanism::elements(decl)?;
     let mut row_ends = Vec::with_capacity(decl.rows.len());
-    let mut rows = Vec::with_capacity(decl.rows.len());
-    for row in &decl.rows {
-        rows.push(match row {
-            Row::Dh(row) => {
-                let [b, theta, a, alpha] = row.value.clone();
-                dh_transform(decl.convention, &DhRow { b, theta, a, alpha })?
-            }
-            Row::Fixed(m) => Matrix::from_exprs(4, 4, m)?,
-        });
-        elements.push(rows[rows.len() - 1].clone());
+    for (row, m) in decl.rows.iter().zip(&rows) {
+        elements.push(m.clone());
         if matches!(row, Row::Dh(_)) {
             row_ends.push(elements.len());
         }

@@ -199,10 +199,10 @@ pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize,
     let decl = chain.decl.clone();
     let at_chain = |e: CasError| (decl.name.offset, e);
     // the table's elements, made once by the chain's derivation, for the legs and the points
-    let elems = chain.rows.clone();
-    let (legs, active) = legs_and_actives(&decl, &elems).map_err(at_chain)?;
+    let elems = &chain.rows;
+    let (legs, active) = legs_and_actives(&decl, elems).map_err(at_chain)?;
     let forward = forward_steps(&decl, &legs, &active)?;
-    let points = declared_points(&decl, &elems).map_err(at_chain)?;
+    let points = declared_points(&decl, elems).map_err(at_chain)?;
     finish(&decl, chain, legs, active, forward, points).map_err(at_chain)
 }
 
