@@ -1,6 +1,14 @@
 //! The whole derivation of a declaration (transforms, Jacobians, factored determinants,
 //! solvers, code): the article's manipulator beside the serial arms, in one run, so that
 //! each arm's time can be read against the hybrid's.
+//!
+//! `dh_chain!` runs with the host's allocator (the system's); the build step with mimalloc.
+//! `--features mimalloc` measures the latter: `cargo bench -p tests --bench expansion
+//! --features mimalloc`.
+
+#[cfg(feature = "mimalloc")]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
