@@ -1,6 +1,10 @@
 //! Expands a model file N times, for instruction counts of the derivation under
-//! `valgrind --tool=callgrind`: `expand_calls MODEL.dh N`.
+//! `valgrind --tool=callgrind`: `expand_calls MODEL.dh N` (`--features mimalloc`: with the
+//! build step's allocator). `N = 0` prints the expansion instead, to compare two builds.
 
+#[cfg(feature = "mimalloc")]
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let path = args
@@ -15,6 +19,10 @@ fn main() {
             std::process::exit(1);
         }
     };
+    if n == 0 {
+        println!("{}", codegen::expand_declaration(&src).unwrap());
+        return;
+    }
     let mut tokens = 0;
     for _ in 0..n {
         match codegen::expand_declaration(&src) {

@@ -244,6 +244,12 @@ fn gcd_rec(a: &Poly, b: &Poly, modular: bool) -> Poly {
     if a.is_constant() || b.is_constant() || !charge(1) {
         return Poly::one();
     }
+    // a term's divisors are terms: the gcd is the monomial contents' (often so for the
+    // coefficients a content is taken of)
+    if a.len() == 1 || b.len() == 1 {
+        let g = monomial_content(a).gcd(&monomial_content(b));
+        return Poly::term(g, Q::one());
+    }
     // The variables the gcd can involve: present in both, and not ruled out by a
     // univariate image.
     let (aa, ba) = (a.atoms(), b.atoms());

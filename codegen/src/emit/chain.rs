@@ -139,56 +139,96 @@ fn fixed_affine(dag: &mut Dag, m: &Option<Vec<crate::cas::Expr>>) -> Result<Affi
 
 /// [`build`] over the first `upto` elements of the table only (then `end` is that prefix).
 fn build_upto(dag: &mut Dag, chain: &SerialChain, upto: usize) -> Result<Built, CasError> {
-    let decl = &chain.decl;
-    let mut t = fixed_affine(dag, &decl.base)?;
-    let mut rows = Vec::new();
-    let mut after_element = Vec::new();
-    for (row, m) in decl.rows.iter().zip(&chain.rows).take(upto) {
+    let mut prefix = Prefix::start(dag, chain)?;
+    while prefix.rows_done < upto.min(table_rows(chain)) {
+        prefix.push_row(dag, chain)?;
+    }
+    prefix.finish(dag, chain)
+}
+
+/// The rows of the table, each with its transform.
+fn table_rows(chain: &SerialChain) -> usize {
+    chain.decl.rows.len().min(chain.rows.len())
+}
+
+/// The frames of the first rows of the table, to be continued row by row: the graph after
+/// `k` rows is the same whether it was built for `k` or on the way to more, so the splits
+/// of [`fastest_transform`] continue one prefix instead of building each from the base.
+#[derive(Clone)]
+struct Prefix {
+    rows_done: usize,
+    /// The running transform.
+    t: Affine,
+    rows: Vec<(Affine, Affine, [crate::cas::Expr; 4])>,
+    after_element: Vec<Affine>,
+}
+
+impl Prefix {
+    fn start(dag: &mut Dag, chain: &SerialChain) -> Result<Prefix, CasError> {
+        Ok(Prefix {
+            rows_done: 0,
+            t: fixed_affine(dag, &chain.decl.base)?,
+            rows: Vec::new(),
+            after_element: Vec::new(),
+        })
+    }
+
+    /// The next row of the table.
+    fn push_row(&mut self, dag: &mut Dag, chain: &SerialChain) -> Result<(), CasError> {
+        let decl = &chain.decl;
+        let (row, m) = (&decl.rows[self.rows_done], &chain.rows[self.rows_done]);
         match row {
             Row::Dh(r) => {
                 let [b, _, a, _] = &r.value;
                 let local = affine(dag, m)?;
                 let (a, b) = (dag.poly(&canonical(a)?)?, dag.poly(&canonical(b)?)?);
-                let next = dh_step(dag, &t, &local, a, b, decl.convention);
-                rows.push((t, next, r.value.clone()));
-                t = next;
+                let next = dh_step(dag, &self.t, &local, a, b, decl.convention);
+                self.rows.push((self.t, next, r.value.clone()));
+                self.t = next;
             }
             Row::Fixed(_) => {
                 let local = affine(dag, m)?;
-                t = affine_mul(dag, &t, &local);
+                self.t = affine_mul(dag, &self.t, &local);
             }
         }
-        after_element.push(t);
+        self.after_element.push(self.t);
+        self.rows_done += 1;
+        Ok(())
     }
-    let tool = fixed_affine(dag, &decl.tool)?;
-    let end = affine_mul(dag, &t, &tool);
-    let point = match &decl.tool_point {
-        None => column(&end, 3),
-        Some(p) => {
-            let mut local = [0; 3];
-            for k in 0..3 {
-                local[k] = dag.poly(&canonical(&p[k])?)?;
+
+    /// The tool and its point after the rows so far.
+    fn finish(self, dag: &mut Dag, chain: &SerialChain) -> Result<Built, CasError> {
+        let decl = &chain.decl;
+        let tool = fixed_affine(dag, &decl.tool)?;
+        let end = affine_mul(dag, &self.t, &tool);
+        let point = match &decl.tool_point {
+            None => column(&end, 3),
+            Some(p) => {
+                let mut local = [0; 3];
+                for k in 0..3 {
+                    local[k] = dag.poly(&canonical(&p[k])?)?;
+                }
+                let mut out = [0; 3];
+                for (r, slot) in out.iter_mut().enumerate() {
+                    let one = dag.constant(1);
+                    let pairs = [
+                        (end[r * 4], local[0]),
+                        (end[r * 4 + 1], local[1]),
+                        (end[r * 4 + 2], local[2]),
+                        (end[r * 4 + 3], one),
+                    ];
+                    *slot = dag.dot(&pairs);
+                }
+                out
             }
-            let mut out = [0; 3];
-            for (r, slot) in out.iter_mut().enumerate() {
-                let one = dag.constant(1);
-                let pairs = [
-                    (end[r * 4], local[0]),
-                    (end[r * 4 + 1], local[1]),
-                    (end[r * 4 + 2], local[2]),
-                    (end[r * 4 + 3], one),
-                ];
-                *slot = dag.dot(&pairs);
-            }
-            out
-        }
-    };
-    Ok(Built {
-        rows,
-        after_element,
-        end,
-        point,
-    })
+        };
+        Ok(Built {
+            rows: self.rows,
+            after_element: self.after_element,
+            end,
+            point,
+        })
+    }
 }
 
 /// The local transform of every element of the table, tool included, as nodes.
@@ -209,10 +249,16 @@ fn locals(dag: &mut Dag, chain: &SerialChain) -> Result<Vec<Affine>, CasError> {
 /// with the shortest critical path wins among those within 10% of the fewest operations.
 fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError> {
     let elements = chain.decl.rows.len() + usize::from(chain.decl.tool.is_some());
+    // each split continues a copy of one prefix (see `Prefix`), in the order of the splits
+    let mut running = Dag::new(&chain.joints);
+    let mut prefix = Prefix::start(&mut running, chain)?;
     let mut candidates = Vec::new();
-    for k in (0..=elements).rev() {
-        let mut dag = Dag::new(&chain.joints);
-        let built = build_upto(&mut dag, chain, if k == elements { usize::MAX } else { k })?;
+    for k in 0..=elements {
+        while prefix.rows_done < k.min(table_rows(chain)) {
+            prefix.push_row(&mut running, chain)?;
+        }
+        let mut dag = running.clone();
+        let built = prefix.clone().finish(&mut dag, chain)?;
         let out = if k == elements {
             with_last_row(&mut dag, &built.end)
         } else {
@@ -230,6 +276,8 @@ fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError
         };
         candidates.push((dag.ops(&out), dag.depth(&out), dag, out));
     }
+    // the first of equal candidates is the longest prefix
+    candidates.reverse();
     let fewest = candidates.iter().map(|c| c.0).min().unwrap_or(0);
     candidates
         .into_iter()

@@ -414,7 +414,9 @@ impl Dag {
         }
         let e = crate::cas::display(p)?;
         let n = self.expr(&e)?;
-        debug_assert_eq!(self.value(n), p);
+        // past a spent budget the products stop (and the expansion fails as too large), so
+        // the value is exact only within it
+        debug_assert!(crate::cas::limits::exhausted() || self.value(n) == p);
         Ok(n)
     }
 
@@ -513,4 +515,31 @@ fn is_constant_atom(a: crate::cas::AtomId) -> bool {
         *a.atom(),
         crate::cas::Atom::Radical(_) | crate::cas::Atom::Pi
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cas::limits::with_work_limit;
+
+    /// A display form remembered from before is turned into nodes without a check of its
+    /// own; past a spent budget the products stop, and the expansion fails as too large
+    /// instead of asserting a value that cannot be exact there.
+    #[test]
+    fn a_remembered_display_past_a_spent_budget_is_too_large() {
+        let (a, q) = (Symbol::constant("a_2"), Symbol::revolute("q2"));
+        let p = Poly::sym(&a).mul(&Poly::cos_of(&q)).add(&Poly::sin_of(&q));
+        crate::cas::with_expansion_memo(|| {
+            let mut first = Dag::new(std::slice::from_ref(&q));
+            let n = first.poly(&p).unwrap();
+            assert_eq!(first.value(n), &p);
+            let spent = with_work_limit(0, || {
+                let mut dag = Dag::new(std::slice::from_ref(&q));
+                // use up the budget, then emit the remembered form
+                let _ = crate::cas::limits::spend(1);
+                dag.poly(&p).map(|_| ())
+            });
+            assert!(matches!(spent, Err(CasError::TooLarge(_))), "{spent:?}");
+        });
+    }
 }

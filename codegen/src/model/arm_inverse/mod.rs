@@ -258,12 +258,12 @@ fn best_step<'a>(
     let cannot_beat = |best: &Best, cost| best.as_ref().is_some_and(|(r, _, _)| (0, 0, cost) > *r);
     let forms = &known.forms;
     let mut best = known.best.take();
-    // the pairs' determinants at the samples, in two buffers for all of them
+    // the pairs' determinants and their tolerances at the samples, in two buffers for all
     let mut det = match forms.first() {
         Some((_, _, f, _)) => f.sampled[0].clone(),
         None => return Ok(None),
     };
-    let mut scale = det.values.clone();
+    let mut tol = det.values.clone();
     for (a, &first) in by_cost.iter().enumerate() {
         // the cheapest pair left pairs this one with the next: past the best, all are
         if let Some(&next) = by_cost.get(a + 1) {
@@ -294,7 +294,7 @@ fn best_step<'a>(
                 },
                 None => usize::MAX,
             };
-            let b = pair_behaviour(&f.sampled, &h.sampled, &mut det, &mut scale, most);
+            let b = pair_behaviour(&f.sampled, &h.sampled, &mut det, &mut tol, most);
             if b.zero {
                 continue;
             }

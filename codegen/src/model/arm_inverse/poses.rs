@@ -202,52 +202,61 @@ pub(super) struct Behaviour {
     pub(super) depends: usize,
 }
 
-/// `values` with `scale` the size of the terms it was made of, at the same points. The
-/// search asks this of every pair of equations, so it is one pass for `zero` and `constant`
-/// and one over the moves for `depends`, which stops counting past `most(constant)`: the
-/// count past which the candidate cannot rank better (reported as `most + 1`).
+/// The tolerance a value made of terms of size `scale` is judged to: relative to its terms,
+/// since cancellation leaves round-off of their size, not of the value's.
+fn tolerance(scale: f64) -> f64 {
+    1e-9 * (1.0 + scale)
+}
+
+/// `values` with `scale` the size of the terms it was made of, at the same points; `most` as
+/// in [`depends`].
 pub(super) fn behaviour(
     values: &Sampled,
     scale: &[f64],
     most: impl Fn(bool) -> usize,
 ) -> Behaviour {
-    let (x, w) = (&values.values[..], values.variants);
-    let scale = &scale[..x.len()];
-    let tol = |s: f64| 1e-9 * (1.0 + s);
+    let x = &values.values[..];
+    let tol: Vec<f64> = scale[..x.len()].iter().map(|&s| tolerance(s)).collect();
     let first = x[0];
     let (mut zero, mut constant) = (true, true);
-    for (v, s) in x.iter().zip(scale) {
-        let t = tol(*s);
-        zero &= v.abs() <= t;
-        constant &= (v - first).abs() <= t;
-    }
-    let most = most(constant);
-    let mut depends = 0;
-    for j in 1..w {
-        if depends > most {
-            break;
-        }
-        let moves = x
-            .chunks_exact(w)
-            .zip(scale.chunks_exact(w))
-            .any(|(xs, ss)| (xs[j] - xs[0]).abs() > tol(ss[j]).max(tol(ss[0])));
-        depends += usize::from(moves);
+    for (v, t) in x.iter().zip(&tol) {
+        zero &= v.abs() <= *t;
+        constant &= (v - first).abs() <= *t;
     }
     Behaviour {
         zero,
         constant,
-        depends,
+        depends: depends(x, &tol, values.variants, most(constant)),
     }
 }
 
+/// The number of joints whose move changes `x` past the tolerances `tol` at some
+/// configuration, counting no further than `most + 1`: the search asks this of every pair of
+/// equations, and past `most` the candidate cannot rank better.
+fn depends(x: &[f64], tol: &[f64], variants: usize, most: usize) -> usize {
+    let mut depends = 0;
+    for j in 1..variants {
+        if depends > most {
+            break;
+        }
+        let moves = x
+            .chunks_exact(variants)
+            .zip(tol.chunks_exact(variants))
+            .any(|(xs, ts)| (xs[j] - xs[0]).abs() > ts[j].max(ts[0]));
+        depends += usize::from(moves);
+    }
+    depends
+}
+
 /// [`behaviour`] of the determinant `a_1 b_2 - a_2 b_1` of two forms' `[a, b]` at the
-/// samples, `scale` the sizes of its two products; both are written into the buffers `det`
-/// and `scale` (the same length as the samples) by index, which the search's pairs repay.
+/// samples, its tolerance from the sizes of its two products. The search asks this of every
+/// pair of equations, so the determinant, its tolerances and whether it is zero or constant
+/// are one pass, written into the buffers `det` and `tol` (as long as the samples).
 pub(super) fn pair_behaviour(
     [a1, b1]: &[Sampled; 2],
     [a2, b2]: &[Sampled; 2],
     det: &mut Sampled,
-    scale: &mut [f64],
+    tol: &mut [f64],
     most: impl Fn(bool) -> usize,
 ) -> Behaviour {
     let n = det.values.len();
@@ -257,11 +266,20 @@ pub(super) fn pair_behaviour(
         &a2.values[..n],
         &b2.values[..n],
     );
-    let (d, s) = (&mut det.values[..n], &mut scale[..n]);
+    let (d, t) = (&mut det.values[..n], &mut tol[..n]);
+    let first = a1[0] * b2[0] - a2[0] * b1[0];
+    let (mut zero, mut constant) = (true, true);
     for k in 0..n {
         let (p, q) = (a1[k] * b2[k], a2[k] * b1[k]);
-        d[k] = p - q;
-        s[k] = p.abs() + q.abs();
+        let (v, tk) = (p - q, tolerance(p.abs() + q.abs()));
+        zero &= v.abs() <= tk;
+        constant &= (v - first).abs() <= tk;
+        d[k] = v;
+        t[k] = tk;
     }
-    behaviour(det, scale, most)
+    Behaviour {
+        zero,
+        constant,
+        depends: depends(d, t, det.variants, most(constant)),
+    }
 }
