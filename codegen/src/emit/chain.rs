@@ -231,6 +231,32 @@ impl Prefix {
     }
 }
 
+/// The graph after each number of rows of the table, each prefix built once: the transform's
+/// splits, the frames, the named frames and the Jacobian each continue a copy.
+struct Prefixes(Vec<(Dag, Prefix)>);
+
+impl Prefixes {
+    fn new(chain: &SerialChain) -> Result<Prefixes, CasError> {
+        let mut dag = Dag::new(&chain.joints);
+        let mut prefix = Prefix::start(&mut dag, chain)?;
+        let mut out = Vec::new();
+        while prefix.rows_done < table_rows(chain) {
+            out.push((dag.clone(), prefix.clone()));
+            prefix.push_row(&mut dag, chain)?;
+        }
+        out.push((dag, prefix));
+        Ok(Prefixes(out))
+    }
+
+    /// The graph and frames [`build_upto`] makes in a new graph.
+    fn built_upto(&self, chain: &SerialChain, upto: usize) -> Result<(Dag, Built), CasError> {
+        let (dag, prefix) = &self.0[upto.min(self.0.len() - 1)];
+        let mut dag = dag.clone();
+        let built = prefix.clone().finish(&mut dag, chain)?;
+        Ok((dag, built))
+    }
+}
+
 /// The local transform of every element of the table, tool included, as nodes.
 fn locals(dag: &mut Dag, chain: &SerialChain) -> Result<Vec<Affine>, CasError> {
     let decl = &chain.decl;
@@ -247,18 +273,14 @@ fn locals(dag: &mut Dag, chain: &SerialChain) -> Result<Vec<Affine>, CasError> {
 /// The end transform as `prefix * suffix`: elements `0..k` multiplied left to right (origins
 /// moved along the frame axes), the rest right to left. Every split `k` is tried; the one
 /// with the shortest critical path wins among those within 10% of the fewest operations.
-fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError> {
+fn fastest_transform(
+    chain: &SerialChain,
+    prefixes: &Prefixes,
+) -> Result<(Dag, Vec<NodeId>), CasError> {
     let elements = chain.decl.rows.len() + usize::from(chain.decl.tool.is_some());
-    // each split continues a copy of one prefix (see `Prefix`), in the order of the splits
-    let mut running = Dag::new(&chain.joints);
-    let mut prefix = Prefix::start(&mut running, chain)?;
     let mut candidates = Vec::new();
-    for k in 0..=elements {
-        while prefix.rows_done < k.min(table_rows(chain)) {
-            prefix.push_row(&mut running, chain)?;
-        }
-        let mut dag = running.clone();
-        let built = prefix.clone().finish(&mut dag, chain)?;
+    for k in (0..=elements).rev() {
+        let (mut dag, built) = prefixes.built_upto(chain, k)?;
         let out = if k == elements {
             with_last_row(&mut dag, &built.end)
         } else {
@@ -276,8 +298,6 @@ fn fastest_transform(chain: &SerialChain) -> Result<(Dag, Vec<NodeId>), CasError
         };
         candidates.push((dag.ops(&out), dag.depth(&out), dag, out));
     }
-    // the first of equal candidates is the longest prefix
-    candidates.reverse();
     let fewest = candidates.iter().map(|c| c.0).min().unwrap_or(0);
     candidates
         .into_iter()
@@ -394,8 +414,13 @@ impl Items {
 
 /// `transform`: the association with the shortest critical path among those within 10% of
 /// the fewest operations.
-fn transform_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Result<(), CasError> {
-    let (dag, t) = fastest_transform(chain)?;
+fn transform_items(
+    chain: &SerialChain,
+    prefixes: &Prefixes,
+    params: &Ident,
+    items: &mut Items,
+) -> Result<(), CasError> {
+    let (dag, t) = fastest_transform(chain, prefixes)?;
     let f = Function {
         name: "transform",
         doc: "The end transform `base * A1 * ... * An * tool` from the joints.",
@@ -409,10 +434,14 @@ fn transform_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Re
 }
 
 /// `frames`, and for each named frame its transform and the transform from it to the end.
-fn frame_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Result<(), CasError> {
+fn frame_items(
+    chain: &SerialChain,
+    prefixes: &Prefixes,
+    params: &Ident,
+    items: &mut Items,
+) -> Result<(), CasError> {
     let n = chain.joints.len();
-    let mut dag = Dag::new(&chain.joints);
-    let built = build(&mut dag, chain)?;
+    let (mut dag, built) = prefixes.built_upto(chain, usize::MAX)?;
     let mut frames = Vec::new();
     for (_, after, _) in &built.rows {
         frames.extend(with_last_row(&mut dag, after));
@@ -433,7 +462,7 @@ fn frame_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Result
     };
     items.checked(&dag, &frames, &want, "frames", f, false)?;
     for (frame, k) in &chain.decl.frames {
-        named_frame_items(chain, params, &frame.value, *k, items)?;
+        named_frame_items(chain, prefixes, params, &frame.value, *k, items)?;
     }
     Ok(())
 }
@@ -441,6 +470,7 @@ fn frame_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Result
 /// `frame_NAME` (the named frame after the first `k` elements) and `frame_NAME_to_end`.
 fn named_frame_items(
     chain: &SerialChain,
+    prefixes: &Prefixes,
     params: &Ident,
     frame: &str,
     k: usize,
@@ -448,8 +478,7 @@ fn named_frame_items(
 ) -> Result<(), CasError> {
     let n = chain.joints.len();
     let lower = frame.to_lowercase();
-    let mut dag = Dag::new(&chain.joints);
-    let built = build_upto(&mut dag, chain, k)?;
+    let (mut dag, built) = prefixes.built_upto(chain, k)?;
     let m = match k {
         0 => fixed_affine(&mut dag, &chain.decl.base)?,
         _ => built.after_element[k - 1],
@@ -515,10 +544,14 @@ fn named_frame_items(
 }
 
 /// `jacobian`: the twist of the tool point, column by column.
-fn jacobian_items(chain: &SerialChain, params: &Ident, items: &mut Items) -> Result<(), CasError> {
+fn jacobian_items(
+    chain: &SerialChain,
+    prefixes: &Prefixes,
+    params: &Ident,
+    items: &mut Items,
+) -> Result<(), CasError> {
     let n = chain.joints.len();
-    let mut dag = Dag::new(&chain.joints);
-    let built = build(&mut dag, chain)?;
+    let (mut dag, built) = prefixes.built_upto(chain, usize::MAX)?;
     let j = jacobian_nodes(&mut dag, chain, &built)?;
     let f = Function {
         name: "jacobian",
@@ -633,9 +666,11 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
     let mut items = Items::default();
-    transform_items(chain, &params, &mut items)?;
-    frame_items(chain, &params, &mut items)?;
-    jacobian_items(chain, &params, &mut items)?;
+    let prefixes = Prefixes::new(chain)?;
+    transform_items(chain, &prefixes, &params, &mut items)?;
+    frame_items(chain, &prefixes, &params, &mut items)?;
+    jacobian_items(chain, &prefixes, &params, &mut items)?;
+    drop(prefixes); // the copies of the graphs end here, before the formulas
     let det_consts = det_items(chain, &params, &mut items)?;
     let Items {
         fns,
