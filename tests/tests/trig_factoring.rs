@@ -508,3 +508,37 @@ fn a_split_over_two_radicals_at_once() {
     let one = poly("(cos(q1)^2 - 2 b^2) (b + sqrt(3))");
     assert!(factor_trig(&one).unwrap().proved);
 }
+
+/// Products over `Q(sqrt(2), sqrt(3))` whose norm (degree 16 in `tan(q1/2)`) has factor
+/// coefficients past the prime `2^61 - 1`: its factors modulo the prime are lifted to a power
+/// of it before they are recombined, so the product splits into its two factors, proved
+/// (before, both came back whole with `proved` unset).
+#[test]
+fn norms_with_coefficients_past_the_prime_split() {
+    let cases: [(&str, &[&str]); 3] = [
+        (
+            "(2 sqrt(2) cos(q1) + 5 sqrt(3)) (-3 sqrt(3) cos(q1) - 2)",
+            &["2√2√3 cos(q_1) + 15", "9cos(q_1) + 2√3"],
+        ),
+        (
+            "(cos(q1)^2 - 2 sqrt(3)) (3 - sqrt(3) sin(q1) - sqrt(2) sqrt(3))",
+            &["√3 sin(q_1) + √2√3 - 3", "cos(q_1)^2 - 2√3"],
+        ),
+        (
+            "(-cos(q1)^2 - sqrt(2) sqrt(3)) (sqrt(2) - 3 sqrt(3) cos(q1))",
+            &["3√3 cos(q_1) - √2", "cos(q_1)^2 + √2√3"],
+        ),
+    ];
+    for (src, want) in cases {
+        let p = poly(src);
+        let f = factor_trig(&p).unwrap();
+        assert_eq!(f.product(), p, "{src}");
+        let texts: Vec<String> = f
+            .factors
+            .iter()
+            .map(|(g, _)| print::text(&g.to_expr()))
+            .collect();
+        assert!(f.proved, "{src}: {texts:?}");
+        assert_eq!(texts, *want, "{src}");
+    }
+}

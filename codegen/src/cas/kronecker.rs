@@ -7,8 +7,9 @@
 //! irreducible factors, so every factor is found. One variable alone is factored over the
 //! integers by Zassenhaus's method: factors modulo the prime `2^61 - 1`, recombined, which the
 //! prime's size makes exact while the factors' coefficients stay below its half (Mignotte's
-//! bound). Out of reach (`None`): an image of degree above [`MAX_IMAGE_DEGREE`] in `y`, a
-//! content the substitution created, coefficients too large for the prime, or too many
+//! bound); past that, the factors are first lifted to a power of the prime
+//! ([`super::padic`]). Out of reach (`None`): an image of degree above [`MAX_IMAGE_DEGREE`] in
+//! `y`, a content the substitution created, coefficients past `p^8 / 4`, or too many
 //! combinations.
 
 use super::atom::{Atom, AtomId};
@@ -291,24 +292,50 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
         .sqrt();
     let lead = coefficients[n].to_f64().unwrap_or(f64::INFINITY).abs();
     let bound = lead * 2f64.powi(n as i32) * norm;
-    if bound.is_nan() || bound >= (MODULUS / 4) as f64 {
+    if bound.is_nan() || bound.is_infinite() {
         return None;
     }
     let modular = factor_mod(&reduce_integers(&coefficients))?;
+    let from_coefficients = |c: Vec<BigInt>| {
+        Poly::from_terms(
+            c.into_iter()
+                .enumerate()
+                .filter(|(_, c)| !c.is_zero())
+                .map(|(k, c)| (Mono::atom(y, k as u32), Q::from_integer(c))),
+        )
+    };
     // a factor A times lc(s) / lc(A) is lc(s) times a product of the monic modular factors,
     // its coefficients within the bound: the product lifted to (-p/2, p/2] is that exactly
-    let lead = *reduce_integers(&coefficients[n..]).first()?;
-    recombine(&s, &modular, |chosen| {
-        let lifted = lifted_product(lead, chosen);
-        Poly::from_terms(
-            lifted
-                .iter()
-                .enumerate()
-                .filter(|&(_, &c)| c != 0)
-                .map(|(k, &c)| (Mono::atom(y, k as u32), Q::from_integer(c.into()))),
-        )
+    if bound < (MODULUS / 4) as f64 {
+        let lead = *reduce_integers(&coefficients[n..]).first()?;
+        return recombine(&s, &modular, |chosen| {
+            from_coefficients(
+                lifted_product(lead, chosen)
+                    .into_iter()
+                    .map(BigInt::from)
+                    .collect(),
+            )
+        });
+    }
+    // past it, the factors lifted to a power p^k with p^k / 4 above the bound: p^k is above
+    // 2^(61 k - 1)
+    let bits = bound.log2().ceil() + 2.0;
+    let k = ((bits + 1.0) / 61.0).floor() as u32 + 1;
+    if k > MAX_LIFT {
+        return None;
+    }
+    let (modulus, lifted) = super::padic::lift(&coefficients, &modular, k)?;
+    recombine(&s, &lifted, |chosen| {
+        from_coefficients(super::padic::lifted_product(
+            &coefficients[n],
+            chosen,
+            &modulus,
+        ))
     })
 }
+
+/// The highest power of the prime the factors modulo it are lifted to (about 2^490).
+const MAX_LIFT: u32 = 8;
 
 /// The subsets of `0..n` of `size` elements, each in increasing order.
 fn subsets(n: usize, size: usize) -> Vec<Vec<usize>> {

@@ -42,6 +42,7 @@ pub(crate) mod memo;
 mod modular;
 mod modular_gcd;
 pub mod number;
+mod padic;
 mod parse;
 mod poly;
 pub mod print;
