@@ -171,8 +171,58 @@ enum Variant {
 /// The names a body has bound so far: each node's, and the angles whose sine and cosine are.
 #[derive(Default, PartialEq)]
 struct Bound {
-    names: FxHashMap<NodeId, String>,
+    names: Names,
     sin_cos: FxHashSet<NodeId>,
+}
+
+/// The name each bound node has: a declared name or a sine's or cosine's as text, a computed
+/// value's `x<n>` written where it is read (most nodes are computed values, and their names
+/// are not worth a string each).
+#[derive(Default, PartialEq)]
+struct Names(FxHashMap<NodeId, Option<String>>);
+
+impl Names {
+    fn insert(&mut self, n: NodeId, name: String) {
+        self.0.insert(n, Some(name));
+    }
+
+    /// Binds a computed value to `x<n>`.
+    fn insert_value(&mut self, n: NodeId) {
+        self.0.insert(n, None);
+    }
+
+    fn contains(&self, n: NodeId) -> bool {
+        self.0.contains_key(&n)
+    }
+
+    /// Writes `n`'s name, or `missing` where it is not bound.
+    fn write(&self, out: &mut String, n: NodeId, missing: &str) {
+        match self.0.get(&n) {
+            Some(Some(name)) => out.push_str(name),
+            Some(None) => {
+                out.push('x');
+                push_decimal(out, n);
+            }
+            None => out.push_str(missing),
+        }
+    }
+}
+
+/// `n` in decimal, without the formatting machinery (a body reads thousands of `x<n>`).
+fn push_decimal(out: &mut String, mut n: usize) {
+    let mut digits = [0u8; 20];
+    let mut start = digits.len();
+    loop {
+        start -= 1;
+        digits[start] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    for &d in &digits[start..] {
+        out.push(char::from(d));
+    }
 }
 
 /// The statements that bind the angles' sines and cosines (the joints' from `sc` for an
@@ -242,16 +292,15 @@ fn prologue(dag: &Dag, order: &[NodeId], sc_given: bool, bound: &mut Bound) -> S
 fn statements(dag: &Dag, order: &[NodeId], f: &Function, mut bound: Bound) -> String {
     use std::fmt::Write;
     let mut body = String::new();
-    let write_arg = |names: &FxHashMap<NodeId, String>, out: &mut String, n: NodeId| match dag.op(n)
-    {
+    let write_arg = |names: &Names, out: &mut String, n: NodeId| match dag.op(n) {
         Op::Const(v) => write_literal(out, *v),
-        _ => out.push_str(names.get(&n).map_or("f64::NAN", String::as_str)),
+        _ => names.write(out, n, "f64::NAN"),
     };
     let names = &mut bound.names;
     for &n in order {
         match dag.op(n) {
             Op::Const(_) => {}
-            Op::Joint(..) | Op::Param(_) if names.contains_key(&n) => {}
+            Op::Joint(..) | Op::Param(_) if names.contains(n) => {}
             Op::Joint(i, s) => {
                 let name = ident_text(s.name());
                 let _ = write!(body, "let {name} = q[{i}];");
@@ -276,7 +325,9 @@ fn statements(dag: &Dag, order: &[NodeId], f: &Function, mut bound: Bound) -> St
                 body.push_str(");");
             }
             op => {
-                let _ = write!(body, "let x{n} = ");
+                body.push_str("let x");
+                push_decimal(&mut body, n);
+                body.push_str(" = ");
                 arithmetic(
                     op,
                     &mut body,
@@ -285,7 +336,7 @@ fn statements(dag: &Dag, order: &[NodeId], f: &Function, mut bound: Bound) -> St
                     "f64::NAN",
                 );
                 body.push(';');
-                names.insert(n, format!("x{n}"));
+                names.insert_value(n);
             }
         }
     }
@@ -415,20 +466,19 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
     use std::fmt::Write;
     let order = dag.schedule(f.outputs);
     let lanes = "::dh_runtime::Lanes::<L>";
-    let mut names: FxHashMap<NodeId, String> = FxHashMap::default();
+    let mut names = Names::default();
     let mut body = String::new();
     let mut sincos_done: FxHashMap<NodeId, ()> = FxHashMap::default();
     let nan = format!("{lanes}::splat(f64::NAN)");
-    let write_arg = |names: &FxHashMap<NodeId, String>, out: &mut String, n: NodeId| match dag.op(n)
-    {
+    let write_arg = |names: &Names, out: &mut String, n: NodeId| match dag.op(n) {
         Op::Const(v) => {
             let _ = write!(out, "{lanes}::splat(");
             write_literal(out, *v);
             out.push(')');
         }
-        _ => out.push_str(names.get(&n).map_or(nan.as_str(), String::as_str)),
+        _ => names.write(out, n, &nan),
     };
-    let arg = |names: &FxHashMap<NodeId, String>, n: NodeId| -> String {
+    let arg = |names: &Names, n: NodeId| -> String {
         let mut out = String::new();
         write_arg(names, &mut out, n);
         out
@@ -478,7 +528,7 @@ pub fn function_lanes(dag: &Dag, f: &Function) -> TokenStream {
                     &nan,
                 );
                 body.push(';');
-                names.insert(n, format!("x{n}"));
+                names.insert_value(n);
             }
         }
     }
@@ -559,7 +609,7 @@ fn bind_sin_cos(
     order: &[NodeId],
     x: NodeId,
     base: &str,
-    names: &mut FxHashMap<NodeId, String>,
+    names: &mut Names,
 ) -> (String, String) {
     // `base` is a declared name or `x<n>`: with the prefix, an identifier and no keyword
     let (mut s_name, mut c_name) = ("_".to_string(), "_".to_string());
@@ -596,6 +646,15 @@ pub fn pretty(items: &TokenStream) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn decimals_are_written_as_format_writes_them() {
+        for n in [0, 1, 9, 10, 99, 100, 12_345, u32::MAX as usize, usize::MAX] {
+            let mut out = String::from("x");
+            push_decimal(&mut out, n);
+            assert_eq!(out, format!("x{n}"));
+        }
+    }
 
     #[test]
     fn string_literals_read_as_the_escaped_ones() {
