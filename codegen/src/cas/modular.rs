@@ -157,36 +157,40 @@ pub(super) fn trim(a: &mut Vec<u64>) {
 }
 
 /// `a mod b` (`b` not zero).
-fn rem(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
+fn rem(a: Vec<u64>, b: &[u64]) -> Vec<u64> {
+    reduce(a, b, None)
+}
+
+/// `a / b` for `b` dividing `a`.
+pub(super) fn quotient(a: Vec<u64>, b: &[u64]) -> Vec<u64> {
+    div_rem(a, b).0
+}
+
+/// `(a div b, a mod b)` (`b` not zero).
+pub(super) fn div_rem(a: Vec<u64>, b: &[u64]) -> (Vec<u64>, Vec<u64>) {
+    let mut q = vec![0u64; (a.len() + 1).saturating_sub(b.len())];
+    let r = reduce(a, b, Some(&mut q));
+    trim(&mut q);
+    (q, r)
+}
+
+/// `a mod b`, each quotient coefficient written into `quotient` when given (as long as
+/// `a` less `b` plus one).
+fn reduce(mut a: Vec<u64>, b: &[u64], mut quotient: Option<&mut Vec<u64>>) -> Vec<u64> {
+    trim(&mut a);
     let inv_lead = inv_mod(b[b.len() - 1]);
     while a.len() >= b.len() && !a.is_empty() {
         let shift = a.len() - b.len();
         let f = mul_mod(a[a.len() - 1], inv_lead);
+        if let Some(q) = quotient.as_deref_mut() {
+            q[shift] = f;
+        }
         for (k, bk) in b.iter().enumerate() {
             a[k + shift] = sub_mod(a[k + shift], mul_mod(f, *bk));
         }
         trim(&mut a);
     }
     a
-}
-
-/// `a / b` for `b` dividing `a`.
-pub(super) fn quotient(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
-    if a.len() < b.len() {
-        return Vec::new();
-    }
-    let inv_lead = inv_mod(b[b.len() - 1]);
-    let mut q = vec![0u64; a.len() - b.len() + 1];
-    while a.len() >= b.len() && !a.is_empty() {
-        let shift = a.len() - b.len();
-        let f = mul_mod(a[a.len() - 1], inv_lead);
-        q[shift] = f;
-        for (k, bk) in b.iter().enumerate() {
-            a[k + shift] = sub_mod(a[k + shift], mul_mod(f, *bk));
-        }
-        trim(&mut a);
-    }
-    q
 }
 
 /// The monic gcd (Euclid).
@@ -214,7 +218,8 @@ pub(super) fn gcd_degree_mod(a: Vec<u64>, b: Vec<u64>) -> usize {
     gcd(a, b).len().saturating_sub(1)
 }
 
-fn mul_rem(a: &[u64], b: &[u64], f: &[u64]) -> Vec<u64> {
+/// `a * b` modulo the prime.
+pub(super) fn mul(a: &[u64], b: &[u64]) -> Vec<u64> {
     if a.is_empty() || b.is_empty() {
         return Vec::new();
     }
@@ -225,7 +230,11 @@ fn mul_rem(a: &[u64], b: &[u64], f: &[u64]) -> Vec<u64> {
         }
     }
     trim(&mut out);
-    rem(out, f)
+    out
+}
+
+fn mul_rem(a: &[u64], b: &[u64], f: &[u64]) -> Vec<u64> {
+    rem(mul(a, b), f)
 }
 
 /// `h^MODULUS mod f`.

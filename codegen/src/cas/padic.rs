@@ -8,25 +8,10 @@
 //! `a h + b g = (f - g h) / p^j (mod p)`, solved with the cofactors `s g + t h = 1 (mod p)`.
 //! Several factors are lifted one against the product of the rest.
 
-use super::modular::{add_mod, inv_mod, mul_mod, sub_mod, trim, MODULUS};
+use super::modular::{add_mod, div_rem, inv_mod, mul, mul_mod, sub_mod, trim, MODULUS};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Zero};
-
-/// `a * b` modulo the prime.
-fn mul(a: &[u64], b: &[u64]) -> Vec<u64> {
-    if a.is_empty() || b.is_empty() {
-        return Vec::new();
-    }
-    let mut out = vec![0u64; a.len() + b.len() - 1];
-    for (i, &x) in a.iter().enumerate() {
-        for (j, &y) in b.iter().enumerate() {
-            out[i + j] = add_mod(out[i + j], mul_mod(x, y));
-        }
-    }
-    trim(&mut out);
-    out
-}
 
 /// `a - b` modulo the prime.
 fn sub(a: &[u64], b: &[u64]) -> Vec<u64> {
@@ -40,27 +25,6 @@ fn sub(a: &[u64], b: &[u64]) -> Vec<u64> {
         .collect();
     trim(&mut out);
     out
-}
-
-/// `(a div b, a mod b)` modulo the prime (`b` not zero).
-fn div_rem(mut a: Vec<u64>, b: &[u64]) -> (Vec<u64>, Vec<u64>) {
-    trim(&mut a);
-    if a.len() < b.len() {
-        return (Vec::new(), a);
-    }
-    let inv_lead = inv_mod(b[b.len() - 1]);
-    let mut q = vec![0u64; a.len() - b.len() + 1];
-    while a.len() >= b.len() && !a.is_empty() {
-        let shift = a.len() - b.len();
-        let f = mul_mod(a[a.len() - 1], inv_lead);
-        q[shift] = f;
-        for (k, bk) in b.iter().enumerate() {
-            a[k + shift] = sub_mod(a[k + shift], mul_mod(f, *bk));
-        }
-        trim(&mut a);
-    }
-    trim(&mut q);
-    (q, a)
 }
 
 /// `(s, t)` with `s g + t h = 1` modulo the prime, for coprime `g` and `h`; `None` when they
