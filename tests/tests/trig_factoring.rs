@@ -542,3 +542,32 @@ fn norms_with_coefficients_past_the_prime_split() {
         assert_eq!(texts, *want, "{src}");
     }
 }
+
+/// The Swinnerton-Dyer polynomial of `sqrt(2), sqrt(3), sqrt(5), sqrt(7), sqrt(11)` (degree
+/// 32, irreducible, with sixteen factors or more modulo every prime and coefficients past
+/// `2^61 - 1`) is the worst case of recombination: its lifted factors' sub-products are ruled
+/// out by their constant terms before any is divided, so it comes back whole within a small
+/// share of the budget (about 80,000 units; dividing by every sub-product took the whole
+/// budget, and far longer than the budget's nominal time).
+#[test]
+fn recombining_lifted_factors_stays_cheap_on_a_swinnerton_dyer_polynomial() {
+    let roots = ["sqrt(2)", "sqrt(3)", "sqrt(5)", "sqrt(7)", "sqrt(11)"];
+    let factors: Vec<String> = (0..1u32 << roots.len())
+        .map(|signs| {
+            let terms: String = roots
+                .iter()
+                .enumerate()
+                .map(|(i, r)| format!(" {} {r}", if signs >> i & 1 == 1 { '+' } else { '-' }))
+                .collect();
+            format!("(b{terms})")
+        })
+        .collect();
+    let p = poly(&factors.join(" "));
+    assert_eq!(p.degree(*p.atoms().iter().next().unwrap()), 32);
+    let before = codegen::cas::limits::work_spent();
+    let f = factor_trig(&p).unwrap();
+    let spent = codegen::cas::limits::work_spent() - before;
+    assert_eq!(f.product(), p);
+    assert_eq!(f.factors.len(), 1);
+    assert!(spent < 200_000, "{spent}");
+}

@@ -325,13 +325,35 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
         return None;
     }
     let (modulus, lifted) = super::padic::lift(&coefficients, &modular, k)?;
+    // lc(s) s(0) is a multiple of a divisor's candidate constant term, lc(s) A(0) / lc(A):
+    // one product of constants rules most sub-products out before their polynomial product
+    let test = &coefficients[n] * &coefficients[0];
     recombine(&s, &lifted, |chosen| {
+        let constants = constants(chosen);
+        let constants: Vec<&Vec<BigInt>> = constants.iter().collect();
+        let constant = super::padic::lifted_product(&coefficients[n], &constants, &modulus);
+        let divides = match constant.first() {
+            Some(c) if c.is_zero() => test.is_zero(),
+            Some(c) => (&test % c).is_zero(),
+            None => false,
+        };
+        if !divides {
+            return Poly::zero();
+        }
         from_coefficients(super::padic::lifted_product(
             &coefficients[n],
             chosen,
             &modulus,
         ))
     })
+}
+
+/// The constant terms of `factors`, each as a polynomial of degree zero.
+fn constants(factors: &[&Vec<BigInt>]) -> Vec<Vec<BigInt>> {
+    factors
+        .iter()
+        .map(|f| vec![f.first().cloned().unwrap_or_default()])
+        .collect()
 }
 
 /// The highest power of the prime the factors modulo it are lifted to (about 2^490).

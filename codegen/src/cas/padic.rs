@@ -176,10 +176,14 @@ fn modular_inverse(a: &BigInt, m: &BigInt) -> Option<BigInt> {
     e.gcd.is_one().then(|| e.x.mod_floor(m))
 }
 
-/// `c * product(factors)` modulo `m`, each coefficient lifted to `(-m/2, m/2]`.
+/// `c * product(factors)` modulo `m`, each coefficient lifted to `(-m/2, m/2]`; empty (no
+/// candidate) past the work budget, as the recombination may try thousands of products.
 pub(super) fn lifted_product(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) -> Vec<BigInt> {
     let mut acc = vec![c.mod_floor(m)];
     for f in factors {
+        if !super::limits::spend((acc.len() * f.len()) as u64 / 16 + 1) {
+            return Vec::new();
+        }
         acc = mul_big(&acc, f, m);
     }
     let half: BigInt = m / 2;
