@@ -329,13 +329,11 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
     // one product of constants rules most sub-products out before their polynomial product
     let test = &coefficients[n] * &coefficients[0];
     recombine(&s, &lifted, |chosen| {
-        let constants = constants(chosen);
-        let constants: Vec<&Vec<BigInt>> = constants.iter().collect();
-        let constant = super::padic::lifted_product(&coefficients[n], &constants, &modulus);
-        let divides = match constant.first() {
-            Some(c) if c.is_zero() => test.is_zero(),
-            Some(c) => (&test % c).is_zero(),
-            None => false,
+        let constant = super::padic::lifted_constant(&coefficients[n], chosen, &modulus);
+        let divides = if constant.is_zero() {
+            test.is_zero()
+        } else {
+            (&test % &constant).is_zero()
         };
         if !divides {
             return Poly::zero();
@@ -346,14 +344,6 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
             &modulus,
         ))
     })
-}
-
-/// The constant terms of `factors`, each as a polynomial of degree zero.
-fn constants(factors: &[&Vec<BigInt>]) -> Vec<Vec<BigInt>> {
-    factors
-        .iter()
-        .map(|f| vec![f.first().cloned().unwrap_or_default()])
-        .collect()
 }
 
 /// The highest power of the prime the factors modulo it are lifted to (about 2^490).

@@ -8,7 +8,9 @@
 //! `a h + b g = (f - g h) / p^j (mod p)`, solved with the cofactors `s g + t h = 1 (mod p)`.
 //! Several factors are lifted one against the product of the rest.
 
-use super::modular::{add_mod, div_rem, inv_mod, mul, mul_mod, sub_mod, trim, MODULUS};
+use super::modular::{
+    add_mod, div_rem, inv_mod, mul, mul_mod, reduce_integers, sub_mod, trim, MODULUS,
+};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Zero};
@@ -49,17 +51,6 @@ fn cofactors(g: &[u64], h: &[u64]) -> Option<(Vec<u64>, Vec<u64>)> {
     let inv = inv_mod(r0[0]);
     let scaled = |v: Vec<u64>| v.into_iter().map(|c| mul_mod(c, inv)).collect::<Vec<u64>>();
     Some((scaled(s0), scaled(t0)))
-}
-
-/// Residues modulo the prime of integers.
-fn reduce(a: &[BigInt]) -> Vec<u64> {
-    let p = BigInt::from(MODULUS);
-    let mut out: Vec<u64> = a
-        .iter()
-        .map(|c| u64::try_from(c.mod_floor(&p)).unwrap_or(0))
-        .collect();
-    trim(&mut out);
-    out
 }
 
 /// `a * b` modulo `m`, coefficients in `[0, m)`.
@@ -108,7 +99,7 @@ fn lift_pair(
             })
             .collect();
         let e: Vec<BigInt> = diff.iter().map(|c| c / &pj).collect();
-        let e = reduce(&e);
+        let e = reduce_integers(&e);
         // a h + b g = e with deg b < deg h: b = e s mod h, a = e t + (e s div h) g
         let (q, b) = div_rem(mul(&e, &s), h);
         let a = {
@@ -154,16 +145,18 @@ pub(super) fn lift(
     // f / lc(f) modulo p^k: lc(f) is invertible there, as it is modulo p
     let inv = modular_inverse(&f.last()?.mod_floor(&modulus), &modulus)?;
     let mut rest: Vec<BigInt> = f.iter().map(|c| (c * &inv).mod_floor(&modulus)).collect();
+    // the product of the factors after each, modulo the prime, made once from the end
+    let mut after = vec![vec![1u64]; factors.len()];
+    for i in (0..factors.len().saturating_sub(1)).rev() {
+        after[i] = mul(&after[i + 1], &factors[i + 1]);
+    }
     let mut out = Vec::with_capacity(factors.len());
     for (i, g) in factors.iter().enumerate() {
         if i + 1 == factors.len() {
             out.push(rest);
             break;
         }
-        let h = factors[i + 1..]
-            .iter()
-            .fold(vec![1u64], |acc, x| mul(&acc, x));
-        let (gg, hh) = lift_pair(&rest, g, &h, k, &modulus)?;
+        let (gg, hh) = lift_pair(&rest, g, &after[i], k, &modulus)?;
         out.push(gg);
         rest = hh;
     }
@@ -186,10 +179,25 @@ pub(super) fn lifted_product(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) -
         }
         acc = mul_big(&acc, f, m);
     }
-    let half: BigInt = m / 2;
-    acc.into_iter()
-        .map(|v| if v > half { v - m } else { v })
-        .collect()
+    acc.into_iter().map(|v| symmetric(v, m)).collect()
+}
+
+/// `c` times the factors' constant terms modulo `m`, lifted to `(-m/2, m/2]`: the constant
+/// term of [`lifted_product`], from one product of numbers.
+pub(super) fn lifted_constant(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) -> BigInt {
+    let product = factors.iter().fold(c.mod_floor(m), |acc, f| {
+        (acc * f.first().cloned().unwrap_or_default()).mod_floor(m)
+    });
+    symmetric(product, m)
+}
+
+/// A residue in `[0, m)` as the one in `(-m/2, m/2]`.
+fn symmetric(v: BigInt, m: &BigInt) -> BigInt {
+    if v > m / 2 {
+        v - m
+    } else {
+        v
+    }
 }
 
 #[cfg(test)]
