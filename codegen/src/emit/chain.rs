@@ -152,8 +152,8 @@ fn table_rows(chain: &SerialChain) -> usize {
 }
 
 /// The frames of the first rows of the table, to be continued row by row: the graph after
-/// `k` rows is the same whether it was built for `k` or on the way to more, so the splits
-/// of [`fastest_transform`] continue one prefix instead of building each from the base.
+/// `k` rows is the same whether it was built for `k` or on the way to more, so each prefix is
+/// built once ([`Prefixes`]) and every graph that needs it continues a copy.
 #[derive(Clone)]
 struct Prefix {
     rows_done: usize,
