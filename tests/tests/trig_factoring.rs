@@ -253,6 +253,51 @@ fn factorizations_that_need_the_relation() {
     );
 }
 
+/// Products that earlier went unproved: over `Q(sqrt(2), sqrt(3))` the gcd over the field
+/// of a two-variable norm factor (interpolated from univariate images now), over three
+/// radicals the degree-32 norm's sixteen or more modular factors (recombined by the lattice
+/// now). Each comes back proved, as its two irreducible inputs (up to units of the field).
+#[test]
+fn products_that_need_the_lattice_or_the_gcd_by_values_are_proved() {
+    for (a, b) in [
+        (
+            "3 b^2 + b cos(q1) - sqrt(2) sin(q1)",
+            "3 sqrt(2) b + 2 sqrt(3) sin(q1)",
+        ),
+        (
+            "sqrt(3) - 3 b cos(q1)",
+            "sqrt(2) b - 2 b^2 - 2 sqrt(3) cos(q1)",
+        ),
+        ("cos(q1) + 2 sqrt(5)", "2 sqrt(2) sin(q1) - sqrt(15) + 1"),
+        (
+            "sqrt(2) b - 2 sqrt(5) cos(q1)",
+            "2 b cos(q1) + 2 sqrt(3) b - 3 sqrt(10)",
+        ),
+    ] {
+        let p = poly(a).mul(&poly(b));
+        let f = factor_trig(&p).unwrap();
+        assert_eq!(f.product(), p, "({a}) ({b})");
+        assert!(f.proved, "({a}) ({b}) = {}", print::text(&f.to_expr()));
+        // a unit of the field (a radical alone) may stand as a factor of its own
+        let radicals = poly("sqrt(2) + sqrt(3) + sqrt(5)").atoms();
+        let proper: Vec<_> = f
+            .factors
+            .iter()
+            .filter(|(h, _)| !h.atoms().is_subset(&radicals))
+            .collect();
+        assert_eq!(
+            proper.len(),
+            2,
+            "({a}) ({b}) = {}",
+            print::text(&f.to_expr())
+        );
+        for (h, e) in proper {
+            assert_eq!(*e, 1);
+            assert!(h.atoms().iter().any(|x| !radicals.contains(x)));
+        }
+    }
+}
+
 #[test]
 fn past_its_budget_the_free_factorization_comes_back_marked_unproved() {
     let p = poly("(a3 sin(q3) + d4 cos(q3)) (a2 cos(q2) + a3 cos(q2 + q3) - d4 sin(q2 + q3)) b");
@@ -545,10 +590,10 @@ fn norms_with_coefficients_past_the_prime_split() {
 
 /// The Swinnerton-Dyer polynomial of `sqrt(2), sqrt(3), sqrt(5), sqrt(7), sqrt(11)` (degree
 /// 32, irreducible, with sixteen factors or more modulo every prime and coefficients past
-/// `2^61 - 1`) is the worst case of recombination: its lifted factors' sub-products are ruled
-/// out by their constant terms before any is divided, so it comes back whole within a small
-/// share of the budget (about 80,000 units; dividing by every sub-product took the whole
-/// budget, and far longer than the budget's nominal time).
+/// `2^61 - 1`) is the worst case of recombination by sub-products (ruling them out by their
+/// constant terms kept it at about 80,000 units; dividing by each took the whole budget). With
+/// more than ten modular factors it now goes to the lattice, which brings it back whole within the
+/// same small share of the budget.
 #[test]
 fn recombining_lifted_factors_stays_cheap_on_a_swinnerton_dyer_polynomial() {
     let roots = ["sqrt(2)", "sqrt(3)", "sqrt(5)", "sqrt(7)", "sqrt(11)"];

@@ -91,7 +91,7 @@ fn max_norm(p: &Poly) -> BigInt {
 }
 
 /// `p` with `x = v`.
-fn evaluate(p: &Poly, x: AtomId, v: &BigInt) -> Poly {
+pub(super) fn evaluate(p: &Poly, x: AtomId, v: &BigInt) -> Poly {
     let mut powers = vec![BigInt::one()];
     Poly::from_terms(p.terms().iter().map(|(m, q)| {
         let e = m.degree(x) as usize;

@@ -304,6 +304,9 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
                 .map(|(k, c)| (Mono::atom(y, k as u32), Q::from_integer(c))),
         )
     };
+    if modular.len() > MAX_ZASSENHAUS_PIECES {
+        return lattice_factors(&s, &coefficients, &modular, bound, &from_coefficients);
+    }
     // a factor A times lc(s) / lc(A) is lc(s) times a product of the monic modular factors,
     // its coefficients within the bound: the product lifted to (-p/2, p/2] is that exactly
     if bound < (MODULUS / 4) as f64 {
@@ -348,6 +351,54 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
 
 /// The highest power of the prime the factors modulo it are lifted to (about 2^490).
 const MAX_LIFT: u32 = 8;
+
+/// The most modular factors recombined by trying sub-products; more go to the lattice.
+const MAX_ZASSENHAUS_PIECES: usize = 10;
+
+/// The highest power of the prime lifted to for the lattice's power sums (about 2^975).
+const MAX_LATTICE_LIFT: u32 = 16;
+
+/// The power sums the lattice's precision is chosen for.
+const LATTICE_POWERS: usize = 4;
+
+/// [`integer_factors`] by lattice recombination ([`super::van_hoeij`]) of the `modular`
+/// factors, lifted far enough for Mignotte's `bound` and the first power sums.
+fn lattice_factors(
+    s: &Poly,
+    coefficients: &[BigInt],
+    modular: &[Vec<u64>],
+    bound: f64,
+    from_coefficients: &dyn Fn(Vec<BigInt>) -> Poly,
+) -> Option<Vec<Poly>> {
+    let n = coefficients.len() - 1;
+    let powers = LATTICE_POWERS.min(n);
+    let bits = (bound.log2().ceil() as u64 + 2).max(super::van_hoeij::precision_bits(
+        coefficients,
+        modular.len(),
+        powers,
+    ));
+    let k = (bits + 1).div_ceil(61) as u32 + 1;
+    if k > MAX_LATTICE_LIFT {
+        return None;
+    }
+    let (modulus, lifted) = super::padic::lift(coefficients, modular, k)?;
+    let lead = &coefficients[n];
+    super::van_hoeij::recombine(coefficients, &lifted, &modulus, |parts| {
+        let mut rest = s.clone();
+        let mut out = Vec::with_capacity(parts.len());
+        for part in &parts[..parts.len() - 1] {
+            let chosen: Vec<&Vec<BigInt>> = part.iter().map(|&i| &lifted[i]).collect();
+            let candidate = primitive(&from_coefficients(super::padic::lifted_product(
+                lead, &chosen, &modulus,
+            )))
+            .1;
+            rest = rest.div_exact(&candidate)?;
+            out.push(candidate);
+        }
+        out.push(primitive(&rest).1);
+        Some(out)
+    })
+}
 
 /// The subsets of `0..n` of `size` elements, each in increasing order.
 fn subsets(n: usize, size: usize) -> Vec<Vec<usize>> {
@@ -444,5 +495,94 @@ pub(super) fn square_root(d: &Poly) -> Option<Poly> {
             return None;
         }
         root = root.add(&next);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `P(x + sqrt(a)) P(x - sqrt(a))` for `P` with integer coefficients (ascending).
+    fn norm_shifted(p: &[BigInt], a: i64) -> Vec<BigInt> {
+        // P(x + y) = A(x) + y B(x) with y^2 = a: the even and the odd powers of y
+        let n = p.len();
+        let (mut even, mut odd) = (vec![BigInt::zero(); n], vec![BigInt::zero(); n]);
+        for (i, c) in p.iter().enumerate() {
+            let mut binomial = BigInt::from(1);
+            for j in 0..=i {
+                // the term c binom(i, j) x^(i-j) y^j
+                let term = c * &binomial * num_traits::pow(BigInt::from(a), j / 2);
+                if j % 2 == 0 {
+                    even[i - j] += term;
+                } else {
+                    odd[i - j] += term;
+                }
+                binomial = binomial * (i - j) / (j + 1);
+            }
+        }
+        let square = |u: &[BigInt]| {
+            let mut out = vec![BigInt::zero(); 2 * n - 1];
+            for (i, x) in u.iter().enumerate() {
+                for (j, y) in u.iter().enumerate() {
+                    out[i + j] += x * y;
+                }
+            }
+            out
+        };
+        let (e, o) = (square(&even), square(&odd));
+        let mut out: Vec<BigInt> = e.iter().zip(&o).map(|(x, y)| x - y * a).collect();
+        while out.last().is_some_and(Zero::is_zero) {
+            out.pop();
+        }
+        out
+    }
+
+    /// The Swinnerton-Dyer polynomial of the square roots of `radicals`, shifted by `c`:
+    /// irreducible, and modulo every prime a product of factors of degree at most two.
+    fn swinnerton_dyer(radicals: &[i64], c: i64) -> Vec<BigInt> {
+        radicals
+            .iter()
+            .fold(vec![BigInt::from(c), BigInt::from(1)], |p, &a| {
+                norm_shifted(&p, a)
+            })
+    }
+
+    fn poly(y: AtomId, c: &[BigInt]) -> Poly {
+        Poly::from_terms(
+            c.iter()
+                .enumerate()
+                .map(|(k, c)| (Mono::atom(y, k as u32), Q::from_integer(c.clone()))),
+        )
+    }
+
+    #[test]
+    fn many_modular_factors_recombine_by_the_lattice() {
+        let y = AtomId::of(Atom::Sym(Symbol::constant("y")));
+        let (a, b) = (
+            poly(y, &swinnerton_dyer(&[2, 3, 5, 7], 0)),
+            poly(y, &swinnerton_dyer(&[2, 3, 5, 7], 1)),
+        );
+        let product = a.mul(&b);
+        let modular = factor_mod(&reduce_integers(
+            &product
+                .coefficients_in(y)
+                .iter()
+                .map(|c| c.as_constant().expect("rational").numer().clone())
+                .collect::<Vec<_>>(),
+        ))
+        .expect("square-free modulo the prime");
+        assert!(
+            modular.len() > MAX_ZASSENHAUS_PIECES,
+            "{} modular factors: too few for the lattice",
+            modular.len()
+        );
+        let factors = integer_factors(&product, y).expect("within reach");
+        assert_eq!(factors.len(), 2, "{factors:?}");
+        for f in &factors {
+            assert!(*f == a || *f == b, "{f:?} is neither factor");
+        }
+        // irreducible, of degree 32, with sixteen or more modular factors: proved whole
+        let whole = poly(y, &swinnerton_dyer(&[2, 3, 5, 7, 11], 0));
+        assert_eq!(integer_factors(&whole, y), Some(vec![whole.clone()]));
     }
 }

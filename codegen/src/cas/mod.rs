@@ -37,6 +37,7 @@ mod factor;
 mod hensel;
 mod heuristic_gcd;
 mod kronecker;
+mod lattice;
 mod matrix;
 pub(crate) mod memo;
 mod modular;
@@ -50,6 +51,7 @@ mod radical_field;
 mod rational;
 mod symbol;
 mod trig_factor;
+mod van_hoeij;
 
 pub use atom::{atom_count, released, Atom, AtomId, OpaqueFn};
 pub use canon::{canonical, equal};

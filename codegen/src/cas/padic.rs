@@ -192,7 +192,7 @@ pub(super) fn lifted_constant(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) 
 }
 
 /// A residue in `[0, m)` as the one in `(-m/2, m/2]`.
-fn symmetric(v: BigInt, m: &BigInt) -> BigInt {
+pub(super) fn symmetric(v: BigInt, m: &BigInt) -> BigInt {
     if v > m / 2 {
         v - m
     } else {

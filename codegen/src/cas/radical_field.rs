@@ -15,6 +15,7 @@
 
 use super::atom::{AtomId, Reduction};
 use super::factor::{factor_within, gcd, primitive, pseudo_remainder};
+use super::heuristic_gcd::evaluate;
 use super::kronecker::square_root;
 use super::limits;
 use super::modular::{gcd_degree_mod, image_mod, norm_image, MODULUS};
@@ -22,6 +23,8 @@ use super::number::Q;
 use super::poly::{Mono, Poly};
 use super::trig_factor::{irreducible_factors, proved_by_degree_patterns, split_by_support};
 use super::CasError;
+use num_bigint::BigInt;
+use num_traits::Zero;
 
 /// Shifts `x -> x + m r` tried until the norm is square-free (`0` only where `g` has `r`).
 const SHIFTS: [i64; 4] = [0, 1, 2, 3];
@@ -335,6 +338,9 @@ fn substitute(g: &Poly, x: AtomId, value: &Poly) -> Poly {
         .fold(Poly::zero(), |acc, c| acc.mul(value).add(c))
 }
 
+/// Points an evaluation gcd tries per variable beyond its degree bound, for unlucky ones.
+const SPARE_POINTS: usize = 6;
+
 /// `g` with the sign of the radical `r` flipped.
 fn conjugate(g: &Poly, r: AtomId) -> Poly {
     Poly::from_terms(g.terms().iter().map(|(m, q)| {
@@ -410,18 +416,53 @@ impl<'a> Field<'a> {
         product
     }
 
-    /// `a / d` over the field, if `d` divides `a`: `a c / N(d)` with `c` the other
-    /// conjugates of `d` and `N(d) = d c` free of the radicals.
+    /// `a / d` over the field, if `d` divides `a`: long division by `d`'s leading term in the
+    /// lexicographic order of the monomials without the radicals, whose coefficient is a
+    /// constant of the field and so invertible (one divisor is a Groebner basis of the ideal it
+    /// generates: the remainder is zero exactly when `d` divides `a`). Where another atom
+    /// reduces (`s^2 -> 1 - c^2`) the monomials are not free: `a c / N(d)` with `c` the other
+    /// conjugates of `d` and `N(d) = d c` free of the radicals, which costs a product of
+    /// `2^k` conjugates.
     fn div(&self, a: &Poly, d: &Poly) -> Option<Poly> {
-        let c = self.conjugates(d);
-        a.mul(&c).div_exact(&d.mul(&c))
+        if !self.monomials_free(a) || !self.monomials_free(d) {
+            let c = self.conjugates(d);
+            return a.mul(&c).div_exact(&d.mul(&c));
+        }
+        let (lead, lc) = self.leading(d)?;
+        let inverse = self.inverse(&lc)?;
+        let mut rest = a.clone();
+        let mut quotient = Poly::zero();
+        let mut steps = 0usize;
+        while let Some((m, c)) = self.leading(&rest) {
+            let q = c.mul(&inverse).mul_mono(&m.div(&lead)?);
+            steps += 1;
+            if steps > limits::MAX_TERMS || !limits::spend((d.len() * q.len()) as u64) {
+                return None;
+            }
+            rest = rest.sub(&d.mul(&q));
+            quotient = quotient.add(&q);
+        }
+        Some(quotient)
     }
 
-    /// `a` times the unit that makes its leading coefficient (lexicographic, the radical
-    /// aside) rational, primitive over `Q`, or that times `r` where its coefficients are
-    /// smaller: one representative of its associates.
-    fn normalized(&self, a: &Poly) -> Poly {
-        // a monomial's factors without the radicals, and its radical part
+    /// Whether no atom of `p` but the radicals reduces, so that its monomials without the
+    /// radicals are those of a free polynomial ring over the field.
+    fn monomials_free(&self, p: &Poly) -> bool {
+        p.atoms()
+            .iter()
+            .all(|x| self.all.contains(x) || matches!(x.reduction(), Reduction::None))
+    }
+
+    /// `1 / c` for a nonzero constant `c` of the field: its other conjugates over its norm.
+    fn inverse(&self, c: &Poly) -> Option<Poly> {
+        let conj = self.conjugates(c);
+        let norm = c.mul(&conj).as_constant().filter(|q| !q.is_zero())?;
+        Some(conj.scale(&norm.recip()))
+    }
+
+    /// The lexicographically greatest monomial of `p` without the radicals, with its
+    /// coefficient (a constant of the field); `None` for zero.
+    fn leading(&self, p: &Poly) -> Option<(Mono, Poly)> {
         let part = |m: &Mono, radical: bool| {
             Mono(
                 m.factors()
@@ -431,21 +472,27 @@ impl<'a> Field<'a> {
                     .collect(),
             )
         };
-        let strip = |m: &Mono| part(m, false);
-        let Some(lead) = a
+        let lead = p
             .terms()
             .iter()
-            .map(|(m, _)| strip(m))
-            .max_by(|x, y| x.lex_cmp(y))
-        else {
-            return a.clone();
-        };
-        let lc = Poly::from_terms(
-            a.terms()
+            .map(|(m, _)| part(m, false))
+            .max_by(|x, y| x.lex_cmp(y))?;
+        let coefficient = Poly::from_terms(
+            p.terms()
                 .iter()
-                .filter(|(m, _)| strip(m) == lead)
+                .filter(|(m, _)| part(m, false) == lead)
                 .map(|(m, q)| (part(m, true), q.clone())),
         );
+        Some((lead, coefficient))
+    }
+
+    /// `a` times the unit that makes its leading coefficient (lexicographic, the radical
+    /// aside) rational, primitive over `Q`, or that times `r` where its coefficients are
+    /// smaller: one representative of its associates.
+    fn normalized(&self, a: &Poly) -> Poly {
+        let Some((_, lc)) = self.leading(a) else {
+            return a.clone();
+        };
         let rational_lead = primitive(&a.mul(&self.conjugates(&lc))).1;
         if self.all.len() > 1 {
             return rational_lead;
@@ -542,7 +589,122 @@ impl<'a> Field<'a> {
         let (Some(pa), Some(pb)) = (self.div(a, &ca), self.div(b, &cb)) else {
             return Poly::one();
         };
-        self.gcd(&ca, &cb).mul(&self.prs(pa, pb, x))
+        let primitive_gcd = match self.gcd_by_values(&pa, &pb, x) {
+            Some(g) => g,
+            None if limits::exhausted() => return Poly::one(),
+            None => self.prs(pa, pb, x),
+        };
+        self.gcd(&ca, &cb).mul(&primitive_gcd)
+    }
+
+    /// The gcd of `a` and `b`, primitive in `x`, by Brown's evaluation and interpolation over
+    /// the field: each other variable in turn set to small integers, the gcds of the images in
+    /// `x` alone by Euclid's algorithm (monic: the field inverts their leading coefficients),
+    /// scaled to the gcd of the inputs' leading coefficients so that images at different
+    /// points agree, and interpolated back. Remainder sequences over `K[y]` swell past any
+    /// budget (a 19-term norm factor and a 12-term polynomial over `Q(sqrt 2, sqrt 3)` ran past
+    /// forty million term products); the images are univariate. A candidate is the gcd when it
+    /// divides both (its degree in `x` is then no more than the gcd's, and an image's is never
+    /// less); `None` when it does not (an unlucky point), a leading coefficient vanishes at
+    /// every point tried, or an atom other than the radicals reduces.
+    fn gcd_by_values(&self, a: &Poly, b: &Poly, x: AtomId) -> Option<Poly> {
+        if !self.monomials_free(a) || !self.monomials_free(b) {
+            return None;
+        }
+        let lead = |p: &Poly| p.coefficients_in(x).pop().unwrap_or_else(Poly::zero);
+        let gamma = self.gcd(&lead(a), &lead(b));
+        let h = self.scaled_gcd(a, b, x, &gamma)?;
+        let g = self.primitive_in(&h, x);
+        (self.div(a, &g).is_some() && self.div(b, &g).is_some()).then_some(g)
+    }
+
+    /// A candidate for `gamma gcd(a, b) / lc(gcd(a, b))` (leading coefficient in `x` equal to
+    /// `gamma`, a multiple of the gcd's), from images at points of the other variables.
+    fn scaled_gcd(&self, a: &Poly, b: &Poly, x: AtomId, gamma: &Poly) -> Option<Poly> {
+        let others = |p: &Poly| {
+            let mut v = p.atoms();
+            v.retain(|y| *y != x && !self.all.contains(y));
+            v
+        };
+        let Some(&y) = others(a).union(&others(b)).last() else {
+            return self.univariate_gcd(a, b, x).map(|g| g.mul(gamma));
+        };
+        let bound = (a.degree(y).min(b.degree(y)) + gamma.degree(y)) as usize;
+        let (da, db) = (a.degree(x), b.degree(x));
+        let mut degree = u32::MAX;
+        let mut points: Vec<Q> = Vec::new();
+        let mut interpolant = Poly::zero();
+        for point in 1..=(bound + 1 + SPARE_POINTS) as i64 {
+            if !limits::spend((a.len() + b.len()) as u64) {
+                return None;
+            }
+            let point = BigInt::from(point);
+            let at = |p: &Poly| evaluate(p, y, &point);
+            let (av, bv, gv) = (at(a), at(b), at(gamma));
+            if gv.is_zero() || av.degree(x) != da || bv.degree(x) != db {
+                continue;
+            }
+            let image = self.scaled_gcd(&av, &bv, x, &gv)?;
+            let d = image.degree(x);
+            if d > degree {
+                continue; // unlucky: the image's gcd is larger than the gcd's image
+            }
+            if d < degree {
+                // every earlier point was unlucky
+                degree = d;
+                points.clear();
+                interpolant = Poly::zero();
+            }
+            // Newton's step: add (image - H(v)) / prod(v - v_i) * prod(y - v_i)
+            let v = Q::from_integer(point.clone());
+            let mut basis = Poly::one();
+            let mut scale = Q::from_integer(1.into());
+            for u in &points {
+                basis = basis.mul(&Poly::atom(y).sub(&Poly::constant(u.clone())));
+                scale = &scale * &(&v - u);
+            }
+            let correction = image.sub(&at(&interpolant));
+            interpolant = interpolant.add(&basis.mul(&correction).scale(&scale.recip()));
+            points.push(v);
+            if degree == 0 {
+                return Some(gamma.clone());
+            }
+            if points.len() > bound {
+                return Some(interpolant);
+            }
+        }
+        None
+    }
+
+    /// The monic gcd of `a` and `b` in `x` alone over the field (Euclid's algorithm).
+    fn univariate_gcd(&self, a: &Poly, b: &Poly, x: AtomId) -> Option<Poly> {
+        let (mut a, mut b) = (self.monic(a, x)?, self.monic(b, x)?);
+        if a.degree(x) < b.degree(x) {
+            std::mem::swap(&mut a, &mut b);
+        }
+        while !b.is_zero() {
+            // a mod b, b monic
+            let db = b.degree(x);
+            let mut r = a;
+            while !r.is_zero() && r.degree(x) >= db {
+                let k = r.degree(x);
+                let c = r.coefficients_in(x).pop()?;
+                if !limits::spend((b.len() * c.len()) as u64 + 1) {
+                    return None;
+                }
+                r = r.sub(&b.mul(&c).mul_mono(&Mono::atom(x, k - db)));
+            }
+            a = b;
+            b = if r.is_zero() { r } else { self.monic(&r, x)? };
+        }
+        Some(a)
+    }
+
+    /// `p` divided by its leading coefficient in `x` (a constant of the field); `None` for
+    /// zero.
+    fn monic(&self, p: &Poly, x: AtomId) -> Option<Poly> {
+        let lc = p.coefficients_in(x).pop()?;
+        Some(p.mul(&self.inverse(&lc)?))
     }
 
     /// Whether the content of `p` in `x` is a unit: cheaply where the norms of two
