@@ -256,7 +256,9 @@ fn factorizations_that_need_the_relation() {
 /// Products that earlier went unproved: over `Q(sqrt(2), sqrt(3))` the gcd over the field
 /// of a two-variable norm factor (interpolated from univariate images now), over three
 /// radicals the degree-32 norm's sixteen or more modular factors (recombined by the lattice
-/// now). Each comes back proved, as its two irreducible inputs (up to units of the field).
+/// now), and the degree-48 norm whose 24 modular factors need three of the lattice's columns
+/// (its work was counted at hundreds of times its cost, so the second ran out). Each comes
+/// back proved, as its two irreducible inputs (up to units of the field).
 #[test]
 fn products_that_need_the_lattice_or_the_gcd_by_values_are_proved() {
     for (a, b) in [
@@ -272,6 +274,10 @@ fn products_that_need_the_lattice_or_the_gcd_by_values_are_proved() {
         (
             "sqrt(2) b - 2 sqrt(5) cos(q1)",
             "2 b cos(q1) + 2 sqrt(3) b - 3 sqrt(10)",
+        ),
+        (
+            "2 - 2 cos(q1)^2 - 3 cos(q1) sin(q1) - 2 sqrt(15)",
+            "4 - 2 sqrt(2) sin(q1) - sqrt(5)",
         ),
     ] {
         let p = poly(a).mul(&poly(b));

@@ -57,7 +57,7 @@ pub(super) fn reduce(mut b: Vec<Vec<BigInt>>) -> Option<Reduced> {
     let (mut k, mut kmax) = (1usize, 0usize);
     let width = b[0].len() as u64;
     while k < n {
-        if !super::limits::spend(n as u64 * width) {
+        if !super::limits::spend(step_work(k, width, &d[kmax.max(1)])) {
             return None;
         }
         if k > kmax {
@@ -92,6 +92,17 @@ pub(super) fn reduce(mut b: Vec<Vec<BigInt>>) -> Option<Reduced> {
         }
     }
     Some(Reduced { basis: b, d })
+}
+
+/// Machine-word operations counted as one unit of work (one unit stands for about as much
+/// time as a term product of polynomial multiplication).
+const WORD_OPERATIONS_PER_UNIT: u64 = 1024;
+
+/// The work of one step at `k`: its size reductions are about `k` row operations of `width`
+/// entries, on numbers about as long as the Gram determinants.
+fn step_work(k: usize, width: u64, d: &BigInt) -> u64 {
+    let words = d.bits() / 64 + 1;
+    ((k as u64 + 1) * width * words).div_ceil(WORD_OPERATIONS_PER_UNIT)
 }
 
 /// `b_k -= round(mu[k][l]) b_l`, with its Gram-Schmidt data.
