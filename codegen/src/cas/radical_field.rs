@@ -401,17 +401,17 @@ impl<'a> Field<'a> {
     }
 
     /// The product of the conjugates of `d` other than `d` itself (every nonempty set of the
-    /// radicals' signs flipped): `d` times it is the norm, free of the radicals.
+    /// radicals' signs flipped): `d` times it is the norm, free of the radicals. Taken one
+    /// radical at a time: `n_0 = d`, `n_i = n_(i-1) conj_i(n_(i-1))` is free of the first `i`
+    /// radicals, and the product of the `conj_i(n_(i-1))` runs over every nonempty set of
+    /// flips once, so `k` radicals cost `2k` products instead of `2^k - 1` of full size.
     fn conjugates(&self, d: &Poly) -> Poly {
         let mut product = Poly::one();
-        for signs in 1..(1usize << self.all.len()) {
-            let flipped = self
-                .all
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| signs >> i & 1 == 1)
-                .fold(d.clone(), |c, (_, &r)| conjugate(&c, r));
+        let mut norm = d.clone();
+        for &r in self.all {
+            let flipped = conjugate(&norm, r);
             product = product.mul(&flipped);
+            norm = norm.mul(&flipped);
         }
         product
     }
@@ -852,6 +852,36 @@ mod tests {
             OverField::Split(pieces) => pieces,
             other => panic!("{g:?}: {other:?}"),
         }
+    }
+
+    #[test]
+    fn the_conjugates_one_radical_at_a_time_are_every_other_conjugate() {
+        let r = [2, 3, 5].map(|p| AtomId::of(Atom::Radical(p)));
+        let x = sym("x");
+        // x + 2 r2 - r3 r5 + 3 r2 r3 x + 1
+        let d = x
+            .add(&Poly::atom(r[0]).scale(&int(2)))
+            .sub(&Poly::atom(r[1]).mul(&Poly::atom(r[2])))
+            .add(
+                &Poly::atom(r[0])
+                    .mul(&Poly::atom(r[1]))
+                    .mul(&x)
+                    .scale(&int(3)),
+            )
+            .add(&Poly::one());
+        let field = Field::of_all(&r).unwrap();
+        let mut every = Poly::one();
+        for signs in 1..8usize {
+            let flipped = (0..3)
+                .filter(|i| signs >> i & 1 == 1)
+                .fold(d.clone(), |c, i| conjugate(&c, r[i]));
+            every = every.mul(&flipped);
+        }
+        let product = field.conjugates(&d);
+        assert_eq!(product, every);
+        let norm = d.mul(&product);
+        assert!(norm.atoms().iter().all(|a| !r.contains(a)), "{norm:?}");
+        assert_eq!(norm.degree(x.atoms().into_iter().next().unwrap()), 8);
     }
 
     #[test]
