@@ -256,9 +256,11 @@ fn factorizations_that_need_the_relation() {
 /// Products that earlier went unproved: over `Q(sqrt(2), sqrt(3))` the gcd over the field
 /// of a two-variable norm factor (interpolated from univariate images now), over three
 /// radicals the degree-32 norm's sixteen or more modular factors (recombined by the lattice
-/// now), and the degree-48 norm whose 24 modular factors need three of the lattice's columns
-/// (its work was counted at hundreds of times its cost, so the second ran out). Each comes
-/// back proved, as its two irreducible inputs (up to units of the field).
+/// now), the degree-48 norm whose 24 modular factors need three of the lattice's columns
+/// (its work was counted at hundreds of times its cost, so the second ran out), and over
+/// three and four radicals the gcd over the field that turns a norm factor into a factor
+/// (Euclid over `K` ran out of budget; modulo primes now). Each comes back proved, as its two
+/// irreducible inputs (up to units of the field).
 #[test]
 fn products_that_need_the_lattice_or_the_gcd_by_values_are_proved() {
     for (a, b) in [
@@ -279,13 +281,19 @@ fn products_that_need_the_lattice_or_the_gcd_by_values_are_proved() {
             "2 - 2 cos(q1)^2 - 3 cos(q1) sin(q1) - 2 sqrt(15)",
             "4 - 2 sqrt(2) sin(q1) - sqrt(5)",
         ),
+        // the gcd over the field by Euclid ran out of budget (modulo primes now)
+        ("cos(q1) sin(q1) + sqrt(14)", "cos(q1) sin(q1) - 2 sqrt(10)"),
+        (
+            "sqrt(5) cos(q1) + 2 sqrt(2) sin(q1)",
+            "3 sqrt(3) cos(q1) + sqrt(5) + 2 sqrt(7)",
+        ),
     ] {
         let p = poly(a).mul(&poly(b));
         let f = factor_trig(&p).unwrap();
         assert_eq!(f.product(), p, "({a}) ({b})");
         assert!(f.proved, "({a}) ({b}) = {}", print::text(&f.to_expr()));
         // a unit of the field (a radical alone) may stand as a factor of its own
-        let radicals = poly("sqrt(2) + sqrt(3) + sqrt(5)").atoms();
+        let radicals = poly("sqrt(2) + sqrt(3) + sqrt(5) + sqrt(7)").atoms();
         let proper: Vec<_> = f
             .factors
             .iter()

@@ -48,6 +48,7 @@ mod parse;
 mod poly;
 pub mod print;
 mod radical_field;
+mod radical_gcd;
 mod rational;
 mod symbol;
 mod trig_factor;

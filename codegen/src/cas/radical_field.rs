@@ -678,6 +678,12 @@ impl<'a> Field<'a> {
 
     /// The monic gcd of `a` and `b` in `x` alone over the field (Euclid's algorithm).
     fn univariate_gcd(&self, a: &Poly, b: &Poly, x: AtomId) -> Option<Poly> {
+        // modulo primes first (no growth of coefficients), checked by division
+        if let Some(g) = super::radical_gcd::monic_gcd(a, b, x, self.all) {
+            if self.div(a, &g).is_some() && self.div(b, &g).is_some() {
+                return Some(g);
+            }
+        }
         let (mut a, mut b) = (self.monic(a, x)?, self.monic(b, x)?);
         if a.degree(x) < b.degree(x) {
             std::mem::swap(&mut a, &mut b);
