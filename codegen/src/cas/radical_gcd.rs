@@ -213,9 +213,13 @@ pub(super) fn monic_gcd(a: &Poly, b: &Poly, x: AtomId, radicals: &[AtomId]) -> O
     let mut modulus = BigInt::one();
     let mut degree = usize::MAX;
     let mut previous: Option<Poly> = None;
+    // a prime's images: every term mapped, and Euclid on dense vectors of the degrees' length
+    // (about 64 products modulo the prime to a unit)
+    let (da, db) = (u64::from(a.degree(x)) + 1, u64::from(b.degree(x)) + 1);
+    let per_prime =
+        ((a.len() + b.len()) as u64 + (da * db).div_ceil(64)).saturating_mul(embeddings as u64);
     for (p, roots) in primes(&radicands).take(MAX_PRIMES) {
-        let work = ((a.len() + b.len()) * embeddings) as u64;
-        if !limits::spend(work) {
+        if !limits::spend(per_prime) {
             return None;
         }
         let mut images = Vec::with_capacity(embeddings);
@@ -345,5 +349,25 @@ mod tests {
             monic_gcd(&px.add(&r3), &px.sub(&r3), x, &r),
             Some(Poly::one())
         );
+    }
+
+    #[test]
+    fn a_sparse_input_of_high_degree_is_charged_by_its_degree() {
+        let x = AtomId::of(Atom::Sym(Symbol::constant("x")));
+        let r: Vec<AtomId> = [2, 3]
+            .iter()
+            .map(|&p| AtomId::of(Atom::Radical(p)))
+            .collect();
+        let power = |e: u32| Poly::from_terms([(Mono::atom(x, e), Q::from_i64(1))]);
+        let a = power(4000).add(&Poly::atom(r[0]));
+        let b = power(3999).add(&Poly::atom(r[1]));
+        // two terms each, but Euclid on dense vectors of 4,000 entries: past this budget
+        let out = limits::with_work_limit(100_000, || {
+            Ok::<_, crate::cas::CasError>(monic_gcd(&a, &b, x, &r))
+        });
+        assert!(matches!(
+            out,
+            Err(crate::cas::CasError::TooLarge(_)) | Ok(None)
+        ));
     }
 }
