@@ -312,6 +312,32 @@ fn products_that_need_the_lattice_or_the_gcd_by_values_are_proved() {
     }
 }
 
+/// A factor of degree one in some variable with no content over the field is irreducible
+/// there, however many radicals: over five, both products come back proved at once (they went
+/// through norms of degree 32 in two variables before, and ran out of budget).
+#[test]
+fn a_linear_factor_over_five_radicals_is_proved_without_its_norm() {
+    for (a, b) in [
+        (
+            "2 sqrt(14) + 2 sqrt(33)",
+            "2 sqrt(7) b + 3 sqrt(3) sin(q1) + sqrt(10)",
+        ),
+        ("-2 sqrt(2) b - sqrt(3) cos(q1) - sqrt(55)", "3 sqrt(21)"),
+    ] {
+        let p = poly(a).mul(&poly(b));
+        let f = factor_trig(&p).unwrap();
+        assert_eq!(f.product(), p, "({a}) ({b})");
+        assert!(f.proved, "({a}) ({b}) = {}", print::text(&f.to_expr()));
+        let radicals = poly("sqrt(2) + sqrt(3) + sqrt(5) + sqrt(7) + sqrt(11)").atoms();
+        let proper = f
+            .factors
+            .iter()
+            .filter(|(h, _)| !h.atoms().is_subset(&radicals))
+            .count();
+        assert_eq!(proper, 1, "({a}) ({b}) = {}", print::text(&f.to_expr()));
+    }
+}
+
 #[test]
 fn past_its_budget_the_free_factorization_comes_back_marked_unproved() {
     let p = poly("(a3 sin(q3) + d4 cos(q3)) (a2 cos(q2) + a3 cos(q2 + q3) - d4 sin(q2 + q3)) b");

@@ -83,6 +83,11 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
         return OverField::Irreducible;
     };
     let unit_content = field.content_is_unit(g, x);
+    // of degree one in `x` with no content over `K`: a factor of degree zero in `x` would
+    // divide the content, so there is none but a unit
+    if unit_content && g.degree(x) == 1 {
+        return OverField::Irreducible;
+    }
     // the cheap proof first: the norm's images modulo the prime, and no content over `K`
     if let [r] = radicals {
         if unit_content && !rational && proved_by_norm_images(g, x, *r) {
