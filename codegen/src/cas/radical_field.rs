@@ -426,8 +426,8 @@ impl<'a> Field<'a> {
     /// constant of the field and so invertible (one divisor is a Groebner basis of the ideal it
     /// generates: the remainder is zero exactly when `d` divides `a`). Where another atom
     /// reduces (`s^2 -> 1 - c^2`) the monomials are not free: `a c / N(d)` with `c` the other
-    /// conjugates of `d` and `N(d) = d c` free of the radicals, which costs a product of
-    /// `2^k` conjugates.
+    /// conjugates of `d` and `N(d) = d c` free of the radicals, which costs `2k` products
+    /// of growing size ([`Self::conjugates`]).
     fn div(&self, a: &Poly, d: &Poly) -> Option<Poly> {
         if !self.monomials_free(a) || !self.monomials_free(d) {
             let c = self.conjugates(d);

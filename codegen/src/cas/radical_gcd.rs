@@ -13,6 +13,7 @@
 
 use super::atom::{AtomId, Reduction};
 use super::limits;
+use super::modular::trim;
 use super::number::Q;
 use super::poly::{Mono, Poly};
 use num_bigint::BigInt;
@@ -143,12 +144,6 @@ fn image(
     Some(out)
 }
 
-fn trim(a: &mut Vec<u64>) {
-    while a.last() == Some(&0) {
-        a.pop();
-    }
-}
-
 /// The monic gcd of `a` and `b` in `F_p[x]` (coefficients ascending).
 fn gcd_mod(mut a: Vec<u64>, mut b: Vec<u64>, p: u64) -> Vec<u64> {
     while !b.is_empty() {
@@ -231,7 +226,7 @@ pub(super) fn monic_gcd(a: &Poly, b: &Poly, x: AtomId, radicals: &[AtomId]) -> O
                 break;
             };
             // a leading coefficient that vanishes here: an unlucky prime
-            if ia.len() != a.degree(x) as usize + 1 || ib.len() != b.degree(x) as usize + 1 {
+            if ia.len() as u64 != da || ib.len() as u64 != db {
                 break;
             }
             images.push(gcd_mod(ia, ib, p));
@@ -252,8 +247,17 @@ pub(super) fn monic_gcd(a: &Poly, b: &Poly, x: AtomId, radicals: &[AtomId]) -> O
         if d <= 1 {
             return Some(Poly::one());
         }
-        // the coordinates c_S of each coefficient modulo p, by the inverse Hadamard transform
-        let half = inv(embeddings as u64, p);
+        // the coordinates c_S of each coefficient modulo p, by the inverse Hadamard transform:
+        // the signed sum over the sign choices, over 2^k and over the product of S's roots
+        let transform_scale = inv(embeddings as u64, p);
+        let set_scales: Vec<u64> = (0..embeddings)
+            .map(|set| {
+                let roots_product = (0..k)
+                    .filter(|j| set >> j & 1 == 1)
+                    .fold(1u64, |acc, j| mul(acc, roots[j], p));
+                mul(transform_scale, inv(roots_product, p), p)
+            })
+            .collect();
         let mut coordinates = vec![vec![0u64; embeddings]; d];
         for (i, coordinate) in coordinates.iter_mut().enumerate() {
             for (set, c) in coordinate.iter_mut().enumerate() {
@@ -266,10 +270,7 @@ pub(super) fn monic_gcd(a: &Poly, b: &Poly, x: AtomId, radicals: &[AtomId]) -> O
                         (sum + g[i]) % p
                     };
                 }
-                let roots_product = (0..k)
-                    .filter(|j| set >> j & 1 == 1)
-                    .fold(1u64, |acc, j| mul(acc, roots[j], p));
-                *c = mul(mul(sum, half, p), inv(roots_product, p), p);
+                *c = mul(sum, set_scales[set], p);
             }
         }
         // the Chinese remainder theorem with the primes before
