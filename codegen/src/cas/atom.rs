@@ -84,6 +84,9 @@ struct Table {
     /// Each atom's display key, made once: sorting compares keys many times (and printing a
     /// large opaque argument each time took minutes).
     display_keys: FxHashMap<(u32, u32), DisplayKey>,
+    /// Each atom's expression, made on first use: the readable forms and the code emitters
+    /// turn atoms into expressions tens of thousands of times an expansion.
+    exprs: Vec<Option<Expr>>,
 }
 
 thread_local! {
@@ -128,6 +131,7 @@ impl Drop for AtomScope {
             let mark = self.mark;
             t.reductions.truncate(mark);
             t.generations.truncate(mark);
+            t.exprs.truncate(mark);
             t.generation = next;
             t.display_keys.retain(|&(k, _), _| (k as usize) < mark);
         });
@@ -225,6 +229,28 @@ impl AtomId {
 
     /// The atom as an expression.
     pub fn to_expr(self) -> Expr {
+        let known = TABLE.with(|t| {
+            let t = t.borrow();
+            let i = self.slot(&t)?;
+            t.exprs.get(i)?.clone()
+        });
+        if let Some(e) = known {
+            return e;
+        }
+        let e = self.make_expr();
+        TABLE.with(|t| {
+            let mut t = t.borrow_mut();
+            if let Some(i) = self.slot(&t) {
+                if t.exprs.len() <= i {
+                    t.exprs.resize(i + 1, None);
+                }
+                t.exprs[i] = Some(e.clone());
+            }
+        });
+        e
+    }
+
+    fn make_expr(self) -> Expr {
         match &*self.atom() {
             Atom::Sym(s) => Expr::sym(s),
             Atom::Cos(s) => Expr::sym(s).cos(),

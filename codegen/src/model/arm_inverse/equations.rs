@@ -5,14 +5,33 @@
 use crate::cas::number::int;
 use crate::cas::{CasError, Matrix, Poly, Symbol};
 use crate::model::decl::ChainDecl;
+use std::rc::Rc;
 
 /// One scalar equation `poly = 0` of a split.
 pub(super) struct Equation {
     pub(super) poly: Poly,
-    pub(super) source: String,
+    pub(super) source: Source,
     pub(super) length_scaled: bool,
     /// The joints it involves, bit `j` for joint `j` (an arm has six).
     pub(super) joints: u64,
+}
+
+/// Where an equation comes from: an entry of a split, or its translation's squared length.
+/// Written out only for the steps chosen (an arm has hundreds of equations).
+pub(super) struct Source {
+    /// The split, `A1^-1 T = A2 A3` (shared by its equations).
+    split: Rc<str>,
+    /// The entry's row and column (from 1), `None` for the squared length.
+    entry: Option<(usize, usize)>,
+}
+
+impl std::fmt::Display for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.entry {
+            Some((r, c)) => write!(f, "entry ({r}, {c}) of {}", self.split),
+            None => write!(f, "the squared length of the translation of {}", self.split),
+        }
+    }
 }
 
 pub(super) fn unsupported(msg: String) -> CasError {
@@ -168,7 +187,7 @@ pub(super) fn equations(
         for m in k + 1..=n {
             middle = middle.mul(&elems[m - 1])?;
             let lhs = &sides[m];
-            let split = format!(
+            let split: Rc<str> = Rc::from(format!(
                 "{}T{} = {}",
                 names[..k]
                     .iter()
@@ -181,14 +200,17 @@ pub(super) fn equations(
                     .map(|s| format!(" {s}^-1"))
                     .collect::<String>(),
                 names[k..m].join(" ")
-            );
+            ));
             for r in 0..3 {
                 for c in 0..4 {
                     let poly = lhs.get(r, c).sub(middle.get(r, c));
                     if !poly.is_zero() {
                         out.push(Equation {
                             poly,
-                            source: format!("entry ({}, {}) of {split}", r + 1, c + 1),
+                            source: Source {
+                                split: split.clone(),
+                                entry: Some((r + 1, c + 1)),
+                            },
                             length_scaled: c == 3,
                             joints: 0,
                         });
@@ -202,7 +224,7 @@ pub(super) fn equations(
             if !poly.is_zero() {
                 out.push(Equation {
                     poly,
-                    source: format!("the squared length of the translation of {split}"),
+                    source: Source { split, entry: None },
                     length_scaled: true,
                     joints: 0,
                 });

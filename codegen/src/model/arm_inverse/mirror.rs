@@ -145,6 +145,7 @@ mod tests {
             on_poses: None,
             length_scaled: false,
             mirror: None,
+            used: Vec::new(),
         }
     }
 

@@ -61,6 +61,8 @@ pub struct ArmStep {
     pub length_scaled: bool,
     /// Its value at the second root of an earlier two-root step, from its value at the first.
     pub mirror: Option<StepMirror>,
+    /// The equations used (by index among the arm's), in the order of the coefficients.
+    used: Vec<usize>,
 }
 
 /// The derived inverse.
@@ -188,21 +190,22 @@ fn best_step<'a>(
     samples: &mut Samples,
     known: &mut TrigCandidates<'a>,
 ) -> Result<Option<Ranked>, CasError> {
-    let step = |kind, coefficients: Vec<Poly>, used: &[&Equation]| ArmStep {
+    let step = |kind, coefficients: Vec<Poly>, used: &[(usize, &Equation)]| ArmStep {
         joint: x.clone(),
         kind,
         coefficients,
-        sources: used.iter().map(|e| e.source.clone()).collect(),
+        sources: used.iter().map(|(_, e)| e.source.to_string()).collect(),
         on_poses: None,
-        length_scaled: used.iter().any(|e| e.length_scaled),
+        length_scaled: used.iter().any(|(_, e)| e.length_scaled),
         mirror: None,
+        used: used.iter().map(|&(k, _)| k).collect(),
     };
     // a step is built (its coefficients cloned) only when it ranks better than the best so
     // far: the pairs alone are quadratic in the equations
     let mut best: Option<Ranked> = None;
     let better = |best: &Option<Ranked>, rank: Rank| best.as_ref().is_none_or(|(r, _)| rank < *r);
     if x.kind() == SymbolKind::Prismatic {
-        for &(_, e) in equations {
+        for &(k, e) in equations {
             let Some(c) = polynomial_form(e, x) else {
                 continue;
             };
@@ -217,14 +220,18 @@ fn best_step<'a>(
             if c.len() == 2 {
                 let rank = (u8::from(!b.constant), b.depends, cost);
                 if better(&best, rank) {
-                    let s = step(ArmStepKind::Linear, vec![c[1].clone(), c[0].clone()], &[e]);
+                    let s = step(
+                        ArmStepKind::Linear,
+                        vec![c[1].clone(), c[0].clone()],
+                        &[(k, e)],
+                    );
                     best = Some((rank, s));
                 }
             } else if better(&best, (2, 0, cost)) {
                 let s = step(
                     ArmStepKind::Quadratic,
                     vec![c[2].clone(), c[1].clone(), c[0].clone()],
-                    &[e],
+                    &[(k, e)],
                 );
                 best = Some(((2, 0, cost), s));
             }
@@ -246,7 +253,7 @@ fn best_step<'a>(
     for (k, e, f, cost) in &known.forms[old..] {
         let rank = (2, 0, *cost);
         if beats(&known.best, rank, (*k, 0)) {
-            let s = step(ArmStepKind::Trig, f.coefficients.clone(), &[e]);
+            let s = step(ArmStepKind::Trig, f.coefficients.clone(), &[(*k, e)]);
             known.best = Some((rank, (*k, 0), s));
         }
     }
@@ -302,7 +309,7 @@ fn best_step<'a>(
             if beats(&best, rank, (*k, *l)) {
                 let mut coefficients = f.coefficients.clone();
                 coefficients.extend(h.coefficients.iter().cloned());
-                let s = step(ArmStepKind::Pair, coefficients, &[e, g]);
+                let s = step(ArmStepKind::Pair, coefficients, &[(*k, e), (*l, g)]);
                 best = Some((rank, (*k, *l), s));
             }
         }
@@ -484,11 +491,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
             )));
         };
         // the equations in the order of the step's coefficients
-        let used: Vec<&Equation> = step
-            .sources
-            .iter()
-            .filter_map(|source| all.iter().find(|e| e.source == *source))
-            .collect();
+        let used: Vec<&Equation> = step.used.iter().filter_map(|&k| all.get(k)).collect();
         step.on_poses = Some(confirm(&step, &used, &on_poses)?);
         if let Some(i) = joints.iter().position(|j| *j == step.joint) {
             solved[i] = true;

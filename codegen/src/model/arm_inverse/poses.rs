@@ -51,24 +51,21 @@ impl OnPoses {
     }
 }
 
-/// `E_0 E_1 ... E_n` at a point, row-major: the product of the elements' values, where the
-/// end transform's polynomials are each far longer than an element's entries.
-fn end_transform_at(
-    elems: &[Matrix],
-    value: &dyn Fn(&Symbol) -> Option<f64>,
-) -> Result<[f64; 16], CasError> {
+/// `E_0 E_1 ... E_n` from the elements' values at a point, row-major: the product of the
+/// elements' values, where the end transform's polynomials are each far longer than an
+/// element's entries.
+fn end_transform_of(values: &[Vec<f64>]) -> [f64; 16] {
     let mut m = [0.0; 16];
     for k in 0..4 {
         m[5 * k] = 1.0;
     }
-    for e in elems {
-        let v = e.eval(value)?;
+    for v in values {
         m = std::array::from_fn(|i| {
             let (r, c) = (i / 4, i % 4);
             (0..4).map(|k| m[4 * r + k] * v[4 * k + c]).sum()
         });
     }
-    Ok(m)
+    m
 }
 
 /// Sample poses the arm reaches, to rank candidate steps quickly: each a configuration with
@@ -101,6 +98,16 @@ impl Samples {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
+        // which elements each joint moves: a one-joint move evaluates only those again
+        let moved_by: Vec<Vec<bool>> = joints
+            .iter()
+            .map(|j| {
+                elems
+                    .iter()
+                    .map(|e| e.entries().iter().any(|p| p.involves(j)))
+                    .collect()
+            })
+            .collect();
         let mut values = Vec::new();
         for _ in 0..SAMPLES {
             let mut base = FxHashMap::default();
@@ -120,9 +127,22 @@ impl Samples {
                 moved.insert(j.name().to_string(), base[j.name()] + 0.7 + next());
                 row.push(moved);
             }
-            for v in &mut row {
+            let mut at_base: Vec<Vec<f64>> = Vec::with_capacity(elems.len());
+            for (index, v) in row.iter_mut().enumerate() {
                 let lookup = |s: &Symbol| v.get(s.name()).copied();
-                let m = end_transform_at(elems, &lookup)?;
+                // the configuration itself, or it with joint `index - 1` moved
+                let moved = index.checked_sub(1).map(|j| &moved_by[j]);
+                let mut at = Vec::with_capacity(elems.len());
+                for (k, e) in elems.iter().enumerate() {
+                    match moved {
+                        Some(moves) if !moves[k] => at.push(at_base[k].clone()),
+                        _ => at.push(e.eval(&lookup)?),
+                    }
+                }
+                let m = end_transform_of(&at);
+                if moved.is_none() {
+                    at_base = at;
+                }
                 for k in 0..12 {
                     let x = if k < 9 {
                         m[4 * (k / 3) + k % 3]
@@ -267,16 +287,19 @@ pub(super) fn pair_behaviour(
         &b2.values[..n],
     );
     let (d, t) = (&mut det.values[..n], &mut tol[..n]);
-    let first = a1[0] * b2[0] - a2[0] * b1[0];
-    let (mut zero, mut constant) = (true, true);
+    // the values and tolerances first, in a loop without branches (it vectorizes), then the
+    // tests, which mostly fail within a few points
     for k in 0..n {
         let (p, q) = (a1[k] * b2[k], a2[k] * b1[k]);
-        let (v, tk) = (p - q, tolerance(p.abs() + q.abs()));
-        zero &= v.abs() <= tk;
-        constant &= (v - first).abs() <= tk;
-        d[k] = v;
-        t[k] = tk;
+        d[k] = p - q;
+        t[k] = tolerance(p.abs() + q.abs());
     }
+    let first = d.first().copied().unwrap_or(0.0);
+    let zero = d.iter().zip(t.iter()).all(|(v, tk)| v.abs() <= *tk);
+    let constant = d
+        .iter()
+        .zip(t.iter())
+        .all(|(v, tk)| (v - first).abs() <= *tk);
     Behaviour {
         zero,
         constant,
