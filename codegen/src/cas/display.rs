@@ -100,7 +100,7 @@ fn horner(p: Poly) -> Expr {
         return Expr::mul_all([Expr::num(c), horner(q)]);
     }
     // how many terms each atom is in, in the order of the atoms (a handful per polynomial)
-    let mut counts: Vec<(AtomId, usize)> = Vec::new();
+    let mut counts: Vec<(AtomId, usize)> = Vec::with_capacity(8);
     for (m, _) in q.terms() {
         for (a, _) in m.factors() {
             match counts.iter_mut().find(|(b, _)| b == a) {
@@ -117,7 +117,7 @@ fn horner(p: Poly) -> Expr {
     let Some(&(a, _)) = best else {
         return q.to_expr();
     };
-    let (mut with, mut without) = (Vec::new(), Vec::new());
+    let (mut with, mut without) = (Vec::with_capacity(q.len()), Vec::with_capacity(q.len()));
     for (m, c) in q.into_terms() {
         if m.degree(a) > 0 {
             with.push((m, c));

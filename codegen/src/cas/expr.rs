@@ -263,7 +263,8 @@ impl Expr {
 
     /// A sum, flattened, with its numeric terms folded into one trailing constant.
     pub fn add_all<I: IntoIterator<Item = Expr>>(terms: I) -> Expr {
-        let mut out = Vec::new();
+        let terms = terms.into_iter();
+        let mut out = Vec::with_capacity(terms.size_hint().0 + 1);
         let mut constant = Q::zero();
         for t in terms {
             match t.node() {
@@ -291,7 +292,8 @@ impl Expr {
 
     /// A product, flattened, with its numeric factors folded into one leading coefficient.
     pub fn mul_all<I: IntoIterator<Item = Expr>>(factors: I) -> Expr {
-        let mut out = Vec::new();
+        let factors = factors.into_iter();
+        let mut out = Vec::with_capacity(factors.size_hint().0 + 1);
         let mut coeff = Q::one();
         for f in factors {
             match f.node() {

@@ -170,9 +170,16 @@ impl Mono {
     }
     /// The atoms in display order with their exponents.
     pub fn display_factors(&self) -> Factors {
-        let mut v = self.0.clone();
-        v.sort_by_cached_key(|(a, _)| a.display_key());
-        v
+        // keyed on the stack: a monomial has a handful of factors, and `sort_by_cached_key`
+        // would allocate its keys on the heap for each one (ties keep their order)
+        let mut keyed: SmallVec<[(DisplayKey, usize); INLINE_FACTORS]> = self
+            .0
+            .iter()
+            .enumerate()
+            .map(|(k, (a, _))| (a.display_key(), k))
+            .collect();
+        keyed.sort_unstable();
+        keyed.iter().map(|&(_, k)| self.0[k]).collect()
     }
 }
 
@@ -767,7 +774,8 @@ pub(crate) fn display_sort_key(m: &Mono) -> Vec<(DisplayKey, std::cmp::Reverse<u
 }
 
 pub(crate) fn mono_expr(m: &Mono, q: &Q) -> Expr {
-    let mut factors = vec![Expr::num(q.clone())];
+    let mut factors = Vec::with_capacity(m.0.len() + 1);
+    factors.push(Expr::num(q.clone()));
     for (a, e) in m.display_factors() {
         factors.push(a.to_expr().pow(e as i64));
     }

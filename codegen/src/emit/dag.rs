@@ -261,7 +261,7 @@ impl Dag {
     /// The sum of products `sum a_k b_k`: zero terms skipped, signs of negated factors folded
     /// into subtractions, positive terms first.
     pub fn dot(&mut self, pairs: &[(NodeId, NodeId)]) -> NodeId {
-        let mut terms: Vec<(bool, NodeId)> = Vec::new();
+        let mut terms: Vec<(bool, NodeId)> = Vec::with_capacity(pairs.len());
         for &(a, b) in pairs {
             if self.is_zero(a) || self.is_zero(b) {
                 continue;

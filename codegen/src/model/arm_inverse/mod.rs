@@ -78,15 +78,21 @@ fn size(ps: &[Poly]) -> usize {
     ps.iter().map(Poly::len).sum()
 }
 
+/// The joint a step solves for, with its cosine's and sine's atoms and its bit in the joint
+/// masks, made once per joint rather than once per equation looked at.
+struct Unknown<'a> {
+    symbol: &'a Symbol,
+    cos: AtomId,
+    sin: AtomId,
+    bit: u64,
+}
+
 /// `a cos x + b sin x + c` with `a`, `b`, `c` free of `x`, read off the terms: each is `cos x`
 /// or `sin x` (to the first power, not both) times a monomial free of `x`, or free of `x`
-/// (the recombination is checked only for the steps chosen, in [`confirm`]).
-fn trig_form(e: &Equation, x: &Symbol) -> Option<Vec<Poly>> {
-    let (cos, sin) = (
-        AtomId::of(Atom::Cos(x.clone())),
-        AtomId::of(Atom::Sin(x.clone())),
-    );
-    let mut free: FxHashMap<AtomId, bool> = FxHashMap::default();
+/// (the recombination is checked only for the steps chosen, in [`confirm`]). `involved`
+/// holds the joints each atom involves (bit `j` for joint `j`).
+fn trig_form(e: &Equation, x: &Unknown, involved: &FxHashMap<AtomId, u64>) -> Option<Vec<Poly>> {
+    let (cos, sin) = (x.cos, x.sin);
     let mut parts: [Vec<(Mono, Q)>; 3] = Default::default();
     for (m, q) in e.poly.terms() {
         let (dc, ds) = (m.degree(cos), m.degree(sin));
@@ -104,7 +110,10 @@ fn trig_form(e: &Equation, x: &Symbol) -> Option<Vec<Poly>> {
                 .collect(),
         );
         for &(a, _) in rest.factors() {
-            if !*free.entry(a).or_insert_with(|| !a.involves(x)) {
+            let free = involved
+                .get(&a)
+                .map_or_else(|| !a.involves(x.symbol), |mask| mask & x.bit == 0);
+            if !free {
                 return None;
             }
         }
@@ -157,10 +166,11 @@ struct TrigCandidates<'a> {
 /// says nothing of `x` there).
 fn trig_form_sampled(
     e: &Equation,
-    x: &Symbol,
+    x: &Unknown,
+    involved: &FxHashMap<AtomId, u64>,
     samples: &mut Samples,
 ) -> Result<Option<TrigForm>, CasError> {
-    let Some(c) = trig_form(e, x) else {
+    let Some(c) = trig_form(e, x, involved) else {
         return Ok(None);
     };
     if c[0].is_zero() && c[1].is_zero() {
@@ -185,11 +195,13 @@ type Ranked = (Rank, ArmStep);
 
 /// The best step for `x` from the equations in which it is the only unknown left.
 fn best_step<'a>(
-    x: &Symbol,
+    unknown: &Unknown,
+    involved: &FxHashMap<AtomId, u64>,
     equations: &[(usize, &'a Equation)],
     samples: &mut Samples,
     known: &mut TrigCandidates<'a>,
 ) -> Result<Option<Ranked>, CasError> {
+    let x = unknown.symbol;
     let step = |kind, coefficients: Vec<Poly>, used: &[(usize, &Equation)]| ArmStep {
         joint: x.clone(),
         kind,
@@ -241,7 +253,7 @@ fn best_step<'a>(
     let old = known.forms.len();
     for &(k, e) in equations {
         if known.looked.insert(k) {
-            if let Some(f) = trig_form_sampled(e, x, samples)? {
+            if let Some(f) = trig_form_sampled(e, unknown, involved, samples)? {
                 let cost = size(&f.coefficients);
                 known.forms.push((k, e, f, cost));
             }
@@ -445,22 +457,36 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     let mut samples = Samples::new(decl, &joints, &pose, &elems)?;
     let mut solved = vec![false; joints.len()];
     let mut known: Vec<TrigCandidates> = joints.iter().map(|_| TrigCandidates::default()).collect();
+    let unknowns: Vec<Unknown> = joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| Unknown {
+            symbol: j,
+            cos: AtomId::of(Atom::Cos(j.clone())),
+            sin: AtomId::of(Atom::Sin(j.clone())),
+            bit: 1 << k,
+        })
+        .collect();
+    // the equations in which one unknown is left, refilled for each joint at each stage
+    let mut alone: Vec<(usize, &Equation)> = Vec::with_capacity(all.len());
     let mut steps: Vec<ArmStep> = Vec::new();
     while steps.len() < joints.len() {
         let mut best: Option<((u8, usize, usize), usize, ArmStep)> = None;
         let solved_mask = (0..joints.len())
             .filter(|&j| solved[j])
             .fold(0u64, |mask, j| mask | 1 << j);
-        for (index, x) in joints.iter().enumerate() {
+        for (index, x) in unknowns.iter().enumerate() {
             if solved[index] {
                 continue;
             }
-            let alone: Vec<(usize, &Equation)> = all
-                .iter()
-                .enumerate()
-                .filter(|(_, e)| e.joints & !solved_mask == 1 << index)
-                .collect();
-            if let Some((rank, s)) = best_step(x, &alone, &mut samples, &mut known[index])? {
+            alone.clear();
+            alone.extend(
+                all.iter()
+                    .enumerate()
+                    .filter(|(_, e)| e.joints & !solved_mask == x.bit),
+            );
+            let ranked = best_step(x, &involved, &alone, &mut samples, &mut known[index])?;
+            if let Some((rank, s)) = ranked {
                 if best
                     .as_ref()
                     .is_none_or(|(r, i, _)| (rank, index) < (*r, *i))
