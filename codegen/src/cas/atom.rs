@@ -83,7 +83,7 @@ struct Table {
     ids: FxHashMap<Rc<Atom>, AtomId>,
     /// Each atom's display key, made once: sorting compares keys many times (and printing a
     /// large opaque argument each time took minutes).
-    display_keys: FxHashMap<(u32, u32), DisplayKey>,
+    display_keys: Vec<Option<DisplayKey>>,
     /// Each atom's expression, made on first use: the readable forms and the code emitters
     /// turn atoms into expressions tens of thousands of times an expansion.
     exprs: Vec<Option<Expr>>,
@@ -133,7 +133,7 @@ impl Drop for AtomScope {
             t.generations.truncate(mark);
             t.exprs.truncate(mark);
             t.generation = next;
-            t.display_keys.retain(|&(k, _), _| (k as usize) < mark);
+            t.display_keys.truncate(mark);
         });
     }
 }
@@ -273,13 +273,25 @@ impl AtomId {
     /// lengths, angles, rates, then `c_k` and `s_k` by angle, then opaque atoms. It depends on
     /// content only, so printed output does not depend on the order atoms were made in.
     pub fn display_key(self) -> DisplayKey {
-        // by slot and generation, so a stale id never reads the key of its slot's next atom
-        let id = (self.0, self.1);
-        if let Some(key) = TABLE.with(|t| t.borrow().display_keys.get(&id).cloned()) {
+        // kept by live slot only, so a stale id never reads the key of its slot's next atom
+        let known = TABLE.with(|t| {
+            let t = t.borrow();
+            let i = self.slot(&t)?;
+            t.display_keys.get(i)?.clone()
+        });
+        if let Some(key) = known {
             return key;
         }
         let key = self.make_display_key();
-        TABLE.with(|t| t.borrow_mut().display_keys.insert(id, key.clone()));
+        TABLE.with(|t| {
+            let mut t = t.borrow_mut();
+            if let Some(i) = self.slot(&t) {
+                if t.display_keys.len() <= i {
+                    t.display_keys.resize(i + 1, None);
+                }
+                t.display_keys[i] = Some(key.clone());
+            }
+        });
         key
     }
 

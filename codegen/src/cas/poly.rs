@@ -654,7 +654,11 @@ impl Poly {
     /// The coefficients of `self` as a polynomial in `a`: entry `k` multiplies `a^k`.
     pub fn coefficients_in(&self, a: AtomId) -> Vec<Poly> {
         let deg = self.degree(a) as usize;
-        let mut parts: Vec<Vec<(Mono, Q)>> = vec![Vec::new(); deg + 1];
+        let mut sizes = vec![0usize; deg + 1];
+        for (m, _) in &self.terms {
+            sizes[m.degree(a) as usize] += 1;
+        }
+        let mut parts: Vec<Vec<(Mono, Q)>> = sizes.into_iter().map(Vec::with_capacity).collect();
         for (m, q) in &self.terms {
             let k = m.degree(a);
             let rest = Mono(m.0.iter().copied().filter(|(x, _)| *x != a).collect());
