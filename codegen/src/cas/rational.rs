@@ -15,6 +15,7 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::cmp::Ordering;
 use std::fmt;
 use std::hash::{Hash, Hasher};
+use std::num::NonZeroI64;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// An exact rational number.
@@ -23,10 +24,30 @@ pub struct Q(Repr);
 
 #[derive(Clone, PartialEq, Eq)]
 enum Repr {
-    /// `n / d` in lowest terms with `d > 0`.
-    Small(i64, i64),
+    /// `n / d` in lowest terms with `d > 0`. The denominator is never zero, which leaves
+    /// `Big` room in its place: a coefficient is two words rather than three, and a term
+    /// of a polynomial a sixth smaller.
+    Small(i64, NonZeroI64),
     /// A value whose reduced parts do not both fit in an `i64`.
     Big(Box<BigRational>),
+}
+
+/// The denominator of an integer.
+const ONE: NonZeroI64 = match NonZeroI64::new(1) {
+    Some(one) => one,
+    None => NonZeroI64::MAX,
+};
+
+/// `n / d` in lowest terms with `d > 0` (every caller's `d` is a positive denominator).
+#[inline]
+fn small(n: i64, d: i64) -> Repr {
+    match NonZeroI64::new(d) {
+        Some(d) => Repr::Small(n, d),
+        None => Repr::Big(Box::new(BigRational::new_raw(
+            BigInt::from(n),
+            BigInt::from(d),
+        ))),
+    }
 }
 
 /// `gcd(|a|, |b|)` of two `i64`s (Stein's binary gcd, no division).
@@ -40,7 +61,7 @@ impl Q {
     #[inline]
     fn from_reduced_i128(n: i128, d: i128) -> Q {
         match (i64::try_from(n), i64::try_from(d)) {
-            (Ok(n), Ok(d)) => Q(Repr::Small(n, d)),
+            (Ok(n), Ok(d)) => Q(small(n, d)),
             _ => Q(Repr::Big(Box::new(BigRational::new_raw(
                 BigInt::from(n),
                 BigInt::from(d),
@@ -65,7 +86,7 @@ impl Q {
     /// A reduced big rational, stored small when it fits.
     fn from_big(r: BigRational) -> Q {
         match (r.numer().to_i64(), r.denom().to_i64()) {
-            (Some(n), Some(d)) => Q(Repr::Small(n, d)),
+            (Some(n), Some(d)) => Q(small(n, d)),
             _ => Q(Repr::Big(Box::new(r))),
         }
     }
@@ -73,7 +94,7 @@ impl Q {
     /// The big rational of the same value (for the rare paths past machine words).
     pub fn to_big(&self) -> BigRational {
         match &self.0 {
-            Repr::Small(n, d) => BigRational::new_raw(BigInt::from(*n), BigInt::from(*d)),
+            Repr::Small(n, d) => BigRational::new_raw(BigInt::from(*n), BigInt::from(d.get())),
             Repr::Big(r) => (**r).clone(),
         }
     }
@@ -82,7 +103,7 @@ impl Q {
     #[inline]
     pub fn small_parts(&self) -> Option<(i64, i64)> {
         match self.0 {
-            Repr::Small(n, d) => Some((n, d)),
+            Repr::Small(n, d) => Some((n, d.get())),
             Repr::Big(_) => None,
         }
     }
@@ -104,7 +125,7 @@ impl Q {
     /// The integer `n`.
     pub fn from_integer(n: BigInt) -> Q {
         match n.to_i64() {
-            Some(n) => Q(Repr::Small(n, 1)),
+            Some(n) => Q(Repr::Small(n, ONE)),
             None => Q(Repr::Big(Box::new(BigRational::from_integer(n)))),
         }
     }
@@ -112,7 +133,7 @@ impl Q {
     /// The integer `n`.
     #[inline]
     pub fn from_i64(n: i64) -> Q {
-        Q(Repr::Small(n, 1))
+        Q(Repr::Small(n, ONE))
     }
 
     /// The numerator of the reduced form (its sign is the value's).
@@ -126,7 +147,7 @@ impl Q {
     /// The denominator of the reduced form, positive.
     pub fn denom(&self) -> BigInt {
         match &self.0 {
-            Repr::Small(_, d) => BigInt::from(*d),
+            Repr::Small(_, d) => BigInt::from(d.get()),
             Repr::Big(r) => r.denom().clone(),
         }
     }
@@ -136,7 +157,7 @@ impl Q {
         match &self.0 {
             Repr::Small(n, d) => {
                 u64::from(64 - n.unsigned_abs().leading_zeros())
-                    + u64::from(64 - d.unsigned_abs().leading_zeros())
+                    + u64::from(64 - d.get().unsigned_abs().leading_zeros())
             }
             Repr::Big(r) => r.numer().bits() + r.denom().bits(),
         }
@@ -147,7 +168,8 @@ impl Q {
     pub(crate) fn gcd_nonzero(&self, other: &Q) -> Q {
         if let (Repr::Small(n1, d1), Repr::Small(n2, d2)) = (&self.0, &other.0) {
             let g = gcd_i64(*n1, *n2) as i128;
-            let l = *d1 as i128 / gcd_i64(*d1, *d2) as i128 * *d2 as i128;
+            let (d1, d2) = (d1.get(), d2.get());
+            let l = d1 as i128 / gcd_i64(d1, d2) as i128 * d2 as i128;
             // gcd(g, l) = 1 as g divides coprime-to-their-denominators numerators
             return Q::from_reduced_i128(g, l);
         }
@@ -161,7 +183,7 @@ impl Q {
     #[inline]
     pub fn is_integer(&self) -> bool {
         match &self.0 {
-            Repr::Small(_, d) => *d == 1,
+            Repr::Small(_, d) => d.get() == 1,
             Repr::Big(r) => r.is_integer(),
         }
     }
@@ -171,7 +193,7 @@ impl Q {
         match self.0 {
             Repr::Small(n, d) => {
                 assert!(n != 0, "denominator == 0");
-                Q::from_i128(d as i128, n as i128)
+                Q::from_i128(d.get() as i128, n as i128)
             }
             Repr::Big(ref r) => Q::from_big(r.recip()),
         }
@@ -216,7 +238,7 @@ impl Q {
     /// The integer part, rounded toward zero.
     pub fn to_integer(&self) -> BigInt {
         match &self.0 {
-            Repr::Small(n, d) => BigInt::from(n / d),
+            Repr::Small(n, d) => BigInt::from(n / d.get()),
             Repr::Big(r) => r.to_integer(),
         }
     }
@@ -229,7 +251,7 @@ impl Q {
     /// The largest integer not above `self`.
     pub fn floor(&self) -> Q {
         match self.0 {
-            Repr::Small(n, d) => Q::from_i64(n.div_euclid(d)),
+            Repr::Small(n, d) => Q::from_i64(n.div_euclid(d.get())),
             Repr::Big(ref r) => Q::from_big(r.floor()),
         }
     }
@@ -239,8 +261,8 @@ impl Q {
         const EXACT: u64 = 1 << 53;
         match self.0 {
             // both parts exact in f64, so one division rounds correctly
-            Repr::Small(n, d) if n.unsigned_abs() <= EXACT && d.unsigned_abs() <= EXACT => {
-                Some(n as f64 / d as f64)
+            Repr::Small(n, d) if n.unsigned_abs() <= EXACT && d.get().unsigned_abs() <= EXACT => {
+                Some(n as f64 / d.get() as f64)
             }
             _ => self.to_big().to_f64(),
         }
@@ -252,7 +274,7 @@ impl Q {
         match &self.0 {
             Repr::Small(n, d) => {
                 state.write_u64(n.unsigned_abs());
-                state.write_u64(*d as u64);
+                state.write_u64(d.get() as u64);
             }
             Repr::Big(r) => match (r.numer().magnitude().to_u64(), r.denom().to_u64()) {
                 (Some(n), Some(d)) => {
@@ -270,7 +292,7 @@ impl Q {
     /// The value as an `i64`, when it is an integer that fits.
     pub fn to_i64(&self) -> Option<i64> {
         match self.0 {
-            Repr::Small(n, 1) => Some(n),
+            Repr::Small(n, d) if d.get() == 1 => Some(n),
             _ => None,
         }
     }
@@ -283,7 +305,7 @@ impl Hash for Q {
         match &self.0 {
             Repr::Small(n, d) => {
                 state.write_i64(*n);
-                state.write_i64(*d);
+                state.write_i64(d.get());
             }
             Repr::Big(r) => {
                 r.numer().hash(state);
@@ -303,7 +325,7 @@ impl Ord for Q {
     fn cmp(&self, other: &Q) -> Ordering {
         match (&self.0, &other.0) {
             (Repr::Small(n1, d1), Repr::Small(n2, d2)) => {
-                (*n1 as i128 * *d2 as i128).cmp(&(*n2 as i128 * *d1 as i128))
+                (*n1 as i128 * d2.get() as i128).cmp(&(*n2 as i128 * d1.get() as i128))
             }
             _ => self.to_big().cmp(&other.to_big()),
         }
@@ -313,7 +335,7 @@ impl Ord for Q {
 impl fmt::Display for Q {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.0 {
-            Repr::Small(n, 1) => write!(f, "{n}"),
+            Repr::Small(n, d) if d.get() == 1 => write!(f, "{n}"),
             Repr::Small(n, d) => write!(f, "{n}/{d}"),
             Repr::Big(r) => write!(f, "{r}"),
         }
@@ -346,7 +368,7 @@ impl From<BigRational> for Q {
 
 fn add_q(a: &Q, b: &Q) -> Q {
     match (&a.0, &b.0) {
-        (Repr::Small(n1, 1), Repr::Small(n2, 1)) => {
+        (Repr::Small(n1, d1), Repr::Small(n2, d2)) if d1.get() == 1 && d2.get() == 1 => {
             let n = *n1 as i128 + *n2 as i128;
             Q::from_reduced_i128(n, 1)
         }
@@ -355,14 +377,14 @@ fn add_q(a: &Q, b: &Q) -> Q {
             let n = *n1 as i128 + *n2 as i128;
             match i64::try_from(n) {
                 Ok(n) => {
-                    let g = gcd_i64(n, *d1) as i64;
-                    Q(Repr::Small(n / g, d1 / g))
+                    let g = gcd_i64(n, d1.get()) as i64;
+                    Q(small(n / g, d1.get() / g))
                 }
-                Err(_) => Q::from_i128(n, *d1 as i128),
+                Err(_) => Q::from_i128(n, d1.get() as i128),
             }
         }
         (Repr::Small(n1, d1), Repr::Small(n2, d2)) => {
-            let (n1, d1, n2, d2) = (*n1 as i128, *d1 as i128, *n2 as i128, *d2 as i128);
+            let (n1, d1, n2, d2) = (*n1 as i128, d1.get() as i128, *n2 as i128, d2.get() as i128);
             // each product is below 2^126 in magnitude, so the sum stays within i128
             Q::from_i128(n1 * d2 + n2 * d1, d1 * d2)
         }
@@ -372,14 +394,15 @@ fn add_q(a: &Q, b: &Q) -> Q {
 
 fn mul_q(a: &Q, b: &Q) -> Q {
     match (&a.0, &b.0) {
-        (Repr::Small(n1, 1), Repr::Small(n2, 1)) => {
+        (Repr::Small(n1, d1), Repr::Small(n2, d2)) if d1.get() == 1 && d2.get() == 1 => {
             Q::from_reduced_i128(*n1 as i128 * *n2 as i128, 1)
         }
         (Repr::Small(n1, d1), Repr::Small(n2, d2)) => {
+            let (d1, d2) = (d1.get(), d2.get());
             // cross-cancel, so the product is in lowest terms; each gcd divides a positive
             // denominator, so it fits an `i64` and the quotients are machine divisions
-            let g1 = gcd_i64(*n1, *d2).max(1) as i64;
-            let g2 = gcd_i64(*n2, *d1).max(1) as i64;
+            let g1 = gcd_i64(*n1, d2).max(1) as i64;
+            let g2 = gcd_i64(*n2, d1).max(1) as i64;
             let n = (n1 / g1) as i128 * (n2 / g2) as i128;
             let d = (d1 / g2) as i128 * (d2 / g1) as i128;
             Q::from_reduced_i128(n, d)
@@ -390,7 +413,7 @@ fn mul_q(a: &Q, b: &Q) -> Q {
 
 fn neg_q(a: &Q) -> Q {
     match a.0 {
-        Repr::Small(n, d) => Q::from_reduced_i128(-(n as i128), d as i128),
+        Repr::Small(n, d) => Q::from_reduced_i128(-(n as i128), d.get() as i128),
         Repr::Big(ref r) => Q::from_big(-(**r).clone()),
     }
 }
@@ -472,7 +495,7 @@ impl Neg for &Q {
 
 impl Zero for Q {
     fn zero() -> Q {
-        Q(Repr::Small(0, 1))
+        Q(Repr::Small(0, ONE))
     }
     fn is_zero(&self) -> bool {
         matches!(self.0, Repr::Small(0, _))
@@ -487,10 +510,10 @@ impl Default for Q {
 
 impl One for Q {
     fn one() -> Q {
-        Q(Repr::Small(1, 1))
+        Q(Repr::Small(1, ONE))
     }
     fn is_one(&self) -> bool {
-        matches!(self.0, Repr::Small(1, 1))
+        matches!(self.0, Repr::Small(1, d) if d.get() == 1)
     }
 }
 
