@@ -22,24 +22,52 @@ pub fn display(p: &Poly) -> Result<Expr, CasError> {
     if let Some(e) = super::memo::display_of(p) {
         return Ok(e);
     }
-    let budget = super::limits::MAX_EXPRESSION_WORK;
-    // an expression holds no atom: the ones made on the way are released
-    let e = super::atom::released(|| {
-        super::limits::with_work_limit(budget, || {
-            match super::limits::with_work_limit(budget / 4 * 3, || readable(p)) {
-                Err(CasError::TooLarge(_)) => expanded(p),
-                other => other,
-            }
-        })
-    })?;
+    let e = made(p, true)?;
     super::memo::keep_display(p, &e);
     Ok(e)
 }
 
-/// The canonical form as an expression, checked equal.
-fn expanded(p: &Poly) -> Result<Expr, CasError> {
+/// A display form and whether it is proven equal to its polynomial yet.
+pub(crate) enum Shown {
+    /// Proven (made and checked earlier in the expansion, or just now).
+    Checked(Expr),
+    /// Made but not checked: the caller evaluates it exactly anyway (the code graph computes
+    /// every node's polynomial), compares, and records it with [`checked_display`].
+    ToCheck(Expr),
+}
+
+/// [`display`] with the check left to a caller that evaluates the form exactly in any case,
+/// so that the form is not canonicalized twice.
+pub(crate) fn display_to_check(p: &Poly) -> Result<Shown, CasError> {
+    if let Some(e) = super::memo::display_of(p) {
+        return Ok(Shown::Checked(e));
+    }
+    Ok(Shown::ToCheck(made(p, false)?))
+}
+
+/// Records `e`, which the caller has found equal to `p`, as `p`'s display form.
+pub(crate) fn checked_display(p: &Poly, e: &Expr) {
+    super::memo::keep_display(p, e);
+}
+
+/// The readable form within its budget, else the expanded one; checked when `check`.
+fn made(p: &Poly, check: bool) -> Result<Expr, CasError> {
+    let budget = super::limits::MAX_EXPRESSION_WORK;
+    // an expression holds no atom: the ones made on the way are released
+    super::atom::released(|| {
+        super::limits::with_work_limit(budget, || {
+            match super::limits::with_work_limit(budget / 4 * 3, || readable(p, check)) {
+                Err(CasError::TooLarge(_)) => expanded(p, check),
+                other => other,
+            }
+        })
+    })
+}
+
+/// The canonical form as an expression, checked equal when `check`.
+fn expanded(p: &Poly, check: bool) -> Result<Expr, CasError> {
     let e = p.to_expr();
-    if canonical(&e)? != *p {
+    if check && canonical(&e)? != *p {
         return Err(CasError::Unsupported(format!(
             "the display form {e} differs from its input"
         )));
@@ -47,7 +75,7 @@ fn expanded(p: &Poly) -> Result<Expr, CasError> {
     Ok(e)
 }
 
-fn readable(p: &Poly) -> Result<Expr, CasError> {
+fn readable(p: &Poly, check: bool) -> Result<Expr, CasError> {
     let chosen = choose_trig_basis(p);
     let f = factor(&chosen)?;
     let mut parts = vec![Expr::num(f.unit.clone())];
@@ -55,7 +83,7 @@ fn readable(p: &Poly) -> Result<Expr, CasError> {
         parts.push(horner(g).pow(e as i64));
     }
     let e = Expr::mul_all(parts);
-    if canonical(&e)? != *p {
+    if check && canonical(&e)? != *p {
         return Err(CasError::Unsupported(format!(
             "the display form {e} differs from its input"
         )));

@@ -59,6 +59,7 @@ pub use canon::{canonical, equal};
 pub use collect::{collect, Collected};
 pub use diff::time_derivative;
 pub use display::display;
+pub(crate) use display::{checked_display, display_to_check, Shown};
 pub use error::CasError;
 pub(crate) use expr::arity_error;
 pub use expr::{Expr, Func, Node};

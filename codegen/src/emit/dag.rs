@@ -412,11 +412,25 @@ impl Dag {
         if let Some(n) = self.known(p) {
             return Ok(n);
         }
-        let e = crate::cas::display(p)?;
+        let (e, to_check) = match crate::cas::display_to_check(p)? {
+            crate::cas::Shown::Checked(e) => (e, false),
+            crate::cas::Shown::ToCheck(e) => (e, true),
+        };
         let n = self.expr(&e)?;
         // past a spent budget the products stop (and the expansion fails as too large), so
         // the value is exact only within it
-        debug_assert!(crate::cas::limits::exhausted() || self.value(n) == p);
+        if crate::cas::limits::exhausted() {
+            return Ok(n);
+        }
+        // the node's value is the form's, computed exactly: the display form's check
+        if self.value(n) != p {
+            return Err(CasError::Unsupported(format!(
+                "the display form {e} differs from its input"
+            )));
+        }
+        if to_check {
+            crate::cas::checked_display(p, &e);
+        }
         Ok(n)
     }
 
