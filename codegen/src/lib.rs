@@ -153,7 +153,7 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
                 }
             })?;
         out.extend(emit::emit_mechanism(&m)?.0);
-        out.extend(emit::emit_mechanism_solvers(&m)?.0);
+        out.extend(emit::emit_mechanism_solvers(&m, code.jacobian.as_ref())?.0);
         Some(m)
     };
     let arm = chain.legs.is_empty() && chain.inverse.is_empty() && chain.joints.len() == 6;

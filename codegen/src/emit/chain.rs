@@ -22,6 +22,9 @@ pub struct ChainCode {
     /// `transform_lanes` (an item of the chain type's `impl`), for the arm inverse's driver,
     /// which emits it with the inverse.
     pub transform_lanes: TokenStream,
+    /// The Jacobian's code graph and its nodes (row-major), kept for a closed-loop
+    /// mechanism, whose `J_s` is rows of it ([`super::emit_mechanism_solvers`]).
+    pub jacobian: Option<(Dag, Vec<NodeId>)>,
 }
 
 /// A 3x4 affine transform as nodes (the last row is `[0, 0, 0, 1]`).
@@ -549,7 +552,7 @@ fn jacobian_items(
     prefixes: &Prefixes,
     params: &Ident,
     items: &mut Items,
-) -> Result<(), CasError> {
+) -> Result<(Dag, Vec<NodeId>), CasError> {
     let n = chain.joints.len();
     let (mut dag, built) = prefixes.built_upto(chain, usize::MAX)?;
     let j = jacobian_nodes(&mut dag, chain, &built)?;
@@ -562,7 +565,8 @@ fn jacobian_items(
         outputs: &j,
         shape: Shape::Matrix(6, n),
     };
-    items.checked(&dag, &j, chain.jacobian.entries(), "Jacobian", f, false)
+    items.checked(&dag, &j, chain.jacobian.entries(), "Jacobian", f, false)?;
+    Ok((dag, j))
 }
 
 /// `det_factors` and the constants of a square Jacobian's determinant (none otherwise).
@@ -669,7 +673,9 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     let prefixes = Prefixes::new(chain)?;
     transform_items(chain, &prefixes, &params, &mut items)?;
     frame_items(chain, &prefixes, &params, &mut items)?;
-    jacobian_items(chain, &prefixes, &params, &mut items)?;
+    let jacobian = jacobian_items(chain, &prefixes, &params, &mut items)?;
+    // a closed-loop mechanism's `J_s` takes rows of it; a serial chain's is done with
+    let jacobian = (!chain.decl.legs.is_empty()).then_some(jacobian);
     drop(prefixes); // the copies of the graphs end here, before the formulas
     let det_consts = det_items(chain, &params, &mut items)?;
     let Items {
@@ -835,6 +841,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         tokens,
         ops,
         transform_lanes,
+        jacobian,
     })
 }
 

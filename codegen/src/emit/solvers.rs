@@ -3,7 +3,7 @@
 //! the `dh_runtime` traits, so that no code is written by hand per mechanism.
 
 use super::chain::{build, check, jacobian_nodes};
-use super::dag::Dag;
+use super::dag::{Dag, NodeId};
 use super::rust::{function, lit, string_literal, to_literals, Function, Shape};
 use crate::cas::{CasError, Poly, Symbol};
 use crate::model::{Inverse, InverseStep, Mechanism, SerialChain, TWIST_ROWS};
@@ -53,9 +53,12 @@ fn joint_mask(m: &Mechanism, masks: &[usize], joints: &[bool]) -> usize {
 }
 
 /// `js`, `actives`, `det_jp`, `det_js`, the forward solver and the `Mechanism` and
-/// `ForwardKinematics` impls.
+/// `ForwardKinematics` impls. `jacobian` is the chain's Jacobian graph and nodes
+/// ([`super::ChainCode::jacobian`]) when the chain's code was emitted already; without it the
+/// graph is built again (the same graph, so the same code).
 pub fn emit_mechanism_solvers(
     m: &Mechanism,
+    jacobian: Option<&(Dag, Vec<NodeId>)>,
 ) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
     let chain = &m.chain;
     let name = format_ident!("{}", chain.name);
@@ -66,16 +69,24 @@ pub fn emit_mechanism_solvers(
     let mut ops = Vec::new();
 
     // J_s: the task rows of the structured Jacobian
-    let mut dag = Dag::new(&chain.joints);
-    let built = build(&mut dag, chain)?;
-    let all = jacobian_nodes(&mut dag, chain, &built)?;
+    let built_here;
+    let (dag, all) = match jacobian {
+        Some((dag, nodes)) => (dag, nodes),
+        None => {
+            let mut dag = Dag::new(&chain.joints);
+            let built = build(&mut dag, chain)?;
+            let nodes = jacobian_nodes(&mut dag, chain, &built)?;
+            built_here = (dag, nodes);
+            (&built_here.0, &built_here.1)
+        }
+    };
     let rows = m.task_rows.len();
     let js: Vec<_> = m
         .task_rows
         .iter()
         .flat_map(|&r| all[r * n..(r + 1) * n].to_vec())
         .collect();
-    check(&dag, &js, m.js.entries(), "J_s")?;
+    check(dag, &js, m.js.entries(), "J_s")?;
     ops.push(("js".to_string(), dag.ops(&js)));
     let task: Vec<&str> = m.task_rows.iter().map(|&r| TWIST_ROWS[r]).collect();
     let js_doc = format!(
@@ -84,7 +95,7 @@ pub fn emit_mechanism_solvers(
         task.join(", ")
     );
     let js_fn = function(
-        &dag,
+        dag,
         &Function {
             name: "js",
             doc: &js_doc,
@@ -507,4 +518,29 @@ pub fn emit_inverse_solver(
             }
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The mechanism's `J_s` and solvers are the same code whether they take the Jacobian's
+    /// graph from the chain's emitted code or build it again.
+    #[test]
+    fn solvers_from_the_chains_graph_are_those_built_anew() {
+        let src = include_str!("../../../generated/models/hybrid.dh");
+        let load = crate::model::read_relative_to(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../generated/models"
+        )));
+        let decl = crate::model::parse_declaration_with(src, &load).unwrap();
+        let chain = crate::model::derive_chain(&decl.chains[0]).unwrap();
+        let code = super::super::emit_chain(&chain).unwrap();
+        assert!(code.jacobian.is_some());
+        let m = crate::model::derive_mechanism_spanned(chain).unwrap();
+        let shared = emit_mechanism_solvers(&m, code.jacobian.as_ref()).unwrap();
+        let anew = emit_mechanism_solvers(&m, None).unwrap();
+        assert_eq!(shared.0.to_string(), anew.0.to_string());
+        assert_eq!(shared.1, anew.1);
+    }
 }
