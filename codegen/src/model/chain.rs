@@ -2,7 +2,9 @@
 //! geometric Jacobian of the tool point and, for a square Jacobian, its determinant's factors.
 
 use super::decl::{ChainDecl, Param, Row};
-use crate::cas::{display, print, CasError, Factorization, Matrix, Poly, Symbol};
+use crate::cas::{
+    display, print, Atom, AtomId, CasError, Factorization, Matrix, OpaqueFn, Poly, Symbol,
+};
 use crate::kinematics::Convention;
 
 /// A derived formula in the article's notation and in LaTeX.
@@ -112,7 +114,10 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
     let det_factors = if det_rows.is_empty() {
         None
     } else {
-        let square = Matrix::from_fn(n, n, |r, c| jacobian.get(det_rows[r], c).clone());
+        let square = match middle_frame_twists(&elements, &joints)? {
+            Some(twists) if n == 6 => twists,
+            _ => Matrix::from_fn(n, n, |r, c| jacobian.get(det_rows[r], c).clone()),
+        };
         Some(square.det_factors()?)
     };
     Ok(SerialChain {
@@ -206,6 +211,107 @@ fn element_jacobian(
     Ok(Some(j))
 }
 
+/// The joints' twists in a frame in the middle of the chain, about its origin: column `q` is
+/// `sum_k Ad(A_k) xi_k` over the elements `E_k` that move with `q`, where `A_k` is the
+/// transform from the middle frame to the one before `E_k` and `xi_k = vee(dE_k/dq E_k^-1)`
+/// is the element's own twist. These are the Jacobian's columns times `Ad(M^-1) [I 0; [p]x I]`
+/// (`M` the middle frame, `p` the tool point), a matrix of determinant 1 where every rotation
+/// is orthogonal exactly, so their determinant is the Jacobian's, polynomial for polynomial
+/// (the canonical form is unique where each angle's only relation is `c^2 + s^2 = 1`);
+/// but each entry is a product of the few elements between its joint and the middle frame,
+/// where the Jacobian's run over the whole chain (the offset arm's determinant took 60% of
+/// its expansion). `None` where a rotation is not orthogonal exactly, an opaque atom other
+/// than a constant angle's sine or cosine occurs (its canonical form need not be unique), or
+/// no element moves.
+fn middle_frame_twists(elements: &[Matrix], joints: &[Symbol]) -> Result<Option<Matrix>, CasError> {
+    let moves = |e: &Matrix, q: &Symbol| e.entries().iter().any(|p| p.involves(q));
+    let Some(middle) = joints
+        .get(joints.len() / 2)
+        .and_then(|q| elements.iter().position(|e| moves(e, q)))
+    else {
+        return Ok(None);
+    };
+    // atoms whose canonical forms are unique: symbols, their sines and cosines, radicals, pi,
+    // and the sine and cosine of a constant (an angle of its own, `c^2 + s^2 = 1`)
+    let plain = |a: AtomId| match &*a.atom() {
+        Atom::Opaque(OpaqueFn::Sin | OpaqueFn::Cos, _) => !joints.iter().any(|q| a.involves(q)),
+        Atom::Opaque(..) => false,
+        _ => true,
+    };
+    for e in elements {
+        let r = rotation(e)?;
+        if r.mul(&r.transpose())? != Matrix::identity(3)
+            || !e
+                .entries()
+                .iter()
+                .all(|p| p.distinct_atoms().into_iter().all(plain))
+        {
+            return Ok(None);
+        }
+    }
+    // A_k: forward products from the middle frame, inverse products back from it
+    let mut from_middle: Vec<Matrix> = vec![Matrix::identity(4); elements.len()];
+    for k in middle + 1..elements.len() {
+        from_middle[k] = from_middle[k - 1].mul(&elements[k - 1])?;
+    }
+    for k in (0..middle).rev() {
+        from_middle[k] = from_middle[k + 1].mul(&rigid_inverse(&elements[k]))?;
+    }
+    let column =
+        |m: &Matrix, c: usize| -> [Poly; 3] { std::array::from_fn(|r| m.get(r, c).clone()) };
+    let mut twists = Matrix::zeros(6, joints.len());
+    for (c, q) in joints.iter().enumerate() {
+        let mut twist: [Poly; 6] = std::array::from_fn(|_| Poly::zero());
+        for (e, a) in elements.iter().zip(&from_middle) {
+            if !moves(e, q) {
+                continue;
+            }
+            // the element's own twist: vee(dR R^T), and dt - omega x t
+            let omega = omega_of(&rotation(e)?, q)?;
+            let t = column(e, 3);
+            let dt: Vec<Poly> = t.iter().map(|x| x.diff(q)).collect::<Result<_, _>>()?;
+            let turn = cross(&omega, &t);
+            let v: [Poly; 3] = std::array::from_fn(|r| dt[r].sub(&turn[r]));
+            // Ad(A): [R omega; R v + t_A x (R omega)]
+            let rotate = |x: &[Poly; 3]| -> [Poly; 3] {
+                std::array::from_fn(|r| Poly::dot((0..3).map(|k| (a.get(r, k), &x[k]))))
+            };
+            let (w, rv) = (rotate(&omega), rotate(&v));
+            let shift = cross(&column(a, 3), &w);
+            for r in 0..3 {
+                twist[r] = twist[r].add(&w[r]);
+                twist[3 + r] = twist[3 + r].add(&rv[r].add(&shift[r]));
+            }
+        }
+        for (r, x) in twist.into_iter().enumerate() {
+            twists.set(r, c, x);
+        }
+    }
+    Ok(Some(twists))
+}
+
+/// `a x b`.
+fn cross(a: &[Poly; 3], b: &[Poly; 3]) -> [Poly; 3] {
+    let term = |i: usize, j: usize| a[i].mul(&b[j]).sub(&a[j].mul(&b[i]));
+    [term(1, 2), term(2, 0), term(0, 1)]
+}
+
+/// `[R^T, -R^T t]` of a rigid transform.
+fn rigid_inverse(m: &Matrix) -> Matrix {
+    let mut inv = Matrix::identity(4);
+    for r in 0..3 {
+        for c in 0..3 {
+            inv.set(r, c, m.get(c, r).clone());
+        }
+        inv.set(
+            r,
+            3,
+            Poly::dot((0..3).map(|k| (m.get(k, r), m.get(k, 3)))).neg(),
+        );
+    }
+    inv
+}
+
 /// Column `j`: `omega = vee(dR/dq_j R^T)`, `v = dp/dq_j`. Exact for joints that appear in
 /// several cells (coupled joints such as `-theta5`).
 pub fn geometric_jacobian(
@@ -266,6 +372,62 @@ pub fn formula(name: &str, p: &Poly) -> Result<Formula, CasError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The twists in the middle frame have the Jacobian's determinant, polynomial for
+    /// polynomial: with constant angles (a shoulder offset, a flange turn, a tilted tool), a
+    /// base, a fixed transform, a prismatic joint and a coupled one, in both conventions; and a
+    /// chain with an opaque atom other than a constant angle's keeps the Jacobian.
+    #[test]
+    fn middle_frame_twists_have_the_jacobians_determinant() {
+        let chains = [
+            "chain A { convention: distal; columns: theta, d, a, alpha;
+               parameters { a2 = 0.4318, a3 = 0.0203, d3 = 0.15, d4 = 0.43 }
+               joints { revolute q1, q2, q3, q4, q5, q6; }
+               table { q1, 0, 0, pi/2; q2 - 0.0427, 0, a2, 0; q3, d3, a3, -pi/2;
+                       q4, d4, 0, pi/2; q5, 0, 0, -pi/2; q6 + 5*pi/9, 0, 0, 0; }
+               tool: rotx(0.3) * trans(0, 0, 0.1); }",
+            "chain B { convention: proximal; columns: alpha, a, theta, d;
+               parameters { l1 = 0.3, l2 = 0.25 }
+               joints { revolute q1, q2, q3; prismatic d4; revolute q5, q6; }
+               base: trans(0, 0, 0.5) * rotz(0.2);
+               table { 0, 0, q1, 0.1; pi/2, 0.05, q2, 0; 0, l1, -q2 + q3, 0;
+                       -pi/2, 0, 0.4, d4; fixed: roty(-pi/5); pi/2, 0, q5, l2;
+                       -pi/2, 0.02, q6, 0; } }",
+        ];
+        for src in chains {
+            let decl = crate::model::parse_declaration(src).unwrap();
+            let chain = derive_chain(&decl.chains[0]).unwrap();
+            let mut elements = Vec::new();
+            if decl.chains[0].base.is_some() {
+                elements.push(fixed(&decl.chains[0].base).unwrap());
+            }
+            elements.extend(crate::model::mechanism::elements(&decl.chains[0]).unwrap());
+            if decl.chains[0].tool.is_some() {
+                elements.push(fixed(&decl.chains[0].tool).unwrap());
+            }
+            let twists = middle_frame_twists(&elements, &chain.joints)
+                .unwrap()
+                .expect("every atom is plain");
+            assert_ne!(twists, chain.jacobian, "{src}");
+            assert_eq!(
+                twists.det().unwrap(),
+                chain.jacobian.det().unwrap(),
+                "{src}"
+            );
+        }
+        let opaque = "chain C { convention: distal; columns: theta, d, a, alpha;
+            parameters { l = 0.4 }
+            joints { revolute q1, q2; }
+            table { q1, 0, sqrt(l), 0; q2, 0, l, 0; } }";
+        let decl = crate::model::parse_declaration(opaque).unwrap();
+        let elements = crate::model::mechanism::elements(&decl.chains[0]).unwrap();
+        let joints: Vec<Symbol> = decl.chains[0]
+            .joints
+            .iter()
+            .map(|j| j.symbol.clone())
+            .collect();
+        assert!(middle_frame_twists(&elements, &joints).unwrap().is_none());
+    }
 
     /// The element-wise Jacobian is the whole rotation's, polynomial for polynomial: with
     /// constant angles, a coupled joint (in two rows), a prismatic joint, fixed transforms,
