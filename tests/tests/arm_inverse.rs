@@ -413,8 +413,9 @@ fn near_every_singular_set_the_start_comes_back() {
 fn an_arm_whose_inverse_exceeds_its_budget_still_compiles_without_one() {
     // a UR5 whose every length is a sum of parameters (`rows` of them) and a tool whose offset
     // is a sum of `tool` of them: the chain fits its budget, but with seven in the rows the
-    // inverse's code does not (its search does), and with four in the rows and five in the
-    // tool the chain leaves its search too little
+    // inverse's code does not (its search does), and with three in the rows and sixteen in
+    // the tool the chain leaves its search too little (with four and five, as until the
+    // determinant was taken in the middle frame, the chain now leaves it enough)
     let sum = |n: usize| {
         (0..n)
             .map(|k| format!("k{k}"))
@@ -423,7 +424,7 @@ fn an_arm_whose_inverse_exceeds_its_budget_still_compiles_without_one() {
     };
     for (rows, tool, reason) in [
         (7, 0, "writing its code was stopped"),
-        (4, 5, "search for a closed-form inverse was stopped"),
+        (3, 16, "search for a closed-form inverse was stopped"),
     ] {
         let params = (0..rows.max(tool))
             .map(|k| format!("k{k} = 0.0{}", k + 1))
