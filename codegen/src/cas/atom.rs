@@ -229,25 +229,36 @@ impl AtomId {
 
     /// The atom as an expression.
     pub fn to_expr(self) -> Expr {
+        self.kept(|t| &mut t.exprs, AtomId::make_expr)
+    }
+
+    /// `make(self)`, made once while the atom's slot is live and kept in the table's `column`
+    /// (by live slot only, so a stale id never reads what its slot's next atom keeps).
+    fn kept<T: Clone>(
+        self,
+        column: fn(&mut Table) -> &mut Vec<Option<T>>,
+        make: fn(AtomId) -> T,
+    ) -> T {
         let known = TABLE.with(|t| {
-            let t = t.borrow();
+            let mut t = t.borrow_mut();
             let i = self.slot(&t)?;
-            t.exprs.get(i)?.clone()
+            column(&mut t).get(i)?.clone()
         });
-        if let Some(e) = known {
-            return e;
+        if let Some(value) = known {
+            return value;
         }
-        let e = self.make_expr();
+        let value = make(self);
         TABLE.with(|t| {
             let mut t = t.borrow_mut();
             if let Some(i) = self.slot(&t) {
-                if t.exprs.len() <= i {
-                    t.exprs.resize(i + 1, None);
+                let kept = column(&mut t);
+                if kept.len() <= i {
+                    kept.resize(i + 1, None);
                 }
-                t.exprs[i] = Some(e.clone());
+                kept[i] = Some(value.clone());
             }
         });
-        e
+        value
     }
 
     fn make_expr(self) -> Expr {
@@ -273,26 +284,7 @@ impl AtomId {
     /// lengths, angles, rates, then `c_k` and `s_k` by angle, then opaque atoms. It depends on
     /// content only, so printed output does not depend on the order atoms were made in.
     pub fn display_key(self) -> DisplayKey {
-        // kept by live slot only, so a stale id never reads the key of its slot's next atom
-        let known = TABLE.with(|t| {
-            let t = t.borrow();
-            let i = self.slot(&t)?;
-            t.display_keys.get(i)?.clone()
-        });
-        if let Some(key) = known {
-            return key;
-        }
-        let key = self.make_display_key();
-        TABLE.with(|t| {
-            let mut t = t.borrow_mut();
-            if let Some(i) = self.slot(&t) {
-                if t.display_keys.len() <= i {
-                    t.display_keys.resize(i + 1, None);
-                }
-                t.display_keys[i] = Some(key.clone());
-            }
-        });
-        key
+        self.kept(|t| &mut t.display_keys, AtomId::make_display_key)
     }
 
     fn make_display_key(self) -> DisplayKey {
