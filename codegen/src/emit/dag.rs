@@ -419,18 +419,17 @@ impl Dag {
         let n = self.expr(&e)?;
         // past a spent budget the products stop (and the expansion fails as too large), so
         // the value is exact only within it
-        if crate::cas::limits::exhausted() {
-            return Ok(n);
-        }
-        // the node's value is the form's, computed exactly: the display form's check
-        if self.value(n) != p {
-            return Err(CasError::Unsupported(format!(
-                "the display form {e} differs from its input"
-            )));
-        }
-        if to_check {
+        let exact = !crate::cas::limits::exhausted();
+        if to_check && exact {
+            // the node's value is the form's, computed exactly: the display form's check
+            if self.value(n) != p {
+                return Err(CasError::Unsupported(format!(
+                    "the display form {e} differs from its input"
+                )));
+            }
             crate::cas::checked_display(p, &e);
         }
+        debug_assert!(!exact || self.value(n) == p);
         Ok(n)
     }
 

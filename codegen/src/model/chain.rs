@@ -94,9 +94,12 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         })
     });
     let joints: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
-    let jacobian = match element_jacobian(&elements, &prefixes, &tool_point, &joints)? {
-        Some(j) => j,
-        None => geometric_jacobian(&transform, &tool_point, &joints)?,
+    // `orthogonal`: every element's rotation is orthogonal exactly (checked by the element-wise
+    // Jacobian, which needs it)
+    let (jacobian, orthogonal) = match element_jacobian(&elements, &prefixes, &tool_point, &joints)?
+    {
+        Some(j) => (j, true),
+        None => (geometric_jacobian(&transform, &tool_point, &joints)?, false),
     };
     let n = joints.len();
     // a chain of fewer than six joints has a determinant where exactly as many rows of its
@@ -114,10 +117,13 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
     let det_factors = if det_rows.is_empty() {
         None
     } else {
-        let square = match middle_frame_twists(&elements, &joints)? {
-            Some(twists) if n == 6 => twists,
-            _ => Matrix::from_fn(n, n, |r, c| jacobian.get(det_rows[r], c).clone()),
+        let twists = if n == 6 && orthogonal {
+            middle_frame_twists(&elements, &joints)?
+        } else {
+            None
         };
+        let square = twists
+            .unwrap_or_else(|| Matrix::from_fn(n, n, |r, c| jacobian.get(det_rows[r], c).clone()));
         Some(square.det_factors()?)
     };
     Ok(SerialChain {
@@ -220,9 +226,9 @@ fn element_jacobian(
 /// (the canonical form is unique where each angle's only relation is `c^2 + s^2 = 1`);
 /// but each entry is a product of the few elements between its joint and the middle frame,
 /// where the Jacobian's run over the whole chain (the offset arm's determinant took 60% of
-/// its expansion). `None` where a rotation is not orthogonal exactly, an opaque atom other
-/// than a constant angle's sine or cosine occurs (its canonical form need not be unique), or
-/// no element moves.
+/// its expansion). The caller has checked every rotation orthogonal exactly (as the
+/// element-wise Jacobian does). `None` where an opaque atom other than a constant angle's
+/// sine or cosine occurs (its canonical form need not be unique), or no element moves.
 fn middle_frame_twists(elements: &[Matrix], joints: &[Symbol]) -> Result<Option<Matrix>, CasError> {
     let moves = |e: &Matrix, q: &Symbol| e.entries().iter().any(|p| p.involves(q));
     let Some(middle) = joints
@@ -238,16 +244,12 @@ fn middle_frame_twists(elements: &[Matrix], joints: &[Symbol]) -> Result<Option<
         Atom::Opaque(..) => false,
         _ => true,
     };
-    for e in elements {
-        let r = rotation(e)?;
-        if r.mul(&r.transpose())? != Matrix::identity(3)
-            || !e
-                .entries()
-                .iter()
-                .all(|p| p.distinct_atoms().into_iter().all(plain))
-        {
-            return Ok(None);
-        }
+    let all_plain = elements
+        .iter()
+        .flat_map(Matrix::entries)
+        .all(|p| p.distinct_atoms().into_iter().all(plain));
+    if !all_plain {
+        return Ok(None);
     }
     // A_k: forward products from the middle frame, inverse products back from it
     let mut from_middle: Vec<Matrix> = vec![Matrix::identity(4); elements.len()];
@@ -296,8 +298,8 @@ fn cross(a: &[Poly; 3], b: &[Poly; 3]) -> [Poly; 3] {
     [term(1, 2), term(2, 0), term(0, 1)]
 }
 
-/// `[R^T, -R^T t]` of a rigid transform.
-fn rigid_inverse(m: &Matrix) -> Matrix {
+/// `[R^T, -R^T t]`: the inverse of a transform whose rotation is orthogonal exactly.
+pub(super) fn rigid_inverse(m: &Matrix) -> Matrix {
     let mut inv = Matrix::identity(4);
     for r in 0..3 {
         for c in 0..3 {

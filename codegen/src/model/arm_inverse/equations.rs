@@ -40,14 +40,7 @@ pub(super) fn unsupported(msg: String) -> CasError {
 
 /// `[R^T, -R^T t]`, checked to be the inverse exactly.
 fn rigid_inverse(m: &Matrix, what: &str) -> Result<Matrix, CasError> {
-    let mut inv = Matrix::identity(4);
-    for r in 0..3 {
-        for c in 0..3 {
-            inv.set(r, c, m.get(c, r).clone());
-        }
-        let t = Poly::dot((0..3).map(|k| (m.get(k, r), m.get(k, 3)))).neg();
-        inv.set(r, 3, t);
-    }
+    let inv = crate::model::chain::rigid_inverse(m);
     let product = inv.mul(m)?;
     if product != Matrix::identity(4) {
         return Err(unsupported(format!(

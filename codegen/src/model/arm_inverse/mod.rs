@@ -421,18 +421,21 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     // a constant element (a fixed transform, a row without a joint) joins the next one (the
     // last joins the one before): fewer elements, fewer splits to search, the same equations
     let (elems, names) = merge_constants(elems, names, &joints)?;
+    // the element each joint is in
+    let mut holder = Vec::with_capacity(joints.len());
     for j in &joints {
-        let holders = elems
-            .iter()
-            .filter(|e| e.entries().iter().any(|p| p.involves(j)))
-            .count();
-        if holders != 1 {
+        let holders: Vec<usize> = (0..elems.len())
+            .filter(|&k| elems[k].entries().iter().any(|p| p.involves(j)))
+            .collect();
+        if holders.len() != 1 {
             return Err(unsupported(format!(
-                "joint `{}` appears in {holders} rows; the closed-form inverse needs each joint \
-                 in one row",
-                j.name()
+                "joint `{}` appears in {} rows; the closed-form inverse needs each joint in \
+                 one row",
+                j.name(),
+                holders.len()
             )));
         }
+        holder.push(holders[0]);
     }
     let mut all = without_repeats(equations(&elems, &names, &pose)?);
     // which joints each atom involves (bit `j` for joint `j`), once per atom; an equation
@@ -454,7 +457,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     // the end transform the chain's derivation already has: base, rows and tool
     let fk = &chain.transform;
     let on_poses = OnPoses::new(&pose, fk);
-    let mut samples = Samples::new(decl, &joints, &pose, &elems)?;
+    let mut samples = Samples::new(decl, &joints, &holder, &pose, &elems)?;
     let mut solved = vec![false; joints.len()];
     let mut known: Vec<TrigCandidates> = joints.iter().map(|_| TrigCandidates::default()).collect();
     let unknowns: Vec<Unknown> = joints

@@ -84,9 +84,11 @@ pub(super) struct Samples {
 const SAMPLES: usize = 3;
 
 impl Samples {
+    /// `holder[j]`: the element joint `j` is in (each joint is in one).
     pub(super) fn new(
         decl: &ChainDecl,
         joints: &[Symbol],
+        holder: &[usize],
         pose: &[Symbol; 12],
         elems: &[Matrix],
     ) -> Result<Samples, CasError> {
@@ -98,16 +100,6 @@ impl Samples {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        // which elements each joint moves: a one-joint move evaluates only those again
-        let moved_by: Vec<Vec<bool>> = joints
-            .iter()
-            .map(|j| {
-                elems
-                    .iter()
-                    .map(|e| e.entries().iter().any(|p| p.involves(j)))
-                    .collect()
-            })
-            .collect();
         let mut values = Vec::new();
         for _ in 0..SAMPLES {
             let mut base = FxHashMap::default();
@@ -130,17 +122,18 @@ impl Samples {
             let mut at_base: Vec<Vec<f64>> = Vec::with_capacity(elems.len());
             for (index, v) in row.iter_mut().enumerate() {
                 let lookup = |s: &Symbol| v.get(s.name()).copied();
-                // the configuration itself, or it with joint `index - 1` moved
-                let moved = index.checked_sub(1).map(|j| &moved_by[j]);
+                // the configuration itself, or it with joint `index - 1` moved: only that
+                // joint's element is evaluated again
+                let moved = index.checked_sub(1).and_then(|j| holder.get(j).copied());
                 let mut at = Vec::with_capacity(elems.len());
                 for (k, e) in elems.iter().enumerate() {
-                    match moved {
-                        Some(moves) if !moves[k] => at.push(at_base[k].clone()),
+                    match (moved, at_base.get(k)) {
+                        (Some(m), Some(kept)) if m != k => at.push(kept.clone()),
                         _ => at.push(e.eval(&lookup)?),
                     }
                 }
                 let m = end_transform_of(&at);
-                if moved.is_none() {
+                if index == 0 {
                     at_base = at;
                 }
                 for k in 0..12 {
