@@ -7,7 +7,7 @@ pub enum CasError {
     DivisionByZero,
     /// The square root of a negative constant.
     SqrtOfNegative(String),
-    /// An operation would exceed one of the [`super::limits`].
+    /// An operation would exceed one of the [`crate::cas::limits`].
     TooLarge(String),
     /// Equality is not decided for these expressions (they contain opaque atoms).
     Undecidable(String),
@@ -17,7 +17,7 @@ pub enum CasError {
     Shape(String),
     /// A symbol has no value during numeric evaluation.
     Unbound(String),
-    /// A term does not match any of the monomials given to [`super::collect()`].
+    /// A term does not match any of the monomials given to [`crate::cas::collect()`].
     NotCollectable(String),
 }
 

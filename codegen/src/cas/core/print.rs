@@ -1,10 +1,11 @@
 //! Printers: plain text in the article's notation (`c_1`, `s_2`, `√3`, `L_4^2`), which
-//! [`super::parse()`] reads back, and LaTeX.
+//! [`crate::cas::parse()`] reads back, and LaTeX.
 
-use super::expr::{Expr, Func, Node};
-use super::number::Q;
-use super::symbol::{Symbol, SymbolKind};
+use crate::cas::core::expr::{Expr, Func, Node};
+use crate::cas::core::number::Q;
+use crate::cas::core::symbol::{Symbol, SymbolKind};
 use num_traits::{One, Signed};
+use std::fmt;
 use std::fmt::Write;
 
 const GREEK: &[(&str, &str)] = &[
@@ -60,7 +61,7 @@ enum Style {
     Latex,
 }
 
-/// Plain text, readable by [`super::parse()`].
+/// Plain text, readable by [`crate::cas::parse()`].
 pub fn text(e: &Expr) -> String {
     let mut s = String::new();
     write(e, Style::Text, 0, &mut s);
@@ -78,8 +79,8 @@ pub fn latex(e: &Expr) -> String {
 /// formula names its symbols).
 pub fn symbol_name(s: &Symbol, latex: bool) -> std::rc::Rc<str> {
     let rate = s.kind() == SymbolKind::Rate;
-    super::memo::name_text(
-        super::memo::NameForm::Notation { latex, rate },
+    crate::cas::core::memo::name_text(
+        crate::cas::core::memo::NameForm::Notation { latex, rate },
         s.name(),
         || notation(s, latex),
     )
@@ -382,5 +383,18 @@ fn write_product(factors: &[Expr], negate: bool, style: Style, out: &mut String)
             out.insert(at, ' ');
         }
         glue_free = false;
+    }
+}
+
+/// An expression's plain text ([`text`]).
+impl fmt::Display for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&text(self))
+    }
+}
+
+impl fmt::Debug for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&text(self))
     }
 }

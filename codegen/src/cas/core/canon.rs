@@ -1,11 +1,11 @@
 //! From expressions to the canonical form, and the equality decision built on it.
 
-use super::atom::{Atom, AtomId, OpaqueFn};
-use super::expr::{Expr, Func, Node};
-use super::number::{int, ratio, square_free_split, Q};
-use super::poly::{Mono, Poly};
-use super::symbol::{Symbol, SymbolKind};
-use super::{limits, CasError};
+use crate::cas::core::atom::{Atom, AtomId, OpaqueFn};
+use crate::cas::core::expr::{Expr, Func, Node};
+use crate::cas::core::number::{int, ratio, square_free_split, Q};
+use crate::cas::core::poly::{Mono, Poly};
+use crate::cas::core::symbol::{Symbol, SymbolKind};
+use crate::cas::{limits, CasError};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{ToPrimitive, Zero};
@@ -14,9 +14,9 @@ use rustc_hash::FxHashMap;
 /// The canonical form of `e`: expanded, trigonometric functions of sums expanded, exact values
 /// at the supported multiples of `pi`, `s^2 -> 1 - c^2`, `r^2 -> p`.
 ///
-/// Refused with [`CasError::TooLarge`] past [`super::limits::MAX_EXPRESSION_WORK`].
+/// Refused with [`CasError::TooLarge`] past [`crate::cas::limits::MAX_EXPRESSION_WORK`].
 pub fn canonical(e: &Expr) -> Result<Poly, CasError> {
-    super::limits::with_work_limit(super::limits::MAX_EXPRESSION_WORK, || {
+    crate::cas::limits::with_work_limit(crate::cas::limits::MAX_EXPRESSION_WORK, || {
         Canonicalizer::default().run(e)
     })
 }
@@ -28,8 +28,10 @@ pub fn canonical(e: &Expr) -> Result<Poly, CasError> {
 /// [`CasError::Undecidable`] when they differ only through opaque atoms.
 pub fn equal(a: &Expr, b: &Expr) -> Result<bool, CasError> {
     // the answer holds no atom: the ones made on the way are released
-    super::atom::released(|| {
-        super::limits::with_work_limit(super::limits::MAX_EXPRESSION_WORK, || equal_within(a, b))
+    crate::cas::core::atom::released(|| {
+        crate::cas::limits::with_work_limit(crate::cas::limits::MAX_EXPRESSION_WORK, || {
+            equal_within(a, b)
+        })
     })
 }
 
@@ -174,7 +176,7 @@ fn sqrt(p: &Poly) -> Result<Poly, CasError> {
         )));
     };
     let mono = Mono({
-        let mut v: crate::cas::poly::Factors = primes
+        let mut v: crate::cas::core::poly::Factors = primes
             .into_iter()
             .map(|p| (AtomId::of(Atom::Radical(p)), 1))
             .collect();

@@ -1,10 +1,10 @@
 //! Partial and time derivatives of canonical polynomials.
 
-use super::atom::{Atom, AtomId};
-use super::number::int;
-use super::poly::{Mono, Poly};
-use super::symbol::Symbol;
-use super::CasError;
+use crate::cas::core::atom::{Atom, AtomId};
+use crate::cas::core::number::int;
+use crate::cas::core::poly::{Mono, Poly};
+use crate::cas::core::symbol::Symbol;
+use crate::cas::CasError;
 
 impl Poly {
     /// `d self / d s`. Opaque atoms that contain `s` have no derivative in the canonical

@@ -1,13 +1,12 @@
 //! Interned expression trees: structurally equal expressions share one node, so equality and
 //! hashing of [`Expr`] are pointer operations.
 
-use super::number::{int, q_pow, Q};
-use super::symbol::Symbol;
-use super::CasError;
+use crate::cas::core::number::{int, q_pow, Q};
+use crate::cas::core::symbol::Symbol;
+use crate::cas::CasError;
 use num_traits::{One, Zero};
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
-use std::fmt;
 use std::hash::{Hash, Hasher};
 use std::rc::Rc;
 
@@ -153,18 +152,6 @@ impl Hash for Expr {
     }
 }
 
-impl fmt::Debug for Expr {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", super::print::text(self))
-    }
-}
-
-impl fmt::Display for Expr {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", super::print::text(self))
-    }
-}
-
 impl Expr {
     fn intern(node: Node) -> Expr {
         INTERNER.with(|set| {
@@ -222,7 +209,7 @@ impl Expr {
     }
     /// The fraction `n / d`.
     pub fn rational(n: i64, d: i64) -> Expr {
-        Expr::num(super::number::ratio(n, d))
+        Expr::num(crate::cas::core::number::ratio(n, d))
     }
     /// `0`.
     pub fn zero() -> Expr {
@@ -345,8 +332,8 @@ impl Expr {
             // canonicalization refuses (`limits::MAX_NUMBER_BITS`)
             Node::Num(q)
                 if !(q.is_zero() && n < 0)
-                    && super::limits::number_bits(q).saturating_mul(n.unsigned_abs())
-                        <= super::limits::MAX_NUMBER_BITS =>
+                    && q.bits().saturating_mul(n.unsigned_abs())
+                        <= crate::cas::limits::MAX_NUMBER_BITS =>
             {
                 Expr::num(q_pow(q, n))
             }
@@ -443,7 +430,7 @@ impl Expr {
     /// Evaluates with f64 arithmetic; `value` gives each symbol its number.
     pub fn eval(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Result<f64, CasError> {
         Ok(match self.node() {
-            Node::Num(q) => super::number::to_f64(q),
+            Node::Num(q) => crate::cas::core::number::to_f64(q),
             Node::Pi => std::f64::consts::PI,
             Node::Sym(s) => value(s).ok_or_else(|| CasError::Unbound(s.name().to_string()))?,
             Node::Add(ts) => {

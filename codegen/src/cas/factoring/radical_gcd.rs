@@ -11,11 +11,11 @@
 //! by the Chinese remainder theorem and read as rationals (rational reconstruction); the caller
 //! checks the candidate by exact division, so a wrong one is never returned as the gcd.
 
-use super::atom::{AtomId, Reduction};
-use super::limits;
-use super::modular::trim;
-use super::number::Q;
-use super::poly::{Mono, Poly};
+use crate::cas::core::atom::{AtomId, Reduction};
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Mono, Poly};
+use crate::cas::factoring::modular::trim;
+use crate::cas::limits;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Signed, Zero};
@@ -186,7 +186,12 @@ fn rational(u: &BigInt, m: &BigInt) -> Option<Q> {
 
 /// The monic gcd of `a` and `b` (in `x` and the `radicals` only) over `K`, as a candidate the
 /// caller checks by division; `None` when the primes or the budget run out first.
-pub(super) fn monic_gcd(a: &Poly, b: &Poly, x: AtomId, radicals: &[AtomId]) -> Option<Poly> {
+pub(in crate::cas) fn monic_gcd(
+    a: &Poly,
+    b: &Poly,
+    x: AtomId,
+    radicals: &[AtomId],
+) -> Option<Poly> {
     let k = radicals.len();
     if k == 0 || k > MAX_RADICALS {
         return None;
@@ -319,8 +324,8 @@ pub(super) fn monic_gcd(a: &Poly, b: &Poly, x: AtomId, radicals: &[AtomId]) -> O
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cas::atom::Atom;
-    use crate::cas::symbol::Symbol;
+    use crate::cas::core::atom::Atom;
+    use crate::cas::core::symbol::Symbol;
 
     #[test]
     fn the_gcd_over_three_radicals_comes_back_from_its_images() {

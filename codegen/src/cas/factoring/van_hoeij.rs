@@ -20,7 +20,7 @@
 //! of irreducible factors, so there are as many of them as parts and each part is one. A
 //! partition that does not divide is answered with one more power (or `None`).
 
-use super::lattice;
+use crate::cas::factoring::lattice;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::Zero;
@@ -45,7 +45,7 @@ fn log2_above(x: &BigInt) -> f64 {
 
 /// Upper bounds on the bits of `l^k p_k(g)` for `k = 1..=powers`, for any factor `g` of `f`
 /// (coefficients ascending), from Fujiwara's root bound `2 max |f_(n-j) / f_n|^(1/j)`.
-pub(super) fn power_sum_bits(f: &[BigInt], powers: usize) -> Vec<u64> {
+pub(in crate::cas) fn power_sum_bits(f: &[BigInt], powers: usize) -> Vec<u64> {
     let n = f.len() - 1;
     let lead = &f[n];
     let lead_low = lead.bits() as f64 - 1.0;
@@ -62,7 +62,7 @@ pub(super) fn power_sum_bits(f: &[BigInt], powers: usize) -> Vec<u64> {
 }
 
 /// The bits of `p^a` needed for `powers` columns of `pieces` factors.
-pub(super) fn precision_bits(f: &[BigInt], pieces: usize, powers: usize) -> u64 {
+pub(in crate::cas) fn precision_bits(f: &[BigInt], pieces: usize, powers: usize) -> u64 {
     power_sum_bits(f, powers).last().copied().unwrap_or(0) + column_bits(pieces)
 }
 
@@ -98,7 +98,7 @@ fn scaled_down(x: &BigInt, s: u64) -> BigInt {
 /// partition of their indices the lattice proposes and gives back the factors when every part
 /// divides `f`. The result is then the complete factorization (see the module docs); `None`
 /// when no partition was proposed that divides, within the powers and the work budget.
-pub(super) fn recombine<T>(
+pub(in crate::cas) fn recombine<T>(
     f: &[BigInt],
     lifted: &[Vec<BigInt>],
     m: &BigInt,
@@ -128,7 +128,7 @@ pub(super) fn recombine<T>(
             .iter()
             .map(|s| {
                 scaled_down(
-                    &super::padic::symmetric((&s[k] * &lead_power).mod_floor(m), m),
+                    &crate::cas::factoring::padic::symmetric((&s[k] * &lead_power).mod_floor(m), m),
                     shift,
                 )
             })

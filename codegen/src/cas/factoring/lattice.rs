@@ -1,5 +1,5 @@
 //! Lattice basis reduction (Lenstra, Lenstra and Lovász) in exact integer arithmetic, for the
-//! recombination of modular factors ([`super::van_hoeij`]).
+//! recombination of modular factors ([`crate::cas::factoring::van_hoeij`]).
 //!
 //! The integral variant (Cohen, *A Course in Computational Algebraic Number Theory*, Algorithm
 //! 2.6.7) keeps the Gram-Schmidt data as integers: `d[i]`, the Gram determinant of the first
@@ -12,7 +12,7 @@ use num_integer::Integer;
 use num_traits::{Signed, Zero};
 
 /// A reduced basis and its Gram-Schmidt data.
-pub(super) struct Reduced {
+pub(in crate::cas) struct Reduced {
     /// The basis vectors, reduced with `delta = 99/100`.
     pub basis: Vec<Vec<BigInt>>,
     /// `d[i]`: the product of `|b*_j|^2` for `j < i` (`d[0] = 1`).
@@ -43,7 +43,7 @@ fn round_div(a: &BigInt, b: &BigInt) -> BigInt {
 
 /// Reduces `basis` (linearly independent rows of one length). `None` when the rows are
 /// dependent or the work budget runs out.
-pub(super) fn reduce(mut b: Vec<Vec<BigInt>>) -> Option<Reduced> {
+pub(in crate::cas) fn reduce(mut b: Vec<Vec<BigInt>>) -> Option<Reduced> {
     let n = b.len();
     let mut d = vec![BigInt::from(1); n + 1];
     if n == 0 {
@@ -57,7 +57,7 @@ pub(super) fn reduce(mut b: Vec<Vec<BigInt>>) -> Option<Reduced> {
     let (mut k, mut kmax) = (1usize, 0usize);
     let width = b[0].len() as u64;
     while k < n {
-        if !super::limits::spend(step_work(k, width, &d[kmax.max(1)])) {
+        if !crate::cas::limits::spend(step_work(k, width, &d[kmax.max(1)])) {
             return None;
         }
         if k > kmax {

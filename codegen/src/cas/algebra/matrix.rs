@@ -1,14 +1,14 @@
 //! Matrices of canonical polynomials. The determinant permutes to block-triangular form from
 //! the sparsity pattern first, so that the block structure is most of the factorization.
 
-use super::canon::canonical;
-use super::expr::Expr;
-use super::factor::Factorization;
-use super::number::Q;
-use super::poly::Poly;
-use super::symbol::Symbol;
-use super::trig_factor::factor_trig;
-use super::{limits, CasError};
+use crate::cas::core::canon::canonical;
+use crate::cas::core::expr::Expr;
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::Poly;
+use crate::cas::core::symbol::Symbol;
+use crate::cas::factoring::factor::Factorization;
+use crate::cas::factoring::trig_factor::factor_trig;
+use crate::cas::{limits, CasError};
 
 /// A dense matrix of canonical polynomials, row-major.
 #[derive(Clone, Debug, PartialEq)]
@@ -242,7 +242,7 @@ impl Matrix {
         };
         out.factors.sort_by_cached_key(|(f, _)| {
             let first = f.atoms().into_iter().map(|a| a.display_key()).min();
-            (first, super::print::text(&f.to_expr()))
+            (first, crate::cas::core::print::text(&f.to_expr()))
         });
         Ok(out)
     }

@@ -11,13 +11,13 @@
 //! small multivariate inputs (an 18-term product in five atoms ran past two million term
 //! products); the images cost univariate gcds of small degree.
 
-use super::atom::AtomId;
-use super::modular::{
+use crate::cas::core::atom::AtomId;
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Factors, Mono, Poly};
+use crate::cas::factoring::modular::{
     add_mod, gcd as gcd_uni, gcd_degree_mod, image_mod, inv_mod, mul_mod, pow_mod, q_mod, quotient,
     sub_mod, trim, MODULUS,
 };
-use super::number::Q;
-use super::poly::{Factors, Mono, Poly};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::Signed;
@@ -33,7 +33,7 @@ const MAX_POINTS: u64 = 256;
 /// `gcd(a, b)` for `a`, `b` with integer coefficients and primitive in `x`, or `None` when
 /// the algorithm gives up or its candidate fails the check (the caller then uses the
 /// remainder sequences).
-pub(super) fn modular_gcd(a: &Poly, b: &Poly, x: AtomId) -> Option<Poly> {
+pub(in crate::cas) fn modular_gcd(a: &Poly, b: &Poly, x: AtomId) -> Option<Poly> {
     let integral = |p: &Poly| p.terms().iter().all(|(_, q)| q.is_integer());
     if a.is_zero() || b.is_zero() || !integral(a) || !integral(b) {
         return None;
@@ -81,7 +81,7 @@ pub(super) fn modular_gcd(a: &Poly, b: &Poly, x: AtomId) -> Option<Poly> {
         factors.sort();
         (Mono(factors), Q::from_integer(BigInt::from(lifted)))
     }));
-    let candidate = super::factor::primitive(&candidate).1;
+    let candidate = crate::cas::factoring::content::primitive(&candidate).1;
     if candidate.is_zero()
         || a.div_exact(&candidate).is_none()
         || b.div_exact(&candidate).is_none()
@@ -207,7 +207,7 @@ fn degree_in(p: &Mp, k: usize) -> usize {
 /// constant; `None` when the points run out or the work budget is spent.
 fn gcd_mod(a: &Mp, b: &Mp, k: usize) -> Option<Mp> {
     // charged by the exponents handled: each term carries one per variable
-    if !super::limits::spend(((a.len() + b.len()) * (k + 1)) as u64) {
+    if !crate::cas::limits::spend(((a.len() + b.len()) * (k + 1)) as u64) {
         return None;
     }
     if k == 0 {
@@ -323,7 +323,7 @@ mod tests {
         let c1 = *poly(&t, "c1").atoms().iter().next().unwrap();
         let d = p.formal_derivative(c1);
         let found = modular_gcd(&p, &d, c1).expect("the modular gcd");
-        let expected = super::super::factor::primitive(&f).1;
+        let expected = crate::cas::factoring::content::primitive(&f).1;
         assert!(found == expected || found == expected.neg(), "{found:?}");
     }
 

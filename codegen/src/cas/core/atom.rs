@@ -1,9 +1,9 @@
 //! Atoms of the canonical form, interned per thread so that a monomial is a sorted list of
 //! small ids.
 
-use super::expr::{Expr, Func};
-use super::poly::Poly;
-use super::symbol::{Symbol, SymbolKind};
+use crate::cas::core::expr::{Expr, Func};
+use crate::cas::core::poly::Poly;
+use crate::cas::core::symbol::{Symbol, SymbolKind};
 use rustc_hash::FxHashMap;
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -40,8 +40,8 @@ pub enum Atom {
 
 /// The id of an interned [`Atom`]: its slot in the thread's table and the generation the slot
 /// had when the atom was put there. Valid on the thread that made it, so neither it nor
-/// anything holding it ([`super::Poly`], [`super::Mono`], [`super::Matrix`],
-/// [`super::Factorization`]) can be sent to another thread: the marker makes them `!Send` and
+/// anything holding it ([`crate::cas::Poly`], [`crate::cas::Mono`], [`crate::cas::Matrix`],
+/// [`crate::cas::Factorization`]) can be sent to another thread: the marker makes them `!Send` and
 /// `!Sync`, and sending one is a compile error rather than a value that changes its meaning.
 /// An id whose atom was released (see [`released`]) never stands for another atom: its slot's
 /// generation has moved on, and it reads as the symbol `released_atom`.
@@ -302,7 +302,7 @@ impl AtomId {
             }
             Atom::Cos(s) => (6, natural_key(s.name()).into(), 0),
             Atom::Sin(s) => (6, natural_key(s.name()).into(), 1),
-            Atom::Opaque(..) => (7, super::print::text(&self.to_expr()).into(), 0),
+            Atom::Opaque(..) => (7, crate::cas::core::print::text(&self.to_expr()).into(), 0),
         }
     }
 }

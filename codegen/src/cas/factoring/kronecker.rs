@@ -2,35 +2,35 @@
 //! irreducible. One variable `x` is kept; Kronecker's substitution `y_k -> y^(e_k)` (mixed
 //! radix, so that distinct monomials of bounded degree stay distinct) maps the others to one
 //! variable `y`; that image in `x` and `y` is factored by Hensel lifting (see
-//! [`super::hensel`]); then products of the image's factors are mapped back and tried as exact
+//! [`crate::cas::factoring::hensel`]); then products of the image's factors are mapped back and tried as exact
 //! divisors, fewest first. Every factor of the input maps to a product of the image's
 //! irreducible factors, so every factor is found. One variable alone is factored over the
 //! integers by Zassenhaus's method: factors modulo the prime `2^61 - 1`, recombined, which the
 //! prime's size makes exact while the factors' coefficients stay below its half (Mignotte's
 //! bound); past that, the factors are first lifted to a power of the prime
-//! ([`super::padic`]). Out of reach (`None`): an image of degree above [`MAX_IMAGE_DEGREE`] in
+//! ([`crate::cas::factoring::padic`]). Out of reach (`None`): an image of degree above [`MAX_IMAGE_DEGREE`] in
 //! `y`, a content the substitution created, coefficients past `p^8 / 4`, or too many
 //! combinations.
 
-use super::atom::{Atom, AtomId};
-use super::factor::primitive;
-use super::hensel::{self, Bi, Uni};
-use super::modular::{factor_mod, lifted_product, reduce_integers, MODULUS};
-use super::number::Q;
-use super::poly::{Factors, Mono, Poly};
-use super::symbol::Symbol;
+use crate::cas::core::atom::{Atom, AtomId};
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Factors, Mono, Poly};
+use crate::cas::core::symbol::Symbol;
+use crate::cas::factoring::content::primitive;
+use crate::cas::factoring::hensel::{self, Bi, Uni};
+use crate::cas::factoring::modular::{factor_mod, lifted_product, reduce_integers, MODULUS};
 use num_bigint::BigInt;
 use num_traits::{ToPrimitive, Zero};
 
 /// The highest degree of the one-variable image tried.
-pub(super) const MAX_IMAGE_DEGREE: u32 = 96;
+pub(in crate::cas) const MAX_IMAGE_DEGREE: u32 = 96;
 
 /// The most sub-products tried at either stage.
 const MAX_COMBINATIONS: usize = 1 << 14;
 
 /// The irreducible factors of `g` (primitive, square-free, content one in every variable), or
 /// `None` when out of reach (see the module docs).
-pub(super) fn factor_complete(g: &Poly) -> Option<Vec<Poly>> {
+pub(in crate::cas) fn factor_complete(g: &Poly) -> Option<Vec<Poly>> {
     let mut vars: Vec<AtomId> = g.atoms().into_iter().collect();
     if vars.len() == 1 {
         return integer_factors(g, vars[0]);
@@ -176,7 +176,7 @@ fn univariate_factors(u: &Uni) -> Option<Vec<Uni>> {
             .map(|(i, q)| (Mono::atom(t, i as u32), q.clone())),
     );
     let mut out = Vec::new();
-    for (f, e) in super::factor::factor(&poly).ok()?.factors {
+    for (f, e) in crate::cas::factoring::factor::factor(&poly).ok()?.factors {
         for g in integer_factors(&f, t)? {
             let coefficients: Uni = g
                 .coefficients_in(t)
@@ -258,7 +258,7 @@ fn bivariate_factors(p: &Bi) -> Option<Vec<Bi>> {
         let found = recombine(&whole, &lifted, |subset| {
             let c = hensel::candidate(&lead, subset, d);
             let c = to_poly(&c);
-            let content = super::factor::content_in(&c, xa);
+            let content = crate::cas::factoring::factor::content_in(&c, xa);
             c.div_exact(&content).unwrap_or(c)
         })?;
         let minus_a = -a;
@@ -327,12 +327,13 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
     if k > MAX_LIFT {
         return None;
     }
-    let (modulus, lifted) = super::padic::lift(&coefficients, &modular, k)?;
+    let (modulus, lifted) = crate::cas::factoring::padic::lift(&coefficients, &modular, k)?;
     // lc(s) s(0) is a multiple of a divisor's candidate constant term, lc(s) A(0) / lc(A):
     // one product of constants rules most sub-products out before their polynomial product
     let test = &coefficients[n] * &coefficients[0];
     recombine(&s, &lifted, |chosen| {
-        let constant = super::padic::lifted_constant(&coefficients[n], chosen, &modulus);
+        let constant =
+            crate::cas::factoring::padic::lifted_constant(&coefficients[n], chosen, &modulus);
         let divides = if constant.is_zero() {
             test.is_zero()
         } else {
@@ -341,7 +342,7 @@ fn integer_factors(s: &Poly, y: AtomId) -> Option<Vec<Poly>> {
         if !divides {
             return Poly::zero();
         }
-        from_coefficients(super::padic::lifted_product(
+        from_coefficients(crate::cas::factoring::padic::lifted_product(
             &coefficients[n],
             chosen,
             &modulus,
@@ -361,7 +362,7 @@ const MAX_LATTICE_LIFT: u32 = 16;
 /// The power sums the lattice's precision is chosen for.
 const LATTICE_POWERS: usize = 4;
 
-/// [`integer_factors`] by lattice recombination ([`super::van_hoeij`]) of the `modular`
+/// [`integer_factors`] by lattice recombination ([`crate::cas::factoring::van_hoeij`]) of the `modular`
 /// factors, lifted far enough for Mignotte's `bound` and the first power sums.
 fn lattice_factors(
     s: &Poly,
@@ -372,25 +373,23 @@ fn lattice_factors(
 ) -> Option<Vec<Poly>> {
     let n = coefficients.len() - 1;
     let powers = LATTICE_POWERS.min(n);
-    let bits = (bound.log2().ceil() as u64 + 2).max(super::van_hoeij::precision_bits(
-        coefficients,
-        modular.len(),
-        powers,
-    ));
+    let bits = (bound.log2().ceil() as u64 + 2).max(
+        crate::cas::factoring::van_hoeij::precision_bits(coefficients, modular.len(), powers),
+    );
     let k = (bits + 1).div_ceil(61) as u32 + 1;
     if k > MAX_LATTICE_LIFT {
         return None;
     }
-    let (modulus, lifted) = super::padic::lift(coefficients, modular, k)?;
+    let (modulus, lifted) = crate::cas::factoring::padic::lift(coefficients, modular, k)?;
     let lead = &coefficients[n];
-    super::van_hoeij::recombine(coefficients, &lifted, &modulus, |parts| {
+    crate::cas::factoring::van_hoeij::recombine(coefficients, &lifted, &modulus, |parts| {
         let mut rest = s.clone();
         let mut out = Vec::with_capacity(parts.len());
         for part in &parts[..parts.len() - 1] {
             let chosen: Vec<&Vec<BigInt>> = part.iter().map(|&i| &lifted[i]).collect();
-            let candidate = primitive(&from_coefficients(super::padic::lifted_product(
-                lead, &chosen, &modulus,
-            )))
+            let candidate = primitive(&from_coefficients(
+                crate::cas::factoring::padic::lifted_product(lead, &chosen, &modulus),
+            ))
             .1;
             rest = rest.div_exact(&candidate)?;
             out.push(candidate);
@@ -435,7 +434,7 @@ fn binomial(n: usize, k: usize) -> usize {
 /// when no variable has degree two. `A x^2 + B x + C` splits exactly when `B^2 - 4AC` is the
 /// square of a polynomial `S` (the coefficient ring is a unique factorization domain), into the
 /// primitive parts of `2A x + B -+ S`.
-pub(super) fn split_quadratic(g: &Poly) -> Option<Option<(Poly, Poly)>> {
+pub(in crate::cas) fn split_quadratic(g: &Poly) -> Option<Option<(Poly, Poly)>> {
     let x = g.atoms().into_iter().find(|&x| g.degree(x) == 2)?;
     let c = g.coefficients_in(x);
     let four = Q::from_integer(4.into());
@@ -445,7 +444,7 @@ pub(super) fn split_quadratic(g: &Poly) -> Option<Option<(Poly, Poly)>> {
     };
     let two_a = c[2].scale(&Q::from_integer(2.into()));
     let linear = Poly::from_coefficients(x, &[c[1].sub(&root), two_a]);
-    let content = super::factor::content_in(&linear, x);
+    let content = crate::cas::factoring::factor::content_in(&linear, x);
     let f = primitive(&linear.div_exact(&content)?).1;
     let h = primitive(&g.div_exact(&f)?).1;
     Some(Some((f, h)))
@@ -455,7 +454,7 @@ pub(super) fn split_quadratic(g: &Poly) -> Option<Option<(Poly, Poly)>> {
 /// Each step fixes the leading term of `d - root^2`; the terms come in decreasing order, and
 /// none of a root squares below the least monomial of `d` (that one is the least term of the
 /// root, squared) or has more than half the degree of `d` in an atom, which ends the search.
-pub(super) fn square_root(d: &Poly) -> Option<Poly> {
+pub(in crate::cas) fn square_root(d: &Poly) -> Option<Poly> {
     if d.is_zero() {
         return Some(Poly::zero());
     }
@@ -491,7 +490,7 @@ pub(super) fn square_root(d: &Poly) -> Option<Poly> {
         let (m, _) = next.lex_leading()?;
         let outside = m.factors().iter().any(|&(a, e)| 2 * e > d.degree(a))
             || m.mul(m).lex_cmp(least) == std::cmp::Ordering::Less;
-        if outside || super::limits::exhausted() {
+        if outside || crate::cas::limits::exhausted() {
             return None;
         }
         root = root.add(&next);

@@ -3,7 +3,7 @@
 use num_bigint::BigInt;
 use num_traits::{One, ToPrimitive, Zero};
 
-pub use super::rational::Q;
+pub use crate::cas::core::rational::Q;
 
 /// The rational `n`.
 pub fn int(n: i64) -> Q {

@@ -13,16 +13,19 @@
 //! and divisions are over `Q(r_1, ..., r_k)`, a divisor's other conjugates making its norm
 //! rational; the quadratic shortcut and the cheap content test are for one radical only.
 
-use super::atom::{AtomId, Reduction};
-use super::factor::{factor_within, gcd, primitive, pseudo_remainder};
-use super::heuristic_gcd::evaluate;
-use super::kronecker::square_root;
-use super::limits;
-use super::modular::{gcd_degree_mod, image_mod, norm_image, MODULUS};
-use super::number::Q;
-use super::poly::{Mono, Poly};
-use super::trig_factor::{irreducible_factors, proved_by_degree_patterns, split_by_support};
-use super::CasError;
+use crate::cas::core::atom::{AtomId, Reduction};
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Mono, Poly};
+use crate::cas::factoring::content::primitive;
+use crate::cas::factoring::factor::{factor_within, gcd, pseudo_remainder};
+use crate::cas::factoring::heuristic_gcd::evaluate;
+use crate::cas::factoring::irreducible::{
+    irreducible_factors, proved_by_degree_patterns, split_by_support,
+};
+use crate::cas::factoring::kronecker::square_root;
+use crate::cas::factoring::modular::{gcd_degree_mod, image_mod, norm_image, MODULUS};
+use crate::cas::limits;
+use crate::cas::CasError;
 use num_bigint::BigInt;
 use num_traits::Zero;
 
@@ -31,7 +34,7 @@ const SHIFTS: [i64; 4] = [0, 1, 2, 3];
 
 /// What the field of the radicals does to a factor irreducible in the free ring.
 #[derive(Debug)]
-pub(super) enum OverField {
+pub(in crate::cas) enum OverField {
     /// Irreducible over the field too (or a unit of it, `sqrt(3)` alone).
     Irreducible,
     /// Its irreducible factors over the field, each with a rational leading coefficient.
@@ -42,7 +45,7 @@ pub(super) enum OverField {
 }
 
 /// The radicals among the atoms of `p`.
-pub(super) fn radicals_of(p: &Poly) -> Vec<AtomId> {
+pub(in crate::cas) fn radicals_of(p: &Poly) -> Vec<AtomId> {
     p.atoms()
         .into_iter()
         .filter(|a| matches!(a.reduction(), Reduction::Radical(_)))
@@ -55,7 +58,7 @@ const FIELD_WORK: u64 = 1_000_000;
 
 /// Factors `g` (irreducible with the `radicals` as indeterminates, content one) over the
 /// field they generate (see the module docs).
-pub(super) fn over_radicals(g: &Poly, radicals: &[AtomId]) -> OverField {
+pub(in crate::cas) fn over_radicals(g: &Poly, radicals: &[AtomId]) -> OverField {
     if radicals.is_empty() {
         return OverField::Irreducible;
     }
@@ -259,7 +262,7 @@ fn split_into(parts: &[Poly], radicals: &[AtomId]) -> OverField {
 
 /// Whether the images of the norm `A^2 - p B^2` of `g = A + r B` modulo the prime prove the
 /// norm free of factors of positive degree in `x` (see
-/// [`super::trig_factor::proved_by_degree_patterns`]).
+/// [`crate::cas::factoring::irreducible::proved_by_degree_patterns`]).
 fn proved_by_norm_images(g: &Poly, x: AtomId, r: AtomId) -> bool {
     let Reduction::Radical(p) = r.reduction() else {
         return false;
@@ -292,7 +295,7 @@ fn proved_by_norm_images(g: &Poly, x: AtomId, r: AtomId) -> bool {
 /// `h` as the factor among `candidates` it is associated to over `K = Q(r)` (the rational
 /// grouping's form, so that what the field does not change prints as before), else in its
 /// normal form.
-pub(super) fn associate(h: &Poly, candidates: &[(Poly, u32)], radicals: &[AtomId]) -> Poly {
+pub(in crate::cas) fn associate(h: &Poly, candidates: &[(Poly, u32)], radicals: &[AtomId]) -> Poly {
     let Some(field) = Field::of_all(radicals) else {
         return h.clone();
     };
@@ -306,7 +309,7 @@ pub(super) fn associate(h: &Poly, candidates: &[(Poly, u32)], radicals: &[AtomId
 /// is irrational,
 /// multiplied into a factor that divides once, or else a factor of its own; `None` when the
 /// product does not divide `p`.
-pub(super) fn with_unit(
+pub(in crate::cas) fn with_unit(
     p: &Poly,
     mut factors: Vec<(Poly, u32)>,
     radicals: &[AtomId],
@@ -684,7 +687,7 @@ impl<'a> Field<'a> {
     /// The monic gcd of `a` and `b` in `x` alone over the field (Euclid's algorithm).
     fn univariate_gcd(&self, a: &Poly, b: &Poly, x: AtomId) -> Option<Poly> {
         // modulo primes first (no growth of coefficients), checked by division
-        if let Some(g) = super::radical_gcd::monic_gcd(a, b, x, self.all) {
+        if let Some(g) = crate::cas::factoring::radical_gcd::monic_gcd(a, b, x, self.all) {
             if self.div(a, &g).is_some() && self.div(b, &g).is_some() {
                 return Some(g);
             }
@@ -847,8 +850,8 @@ impl<'a> Field<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cas::atom::Atom;
-    use crate::cas::symbol::Symbol;
+    use crate::cas::core::atom::Atom;
+    use crate::cas::core::symbol::Symbol;
 
     fn sym(name: &str) -> Poly {
         Poly::atom(AtomId::of(Atom::Sym(Symbol::constant(name))))

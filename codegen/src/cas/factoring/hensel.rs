@@ -1,20 +1,20 @@
 //! Factoring of a polynomial in two variables over the rationals by Hensel lifting: at a point
 //! `y = a` where the leading coefficient in `x` survives and the image stays square-free, the
-//! image's factors over the integers (see [`super::kronecker`]) are made monic and lifted,
+//! image's factors over the integers (see [`crate::cas::factoring::kronecker`]) are made monic and lifted,
 //! exactly in rational arithmetic, to factors of the monic form `H / lc_x(H)` modulo
 //! `(y - a)^D`, where `D` exceeds the `y`-degree of every `lc_x(H) * factor / lc_x(factor)`.
 //! Each true factor is then `lc_x(H)` times the product of some of the lifted ones, truncated;
 //! subsets are tried, fewest first, as exact divisors. Every factor is found, so what is left
 //! at the end is irreducible.
 
-use super::number::Q;
+use crate::cas::core::number::Q;
 use num_traits::{One, Zero};
 
 /// A polynomial in one variable, coefficients from degree 0 up, no trailing zero.
-pub(super) type Uni = Vec<Q>;
+pub(in crate::cas) type Uni = Vec<Q>;
 
 /// A polynomial in `x` and `y`: entry `j` is the coefficient of `y^j`, a polynomial in `x`.
-pub(super) type Bi = Vec<Uni>;
+pub(in crate::cas) type Bi = Vec<Uni>;
 
 fn trim(a: &mut Uni) {
     while a.last().is_some_and(Zero::is_zero) {
@@ -107,7 +107,7 @@ fn inverse_mod(a: &Uni, m: &Uni) -> Option<Uni> {
 }
 
 /// `p(x, y + a)` (with `-a`, the inverse shift).
-pub(super) fn shift(p: &Bi, a: &Q) -> Bi {
+pub(in crate::cas) fn shift(p: &Bi, a: &Q) -> Bi {
     let n = p.len();
     let mut out: Bi = vec![Vec::new(); n];
     // (y + a)^j = sum_k C(j, k) a^(j - k) y^k
@@ -153,14 +153,14 @@ fn x_degree(p: &Bi) -> usize {
 }
 
 /// The coefficient of `x^i`, as a polynomial in `y` (untrimmed).
-pub(super) fn column(p: &Bi, i: usize) -> Uni {
+pub(in crate::cas) fn column(p: &Bi, i: usize) -> Uni {
     p.iter()
         .map(|row| row.get(i).cloned().unwrap_or_else(Q::zero))
         .collect()
 }
 
 /// The coefficient of `x^i y^j`, the rows and columns grown to hold it.
-pub(super) fn slot(p: &mut Bi, i: usize, j: usize) -> &mut Q {
+pub(in crate::cas) fn slot(p: &mut Bi, i: usize, j: usize) -> &mut Q {
     if p.len() <= j {
         p.resize(j + 1, Vec::new());
     }
@@ -193,7 +193,7 @@ fn series_inverse(a: &Uni, d: usize) -> Uni {
 
 /// Lifts the monic, pairwise coprime factors `w` of `h(x, 0)` (`h` monic in `x` modulo `y^d`)
 /// to factors of `h` modulo `y^d`.
-pub(super) fn lift(h: &Bi, w: &[Uni], d: usize) -> Option<Vec<Bi>> {
+pub(in crate::cas) fn lift(h: &Bi, w: &[Uni], d: usize) -> Option<Vec<Bi>> {
     let r = w.len();
     let product = w.iter().fold(vec![Q::one()], |acc, f| mul(&acc, f));
     // s_i (product / w_i) = 1 modulo w_i, so that sum_i s_i product / w_i = 1
@@ -204,7 +204,9 @@ pub(super) fn lift(h: &Bi, w: &[Uni], d: usize) -> Option<Vec<Bi>> {
     }
     let mut f: Vec<Bi> = w.iter().map(|wi| vec![wi.clone()]).collect();
     for m in 1..d {
-        if super::limits::exhausted() || !super::limits::spend((r * m * product.len()) as u64) {
+        if crate::cas::limits::exhausted()
+            || !crate::cas::limits::spend((r * m * product.len()) as u64)
+        {
             return None;
         }
         let prod = f
@@ -232,7 +234,7 @@ pub(super) fn lift(h: &Bi, w: &[Uni], d: usize) -> Option<Vec<Bi>> {
 }
 
 /// The monic form of `h` modulo `y^d` (`h`'s leading coefficient in `x` is a unit there).
-pub(super) fn monic(h: &Bi, d: usize) -> Bi {
+pub(in crate::cas) fn monic(h: &Bi, d: usize) -> Bi {
     let inv = series_inverse(&lead_x(h), d);
     mul_bi(
         h,
@@ -242,34 +244,34 @@ pub(super) fn monic(h: &Bi, d: usize) -> Bi {
 }
 
 /// `lead * product(factors)` modulo `y^d`.
-pub(super) fn candidate(lead: &Uni, factors: &[&Bi], d: usize) -> Bi {
+pub(in crate::cas) fn candidate(lead: &Uni, factors: &[&Bi], d: usize) -> Bi {
     let start: Bi = lead.iter().map(|c| vec![c.clone()]).collect();
     factors.iter().fold(start, |acc, f| mul_bi(&acc, f, d))
 }
 
 /// The leading coefficient in `x` as a polynomial in `y` (public to the factoring driver).
-pub(super) fn leading(p: &Bi) -> Uni {
+pub(in crate::cas) fn leading(p: &Bi) -> Uni {
     lead_x(p)
 }
 
 /// The degree in `y`.
-pub(super) fn y_degree(p: &Bi) -> usize {
+pub(in crate::cas) fn y_degree(p: &Bi) -> usize {
     p.len().saturating_sub(1)
 }
 
 /// `a * b`.
-pub(super) fn product(a: &Bi, b: &Bi) -> Bi {
+pub(in crate::cas) fn product(a: &Bi, b: &Bi) -> Bi {
     mul_bi(a, b, usize::MAX)
 }
 
 /// `a` without trailing zeros.
-pub(super) fn trimmed(mut a: Uni) -> Uni {
+pub(in crate::cas) fn trimmed(mut a: Uni) -> Uni {
     trim(&mut a);
     a
 }
 
 /// The monic gcd of two polynomials in one variable (empty when both are zero).
-pub(super) fn gcd(a: &Uni, b: &Uni) -> Uni {
+pub(in crate::cas) fn gcd(a: &Uni, b: &Uni) -> Uni {
     let (mut a, mut b) = (trimmed(a.clone()), trimmed(b.clone()));
     while !b.is_empty() {
         let r = div_rem(&a, &b).1;
@@ -280,7 +282,7 @@ pub(super) fn gcd(a: &Uni, b: &Uni) -> Uni {
 }
 
 /// `a` divided by its leading coefficient.
-pub(super) fn make_monic(a: &Uni) -> Uni {
+pub(in crate::cas) fn make_monic(a: &Uni) -> Uni {
     match a.last() {
         Some(lead) => {
             let inv = Q::one() / lead;
@@ -291,7 +293,7 @@ pub(super) fn make_monic(a: &Uni) -> Uni {
 }
 
 /// The derivative.
-pub(super) fn derivative(a: &Uni) -> Uni {
+pub(in crate::cas) fn derivative(a: &Uni) -> Uni {
     trimmed(
         a.iter()
             .enumerate()
@@ -302,7 +304,7 @@ pub(super) fn derivative(a: &Uni) -> Uni {
 }
 
 /// `p` with every coefficient in `x` divided by `d` (a polynomial in `y` dividing them all).
-pub(super) fn divide_rows(p: &Bi, d: &Uni) -> Bi {
+pub(in crate::cas) fn divide_rows(p: &Bi, d: &Uni) -> Bi {
     if d.len() <= 1 {
         return p.clone();
     }

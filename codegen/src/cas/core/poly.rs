@@ -4,11 +4,11 @@
 //! `sin` atom and no radical with exponent above one; [`Poly::mul`] keeps polynomials reduced,
 //! [`Poly::mul_free`] multiplies in the free polynomial ring (used by factoring).
 
-use super::atom::{Atom, AtomId, DisplayKey, Reduction};
-use super::expr::Expr;
-use super::number::{int, to_f64, Q};
-use super::symbol::Symbol;
-use super::{limits, CasError};
+use crate::cas::core::atom::{Atom, AtomId, DisplayKey, Reduction};
+use crate::cas::core::expr::Expr;
+use crate::cas::core::number::{int, to_f64, Q};
+use crate::cas::core::symbol::Symbol;
+use crate::cas::{limits, CasError};
 use num_bigint::BigInt;
 use num_traits::{One, Zero};
 use rustc_hash::FxHashMap;
@@ -436,7 +436,7 @@ impl Poly {
     fn max_limbs(&self) -> u64 {
         self.terms
             .iter()
-            .map(|(_, c)| limits::number_bits(c) / 64 + 1)
+            .map(|(_, c)| c.bits() / 64 + 1)
             .max()
             .unwrap_or(1)
     }
@@ -606,12 +606,7 @@ impl Poly {
 
     /// `self^n`, reduced.
     pub fn pow(&self, n: u32) -> Result<Poly, CasError> {
-        let bits = self
-            .terms
-            .iter()
-            .map(|(_, c)| limits::number_bits(c))
-            .max()
-            .unwrap_or(0);
+        let bits = self.terms.iter().map(|(_, c)| c.bits()).max().unwrap_or(0);
         if bits.saturating_mul(u64::from(n)) > limits::MAX_NUMBER_BITS {
             return Err(CasError::TooLarge(format!(
                 "a power whose coefficients would exceed {} bits",
@@ -793,7 +788,7 @@ fn reduce_term(m: Mono, mut c: Q, into: &mut Vec<(Mono, Q)>) {
     for &(a, e) in &m.0 {
         match a.reduction() {
             Reduction::Radical(p) if e >= 2 => {
-                c *= &super::number::q_pow(&int(p as i64), (e / 2) as i64);
+                c *= &crate::cas::core::number::q_pow(&int(p as i64), (e / 2) as i64);
                 if e % 2 == 1 {
                     base.push((a, 1));
                 }

@@ -5,12 +5,15 @@
 //! has every factor of it in the free ring, so the factors are canonical too and their reduced
 //! product is the input. [`factor`] checks that product before it returns.
 
-use super::atom::{AtomId, DisplayKey};
-use super::expr::Expr;
-use super::modular::{add_mod, gcd_degree_mod, inv_mod, mul_mod, pow_mod, term_mod, trim, MODULUS};
-use super::number::{q_gcd, Q};
-use super::poly::{Mono, Poly};
-use super::CasError;
+use crate::cas::core::atom::{AtomId, DisplayKey};
+use crate::cas::core::expr::Expr;
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::Poly;
+use crate::cas::factoring::content::{divide_mono, monomial_content, primitive, primitive_fast};
+use crate::cas::factoring::modular::{
+    add_mod, gcd_degree_mod, inv_mod, mul_mod, pow_mod, term_mod, trim, MODULUS,
+};
+use crate::cas::CasError;
 use num_traits::{One, Zero};
 
 /// `unit * product(factor^multiplicity)`.
@@ -22,7 +25,7 @@ pub struct Factorization {
     pub factors: Vec<(Poly, u32)>,
     /// Whether every factor is proved irreducible in the ring of trigonometric polynomials
     /// over the rationals extended by the input's radicals, or is a unit of that field (see
-    /// [`super::factor_trig`]); the free-ring [`factor`] does not try.
+    /// [`crate::cas::factor_trig`]); the free-ring [`factor`] does not try.
     pub proved: bool,
 }
 
@@ -67,14 +70,14 @@ impl Factorization {
 
 /// Factors `p`; see the module docs.
 pub fn factor(p: &Poly) -> Result<Factorization, CasError> {
-    super::limits::with_work_limit(FACTOR_WORK, || factor_within(p))
+    crate::cas::limits::with_work_limit(FACTOR_WORK, || factor_within(p))
 }
 
 /// Work one `factor` call may spend (within any enclosing limit): factoring either completes
 /// within it or is refused with `TooLarge`, never left partial.
 pub const FACTOR_WORK: u64 = 2_000_000;
 
-pub(super) fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
+pub(in crate::cas) fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
     if p.is_zero() {
         return Ok(Factorization {
             unit: Q::zero(),
@@ -98,7 +101,7 @@ pub(super) fn factor_within(p: &Poly) -> Result<Factorization, CasError> {
 /// The factorization of `p` with these factors (merged, constants dropped, in display order),
 /// its unit the ratio of one coefficient, checked: the product (reduced when `reduced`, else
 /// in the free ring) equals `p`.
-pub(super) fn checked(
+pub(in crate::cas) fn checked(
     p: &Poly,
     factors: Vec<(Poly, u32)>,
     proved: bool,
@@ -135,7 +138,7 @@ pub(super) fn checked(
         .iter()
         .find(|(m, _)| m == pm)
         .map_or(Q::zero(), |(_, fq)| pq / fq);
-    if super::limits::exhausted() {
+    if crate::cas::limits::exhausted() {
         return Err(CasError::TooLarge("factoring exceeds its budget".into()));
     }
     if monic.scale(&out.unit) != *p {
@@ -149,7 +152,7 @@ pub(super) fn checked(
 
 /// Radicals first, then factors by their first atom in display order, then by their text:
 /// the text is printed only for factors whose first atoms tie.
-pub(super) fn sort_for_display(factors: &mut [(Poly, u32)]) {
+pub(in crate::cas) fn sort_for_display(factors: &mut [(Poly, u32)]) {
     if factors.len() < 2 {
         return;
     }
@@ -169,7 +172,7 @@ pub(super) fn sort_for_display(factors: &mut [(Poly, u32)]) {
         .collect();
     for (k, tie) in keyed.iter_mut().zip(tied) {
         if tie {
-            k.1 = Some(super::print::text(&k.2 .0.to_expr()));
+            k.1 = Some(crate::cas::core::print::text(&k.2 .0.to_expr()));
         }
     }
     keyed.sort_by(|a, b| (&a.0, &a.1).cmp(&(&b.0, &b.1)));
@@ -181,13 +184,13 @@ pub(super) fn sort_for_display(factors: &mut [(Poly, u32)]) {
 /// The greatest common divisor in the free ring, primitive, with the sign that prints fewer
 /// minus signs.
 pub fn gcd(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
-    super::limits::with_work_limit(FACTOR_WORK, || Ok(primitive(&gcd_fast(a, b)?).1))
+    crate::cas::limits::with_work_limit(FACTOR_WORK, || Ok(primitive(&gcd_fast(a, b)?).1))
 }
 
 /// Charges `n` term products to the enclosing work budget; false once it is spent (the
 /// remainder sequences then stop, and the enclosing `with_work_limit` reports `TooLarge`).
 fn charge(n: usize) -> bool {
-    super::limits::spend(n as u64)
+    crate::cas::limits::spend(n as u64)
 }
 
 /// Work the remainder sequences get before the heuristic gcd is tried.
@@ -210,7 +213,7 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
     // remainder sequences first, within a small budget: fastest where they do not swell; where
     // they do (many atoms), the heuristic, and if it gives up the remainder sequences again
     // with the modular gcd tried first past degree one
-    let quick = super::limits::with_work_limit(QUICK_GCD_WORK, || {
+    let quick = crate::cas::limits::with_work_limit(QUICK_GCD_WORK, || {
         Ok::<_, CasError>(gcd_rec(&a, &b, false))
     });
     let g = match quick {
@@ -218,8 +221,8 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
         Err(_) => {
             // within a budget of its own: where its numbers grow it gives up, and the
             // remainder sequences (with the modular gcd) get the rest
-            let heuristic = super::limits::with_work_limit(HEURISTIC_GCD_WORK, || {
-                Ok::<_, CasError>(super::heuristic_gcd::heuristic_gcd(
+            let heuristic = crate::cas::limits::with_work_limit(HEURISTIC_GCD_WORK, || {
+                Ok::<_, CasError>(crate::cas::factoring::heuristic_gcd::heuristic_gcd(
                     &primitive_fast(&a).1,
                     &primitive_fast(&b).1,
                 ))
@@ -230,7 +233,7 @@ fn gcd_fast(a: &Poly, b: &Poly) -> Result<Poly, CasError> {
             }
         }
     };
-    if super::limits::exhausted() {
+    if crate::cas::limits::exhausted() {
         return Err(CasError::TooLarge(format!(
             "the gcd of a {}-term and a {}-term polynomial exceeds the work budget",
             a.len(),
@@ -282,7 +285,7 @@ fn gcd_rec(a: &Poly, b: &Poly, modular: bool) -> Poly {
     let c = gcd_rec(&ca, &cb, modular);
     // past degree one the remainder sequences can swell; the modular gcd's images do not
     let g = if modular && pa.degree(x).min(pb.degree(x)) >= 2 && pa.len().min(pb.len()) >= 2 {
-        super::modular_gcd::modular_gcd(&pa, &pb, x)
+        crate::cas::factoring::modular_gcd::modular_gcd(&pa, &pb, x)
     } else {
         None
     };
@@ -353,7 +356,7 @@ fn term_values(p: &Poly, value: &dyn Fn(AtomId) -> u64) -> Option<Vec<u64>> {
 }
 
 /// The gcd of the coefficients of `p` as a polynomial in `x`.
-pub(super) fn content_in(p: &Poly, x: AtomId) -> Poly {
+pub(in crate::cas) fn content_in(p: &Poly, x: AtomId) -> Poly {
     content_with(p, x, false)
 }
 
@@ -395,7 +398,7 @@ fn prs(mut a: Poly, mut b: Poly, x: AtomId) -> Poly {
 
 /// The pseudo-remainder of `a` by `b` as polynomials in `x`, with the reduced products
 /// (`r^2 = p`: over the field of a radical) when `reduced`, else in the free ring.
-pub(super) fn pseudo_remainder(a: &Poly, b: &Poly, x: AtomId, reduced: bool) -> Poly {
+pub(in crate::cas) fn pseudo_remainder(a: &Poly, b: &Poly, x: AtomId, reduced: bool) -> Poly {
     let times = |f: &Poly, g: &Poly| if reduced { f.mul(g) } else { f.mul_free(g) };
     let mut ac = a.coefficients_in(x);
     let bc = b.coefficients_in(x);
@@ -434,7 +437,7 @@ fn square_free(f: &Poly) -> Result<Vec<(Poly, u32)>, CasError> {
         return Ok(Vec::new());
     };
     let c = content_in(f, x);
-    if super::limits::exhausted() {
+    if crate::cas::limits::exhausted() {
         return Err(CasError::TooLarge(
             "square-free decomposition exceeds the work budget".into(),
         ));
@@ -477,75 +480,4 @@ fn yun(f: &Poly, x: AtomId) -> Result<Vec<(Poly, u32)>, CasError> {
         }
     }
     Ok(out)
-}
-
-fn monomial_content(p: &Poly) -> Mono {
-    let mut it = p.terms().iter();
-    let Some((first, _)) = it.next() else {
-        return Mono::one();
-    };
-    it.fold(first.clone(), |g, (m, _)| g.gcd(m))
-}
-
-fn divide_mono(p: &Poly, m: &Mono) -> Poly {
-    Poly::from_terms(
-        p.terms()
-            .iter()
-            .map(|(t, q)| (t.div(m).unwrap_or_default(), q.clone())),
-    )
-}
-
-pub(super) fn content_q(p: &Poly) -> Q {
-    p.terms().iter().fold(Q::zero(), |g, (_, q)| q_gcd(&g, q))
-}
-
-/// `(c, p / c)` with the lexicographically leading coefficient of `p / c` positive.
-fn primitive_fast(p: &Poly) -> (Q, Poly) {
-    let mut c = content_q(p);
-    if c.is_zero() {
-        return (Q::one(), Poly::zero());
-    }
-    if p.lex_leading().is_some_and(|(_, q)| q.is_negative()) {
-        c = -c;
-    }
-    (c.clone(), p.scale(&c.recip()))
-}
-
-/// `(c, p / c)` with at least as many positive as negative terms in `p / c`, and the first
-/// term in display order positive on a tie: the sign that prints fewer minus signs.
-pub(crate) fn primitive(p: &Poly) -> (Q, Poly) {
-    divided_by_content(p, signed_content(p))
-}
-
-/// [`primitive`] of an owned polynomial: returned as it is when already primitive.
-pub(crate) fn primitive_owned(p: Poly) -> (Q, Poly) {
-    let c = signed_content(&p);
-    if c.is_one() {
-        return (c, p);
-    }
-    divided_by_content(&p, c)
-}
-
-/// `(c, p / c)` for `p`'s signed content `c`; `(1, 0)` for zero.
-fn divided_by_content(p: &Poly, c: Q) -> (Q, Poly) {
-    if c.is_zero() {
-        return (Q::one(), Poly::zero());
-    }
-    let q = p.scale(&c.recip());
-    (c, q)
-}
-
-/// The content of `p` with the sign that leaves most coefficients positive (zero for zero).
-fn signed_content(p: &Poly) -> Q {
-    let c = content_q(p);
-    if c.is_zero() {
-        return c;
-    }
-    let negative = p.terms().iter().filter(|(_, q)| q.is_negative()).count();
-    let flip = 2 * negative > p.len() || (2 * negative == p.len() && !p.leading_sign_positive());
-    if flip {
-        -c
-    } else {
-        c
-    }
 }

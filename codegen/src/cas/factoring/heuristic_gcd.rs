@@ -6,9 +6,9 @@
 //! multivariate inputs (a 27-term product in five atoms took millions of term products); the
 //! heuristic needs a few evaluations and divisions there, and any failure falls back to them.
 
-use super::atom::AtomId;
-use super::number::Q;
-use super::poly::{Mono, Poly};
+use crate::cas::core::atom::AtomId;
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Mono, Poly};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Signed, Zero};
@@ -49,7 +49,7 @@ pub(crate) fn heuristic_gcd(a: &Poly, b: &Poly) -> Option<Poly> {
         let image_bits = top.saturating_mul(xi.bits()).saturating_add(norm_bits);
         // charged by the size of the numbers too: a term of 64 bits is one unit
         let work = ((a.len() + b.len()) as u64).saturating_mul(1 + image_bits / 64);
-        if image_bits > MAX_IMAGE_BITS || !super::limits::spend(work) {
+        if image_bits > MAX_IMAGE_BITS || !crate::cas::limits::spend(work) {
             return None;
         }
         let (ea, eb) = (evaluate(&a, x, &xi), evaluate(&b, x, &xi));
@@ -75,7 +75,7 @@ fn integer_primitive(p: &Poly) -> Option<(BigInt, Poly)> {
     if !p.terms().iter().all(|(_, q)| q.is_integer()) {
         return None;
     }
-    let c = super::factor::content_q(p);
+    let c = crate::cas::factoring::content::content_q(p);
     if c.is_zero() {
         return Some((BigInt::zero(), Poly::zero()));
     }
@@ -91,7 +91,7 @@ fn max_norm(p: &Poly) -> BigInt {
 }
 
 /// `p` with `x = v`.
-pub(super) fn evaluate(p: &Poly, x: AtomId, v: &BigInt) -> Poly {
+pub(in crate::cas) fn evaluate(p: &Poly, x: AtomId, v: &BigInt) -> Poly {
     let mut powers = vec![BigInt::one()];
     Poly::from_terms(p.terms().iter().map(|(m, q)| {
         let e = m.degree(x) as usize;
@@ -112,7 +112,7 @@ fn interpolate(h: &Poly, x: AtomId, xi: &BigInt, bound: u32) -> Option<Poly> {
     let mut terms = Vec::new();
     let mut degree = 0u32;
     while !rest.is_zero() {
-        if degree > bound || !super::limits::spend(rest.len() as u64) {
+        if degree > bound || !crate::cas::limits::spend(rest.len() as u64) {
             return None;
         }
         let mut digit = Vec::with_capacity(rest.len());

@@ -4,13 +4,14 @@
 //! numeric and monomial content and the square-free factors, and collects each factor by its
 //! most frequent atom (a multivariate Horner form).
 
-use super::atom::{Atom, AtomId};
-use super::canon::canonical;
-use super::expr::Expr;
-use super::factor::{factor, primitive_owned};
-use super::number::Q;
-use super::poly::{Mono, Poly};
-use super::CasError;
+use crate::cas::core::atom::{Atom, AtomId};
+use crate::cas::core::canon::canonical;
+use crate::cas::core::expr::Expr;
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Mono, Poly};
+use crate::cas::factoring::content::primitive_owned;
+use crate::cas::factoring::factor::factor;
+use crate::cas::CasError;
 use num_traits::One;
 
 /// A readable form of `p`, proven equal to it through the canonical form.
@@ -19,11 +20,11 @@ use num_traits::One;
 /// expanded canonical form is shown instead (also checked equal), so that a polynomial the
 /// algebra could build can always be displayed.
 pub fn display(p: &Poly) -> Result<Expr, CasError> {
-    if let Some(e) = super::memo::display_of(p) {
+    if let Some(e) = crate::cas::core::memo::display_of(p) {
         return Ok(e);
     }
     let e = made(p, true)?;
-    super::memo::keep_display(p, &e);
+    crate::cas::core::memo::keep_display(p, &e);
     Ok(e)
 }
 
@@ -39,7 +40,7 @@ pub(crate) enum Shown {
 /// [`display`] with the check left to a caller that evaluates the form exactly in any case,
 /// so that the form is not canonicalized twice.
 pub(crate) fn display_to_check(p: &Poly) -> Result<Shown, CasError> {
-    if let Some(e) = super::memo::display_of(p) {
+    if let Some(e) = crate::cas::core::memo::display_of(p) {
         return Ok(Shown::Checked(e));
     }
     Ok(Shown::ToCheck(made(p, false)?))
@@ -47,16 +48,16 @@ pub(crate) fn display_to_check(p: &Poly) -> Result<Shown, CasError> {
 
 /// Records `e`, which the caller has found equal to `p`, as `p`'s display form.
 pub(crate) fn checked_display(p: &Poly, e: &Expr) {
-    super::memo::keep_display(p, e);
+    crate::cas::core::memo::keep_display(p, e);
 }
 
 /// The readable form within its budget, else the expanded one; checked when `check`.
 fn made(p: &Poly, check: bool) -> Result<Expr, CasError> {
-    let budget = super::limits::MAX_EXPRESSION_WORK;
+    let budget = crate::cas::limits::MAX_EXPRESSION_WORK;
     // an expression holds no atom: the ones made on the way are released
-    super::atom::released(|| {
-        super::limits::with_work_limit(budget, || {
-            match super::limits::with_work_limit(budget / 4 * 3, || readable(p, check)) {
+    crate::cas::core::atom::released(|| {
+        crate::cas::limits::with_work_limit(budget, || {
+            match crate::cas::limits::with_work_limit(budget / 4 * 3, || readable(p, check)) {
                 Err(CasError::TooLarge(_)) => expanded(p, check),
                 other => other,
             }
@@ -177,6 +178,6 @@ mod tests {
         // 1 - c^2 displays as s^2
         let p = Poly::one().sub(&Poly::cos_of(&t).mul(&Poly::cos_of(&t)));
         let e = display(&p).unwrap();
-        assert_eq!(crate::cas::print::text(&e), "s_1^2");
+        assert_eq!(crate::cas::core::print::text(&e), "s_1^2");
     }
 }

@@ -2,10 +2,10 @@
 //! `h1 - h2`, `theta5`, `θ_5`, `pi/2`, `π`, products by `*`, `·` or juxtaposition
 //! (`3h_1`, `L_4 c_5`, `2(x + y)`).
 
-use super::expr::{Expr, Func};
-use super::number::Q;
-use super::print::greek_name;
-use super::symbol::{Symbol, SymbolKind};
+use crate::cas::core::expr::{Expr, Func};
+use crate::cas::core::number::Q;
+use crate::cas::core::print::greek_name;
+use crate::cas::core::symbol::{Symbol, SymbolKind};
 use num_bigint::BigInt;
 
 use std::collections::BTreeMap;
@@ -253,13 +253,13 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
             if digits.is_empty() {
                 return Err(error_at(src, at, "expected digits in a number".into()));
             }
-            if digits.len() > super::limits::MAX_NUMBER_DIGITS {
+            if digits.len() > crate::cas::limits::MAX_NUMBER_DIGITS {
                 return Err(error_at(
                     src,
                     at,
                     format!(
                         "a number with more than {} digits",
-                        super::limits::MAX_NUMBER_DIGITS
+                        crate::cas::limits::MAX_NUMBER_DIGITS
                     ),
                 ));
             }
@@ -437,12 +437,11 @@ impl Parser<'_> {
 
     /// An error when folding made a number longer than the algebra accepts.
     fn small_numbers(&self, e: &Expr, at: usize) -> Result<(), ParseError> {
-        let too_long = |q: &crate::cas::number::Q| {
-            super::limits::number_bits(q) > super::limits::MAX_NUMBER_BITS
-        };
+        let too_long =
+            |q: &crate::cas::core::number::Q| q.bits() > crate::cas::limits::MAX_NUMBER_BITS;
         let long = match e.node() {
-            crate::cas::Node::Num(q) => too_long(q),
-            crate::cas::Node::Mul(xs) | crate::cas::Node::Add(xs) => {
+            crate::cas::core::expr::Node::Num(q) => too_long(q),
+            crate::cas::core::expr::Node::Mul(xs) | crate::cas::core::expr::Node::Add(xs) => {
                 xs.iter().any(|x| x.as_num().is_some_and(too_long))
             }
             _ => false,
@@ -453,7 +452,7 @@ impl Parser<'_> {
                 at,
                 format!(
                     "the numbers here fold into one of more than {} bits",
-                    super::limits::MAX_NUMBER_BITS
+                    crate::cas::limits::MAX_NUMBER_BITS
                 ),
             ));
         }
@@ -511,14 +510,14 @@ impl Parser<'_> {
         }
         let n: i64 = i64::try_from(n)
             .ok()
-            .filter(|n| *n <= i64::from(super::limits::MAX_EXPONENT))
+            .filter(|n| *n <= i64::from(crate::cas::limits::MAX_EXPONENT))
             .ok_or_else(|| {
                 error_at(
                     self.src,
                     at,
                     format!(
                         "the exponent exceeds the limit of {}",
-                        super::limits::MAX_EXPONENT
+                        crate::cas::limits::MAX_EXPONENT
                     ),
                 )
             })?;

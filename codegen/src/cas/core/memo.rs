@@ -7,8 +7,8 @@
 //! kept in a scope ([`with_expansion_memo`]) and dropped when it ends, by return or by
 //! unwinding: a long-lived host keeps none.
 
-use super::expr::Expr;
-use super::poly::Poly;
+use crate::cas::core::expr::Expr;
+use crate::cas::core::poly::Poly;
 use rustc_hash::FxHashMap;
 use std::cell::RefCell;
 use std::rc::Rc;

@@ -1,9 +1,9 @@
 //! Coefficients of a polynomial with respect to chosen monomials, e.g. a constraint written
 //! as `p1 c1 + p2 s1 + p3`.
 
-use super::number::Q;
-use super::poly::{Factors, Mono, Poly};
-use super::CasError;
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Factors, Mono, Poly};
+use crate::cas::CasError;
 use num_traits::One;
 use std::collections::BTreeSet;
 

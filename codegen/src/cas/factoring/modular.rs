@@ -1,17 +1,17 @@
 //! Univariate polynomials modulo the prime `2^61 - 1`: the images that prove a gcd trivial
 //! and a factor irreducible. Coefficients are listed from degree 0 up, with no trailing zero.
 
-use super::atom::AtomId;
-use super::number::Q;
-use super::poly::{Mono, Poly};
+use crate::cas::core::atom::AtomId;
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Mono, Poly};
 
 /// The Mersenne prime 2^61 - 1.
-pub(super) const MODULUS: u64 = (1 << 61) - 1;
+pub(in crate::cas) const MODULUS: u64 = (1 << 61) - 1;
 
 /// `a b mod p` for `a, b < p`: as `2^61 = 1 (mod p)`, the product's high bits fold onto its
 /// low ones, with no 128-bit division.
 #[inline]
-pub(super) fn mul_mod(a: u64, b: u64) -> u64 {
+pub(in crate::cas) fn mul_mod(a: u64, b: u64) -> u64 {
     let x = u128::from(a) * u128::from(b);
     // x < 2^122, so each part is below 2^61 and their sum below 2p
     let folded = (x as u64 & MODULUS) + (x >> 61) as u64;
@@ -24,7 +24,7 @@ pub(super) fn mul_mod(a: u64, b: u64) -> u64 {
 
 /// `a + b mod p` for `a, b < p`.
 #[inline]
-pub(super) fn add_mod(a: u64, b: u64) -> u64 {
+pub(in crate::cas) fn add_mod(a: u64, b: u64) -> u64 {
     let s = a + b;
     if s >= MODULUS {
         s - MODULUS
@@ -35,7 +35,7 @@ pub(super) fn add_mod(a: u64, b: u64) -> u64 {
 
 /// `a - b mod p` for `a, b < p`.
 #[inline]
-pub(super) fn sub_mod(a: u64, b: u64) -> u64 {
+pub(in crate::cas) fn sub_mod(a: u64, b: u64) -> u64 {
     if a >= b {
         a - b
     } else {
@@ -43,7 +43,7 @@ pub(super) fn sub_mod(a: u64, b: u64) -> u64 {
     }
 }
 
-pub(super) fn pow_mod(mut a: u64, mut e: u64) -> u64 {
+pub(in crate::cas) fn pow_mod(mut a: u64, mut e: u64) -> u64 {
     let mut acc = 1;
     while e > 0 {
         if e & 1 == 1 {
@@ -58,7 +58,7 @@ pub(super) fn pow_mod(mut a: u64, mut e: u64) -> u64 {
 /// The inverse modulo the prime (0 for 0, as `a^(p-2)` gives), by the extended Euclidean
 /// algorithm: a few steps for the small denominators coefficients have, where the power
 /// takes 120 products.
-pub(super) fn inv_mod(a: u64) -> u64 {
+pub(in crate::cas) fn inv_mod(a: u64) -> u64 {
     let (mut r0, mut r1) = (MODULUS, a % MODULUS);
     let (mut t0, mut t1) = (0i128, 1i128);
     while r1 != 0 {
@@ -73,7 +73,7 @@ pub(super) fn inv_mod(a: u64) -> u64 {
 }
 
 /// A rational modulo the prime (`None` when the denominator vanishes there).
-pub(super) fn q_mod(q: &Q) -> Option<u64> {
+pub(in crate::cas) fn q_mod(q: &Q) -> Option<u64> {
     use num_bigint::BigInt;
     // machine words for the usual small coefficient, and no inverse for an integer
     if let Some((n, d)) = q.small_parts() {
@@ -98,7 +98,11 @@ pub(super) fn q_mod(q: &Q) -> Option<u64> {
 
 /// The coefficients (by degree in `x`) of `p` modulo the prime, other atoms replaced by
 /// `value`.
-pub(super) fn image_mod(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> u64) -> Option<Vec<u64>> {
+pub(in crate::cas) fn image_mod(
+    p: &Poly,
+    x: AtomId,
+    value: &dyn Fn(AtomId) -> u64,
+) -> Option<Vec<u64>> {
     let mut out = vec![0u64; p.degree(x) as usize + 1];
     for (m, q) in p.terms() {
         let t = term_mod(m, q, value, Some(x))?;
@@ -111,7 +115,7 @@ pub(super) fn image_mod(p: &Poly, x: AtomId, value: &dyn Fn(AtomId) -> u64) -> O
 
 /// The term `q m` modulo the prime, its atoms replaced by `value` (but for `skip`, left out);
 /// `None` when the denominator vanishes there.
-pub(super) fn term_mod(
+pub(in crate::cas) fn term_mod(
     m: &Mono,
     q: &Q,
     value: &dyn Fn(AtomId) -> u64,
@@ -128,7 +132,7 @@ pub(super) fn term_mod(
 
 /// `a^2 - p b^2` modulo the prime: the image of the norm `(A + r B)(A - r B)`, `r = sqrt(p)`,
 /// from the images of `A` and `B` (no square root of `p` modulo the prime is needed).
-pub(super) fn norm_image(a: &[u64], b: &[u64], p: u64) -> Vec<u64> {
+pub(in crate::cas) fn norm_image(a: &[u64], b: &[u64], p: u64) -> Vec<u64> {
     let square = |f: &[u64]| {
         let mut out = vec![0u64; (2 * f.len()).saturating_sub(1)];
         for (i, &x) in f.iter().enumerate() {
@@ -150,7 +154,7 @@ pub(super) fn norm_image(a: &[u64], b: &[u64], p: u64) -> Vec<u64> {
     out
 }
 
-pub(super) fn trim(a: &mut Vec<u64>) {
+pub(in crate::cas) fn trim(a: &mut Vec<u64>) {
     while a.last() == Some(&0) {
         a.pop();
     }
@@ -162,12 +166,12 @@ fn rem(a: Vec<u64>, b: &[u64]) -> Vec<u64> {
 }
 
 /// `a / b` for `b` dividing `a`.
-pub(super) fn quotient(a: Vec<u64>, b: &[u64]) -> Vec<u64> {
+pub(in crate::cas) fn quotient(a: Vec<u64>, b: &[u64]) -> Vec<u64> {
     div_rem(a, b).0
 }
 
 /// `(a div b, a mod b)` (`b` not zero).
-pub(super) fn div_rem(a: Vec<u64>, b: &[u64]) -> (Vec<u64>, Vec<u64>) {
+pub(in crate::cas) fn div_rem(a: Vec<u64>, b: &[u64]) -> (Vec<u64>, Vec<u64>) {
     let mut q = vec![0u64; (a.len() + 1).saturating_sub(b.len())];
     let r = reduce(a, b, Some(&mut q));
     trim(&mut q);
@@ -194,7 +198,7 @@ fn reduce(mut a: Vec<u64>, b: &[u64], mut quotient: Option<&mut Vec<u64>>) -> Ve
 }
 
 /// The monic gcd (Euclid).
-pub(super) fn gcd(mut a: Vec<u64>, mut b: Vec<u64>) -> Vec<u64> {
+pub(in crate::cas) fn gcd(mut a: Vec<u64>, mut b: Vec<u64>) -> Vec<u64> {
     while !b.is_empty() {
         let r = rem(a, &b);
         a = b;
@@ -214,12 +218,12 @@ fn monic(a: Vec<u64>) -> Vec<u64> {
 }
 
 /// The degree of the gcd of two univariate polynomials modulo the prime.
-pub(super) fn gcd_degree_mod(a: Vec<u64>, b: Vec<u64>) -> usize {
+pub(in crate::cas) fn gcd_degree_mod(a: Vec<u64>, b: Vec<u64>) -> usize {
     gcd(a, b).len().saturating_sub(1)
 }
 
 /// `a * b` modulo the prime.
-pub(super) fn mul(a: &[u64], b: &[u64]) -> Vec<u64> {
+pub(in crate::cas) fn mul(a: &[u64], b: &[u64]) -> Vec<u64> {
     if a.is_empty() || b.is_empty() {
         return Vec::new();
     }
@@ -255,7 +259,7 @@ fn derivative(a: &[u64]) -> Vec<u64> {
 
 /// The degrees of the irreducible factors of a square-free `f` of degree at least one, or
 /// `None` when `f` is not square-free modulo the prime.
-pub(super) fn factor_degrees(f: &[u64]) -> Option<Vec<usize>> {
+pub(in crate::cas) fn factor_degrees(f: &[u64]) -> Option<Vec<usize>> {
     let parts = distinct_degree(f)?;
     Some(
         parts
@@ -268,7 +272,7 @@ pub(super) fn factor_degrees(f: &[u64]) -> Option<Vec<usize>> {
 /// The monic irreducible factors of a square-free `f` of degree at least one: distinct-degree
 /// factorization, then Cantor and Zassenhaus's equal-degree splitting with a fixed sequence of
 /// trial polynomials (deterministic). `None` when `f` is not square-free modulo the prime.
-pub(super) fn factor_mod(f: &[u64]) -> Option<Vec<Vec<u64>>> {
+pub(in crate::cas) fn factor_mod(f: &[u64]) -> Option<Vec<Vec<u64>>> {
     let mut out = Vec::new();
     for (g, d) in distinct_degree(f)? {
         split_equal_degree(g, d, &mut out);
@@ -368,7 +372,7 @@ fn pow_rem(h: &[u64], mut e: u64, f: &[u64]) -> Vec<u64> {
 }
 
 /// A polynomial with integer coefficients modulo the prime.
-pub(super) fn reduce_integers(f: &[num_bigint::BigInt]) -> Vec<u64> {
+pub(in crate::cas) fn reduce_integers(f: &[num_bigint::BigInt]) -> Vec<u64> {
     use num_bigint::BigInt;
     let m = BigInt::from(MODULUS);
     let mut out: Vec<u64> = f
@@ -380,7 +384,7 @@ pub(super) fn reduce_integers(f: &[num_bigint::BigInt]) -> Vec<u64> {
 }
 
 /// `c * product(factors)` modulo the prime, each coefficient lifted to `(-p/2, p/2]`.
-pub(super) fn lifted_product(c: u64, factors: &[&Vec<u64>]) -> Vec<i64> {
+pub(in crate::cas) fn lifted_product(c: u64, factors: &[&Vec<u64>]) -> Vec<i64> {
     let mut acc = vec![c % MODULUS];
     for f in factors {
         let mut out = vec![0u64; acc.len() + f.len() - 1];

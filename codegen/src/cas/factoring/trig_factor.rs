@@ -1,7 +1,7 @@
 //! Factoring in the ring of trigonometric polynomials, where `c^2 + s^2 = 1` for each angle.
 //!
 //! That ring is not a unique factorization domain (`s^2 = (1 - c)(1 + c)`), so the free-ring
-//! factoring of [`super::factor()`] misses every factorization that needs the relation: PUMA
+//! factoring of [`crate::cas::factor()`] misses every factorization that needs the relation: PUMA
 //! 560's `(d_4 c_3 + a_3 s_3)(a_2 c_2 + a_3 c_23 - d_4 s_23)` expands into one polynomial with
 //! no factor in the free ring. The half-angle substitution `c = (1 - t^2)/(1 + t^2)`,
 //! `s = 2t/(1 + t^2)` (scaled by `(1 + t^2)^d` for an angle of degree `d`) maps the ring into
@@ -18,18 +18,20 @@
 //! univariate images admit no factor of `g` (a factorization of `g` would factor every such
 //! image with the same degrees). Radicals (`sqrt(3)`) are indeterminates in that free ring;
 //! each factor is then factored over the field the radicals generate
-//! ([`super::radical_field`]) before the pairing. The free-ring factors of the input are
+//! ([`crate::cas::factoring::radical_field`]) before the pairing. The free-ring factors of the input are
 //! taken first, each with an image of its own (smaller than the whole's).
 
-use super::atom::{Atom, AtomId, OpaqueFn, Reduction};
-use super::factor::{checked, content_in, factor, factor_within, primitive, Factorization};
-use super::kronecker::{factor_complete, split_quadratic};
-use super::modular::{factor_degrees, image_mod, MODULUS};
-use super::number::Q;
-use super::poly::{Mono, Poly};
-use super::radical_field::{associate, over_radicals, radicals_of, with_unit, OverField};
-use super::symbol::Symbol;
-use super::{limits, CasError};
+use crate::cas::core::atom::{Atom, AtomId, OpaqueFn, Reduction};
+use crate::cas::core::number::Q;
+use crate::cas::core::poly::{Mono, Poly};
+use crate::cas::core::symbol::Symbol;
+use crate::cas::factoring::content::primitive;
+use crate::cas::factoring::factor::{checked, factor, factor_within, Factorization};
+use crate::cas::factoring::irreducible::{irreducible_factors, split_by_support};
+use crate::cas::factoring::radical_field::{
+    associate, over_radicals, radicals_of, with_unit, OverField,
+};
+use crate::cas::{limits, CasError};
 use std::collections::BTreeMap;
 
 /// Work the trigonometric factoring of one polynomial may spend before the free-ring
@@ -67,14 +69,6 @@ struct Angle {
     degree: u32,
 }
 
-/// Points tried in the modular proof of irreducibility before the complete factoring is asked
-/// instead (an irreducible factor is mostly proved at the first few; a reducible one never).
-const IRREDUCIBILITY_ATTEMPTS: u64 = 8;
-
-/// The highest degree the modular proof of irreducibility works in (its cost grows as the
-/// cube, and is not counted in the work budget).
-const MAX_PROOF_DEGREE: usize = 32;
-
 /// The most angles a polynomial may have (their parities are bits of a `u64`).
 const MAX_ANGLES: usize = 64;
 
@@ -109,10 +103,6 @@ fn angles_of(p: &Poly) -> Vec<Angle> {
         })
         .collect()
 }
-
-/// Work the complete factoring of one factor may take (and never more than half of what is
-/// left) before the factor is left whole, not proved.
-const COMPLETE_WORK: u64 = 1_000_000;
 
 /// Work the free-ring factoring of `p` may take before the trigonometric one.
 const PRE_SPLIT_WORK: u64 = 200_000;
@@ -289,130 +279,6 @@ fn half_angle_image(p: &Poly, angles: &[Angle]) -> Result<Poly, CasError> {
         terms.extend(term.terms().iter().cloned());
     }
     Ok(Poly::from_terms(terms))
-}
-
-/// Splits `f` into factors that each have content one in every variable (the gcd of their
-/// coefficients as a polynomial in it).
-pub(super) fn split_by_support(f: &Poly) -> Result<Vec<Poly>, CasError> {
-    let mut out = Vec::new();
-    let mut todo = vec![primitive(f).1];
-    while let Some(f) = todo.pop() {
-        if limits::exhausted() {
-            return Err(CasError::TooLarge("content splitting".into()));
-        }
-        let split = f.atoms().into_iter().find_map(|x| {
-            let c = content_in(&f, x);
-            (!c.is_constant()).then(|| f.div_exact(&c).map(|rest| (c, rest)))
-        });
-        match split {
-            Some(Some((c, rest))) => {
-                todo.push(primitive(&c).1);
-                todo.push(primitive(&rest).1);
-            }
-            Some(None) => {
-                return Err(CasError::Unsupported("content division failed".into()));
-            }
-            None => {
-                if !f.is_constant() {
-                    out.push(f);
-                }
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// The irreducible factors of `g` (content one in every variable): `g` itself when it is proved
-/// irreducible, else its complete factorization; `g` with `proved` cleared when that is out of
-/// reach.
-pub(super) fn irreducible_factors(g: Poly, proved: &mut bool) -> Vec<Poly> {
-    if proved_irreducible(&g) {
-        return vec![g];
-    }
-    match split_quadratic(&g) {
-        Some(Some((f, h))) => return vec![f, h],
-        Some(None) => return vec![g],
-        None => {}
-    }
-    // within a budget of its own: out of it, `g` is left whole and not proved
-    let work = COMPLETE_WORK.min(limits::remaining() / 2);
-    match limits::with_work_limit(work, || Ok::<_, CasError>(factor_complete(&g))) {
-        Ok(Some(fs)) => fs,
-        _ => {
-            *proved = false;
-            vec![g]
-        }
-    }
-}
-
-/// Whether `g` (content one in every variable) is proved irreducible; see the module docs.
-pub(super) fn proved_irreducible(g: &Poly) -> bool {
-    let atoms = g.atoms();
-    let degrees: Vec<(u32, AtomId)> = atoms.iter().map(|&x| (g.degree(x), x)).collect();
-    if degrees.iter().any(|&(d, _)| d == 1) {
-        return true;
-    }
-    // one variable alone: its complete factorization is as cheap
-    if degrees.len() < 2 {
-        return false;
-    }
-    // the variables of lowest degree in turn (at most three: the proof is not counted in
-    // the work budget): a proof in any one is a proof
-    let mut order: Vec<(u32, AtomId)> = degrees
-        .into_iter()
-        .filter(|&(d, _)| d > 1 && d as usize <= MAX_PROOF_DEGREE)
-        .collect();
-    order.sort();
-    order
-        .into_iter()
-        .take(3)
-        .any(|(n, x)| proved_by_degree_patterns(n as usize, |value| image_mod(g, x, value)))
-}
-
-/// Whether the univariate images of a polynomial of degree `n` in some variable, `image_at`
-/// points modulo the prime, prove it irreducible: at each point where the degree survives and
-/// the image is square-free, the degrees of the image's factors are those of a split of the
-/// image that a factorization of the polynomial would give; none admitting a factor of
-/// degree `1..n` is a proof.
-pub(super) fn proved_by_degree_patterns(
-    n: usize,
-    image_at: impl Fn(&dyn Fn(AtomId) -> u64) -> Option<Vec<u64>>,
-) -> bool {
-    if n > 2 * MAX_PROOF_DEGREE {
-        return false;
-    }
-    // possible[k]: a factor of degree k in `x` is not ruled out yet
-    let mut possible = vec![true; n + 1];
-    for attempt in 0..IRREDUCIBILITY_ATTEMPTS {
-        let value = |y: AtomId| -> u64 {
-            let h = (u64::from(y.slot_number()) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-                ^ (attempt.wrapping_mul(0xD1B5_4A32_D192_ED03) + 0x2545_F491);
-            h % MODULUS
-        };
-        let Some(image) = image_at(&value) else {
-            return false;
-        };
-        if image.len() != n + 1 {
-            continue; // the leading coefficient vanished at this point
-        }
-        let Some(degrees) = factor_degrees(&image) else {
-            continue;
-        };
-        let mut sums = vec![false; n + 1];
-        sums[0] = true;
-        for d in degrees {
-            for k in (d..=n).rev() {
-                sums[k] |= sums[k - d];
-            }
-        }
-        for (p, s) in possible.iter_mut().zip(&sums) {
-            *p &= *s;
-        }
-        if possible[1..n].iter().all(|p| !p) {
-            return true;
-        }
-    }
-    false
 }
 
 /// Groups the parts into factors of even degree in every angle: each even part alone, two odd

@@ -8,7 +8,7 @@
 //! `a h + b g = (f - g h) / p^j (mod p)`, solved with the cofactors `s g + t h = 1 (mod p)`.
 //! Several factors are lifted one against the product of the rest.
 
-use super::modular::{
+use crate::cas::factoring::modular::{
     add_mod, div_rem, inv_mod, mul, mul_mod, reduce_integers, sub_mod, trim, MODULUS,
 };
 use num_bigint::BigInt;
@@ -86,7 +86,7 @@ fn lift_pair(
     for _ in 1..k {
         // the step's products of integers, counted in the work budget
         let n = f.len() as u64;
-        if !super::limits::spend(n * n / 16 + 1) {
+        if !crate::cas::limits::spend(n * n / 16 + 1) {
             return None;
         }
         // e = (f - g h) / p^j modulo p: the error this step removes
@@ -131,7 +131,7 @@ fn lift_pair(
 /// The monic factors `factors` of `f / lc(f)` modulo the prime, lifted to monic factors
 /// modulo `p^k` whose product times `lc(f)` is `f` there; with `p^k`. `None` when the
 /// leading coefficient vanishes modulo the prime or two factors are not coprime there.
-pub(super) fn lift(
+pub(in crate::cas) fn lift(
     f: &[BigInt],
     factors: &[Vec<u64>],
     k: u32,
@@ -171,10 +171,14 @@ fn modular_inverse(a: &BigInt, m: &BigInt) -> Option<BigInt> {
 
 /// `c * product(factors)` modulo `m`, each coefficient lifted to `(-m/2, m/2]`; empty (no
 /// candidate) past the work budget, as the recombination may try thousands of products.
-pub(super) fn lifted_product(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) -> Vec<BigInt> {
+pub(in crate::cas) fn lifted_product(
+    c: &BigInt,
+    factors: &[&Vec<BigInt>],
+    m: &BigInt,
+) -> Vec<BigInt> {
     let mut acc = vec![c.mod_floor(m)];
     for f in factors {
-        if !super::limits::spend((acc.len() * f.len()) as u64 / 16 + 1) {
+        if !crate::cas::limits::spend((acc.len() * f.len()) as u64 / 16 + 1) {
             return Vec::new();
         }
         acc = mul_big(&acc, f, m);
@@ -184,7 +188,7 @@ pub(super) fn lifted_product(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) -
 
 /// `c` times the factors' constant terms modulo `m`, lifted to `(-m/2, m/2]`: the constant
 /// term of [`lifted_product`], from one product of numbers.
-pub(super) fn lifted_constant(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) -> BigInt {
+pub(in crate::cas) fn lifted_constant(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) -> BigInt {
     let product = factors.iter().fold(c.mod_floor(m), |acc, f| {
         (acc * f.first().cloned().unwrap_or_default()).mod_floor(m)
     });
@@ -192,7 +196,7 @@ pub(super) fn lifted_constant(c: &BigInt, factors: &[&Vec<BigInt>], m: &BigInt) 
 }
 
 /// A residue in `[0, m)` as the one in `(-m/2, m/2]`.
-pub(super) fn symmetric(v: BigInt, m: &BigInt) -> BigInt {
+pub(in crate::cas) fn symmetric(v: BigInt, m: &BigInt) -> BigInt {
     if v > m / 2 {
         v - m
     } else {
@@ -203,7 +207,7 @@ pub(super) fn symmetric(v: BigInt, m: &BigInt) -> BigInt {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cas::modular::{factor_mod, reduce_integers};
+    use crate::cas::factoring::modular::{factor_mod, reduce_integers};
 
     /// `(x - A)(x - B)(x + C)` with roots far past the prime: its factors modulo the prime,
     /// lifted to `p^5` (past its coefficients), multiply back to it, and each is the integer
