@@ -63,3 +63,39 @@ pub fn chain_transform(convention: Convention, rows: &[DhRow]) -> Result<Matrix,
 pub fn constant_transform(entries: &[Expr]) -> Result<Matrix, CasError> {
     Matrix::from_exprs(4, 4, entries)
 }
+
+pub(crate) fn identity() -> Vec<Expr> {
+    (0..16)
+        .map(|k| {
+            if k % 5 == 0 {
+                Expr::one()
+            } else {
+                Expr::zero()
+            }
+        })
+        .collect()
+}
+
+pub(crate) fn rotation(axis: &str, e: &Expr) -> Vec<Expr> {
+    let (c, s) = (e.cos(), e.sin());
+    let mut m = identity();
+    let (i, j) = match axis {
+        "rotx" => (1, 2),
+        "roty" => (2, 0),
+        _ => (0, 1),
+    };
+    m[i * 4 + i] = c.clone();
+    m[j * 4 + j] = c;
+    m[i * 4 + j] = -s.clone();
+    m[j * 4 + i] = s;
+    m
+}
+
+pub(crate) fn mat_mul(a: &[Expr], b: &[Expr]) -> Vec<Expr> {
+    (0..16)
+        .map(|k| {
+            let (r, c) = (k / 4, k % 4);
+            Expr::add_all((0..4).map(|i| &a[r * 4 + i] * &b[i * 4 + c]))
+        })
+        .collect()
+}

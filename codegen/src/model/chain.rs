@@ -63,7 +63,7 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
     if decl.base.is_some() {
         elements.push(fixed(&decl.base)?);
     }
-    let rows = super::mechanism::elements(decl)?;
+    let rows = super::elements::elements(decl)?;
     let mut row_ends = Vec::with_capacity(decl.rows.len());
     for (row, m) in decl.rows.iter().zip(&rows) {
         elements.push(m.clone());
@@ -403,7 +403,7 @@ mod tests {
             if decl.chains[0].base.is_some() {
                 elements.push(fixed(&decl.chains[0].base).unwrap());
             }
-            elements.extend(crate::model::mechanism::elements(&decl.chains[0]).unwrap());
+            elements.extend(crate::model::elements::elements(&decl.chains[0]).unwrap());
             if decl.chains[0].tool.is_some() {
                 elements.push(fixed(&decl.chains[0].tool).unwrap());
             }
@@ -422,7 +422,7 @@ mod tests {
             joints { revolute q1, q2; }
             table { q1, 0, sqrt(l), 0; q2, 0, l, 0; } }";
         let decl = crate::model::parse_declaration(opaque).unwrap();
-        let elements = crate::model::mechanism::elements(&decl.chains[0]).unwrap();
+        let elements = crate::model::elements::elements(&decl.chains[0]).unwrap();
         let joints: Vec<Symbol> = decl.chains[0]
             .joints
             .iter()

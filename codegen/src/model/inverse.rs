@@ -10,7 +10,7 @@
 //!   `2 sin a` are sums over the three columns, which never vanish together.
 
 use super::decl::{ChainDecl, InverseSource};
-use super::mechanism::{elements, frame_index, relative};
+use super::elements::{elements, frame_index, relative};
 use crate::cas::{collect, CasError, Matrix, Poly, Symbol};
 
 /// `v = M u` for the unit vector `u` of two joint angles (see the module documentation).

@@ -3,9 +3,9 @@
 //! the tool point), their determinants as factors, and the singularity types.
 
 use super::chain::{derive_chain, SerialChain};
-use super::decl::{ChainDecl, Row};
+use super::decl::ChainDecl;
+use super::elements::{frame_index, relative};
 use crate::cas::{canonical, collect, factor_trig, CasError, Factorization, Matrix, Poly, Symbol};
-use crate::kinematics::{dh_transform, DhRow};
 
 /// One leg: its length symbol, the squared distance of its points (in the earlier of their
 /// frames), and the constraint `|leg|^2 - length^2`.
@@ -81,59 +81,6 @@ pub struct Mechanism {
     pub points: Vec<Point>,
     /// The points each leg joins (`[from, to]`, indices into `points`), in the order of `legs`.
     pub leg_ends: Vec<[usize; 2]>,
-}
-
-/// The transform of every element of the table (rows and fixed transforms) and the tool.
-pub(super) fn elements(decl: &ChainDecl) -> Result<Vec<Matrix>, CasError> {
-    let mut out = Vec::new();
-    for row in &decl.rows {
-        out.push(match row {
-            Row::Dh(r) => {
-                let [b, theta, a, alpha] = r.value.clone();
-                dh_transform(decl.convention, &DhRow { b, theta, a, alpha })?
-            }
-            Row::Fixed(m) => Matrix::from_exprs(4, 4, m)?,
-        });
-    }
-    Ok(out)
-}
-
-/// The position of a frame in the element sequence: `None` for the world (`base`).
-pub(super) fn frame_index(decl: &ChainDecl, name: &str) -> Option<usize> {
-    match name {
-        "base" => None,
-        "end" => Some(decl.rows.len()),
-        n => decl
-            .frames
-            .iter()
-            .find(|(f, _)| f.value == n)
-            .map(|(_, k)| *k),
-    }
-}
-
-/// The transform from frame `to` coordinates to frame `from` coordinates, `from` earlier.
-pub(super) fn relative(
-    decl: &ChainDecl,
-    elements: &[Matrix],
-    from: Option<usize>,
-    to: Option<usize>,
-) -> Result<Matrix, CasError> {
-    let mut m = Matrix::identity(4);
-    if from.is_none() && to.is_some() {
-        if let Some(b) = &decl.base {
-            m = Matrix::from_exprs(4, 4, b)?;
-        }
-    }
-    let (start, stop) = (from.unwrap_or(0), to.unwrap_or(0));
-    for e in elements.iter().take(stop).skip(start) {
-        m = m.mul(e)?;
-    }
-    if to == Some(decl.rows.len()) {
-        if let Some(t) = &decl.tool {
-            m = m.mul(&Matrix::from_exprs(4, 4, t)?)?;
-        }
-    }
-    Ok(m)
 }
 
 /// The transform of the frame after the first `k` elements of the table, in the base frame.

@@ -4,9 +4,9 @@
 mod arm_inverse;
 mod chain;
 mod decl;
+mod elements;
 mod inverse;
 mod mechanism;
-mod urdf;
 
 pub use arm_inverse::{
     derive_arm_inverse, describe_mirror, ArmInverse, ArmStep, ArmStepKind, StepMirror,
@@ -18,9 +18,9 @@ pub use decl::{
     Declaration, FileLoader, InverseSource, InverseStepDecl, Joint, Param, Row, Spanned,
     UrdfOrigin, TWIST_ROWS,
 };
+pub use decl::{urdf_chain, UrdfChain};
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
 pub use mechanism::{
     derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,
     Mechanism, Point, Singularity,
 };
-pub use urdf::{urdf_chain, UrdfChain};

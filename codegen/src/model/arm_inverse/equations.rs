@@ -250,7 +250,7 @@ mod tests {
             }
         }";
         let decl = crate::model::parse_declaration(src).unwrap();
-        let elems = crate::model::mechanism::elements(&decl.chains[0]).unwrap();
+        let elems = crate::model::elements::elements(&decl.chains[0]).unwrap();
         let inverses: Vec<Matrix> = elems
             .iter()
             .map(|e| rigid_inverse(e, "element").unwrap())

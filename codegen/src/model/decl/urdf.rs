@@ -10,8 +10,13 @@
 //! and with `snap` an angle within the tolerance of a multiple of `pi/12` becomes it, each snap
 //! reported.
 
-use super::decl::{identity, mat_mul, rotation, Joint, Row, Spanned};
+use super::ast::{ChainDecl, Column, DeclError, Joint, Row, Spanned, UrdfOrigin};
+use super::lex::Tok;
+use super::limits;
+use super::parse::Parser;
 use crate::cas::{Expr, Symbol, Q};
+use crate::kinematics::Convention;
+use crate::kinematics::{identity, mat_mul, rotation};
 use num_bigint::BigInt;
 use std::collections::{HashMap, HashSet};
 
@@ -460,6 +465,104 @@ pub fn urdf_chain(
     }
     out.snaps = snaps;
     Ok(out)
+}
+
+impl Parser<'_> {
+    /// A chain read from a URDF file: `urdf: "arm.urdf", base: "base_link", tip: "tool0";`,
+    /// then optionally `snap: 0.0001;` (angles within that many radians of a multiple of
+    /// `pi/12` become it) and `solve inverse;`.
+    pub(super) fn urdf_chain(&mut self, name: Spanned<String>) -> Result<ChainDecl, DeclError> {
+        let file = self.string_entry("urdf")?;
+        self.punct(',')?;
+        let base = self.string_entry("base")?;
+        self.punct(',')?;
+        let tip = self.string_entry("tip")?;
+        self.punct(';')?;
+        let (mut snap, mut inverse_requested) = (None, false);
+        loop {
+            if self.peek() == &Tok::Punct('}') {
+                self.bump();
+                break;
+            }
+            let key =
+                self.ident("`snap`, `solve inverse;` or `}` (a URDF chain's table is the file's)")?;
+            match key.value.as_str() {
+                "snap" => {
+                    self.dup(&key, snap.is_some())?;
+                    self.punct(':')?;
+                    let (at, len) = self.here();
+                    let tol = match self.peek().clone() {
+                        Tok::Number(n) => n.parse::<f64>().ok().filter(|t| (0.0..0.1).contains(t)),
+                        _ => None,
+                    };
+                    let Some(tol) = tol else {
+                        return Err(self.err_at(at, len, "expected a tolerance in radians below 0.1 (`snap: 0.0001;`)".into()));
+                    };
+                    self.bump();
+                    self.punct(';')?;
+                    snap = Some(tol);
+                }
+                "solve" => {
+                    let kind = self.ident("`inverse`")?;
+                    if kind.value != "inverse" || self.peek() != &Tok::Punct(';') {
+                        return Err(self.err_on(&kind, "a URDF chain takes `solve inverse;` (the closed-form inverse, found from its joints)".into()));
+                    }
+                    self.dup(&kind, inverse_requested)?;
+                    self.bump();
+                    inverse_requested = true;
+                }
+                other => {
+                    return Err(self.err_on(&key, format!("unknown entry `{other}` of a URDF chain: expected `snap` or `solve inverse;` (its joints and table come from the file)")))
+                }
+            }
+        }
+        let at_file =
+            |p: &Self, message: String| p.err_at(file.offset, file.value.len() + 2, message);
+        let text = (self.load)(&file.value)
+            .map_err(|e| at_file(self, format!("cannot read the URDF file: {e}")))?;
+        let chain = urdf_chain(&text, &base.value, &tip.value, snap, file.offset)
+            .map_err(|e| at_file(self, format!("{}: {e}", file.value)))?;
+        if chain.joints.len() > limits::MAX_JOINTS || chain.rows.len() > limits::MAX_ROWS {
+            return Err(at_file(self, format!(
+                "{}: {} joints and {} table elements between `{}` and `{}`; a chain has at most {} and {}",
+                file.value, chain.joints.len(), chain.rows.len(), base.value, tip.value, limits::MAX_JOINTS, limits::MAX_ROWS
+            )));
+        }
+        for j in &chain.joints {
+            if j.symbol.name() == name.value {
+                return Err(at_file(
+                    self,
+                    format!("joint `{}` has the chain's name", j.symbol.name()),
+                ));
+            }
+        }
+        Ok(ChainDecl {
+            name,
+            convention: Convention::Distal,
+            columns: [Column::B, Column::Theta, Column::A, Column::Alpha],
+            parameters: Vec::new(),
+            joints: chain.joints,
+            rows: chain.rows,
+            base: None,
+            tool: chain.tool,
+            tool_point: None,
+            tool_point_name: None,
+            frames: Vec::new(),
+            points: Vec::new(),
+            legs: Vec::new(),
+            active: Vec::new(),
+            task: None,
+            forward: Vec::new(),
+            inverse: Vec::new(),
+            inverse_requested,
+            limits: Some(chain.limits),
+            urdf: Some(UrdfOrigin {
+                file: file.value,
+                links: (base.value, tip.value),
+                snaps: chain.snaps,
+            }),
+        })
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,402 @@
+//! The checks that need the whole chain, one per concern, and the lowering of a [`RawChain`]
+//! into a [`ChainDecl`].
+
+use super::ast::{
+    task_row, ChainDecl, Column, InverseSource, InverseStepDecl, Joint, LegDecl, PointDecl, Row,
+    SolveStep, Spanned,
+};
+use super::parse::{error, Parser, RawChain, RawInverse, RawRow, RawStep};
+use super::{limits, DeclError};
+use crate::cas::{Expr, Symbol};
+use crate::kinematics::Convention;
+
+/// The entries every chain must have.
+struct Required {
+    convention: Convention,
+    columns: [Column; 4],
+    rows: Vec<RawRow>,
+}
+
+impl Parser<'_> {
+    /// The checks that need the whole chain, and the lowering into a [`ChainDecl`].
+    pub(super) fn lower(
+        &self,
+        name: Spanned<String>,
+        raw: RawChain,
+    ) -> Result<ChainDecl, DeclError> {
+        let RawChain {
+            convention,
+            columns,
+            parameters,
+            joints,
+            rows,
+            base,
+            tool,
+            tool_point,
+            tool_point_name,
+            frames,
+            points,
+            legs,
+            active,
+            task,
+            forward_raw,
+            inverse_raw,
+            inverse_requested,
+            ..
+        } = raw;
+        let required = self.required(&name, convention, columns, rows, &joints)?;
+        self.check_sizes(&name, &joints, &required.rows)?;
+        let rows = in_column_order(required.rows, &required.columns);
+        self.check_joints_used(&joints, &rows)?;
+        self.check_point_frames(&points, &frames)?;
+        self.check_legs(&legs, &points)?;
+        let active = self.resolve_active(active.unwrap_or_default(), &joints, &legs)?;
+        let forward = self.resolve_forward(forward_raw, &joints, &legs, &active)?;
+        let inverse = self.resolve_inverse(inverse_raw, &joints, &frames)?;
+        Ok(ChainDecl {
+            name,
+            convention: required.convention,
+            columns: required.columns,
+            parameters,
+            joints,
+            rows,
+            base,
+            tool,
+            tool_point,
+            tool_point_name,
+            frames,
+            points,
+            legs,
+            active,
+            task: task.map(|t| {
+                t.into_iter()
+                    .map(|r| Spanned {
+                        offset: r.offset,
+                        value: task_row(&r.value).unwrap_or(0),
+                    })
+                    .collect()
+            }),
+            forward,
+            inverse,
+            inverse_requested,
+            limits: None,
+            urdf: None,
+        })
+    }
+
+    /// The convention, the columns, the table and at least one joint, or an error at the
+    /// chain's name saying which is missing.
+    fn required(
+        &self,
+        name: &Spanned<String>,
+        convention: Option<Convention>,
+        columns: Option<[Column; 4]>,
+        rows: Option<Vec<RawRow>>,
+        joints: &[Joint],
+    ) -> Result<Required, DeclError> {
+        let missing = |what: &str| {
+            error(
+                self.src,
+                name.offset,
+                name.value.len(),
+                format!("chain `{}` has no {what}", name.value),
+            )
+        };
+        let convention = convention
+            .ok_or_else(|| missing("`convention: distal;` or `convention: proximal;`"))?;
+        let columns = columns
+            .ok_or_else(|| missing("`columns: b, theta, a, alpha;` (in the order of the table)"))?;
+        let rows = rows.ok_or_else(|| missing("`table { ... }`"))?;
+        if joints.is_empty() {
+            return Err(missing("joints (`joints { revolute q1, q2; }`)"));
+        }
+        Ok(Required {
+            convention,
+            columns,
+            rows,
+        })
+    }
+
+    /// At most [`limits::MAX_JOINTS`] joints and [`limits::MAX_ROWS`] table rows.
+    fn check_sizes(
+        &self,
+        name: &Spanned<String>,
+        joints: &[Joint],
+        rows: &[RawRow],
+    ) -> Result<(), DeclError> {
+        if joints.len() > limits::MAX_JOINTS {
+            let j = &joints[limits::MAX_JOINTS];
+            return Err(self.err_at(
+                j.offset,
+                j.symbol.name().len(),
+                format!("more than {} joints in one chain", limits::MAX_JOINTS),
+            ));
+        }
+        if rows.len() > limits::MAX_ROWS {
+            return Err(self.err_at(
+                name.offset,
+                name.value.len(),
+                format!(
+                    "chain `{}` has {} table rows; at most {} are accepted",
+                    name.value,
+                    rows.len(),
+                    limits::MAX_ROWS
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Every joint appears in some cell of the table.
+    fn check_joints_used(&self, joints: &[Joint], rows: &[Row]) -> Result<(), DeclError> {
+        for j in joints {
+            let used = rows.iter().any(|r| match r {
+                Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(&j.symbol)),
+                Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(&j.symbol)),
+            });
+            if !used {
+                return Err(self.err_at(
+                    j.offset,
+                    j.symbol.name().len(),
+                    format!("joint `{}` does not appear in the table", j.symbol.name()),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every point sits in `base`, `end` or a frame the table names.
+    fn check_point_frames(
+        &self,
+        points: &[PointDecl],
+        frames: &[(Spanned<String>, usize)],
+    ) -> Result<(), DeclError> {
+        for pt in points {
+            let f = &pt.frame.value;
+            if f != "base" && f != "end" && !frames.iter().any(|(n, _)| &n.value == f) {
+                return Err(self.err_at(
+                    pt.frame.offset,
+                    f.len(),
+                    format!(
+                        "unknown frame `{f}`: expected `base`, `end` or a frame named by \
+                         `frame {f};` in the table"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every leg joins two different declared points, and no two legs the same pair.
+    fn check_legs(&self, legs: &[LegDecl], points: &[PointDecl]) -> Result<(), DeclError> {
+        for leg in legs {
+            for end in [&leg.to, &leg.from] {
+                if !points.iter().any(|p| p.name.value == end.value) {
+                    return Err(self.err_on(
+                        end,
+                        format!("unknown point `{}`; declare it under `points`", end.value),
+                    ));
+                }
+            }
+        }
+        for (k, leg) in legs.iter().enumerate() {
+            if leg.to.value == leg.from.value {
+                return Err(self.err_on(
+                    &leg.from,
+                    format!(
+                        "leg `{}` joins point `{}` to itself: its length is always zero",
+                        leg.length.name(),
+                        leg.to.value
+                    ),
+                ));
+            }
+            let same = legs[..k].iter().find(|l| {
+                (l.to.value == leg.to.value && l.from.value == leg.from.value)
+                    || (l.to.value == leg.from.value && l.from.value == leg.to.value)
+            });
+            if let Some(l) = same {
+                return Err(self.err_on(
+                    &leg.to,
+                    format!(
+                        "leg `{}` joins the same points as leg `{}`: the two constraints are \
+                         one",
+                        leg.length.name(),
+                        l.length.name()
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The `active` names as symbols: each a joint or a leg length, named once.
+    fn resolve_active(
+        &self,
+        active: Vec<Spanned<String>>,
+        joints: &[Joint],
+        legs: &[LegDecl],
+    ) -> Result<Vec<Spanned<Symbol>>, DeclError> {
+        let mut out: Vec<Spanned<Symbol>> = Vec::new();
+        for a in active {
+            if out.iter().any(|s| s.value.name() == a.value) {
+                return Err(self.err_on(&a, format!("`{}` is named twice in `active`", a.value)));
+            }
+            let sym = joints
+                .iter()
+                .map(|j| &j.symbol)
+                .chain(legs.iter().map(|l| &l.length))
+                .find(|s| s.name() == a.value)
+                .cloned();
+            let Some(value) = sym else {
+                return Err(self.err_on(
+                    &a,
+                    format!("`{}` is neither a joint nor a leg length", a.value),
+                ));
+            };
+            out.push(Spanned {
+                value,
+                offset: a.offset,
+            });
+        }
+        Ok(out)
+    }
+
+    /// The forward steps with their names resolved: each unknown a passive joint solved once,
+    /// from legs of the chain.
+    fn resolve_forward(
+        &self,
+        steps: Vec<RawStep>,
+        joints: &[Joint],
+        legs: &[LegDecl],
+        active: &[Spanned<Symbol>],
+    ) -> Result<Vec<SolveStep>, DeclError> {
+        let mut forward: Vec<SolveStep> = Vec::new();
+        for (unknown, terms) in steps {
+            let unknown = self.joint_named(joints, &unknown)?;
+            let at_unknown =
+                |message: String| self.err_at(unknown.offset, unknown.value.name().len(), message);
+            if active.iter().any(|a| a.value == unknown.value) {
+                return Err(at_unknown(format!(
+                    "`{}` is active: its value is given, not solved for",
+                    unknown.value.name()
+                )));
+            }
+            if forward.iter().any(|s| s.unknown.value == unknown.value) {
+                return Err(at_unknown(format!(
+                    "`{}` is solved for twice",
+                    unknown.value.name()
+                )));
+            }
+            let mut list = Vec::new();
+            for (sign, t) in terms {
+                let Some(l) = legs.iter().find(|l| l.length.name() == t.value) else {
+                    return Err(self.err_on(&t, format!("`{}` is not a leg", t.value)));
+                };
+                list.push((
+                    sign,
+                    Spanned {
+                        value: l.length.clone(),
+                        offset: t.offset,
+                    },
+                ));
+            }
+            forward.push(SolveStep {
+                unknown,
+                legs: list,
+            });
+        }
+        Ok(forward)
+    }
+
+    /// The inverse steps with their names resolved: each unknown a joint solved once, a
+    /// translation seen from `base` or a named frame.
+    fn resolve_inverse(
+        &self,
+        steps: Vec<RawInverse>,
+        joints: &[Joint],
+        frames: &[(Spanned<String>, usize)],
+    ) -> Result<Vec<InverseStepDecl>, DeclError> {
+        let mut inverse: Vec<InverseStepDecl> = Vec::new();
+        for (unknowns, source, offset) in steps {
+            let list = unknowns
+                .iter()
+                .map(|u| self.joint_named(joints, u))
+                .collect::<Result<Vec<_>, _>>()?;
+            for (k, u) in list.iter().enumerate() {
+                let mut earlier = inverse
+                    .iter()
+                    .flat_map(|s| s.unknowns.iter())
+                    .chain(&list[..k]);
+                if earlier.any(|e| e.value == u.value) {
+                    return Err(self.err_at(
+                        u.offset,
+                        u.value.name().len(),
+                        format!("`{}` is solved for twice", u.value.name()),
+                    ));
+                }
+            }
+            if let InverseSource::Translation(f) = &source {
+                if f.value != "base" && !frames.iter().any(|(n, _)| n.value == f.value) {
+                    return Err(self.err_on(
+                        f,
+                        format!(
+                            "`{}` is neither `base` nor a frame named in the table",
+                            f.value
+                        ),
+                    ));
+                }
+            }
+            inverse.push(InverseStepDecl {
+                unknowns: list,
+                source,
+                offset,
+            });
+        }
+        Ok(inverse)
+    }
+
+    /// The joint a solve step names, or an error at the name.
+    pub(super) fn joint_named(
+        &self,
+        joints: &[Joint],
+        name: &Spanned<String>,
+    ) -> Result<Spanned<Symbol>, DeclError> {
+        match joints.iter().find(|j| j.symbol.name() == name.value) {
+            Some(j) => Ok(Spanned {
+                value: j.symbol.clone(),
+                offset: name.offset,
+            }),
+            None => Err(self.err_on(
+                name,
+                format!("`{}` is not a joint of the chain", name.value),
+            )),
+        }
+    }
+}
+
+/// The table's rows with their cells in `b, theta, a, alpha` order, whatever the declared
+/// order of the columns.
+fn in_column_order(rows: Vec<RawRow>, columns: &[Column; 4]) -> Vec<Row> {
+    rows.into_iter()
+        .map(|r| {
+            let r = match r {
+                Ok(r) => r,
+                Err(fixed) => return Row::Fixed(fixed),
+            };
+            let mut cells: [Expr; 4] = std::array::from_fn(|_| Expr::zero());
+            for (k, col) in columns.iter().enumerate() {
+                let slot = match col {
+                    Column::B => 0,
+                    Column::Theta => 1,
+                    Column::A => 2,
+                    Column::Alpha => 3,
+                };
+                cells[slot] = r.value[k].clone();
+            }
+            Row::Dh(Spanned {
+                value: cells,
+                offset: r.offset,
+            })
+        })
+        .collect()
+}
