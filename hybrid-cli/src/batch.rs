@@ -2,7 +2,8 @@
 //! form of the flags), numbers separated by commas (in the keys' order), or a JSON object or
 //! array; blank lines and lines starting with `#` are skipped.
 
-use serde_json::Value;
+use crate::stdout::say;
+use serde_json::{json, Value};
 use std::io::BufRead;
 
 /// The lines of `source` (`-` for standard input), each with its 1-based number.
@@ -78,4 +79,25 @@ pub fn as_pose(line: &str) -> Result<String, String> {
             .join(","));
     }
     Ok(line.to_string())
+}
+
+/// Runs `one` on every line of the batch `source`, printing one compact JSON line per input
+/// (`{"line": n, "error": ...}` for one that fails); fails when any line did.
+pub fn each_line(source: &str, one: impl Fn(&str) -> Result<Value, String>) -> Result<(), String> {
+    let lines = lines(source)?;
+    let mut failed = 0;
+    for (n, line) in &lines {
+        let v = one(line).unwrap_or_else(|e| {
+            failed += 1;
+            json!({"line": n, "error": e})
+        });
+        say!("{}", serde_json::to_string(&v).unwrap_or_default());
+    }
+    if failed > 0 {
+        return Err(format!(
+            "{failed} of {} batch lines failed (see their `error`)",
+            lines.len()
+        ));
+    }
+    Ok(())
 }

@@ -6,12 +6,12 @@
 //! tree is walked depth first, each depth its own instantiation (so the plan, a constant,
 //! folds into straight code).
 
-use crate::inverse::{
+use crate::lanes::{Lanes, TransformLanesFn};
+use crate::rigid::{check_rigid, length_scale};
+use crate::solutions::{
     unit_rate, CoupledSolution, InverseBranch, InverseOptions, InverseSolution, InverseSolutions,
     FREE_STEP,
 };
-use crate::lanes::{Lanes, TransformLanesFn};
-use crate::rigid::{check_rigid, length_scale};
 use crate::trig::{atan2, roots_sin_cos_fast, wrap, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::Matrix4;
 

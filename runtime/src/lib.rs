@@ -25,6 +25,7 @@ pub mod inverse;
 pub mod lanes;
 pub mod manipulability;
 pub mod rigid;
+pub mod solutions;
 pub mod traits;
 pub mod trig;
 
@@ -33,14 +34,14 @@ pub use forward::{
     ActivesFn, ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap, Poses,
     FORWARD_CLOSURE_TOLERANCE, FORWARD_TANGENT_TOLERANCE,
 };
-pub use inverse::{
-    CoupledSolution, InverseBranch, InverseError, InverseOptions, InversePlan, InverseSolution,
-    InverseSolutions, InverseStep, PoseCheck,
-};
+pub use inverse::{InversePlan, InverseStep, PoseCheck};
 pub use lanes::{Lanes, TransformLanesFn};
 pub use manipulability::manipulability;
 pub use nalgebra;
 pub use rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID_TOLERANCE};
+pub use solutions::{
+    CoupledSolution, InverseBranch, InverseError, InverseOptions, InverseSolution, InverseSolutions,
+};
 pub use traits::{Chain, ForwardKinematics, InverseKinematics, Mechanism};
 pub use trig::{
     atan2, root_sin_cos, roots_sin_cos, roots_sin_cos_fast, sin_cos, sin_cos_lanes, trig_roots,

@@ -2,7 +2,7 @@
 //! manipulators. `J` is the number of joints, `A` the number of actives.
 
 use crate::forward::ForwardBranch;
-use crate::inverse::InverseBranch;
+use crate::solutions::InverseBranch;
 use nalgebra::{Matrix4, SMatrix};
 
 /// A serial chain: joints in, transform and Jacobian out.

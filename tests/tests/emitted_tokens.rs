@@ -16,7 +16,9 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 fn tokens_of_folder(folder: &str, out: &mut String) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(folder);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(folder);
     let mut models: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
