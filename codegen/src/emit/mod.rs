@@ -9,7 +9,6 @@ mod arm_inverse;
 mod chain;
 mod dag;
 mod inverse;
-mod lex;
 mod mechanism;
 pub mod mjcf;
 pub mod rust;

@@ -23,8 +23,6 @@ struct Memo {
 /// How a symbol's name is written.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 pub(crate) enum NameForm {
-    /// As a Rust identifier (raw for a keyword).
-    Identifier,
     /// In the article's notation, as text or LaTeX, of a rate (`_dot`) or not.
     Notation { latex: bool, rate: bool },
 }
