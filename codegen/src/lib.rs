@@ -152,8 +152,8 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
                     })
                 }
             })?;
-        out.extend(emit::emit_mechanism(&m)?.0);
-        out.extend(emit::emit_mechanism_solvers(&m, code.jacobian.as_ref())?.0);
+        out.extend(emit::emit_mechanism(&m)?.tokens);
+        out.extend(emit::emit_mechanism_solvers(&m, code.reuse.jacobian.as_ref())?.tokens);
         Some(m)
     };
     let arm = chain.legs.is_empty() && chain.inverse.is_empty() && chain.joints.len() == 6;
@@ -172,12 +172,12 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
             .map_err(ArmInverseFailure::Search)
             .and_then(|inverse| {
                 cas::limits::with_work_limit(share(), || {
-                    emit::emit_arm_inverse(&derived, &inverse, &code.transform_lanes)
+                    emit::emit_arm_inverse(&derived, &inverse, &code.reuse.transform_lanes)
                 })
                 .map_err(ArmInverseFailure::Code)
             });
         match emitted {
-            Ok(tokens) => out.extend(tokens.0),
+            Ok(emitted) => out.extend(emitted.tokens),
             Err(ArmInverseFailure::Search(e) | ArmInverseFailure::Code(e))
                 if chain.inverse_requested =>
             {
@@ -225,12 +225,8 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
                 })
             }
         })?;
-        out.extend(emit::emit_inverse(&derived, &inverse)?.0);
-        out.extend(emit::emit_inverse_solver(
-            &derived,
-            &inverse,
-            mechanism.as_ref(),
-        )?);
+        out.extend(emit::emit_inverse(&derived, &inverse)?.tokens);
+        out.extend(emit::emit_inverse_solver(&derived, &inverse, mechanism.as_ref())?.tokens);
     }
     Ok(out)
 }

@@ -2,21 +2,20 @@
 //! step, the plan that hands them to `dh_runtime`'s driver, and `inverse` / `inverse_with`.
 
 use super::dag::Dag;
-use super::rust::{
-    function, function_sc_of_first, lit, string_literal, to_literals, Function, Shape,
-};
+use super::items::{op_constants, Emitted, InverseApi, Solver};
+use super::rust::{function, function_sc_of_first, lit, to_literals, Function, Shape};
 use crate::cas::{display, CasError};
 use crate::model::{describe_mirror, ArmInverse, ArmStepKind, SerialChain};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 /// The items of the arm's inverse and the operation count of each step; `transform_lanes`
-/// is the chain's ([`super::ChainCode::transform_lanes`]), which its driver checks with.
+/// is the chain's ([`super::ChainGraphs::transform_lanes`]), which its driver checks with.
 pub fn emit_arm_inverse(
     chain: &SerialChain,
     inv: &ArmInverse,
     transform_lanes: &TokenStream,
-) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
+) -> Result<Emitted, CasError> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
@@ -99,14 +98,13 @@ pub fn emit_arm_inverse(
             "{joint}: {form}, from {}{mirrored}",
             step.sources.join(" and ")
         ));
-        let f = Function {
-            name: &fname,
-            doc: &doc,
-            joints: q,
-            params: &params,
-            outputs: &nodes,
-            shape: Shape::Array(nodes.len()),
-        };
+        let f = Function::new(
+            (q, &params),
+            &fname,
+            &doc,
+            &nodes,
+            Shape::Array(nodes.len()),
+        );
         items.push(function(&dag, &f));
         items.push(function_sc_of_first(&dag, &f, n));
         let j = chain
@@ -135,19 +133,8 @@ pub fn emit_arm_inverse(
         });
     }
     let total: usize = ops.iter().map(|(_, k)| k).sum();
-    let op_consts = ops.iter().map(|(f, k)| {
-        let c = format_ident!("{}_OPS", f.to_uppercase());
-        let doc = format!("Operations in `{f}`.");
-        let doc = string_literal(&doc);
-        quote!(#[doc = #doc] pub const #c: usize = #k;)
-    });
-    let (nl, ql, sl, bl, tn) = (
-        lit(n),
-        lit(q),
-        lit(steps.len()),
-        lit(1usize << two_roots),
-        lit(texts.len()),
-    );
+    let op_consts = op_constants(&ops);
+    let (nl, ql, sl, tn) = (lit(n), lit(q), lit(steps.len()), lit(texts.len()));
     let branches = 1usize << two_roots;
     let doc = format!(
         "Every branch of the closed-form inverse kinematics for the pose of the end frame (a \
@@ -156,7 +143,6 @@ pub fn emit_arm_inverse(
          reach), out of range or not rigid. Branch `k` takes the second root of two-root step \
          `s` where its bit is set (the last such step is bit 0)."
     );
-    let doc = string_literal(&doc);
     // declared joint limits (a URDF's) are the inverse's by default
     let defaults = if chain.decl.limits.is_some() {
         quote!(::dh_runtime::InverseOptions {
@@ -166,6 +152,15 @@ pub fn emit_arm_inverse(
     } else {
         quote!(::dh_runtime::InverseOptions::default())
     };
+    let (inverse_methods, inverse_trait) = InverseApi {
+        name: &name,
+        params: &params,
+        sizes: [n, n, branches],
+        doc: &doc,
+        defaults,
+        solver: Solver::Arm,
+    }
+    .tokens();
     let texts = to_literals(&texts);
     let tokens = quote! {
         impl #name {
@@ -175,7 +170,7 @@ pub fn emit_arm_inverse(
             /// Operations in all the inverse's step functions together (each runs once per
             /// node of the branch tree).
             pub const INVERSE_OPS: usize = #total;
-            #(#op_consts)*
+            #op_consts
             #(#items)*
             #transform_lanes
 
@@ -189,31 +184,10 @@ pub fn emit_arm_inverse(
                     transform_lanes: Self::transform_lanes::<4>,
                 };
 
-            #[doc = #doc]
-            pub fn inverse(
-                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
-                p: &#params,
-            ) -> ::dh_runtime::InverseSolutions<#nl, #nl, #bl> {
-                Self::INVERSE_PLAN.solve(pose, p, &#defaults)
-            }
-
-            /// [`Self::inverse`] with joint limits, a preferred configuration (the free
-            /// joint's value at a singular pose, and the turn of each angle) and tolerances.
-            pub fn inverse_with(
-                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
-                p: &#params,
-                options: &::dh_runtime::InverseOptions<#nl>,
-            ) -> ::dh_runtime::InverseSolutions<#nl, #nl, #bl> {
-                Self::INVERSE_PLAN.solve(pose, p, options)
-            }
+            #inverse_methods
         }
 
-        impl ::dh_runtime::InverseKinematics<#nl, #nl> for #name {
-            type Solutions = ::dh_runtime::InverseSolutions<#nl, #nl, #bl>;
-            fn inverse(pose: &::dh_runtime::nalgebra::Matrix4<f64>, p: &#params) -> Self::Solutions {
-                #name::inverse(pose, p)
-            }
-        }
+        #inverse_trait
     };
-    Ok((tokens, ops))
+    Ok(Emitted::new(tokens, ops))
 }

@@ -3,6 +3,7 @@
 //! derivation, plus the formulas as text and LaTeX constants.
 
 use super::dag::{Dag, NodeId};
+use super::items::{op_constants, ChainCode, ChainGraphs};
 use super::rust::{
     float_tokens, function, function_and_sc, function_lanes, ident, string_literal, to_literals,
     Function, Shape,
@@ -12,20 +13,6 @@ use crate::kinematics::Convention;
 use crate::model::{formula, Row, SerialChain};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
-
-/// The emitted items and their operation counts.
-pub struct ChainCode {
-    /// The items: the parameter struct, the chain type and its functions and constants.
-    pub tokens: TokenStream,
-    /// `(function, operations)`.
-    pub ops: Vec<(String, usize)>,
-    /// `transform_lanes` (an item of the chain type's `impl`), for the arm inverse's driver,
-    /// which emits it with the inverse.
-    pub transform_lanes: TokenStream,
-    /// The Jacobian's code graph and its nodes (row-major), kept for a closed-loop
-    /// mechanism, whose `J_s` is rows of it ([`super::emit_mechanism_solvers`]).
-    pub jacobian: Option<(Dag, Vec<NodeId>)>,
-}
 
 /// A 3x4 affine transform as nodes (the last row is `[0, 0, 0, 1]`).
 type Affine = [NodeId; 12];
@@ -424,14 +411,13 @@ fn transform_items(
     items: &mut Items,
 ) -> Result<(), CasError> {
     let (dag, t) = fastest_transform(chain, prefixes)?;
-    let f = Function {
-        name: "transform",
-        doc: "The end transform `base * A1 * ... * An * tool` from the joints.",
-        joints: chain.joints.len(),
-        params,
-        outputs: &t,
-        shape: Shape::Matrix4,
-    };
+    let f = Function::new(
+        (chain.joints.len(), params),
+        "transform",
+        "The end transform `base * A1 * ... * An * tool` from the joints.",
+        &t,
+        Shape::Matrix4,
+    );
     items.transform_lanes = function_lanes(&dag, &f);
     items.checked(&dag, &t, chain.transform.entries(), "transform", f, true)
 }
@@ -454,15 +440,14 @@ fn frame_items(
         .iter()
         .flat_map(|m| m.entries().to_vec())
         .collect();
-    let f = Function {
-        name: "frames",
-        doc: "The transform of every D-H frame in the base frame, `base * A1 * ... * Ai`, from \
+    let f = Function::new(
+        (n, params),
+        "frames",
+        "The transform of every D-H frame in the base frame, `base * A1 * ... * Ai`, from \
               the joints `q`.",
-        joints: n,
-        params,
-        outputs: &frames,
-        shape: Shape::Matrix4Array(chain.frames.len()),
-    };
+        &frames,
+        Shape::Matrix4Array(chain.frames.len()),
+    );
     items.checked(&dag, &frames, &want, "frames", f, false)?;
     for (frame, k) in &chain.decl.frames {
         named_frame_items(chain, prefixes, params, &frame.value, *k, items)?;
@@ -512,14 +497,7 @@ fn named_frame_items(
         "The transform of frame `{frame}` (declared in the table) in the base frame, from the \
          joints `q`."
     );
-    let f = Function {
-        name: &fname,
-        doc: &doc,
-        joints: n,
-        params,
-        outputs: &nodes,
-        shape: Shape::Matrix4,
-    };
+    let f = Function::new((n, params), &fname, &doc, &nodes, Shape::Matrix4);
     items.checked(&dag, &nodes, want.entries(), frame, f, true)?;
 
     let mut dag = Dag::new(&chain.joints);
@@ -535,14 +513,7 @@ fn named_frame_items(
         "The end transform seen from frame `{frame}`, from the joints `q`: `transform = \
          frame_{lower}() * frame_{lower}_to_end()`."
     );
-    let f = Function {
-        name: &fname,
-        doc: &doc,
-        joints: n,
-        params,
-        outputs: &nodes,
-        shape: Shape::Matrix4,
-    };
+    let f = Function::new((n, params), &fname, &doc, &nodes, Shape::Matrix4);
     items.checked(&dag, &nodes, want.entries(), frame, f, true)
 }
 
@@ -556,15 +527,14 @@ fn jacobian_items(
     let n = chain.joints.len();
     let (mut dag, built) = prefixes.built_upto(chain, usize::MAX)?;
     let j = jacobian_nodes(&mut dag, chain, &built)?;
-    let f = Function {
-        name: "jacobian",
-        doc: "The geometric Jacobian `[omega; v]` of the tool point in the base frame, from \
+    let f = Function::new(
+        (n, params),
+        "jacobian",
+        "The geometric Jacobian `[omega; v]` of the tool point in the base frame, from \
               the joints `q` (columns in the order of `JOINTS`).",
-        joints: n,
-        params,
-        outputs: &j,
-        shape: Shape::Matrix(6, n),
-    };
+        &j,
+        Shape::Matrix(6, n),
+    );
     items.checked(&dag, &j, chain.jacobian.entries(), "Jacobian", f, false)?;
     Ok((dag, j))
 }
@@ -585,15 +555,14 @@ fn det_items(
         .map(|(p, _)| dag.poly(p))
         .collect::<Result<Vec<_>, _>>()?;
     let want: Vec<Poly> = f.factors.iter().map(|(p, _)| p.clone()).collect();
-    let func = Function {
-        name: "det_factors",
-        doc: "The value of each factor of `det(J)`, from the joints `q` (see \
+    let func = Function::new(
+        (chain.joints.len(), params),
+        "det_factors",
+        "The value of each factor of `det(J)`, from the joints `q` (see \
               `DET_FACTORS_TEXT`); `det(J) = DET_UNIT * product(factor^multiplicity)`.",
-        joints: chain.joints.len(),
-        params,
-        outputs: &nodes,
-        shape: Shape::Array(nodes.len()),
-    };
+        &nodes,
+        Shape::Array(nodes.len()),
+    );
     items.checked(&dag, &nodes, &want, "det_factors", func, false)?;
     let texts: Vec<String> = f
         .factors
@@ -738,12 +707,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         }
         None => TokenStream::new(),
     };
-    let op_consts = ops.iter().map(|(f, k)| {
-        let c = format_ident!("{}_OPS", f.to_uppercase());
-        let doc = format!("Operations in `{f}`.");
-        let doc = string_literal(&doc);
-        quote!(#[doc = #doc] pub const #c: usize = #k;)
-    });
+    let op_consts = op_constants(&ops);
     let point_name = chain
         .decl
         .tool_point_name
@@ -806,7 +770,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
             pub const JACOBIAN_LATEX: [&'static str; #jn] = #jl;
             #det_consts
             #origin
-            #(#op_consts)*
+            #op_consts
             #(#fns)*
 
             /// Yoshikawa's manipulability of the tool point from the joints `q`:
@@ -840,8 +804,10 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     Ok(ChainCode {
         tokens,
         ops,
-        transform_lanes,
-        jacobian,
+        reuse: ChainGraphs {
+            transform_lanes,
+            jacobian,
+        },
     })
 }
 

@@ -3,10 +3,11 @@
 //! which chooses branches and reports degenerate ones).
 
 use super::dag::Dag;
-use super::rust::{function, function_and_sc, string_literal, to_literals, Function, Shape};
+use super::items::{op_constants, Emitted};
+use super::rust::{function, function_and_sc, to_literals, Function, Shape};
 use crate::cas::{CasError, Symbol};
 use crate::model::{formula, Inverse, InverseStep, SerialChain};
-use proc_macro2::{Literal, TokenStream};
+use proc_macro2::Literal;
 use quote::{format_ident, quote};
 
 fn texts(lhs: &[crate::cas::Poly], rhs: &[crate::cas::Poly]) -> Result<Vec<[String; 2]>, CasError> {
@@ -23,10 +24,7 @@ fn texts(lhs: &[crate::cas::Poly], rhs: &[crate::cas::Poly]) -> Result<Vec<[Stri
 }
 
 /// The inverse-solution items for `chain` and their operation counts.
-pub fn emit_inverse(
-    chain: &SerialChain,
-    inv: &Inverse,
-) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
+pub fn emit_inverse(chain: &SerialChain, inv: &Inverse) -> Result<Emitted, CasError> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
@@ -74,14 +72,7 @@ pub fn emit_inverse(
                 );
                 items.push(function(
                     &dag,
-                    &Function {
-                        name: &fname,
-                        doc: &doc,
-                        joints: 3,
-                        params: &params,
-                        outputs: &nodes,
-                        shape: Shape::Array(3),
-                    },
+                    &Function::new((3, &params), &fname, &doc, &nodes, Shape::Array(3)),
                 ));
                 let mut js = vec![index(&s.polar), index(&s.azimuth)];
                 if let Some(l) = &s.radius {
@@ -128,14 +119,13 @@ pub fn emit_inverse(
                     k + 1,
                     j = a.joint.name()
                 );
-                let f = Function {
-                    name: &fname,
-                    doc: &doc,
-                    joints: known.len(),
-                    params: &params,
-                    outputs: &nodes,
-                    shape: Shape::Array(2),
-                };
+                let f = Function::new(
+                    (known.len(), &params),
+                    &fname,
+                    &doc,
+                    &nodes,
+                    Shape::Array(2),
+                );
                 items.extend(function_and_sc(&dag, &f));
                 let j = index(&a.joint);
                 items.push(quote! {
@@ -159,12 +149,7 @@ pub fn emit_inverse(
     );
     let steps = Literal::usize_unsuffixed(inv.steps.len());
     let qn = Literal::usize_unsuffixed(n + 9);
-    let op_consts = ops.iter().map(|(f, k)| {
-        let c = format_ident!("{}_OPS", f.to_uppercase());
-        let doc = format!("Operations in `{f}`.");
-        let doc = string_literal(&doc);
-        quote!(#[doc = #doc] pub const #c: usize = #k;)
-    });
+    let op_consts = op_constants(&ops);
     let rt = to_literals(&rt);
     let rl = to_literals(&rl);
     let st = to_literals(&st);
@@ -183,9 +168,9 @@ pub fn emit_inverse(
             pub const INVERSE_TEXT: [&'static str; #sn] = [#(#st),*];
             /// The same in LaTeX.
             pub const INVERSE_LATEX: [&'static str; #sn] = [#(#sl),*];
-            #(#op_consts)*
+            #op_consts
             #(#items)*
         }
     };
-    Ok((tokens, ops))
+    Ok(Emitted::new(tokens, ops))
 }

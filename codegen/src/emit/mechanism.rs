@@ -2,6 +2,7 @@
 //! singularity factors with their types, next to the chain's own items (`jacobian` is `J_s`).
 
 use super::dag::Dag;
+use super::items::{op_constants, Emitted};
 use super::rust::{function, function_and_sc, string_literal, to_literals, Function, Shape};
 use crate::cas::CasError;
 use crate::model::{formula, Mechanism};
@@ -45,14 +46,7 @@ fn forward_step_items(
             k + 1,
             x = step.unknown.name()
         );
-        let f = Function {
-            name: &fname,
-            doc: &doc,
-            joints: known.len(),
-            params,
-            outputs: &nodes,
-            shape: Shape::Array(3),
-        };
+        let f = Function::new((known.len(), params), &fname, &doc, &nodes, Shape::Array(3));
         step_fns.extend(function_and_sc(&dag, &f));
         step_names.push(format_ident!("{}", fname));
         step_names_sc.push(format_ident!("{}_sc", fname));
@@ -91,15 +85,14 @@ fn leg_items(
     ops.push(("constraints".to_string(), dag.ops(&nodes)));
     let constraints_fn = function(
         &dag,
-        &Function {
-            name: "constraints",
-            doc: "The leg constraints `|leg|^2 - length^2` (zero on a consistent configuration), \
+        &Function::new(
+            (known.len(), params),
+            "constraints",
+            "The leg constraints `|leg|^2 - length^2` (zero on a consistent configuration), \
               with `q` the values of `KNOWN`.",
-            joints: known.len(),
-            params,
-            outputs: &nodes,
-            shape: Shape::Array(nodes.len()),
-        },
+            &nodes,
+            Shape::Array(nodes.len()),
+        ),
     );
     // The squared leg lengths from the chain's joints alone (the inverse solution's last step).
     let mut dag = Dag::new(&chain.joints);
@@ -109,15 +102,14 @@ fn leg_items(
         .map(|l| dag.poly(&l.squared))
         .collect::<Result<Vec<_>, _>>()?;
     ops.push(("leg_squared".to_string(), dag.ops(&nodes)));
-    let f = Function {
-        name: "leg_squared",
-        doc: "The squared length `|leg|^2` of every leg (in the order of `LEGS`) from the \
+    let f = Function::new(
+        (n, params),
+        "leg_squared",
+        "The squared length `|leg|^2` of every leg (in the order of `LEGS`) from the \
               chain's joints.",
-        joints: n,
-        params,
-        outputs: &nodes,
-        shape: Shape::Array(nodes.len()),
-    };
+        &nodes,
+        Shape::Array(nodes.len()),
+    );
     let leg_squared_fn = function_and_sc(&dag, &f);
     Ok((constraints_fn, leg_squared_fn))
 }
@@ -137,15 +129,14 @@ fn point_items(
         .map(|c| dag.poly(c))
         .collect::<Result<Vec<_>, _>>()?;
     ops.push(("points".to_string(), dag.ops(&nodes)));
-    let f = Function {
-        name: "points",
-        doc: "Every declared point (in the order of `POINTS`) in the base frame, from the \
+    let f = Function::new(
+        (m.chain.joints.len(), params),
+        "points",
+        "Every declared point (in the order of `POINTS`) in the base frame, from the \
               chain's joints: with the frames, what a picture of the mechanism needs.",
-        joints: m.chain.joints.len(),
-        params,
-        outputs: &nodes,
-        shape: Shape::Points(m.points.len()),
-    };
+        &nodes,
+        Shape::Points(m.points.len()),
+    );
     Ok(function_and_sc(&dag, &f))
 }
 
@@ -283,7 +274,7 @@ fn determinant_items(
 }
 
 /// The extra items for a mechanism and their operation counts.
-pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
+pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
     let chain = &m.chain;
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
@@ -296,15 +287,14 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
     ops.push(("jp".to_string(), dag.ops(&jp)));
     let jp_fn = function(
         &dag,
-        &Function {
-            name: "jp",
-            doc: "`J_p` from the joints `q`: `D dTheta/dt = J_p dq/dt`, rows in the order of \
+        &Function::new(
+            (n, &params),
+            "jp",
+            "`J_p` from the joints `q`: `D dTheta/dt = J_p dq/dt`, rows in the order of \
                   `ACTIVE`, columns in the order of `JOINTS`.",
-            joints: n,
-            params: &params,
-            outputs: &jp,
-            shape: Shape::Matrix(rows, n),
-        },
+            &jp,
+            Shape::Matrix(rows, n),
+        ),
     );
 
     // Factors in the joint variables and parameters; those of `det D` are leg lengths.
@@ -320,16 +310,15 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         .map(|s| dag.poly(&s.factor))
         .collect::<Result<Vec<_>, _>>()?;
     ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
-    let sing_f = Function {
-        name: "singularity_factors",
-        doc: "The value of every singularity factor, from the joints `q` (see \
+    let sing_f = Function::new(
+        (n, &params),
+        "singularity_factors",
+        "The value of every singularity factor, from the joints `q` (see \
               `SINGULARITY_TEXT` and `SINGULARITY_TYPES`); a configuration is singular where \
               one vanishes. The factors of `det D`, the leg lengths, are in `LEGS`.",
-        joints: n,
-        params: &params,
-        outputs: &nodes,
-        shape: Shape::Array(nodes.len()),
-    };
+        &nodes,
+        Shape::Array(nodes.len()),
+    );
     let sing_fn = function_and_sc(&dag, &sing_f);
 
     let mut known: Vec<crate::cas::Symbol> = chain.joints.clone();
@@ -412,12 +401,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
         .iter()
         .map(|a| m.legs.iter().any(|l| &l.length == a))
         .collect();
-    let op_consts = ops.iter().map(|(f, k)| {
-        let c = format_ident!("{}_OPS", f.to_uppercase());
-        let doc = format!("Operations in `{f}`.");
-        let doc = string_literal(&doc);
-        quote!(#[doc = #doc] pub const #c: usize = #k;)
-    });
+    let op_consts = op_constants(&ops);
     let constraints = to_literals(&constraints);
     let jp_text = to_literals(&jp_text);
     let jp_latex = to_literals(&jp_latex);
@@ -436,7 +420,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             /// Entries of `J_p` in LaTeX.
             pub const JP_LATEX: [&'static str; #jn] = [#(#jp_latex),*];
             #det_consts
-            #(#op_consts)*
+            #op_consts
             #jp_fn
             #(#sing_fn)*
             /// The values a forward step reads: the chain's joints, then the leg lengths.
@@ -485,5 +469,5 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<(TokenStream, Vec<(String, usize)
             }
         }
     };
-    Ok((tokens, ops))
+    Ok(Emitted::new(tokens, ops))
 }

@@ -9,6 +9,7 @@ mod arm_inverse;
 mod chain;
 mod dag;
 mod inverse;
+mod items;
 mod mechanism;
 pub mod mjcf;
 pub mod rust;
@@ -17,8 +18,9 @@ pub mod tree;
 pub mod urdf;
 
 pub use arm_inverse::emit_arm_inverse;
-pub use chain::{emit_chain, ChainCode};
+pub use chain::emit_chain;
 pub use dag::{Dag, NodeId, Op};
 pub use inverse::emit_inverse;
+pub use items::{ChainCode, ChainGraphs, Emitted};
 pub use mechanism::emit_mechanism;
 pub use solvers::{emit_inverse_solver, emit_mechanism_solvers};

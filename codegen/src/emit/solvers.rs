@@ -4,6 +4,7 @@
 
 use super::chain::{build, check, jacobian_nodes};
 use super::dag::{Dag, NodeId};
+use super::items::{Emitted, InverseApi, Solver};
 use super::rust::{function, lit, string_literal, to_literals, Function, Shape};
 use crate::cas::{CasError, Poly, Symbol};
 use crate::model::{Inverse, InverseStep, Mechanism, SerialChain, TWIST_ROWS};
@@ -54,12 +55,12 @@ fn joint_mask(m: &Mechanism, masks: &[usize], joints: &[bool]) -> usize {
 
 /// `js`, `actives`, `det_jp`, `det_js`, the forward solver and the `Mechanism` and
 /// `ForwardKinematics` impls. `jacobian` is the chain's Jacobian graph and nodes
-/// ([`super::ChainCode::jacobian`]) when the chain's code was emitted already; without it the
+/// ([`super::ChainGraphs::jacobian`]) when the chain's code was emitted already; without it the
 /// graph is built again (the same graph, so the same code).
 pub fn emit_mechanism_solvers(
     m: &Mechanism,
     jacobian: Option<&(Dag, Vec<NodeId>)>,
-) -> Result<(TokenStream, Vec<(String, usize)>), CasError> {
+) -> Result<Emitted, CasError> {
     let chain = &m.chain;
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
@@ -96,14 +97,7 @@ pub fn emit_mechanism_solvers(
     );
     let js_fn = function(
         dag,
-        &Function {
-            name: "js",
-            doc: &js_doc,
-            joints: n,
-            params: &params,
-            outputs: &js,
-            shape: Shape::Matrix(rows, n),
-        },
+        &Function::new((n, &params), "js", &js_doc, &js, Shape::Matrix(rows, n)),
     );
 
     let mut known: Vec<Symbol> = chain.joints.clone();
@@ -203,7 +197,7 @@ pub fn emit_mechanism_solvers(
         }
         #forward
     };
-    Ok((tokens, ops))
+    Ok(Emitted::new(tokens, ops))
 }
 
 /// The forward plan and the calls into the driver.
@@ -367,7 +361,7 @@ pub fn emit_inverse_solver(
     chain: &SerialChain,
     inv: &Inverse,
     mechanism: Option<&Mechanism>,
-) -> Result<TokenStream, CasError> {
+) -> Result<Emitted, CasError> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
@@ -462,14 +456,7 @@ pub fn emit_inverse_solver(
         let (r, t) = (!rotation_done, !has_translation);
         quote!(Some(::dh_runtime::PoseCheck { transform: Self::transform_sc, rotation: #r, translation: #t }))
     };
-    let (nl, ql, sl, ll, al, bl) = (
-        lit(n),
-        lit(n + 9),
-        lit(steps.len()),
-        lit(nlegs),
-        lit(a),
-        lit(1usize << most),
-    );
+    let (nl, ql, sl, ll, al) = (lit(n), lit(n + 9), lit(steps.len()), lit(nlegs), lit(a));
     let doc = format!(
         "Every branch of the inverse kinematics for the pose of the end frame (a rigid \
          transform): {} branches, each solved or why not (degenerate, out of range, unreachable, \
@@ -477,8 +464,16 @@ pub fn emit_inverse_solver(
          its bit is set (the last spherical step is bit 0).",
         1usize << spherical
     );
-    let doc = string_literal(&doc);
-    Ok(quote! {
+    let (inverse_methods, inverse_trait) = InverseApi {
+        name: &name,
+        params: &params,
+        sizes: [n, a, 1usize << most],
+        doc: &doc,
+        defaults: quote!(::dh_runtime::InverseOptions::default()),
+        solver: Solver::Mechanism,
+    }
+    .tokens();
+    let tokens = quote! {
         impl #name {
             /// The declared inverse solution as data for `dh_runtime`'s driver.
             #[allow(clippy::type_complexity)]
@@ -493,31 +488,12 @@ pub fn emit_inverse_solver(
                     check: #check,
                 };
 
-            #[doc = #doc]
-            pub fn inverse(
-                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
-                p: &#params,
-            ) -> ::dh_runtime::InverseSolutions<#nl, #al, #bl> {
-                Self::INVERSE_PLAN.solve(pose, p, &::dh_runtime::InverseOptions::default())
-            }
-
-            /// [`Self::inverse`] with negative lengths, limits of the actives and tolerances.
-            pub fn inverse_with(
-                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
-                p: &#params,
-                options: &::dh_runtime::InverseOptions<#al>,
-            ) -> ::dh_runtime::InverseSolutions<#nl, #al, #bl> {
-                Self::INVERSE_PLAN.solve(pose, p, options)
-            }
+            #inverse_methods
         }
 
-        impl ::dh_runtime::InverseKinematics<#nl, #al> for #name {
-            type Solutions = ::dh_runtime::InverseSolutions<#nl, #al, #bl>;
-            fn inverse(pose: &::dh_runtime::nalgebra::Matrix4<f64>, p: &#params) -> Self::Solutions {
-                #name::inverse(pose, p)
-            }
-        }
-    })
+        #inverse_trait
+    };
+    Ok(Emitted::new(tokens, Vec::new()))
 }
 
 #[cfg(test)]
@@ -536,11 +512,11 @@ mod tests {
         let decl = crate::model::parse_declaration_with(src, &load).unwrap();
         let chain = crate::model::derive_chain(&decl.chains[0]).unwrap();
         let code = super::super::emit_chain(&chain).unwrap();
-        assert!(code.jacobian.is_some());
+        assert!(code.reuse.jacobian.is_some());
         let m = crate::model::derive_mechanism_spanned(chain).unwrap();
-        let shared = emit_mechanism_solvers(&m, code.jacobian.as_ref()).unwrap();
+        let shared = emit_mechanism_solvers(&m, code.reuse.jacobian.as_ref()).unwrap();
         let anew = emit_mechanism_solvers(&m, None).unwrap();
-        assert_eq!(shared.0.to_string(), anew.0.to_string());
-        assert_eq!(shared.1, anew.1);
+        assert_eq!(shared.tokens.to_string(), anew.tokens.to_string());
+        assert_eq!(shared.ops, anew.ops);
     }
 }

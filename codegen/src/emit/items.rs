@@ -1,0 +1,133 @@
+//! What every emitter returns, and the items several of them write: the operation-count
+//! constants and the inverse kinematics API of a generated type.
+
+use super::dag::{Dag, NodeId};
+use super::rust::{lit, string_literal};
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+/// The items an emitter wrote, the operation count of each function it wrote, and what a
+/// later emitter of the same chain takes from it (`R`; nothing for most).
+pub struct Emitted<R = ()> {
+    /// The items.
+    pub tokens: TokenStream,
+    /// `(function, operations)`.
+    pub ops: Vec<(String, usize)>,
+    /// What the emitters after this one reuse.
+    pub reuse: R,
+}
+
+impl Emitted {
+    /// Items and their operation counts, with nothing to reuse.
+    pub fn new(tokens: TokenStream, ops: Vec<(String, usize)>) -> Emitted {
+        Emitted {
+            tokens,
+            ops,
+            reuse: (),
+        }
+    }
+}
+
+/// What a chain's emitter keeps for the mechanism's and the arm inverse's.
+pub struct ChainGraphs {
+    /// `transform_lanes` (an item of the chain type's `impl`), for the arm inverse's driver,
+    /// which emits it with the inverse.
+    pub transform_lanes: TokenStream,
+    /// The Jacobian's code graph and its nodes (row-major), kept for a closed-loop
+    /// mechanism, whose `J_s` is rows of it ([`super::emit_mechanism_solvers`]).
+    pub jacobian: Option<(Dag, Vec<NodeId>)>,
+}
+
+/// A chain's emitted code: its items, and the graphs the emitters after it reuse.
+pub type ChainCode = Emitted<ChainGraphs>;
+
+/// `pub const NAME_OPS: usize = k;` for each `(name, k)`, documented.
+pub(super) fn op_constants(ops: &[(String, usize)]) -> TokenStream {
+    ops.iter()
+        .map(|(f, k)| {
+            let c = format_ident!("{}_OPS", f.to_uppercase());
+            let doc = string_literal(&format!("Operations in `{f}`."));
+            quote!(#[doc = #doc] pub const #c: usize = #k;)
+        })
+        .collect()
+}
+
+/// Whose inverse the API solves: an arm's (found from its table) or a mechanism's (from its
+/// declared steps); they differ in the options' documentation.
+#[derive(Clone, Copy)]
+pub(super) enum Solver {
+    /// A serial arm's closed form, its options the joint limits and a preferred configuration.
+    Arm,
+    /// A mechanism's declared steps, its options negative lengths and the actives' limits.
+    Mechanism,
+}
+
+/// The inverse kinematics API of a generated type: `inverse` (with `defaults`) and
+/// `inverse_with` over `Self::INVERSE_PLAN`, and the `dh_runtime::InverseKinematics` impl.
+pub(super) struct InverseApi<'a> {
+    /// The generated type.
+    pub name: &'a Ident,
+    /// Its parameter struct.
+    pub params: &'a Ident,
+    /// Joints, actives and branches of the solutions.
+    pub sizes: [usize; 3],
+    /// The documentation of `inverse`.
+    pub doc: &'a str,
+    /// The options `inverse` solves with.
+    pub defaults: TokenStream,
+    /// Whose inverse it is.
+    pub solver: Solver,
+}
+
+impl InverseApi<'_> {
+    /// The methods (`inverse`, `inverse_with`), for the type's `impl` block, and the trait
+    /// impl, after it.
+    pub(super) fn tokens(&self) -> (TokenStream, TokenStream) {
+        let InverseApi {
+            name,
+            params,
+            sizes: [n, a, b],
+            doc,
+            defaults,
+            solver,
+        } = self;
+        let (nl, al, bl): (Literal, Literal, Literal) = (lit(*n), lit(*a), lit(*b));
+        let doc = string_literal(doc);
+        let with = match solver {
+            Solver::Arm => quote! {
+                /// [`Self::inverse`] with joint limits, a preferred configuration (the free
+                /// joint's value at a singular pose, and the turn of each angle) and tolerances.
+            },
+            Solver::Mechanism => quote! {
+                /// [`Self::inverse`] with negative lengths, limits of the actives and tolerances.
+            },
+        };
+        let methods = quote! {
+            #[doc = #doc]
+            pub fn inverse(
+                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
+                p: &#params,
+            ) -> ::dh_runtime::InverseSolutions<#nl, #al, #bl> {
+                Self::INVERSE_PLAN.solve(pose, p, &#defaults)
+            }
+
+            #with
+            pub fn inverse_with(
+                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
+                p: &#params,
+                options: &::dh_runtime::InverseOptions<#al>,
+            ) -> ::dh_runtime::InverseSolutions<#nl, #al, #bl> {
+                Self::INVERSE_PLAN.solve(pose, p, options)
+            }
+        };
+        let trait_impl = quote! {
+            impl ::dh_runtime::InverseKinematics<#nl, #al> for #name {
+                type Solutions = ::dh_runtime::InverseSolutions<#nl, #al, #bl>;
+                fn inverse(pose: &::dh_runtime::nalgebra::Matrix4<f64>, p: &#params) -> Self::Solutions {
+                    #name::inverse(pose, p)
+                }
+            }
+        };
+        (methods, trait_impl)
+    }
+}
