@@ -17,6 +17,7 @@
 
 pub mod build;
 pub mod cas;
+pub mod description;
 pub mod emit;
 pub mod kinematics;
 pub mod model;

@@ -239,15 +239,15 @@ fn any_serial_declaration_is_written_as_urdf_that_others_read_as_the_same_arm() 
     let mut rng = Rng(34);
     let mut worst = 0.0f64;
     // distal rows, a prismatic joint with a tool point, constant angles and a tilted tool
-    let puma = codegen::emit::urdf::chain_urdf(&declared(include_str!(
+    let puma = codegen::description::urdf::chain_urdf(&declared(include_str!(
         "../../generated/models/puma560.dh"
     )))
     .unwrap();
-    let stanford = codegen::emit::urdf::chain_urdf(&declared(include_str!(
+    let stanford = codegen::description::urdf::chain_urdf(&declared(include_str!(
         "../../generated/models/stanford.dh"
     )))
     .unwrap();
-    let offset = codegen::emit::urdf::chain_urdf(&declared(include_str!(
+    let offset = codegen::description::urdf::chain_urdf(&declared(include_str!(
         "../../generated/models/offset_arm.dh"
     )))
     .unwrap();
@@ -290,23 +290,23 @@ fn any_serial_declaration_is_written_as_urdf_that_others_read_as_the_same_arm() 
     assert!(back.contains("INVERSE_PLAN"));
     // what URDF cannot say is an error saying so
     let coupled = "chain C { convention: distal; columns: theta, d, a, alpha; joints { revolute q1, q2; } table { q1, 0, 1, 0; 2*q1 + q2, 0, 1, 0; } }";
-    let e = codegen::emit::urdf::chain_urdf(&declared(coupled)).unwrap_err();
+    let e = codegen::description::urdf::chain_urdf(&declared(coupled)).unwrap_err();
     assert!(e.contains("joint `q1` enters its cell as"), "{e}");
     let twice = "chain T { convention: distal; columns: theta, d, a, alpha; joints { revolute q1; } table { q1, 0, 1, 0; -q1, 0, 1, 0; } }";
-    let e = codegen::emit::urdf::chain_urdf(&declared(twice)).unwrap_err();
+    let e = codegen::description::urdf::chain_urdf(&declared(twice)).unwrap_err();
     assert!(e.contains("joint `q1` moves two rows"), "{e}");
     let unset = "chain U { convention: distal; columns: theta, d, a, alpha; parameters { l } joints { revolute q1; } table { q1, 0, l, 0; } }";
-    let e = codegen::emit::urdf::chain_urdf(&declared(unset)).unwrap_err();
+    let e = codegen::description::urdf::chain_urdf(&declared(unset)).unwrap_err();
     assert!(e.contains("give it a default"), "{e}");
     let hybrid = declared(include_str!("../../generated/models/hybrid.dh"));
-    let e = codegen::emit::urdf::chain_urdf(&hybrid).unwrap_err();
+    let e = codegen::description::urdf::chain_urdf(&hybrid).unwrap_err();
     assert!(e.contains("closed-loop mechanism"), "{e}");
 }
 
 #[test]
 fn a_closed_loop_declaration_is_written_as_mjcf_with_its_loops_and_couplings() {
     let lower = declared(include_str!("../../generated/models/lower.dh"));
-    let xml = codegen::emit::mjcf::chain_mjcf(&lower, 100.0, 1e3).unwrap();
+    let xml = codegen::description::mjcf::chain_mjcf(&lower, 100.0, 1e3).unwrap();
     // the chain's three hinges, a ball and a slide per leg, each loop closed at its point
     assert_eq!(xml.matches("type=\"hinge\"").count(), 3);
     assert_eq!(xml.matches("type=\"ball\"").count(), 2);
@@ -322,7 +322,7 @@ fn a_closed_loop_declaration_is_written_as_mjcf_with_its_loops_and_couplings() {
     // the whole manipulator: the UPU limb's -theta5 and -theta4 rows are hinges held to the
     // first ones, L4 slides along x, four legs, six actuators
     let hybrid = declared(include_str!("../../generated/models/hybrid.dh"));
-    let xml = codegen::emit::mjcf::chain_mjcf(&hybrid, 100.0, 1e3).unwrap();
+    let xml = codegen::description::mjcf::chain_mjcf(&hybrid, 100.0, 1e3).unwrap();
     assert_eq!(xml.matches("polycoef=\"0 1 0 0 0\"").count(), 2);
     assert!(xml.contains("<joint name=\"theta5_7\" type=\"hinge\" axis=\"0 0 -1\"/>"));
     assert!(xml.contains("<joint name=\"L4\" type=\"slide\" axis=\"1 0 0\"/>"));
@@ -331,7 +331,9 @@ fn a_closed_loop_declaration_is_written_as_mjcf_with_its_loops_and_couplings() {
     // the sites sit where the derivation puts the points: M2 at sqrt(3) h1 in frame 4_l
     assert!(xml.contains("<site name=\"M2\" pos=\"0 0 69.28203230275508\"/>"));
     let unset = "chain U { convention: distal; columns: theta, d, a, alpha; parameters { l } joints { revolute q1; } table { q1, 0, l, 0; } }";
-    assert!(codegen::emit::mjcf::chain_mjcf(&declared(unset), 1.0, 1.0)
-        .unwrap_err()
-        .contains("give it a default"));
+    assert!(
+        codegen::description::mjcf::chain_mjcf(&declared(unset), 1.0, 1.0)
+            .unwrap_err()
+            .contains("give it a default")
+    );
 }

@@ -11,11 +11,8 @@ mod dag;
 mod inverse;
 mod items;
 mod mechanism;
-pub mod mjcf;
 pub mod rust;
 mod solvers;
-pub mod tree;
-pub mod urdf;
 
 pub use arm_inverse::emit_arm_inverse;
 pub use chain::emit_chain;

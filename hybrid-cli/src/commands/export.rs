@@ -35,7 +35,7 @@ pub fn urdf(args: UrdfArgs) -> Result<(), String> {
         Some(&args.model),
         args.chain.as_deref(),
         args.out.as_deref(),
-        codegen::emit::urdf::chain_urdf,
+        codegen::description::urdf::chain_urdf,
     )
 }
 
@@ -45,7 +45,7 @@ pub fn mjcf(args: MjcfArgs) -> Result<(), String> {
         args.model.as_deref(),
         args.chain.as_deref(),
         args.out.as_deref(),
-        |d| codegen::emit::mjcf::chain_mjcf(d, 100.0, 1e3),
+        |d| codegen::description::mjcf::chain_mjcf(d, 100.0, 1e3),
     )
 }
 

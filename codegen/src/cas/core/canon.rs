@@ -21,7 +21,7 @@ pub fn canonical(e: &Expr) -> Result<Poly, CasError> {
     })
 }
 
-/// Decides `a == b` for the class described in the [module docs](super).
+/// Decides `a == b` for the class described in the [module docs](crate::cas).
 ///
 /// Returns `Ok(true)` whenever the canonical forms agree (a proof, whatever the atoms),
 /// `Ok(false)` when they differ and contain no opaque atom, and

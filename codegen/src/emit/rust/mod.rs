@@ -1,6 +1,6 @@
 //! Prints a [`Dag`] as a Rust function: straight-line `let` statements, one `sin_cos` per
 //! angle, literals inline, no branches and no allocation. The body is written as tokens
-//! ([`code::Code`]) and the signature around it with `quote`; every path is absolute
+//! (`code::Code`) and the signature around it with `quote`; every path is absolute
 //! (`::dh_runtime::...`).
 
 mod body;

@@ -35,7 +35,10 @@ pub fn chain_urdf(decl: &ChainDecl) -> Result<String, String> {
     let mut xml = String::new();
     let name = escape(&decl.name.value);
     let _ = writeln!(xml, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(xml, "<!-- chain {name}, written by codegen::emit::urdf -->");
+    let _ = writeln!(
+        xml,
+        "<!-- chain {name}, written by codegen::description::urdf -->"
+    );
     let _ = writeln!(xml, "<robot name=\"{name}\">");
     let _ = writeln!(xml, "  <link name=\"base\"/>");
     let mut parent = "base".to_string();

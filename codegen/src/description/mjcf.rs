@@ -148,7 +148,7 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
     let _ = writeln!(xml, "<mujoco model=\"{model}\">");
     let _ = writeln!(
         xml,
-        "  <!-- written by codegen::emit::mjcf: lengths in the declaration's unit -->"
+        "  <!-- written by codegen::description::mjcf: lengths in the declaration's unit -->"
     );
     let _ = writeln!(xml, "  <compiler angle=\"radian\"/>");
     let _ = writeln!(
