@@ -28,109 +28,14 @@ pub fn emit_arm_inverse(
     let mut texts = Vec::new();
     let mut two_roots = 0usize;
     for (k, step) in inv.steps.iter().enumerate() {
-        let fname = format!("inverse_step_{}", k + 1);
-        let mut dag = Dag::new(&inputs);
-        let nodes = step
-            .coefficients
-            .iter()
-            .map(|p| dag.poly(p))
-            .collect::<Result<Vec<_>, _>>()?;
-        ops.push((fname.clone(), dag.ops(&nodes)));
-        let joint = step.joint.name();
-        let (what, form) = match step.kind {
-            ArmStepKind::Trig => ("two roots", format!("a cos {joint} + b sin {joint} + c = 0: [a, b, c]")),
-            ArmStepKind::Pair => (
-                "one root",
-                format!("a1 cos {joint} + b1 sin {joint} + c1 = 0, a2 cos {joint} + b2 sin {joint} + c2 = 0: [a1, b1, c1, a2, b2, c2]"),
-            ),
-            ArmStepKind::Linear => ("one root", format!("a {joint} + b = 0: [a, b]")),
-            ArmStepKind::Quadratic => ("two roots", format!("a {joint}^2 + b {joint} + c = 0: [a, b, c]")),
-        };
+        let code = step_code(chain, inv, k, (&inputs, &params))?;
         if matches!(step.kind, ArmStepKind::Trig | ArmStepKind::Quadratic) {
             two_roots += 1;
         }
-        let vanishing = match &step.on_poses {
-            Some(p) => format!(
-                " On the poses the arm reaches, its {} is `{}`: where that vanishes the step leaves `{joint}` free.",
-                match step.kind {
-                    ArmStepKind::Pair => "determinant",
-                    ArmStepKind::Trig => "`a^2 + b^2`",
-                    _ => "leading coefficient",
-                },
-                display(p)?
-            ),
-            None => String::new(),
-        };
-        let doc = format!(
-            "Step {} of the inverse ({what}): `{form}`, from {}, in the joints before it and the \
-             pose (`q` holds the joints, then the rotation row-major, then the translation).{vanishing}",
-            k + 1,
-            step.sources.join(" and ")
-        );
-        // the mirrored nodes: the partner differs in the bit of the two-root step mirrored
-        let mirror = step.mirror.map(|m| {
-            let between = inv.steps[m.of + 1..k]
-                .iter()
-                .filter(|s| matches!(s.kind, ArmStepKind::Trig | ArmStepKind::Quadratic))
-                .count();
-            let of = inv.steps[m.of].joint.name().to_string();
-            let formula = describe_mirror(joint, m.cos, m.sin);
-            (
-                1usize << between,
-                f64::from(m.cos),
-                f64::from(m.sin),
-                of,
-                formula,
-            )
-        });
-        let (mirrored, doc) = match &mirror {
-            Some((_, _, _, of, formula)) => (
-                format!("; {joint} = {formula} (of its value at the first root) at the second root of {of}"),
-                format!(
-                    "{doc} At the second root of `{of}`, `{joint}` is `{formula}` of its value at \
-                     the first: its equations with that root's signs substituted are its own in \
-                     that value, so the driver skips this step there."
-                ),
-            ),
-            None => (String::new(), doc),
-        };
-        texts.push(format!(
-            "{joint}: {form}, from {}{mirrored}",
-            step.sources.join(" and ")
-        ));
-        let f = Function::new(
-            (q, &params),
-            &fname,
-            &doc,
-            &nodes,
-            Shape::Array(nodes.len()),
-        );
-        items.push(function(&dag, &f));
-        items.push(function_sc_of_first(&dag, &f, n));
-        let j = chain
-            .joints
-            .iter()
-            .position(|s| *s == step.joint)
-            .unwrap_or(0);
-        let fsc = format_ident!("{}_sc", fname);
-        steps.push(match step.kind {
-            ArmStepKind::Trig => {
-                let l = step.length_scaled;
-                quote!(::dh_runtime::ArmStep::Trig { joint: #j, coefficients: Self::#fsc, length_scaled: #l })
-            }
-            ArmStepKind::Pair => {
-                let l = step.length_scaled;
-                let mirror = match &mirror {
-                    Some((partner, cos, sin, _, _)) => {
-                        quote!(Some(::dh_runtime::Mirror { partner: #partner, cos: #cos, sin: #sin }))
-                    }
-                    None => quote!(None),
-                };
-                quote!(::dh_runtime::ArmStep::Pair { joint: #j, coefficients: Self::#fsc, length_scaled: #l, mirror: #mirror })
-            }
-            ArmStepKind::Linear => quote!(::dh_runtime::ArmStep::Linear { joint: #j, coefficients: Self::#fsc }),
-            ArmStepKind::Quadratic => quote!(::dh_runtime::ArmStep::Quadratic { joint: #j, coefficients: Self::#fsc }),
-        });
+        items.extend(code.items);
+        steps.push(code.plan);
+        texts.push(code.text);
+        ops.push(code.ops);
     }
     let total: usize = ops.iter().map(|(_, k)| k).sum();
     let op_consts = op_constants(&ops);
@@ -190,4 +95,134 @@ pub fn emit_arm_inverse(
         #inverse_trait
     };
     Ok(Emitted::new(tokens, ops))
+}
+
+/// One step of the arm's inverse as code.
+struct StepCode {
+    /// Its coefficient function and the `_sc` variant.
+    items: [TokenStream; 2],
+    /// Its entry of the plan (`::dh_runtime::ArmStep::...`).
+    plan: TokenStream,
+    /// Its line of `INVERSE_TEXT`.
+    text: String,
+    /// `(function, operations)`.
+    ops: (String, usize),
+}
+
+/// Step `k` of `inv` as code: its coefficients (of the joints, then the pose `inputs`) as a
+/// function, its documentation and its entry of the plan.
+fn step_code(
+    chain: &SerialChain,
+    inv: &ArmInverse,
+    k: usize,
+    (inputs, params): (&[crate::cas::Symbol], &proc_macro2::Ident),
+) -> Result<StepCode, CasError> {
+    let step = &inv.steps[k];
+    let n = chain.joints.len();
+    let q = inputs.len();
+    let fname = format!("inverse_step_{}", k + 1);
+    let mut dag = Dag::new(inputs);
+    let nodes = step
+        .coefficients
+        .iter()
+        .map(|p| dag.poly(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let ops = (fname.clone(), dag.ops(&nodes));
+    let joint = step.joint.name();
+    let (what, form) = match step.kind {
+        ArmStepKind::Trig => ("two roots", format!("a cos {joint} + b sin {joint} + c = 0: [a, b, c]")),
+        ArmStepKind::Pair => (
+            "one root",
+            format!("a1 cos {joint} + b1 sin {joint} + c1 = 0, a2 cos {joint} + b2 sin {joint} + c2 = 0: [a1, b1, c1, a2, b2, c2]"),
+        ),
+        ArmStepKind::Linear => ("one root", format!("a {joint} + b = 0: [a, b]")),
+        ArmStepKind::Quadratic => ("two roots", format!("a {joint}^2 + b {joint} + c = 0: [a, b, c]")),
+    };
+    let vanishing = match &step.on_poses {
+        Some(p) => format!(
+            " On the poses the arm reaches, its {} is `{}`: where that vanishes the step leaves `{joint}` free.",
+            match step.kind {
+                ArmStepKind::Pair => "determinant",
+                ArmStepKind::Trig => "`a^2 + b^2`",
+                _ => "leading coefficient",
+            },
+            display(p)?
+        ),
+        None => String::new(),
+    };
+    let doc = format!(
+        "Step {} of the inverse ({what}): `{form}`, from {}, in the joints before it and the \
+         pose (`q` holds the joints, then the rotation row-major, then the translation).{vanishing}",
+        k + 1,
+        step.sources.join(" and ")
+    );
+    // the mirrored nodes: the partner differs in the bit of the two-root step mirrored
+    let mirror = step.mirror.map(|m| {
+        let between = inv.steps[m.of + 1..k]
+            .iter()
+            .filter(|s| matches!(s.kind, ArmStepKind::Trig | ArmStepKind::Quadratic))
+            .count();
+        let of = inv.steps[m.of].joint.name().to_string();
+        let formula = describe_mirror(joint, m.cos, m.sin);
+        (
+            1usize << between,
+            f64::from(m.cos),
+            f64::from(m.sin),
+            of,
+            formula,
+        )
+    });
+    let (mirrored, doc) = match &mirror {
+        Some((_, _, _, of, formula)) => (
+            format!(
+                "; {joint} = {formula} (of its value at the first root) at the second root of {of}"
+            ),
+            format!(
+                "{doc} At the second root of `{of}`, `{joint}` is `{formula}` of its value at \
+                 the first: its equations with that root's signs substituted are its own in \
+                 that value, so the driver skips this step there."
+            ),
+        ),
+        None => (String::new(), doc),
+    };
+    let text = format!(
+        "{joint}: {form}, from {}{mirrored}",
+        step.sources.join(" and ")
+    );
+    let f = Function::new((q, params), &fname, &doc, &nodes, Shape::Array(nodes.len()));
+    let items = [function(&dag, &f), function_sc_of_first(&dag, &f, n)];
+    let j = chain
+        .joints
+        .iter()
+        .position(|s| *s == step.joint)
+        .unwrap_or(0);
+    let fsc = format_ident!("{}_sc", fname);
+    let plan = match step.kind {
+        ArmStepKind::Trig => {
+            let l = step.length_scaled;
+            quote!(::dh_runtime::ArmStep::Trig { joint: #j, coefficients: Self::#fsc, length_scaled: #l })
+        }
+        ArmStepKind::Pair => {
+            let l = step.length_scaled;
+            let mirror = match &mirror {
+                Some((partner, cos, sin, _, _)) => {
+                    quote!(Some(::dh_runtime::Mirror { partner: #partner, cos: #cos, sin: #sin }))
+                }
+                None => quote!(None),
+            };
+            quote!(::dh_runtime::ArmStep::Pair { joint: #j, coefficients: Self::#fsc, length_scaled: #l, mirror: #mirror })
+        }
+        ArmStepKind::Linear => {
+            quote!(::dh_runtime::ArmStep::Linear { joint: #j, coefficients: Self::#fsc })
+        }
+        ArmStepKind::Quadratic => {
+            quote!(::dh_runtime::ArmStep::Quadratic { joint: #j, coefficients: Self::#fsc })
+        }
+    };
+    Ok(StepCode {
+        items,
+        plan,
+        text,
+        ops,
+    })
 }

@@ -152,6 +152,19 @@ fn orthogonal(m: &[[Poly; 3]; 3]) -> bool {
     })
 }
 
+/// The given end transform's symbols, the chain's joints, its elements and the end rotation
+/// they make: what every inverse step reads.
+struct Given {
+    rotation: [Symbol; 9],
+    translation: [Symbol; 3],
+    joints: Vec<Symbol>,
+    elems: Vec<Matrix>,
+    rot: Vec<Poly>,
+}
+
+/// A derived step and the joints it solves.
+type Derived = (InverseStep, Vec<Symbol>);
+
 /// Derives the declared inverse steps; an error carries the offset of the step it is about.
 pub fn derive_inverse(decl: &ChainDecl) -> Result<Inverse, (usize, CasError)> {
     let rotation: [Symbol; 9] =
@@ -173,170 +186,38 @@ pub fn derive_inverse(decl: &ChainDecl) -> Result<Inverse, (usize, CasError)> {
     let elems = elements(decl).map_err(at_chain)?;
     let end = relative(decl, &elems, None, Some(decl.rows.len())).map_err(at_chain)?;
     let rot: Vec<Poly> = (0..9).map(|k| end.get(k / 3, k % 3).clone()).collect();
+    let given = Given {
+        rotation,
+        translation,
+        joints,
+        elems,
+        rot,
+    };
     let mut known: Vec<Symbol> = Vec::new();
     let mut steps = Vec::new();
     for step in &decl.inverse {
-        let at = |e: CasError| (step.offset, e);
         let names: Vec<&Symbol> = step.unknowns.iter().map(|u| &u.value).collect();
         let list = names
             .iter()
             .map(|s| s.name())
             .collect::<Vec<_>>()
             .join(", ");
-        match (&step.source, names.as_slice()) {
-            (InverseSource::Orientation, [b, c]) => {
-                let row = (0..3).find(|&r| {
-                    (0..3).all(|k| only_involves(&rot[3 * r + k], &joints, &[b, c]))
-                        && (0..3).any(|k| rot[3 * r + k].involves(b) || rot[3 * r + k].involves(c))
-                });
-                let Some(row) = row else {
-                    return Err(at(err(format!(
-                        "no row of the end rotation depends on `{list}` alone"
-                    ))));
-                };
-                let w = [0, 1, 2].map(|k| rot[3 * row + k].clone());
-                let Some(fit) = spherical_fit(&w, b, c) else {
-                    return Err(at(err(format!(
-                        "row {} of the end rotation is not an orthogonal image of spherical \
-                         coordinates in `{list}`",
-                        row + 1
-                    ))));
-                };
-                let inputs = [0, 1, 2].map(|k| rotation[3 * row + k].clone());
-                let unit = transpose_apply(&fit.m, &inputs);
-                known.extend([fit.polar.clone(), fit.azimuth.clone()]);
-                steps.push(InverseStep::Spherical(SphericalStep {
-                    polar: fit.polar,
-                    azimuth: fit.azimuth,
-                    radius: None,
-                    lone_is_cos: fit.lone_is_cos,
-                    basis: fit.basis,
-                    row: Some(row),
-                    frame: None,
-                    relation: w,
-                    unit,
-                    inputs,
-                }));
-            }
-            (InverseSource::Orientation, [a]) => {
-                let (ca, sa) = (Poly::cos_of(a), Poly::sin_of(a));
-                // Rz(a)^T R
-                let rest = Matrix::from_fn(3, 3, |r, c| match r {
-                    0 => ca.mul(&rot[c]).add(&sa.mul(&rot[3 + c])),
-                    1 => ca.mul(&rot[3 + c]).sub(&sa.mul(&rot[c])),
-                    _ => rot[6 + c].clone(),
-                });
-                let known_refs: Vec<&Symbol> = known.iter().collect();
-                if !rest
-                    .entries()
-                    .iter()
-                    .all(|p| only_involves(p, &joints, &known_refs))
-                {
-                    return Err(at(err(format!(
-                        "the end rotation is not a rotation by `{}` about the base z axis \
-                         followed by one in the joints solved before",
-                        a.name()
-                    ))));
-                }
-                let q = |r: usize, c: usize| Poly::sym(&rotation[3 * r + c]);
-                let mut columns = Vec::new();
-                let (mut cos2, mut sin2) = (Poly::zero(), Poly::zero());
-                for c in 0..3 {
-                    let (x, y) = (rest.get(0, c), rest.get(1, c));
-                    let weight = x.mul(x).add(&y.mul(y));
-                    let cos_w = x.mul(&q(0, c)).add(&y.mul(&q(1, c)));
-                    let sin_w = x.mul(&q(1, c)).sub(&y.mul(&q(0, c)));
-                    cos2 = cos2.add(&cos_w);
-                    sin2 = sin2.add(&sin_w);
-                    columns.push([weight, cos_w, sin_w]);
-                }
-                let total = columns.iter().fold(Poly::zero(), |acc, c| acc.add(&c[0]));
-                if total != Poly::int(2) {
-                    return Err(at(err(format!(
-                        "the rows 1 and 2 of the rotation after `{}` do not have total weight 2",
-                        a.name()
-                    ))));
-                }
-                known.push((*a).clone());
-                steps.push(InverseStep::Azimuth(AzimuthStep {
-                    joint: (*a).clone(),
-                    rest,
-                    cos2,
-                    sin2,
-                    columns,
-                }));
-            }
+        let derived = match (&step.source, names.as_slice()) {
+            (InverseSource::Orientation, [b, c]) => row_step(&given, b, c, &list),
+            (InverseSource::Orientation, [a]) => azimuth_step(&given, a, &known),
             (InverseSource::Translation(frame), [b, c, l]) => {
-                let from = frame_index(decl, &frame.value);
-                let before = relative(decl, &elems, None, from).map_err(at)?;
-                let known_refs: Vec<&Symbol> = known.iter().collect();
-                if !before
-                    .entries()
-                    .iter()
-                    .all(|p| only_involves(p, &joints, &known_refs))
-                {
-                    return Err(at(err(format!(
-                        "frame `{}` depends on joints not solved before this step",
-                        frame.value
-                    ))));
-                }
-                let after = relative(decl, &elems, from, Some(decl.rows.len())).map_err(at)?;
-                for r in 0..3 {
-                    for k in 0..3 {
-                        let want = if r == k { Poly::one() } else { Poly::zero() };
-                        if *after.get(r, k) != want {
-                            return Err(at(err(format!(
-                                "the end frame is not a pure translation of frame `{}`",
-                                frame.value
-                            ))));
-                        }
-                    }
-                }
-                let t = [0, 1, 2].map(|r| after.get(r, 3).clone());
-                let mut w: [Poly; 3] = Default::default();
-                let lp = Poly::sym(l);
-                for k in 0..3 {
-                    w[k] = t[k].diff(l).map_err(at)?;
-                    if w[k].mul(&lp) != t[k] || w[k].involves(l) {
-                        return Err(at(err(format!(
-                            "the translation from frame `{}` is not `{}` times a vector free of it",
-                            frame.value,
-                            l.name()
-                        ))));
-                    }
-                }
-                let Some(fit) = spherical_fit(&w, b, c) else {
-                    return Err(at(err(format!(
-                        "the translation from frame `{}` divided by `{}` is not an orthogonal \
-                         image of spherical coordinates in the other two unknowns",
-                        frame.value,
-                        l.name()
-                    ))));
-                };
-                let unit = transpose_apply(&fit.m, &translation);
-                known.extend([fit.polar.clone(), fit.azimuth.clone(), (*l).clone()]);
-                steps.push(InverseStep::Spherical(SphericalStep {
-                    polar: fit.polar,
-                    azimuth: fit.azimuth,
-                    radius: Some((*l).clone()),
-                    lone_is_cos: fit.lone_is_cos,
-                    basis: fit.basis,
-                    row: None,
-                    frame: Some(frame.value.clone()),
-                    relation: t,
-                    unit,
-                    inputs: translation.clone(),
-                }));
+                translation_step(decl, &given, &frame.value, [b, c, l], &known)
             }
-            _ => {
-                return Err(at(err(format!(
-                    "`{list} from ...` is not an inverse step: expected two joints or one from \
-                     `orientation`, or three from `translation FRAME`"
-                ))))
-            }
-        }
+            _ => Err(err(format!(
+                "`{list} from ...` is not an inverse step: expected two joints or one from \
+                 `orientation`, or three from `translation FRAME`"
+            ))),
+        };
+        let (derived, solved) = derived.map_err(|e| (step.offset, e))?;
+        known.extend(solved);
+        steps.push(derived);
     }
-    if let Some(j) = joints.iter().find(|j| !known.contains(j)) {
+    if let Some(j) = given.joints.iter().find(|j| !known.contains(j)) {
         return Err(at_chain(err(format!(
             "the inverse solution does not determine joint `{}`",
             j.name()
@@ -344,9 +225,188 @@ pub fn derive_inverse(decl: &ChainDecl) -> Result<Inverse, (usize, CasError)> {
     }
     Ok(Inverse {
         steps,
-        rotation,
-        translation,
+        rotation: given.rotation,
+        translation: given.translation,
     })
+}
+
+/// `b, c from orientation`: the spherical angles of the row of the end rotation that depends
+/// on `b` and `c` alone.
+fn row_step(given: &Given, b: &Symbol, c: &Symbol, list: &str) -> Result<Derived, CasError> {
+    let Given {
+        rotation,
+        joints,
+        rot,
+        ..
+    } = given;
+    let row = (0..3).find(|&r| {
+        (0..3).all(|k| only_involves(&rot[3 * r + k], joints, &[b, c]))
+            && (0..3).any(|k| rot[3 * r + k].involves(b) || rot[3 * r + k].involves(c))
+    });
+    let Some(row) = row else {
+        return Err(err(format!(
+            "no row of the end rotation depends on `{list}` alone"
+        )));
+    };
+    let w = [0, 1, 2].map(|k| rot[3 * row + k].clone());
+    let Some(fit) = spherical_fit(&w, b, c) else {
+        return Err(err(format!(
+            "row {} of the end rotation is not an orthogonal image of spherical \
+                 coordinates in `{list}`",
+            row + 1
+        )));
+    };
+    let inputs = [0, 1, 2].map(|k| rotation[3 * row + k].clone());
+    let unit = transpose_apply(&fit.m, &inputs);
+    let solved = vec![fit.polar.clone(), fit.azimuth.clone()];
+    let step = InverseStep::Spherical(SphericalStep {
+        polar: fit.polar,
+        azimuth: fit.azimuth,
+        radius: None,
+        lone_is_cos: fit.lone_is_cos,
+        basis: fit.basis,
+        row: Some(row),
+        frame: None,
+        relation: w,
+        unit,
+        inputs,
+    });
+    Ok((step, solved))
+}
+
+/// `a from orientation`: the rotation about the base axis, `R = Rz(a) Q'` with `Q'` in the
+/// joints solved before.
+fn azimuth_step(given: &Given, a: &Symbol, known: &[Symbol]) -> Result<Derived, CasError> {
+    let Given {
+        rotation,
+        joints,
+        rot,
+        ..
+    } = given;
+    let (ca, sa) = (Poly::cos_of(a), Poly::sin_of(a));
+    // Rz(a)^T R
+    let rest = Matrix::from_fn(3, 3, |r, c| match r {
+        0 => ca.mul(&rot[c]).add(&sa.mul(&rot[3 + c])),
+        1 => ca.mul(&rot[3 + c]).sub(&sa.mul(&rot[c])),
+        _ => rot[6 + c].clone(),
+    });
+    let known_refs: Vec<&Symbol> = known.iter().collect();
+    if !rest
+        .entries()
+        .iter()
+        .all(|p| only_involves(p, joints, &known_refs))
+    {
+        return Err(err(format!(
+            "the end rotation is not a rotation by `{}` about the base z axis \
+                 followed by one in the joints solved before",
+            a.name()
+        )));
+    }
+    let q = |r: usize, c: usize| Poly::sym(&rotation[3 * r + c]);
+    let mut columns = Vec::new();
+    let (mut cos2, mut sin2) = (Poly::zero(), Poly::zero());
+    for c in 0..3 {
+        let (x, y) = (rest.get(0, c), rest.get(1, c));
+        let weight = x.mul(x).add(&y.mul(y));
+        let cos_w = x.mul(&q(0, c)).add(&y.mul(&q(1, c)));
+        let sin_w = x.mul(&q(1, c)).sub(&y.mul(&q(0, c)));
+        cos2 = cos2.add(&cos_w);
+        sin2 = sin2.add(&sin_w);
+        columns.push([weight, cos_w, sin_w]);
+    }
+    let total = columns.iter().fold(Poly::zero(), |acc, c| acc.add(&c[0]));
+    if total != Poly::int(2) {
+        return Err(err(format!(
+            "the rows 1 and 2 of the rotation after `{}` do not have total weight 2",
+            a.name()
+        )));
+    }
+    let step = InverseStep::Azimuth(AzimuthStep {
+        joint: a.clone(),
+        rest,
+        cos2,
+        sin2,
+        columns,
+    });
+    Ok((step, vec![a.clone()]))
+}
+
+/// `b, c, l from translation FRAME`: the end frame a pure translation of `FRAME`, `l` times
+/// spherical coordinates in `b` and `c`.
+fn translation_step(
+    decl: &ChainDecl,
+    given: &Given,
+    frame: &str,
+    [b, c, l]: [&Symbol; 3],
+    known: &[Symbol],
+) -> Result<Derived, CasError> {
+    let Given {
+        translation,
+        joints,
+        elems,
+        ..
+    } = given;
+    let from = frame_index(decl, frame);
+    let before = relative(decl, elems, None, from)?;
+    let known_refs: Vec<&Symbol> = known.iter().collect();
+    if !before
+        .entries()
+        .iter()
+        .all(|p| only_involves(p, joints, &known_refs))
+    {
+        return Err(err(format!(
+            "frame `{}` depends on joints not solved before this step",
+            frame
+        )));
+    }
+    let after = relative(decl, elems, from, Some(decl.rows.len()))?;
+    for r in 0..3 {
+        for k in 0..3 {
+            let want = if r == k { Poly::one() } else { Poly::zero() };
+            if *after.get(r, k) != want {
+                return Err(err(format!(
+                    "the end frame is not a pure translation of frame `{}`",
+                    frame
+                )));
+            }
+        }
+    }
+    let t = [0, 1, 2].map(|r| after.get(r, 3).clone());
+    let mut w: [Poly; 3] = Default::default();
+    let lp = Poly::sym(l);
+    for k in 0..3 {
+        w[k] = t[k].diff(l)?;
+        if w[k].mul(&lp) != t[k] || w[k].involves(l) {
+            return Err(err(format!(
+                "the translation from frame `{}` is not `{}` times a vector free of it",
+                frame,
+                l.name()
+            )));
+        }
+    }
+    let Some(fit) = spherical_fit(&w, b, c) else {
+        return Err(err(format!(
+            "the translation from frame `{}` divided by `{}` is not an orthogonal \
+                 image of spherical coordinates in the other two unknowns",
+            frame,
+            l.name()
+        )));
+    };
+    let unit = transpose_apply(&fit.m, translation);
+    let solved = vec![fit.polar.clone(), fit.azimuth.clone(), l.clone()];
+    let step = InverseStep::Spherical(SphericalStep {
+        polar: fit.polar,
+        azimuth: fit.azimuth,
+        radius: Some(l.clone()),
+        lone_is_cos: fit.lone_is_cos,
+        basis: fit.basis,
+        row: None,
+        frame: Some(frame.to_string()),
+        relation: t,
+        unit,
+        inputs: translation.clone(),
+    });
+    Ok((step, solved))
 }
 
 /// `M^T v` for symbols `v`.

@@ -21,6 +21,7 @@ mod mirror;
 mod poses;
 
 use super::chain::SerialChain;
+use super::decl::ChainDecl;
 use crate::cas::{Atom, AtomId, CasError, Matrix, Mono, Poly, Symbol, SymbolKind, Q};
 use equations::{equations, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
@@ -202,53 +203,10 @@ fn best_step<'a>(
     known: &mut TrigCandidates<'a>,
 ) -> Result<Option<Ranked>, CasError> {
     let x = unknown.symbol;
-    let step = |kind, coefficients: Vec<Poly>, used: &[(usize, &Equation)]| ArmStep {
-        joint: x.clone(),
-        kind,
-        coefficients,
-        sources: used.iter().map(|(_, e)| e.source.to_string()).collect(),
-        on_poses: None,
-        length_scaled: used.iter().any(|(_, e)| e.length_scaled),
-        mirror: None,
-        used: used.iter().map(|&(k, _)| k).collect(),
-    };
     // a step is built (its coefficients cloned) only when it ranks better than the best so
     // far: the pairs alone are quadratic in the equations
-    let mut best: Option<Ranked> = None;
-    let better = |best: &Option<Ranked>, rank: Rank| best.as_ref().is_none_or(|(r, _)| rank < *r);
     if x.kind() == SymbolKind::Prismatic {
-        for &(k, e) in equations {
-            let Some(c) = polynomial_form(e, x) else {
-                continue;
-            };
-            let cost = size(&c);
-            let lead = c.last().cloned().unwrap_or_else(Poly::zero);
-            let values = samples.eval(&lead)?;
-            let size: Vec<f64> = values.values.iter().map(|x| x.abs()).collect();
-            let b = behaviour(&values, &size, |_| usize::MAX);
-            if b.zero {
-                continue;
-            }
-            if c.len() == 2 {
-                let rank = (u8::from(!b.constant), b.depends, cost);
-                if better(&best, rank) {
-                    let s = step(
-                        ArmStepKind::Linear,
-                        vec![c[1].clone(), c[0].clone()],
-                        &[(k, e)],
-                    );
-                    best = Some((rank, s));
-                }
-            } else if better(&best, (2, 0, cost)) {
-                let s = step(
-                    ArmStepKind::Quadratic,
-                    vec![c[2].clone(), c[1].clone(), c[0].clone()],
-                    &[(k, e)],
-                );
-                best = Some(((2, 0, cost), s));
-            }
-        }
-        return Ok(best);
+        return polynomial_step(x, equations, samples);
     }
     let old = known.forms.len();
     for &(k, e) in equations {
@@ -265,10 +223,83 @@ fn best_step<'a>(
     for (k, e, f, cost) in &known.forms[old..] {
         let rank = (2, 0, *cost);
         if beats(&known.best, rank, (*k, 0)) {
-            let s = step(ArmStepKind::Trig, f.coefficients.clone(), &[(*k, e)]);
+            let s = arm_step(x, ArmStepKind::Trig, f.coefficients.clone(), &[(*k, e)]);
             known.best = Some((rank, (*k, 0), s));
         }
     }
+    known.best = best_pair(known, old, x);
+    Ok(known.best.as_ref().map(|(rank, _, s)| (*rank, s.clone())))
+}
+
+/// The best step for the prismatic joint `x`: a linear or quadratic polynomial in it.
+fn polynomial_step(
+    x: &Symbol,
+    equations: &[(usize, &Equation)],
+    samples: &mut Samples,
+) -> Result<Option<Ranked>, CasError> {
+    let step =
+        |kind, coefficients, used: &[(usize, &Equation)]| arm_step(x, kind, coefficients, used);
+    let mut best: Option<Ranked> = None;
+    let better = |best: &Option<Ranked>, rank: Rank| best.as_ref().is_none_or(|(r, _)| rank < *r);
+    for &(k, e) in equations {
+        let Some(c) = polynomial_form(e, x) else {
+            continue;
+        };
+        let cost = size(&c);
+        let lead = c.last().cloned().unwrap_or_else(Poly::zero);
+        let values = samples.eval(&lead)?;
+        let size: Vec<f64> = values.values.iter().map(|x| x.abs()).collect();
+        let b = behaviour(&values, &size, |_| usize::MAX);
+        if b.zero {
+            continue;
+        }
+        if c.len() == 2 {
+            let rank = (u8::from(!b.constant), b.depends, cost);
+            if better(&best, rank) {
+                let s = step(
+                    ArmStepKind::Linear,
+                    vec![c[1].clone(), c[0].clone()],
+                    &[(k, e)],
+                );
+                best = Some((rank, s));
+            }
+        } else if better(&best, (2, 0, cost)) {
+            let s = step(
+                ArmStepKind::Quadratic,
+                vec![c[2].clone(), c[1].clone(), c[0].clone()],
+                &[(k, e)],
+            );
+            best = Some(((2, 0, cost), s));
+        }
+    }
+    Ok(best)
+}
+
+/// A step for `x` of `kind` from the equations `used`.
+fn arm_step(
+    x: &Symbol,
+    kind: ArmStepKind,
+    coefficients: Vec<Poly>,
+    used: &[(usize, &Equation)],
+) -> ArmStep {
+    ArmStep {
+        joint: x.clone(),
+        kind,
+        coefficients,
+        sources: used.iter().map(|(_, e)| e.source.to_string()).collect(),
+        on_poses: None,
+        length_scaled: used.iter().any(|(_, e)| e.length_scaled),
+        mirror: None,
+        used: used.iter().map(|&(k, _)| k).collect(),
+    }
+}
+
+/// The best of the best so far and the pairs of trigonometric forms with a new equation (one
+/// at `old` or after): ranked by their determinant on the samples.
+fn best_pair<'a>(known: &mut TrigCandidates<'a>, old: usize, x: &Symbol) -> Best {
+    let beats = |best: &Best, rank: Rank, at: Position| {
+        best.as_ref().is_none_or(|(r, p, _)| (rank, at) < (*r, *p))
+    };
     // The pairs with a new equation, by their cost: no pair ranks better than a constant
     // determinant of its cost, so once that cannot beat the best so far, neither can any pair
     // after it.
@@ -280,7 +311,7 @@ fn best_step<'a>(
     // the pairs' determinants and their tolerances at the samples, in two buffers for all
     let mut det = match forms.first() {
         Some((_, _, f, _)) => f.sampled[0].clone(),
-        None => return Ok(None),
+        None => return None,
     };
     let mut tol = det.values.clone();
     for (a, &first) in by_cost.iter().enumerate() {
@@ -321,13 +352,12 @@ fn best_step<'a>(
             if beats(&best, rank, (*k, *l)) {
                 let mut coefficients = f.coefficients.clone();
                 coefficients.extend(h.coefficients.iter().cloned());
-                let s = step(ArmStepKind::Pair, coefficients, &[(*k, e), (*l, g)]);
+                let s = arm_step(x, ArmStepKind::Pair, coefficients, &[(*k, e), (*l, g)]);
                 best = Some((rank, (*k, *l), s));
             }
         }
     }
-    known.best = best;
-    Ok(known.best.as_ref().map(|(rank, _, s)| (*rank, s.clone())))
+    best
 }
 
 /// Confirms exactly what the samples suggested for the chosen step: its equation determines
@@ -384,76 +414,12 @@ fn confirm(step: &ArmStep, equations: &[&Equation], on_poses: &OnPoses) -> Resul
 /// Derives the closed-form inverse of a serial chain, or says why there is none.
 pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     let decl = &chain.decl;
-    if !decl.legs.is_empty() {
-        return Err(unsupported(
-            "a closed-loop mechanism's inverse comes from its declared steps".into(),
-        ));
-    }
-    if !decl.inverse.is_empty() {
-        return Err(unsupported(
-            "the chain declares its inverse steps; `solve inverse;` asks for them to be found \
-             instead, so give one or the other"
-                .into(),
-        ));
-    }
-    let joints: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
-    if joints.len() != 6 {
-        return Err(unsupported(format!(
-            "a closed-form inverse needs six joints for a full pose, this chain has {}",
-            joints.len()
-        )));
-    }
+    let joints = arm_joints(decl)?;
     let pose = pose_symbols(decl);
-    let mut elems = Vec::new();
-    let mut names = Vec::new();
-    if let Some(b) = &decl.base {
-        elems.push(Matrix::from_exprs(4, 4, b)?);
-        names.push("B".to_string());
-    }
-    for (k, e) in chain.rows.iter().enumerate() {
-        elems.push(e.clone());
-        names.push(format!("A{}", k + 1));
-    }
-    if let Some(t) = &decl.tool {
-        elems.push(Matrix::from_exprs(4, 4, t)?);
-        names.push("T_tool".to_string());
-    }
-    // a constant element (a fixed transform, a row without a joint) joins the next one (the
-    // last joins the one before): fewer elements, fewer splits to search, the same equations
-    let (elems, names) = merge_constants(elems, names, &joints)?;
-    // the element each joint is in
-    let mut holder = Vec::with_capacity(joints.len());
-    for j in &joints {
-        let holders: Vec<usize> = (0..elems.len())
-            .filter(|&k| elems[k].entries().iter().any(|p| p.involves(j)))
-            .collect();
-        if holders.len() != 1 {
-            return Err(unsupported(format!(
-                "joint `{}` appears in {} rows; the closed-form inverse needs each joint in \
-                 one row",
-                j.name(),
-                holders.len()
-            )));
-        }
-        holder.push(holders[0]);
-    }
+    let (elems, names) = arm_elements(chain, &joints)?;
+    let holder = holders(&elems, &joints)?;
     let mut all = without_repeats(equations(&elems, &names, &pose)?);
-    // which joints each atom involves (bit `j` for joint `j`), once per atom; an equation
-    // involves their union
-    let mut involved: FxHashMap<AtomId, u64> = FxHashMap::default();
-    for e in &mut all {
-        let mut flags = 0;
-        for (m, _) in e.poly.terms() {
-            for &(a, _) in m.factors() {
-                flags |= *involved.entry(a).or_insert_with(|| {
-                    (joints.iter().enumerate())
-                        .filter(|(_, j)| a.involves(j))
-                        .fold(0, |mask, (k, _)| mask | 1 << k)
-                });
-            }
-        }
-        e.joints = flags;
-    }
+    let involved = mark_joints(&mut all, &joints);
     // the end transform the chain's derivation already has: base, rows and tool
     let fk = &chain.transform;
     let on_poses = OnPoses::new(&pose, fk);
@@ -499,25 +465,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
             }
         }
         let Some((_, _, mut step)) = best else {
-            let quoted = |j: &Symbol| format!("`{}`", j.name());
-            let found: Vec<String> = steps.iter().map(|s| quoted(&s.joint)).collect();
-            let left: Vec<String> = (0..joints.len())
-                .filter(|&j| !solved[j])
-                .map(|j| quoted(&joints[j]))
-                .collect();
-            return Err(unsupported(format!(
-                "the table does not decouple: after {} no equation of a split `L^-1 T R^-1 = M` \
-                 (or of its translation's length) leaves one of {} alone in the form \
-                 `a cos x + b sin x + c = 0` (or a polynomial of degree at most 2 in a \
-                 prismatic joint); closed forms exist for a spherical wrist or three parallel \
-                 axes",
-                if found.is_empty() {
-                    "nothing".to_string()
-                } else {
-                    found.join(", ")
-                },
-                left.join(", ")
-            )));
+            return Err(not_decoupled(&steps, &solved, &joints));
         };
         // the equations in the order of the step's coefficients
         let used: Vec<&Equation> = step.used.iter().filter_map(|&k| all.get(k)).collect();
@@ -529,6 +477,119 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     }
     mirror::find_mirrors(&mut steps);
     Ok(ArmInverse { steps, pose })
+}
+
+/// The six joints of a chain whose inverse can be searched for, or why not.
+fn arm_joints(decl: &ChainDecl) -> Result<Vec<Symbol>, CasError> {
+    if !decl.legs.is_empty() {
+        return Err(unsupported(
+            "a closed-loop mechanism's inverse comes from its declared steps".into(),
+        ));
+    }
+    if !decl.inverse.is_empty() {
+        return Err(unsupported(
+            "the chain declares its inverse steps; `solve inverse;` asks for them to be found \
+             instead, so give one or the other"
+                .into(),
+        ));
+    }
+    let joints: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
+    if joints.len() != 6 {
+        return Err(unsupported(format!(
+            "a closed-form inverse needs six joints for a full pose, this chain has {}",
+            joints.len()
+        )));
+    }
+    Ok(joints)
+}
+
+/// The arm's elements (base, rows, tool), each constant one merged into its neighbour, with
+/// their names in the equations' sources (`B`, `A1`, ..., `T_tool`).
+fn arm_elements(
+    chain: &SerialChain,
+    joints: &[Symbol],
+) -> Result<(Vec<Matrix>, Vec<String>), CasError> {
+    let decl = &chain.decl;
+    let mut elems = Vec::new();
+    let mut names = Vec::new();
+    if let Some(b) = &decl.base {
+        elems.push(Matrix::from_exprs(4, 4, b)?);
+        names.push("B".to_string());
+    }
+    for (k, e) in chain.rows.iter().enumerate() {
+        elems.push(e.clone());
+        names.push(format!("A{}", k + 1));
+    }
+    if let Some(t) = &decl.tool {
+        elems.push(Matrix::from_exprs(4, 4, t)?);
+        names.push("T_tool".to_string());
+    }
+    // a constant element (a fixed transform, a row without a joint) joins the next one (the
+    // last joins the one before): fewer elements, fewer splits to search, the same equations
+    merge_constants(elems, names, joints)
+}
+
+/// The element each joint is in, or an error where a joint is in more than one.
+fn holders(elems: &[Matrix], joints: &[Symbol]) -> Result<Vec<usize>, CasError> {
+    let mut holder = Vec::with_capacity(joints.len());
+    for j in joints {
+        let holders: Vec<usize> = (0..elems.len())
+            .filter(|&k| elems[k].entries().iter().any(|p| p.involves(j)))
+            .collect();
+        if holders.len() != 1 {
+            return Err(unsupported(format!(
+                "joint `{}` appears in {} rows; the closed-form inverse needs each joint in \
+                 one row",
+                j.name(),
+                holders.len()
+            )));
+        }
+        holder.push(holders[0]);
+    }
+    Ok(holder)
+}
+
+/// Marks each equation with the joints it involves (bit `j` for joint `j`), and returns the
+/// joints of each atom, found once per atom (an equation involves their union).
+fn mark_joints(all: &mut [Equation], joints: &[Symbol]) -> FxHashMap<AtomId, u64> {
+    let mut involved: FxHashMap<AtomId, u64> = FxHashMap::default();
+    for e in all.iter_mut() {
+        let mut flags = 0;
+        for (m, _) in e.poly.terms() {
+            for &(a, _) in m.factors() {
+                flags |= *involved.entry(a).or_insert_with(|| {
+                    (joints.iter().enumerate())
+                        .filter(|(_, j)| a.involves(j))
+                        .fold(0, |mask, (k, _)| mask | 1 << k)
+                });
+            }
+        }
+        e.joints = flags;
+    }
+    involved
+}
+
+/// Why the search stopped: what it found, and the joints no equation leaves alone.
+fn not_decoupled(steps: &[ArmStep], solved: &[bool], joints: &[Symbol]) -> CasError {
+    let quoted = |j: &Symbol| format!("`{}`", j.name());
+    let found: Vec<String> = steps.iter().map(|s| quoted(&s.joint)).collect();
+    let left: Vec<String> = (0..joints.len())
+        .filter(|&j| !solved[j])
+        .map(|j| quoted(&joints[j]))
+        .collect();
+    unsupported(format!(
+        "the table does not decouple: after {} no equation of a split `L^-1 T R^-1 = M` \
+         (or of its translation's length) leaves one of {} alone in the form \
+         `a cos x + b sin x + c = 0` (or a polynomial of degree at most 2 in a \
+         prismatic joint); closed forms exist for a spherical wrist or three parallel \
+         axes",
+        if found.is_empty() {
+            "nothing".to_string()
+        } else {
+            found.join(", ")
+        },
+        left.join(", ")
+    ))
 }
 
 /// The equations with each one that repeats an earlier one (or its negation) dropped: about
