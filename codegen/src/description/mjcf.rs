@@ -70,31 +70,7 @@ fn quaternion(m: &M4) -> [f64; 4] {
 /// is the actuators' stiffness.
 pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<String, String> {
     let t = tree(decl)?;
-    let mut bodies: Vec<Body> = Vec::new();
-    // (second hinge, the joint it repeats): the first occurrence keeps the joint's name
-    let mut couplings: Vec<(String, String)> = Vec::new();
-    for (k, j) in t.joints.iter().enumerate() {
-        let base = j.symbol.name().to_string();
-        let name = if j.repeat {
-            let n = format!("{base}_{}", k + 1);
-            couplings.push((n.clone(), base));
-            n
-        } else {
-            base
-        };
-        bodies.push(Body {
-            name: format!("{name}_body"),
-            parent: k.checked_sub(1),
-            pose: j.pose,
-            joint: Some((
-                name,
-                if j.revolute { "hinge" } else { "slide" },
-                j.axis,
-                j.sign,
-            )),
-            sites: Vec::new(),
-        });
-    }
+    let (mut bodies, couplings) = joint_bodies(&t);
     // points as sites in their frames' bodies, and the end frame's origin
     let mut world_sites: Vec<Site> = Vec::new();
     let mut place = |body: Option<usize>, site: Site, bodies: &mut Vec<Body>| match body {
@@ -143,6 +119,67 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
         });
         connects.push((format!("{name}_tip"), escape(&leg.to.value)));
     }
+    Ok(document(
+        decl,
+        &Parts {
+            bodies: &bodies,
+            world_sites: &world_sites,
+            connects: &connects,
+            couplings: &couplings,
+        },
+        joint_damping,
+        kp,
+    ))
+}
+
+/// A body per joint, in order, each the child of the one before; a coupled row's second hinge
+/// is named apart, with the joint it repeats.
+fn joint_bodies(t: &super::tree::Tree) -> (Vec<Body>, Vec<(String, String)>) {
+    let mut bodies: Vec<Body> = Vec::new();
+    // (second hinge, the joint it repeats): the first occurrence keeps the joint's name
+    let mut couplings: Vec<(String, String)> = Vec::new();
+    for (k, j) in t.joints.iter().enumerate() {
+        let base = j.symbol.name().to_string();
+        let name = if j.repeat {
+            let n = format!("{base}_{}", k + 1);
+            couplings.push((n.clone(), base));
+            n
+        } else {
+            base
+        };
+        bodies.push(Body {
+            name: format!("{name}_body"),
+            parent: k.checked_sub(1),
+            pose: j.pose,
+            joint: Some((
+                name,
+                if j.revolute { "hinge" } else { "slide" },
+                j.axis,
+                j.sign,
+            )),
+            sites: Vec::new(),
+        });
+    }
+    (bodies, couplings)
+}
+
+/// What the document holds: the bodies, the world's sites, the legs' tips held to their
+/// points and the coupled hinges.
+struct Parts<'a> {
+    bodies: &'a [Body],
+    world_sites: &'a [Site],
+    connects: &'a [(String, String)],
+    couplings: &'a [(String, String)],
+}
+
+/// The MJCF document of the parts.
+fn document(decl: &ChainDecl, parts: &Parts, joint_damping: f64, kp: f64) -> String {
+    let Parts {
+        bodies,
+        world_sites,
+        connects,
+        couplings,
+    } = parts;
     let mut xml = String::new();
     let model = escape(&decl.name.value);
     let _ = writeln!(xml, "<mujoco model=\"{model}\">");
@@ -165,16 +202,16 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
     let _ = writeln!(xml, "    <site size=\"0.5\"/>");
     let _ = writeln!(xml, "  </default>");
     let _ = writeln!(xml, "  <worldbody>");
-    for site in &world_sites {
+    for site in world_sites.iter() {
         write_site(&mut xml, "    ", site);
     }
-    write_bodies(&mut xml, &bodies, None, 2);
+    write_bodies(&mut xml, bodies, None, 2);
     let _ = writeln!(xml, "  </worldbody>");
     let _ = writeln!(xml, "  <equality>");
-    for (tip, point) in &connects {
+    for (tip, point) in connects.iter() {
         let _ = writeln!(xml, "    <connect site1=\"{tip}\" site2=\"{point}\"/>");
     }
-    for (second, of) in &couplings {
+    for (second, of) in couplings.iter() {
         let _ = writeln!(
             xml,
             "    <joint joint1=\"{}\" joint2=\"{}\" polycoef=\"0 1 0 0 0\"/>",
@@ -194,7 +231,7 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
     }
     let _ = writeln!(xml, "  </actuator>");
     let _ = writeln!(xml, "</mujoco>");
-    Ok(xml)
+    xml
 }
 
 fn write_bodies(xml: &mut String, bodies: &[Body], parent: Option<usize>, depth: usize) {

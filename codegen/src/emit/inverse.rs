@@ -23,6 +23,28 @@ fn texts(lhs: &[crate::cas::Poly], rhs: &[crate::cas::Poly]) -> Result<Vec<[Stri
         .collect()
 }
 
+/// The documentation of spherical step `k`: what it reads and the unit vector it makes.
+fn spherical_doc(k: usize, s: &crate::model::SphericalStep) -> Result<String, CasError> {
+    let read = match (&s.row, &s.frame) {
+        (Some(r), _) => format!("row {} of the end rotation", r + 1),
+        (_, Some(f)) => format!("the end translation seen from frame `{f}`"),
+        _ => String::new(),
+    };
+    Ok(format!(
+        "Step {}: `u = ({})` from `v`, {read}{} (`v = M u` with `M` orthogonal).",
+        k + 1,
+        s.basis
+            .iter()
+            .map(|b| formula("", b).map(|f| f.text))
+            .collect::<Result<Vec<_>, _>>()?
+            .join(", "),
+        match &s.radius {
+            Some(l) => format!(", to be divided by `{}`", l.name()),
+            None => String::new(),
+        }
+    ))
+}
+
 /// The inverse-solution items for `chain` and their operation counts.
 pub fn emit_inverse(chain: &SerialChain, inv: &Inverse) -> Result<Emitted, CasError> {
     let name = format_ident!("{}", chain.name);
@@ -52,24 +74,7 @@ pub fn emit_inverse(chain: &SerialChain, inv: &Inverse) -> Result<Emitted, CasEr
                     .map(|p| dag.poly(p))
                     .collect::<Result<Vec<_>, _>>()?;
                 ops.push((fname.clone(), dag.ops(&nodes)));
-                let read = match (&s.row, &s.frame) {
-                    (Some(r), _) => format!("row {} of the end rotation", r + 1),
-                    (_, Some(f)) => format!("the end translation seen from frame `{f}`"),
-                    _ => String::new(),
-                };
-                let doc = format!(
-                    "Step {}: `u = ({})` from `v`, {read}{} (`v = M u` with `M` orthogonal).",
-                    k + 1,
-                    s.basis
-                        .iter()
-                        .map(|b| formula("", b).map(|f| f.text))
-                        .collect::<Result<Vec<_>, _>>()?
-                        .join(", "),
-                    match &s.radius {
-                        Some(l) => format!(", to be divided by `{}`", l.name()),
-                        None => String::new(),
-                    }
-                );
+                let doc = spherical_doc(k, s)?;
                 items.push(function(
                     &dag,
                     &Function::new((3, &params), &fname, &doc, &nodes, Shape::Array(3)),

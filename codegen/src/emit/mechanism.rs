@@ -3,7 +3,7 @@
 
 use super::dag::Dag;
 use super::items::{op_constants, Emitted};
-use super::rust::{function, function_and_sc, string_literal, to_literals, Function, Shape};
+use super::rust::{function, function_and_sc, lit, string_literal, to_literals, Function, Shape};
 use crate::cas::CasError;
 use crate::model::{formula, Mechanism};
 use proc_macro2::{Literal, TokenStream};
@@ -279,48 +279,9 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
-    let rows = m.active.len();
     let mut ops = Vec::new();
 
-    let mut dag = Dag::new(&chain.joints);
-    let jp = dag.matrix(&m.jp)?;
-    ops.push(("jp".to_string(), dag.ops(&jp)));
-    let jp_fn = function(
-        &dag,
-        &Function::new(
-            (n, &params),
-            "jp",
-            "`J_p` from the joints `q`: `D dTheta/dt = J_p dq/dt`, rows in the order of \
-                  `ACTIVE`, columns in the order of `JOINTS`.",
-            &jp,
-            Shape::Matrix(rows, n),
-        ),
-    );
-
-    // Factors in the joint variables and parameters; those of `det D` are leg lengths.
-    let leg_syms: Vec<_> = m.legs.iter().map(|l| l.length.clone()).collect();
-    let sing: Vec<_> = m
-        .singularities()
-        .into_iter()
-        .filter(|s| !leg_syms.iter().any(|l| s.factor.involves(l)))
-        .collect();
-    let mut dag = Dag::new(&chain.joints);
-    let nodes = sing
-        .iter()
-        .map(|s| dag.poly(&s.factor))
-        .collect::<Result<Vec<_>, _>>()?;
-    ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
-    let sing_f = Function::new(
-        (n, &params),
-        "singularity_factors",
-        "The value of every singularity factor, from the joints `q` (see \
-              `SINGULARITY_TEXT` and `SINGULARITY_TYPES`); a configuration is singular where \
-              one vanishes. The factors of `det D`, the leg lengths, are in `LEGS`.",
-        &nodes,
-        Shape::Array(nodes.len()),
-    );
-    let sing_fn = function_and_sc(&dag, &sing_f);
-
+    let (jp_fn, sing_fn, sing) = jp_and_singularity_fns(m, &params, &mut ops)?;
     let mut known: Vec<crate::cas::Symbol> = chain.joints.clone();
     known.extend(m.legs.iter().map(|l| l.length.clone()));
     let kn = Literal::usize_unsuffixed(known.len());
@@ -332,79 +293,33 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
     let point_names: Vec<&str> = m.points.iter().map(|p| p.name.as_str()).collect();
     let point_frames: Vec<&str> = m.points.iter().map(|p| p.frame.as_str()).collect();
     let pn = Literal::usize_unsuffixed(point_names.len());
-    let leg_ends: Vec<TokenStream> = m
-        .leg_ends
-        .iter()
-        .map(|[a, b]| {
-            let (a, b) = (Literal::usize_unsuffixed(*a), Literal::usize_unsuffixed(*b));
-            quote!([#a, #b])
-        })
-        .collect();
-    let leg_joints: Vec<TokenStream> = m
-        .legs
-        .iter()
-        .map(|l| {
-            let row = chain.joints.iter().map(|j| l.squared.involves(j));
-            quote!([#(#row),*])
-        })
-        .collect();
-    let known_names: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
-    let unknown_index: Vec<usize> = m
-        .forward
-        .iter()
-        .map(|s| known.iter().position(|k| *k == s.unknown).unwrap_or(0))
-        .collect();
-    let active_index: Vec<usize> = m
-        .active
-        .iter()
-        .map(|a| known.iter().position(|k| k == a).unwrap_or(0))
-        .collect();
-    let sn = Literal::usize_unsuffixed(m.forward.len());
-    // which earlier unknowns each forward step reads: branches that differ only in the
-    // others share the step's result
-    let reads: Vec<TokenStream> = m
-        .forward
-        .iter()
-        .map(|step| {
-            let row = m
-                .forward
-                .iter()
-                .map(|t| step.coefficients.iter().any(|c| c.involves(&t.unknown)));
-            quote!([#(#row),*])
-        })
-        .collect();
+    let tables = IndexTables::new(m, &known);
+    let IndexTables {
+        leg_ends,
+        leg_joints,
+        known_names,
+        unknown_index,
+        active_index,
+        reads,
+    } = &tables;
     let stn = Literal::usize_unsuffixed(step_text.len());
 
     let det_consts = determinant_items(m, &sing)?;
-    let jp_text: Vec<String> =
-        m.jp.entries()
-            .iter()
-            .map(|p| formula("jp", p).map(|f| f.text))
-            .collect::<Result<_, _>>()?;
-    let jp_latex: Vec<String> =
-        m.jp.entries()
-            .iter()
-            .map(|p| formula("jp", p).map(|f| f.latex))
-            .collect::<Result<_, _>>()?;
-    let jn = Literal::usize_unsuffixed(jp_text.len());
-    let active: Vec<String> = m.active.iter().map(|s| s.name().to_string()).collect();
-    let an = Literal::usize_unsuffixed(active.len());
-    let legs: Vec<String> = m.legs.iter().map(|l| l.length.name().to_string()).collect();
-    let ln = Literal::usize_unsuffixed(legs.len());
-    let constraints: Vec<String> = m
-        .legs
-        .iter()
-        .map(|l| formula("c", &l.constraint).map(|f| f.text))
-        .collect::<Result<_, _>>()?;
-    let is_leg: Vec<bool> = m
-        .active
-        .iter()
-        .map(|a| m.legs.iter().any(|l| &l.length == a))
-        .collect();
+    let texts = FormulaTexts::new(m)?;
+    let FormulaTexts {
+        jp_text,
+        jp_latex,
+        active,
+        legs,
+        constraints,
+        is_leg,
+    } = &texts;
+    let (jn, an, ln) = (lit(jp_text.len()), lit(active.len()), lit(legs.len()));
+    let sn = lit(m.forward.len());
     let op_consts = op_constants(&ops);
-    let constraints = to_literals(&constraints);
-    let jp_text = to_literals(&jp_text);
-    let jp_latex = to_literals(&jp_latex);
+    let constraints = to_literals(constraints);
+    let jp_text = to_literals(jp_text);
+    let jp_latex = to_literals(jp_latex);
     let step_latex = to_literals(step_latex);
     let step_text = to_literals(step_text);
     let tokens = quote! {
@@ -470,4 +385,174 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
         }
     };
     Ok(Emitted::new(tokens, ops))
+}
+
+/// `jp` and `singularity_factors` (with its `_sc` variant), and the singularities they
+/// evaluate (every factor but the leg lengths').
+fn jp_and_singularity_fns(
+    m: &Mechanism,
+    params: &proc_macro2::Ident,
+    ops: &mut Vec<(String, usize)>,
+) -> Result<
+    (
+        TokenStream,
+        [TokenStream; 2],
+        Vec<crate::model::Singularity>,
+    ),
+    CasError,
+> {
+    let chain = &m.chain;
+    let n = chain.joints.len();
+    let rows = m.active.len();
+    let mut dag = Dag::new(&chain.joints);
+    let jp = dag.matrix(&m.jp)?;
+    ops.push(("jp".to_string(), dag.ops(&jp)));
+    let jp_fn = function(
+        &dag,
+        &Function::new(
+            (n, params),
+            "jp",
+            "`J_p` from the joints `q`: `D dTheta/dt = J_p dq/dt`, rows in the order of \
+                  `ACTIVE`, columns in the order of `JOINTS`.",
+            &jp,
+            Shape::Matrix(rows, n),
+        ),
+    );
+
+    // Factors in the joint variables and parameters; those of `det D` are leg lengths.
+    let leg_syms: Vec<_> = m.legs.iter().map(|l| l.length.clone()).collect();
+    let sing: Vec<_> = m
+        .singularities()
+        .into_iter()
+        .filter(|s| !leg_syms.iter().any(|l| s.factor.involves(l)))
+        .collect();
+    let mut dag = Dag::new(&chain.joints);
+    let nodes = sing
+        .iter()
+        .map(|s| dag.poly(&s.factor))
+        .collect::<Result<Vec<_>, _>>()?;
+    ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
+    let sing_f = Function::new(
+        (n, params),
+        "singularity_factors",
+        "The value of every singularity factor, from the joints `q` (see \
+              `SINGULARITY_TEXT` and `SINGULARITY_TYPES`); a configuration is singular where \
+              one vanishes. The factors of `det D`, the leg lengths, are in `LEGS`.",
+        &nodes,
+        Shape::Array(nodes.len()),
+    );
+    let sing_fn = function_and_sc(&dag, &sing_f);
+
+    Ok((jp_fn, sing_fn, sing))
+}
+
+/// The index tables of a mechanism's items: the legs' ends and joints, the forward steps'
+/// unknowns and reads, the actives in the known values.
+struct IndexTables {
+    leg_ends: Vec<TokenStream>,
+    leg_joints: Vec<TokenStream>,
+    known_names: Vec<String>,
+    unknown_index: Vec<usize>,
+    active_index: Vec<usize>,
+    reads: Vec<TokenStream>,
+}
+
+impl IndexTables {
+    fn new(m: &Mechanism, known: &[crate::cas::Symbol]) -> IndexTables {
+        let chain = &m.chain;
+        let leg_ends: Vec<TokenStream> = m
+            .leg_ends
+            .iter()
+            .map(|[a, b]| {
+                let (a, b) = (Literal::usize_unsuffixed(*a), Literal::usize_unsuffixed(*b));
+                quote!([#a, #b])
+            })
+            .collect();
+        let leg_joints: Vec<TokenStream> = m
+            .legs
+            .iter()
+            .map(|l| {
+                let row = chain.joints.iter().map(|j| l.squared.involves(j));
+                quote!([#(#row),*])
+            })
+            .collect();
+        let known_names: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
+        let unknown_index: Vec<usize> = m
+            .forward
+            .iter()
+            .map(|s| known.iter().position(|k| *k == s.unknown).unwrap_or(0))
+            .collect();
+        let active_index: Vec<usize> = m
+            .active
+            .iter()
+            .map(|a| known.iter().position(|k| k == a).unwrap_or(0))
+            .collect();
+        // which earlier unknowns each forward step reads: branches that differ only in the
+        // others share the step's result
+        let reads: Vec<TokenStream> = m
+            .forward
+            .iter()
+            .map(|step| {
+                let row = m
+                    .forward
+                    .iter()
+                    .map(|t| step.coefficients.iter().any(|c| c.involves(&t.unknown)));
+                quote!([#(#row),*])
+            })
+            .collect();
+        IndexTables {
+            leg_ends,
+            leg_joints,
+            known_names,
+            unknown_index,
+            active_index,
+            reads,
+        }
+    }
+}
+
+/// The formulas and names of a mechanism's constants: `J_p` as text and LaTeX, the actives,
+/// the legs and their constraints.
+struct FormulaTexts {
+    jp_text: Vec<String>,
+    jp_latex: Vec<String>,
+    active: Vec<String>,
+    legs: Vec<String>,
+    constraints: Vec<String>,
+    is_leg: Vec<bool>,
+}
+
+impl FormulaTexts {
+    fn new(m: &Mechanism) -> Result<FormulaTexts, CasError> {
+        let jp_text: Vec<String> =
+            m.jp.entries()
+                .iter()
+                .map(|p| formula("jp", p).map(|f| f.text))
+                .collect::<Result<_, _>>()?;
+        let jp_latex: Vec<String> =
+            m.jp.entries()
+                .iter()
+                .map(|p| formula("jp", p).map(|f| f.latex))
+                .collect::<Result<_, _>>()?;
+        let active: Vec<String> = m.active.iter().map(|s| s.name().to_string()).collect();
+        let legs: Vec<String> = m.legs.iter().map(|l| l.length.name().to_string()).collect();
+        let constraints: Vec<String> = m
+            .legs
+            .iter()
+            .map(|l| formula("c", &l.constraint).map(|f| f.text))
+            .collect::<Result<_, _>>()?;
+        let is_leg: Vec<bool> = m
+            .active
+            .iter()
+            .map(|a| m.legs.iter().any(|l| &l.length == a))
+            .collect();
+        Ok(FormulaTexts {
+            jp_text,
+            jp_latex,
+            active,
+            legs,
+            constraints,
+            is_leg,
+        })
+    }
 }

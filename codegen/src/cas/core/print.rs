@@ -140,28 +140,7 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
         }
         Node::Sym(s) => out.push_str(&symbol_name(s, style == Style::Latex)),
         Node::Pi => out.push_str(if style == Style::Latex { "\\pi" } else { "π" }),
-        Node::Add(terms) => wrap(prec >= 1, style, out, |out| {
-            // A positive term first: `s_1 c_3 - c_1 c_2 s_3`, not `-c_1 c_2 s_3 + s_1 c_3`.
-            let first = terms.iter().position(|t| !is_negative(t)).unwrap_or(0);
-            let Some(head) = terms.get(first) else {
-                return;
-            };
-            let rest = terms.iter().enumerate().filter(|&(i, _)| i != first);
-            for (i, t) in std::iter::once((first, head)).chain(rest) {
-                let neg = is_negative(t);
-                match (i == first, neg) {
-                    (true, true) => out.push('-'),
-                    (true, false) => {}
-                    (false, true) => out.push_str(" - "),
-                    (false, false) => out.push_str(" + "),
-                }
-                match (neg, t.node()) {
-                    (true, Node::Num(q)) => write_rational(&-q, style, out),
-                    (true, Node::Mul(fs)) => write_product(fs, true, style, out),
-                    _ => write(t, style, 1, out),
-                }
-            }
-        }),
+        Node::Add(terms) => wrap(prec >= 1, style, out, |out| write_sum(terms, style, out)),
         Node::Mul(fs) => {
             let neg = is_negative(e);
             // -(a - b) prints as b - a: the minus distributed when that leaves a positive term.
@@ -199,27 +178,8 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
                 Style::Latex => _ = write!(out, "^{{{n}}}"),
             }
         }
-        Node::Sin(a) | Node::Cos(a) => {
-            let letter = if matches!(e.node(), Node::Sin(_)) {
-                "s"
-            } else {
-                "c"
-            };
-            if let Some(sub) = trig_shorthand(a) {
-                out.push_str(letter);
-                match style {
-                    Style::Text => _ = write!(out, "_{sub}"),
-                    Style::Latex => _ = write!(out, "_{{{sub}}}"),
-                }
-            } else {
-                let name = if letter == "s" { "sin" } else { "cos" };
-                if style == Style::Latex {
-                    out.push('\\');
-                }
-                out.push_str(name);
-                wrap(true, style, out, |out| write(a, style, 0, out));
-            }
-        }
+        Node::Sin(a) => write_trig("s", a, style, out),
+        Node::Cos(a) => write_trig("c", a, style, out),
         Node::Call(Func::Sqrt, args) if args.len() == 1 => {
             let arg = &args[0];
             match (style, arg.as_num()) {
@@ -251,6 +211,48 @@ fn write(e: &Expr, style: Style, prec: u8, out: &mut String) {
                 }
             });
         }
+    }
+}
+
+/// A sum, a positive term first: `s_1 c_3 - c_1 c_2 s_3`, not `-c_1 c_2 s_3 + s_1 c_3`.
+fn write_sum(terms: &[Expr], style: Style, out: &mut String) {
+    let first = terms.iter().position(|t| !is_negative(t)).unwrap_or(0);
+    let Some(head) = terms.get(first) else {
+        return;
+    };
+    let rest = terms.iter().enumerate().filter(|&(i, _)| i != first);
+    for (i, t) in std::iter::once((first, head)).chain(rest) {
+        let neg = is_negative(t);
+        match (i == first, neg) {
+            (true, true) => out.push('-'),
+            (true, false) => {}
+            (false, true) => out.push_str(" - "),
+            (false, false) => out.push_str(" + "),
+        }
+        match (neg, t.node()) {
+            (true, Node::Num(q)) => write_rational(&-q, style, out),
+            (true, Node::Mul(fs)) => write_product(fs, true, style, out),
+            _ => write(t, style, 1, out),
+        }
+    }
+}
+
+/// `s_1` / `c_1` for a joint angle `theta1`, else `sin(a)` / `cos(a)` (`letter` is `s` or
+/// `c`).
+fn write_trig(letter: &str, a: &Expr, style: Style, out: &mut String) {
+    if let Some(sub) = trig_shorthand(a) {
+        out.push_str(letter);
+        match style {
+            Style::Text => _ = write!(out, "_{sub}"),
+            Style::Latex => _ = write!(out, "_{{{sub}}}"),
+        }
+    } else {
+        let name = if letter == "s" { "sin" } else { "cos" };
+        if style == Style::Latex {
+            out.push('\\');
+        }
+        out.push_str(name);
+        wrap(true, style, out, |out| write(a, style, 0, out));
     }
 }
 

@@ -147,52 +147,68 @@ fn over_radicals_within(g: &Poly, radicals: &[AtomId]) -> OverField {
         if norm_factors.len() == 1 {
             return OverField::Irreducible;
         }
-        let Some(field) = Field::of_all(radicals) else {
-            return OverField::Unknown;
-        };
-        let back = Poly::atom(x).sub(&theta.scale(&Q::from_integer(m.into())));
-        // `N_i = G conj(G)`: where it is quadratic in a variable, `G` is one of its two
-        // linear factors over `K`, found without a gcd; of the others all but the last by a
-        // gcd, the last as the cofactor
-        let mut found = Vec::new();
-        let mut rest = Vec::new();
-        for ni in &norm_factors {
-            let quadratic = match radicals {
-                [r] => quadratic_factor_dividing(ni, &shifted, *r),
-                _ => None,
-            };
-            match quadratic {
-                Some(piece) => found.push(piece),
-                None => rest.push(ni),
-            }
-        }
-        // the gcds with the shortest, the longest as the cofactor
-        rest.sort_by_key(|n| n.len());
-        if let Some((_, first)) = rest.split_last() {
-            for ni in first {
-                found.push(field.gcd(&shifted, ni));
-            }
-            let known = found.iter().fold(Poly::one(), |acc, f| acc.mul(f));
-            match field.div(&shifted, &known) {
-                Some(cofactor) => found.push(cofactor),
-                None => return OverField::Unknown,
-            }
-        }
-        let mut pieces = Vec::new();
-        for piece in found {
-            if field.is_unit(&piece) || limits::exhausted() {
-                return OverField::Unknown;
-            }
-            pieces.push(field.normalized(&substitute(&piece, x, &back)));
-        }
-        // the pieces multiply back to `g` up to a unit of the field
-        let product = pieces.iter().fold(Poly::one(), |acc, f| acc.mul(f));
-        return match field.div(g, &product) {
-            Some(u) if field.is_unit(&u) && !limits::exhausted() => OverField::Split(pieces),
-            _ => OverField::Unknown,
-        };
+        return split_by_norm(g, x, radicals, (m, &shifted), &norm_factors);
     }
     OverField::Unknown
+}
+
+/// `g` split over the field from the factors over `Q` of the norm of its shift `shifted`
+/// (`x -> x + m theta`, `theta` the radicals' sum): each norm factor `N_i = G conj(G)` gives
+/// one factor `G` of the shift, shifted back.
+fn split_by_norm(
+    g: &Poly,
+    x: AtomId,
+    radicals: &[AtomId],
+    (m, shifted): (i64, &Poly),
+    norm_factors: &[Poly],
+) -> OverField {
+    let Some(field) = Field::of_all(radicals) else {
+        return OverField::Unknown;
+    };
+    let theta = radicals
+        .iter()
+        .fold(Poly::zero(), |acc, &r| acc.add(&Poly::atom(r)));
+    let back = Poly::atom(x).sub(&theta.scale(&Q::from_integer(m.into())));
+    // `N_i = G conj(G)`: where it is quadratic in a variable, `G` is one of its two
+    // linear factors over `K`, found without a gcd; of the others all but the last by a
+    // gcd, the last as the cofactor
+    let mut found = Vec::new();
+    let mut rest = Vec::new();
+    for ni in norm_factors {
+        let quadratic = match radicals {
+            [r] => quadratic_factor_dividing(ni, shifted, *r),
+            _ => None,
+        };
+        match quadratic {
+            Some(piece) => found.push(piece),
+            None => rest.push(ni),
+        }
+    }
+    // the gcds with the shortest, the longest as the cofactor
+    rest.sort_by_key(|n| n.len());
+    if let Some((_, first)) = rest.split_last() {
+        for ni in first {
+            found.push(field.gcd(shifted, ni));
+        }
+        let known = found.iter().fold(Poly::one(), |acc, f| acc.mul(f));
+        match field.div(shifted, &known) {
+            Some(cofactor) => found.push(cofactor),
+            None => return OverField::Unknown,
+        }
+    }
+    let mut pieces = Vec::new();
+    for piece in found {
+        if field.is_unit(&piece) || limits::exhausted() {
+            return OverField::Unknown;
+        }
+        pieces.push(field.normalized(&substitute(&piece, x, &back)));
+    }
+    // the pieces multiply back to `g` up to a unit of the field
+    let product = pieces.iter().fold(Poly::one(), |acc, f| acc.mul(f));
+    match field.div(g, &product) {
+        Some(u) if field.is_unit(&u) && !limits::exhausted() => OverField::Split(pieces),
+        _ => OverField::Unknown,
+    }
 }
 
 /// A `g` of degree two in some variable `x`, with no content in `x` over `K = Q(r)`: it splits

@@ -252,73 +252,101 @@ pub(in crate::cas) fn monic_gcd(
         if d <= 1 {
             return Some(Poly::one());
         }
-        // the coordinates c_S of each coefficient modulo p, by the inverse Hadamard transform:
-        // the signed sum over the sign choices, over 2^k and over the product of S's roots
-        let transform_scale = inv(embeddings as u64, p);
-        let set_scales: Vec<u64> = (0..embeddings)
-            .map(|set| {
-                let roots_product = (0..k)
-                    .filter(|j| set >> j & 1 == 1)
-                    .fold(1u64, |acc, j| mul(acc, roots[j], p));
-                mul(transform_scale, inv(roots_product, p), p)
-            })
-            .collect();
-        let mut coordinates = vec![vec![0u64; embeddings]; d];
-        for (i, coordinate) in coordinates.iter_mut().enumerate() {
-            for (set, c) in coordinate.iter_mut().enumerate() {
-                let mut sum = 0u64;
-                for (signs, g) in images.iter().enumerate() {
-                    let negative = (set & signs).count_ones() % 2 == 1;
-                    sum = if negative {
-                        (sum + p - g[i]) % p
-                    } else {
-                        (sum + g[i]) % p
-                    };
-                }
-                *c = mul(sum, set_scales[set], p);
-            }
-        }
+        let coordinates = coordinates(&images, &roots, p);
         // the Chinese remainder theorem with the primes before
-        let pb = BigInt::from(p);
-        let m_inv = BigInt::from(inv(u64::try_from(modulus.mod_floor(&pb)).unwrap_or(0), p));
-        for (row, coordinate) in residues.iter_mut().zip(&coordinates) {
-            for (r, &c) in row.iter_mut().zip(coordinate) {
-                let delta = (BigInt::from(c) - &*r).mod_floor(&pb) * &m_inv % &pb;
-                *r += &modulus * delta;
-            }
-        }
-        modulus *= &pb;
+        combine(&mut residues, &mut modulus, &coordinates, p);
         // the rationals they stand for, once stable over one more prime
-        let mut terms = Vec::new();
-        let mut readable = true;
-        'coefficients: for (i, row) in residues.iter().enumerate() {
-            for (set, r) in row.iter().enumerate() {
-                if r.is_zero() {
-                    continue;
-                }
-                let Some(q) = rational(r, &modulus) else {
-                    readable = false;
-                    break 'coefficients;
-                };
-                let mut m = Mono::atom(x, i as u32);
-                for (j, &radical) in radicals.iter().enumerate() {
-                    if set >> j & 1 == 1 {
-                        m = m.mul(&Mono::atom(radical, 1));
-                    }
-                }
-                terms.push((m, q));
-            }
-        }
-        if !readable {
+        let Some(candidate) = candidate(&residues, &modulus, x, radicals) else {
             continue;
-        }
-        let candidate = Poly::from_terms(terms);
+        };
         if previous.as_ref() == Some(&candidate) {
             return Some(candidate);
         }
         previous = Some(candidate);
     }
     None
+}
+
+/// The coordinates `c_S` of each coefficient of the gcd modulo `p` over the products of the
+/// radicals, from its images under every choice of the roots' signs (`images[signs]`): the
+/// inverse Hadamard transform, the signed sum over the sign choices over `2^k` and over the
+/// product of `S`'s roots.
+fn coordinates(images: &[Vec<u64>], roots: &[u64], p: u64) -> Vec<Vec<u64>> {
+    let d = images.first().map_or(0, Vec::len);
+    let (embeddings, k) = (images.len(), roots.len());
+    let transform_scale = inv(embeddings as u64, p);
+    let set_scales: Vec<u64> = (0..embeddings)
+        .map(|set| {
+            let roots_product = (0..k)
+                .filter(|j| set >> j & 1 == 1)
+                .fold(1u64, |acc, j| mul(acc, roots[j], p));
+            mul(transform_scale, inv(roots_product, p), p)
+        })
+        .collect();
+    let mut coordinates = vec![vec![0u64; embeddings]; d];
+    for (i, coordinate) in coordinates.iter_mut().enumerate() {
+        for (set, c) in coordinate.iter_mut().enumerate() {
+            let mut sum = 0u64;
+            for (signs, g) in images.iter().enumerate() {
+                let negative = (set & signs).count_ones() % 2 == 1;
+                sum = if negative {
+                    (sum + p - g[i]) % p
+                } else {
+                    (sum + g[i]) % p
+                };
+            }
+            *c = mul(sum, set_scales[set], p);
+        }
+    }
+    coordinates
+}
+
+/// The residues modulo `modulus` extended by the coordinates modulo `p` (the Chinese
+/// remainder theorem), `modulus` times `p` after.
+fn combine(residues: &mut [Vec<BigInt>], modulus: &mut BigInt, coordinates: &[Vec<u64>], p: u64) {
+    let pb = BigInt::from(p);
+    let m_inv = BigInt::from(inv(u64::try_from(modulus.mod_floor(&pb)).unwrap_or(0), p));
+    for (row, coordinate) in residues.iter_mut().zip(coordinates) {
+        for (r, &c) in row.iter_mut().zip(coordinate) {
+            let delta = (BigInt::from(c) - &*r).mod_floor(&pb) * &m_inv % &pb;
+            *r += &*modulus * delta;
+        }
+    }
+    *modulus *= &pb;
+}
+
+/// The polynomial in `x` and the radicals the residues stand for, by rational
+/// reconstruction; `None` while some coefficient is not read yet.
+fn candidate(
+    residues: &[Vec<BigInt>],
+    modulus: &BigInt,
+    x: AtomId,
+    radicals: &[AtomId],
+) -> Option<Poly> {
+    let mut terms = Vec::new();
+    let mut readable = true;
+    'coefficients: for (i, row) in residues.iter().enumerate() {
+        for (set, r) in row.iter().enumerate() {
+            if r.is_zero() {
+                continue;
+            }
+            let Some(q) = rational(r, modulus) else {
+                readable = false;
+                break 'coefficients;
+            };
+            let mut m = Mono::atom(x, i as u32);
+            for (j, &radical) in radicals.iter().enumerate() {
+                if set >> j & 1 == 1 {
+                    m = m.mul(&Mono::atom(radical, 1));
+                }
+            }
+            terms.push((m, q));
+        }
+    }
+    if !readable {
+        return None;
+    }
+    Some(Poly::from_terms(terms))
 }
 
 #[cfg(test)]

@@ -228,83 +228,7 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
             continue;
         }
         if c.is_ascii_digit() || c == '.' {
-            let start = i;
-            let mut digits = String::new();
-            let mut frac_digits = 0u32;
-            let mut seen_dot = false;
-            while i < chars.len() && (chars[i].1.is_ascii_digit() || chars[i].1 == '.') {
-                if chars[i].1 == '.' {
-                    if seen_dot {
-                        return Err(error_at(
-                            src,
-                            chars[i].0,
-                            "a number has two decimal points".into(),
-                        ));
-                    }
-                    seen_dot = true;
-                } else {
-                    digits.push(chars[i].1);
-                    if seen_dot {
-                        frac_digits += 1;
-                    }
-                }
-                i += 1;
-            }
-            if digits.is_empty() {
-                return Err(error_at(src, at, "expected digits in a number".into()));
-            }
-            if digits.len() > crate::cas::limits::MAX_NUMBER_DIGITS {
-                return Err(error_at(
-                    src,
-                    at,
-                    format!(
-                        "a number with more than {} digits",
-                        crate::cas::limits::MAX_NUMBER_DIGITS
-                    ),
-                ));
-            }
-            let mut exp10: i64 = -i64::from(frac_digits);
-            // An exponent only when `e` is followed by digits: `3e_1` is 3 times e_1.
-            if i < chars.len() && (chars[i].1 == 'e' || chars[i].1 == 'E') {
-                let mut j = i + 1;
-                let mut sign = 1i64;
-                if j < chars.len() && (chars[j].1 == '+' || chars[j].1 == '-') {
-                    sign = if chars[j].1 == '-' { -1 } else { 1 };
-                    j += 1;
-                }
-                if j < chars.len() && chars[j].1.is_ascii_digit() {
-                    let mut e = String::new();
-                    while j < chars.len() && chars[j].1.is_ascii_digit() {
-                        e.push(chars[j].1);
-                        j += 1;
-                    }
-                    let e: i64 = e.parse().map_err(|_| {
-                        error_at(
-                            src,
-                            chars[i].0,
-                            "the exponent of a number is too large".into(),
-                        )
-                    })?;
-                    if e > 400 {
-                        return Err(error_at(
-                            src,
-                            chars[i].0,
-                            "the exponent of a number is too large".into(),
-                        ));
-                    }
-                    exp10 += sign * e;
-                    i = j;
-                }
-            }
-            let mantissa: BigInt = digits
-                .parse()
-                .map_err(|_| error_at(src, chars[start].0, "malformed number".into()))?;
-            let ten = BigInt::from(10);
-            let q = if exp10 >= 0 {
-                Q::from_integer(mantissa * num_traits::pow(ten, exp10 as usize))
-            } else {
-                Q::new(mantissa, num_traits::pow(ten, (-exp10) as usize))
-            };
+            let q = number(src, &chars, &mut i)?;
             out.push((Tok::Num(q), at));
             continue;
         }
@@ -324,6 +248,90 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
     }
     out.push((Tok::End, src.len()));
     Ok(out)
+}
+
+/// The number that starts at `chars[*i]` (digits, a decimal point, an exponent `e` followed
+/// by digits), exactly; `*i` moves past it.
+fn number(src: &str, chars: &[(usize, char)], i: &mut usize) -> Result<Q, ParseError> {
+    let at = chars[*i].0;
+    let start = *i;
+    let mut digits = String::new();
+    let mut frac_digits = 0u32;
+    let mut seen_dot = false;
+    while *i < chars.len() && (chars[*i].1.is_ascii_digit() || chars[*i].1 == '.') {
+        if chars[*i].1 == '.' {
+            if seen_dot {
+                return Err(error_at(
+                    src,
+                    chars[*i].0,
+                    "a number has two decimal points".into(),
+                ));
+            }
+            seen_dot = true;
+        } else {
+            digits.push(chars[*i].1);
+            if seen_dot {
+                frac_digits += 1;
+            }
+        }
+        *i += 1;
+    }
+    if digits.is_empty() {
+        return Err(error_at(src, at, "expected digits in a number".into()));
+    }
+    if digits.len() > crate::cas::limits::MAX_NUMBER_DIGITS {
+        return Err(error_at(
+            src,
+            at,
+            format!(
+                "a number with more than {} digits",
+                crate::cas::limits::MAX_NUMBER_DIGITS
+            ),
+        ));
+    }
+    let mut exp10: i64 = -i64::from(frac_digits);
+    // An exponent only when `e` is followed by digits: `3e_1` is 3 times e_1.
+    if *i < chars.len() && (chars[*i].1 == 'e' || chars[*i].1 == 'E') {
+        let mut j = *i + 1;
+        let mut sign = 1i64;
+        if j < chars.len() && (chars[j].1 == '+' || chars[j].1 == '-') {
+            sign = if chars[j].1 == '-' { -1 } else { 1 };
+            j += 1;
+        }
+        if j < chars.len() && chars[j].1.is_ascii_digit() {
+            let mut e = String::new();
+            while j < chars.len() && chars[j].1.is_ascii_digit() {
+                e.push(chars[j].1);
+                j += 1;
+            }
+            let e: i64 = e.parse().map_err(|_| {
+                error_at(
+                    src,
+                    chars[*i].0,
+                    "the exponent of a number is too large".into(),
+                )
+            })?;
+            if e > 400 {
+                return Err(error_at(
+                    src,
+                    chars[*i].0,
+                    "the exponent of a number is too large".into(),
+                ));
+            }
+            exp10 += sign * e;
+            *i = j;
+        }
+    }
+    let mantissa: BigInt = digits
+        .parse()
+        .map_err(|_| error_at(src, chars[start].0, "malformed number".into()))?;
+    let ten = BigInt::from(10);
+    let q = if exp10 >= 0 {
+        Q::from_integer(mantissa * num_traits::pow(ten, exp10 as usize))
+    } else {
+        Q::new(mantissa, num_traits::pow(ten, (-exp10) as usize))
+    };
+    Ok(q)
 }
 
 struct Parser<'a> {

@@ -340,39 +340,7 @@ pub fn urdf_chain(
 ) -> Result<UrdfChain, String> {
     let robot =
         urdf_rs::read_from_string(urdf).map_err(|e| format!("the URDF does not read: {e}"))?;
-    let links: HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
-    for (role, link) in [("base", base), ("tip", tip)] {
-        if !links.contains(link) {
-            let mut known: Vec<&str> = links.iter().copied().collect();
-            known.sort_unstable();
-            known.truncate(12);
-            return Err(format!(
-                "the {role} link `{link}` is not in the URDF (its links include {})",
-                known.join(", ")
-            ));
-        }
-    }
-    let parent_joint: HashMap<&str, &urdf_rs::Joint> = robot
-        .joints
-        .iter()
-        .map(|j| (j.child.link.as_str(), j))
-        .collect();
-    // from the tip up to the base (a cycle or a second root cannot run longer than this)
-    let mut path = Vec::new();
-    let mut link = tip;
-    while link != base {
-        let Some(j) = parent_joint.get(link) else {
-            return Err(format!(
-                "the tip link `{tip}` is not below the base link `{base}` (`{link}` has no parent joint)"
-            ));
-        };
-        if path.len() > robot.joints.len() {
-            return Err("the URDF's joints form a cycle".into());
-        }
-        path.push(*j);
-        link = j.parent.link.as_str();
-    }
-    path.reverse();
+    let path = joint_path(&robot, base, tip)?;
     let mut snaps = Vec::new();
     let mut pending = identity();
     let mut out = UrdfChain {
@@ -385,23 +353,7 @@ pub fn urdf_chain(
     let mut names = HashSet::new();
     for j in path {
         let what = format!("joint `{}`", j.name);
-        let [x, y, z] = j.origin.xyz.0;
-        let [roll, pitch, yaw] = j.origin.rpy.0;
-        let mut origin = translation([
-            decimal(x, &format!("{what} origin x"))?,
-            decimal(y, &format!("{what} origin y"))?,
-            decimal(z, &format!("{what} origin z"))?,
-        ]);
-        for (axis, value, label) in [
-            ("rotz", yaw, "yaw"),
-            ("roty", pitch, "pitch"),
-            ("rotx", roll, "roll"),
-        ] {
-            if value != 0.0 {
-                let a = angle(value, &format!("{what} origin {label}"), snap, &mut snaps)?;
-                origin = mat_mul(&origin, &rotation(axis, &a));
-            }
-        }
+        let origin = joint_origin(j, &what, snap, &mut snaps)?;
         pending = mat_mul(&pending, &origin);
         use urdf_rs::JointType as T;
         let prismatic = match j.joint_type {
@@ -443,16 +395,7 @@ pub fn urdf_chain(
             offset,
         }));
         out.joints.push(Joint { symbol, offset });
-        let (lo, hi) = (j.limit.lower, j.limit.upper);
-        out.limits.push(match j.joint_type {
-            // a revolute joint without a `limit` element reads as [0, 0]: no range given
-            T::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
-            _ if lo == 0.0 && hi == 0.0 => (f64::NEG_INFINITY, f64::INFINITY),
-            _ if lo.is_nan() || hi.is_nan() || lo > hi => {
-                return Err(format!("{what}: its limits [{lo}, {hi}] are no range"))
-            }
-            _ => (lo, hi),
-        });
+        out.limits.push(joint_limits(j, &what)?);
         pending = transpose(&frame);
     }
     if out.joints.is_empty() {
@@ -465,6 +408,91 @@ pub fn urdf_chain(
     }
     out.snaps = snaps;
     Ok(out)
+}
+
+/// The joints from link `base` down to link `tip`, in order.
+fn joint_path<'u>(
+    robot: &'u urdf_rs::Robot,
+    base: &str,
+    tip: &str,
+) -> Result<Vec<&'u urdf_rs::Joint>, String> {
+    let links: HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+    for (role, link) in [("base", base), ("tip", tip)] {
+        if !links.contains(link) {
+            let mut known: Vec<&str> = links.iter().copied().collect();
+            known.sort_unstable();
+            known.truncate(12);
+            return Err(format!(
+                "the {role} link `{link}` is not in the URDF (its links include {})",
+                known.join(", ")
+            ));
+        }
+    }
+    let parent_joint: HashMap<&str, &urdf_rs::Joint> = robot
+        .joints
+        .iter()
+        .map(|j| (j.child.link.as_str(), j))
+        .collect();
+    // from the tip up to the base (a cycle or a second root cannot run longer than this)
+    let mut path = Vec::new();
+    let mut link = tip;
+    while link != base {
+        let Some(j) = parent_joint.get(link) else {
+            return Err(format!(
+                "the tip link `{tip}` is not below the base link `{base}` (`{link}` has no parent joint)"
+            ));
+        };
+        if path.len() > robot.joints.len() {
+            return Err("the URDF's joints form a cycle".into());
+        }
+        path.push(*j);
+        link = j.parent.link.as_str();
+    }
+    path.reverse();
+    Ok(path)
+}
+
+/// A joint's origin (`xyz`, then `rpy` as `rotz(yaw) roty(pitch) rotx(roll)`) as exact
+/// expressions, its angles snapped within `snap` of a multiple of `pi/12`.
+fn joint_origin(
+    j: &urdf_rs::Joint,
+    what: &str,
+    snap: Option<f64>,
+    snaps: &mut Vec<String>,
+) -> Result<Vec<Expr>, String> {
+    let [x, y, z] = j.origin.xyz.0;
+    let [roll, pitch, yaw] = j.origin.rpy.0;
+    let mut origin = translation([
+        decimal(x, &format!("{what} origin x"))?,
+        decimal(y, &format!("{what} origin y"))?,
+        decimal(z, &format!("{what} origin z"))?,
+    ]);
+    for (axis, value, label) in [
+        ("rotz", yaw, "yaw"),
+        ("roty", pitch, "pitch"),
+        ("rotx", roll, "roll"),
+    ] {
+        if value != 0.0 {
+            let a = angle(value, &format!("{what} origin {label}"), snap, snaps)?;
+            origin = mat_mul(&origin, &rotation(axis, &a));
+        }
+    }
+    Ok(origin)
+}
+
+/// A joint's range: unbounded for a continuous joint or one without a `limit`.
+fn joint_limits(j: &urdf_rs::Joint, what: &str) -> Result<(f64, f64), String> {
+    let (lo, hi) = (j.limit.lower, j.limit.upper);
+    use urdf_rs::JointType as T;
+    Ok(match j.joint_type {
+        // a revolute joint without a `limit` element reads as [0, 0]: no range given
+        T::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+        _ if lo == 0.0 && hi == 0.0 => (f64::NEG_INFINITY, f64::INFINITY),
+        _ if lo.is_nan() || hi.is_nan() || lo > hi => {
+            return Err(format!("{what}: its limits [{lo}, {hi}] are no range"))
+        }
+        _ => (lo, hi),
+    })
 }
 
 impl Parser<'_> {
