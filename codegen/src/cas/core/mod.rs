@@ -4,6 +4,7 @@ pub(crate) mod atom;
 pub(in crate::cas) mod canon;
 pub(in crate::cas) mod expr;
 pub(crate) mod memo;
+pub(in crate::cas) mod mono;
 pub mod number;
 pub(in crate::cas) mod poly;
 pub mod print;

@@ -2,6 +2,7 @@
 
 pub(in crate::cas) mod content;
 pub(in crate::cas) mod factor;
+pub(in crate::cas) mod field;
 pub(in crate::cas) mod hensel;
 pub(in crate::cas) mod heuristic_gcd;
 pub(in crate::cas) mod irreducible;
