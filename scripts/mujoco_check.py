@@ -9,7 +9,7 @@ kinematics' and the joints with the inverse kinematics of that pose (`hybrid ik 
 it commands the samples of the Section 5.3 trajectory one after another. Exit status 1 when
 an agreement is worse than 1e-9 (rad, cm).
 
-    python scripts/mujoco_check.py target/debug/hybrid generated/models
+    python scripts/mujoco_check.py "$(scripts/cargo-bin hybrid)" generated/models
 """
 import csv
 import json
