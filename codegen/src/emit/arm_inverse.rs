@@ -121,12 +121,7 @@ fn step_code(
     let n = chain.joints.len();
     let q = inputs.len();
     let fname = format!("inverse_step_{}", k + 1);
-    let mut dag = Dag::new(inputs);
-    let nodes = step
-        .coefficients
-        .iter()
-        .map(|p| dag.poly(p))
-        .collect::<Result<Vec<_>, _>>()?;
+    let (dag, nodes) = Dag::of_polys(inputs, step.coefficients.iter())?;
     let ops = (fname.clone(), dag.ops(&nodes));
     let joint = step.joint.name();
     let (what, form) = match step.kind {

@@ -548,12 +548,7 @@ fn det_items(
     let Some(f) = &chain.det_factors else {
         return Ok(TokenStream::new());
     };
-    let mut dag = Dag::new(&chain.joints);
-    let nodes = f
-        .factors
-        .iter()
-        .map(|(p, _)| dag.poly(p))
-        .collect::<Result<Vec<_>, _>>()?;
+    let (dag, nodes) = Dag::of_polys(&chain.joints, f.factors.iter().map(|(p, _)| p))?;
     let want: Vec<Poly> = f.factors.iter().map(|(p, _)| p.clone()).collect();
     let func = Function::new(
         (chain.joints.len(), params),

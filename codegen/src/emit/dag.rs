@@ -407,6 +407,19 @@ impl Dag {
         })
     }
 
+    /// A graph over `inputs` computing each of `polys`, and their nodes.
+    pub fn of_polys<'a>(
+        inputs: &[Symbol],
+        polys: impl IntoIterator<Item = &'a Poly>,
+    ) -> Result<(Dag, Vec<NodeId>), CasError> {
+        let mut dag = Dag::new(inputs);
+        let nodes = polys
+            .into_iter()
+            .map(|p| dag.poly(p))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((dag, nodes))
+    }
+
     /// Emits a canonical polynomial through its display form.
     pub fn poly(&mut self, p: &Poly) -> Result<NodeId, CasError> {
         if let Some(n) = self.known(p) {

@@ -67,12 +67,7 @@ pub fn emit_inverse(chain: &SerialChain, inv: &Inverse) -> Result<Emitted, CasEr
         let joints_const = format_ident!("{}_JOINTS", up);
         match step {
             InverseStep::Spherical(s) => {
-                let mut dag = Dag::new(&s.inputs);
-                let nodes = s
-                    .unit
-                    .iter()
-                    .map(|p| dag.poly(p))
-                    .collect::<Result<Vec<_>, _>>()?;
+                let (dag, nodes) = Dag::of_polys(&s.inputs, s.unit.iter())?;
                 ops.push((fname.clone(), dag.ops(&nodes)));
                 let doc = spherical_doc(k, s)?;
                 items.push(function(

@@ -32,12 +32,7 @@ fn forward_step_items(
     let mut step_text = Vec::new();
     let mut step_latex = Vec::new();
     for (k, step) in m.forward.iter().enumerate() {
-        let mut dag = Dag::new(known);
-        let nodes = step
-            .coefficients
-            .iter()
-            .map(|p| dag.poly(p))
-            .collect::<Result<Vec<_>, _>>()?;
+        let (dag, nodes) = Dag::of_polys(known, step.coefficients.iter())?;
         let fname = format!("forward_step_{}", k + 1);
         ops.push((fname.clone(), dag.ops(&nodes)));
         let doc = format!(
@@ -76,12 +71,7 @@ fn leg_items(
     let chain = &m.chain;
     let n = chain.joints.len();
     // The leg constraints themselves, over the same known values.
-    let mut dag = Dag::new(known);
-    let nodes = m
-        .legs
-        .iter()
-        .map(|l| dag.poly(&l.constraint))
-        .collect::<Result<Vec<_>, _>>()?;
+    let (dag, nodes) = Dag::of_polys(known, m.legs.iter().map(|l| &l.constraint))?;
     ops.push(("constraints".to_string(), dag.ops(&nodes)));
     let constraints_fn = function(
         &dag,
@@ -95,12 +85,7 @@ fn leg_items(
         ),
     );
     // The squared leg lengths from the chain's joints alone (the inverse solution's last step).
-    let mut dag = Dag::new(&chain.joints);
-    let nodes = m
-        .legs
-        .iter()
-        .map(|l| dag.poly(&l.squared))
-        .collect::<Result<Vec<_>, _>>()?;
+    let (dag, nodes) = Dag::of_polys(&chain.joints, m.legs.iter().map(|l| &l.squared))?;
     ops.push(("leg_squared".to_string(), dag.ops(&nodes)));
     let f = Function::new(
         (n, params),
@@ -121,13 +106,10 @@ fn point_items(
     params: &proc_macro2::Ident,
     ops: &mut Vec<(String, usize)>,
 ) -> Result<[TokenStream; 2], CasError> {
-    let mut dag = Dag::new(&m.chain.joints);
-    let nodes = m
-        .points
-        .iter()
-        .flat_map(|p| p.position.iter())
-        .map(|c| dag.poly(c))
-        .collect::<Result<Vec<_>, _>>()?;
+    let (dag, nodes) = Dag::of_polys(
+        &m.chain.joints,
+        m.points.iter().flat_map(|p| p.position.iter()),
+    )?;
     ops.push(("points".to_string(), dag.ops(&nodes)));
     let f = Function::new(
         (m.chain.joints.len(), params),
@@ -426,11 +408,7 @@ fn jp_and_singularity_fns(
         .into_iter()
         .filter(|s| !leg_syms.iter().any(|l| s.factor.involves(l)))
         .collect();
-    let mut dag = Dag::new(&chain.joints);
-    let nodes = sing
-        .iter()
-        .map(|s| dag.poly(&s.factor))
-        .collect::<Result<Vec<_>, _>>()?;
+    let (dag, nodes) = Dag::of_polys(&chain.joints, sing.iter().map(|s| &s.factor))?;
     ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
     let sing_f = Function::new(
         (n, params),
