@@ -107,7 +107,7 @@ pub fn fig10(p: &HybridParams, n: usize) -> Vec<Series<3>> {
     };
     for t2 in linspace(THETA2_RANGE.0, THETA2_RANGE.1, n) {
         for l2 in linspace(20.0, 120.0, n) {
-            let [a, b, c] = Hybrid::FORWARD_STEPS[0](&known_of(t2, l2), p);
+            let [a, b, c, ..] = Hybrid::FORWARD_STEPS[0](&known_of(t2, l2), p);
             let TrigRoots::Two(t1s) = trig_roots(a, b, c) else {
                 continue;
             };
@@ -186,7 +186,7 @@ pub fn fig12_printed_surfaces(p: &HybridParams, n: usize) -> Vec<Series<3>> {
         known[5] = l4;
         known[Hybrid::ACTIVE_INDEX[4]] = l5;
         known[Hybrid::ACTIVE_INDEX[5]] = l6;
-        let [_, b, c] = Hybrid::FORWARD_STEPS[step](&known, p);
+        let [_, b, c, ..] = Hybrid::FORWARD_STEPS[step](&known, p);
         sign * b + c
     };
     [1.0, -1.0]

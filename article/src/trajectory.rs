@@ -30,7 +30,10 @@ pub struct Motion {
 /// translation: Eq. 72 is printed to 4 digits, 1e-4 from a rotation.
 pub fn nearest_rigid(m: &Matrix4<f64>) -> Matrix4<f64> {
     let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into();
-    let svd = r.svd(true, true);
+    // a bounded number of sweeps: a matrix the SVD cannot settle is returned as it is
+    let Some(svd) = r.try_svd(true, true, f64::EPSILON, 1000) else {
+        return *m;
+    };
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
         return *m;
     };

@@ -72,10 +72,20 @@ pub fn model_files(models: &Path) -> Result<Vec<PathBuf>, BuildError> {
     Ok(files)
 }
 
-/// The Rust source for one model file's text (`origin` names it in the header).
+/// The Rust source for one model file's text (`origin` names it in the header); the files it
+/// names are read beside it, inside its folder.
 pub fn compile_source(src: &str, origin: &Path) -> Result<String, BuildError> {
     let dir = origin.parent().unwrap_or(Path::new("."));
-    let load = crate::model::read_relative_to(dir);
+    compile_source_in(src, origin, &crate::model::Folder::new(dir, dir))
+}
+
+/// [`compile_source`] reading the files the declaration names through `folder`.
+fn compile_source_in(
+    src: &str,
+    origin: &Path,
+    folder: &crate::model::Folder,
+) -> Result<String, BuildError> {
+    let load = |name: &str| folder.read(name);
     let tokens =
         crate::expand_declaration_with(src, &load).map_err(|e| BuildError::Declaration {
             path: origin.to_path_buf(),
@@ -90,22 +100,47 @@ pub fn compile_source(src: &str, origin: &Path) -> Result<String, BuildError> {
     ))
 }
 
+/// What a folder of models compiled into: the files written, and every file the
+/// declarations read (a build script reruns when one of them changes).
+pub struct Compiled {
+    /// The Rust files written (or left as they were), one per model.
+    pub written: Vec<PathBuf>,
+    /// The model files and the files they name, as read.
+    pub read: Vec<PathBuf>,
+}
+
 /// Compiles every `NAME.dh` in `models` into `out_dir/NAME.rs`; returns the files written.
 /// A file is rewritten only when its text changes, so that unchanged models do not rebuild
 /// their dependents.
 pub fn compile_models(models: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, BuildError> {
-    let mut written = Vec::new();
+    compile_folder(models, models, out_dir).map(|c| c.written)
+}
+
+/// [`compile_models`], the files the declarations name read inside `root` (the crate's
+/// folder, holding `models`), with every file read.
+pub fn compile_folder(models: &Path, root: &Path, out_dir: &Path) -> Result<Compiled, BuildError> {
+    let mut compiled = Compiled {
+        written: Vec::new(),
+        read: Vec::new(),
+    };
     for path in model_files(models)? {
-        let src = std::fs::read_to_string(&path).map_err(|e| io(&path, e))?;
-        let code = compile_source(&src, &path)?;
+        let src = crate::model::read_regular_file(&path, crate::model::limits::MAX_SOURCE as u64)
+            .map_err(|message| BuildError::Io {
+            path: path.clone(),
+            message,
+        })?;
+        let folder = crate::model::Folder::new(models, root);
+        let code = compile_source_in(&src, &path, &folder)?;
+        compiled.read.push(path.clone());
+        compiled.read.extend(folder.files_read());
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("model");
         let out = out_dir.join(format!("{stem}.rs"));
         if std::fs::read_to_string(&out).ok().as_deref() != Some(code.as_str()) {
             std::fs::write(&out, code).map_err(|e| io(&out, e))?;
         }
-        written.push(out);
+        compiled.written.push(out);
     }
-    Ok(written)
+    Ok(compiled)
 }
 
 /// The whole of a build script: tells Cargo to rerun when the folder or a model changes,
@@ -115,14 +150,18 @@ pub fn build_script(models: &str) {
     let models = Path::new(models);
     println!("cargo:rerun-if-changed={}", models.display());
     let out_dir = std::env::var_os("OUT_DIR").map_or_else(|| PathBuf::from("."), PathBuf::from);
-    let result = model_files(models).and_then(|files| {
-        for f in &files {
-            println!("cargo:rerun-if-changed={}", f.display());
+    // the files a declaration names are read inside the crate's folder
+    let root =
+        std::env::var_os("CARGO_MANIFEST_DIR").map_or_else(|| models.to_path_buf(), PathBuf::from);
+    match compile_folder(models, &root, &out_dir) {
+        Ok(compiled) => {
+            for f in &compiled.read {
+                println!("cargo:rerun-if-changed={}", f.display());
+            }
         }
-        compile_models(models, &out_dir)
-    });
-    if let Err(e) = result {
-        eprintln!("error: {e}");
-        std::process::exit(1);
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
     }
 }

@@ -50,18 +50,15 @@ pub fn dh_chain(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     let mut src = String::new();
     let mut spans = Vec::new();
     flatten(&input, &mut src, &mut spans);
-    // files the declaration names (a URDF) are read in the invoking crate's folder, and
+    // files the declaration names (a URDF) are read inside the invoking crate's folder, and
     // included as bytes so that editing one rebuilds the crate
     let dir = std::path::PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
-    let read = std::cell::RefCell::new(Vec::new());
-    let load = |name: &str| {
-        let text = codegen::model::read_relative_to(&dir)(name)?;
-        read.borrow_mut().push(dir.join(name).display().to_string());
-        Ok(text)
-    };
+    let folder = codegen::model::Folder::new(&dir, &dir);
+    let load = |name: &str| folder.read(name);
     match codegen::expand_declaration_with(&src, &load) {
         Ok(mut tokens) => {
-            for path in read.into_inner() {
+            for path in folder.files_read() {
+                let path = path.display().to_string();
                 tokens.extend(quote::quote!(
                     const _: &[u8] = include_bytes!(#path);
                 ));

@@ -3,7 +3,13 @@
 
 use generated::hybrid::HybridParams;
 
-/// Parses `text` as a number, naming the key it belongs to.
+/// The magnitudes the kinematics is computed in: a length, an angle or a pose entry is zero
+/// or between these (its square, and products of a few, stay within `f64`; an angle keeps a
+/// fraction of a turn).
+pub const MAGNITUDES: (f64, f64) = (1e-100, 1e100);
+
+/// Parses `text` as a number, naming the key it belongs to: finite, and zero or of a
+/// magnitude within [`MAGNITUDES`].
 fn number(key: &str, text: &str) -> Result<f64, String> {
     let v: f64 = text
         .trim()
@@ -11,6 +17,13 @@ fn number(key: &str, text: &str) -> Result<f64, String> {
         .map_err(|_| format!("`{key}={text}`: `{text}` is not a number"))?;
     if !v.is_finite() {
         return Err(format!("`{key}={text}`: the value must be finite"));
+    }
+    let (lo, hi) = MAGNITUDES;
+    if v != 0.0 && !(lo..=hi).contains(&v.abs()) {
+        return Err(format!(
+            "`{key}={text}`: the value is outside the range the kinematics is computed in \
+             (0, or a magnitude from {lo:e} to {hi:e})"
+        ));
     }
     Ok(v)
 }

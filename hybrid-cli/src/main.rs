@@ -56,7 +56,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(&e),
+    };
     let result = match cli.command {
         Command::Paper(args) => commands::paper::run(args),
         Command::Fk(args) => commands::fk::run(args),
@@ -74,6 +77,25 @@ fn main() -> ExitCode {
         Err(e) => {
             // stderr may be gone too: nothing more to say then
             let _ = writeln!(std::io::stderr(), "error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// What clap says instead of running a command (help, version, a usage error), written
+/// through the same standard output as the commands: a help that cannot be written (a full
+/// disk) is a failure, not a success.
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    let text = e.render().to_string();
+    if e.use_stderr() {
+        let _ = write!(std::io::stderr(), "{text}");
+        return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+    }
+    stdout::say!("{}", text.trim_end());
+    match stdout::finish() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            let _ = writeln!(std::io::stderr(), "error: {err}");
             ExitCode::FAILURE
         }
     }

@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+/// A staging folder inside an output folder and the names staged in it.
 pub struct Staging {
     dir: PathBuf,
     staging: PathBuf,
@@ -30,6 +31,12 @@ impl Staging {
         self.staging.join(name)
     }
 
+    /// How many files are staged.
+    pub fn len(&self) -> usize {
+        self.files.len()
+    }
+
+    /// Writes `contents` to the staging path of `name`.
     pub fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), String> {
         let p = self.path(name);
         std::fs::write(&p, contents).map_err(|e| format!("cannot write {name}: {e}"))

@@ -20,6 +20,11 @@ pub fn line(args: std::fmt::Arguments) {
     }
 }
 
+/// Whether a write failed (the reader is gone, the disk is full): nothing more is printed.
+pub fn failed() -> bool {
+    FAILED.with(Cell::get).is_some()
+}
+
 /// How writing went: `Ok` when every line was written or the reader closed the pipe (it has
 /// what it asked for, as `head` has), the error otherwise.
 pub fn finish() -> Result<(), String> {

@@ -5,11 +5,33 @@
 //! it reads, so branches that differ only in roots a step ignores share its result.
 
 use crate::rigid::affine_mul;
-use crate::trig::{root_sin_cos, roots_sin_cos, NoRoot, TANGENT_TOLERANCE};
+use crate::trig::{root_sin_cos_within, roots_sin_cos_within, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::Matrix4;
 
-/// A step function: `[a, b, c]` from the known values and their `[sin, cos]`.
-pub type StepFn<P, const K: usize> = fn(&[f64; K], &[[f64; 2]; K], &P) -> [f64; 3];
+/// A step function: `[a, b, c, na, nb, nc]` from the known values and their `[sin, cos]`:
+/// the coefficients of `a cos x + b sin x + c = 0` and the sizes their rounding is judged by
+/// (see [`vanishing`]).
+pub type StepFn<P, const K: usize> = fn(&[f64; K], &[[f64; 2]; K], &P) -> [f64; 6];
+
+/// Within this many units of `f64`'s precision of their sizes, `a` and `b` of a step count as
+/// zero: what is left of them is the rounding of the inputs (an angle one unit in the last
+/// place from `pi/2`) and of the arithmetic.
+pub const VANISHING: f64 = 16.0 * f64::EPSILON;
+
+/// `[a, b, c]` of a step's outputs, `a` and `b` zero where they vanish within their rounding
+/// (`|a| <= VANISHING na` and `|b| <= VANISHING nb`): the equation does not determine the
+/// unknown there, which the driver reports as degenerate instead of a root of the noise. With
+/// them, the rounding of `a^2 + b^2 - c^2` (the discriminant): within it of zero, the roots
+/// are the double root.
+#[inline(always)]
+pub fn vanishing([a, b, c, na, nb, nc]: [f64; 6]) -> ([f64; 3], f64) {
+    let double = 2.0 * VANISHING * (a.abs() * na + b.abs() * nb + c.abs() * nc);
+    if a.abs() <= VANISHING * na && b.abs() <= VANISHING * nb {
+        ([0.0, 0.0, c], double)
+    } else {
+        ([a, b, c], double)
+    }
+}
 
 /// The known values and their `[sin, cos]` before the first step: the actives in their places,
 /// the sine and cosine of each active angle (straight-line generated code).
@@ -332,8 +354,11 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
                     continue;
                 }
                 let (coefficients, roots) = *outcome[j & mask].get_or_insert_with(|| {
-                    let [a, b, c] = (self.steps[s])(&known[j], &sc[j], p);
-                    ([a, b, c], roots_sin_cos(a, b, c, options.tangent))
+                    let ([a, b, c], double) = vanishing((self.steps[s])(&known[j], &sc[j], p));
+                    (
+                        [a, b, c],
+                        roots_sin_cos_within(a, b, c, options.tangent, double),
+                    )
                 });
                 // children of node j are j (root 0) and j + width (root 1)
                 match roots {
@@ -457,9 +482,9 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         let (mut known, mut sc) = (self.start)(active);
         for s in 0..S {
             let unknown = self.unknowns[s];
-            let [a, b, c] = (self.steps[s])(&known, &sc, p);
+            let ([a, b, c], double) = vanishing((self.steps[s])(&known, &sc, p));
             let second = s < usize::BITS as usize && (k >> s) & 1 == 1;
-            let r = root_sin_cos::<ANGLES>(a, b, c, second, TANGENT_TOLERANCE)
+            let r = root_sin_cos_within::<ANGLES>(a, b, c, second, TANGENT_TOLERANCE, double)
                 .map_err(|e| no_root(e, [a, b, c], squared_size(active), self.known[unknown]))?;
             if let (Some(x), Some(t)) = (known.get_mut(unknown), sc.get_mut(unknown)) {
                 *x = r[0];

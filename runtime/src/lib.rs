@@ -31,8 +31,8 @@ pub mod trig;
 
 pub use arm::{ArmFn, ArmPlan, ArmStep, Mirror, MAX_ARM_STEPS};
 pub use forward::{
-    ActivesFn, ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap, Poses,
-    FORWARD_CLOSURE_TOLERANCE, FORWARD_TANGENT_TOLERANCE,
+    vanishing, ActivesFn, ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap,
+    Poses, FORWARD_CLOSURE_TOLERANCE, FORWARD_TANGENT_TOLERANCE, VANISHING,
 };
 pub use inverse::{InversePlan, InverseStep, PoseCheck};
 pub use lanes::{Lanes, TransformLanesFn};
@@ -44,6 +44,7 @@ pub use solutions::{
 };
 pub use traits::{Chain, ForwardKinematics, InverseKinematics, Mechanism};
 pub use trig::{
-    atan2, root_sin_cos, roots_sin_cos, roots_sin_cos_fast, sin_cos, sin_cos_lanes, trig_roots,
-    wrap, NoRoot, TrigRoots, TANGENT_TOLERANCE,
+    atan2, root_sin_cos, root_sin_cos_within, roots_sin_cos, roots_sin_cos_fast,
+    roots_sin_cos_within, sin_cos, sin_cos_lanes, trig_roots, wrap, NoRoot, TrigRoots,
+    TANGENT_TOLERANCE,
 };

@@ -3,10 +3,12 @@
 //!
 //! Range reduction is Cody-Waite with three parts of pi/2 (exact for |x| < 2^20 pi/2); the
 //! kernels are fdlibm's minimax polynomials on [-pi/4, pi/4]. The result is within a few units
-//! in the last place of `f64::sin` and `f64::cos` for |x| < 10^6, stays finite beyond, and is
-//! NaN for NaN or infinite input.
+//! in the last place of `f64::sin` and `f64::cos` for |x| < 2^20 pi/2; a larger angle (rare:
+//! no joint turns a million radians) is reduced exactly by `f64::sin_cos` instead, and NaN or
+//! infinite input gives NaN.
 
-/// `(sin x, cos x)` with one range reduction and no branch (the quadrant selects by bit masks).
+/// `(sin x, cos x)` with one range reduction (the quadrant selects by bit masks), exact range
+/// reduction past `2^20 pi/2`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let ([s], [c]) = sin_cos_lanes([x]);
@@ -56,8 +58,35 @@ pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
         s[i] = f64::from_bits(((sr & !swap) | (cr & swap)) ^ sin_sign);
         c[i] = f64::from_bits(((cr & !swap) | (sr & swap)) ^ cos_sign);
     }
+    // past the exact reduction's range (one well-predicted test for all the lanes): the
+    // standard library's, which reduces any angle exactly
+    if x.iter().any(|v| past_exact_range(*v)) {
+        exactly_reduced(&x, &mut s, &mut c);
+    }
     (s, c)
 }
+
+/// The lanes of `x` past [`EXACT_REDUCTION`] (or NaN) by `f64::sin_cos`, out of line so that
+/// the common path stays small where it is inlined.
+#[cold]
+#[inline(never)]
+fn exactly_reduced<const N: usize>(x: &[f64; N], s: &mut [f64; N], c: &mut [f64; N]) {
+    for i in 0..N {
+        if past_exact_range(x[i]) {
+            (s[i], c[i]) = x[i].sin_cos();
+        }
+    }
+}
+
+/// Whether `x` is past [`EXACT_REDUCTION`] or NaN.
+#[inline(always)]
+fn past_exact_range(x: f64) -> bool {
+    x.is_nan() || x.abs() > EXACT_REDUCTION
+}
+
+/// The largest angle the three-part Cody-Waite reduction of [`sin_cos_lanes`] reduces
+/// exactly: `2^20 pi/2`.
+pub const EXACT_REDUCTION: f64 = 1_647_099.0;
 
 /// Why `a cos x + b sin x + c = 0` has no root to report.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -109,19 +138,34 @@ struct Solvable {
 /// as the single-branch solve is a hot path.
 #[inline(always)]
 fn solvable(a: f64, b: f64, c: f64, tangent: f64) -> Result<Solvable, NoRoot> {
+    solvable_within(a, b, c, tangent, 0.0)
+}
+
+/// [`solvable`] with `r^2 - c^2` at most `double` (its rounding) taken for zero: the two
+/// roots are then the double root, exactly.
+#[inline(always)]
+fn solvable_within(a: f64, b: f64, c: f64, tangent: f64, double: f64) -> Result<Solvable, NoRoot> {
     let (r2, c2) = (a * a + b * b, c * c);
     // squares within range (NaN fails the test too): the common case
     if !((f64::MIN_POSITIVE..=1e300).contains(&r2) && c2 <= 1e300) {
-        let (a, b, c) = rescaled(a, b, c)?;
-        return feasible(a, b, c, a * a + b * b, tangent);
+        let (m, (a, b, c)) = rescaled(a, b, c)?;
+        let mut e = feasible(a, b, c, a * a + b * b, tangent)?;
+        if e.r2 - e.c * e.c <= double / (m * m) {
+            e.d = 0.0;
+        }
+        return Ok(e);
     }
-    feasible(a, b, c, r2, tangent)
+    let mut e = feasible(a, b, c, r2, tangent)?;
+    if r2 - c2 <= double {
+        e.d = 0.0;
+    }
+    Ok(e)
 }
 
 /// Coefficients whose squares leave the range of `f64`, divided by the largest, so that huge
 /// or tiny (but finite) ones keep their roots; or why there are none.
 #[cold]
-fn rescaled(a: f64, b: f64, c: f64) -> Result<(f64, f64, f64), NoRoot> {
+fn rescaled(a: f64, b: f64, c: f64) -> Result<(f64, (f64, f64, f64)), NoRoot> {
     let m = a.abs().max(b.abs()).max(c.abs());
     if !m.is_finite() || a.is_nan() || b.is_nan() || c.is_nan() || m == 0.0 {
         return Err(NoRoot::Degenerate);
@@ -133,7 +177,7 @@ fn rescaled(a: f64, b: f64, c: f64) -> Result<(f64, f64, f64), NoRoot> {
     }
     // `a`, `b` too small beside `c` to square: `r^2` rounds to zero and the test below
     // finds the equation infeasible
-    Ok((a, b, c))
+    Ok((m, (a, b, c)))
 }
 
 /// The feasibility test `c^2 <= (1 + tangent)^2 r^2`, then `d`.
@@ -171,7 +215,22 @@ fn root_pair(e: &Solvable) -> [[f64; 2]; 2] {
 /// ([`TANGENT_TOLERANCE`]).
 #[inline]
 pub fn roots_sin_cos(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64; 3]; 2], NoRoot> {
-    let [[s0, c0], [s1, c1]] = root_pair(&solvable(a, b, c, tangent)?);
+    roots_sin_cos_within(a, b, c, tangent, 0.0)
+}
+
+/// [`roots_sin_cos`] with `r^2 - c^2` at most `double` taken for zero: a discriminant within
+/// its rounding of zero is a double root, whose sine and cosine (`-b c / r^2`, `-a c / r^2`)
+/// are then exact where the equation is (`cos x = 0` at `x = pi/2`, not `1e-8`), so that a
+/// later step the root makes singular sees it singular.
+#[inline]
+pub fn roots_sin_cos_within(
+    a: f64,
+    b: f64,
+    c: f64,
+    tangent: f64,
+    double: f64,
+) -> Result<[[f64; 3]; 2], NoRoot> {
+    let [[s0, c0], [s1, c1]] = root_pair(&solvable_within(a, b, c, tangent, double)?);
     Ok([[s0.atan2(c0), s0, c0], [s1.atan2(c1), s1, c1]])
 }
 
@@ -207,7 +266,21 @@ pub fn root_sin_cos<const ANGLE: bool>(
     second: bool,
     tangent: f64,
 ) -> Result<[f64; 3], NoRoot> {
-    let Solvable { a, b, c, r2, d } = solvable(a, b, c, tangent)?;
+    root_sin_cos_within::<ANGLE>(a, b, c, second, tangent, 0.0)
+}
+
+/// [`root_sin_cos`] with `r^2 - c^2` at most `double` (its rounding: see
+/// [`roots_sin_cos_within`]) taken for zero.
+#[inline]
+pub fn root_sin_cos_within<const ANGLE: bool>(
+    a: f64,
+    b: f64,
+    c: f64,
+    second: bool,
+    tangent: f64,
+    double: f64,
+) -> Result<[f64; 3], NoRoot> {
+    let Solvable { a, b, c, r2, d } = solvable_within(a, b, c, tangent, double)?;
     let inv = 1.0 / r2;
     let sign = if second { -1.0 } else { 1.0 };
     let (sin, cos) = ((-b * c + sign * a * d) * inv, (-a * c - sign * b * d) * inv);

@@ -333,13 +333,13 @@ fn operation_counts() {
 }
 
 dh_chain! {
-    // One revolute joint: the transform holds cos q and sin q from the emitted `sin_cos`.
+    // One revolute joint: the transform holds cos q1 and sin q1 from the emitted `sin_cos`.
     chain OneJoint {
         convention: distal;
         columns: theta, d, a, alpha;
-        joints { revolute q; }
+        joints { revolute q1; }
         table {
-            q, 0, 1, 0;
+            q1, 0, 1, 0;
         }
     }
 }

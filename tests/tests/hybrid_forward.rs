@@ -68,7 +68,7 @@ fn all_16_rows_of_table_iii() {
             known[*i] = a;
         }
         for (step, unknown) in Hybrid::FORWARD_STEPS.iter().zip(Hybrid::FORWARD_UNKNOWNS) {
-            let [a, b, c] = step(&known, &p);
+            let [a, b, c, ..] = step(&known, &p);
             let x = known[unknown];
             assert!((a * x.cos() + b * x.sin() + c).abs() < 1e-9 * (a.abs() + b.abs() + c.abs()));
         }
@@ -177,7 +177,7 @@ fn only_the_corrected_q3_reproduces_table_iii() {
         known[*i] = a;
     }
     known[0] = theta1;
-    let [_, k2, k3] = Hybrid::FORWARD_STEPS[1](&known, &p);
+    let [_, k2, k3, ..] = Hybrid::FORWARD_STEPS[1](&known, &p);
     let printed_k1 = -3.0 * h1 * b3x * (PI / 3.0).cos() * c1 + 3.0 * h1 * b3z;
     let corrected_k1 = printed_k1 - 3.0 * h1 * b3z + 3.0 * h1 * b3z * s2;
     let hits = |k1: f64| match trig_roots(k1, k2, k3) {

@@ -57,7 +57,7 @@ fn well_conditioned(q: &[f64; 6], active: &[f64; 6], p: &HybridParams) -> bool {
         known[*i] = *a;
     }
     Hybrid::FORWARD_STEPS.iter().all(|step| {
-        let [a, b, c] = step(&known, p);
+        let [a, b, c, ..] = step(&known, p);
         let r2 = a * a + b * b;
         r2 - c * c > 1e-3 * r2
     })

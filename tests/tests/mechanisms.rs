@@ -13,7 +13,7 @@ use tests::round_trip::{round_trip, Rng};
 /// Whether every forward step is well conditioned (`a^2 + b^2` not small against `c^2`), so
 /// that 1e-9 is a fair demand on its roots.
 /// A generated forward step function.
-type Step<P, const K: usize> = fn(&[f64; K], &P) -> [f64; 3];
+type Step<P, const K: usize> = fn(&[f64; K], &P) -> [f64; 6];
 
 fn conditioned<const K: usize, P>(
     steps: &[Step<P, K>],
@@ -28,7 +28,7 @@ fn conditioned<const K: usize, P>(
         known[*i] = *a;
     }
     steps.iter().all(|step| {
-        let [a, b, c] = step(&known, p);
+        let [a, b, c, ..] = step(&known, p);
         let r2 = a * a + b * b;
         r2 - c * c > 1e-3 * r2
     })

@@ -65,4 +65,4 @@ pub use self::factoring::factor::{factor, gcd, Factorization};
 pub use self::factoring::trig_factor::{factor_trig, factor_trig_within, TRIG_FACTOR_WORK};
 pub use self::io::display::display;
 pub(crate) use self::io::display::{checked_display, display_to_check, Shown};
-pub use self::io::parse::{parse, position, ParseError, ParseOptions, SymbolTable};
+pub use self::io::parse::{is_pi_name, parse, position, ParseError, ParseOptions, SymbolTable};

@@ -105,6 +105,32 @@ fn cell_joint(
     Ok(found)
 }
 
+/// The constant part of an angle cell (`+-q + c`, or a constant) from its exact value, reduced
+/// modulo `2 pi` before it is rounded: `r pi + s` with rationals `r` and `s` (a large `s`
+/// keeps its fraction of a turn); `None` where the cell holds a parameter or another constant.
+fn angle_value(cell: &Expr, joints: &[Symbol]) -> Option<f64> {
+    let p = canonical(cell).ok()?;
+    let pi = crate::cas::AtomId::of(crate::cas::Atom::Pi);
+    let joint_atoms: Vec<_> = joints.iter().flat_map(|j| Poly::sym(j).atoms()).collect();
+    let (mut of_pi, mut rest) = (crate::cas::Q::from_i64(0), crate::cas::Q::from_i64(0));
+    for (m, q) in p.terms() {
+        match m.factors() {
+            [] => rest = &rest + q,
+            [(a, 1)] if *a == pi => of_pi = &of_pi + q,
+            [(a, 1)] if joint_atoms.contains(a) => {}
+            _ => return None,
+        }
+    }
+    // r pi with r reduced modulo 2, exactly
+    let two = crate::cas::Q::from_i64(2);
+    let turns = (&of_pi / &two).floor();
+    let r = &of_pi - &(&turns * &two);
+    Some(
+        crate::cas::number::to_f64(&r) * std::f64::consts::PI
+            + crate::cas::number::reduced_angle(&rest),
+    )
+}
+
 /// The parameters' declared defaults: the values the numeric tree is built at.
 fn defaults(decl: &ChainDecl) -> HashMap<Symbol, f64> {
     decl.parameters
@@ -160,7 +186,11 @@ pub fn tree(decl: &ChainDecl) -> Result<Tree, String> {
                     ],
                 };
                 for (cell, rotation, axis) in factors {
-                    let c = value(cell)?;
+                    let c = if rotation {
+                        angle_value(cell, &symbols).map_or_else(|| value(cell), Ok)?
+                    } else {
+                        value(cell)?
+                    };
                     let constant = if rotation {
                         rot(axis, c)
                     } else {

@@ -4,7 +4,7 @@
 use super::dag::Dag;
 use super::items::{op_constants, Emitted};
 use super::rust::{function, function_and_sc, lit, string_literal, to_literals, Function, Shape};
-use crate::cas::CasError;
+use crate::cas::{CasError, Expr, Func, Poly, Symbol, SymbolKind};
 use crate::model::{formula, Mechanism};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -32,16 +32,24 @@ fn forward_step_items(
     let mut step_text = Vec::new();
     let mut step_latex = Vec::new();
     for (k, step) in m.forward.iter().enumerate() {
-        let (dag, nodes) = Dag::of_polys(known, step.coefficients.iter())?;
+        let (mut dag, mut nodes) = Dag::of_polys(known, step.coefficients.iter())?;
+        for p in step.coefficients.iter().take(3) {
+            let e = noise(p, known)?;
+            nodes.push(dag.expr(&e)?);
+        }
         let fname = format!("forward_step_{}", k + 1);
         ops.push((fname.clone(), dag.ops(&nodes)));
         let doc = format!(
-            "`[a, b, c]` of `a cos {x} + b sin {x} + c = 0`, step {} of the forward solution \
-             (`q` holds the values of `KNOWN`; only the actives and earlier unknowns are read).",
+            "`[a, b, c, na, nb, nc]` of `a cos {x} + b sin {x} + c = 0`, step {} of the forward \
+             solution (`q` holds the values of `KNOWN`; only the actives and earlier unknowns \
+             are read), with `na`, `nb`, `nc` the sizes their rounding is judged by: the sum of \
+             their terms' sizes and of each angle's size times their derivative in it, so that \
+             `a` and `b` within `16 eps` of them vanish (a singular configuration the inputs \
+             round to, as `theta = pi/2` rounds `cos theta` to `6e-17`).",
             k + 1,
             x = step.unknown.name()
         );
-        let f = Function::new((known.len(), params), &fname, &doc, &nodes, Shape::Array(3));
+        let f = Function::new((known.len(), params), &fname, &doc, &nodes, Shape::Array(6));
         step_fns.extend(function_and_sc(&dag, &f));
         step_names.push(format_ident!("{}", fname));
         step_names_sc.push(format_ident!("{}_sc", fname));
@@ -58,6 +66,32 @@ fn forward_step_items(
         text: step_text,
         latex: step_latex,
     })
+}
+
+/// The size the rounding of `p` (over the known values) is judged by: `sum |term|` plus, for
+/// each angle `x` it involves, `|x| |dp/dx|`: an angle rounded by one unit in its last place
+/// moves `p` by about `eps` times that, which at a zero of `cos x` (`x = pi/2` in `f64`) is
+/// the whole of the value.
+fn noise(p: &Poly, known: &[Symbol]) -> Result<Expr, CasError> {
+    let abs = |e: Expr| Expr::call(Func::Abs, vec![e]);
+    let mut sum = Vec::new();
+    for (m, q) in p.terms() {
+        let mut factors = vec![Expr::num(q.abs())];
+        for &(a, e) in m.factors() {
+            factors.push(abs(a.to_expr()).pow(i64::from(e)));
+        }
+        sum.push(Expr::mul_all(factors));
+    }
+    for x in known
+        .iter()
+        .filter(|x| x.kind() == SymbolKind::Revolute && p.involves(x))
+    {
+        let d = p.diff(x)?;
+        if !d.is_zero() {
+            sum.push(abs(Expr::sym(x)) * abs(d.to_expr()));
+        }
+    }
+    Ok(Expr::add_all(sum))
 }
 
 /// `constraints` (over the known values) and `leg_squared` (over the joints) with its `_sc`
@@ -334,10 +368,10 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
             pub const FORWARD_TEXT: [&'static str; #stn] = [#(#step_text),*];
             /// The forward steps in order (see `FORWARD_UNKNOWNS`).
             #[allow(clippy::type_complexity)]
-            pub const FORWARD_STEPS: [fn(&[f64; #kn], &#params) -> [f64; 3]; #sn] = [#(Self::#step_names),*];
+            pub const FORWARD_STEPS: [fn(&[f64; #kn], &#params) -> [f64; 6]; #sn] = [#(Self::#step_names),*];
             /// The same with the sines and cosines of the known values given.
             #[allow(clippy::type_complexity)]
-            pub const FORWARD_STEPS_SC: [fn(&[f64; #kn], &[[f64; 2]; #kn], &#params) -> [f64; 3]; #sn] = [#(Self::#step_names_sc),*];
+            pub const FORWARD_STEPS_SC: [fn(&[f64; #kn], &[[f64; 2]; #kn], &#params) -> [f64; 6]; #sn] = [#(Self::#step_names_sc),*];
             #(#step_fns)*
             #constraints_fn
             #(#leg_squared_fn)*

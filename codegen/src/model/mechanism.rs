@@ -318,6 +318,20 @@ fn forward_steps(
         known.push(x);
         out.push(step_out);
     }
+    // a declared forward solution determines every joint the actives do not
+    if let Some(first) = decl.forward.first() {
+        if let Some(j) = decl.joints.iter().find(|j| !known.contains(&j.symbol)) {
+            return Err((
+                first.unknown.offset,
+                CasError::Unsupported(format!(
+                    "the forward solution does not determine joint `{}`: add a step \
+                     `{} from LEG;` (a joint no step determines has no value)",
+                    j.symbol.name(),
+                    j.symbol.name()
+                )),
+            ));
+        }
+    }
     Ok(out)
 }
 

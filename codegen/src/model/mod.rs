@@ -14,9 +14,9 @@ pub use arm_inverse::{
 pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain};
 pub use decl::limits;
 pub use decl::{
-    parse_declaration, parse_declaration_with, read_relative_to, ChainDecl, Column, DeclError,
-    Declaration, FileLoader, InverseSource, InverseStepDecl, Joint, Param, Row, Spanned,
-    UrdfOrigin, TWIST_ROWS,
+    parse_declaration, parse_declaration_with, read_regular_file, read_relative_to, ChainDecl,
+    Column, DeclError, Declaration, FileLoader, Folder, InverseSource, InverseStepDecl, Joint,
+    Param, Row, Spanned, UrdfOrigin, MAX_FILE, TWIST_ROWS,
 };
 pub use decl::{urdf_chain, UrdfChain};
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};

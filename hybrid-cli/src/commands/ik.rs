@@ -32,7 +32,7 @@ pub struct Args {
     pub limits: Option<String>,
     /// Accept a rotation whose `R^T R` is off the identity by up to this (a pose printed
     /// to a few digits); the default is 1e-6.
-    #[arg(long, default_value_t = dh_runtime::RIGID_TOLERANCE, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = dh_runtime::RIGID_TOLERANCE, allow_hyphen_values = true)]
     pub rigid_tolerance: f64,
     /// Replace the rotation by the nearest rotation matrix (and say how far it moved)
     /// before solving, for a pose printed to a few digits.
@@ -124,16 +124,37 @@ struct IkRequest<'a> {
     json: bool,
 }
 
+/// How far from 1 a singular value of a rotation `--orthonormalize` replaces may be: a
+/// matrix that far from orthogonal is not a rotation printed to a few digits.
+const NEAR_ROTATION: f64 = 0.1;
+
 /// The nearest rotation matrix to `t`'s rotation (`U V^T` of its singular value
-/// decomposition), and how far the entries moved; a reflection is refused.
+/// decomposition), and how far the entries moved; a reflection, and a matrix whose singular
+/// values are not all within [`NEAR_ROTATION`] of 1, are refused.
 fn orthonormalized(
     t: &dh_runtime::nalgebra::Matrix4<f64>,
 ) -> Result<(dh_runtime::nalgebra::Matrix4<f64>, f64), String> {
     use dh_runtime::nalgebra::Matrix3;
     let r: Matrix3<f64> = t.fixed_view::<3, 3>(0, 0).into();
-    let svd = r.svd(true, true);
+    let svd = r
+        .try_svd(true, true, f64::EPSILON, 1000)
+        .filter(|svd| svd.singular_values.iter().all(|s| s.is_finite()));
+    let Some(svd) = svd else {
+        return Err("the rotation has no singular value decomposition".into());
+    };
+    if let Some(s) = svd
+        .singular_values
+        .iter()
+        .find(|s| (*s - 1.0).abs() > NEAR_ROTATION)
+    {
+        return Err(format!(
+            "the rotation is not near a rotation: a singular value is {s:.3e}, where a rotation's \
+             are 1 (--orthonormalize replaces a matrix whose singular values are within \
+             {NEAR_ROTATION} of 1)"
+        ));
+    }
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-        return Err("the rotation has no singular value decomposition (a non-finite entry)".into());
+        return Err("the rotation has no singular value decomposition".into());
     };
     let nearest = u * v_t;
     if nearest.determinant() < 0.0 {

@@ -50,3 +50,23 @@ pub(crate) fn rows(t: &dh_runtime::nalgebra::Matrix4<f64>) -> Value {
         .map(|r| (0..4).map(|c| t[(r, c)]).collect::<Vec<f64>>())
         .collect::<Vec<_>>())
 }
+
+/// `x` for a caption: `digits` decimals, or in exponent form from a million up (a value of
+/// `1e100` is not 101 digits).
+pub(crate) fn short(x: f64, digits: usize) -> String {
+    if x.abs() >= 1e6 {
+        format!("{x:.digits$e}")
+    } else {
+        format!("{x:.digits$}")
+    }
+}
+
+/// A number as JSON: an infinity as the string `"Infinity"` (JSON has no such number, and
+/// `null` means undefined), NaN as `null`.
+pub(crate) fn number_json(x: f64) -> Value {
+    match x {
+        f64::INFINITY => json!("Infinity"),
+        f64::NEG_INFINITY => json!("-Infinity"),
+        x => json!(x),
+    }
+}

@@ -13,7 +13,7 @@ use std::io::Write;
 #[derive(clap::Args)]
 pub struct Args {
     /// Parameters range over ±spread around Eq. 68.
-    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.3, allow_hyphen_values = true)]
     pub spread: f64,
     /// Grid values per parameter.
     #[arg(long, default_value_t = 11)]

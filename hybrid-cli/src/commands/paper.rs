@@ -3,7 +3,7 @@
 use super::fk::print_forward;
 use super::ik::print_inverse;
 use super::optimize::{optimize, progress_bar};
-use super::trajectory::trajectory_command;
+use super::trajectory::stage_trajectory;
 use super::SECTION_5_3;
 use crate::stdout::say;
 use crate::{output, plot};
@@ -45,11 +45,14 @@ fn paper(out: &Path) -> Result<(), String> {
     singularity_figures(&mut figure, &p)?;
     manipulability_figures(&mut figure, &p, &best.params)?;
     figure.bar.finish_and_clear();
-    let files = staging.commit()?;
-    // the trajectory writes its own CSV and Fig. 8
-    let mut all = files;
+    // the trajectory's CSV and Fig. 8 with the rest: everything is written, or nothing
     let (distance, speed, rate) = SECTION_5_3;
-    all.extend(trajectory_command(out, distance, speed, rate, None)?);
+    let before = staging.len();
+    stage_trajectory(&mut staging, distance, speed, rate, None)?;
+    let all = staging.commit()?;
+    for f in &all[before.min(all.len())..] {
+        say!("  wrote {}", f.display());
+    }
     say!("Figures:");
     for f in all
         .iter()

@@ -1,7 +1,7 @@
 //! `hybrid show`: a picture or an animation of the manipulator.
 
 use super::trajectory::motion;
-use super::SECTION_5_3;
+use super::{short, SECTION_5_3};
 use crate::stdout::say;
 use crate::{input, output, plot, scene};
 use article::designs::EQ69_ACTIVE as EQ_69;
@@ -167,8 +167,13 @@ fn show_command(out: &Path, r: &ShowRequest) -> Result<(), String> {
             return Err("the joints must be finite".into());
         }
         let caption = format!(
-            "{what}: theta1..5 = {:.3} {:.3} {:.3} {:.3} {:.3} rad, L4 = {:.2} cm",
-            q[0], q[1], q[2], q[3], q[4], q[5]
+            "{what}: theta1..5 = {} rad, L4 = {} cm",
+            q[..5]
+                .iter()
+                .map(|&x| short(x, 3))
+                .collect::<Vec<_>>()
+                .join(" "),
+            short(q[5], 2)
         );
         scene::picture(&path, &scene::Scene::at(&q, &p), r.view, &caption)?;
     }

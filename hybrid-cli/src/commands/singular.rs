@@ -21,7 +21,7 @@ pub struct Args {
     #[arg(long)]
     pub params: Option<String>,
     /// A factor within this of zero vanishes (in its own units, cm^degree).
-    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
     pub tol: f64,
     /// Print JSON (the fields the README documents) instead of text.
     #[arg(long)]
@@ -61,6 +61,9 @@ struct SingularReport {
     tol: f64,
 }
 
+/// The most sweeps of the SVD behind the condition number (it converges in a few dozen).
+const SVD_SWEEPS: usize = 1000;
+
 /// The report at the joints `q` (`key=value` text), factors within `tol` vanishing.
 fn singular_report(q: &str, params: Option<&str>, tol: f64) -> Result<SingularReport, String> {
     if !(tol >= 0.0 && tol.is_finite()) {
@@ -76,14 +79,25 @@ fn singular_report(q: &str, params: Option<&str>, tol: f64) -> Result<SingularRe
         SingularityKind::C => "C",
     });
     // the velocity transmission: undefined where J_p is singular (type A)
-    let velocity = article::analysis::j_eq(&q, &active, &p).ok().map(|j| {
-        let s = j.svd(false, false).singular_values;
-        let (hi, lo) = (s.max(), s.min());
-        (
-            j.determinant(),
-            if lo > 0.0 { hi / lo } else { f64::INFINITY },
-        )
-    });
+    // (the singular values in a bounded number of sweeps: an SVD that does not converge, on
+    // entries near the ends of `f64`'s range, is no condition number rather than a hang)
+    let velocity = article::analysis::j_eq(&q, &active, &p)
+        .ok()
+        .filter(|j| j.iter().all(|x| x.is_finite()))
+        .map(|j| {
+            let condition = j
+                .try_svd(false, false, f64::EPSILON, SVD_SWEEPS)
+                .map(|svd| {
+                    let s = svd.singular_values;
+                    let (hi, lo) = (s.max(), s.min());
+                    if lo > 0.0 {
+                        hi / lo
+                    } else {
+                        f64::INFINITY
+                    }
+                });
+            (j.determinant(), condition.unwrap_or(f64::NAN))
+        });
     let w_m = article::analysis::manipulability_si(&q, &active, &p).ok();
     Ok(SingularReport {
         r,
@@ -111,7 +125,8 @@ impl SingularReport {
             .map(|(l, v)| (l.to_string(), json!(v)))
             .collect();
         json!({"factors": factors, "legs": legs, "type": self.kind, "tolerance": self.tol,
-            "det_j_eq": self.velocity.map(|v| v.0), "condition_j_eq": self.velocity.map(|v| v.1),
+            "det_j_eq": self.velocity.map(|v| v.0),
+            "condition_j_eq": self.velocity.map(|v| super::number_json(v.1)),
             "w_m_si": self.w_m})
     }
 }

@@ -15,13 +15,13 @@ pub struct Args {
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// Perpendicular distance of the plane of motion from platform M, cm.
-    #[arg(long, default_value_t = super::SECTION_5_3.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = super::SECTION_5_3.0, allow_hyphen_values = true)]
     pub distance: f64,
     /// Speed along the path, cm/s.
-    #[arg(long, default_value_t = super::SECTION_5_3.1, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = super::SECTION_5_3.1, allow_hyphen_values = true)]
     pub speed: f64,
     /// Samples per second.
-    #[arg(long, default_value_t = super::SECTION_5_3.2, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = super::SECTION_5_3.2, allow_hyphen_values = true)]
     pub rate: f64,
     /// Active ranges, e.g. L2=30:80; a sample outside is reported with its time.
     #[arg(long)]
@@ -59,7 +59,7 @@ pub(crate) fn motion(
     })
 }
 
-/// Computes, verifies and writes the trajectory (CSV and Fig. 8) into `out`.
+/// Computes, verifies and writes the trajectory (CSV and Fig. 8) into `out`, all or nothing.
 pub(crate) fn trajectory_command(
     out: &Path,
     distance: f64,
@@ -67,12 +67,29 @@ pub(crate) fn trajectory_command(
     rate: f64,
     limits: Option<&str>,
 ) -> Result<Vec<PathBuf>, String> {
+    let mut staging = output::Staging::new(out)?;
+    stage_trajectory(&mut staging, distance, speed, rate, limits)?;
+    let files = staging.commit()?;
+    for f in &files {
+        say!("  wrote {}", f.display());
+    }
+    Ok(files)
+}
+
+/// Computes and verifies the trajectory, and stages its CSV and Fig. 8 in `staging` (written
+/// with the rest of what `staging` holds, or not at all).
+pub(crate) fn stage_trajectory(
+    staging: &mut output::Staging,
+    distance: f64,
+    speed: f64,
+    rate: f64,
+    limits: Option<&str>,
+) -> Result<(), String> {
     let limits = input::limits(limits)?;
     if !distance.is_finite() {
         return Err("--distance must be finite".into());
     }
     let p = HybridParams::default();
-    let mut staging = output::Staging::new(out)?;
     let samples = trajectory::follow(&motion(distance, speed, rate, &p)?, &p, limits)
         .map_err(|e| e.to_string())?;
     staging.write("trajectory.csv", trajectory::csv(&samples).as_bytes())?;
@@ -140,9 +157,5 @@ pub(crate) fn trajectory_command(
             );
         }
     }
-    let files = staging.commit()?;
-    for f in &files {
-        say!("  wrote {}", f.display());
-    }
-    Ok(files)
+    Ok(())
 }

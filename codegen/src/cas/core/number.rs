@@ -74,3 +74,50 @@ pub fn square_free_split(n: &BigInt) -> Option<(BigInt, Vec<u64>)> {
 pub fn to_f64(q: &Q) -> f64 {
     q.to_f64().unwrap_or(f64::NAN)
 }
+
+/// `round(pi 2^bits)`, by Machin's formula `pi = 16 atan(1/5) - 4 atan(1/239)` in fixed point
+/// (for reducing exact angles; error below one unit).
+pub fn pi_scaled(bits: u64) -> BigInt {
+    // 16 guard bits absorb the truncations of the series
+    let scale = BigInt::one() << (bits + 16);
+    let atan_inv = |x: u64| {
+        let x2 = BigInt::from(x * x);
+        let mut term = &scale / BigInt::from(x);
+        let mut sum = BigInt::zero();
+        let mut k = 0u64;
+        while !term.is_zero() {
+            let t = &term / BigInt::from(2 * k + 1);
+            if k.is_multiple_of(2) {
+                sum += t;
+            } else {
+                sum -= t;
+            }
+            term /= &x2;
+            k += 1;
+        }
+        sum
+    };
+    let pi = atan_inv(5) * 16 - atan_inv(239) * 4;
+    (pi + (BigInt::one() << 15)) >> 16
+}
+
+/// `q - 2 pi k` for the integer `k` nearest to `q / (2 pi)`, as the nearest `f64`: an exact
+/// angle reduced to `(-pi, pi]` before it is rounded, so a large one keeps its fraction of a
+/// turn (`10^16 + 0.3` rad is not `10^16` rad).
+pub fn reduced_angle(q: &Q) -> f64 {
+    let v = to_f64(q);
+    if v.abs() <= std::f64::consts::PI {
+        return v;
+    }
+    let (n, d) = (q.numer(), q.denom());
+    // enough bits for the integer part of the turns and 64 more for the fraction
+    let bits = n.bits().saturating_sub(d.bits()) + 80;
+    let two_pi = pi_scaled(bits) << 1;
+    // k = round(n 2^bits / (d 2 pi 2^bits))
+    let scaled = &n << bits;
+    let denom = &d * &two_pi;
+    let k = num_integer::Integer::div_floor(&(&scaled + (&denom >> 1)), &denom);
+    // (n 2^bits - k d 2 pi 2^bits) / (d 2^bits)
+    let rest = Q::new(scaled - k * denom, d << bits);
+    to_f64(&rest)
+}

@@ -43,6 +43,11 @@ pub struct SymbolTable {
 }
 
 /// Removes underscores and spells Greek letters out.
+/// Whether an expression reads `name` as `π` (`pi`, `p_i`, or the Greek letter written out).
+pub fn is_pi_name(name: &str) -> bool {
+    normalize(name) == "pi"
+}
+
 pub(crate) fn normalize(name: &str) -> String {
     let mut out = String::new();
     for ch in name.chars() {

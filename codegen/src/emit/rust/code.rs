@@ -180,14 +180,15 @@ fn push_decimal(out: &mut String, mut n: usize) {
     }
 }
 
-/// The words Rust takes as keywords in an identifier's place (Rust 2021's strict and reserved
-/// keywords and `_`): a name among them is written raw (`r#type`).
-const KEYWORDS: [&str; 52] = [
+/// The words Rust takes as keywords in an identifier's place (the strict and reserved
+/// keywords of every edition to 2024, with `gen`, and `_`): a name among them is written raw
+/// (`r#type`), which every edition reads as the name.
+const KEYWORDS: [&str; 53] = [
     "_", "abstract", "as", "async", "await", "become", "box", "break", "const", "continue",
     "crate", "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "if", "impl",
     "in", "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub", "ref",
     "return", "Self", "self", "static", "struct", "super", "trait", "true", "try", "type",
-    "typeof", "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
+    "typeof", "unsafe", "unsized", "use", "virtual", "where", "while", "yield", "gen",
 ];
 
 /// The keywords of [`KEYWORDS`] that cannot be raw either.
@@ -327,8 +328,10 @@ mod tests {
         assert_eq!(ident("_").to_string(), "__");
         assert_eq!(ident("a²").to_string(), "a__");
         assert_eq!(ident("1a").to_string(), "_1a_");
-        // as syn reads them: a keyword is refused as a plain identifier
-        for k in KEYWORDS {
+        assert_eq!(ident("gen").to_string(), "r#gen");
+        // as syn reads them: a keyword is refused as a plain identifier (`gen` is one from
+        // Rust 2024, which syn 2 does not know)
+        for k in KEYWORDS.iter().filter(|k| **k != "gen") {
             assert!(syn::parse_str::<syn::Ident>(k).is_err(), "{k}");
         }
         assert!(syn::parse_str::<syn::Ident>("union").is_ok());

@@ -178,11 +178,9 @@ fn trig_form_sampled(
         return Ok(None);
     }
     let sampled = [samples.eval(&c[0])?, samples.eval(&c[1])?];
-    let vanishes = sampled[0]
-        .values
-        .iter()
-        .zip(&sampled[1].values)
-        .all(|(a, b)| a.abs() + b.abs() < 1e-9);
+    let [a, b] = &sampled;
+    let vanishes = (0..a.values.len())
+        .all(|k| a.values[k].abs() + b.values[k].abs() <= poses::tolerance(a.size[k] + b.size[k]));
     Ok((!vanishes).then_some(TrigForm {
         coefficients: c,
         sampled,
@@ -248,8 +246,7 @@ fn polynomial_step(
         let cost = size(&c);
         let lead = c.last().cloned().unwrap_or_else(Poly::zero);
         let values = samples.eval(&lead)?;
-        let size: Vec<f64> = values.values.iter().map(|x| x.abs()).collect();
-        let b = behaviour(&values, &size, |_| usize::MAX);
+        let b = behaviour(&values, &values.size, |_| usize::MAX);
         if b.zero {
             continue;
         }

@@ -173,6 +173,7 @@ impl Samples {
     pub(super) fn eval(&mut self, p: &Poly) -> Result<Sampled, CasError> {
         let n = self.values.len();
         let mut sum = vec![0.0; n];
+        let mut size = vec![0.0; n];
         let mut term = vec![0.0; n];
         for (mono, q) in p.terms() {
             term.fill(to_f64(q));
@@ -188,12 +189,14 @@ impl Samples {
                     }
                 }
             }
-            for (s, t) in sum.iter_mut().zip(&term) {
+            for ((s, z), t) in sum.iter_mut().zip(size.iter_mut()).zip(&term) {
                 *s += t;
+                *z += t.abs();
             }
         }
         Ok(Sampled {
             values: sum,
+            size,
             variants: self.variants,
         })
     }
@@ -204,6 +207,9 @@ impl Samples {
 #[derive(Clone)]
 pub(super) struct Sampled {
     pub(super) values: Vec<f64>,
+    /// The sum of the sizes of its terms at each point: its rounding is relative to these,
+    /// since cancellation leaves round-off of their size, not of the value's.
+    pub(super) size: Vec<f64>,
     pub(super) variants: usize,
 }
 
@@ -216,9 +222,11 @@ pub(super) struct Behaviour {
 }
 
 /// The tolerance a value made of terms of size `scale` is judged to: relative to its terms,
-/// since cancellation leaves round-off of their size, not of the value's.
-fn tolerance(scale: f64) -> f64 {
-    1e-9 * (1.0 + scale)
+/// since cancellation leaves round-off of their size, not of the value's; and nothing
+/// absolute, so that an arm judged at lengths in metres is judged the same in nanometres or
+/// light years.
+pub(super) fn tolerance(scale: f64) -> f64 {
+    1e-9 * scale
 }
 
 /// `values` with `scale` the size of the terms it was made of, at the same points; `most` as
@@ -273,6 +281,7 @@ pub(super) fn pair_behaviour(
     most: impl Fn(bool) -> usize,
 ) -> Behaviour {
     let n = det.values.len();
+    let sizes = (&a1.size[..n], &b1.size[..n], &a2.size[..n], &b2.size[..n]);
     let (a1, b1, a2, b2) = (
         &a1.values[..n],
         &b1.values[..n],
@@ -282,10 +291,11 @@ pub(super) fn pair_behaviour(
     let (d, t) = (&mut det.values[..n], &mut tol[..n]);
     // the values and tolerances first, in a loop without branches (it vectorizes), then the
     // tests, which mostly fail within a few points
+    let (sa1, sb1, sa2, sb2) = sizes;
     for k in 0..n {
-        let (p, q) = (a1[k] * b2[k], a2[k] * b1[k]);
-        d[k] = p - q;
-        t[k] = tolerance(p.abs() + q.abs());
+        d[k] = a1[k] * b2[k] - a2[k] * b1[k];
+        // each product's rounding: its factors' sizes, not their values
+        t[k] = tolerance(sa1[k] * sb2[k] + sa2[k] * sb1[k]);
     }
     let first = d.first().copied().unwrap_or(0.0);
     let zero = d.iter().zip(t.iter()).all(|(v, tk)| v.abs() <= *tk);

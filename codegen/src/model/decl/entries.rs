@@ -193,6 +193,7 @@ impl Parser<'_> {
             table,
             roles,
             consts,
+            constant_names,
             parameters,
             ..
         } = raw;
@@ -212,10 +213,13 @@ impl Parser<'_> {
             let value = if self.peek() == &Tok::Punct('=') {
                 self.bump();
                 let e = self.expr(&SymbolTable::new(), &HashMap::new(), "a value")?;
+                // exact where the canonical form is a number, else the expression's value
+                // (`abs(-1)`, `sqrt(sqrt(2))`, whose canonical forms hold opaque atoms)
                 let v = canonical(&e)
                     .ok()
-                    .filter(|p| p.is_constant() || !p.has_opaque())
+                    .filter(|p| !p.has_opaque())
                     .and_then(|p| p.eval(&|_| None).ok())
+                    .or_else(|| e.eval(&|_| None).ok())
                     .filter(|v| v.is_finite());
                 match v {
                     Some(v) => Some((e, v)),
@@ -229,6 +233,9 @@ impl Parser<'_> {
             } else {
                 None
             };
+            if !is_param {
+                constant_names.push(n.clone());
+            }
             let sym = Symbol::constant(&n.value);
             if is_param {
                 table.insert(sym.clone());
@@ -317,14 +324,19 @@ impl Parser<'_> {
             if self.peek() == &Tok::Ident("frame".into()) {
                 self.bump();
                 let n = self.ident("a frame name")?;
-                if n.value == "base"
-                    || n.value == "end"
-                    || frames.iter().any(|(f, _)| f.value == n.value)
-                {
+                self.rust_name(&n)?;
+                // a frame names functions (`frame_f4u`) and constants (`FRAME_F4U_JOINTS`)
+                // by its lower and upper case: two frames must differ in both
+                let same = |f: &Spanned<String>| {
+                    f.value.to_lowercase() == n.value.to_lowercase()
+                        || f.value.to_uppercase() == n.value.to_uppercase()
+                };
+                if n.value == "base" || n.value == "end" || frames.iter().any(|(f, _)| same(f)) {
                     return Err(self.err_on(
                         &n,
                         format!(
-                            "frame `{}` is named twice (`base` and `end` are predefined)",
+                            "frame `{}` is named twice, up to case (`base` and `end` are \
+                             predefined)",
                             n.value
                         ),
                     ));

@@ -42,8 +42,21 @@ impl Parser<'_> {
             forward_raw,
             inverse_raw,
             inverse_requested,
+            constant_names,
             ..
         } = raw;
+        let declared: Vec<Spanned<String>> = parameters
+            .iter()
+            .map(|p| (p.symbol.name(), p.offset))
+            .chain(joints.iter().map(|j| (j.symbol.name(), j.offset)))
+            .chain(legs.iter().map(|l| (l.length.name(), l.offset)))
+            .map(|(value, offset)| Spanned {
+                value: value.to_string(),
+                offset,
+            })
+            .chain(constant_names)
+            .collect();
+        self.check_names(&name, &declared)?;
         let required = self.required(&name, convention, columns, rows, &joints)?;
         self.check_sizes(&name, &joints, &required.rows)?;
         let rows = in_column_order(required.rows, &required.columns);
@@ -82,6 +95,31 @@ impl Parser<'_> {
             limits: None,
             urdf: None,
         })
+    }
+
+    /// No declared name is the chain's own (a `let` of it would be a pattern of the chain's
+    /// type) or the name the generated code gives the sine or cosine of a joint or parameter.
+    fn check_names(
+        &self,
+        chain: &Spanned<String>,
+        declared: &[Spanned<String>],
+    ) -> Result<(), DeclError> {
+        let inputs: Vec<&str> = declared.iter().map(|n| n.value.as_str()).collect();
+        for n in declared {
+            if n.value == chain.value || n.value == format!("{}Params", chain.value) {
+                return Err(self.err_on(
+                    n,
+                    format!(
+                        "`{}` names the chain's generated type; choose another name",
+                        n.value
+                    ),
+                ));
+            }
+            if let Some(why) = super::names::clashes_with_trig(&n.value, &inputs) {
+                return Err(self.err_on(n, why));
+            }
+        }
+        Ok(())
     }
 
     /// The convention, the columns, the table and at least one joint, or an error at the

@@ -24,14 +24,16 @@ mod entries;
 mod files;
 mod lex;
 mod lower;
+mod names;
 mod parse;
 mod urdf;
+mod xml_depth;
 
 pub use ast::{
     ChainDecl, Column, DeclError, Declaration, InverseSource, InverseStepDecl, Joint, Param, Row,
     SolveStep, Spanned, UrdfOrigin, TWIST_ROWS,
 };
-pub use files::{read_relative_to, FileLoader};
+pub use files::{read_regular_file, read_relative_to, FileLoader, Folder, MAX_FILE};
 pub use urdf::{urdf_chain, UrdfChain};
 
 use lex::{lex, Tok};
@@ -49,6 +51,8 @@ pub mod limits {
     /// The work budget (term products) of the search for an arm's closed-form inverse, within
     /// its chain's: an arm that does not fit has no inverse rather than no code.
     pub const MAX_ARM_INVERSE_WORK: u64 = 1_000_000;
+    /// Most joints (fixed ones included) on a URDF's path from the base link to the tip.
+    pub const MAX_URDF_PATH: usize = 256;
 }
 
 /// Parses a declaration; a URDF file it names is read relative to the current directory.
@@ -88,10 +92,16 @@ pub fn parse_declaration_with(src: &str, load: FileLoader<'_>) -> Result<Declara
             ));
         }
         let c = p.chain()?;
-        if chains.iter().any(|x| x.name.value == c.name.value) {
+        if let Some(x) = chains
+            .iter()
+            .find(|x| types_of(x).iter().any(|t| types_of(&c).contains(t)))
+        {
             return Err(p.err_on(
                 &c.name,
-                format!("chain `{}` is declared twice", c.name.value),
+                format!(
+                    "chain `{}` and chain `{}` would generate the same type",
+                    c.name.value, x.name.value
+                ),
             ));
         }
         chains.push(c);
@@ -99,5 +109,39 @@ pub fn parse_declaration_with(src: &str, load: FileLoader<'_>) -> Result<Declara
     if chains.is_empty() {
         return Err(error(src, 0, 1, "the declaration has no `chain`".into()));
     }
+    names_across_chains(&p, &chains)?;
     Ok(Declaration { chains })
+}
+
+/// The types a chain generates: `NAME` and `NAMEParams`.
+fn types_of(c: &ChainDecl) -> [String; 2] {
+    [c.name.value.clone(), format!("{}Params", c.name.value)]
+}
+
+/// No chain's joint, parameter or leg is named like a type another chain of the declaration
+/// generates (the generated items are siblings, so a `let` of it would be a pattern).
+fn names_across_chains(p: &Parser, chains: &[ChainDecl]) -> Result<(), DeclError> {
+    let types: Vec<[String; 2]> = chains.iter().map(types_of).collect();
+    for c in chains {
+        let names = (c.parameters.iter().map(|x| (x.symbol.name(), x.offset)))
+            .chain(c.joints.iter().map(|j| (j.symbol.name(), j.offset)))
+            .chain(c.legs.iter().map(|l| (l.length.name(), l.offset)));
+        for (name, offset) in names {
+            if let Some(owner) = chains
+                .iter()
+                .zip(&types)
+                .find(|(_, t)| t.iter().any(|t| t == name))
+            {
+                return Err(p.err_at(
+                    offset,
+                    name.len(),
+                    format!(
+                        "`{name}` names a type that chain `{}` generates; choose another name",
+                        owner.0.name.value
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }

@@ -10,9 +10,6 @@ use crate::cas::{canonical, parse, position, CasError, Expr, Symbol, SymbolTable
 use crate::kinematics::Convention;
 use std::collections::HashMap;
 
-/// Names Rust accepts in no identifier position, not even as raw identifiers.
-const RESERVED: [&str; 5] = ["self", "Self", "super", "crate", "_"];
-
 /// A [`DeclError`] at a byte range of the declaration text.
 pub(super) fn error(src: &str, offset: usize, len: usize, message: String) -> DeclError {
     let (line, column) = position(src, offset);
@@ -33,6 +30,8 @@ pub(super) struct RawChain {
     pub(super) table: SymbolTable,
     pub(super) roles: HashMap<String, Role>,
     pub(super) consts: HashMap<Symbol, Expr>,
+    /// The constants' names where they are declared.
+    pub(super) constant_names: Vec<Spanned<String>>,
     pub(super) parameters: Vec<Param>,
     pub(super) joints: Vec<Joint>,
     pub(super) rows: Option<Vec<RawRow>>,
@@ -204,7 +203,7 @@ impl<'a> Parser<'a> {
 
     pub(super) fn chain(&mut self) -> Result<ChainDecl, DeclError> {
         let name = self.ident("the chain's name")?;
-        self.rust_name(&name)?;
+        self.chain_name(&name)?;
         self.punct('{')?;
         if self.peek() == &Tok::Ident("urdf".into()) {
             return self.urdf_chain(name);
@@ -269,20 +268,20 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    /// An error at `n` when it cannot name a Rust item or binding: the generated code uses
-    /// every declared name as an identifier, and `self`, `Self`, `super`, `crate` and `_`
-    /// cannot be one, even raw.
+    /// An error at `n` when it cannot name a parameter, constant, joint, leg, point or frame
+    /// (see `names`).
     pub(super) fn rust_name(&self, n: &Spanned<String>) -> Result<(), DeclError> {
-        if RESERVED.contains(&n.value.as_str()) {
-            return Err(self.err_on(
-                n,
-                format!(
-                    "`{}` is reserved in Rust and cannot name anything in a declaration; \
-                     choose another name",
-                    n.value
-                ),
-            ));
+        match super::names::refused(&n.value) {
+            Some(why) => Err(self.err_on(n, why)),
+            None => Ok(()),
         }
-        Ok(())
+    }
+
+    /// An error at `n` when it cannot name a chain (see `names`).
+    pub(super) fn chain_name(&self, n: &Spanned<String>) -> Result<(), DeclError> {
+        match super::names::refused_chain(&n.value) {
+            Some(why) => Err(self.err_on(n, why)),
+            None => Ok(()),
+        }
     }
 }

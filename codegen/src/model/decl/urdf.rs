@@ -308,7 +308,8 @@ fn axis_frame(
 }
 
 /// The name a URDF joint gets in the chain: its own where it is an identifier, else with each
-/// other character replaced by `_` (and `j_` before a leading digit or a reserved word).
+/// other character replaced by `_` (and `j_` before a leading digit or a name a declaration
+/// cannot give).
 fn joint_name(name: &str) -> String {
     let mut s: String = name
         .chars()
@@ -322,7 +323,7 @@ fn joint_name(name: &str) -> String {
         .collect();
     if s.is_empty()
         || s.starts_with(|c: char| c.is_ascii_digit())
-        || ["self", "Self", "super", "crate", "_", "pi"].contains(&s.as_str())
+        || super::names::refused(&s).is_some()
     {
         s = format!("j_{s}");
     }
@@ -338,9 +339,17 @@ pub fn urdf_chain(
     snap: Option<f64>,
     offset: usize,
 ) -> Result<UrdfChain, String> {
+    super::xml_depth::check_depth(urdf)?;
     let robot =
         urdf_rs::read_from_string(urdf).map_err(|e| format!("the URDF does not read: {e}"))?;
     let path = joint_path(&robot, base, tip)?;
+    if path.len() > limits::MAX_URDF_PATH {
+        return Err(format!(
+            "the path from `{base}` to `{tip}` has {} joints; a chain reads at most {}",
+            path.len(),
+            limits::MAX_URDF_PATH
+        ));
+    }
     let mut snaps = Vec::new();
     let mut pending = identity();
     let mut out = UrdfChain {
