@@ -378,3 +378,64 @@ fn the_arm_inverse_does_not_depend_on_the_unit_of_length() {
         );
     }
 }
+
+// ---- 5: the work budget is charged where the time goes ----
+
+/// A chain of `rows` revolute rows whose lengths and twists are `digits`-digit decimals.
+fn long_decimals(rows: usize, digits: usize) -> String {
+    let mut seed = 7u64;
+    let mut decimal = || {
+        let mut s = String::from("0.");
+        for _ in 0..digits {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            s.push(char::from(b'0' + (seed >> 60) as u8 % 10));
+        }
+        s
+    };
+    let joints: Vec<String> = (1..=rows).map(|k| format!("q{k}")).collect();
+    let table: Vec<String> = joints
+        .iter()
+        .map(|q| format!("{q}, {}, {}, {};", decimal(), decimal(), decimal()))
+        .collect();
+    format!(
+        "chain Big {{ convention: distal; columns: theta, d, a, alpha; joints {{ revolute {}; }} \
+         table {{ {} }} }}",
+        joints.join(", "),
+        table.join(" ")
+    )
+}
+
+#[test]
+fn long_numbers_are_charged_to_the_budget() {
+    use codegen::cas::limits::{work_spent, MAX_CHAIN_WORK};
+    for rows in [6, 12] {
+        let before = work_spent();
+        let e = codegen::expand_declaration(&long_decimals(rows, 99)).unwrap_err();
+        let spent = work_spent() - before;
+        assert!(e.message.contains("exceeds its budget"), "{}", e.message);
+        // the budget is what stops it: spent up to it (the charge that passes it, of a
+        // product then refused before it runs, is counted too)
+        assert!(spent <= 2 * MAX_CHAIN_WORK, "{rows} rows: {spent}");
+    }
+    // short numbers on the same table: expanded
+    assert!(codegen::expand_declaration(&long_decimals(3, 6)).is_ok());
+    // 400 reciprocals of 90-digit numbers: refused where their sum passes 16,384 bits, after
+    // folding about a fortieth of them, not all
+    let mut seed = 11u64;
+    let mut big = || {
+        (0..90)
+            .map(|_| {
+                seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+                char::from(b'1' + (seed >> 60) as u8 % 9)
+            })
+            .collect::<String>()
+    };
+    let cell: Vec<String> = (0..400).map(|_| format!("1/{}", big())).collect();
+    let src = format!(
+        "chain Rec {{ convention: distal; columns: theta, d, a, alpha; joints {{ revolute q1; }} \
+         table {{ q1, {}, 1, 0; }} }}",
+        cell.join(" + ")
+    );
+    let e = codegen::expand_declaration(&src).unwrap_err();
+    assert!(e.message.contains("more than 16384 bits"), "{}", e.message);
+}

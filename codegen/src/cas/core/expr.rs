@@ -248,22 +248,32 @@ impl Expr {
         self.as_num().is_some_and(|q| q.is_one())
     }
 
-    /// A sum, flattened, with its numeric terms folded into one trailing constant.
+    /// A sum, flattened, with its numeric terms folded into one trailing constant (up to
+    /// [`MAX_NUMBER_BITS`](crate::cas::limits::MAX_NUMBER_BITS): past it the numbers stay
+    /// apart, so that building a sum of many long fractions is not quadratic in their length,
+    /// and the parser and the canonical form refuse the long one).
     pub fn add_all<I: IntoIterator<Item = Expr>>(terms: I) -> Expr {
         let terms = terms.into_iter();
         let mut out = Vec::with_capacity(terms.size_hint().0 + 1);
         let mut constant = Q::zero();
+        let mut fold = |q: &Q, out: &mut Vec<Expr>| {
+            if constant.bits() > crate::cas::limits::MAX_NUMBER_BITS {
+                out.push(Expr::num(q.clone()));
+            } else {
+                constant += q;
+            }
+        };
         for t in terms {
             match t.node() {
                 Node::Add(inner) => {
                     for u in inner {
                         match u.as_num() {
-                            Some(q) => constant += q,
+                            Some(q) => fold(q, &mut out),
                             None => out.push(u.clone()),
                         }
                     }
                 }
-                Node::Num(q) => constant += q,
+                Node::Num(q) => fold(q, &mut out),
                 _ => out.push(t.clone()),
             }
         }
@@ -277,22 +287,30 @@ impl Expr {
         }
     }
 
-    /// A product, flattened, with its numeric factors folded into one leading coefficient.
+    /// A product, flattened, with its numeric factors folded into one leading coefficient (up
+    /// to [`MAX_NUMBER_BITS`](crate::cas::limits::MAX_NUMBER_BITS), as [`Expr::add_all`]).
     pub fn mul_all<I: IntoIterator<Item = Expr>>(factors: I) -> Expr {
         let factors = factors.into_iter();
         let mut out = Vec::with_capacity(factors.size_hint().0 + 1);
         let mut coeff = Q::one();
+        let mut fold = |q: &Q, out: &mut Vec<Expr>| {
+            if coeff.bits() > crate::cas::limits::MAX_NUMBER_BITS {
+                out.push(Expr::num(q.clone()));
+            } else {
+                coeff *= q;
+            }
+        };
         for f in factors {
             match f.node() {
                 Node::Mul(inner) => {
                     for u in inner {
                         match u.as_num() {
-                            Some(q) => coeff *= q,
+                            Some(q) => fold(q, &mut out),
                             None => out.push(u.clone()),
                         }
                     }
                 }
-                Node::Num(q) => coeff *= q,
+                Node::Num(q) => fold(q, &mut out),
                 _ => out.push(f.clone()),
             }
         }

@@ -18,6 +18,18 @@ use smallvec::SmallVec;
 use std::cmp::Ordering;
 use std::collections::BTreeSet;
 
+/// The extra work of an operation on rationals of `limbs` words: each normalizes by a gcd,
+/// quadratic in the length (binary gcd: a shift and a subtraction a bit), which past four
+/// words costs far more than the product it follows. Nothing below, so that the budgets of
+/// ordinary declarations (numbers of a word or two) are what they were.
+fn long_number_cost(limbs: u64) -> u64 {
+    if limbs > 4 {
+        limbs.saturating_mul(limbs) / 8
+    } else {
+        0
+    }
+}
+
 /// The most term products a product sorts (about 6 MB of terms); larger ones merge equal
 /// monomials in a map as they come.
 const SORTED_PRODUCT: usize = 1 << 16;
@@ -182,7 +194,8 @@ impl Poly {
         };
         // a merge costs about a quarter of a term product per term, more for long numbers
         let limbs = self.max_limbs().max(other.max_limbs());
-        if !limits::spend(((a.len() + b.len()) as u64 * (1 + limbs / 8)) / 4) {
+        let per_term = 1 + limbs / 8 + long_number_cost(limbs);
+        if !limits::spend(((a.len() + b.len()) as u64).saturating_mul(per_term) / 4) {
             return Poly::zero();
         }
         let mut out = Vec::with_capacity(a.len() + b.len());
@@ -321,8 +334,9 @@ impl Poly {
     /// grows them).
     fn charge(a: &Poly, b: &Poly) -> bool {
         let terms = a.len().saturating_mul(b.len()) as u64;
-        let limbs = a.max_limbs().saturating_mul(b.max_limbs());
-        limits::spend(terms.saturating_add(terms.saturating_mul(limbs) / 8))
+        let (la, lb) = (a.max_limbs(), b.max_limbs());
+        let per_term = la.saturating_mul(lb) / 8 + long_number_cost(la.saturating_add(lb));
+        limits::spend(terms.saturating_add(terms.saturating_mul(per_term)))
     }
 
     /// `sum_k a_k b_k` (reduced): every term product into one buffer, sorted and merged
