@@ -97,14 +97,15 @@ pub(super) fn refused(name: &str) -> Option<String> {
         ));
     }
     let lower = name.to_lowercase();
-    if EXPRESSION_WORDS.contains(&lower.as_str()) || crate::cas::is_pi_name(name) {
+    if crate::cas::is_pi_name(name) || lower == "pi" {
         return Some(format!(
-            "`{name}` is reserved: expressions read it as {} `{lower}`; choose another name",
-            if lower == "pi" || crate::cas::is_pi_name(name) {
-                "the constant"
-            } else {
-                "the function"
-            }
+            "`{name}` is reserved: expressions read it as the constant `pi`; choose another name"
+        ));
+    }
+    if EXPRESSION_WORDS.contains(&lower.as_str()) {
+        return Some(format!(
+            "`{name}` is reserved: expressions read it as the function `{lower}`; choose \
+             another name"
         ));
     }
     if ARGUMENTS.contains(&name) || is_value_name(name) {
