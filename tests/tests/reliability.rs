@@ -284,6 +284,18 @@ fn exact_singular_values_give_the_degenerate_branch() {
     forward_at_singular([0.3, 1.0, -0.5, 0.4, 0.7, 60.0], &equal, "theta5");
     // L4 = 0: neither
     forward_at_singular([0.3, 1.0, -0.5, 0.4, 0.7, 0.0], &p, "theta5");
+    // s4 = 0 (theta4 = 0 or pi) is a double root of the theta4 step, not a free joint: the
+    // start is found, exactly
+    for t4 in [0.0, std::f64::consts::PI] {
+        let q = [0.3, 1.0, -0.5, t4, 0.7, 60.0];
+        let fk = Hybrid::forward(&Hybrid::actives(&q, &p), &p);
+        let found = fk.iter().filter_map(ForwardBranch::solved).any(|s| {
+            s.iter()
+                .zip(&q)
+                .all(|(x, y)| tests::angle_diff(*x, *y) < 1e-9 || (x - y).abs() < 1e-9)
+        });
+        assert!(found, "theta4 = {t4}: {:?}", fk.iter().collect::<Vec<_>>());
+    }
     // a thousandth of a radian away the steps are determined, and the start is among them
     let q = [0.3, 1.0, -0.5, 0.4, FRAC_PI_2 - 1e-3, 60.0];
     let fk = Hybrid::forward(&Hybrid::actives(&q, &p), &p);
