@@ -157,7 +157,10 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         out.extend(emit::emit_mechanism_solvers(&m, code.reuse.jacobian.as_ref())?.tokens);
         Some(m)
     };
-    let arm = chain.legs.is_empty() && chain.inverse.is_empty() && chain.joints.len() == 6;
+    // a six-joint arm, or one of fewer joints that declares its task
+    let arm = chain.legs.is_empty()
+        && chain.inverse.is_empty()
+        && (chain.joints.len() == 6 || chain.task.is_some());
     if arm || chain.inverse_requested {
         // a six-joint arm gets its closed-form inverse where the table decouples; where it
         // does not, the reason is a documented constant rather than an error, unless the

@@ -94,3 +94,19 @@ pub mod lower {
 pub mod upper {
     include!(concat!(env!("OUT_DIR"), "/upper.rs"));
 }
+
+/// From `models/scara.dh`: a four-axis SCARA (position and yaw).
+pub mod scara {
+    include!(concat!(env!("OUT_DIR"), "/scara.rs"));
+}
+
+/// From `models/palletizer.dh`: a four-axis palletizer whose flange stays level (position
+/// and yaw).
+pub mod palletizer {
+    include!(concat!(env!("OUT_DIR"), "/palletizer.rs"));
+}
+
+/// From `models/five_axis.dh`: a five-axis arm (position and the direction of the tool).
+pub mod five_axis {
+    include!(concat!(env!("OUT_DIR"), "/five_axis.rs"));
+}

@@ -12,6 +12,7 @@ use crate::solutions::{
     unit_rate, CoupledSolution, InverseBranch, InverseOptions, InverseSolution, InverseSolutions,
     FREE_STEP,
 };
+use crate::task::PoseTask;
 use crate::trig::{atan2, roots_sin_cos_fast, wrap, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::Matrix4;
 
@@ -125,6 +126,9 @@ pub struct ArmPlan<P: 'static, const J: usize, const Q: usize, const S: usize> {
     pub steps: [ArmStep<P, Q, J>; S],
     /// The end transform of four solutions at once, to check them against the pose.
     pub transform_lanes: TransformLanesFn<P, J>,
+    /// The part of the pose the steps read and must reproduce ([`PoseTask::FULL`] for six
+    /// joints).
+    pub task: PoseTask,
 }
 
 /// The most steps a plan may have (the walk has one level per step).
@@ -242,7 +246,14 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         // solve is reached; the check guards against rounding and poses that are not)
         if options.pose_tolerance.is_finite() {
             let tolerance = options.pose_tolerance * w.scale;
-            self.check_poses(&mut w.branches[..count], &w.leaf_sc, t, p, tolerance);
+            let accept = options.accept_uncontrolled;
+            self.check_poses(
+                &mut w.branches[..count],
+                &w.leaf_sc,
+                t,
+                p,
+                (tolerance, accept),
+            );
         }
         // each solution's configuration: the first solution with the same joints numbers it
         let mut representatives = [[0.0; J]; B];
@@ -482,6 +493,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             joints,
             active: joints,
             configuration: 0,
+            deviation: 0.0,
         };
         match free {
             None => InverseBranch::Solved(solution),
@@ -495,7 +507,8 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
 
     /// Each solution's transform against the pose, four solutions at a time: a solution
     /// off the pose by more than `tolerance` (the relative tolerance times the pose's length
-    /// scale) is [`InverseBranch::Unreachable`].
+    /// scale) is [`InverseBranch::Unreachable`], unless only the part the task does not
+    /// control is off and `accept` (the options' `accept_uncontrolled`) says to take it.
     #[inline(always)]
     fn check_poses(
         &self,
@@ -503,7 +516,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         leaf_sc: &[[[f64; 2]; J]],
         pose: &Matrix4<f64>,
         p: &P,
-        tolerance: f64,
+        (tolerance, accept): (f64, bool),
     ) {
         // the pose's first three rows, row-major, as the lanes' transform gives them
         let target: [f64; 12] = std::array::from_fn(|k| pose[(k / 4, k % 4)]);
@@ -534,8 +547,23 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 } else {
                     deviation.0[lane]
                 };
-                if branch.solution().is_some() && (deviation.is_nan() || deviation > tolerance) {
+                let controlled = if self.task.is_full() {
+                    deviation
+                } else {
+                    let reached: [f64; 12] = std::array::from_fn(|k| t[k].0[lane]);
+                    self.task.controlled_deviation(&target, &reached)
+                };
+                let Some(solution) = branch.solution_mut() else {
+                    continue;
+                };
+                if controlled.is_nan() || controlled > tolerance {
+                    *branch = InverseBranch::Unreachable {
+                        deviation: controlled,
+                    };
+                } else if deviation.is_nan() || (deviation > tolerance && !accept) {
                     *branch = InverseBranch::Unreachable { deviation };
+                } else {
+                    solution.deviation = deviation;
                 }
             }
         }

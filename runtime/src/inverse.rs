@@ -621,13 +621,20 @@ impl<
                     legs.get(k - J).copied().unwrap_or(f64::NAN)
                 }
             });
-            let why = self.reject(&joints, &sc, &active, p, walk);
+            let deviation = match self.reject(&joints, &sc, &active, p, walk) {
+                Ok(d) => d,
+                Err(why) => {
+                    walk.fail(&leaf, why);
+                    continue;
+                }
+            };
             let solution = InverseSolution {
                 joints,
                 active,
                 configuration: 0,
+                deviation,
             };
-            let branch = why.unwrap_or(match node.free {
+            let branch = match node.free {
                 None => InverseBranch::Solved(solution),
                 // the moves are filled in once every branch is known
                 Some(j) => InverseBranch::Coupled(CoupledSolution {
@@ -635,11 +642,12 @@ impl<
                     free: self.joints[j],
                     moves: [0.0; J],
                 }),
-            });
+            };
             walk.fail(&leaf, branch);
         }
     }
 
+    /// The limits and the pose check of a leaf: how far it is from the pose, or why it fails.
     #[inline(always)]
     fn reject<const B: usize>(
         &self,
@@ -648,23 +656,28 @@ impl<
         active: &[f64; A],
         p: &P,
         walk: &Walk<J, Q, A, B>,
-    ) -> Option<InverseBranch<J, A>> {
+    ) -> Result<f64, InverseBranch<J, A>> {
         if let Some(limits) = &walk.options.limits {
             for (i, (&value, &(lo, hi))) in active.iter().zip(limits).enumerate() {
                 if !(lo..=hi).contains(&value) {
-                    return Some(InverseBranch::OutOfRange {
+                    return Err(InverseBranch::OutOfRange {
                         active: self.active[i],
                         value,
                     });
                 }
             }
         }
-        let check = self.check.as_ref()?;
+        let Some(check) = self.check.as_ref() else {
+            return Ok(0.0);
+        };
         let t = (check.transform)(joints, sc, p);
         let deviation = pose_deviation(&t, walk.pose, check.rotation, check.translation);
         let scale = length_scale(walk.pose);
-        (deviation.is_nan() || deviation > walk.options.pose_tolerance * scale)
-            .then_some(InverseBranch::Unreachable { deviation })
+        let off = deviation > walk.options.pose_tolerance * scale;
+        if deviation.is_nan() || (off && !walk.options.accept_uncontrolled) {
+            return Err(InverseBranch::Unreachable { deviation });
+        }
+        Ok(deviation)
     }
 
     /// Numbers the configurations: equal actives and equal joints of the orientation steps.

@@ -26,6 +26,7 @@ pub mod lanes;
 pub mod manipulability;
 pub mod rigid;
 pub mod solutions;
+pub mod task;
 pub mod traits;
 pub mod trig;
 
@@ -42,6 +43,7 @@ pub use rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID
 pub use solutions::{
     CoupledSolution, InverseBranch, InverseError, InverseOptions, InverseSolution, InverseSolutions,
 };
+pub use task::{PoseTask, TaskRotation};
 pub use traits::{Chain, ForwardKinematics, InverseKinematics, Mechanism};
 pub use trig::{
     atan2, root_sin_cos, root_sin_cos_within, roots_sin_cos, roots_sin_cos_fast,

@@ -23,6 +23,12 @@ pub struct InverseOptions<const A: usize> {
     /// free takes its value here, and each revolute joint of a solution is the one of its
     /// values `x + 2 pi k` nearest to it (within the limits).
     pub preferred: Option<[f64; A]>,
+    /// Accept a pose whose uncontrolled part (what an arm of fewer than six joints, or a
+    /// mechanism of fewer than six degrees of freedom, does not control) is off the poses it
+    /// reaches: a solution that reproduces the controlled part is solved, with
+    /// [`InverseSolution::deviation`] saying how far off the rest is. Without it such a
+    /// solution is [`InverseBranch::Unreachable`].
+    pub accept_uncontrolled: bool,
 }
 
 impl<const A: usize> Default for InverseOptions<A> {
@@ -33,6 +39,7 @@ impl<const A: usize> Default for InverseOptions<A> {
             rigid_tolerance: RIGID_TOLERANCE,
             pose_tolerance: 1e-9,
             preferred: None,
+            accept_uncontrolled: false,
         }
     }
 }
@@ -47,6 +54,11 @@ pub struct InverseSolution<const J: usize, const A: usize> {
     /// The index of its configuration: solutions with the same actives and the same joints
     /// of the orientation steps share one.
     pub configuration: usize,
+    /// The largest entry of the difference between the given pose and this solution's
+    /// (rounding, for a pose it reaches; with `accept_uncontrolled`, how far the given pose
+    /// is from the poses the arm reaches). Zero where the pose check is off (an infinite
+    /// `pose_tolerance`) or the steps reproduce the whole pose by construction.
+    pub deviation: f64,
 }
 
 /// One branch of the inverse kinematics: solved, or why not.
@@ -66,8 +78,9 @@ pub enum InverseBranch<const J: usize, const A: usize> {
         /// Its value.
         value: f64,
     },
-    /// The mechanism cannot reach the pose: the joints that reproduce the parts the steps
-    /// read leave the rest of the pose off by `deviation`.
+    /// The mechanism or the arm cannot reach the pose: the joints that reproduce the parts
+    /// the steps read leave the rest of the pose off by `deviation` (or, for an arm's task,
+    /// its controlled part: the given pose's controlled part is no pose the arm reaches).
     Unreachable {
         /// The largest entry of the difference.
         deviation: f64,

@@ -3,8 +3,10 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use dh_runtime::nalgebra::Matrix4;
+use generated::five_axis::{FiveAxis, FiveAxisParams};
 use generated::opw::{Opw, OpwParams};
 use generated::puma560::{Puma560, Puma560Params};
+use generated::scara::{Scara, ScaraParams};
 use generated::ur5::{Ur5, Ur5Params};
 use rs_opw_kinematics::kinematic_traits::Kinematics;
 use rs_opw_kinematics::kinematics_impl::OPWKinematics;
@@ -91,6 +93,39 @@ fn bench(c: &mut Criterion) {
             black_box(newton::<Ur5>(black_box(&poses[k]), nearby(&qs[k]), &p))
         })
     });
+    // arms of fewer than six joints on their tasks
+    let p = ScaraParams::default();
+    let mut rng = Rng(3);
+    let poses: Vec<Matrix4<f64>> = (0..POSES)
+        .map(|_| {
+            let q = [
+                rng.range(-PI, PI),
+                rng.range(-PI, PI),
+                rng.range(0.0, 0.3),
+                rng.range(-PI, PI),
+            ];
+            Scara::transform(&q, &p)
+        })
+        .collect();
+    g.bench_function("SCARA (position + yaw), derived, all 2", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            black_box(Scara::inverse(black_box(&poses[k]), &p))
+        })
+    });
+    let p = FiveAxisParams::default();
+    let poses: Vec<Matrix4<f64>> = (0..POSES)
+        .map(|_| FiveAxis::transform(&std::array::from_fn(|_| rng.range(-PI, PI)), &p))
+        .collect();
+    g.bench_function(
+        "five-axis arm (position + direction), derived, all 8",
+        |b| {
+            b.iter(|| {
+                k = (k + 1) % POSES;
+                black_box(FiveAxis::inverse(black_box(&poses[k]), &p))
+            })
+        },
+    );
     g.finish();
 }
 

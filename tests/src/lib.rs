@@ -8,6 +8,7 @@ pub mod frames;
 pub mod newton;
 pub mod opw;
 pub mod round_trip;
+pub mod task_round_trip;
 
 use codegen::cas::{print, Expr, Factorization, ParseError, SymbolTable};
 

@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 
 use dh_runtime::{ArmPlan, ArmStep, InverseBranch, InverseError, InverseOptions, Mirror};
+use generated::article_limb::{ReferenceLimb, ReferenceLimbParams};
 use generated::irb140::{Irb140, Irb140Params};
 use generated::kr5::{Kr5, Kr5Params};
 use generated::puma560::{Puma560, Puma560Params};
@@ -83,6 +84,22 @@ fn ur3_and_ur10_round_trips() {
 fn ur5_round_trip() {
     let run = arm_round_trip::<Ur5>(5, SAMPLES, 1.0, angles, &Ur5Params::default());
     report("UR5", &run, 7.1);
+}
+
+/// The article's reference limb (`article_limb.dh`), whose last two rows undo its fourth and
+/// fifth joints: the rotation gives `theta1..theta3`, the translation `theta4, theta5, L4`, found
+/// from the table as for any arm (each joint in two rows), with both signs of `L4`.
+#[test]
+fn the_reference_limb_round_trips() {
+    let sample = |r: &mut Rng| {
+        let mut q = angles(r);
+        q[5] = r.range(40.0, 80.0);
+        q
+    };
+    let p = ReferenceLimbParams::default();
+    let run = arm_round_trip::<ReferenceLimb>(10, 20_000, 100.0, sample, &p);
+    report("reference limb", &run, 7.9);
+    assert_eq!(ReferenceLimb::INVERSE_PLAN.steps.len(), 6);
 }
 
 /// PUMA 560 joint limits (Robotics Toolbox for Python, `Puma560.py`), in radians.
@@ -282,15 +299,27 @@ fn a_table_that_does_not_decouple_is_an_error_only_where_the_inverse_is_asked_fo
     let code = codegen::expand_declaration(&quiet).unwrap().to_string();
     assert!(code.contains("INVERSE_UNAVAILABLE") && code.contains("does not decouple"));
     assert!(!code.contains("INVERSE_PLAN"));
-    // asked for twice, or on a chain of three joints
+    // asked for twice, on a chain of seven joints, or on a spatial chain of three joints
+    // whose task is not declared (a planar one's is found: `tests/tests/task_inverse.rs`)
     let twice = SKEWED_WRIST.replace("SOLVE", "solve inverse; solve inverse;");
     let err = codegen::expand_declaration(&twice).unwrap_err();
     assert!(err.message.contains("given twice"), "{}", err.message);
+    let long = "chain Seven { convention: distal; columns: theta, d, a, alpha; \
+                joints { revolute q1, q2, q3, q4, q5, q6, q7; } table { q1, 0, 0, pi/2; \
+                q2, 0, 0, -pi/2; q3, 1, 0, pi/2; q4, 0, 0, -pi/2; q5, 1, 0, pi/2; \
+                q6, 0, 0, -pi/2; q7, 0, 0, 0; } solve inverse; }";
+    let err = codegen::expand_declaration(long).unwrap_err();
+    assert!(err.message.contains("six joints"), "{}", err.message);
     let short = "chain Three { convention: distal; columns: theta, d, a, alpha; \
-                 joints { revolute q1, q2, q3; } table { q1, 0, 1, 0; q2, 0, 1, 0; q3, 0, 1, 0; } \
+                 joints { revolute q1, q2, q3; } table { q1, 0, 1, pi/2; q2, 0, 1, 0; q3, 0, 1, 0; } \
                  solve inverse; }";
     let err = codegen::expand_declaration(short).unwrap_err();
-    assert!(err.message.contains("six joints"), "{}", err.message);
+    assert!(
+        err.message
+            .contains("declare the part of the pose it controls"),
+        "{}",
+        err.message
+    );
 }
 
 dh_macro::dh_chain! {
@@ -565,6 +594,7 @@ fn without_mirrors<P, const J: usize, const Q: usize, const S: usize>(
             other => other,
         }),
         transform_lanes: plan.transform_lanes,
+        task: plan.task,
     }
 }
 

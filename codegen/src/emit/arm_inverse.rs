@@ -5,7 +5,7 @@ use super::dag::Dag;
 use super::items::{op_constants, Emitted, InverseApi, Solver};
 use super::rust::{function, function_sc_of_first, lit, to_literals, Function, Shape};
 use crate::cas::{display, CasError};
-use crate::model::{describe_mirror, ArmInverse, ArmStepKind, SerialChain};
+use crate::model::{describe_mirror, ArmInverse, ArmStepKind, ArmTask, SerialChain, TaskRotation};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
@@ -41,13 +41,24 @@ pub fn emit_arm_inverse(
     let op_consts = op_constants(&ops);
     let (nl, ql, sl, tn) = (lit(n), lit(q), lit(steps.len()), lit(texts.len()));
     let branches = 1usize << two_roots;
+    let on_task = if inv.task.is_full() {
+        String::new()
+    } else {
+        format!(
+            " The chain controls the task `{}` of the pose: the steps read that part, each \
+             solution reproduces it, and one whose pose is off elsewhere is unreachable (with \
+             how far), or solved with that distance where the options accept it.",
+            inv.task.describe()
+        )
+    };
     let doc = format!(
         "Every branch of the closed-form inverse kinematics for the pose of the end frame (a \
          rigid transform): {branches} branches, each solved, coupled (a singular pose: one \
          consistent solution and how the joints move with the free one), infeasible (out of \
          reach), out of range or not rigid. Branch `k` takes the second root of two-root step \
-         `s` where its bit is set (the last such step is bit 0)."
+         `s` where its bit is set (the last such step is bit 0).{on_task}"
     );
+    let task = task_tokens(&inv.task);
     // declared joint limits (a URDF's) are the inverse's by default
     let defaults = if chain.decl.limits.is_some() {
         quote!(::dh_runtime::InverseOptions {
@@ -67,11 +78,20 @@ pub fn emit_arm_inverse(
     }
     .tokens();
     let texts = to_literals(&texts);
+    // a full pose's inverse keeps the items it had before tasks
+    let task_const = (!inv.task.is_full()).then(|| {
+        let described = inv.task.describe();
+        quote! {
+            /// The part of the pose the inverse controls (`position + yaw`, ...).
+            pub const INVERSE_TASK: &'static str = #described;
+        }
+    });
     let tokens = quote! {
         impl #name {
             /// The derived steps of the inverse, one line each: the joint, the equations, where
             /// they come from.
             pub const INVERSE_TEXT: [&'static str; #tn] = [#(#texts),*];
+            #task_const
             /// Operations in all the inverse's step functions together (each runs once per
             /// node of the branch tree).
             pub const INVERSE_OPS: usize = #total;
@@ -87,6 +107,7 @@ pub fn emit_arm_inverse(
                     revolute: Self::REVOLUTE,
                     steps: [#(#steps),*],
                     transform_lanes: Self::transform_lanes::<4>,
+                    task: #task,
                 };
 
             #inverse_methods
@@ -219,5 +240,23 @@ fn step_code(
         plan,
         text,
         ops,
+    })
+}
+
+/// The runtime's `PoseTask` of a task.
+fn task_tokens(task: &ArmTask) -> TokenStream {
+    if task.is_full() {
+        return quote!(::dh_runtime::PoseTask::FULL);
+    }
+    let [x, y, z] = task.position;
+    let rotation = match task.rotation {
+        TaskRotation::Free => quote!(Free),
+        TaskRotation::Yaw => quote!(Yaw),
+        TaskRotation::Direction => quote!(Direction),
+        TaskRotation::Full => quote!(Full),
+    };
+    quote!(::dh_runtime::PoseTask {
+        position: [#x, #y, #z],
+        rotation: ::dh_runtime::TaskRotation::#rotation,
     })
 }

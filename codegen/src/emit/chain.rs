@@ -576,7 +576,7 @@ fn det_items(
     let rows: Vec<&str> = chain
         .det_rows
         .iter()
-        .map(|&r| crate::model::TWIST_ROWS[r])
+        .map(|&r| crate::model::DET_ROW_NAMES[r])
         .collect();
     let rn = Literal::usize_unsuffixed(rows.len());
     let involves: Vec<String> = f.factors.iter().map(|(p, _)| involved(p)).collect();
@@ -590,8 +590,9 @@ fn det_items(
         /// Whether every factor is proved irreducible in the ring of trigonometric polynomials
         /// (`false`: past the factoring budget, some factor may split further).
         pub const DET_FACTORS_PROVED: bool = #proved;
-        /// The rows of the Jacobian `det(J)` is taken over (those that do not vanish
-        /// identically, for a chain of fewer than six joints).
+        /// The rows of the Jacobian `det(J)` is taken over (for a chain of fewer than six
+        /// joints, its task's, or those that do not vanish identically; `wx_end`, `wy_end`:
+        /// the end frame's angular velocity about its own axes, a direction task's).
         pub const DET_ROWS: [&'static str; #rn] = [#(#rows),*];
         /// The constant factor of `det(J)`.
         pub const DET_UNIT: f64 = #unit;

@@ -102,12 +102,19 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         None => (geometric_jacobian(&transform, &tool_point, &joints)?, false),
     };
     let n = joints.len();
-    // a chain of fewer than six joints has a determinant where exactly as many rows of its
-    // twist do not vanish identically (a planar chain: wz, vx, vy)
+    // a chain of fewer than six joints has a determinant over the rows of its declared task,
+    // or where exactly as many rows of its twist do not vanish identically (a planar chain:
+    // wz, vx, vy)
     let nonzero: Vec<usize> = (0..6)
         .filter(|&r| (0..n).any(|c| !jacobian.get(r, c).is_zero()))
         .collect();
-    let det_rows: Vec<usize> = if n == 6 {
+    let declared = match &decl.task {
+        Some(_) if decl.legs.is_empty() => Some(super::task::chain_task(decl, &jacobian)?),
+        _ => None,
+    };
+    let det_rows: Vec<usize> = if let Some(task) = &declared {
+        task.det_rows()
+    } else if n == 6 {
         (0..6).collect()
     } else if nonzero.len() == n {
         nonzero
@@ -122,8 +129,10 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         } else {
             None
         };
-        let square = twists
-            .unwrap_or_else(|| Matrix::from_fn(n, n, |r, c| jacobian.get(det_rows[r], c).clone()));
+        let square = match twists {
+            Some(t) => t,
+            None => task_rows(&jacobian, &transform, &det_rows),
+        };
         Some(square.det_factors()?)
     };
     Ok(SerialChain {
@@ -140,6 +149,25 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
         det_rows,
         det_factors,
     })
+}
+
+/// The rows `rows` of the Jacobian (of [`super::decl::DET_ROW_NAMES`]): those of the twist,
+/// and the end frame's angular velocity about its own x and y axes (`R^T omega`, a
+/// direction task's), square.
+fn task_rows(jacobian: &Matrix, transform: &Matrix, rows: &[usize]) -> Matrix {
+    let n = jacobian.cols();
+    let mut m = Matrix::zeros(rows.len(), n);
+    for (r, &row) in rows.iter().enumerate() {
+        for c in 0..n {
+            let entry = match row {
+                0..6 => jacobian.get(row, c).clone(),
+                // column `row - 6` of R dotted with omega
+                _ => Poly::dot((0..3).map(|k| (transform.get(k, row - 6), jacobian.get(k, c)))),
+            };
+            m.set(r, c, entry);
+        }
+    }
+    m
 }
 
 /// `vee((dR/dq) R^T)` of a rotation `R`: the product is skew, so only the three entries that

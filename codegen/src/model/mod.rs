@@ -7,6 +7,7 @@ mod decl;
 mod elements;
 mod inverse;
 mod mechanism;
+mod task;
 
 pub use arm_inverse::{
     derive_arm_inverse, describe_mirror, ArmInverse, ArmStep, ArmStepKind, StepMirror,
@@ -16,7 +17,7 @@ pub use decl::limits;
 pub use decl::{
     parse_declaration, parse_declaration_with, read_regular_file, read_relative_to, ChainDecl,
     Column, DeclError, Declaration, FileLoader, Folder, InverseSource, InverseStepDecl, Joint,
-    Param, Row, Spanned, UrdfOrigin, MAX_FILE, TWIST_ROWS,
+    Param, Row, Spanned, UrdfOrigin, DET_ROW_NAMES, MAX_FILE, TASK_DIRECTION, TWIST_ROWS,
 };
 pub use decl::{urdf_chain, UrdfChain};
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
@@ -24,3 +25,4 @@ pub use mechanism::{
     derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,
     Mechanism, Point, Singularity,
 };
+pub use task::{chain_task, ArmTask, TaskRotation};

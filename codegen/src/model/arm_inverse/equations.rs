@@ -2,9 +2,11 @@
 //! of `L^-1 T R^-1 = M` and the squared length of its translation, each exact on the poses
 //! because every element's inverse is checked exactly (and the pose's rotation is one).
 
+use super::poses::{pose_entry, OnPoses};
 use crate::cas::number::int;
 use crate::cas::{CasError, Matrix, Poly, Symbol};
 use crate::model::decl::ChainDecl;
+use crate::model::task::{ArmTask, TaskRotation};
 use std::rc::Rc;
 
 /// One scalar equation `poly = 0` of a split.
@@ -180,17 +182,25 @@ pub(super) fn equations(
         for m in k + 1..=n {
             middle = middle.mul(&elems[m - 1])?;
             let lhs = &sides[m];
+            // a merged element (`A3 A4`) is inverted as a whole: `(A3 A4)^-1`
+            let inverse = |s: &String| {
+                if s.contains(' ') {
+                    format!("({s})^-1")
+                } else {
+                    format!("{s}^-1")
+                }
+            };
             let split: Rc<str> = Rc::from(format!(
                 "{}T{} = {}",
                 names[..k]
                     .iter()
                     .rev()
-                    .map(|s| format!("{s}^-1 "))
+                    .map(|s| format!("{} ", inverse(s)))
                     .collect::<String>(),
                 names[m..]
                     .iter()
                     .rev()
-                    .map(|s| format!(" {s}^-1"))
+                    .map(|s| format!(" {}", inverse(s)))
                     .collect::<String>(),
                 names[k..m].join(" ")
             ));
@@ -225,6 +235,72 @@ pub(super) fn equations(
         }
     }
     Ok(out)
+}
+
+/// The equations on the poses of a task short of the whole pose, reading only what it
+/// controls ([`ArmTask::readable`]): each entry it does not read is replaced by its value where
+/// that is the same on every pose the arm reaches (a constant, as `r33 = -1` for a SCARA; for
+/// the yaw, `r12` and `r22` by the x axis's entries they equal up to sign), and an equation
+/// that still reads another entry is dropped. The equations left hold on every pose whose
+/// controlled part the arm reaches, whatever the rest of it.
+pub(super) fn on_task(
+    all: Vec<Equation>,
+    task: &ArmTask,
+    pose: &[Symbol; 12],
+    fk: &Matrix,
+    joints: &[Symbol],
+) -> Result<Vec<Equation>, CasError> {
+    let readable = task.readable();
+    let mut values: Vec<(usize, Poly)> = Vec::new();
+    if task.rotation == TaskRotation::Yaw {
+        let sigma = yaw_sign(fk)?;
+        values.push((1, Poly::sym(&pose[3]).scale(&int(-sigma))));
+        values.push((4, Poly::sym(&pose[0]).scale(&int(sigma))));
+    }
+    for (k, &read) in readable.iter().enumerate() {
+        let entry = pose_entry(fk, k);
+        let fixed = !joints.iter().any(|j| entry.involves(j));
+        if !read && fixed && !values.iter().any(|(j, _)| *j == k) {
+            values.push((k, entry.clone()));
+        }
+    }
+    let substitution = OnPoses::substituting(pose, values);
+    let mut out = Vec::with_capacity(all.len());
+    for e in all {
+        let poly = substitution.apply(&e.poly)?;
+        let unread = (0..12).any(|k| !readable[k] && poly.involves(&pose[k]));
+        if !poly.is_zero() && !unread {
+            out.push(Equation { poly, ..e });
+        }
+    }
+    Ok(out)
+}
+
+/// `r33` (`1` or `-1`) of an arm whose end frame's z axis is along the base's on every pose,
+/// with `r12 = -r33 r21` and `r22 = r33 r11` there (checked exactly), or why the yaw is no
+/// task of this arm.
+fn yaw_sign(fk: &Matrix) -> Result<i64, CasError> {
+    let r = |k: usize| pose_entry(fk, k);
+    let sigma = if r(8).is_one() {
+        1
+    } else if r(8).is_negation_of(&Poly::one()) {
+        -1
+    } else {
+        0
+    };
+    let vertical = sigma != 0 && [2, 5, 6, 7].iter().all(|&k| r(k).is_zero());
+    let block = vertical
+        && r(1).add(&r(3).scale(&int(sigma))).is_zero()
+        && r(4).sub(&r(0).scale(&int(sigma))).is_zero();
+    if !block {
+        return Err(unsupported(
+            "a yaw task needs the end frame's z axis along the base's z axis on every pose \
+             (`r13 = r23 = r31 = r32 = 0`, `r33 = 1` or `-1`): the yaw is then the azimuth of \
+             its x axis; turn the end frame with a `tool` transform, or declare another task"
+                .into(),
+        ));
+    }
+    Ok(sigma)
 }
 
 #[cfg(test)]

@@ -22,8 +22,9 @@ mod poses;
 
 use super::chain::SerialChain;
 use super::decl::ChainDecl;
+use super::task::{chain_task, ArmTask};
 use crate::cas::{Atom, AtomId, CasError, Matrix, Mono, Poly, Symbol, SymbolKind, Q};
-use equations::{equations, pose_symbols, unsupported, Equation};
+use equations::{equations, on_task, pose_symbols, unsupported, Equation};
 pub use mirror::{describe as describe_mirror, StepMirror};
 use poses::{behaviour, pair_behaviour, OnPoses, Sampled, Samples};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -73,6 +74,8 @@ pub struct ArmInverse {
     pub steps: Vec<ArmStep>,
     /// The symbols standing for the pose: the rotation row-major, then the translation.
     pub pose: [Symbol; 12],
+    /// The part of the pose the steps read and reach: the whole pose for six joints.
+    pub task: ArmTask,
 }
 
 fn size(ps: &[Poly]) -> usize {
@@ -411,14 +414,19 @@ fn confirm(step: &ArmStep, equations: &[&Equation], on_poses: &OnPoses) -> Resul
 /// Derives the closed-form inverse of a serial chain, or says why there is none.
 pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     let decl = &chain.decl;
-    let joints = arm_joints(decl)?;
+    let task = chain_task(decl, &chain.jacobian)?;
+    let joints = arm_joints(decl, &task)?;
     let pose = pose_symbols(decl);
     let (elems, names) = arm_elements(chain, &joints)?;
-    let holder = holders(&elems, &joints)?;
-    let mut all = without_repeats(equations(&elems, &names, &pose)?);
-    let involved = mark_joints(&mut all, &joints);
+    let holder = holders(&elems, &joints);
     // the end transform the chain's derivation already has: base, rows and tool
     let fk = &chain.transform;
+    let mut all = equations(&elems, &names, &pose)?;
+    if !task.is_full() {
+        all = on_task(all, &task, &pose, fk, &joints)?;
+    }
+    let mut all = without_repeats(all);
+    let involved = mark_joints(&mut all, &joints);
     let on_poses = OnPoses::new(&pose, fk);
     let mut samples = Samples::new(decl, &joints, &holder, &pose, &elems)?;
     let mut solved = vec![false; joints.len()];
@@ -462,7 +470,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
             }
         }
         let Some((_, _, mut step)) = best else {
-            return Err(not_decoupled(&steps, &solved, &joints));
+            return Err(not_decoupled(&steps, &solved, &joints, &task));
         };
         // the equations in the order of the step's coefficients
         let used: Vec<&Equation> = step.used.iter().filter_map(|&k| all.get(k)).collect();
@@ -473,11 +481,12 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
         steps.push(step);
     }
     mirror::find_mirrors(&mut steps);
-    Ok(ArmInverse { steps, pose })
+    Ok(ArmInverse { steps, pose, task })
 }
 
-/// The six joints of a chain whose inverse can be searched for, or why not.
-fn arm_joints(decl: &ChainDecl) -> Result<Vec<Symbol>, CasError> {
+/// The joints of a chain whose inverse can be searched for, one per degree of freedom of its
+/// task, or why not.
+fn arm_joints(decl: &ChainDecl, task: &ArmTask) -> Result<Vec<Symbol>, CasError> {
     if !decl.legs.is_empty() {
         return Err(unsupported(
             "a closed-loop mechanism's inverse comes from its declared steps".into(),
@@ -491,9 +500,17 @@ fn arm_joints(decl: &ChainDecl) -> Result<Vec<Symbol>, CasError> {
         ));
     }
     let joints: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
-    if joints.len() != 6 {
+    if joints.len() > 6 {
         return Err(unsupported(format!(
             "a closed-form inverse needs six joints for a full pose, this chain has {}",
+            joints.len()
+        )));
+    }
+    if joints.len() != task.dof() {
+        return Err(unsupported(format!(
+            "the task `{}` has {} degrees of freedom and the chain {} joints",
+            task.describe(),
+            task.dof(),
             joints.len()
         )));
     }
@@ -526,24 +543,16 @@ fn arm_elements(
     merge_constants(elems, names, joints)
 }
 
-/// The element each joint is in, or an error where a joint is in more than one.
-fn holders(elems: &[Matrix], joints: &[Symbol]) -> Result<Vec<usize>, CasError> {
-    let mut holder = Vec::with_capacity(joints.len());
-    for j in joints {
-        let holders: Vec<usize> = (0..elems.len())
-            .filter(|&k| elems[k].entries().iter().any(|p| p.involves(j)))
-            .collect();
-        if holders.len() != 1 {
-            return Err(unsupported(format!(
-                "joint `{}` appears in {} rows; the closed-form inverse needs each joint in \
-                 one row",
-                j.name(),
-                holders.len()
-            )));
-        }
-        holder.push(holders[0]);
-    }
-    Ok(holder)
+/// The elements each joint is in (one, or more where a row's angle is a sum of joints, as a
+/// parallelogram's that keeps a flange level).
+fn holders(elems: &[Matrix], joints: &[Symbol]) -> Vec<Vec<usize>> {
+    (joints.iter())
+        .map(|j| {
+            (0..elems.len())
+                .filter(|&k| elems[k].entries().iter().any(|p| p.involves(j)))
+                .collect()
+        })
+        .collect()
 }
 
 /// Marks each equation with the joints it involves (bit `j` for joint `j`), and returns the
@@ -567,7 +576,12 @@ fn mark_joints(all: &mut [Equation], joints: &[Symbol]) -> FxHashMap<AtomId, u64
 }
 
 /// Why the search stopped: what it found, and the joints no equation leaves alone.
-fn not_decoupled(steps: &[ArmStep], solved: &[bool], joints: &[Symbol]) -> CasError {
+fn not_decoupled(
+    steps: &[ArmStep],
+    solved: &[bool],
+    joints: &[Symbol],
+    task: &ArmTask,
+) -> CasError {
     let quoted = |j: &Symbol| format!("`{}`", j.name());
     let found: Vec<String> = steps.iter().map(|s| quoted(&s.joint)).collect();
     let left: Vec<String> = (0..joints.len())
@@ -578,14 +592,19 @@ fn not_decoupled(steps: &[ArmStep], solved: &[bool], joints: &[Symbol]) -> CasEr
         "the table does not decouple: after {} no equation of a split `L^-1 T R^-1 = M` \
          (or of its translation's length) leaves one of {} alone in the form \
          `a cos x + b sin x + c = 0` (or a polynomial of degree at most 2 in a \
-         prismatic joint); closed forms exist for a spherical wrist or three parallel \
+         prismatic joint){}; closed forms exist for a spherical wrist or three parallel \
          axes",
         if found.is_empty() {
             "nothing".to_string()
         } else {
             found.join(", ")
         },
-        left.join(", ")
+        left.join(", "),
+        if task.is_full() {
+            String::new()
+        } else {
+            format!(" reading only the task `{}`", task.describe())
+        }
     ))
 }
 

@@ -18,16 +18,16 @@ pub(super) struct OnPoses {
 
 impl OnPoses {
     pub(super) fn new(pose: &[Symbol; 12], fk: &Matrix) -> OnPoses {
-        let atoms = (0..12)
-            .filter_map(|k| {
-                let atom = *Poly::sym(&pose[k]).atoms().iter().next()?;
-                let entry = if k < 9 {
-                    fk.get(k / 3, k % 3).clone()
-                } else {
-                    fk.get(k - 9, 3).clone()
-                };
-                Some((atom, entry))
-            })
+        OnPoses::substituting(pose, (0..12).map(|k| (k, pose_entry(fk, k).clone())))
+    }
+
+    /// The pose symbols `k` replaced by the values given, the others kept.
+    pub(super) fn substituting(
+        pose: &[Symbol; 12],
+        values: impl IntoIterator<Item = (usize, Poly)>,
+    ) -> OnPoses {
+        let atoms = (values.into_iter())
+            .filter_map(|(k, value)| Some((*Poly::sym(&pose[k]).atoms().iter().next()?, value)))
             .collect();
         OnPoses { atoms }
     }
@@ -48,6 +48,16 @@ impl OnPoses {
             out = out.add(&term.try_mul(&rest)?);
         }
         Ok(out)
+    }
+}
+
+/// Entry `k` of a transform's first three rows in the order of the pose symbols: the
+/// rotation row-major, then the translation.
+pub(super) fn pose_entry(m: &Matrix, k: usize) -> &Poly {
+    if k < 9 {
+        m.get(k / 3, k % 3)
+    } else {
+        m.get(k - 9, 3)
     }
 }
 
@@ -84,11 +94,11 @@ pub(super) struct Samples {
 const SAMPLES: usize = 3;
 
 impl Samples {
-    /// `holder[j]`: the element joint `j` is in (each joint is in one).
+    /// `holder[j]`: the elements joint `j` is in.
     pub(super) fn new(
         decl: &ChainDecl,
         joints: &[Symbol],
-        holder: &[usize],
+        holder: &[Vec<usize>],
         pose: &[Symbol; 12],
         elems: &[Matrix],
     ) -> Result<Samples, CasError> {
@@ -123,12 +133,12 @@ impl Samples {
             for (index, v) in row.iter_mut().enumerate() {
                 let lookup = |s: &Symbol| v.get(s.name()).copied();
                 // the configuration itself, or it with joint `index - 1` moved: only that
-                // joint's element is evaluated again
-                let moved = index.checked_sub(1).and_then(|j| holder.get(j).copied());
+                // joint's elements are evaluated again
+                let moved = index.checked_sub(1).and_then(|j| holder.get(j));
                 let mut at = Vec::with_capacity(elems.len());
                 for (k, e) in elems.iter().enumerate() {
                     match (moved, at_base.get(k)) {
-                        (Some(m), Some(kept)) if m != k => at.push(kept.clone()),
+                        (Some(m), Some(kept)) if !m.contains(&k) => at.push(kept.clone()),
                         _ => at.push(e.eval(&lookup)?),
                     }
                 }

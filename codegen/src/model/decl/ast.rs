@@ -8,9 +8,30 @@ use std::fmt;
 /// The names of the rows of the twist `[omega; v]`, as `task { ... }` and `DET_ROWS` say them.
 pub const TWIST_ROWS: [&str; 6] = ["wx", "wy", "wz", "vx", "vy", "vz"];
 
-/// The row of the twist `[omega; v]` a task component names.
+/// The task item `direction` of a serial chain: the end frame's z axis, two degrees of
+/// freedom (the rows of the end frame's angular velocity about its own x and y axes), which no
+/// row of the base frame's twist says.
+pub const TASK_DIRECTION: usize = 6;
+
+/// The names of the rows a determinant is taken over: the twist's, then the end frame's
+/// angular velocity about its own x and y axes (a `direction` task).
+pub const DET_ROW_NAMES: [&str; 8] = ["wx", "wy", "wz", "vx", "vy", "vz", "wx_end", "wy_end"];
+
+/// The row of the twist `[omega; v]` a task component names, or [`TASK_DIRECTION`].
 pub fn task_row(name: &str) -> Option<usize> {
-    TWIST_ROWS.iter().position(|r| *r == name)
+    (TWIST_ROWS.iter().position(|r| *r == name)).or((name == "direction").then_some(TASK_DIRECTION))
+}
+
+/// The rows a named task form stands for: `position` (`vx, vy, vz`), `orientation`
+/// (`wx, wy, wz`), `yaw` (`wz`) and `direction` (the end frame's z axis).
+pub fn task_form(name: &str) -> Option<&'static [&'static str]> {
+    match name {
+        "position" => Some(&["vx", "vy", "vz"]),
+        "orientation" => Some(&["wx", "wy", "wz"]),
+        "yaw" => Some(&["wz"]),
+        "direction" => Some(&["direction"]),
+        _ => None,
+    }
 }
 
 /// A value with the byte offset where it was declared.
@@ -87,8 +108,9 @@ pub struct ChainDecl {
     pub legs: Vec<LegDecl>,
     /// The active joints (chain joints or leg lengths), in the order of the active vector.
     pub active: Vec<Spanned<Symbol>>,
-    /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` the mechanism controls
-    /// (`task { wx, wy, wz }`), when declared; else the rows that do not vanish identically.
+    /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` the mechanism or the arm
+    /// controls (`task { wx, wy, wz }`, `task { position + yaw }`), when declared; else the
+    /// rows that do not vanish identically. A serial chain's may hold [`TASK_DIRECTION`].
     pub task: Option<Vec<Spanned<usize>>>,
     /// The declared order of the forward solution: each unknown from a sum or difference of
     /// leg constraints.

@@ -2,7 +2,9 @@
 //! `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `active`, `task` and
 //! `solve`, each into the [`RawChain`] that [`Parser::lower`] checks as a whole.
 
-use super::ast::{task_row, Column, InverseSource, Joint, LegDecl, Param, PointDecl, Spanned};
+use super::ast::{
+    task_form, task_row, Column, InverseSource, Joint, LegDecl, Param, PointDecl, Spanned,
+};
 use super::lex::Tok;
 use super::parse::{Parser, RawChain, RawInverse, RawStep, Role};
 use super::DeclError;
@@ -450,7 +452,7 @@ impl Parser<'_> {
         Ok(())
     }
 
-    /// `task { wx, wy, wz }`: the rows of the twist the mechanism controls.
+    /// `task { wx, wy, wz }`: the rows of the twist the mechanism or the arm controls.
     pub(super) fn task_entry(
         &mut self,
         key: &Spanned<String>,
@@ -458,26 +460,40 @@ impl Parser<'_> {
     ) -> Result<(), DeclError> {
         let RawChain { task, .. } = raw;
         self.dup(key, task.is_some())?;
+        *task = Some(self.task_list()?);
+        Ok(())
+    }
+
+    /// `{ ITEM, ... }` or `{ ITEM + ... }`: each item a twist component or a named form
+    /// (`position`, `orientation`, `yaw`, `direction`), the forms written out as the rows
+    /// they stand for, each at the form's text.
+    pub(super) fn task_list(&mut self) -> Result<Vec<Spanned<String>>, DeclError> {
         self.punct('{')?;
-        let mut list = Vec::new();
+        let mut list: Vec<Spanned<String>> = Vec::new();
         while self.peek() != &Tok::Punct('}') {
-            let row = self.ident("a twist component (`wx`, `wy`, `wz`, `vx`, `vy`, `vz`)")?;
-            if task_row(&row.value).is_none() {
-                return Err(self.err_on(&row, format!("unknown twist component `{}`: expected `wx`, `wy`, `wz`, `vx`, `vy` or `vz`", row.value)));
+            let item = self.ident("a twist component (`wx`, `wy`, `wz`, `vx`, `vy`, `vz`) or a named form (`position`, `orientation`, `yaw`, `direction`)")?;
+            let rows: Vec<&str> = match task_form(&item.value) {
+                Some(rows) => rows.to_vec(),
+                None if task_row(&item.value).is_some() => vec![item.value.as_str()],
+                None => return Err(self.err_on(&item, format!("unknown task component `{}`: expected `wx`, `wy`, `wz`, `vx`, `vy`, `vz`, `position`, `orientation`, `yaw` or `direction`", item.value))),
+            };
+            for row in rows {
+                if list.iter().any(|r| r.value == row) {
+                    return Err(self.err_on(&item, format!("`{row}` is named twice in the task")));
+                }
+                list.push(Spanned {
+                    value: row.to_string(),
+                    offset: item.offset,
+                });
             }
-            if list.iter().any(|r: &Spanned<String>| r.value == row.value) {
-                return Err(self.err_on(&row, format!("`{}` is named twice", row.value)));
-            }
-            list.push(row);
-            if self.peek() == &Tok::Punct(',') {
+            if matches!(self.peek(), Tok::Punct(',' | '+')) {
                 self.bump();
             } else {
                 break;
             }
         }
         self.punct('}')?;
-        *task = Some(list);
-        Ok(())
+        Ok(list)
     }
 
     /// `{ UNKNOWN from ±LEG ...; ... }` after `solve forward`.

@@ -63,6 +63,9 @@ impl Parser<'_> {
         self.check_joints_used(&joints, &rows)?;
         self.check_point_frames(&points, &frames)?;
         self.check_legs(&legs, &points)?;
+        if let Some(task) = &task {
+            self.check_task(task, &joints, &legs)?;
+        }
         let active = self.resolve_active(active.unwrap_or_default(), &joints, &legs)?;
         let forward = self.resolve_forward(forward_raw, &joints, &legs, &active)?;
         let inverse = self.resolve_inverse(inverse_raw, &joints, &frames)?;
@@ -81,20 +84,61 @@ impl Parser<'_> {
             points,
             legs,
             active,
-            task: task.map(|t| {
-                t.into_iter()
-                    .map(|r| Spanned {
-                        offset: r.offset,
-                        value: task_row(&r.value).unwrap_or(0),
-                    })
-                    .collect()
-            }),
+            task: task.map(lowered_task),
             forward,
             inverse,
             inverse_requested,
             limits: None,
             urdf: None,
         })
+    }
+
+    /// A serial chain's task: one row per joint, and of the rotation the yaw (`wz`), all of
+    /// it or the end frame's z axis (`direction`), or none; a mechanism's has no `direction`
+    /// (its task rows are checked against its degrees of freedom when it is derived).
+    pub(super) fn check_task(
+        &self,
+        task: &[Spanned<String>],
+        joints: &[Joint],
+        legs: &[LegDecl],
+    ) -> Result<(), DeclError> {
+        let direction = task.iter().find(|r| r.value == "direction");
+        if !legs.is_empty() {
+            return match direction {
+                Some(d) => Err(self.err_on(d, "`direction` is a serial chain's task (the end frame's z axis); a mechanism names the rows of its twist".into())),
+                None => Ok(()),
+            };
+        }
+        let Some(first) = task.first() else {
+            return Ok(());
+        };
+        let rotation: Vec<&str> = (task.iter())
+            .map(|r| r.value.as_str())
+            .filter(|r| r.starts_with('w'))
+            .collect();
+        let whole = |r: &[&str]| ["wx", "wy", "wz"].iter().all(|w| r.contains(w));
+        if !(rotation.is_empty() || rotation == ["wz"] || (rotation.len() == 3 && whole(&rotation)))
+        {
+            let at = task
+                .iter()
+                .find(|r| r.value.starts_with('w'))
+                .unwrap_or(first);
+            return Err(self.err_on(at, format!(
+                "a serial chain's task controls the yaw (`wz`), the whole rotation (`wx, wy, wz`), the end frame's z axis (`direction`) or none of the rotation, not `{}`",
+                rotation.join(", ")
+            )));
+        }
+        if let (Some(d), false) = (direction, rotation.is_empty()) {
+            return Err(self.err_on(d, "`direction` (the end frame's z axis) is part of the rotation; name it alone, without `wx`, `wy` or `wz`".into()));
+        }
+        let rows = task.len() + usize::from(direction.is_some());
+        if rows != joints.len() {
+            return Err(self.err_on(first, format!(
+                "the task controls {rows} degrees of freedom and the chain has {} joints; name one per joint (`position + yaw` for a SCARA, `position + direction` for a five-axis arm)",
+                joints.len()
+            )));
+        }
+        Ok(())
     }
 
     /// No declared name is the chain's own (a `let` of it would be a pattern of the chain's
@@ -435,6 +479,16 @@ fn in_column_order(rows: Vec<RawRow>, columns: &[Column; 4]) -> Vec<Row> {
                 value: cells,
                 offset: r.offset,
             })
+        })
+        .collect()
+}
+
+/// The task's rows as indices ([`task_row`]; the parser admits no other name).
+pub(super) fn lowered_task(task: Vec<Spanned<String>>) -> Vec<Spanned<usize>> {
+    task.into_iter()
+        .map(|r| Spanned {
+            offset: r.offset,
+            value: task_row(&r.value).unwrap_or(0),
         })
         .collect()
 }

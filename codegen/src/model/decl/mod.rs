@@ -31,7 +31,7 @@ mod xml_depth;
 
 pub use ast::{
     ChainDecl, Column, DeclError, Declaration, InverseSource, InverseStepDecl, Joint, Param, Row,
-    SolveStep, Spanned, UrdfOrigin, TWIST_ROWS,
+    SolveStep, Spanned, UrdfOrigin, DET_ROW_NAMES, TASK_DIRECTION, TWIST_ROWS,
 };
 pub use files::{read_regular_file, read_relative_to, FileLoader, Folder, MAX_FILE};
 pub use urdf::{urdf_chain, UrdfChain};

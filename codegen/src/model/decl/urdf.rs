@@ -13,6 +13,7 @@
 use super::ast::{ChainDecl, Column, DeclError, Joint, Row, Spanned, UrdfOrigin};
 use super::lex::Tok;
 use super::limits;
+use super::lower::lowered_task;
 use super::parse::Parser;
 use crate::cas::{Expr, Symbol, Q};
 use crate::kinematics::Convention;
@@ -515,14 +516,15 @@ impl Parser<'_> {
         self.punct(',')?;
         let tip = self.string_entry("tip")?;
         self.punct(';')?;
-        let (mut snap, mut inverse_requested) = (None, false);
+        let (mut snap, mut inverse_requested, mut task) = (None, false, None);
         loop {
             if self.peek() == &Tok::Punct('}') {
                 self.bump();
                 break;
             }
-            let key =
-                self.ident("`snap`, `solve inverse;` or `}` (a URDF chain's table is the file's)")?;
+            let key = self.ident(
+                "`snap`, `task`, `solve inverse;` or `}` (a URDF chain's table is the file's)",
+            )?;
             match key.value.as_str() {
                 "snap" => {
                     self.dup(&key, snap.is_some())?;
@@ -539,6 +541,10 @@ impl Parser<'_> {
                     self.punct(';')?;
                     snap = Some(tol);
                 }
+                "task" => {
+                    self.dup(&key, task.is_some())?;
+                    task = Some(self.task_list()?);
+                }
                 "solve" => {
                     let kind = self.ident("`inverse`")?;
                     if kind.value != "inverse" || self.peek() != &Tok::Punct(';') {
@@ -549,7 +555,7 @@ impl Parser<'_> {
                     inverse_requested = true;
                 }
                 other => {
-                    return Err(self.err_on(&key, format!("unknown entry `{other}` of a URDF chain: expected `snap` or `solve inverse;` (its joints and table come from the file)")))
+                    return Err(self.err_on(&key, format!("unknown entry `{other}` of a URDF chain: expected `snap`, `task` or `solve inverse;` (its joints and table come from the file)")))
                 }
             }
         }
@@ -573,6 +579,9 @@ impl Parser<'_> {
                 ));
             }
         }
+        if let Some(t) = &task {
+            self.check_task(t, &chain.joints, &[])?;
+        }
         Ok(ChainDecl {
             name,
             convention: Convention::Distal,
@@ -588,7 +597,7 @@ impl Parser<'_> {
             points: Vec::new(),
             legs: Vec::new(),
             active: Vec::new(),
-            task: None,
+            task: task.map(lowered_task),
             forward: Vec::new(),
             inverse: Vec::new(),
             inverse_requested,
