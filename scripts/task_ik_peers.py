@@ -56,20 +56,28 @@ def toolbox(qs, poses):
     agree = max(np.abs(robot.fkine(q).A - t).max() for q, t in zip(qs, poses))
     print(f"Robotics Toolbox {rtb.__version__}: its forward kinematics agrees to {agree:.1e}")
     mask = [1, 1, 1, 0, 0, 1]
-    for name, start in [("a start 0.3 rad (0.03 m) away", lambda q: q + np.array([0.3, 0.3, 0.03, 0.3])),
-                        ("zeros", lambda q: np.zeros(4))]:
-        found, near, elapsed = 0, 0, 0.0
-        for q, t in zip(qs, poses):
-            q0 = start(np.array(q))
-            begin = time.perf_counter()
-            sol = robot.ik_LM(t, q0=q0, mask=mask)
-            elapsed += time.perf_counter() - begin
-            if sol[1] and controlled_error(robot.fkine(sol[0]).A, t) < 1e-6:
-                found += 1
-                if np.abs(np.array(sol[0]) - q).max() < 1e-6:
-                    near += 1
-        print(f"  ik_LM, masked, from {name}: {elapsed / len(qs) * 1e6:.1f} us per pose, "
-              f"{found}/{len(qs)} reached (to 1e-6), {near} of them the start")
+    starts = [("a start 0.3 rad (0.03 m) away", lambda q: q + np.array([0.3, 0.3, 0.03, 0.3])),
+              ("zeros", lambda q: np.zeros(4))]
+    # its default tolerance (on the weighted residual), and a tight one for the accuracy
+    for name, start in starts:
+        for tol in [None, 1e-14]:
+            options = {} if tol is None else {"tol": tol}
+            found, near, elapsed, errors = 0, 0, 0.0, []
+            for q, t in zip(qs, poses):
+                q0 = start(np.array(q))
+                begin = time.perf_counter()
+                sol = robot.ik_LM(t, q0=q0, mask=mask, **options)
+                elapsed += time.perf_counter() - begin
+                if sol.success:
+                    error = controlled_error(robot.fkine(sol.q).A, t)
+                    errors.append(error)
+                    found += error < 1e-9
+                    near += np.abs(np.array(sol.q) - q).max() < 1e-6
+            median = np.median(errors) if errors else float("nan")
+            print(f"  ik_LM, masked, from {name}, tol {'default' if tol is None else tol}: "
+                  f"{elapsed / len(qs) * 1e6:.1f} us per pose, {len(errors)}/{len(qs)} converged "
+                  f"(median error in the task {median:.1e}), {found} to 1e-9, {near} the start "
+                  f"to 1e-6")
 
 
 def eaik_try():

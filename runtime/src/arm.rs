@@ -345,7 +345,12 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 // X and Y with the determinant's sign
                 let sign = 1.0f64.copysign(det);
                 let (x, y) = (sign * (b1 * c2 - b2 * c1), sign * (a2 * c1 - a1 * c2));
-                let inv = 1.0 / (x * x + y * y).sqrt();
+                // `cos x = sin x = 0` is no angle (a yaw read off an x axis along z)
+                let norm = x * x + y * y;
+                if norm == 0.0 || norm.is_nan() {
+                    return Outcome::Infeasible;
+                }
+                let inv = 1.0 / norm.sqrt();
                 let one = (atan2(y, x), [y * inv, x * inv]);
                 Outcome::Roots([one, one])
             }
@@ -541,18 +546,18 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 deviation = deviation.zip(d, |m, d| if d > m { d } else { m });
                 sum = sum + d;
             }
+            let controlled = if self.task.is_full() {
+                None
+            } else {
+                Some(self.task.controlled_deviation_lanes(&target, &t))
+            };
             for (lane, branch) in chunk.iter_mut().enumerate() {
                 let deviation = if sum.0[lane].is_nan() {
                     f64::NAN
                 } else {
                     deviation.0[lane]
                 };
-                let controlled = if self.task.is_full() {
-                    deviation
-                } else {
-                    let reached: [f64; 12] = std::array::from_fn(|k| t[k].0[lane]);
-                    self.task.controlled_deviation(&target, &reached)
-                };
+                let controlled = controlled.map_or(deviation, |c| c.0[lane]);
                 let Some(solution) = branch.solution_mut() else {
                     continue;
                 };

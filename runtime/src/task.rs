@@ -3,6 +3,8 @@
 //! with the given pose there (it must be reproduced) and everywhere (the rest tells how far
 //! the pose is from the poses the arm reaches).
 
+use crate::lanes::Lanes;
+
 /// How much of the end rotation a task controls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TaskRotation {
@@ -45,44 +47,67 @@ impl PoseTask {
     /// the x axes (the given one normalized: a tilted pose has the azimuth of its x axis);
     /// for a direction, the z axes; else every entry of the rotation. NaN where either is.
     pub fn controlled_deviation(&self, given: &[f64; 12], reached: &[f64; 12]) -> f64 {
-        let mut worst = 0.0f64;
-        let mut compare = |g: f64, r: f64| {
-            let d = (g - r).abs();
-            worst = if d.is_nan() || worst.is_nan() {
-                f64::NAN
-            } else {
-                worst.max(d)
-            };
+        let reached: [Lanes<1>; 12] = std::array::from_fn(|k| Lanes([reached[k]]));
+        self.controlled_deviation_lanes(given, &reached).0[0]
+    }
+
+    /// [`Self::controlled_deviation`] of `L` reached poses at once (one pose per lane).
+    #[inline(always)]
+    pub fn controlled_deviation_lanes<const L: usize>(
+        &self,
+        given: &[f64; 12],
+        reached: &[Lanes<L>; 12],
+    ) -> Lanes<L> {
+        let (targets, count) = self.targets(given);
+        // the largest difference (which passes over NaN) and their sum (which a NaN makes NaN)
+        let (mut worst, mut sum) = (Lanes::splat(0.0), Lanes::splat(0.0));
+        for &(k, want) in &targets[..count] {
+            let d = (reached[k] - Lanes::splat(want)).map(f64::abs);
+            worst = worst.zip(d, |m, d| if d > m { d } else { m });
+            sum = sum + d;
+        }
+        worst.zip(sum, |m, s| if s.is_nan() { f64::NAN } else { m })
+    }
+
+    /// The entries of the controlled part (their index in the three rows, row-major) with
+    /// their values in `given`, and how many there are.
+    #[inline(always)]
+    fn targets(&self, given: &[f64; 12]) -> ([(usize, f64); 12], usize) {
+        let mut out = [(0, 0.0); 12];
+        let mut n = 0;
+        let mut push = |k: usize, value: f64| {
+            out[n] = (k, value);
+            n += 1;
         };
         for k in 0..3 {
             if self.position[k] {
-                compare(given[4 * k + 3], reached[4 * k + 3]);
+                push(4 * k + 3, given[4 * k + 3]);
             }
         }
         match self.rotation {
             TaskRotation::Free => {}
             TaskRotation::Yaw => {
                 let (x, y) = (given[0], given[4]);
-                let norm = x.hypot(y);
+                let norm = (x * x + y * y).sqrt();
                 // an x axis along the base's z axis has no azimuth: its entries are compared
                 let scale = if norm > 1e-12 { norm } else { 1.0 };
-                compare(x / scale, reached[0]);
-                compare(y / scale, reached[4]);
+                push(0, x / scale);
+                push(4, y / scale);
             }
             TaskRotation::Direction => {
                 for r in 0..3 {
-                    compare(given[4 * r + 2], reached[4 * r + 2]);
+                    push(4 * r + 2, given[4 * r + 2]);
                 }
             }
             TaskRotation::Full => {
                 for r in 0..3 {
                     for c in 0..3 {
-                        compare(given[4 * r + c], reached[4 * r + c]);
+                        push(4 * r + c, given[4 * r + c]);
                     }
                 }
             }
         }
-        worst
+        (out, n)
     }
 }
 

@@ -485,3 +485,64 @@ fn a_task_that_does_not_fit_is_an_error_at_it() {
         "{err}"
     );
 }
+
+/// At and next to the SCARA's singular sets (the arm stretched, `t2 = 0`, or folded,
+/// `t2 = pi`), the start is among the solutions and every solution reaches the pose.
+#[test]
+fn at_and_near_the_singular_sets_the_start_is_found() {
+    let p = ScaraUpParams::default();
+    for t2 in [0.0, 1e-12, 1e-6, -1e-9, PI, PI - 1e-9, -PI + 1e-6] {
+        let q = [0.4, t2, 0.1, -1.2];
+        let t = ScaraUp::transform(&q, &p);
+        let ik = ScaraUp::inverse(&t, &p);
+        let mut nearest = f64::INFINITY;
+        for s in ik.solutions() {
+            let off = (ScaraUp::transform(&s.joints, &p) - t).abs().max();
+            assert!(off < 1e-9, "t2 = {t2}: {s:?} off by {off:e}");
+            nearest = nearest.min(tests::arm_round_trip::distance(
+                &ScaraUp::REVOLUTE,
+                &s.joints,
+                &q,
+            ));
+        }
+        assert!(
+            nearest < 1e-5,
+            "t2 = {t2}: nearest {nearest:e}, {:?}",
+            ik.branches()
+        );
+    }
+}
+
+/// A pose with NaN is not rigid on every branch; one whose x axis is along z has no yaw,
+/// and its branches are infeasible at the yaw's joint even where the uncontrolled part is
+/// accepted (never a NaN solution or distance).
+#[test]
+fn a_pose_without_a_yaw_is_infeasible_and_nan_is_not_rigid() {
+    let p = ScaraUpParams::default();
+    let mut t = ScaraUp::transform(&[0.3, 0.9, 0.1, -0.4], &p);
+    let mut broken = t;
+    broken[(0, 3)] = f64::NAN;
+    let ik = ScaraUp::inverse(&broken, &p);
+    assert!(
+        ik.iter().all(|b| matches!(b, InverseBranch::NotRigid(_))),
+        "{:?}",
+        ik.branches()
+    );
+    // x along z, y along y, z along -x
+    let x_up = Matrix3::new(0.0, 0.0, -1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0);
+    t.fixed_view_mut::<3, 3>(0, 0).copy_from(&x_up);
+    let accept = InverseOptions {
+        accept_uncontrolled: true,
+        ..InverseOptions::default()
+    };
+    for options in [InverseOptions::default(), accept] {
+        let ik = ScaraUp::inverse_with(&t, &p, &options);
+        for b in ik.iter() {
+            match b {
+                InverseBranch::Infeasible { unknown: "t4" } => {}
+                InverseBranch::Unreachable { deviation } if deviation.is_finite() => {}
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+}
