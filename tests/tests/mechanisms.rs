@@ -206,6 +206,22 @@ fn a_pose_a_three_dof_mechanism_cannot_take_is_unreachable() {
         sols.into_result(),
         Err(InverseError::Unreachable { .. })
     ));
+    // accepted, the legs that reach the translation are solved, each with how far the rotation
+    // is off
+    let accept = dh_runtime::InverseOptions {
+        accept_uncontrolled: true,
+        ..dh_runtime::InverseOptions::default()
+    };
+    let sols = UpperMechanism::inverse_with(&rotated, &pu, &accept);
+    assert!(sols.solutions().count() > 0, "{:?}", sols.branches());
+    for s in sols.solutions() {
+        let reached = UpperMechanism::transform(&s.joints, &pu);
+        let moved = (0..3).fold(0.0f64, |m, r| {
+            m.max((reached[(r, 3)] - rotated[(r, 3)]).abs())
+        });
+        assert!(moved < 1e-9, "{s:?}");
+        assert!(s.deviation > 1e-3 && s.deviation < 0.2, "{s:?}");
+    }
     // the lower platform's position follows from its orientation: a shifted pose is unreachable
     let mut shifted = LowerMechanism::transform(&[0.3, 1.1, -0.4], &pl);
     shifted[(0, 3)] += 1.0;

@@ -451,3 +451,34 @@ fn long_numbers_are_charged_to_the_budget() {
     let e = codegen::expand_declaration(&src).unwrap_err();
     assert!(e.message.contains("more than 16384 bits"), "{}", e.message);
 }
+
+dh_macro::dh_chain! {
+    // names that are keywords of some Rust edition (written raw in the generated code), a
+    // name outside ASCII and `e` (no constant of the expression syntax)
+    chain Strange {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { type = 0.5, gen = 0.2, union = 0.1, e = 1, async = 0.3 }
+        joints { revolute loop, yield, θ3; prismatic move; }
+        table {
+            loop, type, gen, pi/2;
+            yield, async, union, 0;
+            θ3, 0, e, 0;
+            0, move, 0, 0;
+        }
+    }
+}
+
+/// A chain named with Rust's reserved words and a name outside ASCII compiles (it is in this
+/// file) and runs.
+#[test]
+fn names_rust_reserves_compile_and_run() {
+    let p = StrangeParams::default();
+    let q = [0.1, 0.2, 0.3, 0.4];
+    let t = Strange::transform(&q, &p);
+    assert_eq!(t[(3, 3)], 1.0);
+    assert!((t.fixed_view::<3, 3>(0, 0).determinant() - 1.0).abs() < 1e-12);
+    let j = Strange::jacobian(&q, &p);
+    assert!(j.iter().all(|x| x.is_finite()));
+    assert_eq!(Strange::JOINTS, ["loop", "yield", "θ3", "move"]);
+}
