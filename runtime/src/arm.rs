@@ -144,8 +144,17 @@ enum Outcome {
     Roots([Root; 2]),
     /// The step does not determine its joint (a singular pose).
     Free,
-    /// No real value.
-    Infeasible,
+    /// No real value: the value nearest to one (where the equation's residual is least),
+    /// which the steps below take to say how near the branch comes.
+    Infeasible(Root),
+}
+
+/// What the steps above a node left: the first whose joint the pose left free, and the first
+/// with no real value.
+#[derive(Clone, Copy, Default)]
+struct Above {
+    free: Option<usize>,
+    infeasible: Option<usize>,
 }
 
 /// A joint's value with its `[sin, cos]`.
@@ -194,6 +203,8 @@ struct Walk<'a, P, const J: usize, const Q: usize, const S: usize, const B: usiz
     branches: &'a mut [InverseBranch<J, J>; B],
     /// The sines and cosines at each leaf, for the pose check after the walk.
     leaf_sc: [[[f64; 2]; J]; B],
+    /// The joints at each leaf (an infeasible one's with the nearest values), for the same.
+    leaf_q: [[f64; J]; B],
 }
 
 impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q, S> {
@@ -240,8 +251,9 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             options,
             branches: &mut out.branches,
             leaf_sc: [[[0.0, 1.0]; J]; B],
+            leaf_q: [[0.0; J]; B],
         };
-        self.node::<D0, B>(&mut w, 0, None);
+        self.node::<D0, B>(&mut w, 0, Above::default());
         // an infinite tolerance skips the check (the steps are exact: a rigid pose the steps
         // solve is reached; the check guards against rounding and poses that are not)
         if options.pose_tolerance.is_finite() {
@@ -249,7 +261,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             let accept = options.accept_uncontrolled;
             self.check_poses(
                 &mut w.branches[..count],
-                &w.leaf_sc,
+                (&w.leaf_sc, &w.leaf_q),
                 t,
                 p,
                 (tolerance, accept),
@@ -318,14 +330,18 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                     Ok([r0, r1]) => {
                         Outcome::Roots([(r0[0], [r0[1], r0[2]]), (r1[0], [r1[1], r1[2]])])
                     }
-                    Err(NoRoot::Infeasible) => Outcome::Infeasible,
+                    // `a cos x + b sin x = r cos(x - atan2(b, a))` nearest `-c`
+                    Err(NoRoot::Infeasible) => {
+                        let x = if c < 0.0 { atan2(b, a) } else { atan2(-b, -a) };
+                        Outcome::Infeasible((x, [x.sin(), x.cos()]))
+                    }
                     // `0 = c`: any angle where `c` vanishes too, none otherwise
                     Err(NoRoot::Degenerate) => {
                         let size = if length_scaled { scale * scale } else { 1.0 };
                         if c.abs() <= 1e-9 * size {
                             Outcome::Free
                         } else {
-                            Outcome::Infeasible
+                            Outcome::Infeasible((0.0, [0.0, 1.0]))
                         }
                     }
                 }
@@ -348,7 +364,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 // `cos x = sin x = 0` is no angle (a yaw read off an x axis along z)
                 let norm = x * x + y * y;
                 if norm == 0.0 || norm.is_nan() {
-                    return Outcome::Infeasible;
+                    return Outcome::Infeasible((0.0, [0.0, 1.0]));
                 }
                 let inv = 1.0 / norm.sqrt();
                 let one = (atan2(y, x), [y * inv, x * inv]);
@@ -374,7 +390,9 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                 let disc = b * b - 4.0 * a * c;
                 // a tangent rounded just below zero is a double root
                 if disc < -TANGENT_TOLERANCE * (b * b + (4.0 * a * c).abs()) || disc.is_nan() {
-                    return Outcome::Infeasible;
+                    // the vertex, where `|a x^2 + b x + c|` is least
+                    let x = -b / (2.0 * a);
+                    return Outcome::Infeasible((x, [0.0, 1.0]));
                 }
                 let d = disc.max(0.0).sqrt();
                 // the root of larger magnitude first, the other from the product of the roots
@@ -398,13 +416,14 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         &self,
         w: &mut Walk<'_, P, J, Q, S, B>,
         i: usize,
-        free: Option<usize>,
+        above: Above,
     ) {
         let n = D::N;
         if n >= S {
             if i < B {
-                w.branches[i] = self.finish(w, i, free);
+                w.branches[i] = self.finish(w, i, above);
                 w.leaf_sc[i] = w.sc;
+                w.leaf_q[i] = std::array::from_fn(|j| w.known[j]);
             }
             return;
         }
@@ -416,9 +435,11 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             _ => None,
         };
         // a mirrored node takes its partner's root (visited first: its index is lower),
-        // unless a singular pose left a joint free on either side
+        // unless a singular pose left a joint free, or an infeasible step a value, on either
+        // side
+        let plain = above.free.is_none() && above.infeasible.is_none();
         let partner = mirror
-            .filter(|m| i & m.partner != 0 && free.is_none())
+            .filter(|m| i & m.partner != 0 && plain)
             .and_then(|m| w.mirrored[n][i ^ m.partner].map(|r| m.apply(r)));
         let outcome = match partner {
             Some(r) => Outcome::Roots([r, r]),
@@ -426,36 +447,35 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         };
         let roots = match outcome {
             Outcome::Roots(r) => {
-                if mirror.is_some() && free.is_none() && i < B {
+                if mirror.is_some() && plain && i < B {
                     w.mirrored[n][i] = Some(r[0]);
                 }
                 r
             }
-            Outcome::Infeasible => {
-                // every leaf below: the indices with this node's bits above the ones to come
-                let below = self.branch_bits().0[n..]
-                    .iter()
-                    .filter(|&&b| b != 0)
-                    .count();
-                let (lo, hi) = (i << below, (i + 1) << below);
-                let unknown = self.joints[joint];
-                w.branches[lo.min(B)..hi.min(B)].fill(InverseBranch::Infeasible { unknown });
-                return;
-            }
+            // the leaves below are infeasible; they go on from the nearest value, to say how
+            // far the pose is from what the branch reaches
+            Outcome::Infeasible(r) => [r, r],
             Outcome::Free => {
                 let value = self.free_value(joint, w.options);
                 [value, value]
             }
         };
-        let free = match outcome {
-            Outcome::Free => free.or(Some(n)),
-            _ => free,
+        let above = match outcome {
+            Outcome::Free => Above {
+                free: above.free.or(Some(n)),
+                ..above
+            },
+            Outcome::Infeasible(_) => Above {
+                infeasible: above.infeasible.or(Some(n)),
+                ..above
+            },
+            Outcome::Roots(_) => above,
         };
         for (k, root) in roots.iter().enumerate().take(if two { 2 } else { 1 }) {
             w.known[joint] = root.0;
             w.sc[joint] = root.1;
             let child = if two { 2 * i + k } else { i };
-            self.node::<D::Next, B>(w, child, free);
+            self.node::<D::Next, B>(w, child, above);
         }
     }
 
@@ -466,8 +486,16 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         &self,
         w: &Walk<'_, P, J, Q, S, B>,
         i: usize,
-        free: Option<usize>,
+        above: Above,
     ) -> InverseBranch<J, J> {
+        if let Some(s) = above.infeasible {
+            // the distance follows with the pose check
+            return InverseBranch::Infeasible {
+                unknown: self.joints[self.steps[s].joint()],
+                distance: f64::NAN,
+            };
+        }
+        let free = above.free;
         let (options, p, scale) = (w.options, w.p, w.scale);
         let mut joints: [f64; J] = std::array::from_fn(|j| w.known[j]);
         if let Some(q) = options.preferred {
@@ -513,25 +541,32 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
     /// Each solution's transform against the pose, four solutions at a time: a solution
     /// off the pose by more than `tolerance` (the relative tolerance times the pose's length
     /// scale) is [`InverseBranch::Unreachable`], unless only the part the task does not
-    /// control is off and `accept` (the options' `accept_uncontrolled`) says to take it.
+    /// control is off and `accept` (the options' `accept_uncontrolled`) says to take it. An
+    /// infeasible branch gets its distance: how far the controlled part of the pose is from
+    /// the one its leaf reaches (with the nearest values where there are no real ones).
     #[inline(always)]
     fn check_poses(
         &self,
         branches: &mut [InverseBranch<J, J>],
-        leaf_sc: &[[[f64; 2]; J]],
+        (leaf_sc, leaf_q): (&[[[f64; 2]; J]], &[[f64; J]]),
         pose: &Matrix4<f64>,
         p: &P,
         (tolerance, accept): (f64, bool),
     ) {
         // the pose's first three rows, row-major, as the lanes' transform gives them
         let target: [f64; 12] = std::array::from_fn(|k| pose[(k / 4, k % 4)]);
-        for (chunk, scs) in branches.chunks_mut(4).zip(leaf_sc.chunks(4)) {
+        let leaves = leaf_sc.chunks(4).zip(leaf_q.chunks(4));
+        for (chunk, (scs, qs)) in branches.chunks_mut(4).zip(leaves) {
             let mut q = [Lanes::splat(0.0); J];
             let mut sc = [[Lanes::splat(0.0), Lanes::splat(1.0)]; J];
-            for (lane, (branch, s)) in chunk.iter().zip(scs).enumerate() {
-                if let Some(solution) = branch.solution() {
+            for (lane, ((branch, s), leaf)) in chunk.iter().zip(scs).zip(qs).enumerate() {
+                let joints = match branch {
+                    InverseBranch::Infeasible { .. } => Some(leaf),
+                    other => other.solution().map(|s| &s.joints),
+                };
+                if let Some(joints) = joints {
                     for j in 0..J {
-                        q[j].0[lane] = solution.joints[j];
+                        q[j].0[lane] = joints[j];
                         sc[j][0].0[lane] = s[j][0];
                         sc[j][1].0[lane] = s[j][1];
                     }
@@ -558,6 +593,9 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                     deviation.0[lane]
                 };
                 let controlled = controlled.map_or(deviation, |c| c.0[lane]);
+                if let InverseBranch::Infeasible { distance, .. } = branch {
+                    *distance = controlled;
+                }
                 let Some(solution) = branch.solution_mut() else {
                     continue;
                 };
@@ -601,7 +639,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
                     sc[j] = r[k].1;
                 }
                 Outcome::Free => {}
-                Outcome::Infeasible => return [f64::NAN; J],
+                Outcome::Infeasible(_) => return [f64::NAN; J],
             }
         }
         std::array::from_fn(|i| {

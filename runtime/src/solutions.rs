@@ -92,6 +92,12 @@ pub enum InverseBranch<const J: usize, const A: usize> {
     Infeasible {
         /// The joint with no real value.
         unknown: &'static str,
+        /// How far the pose is from what the branch reaches: the largest entry of the
+        /// difference in the part of the pose the arm controls, at the joints' values nearest
+        /// to a solution (each step with no real root at the value where its equation misses
+        /// least; a SCARA asked past its reach: how far past). NaN where the pose check is off
+        /// (an infinite `pose_tolerance`).
+        distance: f64,
     },
     /// A solution at a singular pose: `free` is not determined by the pose, and moving it
     /// moves the other joints by `moves` times as much (at a wrist singularity, `[.., 1, 0,
@@ -307,7 +313,7 @@ impl<const J: usize, const A: usize, const B: usize> InverseSolutions<J, A, B> {
             return Err(InverseError::Unreachable { deviation });
         }
         if let Some(unknown) = branches.iter().find_map(|b| match b {
-            InverseBranch::Infeasible { unknown } => Some(*unknown),
+            InverseBranch::Infeasible { unknown, .. } => Some(*unknown),
             _ => None,
         }) {
             return Err(InverseError::Infeasible { unknown });

@@ -566,7 +566,7 @@ fn an_equation_that_reads_zero_equals_c_is_infeasible_unless_c_vanishes() {
     let ik = Puma560::inverse(&t, &p);
     assert!(
         ik.iter()
-            .all(|b| *b == InverseBranch::Infeasible { unknown: "q1" }),
+            .all(|b| matches!(b, InverseBranch::Infeasible { unknown: "q1", .. })),
         "{:?}",
         ik.branches()
     );

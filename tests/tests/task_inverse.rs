@@ -351,19 +351,36 @@ fn about(axis: Vector3<f64>, angle: f64) -> Matrix3<f64> {
 }
 
 #[test]
-fn a_position_out_of_reach_is_infeasible_on_every_branch() {
+fn a_position_out_of_reach_is_infeasible_on_every_branch_with_its_distance() {
     let p = ScaraUpParams::default();
     let mut t = ScaraUp::transform(&[0.3, 0.4, 0.1, 0.2], &p);
     t[(0, 3)] = 0.7;
     t[(1, 3)] = 0.7;
     let ik = ScaraUp::inverse(&t, &p);
     assert_eq!(ik.solutions().count(), 0);
-    assert!(
-        ik.iter()
-            .all(|b| matches!(b, InverseBranch::Infeasible { unknown: "t2" })),
-        "{:?}",
-        ik.branches()
-    );
+    // each branch reaches at most the stretched arm's circle, of radius l1 + l2 = 0.8: the
+    // point at radius 0.7 sqrt(2) is past it by that much less 0.8 along the radius, whose
+    // largest coordinate is that times 1/sqrt(2)
+    let past = (0.7 * 2f64.sqrt() - 0.8) / 2f64.sqrt();
+    for b in ik.iter() {
+        let InverseBranch::Infeasible {
+            unknown: "t2",
+            distance,
+        } = b
+        else {
+            panic!("{:?}", ik.branches());
+        };
+        assert!((distance - past).abs() < 1e-12, "{distance} against {past}");
+    }
+    // with the pose check off, the distance is not measured
+    let unchecked = InverseOptions {
+        pose_tolerance: f64::INFINITY,
+        ..InverseOptions::default()
+    };
+    let ik = ScaraUp::inverse_with(&t, &p, &unchecked);
+    assert!(ik
+        .iter()
+        .all(|b| matches!(b, InverseBranch::Infeasible { distance, .. } if distance.is_nan())));
 }
 
 /// A tilt the SCARA cannot make: the pose is unreachable on every branch, by about the tilt;
@@ -539,7 +556,7 @@ fn a_pose_without_a_yaw_is_infeasible_and_nan_is_not_rigid() {
         let ik = ScaraUp::inverse_with(&t, &p, &options);
         for b in ik.iter() {
             match b {
-                InverseBranch::Infeasible { unknown: "t4" } => {}
+                InverseBranch::Infeasible { unknown: "t4", .. } => {}
                 InverseBranch::Unreachable { deviation } if deviation.is_finite() => {}
                 other => panic!("{other:?}"),
             }

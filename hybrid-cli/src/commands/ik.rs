@@ -105,7 +105,7 @@ fn ik_json(s: &InverseSolutions) -> Value {
                 "branch": k, "reason": "unreachable", "deviation": deviation})),
             InverseBranch::NotRigid(d) => rejected.push(json!({
                 "branch": k, "reason": "not rigid", "defect": d.to_string()})),
-            InverseBranch::Infeasible { unknown } => rejected.push(json!({
+            InverseBranch::Infeasible { unknown, .. } => rejected.push(json!({
                 "branch": k, "reason": "infeasible", "unknown": unknown})),
         }
     }
@@ -259,7 +259,7 @@ pub(crate) fn print_inverse(s: &InverseSolutions) {
                 )
             }
             InverseBranch::NotRigid(d) => say!("  {:>2}  the pose is not rigid: {d}", k + 1),
-            InverseBranch::Infeasible { unknown } => {
+            InverseBranch::Infeasible { unknown, .. } => {
                 say!("  {:>2}  no real {unknown}: out of reach", k + 1)
             }
         }
