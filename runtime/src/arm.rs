@@ -203,8 +203,8 @@ struct Walk<'a, P, const J: usize, const Q: usize, const S: usize, const B: usiz
     branches: &'a mut [InverseBranch<J, J>; B],
     /// The sines and cosines at each leaf, for the pose check after the walk.
     leaf_sc: [[[f64; 2]; J]; B],
-    /// The joints at each leaf (an infeasible one's with the nearest values), for the same.
-    leaf_q: [[f64; J]; B],
+    /// The joints at each infeasible leaf (with the nearest values), for the same.
+    leaf_q: &'a mut [[f64; J]; B],
 }
 
 impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q, S> {
@@ -237,6 +237,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             out.branches[..count].fill(InverseBranch::NotRigid(d));
             return out;
         }
+        let mut leaf_q = [[0.0; J]; B];
         let mut known = [0.0; Q];
         for k in 0..12 {
             let (r, c) = if k < 9 { (k / 3, k % 3) } else { (k - 9, 3) };
@@ -251,7 +252,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             options,
             branches: &mut out.branches,
             leaf_sc: [[[0.0, 1.0]; J]; B],
-            leaf_q: [[0.0; J]; B],
+            leaf_q: &mut leaf_q,
         };
         self.node::<D0, B>(&mut w, 0, Above::default());
         // an infinite tolerance skips the check (the steps are exact: a rigid pose the steps
@@ -261,7 +262,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             let accept = options.accept_uncontrolled;
             self.check_poses(
                 &mut w.branches[..count],
-                (&w.leaf_sc, &w.leaf_q),
+                (&w.leaf_sc, &*w.leaf_q),
                 t,
                 p,
                 (tolerance, accept),
@@ -423,7 +424,9 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             if i < B {
                 w.branches[i] = self.finish(w, i, above);
                 w.leaf_sc[i] = w.sc;
-                w.leaf_q[i] = std::array::from_fn(|j| w.known[j]);
+                if above.infeasible.is_some() {
+                    w.leaf_q[i] = std::array::from_fn(|j| w.known[j]);
+                }
             }
             return;
         }
