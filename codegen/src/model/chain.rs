@@ -105,9 +105,7 @@ pub fn derive_chain(decl: &ChainDecl) -> Result<SerialChain, CasError> {
     // a chain of fewer than six joints has a determinant over the rows of its declared task,
     // or where exactly as many rows of its twist do not vanish identically (a planar chain:
     // wz, vx, vy)
-    let nonzero: Vec<usize> = (0..6)
-        .filter(|&r| (0..n).any(|c| !jacobian.get(r, c).is_zero()))
-        .collect();
+    let nonzero = super::task::nonvanishing_rows(&jacobian);
     let declared = match &decl.task {
         Some(_) if decl.legs.is_empty() => Some(super::task::chain_task(decl, &jacobian)?),
         _ => None,

@@ -283,9 +283,7 @@ fn finish(
 fn task_rows(decl: &ChainDecl, twist: &Matrix, n: usize) -> Result<Vec<usize>, CasError> {
     let rows: Vec<usize> = match &decl.task {
         Some(t) => t.iter().map(|r| r.value).collect(),
-        None => (0..6)
-            .filter(|&r| (0..n).any(|c| !twist.get(r, c).is_zero()))
-            .collect(),
+        None => super::task::nonvanishing_rows(twist),
     };
     if rows.len() != n {
         let names: Vec<&str> = rows.iter().map(|&r| super::decl::TWIST_ROWS[r]).collect();

@@ -127,6 +127,14 @@ impl ArmTask {
     }
 }
 
+/// The rows of the twist (`0..6`) in which some column of `jacobian` does not vanish
+/// identically: the task found where none is declared, for chains and mechanisms alike.
+pub(super) fn nonvanishing_rows(jacobian: &Matrix) -> Vec<usize> {
+    (0..6)
+        .filter(|&r| (0..jacobian.cols()).any(|c| !jacobian.get(r, c).is_zero()))
+        .collect()
+}
+
 /// The task of a serial chain: declared; else the whole pose for six joints; else the rows of
 /// the twist that do not vanish identically, where they are one per joint. An error says
 /// why there is none.
@@ -135,9 +143,7 @@ pub fn chain_task(decl: &ChainDecl, jacobian: &Matrix) -> Result<ArmTask, CasErr
     let rows: Vec<usize> = match &decl.task {
         Some(t) => t.iter().map(|r| r.value).collect(),
         None if n >= 6 => return Ok(ArmTask::full()),
-        None => (0..6)
-            .filter(|&r| (0..n).any(|c| !jacobian.get(r, c).is_zero()))
-            .collect(),
+        None => nonvanishing_rows(jacobian),
     };
     let task = ArmTask::from_rows(&rows).filter(|t| t.dof() == n);
     task.ok_or_else(|| {
