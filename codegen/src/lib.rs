@@ -20,6 +20,7 @@ pub mod cas;
 pub mod description;
 pub mod emit;
 pub mod kinematics;
+pub mod loaded;
 pub mod model;
 
 /// From declaration text to the emitted items of every chain in it (the pipeline shared by
@@ -50,6 +51,24 @@ pub fn expand_declaration_with(
     out
 }
 
+/// From declaration text to every chain's derivation as data: programs, formulas and the
+/// determinant's factors ([`loaded::LoadedChain`]), for a host that evaluates them without
+/// compiling Rust. The same budgets, errors and memory release as [`expand_declaration_with`].
+pub fn load_declaration_with(
+    src: &str,
+    load: model::FileLoader<'_>,
+) -> Result<Vec<loaded::LoadedChain>, model::DeclError> {
+    let out = cas::released(|| {
+        cas::with_expansion_memo(|| {
+            each_chain(src, load, |_, chain| {
+                loaded::load_chain(chain).map_err(Failure::Cas)
+            })
+        })
+    });
+    cas::Expr::release_unused();
+    out
+}
+
 /// A declaration error, or a budget spent (reported at the chain that spent it).
 enum Failure {
     Decl(model::DeclError),
@@ -66,6 +85,21 @@ fn expand(
     src: &str,
     load: model::FileLoader<'_>,
 ) -> Result<proc_macro2::TokenStream, model::DeclError> {
+    let mut out = proc_macro2::TokenStream::new();
+    for tokens in each_chain(src, load, expand_chain)? {
+        out.extend(tokens);
+    }
+    Ok(out)
+}
+
+/// `per_chain` of every chain of the declaration `src`, each within its budget and all within
+/// the declaration's, a failure reported at the chain's name (or at its text, for an error
+/// the chain's derivation places).
+fn each_chain<T>(
+    src: &str,
+    load: model::FileLoader<'_>,
+    per_chain: impl Fn(&str, &model::ChainDecl) -> Result<T, Failure>,
+) -> Result<Vec<T>, model::DeclError> {
     let at_start = |e: cas::CasError| model::DeclError {
         offset: 0,
         len: 1,
@@ -80,7 +114,7 @@ fn expand(
         Err(Failure::Decl(e)) => return Err(e),
         Err(Failure::Cas(e)) => return Err(at_start(e)),
     };
-    let mut out = proc_macro2::TokenStream::new();
+    let mut out = Vec::with_capacity(decl.chains.len());
     let mut total = 0u64;
     for chain in &decl.chains {
         let at_chain = |message: String| {
@@ -96,10 +130,10 @@ fn expand(
         let left = cas::limits::MAX_DECLARATION_WORK.saturating_sub(total);
         let before = cas::limits::work_spent();
         let limit = cas::limits::MAX_CHAIN_WORK.min(left);
-        let code = cas::limits::with_work_limit(limit, || expand_chain(src, chain));
+        let code = cas::limits::with_work_limit(limit, || per_chain(src, chain));
         total = total.saturating_add(cas::limits::work_spent().saturating_sub(before));
         match code {
-            Ok(t) => out.extend(t),
+            Ok(t) => out.push(t),
             Err(Failure::Decl(e)) => return Err(e),
             Err(Failure::Cas(cas::CasError::TooLarge(m)))
                 if limit < cas::limits::MAX_CHAIN_WORK =>

@@ -4,6 +4,7 @@
 
 use super::dag::{Dag, NodeId};
 use super::items::{op_constants, ChainCode, ChainGraphs};
+use super::program::Program;
 use super::rust::{
     float_tokens, function, function_and_sc, function_lanes, ident, string_literal, to_literals,
     Function, Shape,
@@ -377,6 +378,9 @@ struct Items {
     fns: Vec<TokenStream>,
     ops: Vec<(String, usize)>,
     transform_lanes: TokenStream,
+    /// The chain's parameter names, which the programs read by position.
+    parameters: Vec<String>,
+    programs: Vec<Program>,
 }
 
 impl Items {
@@ -393,6 +397,8 @@ impl Items {
     ) -> Result<(), CasError> {
         check(dag, nodes, want, what)?;
         self.ops.push((f.name.to_string(), dag.ops(nodes)));
+        self.programs
+            .push(Program::compile(f.name, dag, nodes, &self.parameters)?);
         if sc {
             self.fns.extend(function_and_sc(dag, &f));
         } else {
@@ -634,7 +640,14 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
-    let mut items = Items::default();
+    let mut items = Items {
+        parameters: chain
+            .parameters
+            .iter()
+            .map(|p| p.symbol.name().to_string())
+            .collect(),
+        ..Items::default()
+    };
     let prefixes = Prefixes::new(chain)?;
     transform_items(chain, &prefixes, &params, &mut items)?;
     frame_items(chain, &prefixes, &params, &mut items)?;
@@ -647,6 +660,8 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         fns,
         ops,
         transform_lanes,
+        programs,
+        ..
     } = items;
 
     let formulas = chain.formulas()?;
@@ -803,6 +818,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
         reuse: ChainGraphs {
             transform_lanes,
             jacobian,
+            programs,
         },
     })
 }

@@ -69,6 +69,10 @@ impl Dag {
     pub fn value(&self, n: NodeId) -> &Poly {
         &self.nodes[n].value
     }
+    /// The length of the joint array the graph reads.
+    pub fn joint_count(&self) -> usize {
+        self.joints.len()
+    }
     /// The number of nodes.
     pub fn len(&self) -> usize {
         self.nodes.len()

@@ -36,6 +36,9 @@ pub struct ChainGraphs {
     /// The Jacobian's code graph and its nodes (row-major), kept for a closed-loop
     /// mechanism, whose `J_s` is rows of it ([`super::emit_mechanism_solvers`]).
     pub jacobian: Option<(Dag, Vec<NodeId>)>,
+    /// Every function's straight-line program (`transform`, `frames`, the named frames,
+    /// `jacobian`, `det_factors`), for a host that runs them without compiling Rust.
+    pub programs: Vec<super::program::Program>,
 }
 
 /// A chain's emitted code: its items, and the graphs the emitters after it reuse.

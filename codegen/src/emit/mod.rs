@@ -11,11 +11,13 @@ mod dag;
 mod inverse;
 mod items;
 mod mechanism;
+pub mod program;
 pub mod rust;
 mod solvers;
 
 pub use arm_inverse::emit_arm_inverse;
 pub use chain::emit_chain;
+pub(crate) use chain::involved;
 pub use dag::{Dag, NodeId, Op};
 pub use inverse::emit_inverse;
 pub use items::{ChainCode, ChainGraphs, Emitted};

@@ -16,6 +16,8 @@ pub struct Formula {
     pub text: String,
     /// In LaTeX.
     pub latex: String,
+    /// As Python source for SymPy's `parse_expr` (symbols by their declared names).
+    pub sympy: String,
 }
 
 /// A serial chain with everything derived from its declaration, in canonical form.
@@ -381,6 +383,7 @@ impl SerialChain {
                 name: "det_J".into(),
                 text: print::text(&e),
                 latex: print::latex(&e),
+                sympy: print::sympy(&e),
             });
         }
         Ok(out)
@@ -394,6 +397,7 @@ pub fn formula(name: &str, p: &Poly) -> Result<Formula, CasError> {
         name: name.to_string(),
         text: print::text(&e),
         latex: print::latex(&e),
+        sympy: print::sympy(&e),
     })
 }
 

@@ -75,6 +75,101 @@ pub fn latex(e: &Expr) -> String {
     s
 }
 
+/// Python source that SymPy's `parse_expr` reads (`cos(theta1)**2 + Rational(1, 2)*a2`),
+/// symbols by their declared names; a name that is a Python keyword gets a trailing `_`.
+pub fn sympy(e: &Expr) -> String {
+    let mut s = String::new();
+    write_sympy(e, 0, &mut s);
+    s
+}
+
+/// A declared name as a SymPy symbol's: Python's keywords cannot name a variable.
+pub fn sympy_name(name: &str) -> String {
+    const KEYWORDS: &[&str] = &[
+        "False", "None", "True", "and", "as", "assert", "async", "await", "break", "class",
+        "continue", "def", "del", "elif", "else", "except", "finally", "for", "from", "global",
+        "if", "import", "in", "is", "lambda", "nonlocal", "not", "or", "pass", "raise", "return",
+        "try", "while", "with", "yield",
+    ];
+    if KEYWORDS.contains(&name) {
+        format!("{name}_")
+    } else {
+        name.to_string()
+    }
+}
+
+// Precedence levels as in `write`: 0 sum, 1 product, 2 power base.
+fn write_sympy(e: &Expr, prec: u8, out: &mut String) {
+    let paren = |out: &mut String, on: bool, body: &dyn Fn(&mut String)| {
+        if on {
+            out.push('(');
+        }
+        body(out);
+        if on {
+            out.push(')');
+        }
+    };
+    match e.node() {
+        Node::Num(q) if q.is_integer() => paren(out, prec >= 1 && q.is_negative(), &|out| {
+            _ = write!(out, "{q}")
+        }),
+        Node::Num(q) => _ = write!(out, "Rational({}, {})", q.numer(), q.denom()),
+        Node::Sym(s) => out.push_str(&sympy_name(s.name())),
+        Node::Pi => out.push_str("pi"),
+        Node::Add(terms) => paren(out, prec >= 1, &|out| {
+            for (i, t) in terms.iter().enumerate() {
+                let (neg, abs) = split_sign(t);
+                match (i, neg) {
+                    (0, true) => out.push('-'),
+                    (0, false) => {}
+                    (_, true) => out.push_str(" - "),
+                    (_, false) => out.push_str(" + "),
+                }
+                write_sympy(&abs, 1, out);
+            }
+        }),
+        Node::Mul(fs) => paren(out, prec >= 2, &|out| {
+            for (i, f) in fs.iter().enumerate() {
+                if i > 0 {
+                    out.push('*');
+                }
+                write_sympy(f, 1 + u8::from(i > 0), out);
+            }
+        }),
+        Node::Pow(b, n) => {
+            write_sympy(b, 2, out);
+            match *n < 0 {
+                true => _ = write!(out, "**({n})"),
+                false => _ = write!(out, "**{n}"),
+            }
+        }
+        Node::Sin(a) | Node::Cos(a) => {
+            out.push_str(if matches!(e.node(), Node::Sin(_)) {
+                "sin("
+            } else {
+                "cos("
+            });
+            write_sympy(a, 0, out);
+            out.push(')');
+        }
+        Node::Call(f, args) => {
+            out.push_str(match f {
+                Func::Ln => "log",
+                Func::Abs => "Abs",
+                f => f.name(),
+            });
+            out.push('(');
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                write_sympy(a, 0, out);
+            }
+            out.push(')');
+        }
+    }
+}
+
 /// The name of a symbol in the article's notation (made once per expansion: every printed
 /// formula names its symbols).
 pub fn symbol_name(s: &Symbol, latex: bool) -> std::rc::Rc<str> {

@@ -1,0 +1,350 @@
+"""Exact symbolic kinematics of robot manipulators, from Python.
+
+A model (a declaration in the model-file grammar, or a URDF chain) is derived in-process by
+the same algebra as the Rust build step; its functions (the end transform, the frames, the
+geometric Jacobian, the factors of the Jacobian's determinant) run as straight-line programs
+over NumPy batches, without a Rust compiler. The article's hybrid manipulator ships compiled
+(:class:`Hybrid`).
+
+>>> import numpy as np, dh_kinematics as dk
+>>> arm = dk.Model.from_text('''chain Planar { convention: distal; columns: theta, d, a, alpha;
+...   parameters { a1 = 1, a2 = 1 } joints { revolute q1, q2; }
+...   table { q1, 0, a1, 0; q2, 0, a2, 0; } }''')
+>>> arm.forward([0.0, 0.0])[0, 3]
+2.0
+"""
+
+from __future__ import annotations
+
+from typing import Dict, List, Mapping, NamedTuple, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._native import DeclarationError
+
+__all__ = [
+    "DeclarationError",
+    "DetFactor",
+    "Model",
+    "Hybrid",
+    "ForwardResult",
+    "InverseResult",
+    "Classification",
+    "load_all",
+]
+
+ArrayLike = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]]]
+
+
+def _rows(x: ArrayLike, width: int, what: str) -> "tuple[np.ndarray, bool]":
+    """`x` as a C-contiguous float64 array of rows of `width`, and whether it was one row."""
+    a = np.asarray(x)
+    if a.dtype == object or not (
+        np.issubdtype(a.dtype, np.floating) or np.issubdtype(a.dtype, np.integer)
+    ):
+        raise TypeError(f"{what} must be real numbers, got an array of dtype {a.dtype}")
+    single = a.ndim == 1
+    if single:
+        a = a.reshape(1, -1)
+    if a.ndim != 2 or a.shape[1] != width:
+        raise ValueError(
+            f"{what} must have shape ({width},) or (N, {width}), got {tuple(np.shape(x))}"
+        )
+    return np.ascontiguousarray(a, dtype=np.float64), single
+
+
+def _matrices(x: ArrayLike, what: str) -> "tuple[np.ndarray, bool]":
+    """`x` as rows of 16 (each a row-major 4x4 matrix), and whether it was one matrix."""
+    a = np.asarray(x)
+    if a.dtype == object or not (
+        np.issubdtype(a.dtype, np.floating) or np.issubdtype(a.dtype, np.integer)
+    ):
+        raise TypeError(f"{what} must be real numbers, got an array of dtype {a.dtype}")
+    single = a.ndim == 2
+    if single:
+        a = a[None]
+    if a.ndim != 3 or a.shape[1:] != (4, 4):
+        raise ValueError(f"{what} must have shape (4, 4) or (N, 4, 4), got {np.shape(x)}")
+    return np.ascontiguousarray(a.reshape(-1, 16), dtype=np.float64), single
+
+
+class DetFactor(NamedTuple):
+    """A factor of the Jacobian's determinant, in three forms, with what it depends on."""
+
+    text: str
+    latex: str
+    sympy: str
+    multiplicity: int
+    involve: str
+
+
+class Model:
+    """A serial chain derived at run time: its functions over batches, its formulas.
+
+    Joints are given as a row ``(n,)`` or a batch ``(N, n)``; parameters as a mapping of
+    name to value over the declared defaults (``Model.parameters``).
+    """
+
+    def __init__(self, chain: "_native.Chain"):
+        self._chain = chain
+        self._functions = {f[0]: (f[1], f[2]) for f in chain.functions()}
+        self._defaults = dict(chain.parameters)
+
+    # -- loading -----------------------------------------------------------------------
+    @classmethod
+    def from_text(
+        cls, text: str, name: Optional[str] = None, folder: Optional[str] = None
+    ) -> "Model":
+        """The chain `name` (or the only chain) of the declaration `text`; files it names
+        are read inside `folder` (the current directory by default)."""
+        return cls._pick(_native.load(text, folder, "<text>"), name, "<text>")
+
+    @classmethod
+    def from_file(cls, path: str, name: Optional[str] = None) -> "Model":
+        """The chain `name` (or the only chain) of a model file; files it names are read
+        beside it."""
+        return cls._pick(_native.load_file(str(path)), name, str(path))
+
+    @classmethod
+    def from_urdf(cls, path: str, base: str, tip: str, name: str = "Urdf") -> "Model":
+        """The chain of a URDF file from link `base` to link `tip`."""
+        return cls(_native.load_urdf(str(path), base, tip, name))
+
+    @classmethod
+    def _pick(cls, chains: List["_native.Chain"], name: Optional[str], source: str) -> "Model":
+        names = [c.name for c in chains]
+        if name is None:
+            if len(chains) != 1:
+                raise ValueError(f"{source} declares {len(chains)} chains ({', '.join(names)}); name one")
+            return cls(chains[0])
+        for c in chains:
+            if c.name == name:
+                return cls(c)
+        raise KeyError(f"{source} has no chain {name!r}; it has {', '.join(names)}")
+
+    # -- what it is ---------------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        """The chain's name."""
+        return self._chain.name
+
+    @property
+    def joints(self) -> List[str]:
+        """The joint variables, in the order of a joint row."""
+        return self._chain.joints
+
+    @property
+    def revolute(self) -> List[bool]:
+        """Whether each joint is revolute (else prismatic)."""
+        return self._chain.revolute
+
+    @property
+    def parameters(self) -> Dict[str, Optional[float]]:
+        """Each parameter's declared default (``None`` when it has none)."""
+        return dict(self._defaults)
+
+    @property
+    def closed_loop(self) -> bool:
+        """Whether the declaration closes loops with legs (this is its reference chain)."""
+        return self._chain.closed_loop
+
+    @property
+    def functions(self) -> Dict[str, int]:
+        """Each function's operation count (the same as the generated Rust's)."""
+        return {k: v[1] for k, v in self._functions.items()}
+
+    def param_values(self, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """The parameter array: the defaults, overridden by `params`."""
+        params = dict(params or {})
+        unknown = set(params) - set(self._defaults)
+        if unknown:
+            raise KeyError(
+                f"{self.name} has no parameter {', '.join(sorted(unknown))}; "
+                f"it has {', '.join(self._defaults) or 'none'}"
+            )
+        values = []
+        for n, d in self._defaults.items():
+            v = params.get(n, d)
+            if v is None:
+                raise ValueError(f"parameter {n!r} of {self.name} has no default; give its value")
+            values.append(float(v))
+        return np.asarray(values, dtype=np.float64)
+
+    def evaluate(
+        self, function: str, q: ArrayLike, params: Optional[Mapping[str, float]] = None
+    ) -> np.ndarray:
+        """The outputs of `function` on each joint row: ``(N, outputs)``."""
+        rows, _ = _rows(q, len(self.joints), "joints")
+        return self._chain.evaluate(function, rows, self.param_values(params))
+
+    # -- the functions ------------------------------------------------------------------
+    def forward(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """The end transform ``base * A1 ... An * tool``: ``(4, 4)`` or ``(N, 4, 4)``."""
+        rows, single = _rows(q, len(self.joints), "joints")
+        t = self._chain.evaluate("transform", rows, self.param_values(params)).reshape(-1, 4, 4)
+        return t[0] if single else t
+
+    def frames(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """Every D-H frame in the base frame: ``(k, 4, 4)`` or ``(N, k, 4, 4)``."""
+        rows, single = _rows(q, len(self.joints), "joints")
+        f = self._chain.evaluate("frames", rows, self.param_values(params))
+        f = f.reshape(len(rows), -1, 4, 4)
+        return f[0] if single else f
+
+    def jacobian(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """The geometric Jacobian ``[omega; v]`` of the tool point: ``(6, n)`` or ``(N, 6, n)``."""
+        rows, single = _rows(q, len(self.joints), "joints")
+        j = self._chain.evaluate("jacobian", rows, self.param_values(params))
+        j = j.reshape(-1, 6, len(self.joints))
+        return j[0] if single else j
+
+    def det_factors(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """The value of each factor of ``det J`` (see :attr:`determinant`): ``(k,)`` or ``(N, k)``."""
+        if "det_factors" not in self._functions:
+            raise ValueError(f"{self.name}: the Jacobian's task rows are not square, it has no determinant")
+        rows, single = _rows(q, len(self.joints), "joints")
+        f = self._chain.evaluate("det_factors", rows, self.param_values(params))
+        return f[0] if single else f
+
+    def det(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """``det J = unit * prod(factor ** multiplicity)`` from the factors."""
+        unit, factors, _, _ = self._chain.determinant()
+        f = self.det_factors(q, params)
+        m = np.asarray([x[3] for x in factors], dtype=np.float64)
+        return unit * np.prod(f ** m, axis=-1)
+
+    def manipulability(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """Yoshikawa's manipulability ``sqrt(det(J J^T))`` (``sqrt(det(J^T J))`` for fewer
+        than six joints; ``|det J|`` for six): ``()`` or ``(N,)``."""
+        j = self.jacobian(q, params)
+        jt = np.swapaxes(j, -1, -2)
+        g = j @ jt if j.shape[-1] >= 6 else jt @ j
+        return np.sqrt(np.maximum(np.linalg.det(g), 0.0))
+
+    # -- the formulas -------------------------------------------------------------------
+    def formulas(self, form: str = "text") -> Dict[str, str]:
+        """Every formula (``T11..T34``, ``J11..J6n``, ``det_J``) as ``text`` (the article's
+        notation), ``latex`` or ``sympy`` (source for ``sympy.parse_expr``)."""
+        k = {"text": 1, "latex": 2, "sympy": 3}.get(form)
+        if k is None:
+            raise ValueError(f"form {form!r}: one of 'text', 'latex', 'sympy'")
+        return {f[0]: f[k] for f in self._chain.formulas()}
+
+    def sympy(self, name: str):
+        """The formula `name` as a SymPy expression, its symbols by their declared names."""
+        import sympy
+
+        source = self.formulas("sympy")
+        if name not in source:
+            raise KeyError(f"{self.name} has no formula {name!r}")
+        symbols = {s: sympy.Symbol(s, real=True) for s in self._chain.sympy_names()}
+        return sympy.parse_expr(source[name], local_dict=symbols)
+
+    @property
+    def determinant(self) -> Optional[Dict[str, object]]:
+        """``None`` (no square task rows), or ``unit``, ``factors`` (:class:`DetFactor`),
+        ``rows`` (the Jacobian rows it is taken over) and ``proved`` (each factor proved
+        irreducible)."""
+        d = self._chain.determinant()
+        if d is None:
+            return None
+        unit, factors, rows, proved = d
+        return {
+            "unit": unit,
+            "factors": [DetFactor(*f) for f in factors],
+            "rows": rows,
+            "proved": proved,
+        }
+
+    def __repr__(self) -> str:
+        return f"Model({self.name!r}, joints={self.joints})"
+
+
+def load_all(path: str) -> List[Model]:
+    """Every chain of a model file."""
+    return [Model(c) for c in _native.load_file(str(path))]
+
+
+class ForwardResult(NamedTuple):
+    """Every forward branch: joints ``(N, 16, 6)`` (NaN where unsolved), the status code of
+    each branch ``(N, 16)`` (names in :attr:`Hybrid.FORWARD_STATUS`), and ``valid``."""
+
+    joints: np.ndarray
+    status: np.ndarray
+    valid: np.ndarray
+
+
+class InverseResult(NamedTuple):
+    """Every inverse branch: joints and actives ``(N, 16, 6)`` (NaN where unsolved), status
+    codes ``(N, 16)`` (names in :attr:`Hybrid.INVERSE_STATUS`), and ``valid`` (a solution:
+    solved, or coupled at a singular pose)."""
+
+    joints: np.ndarray
+    actives: np.ndarray
+    status: np.ndarray
+    valid: np.ndarray
+
+
+class Classification(NamedTuple):
+    """The singularity type of each configuration (``kind``: 0 none, 1 A, 2 B, 3 C; names in
+    :attr:`Hybrid.KINDS`), each factor's value and whether it vanishes."""
+
+    kind: np.ndarray
+    factors: np.ndarray
+    vanishing: np.ndarray
+
+
+class Hybrid:
+    """The article's 6-DOF hybrid manipulator, compiled by the build step: joints
+    ``[theta1..theta5, L4]``, actives ``[theta2, L2..L6]``, lengths in cm."""
+
+    PARAMETERS: List[str] = list(_native.HYBRID_PARAMETERS)
+    DEFAULTS: Dict[str, float] = dict(zip(_native.HYBRID_PARAMETERS, _native.HYBRID_DEFAULTS))
+    JOINTS: List[str] = list(_native.HYBRID_JOINTS)
+    ACTIVE: List[str] = list(_native.HYBRID_ACTIVE)
+    SINGULARITY_TEXT: List[str] = list(_native.HYBRID_SINGULARITY_TEXT)
+    SINGULARITY_TYPES: List[str] = list(_native.HYBRID_SINGULARITY_TYPES)
+    FORWARD_STATUS: List[str] = list(_native.FORWARD_STATUS)
+    INVERSE_STATUS: List[str] = list(_native.INVERSE_STATUS)
+    KINDS: List[Optional[str]] = [None, "A", "B", "C"]
+
+    def __init__(self, params: Optional[Mapping[str, float]] = None):
+        params = dict(params or {})
+        unknown = set(params) - set(self.PARAMETERS)
+        if unknown:
+            raise KeyError(f"no parameter {', '.join(sorted(unknown))}; the parameters are {self.PARAMETERS}")
+        merged = {**self.DEFAULTS, **params}
+        self.params = np.asarray([float(merged[n]) for n in self.PARAMETERS], dtype=np.float64)
+
+    def forward(self, actives: ArrayLike) -> ForwardResult:
+        """Every joint-space solution of the actives (Section 5.2), 16 branches each."""
+        a, single = _rows(actives, 6, "actives")
+        q, s = _native.hybrid_forward(a, self.params)
+        r = ForwardResult(q, s, s == 0)
+        return ForwardResult(*(x[0] for x in r)) if single else r
+
+    def inverse(self, poses: ArrayLike) -> InverseResult:
+        """Every inverse branch of each end pose (Section 4)."""
+        m, single = _matrices(poses, "poses")
+        q, a, s = _native.hybrid_inverse(m, self.params)
+        r = InverseResult(q, a, s, s <= 1)
+        return InverseResult(*(x[0] for x in r)) if single else r
+
+    def j_eq(self, q: ArrayLike, actives: ArrayLike) -> "tuple[np.ndarray, np.ndarray]":
+        """``J_eq = J_s J_p^-1 D`` (Eq. 98) and whether it exists (not at a type A singularity)."""
+        (qq, single), (aa, _) = _rows(q, 6, "joints"), _rows(actives, 6, "actives")
+        j, valid = _native.hybrid_j_eq(qq, aa, self.params)
+        return (j[0], valid[0]) if single else (j, valid)
+
+    def w_m(self, q: ArrayLike, actives: ArrayLike) -> "tuple[np.ndarray, np.ndarray]":
+        """The manipulability index ``|det J_eq|`` in m, s, rad, and whether it exists."""
+        (qq, single), (aa, _) = _rows(q, 6, "joints"), _rows(actives, 6, "actives")
+        w, valid = _native.hybrid_w_m(qq, aa, self.params)
+        return (w[0], valid[0]) if single else (w, valid)
+
+    def classify(self, q: ArrayLike, actives: ArrayLike, tolerance: float = 1e-9) -> Classification:
+        """The singularity type (Section 6) of each configuration."""
+        (qq, single), (aa, _) = _rows(q, 6, "joints"), _rows(actives, 6, "actives")
+        r = Classification(*_native.hybrid_classify(qq, aa, self.params, float(tolerance)))
+        return Classification(*(x[0] for x in r)) if single else r
