@@ -217,6 +217,9 @@ class Model:
     def manipulability(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
         """Yoshikawa's manipulability ``sqrt(det(J J^T))`` (``sqrt(det(J^T J))`` for fewer
         than six joints; ``|det J|`` for six): ``()`` or ``(N,)``."""
+        if len(self.joints) == 6 and "det_factors" in self._functions:
+            # the factored determinant vanishes exactly where a factor does
+            return np.abs(self.det(q, params))
         j = self.jacobian(q, params)
         jt = np.swapaxes(j, -1, -2)
         g = j @ jt if j.shape[-1] >= 6 else jt @ j
@@ -316,6 +319,12 @@ class Hybrid:
             raise KeyError(f"no parameter {', '.join(sorted(unknown))}; the parameters are {self.PARAMETERS}")
         merged = {**self.DEFAULTS, **params}
         self.params = np.asarray([float(merged[n]) for n in self.PARAMETERS], dtype=np.float64)
+
+    def transform(self, q: ArrayLike) -> np.ndarray:
+        """The end pose of joints ``[theta1..theta5, L4]``: ``(4, 4)`` or ``(N, 4, 4)``."""
+        qq, single = _rows(q, 6, "joints")
+        t = _native.hybrid_transform(qq, self.params)
+        return t[0] if single else t
 
     def forward(self, actives: ArrayLike) -> ForwardResult:
         """Every joint-space solution of the actives (Section 5.2), 16 branches each."""

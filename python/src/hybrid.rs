@@ -21,7 +21,7 @@ const FORWARD_STATUS: [&str; 5] = [
     "out_of_range",
 ];
 /// What each status code of `hybrid_inverse` means.
-const INVERSE_STATUS: [&str; 7] = [
+const INVERSE_STATUS: [&str; 8] = [
     "solved",
     "coupled",
     "degenerate",
@@ -29,7 +29,11 @@ const INVERSE_STATUS: [&str; 7] = [
     "unreachable",
     "infeasible",
     "not_rigid",
+    "absent",
 ];
+/// The status of a slot past the branches the inverse returned for a pose (its declared
+/// steps give four for the article's manipulator).
+const ABSENT: u8 = 7;
 
 /// The parameters from `[L1, b2, b3x, b3z, h1, h2]` (cm), each finite and positive.
 fn params(p: &PyReadonlyArray1<'_, f64>) -> PyResult<HybridParams> {
@@ -128,7 +132,7 @@ fn hybrid_inverse<'py>(
     let out = py.detach(|| {
         let mut joints = vec![f64::NAN; rows * 16 * 6];
         let mut actives = vec![f64::NAN; rows * 16 * 6];
-        let mut status = vec![0u8; rows * 16];
+        let mut status = vec![ABSENT; rows * 16];
         for i in 0..rows {
             let pose = Matrix4::from_row_slice(&m[16 * i..16 * i + 16]);
             let solutions = Hybrid::inverse(&pose, &p);
@@ -159,6 +163,29 @@ fn hybrid_inverse<'py>(
         to_array(py, actives, [rows, 16, 6])?,
         to_array(py, status, [rows, 16])?,
     ))
+}
+
+/// The end pose `(N, 4, 4)` of each row of joints `[theta1..theta5, L4]` `(N, 6)`.
+#[pyfunction]
+fn hybrid_transform<'py>(
+    py: Python<'py>,
+    joints: PyReadonlyArray2<'py, f64>,
+    params: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Out<'py, f64, Ix3>> {
+    let p = self::params(&params)?;
+    let q = finite_rows(&joints, 6, "joints")?;
+    let rows = q.len() / 6;
+    let out = py.detach(|| {
+        let mut out = Vec::with_capacity(rows * 16);
+        for i in 0..rows {
+            let t = Hybrid::transform(&six(q, i), &p);
+            for r in 0..4 {
+                out.extend((0..4).map(|c| t[(r, c)]));
+            }
+        }
+        out
+    });
+    to_array(py, out, [rows, 4, 4])
 }
 
 /// The checked rows of joints and actives, one pair per configuration.
@@ -288,6 +315,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add("FORWARD_STATUS", FORWARD_STATUS.to_vec())?;
     m.add("INVERSE_STATUS", INVERSE_STATUS.to_vec())?;
+    m.add_function(wrap_pyfunction!(hybrid_transform, m)?)?;
     m.add_function(wrap_pyfunction!(hybrid_forward, m)?)?;
     m.add_function(wrap_pyfunction!(hybrid_inverse, m)?)?;
     m.add_function(wrap_pyfunction!(hybrid_j_eq, m)?)?;

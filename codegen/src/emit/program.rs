@@ -71,11 +71,15 @@ struct Registers {
 }
 
 impl Registers {
+    /// A free register, or a new one.
     fn take(&mut self) -> Reg {
-        self.free.pop().unwrap_or_else(|| {
-            self.count += 1;
-            self.count - 1
-        })
+        self.free.pop().unwrap_or_else(|| self.fresh())
+    }
+    /// A register no instruction has written (a constant's or a parameter's: nothing else
+    /// ever writes it).
+    fn fresh(&mut self) -> Reg {
+        self.count += 1;
+        self.count - 1
     }
 }
 
@@ -173,12 +177,12 @@ fn instruction(
                     ))
                 })?;
             Instr::Param {
-                dst: regs.take(),
+                dst: regs.fresh(),
                 index: index as u32,
             }
         }
         Op::Const(v) => Instr::Const {
-            dst: regs.take(),
+            dst: regs.fresh(),
             value: *v,
         },
         Op::Sin(x) | Op::Cos(x) => {

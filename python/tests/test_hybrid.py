@@ -1,0 +1,61 @@
+"""The article's manipulator, precompiled: Section 5.2's worked example and the round trip
+through the inverse, J_eq and w_m, the classification."""
+
+import numpy as np
+
+import dh_kinematics as dk
+
+# Eq. 69: the worked example's actives [theta2, L2..L6] (rad, cm), the article's input.
+EQ69 = np.array([np.pi / 3, 49.0, 81.0, 60.0, 59.0, 70.0])
+
+
+def test_the_worked_example_has_sixteen_solutions_that_close_the_loop():
+    h = dk.Hybrid()
+    r = h.forward(EQ69)
+    assert r.joints.shape == (16, 6) and r.valid.sum() == 16
+    poses = h.transform(r.joints)
+    inv = h.inverse(poses)
+    assert inv.actives.shape == (16, 16, 6)
+    # each pose is reached again by a branch whose actives are Eq. 69's; the declared steps
+    # give four branches, the other slots are absent
+    assert all(h.INVERSE_STATUS[s] == "absent" for s in inv.status[:, 4:].ravel())
+    assert not np.isnan(inv.actives[inv.valid]).any()
+    for k in range(16):
+        a = inv.actives[k][inv.valid[k]]
+        assert np.min(np.max(np.abs(a - EQ69), axis=1)) < 1e-9
+
+
+def test_batches_agree_with_single_rows():
+    h = dk.Hybrid()
+    batch = np.stack([EQ69, EQ69 + [0.01, 0.5, -0.5, 0.3, 0.2, -0.1]])
+    b = h.forward(batch)
+    assert b.joints.shape == (2, 16, 6)
+    one = h.forward(batch[1])
+    assert np.array_equal(b.joints[1], one.joints, equal_nan=True)
+    assert [h.FORWARD_STATUS[s] for s in b.status[0]] == ["solved"] * 16
+
+
+def test_j_eq_w_m_and_classify():
+    h = dk.Hybrid()
+    r = h.forward(EQ69)
+    q = r.joints[r.valid]
+    a = np.tile(EQ69, (len(q), 1))
+    j, valid = h.j_eq(q, a)
+    assert j.shape == (16, 6, 6) and valid.all()
+    w, wvalid = h.w_m(q, a)
+    assert wvalid.all()
+    # w_m in m, s, rad is |det J_eq| in cm scaled by 100^5 / 100^3
+    assert np.max(np.abs(w - np.abs(np.linalg.det(j)) * 1e4) / np.abs(w)) < 1e-9
+    c = h.classify(q, a)
+    assert c.factors.shape == (16, 9) and c.vanishing.shape == (16, 9)
+    assert all(h.KINDS[k] is None for k in c.kind)
+    # a leg of zero length makes det D vanish: type B
+    a0 = a.copy()
+    a0[:, 1] = 0.0  # L2, a leg
+    assert all(h.KINDS[k] in ("B", "C") for k in h.classify(q, a0).kind)
+
+
+def test_other_parameters_change_the_solutions():
+    base, other = dk.Hybrid(), dk.Hybrid({"L1": 1.1 * dk.Hybrid.DEFAULTS["L1"]})
+    a, b = base.forward(EQ69), other.forward(EQ69)
+    assert not np.allclose(a.joints, b.joints, equal_nan=True)

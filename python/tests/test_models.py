@@ -1,0 +1,164 @@
+"""Models loaded at run time: their functions against independent NumPy references, their
+formulas through SymPy, URDF against the model file, and bad input."""
+
+import threading
+
+import numpy as np
+import pytest
+
+import dh_kinematics as dk
+from conftest import MODELS
+
+RNG = np.random.default_rng(20261224)
+
+# The PUMA 560's table as `puma560.dh` declares it (distal: theta, d, a, alpha), for a
+# reference written with nothing but NumPy.
+PUMA = {"a2": 0.4318, "a3": 0.0203, "d3": 0.15005, "d4": 0.4318}
+
+
+def dh(theta, d, a, alpha):
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    return np.array(
+        [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]]
+    )
+
+
+def puma_reference(q, p=PUMA):
+    rows = [
+        (q[0], 0, 0, np.pi / 2),
+        (q[1], 0, p["a2"], 0),
+        (q[2], p["d3"], p["a3"], -np.pi / 2),
+        (q[3], p["d4"], 0, np.pi / 2),
+        (q[4], 0, 0, -np.pi / 2),
+        (q[5], 0, 0, 0),
+    ]
+    t = np.eye(4)
+    for r in rows:
+        t = t @ dh(*r)
+    return t
+
+
+def test_forward_equals_the_product_of_dh_matrices(puma):
+    q = RNG.uniform(-np.pi, np.pi, (1000, 6))
+    t = puma.forward(q)
+    assert t.shape == (1000, 4, 4)
+    ref = np.stack([puma_reference(x) for x in q])
+    assert np.max(np.abs(t - ref)) < 1e-14
+    # one row in, one matrix out; other parameters are used
+    p = {"a2": 0.5, "d4": 0.3}
+    assert np.max(np.abs(puma.forward(q[0], p) - puma_reference(q[0], {**PUMA, **p}))) < 1e-14
+
+
+def test_jacobian_matches_central_differences(puma):
+    q = RNG.uniform(-np.pi, np.pi, (200, 6))
+    j = puma.jacobian(q)
+    assert j.shape == (200, 6, 6)
+    h = 1e-6
+    for k in range(6):
+        dq = np.zeros(6)
+        dq[k] = h
+        tp, tm = puma.forward(q + dq), puma.forward(q - dq)
+        v = (tp[:, :3, 3] - tm[:, :3, 3]) / (2 * h)
+        dr = (tp[:, :3, :3] - tm[:, :3, :3]) / (2 * h)
+        # omega from dR R^T (skew)
+        w = np.einsum("nij,nkj->nik", dr, puma.forward(q)[:, :3, :3])
+        omega = np.stack([w[:, 2, 1], w[:, 0, 2], w[:, 1, 0]], axis=1)
+        assert np.max(np.abs(j[:, 3:, k] - v)) < 1e-7
+        assert np.max(np.abs(j[:, :3, k] - omega)) < 1e-7
+
+
+def test_determinant_factors_multiply_to_det_j(puma):
+    q = RNG.uniform(-np.pi, np.pi, (500, 6))
+    d = puma.determinant
+    assert d is not None and d["proved"]
+    assert any(f.text == "sin(q_5)" for f in d["factors"])  # the wrist singularity
+    assert puma.det_factors(q).shape == (500, len(d["factors"]))
+    ref = np.linalg.det(puma.jacobian(q))
+    assert np.max(np.abs(puma.det(q) - ref) / (1 + np.abs(ref))) < 1e-12
+    w = puma.manipulability(q)
+    assert w.shape == (500,)
+    assert np.max(np.abs(w - np.abs(ref))) < 1e-12
+    # on the wrist singularity the factor and w vanish
+    s = q[:5].copy()
+    s[:, 4] = 0.0
+    assert np.max(np.abs(puma.manipulability(s))) < 1e-12
+
+
+def test_sympy_source_of_every_formula_evaluates_to_the_programs(puma):
+    sympy = pytest.importorskip("sympy")
+    q = RNG.uniform(-np.pi, np.pi, 6)
+    values = dict(zip(puma.joints, q), **PUMA)
+    t, j = puma.forward(q), puma.jacobian(q)
+    for r in range(3):
+        for c in range(4):
+            e = puma.sympy(f"T{r + 1}{c + 1}")
+            assert abs(float(e.evalf(subs={sympy.Symbol(k, real=True): v for k, v in values.items()})) - t[r, c]) < 1e-12
+    for r in range(6):
+        for c in range(6):
+            e = puma.sympy(f"J{r + 1}{c + 1}")
+            got = float(e.evalf(subs={sympy.Symbol(k, real=True): v for k, v in values.items()}))
+            assert abs(got - j[r, c]) < 1e-12
+    text, latex = puma.formulas("text"), puma.formulas("latex")
+    assert set(text) == set(latex) == set(puma.formulas("sympy"))
+    assert "\\cos" in latex["T11"] or "c_{" in latex["T11"]
+
+
+def test_a_keyword_named_parameter_reaches_sympy():
+    sympy = pytest.importorskip("sympy")
+    m = dk.Model.from_text(
+        "chain K { convention: distal; columns: theta, d, a, alpha; parameters { lambda = 2 } "
+        "joints { revolute q1; } table { q1, 0, lambda, 0; } }"
+    )
+    e = m.sympy("T14")
+    assert e.free_symbols == {sympy.Symbol("lambda_", real=True), sympy.Symbol("q1", real=True)}
+    assert abs(m.forward([0.3])[0, 3] - 2 * np.cos(0.3)) < 1e-15
+
+
+def test_urdf_chain_equals_the_model_file():
+    from_urdf = dk.Model.from_urdf(MODELS / "ur5.urdf", "base_link", "ee_link", name="Ur5")
+    from_file = dk.Model.from_file(MODELS / "ur5_urdf.dh")
+    assert from_urdf.joints == from_file.joints
+    q = RNG.uniform(-np.pi, np.pi, (300, 6))
+    # the model file snaps 1.570796 to pi/2, so they agree to the snap
+    assert np.max(np.abs(from_urdf.forward(q) - from_file.forward(q))) < 1e-5
+    assert np.max(np.abs(from_urdf.jacobian(q) - from_file.jacobian(q))) < 1e-5
+
+
+def test_prismatic_and_fewer_joints():
+    scara = dk.Model.from_file(MODELS / "scara.dh")
+    n = len(scara.joints)
+    assert n == 4 and not all(scara.revolute)
+    q = RNG.uniform(-1, 1, (50, n))
+    j = scara.jacobian(q)
+    assert j.shape == (50, 6, 4)
+    w = scara.manipulability(q)
+    jt = np.swapaxes(j, 1, 2)
+    assert np.max(np.abs(w - np.sqrt(np.linalg.det(jt @ j)))) < 1e-12
+
+
+def test_empty_batches_and_large_batches(puma):
+    assert puma.forward(np.zeros((0, 6))).shape == (0, 4, 4)
+    q = RNG.uniform(-np.pi, np.pi, (100_003, 6))  # not a whole number of blocks
+    t = puma.forward(q)
+    assert np.max(np.abs(t[-1] - puma_reference(q[-1]))) < 1e-14
+
+
+def test_two_threads_share_a_model(puma):
+    q = RNG.uniform(-np.pi, np.pi, (20_000, 6))
+    want = puma.jacobian(q)
+    results = [None, None]
+
+    def work(i):
+        results[i] = puma.jacobian(q)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(np.array_equal(r, want) for r in results)
+
+
+def test_load_time_of_the_puma_is_recorded(puma):
+    # not a time assertion: the functions' operation counts, which are deterministic
+    assert puma.functions["transform"] > 0 and puma.functions["jacobian"] > 0
