@@ -180,10 +180,93 @@ pub fn evaluate(space: &DesignSpace, p: &HybridParams) -> Design {
     }
 }
 
-/// Eq. 100 then Eq. 101, each an exhaustive parallel max-min on the grids; `progress` is
-/// called with the fraction done.
-pub fn optimize(space: &DesignSpace, progress: &(dyn Fn(f64) + Sync)) -> Design {
-    let with_lower = |x: [f64; 3]| HybridParams {
+/// A level of the search: Eq. 100 over the lower parameters, or Eq. 101 over the upper ones
+/// with the lower optimum (its grid point) fixed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Eq. 100: `L1, b2, b3x` against the lower motion range.
+    Lower,
+    /// Eq. 101: `b3z, h1, h2` against the upper motion range, with the lower grid point
+    /// `lower` (an index into the lower parameter grid).
+    Upper {
+        /// The lower optimum's index in the lower parameter grid.
+        lower: usize,
+    },
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Stage::Lower => write!(f, "the lower level"),
+            Stage::Upper { lower } => {
+                write!(
+                    f,
+                    "the upper level (the lower optimum at grid point {lower})"
+                )
+            }
+        }
+    }
+}
+
+/// A deterministic slice of a level's grid: the points `i` with `i % count == index`, so that
+/// every shard gets points from everywhere in the grid (where the design fails the motion the
+/// evaluation is cheaper) and `count` shards together cover it once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, from 0.
+    pub index: usize,
+    /// How many shards the grid is cut into.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole grid as one shard.
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+}
+
+/// A shard's result: the best point of its slice (ties go to the earlier point) and its
+/// score, or `None` for a slice with no point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Partial {
+    /// The level searched.
+    pub stage: Stage,
+    /// The slice searched.
+    pub shard: Shard,
+    /// `(grid index, min w_m)` of the best point.
+    pub best: Option<(usize, f64)>,
+    /// How many grid points the slice holds.
+    pub points: usize,
+}
+
+/// Why partial results do not merge into a level's optimum.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MergeError {
+    /// No partial result was given.
+    Empty,
+    /// Two results are of different levels, or of different shard counts.
+    Mixed(String),
+    /// A shard appears twice.
+    Repeated(usize),
+    /// Shards are missing (their indices).
+    Missing(Vec<usize>),
+}
+
+impl std::fmt::Display for MergeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MergeError::Empty => write!(f, "no partial result to merge"),
+            MergeError::Mixed(m) => write!(f, "the partial results do not belong together: {m}"),
+            MergeError::Repeated(k) => write!(f, "shard {k} is given twice"),
+            MergeError::Missing(k) => write!(f, "shards {k:?} are missing"),
+        }
+    }
+}
+
+impl std::error::Error for MergeError {}
+
+/// The design a grid point of `stage` stands for.
+fn design_at(space: &DesignSpace, stage: Stage, i: usize) -> HybridParams {
+    let lower = |x: [f64; 3]| HybridParams {
         L1: x[0],
         b2: x[1],
         b3x: x[2],
@@ -191,47 +274,144 @@ pub fn optimize(space: &DesignSpace, progress: &(dyn Fn(f64) + Sync)) -> Design 
         h1: space.upper_start[1],
         h2: space.upper_start[2],
     };
-    let lower: Vec<[f64; 3]> = points(&space.lower_params).collect();
-    let upper: Vec<[f64; 3]> = points(&space.upper_params).collect();
-    let total = (lower.len() + upper.len()) as f64;
+    match stage {
+        Stage::Lower => lower(point(&space.lower_params, i)),
+        Stage::Upper { lower: l } => {
+            let x = point(&space.upper_params, i);
+            HybridParams {
+                b3z: x[0],
+                h1: x[1],
+                h2: x[2],
+                ..lower(point(&space.lower_params, l))
+            }
+        }
+    }
+}
+
+/// Point `i` of a 3-dimensional grid (the order of [`points`]).
+fn point(g: &[Grid; 3], i: usize) -> [f64; 3] {
+    let (n1, n2) = (g[1].len(), g[2].len());
+    [
+        g[0].value(i / (n1 * n2)),
+        g[1].value(i / n2 % n1),
+        g[2].value(i % n2),
+    ]
+}
+
+/// The number of points of a level's grid.
+pub fn grid_points(space: &DesignSpace, stage: Stage) -> usize {
+    let g = match stage {
+        Stage::Lower => &space.lower_params,
+        Stage::Upper { .. } => &space.upper_params,
+    };
+    g.iter().map(Grid::len).product()
+}
+
+/// The best point of `shard` of a level, in parallel over the points (`tick` is called
+/// after each). Each point's score is the same computation whichever shard holds it, so
+/// merging the shards of a grid ([`merge`]) gives what one shard of the whole grid gives.
+pub fn search_shard(
+    space: &DesignSpace,
+    stage: Stage,
+    shard: Shard,
+    tick: &(dyn Fn() + Sync),
+) -> Partial {
+    let count = shard.count.max(1);
+    let mine: Vec<usize> = (0..grid_points(space, stage))
+        .filter(|i| i % count == shard.index)
+        .collect();
+    let score = |p: &HybridParams| match stage {
+        Stage::Lower => min_over_lower(space, p),
+        Stage::Upper { .. } => min_over_upper(space, p),
+    };
+    let scores: Vec<(usize, f64)> = mine
+        .par_iter()
+        .map(|&i| {
+            let w = score(&design_at(space, stage, i));
+            tick();
+            (i, w)
+        })
+        .collect();
+    Partial {
+        stage,
+        shard,
+        best: first_best(scores),
+        points: mine.len(),
+    }
+}
+
+/// The best of `(index, score)` pairs in index order: the highest score, ties to the
+/// earlier (so the result does not depend on threads or shards); `None` when no score is
+/// above minus infinity (NaN included).
+fn first_best(scores: impl IntoIterator<Item = (usize, f64)>) -> Option<(usize, f64)> {
+    scores.into_iter().fold(None, |b, s| {
+        let beats = s.1 > b.map_or(f64::NEG_INFINITY, |b: (usize, f64)| b.1);
+        if beats {
+            Some(s)
+        } else {
+            b
+        }
+    })
+}
+
+/// The optimum of a level from the results of all its shards: each shard `0..count` exactly
+/// once, all of one level.
+pub fn merge(parts: &[Partial]) -> Result<Partial, MergeError> {
+    let first = parts.first().ok_or(MergeError::Empty)?;
+    let count = first.shard.count;
+    let mut seen = vec![false; count];
+    for p in parts {
+        if p.stage != first.stage || p.shard.count != count {
+            return Err(MergeError::Mixed(format!(
+                "{} in {} shards against {} in {}",
+                first.stage, count, p.stage, p.shard.count
+            )));
+        }
+        match seen.get_mut(p.shard.index) {
+            Some(s) if *s => return Err(MergeError::Repeated(p.shard.index)),
+            Some(s) => *s = true,
+            None => {
+                return Err(MergeError::Mixed(format!(
+                    "shard {} of {count}",
+                    p.shard.index
+                )))
+            }
+        }
+    }
+    let missing: Vec<usize> = (0..count).filter(|&k| !seen[k]).collect();
+    if !missing.is_empty() {
+        return Err(MergeError::Missing(missing));
+    }
+    let mut bests: Vec<(usize, f64)> = parts.iter().filter_map(|p| p.best).collect();
+    bests.sort_by_key(|b| b.0);
+    Ok(Partial {
+        stage: first.stage,
+        shard: Shard::WHOLE,
+        best: first_best(bests),
+        points: parts.iter().map(|p| p.points).sum(),
+    })
+}
+
+/// The design and figures of merit of the upper level's optimum (`upper`, merged).
+pub fn design_of(space: &DesignSpace, upper: &Partial) -> Option<Design> {
+    let (i, _) = upper.best?;
+    Some(evaluate(space, &design_at(space, upper.stage, i)))
+}
+
+/// Eq. 100 then Eq. 101, each an exhaustive parallel max-min on the grids; `progress` is
+/// called with the fraction done. The same as [`search_shard`] of each level's whole grid.
+pub fn optimize(space: &DesignSpace, progress: &(dyn Fn(f64) + Sync)) -> Design {
+    let total =
+        (grid_points(space, Stage::Lower) + grid_points(space, Stage::Upper { lower: 0 })) as f64;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let tick = || {
         let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         progress(n as f64 / total);
     };
-    // Eq. 100; ties go to the earlier grid point, so the result does not depend on threads
-    let best = |scores: Vec<(usize, f64)>| {
-        scores
-            .into_iter()
-            .fold((0, f64::NEG_INFINITY), |b, s| if s.1 > b.1 { s } else { b })
+    let lower = search_shard(space, Stage::Lower, Shard::WHOLE, &tick);
+    let stage = Stage::Upper {
+        lower: lower.best.map_or(0, |b| b.0),
     };
-    let scores: Vec<(usize, f64)> = lower
-        .par_iter()
-        .enumerate()
-        .map(|(i, x)| {
-            let w = min_over_lower(space, &with_lower(*x));
-            tick();
-            (i, w)
-        })
-        .collect();
-    let (i, _) = best(scores);
-    let p1 = with_lower(lower[i]);
-    // Eq. 101 with the lower optimum
-    let with_upper = |x: [f64; 3]| HybridParams {
-        b3z: x[0],
-        h1: x[1],
-        h2: x[2],
-        ..p1
-    };
-    let scores: Vec<(usize, f64)> = upper
-        .par_iter()
-        .enumerate()
-        .map(|(i, x)| {
-            let w = min_over_upper(space, &with_upper(*x));
-            tick();
-            (i, w)
-        })
-        .collect();
-    let (j, _) = best(scores);
-    evaluate(space, &with_upper(upper[j]))
+    let upper = search_shard(space, stage, Shard::WHOLE, &tick);
+    design_of(space, &upper).unwrap_or_else(|| evaluate(space, &design_at(space, stage, 0)))
 }

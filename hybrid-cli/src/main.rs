@@ -53,6 +53,9 @@ enum Command {
     Show(commands::show::Args),
     /// The optimal design of Section 7 (Eq. 99-101), beside the article's Eq. 102.
     Optimize(commands::optimize::Args),
+    /// Merge the partial results of `optimize --shard` (every shard of one level, once): the
+    /// lower level's optimum for `optimize --shard --lower`, or the upper level's design.
+    Merge(commands::shards::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -71,6 +74,7 @@ fn main() -> ExitCode {
         Command::Mjcf(args) => commands::export::mjcf(args),
         Command::Show(args) => commands::show::run(args),
         Command::Optimize(args) => commands::optimize::run(args),
+        Command::Merge(args) => commands::shards::merge(args),
     };
     match result.and_then(|()| stdout::finish()) {
         Ok(()) => ExitCode::SUCCESS,

@@ -196,6 +196,95 @@ fn optimize_json_agrees_with_the_library() {
     assert!(v["eq_102"]["min_upper"].is_number());
 }
 
+/// Shards of both levels, run as separate processes and merged, give the single run's
+/// optimum exactly (every field of the JSON equal), whatever the shard counts; bad sets of
+/// partials are errors that say what is wrong.
+#[test]
+fn sharded_search_merges_to_the_single_runs_optimum() {
+    let dir = std::env::temp_dir().join(format!("hybrid-shards-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let grid = ["--param-steps", "3", "--motion-steps", "3"];
+    let with = |extra: &[&str]| -> Vec<String> {
+        grid.iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let write = |name: &str, args: &[String]| -> String {
+        let mut a = vec!["optimize".to_string()];
+        a.extend(args.iter().cloned());
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        let path = dir.join(name);
+        std::fs::write(&path, ok_stdout(&refs)).unwrap();
+        path.to_string_lossy().into_owned()
+    };
+    let mut single = vec!["optimize".to_string()];
+    single.extend(with(&["--json"]));
+    let single = ok_json(&single.iter().map(String::as_str).collect::<Vec<_>>());
+    let lower: Vec<String> = (0..4)
+        .map(|k| {
+            write(
+                &format!("lower{k}.json"),
+                &with(&["--shard", &format!("{k}/4")]),
+            )
+        })
+        .collect();
+    let mut merge = vec!["merge".to_string()];
+    merge.extend(lower.iter().cloned());
+    let refs: Vec<&str> = merge.iter().map(String::as_str).collect();
+    let merged_lower = dir.join("lower.json");
+    std::fs::write(&merged_lower, ok_stdout(&refs)).unwrap();
+    let lower_arg = merged_lower.to_string_lossy().into_owned();
+    let upper: Vec<String> = (0..3)
+        .map(|k| {
+            write(
+                &format!("upper{k}.json"),
+                &with(&["--shard", &format!("{k}/3"), "--lower", &lower_arg]),
+            )
+        })
+        .collect();
+    let mut merge = vec!["merge".to_string(), "--json".to_string()];
+    merge.extend(upper.iter().cloned());
+    let refs: Vec<&str> = merge.iter().map(String::as_str).collect();
+    assert_eq!(ok_json(&refs), single);
+    // a missing shard, a repeated one, mixed levels, another grid
+    fails_with(&["merge", &lower[0], &lower[1], &lower[2]], "missing");
+    fails_with(
+        &[
+            "merge", &lower[0], &lower[0], &lower[1], &lower[2], &lower[3],
+        ],
+        "twice",
+    );
+    fails_with(&["merge", &lower[0], &upper[1]], "belong together");
+    let other = write(
+        "other.json",
+        &[
+            "--param-steps".into(),
+            "2".into(),
+            "--shard".into(),
+            "1/4".into(),
+        ],
+    );
+    fails_with(&["merge", &lower[0], &other], "space");
+    fails_with(&["optimize", "--shard", "4/4"], "0 <= K < N");
+    fails_with(
+        &[
+            "optimize",
+            "--param-steps",
+            "3",
+            "--motion-steps",
+            "3",
+            "--shard",
+            "1/3",
+            "--lower",
+            &lower[1],
+        ],
+        "merged lower level",
+    );
+    fails_with(
+        &["optimize", "--shard", "1/3", "--lower", &lower_arg],
+        "search space is not this one",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn negative_numbers_are_values_not_flags() {
     let dir = scratch("negative-distance");

@@ -36,7 +36,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         black_box(&transforms);
     }
-    println!("transform {:.2} ns", start.elapsed().as_secs_f64() * 1e9 / n);
+    println!(
+        "transform {:.2} ns",
+        start.elapsed().as_secs_f64() * 1e9 / n
+    );
     let mut jacobians = vec![[0.0; 36]; qs.len()];
     let start = std::time::Instant::now();
     for _ in 0..rounds {
@@ -47,7 +50,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         black_box(&jacobians);
     }
     println!("jacobian {:.2} ns", start.elapsed().as_secs_f64() * 1e9 / n);
-    let sum: f64 = transforms.iter().flatten().chain(jacobians.iter().flatten()).sum();
+    let sum: f64 = transforms
+        .iter()
+        .flatten()
+        .chain(jacobians.iter().flatten())
+        .sum();
     println!("checksum {sum:e}");
     Ok(())
 }

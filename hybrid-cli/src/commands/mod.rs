@@ -7,6 +7,7 @@ pub mod fk;
 pub mod ik;
 pub mod optimize;
 pub mod paper;
+pub mod shards;
 pub mod show;
 pub mod singular;
 pub mod trajectory;

@@ -33,6 +33,14 @@ pub struct Args {
     /// Print JSON (the fields the README documents) instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Search only shard K of N (from 0) of one level's grid and print it as a partial result
+    /// (JSON) for `hybrid merge`: the lower level, or with --lower the upper one.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// The lower level's merged result (`hybrid merge` of the lower shards): the shard then
+    /// searches the upper level with the lower optimum.
+    #[arg(long, value_name = "FILE", requires = "shard")]
+    pub lower: Option<std::path::PathBuf>,
 }
 
 /// Runs `hybrid optimize`.
@@ -42,6 +50,10 @@ pub fn run(args: Args) -> Result<(), String> {
         args.lower_motion.as_deref(),
         args.upper_motion.as_deref(),
     ];
+    if let Some(shard) = &args.shard {
+        let space = design_space(args.spread, args.param_steps, args.motion_steps, ranges)?;
+        return super::shards::run_shard(&space, shard, args.lower.as_deref());
+    }
     optimize(
         args.spread,
         args.param_steps,
@@ -85,6 +97,37 @@ pub(crate) fn optimize(
     ranges: [Option<&str>; 3],
     as_json: bool,
 ) -> Result<design::Design, String> {
+    let space = design_space(spread, param_steps, motion_steps, ranges)?;
+    // about 50 million evaluations a second on two cores (README, Measured)
+    let evaluations = space.evaluations();
+    let estimate = duration_text(evaluations as f64 / 5e7);
+    if evaluations > MAX_EVALUATIONS {
+        return Err(format!(
+            "{evaluations} evaluations of w_m would take about {estimate}; this command runs at \
+             most {MAX_EVALUATIONS} (lower --param-steps or --motion-steps, or run it in shards \
+             with --shard)"
+        ));
+    }
+    if evaluations > 1_000_000_000 {
+        let _ = writeln!(
+            std::io::stderr(),
+            "{evaluations} evaluations of w_m: about {estimate}"
+        );
+    }
+    let bar = progress_bar(1000, "optimal design");
+    let best = design::optimize(&space, &|f| bar.set_position((f * 1000.0) as u64));
+    bar.finish_and_clear();
+    print_design(&space, &best, as_json)?;
+    Ok(best)
+}
+
+/// The search's grids from the command's options.
+pub(crate) fn design_space(
+    spread: f64,
+    param_steps: usize,
+    motion_steps: usize,
+    ranges: [Option<&str>; 3],
+) -> Result<DesignSpace, String> {
     if !(spread > 0.0 && spread < 1.0) {
         return Err(format!(
             "--spread: {spread} must lie strictly between 0 and 1"
@@ -133,24 +176,16 @@ pub(crate) fn optimize(
             }
         }
     }
-    // about 50 million evaluations a second on two cores (README, Measured)
-    let evaluations = space.evaluations();
-    let estimate = duration_text(evaluations as f64 / 5e7);
-    if evaluations > MAX_EVALUATIONS {
-        return Err(format!(
-            "{evaluations} evaluations of w_m would take about {estimate}; this command runs at \
-             most {MAX_EVALUATIONS} (lower --param-steps or --motion-steps)"
-        ));
-    }
-    if evaluations > 1_000_000_000 {
-        let _ = writeln!(
-            std::io::stderr(),
-            "{evaluations} evaluations of w_m: about {estimate}"
-        );
-    }
-    let bar = progress_bar(1000, "optimal design");
-    let best = design::optimize(&space, &|f| bar.set_position((f * 1000.0) as u64));
-    bar.finish_and_clear();
+    Ok(space)
+}
+
+/// The found design beside Eq. 102 and Eq. 68 on the same grids, as text or JSON; an error
+/// when no design reaches the whole motion range.
+pub(crate) fn print_design(
+    space: &DesignSpace,
+    best: &design::Design,
+    as_json: bool,
+) -> Result<(), String> {
     if !(best.min_lower > 0.0 && best.min_upper > 0.0) {
         return Err(
             "no design on the grids reaches the whole motion range (the best has min w_m = 0): \
@@ -158,13 +193,13 @@ pub(crate) fn optimize(
                 .into(),
         );
     }
-    let article = design::evaluate(&space, &EQ_102);
-    let nominal = design::evaluate(&space, &HybridParams::default());
+    let article = design::evaluate(space, &EQ_102);
+    let nominal = design::evaluate(space, &HybridParams::default());
     if as_json {
         let row = |d: &design::Design| json!({"params": params_json(&d.params), "min_lower": d.min_lower, "min_upper": d.min_upper});
         print_json(
-            &json!({"best": row(&best), "eq_102": row(&article), "eq_68": row(&nominal),
-                           "evaluations": space.evaluations(), "space": space_json(&space),
+            &json!({"best": row(best), "eq_102": row(&article), "eq_68": row(&nominal),
+                           "evaluations": space.evaluations(), "space": space_json(space),
                            "best_on_edges": space.on_edges(&best.params)}),
         );
     } else {
@@ -182,11 +217,7 @@ pub(crate) fn optimize(
             "h1",
             "h2"
         );
-        for (name, d) in [
-            ("found", &best),
-            ("Eq. 102", &article),
-            ("Eq. 68", &nominal),
-        ] {
+        for (name, d) in [("found", best), ("Eq. 102", &article), ("Eq. 68", &nominal)] {
             let p = d.params;
             say!(
                 "  {name:<12} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2}   {:>13.4e}   {:>13.4e}",
@@ -203,11 +234,11 @@ pub(crate) fn optimize(
             );
         }
     }
-    Ok(best)
+    Ok(())
 }
 
 /// The grids of the design space as JSON.
-fn space_json(s: &DesignSpace) -> Value {
+pub(crate) fn space_json(s: &DesignSpace) -> Value {
     let grids = |names: [&str; 3], g: &[design::Grid; 3]| -> Value {
         names
             .iter()

@@ -27,6 +27,17 @@ pub fn ok_json(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
+/// The standard output of a run that succeeds.
+pub fn ok_stdout(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8 output")
+}
+
 /// Fails with a message containing `want` and a non-zero exit.
 pub fn fails_with(args: &[&str], want: &str) {
     let out = run(args);
