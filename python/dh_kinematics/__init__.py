@@ -22,6 +22,7 @@ import numpy as np
 
 from . import _native
 from ._native import DeclarationError
+from .design import optimize
 
 __all__ = [
     "DeclarationError",
@@ -32,6 +33,7 @@ __all__ = [
     "InverseResult",
     "Classification",
     "load_all",
+    "optimize",
 ]
 
 ArrayLike = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]]]

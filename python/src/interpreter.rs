@@ -110,6 +110,7 @@ pub fn evaluate(
         });
     }
     #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: `run_avx2` needs AVX2, which the processor has (checked just above).
         unsafe { run_avx2(program, joints, params, out) };
@@ -121,6 +122,7 @@ pub fn evaluate(
 
 /// [`run`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
 #[target_feature(enable = "avx2")]
 unsafe fn run_avx2(program: &Program, joints: &[f64], params: &[f64], out: &mut [f64]) {
     run(program, joints, params, out)

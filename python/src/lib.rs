@@ -2,8 +2,11 @@
 //! build step, their straight-line programs run over NumPy batches ([`interpreter`]), and the
 //! article's manipulator as the build step compiled it ([`hybrid`]). The Python package
 //! (`python/dh_kinematics`) wraps this module with shapes, parameter names and documentation.
+// one `unsafe` call: the interpreter's AVX2 build, after checking the processor has AVX2
+#![deny(unsafe_code)]
 
 mod arrays;
+mod design;
 mod hybrid;
 mod interpreter;
 
@@ -251,5 +254,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_file, m)?)?;
     m.add_function(wrap_pyfunction!(load_urdf, m)?)?;
     hybrid::register(m)?;
+    design::register(m)?;
     Ok(())
 }

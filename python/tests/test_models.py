@@ -85,7 +85,7 @@ def test_determinant_factors_multiply_to_det_j(puma):
 
 
 def test_sympy_source_of_every_formula_evaluates_to_the_programs(puma):
-    sympy = pytest.importorskip("sympy")
+    import sympy
     q = RNG.uniform(-np.pi, np.pi, 6)
     values = dict(zip(puma.joints, q), **PUMA)
     t, j = puma.forward(q), puma.jacobian(q)
@@ -104,7 +104,7 @@ def test_sympy_source_of_every_formula_evaluates_to_the_programs(puma):
 
 
 def test_a_keyword_named_parameter_reaches_sympy():
-    sympy = pytest.importorskip("sympy")
+    import sympy
     m = dk.Model.from_text(
         "chain K { convention: distal; columns: theta, d, a, alpha; parameters { lambda = 2 } "
         "joints { revolute q1; } table { q1, 0, lambda, 0; } }"

@@ -101,6 +101,7 @@ fn library_files() -> Vec<PathBuf> {
         "dh-macro",
         "hybrid-cli",
         "generated",
+        "python",
     ]
     .iter()
     .flat_map(|c| rust_files(&root().join(c).join("src")))
