@@ -9,7 +9,8 @@
 use crate::cas::print;
 use crate::cas::{CasError, SymbolKind};
 use crate::emit::program::Program;
-use crate::model::{self, Formula};
+use crate::emit::Dag;
+use crate::model::{self, ArmStepKind, ArmTask, Formula};
 
 /// A factor of the Jacobian's determinant.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +36,34 @@ pub struct Determinant {
     pub proved: bool,
 }
 
+/// One step of an arm's inverse: how it solves its joint, and its coefficients as a program
+/// of the joints, then the pose (rotation row-major, then translation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InverseStep {
+    /// Two roots of `a cos x + b sin x + c`, one of a pair of such equations, one root of
+    /// `a x + b` or two of `a x^2 + b x + c`.
+    pub kind: ArmStepKind,
+    /// The joint it solves (an index into the joints).
+    pub joint: usize,
+    /// Whether its equations are lengths rather than rotation entries.
+    pub length_scaled: bool,
+    /// `(partner, cos, sin)`: its value at some nodes from a sibling's.
+    pub mirror: Option<(usize, f64, f64)>,
+    /// The coefficients.
+    pub program: Program,
+}
+
+/// An arm's closed-form inverse as data: what the runtime's arm driver runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedInverse {
+    /// The steps in order.
+    pub steps: Vec<InverseStep>,
+    /// The part of the pose the steps read and reach.
+    pub task: ArmTask,
+    /// The number of branches (2 to the number of two-root steps).
+    pub branches: usize,
+}
+
 /// A serial chain of a declaration, derived.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedChain {
@@ -55,6 +84,10 @@ pub struct LoadedChain {
     /// Whether the declaration closes loops with legs (its mechanism's solvers are not part
     /// of this data).
     pub closed_loop: bool,
+    /// The arm's closed-form inverse, or why there is none.
+    pub inverse: Result<LoadedInverse, String>,
+    /// The declared joint limits (a URDF's), which the inverse keeps by default.
+    pub limits: Option<Vec<(f64, f64)>>,
 }
 
 impl LoadedChain {
@@ -94,6 +127,7 @@ pub(crate) fn load_chain(decl: &model::ChainDecl) -> Result<LoadedChain, CasErro
             })
         }
     };
+    let inverse = arm_inverse(decl, &chain)?;
     Ok(LoadedChain {
         name: chain.name.clone(),
         joints: chain.joints.iter().map(|s| s.name().to_string()).collect(),
@@ -111,6 +145,75 @@ pub(crate) fn load_chain(decl: &model::ChainDecl) -> Result<LoadedChain, CasErro
         formulas: chain.formulas()?,
         determinant,
         closed_loop: !decl.legs.is_empty(),
+        inverse,
+        limits: decl.limits.clone(),
+    })
+}
+
+/// The arm's inverse, searched for as `expand_declaration` does (for six joints or a declared
+/// task, within a share of the chain's budget): an error only where the declaration asks for
+/// it (`solve inverse;`), else the reason there is none.
+fn arm_inverse(
+    decl: &model::ChainDecl,
+    chain: &model::SerialChain,
+) -> Result<Result<LoadedInverse, String>, CasError> {
+    let arm = decl.legs.is_empty()
+        && decl.inverse.is_empty()
+        && (chain.joints.len() == 6 || decl.task.is_some());
+    if !(arm || decl.inverse_requested) {
+        return Ok(Err(match decl.legs.is_empty() {
+            true => "a closed-form inverse is searched for six joints or a declared task".into(),
+            false => "a closed-loop declaration's solvers are not loaded at run time".into(),
+        }));
+    }
+    let work = model::limits::MAX_ARM_INVERSE_WORK.min(crate::cas::limits::remaining() / 2);
+    let found = crate::cas::limits::with_work_limit(work, || {
+        let inv = model::derive_arm_inverse(chain)?;
+        as_data(chain, &inv)
+    });
+    match found {
+        Ok(inv) => Ok(Ok(inv)),
+        Err(e) if decl.inverse_requested => Err(e),
+        Err(e) => Ok(Err(format!(
+            "the table has no closed-form inverse here: {e}"
+        ))),
+    }
+}
+
+/// A derived inverse's steps as programs.
+fn as_data(chain: &model::SerialChain, inv: &model::ArmInverse) -> Result<LoadedInverse, CasError> {
+    let mut inputs = chain.joints.clone();
+    inputs.extend(inv.pose.iter().cloned());
+    let parameters: Vec<String> = chain
+        .parameters
+        .iter()
+        .map(|p| p.symbol.name().to_string())
+        .collect();
+    let mut steps = Vec::with_capacity(inv.steps.len());
+    for (k, step) in inv.steps.iter().enumerate() {
+        let (dag, nodes) = Dag::of_polys(&inputs, step.coefficients.iter())?;
+        let name = format!("inverse_step_{}", k + 1);
+        steps.push(InverseStep {
+            kind: step.kind,
+            joint: chain
+                .joints
+                .iter()
+                .position(|s| *s == step.joint)
+                .unwrap_or(0),
+            length_scaled: step.length_scaled,
+            mirror: crate::emit::mirror_partner(inv, k),
+            program: Program::compile(&name, &dag, &nodes, &parameters)?,
+        });
+    }
+    let two_roots = inv
+        .steps
+        .iter()
+        .filter(|s| matches!(s.kind, ArmStepKind::Trig | ArmStepKind::Quadratic))
+        .count();
+    Ok(LoadedInverse {
+        steps,
+        task: inv.task,
+        branches: 1usize << two_roots,
     })
 }
 

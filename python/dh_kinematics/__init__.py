@@ -29,6 +29,7 @@ __all__ = [
     "DetFactor",
     "Model",
     "Hybrid",
+    "ArmInverseResult",
     "ForwardResult",
     "InverseResult",
     "Classification",
@@ -227,6 +228,41 @@ class Model:
         g = j @ jt if j.shape[-1] >= 6 else jt @ j
         return np.sqrt(np.maximum(np.linalg.det(g), 0.0))
 
+    @property
+    def inverse_task(self) -> Optional[str]:
+        """The part of the pose the closed-form inverse controls (``position + orientation``
+        for six joints), or ``None`` when the chain has none (see :attr:`inverse_unavailable`)."""
+        branches, text = self._chain.inverse_info()
+        return text if branches is not None else None
+
+    @property
+    def inverse_unavailable(self) -> Optional[str]:
+        """Why the chain has no closed-form inverse, or ``None`` when it has one."""
+        branches, text = self._chain.inverse_info()
+        return text if branches is None else None
+
+    def inverse(
+        self,
+        poses: ArrayLike,
+        params: Optional[Mapping[str, float]] = None,
+        accept_uncontrolled: bool = False,
+        limits: bool = True,
+    ) -> "ArmInverseResult":
+        """Every branch of the closed-form inverse of each end pose ``(4, 4)`` or ``(N, 4, 4)``
+        (the runtime's arm driver over the loaded steps): joints ``(N, branches, n)`` (NaN where
+        a branch has no solution), status codes ``(N, branches)`` (names in
+        :attr:`INVERSE_STATUS`), each solution's deviation from the pose, and ``valid``.
+
+        For an arm of fewer than six joints, a pose whose uncontrolled part is not one the arm
+        reaches is ``unreachable`` unless `accept_uncontrolled`. Declared joint limits (a
+        URDF's) apply unless `limits` is false."""
+        m, single = _matrices(poses, "poses")
+        q, s, d = self._chain.inverse(m, self.param_values(params), accept_uncontrolled, limits)
+        r = ArmInverseResult(q, s, d, s <= 1)
+        return ArmInverseResult(*(x[0] for x in r)) if single else r
+
+    INVERSE_STATUS: List[str] = list(_native.INVERSE_STATUS)
+
     # -- the formulas -------------------------------------------------------------------
     def formulas(self, form: str = "text") -> Dict[str, str]:
         """Every formula (``T11..T34``, ``J11..J6n``, ``det_J``) as ``text`` (the article's
@@ -269,6 +305,18 @@ class Model:
 def load_all(path: str) -> List[Model]:
     """Every chain of a model file."""
     return [Model(c) for c in _native.load_file(str(path))]
+
+
+class ArmInverseResult(NamedTuple):
+    """Every inverse branch of an arm: joints ``(N, branches, n)`` (NaN where unsolved),
+    status codes ``(N, branches)`` (names in :attr:`Model.INVERSE_STATUS`), the deviation of
+    each solution's pose from the given one ``(N, branches)``, and ``valid`` (solved, or
+    coupled at a singular pose)."""
+
+    joints: np.ndarray
+    status: np.ndarray
+    deviation: np.ndarray
+    valid: np.ndarray
 
 
 class ForwardResult(NamedTuple):

@@ -21,7 +21,7 @@ const FORWARD_STATUS: [&str; 5] = [
     "out_of_range",
 ];
 /// What each status code of `hybrid_inverse` means.
-const INVERSE_STATUS: [&str; 8] = [
+pub const INVERSE_STATUS: [&str; 8] = [
     "solved",
     "coupled",
     "degenerate",
@@ -33,7 +33,7 @@ const INVERSE_STATUS: [&str; 8] = [
 ];
 /// The status of a slot past the branches the inverse returned for a pose (its declared
 /// steps give four for the article's manipulator).
-const ABSENT: u8 = 7;
+pub const ABSENT: u8 = 7;
 
 /// The parameters from `[L1, b2, b3x, b3z, h1, h2]` (cm), each finite and positive.
 fn params(p: &PyReadonlyArray1<'_, f64>) -> PyResult<HybridParams> {

@@ -10,8 +10,6 @@ use codegen::emit::program::{Instr, Program};
 /// fastest (the registers of a block still fit the first-level cache).
 pub const LANES: usize = 64;
 
-type Block = [f64; LANES];
-
 /// Where a batch is wrong for a program: a length that is not a whole number of rows.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Mismatch {
@@ -43,10 +41,16 @@ impl std::fmt::Display for Mismatch {
 /// `regs[dst] = f(regs[a], regs[b])`, lane by lane. The arguments are copied out first: the
 /// compiler then knows that the block written is none of those read, and packs the loop.
 #[inline(always)]
-fn binary(regs: &mut [Block], dst: u32, a: u32, b: u32, f: impl Fn(f64, f64) -> f64) {
+fn binary<const L: usize>(
+    regs: &mut [[f64; L]],
+    dst: u32,
+    a: u32,
+    b: u32,
+    f: impl Fn(f64, f64) -> f64,
+) {
     let (x, y) = (regs[a as usize], regs[b as usize]);
-    let mut out = [0.0; LANES];
-    for l in 0..LANES {
+    let mut out = [0.0; L];
+    for l in 0..L {
         out[l] = f(x[l], y[l]);
     }
     regs[dst as usize] = out;
@@ -54,10 +58,10 @@ fn binary(regs: &mut [Block], dst: u32, a: u32, b: u32, f: impl Fn(f64, f64) -> 
 
 /// `regs[dst] = f(regs[a])`, lane by lane.
 #[inline(always)]
-fn unary(regs: &mut [Block], dst: u32, a: u32, f: impl Fn(f64) -> f64) {
+fn unary<const L: usize>(regs: &mut [[f64; L]], dst: u32, a: u32, f: impl Fn(f64) -> f64) {
     let x = regs[a as usize];
-    let mut out = [0.0; LANES];
-    for l in 0..LANES {
+    let mut out = [0.0; L];
+    for l in 0..L {
         out[l] = f(x[l]);
     }
     regs[dst as usize] = out;
@@ -116,8 +120,21 @@ pub fn evaluate(
         unsafe { run_avx2(program, joints, params, out) };
         return Ok(());
     }
-    run(program, joints, params, out);
+    run::<LANES>(program, joints, params, out);
     Ok(())
+}
+
+/// `program` on `rows` rows of `joints` at once (at most `L`), for a caller that has a few
+/// rows at a time (the arm driver's nodes): the lengths must be checked by the caller, as
+/// [`evaluate`] checks them.
+#[inline(always)]
+pub fn evaluate_few<const L: usize>(
+    program: &Program,
+    joints: &[f64],
+    params: &[f64],
+    out: &mut [f64],
+) {
+    run::<L>(program, joints, params, out)
 }
 
 /// [`run`] compiled for AVX2.
@@ -125,26 +142,28 @@ pub fn evaluate(
 #[allow(unsafe_code)]
 #[target_feature(enable = "avx2")]
 unsafe fn run_avx2(program: &Program, joints: &[f64], params: &[f64], out: &mut [f64]) {
-    run(program, joints, params, out)
+    run::<LANES>(program, joints, params, out)
 }
 
 /// The loop over blocks of inputs (the lengths checked by [`evaluate`]). Constants and
 /// parameters are written once: their registers are never reused.
 #[inline(always)]
-fn run(program: &Program, joints: &[f64], params: &[f64], out: &mut [f64]) {
+fn run<const L: usize>(program: &Program, joints: &[f64], params: &[f64], out: &mut [f64]) {
     let n = program.joints.max(1);
     let rows = joints.len() / n;
     let width = program.outputs.len();
-    let mut regs = vec![[0.0; LANES]; program.registers];
+    let mut regs = vec![[0.0; L]; program.registers];
     for instr in &program.instrs {
         match *instr {
-            Instr::Param { dst, index } => regs[dst as usize] = [params[index as usize]; LANES],
-            Instr::Const { dst, value } => regs[dst as usize] = [value; LANES],
+            Instr::Param { dst, index } => {
+                regs[dst as usize] = [params.get(index as usize).copied().unwrap_or(f64::NAN); L]
+            }
+            Instr::Const { dst, value } => regs[dst as usize] = [value; L],
             _ => {}
         }
     }
-    for start in (0..rows).step_by(LANES) {
-        let m = LANES.min(rows - start);
+    for start in (0..rows).step_by(L) {
+        let m = L.min(rows - start);
         for instr in &program.instrs {
             match *instr {
                 Instr::Joint { dst, index } => {

@@ -5,6 +5,7 @@
 // one `unsafe` call: the interpreter's AVX2 build, after checking the processor has AVX2
 #![deny(unsafe_code)]
 
+mod arm;
 mod arrays;
 mod design;
 mod hybrid;
@@ -13,6 +14,7 @@ mod interpreter;
 use arrays::{finite_rows, to_array};
 use codegen::loaded::LoadedChain;
 use codegen::model::{self, DeclError};
+use numpy::ndarray::{Ix2, Ix3};
 use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyKeyError, PyOSError, PyValueError};
@@ -47,6 +49,28 @@ fn declaration_error(py: Python<'_>, source: &str, e: &DeclError) -> PyErr {
 struct Chain {
     inner: LoadedChain,
 }
+
+impl Chain {
+    /// The parameter values, each finite.
+    fn params<'a>(&self, params: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
+        let p = params
+            .as_slice()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        if let Some(k) = p.iter().position(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "parameter `{}` is {}, not a finite number",
+                self.inner.parameters.get(k).map_or("?", |x| x.0.as_str()),
+                p[k]
+            )));
+        }
+        Ok(p)
+    }
+}
+
+/// An array of `T` of `D` dimensions, returned to Python.
+type Out<'py, T, D> = Bound<'py, numpy::PyArray<T, D>>;
+/// Joints, status codes and deviations of every inverse branch.
+type Branches<'py> = (Out<'py, f64, Ix3>, Out<'py, u8, Ix2>, Out<'py, f64, Ix2>);
 
 #[pymethods]
 impl Chain {
@@ -130,6 +154,46 @@ impl Chain {
             let rows = d.rows.iter().map(|r| r.to_string()).collect();
             (d.unit, factors, rows, d.proved)
         })
+    }
+    /// `(branches, task)` of the arm's closed-form inverse (`task` as `position + yaw`, ...),
+    /// or `(None, why there is none)`.
+    fn inverse_info(&self) -> (Option<usize>, String) {
+        match &self.inner.inverse {
+            Ok(i) => (Some(i.branches), i.task.describe()),
+            Err(why) => (None, why.clone()),
+        }
+    }
+    /// Every branch of the closed-form inverse of each pose (`(N, 16)`, row-major 4x4):
+    /// joints `(N, branches, joints)` (NaN where unsolved), status codes `(N, branches)`
+    /// (`INVERSE_STATUS`) and deviations `(N, branches)`. The declared joint limits (a
+    /// URDF's) apply unless `limits` is false.
+    #[pyo3(signature = (poses, params, accept_uncontrolled=false, limits=true))]
+    fn inverse<'py>(
+        &self,
+        py: Python<'py>,
+        poses: PyReadonlyArray2<'py, f64>,
+        params: PyReadonlyArray1<'py, f64>,
+        accept_uncontrolled: bool,
+        limits: bool,
+    ) -> PyResult<Branches<'py>> {
+        let inv = self.inner.inverse.as_ref().map_err(|why| {
+            PyValueError::new_err(format!("`{}` has no inverse: {why}", self.inner.name))
+        })?;
+        let m = finite_rows(&poses, 16, "poses")?;
+        let p = self.params(&params)?;
+        let options = arm::Options {
+            accept_uncontrolled,
+            limits: self.inner.limits.clone().filter(|_| limits),
+        };
+        let solved = py
+            .detach(|| arm::solve(&self.inner, inv, m, p.to_vec(), &options))
+            .map_err(PyValueError::new_err)?;
+        let (rows, b, n) = (m.len() / 16, inv.branches, self.inner.joints.len());
+        Ok((
+            to_array(py, solved.joints, [rows, b, n])?,
+            to_array(py, solved.status, [rows, b])?,
+            to_array(py, solved.deviation, [rows, b])?,
+        ))
     }
     /// The function `function` on every row of `joints` (shape `(N, joints)`, float64,
     /// C-contiguous, finite) with the parameters `params` (in the order of `parameters`):

@@ -162,3 +162,70 @@ def test_two_threads_share_a_model(puma):
 def test_load_time_of_the_puma_is_recorded(puma):
     # not a time assertion: the functions' operation counts, which are deterministic
     assert puma.functions["transform"] > 0 and puma.functions["jacobian"] > 0
+
+
+def wrapped(d, revolute):
+    """Joint differences, angles wrapped into (-pi, pi]."""
+    d = np.asarray(d, dtype=float).copy()
+    r = np.asarray(revolute)
+    d[..., r] = (d[..., r] + np.pi) % (2 * np.pi) - np.pi
+    return d
+
+
+@pytest.mark.parametrize("name", ["puma560.dh", "stanford.dh", "scara.dh", "palletizer.dh"])
+def test_the_inverse_of_a_loaded_arm_finds_the_start_and_reproduces_the_pose(name):
+    m = dk.Model.from_file(MODELS / name)
+    assert m.inverse_task is not None and m.inverse_unavailable is None
+    n = len(m.joints)
+    q = RNG.uniform(-2, 2, (1000, n))
+    t = m.forward(q)
+    r = m.inverse(t)
+    assert r.joints.shape[:2] == r.status.shape and r.joints.shape[2] == n
+    found = 0
+    for i in range(len(q)):
+        sols = r.joints[i][r.valid[i]]
+        assert not np.isnan(sols).any()
+        if len(sols) and np.min(np.max(np.abs(wrapped(sols - q[i], m.revolute)), axis=1)) < 1e-8:
+            found += 1
+        # every solution reaches the controlled part of the pose (a full pose for six joints)
+        back = m.forward(sols) if len(sols) else np.zeros((0, 4, 4))
+        if n == 6:
+            assert np.max(np.abs(back - t[i]), initial=0.0) < 1e-9
+        else:
+            assert np.max(np.abs(back[:, :3, 3] - t[i][:3, 3]), initial=0.0) < 1e-9
+    assert found >= 999, found
+
+
+def test_the_loaded_puma_has_all_eight_branches_and_names_the_others():
+    m = dk.Model.from_file(MODELS / "puma560.dh")
+    q = np.array([0.3, -0.4, 0.5, 0.6, 0.7, 0.8])
+    r = m.inverse(m.forward(q))
+    assert r.joints.shape == (8, 6) and r.valid.all()
+    assert [m.INVERSE_STATUS[s] for s in r.status] == ["solved"] * 8
+    far = np.eye(4)
+    far[0, 3] = 10.0  # out of reach
+    r = m.inverse(far)
+    assert not r.valid.any() and all(m.INVERSE_STATUS[s] == "infeasible" for s in r.status)
+    bent = np.eye(4)
+    bent[0, 1] = 0.5
+    with pytest.raises(ValueError, match="rigid"):
+        m.inverse(bent)
+
+
+def test_a_loaded_chain_without_an_inverse_says_why():
+    m = dk.Model.from_text(
+        "chain P { convention: distal; columns: theta, d, a, alpha; parameters { a1 = 1, a2 = 1 } "
+        "joints { revolute q1, q2; } table { q1, 0, a1, 0; q2, 0, a2, 0; } }"
+    )
+    assert m.inverse_task is None and "six joints or a declared task" in m.inverse_unavailable
+    with pytest.raises(ValueError, match="no inverse"):
+        m.inverse(np.eye(4))
+
+
+def test_uncontrolled_parts_of_the_pose_are_accepted_on_request():
+    m = dk.Model.from_file(MODELS / "five_axis.dh")
+    q = RNG.uniform(-2, 2, (200, 5))
+    t = m.forward(q)
+    strict, loose = m.inverse(t), m.inverse(t, accept_uncontrolled=True)
+    assert loose.valid.sum() > strict.valid.sum()
+    assert (loose.valid | ~strict.valid).all()  # strict solutions stay solutions

@@ -172,22 +172,13 @@ fn step_code(
         k + 1,
         step.sources.join(" and ")
     );
-    // the mirrored nodes: the partner differs in the bit of the two-root step mirrored
-    let mirror = step.mirror.map(|m| {
-        let between = inv.steps[m.of + 1..k]
-            .iter()
-            .filter(|s| matches!(s.kind, ArmStepKind::Trig | ArmStepKind::Quadratic))
-            .count();
-        let of = inv.steps[m.of].joint.name().to_string();
-        let formula = describe_mirror(joint, m.cos, m.sin);
-        (
-            1usize << between,
-            f64::from(m.cos),
-            f64::from(m.sin),
-            of,
-            formula,
-        )
-    });
+    let mirror = step
+        .mirror
+        .zip(mirror_partner(inv, k))
+        .map(|(m, (partner, cos, sin))| {
+            let of = inv.steps[m.of].joint.name().to_string();
+            (partner, cos, sin, of, describe_mirror(joint, m.cos, m.sin))
+        });
     let (mirrored, doc) = match &mirror {
         Some((_, _, _, of, formula)) => (
             format!(
@@ -241,6 +232,19 @@ fn step_code(
         text,
         ops,
     })
+}
+
+/// A mirrored step's `(partner, cos, sin)` for the runtime's `Mirror`: the partner node
+/// differs in the branch bit of the two-root step mirrored.
+pub(crate) fn mirror_partner(inv: &ArmInverse, k: usize) -> Option<(usize, f64, f64)> {
+    let m = inv.steps.get(k)?.mirror?;
+    let between = inv
+        .steps
+        .get(m.of + 1..k)?
+        .iter()
+        .filter(|s| matches!(s.kind, ArmStepKind::Trig | ArmStepKind::Quadratic))
+        .count();
+    Some((1usize << between, f64::from(m.cos), f64::from(m.sin)))
 }
 
 /// The runtime's `PoseTask` of a task.

@@ -16,6 +16,7 @@ pub mod rust;
 mod solvers;
 
 pub use arm_inverse::emit_arm_inverse;
+pub(crate) use arm_inverse::mirror_partner;
 pub use chain::emit_chain;
 pub(crate) use chain::involved;
 pub use dag::{Dag, NodeId, Op};

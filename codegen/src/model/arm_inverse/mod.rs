@@ -30,7 +30,7 @@ use poses::{behaviour, pair_behaviour, OnPoses, Sampled, Samples};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// How a step finds its joint.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ArmStepKind {
     /// `a cos x + b sin x + c = 0`: two roots.
     Trig,

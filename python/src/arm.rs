@@ -1,0 +1,231 @@
+//! The closed-form inverse of an arm loaded at run time: the runtime's arm driver (the one the
+//! generated `inverse` calls) over the loaded steps, each coefficient function a program run
+//! for one node of the branch tree at a time, the pose check a program over four lanes.
+//!
+//! The driver's plan holds plain function pointers and sizes known at compile time, so there
+//! is one instantiation per number of joints (1 to 6) and one function per step index; the
+//! programs themselves travel in the parameter value the driver hands every function.
+
+use crate::interpreter::evaluate_few;
+use codegen::emit::program::Program;
+use codegen::loaded::{InverseStep, LoadedChain, LoadedInverse};
+use codegen::model::{ArmStepKind, TaskRotation};
+use dh_runtime::nalgebra::Matrix4;
+use dh_runtime::{ArmFn, ArmPlan, ArmStep, InverseBranch, InverseOptions, Lanes, Mirror, PoseTask};
+
+/// The most branches a loaded arm's inverse has (six two-root steps).
+pub const MAX_BRANCHES: usize = 64;
+
+/// What every function of a loaded plan reads: the parameters and the programs.
+pub struct Loaded {
+    params: Vec<f64>,
+    steps: Vec<Program>,
+    transform: Program,
+}
+
+/// Step `K`'s coefficients at one node.
+fn coefficients<const K: usize, const N: usize, const Q: usize, const J: usize>(
+    known: &[f64; Q],
+    _sc: &[[f64; 2]; J],
+    p: &Loaded,
+) -> [f64; N] {
+    let mut out = [f64::NAN; N];
+    if let Some(program) = p.steps.get(K).filter(|s| s.outputs.len() == N) {
+        evaluate_few::<1>(program, known, &p.params, &mut out);
+    }
+    out
+}
+
+/// The end transform of four joint vectors.
+fn transform_lanes<const J: usize>(
+    q: &[Lanes<4>; J],
+    _sc: &[[Lanes<4>; 2]; J],
+    p: &Loaded,
+) -> [Lanes<4>; 12] {
+    // J is at most 6
+    let mut rows = [0.0; 24];
+    let rows = &mut rows[..4 * J];
+    for (j, lanes) in q.iter().enumerate() {
+        for l in 0..4 {
+            rows[l * J + j] = lanes.0[l];
+        }
+    }
+    let mut out = [0.0; 64];
+    evaluate_few::<4>(&p.transform, rows, &p.params, &mut out);
+    std::array::from_fn(|k| Lanes(std::array::from_fn(|l| out[l * 16 + k])))
+}
+
+/// The function of step `k` returning `N` coefficients.
+fn step_fn<const N: usize, const Q: usize, const J: usize>(
+    k: usize,
+) -> Option<ArmFn<Loaded, Q, J, N>> {
+    let f: ArmFn<Loaded, Q, J, N> = match k {
+        0 => coefficients::<0, N, Q, J>,
+        1 => coefficients::<1, N, Q, J>,
+        2 => coefficients::<2, N, Q, J>,
+        3 => coefficients::<3, N, Q, J>,
+        4 => coefficients::<4, N, Q, J>,
+        5 => coefficients::<5, N, Q, J>,
+        _ => return None,
+    };
+    Some(f)
+}
+
+/// The driver's step of a loaded one.
+fn step<const Q: usize, const J: usize>(
+    k: usize,
+    s: &InverseStep,
+) -> Option<ArmStep<Loaded, Q, J>> {
+    Some(match s.kind {
+        ArmStepKind::Trig => ArmStep::Trig {
+            joint: s.joint,
+            coefficients: step_fn::<3, Q, J>(k)?,
+            length_scaled: s.length_scaled,
+        },
+        ArmStepKind::Pair => ArmStep::Pair {
+            joint: s.joint,
+            coefficients: step_fn::<6, Q, J>(k)?,
+            length_scaled: s.length_scaled,
+            mirror: s
+                .mirror
+                .map(|(partner, cos, sin)| Mirror { partner, cos, sin }),
+        },
+        ArmStepKind::Linear => ArmStep::Linear {
+            joint: s.joint,
+            coefficients: step_fn::<2, Q, J>(k)?,
+        },
+        ArmStepKind::Quadratic => ArmStep::Quadratic {
+            joint: s.joint,
+            coefficients: step_fn::<3, Q, J>(k)?,
+        },
+    })
+}
+
+/// Joint names for the driver's results, which this module reads by index only.
+const NAMES: [&str; 6] = ["q1", "q2", "q3", "q4", "q5", "q6"];
+
+/// The status code of a branch (the order of `INVERSE_STATUS`).
+fn status<const J: usize>(b: &InverseBranch<J, J>) -> u8 {
+    match b {
+        InverseBranch::Solved(_) => 0,
+        InverseBranch::Coupled(_) => 1,
+        InverseBranch::Degenerate { .. } => 2,
+        InverseBranch::OutOfRange { .. } => 3,
+        InverseBranch::Unreachable { .. } => 4,
+        InverseBranch::Infeasible { .. } => 5,
+        InverseBranch::NotRigid(_) => 6,
+    }
+}
+
+/// Every branch of every pose: joints `(rows, branches, J)` (NaN where unsolved), status codes
+/// and each solution's deviation (NaN where unsolved); an error names a pose that is not rigid.
+pub struct Solved {
+    pub joints: Vec<f64>,
+    pub status: Vec<u8>,
+    pub deviation: Vec<f64>,
+}
+
+/// How to solve: the options the generated `inverse_with` takes.
+pub struct Options {
+    pub accept_uncontrolled: bool,
+    pub limits: Option<Vec<(f64, f64)>>,
+}
+
+fn solve_all<const J: usize, const Q: usize>(
+    chain: &LoadedChain,
+    inv: &LoadedInverse,
+    poses: &[f64],
+    params: Vec<f64>,
+    options: &Options,
+) -> Result<Solved, String> {
+    let steps: Vec<ArmStep<Loaded, Q, J>> = inv
+        .steps
+        .iter()
+        .enumerate()
+        .map(|(k, s)| step::<Q, J>(k, s))
+        .collect::<Option<_>>()
+        .ok_or("a step has no driver function")?;
+    let steps: [ArmStep<Loaded, Q, J>; J] = steps
+        .try_into()
+        .map_err(|_| format!("{} steps for {J} joints", inv.steps.len()))?;
+    let transform = chain.program("transform").ok_or("no transform")?.clone();
+    let loaded = Loaded {
+        params,
+        steps: inv.steps.iter().map(|s| s.program.clone()).collect(),
+        transform,
+    };
+    let plan = ArmPlan {
+        joints: std::array::from_fn(|j| NAMES[j]),
+        revolute: std::array::from_fn(|j| chain.revolute[j]),
+        steps,
+        transform_lanes: transform_lanes::<J>,
+        task: PoseTask {
+            position: inv.task.position,
+            rotation: match inv.task.rotation {
+                TaskRotation::Free => dh_runtime::TaskRotation::Free,
+                TaskRotation::Yaw => dh_runtime::TaskRotation::Yaw,
+                TaskRotation::Direction => dh_runtime::TaskRotation::Direction,
+                TaskRotation::Full => dh_runtime::TaskRotation::Full,
+            },
+        },
+    };
+    let limits = match &options.limits {
+        Some(l) if l.len() == J => Some(std::array::from_fn(|j| l[j])),
+        Some(l) => return Err(format!("{} joint limits for {J} joints", l.len())),
+        None => None,
+    };
+    let opts = InverseOptions::<J> {
+        limits,
+        accept_uncontrolled: options.accept_uncontrolled,
+        ..InverseOptions::default()
+    };
+    let rows = poses.len() / 16;
+    let b = inv.branches;
+    let mut out = Solved {
+        joints: vec![f64::NAN; rows * b * J],
+        status: vec![crate::hybrid::ABSENT; rows * b],
+        deviation: vec![f64::NAN; rows * b],
+    };
+    for i in 0..rows {
+        let t = Matrix4::from_row_slice(&poses[16 * i..16 * i + 16]);
+        let solutions = plan.solve::<MAX_BRANCHES>(&t, &loaded, &opts);
+        for (k, branch) in solutions.iter().enumerate().take(b) {
+            if let InverseBranch::NotRigid(d) = branch {
+                return Err(format!("poses[{i}] is not a rigid transform: {d:?}"));
+            }
+            out.status[i * b + k] = status(branch);
+            if let Some(s) = branch.solution() {
+                out.joints[(i * b + k) * J..(i * b + k + 1) * J].copy_from_slice(&s.joints);
+                out.deviation[i * b + k] = s.deviation;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Every branch of the inverse of each pose (rows of 16, row-major, checked finite).
+pub fn solve(
+    chain: &LoadedChain,
+    inv: &LoadedInverse,
+    poses: &[f64],
+    params: Vec<f64>,
+    options: &Options,
+) -> Result<Solved, String> {
+    if inv.branches > MAX_BRANCHES {
+        return Err(format!(
+            "{} branches: a loaded arm's inverse runs at most {MAX_BRANCHES}",
+            inv.branches
+        ));
+    }
+    match chain.joints.len() {
+        1 => solve_all::<1, 13>(chain, inv, poses, params, options),
+        2 => solve_all::<2, 14>(chain, inv, poses, params, options),
+        3 => solve_all::<3, 15>(chain, inv, poses, params, options),
+        4 => solve_all::<4, 16>(chain, inv, poses, params, options),
+        5 => solve_all::<5, 17>(chain, inv, poses, params, options),
+        6 => solve_all::<6, 18>(chain, inv, poses, params, options),
+        n => Err(format!(
+            "a loaded arm's inverse takes 1 to 6 joints, this one has {n}"
+        )),
+    }
+}
