@@ -64,6 +64,40 @@ pub struct LoadedInverse {
     pub branches: usize,
 }
 
+/// A singularity factor of a mechanism.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SingularityFactor {
+    /// The factor in three forms.
+    pub forms: Formula,
+    /// `A` (of `det J_p`), `B` (of `det J_s`), `C` (of both).
+    pub kind: char,
+    /// The joints and parameters in it.
+    pub involve: String,
+}
+
+/// A closed-loop declaration's mechanism as data: what the generated `jp`,
+/// `singularity_factors`, `leg_squared` and `points` compute, as programs, with the names of
+/// their rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedMechanism {
+    /// The actives, in the order of `J_p`'s rows and `D`'s diagonal.
+    pub active: Vec<String>,
+    /// Whether each active is a leg's length (else a joint of the chain).
+    pub is_leg: Vec<bool>,
+    /// The legs' lengths.
+    pub legs: Vec<String>,
+    /// The declared points, in the order `points` returns them.
+    pub points: Vec<String>,
+    /// The rows of the chain's Jacobian that make `J_s` (the task rows).
+    pub task_rows: Vec<usize>,
+    /// The factors `singularity_factors` returns, in order (the legs' lengths, the factors
+    /// of `det D`, are not among them).
+    pub singularities: Vec<SingularityFactor>,
+    /// `jp`, `singularity_factors`, `constraints`, `leg_squared`, `points` and the forward
+    /// steps.
+    pub programs: Vec<Program>,
+}
+
 /// A serial chain of a declaration, derived.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedChain {
@@ -88,12 +122,20 @@ pub struct LoadedChain {
     pub inverse: Result<LoadedInverse, String>,
     /// The declared joint limits (a URDF's), which the inverse keeps by default.
     pub limits: Option<Vec<(f64, f64)>>,
+    /// The mechanism of a closed-loop declaration.
+    pub mechanism: Option<LoadedMechanism>,
 }
 
 impl LoadedChain {
-    /// The program of the function `name`.
+    /// The program of the function `name`: the chain's, or its mechanism's.
     pub fn program(&self, name: &str) -> Option<&Program> {
-        self.programs.iter().find(|p| p.name == name)
+        self.all_programs().find(|p| p.name == name)
+    }
+
+    /// The chain's programs, then its mechanism's.
+    pub fn all_programs(&self) -> impl Iterator<Item = &Program> {
+        let mechanism = self.mechanism.iter().flat_map(|m| m.programs.iter());
+        self.programs.iter().chain(mechanism)
     }
 }
 
@@ -128,6 +170,10 @@ pub(crate) fn load_chain(decl: &model::ChainDecl) -> Result<LoadedChain, CasErro
         }
     };
     let inverse = arm_inverse(decl, &chain)?;
+    let mechanism = match decl.legs.is_empty() {
+        true => None,
+        false => Some(mechanism(chain.clone())?),
+    };
     Ok(LoadedChain {
         name: chain.name.clone(),
         joints: chain.joints.iter().map(|s| s.name().to_string()).collect(),
@@ -147,6 +193,38 @@ pub(crate) fn load_chain(decl: &model::ChainDecl) -> Result<LoadedChain, CasErro
         closed_loop: !decl.legs.is_empty(),
         inverse,
         limits: decl.limits.clone(),
+        mechanism,
+    })
+}
+
+/// The mechanism of a closed-loop chain, derived and emitted as `expand_declaration` does.
+fn mechanism(chain: model::SerialChain) -> Result<LoadedMechanism, CasError> {
+    let m = model::derive_mechanism_spanned(chain).map_err(|(_, e)| e)?;
+    let programs = crate::emit::emit_mechanism(&m)?.reuse;
+    let leg_names: Vec<String> = m.legs.iter().map(|l| l.length.name().to_string()).collect();
+    let singularities = m
+        .joint_singularities()
+        .into_iter()
+        .map(|s| {
+            Ok(SingularityFactor {
+                forms: model::formula("f", &s.factor)?,
+                kind: s.kind,
+                involve: crate::emit::involved(&s.factor),
+            })
+        })
+        .collect::<Result<_, CasError>>()?;
+    Ok(LoadedMechanism {
+        active: m.active.iter().map(|s| s.name().to_string()).collect(),
+        is_leg: m
+            .active
+            .iter()
+            .map(|a| m.legs.iter().any(|l| &l.length == a))
+            .collect(),
+        legs: leg_names,
+        points: m.points.iter().map(|p| p.name.clone()).collect(),
+        task_rows: m.task_rows.clone(),
+        singularities,
+        programs,
     })
 }
 

@@ -27,6 +27,7 @@ from .design import optimize
 __all__ = [
     "DeclarationError",
     "DetFactor",
+    "SingularityFactor",
     "Model",
     "Hybrid",
     "ArmInverseResult",
@@ -79,6 +80,17 @@ class DetFactor(NamedTuple):
     latex: str
     sympy: str
     multiplicity: int
+    involve: str
+
+
+class SingularityFactor(NamedTuple):
+    """A singularity factor of a mechanism: three forms, its type (``A``: of ``det J_p``,
+    ``B``: of ``det J_s``, ``C``: both) and what it depends on."""
+
+    text: str
+    latex: str
+    sympy: str
+    kind: str
     involve: str
 
 
@@ -227,6 +239,98 @@ class Model:
         jt = np.swapaxes(j, -1, -2)
         g = j @ jt if j.shape[-1] >= 6 else jt @ j
         return np.sqrt(np.maximum(np.linalg.det(g), 0.0))
+
+    # -- a closed-loop declaration's mechanism -------------------------------------------
+    @property
+    def mechanism(self) -> Optional[Dict[str, object]]:
+        """``None`` for a serial chain; for a closed-loop declaration ``active`` (the rows of
+        ``J_p`` and ``D``), ``is_leg``, ``legs``, ``points``, ``task_rows`` (the Jacobian's rows
+        that make ``J_s``) and ``singularities`` (:class:`SingularityFactor`, in the order of
+        :meth:`singularity_factors`; the leg lengths, the factors of ``det D``, are not among
+        them)."""
+        m = self._chain.mechanism()
+        if m is None:
+            return None
+        active, is_leg, legs, points, task_rows, singularities = m
+        return {
+            "active": active,
+            "is_leg": is_leg,
+            "legs": legs,
+            "points": points,
+            "task_rows": task_rows,
+            "singularities": [SingularityFactor(*x) for x in singularities],
+        }
+
+    def _mechanism(self) -> Dict[str, object]:
+        m = self.mechanism
+        if m is None:
+            raise ValueError(f"{self.name} is a serial chain: it has no legs")
+        return m
+
+    def jp(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """``J_p`` (``D dTheta/dt = J_p dq/dt``): ``(a, n)`` or ``(N, a, n)``, rows in the
+        order of ``mechanism["active"]``."""
+        a = len(self._mechanism()["active"])
+        rows, single = _rows(q, len(self.joints), "joints")
+        j = self._chain.evaluate("jp", rows, self.param_values(params)).reshape(-1, a, len(self.joints))
+        return j[0] if single else j
+
+    def js(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """``J_s``: the Jacobian's task rows (``mechanism["task_rows"]``)."""
+        rows = self._mechanism()["task_rows"]
+        return self.jacobian(q, params)[..., rows, :]
+
+    def d(self, actives: ArrayLike) -> np.ndarray:
+        """The diagonal of ``D`` from the actives: a leg's length, 1 for an active joint."""
+        is_leg = np.asarray(self._mechanism()["is_leg"])
+        a, single = _rows(actives, len(is_leg), "actives")
+        out = np.where(is_leg, a, 1.0)
+        return out[0] if single else out
+
+    def j_eq(
+        self, q: ArrayLike, actives: ArrayLike, params: Optional[Mapping[str, float]] = None
+    ) -> "tuple[np.ndarray, np.ndarray]":
+        """``J_eq = J_s J_p^-1 D`` and whether it exists (``J_p`` square and regular)."""
+        jp, js, d = self.jp(q, params), self.js(q, params), self.d(actives)
+        if jp.shape[-1] != jp.shape[-2]:
+            raise ValueError(f"J_p is {jp.shape[-2]}x{jp.shape[-1]}, not square")
+        single = jp.ndim == 2
+        if single:
+            jp, js, d = jp[None], js[None], np.atleast_2d(d)
+        if len(d) != len(jp):
+            raise ValueError(f"{len(jp)} rows of joints against {len(d)} rows of actives")
+        out = np.full((len(jp), js.shape[-2], jp.shape[-1]), np.nan)
+        valid = np.zeros(len(jp), dtype=bool)
+        for i in range(len(jp)):
+            try:
+                out[i] = js[i] @ np.linalg.solve(jp[i], np.diag(d[i]))
+                valid[i] = True
+            except np.linalg.LinAlgError:  # J_p singular: a type A singularity
+                pass
+        return (out[0], valid[0]) if single else (out, valid)
+
+    def singularity_factors(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """The value of each singularity factor (``mechanism["singularities"]``): ``(k,)`` or
+        ``(N, k)``; a configuration is singular where one vanishes."""
+        self._mechanism()
+        rows, single = _rows(q, len(self.joints), "joints")
+        f = self._chain.evaluate("singularity_factors", rows, self.param_values(params))
+        return f[0] if single else f
+
+    def leg_lengths(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """Each leg's length from the chain's joints (``mechanism["legs"]``)."""
+        self._mechanism()
+        rows, single = _rows(q, len(self.joints), "joints")
+        l2 = self._chain.evaluate("leg_squared", rows, self.param_values(params))
+        return np.sqrt(l2[0] if single else l2)
+
+    def points(self, q: ArrayLike, params: Optional[Mapping[str, float]] = None) -> np.ndarray:
+        """Every declared point in the base frame (``mechanism["points"]``): ``(p, 3)`` or
+        ``(N, p, 3)``."""
+        self._mechanism()
+        rows, single = _rows(q, len(self.joints), "joints")
+        p = self._chain.evaluate("points", rows, self.param_values(params)).reshape(len(rows), -1, 3)
+        return p[0] if single else p
 
     @property
     def inverse_task(self) -> Optional[str]:

@@ -102,8 +102,7 @@ impl Chain {
     /// `(name, outputs, operations)` of every function.
     fn functions(&self) -> Vec<(String, usize, usize)> {
         self.inner
-            .programs
-            .iter()
+            .all_programs()
             .map(|p| (p.name.clone(), p.outputs.len(), p.ops))
             .collect()
     }
@@ -153,6 +152,43 @@ impl Chain {
                 .collect();
             let rows = d.rows.iter().map(|r| r.to_string()).collect();
             (d.unit, factors, rows, d.proved)
+        })
+    }
+    /// `None`, or a closed-loop declaration's mechanism: `(active, is_leg, legs, points,
+    /// task_rows, singularities)` with each singularity `(text, latex, sympy, type, involve)`.
+    #[allow(clippy::type_complexity)]
+    fn mechanism(
+        &self,
+    ) -> Option<(
+        Vec<String>,
+        Vec<bool>,
+        Vec<String>,
+        Vec<String>,
+        Vec<usize>,
+        Vec<(String, String, String, char, String)>,
+    )> {
+        self.inner.mechanism.as_ref().map(|m| {
+            let singularities = m
+                .singularities
+                .iter()
+                .map(|s| {
+                    (
+                        s.forms.text.clone(),
+                        s.forms.latex.clone(),
+                        s.forms.sympy.clone(),
+                        s.kind,
+                        s.involve.clone(),
+                    )
+                })
+                .collect();
+            (
+                m.active.clone(),
+                m.is_leg.clone(),
+                m.legs.clone(),
+                m.points.clone(),
+                m.task_rows.clone(),
+                singularities,
+            )
         })
     }
     /// `(branches, task)` of the arm's closed-form inverse (`task` as `position + yaw`, ...),

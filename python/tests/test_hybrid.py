@@ -59,3 +59,41 @@ def test_other_parameters_change_the_solutions():
     base, other = dk.Hybrid(), dk.Hybrid({"L1": 1.1 * dk.Hybrid.DEFAULTS["L1"]})
     a, b = base.forward(EQ69), other.forward(EQ69)
     assert not np.allclose(a.joints, b.joints, equal_nan=True)
+
+
+def test_the_hybrid_loaded_at_run_time_computes_what_the_compiled_one_does():
+    from conftest import MODELS
+
+    m = dk.Model.from_file(MODELS / "hybrid.dh")
+    h = dk.Hybrid()
+    mech = m.mechanism
+    assert mech is not None and m.closed_loop
+    assert mech["active"] == h.ACTIVE and [s.text for s in mech["singularities"]] == h.SINGULARITY_TEXT
+    assert [s.kind for s in mech["singularities"]] == h.SINGULARITY_TYPES
+    r = h.forward(EQ69)
+    q = r.joints[r.valid]
+    a = np.tile(EQ69, (len(q), 1))
+    # the loaded programs against the build step's compiled functions
+    jeq, valid = m.j_eq(q, a)
+    want, wvalid = h.j_eq(q, a)
+    assert valid.all() and wvalid.all()
+    assert np.max(np.abs(jeq - want) / (1 + np.abs(want))) < 1e-12
+    f = m.singularity_factors(q)
+    assert np.max(np.abs(f - h.classify(q, a).factors)) < 1e-10
+    assert np.allclose(m.forward(q), h.transform(q), atol=1e-12)
+    # the legs close: each leg's length from the joints is its active
+    legs = m.leg_lengths(q)
+    idx = [h.ACTIVE.index(l) for l in mech["legs"]]
+    assert np.max(np.abs(legs - a[:, idx])) < 1e-9
+    assert m.points(q).shape == (16, len(mech["points"]), 3)
+
+
+def test_a_serial_chain_has_no_mechanism():
+    from conftest import MODELS
+
+    m = dk.Model.from_file(MODELS / "puma560.dh")
+    assert m.mechanism is None
+    import pytest
+
+    with pytest.raises(ValueError, match="no legs"):
+        m.jp(np.zeros(6))

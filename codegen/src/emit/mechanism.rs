@@ -1,8 +1,9 @@
 //! Rust for a closed-loop mechanism declared on a chain: `J_p`, the diagonal of `D`, and the
 //! singularity factors with their types, next to the chain's own items (`jacobian` is `J_s`).
 
-use super::dag::Dag;
+use super::dag::{Dag, NodeId};
 use super::items::{op_constants, Emitted};
+use super::program::Program;
 use super::rust::{function, function_and_sc, lit, string_literal, to_literals, Function, Shape};
 use crate::cas::{CasError, Expr, Func, Poly, Symbol, SymbolKind};
 use crate::model::{formula, Mechanism};
@@ -24,7 +25,7 @@ fn forward_step_items(
     m: &Mechanism,
     known: &[crate::cas::Symbol],
     params: &proc_macro2::Ident,
-    ops: &mut Vec<(String, usize)>,
+    ops: &mut Recorded,
 ) -> Result<StepItems, CasError> {
     let mut step_fns = Vec::new();
     let mut step_names = Vec::new();
@@ -38,7 +39,7 @@ fn forward_step_items(
             nodes.push(dag.expr(&e)?);
         }
         let fname = format!("forward_step_{}", k + 1);
-        ops.push((fname.clone(), dag.ops(&nodes)));
+        ops.record(&fname, &dag, &nodes)?;
         let doc = format!(
             "`[a, b, c, na, nb, nc]` of `a cos {x} + b sin {x} + c = 0`, step {} of the forward \
              solution (`q` holds the values of `KNOWN`; only the actives and earlier unknowns \
@@ -100,13 +101,13 @@ fn leg_items(
     m: &Mechanism,
     known: &[crate::cas::Symbol],
     params: &proc_macro2::Ident,
-    ops: &mut Vec<(String, usize)>,
+    ops: &mut Recorded,
 ) -> Result<(TokenStream, [TokenStream; 2]), CasError> {
     let chain = &m.chain;
     let n = chain.joints.len();
     // The leg constraints themselves, over the same known values.
     let (dag, nodes) = Dag::of_polys(known, m.legs.iter().map(|l| &l.constraint))?;
-    ops.push(("constraints".to_string(), dag.ops(&nodes)));
+    ops.record("constraints", &dag, &nodes)?;
     let constraints_fn = function(
         &dag,
         &Function::new(
@@ -120,7 +121,7 @@ fn leg_items(
     );
     // The squared leg lengths from the chain's joints alone (the inverse solution's last step).
     let (dag, nodes) = Dag::of_polys(&chain.joints, m.legs.iter().map(|l| &l.squared))?;
-    ops.push(("leg_squared".to_string(), dag.ops(&nodes)));
+    ops.record("leg_squared", &dag, &nodes)?;
     let f = Function::new(
         (n, params),
         "leg_squared",
@@ -138,13 +139,13 @@ fn leg_items(
 fn point_items(
     m: &Mechanism,
     params: &proc_macro2::Ident,
-    ops: &mut Vec<(String, usize)>,
+    ops: &mut Recorded,
 ) -> Result<[TokenStream; 2], CasError> {
     let (dag, nodes) = Dag::of_polys(
         &m.chain.joints,
         m.points.iter().flat_map(|p| p.position.iter()),
     )?;
-    ops.push(("points".to_string(), dag.ops(&nodes)));
+    ops.record("points", &dag, &nodes)?;
     let f = Function::new(
         (m.chain.joints.len(), params),
         "points",
@@ -289,13 +290,39 @@ fn determinant_items(
     })
 }
 
-/// The extra items for a mechanism and their operation counts.
-pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
+/// The operation count and the program of each function written.
+struct Recorded {
+    ops: Vec<(String, usize)>,
+    programs: Vec<Program>,
+    /// The chain's parameter names, which the programs read by position.
+    parameters: Vec<String>,
+}
+
+impl Recorded {
+    fn record(&mut self, name: &str, dag: &Dag, nodes: &[NodeId]) -> Result<(), CasError> {
+        self.ops.push((name.to_string(), dag.ops(nodes)));
+        self.programs
+            .push(Program::compile(name, dag, nodes, &self.parameters)?);
+        Ok(())
+    }
+}
+
+/// The extra items for a mechanism, their operation counts and their programs (`jp`,
+/// `singularity_factors`, `constraints`, `leg_squared`, `points`, the forward steps).
+pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted<Vec<Program>>, CasError> {
     let chain = &m.chain;
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
-    let mut ops = Vec::new();
+    let mut ops = Recorded {
+        ops: Vec::new(),
+        programs: Vec::new(),
+        parameters: chain
+            .parameters
+            .iter()
+            .map(|p| p.symbol.name().to_string())
+            .collect(),
+    };
 
     let (jp_fn, sing_fn, sing) = jp_and_singularity_fns(m, &params, &mut ops)?;
     let mut known: Vec<crate::cas::Symbol> = chain.joints.clone();
@@ -332,7 +359,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
     } = &texts;
     let (jn, an, ln) = (lit(jp_text.len()), lit(active.len()), lit(legs.len()));
     let sn = lit(m.forward.len());
-    let op_consts = op_constants(&ops);
+    let op_consts = op_constants(&ops.ops);
     let constraints = to_literals(constraints);
     let jp_text = to_literals(jp_text);
     let jp_latex = to_literals(jp_latex);
@@ -400,7 +427,11 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
             }
         }
     };
-    Ok(Emitted::new(tokens, ops))
+    Ok(Emitted {
+        tokens,
+        ops: ops.ops,
+        reuse: ops.programs,
+    })
 }
 
 /// `jp` and `singularity_factors` (with its `_sc` variant), and the singularities they
@@ -408,7 +439,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted, CasError> {
 fn jp_and_singularity_fns(
     m: &Mechanism,
     params: &proc_macro2::Ident,
-    ops: &mut Vec<(String, usize)>,
+    ops: &mut Recorded,
 ) -> Result<
     (
         TokenStream,
@@ -422,7 +453,7 @@ fn jp_and_singularity_fns(
     let rows = m.active.len();
     let mut dag = Dag::new(&chain.joints);
     let jp = dag.matrix(&m.jp)?;
-    ops.push(("jp".to_string(), dag.ops(&jp)));
+    ops.record("jp", &dag, &jp)?;
     let jp_fn = function(
         &dag,
         &Function::new(
@@ -436,14 +467,9 @@ fn jp_and_singularity_fns(
     );
 
     // Factors in the joint variables and parameters; those of `det D` are leg lengths.
-    let leg_syms: Vec<_> = m.legs.iter().map(|l| l.length.clone()).collect();
-    let sing: Vec<_> = m
-        .singularities()
-        .into_iter()
-        .filter(|s| !leg_syms.iter().any(|l| s.factor.involves(l)))
-        .collect();
+    let sing = m.joint_singularities();
     let (dag, nodes) = Dag::of_polys(&chain.joints, sing.iter().map(|s| &s.factor))?;
-    ops.push(("singularity_factors".to_string(), dag.ops(&nodes)));
+    ops.record("singularity_factors", &dag, &nodes)?;
     let sing_f = Function::new(
         (n, params),
         "singularity_factors",

@@ -392,7 +392,17 @@ fn forward_step(
 }
 
 impl Mechanism {
-    /// Every factor of the three determinants with its singularity type.
+    /// The singularity factors in the joints and parameters: every factor of the three
+    /// determinants but the leg lengths (the factors of `det D`), with its type.
+    pub fn joint_singularities(&self) -> Vec<Singularity> {
+        self.singularities()
+            .into_iter()
+            .filter(|s| !self.legs.iter().any(|l| s.factor.involves(&l.length)))
+            .collect()
+    }
+
+    /// Every factor of the three determinants with its singularity type, the leg lengths
+    /// included.
     pub fn singularities(&self) -> Vec<Singularity> {
         let mut out: Vec<Singularity> = Vec::new();
         let mut add = |f: &Poly, kind: char| {
