@@ -6,6 +6,7 @@
 //! is one instantiation per number of joints (1 to 6) and one function per step index; the
 //! programs themselves travel in the parameter value the driver hands every function.
 
+use crate::arrays::filled;
 use crate::interpreter::evaluate_few;
 use codegen::emit::program::Program;
 use codegen::loaded::{InverseStep, LoadedChain, LoadedInverse};
@@ -181,10 +182,11 @@ fn solve_all<const J: usize, const Q: usize>(
     };
     let rows = poses.len() / 16;
     let b = inv.branches;
+    let too_many = |_| format!("{rows} poses: not enough memory for their solutions");
     let mut out = Solved {
-        joints: vec![f64::NAN; rows * b * J],
-        status: vec![crate::hybrid::ABSENT; rows * b],
-        deviation: vec![f64::NAN; rows * b],
+        joints: filled(rows * b * J, f64::NAN).map_err(too_many)?,
+        status: filled(rows * b, crate::hybrid::ABSENT).map_err(too_many)?,
+        deviation: filled(rows * b, f64::NAN).map_err(too_many)?,
     };
     for i in 0..rows {
         let t = Matrix4::from_row_slice(&poses[16 * i..16 * i + 16]);

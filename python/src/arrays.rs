@@ -3,7 +3,7 @@
 
 use numpy::ndarray::IntoDimension;
 use numpy::{Element, PyArray, PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 
 /// The rows of `a` (C-contiguous, `cols` columns, every value finite) as one slice; an
@@ -31,6 +31,19 @@ pub fn finite_rows<'a>(
             v[k]
         )));
     }
+    Ok(v)
+}
+
+/// `len` copies of `value`, or a `MemoryError` where the memory cannot be had (a batch larger
+/// than the machine's memory is an exception, never an abort of the interpreter).
+pub fn filled<T: Clone>(len: usize, value: T) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "{len} result values do not fit in memory; pass a smaller batch"
+        ))
+    })?;
+    v.resize(len, value);
     Ok(v)
 }
 

@@ -2,7 +2,7 @@
 //! inverse kinematics with every branch and its status, `J_eq`, `w_m` and the singularity
 //! classification (the `article` crate), over batches.
 
-use crate::arrays::{finite_rows, to_array};
+use crate::arrays::{filled, finite_rows, to_array};
 use article::analysis;
 use dh_runtime::nalgebra::Matrix4;
 use dh_runtime::{ForwardBranch, InverseBranch};
@@ -90,9 +90,9 @@ fn hybrid_forward<'py>(
     let p = self::params(&params)?;
     let a = finite_rows(&actives, 6, "actives")?;
     let rows = a.len() / 6;
-    let (joints, status) = py.detach(|| {
-        let mut joints = vec![f64::NAN; rows * 16 * 6];
-        let mut status = vec![0u8; rows * 16];
+    let mut joints = filled(rows * 16 * 6, f64::NAN)?;
+    let mut status = filled(rows * 16, 0u8)?;
+    let (joints, status) = py.detach(move || {
         for i in 0..rows {
             let solutions = Hybrid::forward(&six(a, i), &p);
             for (b, branch) in solutions.iter().enumerate() {
@@ -129,10 +129,10 @@ fn hybrid_inverse<'py>(
     let p = self::params(&params)?;
     let m = finite_rows(&poses, 16, "poses")?;
     let rows = m.len() / 16;
-    let out = py.detach(|| {
-        let mut joints = vec![f64::NAN; rows * 16 * 6];
-        let mut actives = vec![f64::NAN; rows * 16 * 6];
-        let mut status = vec![ABSENT; rows * 16];
+    let mut joints = filled(rows * 16 * 6, f64::NAN)?;
+    let mut actives = filled(rows * 16 * 6, f64::NAN)?;
+    let mut status = filled(rows * 16, ABSENT)?;
+    let out = py.detach(move || {
         for i in 0..rows {
             let pose = Matrix4::from_row_slice(&m[16 * i..16 * i + 16]);
             let solutions = Hybrid::inverse(&pose, &p);
@@ -215,9 +215,9 @@ fn hybrid_j_eq<'py>(
 ) -> PyResult<(Out<'py, f64, Ix3>, Out<'py, bool, Ix1>)> {
     let p = self::params(&params)?;
     let (q, a, rows) = configurations(&joints, &actives)?;
-    let (out, valid) = py.detach(|| {
-        let mut out = vec![f64::NAN; rows * 36];
-        let mut valid = vec![false; rows];
+    let mut out = filled(rows * 36, f64::NAN)?;
+    let mut valid = filled(rows, false)?;
+    let (out, valid) = py.detach(move || {
         for i in 0..rows {
             if let Ok(j) = analysis::j_eq(&six(q, i), &six(a, i), &p) {
                 for r in 0..6 {
@@ -275,9 +275,12 @@ fn hybrid_classify<'py>(
     }
     let p = self::params(&params)?;
     let (q, a, rows) = configurations(&joints, &actives)?;
-    let (kinds, factors, vanishing) = py.detach(|| {
-        let (mut kinds, mut factors, mut vanishing) =
-            (vec![0u8; rows], vec![0.0; rows * 9], vec![false; rows * 9]);
+    let (mut kinds, mut factors, mut vanishing) = (
+        filled(rows, 0u8)?,
+        filled(rows * 9, 0.0)?,
+        filled(rows * 9, false)?,
+    );
+    let (kinds, factors, vanishing) = py.detach(move || {
         for i in 0..rows {
             let r = analysis::classify(&six(q, i), &six(a, i), &p, tolerance);
             kinds[i] = match r.kind {

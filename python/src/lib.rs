@@ -11,7 +11,7 @@ mod design;
 mod hybrid;
 mod interpreter;
 
-use arrays::{finite_rows, to_array};
+use arrays::{filled, finite_rows, to_array};
 use codegen::loaded::LoadedChain;
 use codegen::model::{self, DeclError};
 use numpy::ndarray::{Ix2, Ix3};
@@ -268,11 +268,8 @@ impl Chain {
         let rows = q.len() / program.joints.max(1);
         let width = program.outputs.len();
         let expected = self.inner.parameters.len();
-        let out = py
-            .detach(|| {
-                let mut out = vec![0.0; rows * width];
-                interpreter::evaluate(program, q, p, expected, &mut out).map(|_| out)
-            })
+        let mut out = filled(rows * width, 0.0)?;
+        py.detach(|| interpreter::evaluate(program, q, p, expected, &mut out))
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         to_array(py, out, [rows, width])
     }
