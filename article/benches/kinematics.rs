@@ -91,6 +91,33 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    // the same start for the generated tracking solver, and one iteration of it (a target
+    // whose first step overshoots the tolerance: max_iterations 1)
+    c.bench_function(
+        "hybrid forward kinematics: forward_near from the same start (one solution)",
+        |b| {
+            b.iter(|| {
+                generated::hybrid::Hybrid::forward_near(black_box(&active), black_box(&start), &hp)
+            })
+        },
+    );
+    let one = dh_runtime::NearOptions {
+        max_iterations: 1,
+        ..dh_runtime::NearOptions::default()
+    };
+    c.bench_function(
+        "hybrid forward kinematics: forward_near, one iteration",
+        |b| {
+            b.iter(|| {
+                generated::hybrid::Hybrid::forward_near_with(
+                    black_box(&active),
+                    black_box(&start),
+                    &hp,
+                    &one,
+                )
+            })
+        },
+    );
     let pose = generated::hybrid::Hybrid::transform(&ql, &hp);
     c.bench_function("hybrid inverse kinematics: all 4 solutions", |b| {
         b.iter(|| generated::hybrid::Hybrid::inverse(black_box(&pose), black_box(&hp)))

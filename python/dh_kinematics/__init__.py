@@ -33,6 +33,7 @@ __all__ = [
     "ArmInverseResult",
     "ForwardResult",
     "InverseResult",
+    "NearResult",
     "Classification",
     "load_all",
     "optimize",
@@ -432,6 +433,16 @@ class ForwardResult(NamedTuple):
     valid: np.ndarray
 
 
+class NearResult(NamedTuple):
+    """A tracked forward solution: joints, status codes (names in
+    :attr:`Hybrid.NEAR_STATUS`), iterations, and ``valid`` (converged)."""
+
+    joints: np.ndarray
+    status: np.ndarray
+    iterations: np.ndarray
+    valid: np.ndarray
+
+
 class InverseResult(NamedTuple):
     """Every inverse branch: joints and actives ``(N, 16, 6)`` (NaN where unsolved), status
     codes ``(N, 16)`` (names in :attr:`Hybrid.INVERSE_STATUS`), and ``valid`` (a solution:
@@ -464,6 +475,7 @@ class Hybrid:
     SINGULARITY_TYPES: List[str] = list(_native.HYBRID_SINGULARITY_TYPES)
     FORWARD_STATUS: List[str] = list(_native.FORWARD_STATUS)
     INVERSE_STATUS: List[str] = list(_native.INVERSE_STATUS)
+    NEAR_STATUS: List[str] = list(_native.NEAR_STATUS)
     KINDS: List[Optional[str]] = [None, "A", "B", "C"]
 
     def __init__(self, params: Optional[Mapping[str, float]] = None):
@@ -486,6 +498,16 @@ class Hybrid:
         q, s = _native.hybrid_forward(a, self.params)
         r = ForwardResult(q, s, s == 0)
         return ForwardResult(*(x[0] for x in r)) if single else r
+
+    def forward_near(self, actives: ArrayLike, guesses: ArrayLike) -> "NearResult":
+        """The configuration with each row of actives in the assembly mode of the same row of
+        guesses (a control loop's previous samples), by Newton's method: joints (NaN where it
+        stopped), status codes (names in :attr:`NEAR_STATUS`: near a type A singularity, the
+        residual not shrinking, ...), iterations and ``valid``."""
+        (a, single), (g, _) = _rows(actives, 6, "actives"), _rows(guesses, 6, "guesses")
+        q, s, it = _native.hybrid_forward_near(a, g, self.params)
+        r = NearResult(q, s, it, s == 0)
+        return NearResult(*(x[0] for x in r)) if single else r
 
     def inverse(self, poses: ArrayLike) -> InverseResult:
         """Every inverse branch of each end pose (Section 4)."""

@@ -5,7 +5,7 @@
 use crate::arrays::{filled, finite_rows, to_array};
 use article::analysis;
 use dh_runtime::nalgebra::Matrix4;
-use dh_runtime::{ForwardBranch, InverseBranch};
+use dh_runtime::{ForwardBranch, InverseBranch, NearError};
 use generated::hybrid::{Hybrid, HybridParams};
 use numpy::ndarray::{Ix1, Ix2, Ix3};
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
@@ -78,6 +78,8 @@ type Branches<'py> = (Out<'py, f64, Ix3>, Out<'py, u8, Ix2>);
 type InverseBranches<'py> = (Out<'py, f64, Ix3>, Out<'py, f64, Ix3>, Out<'py, u8, Ix2>);
 /// Types, factor values and vanishing factors of each configuration.
 type Classes<'py> = (Out<'py, u8, Ix1>, Out<'py, f64, Ix2>, Out<'py, bool, Ix2>);
+/// Joints, status codes and iterations of tracked solutions.
+type Tracked<'py> = (Out<'py, f64, Ix2>, Out<'py, u8, Ix1>, Out<'py, u32, Ix1>);
 
 /// Every forward branch of each row of actives `[theta2, L2..L6]` (N, 6): the joints `(N, 16,
 /// 6)`, NaN where a branch has no solution, and each branch's status code `(N, 16)`.
@@ -186,6 +188,56 @@ fn hybrid_transform<'py>(
         out
     });
     to_array(py, out, [rows, 4, 4])
+}
+
+/// What each status code of `hybrid_forward_near` means.
+const NEAR_STATUS: [&str; 5] = [
+    "converged",
+    "near_singular",
+    "not_converging",
+    "max_iterations",
+    "not_finite",
+];
+
+/// The configuration with each row of actives in the assembly mode of the same row of
+/// guesses (Newton's method, `Hybrid::forward_near`): joints `(N, 6)` (NaN where it did not
+/// converge), status codes `(N,)` (`NEAR_STATUS`) and the iterations taken `(N,)`.
+#[pyfunction]
+fn hybrid_forward_near<'py>(
+    py: Python<'py>,
+    actives: PyReadonlyArray2<'py, f64>,
+    guesses: PyReadonlyArray2<'py, f64>,
+    params: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Tracked<'py>> {
+    let p = self::params(&params)?;
+    let (g, a, rows) = configurations(&guesses, &actives)?;
+    let mut joints = filled(rows * 6, f64::NAN)?;
+    let mut status = filled(rows, 0u8)?;
+    let mut iterations = filled(rows, 0u32)?;
+    let (joints, status, iterations) = py.detach(move || {
+        for i in 0..rows {
+            match Hybrid::forward_near(&six(a, i), &six(g, i), &p) {
+                Ok(s) => {
+                    joints[6 * i..6 * i + 6].copy_from_slice(&s.joints);
+                    iterations[i] = s.iterations as u32;
+                }
+                Err(e) => {
+                    status[i] = match e {
+                        NearError::NearSingular { .. } => 1,
+                        NearError::NotConverging { .. } => 2,
+                        NearError::MaxIterations { .. } => 3,
+                        NearError::NotFinite => 4,
+                    }
+                }
+            }
+        }
+        (joints, status, iterations)
+    });
+    Ok((
+        to_array(py, joints, [rows, 6])?,
+        to_array(py, status, rows)?,
+        to_array(py, iterations, rows)?,
+    ))
 }
 
 /// The checked rows of joints and actives, one pair per configuration.
@@ -318,6 +370,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add("FORWARD_STATUS", FORWARD_STATUS.to_vec())?;
     m.add("INVERSE_STATUS", INVERSE_STATUS.to_vec())?;
+    m.add("NEAR_STATUS", NEAR_STATUS.to_vec())?;
+    m.add_function(wrap_pyfunction!(hybrid_forward_near, m)?)?;
     m.add_function(wrap_pyfunction!(hybrid_transform, m)?)?;
     m.add_function(wrap_pyfunction!(hybrid_forward, m)?)?;
     m.add_function(wrap_pyfunction!(hybrid_inverse, m)?)?;

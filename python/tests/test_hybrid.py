@@ -97,3 +97,18 @@ def test_a_serial_chain_has_no_mechanism():
 
     with pytest.raises(ValueError, match="no legs"):
         m.jp(np.zeros(6))
+
+
+def test_tracking_follows_each_mode_and_stops_at_a_type_a_singularity():
+    h = dk.Hybrid()
+    r = h.forward(EQ69)
+    target = np.tile(EQ69 + [0.01, 0.2, -0.1, 0.0, 0.1, 0.0], (16, 1))
+    t = h.forward_near(target, r.joints)
+    assert t.valid.all() and (t.iterations <= 4).all()
+    want = h.forward(target[0])
+    assert np.max(np.abs(t.joints - want.joints)) < 1e-9  # each row stays in its mode
+    at_singular = r.joints[0].copy()
+    at_singular[3] = 0.0  # s_4 = 0, a type A factor
+    s = h.forward_near(EQ69 + [0, 0, 0, 1e-6, 0, 0], at_singular)
+    assert h.NEAR_STATUS[s.status] == "near_singular" and not s.valid
+    assert np.isnan(s.joints).all()

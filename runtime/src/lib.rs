@@ -24,6 +24,7 @@ pub mod forward;
 pub mod inverse;
 pub mod lanes;
 pub mod manipulability;
+pub mod near;
 pub mod rigid;
 pub mod solutions;
 pub mod task;
@@ -39,6 +40,7 @@ pub use inverse::{InversePlan, InverseStep, PoseCheck};
 pub use lanes::{Lanes, TransformLanesFn};
 pub use manipulability::manipulability;
 pub use nalgebra;
+pub use near::{forward_near, NearError, NearOptions, NearSolution};
 pub use rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID_TOLERANCE};
 pub use solutions::{
     CoupledSolution, InverseBranch, InverseError, InverseOptions, InverseSolution, InverseSolutions,
