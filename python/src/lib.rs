@@ -1,6 +1,6 @@
 //! `dh_kinematics._native`: models loaded at run time through the same derivation as the
-//! build step, their straight-line programs run over NumPy batches ([`interpreter`]), and the
-//! article's manipulator as the build step compiled it ([`hybrid`]). The Python package
+//! build step, their straight-line programs run over NumPy batches (`interpreter`), and the
+//! article's manipulator as the build step compiled it (`hybrid`). The Python package
 //! (`python/dh_kinematics`) wraps this module with shapes, parameter names and documentation.
 // one `unsafe` call: the interpreter's AVX2 build, after checking the processor has AVX2
 #![deny(unsafe_code)]
