@@ -42,13 +42,19 @@ __all__ = [
 ArrayLike = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]]]
 
 
-def _rows(x: ArrayLike, width: int, what: str) -> "tuple[np.ndarray, bool]":
-    """`x` as a C-contiguous float64 array of rows of `width`, and whether it was one row."""
+def _real(x: ArrayLike, what: str) -> np.ndarray:
+    """`x` as an array of real numbers (integers or floats), else a `TypeError`."""
     a = np.asarray(x)
     if a.dtype == object or not (
         np.issubdtype(a.dtype, np.floating) or np.issubdtype(a.dtype, np.integer)
     ):
         raise TypeError(f"{what} must be real numbers, got an array of dtype {a.dtype}")
+    return a
+
+
+def _rows(x: ArrayLike, width: int, what: str) -> "tuple[np.ndarray, bool]":
+    """`x` as a C-contiguous float64 array of rows of `width`, and whether it was one row."""
+    a = _real(x, what)
     single = a.ndim == 1
     if single:
         a = a.reshape(1, -1)
@@ -61,11 +67,7 @@ def _rows(x: ArrayLike, width: int, what: str) -> "tuple[np.ndarray, bool]":
 
 def _matrices(x: ArrayLike, what: str) -> "tuple[np.ndarray, bool]":
     """`x` as rows of 16 (each a row-major 4x4 matrix), and whether it was one matrix."""
-    a = np.asarray(x)
-    if a.dtype == object or not (
-        np.issubdtype(a.dtype, np.floating) or np.issubdtype(a.dtype, np.integer)
-    ):
-        raise TypeError(f"{what} must be real numbers, got an array of dtype {a.dtype}")
+    a = _real(x, what)
     single = a.ndim == 2
     if single:
         a = a[None]

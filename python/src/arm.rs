@@ -105,19 +105,6 @@ fn step<const Q: usize, const J: usize>(
 /// Joint names for the driver's results, which this module reads by index only.
 const NAMES: [&str; 6] = ["q1", "q2", "q3", "q4", "q5", "q6"];
 
-/// The status code of a branch (the order of `INVERSE_STATUS`).
-fn status<const J: usize>(b: &InverseBranch<J, J>) -> u8 {
-    match b {
-        InverseBranch::Solved(_) => 0,
-        InverseBranch::Coupled(_) => 1,
-        InverseBranch::Degenerate { .. } => 2,
-        InverseBranch::OutOfRange { .. } => 3,
-        InverseBranch::Unreachable { .. } => 4,
-        InverseBranch::Infeasible { .. } => 5,
-        InverseBranch::NotRigid(_) => 6,
-    }
-}
-
 /// Every branch of every pose: joints `(rows, branches, J)` (NaN where unsolved), status codes
 /// and each solution's deviation (NaN where unsolved); an error names a pose that is not rigid.
 pub struct Solved {
@@ -195,7 +182,7 @@ fn solve_all<const J: usize, const Q: usize>(
             if let InverseBranch::NotRigid(d) = branch {
                 return Err(format!("poses[{i}] is not a rigid transform: {d:?}"));
             }
-            out.status[i * b + k] = status(branch);
+            out.status[i * b + k] = crate::hybrid::inverse_status(branch);
             if let Some(s) = branch.solution() {
                 out.joints[(i * b + k) * J..(i * b + k + 1) * J].copy_from_slice(&s.joints);
                 out.deviation[i * b + k] = s.deviation;

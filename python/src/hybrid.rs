@@ -20,7 +20,21 @@ const FORWARD_STATUS: [&str; 5] = [
     "not_finite",
     "out_of_range",
 ];
-/// What each status code of `hybrid_inverse` means.
+/// The status code of an inverse branch (its index in [`INVERSE_STATUS`]), for the
+/// article's manipulator and for a loaded arm alike.
+pub fn inverse_status<const J: usize, const A: usize>(b: &InverseBranch<J, A>) -> u8 {
+    match b {
+        InverseBranch::Solved(_) => 0,
+        InverseBranch::Coupled(_) => 1,
+        InverseBranch::Degenerate { .. } => 2,
+        InverseBranch::OutOfRange { .. } => 3,
+        InverseBranch::Unreachable { .. } => 4,
+        InverseBranch::Infeasible { .. } => 5,
+        InverseBranch::NotRigid(_) => 6,
+    }
+}
+
+/// What each status code of `hybrid_inverse` and of a loaded arm's inverse means.
 pub const INVERSE_STATUS: [&str; 8] = [
     "solved",
     "coupled",
@@ -144,17 +158,10 @@ fn hybrid_inverse<'py>(
                     joints[at..at + 6].copy_from_slice(&s.joints);
                     actives[at..at + 6].copy_from_slice(&s.active);
                 }
-                status[i * 16 + b] = match branch {
-                    InverseBranch::Solved(_) => 0,
-                    InverseBranch::Coupled(_) => 1,
-                    InverseBranch::Degenerate { .. } => 2,
-                    InverseBranch::OutOfRange { .. } => 3,
-                    InverseBranch::Unreachable { .. } => 4,
-                    InverseBranch::Infeasible { .. } => 5,
-                    InverseBranch::NotRigid(defect) => {
-                        return Err(format!("poses[{i}] is not a rigid transform: {defect:?}"))
-                    }
-                };
+                if let InverseBranch::NotRigid(defect) = branch {
+                    return Err(format!("poses[{i}] is not a rigid transform: {defect:?}"));
+                }
+                status[i * 16 + b] = inverse_status(branch);
             }
         }
         Ok((joints, actives, status))
