@@ -229,3 +229,27 @@ def test_uncontrolled_parts_of_the_pose_are_accepted_on_request():
     strict, loose = m.inverse(t), m.inverse(t, accept_uncontrolled=True)
     assert loose.valid.sum() > strict.valid.sum()
     assert (loose.valid | ~strict.valid).all()  # strict solutions stay solutions
+
+
+def test_a_loaded_3rpr_gets_its_chain_s_inverse_and_its_legs():
+    m = dk.Model.from_text(
+        """chain Planar3Rpr {
+            convention: distal; columns: theta, d, a, alpha;
+            parameters { a2x = 10, a3x = 4, a3y = 9, b2x = 5, b3x = 2, b3y = 4 }
+            joints { prismatic x, y; revolute phi; }
+            base: roty(pi/2);
+            table { 0, x, 0, -pi/2; pi/2, y, 0, -pi/2; phi, 0, 0, 0; }
+            points { A1 in base = [0, 0, 0]; A2 in base = [a2x, 0, 0]; A3 in base = [a3x, a3y, 0];
+                     B1 in end = [0, 0, 0]; B2 in end = [b2x, 0, 0]; B3 in end = [b3x, b3y, 0]; }
+            legs { r1 = B1 - A1; r2 = B2 - A2; r3 = B3 - A3; }
+            active { r1, r2, r3 }
+            solve inverse;
+        }"""
+    )
+    assert m.closed_loop and m.mechanism["legs"] == ["r1", "r2", "r3"]
+    q = np.column_stack([RNG.uniform(2, 8, 300), RNG.uniform(2, 8, 300), RNG.uniform(-3, 3, 300)])
+    r = m.inverse(m.forward(q))
+    for i in range(len(q)):
+        sols = r.joints[i][r.valid[i]]
+        assert len(sols) >= 1
+        assert np.max(np.abs(m.leg_lengths(sols) - m.leg_lengths(q[i]))) < 1e-9

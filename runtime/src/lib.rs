@@ -21,6 +21,7 @@
 
 pub mod arm;
 pub mod forward;
+pub mod found;
 pub mod inverse;
 pub mod lanes;
 pub mod manipulability;
@@ -36,6 +37,7 @@ pub use forward::{
     vanishing, ActivesFn, ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap,
     Poses, FORWARD_CLOSURE_TOLERANCE, FORWARD_TANGENT_TOLERANCE, VANISHING,
 };
+pub use found::FoundInverse;
 pub use inverse::{InversePlan, InverseStep, PoseCheck};
 pub use lanes::{Lanes, TransformLanesFn};
 pub use manipulability::manipulability;

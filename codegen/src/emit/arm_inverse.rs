@@ -59,8 +59,12 @@ pub fn emit_arm_inverse(
          `s` where its bit is set (the last such step is bit 0).{on_task}"
     );
     let task = task_tokens(&inv.task);
+    // a mechanism's inverse (its pose determines its chain's joints): the chain's, then the
+    // actives of each solution; its options are the actives'
+    let mechanism = !chain.decl.legs.is_empty();
+    let actives = chain.decl.active.len();
     // declared joint limits (a URDF's) are the inverse's by default
-    let defaults = if chain.decl.limits.is_some() {
+    let defaults = if chain.decl.limits.is_some() && !mechanism {
         quote!(::dh_runtime::InverseOptions {
             limits: Some(Self::JOINT_LIMITS),
             ..::dh_runtime::InverseOptions::default()
@@ -71,12 +75,46 @@ pub fn emit_arm_inverse(
     let (inverse_methods, inverse_trait) = InverseApi {
         name: &name,
         params: &params,
-        sizes: [n, n, branches],
+        sizes: [n, if mechanism { actives } else { n }, branches],
         doc: &doc,
         defaults,
-        solver: Solver::Arm,
+        solver: if mechanism {
+            Solver::Mechanism
+        } else {
+            Solver::Arm
+        },
     }
     .tokens();
+    let arm_plan = quote! {
+        ::dh_runtime::ArmPlan {
+            joints: Self::JOINTS,
+            revolute: Self::REVOLUTE,
+            steps: [#(#steps),*],
+            transform_lanes: Self::transform_lanes::<4>,
+            task: #task,
+        }
+    };
+    let plan = if mechanism {
+        let al = lit(actives);
+        quote! {
+            /// The derived inverse as data for `dh_runtime`'s driver: the chain's joints from
+            /// the pose, then the actives.
+            #[allow(clippy::type_complexity)]
+            pub const INVERSE_PLAN: &'static ::dh_runtime::FoundInverse<#params, #nl, #ql, #sl, #al> =
+                &::dh_runtime::FoundInverse {
+                    arm: #arm_plan,
+                    actives: Self::actives,
+                    active: Self::ACTIVE,
+                };
+        }
+    } else {
+        quote! {
+            /// The derived inverse as data for `dh_runtime`'s driver.
+            #[allow(clippy::type_complexity)]
+            pub const INVERSE_PLAN: &'static ::dh_runtime::ArmPlan<#params, #nl, #ql, #sl> =
+                &#arm_plan;
+        }
+    };
     let texts = to_literals(&texts);
     // a full pose's inverse keeps the items it had before tasks
     let task_const = (!inv.task.is_full()).then(|| {
@@ -99,16 +137,7 @@ pub fn emit_arm_inverse(
             #(#items)*
             #transform_lanes
 
-            /// The derived inverse as data for `dh_runtime`'s driver.
-            #[allow(clippy::type_complexity)]
-            pub const INVERSE_PLAN: &'static ::dh_runtime::ArmPlan<#params, #nl, #ql, #sl> =
-                &::dh_runtime::ArmPlan {
-                    joints: Self::JOINTS,
-                    revolute: Self::REVOLUTE,
-                    steps: [#(#steps),*],
-                    transform_lanes: Self::transform_lanes::<4>,
-                    task: #task,
-                };
+            #plan
 
             #inverse_methods
         }

@@ -487,9 +487,12 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
 /// The joints of a chain whose inverse can be searched for, one per degree of freedom of its
 /// task, or why not.
 fn arm_joints(decl: &ChainDecl, task: &ArmTask) -> Result<Vec<Symbol>, CasError> {
-    if !decl.legs.is_empty() {
+    // a mechanism's chain is searched as an arm's where the pose determines its joints
+    if !decl.legs.is_empty() && !decl.inverse_requested && decl.inverse.is_empty() {
         return Err(unsupported(
-            "a closed-loop mechanism's inverse comes from its declared steps".into(),
+            "a closed-loop mechanism's inverse comes from its declared steps, or from its \
+             chain's with `solve inverse;`"
+                .into(),
         ));
     }
     if !decl.inverse.is_empty() {
