@@ -26,7 +26,8 @@ pub mod model;
 /// From declaration text to the emitted items of every chain in it (the pipeline shared by
 /// `dh_chain!` and the build step).
 ///
-/// Each chain is derived within [`cas::limits::MAX_CHAIN_WORK`] term products and the whole
+/// Each chain is derived within [`cas::limits::MAX_CHAIN_WORK`] term products (a chain with
+/// legs within [`cas::limits::MAX_MECHANISM_WORK`]) and the whole
 /// declaration within [`cas::limits::MAX_DECLARATION_WORK`]: a chain that would take longer is
 /// refused with an error at its name.
 ///
@@ -129,15 +130,17 @@ fn each_chain<T>(
         };
         let left = cas::limits::MAX_DECLARATION_WORK.saturating_sub(total);
         let before = cas::limits::work_spent();
-        let limit = cas::limits::MAX_CHAIN_WORK.min(left);
+        let own = match chain.legs.is_empty() {
+            true => cas::limits::MAX_CHAIN_WORK,
+            false => cas::limits::MAX_MECHANISM_WORK,
+        };
+        let limit = own.min(left);
         let code = cas::limits::with_work_limit(limit, || per_chain(src, chain));
         total = total.saturating_add(cas::limits::work_spent().saturating_sub(before));
         match code {
             Ok(t) => out.push(t),
             Err(Failure::Decl(e)) => return Err(e),
-            Err(Failure::Cas(cas::CasError::TooLarge(m)))
-                if limit < cas::limits::MAX_CHAIN_WORK =>
-            {
+            Err(Failure::Cas(cas::CasError::TooLarge(m))) if limit < own => {
                 return Err(at_chain(format!(
                     "{m}; the chains before it spent the declaration's budget of {} term \
                      products, so split the declaration",
