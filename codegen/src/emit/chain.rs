@@ -384,6 +384,18 @@ struct Items {
 }
 
 impl Items {
+    /// No item yet, for `chain`'s functions (whose programs read its parameters).
+    fn for_chain(chain: &SerialChain) -> Items {
+        Items {
+            parameters: chain
+                .parameters
+                .iter()
+                .map(|p| p.symbol.name().to_string())
+                .collect(),
+            ..Items::default()
+        }
+    }
+
     /// Checks `nodes` against the derivation `want`, counts their operations and prints the
     /// function (with its `_sc` variant when `sc`).
     fn checked(
@@ -640,14 +652,7 @@ pub fn emit_chain(chain: &SerialChain) -> Result<ChainCode, CasError> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
-    let mut items = Items {
-        parameters: chain
-            .parameters
-            .iter()
-            .map(|p| p.symbol.name().to_string())
-            .collect(),
-        ..Items::default()
-    };
+    let mut items = Items::for_chain(chain);
     let prefixes = Prefixes::new(chain)?;
     transform_items(chain, &prefixes, &params, &mut items)?;
     frame_items(chain, &prefixes, &params, &mut items)?;

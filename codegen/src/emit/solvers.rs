@@ -121,43 +121,7 @@ pub fn emit_mechanism_solvers(
     let rows_l = lit(rows);
     let task = to_literals(&task);
     // tracking needs a square `J_p`: as many actives as joints
-    let joint_of: Vec<TokenStream> = active_index
-        .iter()
-        .map(|&k| match k < chain.joints.len() {
-            true => quote!(Some(#k)),
-            false => quote!(None),
-        })
-        .collect();
-    let near = (m.active.len() == chain.joints.len()).then(|| {
-        quote! {
-            impl #name {
-                /// The configuration with actives `active` in the assembly mode of `guess` (a
-                /// control loop's previous sample), by Newton's method on the actives: one
-                /// `J_p` solve an iteration, quadratic convergence; an error near a type A
-                /// singularity, where the modes meet, or where the residual fails to shrink,
-                /// never a solution of another mode reached by a long step.
-                pub fn forward_near(
-                    active: &[f64; #al],
-                    guess: &[f64; #nl],
-                    p: &#params,
-                ) -> Result<::dh_runtime::NearSolution<#nl>, ::dh_runtime::NearError> {
-                    Self::forward_near_with(active, guess, p, &::dh_runtime::NearOptions::default())
-                }
-
-                /// [`Self::forward_near`] with its tolerance, iterations and singular ratio.
-                pub fn forward_near_with(
-                    active: &[f64; #al],
-                    guess: &[f64; #nl],
-                    p: &#params,
-                    options: &::dh_runtime::NearOptions,
-                ) -> Result<::dh_runtime::NearSolution<#nl>, ::dh_runtime::NearError> {
-                    // the chain joint each active is (`None`: a leg)
-                    const JOINT_OF: [Option<usize>; #al] = [#(#joint_of),*];
-                    ::dh_runtime::forward_near::<Self, #nl>(active, guess, p, &JOINT_OF, options)
-                }
-            }
-        }
-    });
+    let near = near_items(m, &active_index);
     let tokens = quote! {
         impl #name {
             /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` that `js` keeps.
@@ -237,6 +201,52 @@ pub fn emit_mechanism_solvers(
         #near
     };
     Ok(Emitted::new(tokens, ops))
+}
+
+/// `forward_near` and `forward_near_with` for a mechanism with as many actives as joints
+/// (tracking needs a square `J_p`); `active_index` is each active's index in the known values.
+fn near_items(m: &Mechanism, active_index: &[usize]) -> Option<TokenStream> {
+    let chain = &m.chain;
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let (nl, al) = (lit(chain.joints.len()), lit(m.active.len()));
+    let joint_of: Vec<TokenStream> = active_index
+        .iter()
+        .map(|&k| match k < chain.joints.len() {
+            true => quote!(Some(#k)),
+            false => quote!(None),
+        })
+        .collect();
+    (m.active.len() == chain.joints.len()).then(|| {
+        quote! {
+            impl #name {
+                /// The configuration with actives `active` in the assembly mode of `guess` (a
+                /// control loop's previous sample), by Newton's method on the actives: one
+                /// `J_p` solve an iteration, quadratic convergence; an error near a type A
+                /// singularity, where the modes meet, or where the residual fails to shrink,
+                /// never a solution of another mode reached by a long step.
+                pub fn forward_near(
+                    active: &[f64; #al],
+                    guess: &[f64; #nl],
+                    p: &#params,
+                ) -> Result<::dh_runtime::NearSolution<#nl>, ::dh_runtime::NearError> {
+                    Self::forward_near_with(active, guess, p, &::dh_runtime::NearOptions::default())
+                }
+
+                /// [`Self::forward_near`] with its tolerance, iterations and singular ratio.
+                pub fn forward_near_with(
+                    active: &[f64; #al],
+                    guess: &[f64; #nl],
+                    p: &#params,
+                    options: &::dh_runtime::NearOptions,
+                ) -> Result<::dh_runtime::NearSolution<#nl>, ::dh_runtime::NearError> {
+                    // the chain joint each active is (`None`: a leg)
+                    const JOINT_OF: [Option<usize>; #al] = [#(#joint_of),*];
+                    ::dh_runtime::forward_near::<Self, #nl>(active, guess, p, &JOINT_OF, options)
+                }
+            }
+        }
+    })
 }
 
 /// The forward plan and the calls into the driver.
