@@ -62,6 +62,8 @@ pub struct LoadedInverse {
     pub task: ArmTask,
     /// The number of branches (2 to the number of two-root steps).
     pub branches: usize,
+    /// The joints the caller gives (`solve inverse { free q7; }`), as indices.
+    pub given: Vec<usize>,
 }
 
 /// A singularity factor of a mechanism.
@@ -288,10 +290,14 @@ fn as_data(chain: &model::SerialChain, inv: &model::ArmInverse) -> Result<Loaded
         .iter()
         .filter(|s| matches!(s.kind, ArmStepKind::Trig | ArmStepKind::Quadratic))
         .count();
+    let given = (chain.decl.free_joints.iter())
+        .filter_map(|g| chain.joints.iter().position(|s| *s == g.value))
+        .collect();
     Ok(LoadedInverse {
         steps,
         task: inv.task,
         branches: 1usize << two_roots,
+        given,
     })
 }
 

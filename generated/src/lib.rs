@@ -26,6 +26,18 @@ pub mod puma560 {
     include!(concat!(env!("OUT_DIR"), "/puma560.rs"));
 }
 
+/// From `models/panda.dh`: the Franka Emika Panda (seven joints, the last one given to the
+/// inverse).
+pub mod panda {
+    include!(concat!(env!("OUT_DIR"), "/panda.rs"));
+}
+
+/// From `models/iiwa.dh`: the KUKA LBR iiwa 14 R820 (seven joints, the elbow's roll given
+/// to the inverse).
+pub mod iiwa {
+    include!(concat!(env!("OUT_DIR"), "/iiwa.rs"));
+}
+
 /// From `models/irb140.dh`: the ABB IRB 140 (a spherical wrist).
 pub mod irb140 {
     include!(concat!(env!("OUT_DIR"), "/irb140.rs"));

@@ -343,6 +343,12 @@ class Model:
         return text if branches is not None else None
 
     @property
+    def given_joints(self) -> List[str]:
+        """The joints whose values :meth:`inverse` takes in `given` (``solve inverse { free
+        q7; }``), empty where it takes the pose alone."""
+        return list(self._chain.given_joints)
+
+    @property
     def inverse_unavailable(self) -> Optional[str]:
         """Why the chain has no closed-form inverse, or ``None`` when it has one."""
         branches, text = self._chain.inverse_info()
@@ -354,6 +360,7 @@ class Model:
         params: Optional[Mapping[str, float]] = None,
         accept_uncontrolled: bool = False,
         limits: bool = True,
+        given: Optional[ArrayLike] = None,
     ) -> "ArmInverseResult":
         """Every branch of the closed-form inverse of each end pose ``(4, 4)`` or ``(N, 4, 4)``
         (the runtime's arm driver over the loaded steps): joints ``(N, branches, n)`` (NaN where
@@ -362,9 +369,18 @@ class Model:
 
         For an arm of fewer than six joints, a pose whose uncontrolled part is not one the arm
         reaches is ``unreachable`` unless `accept_uncontrolled`. Declared joint limits (a
-        URDF's) apply unless `limits` is false."""
+        URDF's) apply unless `limits` is false.
+
+        An arm whose caller gives some joints (``solve inverse { free q7; }``, named by
+        :attr:`given_joints`) takes their values in `given`: ``(G,)`` for one pose, ``(N, G)``
+        for ``N``; every solution keeps them."""
         m, single = _matrices(poses, "poses")
-        q, s, d = self._chain.inverse(m, self.param_values(params), accept_uncontrolled, limits)
+        g = None
+        if given is not None:
+            if not self.given_joints:
+                raise ValueError(f"{self.name} has no given joints: its inverse takes the pose alone")
+            g, _ = _rows(given, len(self.given_joints), "given")
+        q, s, d = self._chain.inverse(m, self.param_values(params), accept_uncontrolled, limits, g)
         r = ArmInverseResult(q, s, d, s <= 1)
         return ArmInverseResult(*(x[0] for x in r)) if single else r
 

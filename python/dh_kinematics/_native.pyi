@@ -40,8 +40,15 @@ class Chain:
     ) -> Optional[
         Tuple[List[str], List[bool], List[str], List[str], List[int], List[Tuple[str, str, str, str, str]]]
     ]: ...
+    @property
+    def given_joints(self) -> List[str]: ...
     def inverse(
-        self, poses: F64, params: F64, accept_uncontrolled: bool = False, limits: bool = True
+        self,
+        poses: F64,
+        params: F64,
+        accept_uncontrolled: bool = False,
+        limits: bool = True,
+        given: Optional[F64] = None,
     ) -> Tuple[F64, U8, F64]: ...
 
 def load(text: str, folder: Optional[str] = None, source: str = "<declaration>") -> List[Chain]: ...

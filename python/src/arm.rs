@@ -3,8 +3,9 @@
 //! for one node of the branch tree at a time, the pose check a program over four lanes.
 //!
 //! The driver's plan holds plain function pointers and sizes known at compile time, so there
-//! is one instantiation per number of joints (1 to 6) and one function per step index; the
-//! programs themselves travel in the parameter value the driver hands every function.
+//! is one instantiation per number of joints (1 to 7) and of steps (the joints less those the
+//! caller gives), and one function per step index; the programs themselves travel in the
+//! parameter value the driver hands every function.
 
 use crate::arrays::filled;
 use crate::interpreter::evaluate_few;
@@ -43,8 +44,8 @@ fn transform_lanes<const J: usize>(
     _sc: &[[Lanes<4>; 2]; J],
     p: &Loaded,
 ) -> [Lanes<4>; 12] {
-    // J is at most 6
-    let mut rows = [0.0; 24];
+    // J is at most 7
+    let mut rows = [0.0; 28];
     let rows = &mut rows[..4 * J];
     for (j, lanes) in q.iter().enumerate() {
         for l in 0..4 {
@@ -103,7 +104,7 @@ fn step<const Q: usize, const J: usize>(
 }
 
 /// Joint names for the driver's results, which this module reads by index only.
-const NAMES: [&str; 6] = ["q1", "q2", "q3", "q4", "q5", "q6"];
+const NAMES: [&str; 7] = ["q1", "q2", "q3", "q4", "q5", "q6", "q7"];
 
 /// Every branch of every pose: joints `(rows, branches, J)` (NaN where unsolved), status codes
 /// and each solution's deviation (NaN where unsolved); an error names a pose that is not rigid.
@@ -119,13 +120,21 @@ pub struct Options {
     pub limits: Option<Vec<(f64, f64)>>,
 }
 
-fn solve_all<const J: usize, const Q: usize>(
+/// The poses to solve (rows of 16) and the given joints' values for each (rows of as many
+/// as the inverse has given joints).
+pub struct Batch<'a> {
+    pub poses: &'a [f64],
+    pub given: &'a [f64],
+}
+
+fn solve_all<const J: usize, const Q: usize, const S: usize>(
     chain: &LoadedChain,
     inv: &LoadedInverse,
-    poses: &[f64],
+    batch: &Batch,
     params: Vec<f64>,
     options: &Options,
 ) -> Result<Solved, String> {
+    let poses = batch.poses;
     let steps: Vec<ArmStep<Loaded, Q, J>> = inv
         .steps
         .iter()
@@ -133,9 +142,9 @@ fn solve_all<const J: usize, const Q: usize>(
         .map(|(k, s)| step::<Q, J>(k, s))
         .collect::<Option<_>>()
         .ok_or("a step has no driver function")?;
-    let steps: [ArmStep<Loaded, Q, J>; J] = steps
+    let steps: [ArmStep<Loaded, Q, J>; S] = steps
         .try_into()
-        .map_err(|_| format!("{} steps for {J} joints", inv.steps.len()))?;
+        .map_err(|_| format!("{} steps for {S} unknown joints", inv.steps.len()))?;
     let transform = chain.program("transform").ok_or("no transform")?.clone();
     let loaded = Loaded {
         params,
@@ -175,9 +184,14 @@ fn solve_all<const J: usize, const Q: usize>(
         status: filled(rows * b, crate::hybrid::ABSENT).map_err(too_many)?,
         deviation: filled(rows * b, f64::NAN).map_err(too_many)?,
     };
+    let g = inv.given.len();
+    let mut given = [(0usize, 0.0f64); 7];
     for i in 0..rows {
         let t = Matrix4::from_row_slice(&poses[16 * i..16 * i + 16]);
-        let solutions = plan.solve::<MAX_BRANCHES>(&t, &loaded, &opts);
+        for (k, &j) in inv.given.iter().enumerate() {
+            given[k] = (j, batch.given[i * g + k]);
+        }
+        let solutions = plan.solve_given::<MAX_BRANCHES>(&t, &given[..g], &loaded, &opts);
         for (k, branch) in solutions.iter().enumerate().take(b) {
             if let InverseBranch::NotRigid(d) = branch {
                 return Err(format!("poses[{i}] is not a rigid transform: {d:?}"));
@@ -192,29 +206,42 @@ fn solve_all<const J: usize, const Q: usize>(
     Ok(out)
 }
 
-/// Every branch of the inverse of each pose (rows of 16, row-major, checked finite).
+/// Every branch of the inverse of each pose (rows of 16, row-major, checked finite), with
+/// the given joints' values of each (checked finite, as many rows).
 pub fn solve(
     chain: &LoadedChain,
     inv: &LoadedInverse,
-    poses: &[f64],
+    batch: &Batch,
     params: Vec<f64>,
     options: &Options,
 ) -> Result<Solved, String> {
+    let g = inv.given.len();
+    if batch.given.len() != batch.poses.len() / 16 * g {
+        return Err(format!(
+            "{} values given for {} poses and {g} given joints",
+            batch.given.len(),
+            batch.poses.len() / 16
+        ));
+    }
     if inv.branches > MAX_BRANCHES {
         return Err(format!(
             "{} branches: a loaded arm's inverse runs at most {MAX_BRANCHES}",
             inv.branches
         ));
     }
-    match chain.joints.len() {
-        1 => solve_all::<1, 13>(chain, inv, poses, params, options),
-        2 => solve_all::<2, 14>(chain, inv, poses, params, options),
-        3 => solve_all::<3, 15>(chain, inv, poses, params, options),
-        4 => solve_all::<4, 16>(chain, inv, poses, params, options),
-        5 => solve_all::<5, 17>(chain, inv, poses, params, options),
-        6 => solve_all::<6, 18>(chain, inv, poses, params, options),
-        n => Err(format!(
-            "a loaded arm's inverse takes 1 to 6 joints, this one has {n}"
+    match (chain.joints.len(), inv.steps.len()) {
+        (1, 1) => solve_all::<1, 13, 1>(chain, inv, batch, params, options),
+        (2, 2) => solve_all::<2, 14, 2>(chain, inv, batch, params, options),
+        (3, 3) => solve_all::<3, 15, 3>(chain, inv, batch, params, options),
+        (4, 4) => solve_all::<4, 16, 4>(chain, inv, batch, params, options),
+        (5, 5) => solve_all::<5, 17, 5>(chain, inv, batch, params, options),
+        (6, 6) => solve_all::<6, 18, 6>(chain, inv, batch, params, options),
+        (6, 5) => solve_all::<6, 18, 5>(chain, inv, batch, params, options),
+        (7, 6) => solve_all::<7, 19, 6>(chain, inv, batch, params, options),
+        (7, 5) => solve_all::<7, 19, 5>(chain, inv, batch, params, options),
+        (n, s) => Err(format!(
+            "a loaded arm's inverse takes up to 7 joints and 6 steps, this one has {n} \
+             joints and {s} steps"
         )),
     }
 }

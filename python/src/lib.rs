@@ -199,11 +199,21 @@ impl Chain {
             Err(why) => (None, why.clone()),
         }
     }
+    /// The joints whose values the caller gives to the inverse (`solve inverse { free q7; }`),
+    /// in the order of `inverse`'s `given` columns.
+    #[getter]
+    fn given_joints(&self) -> Vec<String> {
+        let given = self.inner.inverse.as_ref().map(|i| i.given.clone());
+        (given.unwrap_or_default().iter())
+            .filter_map(|&j| self.inner.joints.get(j).cloned())
+            .collect()
+    }
     /// Every branch of the closed-form inverse of each pose (`(N, 16)`, row-major 4x4):
     /// joints `(N, branches, joints)` (NaN where unsolved), status codes `(N, branches)`
     /// (`INVERSE_STATUS`) and deviations `(N, branches)`. The declared joint limits (a
-    /// URDF's) apply unless `limits` is false.
-    #[pyo3(signature = (poses, params, accept_uncontrolled=false, limits=true))]
+    /// URDF's) apply unless `limits` is false. An arm whose caller gives joints
+    /// (`solve inverse { free q7; }`, `given_joints`) takes their values in `given`, `(N, G)`.
+    #[pyo3(signature = (poses, params, accept_uncontrolled=false, limits=true, given=None))]
     fn inverse<'py>(
         &self,
         py: Python<'py>,
@@ -211,18 +221,45 @@ impl Chain {
         params: PyReadonlyArray1<'py, f64>,
         accept_uncontrolled: bool,
         limits: bool,
+        given: Option<PyReadonlyArray2<'py, f64>>,
     ) -> PyResult<Branches<'py>> {
         let inv = self.inner.inverse.as_ref().map_err(|why| {
             PyValueError::new_err(format!("`{}` has no inverse: {why}", self.inner.name))
         })?;
         let m = finite_rows(&poses, 16, "poses")?;
+        let g = inv.given.len();
+        let given = match (&given, g) {
+            (None, 0) => &[][..],
+            (Some(values), g) if g > 0 => finite_rows(values, g, "given")?,
+            (None, g) => {
+                return Err(PyValueError::new_err(format!(
+                    "`{}`'s inverse takes the values of its {g} given joints (`given`, shape \
+                     (N, {g}))",
+                    self.inner.name
+                )))
+            }
+            (Some(_), _) => {
+                return Err(PyValueError::new_err(format!(
+                    "`{}` has no given joints: its inverse takes the pose alone",
+                    self.inner.name
+                )))
+            }
+        };
+        if given.len() != m.len() / 16 * g {
+            return Err(PyValueError::new_err(format!(
+                "`given` has {} rows for {} poses",
+                given.len() / g.max(1),
+                m.len() / 16
+            )));
+        }
+        let batch = arm::Batch { poses: m, given };
         let p = self.params(&params)?;
         let options = arm::Options {
             accept_uncontrolled,
             limits: self.inner.limits.clone().filter(|_| limits),
         };
         let solved = py
-            .detach(|| arm::solve(&self.inner, inv, m, p.to_vec(), &options))
+            .detach(|| arm::solve(&self.inner, inv, &batch, p.to_vec(), &options))
             .map_err(PyValueError::new_err)?;
         let (rows, b, n) = (m.len() / 16, inv.branches, self.inner.joints.len());
         Ok((

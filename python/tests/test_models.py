@@ -253,3 +253,44 @@ def test_a_loaded_3rpr_gets_its_chain_s_inverse_and_its_legs():
         sols = r.joints[i][r.valid[i]]
         assert len(sols) >= 1
         assert np.max(np.abs(m.leg_lengths(sols) - m.leg_lengths(q[i]))) < 1e-9
+
+
+PANDA = """chain Panda {
+    convention: proximal;
+    columns: a, alpha, d, theta;
+    joints { revolute q1, q2, q3, q4, q5, q6, q7; }
+    table {
+        0, 0, 0.333, q1; 0, -pi/2, 0, q2; 0, pi/2, 0.316, q3; 0.0825, pi/2, 0, q4;
+        -0.0825, -pi/2, 0.384, q5; 0, pi/2, 0, q6; 0.088, pi/2, 0, q7;
+    }
+    tool: trans(0, 0, 0.107);
+    solve inverse { free q7; }
+}"""
+
+
+def test_a_seven_joint_arm_given_its_last_joint_solves_for_the_other_six():
+    m = dk.Model.from_text(PANDA)
+    assert m.given_joints == ["q7"] and m.inverse_task == "position + orientation"
+    q = RNG.uniform(-2.8, 2.8, (1000, 7))
+    t = m.forward(q)
+    r = m.inverse(t, given=q[:, 6:])
+    assert r.joints.shape == (1000, 8, 7)
+    found = 0
+    for i in range(len(q)):
+        sols = r.joints[i][r.valid[i]]
+        assert (sols[:, 6] == q[i, 6]).all()  # the given joint is kept
+        back = m.forward(sols) if len(sols) else np.zeros((0, 4, 4))
+        assert np.max(np.abs(back - t[i]), initial=0.0) < 1e-9
+        if len(sols) and np.min(np.max(np.abs(wrapped(sols - q[i], m.revolute)), axis=1)) < 1e-8:
+            found += 1
+    assert found >= 990, found
+    # one pose, one value
+    one = m.inverse(t[0], given=q[0, 6:])
+    assert one.joints.shape == (8, 7)
+    with pytest.raises(ValueError, match="given joints"):
+        m.inverse(t)
+    with pytest.raises(ValueError, match="rows"):
+        m.inverse(t, given=q[:10, 6:])
+    puma = dk.Model.from_file(MODELS / "puma560.dh")
+    with pytest.raises(ValueError, match="no given joints"):
+        puma.inverse(np.eye(4), given=[0.0])

@@ -195,6 +195,8 @@ depths! {
 struct Walk<'a, P, const J: usize, const Q: usize, const S: usize, const B: usize> {
     known: [f64; Q],
     sc: [[f64; 2]; J],
+    /// The joints the caller fixed, kept as given (no other turn of them is taken).
+    given: &'a [(usize, f64)],
     /// The root of a mirrored step at each node, where it was solved with nothing free.
     mirrored: [[Option<Root>; B]; S],
     p: &'a P,
@@ -214,6 +216,20 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
     pub fn solve<const B: usize>(
         &self,
         t: &Matrix4<f64>,
+        p: &P,
+        options: &InverseOptions<J>,
+    ) -> InverseSolutions<J, J, B> {
+        self.solve_given(t, &[], p, options)
+    }
+
+    /// [`Self::solve`] for an arm with more joints than its task has degrees of freedom:
+    /// `given` holds `(joint, value)` for each joint the caller fixes (a seven-joint arm's
+    /// redundant one), which the steps read as known and every solution keeps as given.
+    #[inline(always)]
+    pub fn solve_given<const B: usize>(
+        &self,
+        t: &Matrix4<f64>,
+        given: &[(usize, f64)],
         p: &P,
         options: &InverseOptions<J>,
     ) -> InverseSolutions<J, J, B> {
@@ -243,9 +259,17 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             let (r, c) = if k < 9 { (k / 3, k % 3) } else { (k - 9, 3) };
             known[J + k] = t[(r, c)];
         }
+        let mut sc = [[0.0, 1.0]; J];
+        for &(j, value) in given {
+            if j < J {
+                known[j] = value;
+                sc[j] = [value.sin(), value.cos()];
+            }
+        }
         let mut w = Walk {
             known,
-            sc: [[0.0, 1.0]; J],
+            sc,
+            given,
             mirrored: [[None; B]; S],
             p,
             scale: length_scale(t),
@@ -501,16 +525,17 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         let free = above.free;
         let (options, p, scale) = (w.options, w.p, w.scale);
         let mut joints: [f64; J] = std::array::from_fn(|j| w.known[j]);
+        let turns = |j: usize| self.revolute[j] && !w.given.iter().any(|&(g, _)| g == j);
         if let Some(q) = options.preferred {
             for j in 0..J {
-                if self.revolute[j] {
+                if turns(j) {
                     joints[j] = nearest_turn(joints[j], q[j], options.limits.map(|l| l[j]));
                 }
             }
         } else if let Some(limits) = &options.limits {
             // without a preference, an angle outside its range may still have a turn inside
             for j in 0..J {
-                if self.revolute[j] {
+                if turns(j) {
                     joints[j] = nearest_turn(joints[j], joints[j], Some(limits[j]));
                 }
             }

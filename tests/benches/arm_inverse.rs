@@ -4,7 +4,9 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use dh_runtime::nalgebra::Matrix4;
 use generated::five_axis::{FiveAxis, FiveAxisParams};
+use generated::iiwa::{Iiwa, IiwaParams};
 use generated::opw::{Opw, OpwParams};
+use generated::panda::{Panda, PandaParams};
 use generated::puma560::{Puma560, Puma560Params};
 use generated::scara::{Scara, ScaraParams};
 use generated::ur5::{Ur5, Ur5Params};
@@ -126,6 +128,35 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    // seven-joint arms, one joint given
+    let p = PandaParams::default();
+    let cases: Vec<(Matrix4<f64>, f64)> = (0..POSES)
+        .map(|_| {
+            let q: [f64; 7] = std::array::from_fn(|_| rng.range(-2.8, 2.8));
+            (Panda::transform(&q, &p), q[6])
+        })
+        .collect();
+    g.bench_function("Panda (q7 given), derived, all 8", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            let (t, q7) = &cases[k];
+            black_box(Panda::inverse(black_box(t), &[*q7], &p))
+        })
+    });
+    let p = IiwaParams::default();
+    let cases: Vec<(Matrix4<f64>, f64)> = (0..POSES)
+        .map(|_| {
+            let q: [f64; 7] = std::array::from_fn(|_| rng.range(-2.8, 2.8));
+            (Iiwa::transform(&q, &p), q[2])
+        })
+        .collect();
+    g.bench_function("iiwa (q3 given), derived, all 8", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            let (t, q3) = &cases[k];
+            black_box(Iiwa::inverse(black_box(t), &[*q3], &p))
+        })
+    });
     g.finish();
 }
 
@@ -140,6 +171,10 @@ fn derivation(c: &mut Criterion) {
             include_str!("../../generated/models/puma560.dh"),
         ),
         ("UR5", include_str!("../../generated/models/ur5.dh")),
+        (
+            "Panda (q7 given)",
+            include_str!("../../generated/models/panda.dh"),
+        ),
     ] {
         g.bench_function(format!("{name}: expand the declaration"), |b| {
             b.iter(|| codegen::expand_declaration(black_box(model)).unwrap())

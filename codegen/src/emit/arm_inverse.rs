@@ -72,6 +72,12 @@ pub fn emit_arm_inverse(
     } else {
         quote!(::dh_runtime::InverseOptions::default())
     };
+    let given: Vec<(usize, String)> = (chain.decl.free_joints.iter())
+        .filter_map(|g| {
+            let j = chain.joints.iter().position(|s| *s == g.value)?;
+            Some((j, g.value.name().to_string()))
+        })
+        .collect();
     let (inverse_methods, inverse_trait) = InverseApi {
         name: &name,
         params: &params,
@@ -83,6 +89,7 @@ pub fn emit_arm_inverse(
         } else {
             Solver::Arm
         },
+        given: &given,
     }
     .tokens();
     let arm_plan = quote! {

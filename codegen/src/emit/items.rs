@@ -80,6 +80,8 @@ pub(super) struct InverseApi<'a> {
     pub defaults: TokenStream,
     /// Whose inverse it is.
     pub solver: Solver,
+    /// The joints the caller gives (`solve inverse { free q7; }`): their indices and names.
+    pub given: &'a [(usize, String)],
 }
 
 impl InverseApi<'_> {
@@ -93,7 +95,11 @@ impl InverseApi<'_> {
             doc,
             defaults,
             solver,
+            given,
         } = self;
+        if !given.is_empty() {
+            return (self.given_methods(), TokenStream::new());
+        }
         let (nl, al, bl): (Literal, Literal, Literal) = (lit(*n), lit(*a), lit(*b));
         let doc = string_literal(doc);
         let with = match solver {
@@ -132,5 +138,61 @@ impl InverseApi<'_> {
             }
         };
         (methods, trait_impl)
+    }
+
+    /// `inverse(pose, given, p)` and `inverse_with(pose, given, p, options)` for an arm whose
+    /// caller gives some joints, with `GIVEN_JOINTS` naming them. No `InverseKinematics`
+    /// impl: its `inverse` takes the pose alone.
+    fn given_methods(&self) -> TokenStream {
+        let InverseApi {
+            params,
+            sizes: [n, a, b],
+            doc,
+            defaults,
+            given,
+            ..
+        } = self;
+        let (nl, al, bl): (Literal, Literal, Literal) = (lit(*n), lit(*a), lit(*b));
+        let gl = lit(given.len());
+        let names = given.iter().map(|(_, name)| name.as_str());
+        let pairs = given.iter().enumerate().map(|(k, (j, _))| {
+            let (k, j) = (lit(k), lit(*j));
+            quote!((#j, given[#k]))
+        });
+        let pairs = quote!([#(#pairs),*]);
+        let listed = given
+            .iter()
+            .map(|(_, name)| format!("`{name}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let doc = string_literal(&format!(
+            "{doc} `given` holds the values of {listed} (`Self::GIVEN_JOINTS`), which every \
+             solution keeps; the steps solve for the other joints."
+        ));
+        quote! {
+            /// The joints whose values the caller gives to the inverse, in the order of its
+            /// `given` argument.
+            pub const GIVEN_JOINTS: [&'static str; #gl] = [#(#names),*];
+
+            #[doc = #doc]
+            pub fn inverse(
+                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
+                given: &[f64; #gl],
+                p: &#params,
+            ) -> ::dh_runtime::InverseSolutions<#nl, #al, #bl> {
+                Self::INVERSE_PLAN.solve_given(pose, &#pairs, p, &#defaults)
+            }
+
+            /// [`Self::inverse`] with joint limits, a preferred configuration (the free
+            /// joint's value at a singular pose, and the turn of each angle) and tolerances.
+            pub fn inverse_with(
+                pose: &::dh_runtime::nalgebra::Matrix4<f64>,
+                given: &[f64; #gl],
+                p: &#params,
+                options: &::dh_runtime::InverseOptions<#al>,
+            ) -> ::dh_runtime::InverseSolutions<#nl, #al, #bl> {
+                Self::INVERSE_PLAN.solve_given(pose, &#pairs, p, options)
+            }
+        }
     }
 }

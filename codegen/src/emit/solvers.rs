@@ -520,6 +520,7 @@ pub fn emit_inverse_solver(
         doc: &doc,
         defaults: quote!(::dh_runtime::InverseOptions::default()),
         solver: Solver::Mechanism,
+        given: &[],
     }
     .tokens();
     let tokens = quote! {

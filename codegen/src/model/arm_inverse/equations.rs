@@ -1,6 +1,8 @@
 //! The equations of an arm: for every split of its elements into `L M R`, the twelve entries
-//! of `L^-1 T R^-1 = M` and the squared length of its translation, each exact on the poses
-//! because every element's inverse is checked exactly (and the pose's rotation is one).
+//! of `L^-1 T R^-1 = M`, the squared length of its translation and the translation of its
+//! inverse `R T^-1 L = M^-1` (where `M`'s first joint leaves the point it turns about out:
+//! a spherical shoulder seen from the tool), each exact on the poses because every element's
+//! inverse is checked exactly (and the pose's rotation is one).
 
 use super::poses::{pose_entry, OnPoses};
 use crate::cas::number::int;
@@ -23,15 +25,33 @@ pub(super) struct Equation {
 pub(super) struct Source {
     /// The split, `A1^-1 T = A2 A3` (shared by its equations).
     split: Rc<str>,
-    /// The entry's row and column (from 1), `None` for the squared length.
-    entry: Option<(usize, usize)>,
+    /// Which of the split's equations.
+    entry: Entry,
+}
+
+/// One of a split's scalar equations.
+#[derive(Clone, Copy)]
+enum Entry {
+    /// The entry at a row and column (from 1).
+    At(usize, usize),
+    /// The squared length of the translation.
+    SquaredLength,
+    /// A row (from 1) of the translation of the inverse of both sides.
+    InverseTranslation(usize),
 }
 
 impl std::fmt::Display for Source {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.entry {
-            Some((r, c)) => write!(f, "entry ({r}, {c}) of {}", self.split),
-            None => write!(f, "the squared length of the translation of {}", self.split),
+            Entry::At(r, c) => write!(f, "entry ({r}, {c}) of {}", self.split),
+            Entry::SquaredLength => {
+                write!(f, "the squared length of the translation of {}", self.split)
+            }
+            Entry::InverseTranslation(r) => write!(
+                f,
+                "entry ({r}, 4) of the inverse of both sides of {}",
+                self.split
+            ),
         }
     }
 }
@@ -107,10 +127,12 @@ fn pose_name(k: usize) -> String {
 }
 
 /// Every equation of every split of the elements.
+/// With `inverse_translations`, the translation of each split's inverse as well.
 pub(super) fn equations(
     elems: &[Matrix],
     names: &[String],
     pose: &[Symbol; 12],
+    inverse_translations: bool,
 ) -> Result<Vec<Equation>, CasError> {
     let n = elems.len();
     let t = Matrix::from_fn(4, 4, |r, c| match (r, c) {
@@ -164,6 +186,22 @@ pub(super) fn equations(
             .add(&dot(&pose_back, &v).scale(&int(2)))
             .add(&squares[m][n]);
     }
+    // R = E_m ... E_{n-1} for each start m, and M^-1 = E_{m-1}^-1 ... E_k^-1 for each run
+    let runs = if inverse_translations { n + 1 } else { 0 };
+    let mut rights = vec![Matrix::identity(4); runs];
+    let mut inverse_runs = vec![vec![Matrix::identity(4); runs]; runs];
+    for m in (0..runs.saturating_sub(1)).rev() {
+        rights[m] = elems[m].mul(&rights[m + 1])?;
+        for end in m + 1..=n {
+            inverse_runs[m][end] = inverses[end - 1].mul(&inverse_runs[m][end - 1])?;
+        }
+    }
+    // P^T (t(L) - t): the pose's inverse applied to a point
+    let pose_rotation_back = |point: &[Poly; 3]| -> [Poly; 3] {
+        std::array::from_fn(|j| {
+            Poly::dot((0..3).map(|i| (t.get(i, j), &point[i]))).sub(&pose_back[j])
+        })
+    };
     let mut out = Vec::new();
     let mut left = Matrix::identity(4);
     // `L^-1 T R^-1` for the current left end, for each right end: moving the left end on is
@@ -212,7 +250,7 @@ pub(super) fn equations(
                             poly,
                             source: Source {
                                 split: split.clone(),
-                                entry: Some((r + 1, c + 1)),
+                                entry: Entry::At(r + 1, c + 1),
                             },
                             length_scaled: c == 3,
                             joints: 0,
@@ -227,14 +265,45 @@ pub(super) fn equations(
             if !poly.is_zero() {
                 out.push(Equation {
                     poly,
-                    source: Source { split, entry: None },
+                    source: Source {
+                        split: split.clone(),
+                        entry: Entry::SquaredLength,
+                    },
                     length_scaled: true,
                     joints: 0,
                 });
             }
+            if !inverse_translations {
+                continue;
+            }
+            let inverse_side = inverse_translation(&rights[m], &pose_rotation_back(&left_t));
+            let middle_inverse = translation(&inverse_runs[k][m]);
+            for (r, (side, mid)) in inverse_side.iter().zip(&middle_inverse).enumerate() {
+                let poly = side.sub(mid);
+                if !poly.is_zero() {
+                    out.push(Equation {
+                        poly,
+                        source: Source {
+                            split: split.clone(),
+                            entry: Entry::InverseTranslation(r + 1),
+                        },
+                        length_scaled: true,
+                        joints: 0,
+                    });
+                }
+            }
         }
     }
     Ok(out)
+}
+
+/// The translation of `R T^-1 L` from `R` and `w = P^T (t(L) - t)`, the pose's inverse
+/// applied to `L`'s origin: `R(R) w + t(R)`. Linear in the pose where the entries of
+/// `(L^-1 T R^-1)^-1` squared out would carry products of rotation entries.
+fn inverse_translation(right: &Matrix, w: &[Poly; 3]) -> [Poly; 3] {
+    std::array::from_fn(|r| {
+        Poly::dot((0..3).map(|c| (right.get(r, c), &w[c]))).add(right.get(r, 3))
+    })
 }
 
 /// The equations on the poses of a task short of the whole pose, reading only what it

@@ -412,23 +412,73 @@ fn confirm(step: &ArmStep, equations: &[&Equation], on_poses: &OnPoses) -> Resul
 }
 
 /// Derives the closed-form inverse of a serial chain, or says why there is none.
+///
+/// The search runs first on the entries and squared lengths of the splits; only where they
+/// do not decouple the table does it run again with the translations of the splits'
+/// inverses as well (a chain decoupled from the tool side), so an arm that decoupled without
+/// them keeps its steps.
 pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
     let decl = &chain.decl;
     let task = chain_task(decl, &chain.jacobian)?;
     let joints = arm_joints(decl, &task)?;
     let pose = pose_symbols(decl);
     let (elems, names) = arm_elements(chain, &joints)?;
-    let holder = holders(&elems, &joints);
+    let setting = Setting {
+        chain,
+        task: &task,
+        joints: &joints,
+        pose: &pose,
+        elems: &elems,
+    };
+    let steps = match search(&setting, equations(&elems, &names, &pose, false)?)? {
+        Ok(steps) => steps,
+        // where the second search runs out of budget, the first one's stop is the reason
+        Err(first) => {
+            match equations(&elems, &names, &pose, true).and_then(|all| search(&setting, all)) {
+                Ok(Ok(steps)) => steps,
+                Ok(Err(stopped)) => return Err(not_decoupled(&stopped, &joints, &task)),
+                Err(_) => return Err(not_decoupled(&first, &joints, &task)),
+            }
+        }
+    };
+    Ok(ArmInverse { steps, pose, task })
+}
+
+/// What one search of the steps works on.
+struct Setting<'a> {
+    chain: &'a SerialChain,
+    task: &'a ArmTask,
+    /// The joints to solve for (the chain's, less those the caller gives).
+    joints: &'a [Symbol],
+    pose: &'a [Symbol; 12],
+    elems: &'a [Matrix],
+}
+
+/// The steps from the equations `all`, or the steps found before no equation was left with
+/// one unknown.
+fn search(
+    at: &Setting,
+    all: Vec<Equation>,
+) -> Result<Result<Vec<ArmStep>, Vec<ArmStep>>, CasError> {
+    let Setting {
+        chain,
+        task,
+        joints,
+        pose,
+        elems,
+    } = *at;
+    let decl = &chain.decl;
+    let holder = holders(elems, joints);
     // the end transform the chain's derivation already has: base, rows and tool
     let fk = &chain.transform;
-    let mut all = equations(&elems, &names, &pose)?;
+    let mut all = all;
     if !task.is_full() {
-        all = on_task(all, &task, &pose, fk, &joints)?;
+        all = on_task(all, task, pose, fk, joints)?;
     }
     let mut all = without_repeats(all);
-    let involved = mark_joints(&mut all, &joints);
-    let on_poses = OnPoses::new(&pose, fk);
-    let mut samples = Samples::new(decl, &joints, &holder, &pose, &elems)?;
+    let involved = mark_joints(&mut all, joints);
+    let on_poses = OnPoses::new(pose, fk);
+    let mut samples = Samples::new(decl, joints, &holder, pose, elems)?;
     let mut solved = vec![false; joints.len()];
     let mut known: Vec<TrigCandidates> = joints.iter().map(|_| TrigCandidates::default()).collect();
     let unknowns: Vec<Unknown> = joints
@@ -470,7 +520,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
             }
         }
         let Some((_, _, mut step)) = best else {
-            return Err(not_decoupled(&steps, &solved, &joints, &task));
+            return Ok(Err(steps));
         };
         // the equations in the order of the step's coefficients
         let used: Vec<&Equation> = step.used.iter().filter_map(|&k| all.get(k)).collect();
@@ -481,7 +531,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
         steps.push(step);
     }
     mirror::find_mirrors(&mut steps);
-    Ok(ArmInverse { steps, pose, task })
+    Ok(Ok(steps))
 }
 
 /// The joints of a chain whose inverse can be searched for, one per degree of freedom of its
@@ -502,19 +552,45 @@ fn arm_joints(decl: &ChainDecl, task: &ArmTask) -> Result<Vec<Symbol>, CasError>
                 .into(),
         ));
     }
-    let joints: Vec<Symbol> = decl.joints.iter().map(|j| j.symbol.clone()).collect();
+    let given = |s: &Symbol| decl.free_joints.iter().any(|g| g.value == *s);
+    let joints: Vec<Symbol> = (decl.joints.iter())
+        .map(|j| j.symbol.clone())
+        .filter(|s| !given(s))
+        .collect();
+    let name_them = || {
+        let last = decl.joints.last().map_or("q7", |j| j.symbol.name());
+        format!(
+            "; name the joints the caller gives with `solve inverse {{ free {last}; }}` and the \
+             inverse solves for the others"
+        )
+    };
     if joints.len() > 6 {
         return Err(unsupported(format!(
-            "a closed-form inverse needs six joints for a full pose, this chain has {}",
-            joints.len()
+            "a closed-form inverse needs six joints for a full pose, this chain has {}{}",
+            joints.len(),
+            if decl.free_joints.is_empty() {
+                name_them()
+            } else {
+                format!(" besides the {} given", decl.free_joints.len())
+            }
         )));
     }
     if joints.len() != task.dof() {
+        let more = joints.len() > task.dof() && decl.free_joints.is_empty();
         return Err(unsupported(format!(
-            "the task `{}` has {} degrees of freedom and the chain {} joints",
+            "the task `{}` has {} degrees of freedom and the chain {} joints{}{}",
             task.describe(),
             task.dof(),
-            joints.len()
+            joints.len(),
+            if decl.free_joints.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " to solve for (besides the {} given)",
+                    decl.free_joints.len()
+                )
+            },
+            if more { name_them() } else { String::new() }
         )));
     }
     Ok(joints)
@@ -579,21 +655,17 @@ fn mark_joints(all: &mut [Equation], joints: &[Symbol]) -> FxHashMap<AtomId, u64
 }
 
 /// Why the search stopped: what it found, and the joints no equation leaves alone.
-fn not_decoupled(
-    steps: &[ArmStep],
-    solved: &[bool],
-    joints: &[Symbol],
-    task: &ArmTask,
-) -> CasError {
+fn not_decoupled(steps: &[ArmStep], joints: &[Symbol], task: &ArmTask) -> CasError {
     let quoted = |j: &Symbol| format!("`{}`", j.name());
     let found: Vec<String> = steps.iter().map(|s| quoted(&s.joint)).collect();
-    let left: Vec<String> = (0..joints.len())
-        .filter(|&j| !solved[j])
-        .map(|j| quoted(&joints[j]))
+    let left: Vec<String> = (joints.iter())
+        .filter(|j| !steps.iter().any(|s| s.joint == **j))
+        .map(quoted)
         .collect();
     unsupported(format!(
         "the table does not decouple: after {} no equation of a split `L^-1 T R^-1 = M` \
-         (or of its translation's length) leaves one of {} alone in the form \
+         (of its translation's length, or of the translation of its inverse) leaves one of \
+         {} alone in the form \
          `a cos x + b sin x + c = 0` (or a polynomial of degree at most 2 in a \
          prismatic joint){}; closed forms exist for a spherical wrist or three parallel \
          axes",

@@ -123,6 +123,10 @@ impl Samples {
             for j in joints {
                 base.insert(j.name().to_string(), 2.0 * next() - 1.0 + 0.3);
             }
+            // the joints the caller gives are parameters of the search: never moved
+            for g in &decl.free_joints {
+                base.insert(g.value.name().to_string(), 2.0 * next() - 1.0 + 0.3);
+            }
             let mut row = vec![base.clone()];
             for j in joints {
                 let mut moved = base.clone();

@@ -31,6 +31,7 @@ impl Parser<'_> {
             forward_raw,
             inverse_raw,
             inverse_requested,
+            free_raw,
             ..
         } = raw;
         match key.value.as_str() {
@@ -94,7 +95,15 @@ impl Parser<'_> {
                         self.bump();
                         *inverse_requested = true;
                     }
-                    "inverse" => self.inverse_block(inverse_raw)?,
+                    "inverse" => {
+                        let given_before = !free_raw.is_empty();
+                        self.inverse_block(inverse_raw, free_raw)?;
+                        if !free_raw.is_empty() {
+                            // `solve inverse { free q7; }`: found, with those joints given
+                            self.dup(&kind, *inverse_requested || given_before)?;
+                            *inverse_requested = true;
+                        }
+                    }
                     other => {
                         return Err(self.err_on(
                             &kind,
@@ -520,10 +529,19 @@ impl Parser<'_> {
 
     /// `{ J, ... from orientation; J, J, L from translation FRAME; ... }` after
     /// `solve inverse`.
-    pub(super) fn inverse_block(&mut self, out: &mut Vec<RawInverse>) -> Result<(), DeclError> {
+    pub(super) fn inverse_block(
+        &mut self,
+        out: &mut Vec<RawInverse>,
+        free: &mut Vec<Spanned<String>>,
+    ) -> Result<(), DeclError> {
         self.punct('{')?;
         while self.peek() != &Tok::Punct('}') {
-            let first = self.ident("an unknown joint")?;
+            let first = self.ident("an unknown joint, or `free`")?;
+            // `free q7;` (a step names its unknowns, then `,` or `from`)
+            if first.value == "free" && matches!(self.peek(), Tok::Ident(n) if n != "from") {
+                free.extend(self.free_list()?);
+                continue;
+            }
             let offset = first.offset;
             let mut unknowns = vec![first];
             while self.peek() == &Tok::Punct(',') {
@@ -558,6 +576,17 @@ impl Parser<'_> {
             out.push((unknowns, source, offset));
         }
         self.punct('}')
+    }
+
+    /// The joints after `free` up to `;`: `free q7;`, `free q3, q7;`.
+    pub(super) fn free_list(&mut self) -> Result<Vec<Spanned<String>>, DeclError> {
+        let mut names = vec![self.ident("a joint the caller gives")?];
+        while self.peek() == &Tok::Punct(',') {
+            self.bump();
+            names.push(self.ident("a joint the caller gives")?);
+        }
+        self.punct(';')?;
+        Ok(names)
     }
 
     /// `rotx(e) * trans(x, y, z) * ...` as a row-major 4x4 list of expressions.

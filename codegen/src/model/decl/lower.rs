@@ -42,6 +42,7 @@ impl Parser<'_> {
             forward_raw,
             inverse_raw,
             inverse_requested,
+            free_raw,
             constant_names,
             ..
         } = raw;
@@ -69,6 +70,15 @@ impl Parser<'_> {
         let active = self.resolve_active(active.unwrap_or_default(), &joints, &legs)?;
         let forward = self.resolve_forward(forward_raw, &joints, &legs, &active)?;
         let inverse = self.resolve_inverse(inverse_raw, &joints, &frames)?;
+        let free_joints = self.resolve_free(&free_raw, &joints, !inverse.is_empty())?;
+        if let (Some(first), false) = (free_raw.first(), legs.is_empty()) {
+            return Err(self.err_on(
+                first,
+                "a mechanism's inverse takes its pose alone: `free` gives joints of a \
+                 serial arm"
+                    .into(),
+            ));
+        }
         Ok(ChainDecl {
             name,
             convention: required.convention,
@@ -88,6 +98,7 @@ impl Parser<'_> {
             forward,
             inverse,
             inverse_requested,
+            free_joints,
             limits: None,
             urdf: None,
         })
@@ -438,6 +449,39 @@ impl Parser<'_> {
     }
 
     /// The joint a solve step names, or an error at the name.
+    /// The joints `free` names: each a joint of the chain, once, and only for a found inverse
+    /// (declared steps say themselves what they read).
+    pub(super) fn resolve_free(
+        &self,
+        names: &[Spanned<String>],
+        joints: &[Joint],
+        declared_steps: bool,
+    ) -> Result<Vec<Spanned<Symbol>>, DeclError> {
+        let mut out: Vec<Spanned<Symbol>> = Vec::with_capacity(names.len());
+        for name in names {
+            if declared_steps {
+                return Err(self.err_on(
+                    name,
+                    "`free` gives joints to the found inverse; a declared inverse lists its                      steps instead, so give one or the other"
+                        .into(),
+                ));
+            }
+            let joint = self.joint_named(joints, name)?;
+            if out.iter().any(|j| j.value == joint.value) {
+                return Err(self.err_on(name, format!("`{}` is given twice", name.value)));
+            }
+            out.push(joint);
+        }
+        if !names.is_empty() && out.len() >= joints.len() {
+            return Err(self.err_on(
+                &names[names.len() - 1],
+                "every joint is given: `free` names the joints the caller fixes, and the                  inverse solves for the others"
+                    .into(),
+            ));
+        }
+        Ok(out)
+    }
+
     pub(super) fn joint_named(
         &self,
         joints: &[Joint],

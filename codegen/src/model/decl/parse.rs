@@ -47,6 +47,8 @@ pub(super) struct RawChain {
     pub(super) forward_raw: Vec<RawStep>,
     pub(super) inverse_raw: Vec<RawInverse>,
     pub(super) inverse_requested: bool,
+    /// The names after `free` in `solve inverse { free ...; }`.
+    pub(super) free_raw: Vec<Spanned<String>>,
 }
 
 /// A parsed `UNKNOWN from ±LEG ...;` before the names are resolved.

@@ -517,6 +517,7 @@ impl Parser<'_> {
         let tip = self.string_entry("tip")?;
         self.punct(';')?;
         let (mut snap, mut inverse_requested, mut task) = (None, false, None);
+        let mut free_raw: Vec<Spanned<String>> = Vec::new();
         loop {
             if self.peek() == &Tok::Punct('}') {
                 self.bump();
@@ -547,11 +548,19 @@ impl Parser<'_> {
                 }
                 "solve" => {
                     let kind = self.ident("`inverse`")?;
-                    if kind.value != "inverse" || self.peek() != &Tok::Punct(';') {
-                        return Err(self.err_on(&kind, "a URDF chain takes `solve inverse;` (the closed-form inverse, found from its joints)".into()));
+                    let block = self.peek() == &Tok::Punct('{');
+                    if kind.value != "inverse" || !(block || self.peek() == &Tok::Punct(';')) {
+                        return Err(self.err_on(&kind, "a URDF chain takes `solve inverse;` or `solve inverse { free JOINT; }` (the closed-form inverse, found from its joints)".into()));
                     }
                     self.dup(&kind, inverse_requested)?;
                     self.bump();
+                    if block {
+                        while self.peek() != &Tok::Punct('}') {
+                            self.keyword("free")?;
+                            free_raw.extend(self.free_list()?);
+                        }
+                        self.bump();
+                    }
                     inverse_requested = true;
                 }
                 other => {
@@ -582,6 +591,7 @@ impl Parser<'_> {
         if let Some(t) = &task {
             self.check_task(t, &chain.joints, &[])?;
         }
+        let free_joints = self.resolve_free(&free_raw, &chain.joints, false)?;
         Ok(ChainDecl {
             name,
             convention: Convention::Distal,
@@ -601,6 +611,7 @@ impl Parser<'_> {
             forward: Vec::new(),
             inverse: Vec::new(),
             inverse_requested,
+            free_joints,
             limits: Some(chain.limits),
             urdf: Some(UrdfOrigin {
                 file: file.value,
