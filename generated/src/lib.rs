@@ -38,6 +38,12 @@ pub mod iiwa {
     include!(concat!(env!("OUT_DIR"), "/iiwa.rs"));
 }
 
+/// From `models/planar_3rpr.dh`: the planar 3-RPR, its forward kinematics eliminated to a
+/// polynomial of degree 6.
+pub mod planar_3rpr {
+    include!(concat!(env!("OUT_DIR"), "/planar_3rpr.rs"));
+}
+
 /// From `models/irb140.dh`: the ABB IRB 140 (a spherical wrist).
 pub mod irb140 {
     include!(concat!(env!("OUT_DIR"), "/irb140.rs"));

@@ -200,6 +200,11 @@ impl<const J: usize, const K: usize, const B: usize> Tree<J, K, B> {
 }
 
 impl<const J: usize, const B: usize> ForwardSolutions<J, B> {
+    /// Solutions made of their branches (by a driver of this crate).
+    pub(crate) fn from_branches(branches: [ForwardBranch<J>; B]) -> Self {
+        ForwardSolutions { branches }
+    }
+
     /// The branches in branch order.
     pub fn iter(&self) -> std::slice::Iter<'_, ForwardBranch<J>> {
         self.branches.iter()

@@ -20,6 +20,7 @@
 #![warn(missing_docs)]
 
 pub mod arm;
+pub mod eliminated;
 pub mod forward;
 pub mod found;
 pub mod inverse;
@@ -27,12 +28,14 @@ pub mod lanes;
 pub mod manipulability;
 pub mod near;
 pub mod rigid;
+pub mod roots;
 pub mod solutions;
 pub mod task;
 pub mod traits;
 pub mod trig;
 
 pub use arm::{ArmFn, ArmPlan, ArmStep, Mirror, MAX_ARM_STEPS};
+pub use eliminated::EliminatedForward;
 pub use forward::{
     vanishing, ActivesFn, ForwardBranch, ForwardOptions, ForwardPlan, ForwardSolutions, PoseMap,
     Poses, FORWARD_CLOSURE_TOLERANCE, FORWARD_TANGENT_TOLERANCE, VANISHING,
@@ -44,6 +47,7 @@ pub use manipulability::manipulability;
 pub use nalgebra;
 pub use near::{forward_near, NearError, NearOptions, NearSolution};
 pub use rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID_TOLERANCE};
+pub use roots::{real_roots, RealRoots, RootKind};
 pub use solutions::{
     CoupledSolution, InverseBranch, InverseError, InverseOptions, InverseSolution, InverseSolutions,
 };

@@ -8,6 +8,7 @@
 mod arm_inverse;
 mod chain;
 mod dag;
+mod eliminated;
 mod inverse;
 mod items;
 mod mechanism;

@@ -113,7 +113,9 @@ pub fn emit_mechanism_solvers(
         .map(|s| s.kind() == crate::cas::SymbolKind::Revolute)
         .collect();
 
-    let forward = if m.forward.is_empty() {
+    let forward = if let Some(e) = m.elimination.as_ref().filter(|_| m.forward.is_empty()) {
+        super::eliminated::eliminated_forward(m, e, &mut ops)?
+    } else if m.forward.is_empty() {
         TokenStream::new()
     } else {
         forward_solver(m, &known, &active_index, &is_angle)?

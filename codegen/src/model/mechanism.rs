@@ -81,6 +81,8 @@ pub struct Mechanism {
     pub points: Vec<Point>,
     /// The points each leg joins (`[from, to]`, indices into `points`), in the order of `legs`.
     pub leg_ends: Vec<[usize; 2]>,
+    /// The forward kinematics eliminated to one polynomial (`solve forward;` without steps).
+    pub elimination: Option<super::elimination::Elimination>,
 }
 
 /// The transform of the frame after the first `k` elements of the table, in the base frame.
@@ -150,7 +152,16 @@ pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize,
     let (legs, active) = legs_and_actives(&decl, elems).map_err(at_chain)?;
     let forward = forward_steps(&decl, &legs, &active)?;
     let points = declared_points(&decl, elems).map_err(at_chain)?;
-    finish(&decl, chain, legs, active, forward, points).map_err(at_chain)
+    let mut m = finish(&decl, chain, legs, active, forward, points).map_err(at_chain)?;
+    if decl.forward_requested && m.forward.is_empty() {
+        let loops = super::elimination::Loops {
+            chain: &m.chain,
+            legs: m.legs.iter().map(|l| (&l.length, &l.constraint)).collect(),
+            active: &m.active,
+        };
+        m.elimination = Some(super::elimination::eliminate(&loops).map_err(at_chain)?);
+    }
+    Ok(m)
 }
 
 /// The legs and the actives.
@@ -275,6 +286,7 @@ fn finish(
         forward,
         points,
         leg_ends,
+        elimination: None,
     })
 }
 

@@ -5,6 +5,7 @@ mod arm_inverse;
 mod chain;
 mod decl;
 mod elements;
+mod elimination;
 mod inverse;
 mod mechanism;
 mod task;
@@ -20,6 +21,7 @@ pub use decl::{
     Param, Row, Spanned, UrdfOrigin, DET_ROW_NAMES, MAX_FILE, TASK_DIRECTION, TWIST_ROWS,
 };
 pub use decl::{urdf_chain, UrdfChain};
+pub use elimination::{eliminate, Elimination};
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
 pub use mechanism::{
     derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,

@@ -120,6 +120,9 @@ pub struct ChainDecl {
     /// `solve inverse;`: the closed-form inverse found from the table, an error where the
     /// table does not decouple (without it, a six-joint arm gets it where it exists).
     pub inverse_requested: bool,
+    /// `solve forward;`: the forward kinematics found (eliminated to one polynomial) rather
+    /// than declared step by step.
+    pub forward_requested: bool,
     /// `solve inverse { free q7; }`: the joints whose values the caller gives to the found
     /// inverse (a seven-joint arm's redundant one), which solves for the others.
     pub free_joints: Vec<Spanned<Symbol>>,

@@ -28,10 +28,6 @@ impl Parser<'_> {
             tool_point,
             tool_point_name,
             active,
-            forward_raw,
-            inverse_raw,
-            inverse_requested,
-            free_raw,
             ..
         } = raw;
         match key.value.as_str() {
@@ -85,33 +81,7 @@ impl Parser<'_> {
                 *active = Some(list);
             }
             "task" => self.task_entry(key, raw)?,
-            "solve" => {
-                let kind = self.ident("`forward` or `inverse`")?;
-                match kind.value.as_str() {
-                    "forward" => self.forward_block(forward_raw)?,
-                    "inverse" if self.peek() == &Tok::Punct(';') => {
-                        // `solve inverse;`: the closed-form inverse, found from the table
-                        self.dup(&kind, *inverse_requested)?;
-                        self.bump();
-                        *inverse_requested = true;
-                    }
-                    "inverse" => {
-                        let given_before = !free_raw.is_empty();
-                        self.inverse_block(inverse_raw, free_raw)?;
-                        if !free_raw.is_empty() {
-                            // `solve inverse { free q7; }`: found, with those joints given
-                            self.dup(&kind, *inverse_requested || given_before)?;
-                            *inverse_requested = true;
-                        }
-                    }
-                    other => {
-                        return Err(self.err_on(
-                            &kind,
-                            format!("expected `forward` or `inverse`, found `{other}`"),
-                        ))
-                    }
-                }
-            }
+            "solve" => self.solve_entry(raw)?,
             "tool_point" => {
                 self.dup(key, tool_point.is_some())?;
                 // an optional name: `tool_point end_effector: [...]`
@@ -131,6 +101,50 @@ impl Parser<'_> {
             }
             other => {
                 return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `active`, `task` or `solve`")))
+            }
+        }
+        Ok(())
+    }
+
+    /// `solve forward;`, `solve forward { ... }`, `solve inverse;` or `solve inverse { ... }`.
+    fn solve_entry(&mut self, raw: &mut RawChain) -> Result<(), DeclError> {
+        let RawChain {
+            forward_raw,
+            inverse_raw,
+            inverse_requested,
+            free_raw,
+            forward_requested,
+            ..
+        } = raw;
+        let kind = self.ident("`forward` or `inverse`")?;
+        match kind.value.as_str() {
+            "forward" if self.peek() == &Tok::Punct(';') => {
+                // `solve forward;`: found by the algebra, not declared
+                self.dup(&kind, forward_requested.is_some())?;
+                self.bump();
+                *forward_requested = Some(kind);
+            }
+            "forward" => self.forward_block(forward_raw)?,
+            "inverse" if self.peek() == &Tok::Punct(';') => {
+                // `solve inverse;`: the closed-form inverse, found from the table
+                self.dup(&kind, *inverse_requested)?;
+                self.bump();
+                *inverse_requested = true;
+            }
+            "inverse" => {
+                let given_before = !free_raw.is_empty();
+                self.inverse_block(inverse_raw, free_raw)?;
+                if !free_raw.is_empty() {
+                    // `solve inverse { free q7; }`: found, with those joints given
+                    self.dup(&kind, *inverse_requested || given_before)?;
+                    *inverse_requested = true;
+                }
+            }
+            other => {
+                return Err(self.err_on(
+                    &kind,
+                    format!("expected `forward` or `inverse`, found `{other}`"),
+                ))
             }
         }
         Ok(())

@@ -43,6 +43,7 @@ impl Parser<'_> {
             inverse_raw,
             inverse_requested,
             free_raw,
+            forward_requested,
             constant_names,
             ..
         } = raw;
@@ -71,6 +72,14 @@ impl Parser<'_> {
         let forward = self.resolve_forward(forward_raw, &joints, &legs, &active)?;
         let inverse = self.resolve_inverse(inverse_raw, &joints, &frames)?;
         let free_joints = self.resolve_free(&free_raw, &joints, !inverse.is_empty())?;
+        if let Some(at) = &forward_requested {
+            if legs.is_empty() {
+                return Err(self.err_on(at, "`solve forward;` finds a mechanism's forward kinematics; a serial chain's is its transform".into()));
+            }
+            if !forward.is_empty() {
+                return Err(self.err_on(at, "the forward steps are declared; `solve forward;` asks for them to be found instead, so give one or the other".into()));
+            }
+        }
         if let (Some(first), false) = (free_raw.first(), legs.is_empty()) {
             return Err(self.err_on(
                 first,
@@ -99,6 +108,7 @@ impl Parser<'_> {
             inverse,
             inverse_requested,
             free_joints,
+            forward_requested: forward_requested.is_some(),
             limits: None,
             urdf: None,
         })

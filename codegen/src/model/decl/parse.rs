@@ -47,6 +47,8 @@ pub(super) struct RawChain {
     pub(super) forward_raw: Vec<RawStep>,
     pub(super) inverse_raw: Vec<RawInverse>,
     pub(super) inverse_requested: bool,
+    /// Where `solve forward;` names `forward`, when it does.
+    pub(super) forward_requested: Option<Spanned<String>>,
     /// The names after `free` in `solve inverse { free ...; }`.
     pub(super) free_raw: Vec<Spanned<String>>,
 }

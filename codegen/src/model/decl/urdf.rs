@@ -612,6 +612,7 @@ impl Parser<'_> {
             inverse: Vec::new(),
             inverse_requested,
             free_joints,
+            forward_requested: false,
             limits: Some(chain.limits),
             urdf: Some(UrdfOrigin {
                 file: file.value,

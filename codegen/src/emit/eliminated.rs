@@ -1,0 +1,164 @@
+//! Rust for a mechanism's eliminated forward kinematics: the univariate's coefficients and
+//! the back-substitution as straight-line functions, the plan `dh_runtime`'s driver walks,
+//! and `forward` / `forward_with` with the `ForwardKinematics` impl.
+
+use super::dag::Dag;
+use super::rust::{function, lit, string_literal, Function, Shape};
+use crate::cas::{display, CasError, Poly};
+use crate::model::{Elimination, Mechanism};
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+/// The items of the eliminated forward kinematics, with the op counts of its two functions.
+pub fn eliminated_forward(
+    m: &Mechanism,
+    e: &Elimination,
+    ops: &mut Vec<(String, usize)>,
+) -> Result<TokenStream, CasError> {
+    let chain = &m.chain;
+    let name = format_ident!("{}", chain.name);
+    let params = format_ident!("{}Params", chain.name);
+    let n = chain.joints.len();
+    let degree = e.degree();
+    let (nl, cl, bl) = (lit(n), lit(degree + 1), lit(degree));
+    let angle = chain.joints.iter().position(|j| *j == e.angle).unwrap_or(0);
+    // the univariate over the actives
+    let (dag, nodes) = Dag::of_polys(&m.active, e.univariate.iter())?;
+    ops.push(("forward_univariate".into(), dag.ops(&nodes)));
+    let tangent = e.tangent.name();
+    let x = e.angle.name();
+    let dropped = if e.dropped.is_one() {
+        "no factor free of the actives divides it".to_string()
+    } else {
+        format!(
+            "the factor `{}`, free of the actives, was dropped from it (degree {} before)",
+            display(&e.dropped)?,
+            e.degree_before
+        )
+    };
+    let univariate_doc = format!(
+        "The coefficients (`{tangent}^0` first) of the univariate of degree {degree} in \
+         `{tangent} = tan({x} / 2)` whose real roots are the assembly modes, from the actives \
+         (`q` holds them in the order of `ACTIVE`): eliminated at build time; {dropped}."
+    );
+    let univariate = function(
+        &dag,
+        &Function::new(
+            (m.active.len(), &params),
+            "forward_univariate",
+            &univariate_doc,
+            &nodes,
+            Shape::Array(degree + 1),
+        ),
+    );
+    // the back-substitution over the tangent, then the actives
+    let mut inputs = vec![e.tangent.clone()];
+    inputs.extend(m.active.iter().cloned());
+    let outputs: Vec<Poly> = (chain.joints.iter())
+        .map(|j| {
+            if *j == e.angle {
+                e.denominator.clone()
+            } else {
+                (e.numerators.iter())
+                    .find(|(s, _)| s == j)
+                    .map_or_else(Poly::zero, |(_, p)| p.clone())
+            }
+        })
+        .collect();
+    let (back_dag, back_nodes) = Dag::of_polys(&inputs, outputs.iter())?;
+    ops.push((
+        "forward_back_substitution".into(),
+        back_dag.ops(&back_nodes),
+    ));
+    let back_doc = format!(
+        "At `q = [{tangent}, actives...]`: each unknown length's numerator `N({tangent})` at \
+         its joint's place and their common denominator `D({tangent})` at `{x}`'s (zero at \
+         the actives that are joints)."
+    );
+    let back = function(
+        &back_dag,
+        &Function::new(
+            (inputs.len(), &params),
+            "forward_back_substitution",
+            &back_doc,
+            &back_nodes,
+            Shape::Array(n),
+        ),
+    );
+    let joint_of: Vec<TokenStream> = (m.active.iter())
+        .map(|a| match chain.joints.iter().position(|j| j == a) {
+            Some(k) => quote!(Some(#k)),
+            None => quote!(None),
+        })
+        .collect();
+    let al = lit(m.active.len());
+    let text = string_literal(&format!(
+        "{x} from the real roots of a polynomial of degree {degree} in {tangent} = tan({x}/2) \
+         (eliminated: the legs less their multiples of one are linear in the lengths, which \
+         Cramer's rule gives as N/D, and the remaining leg times D^2 is the polynomial; \
+         {dropped}); {} = N/D",
+        e.numerators
+            .iter()
+            .map(|(s, _)| s.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    let forward_doc = string_literal(&format!(
+        "Every assembly mode for the actives: {degree} branches, the solved first (in \
+         increasing order of `tan({x} / 2)`), each polished by Newton's method and closing the \
+         legs to `ForwardOptions::closure`; then one per missing mode, infeasible (a pair of \
+         complex roots) or degenerate (two modes meeting at a type A singularity)."
+    ));
+    Ok(quote! {
+        impl #name {
+            /// How the forward kinematics was eliminated.
+            pub const FORWARD_ELIMINATION: &'static str = #text;
+            /// The degree of the eliminated univariate: the most assembly modes.
+            pub const FORWARD_DEGREE: usize = #bl;
+            #univariate
+            #back
+
+            /// The eliminated forward kinematics as data for `dh_runtime`'s driver.
+            #[allow(clippy::type_complexity)]
+            pub const FORWARD_PLAN: &'static ::dh_runtime::EliminatedForward<#params, #nl, #cl> =
+                &::dh_runtime::EliminatedForward {
+                    joints: Self::JOINTS,
+                    angle: #angle,
+                    univariate: Self::forward_univariate,
+                    back: Self::forward_back_at,
+                    joint_of: [#(#joint_of),*],
+                    polish: Self::forward_near,
+                    actives: Self::actives,
+                };
+
+            /// [`Self::forward_back_substitution`] at a tangent and the actives.
+            fn forward_back_at(t: f64, active: &[f64; #al], p: &#params) -> [f64; #nl] {
+                let mut q = [0.0; #al + 1];
+                q[0] = t;
+                q[1..].copy_from_slice(active);
+                Self::forward_back_substitution(&q, p)
+            }
+
+            #[doc = #forward_doc]
+            pub fn forward(active: &[f64; #al], p: &#params) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
+                Self::FORWARD_PLAN.solve(active, p, &::dh_runtime::ForwardOptions::default())
+            }
+
+            /// [`Self::forward`] with the closure tolerance and joint limits.
+            pub fn forward_with(
+                active: &[f64; #al],
+                p: &#params,
+                options: &::dh_runtime::ForwardOptions<#nl>,
+            ) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
+                Self::FORWARD_PLAN.solve(active, p, options)
+            }
+        }
+
+        impl ::dh_runtime::ForwardKinematics<#nl, #al> for #name {
+            type Solutions = ::dh_runtime::ForwardSolutions<#nl, #bl>;
+            fn forward(active: &[f64; #al], p: &#params) -> Self::Solutions {
+                #name::forward(active, p)
+            }
+        }
+    })
+}

@@ -1,0 +1,461 @@
+//! The forward kinematics of a mechanism with no step decomposition, eliminated to one
+//! polynomial in one unknown: every assembly mode is a real root of it.
+//!
+//! The class eliminated here: the unknown joints are one angle `θ` and `k` lengths `p`, with
+//! `k + 1` leg constraints whose part of degree two in `p` is the same up to a rational factor
+//! in each (a distance `|p + R(θ) b - a|^2`: `|p|^2` in every leg), as a planar 3-RPR on a
+//! virtual chain of its platform's pose. Then
+//!
+//! 1. each constraint less its multiple of a pivot constraint is linear in `p`: `A(θ) p = -b`;
+//! 2. Cramer's rule gives `p = N(θ) / D(θ)`, and the pivot times `D^2` is `F(cos θ, sin θ)`;
+//! 3. the half-angle tangent `t = tan(θ / 2)` makes it a polynomial `U(t)` in the actives and
+//!    parameters;
+//! 4. its content in the actives (the gcd of its coefficients as a polynomial in them, free of
+//!    the actives: `1 + t^2` from the substitution, factors of `D`) is dropped exactly: no
+//!    actuation has those roots as assembly modes, for a geometry that is not special.
+//!
+//! What remains is the univariate whose real roots are the assembly modes; the generated
+//! code isolates them and back-substitutes `p = N(t) / D(t)`.
+
+use super::chain::SerialChain;
+use crate::cas::{gcd, Atom, AtomId, CasError, Matrix, Mono, Poly, Symbol, SymbolKind, Q};
+use rustc_hash::FxHashMap;
+
+/// The eliminated forward kinematics of a mechanism.
+#[derive(Clone, Debug)]
+pub struct Elimination {
+    /// The angle the univariate is in, by its half-angle tangent.
+    pub angle: Symbol,
+    /// The tangent's symbol `t = tan(angle / 2)` in the polynomials below.
+    pub tangent: Symbol,
+    /// The univariate's coefficients, `t^0` first, in the actives and parameters.
+    pub univariate: Vec<Poly>,
+    /// The other unknowns (lengths), each with its numerator `N(t)`.
+    pub numerators: Vec<(Symbol, Poly)>,
+    /// The common denominator `D(t)` of the lengths.
+    pub denominator: Poly,
+    /// The factor dropped (the content in the actives), `1` when there is none.
+    pub dropped: Poly,
+    /// The degree before the factor was dropped.
+    pub degree_before: usize,
+}
+
+impl Elimination {
+    /// The univariate's degree in the tangent: the most assembly modes.
+    pub fn degree(&self) -> usize {
+        self.univariate.len().saturating_sub(1)
+    }
+}
+
+fn unsupported(why: &str) -> CasError {
+    CasError::Unsupported(format!(
+        "the forward kinematics has no elimination here: {why}; it is eliminated for one \
+         unknown angle and lengths whose legs share their quadratic part (a planar 3-RPR on a \
+         virtual chain of its pose), otherwise declare its steps with `solve forward {{ ... }}`"
+    ))
+}
+
+/// What an elimination reads of a mechanism: its chain, each leg's length and constraint,
+/// and the actives.
+pub struct Loops<'a> {
+    pub chain: &'a SerialChain,
+    pub legs: Vec<(&'a Symbol, &'a Poly)>,
+    pub active: &'a [Symbol],
+}
+
+/// Eliminates the mechanism's forward kinematics to one polynomial, or says why it cannot.
+pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
+    let chain = m.chain;
+    let unknowns: Vec<&Symbol> = (chain.joints.iter())
+        .filter(|j| !m.active.contains(j))
+        .collect();
+    let angles: Vec<&Symbol> = (unknowns.iter().copied())
+        .filter(|j| j.kind() == SymbolKind::Revolute)
+        .collect();
+    let lengths: Vec<&Symbol> = (unknowns.iter().copied())
+        .filter(|j| j.kind() != SymbolKind::Revolute)
+        .collect();
+    if m.active.len() != chain.joints.len() {
+        return Err(unsupported("the actives are not as many as the joints"));
+    }
+    let [angle] = angles[..] else {
+        return Err(unsupported(&format!(
+            "{} unknown angles, not one",
+            angles.len()
+        )));
+    };
+    if m.legs.len() != lengths.len() + 1 {
+        return Err(unsupported(&format!(
+            "{} legs for {} unknown lengths, not one more",
+            m.legs.len(),
+            lengths.len()
+        )));
+    }
+    let length_atoms: Vec<AtomId> = lengths
+        .iter()
+        .map(|s| AtomId::of(Atom::Sym((*s).clone())))
+        .collect();
+    let constraints: Vec<&Poly> = m.legs.iter().map(|(_, c)| *c).collect();
+    let (pivot, linear) = linear_combinations(&constraints, &length_atoms)?;
+    let (denominator, numerators) = cramer(&linear, &length_atoms)?;
+    let cleared = substituted(constraints[pivot], &length_atoms, &numerators, &denominator)?;
+    let tangent = tangent_symbol(m, angle);
+    let t = AtomId::of(Atom::Sym(tangent.clone()));
+    let (c, s) = (
+        AtomId::of(Atom::Cos(angle.clone())),
+        AtomId::of(Atom::Sin(angle.clone())),
+    );
+    let whole = half_angle(&[&cleared], (c, s), t, None)?.remove(0);
+    let degree_before = whole.degree(t) as usize;
+    let actives: Vec<AtomId> = m
+        .active
+        .iter()
+        .map(|a| AtomId::of(Atom::Sym(a.clone())))
+        .collect();
+    let dropped = content_in(&whole, &actives, t)?;
+    let reduced = whole.div_exact(&dropped).ok_or_else(|| {
+        CasError::Unsupported("the content does not divide the univariate".into())
+    })?;
+    if reduced.degree(t) == 0 {
+        return Err(unsupported(
+            "the eliminated polynomial does not involve the angle (the legs do not fix it)",
+        ));
+    }
+    let univariate = reduced.coefficients_in(t);
+    // the lengths as N(t) / D(t), both to the same power of 1 + t^2
+    let mut parts: Vec<&Poly> = numerators.iter().collect();
+    parts.push(&denominator);
+    let power = parts
+        .iter()
+        .map(|p| trig_degree(p, (c, s)))
+        .max()
+        .unwrap_or(0);
+    let mut converted = half_angle(&parts, (c, s), t, Some(power))?;
+    let denominator = converted.pop().unwrap_or_else(Poly::one);
+    Ok(Elimination {
+        angle: angle.clone(),
+        tangent,
+        univariate,
+        numerators: lengths
+            .iter()
+            .map(|s| (*s).clone())
+            .zip(converted)
+            .collect(),
+        denominator,
+        dropped,
+        degree_before,
+    })
+}
+
+/// The pivot (a constraint with a quadratic part) and the others less their multiples of it,
+/// linear in the lengths.
+fn linear_combinations(
+    constraints: &[&Poly],
+    lengths: &[AtomId],
+) -> Result<(usize, Vec<Poly>), CasError> {
+    let quadratic: Vec<Poly> = constraints
+        .iter()
+        .map(|f| part_of_degree(f, lengths, 2))
+        .collect::<Result<_, _>>()?;
+    let Some(pivot) = quadratic.iter().position(|q| !q.is_zero()) else {
+        return Err(unsupported("no leg is quadratic in the lengths"));
+    };
+    let base = &quadratic[pivot];
+    if base
+        .terms()
+        .iter()
+        .any(|(m, _)| m.factors().iter().any(|(a, _)| !lengths.contains(a)))
+    {
+        return Err(unsupported(
+            "the legs' quadratic part in the lengths has coefficients that are not numbers",
+        ));
+    }
+    let (lead_mono, lead_q) = &base.terms()[0];
+    let mut linear = Vec::with_capacity(constraints.len() - 1);
+    for (i, (f, q)) in constraints.iter().zip(&quadratic).enumerate() {
+        if i == pivot {
+            continue;
+        }
+        let ratio = q
+            .terms()
+            .iter()
+            .find(|(m, _)| m == lead_mono)
+            .map_or_else(|| Q::from(0), |(_, c)| c / lead_q);
+        if !q.sub(&base.scale(&ratio)).is_zero() {
+            return Err(unsupported(
+                "the legs' quadratic parts in the lengths are not multiples of one another",
+            ));
+        }
+        linear.push(f.sub(&constraints[pivot].scale(&ratio)));
+    }
+    Ok((pivot, linear))
+}
+
+/// The terms of `f` of total degree `d` in the lengths, or an error past degree two.
+fn part_of_degree(f: &Poly, lengths: &[AtomId], d: u32) -> Result<Poly, CasError> {
+    let mut out = Vec::new();
+    for (m, q) in f.terms() {
+        let e: u32 = lengths.iter().map(|a| m.degree(*a)).sum();
+        if e > 2 {
+            return Err(unsupported("a leg is of degree above two in the lengths"));
+        }
+        if e == d {
+            out.push((m.clone(), q.clone()));
+        }
+    }
+    Ok(Poly::from_terms(out))
+}
+
+/// `D = det A` and the numerators of Cramer's rule for `A p + b = 0`, read off the linear
+/// equations.
+fn cramer(linear: &[Poly], lengths: &[AtomId]) -> Result<(Poly, Vec<Poly>), CasError> {
+    let k = lengths.len();
+    let mut a = Vec::with_capacity(k * k);
+    let mut b = Vec::with_capacity(k);
+    for g in linear {
+        let mut rest = g.clone();
+        for &x in lengths {
+            let parts = rest.coefficients_in(x);
+            if parts.len() > 2 {
+                return Err(unsupported(
+                    "a difference of legs is not linear in the lengths",
+                ));
+            }
+            let coefficient = parts.get(1).cloned().unwrap_or_else(Poly::zero);
+            if lengths.iter().any(|y| coefficient.degree(*y) > 0) {
+                return Err(unsupported(
+                    "a difference of legs is not linear in the lengths",
+                ));
+            }
+            a.push(coefficient);
+            rest = parts.into_iter().next().unwrap_or_else(Poly::zero);
+        }
+        b.push(rest.neg());
+    }
+    let matrix = Matrix::new(k, k, a.clone())?;
+    let d = matrix.det()?;
+    if d.is_zero() {
+        return Err(unsupported(
+            "the differences of the legs do not determine the lengths (their determinant vanishes)",
+        ));
+    }
+    let mut numerators = Vec::with_capacity(k);
+    for col in 0..k {
+        let replaced = Matrix::from_fn(k, k, |r, c| {
+            if c == col {
+                b[r].clone()
+            } else {
+                a[r * k + c].clone()
+            }
+        });
+        numerators.push(replaced.det()?);
+    }
+    Ok((d, numerators))
+}
+
+/// `D^2 f(N / D)` for a constraint `f` of degree two in the lengths.
+fn substituted(
+    f: &Poly,
+    lengths: &[AtomId],
+    numerators: &[Poly],
+    denominator: &Poly,
+) -> Result<Poly, CasError> {
+    let mut powers: FxHashMap<(usize, u32), Poly> = FxHashMap::default();
+    let mut power = |k: usize, e: u32, base: &Poly| -> Result<Poly, CasError> {
+        if let Some(p) = powers.get(&(k, e)) {
+            return Ok(p.clone());
+        }
+        let p = base.pow(e)?;
+        powers.insert((k, e), p.clone());
+        Ok(p)
+    };
+    let mut out = Poly::zero();
+    for (m, q) in f.terms() {
+        let mut value = Poly::term(
+            Mono(
+                m.factors()
+                    .iter()
+                    .copied()
+                    .filter(|(a, _)| !lengths.contains(a))
+                    .collect(),
+            ),
+            q.clone(),
+        );
+        let mut total = 0;
+        for (k, (x, n)) in lengths.iter().zip(numerators).enumerate() {
+            let e = m.degree(*x);
+            if e > 0 {
+                value = value.try_mul(&power(k, e, n)?)?;
+                total += e;
+            }
+        }
+        value = value.try_mul(&power(lengths.len(), 2 - total, denominator)?)?;
+        out = out.add(&value);
+    }
+    Ok(out)
+}
+
+/// The largest `deg_cos + deg_sin` of a term.
+fn trig_degree(p: &Poly, (c, s): (AtomId, AtomId)) -> u32 {
+    p.terms()
+        .iter()
+        .map(|(m, _)| m.degree(c) + m.degree(s))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Each polynomial in `cos θ`, `sin θ` times `(1 + t^2)^n` with `cos θ = (1 - t^2) / (1 + t^2)`,
+/// `sin θ = 2 t / (1 + t^2)`: a polynomial in `t`. `n` is the largest trigonometric degree
+/// unless given.
+fn half_angle(
+    polys: &[&Poly],
+    (c, s): (AtomId, AtomId),
+    t: AtomId,
+    power: Option<u32>,
+) -> Result<Vec<Poly>, CasError> {
+    let n = power.unwrap_or_else(|| {
+        polys
+            .iter()
+            .map(|p| trig_degree(p, (c, s)))
+            .max()
+            .unwrap_or(0)
+    });
+    let tt = Poly::atom(t);
+    let t2 = tt.mul(&tt);
+    let (minus, plus) = (Poly::one().sub(&t2), Poly::one().add(&t2));
+    let two_t = tt.scale(&Q::from(2));
+    let powers = |base: &Poly| -> Result<Vec<Poly>, CasError> {
+        let mut out = vec![Poly::one()];
+        for k in 1..=n as usize {
+            out.push(out[k - 1].try_mul(base)?);
+        }
+        Ok(out)
+    };
+    let (minus_k, plus_k, two_t_k) = (powers(&minus)?, powers(&plus)?, powers(&two_t)?);
+    let mut out = Vec::with_capacity(polys.len());
+    for p in polys {
+        // group the terms by their powers of cos and sin
+        let mut groups: FxHashMap<(u32, u32), Vec<(Mono, Q)>> = FxHashMap::default();
+        for (m, q) in p.terms() {
+            let (ec, es) = (m.degree(c), m.degree(s));
+            let rest = Mono(
+                m.factors()
+                    .iter()
+                    .copied()
+                    .filter(|(a, _)| *a != c && *a != s)
+                    .collect(),
+            );
+            groups.entry((ec, es)).or_default().push((rest, q.clone()));
+        }
+        let mut keys: Vec<(u32, u32)> = groups.keys().copied().collect();
+        keys.sort_unstable();
+        let mut sum = Poly::zero();
+        for (ec, es) in keys {
+            let coefficient = Poly::from_terms(groups.remove(&(ec, es)).unwrap_or_default());
+            let rest = n.checked_sub(ec + es).ok_or_else(|| {
+                CasError::Unsupported("a trigonometric degree above the power".into())
+            })?;
+            let factor = minus_k[ec as usize]
+                .try_mul(&two_t_k[es as usize])?
+                .try_mul(&plus_k[rest as usize])?;
+            sum = sum.add(&coefficient.try_mul(&factor)?);
+        }
+        out.push(sum);
+    }
+    Ok(out)
+}
+
+/// The part in `t` of the gcd of `p`'s coefficients as a polynomial in `vars` (free of
+/// them), with a positive leading coefficient; `1` where no factor involving `t` divides
+/// them all (a factor in the parameters alone moves no root).
+///
+/// Proved first at one point of the parameters: if some of the coefficients there have a
+/// constant gcd in `t` and their leading coefficients in `t` do not vanish there, no common
+/// factor involves `t` (its leading coefficient divides theirs, so its degree in `t` survives
+/// the specialisation). Else the gcd is taken in all its variables.
+fn content_in(p: &Poly, vars: &[AtomId], t: AtomId) -> Result<Poly, CasError> {
+    type Terms = Vec<(Mono, Q)>;
+    let mut groups: FxHashMap<Vec<(AtomId, u32)>, Terms> = FxHashMap::default();
+    for (m, q) in p.terms() {
+        let (inside, outside): (Vec<_>, Vec<_>) = m
+            .factors()
+            .iter()
+            .copied()
+            .partition(|(a, _)| vars.contains(a));
+        groups
+            .entry(inside)
+            .or_default()
+            .push((Mono(outside.into_iter().collect()), q.clone()));
+    }
+    // the smallest first: a gcd with a short polynomial is cheap, and usually already 1
+    let mut parts: Vec<Poly> = groups.into_values().map(Poly::from_terms).collect();
+    parts.sort_by(|a, b| {
+        (a.len(), a.terms())
+            .partial_cmp(&(b.len(), b.terms()))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let mut at_point = Poly::zero();
+    for part in &parts {
+        let special = at_a_point(part, t);
+        if special.degree(t) != part.degree(t) {
+            break;
+        }
+        at_point = if at_point.is_zero() {
+            special
+        } else {
+            gcd(&at_point, &special)?
+        };
+        if at_point.degree(t) == 0 {
+            return Ok(Poly::one());
+        }
+    }
+    let mut g = Poly::zero();
+    for part in parts {
+        g = if g.is_zero() { part } else { gcd(&g, &part)? };
+        if g.degree(t) == 0 {
+            return Ok(Poly::one());
+        }
+    }
+    Ok(if g.leading_sign_positive() {
+        g
+    } else {
+        g.neg()
+    })
+}
+
+/// `p` with every atom but `t` replaced by a fixed rational (`(7 k + 3) / 11` for the `k`-th
+/// in order): a point of the parameters chosen once, so the result is deterministic.
+fn at_a_point(p: &Poly, t: AtomId) -> Poly {
+    let mut atoms: Vec<AtomId> = p.atoms().into_iter().filter(|a| *a != t).collect();
+    atoms.sort();
+    let value = |a: AtomId| {
+        let k = atoms.iter().position(|b| *b == a).unwrap_or(0) as i64;
+        Q::from(7 * k + 3) / Q::from(11)
+    };
+    Poly::from_terms(p.terms().iter().map(|(m, q)| {
+        let mut c = q.clone();
+        for &(a, e) in m.factors() {
+            if a != t {
+                for _ in 0..e {
+                    c = &c * &value(a);
+                }
+            }
+        }
+        (Mono::atom(t, m.degree(t)), c)
+    }))
+}
+
+/// A name for the tangent that no joint, parameter or leg of the mechanism has.
+fn tangent_symbol(m: &Loops, angle: &Symbol) -> Symbol {
+    let decl = &m.chain.decl;
+    let taken = |n: &str| {
+        decl.parameters.iter().any(|p| p.symbol.name() == n)
+            || decl.joints.iter().any(|j| j.symbol.name() == n)
+            || m.legs.iter().any(|(l, _)| l.name() == n)
+    };
+    let mut name = format!("tan_half_{}", angle.name());
+    while taken(&name) {
+        name.push('_');
+    }
+    Symbol::constant(&name)
+}

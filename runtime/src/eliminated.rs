@@ -1,0 +1,171 @@
+//! The forward kinematics of a mechanism eliminated to one polynomial at build time: every
+//! real root of the univariate in the half-angle tangent `t` of one angle is an assembly mode.
+//! The driver isolates the roots ([`crate::roots`]), back-substitutes the other joints
+//! (`N(t) / D(t)`), polishes each configuration by Newton's method on the leg constraints and
+//! keeps it only where the legs close to the options' `closure`.
+
+use crate::forward::{ForwardBranch, ForwardOptions, ForwardSolutions};
+use crate::near::{NearError, NearSolution};
+use crate::roots::{real_roots, RootKind};
+
+/// Newton's method from a configuration to actives: the generated `forward_near`.
+pub type PolishFn<P, const J: usize> =
+    fn(&[f64; J], &[f64; J], &P) -> Result<NearSolution<J>, NearError>;
+
+/// A mechanism's eliminated forward kinematics as data: what the generated code hands the
+/// driver. `J` joints and as many actives, `N` coefficients (degree `N - 1`, as many branches).
+pub struct EliminatedForward<P: 'static, const J: usize, const N: usize> {
+    /// The joint names.
+    pub joints: [&'static str; J],
+    /// The angle whose half-angle tangent the univariate is in.
+    pub angle: usize,
+    /// The univariate's coefficients (`t^0` first) from the actives.
+    pub univariate: fn(&[f64; J], &P) -> [f64; N],
+    /// At a tangent `t`: each length's numerator `N(t)` at its joint's place, the common
+    /// denominator `D(t)` at the angle's; the actives that are joints are taken as given.
+    pub back: fn(f64, &[f64; J], &P) -> [f64; J],
+    /// The chain joint each active is (`None`: a leg's length).
+    pub joint_of: [Option<usize>; J],
+    /// Newton's method from a configuration to the actives (the generated `forward_near`).
+    pub polish: PolishFn<P, J>,
+    /// The actives of a configuration.
+    pub actives: fn(&[f64; J], &P) -> [f64; J],
+}
+
+/// Below this times the largest coefficient, the leading one counts as zero: the angle's
+/// value `pi` (the tangent at infinity) is tried as a mode as well.
+const AT_INFINITY: f64 = 1e-12;
+
+/// Two polished modes this close (relative) are one: two roots meeting.
+const SAME_MODE: f64 = 1e-9;
+
+impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
+    /// Every assembly mode for `active`: the solved branches first, in increasing order of
+    /// the tangent, then one branch per missing mode: infeasible (a pair of complex roots) or
+    /// degenerate (two modes meeting at a type A singularity, or a root whose configuration
+    /// does not close the legs). `B` is the degree, `N - 1`.
+    pub fn solve<const B: usize>(
+        &self,
+        active: &[f64; J],
+        p: &P,
+        options: &ForwardOptions<J>,
+    ) -> ForwardSolutions<J, B> {
+        let name = self.joints[self.angle];
+        let mut branches = [ForwardBranch::Infeasible { unknown: name }; B];
+        if active.iter().any(|a| !a.is_finite()) {
+            branches.fill(ForwardBranch::NotFinite { unknown: name });
+            return ForwardSolutions::from_branches(branches);
+        }
+        let c = (self.univariate)(active, p);
+        if c.iter().any(|x| !x.is_finite()) {
+            branches.fill(ForwardBranch::NotFinite { unknown: name });
+            return ForwardSolutions::from_branches(branches);
+        }
+        let roots = real_roots(&c);
+        let largest = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let at_infinity = c[N - 1].abs() <= AT_INFINITY * largest;
+        let mut found = 0;
+        let mut degenerate = 0;
+        let candidates = roots
+            .iter()
+            .map(|(t, kind)| (Some(t), kind))
+            .chain(at_infinity.then_some((None, RootKind::Uncertain)));
+        let mut modes = [[0.0; J]; B];
+        for (t, kind) in candidates {
+            let start = self.configuration(t, active, p);
+            // the root's configuration usually closes the legs already; Newton where not
+            let polished = if self.closes(&start, active, p, options.closure) {
+                Ok(start)
+            } else {
+                (self.polish)(active, &start, p).map(|s| s.joints)
+            };
+            let q = match polished {
+                Ok(q) if self.closes(&q, active, p, options.closure) => q,
+                // Newton stops at a type A singularity; the root's own configuration may
+                // still close the legs there
+                _ if self.closes(&start, active, p, options.closure.sqrt()) => start,
+                _ => {
+                    if kind != RootKind::Simple || t.is_none() {
+                        continue;
+                    }
+                    degenerate += 1;
+                    continue;
+                }
+            };
+            let repeated = modes[..found].iter().any(|m| same(m, &q));
+            if repeated {
+                degenerate += 1;
+                continue;
+            }
+            if found < B {
+                modes[found] = q;
+                found += 1;
+            }
+        }
+        let mut k = 0;
+        for q in &modes[..found] {
+            branches[k] = match out_of_range(q, options) {
+                Some((j, value)) => ForwardBranch::OutOfRange {
+                    unknown: self.joints[j],
+                    value,
+                },
+                None => ForwardBranch::Solved(*q),
+            };
+            k += 1;
+        }
+        for b in branches.iter_mut().skip(k).take(degenerate) {
+            *b = ForwardBranch::Degenerate { unknown: name };
+        }
+        ForwardSolutions::from_branches(branches)
+    }
+
+    /// The joints at the tangent `t` (`None`: at infinity, the angle `pi`).
+    fn configuration(&self, t: Option<f64>, active: &[f64; J], p: &P) -> [f64; J] {
+        // at infinity: the limit of N(t) / D(t), read far out on the tangent
+        let at = t.unwrap_or(1e8);
+        let parts = (self.back)(at, active, p);
+        let d = parts[self.angle];
+        let mut q = [0.0; J];
+        for j in 0..J {
+            q[j] = if j == self.angle {
+                match t {
+                    Some(t) => 2.0 * t.atan(),
+                    None => std::f64::consts::PI,
+                }
+            } else {
+                parts[j] / d
+            };
+        }
+        for (a, joint) in self.joint_of.iter().enumerate() {
+            if let Some(j) = *joint {
+                if j < J {
+                    q[j] = active[a];
+                }
+            }
+        }
+        q
+    }
+
+    /// Whether the configuration's actives are `active` to `closure` (relative).
+    fn closes(&self, q: &[f64; J], active: &[f64; J], p: &P, closure: f64) -> bool {
+        let back = (self.actives)(q, p);
+        q.iter().all(|x| x.is_finite())
+            && back
+                .iter()
+                .zip(active)
+                .all(|(b, a)| (b - a).abs() <= closure * (1.0 + a.abs()))
+    }
+}
+
+fn same<const J: usize>(a: &[f64; J], b: &[f64; J]) -> bool {
+    a.iter()
+        .zip(b)
+        .all(|(x, y)| (x - y).abs() <= SAME_MODE * (1.0 + x.abs()))
+}
+
+fn out_of_range<const J: usize>(q: &[f64; J], options: &ForwardOptions<J>) -> Option<(usize, f64)> {
+    let limits = options.limits.as_ref()?;
+    (0..J)
+        .find(|&j| !(limits[j].0..=limits[j].1).contains(&q[j]))
+        .map(|j| (j, q[j]))
+}

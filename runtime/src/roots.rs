@@ -1,0 +1,322 @@
+//! Every real root of a polynomial, each isolated between the critical points around it and
+//! certified by a sign change that rounding cannot explain.
+//!
+//! Between two consecutive real roots of `p'` the polynomial is monotone, so it has at most
+//! one root there, and exactly one where its values at the ends have opposite signs. The roots
+//! of `p'` come the same way from those of `p''`, down to a linear derivative. Each root is
+//! then found in its bracket by Newton's method kept inside the bracket (bisection where a
+//! step would leave it). A root is **certified** where the values at its bracket's ends exceed
+//! Horner's rounding bound (`gamma(2n) sum |c_i| |x|^i`) with opposite signs: the polynomial
+//! with these `f64` coefficients has a root there. Where `|p|` at a critical point is within
+//! that bound and no root was found beside it, the polynomial touches zero there: a
+//! **multiple** root as far as `f64` can tell (two assembly modes meeting).
+
+/// How a root was established.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RootKind {
+    /// A certified sign change brackets it: a simple root.
+    Simple,
+    /// A sign change within rounding: a root, but possibly one of a close pair.
+    Uncertain,
+    /// `|p|` vanishes to rounding at a critical point without a sign change: a double root (or
+    /// one of even multiplicity), or two roots too close to separate in `f64`.
+    Multiple,
+}
+
+/// The real roots found, in increasing order: the first `count` entries.
+#[derive(Clone, Copy, Debug)]
+pub struct RealRoots<const N: usize> {
+    /// The roots.
+    pub roots: [f64; N],
+    /// How each was established.
+    pub kinds: [RootKind; N],
+    /// How many there are.
+    pub count: usize,
+}
+
+impl<const N: usize> RealRoots<N> {
+    /// The roots with their kinds.
+    pub fn iter(&self) -> impl Iterator<Item = (f64, RootKind)> + '_ {
+        self.roots[..self.count]
+            .iter()
+            .copied()
+            .zip(self.kinds[..self.count].iter().copied())
+    }
+}
+
+/// The unit roundoff of `f64`.
+const UNIT: f64 = f64::EPSILON / 2.0;
+
+/// `p(x)` and Horner's rounding bound for it, for ascending coefficients `c[..=d]`.
+fn eval_with_bound(c: &[f64], d: usize, x: f64) -> (f64, f64) {
+    let (mut v, mut abs) = (c[d], c[d].abs());
+    let ax = x.abs();
+    for k in (0..d).rev() {
+        v = v * x + c[k];
+        abs = abs * ax + c[k].abs();
+    }
+    let n = (2 * d + 1) as f64 * UNIT;
+    (v, abs * n / (1.0 - n))
+}
+
+fn eval(c: &[f64], d: usize, x: f64) -> f64 {
+    let mut v = c[d];
+    for k in (0..d).rev() {
+        v = v * x + c[k];
+    }
+    v
+}
+
+/// The root of `c[..=d]` in `[lo, hi]`, where `f(lo)` and `f(hi)` have opposite signs, to
+/// `tolerance` relative, by Newton's method kept in the bracket (bisection where a step would
+/// leave it), from the end where `|f|` is smaller; `dc` holds the derivative's coefficients.
+fn bracketed(
+    c: &[f64],
+    dc: &[f64],
+    d: usize,
+    (mut lo, mut hi): (f64, f64),
+    (f_lo, f_hi): (f64, f64),
+    tolerance: f64,
+) -> f64 {
+    let rising = f_lo < 0.0;
+    // each end is a critical point of the polynomial (or the bound), where Newton's step is
+    // useless; the quadratic through it, `f + f'' (x - e)^2 / 2`, says where the root is
+    let second = |x: f64| {
+        let mut v = 0.0;
+        for k in (2..=d).rev() {
+            v = v * x + c[k] * (k * (k - 1)) as f64;
+        }
+        v
+    };
+    let from = |e: f64, fe: f64, toward: f64| {
+        let step = (-2.0 * fe / second(e)).sqrt();
+        let x = e + toward * step;
+        (x > lo && x < hi).then_some(x)
+    };
+    let guess = if f_lo.abs() < f_hi.abs() {
+        from(lo, f_lo, 1.0).or_else(|| from(hi, f_hi, -1.0))
+    } else {
+        from(hi, f_hi, -1.0).or_else(|| from(lo, f_lo, 1.0))
+    };
+    let mut x = guess.unwrap_or(0.5 * (lo + hi));
+    let mut fx = eval(c, d, x);
+    if fx == 0.0 {
+        return x;
+    }
+    if (fx < 0.0) == rising {
+        lo = x;
+    } else {
+        hi = x;
+    }
+    let (f_lo, f_hi) = (eval(c, d, lo), eval(c, d, hi));
+    // the bracket's ends' values, for a false-position step where Newton's leaves it; the
+    // end kept twice running has its value halved (Illinois), so both ends move
+    let (mut flo, mut fhi) = (f_lo, f_hi);
+    let mut kept = 0i8;
+    for _ in 0..200 {
+        let slope = if d > 0 { eval(dc, d - 1, x) } else { 0.0 };
+        let newton = x - fx / slope;
+        let next = if newton > lo && newton < hi {
+            newton
+        } else {
+            let secant = (lo * fhi - hi * flo) / (fhi - flo);
+            if secant > lo && secant < hi {
+                secant
+            } else {
+                0.5 * (lo + hi)
+            }
+        };
+        let width = (next - x).abs();
+        x = next;
+        fx = eval(c, d, x);
+        if fx == 0.0 || width <= tolerance * x.abs() || hi - lo <= tolerance * x.abs() {
+            return x;
+        }
+        if (fx < 0.0) == rising {
+            lo = x;
+            flo = fx;
+            if kept > 0 {
+                fhi *= 0.5;
+            }
+            kept = kept.max(0) + 1;
+        } else {
+            hi = x;
+            fhi = fx;
+            if kept < 0 {
+                flo *= 0.5;
+            }
+            kept = kept.min(0) - 1;
+        }
+    }
+    x
+}
+
+/// Fujiwara's bound on the roots of `c[..=d]`: `2 max |c_(d-k) / c_d|^(1/k)`.
+fn root_bound(c: &[f64], d: usize) -> f64 {
+    let top = c[d];
+    let mut b = 0.0f64;
+    for k in 1..=d {
+        let r = (c[d - k] / top).abs();
+        if r > 0.0 {
+            let r = if k == d { r / 2.0 } else { r };
+            b = b.max(r.powf(1.0 / k as f64));
+        }
+    }
+    2.0 * b
+}
+
+/// How closely the derivatives' roots are found (relative): they only bound the intervals
+/// the polynomial is monotone on, and its sign at them is all that is read.
+const CRITICAL_TOLERANCE: f64 = 1e-7;
+
+/// Every real root of `c[0] + c[1] t + ... + c[N-1] t^(N-1)` (leading coefficients that are
+/// zero lower the degree), in increasing order. Coefficients that are not finite give none.
+pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
+    let mut out = RealRoots {
+        roots: [0.0; N],
+        kinds: [RootKind::Simple; N],
+        count: 0,
+    };
+    if c.iter().any(|x| !x.is_finite()) {
+        return out;
+    }
+    let Some(d) = c.iter().rposition(|x| *x != 0.0) else {
+        return out;
+    };
+    if d == 0 {
+        return out;
+    }
+    // scaled to a largest coefficient of 1: no overflow in the derivatives' factorials
+    let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    // derivatives[j]: the j-th derivative over j!, degree d - j
+    let mut derivatives = [[0.0; N]; N];
+    for (k, v) in c.iter().enumerate().take(d + 1) {
+        derivatives[0][k] = v / scale;
+    }
+    for j in 1..d {
+        for k in 0..=(d - j) {
+            derivatives[j][k] = derivatives[j - 1][k + 1] * (k + 1) as f64 / j as f64;
+        }
+    }
+    // a bound on every derivative's roots (each polynomial's roots bound its derivative's),
+    // a little wider so that the ends' signs are the polynomial's beyond its roots
+    let bound = 1.0625 * root_bound(&derivatives[0], d) + f64::MIN_POSITIVE;
+    // the roots of the level below, from the highest derivative (linear) down
+    let mut crit = [0.0; N];
+    let mut crit_count = 0;
+    let mut level = [0.0; N];
+    for j in (0..d).rev() {
+        let deg = d - j;
+        let p = &derivatives[j];
+        let mut slope = [0.0; N];
+        for k in 0..deg {
+            slope[k] = p[k + 1] * (k + 1) as f64;
+        }
+        let mut count = 0;
+        let mut kinds = [RootKind::Simple; N];
+        let mut left = -bound;
+        for i in 0..=crit_count {
+            let right = crit
+                .get(i)
+                .copied()
+                .filter(|_| i < crit_count)
+                .unwrap_or(bound);
+            let (fl, el) = eval_with_bound(p, deg, left);
+            let (fr, er) = eval_with_bound(p, deg, right);
+            if fl == 0.0 && i > 0 {
+                // a root at the critical point itself: counted once, as multiple
+                if count == 0 || level[count - 1] != left {
+                    level[count] = left;
+                    kinds[count] = RootKind::Multiple;
+                    count += 1;
+                }
+            } else if (fl < 0.0) != (fr < 0.0) && fr != 0.0 {
+                let tolerance = if j == 0 {
+                    2.0 * f64::EPSILON
+                } else {
+                    CRITICAL_TOLERANCE
+                };
+                level[count] = bracketed(p, &slope, deg, (left, right), (fl, fr), tolerance);
+                kinds[count] = if fl.abs() > el && fr.abs() > er {
+                    RootKind::Simple
+                } else {
+                    RootKind::Uncertain
+                };
+                count += 1;
+            } else if i > 0 && fl.abs() <= el && (count == 0 || level[count - 1] < left) {
+                // touches zero at the critical point with no sign change beside it
+                let right_has_root = (fl < 0.0) != (fr < 0.0);
+                if !right_has_root {
+                    level[count] = left;
+                    kinds[count] = RootKind::Multiple;
+                    count += 1;
+                }
+            }
+            left = right;
+        }
+        crit[..count].copy_from_slice(&level[..count]);
+        crit_count = count;
+        if j == 0 {
+            out.roots[..count].copy_from_slice(&level[..count]);
+            out.kinds[..count].copy_from_slice(&kinds[..count]);
+            out.count = count;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn from_roots<const N: usize>(roots: &[f64]) -> [f64; N] {
+        let mut c = [0.0; N];
+        c[0] = 1.0;
+        for (k, r) in roots.iter().enumerate() {
+            for i in (0..=k + 1).rev() {
+                let lower = if i > 0 { c[i - 1] } else { 0.0 };
+                c[i] = lower - r * c[i];
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn the_roots_of_a_product_of_linear_factors_are_found_in_order() {
+        let want = [-3.5, -1.0, 0.25, 2.0, 7.0, 11.0];
+        let r = real_roots(&from_roots::<7>(&want));
+        assert_eq!(r.count, 6);
+        for (k, (x, kind)) in r.iter().enumerate() {
+            assert!((x - want[k]).abs() < 1e-12, "{x} against {}", want[k]);
+            assert_eq!(kind, RootKind::Simple);
+        }
+    }
+
+    #[test]
+    fn complex_pairs_give_no_roots_and_a_double_root_is_multiple() {
+        // (t^2 + 1)(t^2 + 4)(t - 2): one root
+        let c = [-8.0, 4.0, -10.0, 5.0, -2.0, 1.0];
+        let r = real_roots(&c);
+        assert_eq!(r.count, 1);
+        assert!((r.roots[0] - 2.0).abs() < 1e-14);
+        // (t - 1)^2 (t + 2): a simple root at -2, and at 1 either one multiple root or two
+        // uncertain ones within rounding (sqrt(eps)) of it, never a certified pair
+        let r = real_roots(&from_roots::<4>(&[1.0, 1.0, -2.0]));
+        assert!((r.roots[0] + 2.0).abs() < 1e-14 && r.kinds[0] == RootKind::Simple);
+        assert!(r.count == 2 || r.count == 3, "{r:?}");
+        for (x, kind) in r.iter().skip(1) {
+            assert!((x - 1.0).abs() < 1e-7 && kind != RootKind::Simple, "{r:?}");
+        }
+    }
+
+    #[test]
+    fn zeros_and_non_finite_coefficients_give_no_roots() {
+        assert_eq!(real_roots(&[0.0; 5]).count, 0);
+        assert_eq!(real_roots(&[3.0, 0.0, 0.0]).count, 0);
+        assert_eq!(real_roots(&[1.0, f64::NAN, 1.0]).count, 0);
+        // a lower degree than the array: 2 t - 1
+        let r = real_roots(&[-1.0, 2.0, 0.0, 0.0]);
+        assert_eq!(r.count, 1);
+        assert_eq!(r.roots[0], 0.5);
+    }
+}

@@ -1,0 +1,169 @@
+//! A mechanism with no step decomposition, `solve forward;`: its forward kinematics
+//! eliminated to one polynomial at build time, every real root an assembly mode. The planar
+//! 3-RPR of Gosselin and Angeles on a virtual chain of its platform's pose
+//! (`generated/models/planar_3rpr.dh`): degree 6.
+
+use dh_runtime::{ForwardBranch, NearOptions};
+use tests::round_trip::Rng;
+
+use generated::planar_3rpr::{Planar3Rpr as Rpr, Planar3RprParams as RprParams};
+
+/// The largest difference, the angle on the circle.
+fn gap(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (a[0] - b[0])
+        .abs()
+        .max((a[1] - b[1]).abs())
+        .max(tests::angle_diff(a[2], b[2]))
+}
+
+fn closes(q: &[f64; 3], active: &[f64; 3], p: &RprParams) -> bool {
+    let back = Rpr::actives(q, p);
+    back.iter()
+        .zip(active)
+        .all(|(b, a)| (b - a).abs() <= 1e-12 * (1.0 + a.abs()))
+}
+
+fn pose(r: &mut Rng) -> [f64; 3] {
+    [r.range(1.0, 9.0), r.range(1.0, 9.0), r.range(-3.1, 3.1)]
+}
+
+#[test]
+fn the_3rpr_eliminates_to_degree_six() {
+    assert_eq!(Rpr::FORWARD_DEGREE, 6);
+    assert!(Rpr::FORWARD_ELIMINATION.contains("degree 6"));
+    assert_eq!(
+        Rpr::forward(&[5.0, 6.0, 7.0], &RprParams::default())
+            .branches()
+            .len(),
+        6
+    );
+}
+
+#[test]
+fn every_pose_comes_back_among_the_modes_and_every_mode_closes_the_legs() {
+    let p = RprParams::default();
+    let mut rng = Rng(0xe11a_0001);
+    let (mut far, mut misses, mut modes) = (0, 0, 0);
+    for k in 0..1000 {
+        let q = pose(&mut rng);
+        let active = Rpr::actives(&q, &p);
+        let sols = Rpr::forward(&active, &p);
+        let mut nearest = f64::INFINITY;
+        for (_, s) in sols.solutions() {
+            assert!(
+                closes(s, &active, &p),
+                "sample {k}: {s:?} does not close the legs"
+            );
+            nearest = nearest.min(gap(s, &q));
+            modes += 1;
+        }
+        // the distance from a type A singularity: det J_p over its size
+        let scale = active.iter().fold(1.0f64, |m, a| m.max(*a));
+        if Rpr::det_jp(&q, &p).abs() / scale.powi(3) > 1e-6 {
+            far += 1;
+            misses += usize::from(nearest > 1e-9);
+        }
+    }
+    eprintln!("{far} far from a type A singularity, {misses} missed, {modes} modes");
+    assert!(far >= 990 && misses <= 1, "{misses} of {far} missed");
+}
+
+#[test]
+fn the_modes_are_those_newton_finds_from_many_starts() {
+    let p = RprParams::default();
+    let mut rng = Rng(0xe11a_0002);
+    let mut most = 0;
+    let options = NearOptions {
+        max_iterations: 60,
+        ..NearOptions::default()
+    };
+    for k in 0..200 {
+        let q = pose(&mut rng);
+        let active = Rpr::actives(&q, &p);
+        let ours: Vec<[f64; 3]> = Rpr::forward(&active, &p)
+            .solutions()
+            .map(|(_, s)| *s)
+            .collect();
+        most = most.max(ours.len());
+        // Newton from 300 random starts: every mode it reaches is one of ours
+        let mut reached: Vec<[f64; 3]> = Vec::new();
+        for _ in 0..300 {
+            let guess = [
+                rng.range(-15.0, 25.0),
+                rng.range(-15.0, 25.0),
+                rng.range(-3.2, 3.2),
+            ];
+            if let Ok(s) = Rpr::forward_near_with(&active, &guess, &p, &options) {
+                if closes(&s.joints, &active, &p)
+                    && !reached.iter().any(|r| gap(r, &s.joints) < 1e-7)
+                {
+                    reached.push(s.joints);
+                }
+            }
+        }
+        for r in &reached {
+            assert!(
+                ours.iter().any(|o| gap(o, r) < 1e-7),
+                "sample {k}: Newton reached {r:?}, not among {ours:?}"
+            );
+        }
+        assert!(reached.len() <= ours.len());
+    }
+    // some actuations have four or more real modes
+    eprintln!("at most {most} modes");
+    assert!(most >= 4, "at most {most} modes");
+}
+
+#[test]
+fn missing_modes_are_reported_and_bad_actives_give_no_solution() {
+    let p = RprParams::default();
+    let sols = Rpr::forward(&[5.0, 6.0, 7.0], &p);
+    let solved = sols.solutions().count();
+    let infeasible = sols
+        .iter()
+        .filter(|b| matches!(b, ForwardBranch::Infeasible { unknown: "phi" }))
+        .count();
+    let degenerate = sols
+        .iter()
+        .filter(|b| matches!(b, ForwardBranch::Degenerate { .. }))
+        .count();
+    assert_eq!(solved + infeasible + degenerate, 6);
+    // legs that cannot meet: no mode
+    assert_eq!(Rpr::forward(&[0.1, 0.1, 0.1], &p).solutions().count(), 0);
+    let nan = Rpr::forward(&[f64::NAN, 6.0, 7.0], &p);
+    assert!(nan
+        .iter()
+        .all(|b| matches!(b, ForwardBranch::NotFinite { .. })));
+    let huge = Rpr::forward(&[1e300, 6.0, 7.0], &p);
+    assert_eq!(huge.solutions().count(), 0);
+}
+
+#[test]
+fn solve_forward_is_checked_where_it_is_written() {
+    let serial = "chain S { convention: distal; columns: theta, d, a, alpha;
+        joints { revolute q1; } table { q1, 0, 1, 0; } solve forward; }";
+    let e = codegen::expand_declaration(serial).unwrap_err();
+    assert!(e.message.contains("serial chain"), "{}", e.message);
+    assert_eq!(&serial[e.offset..e.offset + e.len], "forward");
+    // a mechanism of three unknown angles is not of the class eliminated: the reason
+    let stewart = include_str!("../../generated/models/planar_3rpr.dh")
+        .replace(
+            "joints { prismatic x, y; revolute phi; }",
+            "joints { prismatic x; revolute y, phi; }",
+        )
+        .replace("pi/2, y, 0, -pi/2;", "y, 0, 0, -pi/2;")
+        .replace("solve forward;", "task { wy, wz, vx } solve forward;");
+    let e = codegen::expand_declaration(&stewart).unwrap_err();
+    assert!(
+        e.message.contains("2 unknown angles, not one"),
+        "{}",
+        e.message
+    );
+    // declared steps and `solve forward;` together
+    let both = include_str!("../../generated/models/planar_3rpr.dh").replace(
+        "solve forward;",
+        "solve forward; solve forward { phi from r1; }",
+    );
+    let e = codegen::expand_declaration(&both).unwrap_err();
+    assert!(e.message.contains("one or the other"), "{}", e.message);
+}
