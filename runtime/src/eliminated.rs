@@ -56,6 +56,11 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
             branches.fill(ForwardBranch::NotFinite { unknown: name });
             return ForwardSolutions::from_branches(branches);
         }
+        // a leg's length is not negative: no mode reaches one
+        let negative_leg = (self.joint_of.iter().zip(active)).any(|(j, a)| j.is_none() && *a < 0.0);
+        if negative_leg {
+            return ForwardSolutions::from_branches(branches);
+        }
         let c = (self.univariate)(active, p);
         if c.iter().any(|x| !x.is_finite()) {
             branches.fill(ForwardBranch::NotFinite { unknown: name });

@@ -169,9 +169,18 @@ fn root_bound(c: &[f64], d: usize) -> f64 {
 /// the polynomial is monotone on, and its sign at them is all that is read.
 const CRITICAL_TOLERANCE: f64 = 1e-7;
 
+/// The most coefficients [`real_roots`] takes (degree 64): its work arrays live on the stack.
+pub const MAX_COEFFICIENTS: usize = 65;
+
 /// Every real root of `c[0] + c[1] t + ... + c[N-1] t^(N-1)` (leading coefficients that are
 /// zero lower the degree), in increasing order. Coefficients that are not finite give none.
 pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
+    const {
+        assert!(
+            N <= MAX_COEFFICIENTS,
+            "real_roots takes at most MAX_COEFFICIENTS coefficients"
+        );
+    };
     let mut out = RealRoots {
         roots: [0.0; N],
         kinds: [RootKind::Simple; N],
@@ -289,6 +298,68 @@ mod tests {
         for (k, (x, kind)) in r.iter().enumerate() {
             assert!((x - want[k]).abs() < 1e-12, "{x} against {}", want[k]);
             assert_eq!(kind, RootKind::Simple);
+        }
+    }
+
+    /// Products of separated real roots and complex pairs, multiplied out: each real root
+    /// comes back, certified, and no other.
+    #[test]
+    fn random_products_give_back_their_real_roots() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..2000 {
+            let reals = (next() * 7.0) as usize;
+            let pairs = (next() * 3.0) as usize;
+            let mut roots: Vec<f64> = Vec::new();
+            while roots.len() < reals {
+                let r = 20.0 * next() - 10.0;
+                if roots.iter().all(|x| (x - r).abs() > 1e-2) {
+                    roots.push(r);
+                }
+            }
+            let mut c = [0.0; 13];
+            c[0] = 1.0 + next();
+            let mut d = 0;
+            for r in &roots {
+                d += 1;
+                for i in (0..=d).rev() {
+                    let lower = if i > 0 { c[i - 1] } else { 0.0 };
+                    c[i] = lower - r * c[i];
+                }
+            }
+            for _ in 0..pairs {
+                // t^2 - 2 a t + a^2 + b^2 with b at least 0.1
+                let (a, b) = (10.0 * next() - 5.0, 0.1 + 3.0 * next());
+                let q = [a * a + b * b, -2.0 * a, 1.0];
+                let mut out = [0.0; 13];
+                for i in 0..=d {
+                    for (k, qk) in q.iter().enumerate() {
+                        out[i + k] += c[i] * qk;
+                    }
+                }
+                c = out;
+                d += 2;
+            }
+            roots.sort_by(f64::total_cmp);
+            let found = real_roots(&c);
+            assert_eq!(
+                found.count,
+                roots.len(),
+                "case {case}: {c:?} gave {found:?}, not {roots:?}"
+            );
+            for (k, (x, kind)) in found.iter().enumerate() {
+                assert!(
+                    (x - roots[k]).abs() < 1e-9 * (1.0 + roots[k].abs()),
+                    "case {case}: {x} against {}",
+                    roots[k]
+                );
+                assert_eq!(kind, RootKind::Simple, "case {case}");
+            }
         }
     }
 

@@ -136,6 +136,15 @@ fn missing_modes_are_reported_and_bad_actives_give_no_solution() {
         .all(|b| matches!(b, ForwardBranch::NotFinite { .. })));
     let huge = Rpr::forward(&[1e300, 6.0, 7.0], &p);
     assert_eq!(huge.solutions().count(), 0);
+    // a negative length is no leg's: every branch infeasible
+    let q = [4.0, 5.0, 0.3];
+    let mut active = Rpr::actives(&q, &p);
+    assert!(Rpr::forward(&active, &p).solutions().count() > 0);
+    active[1] = -active[1];
+    let negative = Rpr::forward(&active, &p);
+    assert!(negative
+        .iter()
+        .all(|b| matches!(b, ForwardBranch::Infeasible { .. })));
 }
 
 #[test]
@@ -166,4 +175,32 @@ fn solve_forward_is_checked_where_it_is_written() {
     );
     let e = codegen::expand_declaration(&both).unwrap_err();
     assert!(e.message.contains("one or the other"), "{}", e.message);
+}
+
+#[test]
+fn forward_then_inverse_then_forward_comes_back_to_the_actives() {
+    let p = RprParams::default();
+    let mut rng = Rng(0xe11a_0003);
+    let mut modes = 0;
+    for k in 0..1000 {
+        let active = Rpr::actives(&pose(&mut rng), &p);
+        for (_, q) in Rpr::forward(&active, &p).solutions() {
+            // each mode's pose, solved back: its joints among the inverse's, with its actives
+            let t = Rpr::transform(q, &p);
+            let back = Rpr::inverse(&t, &p);
+            let found = back.solutions().any(|s| {
+                gap(&s.joints, q) < 1e-9
+                    && s.active
+                        .iter()
+                        .zip(&active)
+                        .all(|(a, b)| (a - b).abs() <= 1e-9 * (1.0 + b))
+            });
+            assert!(
+                found,
+                "sample {k}: mode {q:?} does not come back through the inverse"
+            );
+            modes += 1;
+        }
+    }
+    assert!(modes > 2000, "{modes} modes");
 }
