@@ -320,14 +320,33 @@ fn forward_solver(
     };
     let doc_forward = format!(
         "Every branch of the forward kinematics for the actives (in the order of `ACTIVE`): \
-         the {s} declared steps, two roots each, make {} branches; branch `k` takes the second \
+         the {s} {} steps, two roots each, make {} branches; branch `k` takes the second \
          root at step `s` where bit `s` of `k` is set. Each branch is solved or says why not \
          (infeasible, degenerate, out of range).",
+        if chain.decl.forward.is_empty() {
+            "found"
+        } else {
+            "declared"
+        },
         1usize << s
     );
     let doc_forward = string_literal(&doc_forward);
+    // steps the algebra found (`solve forward;`) say which constraints they combine
+    let found_text = chain.decl.forward.is_empty().then(|| {
+        let texts: Vec<String> = (m.forward.iter())
+            .map(|st| format!("{} from {}", st.unknown.name(), st.source))
+            .collect();
+        let texts = to_literals(&texts);
+        quote! {
+            /// The forward steps the algebra found, in order: each unknown from a leg
+            /// constraint, or the sum or difference of two.
+            pub const FORWARD_SOURCES: [&'static str; #sl] = [#(#texts),*];
+        }
+    });
     Ok(quote! {
         impl #name {
+            #found_text
+
             /// The known values (the joints, then the legs) and their `[sin, cos]` before the
             /// first forward step: the actives in their places, the sine and cosine of each
             /// active angle.

@@ -38,6 +38,8 @@ pub struct ForwardStep {
     pub equation: Poly,
     /// `[a, b, c]`.
     pub coefficients: [Poly; 3],
+    /// The constraints combined, as written (`L6 - L5`).
+    pub source: String,
 }
 
 /// A declared point of a mechanism.
@@ -154,12 +156,24 @@ pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize,
     let points = declared_points(&decl, elems).map_err(at_chain)?;
     let mut m = finish(&decl, chain, legs, active, forward, points).map_err(at_chain)?;
     if decl.forward_requested && m.forward.is_empty() {
-        let loops = super::elimination::Loops {
-            chain: &m.chain,
-            legs: m.legs.iter().map(|l| (&l.length, &l.constraint)).collect(),
-            active: &m.active,
-        };
-        m.elimination = Some(super::elimination::eliminate(&loops).map_err(at_chain)?);
+        // one-unknown steps where the legs have them, else the elimination
+        match found_forward_steps(&decl, &m.legs, &m.active) {
+            Some(steps) => m.forward = steps,
+            None => {
+                let loops = super::elimination::Loops {
+                    chain: &m.chain,
+                    legs: m.legs.iter().map(|l| (&l.length, &l.constraint)).collect(),
+                    active: &m.active,
+                };
+                let elimination = super::elimination::eliminate(&loops).map_err(|e| {
+                    at_chain(CasError::Unsupported(format!(
+                        "no leg and no sum or difference of two leaves one unknown joint \
+                         alone in the form `a cos x + b sin x + c`, and {e}"
+                    )))
+                })?;
+                m.elimination = Some(elimination);
+            }
+        }
     }
     Ok(m)
 }
@@ -345,6 +359,60 @@ fn forward_steps(
     Ok(out)
 }
 
+/// The forward solution searched for as the declared one is checked: unknown by unknown (in
+/// the order of the joints), the first leg, or sum or difference of two, that leaves it the
+/// only unknown of `a cos x + b sin x + c = 0`, single legs before pairs; `None` where the
+/// unknowns are not all found so.
+fn found_forward_steps(
+    decl: &ChainDecl,
+    legs: &[Leg],
+    active: &[Symbol],
+) -> Option<Vec<ForwardStep>> {
+    let spanned = |s: &Symbol| super::decl::Spanned {
+        value: s.clone(),
+        offset: decl.name.offset,
+    };
+    let mut combinations: Vec<Vec<(i64, super::decl::Spanned<Symbol>)>> =
+        legs.iter().map(|l| vec![(1, spanned(&l.length))]).collect();
+    for (i, a) in legs.iter().enumerate() {
+        for b in &legs[i + 1..] {
+            for sign in [-1, 1] {
+                combinations.push(vec![(1, spanned(&b.length)), (sign, spanned(&a.length))]);
+            }
+        }
+    }
+    let mut known: Vec<Symbol> = active.to_vec();
+    let unknowns: Vec<Symbol> = (decl.joints.iter())
+        .map(|j| j.symbol.clone())
+        .filter(|j| !active.contains(j) && j.kind() == crate::cas::SymbolKind::Revolute)
+        .collect();
+    // every joint no active is must be an angle (a step solves `a cos x + b sin x + c = 0`)
+    let active_joints = (decl.joints.iter())
+        .filter(|j| active.contains(&j.symbol))
+        .count();
+    if unknowns.len() + active_joints != decl.joints.len() {
+        return None;
+    }
+    let mut steps = Vec::new();
+    while steps.len() < unknowns.len() {
+        let next = (unknowns.iter())
+            .filter(|x| !known.contains(x))
+            .find_map(|x| {
+                combinations.iter().find_map(|legs_of| {
+                    let step = super::decl::SolveStep {
+                        unknown: spanned(x),
+                        legs: legs_of.clone(),
+                    };
+                    forward_step(decl, legs, &known, &step).ok()
+                })
+            });
+        let (step, x) = next?;
+        known.push(x);
+        steps.push(step);
+    }
+    Some(steps)
+}
+
 /// One declared forward step, collected and checked.
 fn forward_step(
     decl: &ChainDecl,
@@ -392,11 +460,20 @@ fn forward_step(
                 "the combined constraint does not involve `{x}`: it cannot determine it"
             )));
         }
+        let source = (step.legs.iter().enumerate())
+            .map(|(k, (sign, l))| match (k, *sign < 0) {
+                (0, false) => l.value.name().to_string(),
+                (0, true) => format!("-{}", l.value.name()),
+                (_, false) => format!(" + {}", l.value.name()),
+                (_, true) => format!(" - {}", l.value.name()),
+            })
+            .collect();
         Ok((
             ForwardStep {
                 unknown: x.clone(),
                 equation,
                 coefficients,
+                source,
             },
             x.clone(),
         ))
