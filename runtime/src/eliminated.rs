@@ -1,5 +1,5 @@
 //! The forward kinematics of a mechanism eliminated to one polynomial at build time: every
-//! real root of the univariate in the half-angle tangent `t` of one angle is an assembly mode.
+//! real root of the univariate (in the half-angle tangent `t` of one angle, or in one length) is an assembly mode.
 //! The driver isolates the roots ([`crate::roots`]), back-substitutes the other joints
 //! (`N(t) / D(t)`), polishes each configuration by Newton's method on the leg constraints and
 //! keeps it only where the legs close to the options' `closure`.
@@ -17,12 +17,15 @@ pub type PolishFn<P, const J: usize> =
 pub struct EliminatedForward<P: 'static, const J: usize, const N: usize> {
     /// The joint names.
     pub joints: [&'static str; J],
-    /// The angle whose half-angle tangent the univariate is in.
-    pub angle: usize,
+    /// The joint the univariate is in.
+    pub variable: usize,
+    /// Whether it is an angle, the univariate in its half-angle tangent (else a length, the
+    /// univariate in it).
+    pub tangent: bool,
     /// The univariate's coefficients (`t^0` first) from the actives.
     pub univariate: fn(&[f64; J], &P) -> [f64; N],
-    /// At a tangent `t`: each length's numerator `N(t)` at its joint's place, the common
-    /// denominator `D(t)` at the angle's; the actives that are joints are taken as given.
+    /// At a root `t`: each other length's numerator `N(t)` at its joint's place, the common
+    /// denominator `D(t)` at the variable's; the actives that are joints are taken as given.
     pub back: fn(f64, &[f64; J], &P) -> [f64; J],
     /// The chain joint each active is (`None`: a leg's length).
     pub joint_of: [Option<usize>; J],
@@ -32,8 +35,8 @@ pub struct EliminatedForward<P: 'static, const J: usize, const N: usize> {
     pub actives: fn(&[f64; J], &P) -> [f64; J],
 }
 
-/// Below this times the largest coefficient, the leading one counts as zero: the angle's
-/// value `pi` (the tangent at infinity) is tried as a mode as well.
+/// Below this times the largest coefficient, the leading one counts as zero: for an angle,
+/// `pi` (the tangent at infinity) is tried as a mode as well.
 const AT_INFINITY: f64 = 1e-12;
 
 /// Two polished modes this close (relative) are one: two roots meeting.
@@ -50,7 +53,7 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         p: &P,
         options: &ForwardOptions<J>,
     ) -> ForwardSolutions<J, B> {
-        let name = self.joints[self.angle];
+        let name = self.joints[self.variable];
         let mut branches = [ForwardBranch::Infeasible { unknown: name }; B];
         if active.iter().any(|a| !a.is_finite()) {
             branches.fill(ForwardBranch::NotFinite { unknown: name });
@@ -68,7 +71,7 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         }
         let roots = real_roots(&c);
         let largest = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let at_infinity = c[N - 1].abs() <= AT_INFINITY * largest;
+        let at_infinity = self.tangent && c[N - 1].abs() <= AT_INFINITY * largest;
         let mut found = 0;
         let mut degenerate = 0;
         let candidates = roots
@@ -129,16 +132,18 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         // at infinity: the limit of N(t) / D(t), read far out on the tangent
         let at = t.unwrap_or(1e8);
         let parts = (self.back)(at, active, p);
-        let d = parts[self.angle];
+        let d = parts[self.variable];
         let mut q = [0.0; J];
         for j in 0..J {
-            q[j] = if j == self.angle {
+            q[j] = if j != self.variable {
+                parts[j] / d
+            } else if !self.tangent {
+                at
+            } else {
                 match t {
                     Some(t) => 2.0 * t.atan(),
                     None => std::f64::consts::PI,
                 }
-            } else {
-                parts[j] / d
             };
         }
         for (a, joint) in self.joint_of.iter().enumerate() {

@@ -204,3 +204,71 @@ fn forward_then_inverse_then_forward_comes_back_to_the_actives() {
     }
     assert!(modes > 2000, "{modes} modes");
 }
+
+dh_macro::dh_chain! {
+    // a point on three distance legs of actuated length (a tripod, the way a Delta's
+    // forearms meet): the point's position as three prismatic joints, no angle
+    chain Tripod {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { a2x = 1, a3x = 0.3, a3y = 0.9, a3z = 0.1 }
+        joints { prismatic x, y, z; }
+        base: roty(pi/2);
+        table {
+            0,    x, 0, -pi/2;
+            pi/2, y, 0, -pi/2;
+            0,    z, 0, 0;
+        }
+        points {
+            A1 in base = [0, 0, 0];
+            A2 in base = [a2x, 0, 0];
+            A3 in base = [a3x, a3y, a3z];
+            P in end = [0, 0, 0];
+        }
+        legs { l1 = P - A1; l2 = P - A2; l3 = P - A3; }
+        active { l1, l2, l3 }
+        task { vx, vy, vz }
+        solve forward;
+    }
+}
+
+#[test]
+fn a_point_on_three_legs_eliminates_to_degree_two_in_one_length() {
+    assert_eq!(Tripod::FORWARD_DEGREE, 2);
+    assert!(Tripod::FORWARD_ELIMINATION
+        .starts_with("z from the real roots of a polynomial of degree 2 in z"));
+    let p = TripodParams::default();
+    let mut rng = Rng(0xe11a_0004);
+    for k in 0..1000 {
+        let q = [
+            rng.range(-2.0, 2.0),
+            rng.range(-2.0, 2.0),
+            rng.range(0.3, 2.0),
+        ];
+        let active = Tripod::actives(&q, &p);
+        let modes: Vec<[f64; 3]> = Tripod::forward(&active, &p)
+            .solutions()
+            .map(|(_, s)| *s)
+            .collect();
+        // the point and its mirror in the plane of the three anchors
+        assert_eq!(modes.len(), 2, "sample {k}: {modes:?}");
+        assert!(
+            modes
+                .iter()
+                .any(|m| (0..3).all(|i| (m[i] - q[i]).abs() < 1e-9)),
+            "sample {k}"
+        );
+        for m in &modes {
+            let back = Tripod::actives(m, &p);
+            assert!(back
+                .iter()
+                .zip(&active)
+                .all(|(b, a)| (b - a).abs() <= 1e-12 * (1.0 + a)));
+        }
+    }
+    // legs too short to meet: no mode, two infeasible branches
+    let none = Tripod::forward(&[0.1, 0.1, 0.1], &p);
+    assert!(none
+        .iter()
+        .all(|b| matches!(b, ForwardBranch::Infeasible { unknown: "z" })));
+}

@@ -21,12 +21,21 @@ pub fn eliminated_forward(
     let n = chain.joints.len();
     let degree = e.degree();
     let (nl, cl, bl) = (lit(n), lit(degree + 1), lit(degree));
-    let angle = chain.joints.iter().position(|j| *j == e.angle).unwrap_or(0);
+    let variable = (chain.joints.iter())
+        .position(|j| *j == e.variable)
+        .unwrap_or(0);
+    let is_tangent = e.tangent.is_some();
     // the univariate over the actives
     let (dag, nodes) = Dag::of_polys(&m.active, e.univariate.iter())?;
     ops.push(("forward_univariate".into(), dag.ops(&nodes)));
-    let tangent = e.tangent.name();
-    let x = e.angle.name();
+    let x = e.variable.name();
+    let in_symbol = e.tangent.as_ref().unwrap_or(&e.variable);
+    let tangent = in_symbol.name();
+    let of = if is_tangent {
+        format!("`{tangent} = tan({x} / 2)`")
+    } else {
+        format!("`{x}`")
+    };
     let dropped = if e.dropped.is_one() {
         "no factor free of the actives divides it".to_string()
     } else {
@@ -38,7 +47,7 @@ pub fn eliminated_forward(
     };
     let univariate_doc = format!(
         "The coefficients (`{tangent}^0` first) of the univariate of degree {degree} in \
-         `{tangent} = tan({x} / 2)` whose real roots are the assembly modes, from the actives \
+         {of} whose real roots are the assembly modes, from the actives \
          (`q` holds them in the order of `ACTIVE`): eliminated at build time; {dropped}."
     );
     let univariate = function(
@@ -52,11 +61,11 @@ pub fn eliminated_forward(
         ),
     );
     // the back-substitution over the tangent, then the actives
-    let mut inputs = vec![e.tangent.clone()];
+    let mut inputs = vec![in_symbol.clone()];
     inputs.extend(m.active.iter().cloned());
     let outputs: Vec<Poly> = (chain.joints.iter())
         .map(|j| {
-            if *j == e.angle {
+            if *j == e.variable {
                 e.denominator.clone()
             } else {
                 (e.numerators.iter())
@@ -93,10 +102,14 @@ pub fn eliminated_forward(
         .collect();
     let al = lit(m.active.len());
     let text = string_literal(&format!(
-        "{x} from the real roots of a polynomial of degree {degree} in {tangent} = tan({x}/2) \
-         (eliminated: the legs less their multiples of one are linear in the lengths, which \
-         Cramer's rule gives as N/D, and the remaining leg times D^2 is the polynomial; \
-         {dropped}); {} = N/D",
+        "{x} from the real roots of a polynomial of degree {degree} in {} (eliminated: the \
+         legs less their multiples of one are linear in the lengths, which Cramer's rule gives \
+         as N/D, and the remaining leg times D^2 is the polynomial; {dropped}); {} = N/D",
+        if is_tangent {
+            format!("{tangent} = tan({x}/2)")
+        } else {
+            x.to_string()
+        },
         e.numerators
             .iter()
             .map(|(s, _)| s.name())
@@ -105,7 +118,7 @@ pub fn eliminated_forward(
     ));
     let forward_doc = string_literal(&format!(
         "Every assembly mode for the actives: {degree} branches, the solved first (in \
-         increasing order of `tan({x} / 2)`), each polished by Newton's method and closing the \
+         increasing order of {of}), each polished by Newton's method and closing the \
          legs to `ForwardOptions::closure`; then one per missing mode, infeasible (a pair of \
          complex roots) or degenerate (two modes meeting at a type A singularity)."
     ));
@@ -123,7 +136,8 @@ pub fn eliminated_forward(
             pub const FORWARD_PLAN: &'static ::dh_runtime::EliminatedForward<#params, #nl, #cl> =
                 &::dh_runtime::EliminatedForward {
                     joints: Self::JOINTS,
-                    angle: #angle,
+                    variable: #variable,
+                    tangent: #is_tangent,
                     univariate: Self::forward_univariate,
                     back: Self::forward_back_at,
                     joint_of: [#(#joint_of),*],

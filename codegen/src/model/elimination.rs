@@ -4,7 +4,9 @@
 //! The class eliminated here: the unknown joints are one angle `θ` and `k` lengths `p`, with
 //! `k + 1` leg constraints whose part of degree two in `p` is the same up to a rational factor
 //! in each (a distance `|p + R(θ) b - a|^2`: `|p|^2` in every leg), as a planar 3-RPR on a
-//! virtual chain of its platform's pose. Then
+//! virtual chain of its platform's pose; or no angle and `k` lengths on `k` such legs (a point
+//! on three distances), where the differences give all lengths but the last in it and the
+//! pivot is the univariate in the last. With the angle:
 //!
 //! 1. each constraint less its multiple of a pivot constraint is linear in `p`: `A(θ) p = -b`;
 //! 2. Cramer's rule gives `p = N(θ) / D(θ)`, and the pivot times `D^2` is `F(cos θ, sin θ)`;
@@ -24,10 +26,11 @@ use rustc_hash::FxHashMap;
 /// The eliminated forward kinematics of a mechanism.
 #[derive(Clone, Debug)]
 pub struct Elimination {
-    /// The angle the univariate is in, by its half-angle tangent.
-    pub angle: Symbol,
-    /// The tangent's symbol `t = tan(angle / 2)` in the polynomials below.
-    pub tangent: Symbol,
+    /// The joint the univariate is in: an angle, by its half-angle tangent, or a length.
+    pub variable: Symbol,
+    /// For an angle, the tangent's symbol `t = tan(angle / 2)` in the polynomials below;
+    /// `None` for a length, which they are in directly.
+    pub tangent: Option<Symbol>,
     /// The univariate's coefficients, `t^0` first, in the actives and parameters.
     pub univariate: Vec<Poly>,
     /// The other unknowns (lengths), each with its numerator `N(t)`.
@@ -50,8 +53,8 @@ impl Elimination {
 fn unsupported(why: &str) -> CasError {
     CasError::Unsupported(format!(
         "the forward kinematics has no elimination here: {why}; it is eliminated for one \
-         unknown angle and lengths whose legs share their quadratic part (a planar 3-RPR on a \
-         virtual chain of its pose), otherwise declare its steps with `solve forward {{ ... }}`"
+         unknown angle (or none) and lengths whose legs share their quadratic part (a planar \
+         3-RPR, or a point on distance legs, on a virtual chain of its pose), otherwise declare its steps with `solve forward {{ ... }}`"
     ))
 }
 
@@ -78,16 +81,39 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
     if m.active.len() != chain.joints.len() {
         return Err(unsupported("the actives are not as many as the joints"));
     }
-    let [angle] = angles[..] else {
-        return Err(unsupported(&format!(
-            "{} unknown angles, not one",
+    let all_lengths: Vec<AtomId> = lengths
+        .iter()
+        .map(|s| AtomId::of(Atom::Sym((*s).clone())))
+        .collect();
+    let constraints: Vec<&Poly> = m.legs.iter().map(|(_, c)| *c).collect();
+    let actives: Vec<AtomId> = m
+        .active
+        .iter()
+        .map(|a| AtomId::of(Atom::Sym(a.clone())))
+        .collect();
+    match angles[..] {
+        [angle] => eliminate_with_angle(m, angle, &lengths, &constraints, &actives),
+        [] => eliminate_lengths(&lengths, &all_lengths, &constraints, &actives),
+        _ => Err(unsupported(&format!(
+            "{} unknown angles, not one or none",
             angles.len()
-        )));
-    };
-    if m.legs.len() != lengths.len() + 1 {
+        ))),
+    }
+}
+
+/// One angle and `k` lengths on `k + 1` legs: the univariate in the angle's half-angle
+/// tangent.
+fn eliminate_with_angle(
+    m: &Loops,
+    angle: &Symbol,
+    lengths: &[&Symbol],
+    constraints: &[&Poly],
+    actives: &[AtomId],
+) -> Result<Elimination, CasError> {
+    if constraints.len() != lengths.len() + 1 {
         return Err(unsupported(&format!(
-            "{} legs for {} unknown lengths, not one more",
-            m.legs.len(),
+            "{} legs for one angle and {} unknown lengths, not one more than the lengths",
+            constraints.len(),
             lengths.len()
         )));
     }
@@ -95,8 +121,7 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
         .iter()
         .map(|s| AtomId::of(Atom::Sym((*s).clone())))
         .collect();
-    let constraints: Vec<&Poly> = m.legs.iter().map(|(_, c)| *c).collect();
-    let (pivot, linear) = linear_combinations(&constraints, &length_atoms)?;
+    let (pivot, linear) = linear_combinations(constraints, &length_atoms)?;
     let (denominator, numerators) = cramer(&linear, &length_atoms)?;
     let cleared = substituted(constraints[pivot], &length_atoms, &numerators, &denominator)?;
     let tangent = tangent_symbol(m, angle);
@@ -106,22 +131,7 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
         AtomId::of(Atom::Sin(angle.clone())),
     );
     let whole = half_angle(&[&cleared], (c, s), t, None)?.remove(0);
-    let degree_before = whole.degree(t) as usize;
-    let actives: Vec<AtomId> = m
-        .active
-        .iter()
-        .map(|a| AtomId::of(Atom::Sym(a.clone())))
-        .collect();
-    let dropped = content_in(&whole, &actives, t)?;
-    let reduced = whole.div_exact(&dropped).ok_or_else(|| {
-        CasError::Unsupported("the content does not divide the univariate".into())
-    })?;
-    if reduced.degree(t) == 0 {
-        return Err(unsupported(
-            "the eliminated polynomial does not involve the angle (the legs do not fix it)",
-        ));
-    }
-    let univariate = reduced.coefficients_in(t);
+    let (univariate, dropped, degree_before) = without_content(&whole, actives, t)?;
     // the lengths as N(t) / D(t), both to the same power of 1 + t^2
     let mut parts: Vec<&Poly> = numerators.iter().collect();
     parts.push(&denominator);
@@ -133,8 +143,8 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
     let mut converted = half_angle(&parts, (c, s), t, Some(power))?;
     let denominator = converted.pop().unwrap_or_else(Poly::one);
     Ok(Elimination {
-        angle: angle.clone(),
-        tangent,
+        variable: angle.clone(),
+        tangent: Some(tangent),
         univariate,
         numerators: lengths
             .iter()
@@ -145,6 +155,67 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
         dropped,
         degree_before,
     })
+}
+
+/// `k` lengths on `k` legs and no angle (a point on three distances): the legs' differences
+/// give all lengths but the last in it, and the pivot the univariate in the last.
+fn eliminate_lengths(
+    lengths: &[&Symbol],
+    all: &[AtomId],
+    constraints: &[&Poly],
+    actives: &[AtomId],
+) -> Result<Elimination, CasError> {
+    let (Some((last, others)), Some(&variable)) = (all.split_last(), lengths.last()) else {
+        return Err(unsupported("no unknown joint"));
+    };
+    if constraints.len() != lengths.len() {
+        return Err(unsupported(&format!(
+            "{} legs for {} unknown lengths and no angle, not as many",
+            constraints.len(),
+            lengths.len()
+        )));
+    }
+    let (pivot, linear) = linear_combinations(constraints, all)?;
+    let (denominator, numerators) = if others.is_empty() {
+        (Poly::one(), Vec::new())
+    } else {
+        cramer(&linear, others)?
+    };
+    let cleared = substituted(constraints[pivot], others, &numerators, &denominator)?;
+    let (univariate, dropped, degree_before) = without_content(&cleared, actives, *last)?;
+    Ok(Elimination {
+        variable: variable.clone(),
+        tangent: None,
+        univariate,
+        numerators: lengths[..lengths.len() - 1]
+            .iter()
+            .map(|s| (*s).clone())
+            .zip(numerators)
+            .collect(),
+        denominator,
+        dropped,
+        degree_before,
+    })
+}
+
+/// The univariate in `t` with its content in the actives dropped: its coefficients, the
+/// factor dropped and the degree before.
+fn without_content(
+    whole: &Poly,
+    actives: &[AtomId],
+    t: AtomId,
+) -> Result<(Vec<Poly>, Poly, usize), CasError> {
+    let degree_before = whole.degree(t) as usize;
+    let dropped = content_in(whole, actives, t)?;
+    let reduced = whole.div_exact(&dropped).ok_or_else(|| {
+        CasError::Unsupported("the content does not divide the univariate".into())
+    })?;
+    if reduced.degree(t) == 0 {
+        return Err(unsupported(
+            "the eliminated polynomial does not involve its unknown (the legs do not fix it)",
+        ));
+    }
+    Ok((reduced.coefficients_in(t), dropped, degree_before))
 }
 
 /// The pivot (a constraint with a quadratic part) and the others less their multiples of it,
