@@ -1,8 +1,7 @@
 //! The article's manipulator declared with bare `solve forward; solve inverse;`: the forward
 //! steps found by the algebra (Section 3 without its step list: 16 branches) and the inverse
 //! found on its chain as an arm's, against the declared solvers of `generated/models/hybrid.dh`
-//! on the same parameters, and round trips on a variant of other dimensions that no file
-//! here describes.
+//! on the same parameters, and round trips on other dimensions that no file here describes.
 
 use dh_runtime::nalgebra::Matrix4;
 use generated::hybrid::{Hybrid, HybridParams};
@@ -13,47 +12,6 @@ dh_macro::dh_chain! {
         convention: distal;
         columns: b, theta, a, alpha;
         parameters { L1 = 60, b2 = 40*sqrt(3), b3x = 20*sqrt(3), b3z = 60, h1 = 40, h2 = 30 }
-        joints { revolute theta1, theta2, theta3, theta4, theta5; prismatic L4; }
-        table {
-            0,  theta1, 0, -pi/2;
-            L1, theta2, 0, -pi/2;
-            0,  theta3, 0, 0;
-            frame F4l;
-            fixed: roty(-pi/3);
-            frame F4u;
-            0, theta4,  0,  pi/2;
-            0, theta5,  L4, 0;
-            0, -theta5, 0,  -pi/2;
-            0, -theta4, 0,  0;
-        }
-        points {
-            B2 in base = [b2, 0, 0];                       // Eq. 4
-            B3 in base = [b3x, 0, b3z];                    // Eq. 5
-            M2 in F4l = [0, 0, sqrt(3)*h1];                // Eq. 6
-            M3 in F4l = [3*h1/2, 0, sqrt(3)*h1/2];         // Eq. 7
-            M2u in F4u = [3*h1/2, 0, sqrt(3)*h1/2];        // Eq. 21 (M2 seen from frame 4_u)
-            M3u in F4u = [3*h1/2, 0, -sqrt(3)*h1/2];       // Eq. 22
-            H2 in end = [3*h2/2, 0, sqrt(3)*h2/2];         // Eq. 23
-            H3 in end = [3*h2/2, 0, -sqrt(3)*h2/2];        // Eq. 24
-        }
-        legs {
-            L2 = M2 - B2;      // Eq. 10
-            L3 = M3 - B3;      // Eq. 11
-            L5 = H2 - M2u;     // Eq. 27
-            L6 = H3 - M3u;     // Eq. 28
-        }
-        active { theta2, L2, L3, L4, L5, L6 }
-        solve forward;
-        solve inverse;
-        tool_point end_effector: [h2, 0, 0];
-    }
-}
-
-dh_macro::dh_chain! {
-    chain HybridVariant {
-        convention: distal;
-        columns: b, theta, a, alpha;
-        parameters { L1 = 55, b2 = 70, b3x = 30, b3z = 58, h1 = 37, h2 = 26 }
         joints { revolute theta1, theta2, theta3, theta4, theta5; prismatic L4; }
         table {
             0,  theta1, 0, -pi/2;
@@ -192,25 +150,33 @@ fn the_found_inverse_has_every_solution_of_the_declared_one() {
 
 #[test]
 fn a_variant_round_trips_through_its_found_solvers() {
-    let p = HybridVariantParams::default();
+    // other dimensions than the article's: a manipulator no file here describes
+    let p = HybridFoundParams {
+        L1: 55.0,
+        b2: 70.0,
+        b3x: 30.0,
+        b3z: 58.0,
+        h1: 37.0,
+        h2: 26.0,
+    };
     let mut rng = Rng(0xf0_0003);
     let (mut tried, mut missed) = (0, 0);
     for k in 0..1000 {
         let q = sample(&mut rng);
-        let active = HybridVariant::actives(&q, &p);
-        let modes = HybridVariant::forward(&active, &p);
+        let active = HybridFound::actives(&q, &p);
+        let modes = HybridFound::forward(&active, &p);
         let mut hit = false;
         for (_, s) in modes.solutions() {
             // every mode closes the legs to 1e-12, and its pose comes back through the inverse
-            let back = HybridVariant::actives(s, &p);
+            let back = HybridFound::actives(s, &p);
             assert!(
                 back.iter()
                     .zip(&active)
                     .all(|(b, a)| (b - a).abs() <= 1e-12 * (1.0 + a.abs()) * 10.0),
                 "sample {k}: {s:?} does not close"
             );
-            let t = HybridVariant::transform(s, &p);
-            let inv = HybridVariant::inverse(&t, &p);
+            let t = HybridFound::transform(s, &p);
+            let inv = HybridFound::inverse(&t, &p);
             assert!(
                 inv.solutions().any(|i| gap(&i.joints, s) < 1e-8),
                 "sample {k}: mode {s:?} not through the inverse"
@@ -218,7 +184,7 @@ fn a_variant_round_trips_through_its_found_solvers() {
             hit |= gap(s, &q) < 1e-9;
         }
         // the distance from a type A singularity: det J_p relative to its size at the start
-        if HybridVariant::det_jp(&q, &p).abs() > 1e-6 {
+        if HybridFound::det_jp(&q, &p).abs() > 1e-6 {
             tried += 1;
             missed += usize::from(!hit);
         }
