@@ -272,3 +272,51 @@ fn a_point_on_three_legs_eliminates_to_degree_two_in_one_length() {
         .iter()
         .all(|b| matches!(b, ForwardBranch::Infeasible { unknown: "z" })));
 }
+
+dh_macro::dh_chain! {
+    // the 3-RPR with Rust keywords for names, and a parameter named as the tangent would be
+    chain KeywordRpr {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { a2x = 10, tan_half_type = 3, a3x = 4, a3y = 9, b2x = 5, b3x = 2, b3y = 4 }
+        joints { prismatic x, y; revolute type; }
+        base: roty(pi/2);
+        table {
+            0,    x, 0, -pi/2;
+            pi/2, y, 0, -pi/2;
+            type,  0, 0, 0;
+        }
+        points {
+            A1 in base = [0, 0, 0];
+            A2 in base = [a2x, 0, 0];
+            A3 in base = [a3x, a3y, 0];
+            B1 in end = [0, 0, 0];
+            B2 in end = [b2x, 0, 0];
+            B3 in end = [b3x, b3y, 0];
+        }
+        legs { match = B1 - A1; r2 = B2 - A2; r3 = B3 - A3; }
+        active { match, r2, r3 }
+        solve forward;
+        solve inverse;
+    }
+}
+
+#[test]
+fn keywords_and_a_parameter_named_as_the_tangent_do_not_disturb_the_elimination() {
+    let (p, pk) = (RprParams::default(), KeywordRprParams::default());
+    let q = [4.0, 5.0, 0.3];
+    let active = Rpr::actives(&q, &p);
+    let a: Vec<[f64; 3]> = Rpr::forward(&active, &p)
+        .solutions()
+        .map(|(_, s)| *s)
+        .collect();
+    let b: Vec<[f64; 3]> = KeywordRpr::forward(&active, &pk)
+        .solutions()
+        .map(|(_, s)| *s)
+        .collect();
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!(gap(x, y) < 1e-12, "{x:?} against {y:?}");
+    }
+    assert!(KeywordRpr::FORWARD_ELIMINATION.contains("tan_half_type_ = tan(type/2)"));
+}
