@@ -79,7 +79,7 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
             .map(|(t, kind)| (Some(t), kind))
             .chain(at_infinity.then_some((None, RootKind::Uncertain)));
         let mut modes = [[0.0; J]; B];
-        for (t, kind) in candidates {
+        for (t, _) in candidates {
             let start = self.configuration(t, active, p);
             // the root's configuration usually closes the legs already; Newton where not
             let polished = if self.closes(&start, active, p, options.closure) {
@@ -89,13 +89,12 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
             };
             let q = match polished {
                 Ok(q) if self.closes(&q, active, p, options.closure) => q,
-                // Newton stops at a type A singularity; the root's own configuration may
-                // still close the legs there
-                _ if self.closes(&start, active, p, options.closure.sqrt()) => start,
+                // a tangent at infinity that is no mode
+                _ if t.is_none() => continue,
+                // a root whose configuration does not close the legs: at a multiple root
+                // (or one within rounding of another) two modes meet, a type A singularity
+                // where Newton's method stops; reported, not returned
                 _ => {
-                    if kind != RootKind::Simple || t.is_none() {
-                        continue;
-                    }
                     degenerate += 1;
                     continue;
                 }

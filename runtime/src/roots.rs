@@ -165,6 +165,12 @@ fn root_bound(c: &[f64], d: usize) -> f64 {
     2.0 * b
 }
 
+/// How far past Horner's bound for the evaluation `|p|` at a critical point still counts as
+/// zero: the coefficients carry the rounding of their own computation, which the bound does
+/// not see. A pair of complex roots this close to the real axis is reported as a multiple
+/// root, which it is within that rounding.
+const MULTIPLE_SLACK: f64 = 256.0;
+
 /// How closely the derivatives' roots are found (relative): they only bound the intervals
 /// the polynomial is monotone on, and its sign at them is all that is read.
 const CRITICAL_TOLERANCE: f64 = 1e-7;
@@ -240,7 +246,9 @@ pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
                     count += 1;
                 }
             } else if (fl < 0.0) != (fr < 0.0) && fr != 0.0 {
-                let tolerance = if j == 0 {
+                // the derivative's roots are where a double root is looked for: to full
+                // precision, as the roots themselves
+                let tolerance = if j <= 1 {
                     2.0 * f64::EPSILON
                 } else {
                     CRITICAL_TOLERANCE
@@ -252,7 +260,10 @@ pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
                     RootKind::Uncertain
                 };
                 count += 1;
-            } else if i > 0 && fl.abs() <= el && (count == 0 || level[count - 1] < left) {
+            } else if i > 0
+                && fl.abs() <= MULTIPLE_SLACK * el
+                && (count == 0 || level[count - 1] < left)
+            {
                 // touches zero at the critical point with no sign change beside it
                 let right_has_root = (fl < 0.0) != (fr < 0.0);
                 if !right_has_root {

@@ -320,3 +320,72 @@ fn keywords_and_a_parameter_named_as_the_tangent_do_not_disturb_the_elimination(
     }
     assert!(KeywordRpr::FORWARD_ELIMINATION.contains("tan_half_type_ = tan(type/2)"));
 }
+
+/// Near a type A singularity (two modes meeting: a double root of the univariate), at
+/// distances from 1e-2 to 1e-10 along the angle: no NaN, every solved mode closing the legs,
+/// the start found to 1e-6 down to 1e-6 from the set, and down to 1e-8 either found or
+/// reported as a degenerate branch (the modes within rounding of each other). Nearer, the
+/// rounding of the univariate's coefficients (about 1e-12 of their size) is more than the
+/// depth of the double root, and the pair may read as complex: infeasible branches.
+#[test]
+fn near_a_type_a_singularity_the_branches_stay_typed_and_the_start_comes_back() {
+    let p = RprParams::default();
+    let mut rng = Rng(0xe11a_0005);
+    let mut reported = Vec::new();
+    let mut crossings = 0;
+    while crossings < 20 {
+        let q0 = pose(&mut rng);
+        let det = |phi: f64| Rpr::det_jp(&[q0[0], q0[1], phi], &p);
+        // a sign change of det J_p along phi, bisected to the singular angle
+        let Some(k) = (0..64).find(|&k| {
+            let (a, b) = (-3.1 + 0.1 * k as f64, -3.0 + 0.1 * k as f64);
+            det(a).signum() != det(b).signum()
+        }) else {
+            continue;
+        };
+        let (mut a, mut b) = (-3.1 + 0.1 * k as f64, -3.0 + 0.1 * k as f64);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if det(m).signum() == det(a).signum() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        crossings += 1;
+        for e in 1..=10 {
+            let d = 10f64.powi(-e);
+            let q = [q0[0], q0[1], a + d];
+            let active = Rpr::actives(&q, &p);
+            let sols = Rpr::forward(&active, &p);
+            let mut nearest = f64::INFINITY;
+            for b in sols.iter() {
+                if let Some(s) = b.solved() {
+                    assert!(s.iter().all(|x| x.is_finite()));
+                    assert!(closes(s, &active, &p), "d = {d:e}: {s:?} does not close");
+                    nearest = nearest.min(gap(s, &q));
+                }
+            }
+            // nearer, the two modes are within rounding of each other: found, or reported as
+            // meeting (degenerate), never dropped
+            let meeting = sols
+                .iter()
+                .any(|b| matches!(b, ForwardBranch::Degenerate { unknown: "phi" }));
+            assert!(
+                nearest < 1e-6 || (e > 6 && meeting) || e > 8,
+                "d = {d:e}: nearest mode {nearest:e} from the start, {:?}",
+                sols.branches()
+            );
+            reported.push((d, nearest));
+        }
+    }
+    for e in [2, 4, 6, 8, 10] {
+        let d = 10f64.powi(-e);
+        let worst = reported
+            .iter()
+            .filter(|(x, _)| *x == d)
+            .map(|(_, n)| *n)
+            .fold(0.0f64, f64::max);
+        eprintln!("at {d:e} from the singular set: the start within {worst:e}");
+    }
+}
