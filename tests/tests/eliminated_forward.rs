@@ -3,6 +3,7 @@
 //! 3-RPR of Gosselin and Angeles on a virtual chain of its platform's pose
 //! (`generated/models/planar_3rpr.dh`): degree 6.
 
+use codegen::cas::{Atom, Q};
 use dh_runtime::{ForwardBranch, NearOptions};
 use tests::round_trip::Rng;
 
@@ -388,4 +389,128 @@ fn near_a_type_a_singularity_the_branches_stay_typed_and_the_start_comes_back() 
             .fold(0.0f64, f64::max);
         eprintln!("at {d:e} from the singular set: the start within {worst:e}");
     }
+}
+
+/// `p mod d` over the rationals (ascending coefficients, `d` with a nonzero leading one).
+fn remainder(p: &[Q], d: &[Q]) -> Vec<Q> {
+    let mut r = p.to_vec();
+    let lead = d.last().cloned().unwrap_or_else(|| Q::from(1));
+    while r.len() >= d.len() {
+        let top = r.last().cloned().unwrap_or_else(|| Q::from(0));
+        let shift = r.len() - d.len();
+        let factor = &top / &lead;
+        for (k, c) in d.iter().enumerate() {
+            r[shift + k] = &r[shift + k] - &(&factor * c);
+        }
+        r.pop();
+        while r.last().is_some_and(|c| *c == Q::from(0)) {
+            r.pop();
+        }
+    }
+    r
+}
+
+/// The number of distinct real roots of `p` (ascending, exact), by Sturm's theorem: the sign
+/// changes of the Sturm sequence at minus infinity less those at plus infinity.
+fn sturm_count(p: &[Q]) -> usize {
+    let derivative: Vec<Q> = p
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, c)| c * &Q::from(k as i64))
+        .collect();
+    let mut sequence = vec![p.to_vec(), derivative];
+    while sequence.last().is_some_and(|s| s.len() > 1) {
+        let n = sequence.len();
+        let r = remainder(&sequence[n - 2], &sequence[n - 1]);
+        if r.is_empty() {
+            break;
+        }
+        sequence.push(r.into_iter().map(|c| -c).collect());
+    }
+    let changes = |at_plus: bool| {
+        let signs: Vec<bool> = sequence
+            .iter()
+            .filter_map(|s| s.last().map(|lead| (lead.is_positive(), s.len() - 1)))
+            .map(|(positive, degree)| positive == (at_plus || degree % 2 == 0))
+            .collect();
+        signs.windows(2).filter(|w| w[0] != w[1]).count()
+    };
+    changes(false) - changes(true)
+}
+
+/// The count of real modes against an exact one: the build step's univariate itself,
+/// evaluated exactly at rational leg lengths (the parameters at their integer defaults), its
+/// distinct real roots counted by Sturm's theorem over the rationals.
+#[test]
+fn the_number_of_modes_is_the_exact_number_of_real_roots() {
+    let src = include_str!("../../generated/models/planar_3rpr.dh");
+    let decl = codegen::model::parse_declaration(src).unwrap();
+    let m = codegen::model::derive_mechanism(&decl.chains[0]).unwrap();
+    let e = m.elimination.as_ref().expect("eliminated");
+    assert_eq!(e.degree(), 6);
+    let p = RprParams::default();
+    let defaults: Vec<(String, Q)> = decl.chains[0]
+        .parameters
+        .iter()
+        .map(|q| {
+            (
+                q.symbol.name().to_string(),
+                Q::from(q.default.unwrap() as i64),
+            )
+        })
+        .collect();
+    let mut rng = Rng(0xe11a_0006);
+    let (mut agree, mut total, mut most) = (0, 0, 0);
+    for _ in 0..1000 {
+        let r: [i64; 3] = std::array::from_fn(|_| (rng.range(16.0, 192.0)) as i64);
+        let value = |name: &str| -> Q {
+            match name {
+                "r1" => Q::new(r[0].into(), 16.into()),
+                "r2" => Q::new(r[1].into(), 16.into()),
+                "r3" => Q::new(r[2].into(), 16.into()),
+                other => defaults.iter().find(|(n, _)| n == other).unwrap().1.clone(),
+            }
+        };
+        let exact: Vec<Q> = e
+            .univariate
+            .iter()
+            .map(|c| {
+                c.terms()
+                    .iter()
+                    .map(|(mono, q)| {
+                        mono.factors().iter().fold(q.clone(), |acc, (a, k)| {
+                            let Atom::Sym(s) = &*a.atom() else {
+                                panic!("a coefficient reads {:?}", a.to_expr())
+                            };
+                            (0..*k).fold(acc, |x, _| &x * &value(s.name()))
+                        })
+                    })
+                    .sum()
+            })
+            .collect();
+        let mut exact = exact;
+        while exact.last().is_some_and(|c| *c == Q::from(0)) {
+            exact.pop();
+        }
+        let want = sturm_count(&exact);
+        let active = r.map(|x| x as f64 / 16.0);
+        let sols = Rpr::forward(&active, &p);
+        let got = sols.solutions().count();
+        total += 1;
+        most = most.max(want);
+        if got == want {
+            agree += 1;
+        } else {
+            // only where two modes meet within rounding, and said so
+            assert!(
+                sols.iter()
+                    .any(|b| matches!(b, ForwardBranch::Degenerate { .. })),
+                "legs {active:?}: {got} modes, {want} real roots: {:?}",
+                sols.branches()
+            );
+        }
+    }
+    eprintln!("{agree} of {total} agree exactly; up to {most} real roots");
+    assert!(agree >= 999, "{agree} of {total}");
 }
