@@ -184,14 +184,34 @@ fn solve_all<const J: usize, const Q: usize, const S: usize>(
         status: filled(rows * b, crate::hybrid::ABSENT).map_err(too_many)?,
         deviation: filled(rows * b, f64::NAN).map_err(too_many)?,
     };
-    let g = inv.given.len();
+    // the driver's arrays are as large as its branch count: 8 where they fit, not 64
+    if b <= FEW_BRANCHES {
+        each_pose::<J, Q, S, FEW_BRANCHES>(&plan, (&loaded, &opts), inv, batch, &mut out)?;
+    } else {
+        each_pose::<J, Q, S, MAX_BRANCHES>(&plan, (&loaded, &opts), inv, batch, &mut out)?;
+    }
+    Ok(out)
+}
+
+/// The branch count of the driver's smaller instantiation (three two-root steps).
+const FEW_BRANCHES: usize = 8;
+
+/// The driver on every pose of the batch, `B` branches at a time, into `out`.
+fn each_pose<const J: usize, const Q: usize, const S: usize, const B: usize>(
+    plan: &ArmPlan<Loaded, J, Q, S>,
+    (loaded, opts): (&Loaded, &InverseOptions<J>),
+    inv: &LoadedInverse,
+    batch: &Batch,
+    out: &mut Solved,
+) -> Result<(), String> {
+    let (poses, b, g) = (batch.poses, inv.branches, inv.given.len());
     let mut given = [(0usize, 0.0f64); 7];
-    for i in 0..rows {
+    for i in 0..poses.len() / 16 {
         let t = Matrix4::from_row_slice(&poses[16 * i..16 * i + 16]);
         for (k, &j) in inv.given.iter().enumerate() {
             given[k] = (j, batch.given[i * g + k]);
         }
-        let solutions = plan.solve_given::<MAX_BRANCHES>(&t, &given[..g], &loaded, &opts);
+        let solutions = plan.solve_given::<B>(&t, &given[..g], loaded, opts);
         for (k, branch) in solutions.iter().enumerate().take(b) {
             if let InverseBranch::NotRigid(d) = branch {
                 return Err(format!("poses[{i}] is not a rigid transform: {d:?}"));
@@ -203,7 +223,7 @@ fn solve_all<const J: usize, const Q: usize, const S: usize>(
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Every branch of the inverse of each pose (rows of 16, row-major, checked finite), with
