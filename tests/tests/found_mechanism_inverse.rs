@@ -6,34 +6,9 @@
 use dh_runtime::nalgebra::Matrix4;
 use dh_runtime::{InverseBranch, InverseOptions};
 
-dh_macro::dh_chain! {
-    // a planar 3-RPR (Gosselin and Angeles): the platform's pose as x, y (prismatic, along the
-    // base's x and y) and its turn phi about z; three legs of actuated length from base
-    // anchors to platform anchors
-    chain Planar3Rpr {
-        convention: distal;
-        columns: theta, d, a, alpha;
-        parameters { a2x = 10, a3x = 4, a3y = 9, b2x = 5, b3x = 2, b3y = 4 }
-        joints { prismatic x, y; revolute phi; }
-        base: roty(pi/2);
-        table {
-            0,    x, 0, -pi/2;
-            pi/2, y, 0, -pi/2;
-            phi,  0, 0, 0;
-        }
-        points {
-            A1 in base = [0, 0, 0];
-            A2 in base = [a2x, 0, 0];
-            A3 in base = [a3x, a3y, 0];
-            B1 in end = [0, 0, 0];
-            B2 in end = [b2x, 0, 0];
-            B3 in end = [b3x, b3y, 0];
-        }
-        legs { r1 = B1 - A1; r2 = B2 - A2; r3 = B3 - A3; }
-        active { r1, r2, r3 }
-        solve inverse;
-    }
-}
+// a planar 3-RPR (Gosselin and Angeles) on a virtual chain of its platform's pose, from
+// `generated/models/planar_3rpr.dh`
+use generated::planar_3rpr::{Planar3Rpr, Planar3RprParams};
 
 dh_macro::dh_chain! {
     // a general 6-6 Gough-Stewart platform: the platform's position (three prismatic joints
