@@ -3,6 +3,7 @@
 //! and `forward` / `forward_with` with the `ForwardKinematics` impl.
 
 use super::dag::Dag;
+use super::items::forward_api;
 use super::rust::{function, lit, string_literal, Function, Shape};
 use crate::cas::{display, CasError, Poly};
 use crate::model::{Elimination, Mechanism};
@@ -60,40 +61,7 @@ pub fn eliminated_forward(
             Shape::Array(degree + 1),
         ),
     );
-    // the back-substitution over the tangent, then the actives
-    let mut inputs = vec![in_symbol.clone()];
-    inputs.extend(m.active.iter().cloned());
-    let outputs: Vec<Poly> = (chain.joints.iter())
-        .map(|j| {
-            if *j == e.variable {
-                e.denominator.clone()
-            } else {
-                (e.numerators.iter())
-                    .find(|(s, _)| s == j)
-                    .map_or_else(Poly::zero, |(_, p)| p.clone())
-            }
-        })
-        .collect();
-    let (back_dag, back_nodes) = Dag::of_polys(&inputs, outputs.iter())?;
-    ops.push((
-        "forward_back_substitution".into(),
-        back_dag.ops(&back_nodes),
-    ));
-    let back_doc = format!(
-        "At `q = [{tangent}, actives...]`: each unknown length's numerator `N({tangent})` at \
-         its joint's place and their common denominator `D({tangent})` at `{x}`'s (zero at \
-         the actives that are joints)."
-    );
-    let back = function(
-        &back_dag,
-        &Function::new(
-            (inputs.len(), &params),
-            "forward_back_substitution",
-            &back_doc,
-            &back_nodes,
-            Shape::Array(n),
-        ),
-    );
+    let back = back_substitution(m, e, &params, ops)?;
     let joint_of: Vec<TokenStream> = (m.active.iter())
         .map(|a| match chain.joints.iter().position(|j| j == a) {
             Some(k) => quote!(Some(#k)),
@@ -116,12 +84,22 @@ pub fn eliminated_forward(
             .collect::<Vec<_>>()
             .join(", ")
     ));
-    let forward_doc = string_literal(&format!(
+    let forward_doc = format!(
         "Every assembly mode for the actives: {degree} branches, the solved first (in \
          increasing order of {of}), each polished by Newton's method and closing the \
          legs to `ForwardOptions::closure`; then one per missing mode, infeasible (a pair of \
          complex roots) or degenerate (two modes meeting at a type A singularity)."
-    ));
+    );
+    let (forward_methods, forward_trait) = forward_api(
+        (&name, &params),
+        [n, m.active.len(), degree],
+        (
+            &forward_doc,
+            quote! {
+                /// [`Self::forward`] with the closure tolerance and joint limits.
+            },
+        ),
+    );
     Ok(quote! {
         impl #name {
             /// How the forward kinematics was eliminated.
@@ -153,26 +131,58 @@ pub fn eliminated_forward(
                 Self::forward_back_substitution(&q, p)
             }
 
-            #[doc = #forward_doc]
-            pub fn forward(active: &[f64; #al], p: &#params) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
-                Self::FORWARD_PLAN.solve(active, p, &::dh_runtime::ForwardOptions::default())
-            }
-
-            /// [`Self::forward`] with the closure tolerance and joint limits.
-            pub fn forward_with(
-                active: &[f64; #al],
-                p: &#params,
-                options: &::dh_runtime::ForwardOptions<#nl>,
-            ) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
-                Self::FORWARD_PLAN.solve(active, p, options)
-            }
+            #forward_methods
         }
 
-        impl ::dh_runtime::ForwardKinematics<#nl, #al> for #name {
-            type Solutions = ::dh_runtime::ForwardSolutions<#nl, #bl>;
-            fn forward(active: &[f64; #al], p: &#params) -> Self::Solutions {
-                #name::forward(active, p)
-            }
-        }
+        #forward_trait
     })
+}
+
+/// `forward_back_substitution`: at `[root, actives...]`, each other unknown's numerator at its
+/// joint's place and the common denominator at the variable's.
+fn back_substitution(
+    m: &Mechanism,
+    e: &Elimination,
+    params: &proc_macro2::Ident,
+    ops: &mut Vec<(String, usize)>,
+) -> Result<TokenStream, CasError> {
+    let chain = &m.chain;
+    let n = chain.joints.len();
+    let x = e.variable.name();
+    let in_symbol = e.tangent.as_ref().unwrap_or(&e.variable);
+    let tangent = in_symbol.name();
+    let mut inputs = vec![in_symbol.clone()];
+    inputs.extend(m.active.iter().cloned());
+    let outputs: Vec<Poly> = (chain.joints.iter())
+        .map(|j| {
+            if *j == e.variable {
+                e.denominator.clone()
+            } else {
+                (e.numerators.iter())
+                    .find(|(s, _)| s == j)
+                    .map_or_else(Poly::zero, |(_, p)| p.clone())
+            }
+        })
+        .collect();
+    let (back_dag, back_nodes) = Dag::of_polys(&inputs, outputs.iter())?;
+    ops.push((
+        "forward_back_substitution".into(),
+        back_dag.ops(&back_nodes),
+    ));
+    let back_doc = format!(
+        "At `q = [{tangent}, actives...]`: each unknown length's numerator `N({tangent})` at \
+         its joint's place and their common denominator `D({tangent})` at `{x}`'s (zero at \
+         the actives that are joints)."
+    );
+    let back = function(
+        &back_dag,
+        &Function::new(
+            (inputs.len(), params),
+            "forward_back_substitution",
+            &back_doc,
+            &back_nodes,
+            Shape::Array(n),
+        ),
+    );
+    Ok(back)
 }

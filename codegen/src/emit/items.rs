@@ -196,3 +196,40 @@ impl InverseApi<'_> {
         }
     }
 }
+
+/// `forward` (with the default options) and `forward_with` over `Self::FORWARD_PLAN`, whose
+/// `solve` both drivers share, and the `dh_runtime::ForwardKinematics` impl after the type's
+/// `impl` block: `(methods, trait impl)`. `[n, a, b]`: joints, actives, branches; `with`
+/// is `forward_with`'s doc comment as tokens.
+pub(super) fn forward_api(
+    (name, params): (&Ident, &Ident),
+    [n, a, b]: [usize; 3],
+    (doc, with): (&str, TokenStream),
+) -> (TokenStream, TokenStream) {
+    let (nl, al, bl): (Literal, Literal, Literal) = (lit(n), lit(a), lit(b));
+    let doc = string_literal(doc);
+    let methods = quote! {
+        #[doc = #doc]
+        pub fn forward(active: &[f64; #al], p: &#params) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
+            Self::FORWARD_PLAN.solve(active, p, &::dh_runtime::ForwardOptions::default())
+        }
+
+        #with
+        pub fn forward_with(
+            active: &[f64; #al],
+            p: &#params,
+            options: &::dh_runtime::ForwardOptions<#nl>,
+        ) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
+            Self::FORWARD_PLAN.solve(active, p, options)
+        }
+    };
+    let trait_impl = quote! {
+        impl ::dh_runtime::ForwardKinematics<#nl, #al> for #name {
+            type Solutions = ::dh_runtime::ForwardSolutions<#nl, #bl>;
+            fn forward(active: &[f64; #al], p: &#params) -> Self::Solutions {
+                #name::forward(active, p)
+            }
+        }
+    };
+    (methods, trait_impl)
+}

@@ -4,8 +4,8 @@
 
 use super::chain::{build, check, jacobian_nodes};
 use super::dag::{Dag, NodeId};
-use super::items::{Emitted, InverseApi, Solver};
-use super::rust::{function, lit, string_literal, to_literals, Function, Shape};
+use super::items::{forward_api, Emitted, InverseApi, Solver};
+use super::rust::{function, lit, to_literals, Function, Shape};
 use crate::cas::{CasError, Poly, Symbol};
 use crate::model::{Inverse, InverseStep, Mechanism, SerialChain, TWIST_ROWS};
 use proc_macro2::TokenStream;
@@ -330,7 +330,16 @@ fn forward_solver(
         },
         1usize << s
     );
-    let doc_forward = string_literal(&doc_forward);
+    let (forward_methods, forward_trait) = forward_api(
+        (&name, &params),
+        [n, m.active.len(), 1usize << s],
+        (
+            &doc_forward,
+            quote! {
+                /// [`Self::forward`] with tolerances and joint limits.
+            },
+        ),
+    );
     // steps the algebra found (`solve forward;`) say which constraints they combine
     let found_text = chain.decl.forward.is_empty().then(|| {
         let texts: Vec<String> = (m.forward.iter())
@@ -372,19 +381,7 @@ fn forward_solver(
                     actives: Self::actives,
                 };
 
-            #[doc = #doc_forward]
-            pub fn forward(active: &[f64; #al], p: &#params) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
-                Self::FORWARD_PLAN.solve(active, p, &::dh_runtime::ForwardOptions::default())
-            }
-
-            /// [`Self::forward`] with tolerances and joint limits.
-            pub fn forward_with(
-                active: &[f64; #al],
-                p: &#params,
-                options: &::dh_runtime::ForwardOptions<#nl>,
-            ) -> ::dh_runtime::ForwardSolutions<#nl, #bl> {
-                Self::FORWARD_PLAN.solve(active, p, options)
-            }
+            #forward_methods
 
             /// [`Self::forward`] and the end pose of every solved branch, grouped into the
             /// distinct poses.
@@ -417,12 +414,7 @@ fn forward_solver(
             }
         }
 
-        impl ::dh_runtime::ForwardKinematics<#nl, #al> for #name {
-            type Solutions = ::dh_runtime::ForwardSolutions<#nl, #bl>;
-            fn forward(active: &[f64; #al], p: &#params) -> Self::Solutions {
-                #name::forward(active, p)
-            }
-        }
+        #forward_trait
     })
 }
 
