@@ -53,7 +53,10 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         p: &P,
         options: &ForwardOptions<J>,
     ) -> ForwardSolutions<J, B> {
-        let name = self.joints[self.variable];
+        const {
+            assert!(N >= 2, "a univariate of degree at least 1");
+        };
+        let name = self.joints.get(self.variable).copied().unwrap_or("");
         let mut branches = [ForwardBranch::Infeasible { unknown: name }; B];
         if active.iter().any(|a| !a.is_finite()) {
             branches.fill(ForwardBranch::NotFinite { unknown: name });
@@ -131,7 +134,7 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         // at infinity: the limit of N(t) / D(t), read far out on the tangent
         let at = t.unwrap_or(1e8);
         let parts = (self.back)(at, active, p);
-        let d = parts[self.variable];
+        let d = parts.get(self.variable).copied().unwrap_or(f64::NAN);
         let mut q = [0.0; J];
         for j in 0..J {
             q[j] = if j != self.variable {
