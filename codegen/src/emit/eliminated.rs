@@ -3,7 +3,7 @@
 //! and `forward` / `forward_with` with the `ForwardKinematics` impl.
 
 use super::dag::Dag;
-use super::items::forward_api;
+use super::items::{forward_api, joint_of};
 use super::rust::{function, lit, string_literal, Function, Shape};
 use crate::cas::{display, CasError, Poly};
 use crate::model::{Elimination, Mechanism};
@@ -30,8 +30,7 @@ pub fn eliminated_forward(
     let (dag, nodes) = Dag::of_polys(&m.active, e.univariate.iter())?;
     ops.push(("forward_univariate".into(), dag.ops(&nodes)));
     let x = e.variable.name();
-    let in_symbol = e.tangent.as_ref().unwrap_or(&e.variable);
-    let tangent = in_symbol.name();
+    let tangent = e.in_symbol().name();
     let of = if is_tangent {
         format!("`{tangent} = tan({x} / 2)`")
     } else {
@@ -62,12 +61,7 @@ pub fn eliminated_forward(
         ),
     );
     let back = back_substitution(m, e, &params, ops)?;
-    let joint_of: Vec<TokenStream> = (m.active.iter())
-        .map(|a| match chain.joints.iter().position(|j| j == a) {
-            Some(k) => quote!(Some(#k)),
-            None => quote!(None),
-        })
-        .collect();
+    let joint_of = joint_of(m);
     let al = lit(m.active.len());
     let text = string_literal(&format!(
         "{x} from the real roots of a polynomial of degree {degree} in {} (eliminated: the \
@@ -149,9 +143,8 @@ fn back_substitution(
     let chain = &m.chain;
     let n = chain.joints.len();
     let x = e.variable.name();
-    let in_symbol = e.tangent.as_ref().unwrap_or(&e.variable);
-    let tangent = in_symbol.name();
-    let mut inputs = vec![in_symbol.clone()];
+    let tangent = e.in_symbol().name();
+    let mut inputs = vec![e.in_symbol().clone()];
     inputs.extend(m.active.iter().cloned());
     let outputs: Vec<Poly> = (chain.joints.iter())
         .map(|j| {

@@ -3,6 +3,7 @@
 
 use super::dag::{Dag, NodeId};
 use super::rust::{lit, string_literal};
+use crate::model::Mechanism;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -232,4 +233,15 @@ pub(super) fn forward_api(
         }
     };
     (methods, trait_impl)
+}
+
+/// The chain joint each active is (`Some(index)`), or `None` for a leg's length, as the
+/// entries of a `JOINT_OF` array.
+pub(super) fn joint_of(m: &Mechanism) -> Vec<TokenStream> {
+    (m.active.iter())
+        .map(|a| match m.chain.joints.iter().position(|j| j == a) {
+            Some(k) => quote!(Some(#k)),
+            None => quote!(None),
+        })
+        .collect()
 }

@@ -4,7 +4,7 @@
 
 use super::chain::{build, check, jacobian_nodes};
 use super::dag::{Dag, NodeId};
-use super::items::{forward_api, Emitted, InverseApi, Solver};
+use super::items::{forward_api, joint_of, Emitted, InverseApi, Solver};
 use super::rust::{function, lit, to_literals, Function, Shape};
 use crate::cas::{CasError, Poly, Symbol};
 use crate::model::{Inverse, InverseStep, Mechanism, SerialChain, TWIST_ROWS};
@@ -123,7 +123,7 @@ pub fn emit_mechanism_solvers(
     let rows_l = lit(rows);
     let task = to_literals(&task);
     // tracking needs a square `J_p`: as many actives as joints
-    let near = near_items(m, &active_index);
+    let near = near_items(m);
     let tokens = quote! {
         impl #name {
             /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` that `js` keeps.
@@ -206,19 +206,13 @@ pub fn emit_mechanism_solvers(
 }
 
 /// `forward_near` and `forward_near_with` for a mechanism with as many actives as joints
-/// (tracking needs a square `J_p`); `active_index` is each active's index in the known values.
-fn near_items(m: &Mechanism, active_index: &[usize]) -> Option<TokenStream> {
+/// (tracking needs a square `J_p`).
+fn near_items(m: &Mechanism) -> Option<TokenStream> {
     let chain = &m.chain;
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let (nl, al) = (lit(chain.joints.len()), lit(m.active.len()));
-    let joint_of: Vec<TokenStream> = active_index
-        .iter()
-        .map(|&k| match k < chain.joints.len() {
-            true => quote!(Some(#k)),
-            false => quote!(None),
-        })
-        .collect();
+    let joint_of = joint_of(m);
     (m.active.len() == chain.joints.len()).then(|| {
         quote! {
             impl #name {

@@ -48,6 +48,12 @@ impl Elimination {
     pub fn degree(&self) -> usize {
         self.univariate.len().saturating_sub(1)
     }
+
+    /// The symbol the univariate and the back-substitution are in: the tangent, or the
+    /// length itself.
+    pub fn in_symbol(&self) -> &Symbol {
+        self.tangent.as_ref().unwrap_or(&self.variable)
+    }
 }
 
 fn unsupported(why: &str) -> CasError {
@@ -92,7 +98,7 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
         .map(|a| AtomId::of(Atom::Sym(a.clone())))
         .collect();
     match angles[..] {
-        [angle] => eliminate_with_angle(m, angle, &lengths, &constraints, &actives),
+        [angle] => eliminate_with_angle(m, angle, (&lengths, &all_lengths), &constraints, &actives),
         [] => eliminate_lengths(&lengths, &all_lengths, &constraints, &actives),
         _ => Err(unsupported(&format!(
             "{} unknown angles, not one or none",
@@ -106,7 +112,7 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
 fn eliminate_with_angle(
     m: &Loops,
     angle: &Symbol,
-    lengths: &[&Symbol],
+    (lengths, length_atoms): (&[&Symbol], &[AtomId]),
     constraints: &[&Poly],
     actives: &[AtomId],
 ) -> Result<Elimination, CasError> {
@@ -117,13 +123,9 @@ fn eliminate_with_angle(
             lengths.len()
         )));
     }
-    let length_atoms: Vec<AtomId> = lengths
-        .iter()
-        .map(|s| AtomId::of(Atom::Sym((*s).clone())))
-        .collect();
-    let (pivot, linear) = linear_combinations(constraints, &length_atoms)?;
-    let (denominator, numerators) = cramer(&linear, &length_atoms)?;
-    let cleared = substituted(constraints[pivot], &length_atoms, &numerators, &denominator)?;
+    let (pivot, linear) = linear_combinations(constraints, length_atoms)?;
+    let (denominator, numerators) = cramer(&linear, length_atoms)?;
+    let cleared = substituted(constraints[pivot], length_atoms, &numerators, &denominator)?;
     let tangent = tangent_symbol(m, angle);
     let t = AtomId::of(Atom::Sym(tangent.clone()));
     let (c, s) = (
@@ -226,7 +228,7 @@ fn linear_combinations(
 ) -> Result<(usize, Vec<Poly>), CasError> {
     let quadratic: Vec<Poly> = constraints
         .iter()
-        .map(|f| part_of_degree(f, lengths, 2))
+        .map(|f| quadratic_part(f, lengths))
         .collect::<Result<_, _>>()?;
     let Some(pivot) = quadratic.iter().position(|q| !q.is_zero()) else {
         return Err(unsupported("no leg is quadratic in the lengths"));
@@ -262,15 +264,15 @@ fn linear_combinations(
     Ok((pivot, linear))
 }
 
-/// The terms of `f` of total degree `d` in the lengths, or an error past degree two.
-fn part_of_degree(f: &Poly, lengths: &[AtomId], d: u32) -> Result<Poly, CasError> {
+/// The terms of `f` of total degree two in the lengths, or an error past degree two.
+fn quadratic_part(f: &Poly, lengths: &[AtomId]) -> Result<Poly, CasError> {
     let mut out = Vec::new();
     for (m, q) in f.terms() {
         let e: u32 = lengths.iter().map(|a| m.degree(*a)).sum();
         if e > 2 {
             return Err(unsupported("a leg is of degree above two in the lengths"));
         }
-        if e == d {
+        if e == 2 {
             out.push((m.clone(), q.clone()));
         }
     }
@@ -303,7 +305,7 @@ fn cramer(linear: &[Poly], lengths: &[AtomId]) -> Result<(Poly, Vec<Poly>), CasE
         }
         b.push(rest.neg());
     }
-    let matrix = Matrix::new(k, k, a.clone())?;
+    let matrix = Matrix::new(k, k, a)?;
     let d = matrix.det()?;
     if d.is_zero() {
         return Err(unsupported(
@@ -316,7 +318,7 @@ fn cramer(linear: &[Poly], lengths: &[AtomId]) -> Result<(Poly, Vec<Poly>), CasE
             if c == col {
                 b[r].clone()
             } else {
-                a[r * k + c].clone()
+                matrix.get(r, c).clone()
             }
         });
         numerators.push(replaced.det()?);
@@ -324,46 +326,54 @@ fn cramer(linear: &[Poly], lengths: &[AtomId]) -> Result<(Poly, Vec<Poly>), CasE
     Ok((d, numerators))
 }
 
-/// `D^2 f(N / D)` for a constraint `f` of degree two in the lengths.
+/// `D^2 f(N / D)` for a constraint `f` of degree two in the lengths: each of its parts in
+/// the lengths, `c x^i y^j`, as `c N_x^i N_y^j D^(2 - i - j)`.
 fn substituted(
     f: &Poly,
     lengths: &[AtomId],
     numerators: &[Poly],
     denominator: &Poly,
 ) -> Result<Poly, CasError> {
-    let mut powers: FxHashMap<(usize, u32), Poly> = FxHashMap::default();
-    let mut power = |k: usize, e: u32, base: &Poly| -> Result<Poly, CasError> {
-        if let Some(p) = powers.get(&(k, e)) {
-            return Ok(p.clone());
-        }
-        let p = base.pow(e)?;
-        powers.insert((k, e), p.clone());
-        Ok(p)
-    };
     let mut out = Poly::zero();
-    for (m, q) in f.terms() {
-        let mut value = Poly::term(
-            Mono(
-                m.factors()
-                    .iter()
-                    .copied()
-                    .filter(|(a, _)| !lengths.contains(a))
-                    .collect(),
-            ),
-            q.clone(),
-        );
+    for (mono, coefficient) in grouped(f, lengths) {
+        let mut value = coefficient;
         let mut total = 0;
-        for (k, (x, n)) in lengths.iter().zip(numerators).enumerate() {
-            let e = m.degree(*x);
+        for (x, n) in lengths.iter().zip(numerators) {
+            let e = mono.degree(*x);
             if e > 0 {
-                value = value.try_mul(&power(k, e, n)?)?;
+                value = value.try_mul(&n.pow(e)?)?;
                 total += e;
             }
         }
-        value = value.try_mul(&power(lengths.len(), 2 - total, denominator)?)?;
+        value = value.try_mul(&denominator.pow(2 - total)?)?;
         out = out.add(&value);
     }
     Ok(out)
+}
+
+/// `p` as a sum of monomials in `vars` times polynomials free of them: each such monomial
+/// with its coefficient, in the monomials' order.
+fn grouped(p: &Poly, vars: &[AtomId]) -> Vec<(Mono, Poly)> {
+    type Terms = Vec<(Mono, Q)>;
+    let mut groups: FxHashMap<Vec<(AtomId, u32)>, Terms> = FxHashMap::default();
+    for (m, q) in p.terms() {
+        let (inside, outside): (Vec<_>, Vec<_>) = m
+            .factors()
+            .iter()
+            .copied()
+            .partition(|(a, _)| vars.contains(a));
+        groups
+            .entry(inside)
+            .or_default()
+            .push((Mono(outside.into_iter().collect()), q.clone()));
+    }
+    let mut out: Vec<(Vec<(AtomId, u32)>, Poly)> = (groups.into_iter())
+        .map(|(key, terms)| (key, Poly::from_terms(terms)))
+        .collect();
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out.into_iter()
+        .map(|(key, c)| (Mono(key.into_iter().collect()), c))
+        .collect()
 }
 
 /// The largest `deg_cos + deg_sin` of a term.
@@ -405,24 +415,9 @@ fn half_angle(
     let (minus_k, plus_k, two_t_k) = (powers(&minus)?, powers(&plus)?, powers(&two_t)?);
     let mut out = Vec::with_capacity(polys.len());
     for p in polys {
-        // group the terms by their powers of cos and sin
-        let mut groups: FxHashMap<(u32, u32), Vec<(Mono, Q)>> = FxHashMap::default();
-        for (m, q) in p.terms() {
-            let (ec, es) = (m.degree(c), m.degree(s));
-            let rest = Mono(
-                m.factors()
-                    .iter()
-                    .copied()
-                    .filter(|(a, _)| *a != c && *a != s)
-                    .collect(),
-            );
-            groups.entry((ec, es)).or_default().push((rest, q.clone()));
-        }
-        let mut keys: Vec<(u32, u32)> = groups.keys().copied().collect();
-        keys.sort_unstable();
         let mut sum = Poly::zero();
-        for (ec, es) in keys {
-            let coefficient = Poly::from_terms(groups.remove(&(ec, es)).unwrap_or_default());
+        for (mono, coefficient) in grouped(p, &[c, s]) {
+            let (ec, es) = (mono.degree(c), mono.degree(s));
             let rest = n.checked_sub(ec + es).ok_or_else(|| {
                 CasError::Unsupported("a trigonometric degree above the power".into())
             })?;
@@ -445,21 +440,8 @@ fn half_angle(
 /// factor involves `t` (its leading coefficient divides theirs, so its degree in `t` survives
 /// the specialisation). Else the gcd is taken in all its variables.
 fn content_in(p: &Poly, vars: &[AtomId], t: AtomId) -> Result<Poly, CasError> {
-    type Terms = Vec<(Mono, Q)>;
-    let mut groups: FxHashMap<Vec<(AtomId, u32)>, Terms> = FxHashMap::default();
-    for (m, q) in p.terms() {
-        let (inside, outside): (Vec<_>, Vec<_>) = m
-            .factors()
-            .iter()
-            .copied()
-            .partition(|(a, _)| vars.contains(a));
-        groups
-            .entry(inside)
-            .or_default()
-            .push((Mono(outside.into_iter().collect()), q.clone()));
-    }
     // the smallest first: a gcd with a short polynomial is cheap, and usually already 1
-    let mut parts: Vec<Poly> = groups.into_values().map(Poly::from_terms).collect();
+    let mut parts: Vec<Poly> = grouped(p, vars).into_iter().map(|(_, c)| c).collect();
     parts.sort_by(|a, b| {
         (a.len(), a.terms())
             .partial_cmp(&(b.len(), b.terms()))

@@ -384,13 +384,13 @@ fn found_forward_steps(
     let mut known: Vec<Symbol> = active.to_vec();
     let unknowns: Vec<Symbol> = (decl.joints.iter())
         .map(|j| j.symbol.clone())
-        .filter(|j| !active.contains(j) && j.kind() == crate::cas::SymbolKind::Revolute)
+        .filter(|j| !active.contains(j))
         .collect();
     // every joint no active is must be an angle (a step solves `a cos x + b sin x + c = 0`)
-    let active_joints = (decl.joints.iter())
-        .filter(|j| active.contains(&j.symbol))
-        .count();
-    if unknowns.len() + active_joints != decl.joints.len() {
+    if unknowns
+        .iter()
+        .any(|j| j.kind() != crate::cas::SymbolKind::Revolute)
+    {
         return None;
     }
     let mut steps = Vec::new();

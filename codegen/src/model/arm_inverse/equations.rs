@@ -79,16 +79,21 @@ fn rigid_inverse(m: &Matrix, what: &str) -> Result<Matrix, CasError> {
 ///     t((M E)^-1) = R(E)^T t(M^-1) + t(E^-1),
 /// products of a long polynomial with an element's short entries, where squaring `t(M E)`
 /// multiplies two long ones. The same polynomials: every element's inverse is exact.
-fn squared_lengths(elems: &[Matrix], inverses: &[Matrix]) -> Vec<Vec<Poly>> {
+///
+/// With them, `t((E_i ... E_{j-1})^-1)` at `[i][j]`, which the recurrence computes on the way.
+fn squared_lengths(elems: &[Matrix], inverses: &[Matrix]) -> (Vec<Vec<Poly>>, Vec<Vec<[Poly; 3]>>) {
     let n = elems.len();
     let column =
         |m: &Matrix, c: usize| -> [Poly; 3] { std::array::from_fn(|r| m.get(r, c).clone()) };
     let dot = |a: &[Poly; 3], b: &[Poly; 3]| Poly::dot(a.iter().zip(b));
+    let zero = || -> [Poly; 3] { std::array::from_fn(|_| Poly::zero()) };
     let mut out = Vec::with_capacity(n + 1);
+    let mut backs = Vec::with_capacity(n + 1);
     for i in 0..=n {
         let mut row = vec![Poly::zero(); n + 1];
+        let mut back_row = vec![zero(); n + 1];
         // t(M^-1) for M = E_i ... E_{j-1}
-        let mut back: [Poly; 3] = std::array::from_fn(|_| Poly::zero());
+        let mut back: [Poly; 3] = zero();
         for j in i..n {
             let (e, inv) = (&elems[j], &inverses[j]);
             let t_e = column(e, 3);
@@ -99,10 +104,12 @@ fn squared_lengths(elems: &[Matrix], inverses: &[Matrix]) -> Vec<Vec<Poly>> {
             back = std::array::from_fn(|r| {
                 Poly::dot((0..3).map(|c| (inv.get(r, c), &back[c]))).add(&t_inv[r])
             });
+            back_row[j + 1] = back.clone();
         }
         out.push(row);
+        backs.push(back_row);
     }
-    out
+    (out, backs)
 }
 
 /// Names for the pose symbols that no joint or parameter uses.
@@ -168,7 +175,7 @@ pub(super) fn equations(
     //     |t(X)|^2 = |t|^2 + 2 (P^T t) . v + |v|^2:
     // the pose enters linearly, where squaring t(X) term by term would carry `v^T P^T P v`
     // (every product of two rotation entries) into the equation and its coefficients
-    let squares = squared_lengths(elems, &inverses);
+    let (squares, inverse_translations_of_runs) = squared_lengths(elems, &inverses);
     let pose_t = translation(&t);
     let pose_square = dot(&pose_t, &pose_t);
     // P^T t: the pose's translation in the end frame
@@ -186,15 +193,11 @@ pub(super) fn equations(
             .add(&dot(&pose_back, &v).scale(&int(2)))
             .add(&squares[m][n]);
     }
-    // R = E_m ... E_{n-1} for each start m, and M^-1 = E_{m-1}^-1 ... E_k^-1 for each run
+    // R = E_m ... E_{n-1} for each start m
     let runs = if inverse_translations { n + 1 } else { 0 };
     let mut rights = vec![Matrix::identity(4); runs];
-    let mut inverse_runs = vec![vec![Matrix::identity(4); runs]; runs];
     for m in (0..runs.saturating_sub(1)).rev() {
         rights[m] = elems[m].mul(&rights[m + 1])?;
-        for end in m + 1..=n {
-            inverse_runs[m][end] = inverses[end - 1].mul(&inverse_runs[m][end - 1])?;
-        }
     }
     // P^T (t(L) - t): the pose's inverse applied to a point
     let pose_rotation_back = |point: &[Poly; 3]| -> [Poly; 3] {
@@ -216,6 +219,12 @@ pub(super) fn equations(
         }
         let left_t = translation(&left);
         let left_square = &squares[0][k];
+        // P^T (t(L) - t), for the translations of the inverses
+        let left_back = if inverse_translations {
+            pose_rotation_back(&left_t)
+        } else {
+            std::array::from_fn(|_| Poly::zero())
+        };
         let mut middle = Matrix::identity(4);
         for m in k + 1..=n {
             middle = middle.mul(&elems[m - 1])?;
@@ -245,56 +254,41 @@ pub(super) fn equations(
             for r in 0..3 {
                 for c in 0..4 {
                     let poly = lhs.get(r, c).sub(middle.get(r, c));
-                    if !poly.is_zero() {
-                        out.push(Equation {
-                            poly,
-                            source: Source {
-                                split: split.clone(),
-                                entry: Entry::At(r + 1, c + 1),
-                            },
-                            length_scaled: c == 3,
-                            joints: 0,
-                        });
-                    }
+                    push(&mut out, poly, (&split, Entry::At(r + 1, c + 1)), c == 3);
                 }
             }
             let lhs_square = right_squares[m]
                 .sub(&dot(&translation(&t_right[m]), &left_t).scale(&int(2)))
                 .add(left_square);
             let poly = lhs_square.sub(&squares[k][m]);
-            if !poly.is_zero() {
-                out.push(Equation {
-                    poly,
-                    source: Source {
-                        split: split.clone(),
-                        entry: Entry::SquaredLength,
-                    },
-                    length_scaled: true,
-                    joints: 0,
-                });
-            }
+            push(&mut out, poly, (&split, Entry::SquaredLength), true);
             if !inverse_translations {
                 continue;
             }
-            let inverse_side = inverse_translation(&rights[m], &pose_rotation_back(&left_t));
-            let middle_inverse = translation(&inverse_runs[k][m]);
-            for (r, (side, mid)) in inverse_side.iter().zip(&middle_inverse).enumerate() {
-                let poly = side.sub(mid);
-                if !poly.is_zero() {
-                    out.push(Equation {
-                        poly,
-                        source: Source {
-                            split: split.clone(),
-                            entry: Entry::InverseTranslation(r + 1),
-                        },
-                        length_scaled: true,
-                        joints: 0,
-                    });
-                }
+            let inverse_side = inverse_translation(&rights[m], &left_back);
+            let middle_inverse = &inverse_translations_of_runs[k][m];
+            for (r, (side, mid)) in inverse_side.iter().zip(middle_inverse).enumerate() {
+                let entry = Entry::InverseTranslation(r + 1);
+                push(&mut out, side.sub(mid), (&split, entry), true);
             }
         }
     }
     Ok(out)
+}
+
+/// `poly = 0` from `split`'s `entry`, unless `poly` is zero identically.
+fn push(out: &mut Vec<Equation>, poly: Poly, (split, entry): (&Rc<str>, Entry), scaled: bool) {
+    if !poly.is_zero() {
+        out.push(Equation {
+            poly,
+            source: Source {
+                split: split.clone(),
+                entry,
+            },
+            length_scaled: scaled,
+            joints: 0,
+        });
+    }
 }
 
 /// The translation of `R T^-1 L` from `R` and `w = P^T (t(L) - t)`, the pose's inverse
@@ -376,7 +370,8 @@ fn yaw_sign(fk: &Matrix) -> Result<i64, CasError> {
 mod tests {
     use super::*;
 
-    /// The recurrence gives the squared length of every run of elements, computed directly,
+    /// The recurrence gives the squared length of every run of elements and the translation
+    /// of its inverse, computed directly,
     /// on an arm with offsets, a constant twist that is no multiple of `pi/12` and a prismatic
     /// joint.
     #[test]
@@ -400,7 +395,7 @@ mod tests {
             .iter()
             .map(|e| rigid_inverse(e, "element").unwrap())
             .collect();
-        let squares = squared_lengths(&elems, &inverses);
+        let (squares, backs) = squared_lengths(&elems, &inverses);
         for (i, row) in squares.iter().enumerate() {
             let mut run = Matrix::identity(4);
             assert!(row[i].is_zero());
@@ -409,6 +404,11 @@ mod tests {
                 let t: Vec<&Poly> = (0..3).map(|r| run.get(r, 3)).collect();
                 let direct = Poly::dot(t.iter().copied().zip(t.iter().copied()));
                 assert_eq!(row[j + 1], direct, "elements {i}..{j}");
+                // and the translation of the run's inverse, -R^T t
+                for (c, back) in backs[i][j + 1].iter().enumerate() {
+                    let direct = Poly::dot((0..3).map(|r| (run.get(r, c), run.get(r, 3)))).neg();
+                    assert_eq!(*back, direct, "the inverse of elements {i}..{j}, row {c}");
+                }
             }
         }
     }
