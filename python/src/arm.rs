@@ -238,8 +238,8 @@ pub fn solve(
     let g = inv.given.len();
     if batch.given.len() != batch.poses.len() / 16 * g {
         return Err(format!(
-            "{} values given for {} poses and {g} given joints",
-            batch.given.len(),
+            "`given` has {} rows for {} poses",
+            batch.given.len() / g.max(1),
             batch.poses.len() / 16
         ));
     }

@@ -245,13 +245,6 @@ impl Chain {
                 )))
             }
         };
-        if given.len() != m.len() / 16 * g {
-            return Err(PyValueError::new_err(format!(
-                "`given` has {} rows for {} poses",
-                given.len() / g.max(1),
-                m.len() / 16
-            )));
-        }
         let batch = arm::Batch { poses: m, given };
         let p = self.params(&params)?;
         let options = arm::Options {

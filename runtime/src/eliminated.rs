@@ -6,7 +6,7 @@
 
 use crate::forward::{ForwardBranch, ForwardOptions, ForwardSolutions};
 use crate::near::{NearError, NearSolution};
-use crate::roots::{real_roots, RootKind};
+use crate::roots::real_roots;
 
 /// Newton's method from a configuration to actives: the generated `forward_near`.
 pub type PolishFn<P, const J: usize> =
@@ -77,12 +77,9 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         let at_infinity = self.tangent && c[N - 1].abs() <= AT_INFINITY * largest;
         let mut found = 0;
         let mut degenerate = 0;
-        let candidates = roots
-            .iter()
-            .map(|(t, kind)| (Some(t), kind))
-            .chain(at_infinity.then_some((None, RootKind::Uncertain)));
+        let candidates = (roots.iter().map(|(t, _)| Some(t))).chain(at_infinity.then_some(None));
         let mut modes = [[0.0; J]; B];
-        for (t, _) in candidates {
+        for t in candidates {
             let start = self.configuration(t, active, p);
             // the root's configuration usually closes the legs already; Newton where not
             let polished = if self.closes(&start, active, p, options.closure) {
@@ -112,18 +109,16 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
                 found += 1;
             }
         }
-        let mut k = 0;
-        for q in &modes[..found] {
-            branches[k] = match out_of_range(q, options) {
-                Some((j, value)) => ForwardBranch::OutOfRange {
+        for (branch, q) in branches.iter_mut().zip(&modes[..found]) {
+            *branch = match (0..J).find(|&j| options.outside_limits(j, q[j])) {
+                Some(j) => ForwardBranch::OutOfRange {
                     unknown: self.joints[j],
-                    value,
+                    value: q[j],
                 },
                 None => ForwardBranch::Solved(*q),
             };
-            k += 1;
         }
-        for b in branches.iter_mut().skip(k).take(degenerate) {
+        for b in branches.iter_mut().skip(found).take(degenerate) {
             *b = ForwardBranch::Degenerate { unknown: name };
         }
         ForwardSolutions::from_branches(branches)
@@ -173,11 +168,4 @@ fn same<const J: usize>(a: &[f64; J], b: &[f64; J]) -> bool {
     a.iter()
         .zip(b)
         .all(|(x, y)| (x - y).abs() <= SAME_MODE * (1.0 + x.abs()))
-}
-
-fn out_of_range<const J: usize>(q: &[f64; J], options: &ForwardOptions<J>) -> Option<(usize, f64)> {
-    let limits = options.limits.as_ref()?;
-    (0..J)
-        .find(|&j| !(limits[j].0..=limits[j].1).contains(&q[j]))
-        .map(|j| (j, q[j]))
 }

@@ -151,6 +151,14 @@ pub struct ForwardOptions<const J: usize> {
     pub limits: Option<[(f64, f64); J]>,
 }
 
+impl<const J: usize> ForwardOptions<J> {
+    /// Whether `value` of joint `joint` is outside its limits (never without limits).
+    pub(crate) fn outside_limits(&self, joint: usize, value: f64) -> bool {
+        let range = self.limits.as_ref().and_then(|l| l.get(joint));
+        range.is_some_and(|(lo, hi)| !(*lo..=*hi).contains(&value))
+    }
+}
+
 impl<const J: usize> Default for ForwardOptions<J> {
     fn default() -> Self {
         ForwardOptions {
@@ -297,11 +305,12 @@ impl<P: 'static, const J: usize, const K: usize, const S: usize, const A: usize>
         unknown: usize,
         value: f64,
     ) -> Option<ForwardBranch<J>> {
-        let (lo, hi) = options.limits?.get(unknown).copied()?;
-        (!(lo..=hi).contains(&value)).then_some(ForwardBranch::OutOfRange {
-            unknown: self.known[unknown],
-            value,
-        })
+        options
+            .outside_limits(unknown, value)
+            .then_some(ForwardBranch::OutOfRange {
+                unknown: self.known[unknown],
+                value,
+            })
     }
 
     /// Every branch for the actives (`B` must be `2^S`). Inlined into the generated caller,

@@ -103,15 +103,14 @@ fn bracketed(
     if fx == 0.0 {
         return x;
     }
-    if (fx < 0.0) == rising {
-        lo = x;
-    } else {
-        hi = x;
-    }
-    let (f_lo, f_hi) = (eval(c, d, lo), eval(c, d, hi));
     // the bracket's ends' values, for a false-position step where Newton's leaves it; the
     // end kept twice running has its value halved (Illinois), so both ends move
     let (mut flo, mut fhi) = (f_lo, f_hi);
+    if (fx < 0.0) == rising {
+        (lo, flo) = (x, fx);
+    } else {
+        (hi, fhi) = (x, fx);
+    }
     let mut kept = 0i8;
     for _ in 0..200 {
         let slope = if d > 0 { eval(dc, d - 1, x) } else { 0.0 };
