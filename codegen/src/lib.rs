@@ -168,6 +168,10 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
     let derived = model::derive_chain(chain)?;
     let code = emit::emit_chain(&derived)?;
     out.extend(code.tokens);
+    if !chain.rods.is_empty() {
+        let m = model::derive_limb_mechanism(derived.clone())?;
+        out.extend(emit::emit_limb_mechanism(&m)?.tokens);
+    }
     let mechanism = if chain.legs.is_empty() {
         None
     } else {

@@ -128,3 +128,8 @@ pub mod palletizer {
 pub mod five_axis {
     include!(concat!(env!("OUT_DIR"), "/five_axis.rs"));
 }
+
+/// From `models/delta.dh`: the Delta robot (Clavel), declared as limbs and rods.
+pub mod delta {
+    include!(concat!(env!("OUT_DIR"), "/delta.rs"));
+}

@@ -7,6 +7,7 @@
 use crate::forward::{ForwardBranch, ForwardOptions, ForwardSolutions};
 use crate::near::{NearError, NearSolution};
 use crate::roots::real_roots;
+use crate::traits::Mechanism;
 
 /// Newton's method from a configuration to actives: the generated `forward_near`.
 pub type PolishFn<P, const J: usize> =
@@ -27,12 +28,31 @@ pub struct EliminatedForward<P: 'static, const J: usize, const N: usize> {
     /// At a root `t`: each other length's numerator `N(t)` at its joint's place, the common
     /// denominator `D(t)` at the variable's; the actives that are joints are taken as given.
     pub back: fn(f64, &[f64; J], &P) -> [f64; J],
-    /// The chain joint each active is (`None`: a leg's length).
+    /// The chain joint each active is (`None`: a leg's length or a limb's joint).
     pub joint_of: [Option<usize>; J],
+    /// Whether each active is a leg's length, which no mode has negative.
+    pub lengths: [bool; J],
     /// Newton's method from a configuration to the actives (the generated `forward_near`).
     pub polish: PolishFn<P, J>,
-    /// The actives of a configuration.
-    pub actives: fn(&[f64; J], &P) -> [f64; J],
+    /// Whether a configuration closes the loops for the actives to a relative tolerance: its
+    /// actives are the given ones ([`actives_close`]), or its rods close.
+    pub closes: fn(&[f64; J], &[f64; J], &P, f64) -> bool,
+}
+
+/// Whether the actives of configuration `q` are `active` to `closure` (relative): the
+/// closure test of a mechanism whose actives follow from its joints.
+pub fn actives_close<M: Mechanism<J, J>, const J: usize>(
+    q: &[f64; J],
+    active: &[f64; J],
+    p: &M::Params,
+    closure: f64,
+) -> bool {
+    let back = M::actives(q, p);
+    q.iter().all(|x| x.is_finite())
+        && back
+            .iter()
+            .zip(active)
+            .all(|(b, a)| (b - a).abs() <= closure * (1.0 + a.abs()))
 }
 
 /// Below this times the largest coefficient, the leading one counts as zero: for an angle,
@@ -63,7 +83,7 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
             return ForwardSolutions::from_branches(branches);
         }
         // a leg's length is not negative: no mode reaches one
-        let negative_leg = (self.joint_of.iter().zip(active)).any(|(j, a)| j.is_none() && *a < 0.0);
+        let negative_leg = (self.lengths.iter().zip(active)).any(|(l, a)| *l && *a < 0.0);
         if negative_leg {
             return ForwardSolutions::from_branches(branches);
         }
@@ -153,14 +173,9 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         q
     }
 
-    /// Whether the configuration's actives are `active` to `closure` (relative).
+    /// Whether the configuration closes the loops for `active` to `closure` (relative).
     fn closes(&self, q: &[f64; J], active: &[f64; J], p: &P, closure: f64) -> bool {
-        let back = (self.actives)(q, p);
-        q.iter().all(|x| x.is_finite())
-            && back
-                .iter()
-                .zip(active)
-                .all(|(b, a)| (b - a).abs() <= closure * (1.0 + a.abs()))
+        q.iter().all(|x| x.is_finite()) && (self.closes)(q, active, p, closure)
     }
 }
 

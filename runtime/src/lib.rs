@@ -25,6 +25,7 @@ pub mod forward;
 pub mod found;
 pub mod inverse;
 pub mod lanes;
+pub mod limbs;
 pub mod manipulability;
 pub mod near;
 pub mod rigid;
@@ -43,6 +44,7 @@ pub use forward::{
 pub use found::FoundInverse;
 pub use inverse::{InversePlan, InverseStep, PoseCheck};
 pub use lanes::{Lanes, TransformLanesFn};
+pub use limbs::{LimbInverse, RodLoops};
 pub use manipulability::manipulability;
 pub use nalgebra;
 pub use near::{forward_near, NearError, NearOptions, NearSolution};

@@ -111,7 +111,11 @@ fn residual<const A: usize>(actives: &[f64; A], target: &[f64; A]) -> f64 {
 /// Solves the leading `n x n` block of `a x = b` in place (`x` into `b`) by Gaussian elimination with partial pivoting,
 /// and returns the smallest pivot over the largest (0 for a singular `a`).
 #[allow(clippy::needless_range_loop)] // a matrix's rows and columns by index read clearest
-fn solve_in_place<const J: usize>(a: &mut [[f64; J]; J], b: &mut [f64; J], n: usize) -> f64 {
+pub(crate) fn solve_in_place<const J: usize>(
+    a: &mut [[f64; J]; J],
+    b: &mut [f64; J],
+    n: usize,
+) -> f64 {
     let (mut small, mut large) = (f64::INFINITY, 0.0f64);
     for k in 0..n {
         let pivot = (k..n).fold(k, |m, i| if a[i][k].abs() > a[m][k].abs() { i } else { m });

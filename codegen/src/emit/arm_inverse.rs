@@ -61,8 +61,18 @@ pub fn emit_arm_inverse(
     let task = task_tokens(&inv.task);
     // a mechanism's inverse (its pose determines its chain's joints): the chain's, then the
     // actives of each solution; its options are the actives'
-    let mechanism = !chain.decl.legs.is_empty();
+    let mechanism = !chain.decl.legs.is_empty() || !chain.decl.rods.is_empty();
     let actives = chain.decl.active.len();
+    // a mechanism of limbs: two roots for each active limb joint on each chain branch
+    let limb_actives = (chain.decl.active.iter())
+        .filter(|a| !chain.joints.contains(&a.value))
+        .count();
+    let chain_branches = branches;
+    let branches = if chain.decl.rods.is_empty() {
+        branches
+    } else {
+        branches << limb_actives
+    };
     // declared joint limits (a URDF's) are the inverse's by default
     let defaults = if chain.decl.limits.is_some() && !mechanism {
         quote!(::dh_runtime::InverseOptions {
@@ -101,7 +111,28 @@ pub fn emit_arm_inverse(
             task: #task,
         }
     };
-    let plan = if mechanism {
+    let plan = if !chain.decl.rods.is_empty() {
+        let al = lit(actives);
+        let joint_of = super::items::joint_of(
+            &chain.joints,
+            &(chain.decl.active.iter().map(|a| a.value.clone())).collect::<Vec<_>>(),
+        );
+        let cl = lit(chain_branches);
+        quote! {
+            /// The derived inverse as data for `dh_runtime`'s driver: the chain's joints from
+            /// the pose, then each active limb joint from its rod (two roots each).
+            #[allow(clippy::type_complexity)]
+            pub const INVERSE_PLAN: &'static ::dh_runtime::LimbInverse<#params, #nl, #ql, #sl, #al, #cl> =
+                &::dh_runtime::LimbInverse {
+                    arm: #arm_plan,
+                    steps: Self::active_steps,
+                    joint_of: [#(#joint_of),*],
+                    active: Self::ACTIVE,
+                };
+            /// The chain's branches, each giving `2^k` branches for the `k` active limb joints.
+            pub const INVERSE_CHAIN_BRANCHES: usize = #cl;
+        }
+    } else if mechanism {
         let al = lit(actives);
         quote! {
             /// The derived inverse as data for `dh_runtime`'s driver: the chain's joints from

@@ -5,18 +5,30 @@
 use super::dag::Dag;
 use super::items::{forward_api, joint_of};
 use super::rust::{function, lit, string_literal, Function, Shape};
-use crate::cas::{display, CasError, Poly};
-use crate::model::{Elimination, Mechanism};
+use crate::cas::{display, CasError, Poly, Symbol};
+use crate::model::{Elimination, SerialChain};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
+/// What the eliminated forward kinematics is written for: a mechanism of legs or of limbs.
+pub struct EliminationSite<'a> {
+    /// The reference chain, whose joints the forward kinematics gives.
+    pub chain: &'a SerialChain,
+    /// The actives, in order.
+    pub active: &'a [Symbol],
+    /// The plan's closure test (a path to a function of `(q, active, p, closure)`).
+    pub closes: TokenStream,
+    /// Whether the type implements `dh_runtime::Mechanism`, so `ForwardKinematics` too.
+    pub mechanism_trait: bool,
+}
+
 /// The items of the eliminated forward kinematics, with the op counts of its two functions.
 pub fn eliminated_forward(
-    m: &Mechanism,
+    m: &EliminationSite,
     e: &Elimination,
     ops: &mut Vec<(String, usize)>,
 ) -> Result<TokenStream, CasError> {
-    let chain = &m.chain;
+    let chain = m.chain;
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let n = chain.joints.len();
@@ -27,7 +39,7 @@ pub fn eliminated_forward(
         .unwrap_or(0);
     let is_tangent = e.tangent.is_some();
     // the univariate over the actives
-    let (dag, nodes) = Dag::of_polys(&m.active, e.univariate.iter())?;
+    let (dag, nodes) = Dag::of_polys(m.active, e.univariate.iter())?;
     ops.push(("forward_univariate".into(), dag.ops(&nodes)));
     let x = e.variable.name();
     let tangent = e.in_symbol().name();
@@ -61,7 +73,10 @@ pub fn eliminated_forward(
         ),
     );
     let back = back_substitution(m, e, &params, ops)?;
-    let joint_of = joint_of(m);
+    let joint_of = joint_of(&chain.joints, m.active);
+    // the actives that are legs' lengths: neither a chain joint nor an angle
+    let lengths = (m.active.iter())
+        .map(|a| !chain.joints.contains(a) && a.kind() != crate::cas::SymbolKind::Revolute);
     let al = lit(m.active.len());
     let text = string_literal(&format!(
         "{x} from the real roots of a polynomial of degree {degree} in {} (eliminated: the \
@@ -94,6 +109,12 @@ pub fn eliminated_forward(
             },
         ),
     );
+    let closes = &m.closes;
+    let forward_trait = if m.mechanism_trait {
+        forward_trait
+    } else {
+        TokenStream::new()
+    };
     Ok(quote! {
         impl #name {
             /// How the forward kinematics was eliminated.
@@ -113,8 +134,9 @@ pub fn eliminated_forward(
                     univariate: Self::forward_univariate,
                     back: Self::forward_back_at,
                     joint_of: [#(#joint_of),*],
+                    lengths: [#(#lengths),*],
                     polish: Self::forward_near,
-                    actives: Self::actives,
+                    closes: #closes,
                 };
 
             /// [`Self::forward_back_substitution`] at a tangent and the actives.
@@ -135,12 +157,12 @@ pub fn eliminated_forward(
 /// `forward_back_substitution`: at `[root, actives...]`, each other unknown's numerator at its
 /// joint's place and the common denominator at the variable's.
 fn back_substitution(
-    m: &Mechanism,
+    m: &EliminationSite,
     e: &Elimination,
     params: &proc_macro2::Ident,
     ops: &mut Vec<(String, usize)>,
 ) -> Result<TokenStream, CasError> {
-    let chain = &m.chain;
+    let chain = m.chain;
     let n = chain.joints.len();
     let x = e.variable.name();
     let tangent = e.in_symbol().name();

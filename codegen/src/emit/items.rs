@@ -3,7 +3,7 @@
 
 use super::dag::{Dag, NodeId};
 use super::rust::{lit, string_literal};
-use crate::model::Mechanism;
+use crate::cas::Symbol;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -201,7 +201,8 @@ impl InverseApi<'_> {
 /// `forward` (with the default options) and `forward_with` over `Self::FORWARD_PLAN`, whose
 /// `solve` both drivers share, and the `dh_runtime::ForwardKinematics` impl after the type's
 /// `impl` block: `(methods, trait impl)`. `[n, a, b]`: joints, actives, branches; `with`
-/// is `forward_with`'s doc comment as tokens.
+/// is `forward_with`'s doc comment as tokens. The trait impl is empty for a type that is no
+/// `dh_runtime::Mechanism` (a mechanism of limbs: its actives do not follow from its joints).
 pub(super) fn forward_api(
     (name, params): (&Ident, &Ident),
     [n, a, b]: [usize; 3],
@@ -237,9 +238,9 @@ pub(super) fn forward_api(
 
 /// The chain joint each active is (`Some(index)`), or `None` for a leg's length, as the
 /// entries of a `JOINT_OF` array.
-pub(super) fn joint_of(m: &Mechanism) -> Vec<TokenStream> {
-    (m.active.iter())
-        .map(|a| match m.chain.joints.iter().position(|j| j == a) {
+pub(super) fn joint_of(joints: &[Symbol], active: &[Symbol]) -> Vec<TokenStream> {
+    (active.iter())
+        .map(|a| match joints.iter().position(|j| j == a) {
             Some(k) => quote!(Some(#k)),
             None => quote!(None),
         })

@@ -159,12 +159,12 @@ fn point_items(
 
 /// The determinants as factor lists: the singularity factors in both notations, the joints
 /// each involves, their multiplicities in `det J_p` and `det J_s`, the constants and the types.
-fn determinant_items(
-    m: &Mechanism,
+pub(super) fn determinant_items(
+    joints: &[Symbol],
+    [det_jp, det_js, det_d]: [&crate::cas::Factorization; 3],
     sing: &[crate::model::Singularity],
 ) -> Result<TokenStream, CasError> {
-    let chain = &m.chain;
-    let n = chain.joints.len();
+    let n = joints.len();
     let multiplicity = |f: &crate::cas::Factorization, x: &crate::cas::Poly| {
         f.factors
             .iter()
@@ -194,19 +194,19 @@ fn determinant_items(
     let sing_joints: Vec<TokenStream> = sing
         .iter()
         .map(|s| {
-            let row = chain.joints.iter().map(|j| s.factor.involves(j));
+            let row = joints.iter().map(|j| s.factor.involves(j));
             quote!([#(#row),*])
         })
         .collect();
     let mult_jp: Vec<u32> = sing
         .iter()
-        .map(|s| multiplicity(&m.det_jp, &s.factor))
+        .map(|s| multiplicity(det_jp, &s.factor))
         .collect();
     let mult_js: Vec<u32> = sing
         .iter()
-        .map(|s| multiplicity(&m.det_js, &s.factor))
+        .map(|s| multiplicity(det_js, &s.factor))
         .collect();
-    let (const_jp, const_js) = (constant(&m.det_jp)?, constant(&m.det_js)?);
+    let (const_jp, const_js) = (constant(det_jp)?, constant(det_js)?);
     let texts: Vec<String> = sing
         .iter()
         .map(|s| formula("f", &s.factor).map(|f| f.text))
@@ -239,15 +239,15 @@ fn determinant_items(
             parts.join(" ")
         })
     };
-    let (djp_t, djp_l) = (product(&m.det_jp, false)?, product(&m.det_jp, true)?);
-    let (djs_t, djs_l) = (product(&m.det_js, false)?, product(&m.det_js, true)?);
+    let (djp_t, djp_l) = (product(det_jp, false)?, product(det_jp, true)?);
+    let (djs_t, djs_l) = (product(det_js, false)?, product(det_js, true)?);
     let kinds: Vec<char> = sing.iter().map(|s| s.kind).collect();
     let k = Literal::usize_unsuffixed(sing.len());
     let involves: Vec<String> = sing
         .iter()
         .map(|s| super::chain::involved(&s.factor))
         .collect();
-    let proved = m.det_jp.proved && m.det_js.proved && m.det_d.proved;
+    let proved = det_jp.proved && det_js.proved && det_d.proved;
     let involves = to_literals(&involves);
     let djp_t = string_literal(&djp_t);
     let djp_l = string_literal(&djp_l);
@@ -347,7 +347,7 @@ pub fn emit_mechanism(m: &Mechanism) -> Result<Emitted<Vec<Program>>, CasError> 
     } = &tables;
     let stn = Literal::usize_unsuffixed(step_text.len());
 
-    let det_consts = determinant_items(m, &sing)?;
+    let det_consts = determinant_items(&chain.joints, [&m.det_jp, &m.det_js, &m.det_d], &sing)?;
     let texts = FormulaTexts::new(m)?;
     let FormulaTexts {
         jp_text,

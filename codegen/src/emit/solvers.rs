@@ -114,7 +114,16 @@ pub fn emit_mechanism_solvers(
         .collect();
 
     let forward = if let Some(e) = m.elimination.as_ref().filter(|_| m.forward.is_empty()) {
-        super::eliminated::eliminated_forward(m, e, &mut ops)?
+        super::eliminated::eliminated_forward(
+            &super::eliminated::EliminationSite {
+                chain,
+                active: &m.active,
+                closes: quote!(::dh_runtime::eliminated::actives_close::<Self, #nl>),
+                mechanism_trait: true,
+            },
+            e,
+            &mut ops,
+        )?
     } else if m.forward.is_empty() {
         TokenStream::new()
     } else {
@@ -212,7 +221,7 @@ fn near_items(m: &Mechanism) -> Option<TokenStream> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let (nl, al) = (lit(chain.joints.len()), lit(m.active.len()));
-    let joint_of = joint_of(m);
+    let joint_of = joint_of(&m.chain.joints, &m.active);
     (m.active.len() == chain.joints.len()).then(|| {
         quote! {
             impl #name {

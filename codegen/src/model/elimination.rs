@@ -92,10 +92,15 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
         .map(|s| AtomId::of(Atom::Sym((*s).clone())))
         .collect();
     let constraints: Vec<&Poly> = m.legs.iter().map(|(_, c)| *c).collect();
-    let actives: Vec<AtomId> = m
-        .active
-        .iter()
-        .map(|a| AtomId::of(Atom::Sym(a.clone())))
+    // an active angle enters through its cosine and sine
+    let actives: Vec<AtomId> = (m.active.iter())
+        .flat_map(|a| match a.kind() {
+            SymbolKind::Revolute => vec![
+                AtomId::of(Atom::Cos(a.clone())),
+                AtomId::of(Atom::Sin(a.clone())),
+            ],
+            _ => vec![AtomId::of(Atom::Sym(a.clone()))],
+        })
         .collect();
     match angles[..] {
         [angle] => eliminate_with_angle(m, angle, (&lengths, &all_lengths), &constraints, &actives),
@@ -449,7 +454,10 @@ fn content_in(p: &Poly, vars: &[AtomId], t: AtomId) -> Result<Poly, CasError> {
     });
     let mut at_point = Poly::zero();
     for part in &parts {
-        let special = at_a_point(part, t);
+        // a radical has no rational value that keeps `r^2 = p`: no proof at a point
+        let Some(special) = at_a_point(part, t) else {
+            break;
+        };
         if special.degree(t) != part.degree(t) {
             break;
         }
@@ -476,16 +484,38 @@ fn content_in(p: &Poly, vars: &[AtomId], t: AtomId) -> Result<Poly, CasError> {
     })
 }
 
-/// `p` with every atom but `t` replaced by a fixed rational (`(7 k + 3) / 11` for the `k`-th
-/// in order): a point of the parameters chosen once, so the result is deterministic.
-fn at_a_point(p: &Poly, t: AtomId) -> Poly {
+/// `p` with every atom but `t` replaced by a fixed rational (`u = (7 k + 3) / 11` for the
+/// `k`-th in order; a cosine and sine of one angle by the point `((1 - u^2), 2 u) / (1 + u^2)`
+/// of the unit circle, so that `s^2 = 1 - c^2` still holds): a point of the parameters chosen
+/// once, so the result is deterministic. `None` where `p` holds a radical.
+fn at_a_point(p: &Poly, t: AtomId) -> Option<Poly> {
     let mut atoms: Vec<AtomId> = p.atoms().into_iter().filter(|a| *a != t).collect();
     atoms.sort();
+    let u = |k: usize| Q::from(7 * k as i64 + 3) / Q::from(11);
+    let mut values: Vec<(AtomId, Q)> = Vec::with_capacity(atoms.len());
+    for (k, &a) in atoms.iter().enumerate() {
+        let value = match &*a.atom() {
+            Atom::Radical(_) => return None,
+            Atom::Cos(x) | Atom::Sin(x) => {
+                // the angle's place among the atoms: its cosine's, for both
+                let cos = AtomId::of(Atom::Cos(x.clone()));
+                let k = atoms.iter().position(|b| *b == cos).unwrap_or(k);
+                let (u, one) = (u(k), Q::from(1));
+                let w = &one + &(&u * &u);
+                if matches!(&*a.atom(), Atom::Cos(_)) {
+                    &(&one - &(&u * &u)) / &w
+                } else {
+                    &(&Q::from(2) * &u) / &w
+                }
+            }
+            _ => u(k),
+        };
+        values.push((a, value));
+    }
     let value = |a: AtomId| {
-        let k = atoms.iter().position(|b| *b == a).unwrap_or(0) as i64;
-        Q::from(7 * k + 3) / Q::from(11)
+        (values.iter().find(|(b, _)| *b == a)).map_or_else(|| Q::from(0), |(_, v)| v.clone())
     };
-    Poly::from_terms(p.terms().iter().map(|(m, q)| {
+    Some(Poly::from_terms(p.terms().iter().map(|(m, q)| {
         let mut c = q.clone();
         for &(a, e) in m.factors() {
             if a != t {
@@ -495,7 +525,7 @@ fn at_a_point(p: &Poly, t: AtomId) -> Poly {
             }
         }
         (Mono::atom(t, m.degree(t)), c)
-    }))
+    })))
 }
 
 /// A name for the tangent that no joint, parameter or leg of the mechanism has.

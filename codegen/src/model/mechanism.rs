@@ -306,7 +306,11 @@ fn finish(
 
 /// The task rows: declared, or the rows of the twist that do not vanish identically; as many as
 /// there are joints, so that `J_s` is square.
-fn task_rows(decl: &ChainDecl, twist: &Matrix, n: usize) -> Result<Vec<usize>, CasError> {
+pub(super) fn task_rows(
+    decl: &ChainDecl,
+    twist: &Matrix,
+    n: usize,
+) -> Result<Vec<usize>, CasError> {
     let rows: Vec<usize> = match &decl.task {
         Some(t) => t.iter().map(|r| r.value).collect(),
         None => super::task::nonvanishing_rows(twist),
@@ -493,33 +497,41 @@ impl Mechanism {
     /// Every factor of the three determinants with its singularity type, the leg lengths
     /// included.
     pub fn singularities(&self) -> Vec<Singularity> {
-        let mut out: Vec<Singularity> = Vec::new();
-        let mut add = |f: &Poly, kind: char| {
-            // Constants (numbers, radicals) never vanish.
-            let constant = f.atoms().iter().all(|a| {
-                matches!(
-                    *a.atom(),
-                    crate::cas::Atom::Radical(_) | crate::cas::Atom::Pi
-                )
-            });
-            if constant {
-                return;
-            }
-            match out.iter_mut().find(|s| s.factor == *f) {
-                Some(s) if s.kind != kind => s.kind = 'C',
-                Some(_) => {}
-                None => out.push(Singularity {
-                    factor: f.clone(),
-                    kind,
-                }),
-            }
-        };
-        for (f, _) in &self.det_jp.factors {
-            add(f, 'A');
-        }
-        for (f, _) in self.det_js.factors.iter().chain(&self.det_d.factors) {
-            add(f, 'B');
-        }
-        out
+        typed_singularities(&self.det_jp, &[&self.det_js, &self.det_d])
     }
+}
+
+/// Every factor of `det J_p` (type `A`) and of the determinants of type `B`, a factor of both
+/// being `C`; constants (numbers, radicals) left out, as they never vanish.
+pub(super) fn typed_singularities(
+    det_jp: &Factorization,
+    type_b: &[&Factorization],
+) -> Vec<Singularity> {
+    let mut out: Vec<Singularity> = Vec::new();
+    let mut add = |f: &Poly, kind: char| {
+        let constant = f.atoms().iter().all(|a| {
+            matches!(
+                *a.atom(),
+                crate::cas::Atom::Radical(_) | crate::cas::Atom::Pi
+            )
+        });
+        if constant {
+            return;
+        }
+        match out.iter_mut().find(|s| s.factor == *f) {
+            Some(s) if s.kind != kind => s.kind = 'C',
+            Some(_) => {}
+            None => out.push(Singularity {
+                factor: f.clone(),
+                kind,
+            }),
+        }
+    };
+    for (f, _) in &det_jp.factors {
+        add(f, 'A');
+    }
+    for (f, _) in type_b.iter().flat_map(|d| &d.factors) {
+        add(f, 'B');
+    }
+    out
 }

@@ -7,6 +7,7 @@ mod decl;
 mod elements;
 mod elimination;
 mod inverse;
+mod limbs;
 mod mechanism;
 mod task;
 
@@ -18,11 +19,13 @@ pub use decl::limits;
 pub use decl::{
     parse_declaration, parse_declaration_with, read_regular_file, read_relative_to, ChainDecl,
     Column, DeclError, Declaration, FileLoader, Folder, InverseSource, InverseStepDecl, Joint,
-    Param, Row, Spanned, UrdfOrigin, DET_ROW_NAMES, MAX_FILE, TASK_DIRECTION, TWIST_ROWS,
+    LimbDecl, Param, RodDecl, Row, Spanned, UrdfOrigin, DET_ROW_NAMES, MAX_FILE, TASK_DIRECTION,
+    TWIST_ROWS,
 };
 pub use decl::{urdf_chain, UrdfChain};
 pub use elimination::{eliminate, Elimination};
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
+pub use limbs::{derive_limb_mechanism, LimbMechanism, Rod};
 pub use mechanism::{
     derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,
     Mechanism, Point, Singularity,

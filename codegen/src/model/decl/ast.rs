@@ -106,6 +106,11 @@ pub struct ChainDecl {
     pub points: Vec<PointDecl>,
     /// Legs: a distance between two points with its actuated length.
     pub legs: Vec<LegDecl>,
+    /// Limbs: serial chains of their own from the base (or a frame of the table) whose
+    /// joints drive the mechanism (a Delta robot's shoulders).
+    pub limbs: Vec<LimbDecl>,
+    /// Rods: distances of fixed length between two points, actuated by nobody.
+    pub rods: Vec<RodDecl>,
     /// The active joints (chain joints or leg lengths), in the order of the active vector.
     pub active: Vec<Spanned<Symbol>>,
     /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` the mechanism or the arm
@@ -188,6 +193,37 @@ pub struct LegDecl {
     pub to: Spanned<String>,
     pub from: Spanned<String>,
     pub offset: usize,
+}
+
+/// `limb NAME [from FRAME] { joints { ... } base: ...; table { ... } }`: a serial chain of
+/// its own, in the chain's convention and columns, whose end frame is `NAME`.
+#[derive(Clone, Debug)]
+pub struct LimbDecl {
+    /// Its name, which is also the name of its end frame.
+    pub name: Spanned<String>,
+    /// The frame of the reference chain it starts from (`base` unless declared).
+    pub from: Spanned<String>,
+    /// Its joints.
+    pub joints: Vec<Joint>,
+    /// Its rows and fixed transforms, cells in `b, theta, a, alpha` order.
+    pub rows: Vec<Row>,
+    /// A fixed transform before its first row.
+    pub base: Option<Vec<Expr>>,
+    /// Its named frames (`frame NAME;` in its table).
+    pub frames: Vec<(Spanned<String>, usize)>,
+}
+
+/// `rods { NAME: TO - FROM = LENGTH; }`: a distance of fixed length between two points.
+#[derive(Clone, Debug)]
+pub struct RodDecl {
+    /// The rod's name.
+    pub name: Spanned<String>,
+    /// The point it ends at.
+    pub to: Spanned<String>,
+    /// The point it starts from.
+    pub from: Spanned<String>,
+    /// Its length, in the parameters.
+    pub length: Expr,
 }
 
 /// A row of a table.

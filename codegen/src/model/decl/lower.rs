@@ -2,8 +2,8 @@
 //! into a [`ChainDecl`].
 
 use super::ast::{
-    task_row, ChainDecl, Column, InverseSource, InverseStepDecl, Joint, LegDecl, PointDecl, Row,
-    SolveStep, Spanned,
+    task_row, ChainDecl, Column, InverseSource, InverseStepDecl, Joint, LegDecl, LimbDecl,
+    PointDecl, Row, SolveStep, Spanned,
 };
 use super::parse::{error, Parser, RawChain, RawInverse, RawRow, RawStep};
 use super::{limits, DeclError};
@@ -37,6 +37,8 @@ impl Parser<'_> {
             frames,
             points,
             legs,
+            limbs,
+            rods,
             active,
             task,
             forward_raw,
@@ -52,6 +54,12 @@ impl Parser<'_> {
             .map(|p| (p.symbol.name(), p.offset))
             .chain(joints.iter().map(|j| (j.symbol.name(), j.offset)))
             .chain(legs.iter().map(|l| (l.length.name(), l.offset)))
+            .chain(
+                limbs
+                    .iter()
+                    .flat_map(|l| &l.joints)
+                    .map(|j| (j.symbol.name(), j.offset)),
+            )
             .map(|(value, offset)| Spanned {
                 value: value.to_string(),
                 offset,
@@ -63,24 +71,29 @@ impl Parser<'_> {
         self.check_sizes(&name, &joints, &required.rows)?;
         let rows = in_column_order(required.rows, &required.columns);
         self.check_joints_used(&joints, &rows)?;
-        self.check_point_frames(&points, &frames)?;
+        let limbs = self.lower_limbs(limbs, &required.columns, (&joints, &rows, &frames))?;
+        self.check_point_frames(&points, &frames, &limbs)?;
         self.check_legs(&legs, &points)?;
+        self.check_rods(&rods, &points, &legs, &parameters)?;
         if let Some(task) = &task {
             self.check_task(task, &joints, &legs)?;
         }
-        let active = self.resolve_active(active.unwrap_or_default(), &joints, &legs)?;
+        let limb_joints: Vec<Joint> = limbs.iter().flat_map(|l| l.joints.clone()).collect();
+        let every_joint: Vec<Joint> = joints.iter().chain(&limb_joints).cloned().collect();
+        let active = self.resolve_active(active.unwrap_or_default(), &every_joint, &legs)?;
+        self.check_limb_solvers(&limbs, &legs, &forward_raw, &inverse_raw)?;
         let forward = self.resolve_forward(forward_raw, &joints, &legs, &active)?;
         let inverse = self.resolve_inverse(inverse_raw, &joints, &frames)?;
         let free_joints = self.resolve_free(&free_raw, &joints, !inverse.is_empty())?;
         if let Some(at) = &forward_requested {
-            if legs.is_empty() {
+            if legs.is_empty() && rods.is_empty() {
                 return Err(self.err_on(at, "`solve forward;` finds a mechanism's forward kinematics; a serial chain's is its transform".into()));
             }
             if !forward.is_empty() {
                 return Err(self.err_on(at, "the forward steps are declared; `solve forward;` asks for them to be found instead, so give one or the other".into()));
             }
         }
-        if let (Some(first), false) = (free_raw.first(), legs.is_empty()) {
+        if let (Some(first), false) = (free_raw.first(), legs.is_empty() && rods.is_empty()) {
             return Err(self.err_on(
                 first,
                 "a mechanism's inverse takes its pose alone: `free` gives joints of a \
@@ -102,6 +115,8 @@ impl Parser<'_> {
             frames,
             points,
             legs,
+            limbs,
+            rods,
             active,
             task: task.map(lowered_task),
             forward,
@@ -268,21 +283,26 @@ impl Parser<'_> {
         Ok(())
     }
 
-    /// Every point sits in `base`, `end` or a frame the table names.
+    /// Every point sits in `base`, `end`, a frame the table names, a limb's end or a frame
+    /// its table names.
     fn check_point_frames(
         &self,
         points: &[PointDecl],
         frames: &[(Spanned<String>, usize)],
+        limbs: &[LimbDecl],
     ) -> Result<(), DeclError> {
         for pt in points {
             let f = &pt.frame.value;
-            if f != "base" && f != "end" && !frames.iter().any(|(n, _)| &n.value == f) {
+            let of_limb = limbs
+                .iter()
+                .any(|l| &l.name.value == f || l.frames.iter().any(|(n, _)| &n.value == f));
+            if f != "base" && f != "end" && !frames.iter().any(|(n, _)| &n.value == f) && !of_limb {
                 return Err(self.err_at(
                     pt.frame.offset,
                     f.len(),
                     format!(
-                        "unknown frame `{f}`: expected `base`, `end` or a frame named by \
-                         `frame {f};` in the table"
+                        "unknown frame `{f}`: expected `base`, `end`, a frame named by \
+                         `frame {f};` in the table or a limb's name"
                     ),
                 ));
             }
@@ -512,7 +532,7 @@ impl Parser<'_> {
 
 /// The table's rows with their cells in `b, theta, a, alpha` order, whatever the declared
 /// order of the columns.
-fn in_column_order(rows: Vec<RawRow>, columns: &[Column; 4]) -> Vec<Row> {
+pub(super) fn in_column_order(rows: Vec<RawRow>, columns: &[Column; 4]) -> Vec<Row> {
     rows.into_iter()
         .map(|r| {
             let r = match r {

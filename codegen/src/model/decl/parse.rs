@@ -2,7 +2,7 @@
 //! names, keywords and errors at a byte offset.
 
 use super::ast::{
-    ChainDecl, Column, DeclError, InverseSource, Joint, LegDecl, Param, PointDecl, Spanned,
+    ChainDecl, Column, DeclError, InverseSource, Joint, LegDecl, Param, PointDecl, RodDecl, Spanned,
 };
 use super::files::FileLoader;
 use super::lex::{Tok, Token};
@@ -42,6 +42,8 @@ pub(super) struct RawChain {
     pub(super) frames: Vec<(Spanned<String>, usize)>,
     pub(super) points: Vec<PointDecl>,
     pub(super) legs: Vec<LegDecl>,
+    pub(super) limbs: Vec<RawLimb>,
+    pub(super) rods: Vec<RodDecl>,
     pub(super) active: Option<Vec<Spanned<String>>>,
     pub(super) task: Option<Vec<Spanned<String>>>,
     pub(super) forward_raw: Vec<RawStep>,
@@ -51,6 +53,16 @@ pub(super) struct RawChain {
     pub(super) forward_requested: Option<Spanned<String>>,
     /// The names after `free` in `solve inverse { free ...; }`.
     pub(super) free_raw: Vec<Spanned<String>>,
+}
+
+/// A parsed `limb` before its rows are put in the chain's column order.
+pub(super) struct RawLimb {
+    pub(super) name: Spanned<String>,
+    pub(super) from: Spanned<String>,
+    pub(super) joints: Vec<Joint>,
+    pub(super) rows: Vec<RawRow>,
+    pub(super) base: Option<Vec<Expr>>,
+    pub(super) frames: Vec<(Spanned<String>, usize)>,
 }
 
 /// A parsed `UNKNOWN from ±LEG ...;` before the names are resolved.
@@ -79,6 +91,8 @@ pub(super) enum Role {
     Joint,
     Leg,
     Point,
+    Rod,
+    Limb,
 }
 
 impl Role {
@@ -89,6 +103,8 @@ impl Role {
             Role::Joint => "a joint",
             Role::Leg => "a leg length",
             Role::Point => "a point",
+            Role::Rod => "a rod",
+            Role::Limb => "a limb",
         }
     }
 }

@@ -606,6 +606,8 @@ impl Parser<'_> {
             frames: Vec::new(),
             points: Vec::new(),
             legs: Vec::new(),
+            limbs: Vec::new(),
+            rods: Vec::new(),
             active: Vec::new(),
             task: task.map(lowered_task),
             forward: Vec::new(),

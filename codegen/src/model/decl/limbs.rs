@@ -1,0 +1,325 @@
+//! The entries of a parallel robot declared as limbs: `limb NAME [from FRAME] { ... }` (a
+//! serial chain of its own, in the chain's convention and columns) and `rods { ... }`
+//! (distances of fixed length between two points).
+
+use super::ast::{Column, Joint, LegDecl, LimbDecl, Param, PointDecl, RodDecl, Row, Spanned};
+use super::lex::Tok;
+use super::lower::in_column_order;
+use super::parse::{Parser, RawChain, RawInverse, RawLimb, RawStep, Role};
+use super::DeclError;
+
+impl Parser<'_> {
+    /// `limb NAME [from FRAME] { joints { ... } base: ...; table { ... } }`. The limb's names
+    /// share the chain's: its joints and frames are declared once across both.
+    pub(super) fn limb_entry(&mut self, raw: &mut RawChain) -> Result<(), DeclError> {
+        let name = self.ident("the limb's name")?;
+        self.declare(&mut raw.roles, &name, Role::Limb)?;
+        let taken =
+            |n: &str| n == "base" || n == "end" || raw.limbs.iter().any(|l| l.name.value == n);
+        if taken(&name.value) {
+            return Err(self.err_on(
+                &name,
+                format!(
+                    "frame `{}` is named twice (`base` and `end` are predefined)",
+                    name.value
+                ),
+            ));
+        }
+        let from = if self.peek() == &Tok::Ident("from".into()) {
+            self.bump();
+            self.ident("the frame of the chain the limb starts from")?
+        } else {
+            Spanned {
+                value: "base".into(),
+                offset: name.offset,
+            }
+        };
+        // the limb's own entries, parsed by the chain's parsers against the chain's names
+        let mut sub = RawChain {
+            table: std::mem::take(&mut raw.table),
+            roles: std::mem::take(&mut raw.roles),
+            consts: std::mem::take(&mut raw.consts),
+            ..RawChain::default()
+        };
+        let parsed = self.limb_body(&mut sub);
+        raw.table = std::mem::take(&mut sub.table);
+        raw.roles = std::mem::take(&mut sub.roles);
+        raw.consts = std::mem::take(&mut sub.consts);
+        parsed?;
+        let Some(rows) = sub.rows else {
+            return Err(self.err_on(&name, format!("limb `{}` has no `table`", name.value)));
+        };
+        if sub.joints.is_empty() {
+            return Err(self.err_on(
+                &name,
+                format!(
+                    "limb `{}` has no joints: a rigid limb is a frame; declare its points in \
+                     the frame it starts from",
+                    name.value
+                ),
+            ));
+        }
+        raw.limbs.push(RawLimb {
+            name,
+            from,
+            joints: sub.joints,
+            rows,
+            base: sub.base,
+            frames: sub.frames,
+        });
+        Ok(())
+    }
+
+    /// The entries of a limb: `joints`, `base` and `table`, in any order.
+    fn limb_body(&mut self, sub: &mut RawChain) -> Result<(), DeclError> {
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let key = self.ident("a limb's entry (`joints`, `base` or `table`) or `}`")?;
+            match key.value.as_str() {
+                "joints" | "base" | "table" => self.entry(&key, sub)?,
+                other => {
+                    return Err(self.err_on(
+                        &key,
+                        format!(
+                            "`{other}` is not an entry of a limb: a limb has `joints`, `base` \
+                             and `table`; points, rods and actives belong to the chain"
+                        ),
+                    ))
+                }
+            }
+        }
+        self.punct('}')
+    }
+
+    /// `rods { NAME: TO - FROM = LENGTH; }`.
+    pub(super) fn rods_entry(&mut self, raw: &mut RawChain) -> Result<(), DeclError> {
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let name = self.ident("a rod name")?;
+            self.declare(&mut raw.roles, &name, Role::Rod)?;
+            self.punct(':')?;
+            let to = self.ident("a point")?;
+            self.punct('-')?;
+            let from = self.ident("a point")?;
+            self.punct('=')?;
+            let length = self.expr(&raw.table, &raw.consts, "the rod's length")?;
+            self.punct(';')?;
+            raw.rods.push(RodDecl {
+                name,
+                to,
+                from,
+                length,
+            });
+        }
+        self.punct('}')
+    }
+}
+
+/// A frame named in a table, with the number of elements before it.
+type NamedFrame = (Spanned<String>, usize);
+
+impl Parser<'_> {
+    /// The limbs with their rows in `b, theta, a, alpha` order, each starting from a frame
+    /// of the chain, each joint in its own limb's table and nowhere else, every frame named
+    /// once across the chain and its limbs.
+    pub(super) fn lower_limbs(
+        &self,
+        limbs: Vec<RawLimb>,
+        columns: &[Column; 4],
+        (chain_joints, chain_rows, chain_frames): (&[Joint], &[Row], &[NamedFrame]),
+    ) -> Result<Vec<LimbDecl>, DeclError> {
+        let in_rows = |rows: &[Row], j: &Joint| {
+            rows.iter().any(|r| match r {
+                Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(&j.symbol)),
+                Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(&j.symbol)),
+            })
+        };
+        let mut out: Vec<LimbDecl> = Vec::new();
+        for raw in limbs {
+            let rows = in_column_order(raw.rows, columns);
+            let known_frame = |f: &str| {
+                f == "base" || f == "end" || chain_frames.iter().any(|(n, _)| n.value == f)
+            };
+            if !known_frame(&raw.from.value) {
+                return Err(self.err_on(
+                    &raw.from,
+                    format!(
+                        "unknown frame `{}`: a limb starts from `base`, `end` or a frame the \
+                         chain's table names",
+                        raw.from.value
+                    ),
+                ));
+            }
+            for j in &raw.joints {
+                if !in_rows(&rows, j) {
+                    return Err(self.err_at(
+                        j.offset,
+                        j.symbol.name().len(),
+                        format!(
+                            "joint `{}` does not appear in limb `{}`'s table",
+                            j.symbol.name(),
+                            raw.name.value
+                        ),
+                    ));
+                }
+                if in_rows(chain_rows, j) {
+                    return Err(self.err_at(
+                        j.offset,
+                        j.symbol.name().len(),
+                        format!(
+                            "joint `{}` of limb `{}` appears in the chain's table: each joint \
+                             moves one limb",
+                            j.symbol.name(),
+                            raw.name.value
+                        ),
+                    ));
+                }
+            }
+            let others = chain_joints
+                .iter()
+                .chain(out.iter().flat_map(|l| &l.joints));
+            if let Some(j) = others.clone().find(|j| in_rows(&rows, j)) {
+                return Err(self.err_on(
+                    &raw.name,
+                    format!(
+                        "limb `{}`'s table uses joint `{}`, which is not the limb's: declare \
+                         the limb `from` a frame after that joint instead",
+                        raw.name.value,
+                        j.symbol.name()
+                    ),
+                ));
+            }
+            for (f, _) in &raw.frames {
+                let clash = chain_frames.iter().any(|(n, _)| n.value == f.value)
+                    || out.iter().any(|l| {
+                        l.name.value == f.value || l.frames.iter().any(|(n, _)| n.value == f.value)
+                    })
+                    || f.value == raw.name.value;
+                if clash {
+                    return Err(self.err_on(f, format!("frame `{}` is named twice", f.value)));
+                }
+            }
+            if chain_frames.iter().any(|(n, _)| n.value == raw.name.value) {
+                return Err(self.err_on(
+                    &raw.name,
+                    format!(
+                        "frame `{}` is named twice: a limb's name is its end frame",
+                        raw.name.value
+                    ),
+                ));
+            }
+            out.push(LimbDecl {
+                name: raw.name,
+                from: raw.from,
+                joints: raw.joints,
+                rows,
+                base: raw.base,
+                frames: raw.frames,
+            });
+        }
+        Ok(out)
+    }
+
+    /// Every rod joins two different declared points, its length is in the parameters, and
+    /// no two rods or legs join the same pair.
+    pub(super) fn check_rods(
+        &self,
+        rods: &[RodDecl],
+        points: &[PointDecl],
+        legs: &[LegDecl],
+        parameters: &[Param],
+    ) -> Result<(), DeclError> {
+        for (k, rod) in rods.iter().enumerate() {
+            for end in [&rod.to, &rod.from] {
+                if !points.iter().any(|p| p.name.value == end.value) {
+                    return Err(self.err_on(
+                        end,
+                        format!("unknown point `{}`; declare it under `points`", end.value),
+                    ));
+                }
+            }
+            if rod.to.value == rod.from.value {
+                return Err(self.err_on(
+                    &rod.from,
+                    format!(
+                        "rod `{}` joins point `{}` to itself",
+                        rod.name.value, rod.to.value
+                    ),
+                ));
+            }
+            if let Some(s) = (rod.length.symbols().into_iter())
+                .find(|s| !parameters.iter().any(|p| &p.symbol == s))
+            {
+                return Err(self.err_on(
+                    &rod.name,
+                    format!(
+                        "rod `{}`'s length involves `{}`, which is not a parameter: a rod's \
+                         length is fixed by the design",
+                        rod.name.value,
+                        s.name()
+                    ),
+                ));
+            }
+            let same = |a: &Spanned<String>, b: &Spanned<String>| {
+                (a.value == rod.to.value && b.value == rod.from.value)
+                    || (b.value == rod.to.value && a.value == rod.from.value)
+            };
+            let twice = rods[..k].iter().any(|r| same(&r.to, &r.from))
+                || legs.iter().any(|l| same(&l.to, &l.from));
+            if twice {
+                return Err(self.err_on(
+                    &rod.to,
+                    format!(
+                        "rod `{}` joins points that another rod or leg joins: the two \
+                         constraints are one",
+                        rod.name.value
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// A mechanism of limbs has its solvers found (`solve forward;`, `solve inverse;`), not
+    /// declared step by step, and takes rods rather than legs.
+    pub(super) fn check_limb_solvers(
+        &self,
+        limbs: &[LimbDecl],
+        legs: &[LegDecl],
+        forward: &[RawStep],
+        inverse: &[RawInverse],
+    ) -> Result<(), DeclError> {
+        let Some(limb) = limbs.first() else {
+            return Ok(());
+        };
+        if let Some(leg) = legs.first() {
+            return Err(self.err_at(
+                leg.offset,
+                leg.length.name().len(),
+                format!(
+                    "leg `{}` in a mechanism of limbs: declare an actuated length as a limb \
+                     with a prismatic joint and rods, or declare the mechanism without limbs",
+                    leg.length.name()
+                ),
+            ));
+        }
+        if let Some((unknown, _)) = forward.first() {
+            return Err(self.err_on(
+                unknown,
+                format!(
+                    "the forward steps of a mechanism of limbs (`{}`) are found: write \
+                     `solve forward;`",
+                    limb.name.value
+                ),
+            ));
+        }
+        if let Some((_, _, offset)) = inverse.first() {
+            return Err(self.err_at(
+                *offset,
+                1,
+                "the inverse of a mechanism of limbs is found: write `solve inverse;`".into(),
+            ));
+        }
+        Ok(())
+    }
+}

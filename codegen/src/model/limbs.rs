@@ -1,0 +1,337 @@
+//! Parallel robots declared as limbs: a reference chain carrying the end body (the pose
+//! chain), limbs from the base whose joints are the actives (a Delta robot's shoulders), and
+//! rods of fixed length between points of the two. Each rod carries one active limb joint:
+//! `|to - from|^2 - length^2 = 0`.
+//!
+//! With `Phi` the rods' constraints halved, `q` the chain's joints and `theta` the actives,
+//! `(dPhi/dq) dq/dt + (dPhi/dtheta) dtheta/dt = 0`, so `J_p = dPhi/dq` (a row per active, a
+//! unit row for an active chain joint) and `D = -dPhi/dtheta` (diagonal: one active per rod):
+//! the same `D dTheta/dt = J_p dq/dt` as a mechanism of legs, whose `D` is its lengths.
+
+use super::chain::SerialChain;
+use super::decl::{ChainDecl, LimbDecl};
+use super::elements::{elements, frame_index, relative};
+use super::mechanism::{frame_transform, task_rows, typed_singularities, Point, Singularity};
+use crate::cas::{
+    canonical, collect, factor_trig, CasError, Factorization, Matrix, Poly, Symbol, SymbolKind,
+};
+
+/// A rod: a distance of fixed length between two points.
+#[derive(Clone, Debug)]
+pub struct Rod {
+    /// Its name.
+    pub name: String,
+    /// `|to - from|^2 - length^2`, in the chain's joints, the limbs' joints and the parameters.
+    pub constraint: Poly,
+    /// Its length, in the parameters.
+    pub length: Poly,
+    /// The points it joins, `[from, to]` as indices into the mechanism's points.
+    pub ends: [usize; 2],
+}
+
+/// A mechanism of limbs and what is derived from it.
+#[derive(Clone, Debug)]
+pub struct LimbMechanism {
+    /// The reference chain (the end body's pose).
+    pub chain: SerialChain,
+    /// The rods, in declared order.
+    pub rods: Vec<Rod>,
+    /// The actives: limb joints (each carried by one rod) or chain joints.
+    pub active: Vec<Symbol>,
+    /// For each active, the rod that carries it (`None`: an active chain joint).
+    pub carrier: Vec<Option<usize>>,
+    /// The configuration every function of both joint sets reads: the chain's joints, then
+    /// the actives that are limb joints.
+    pub configuration: Vec<Symbol>,
+    /// `J_p`: a row per active, columns the chain's joints.
+    pub jp: Matrix,
+    /// The diagonal of `D`, per active.
+    pub d: Vec<Poly>,
+    /// The rows of the end body's twist the mechanism controls.
+    pub task_rows: Vec<usize>,
+    /// Those rows of the end body's twist, by chain joint.
+    pub js: Matrix,
+    /// `det J_p` as factors.
+    pub det_jp: Factorization,
+    /// `det J_s` as factors.
+    pub det_js: Factorization,
+    /// `det D` as factors.
+    pub det_d: Factorization,
+    /// Every declared point in the base frame, in declared order.
+    pub points: Vec<Point>,
+    /// For each active limb joint (order of `active`), its rod's constraint as
+    /// `a cos x + b sin x + c`, `[a, b, c]` in the chain's joints: the inverse's last step.
+    pub steps: Vec<Option<[Poly; 3]>>,
+    /// The forward kinematics eliminated to one polynomial (`solve forward;`).
+    pub elimination: Option<super::elimination::Elimination>,
+}
+
+impl LimbMechanism {
+    /// Every factor of the three determinants with its singularity type.
+    pub fn singularities(&self) -> Vec<Singularity> {
+        typed_singularities(&self.det_jp, &[&self.det_js, &self.det_d])
+    }
+}
+
+fn unsupported(m: String) -> CasError {
+    CasError::Unsupported(m)
+}
+
+/// A limb as a chain of its own, in the mechanism's convention, for the elements' helpers.
+fn limb_chain(decl: &ChainDecl, limb: &LimbDecl) -> ChainDecl {
+    let mut own = decl.clone();
+    own.joints = limb.joints.clone();
+    own.rows = limb.rows.clone();
+    own.base = limb.base.clone();
+    own.tool = None;
+    own.frames = limb.frames.clone();
+    own
+}
+
+/// Each point's position in the base frame: on the chain, or on a limb after the frame of
+/// the chain it starts from.
+fn points_in_base(chain: &SerialChain) -> Result<Vec<Point>, CasError> {
+    let decl = &chain.decl;
+    let limbs: Vec<(ChainDecl, Vec<Matrix>, Matrix)> = (decl.limbs.iter())
+        .map(|l| {
+            let own = limb_chain(decl, l);
+            let elems = elements(&own)?;
+            let start = match l.from.value.as_str() {
+                "base" => Matrix::identity(4),
+                f => frame_transform(chain, frame_index(decl, f).unwrap_or(0))?,
+            };
+            Ok((own, elems, start))
+        })
+        .collect::<Result<_, CasError>>()?;
+    let mut out = Vec::with_capacity(decl.points.len());
+    for p in &decl.points {
+        let f = p.frame.value.as_str();
+        let owner = (decl.limbs.iter())
+            .position(|l| l.name.value == f || l.frames.iter().any(|(n, _)| n.value == f));
+        let m = match owner {
+            None => relative(decl, &chain.rows, None, frame_index(decl, f))?,
+            Some(k) => {
+                let (own, elems, start) = &limbs[k];
+                let at = if decl.limbs[k].name.value == f {
+                    Some(own.rows.len())
+                } else {
+                    frame_index(own, f)
+                };
+                start.mul(&relative(own, elems, None, at)?)?
+            }
+        };
+        let local = (p.coords.iter().map(canonical)).collect::<Result<Vec<_>, _>>()?;
+        let position = std::array::from_fn(|r| {
+            (0..3).fold(m.get(r, 3).clone(), |acc, k| {
+                acc.add(&m.get(r, k).mul(&local[k]))
+            })
+        });
+        out.push(Point {
+            name: p.name.value.clone(),
+            frame: p.frame.value.clone(),
+            position,
+        });
+    }
+    Ok(out)
+}
+
+/// The rods' constraints.
+fn rods(decl: &ChainDecl, points: &[Point]) -> Result<Vec<Rod>, CasError> {
+    let index = |n: &str| points.iter().position(|p| p.name == n);
+    let mut out = Vec::new();
+    for r in &decl.rods {
+        let (Some(from), Some(to)) = (index(&r.from.value), index(&r.to.value)) else {
+            return Err(unsupported(format!(
+                "rod `{}` joins an undeclared point",
+                r.name.value
+            )));
+        };
+        let d: [Poly; 3] =
+            std::array::from_fn(|k| points[to].position[k].sub(&points[from].position[k]));
+        let length = canonical(&r.length)?;
+        let constraint = Poly::dot(d.iter().zip(&d)).sub(&length.mul(&length));
+        out.push(Rod {
+            name: r.name.value.clone(),
+            constraint,
+            length,
+            ends: [from, to],
+        });
+    }
+    Ok(out)
+}
+
+/// Derives a mechanism of limbs on its derived reference chain.
+pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, CasError> {
+    let decl = chain.decl.clone();
+    let points = points_in_base(&chain)?;
+    let rods = rods(&decl, &points)?;
+    let limb_joints: Vec<Symbol> = (decl.limbs.iter())
+        .flat_map(|l| l.joints.iter().map(|j| j.symbol.clone()))
+        .collect();
+    let active: Vec<Symbol> = decl.active.iter().map(|a| a.value.clone()).collect();
+    let moves = |c: &Poly, s: &Symbol| c.atoms().iter().any(|a| a.involves(s));
+    for (rod, decl_rod) in rods.iter().zip(&decl.rods) {
+        if !(chain.joints.iter().chain(&limb_joints)).any(|j| moves(&rod.constraint, j)) {
+            return Err(unsupported(format!(
+                "rod `{}` joins two points of one body: its length never changes, so it \
+                 constrains nothing",
+                decl_rod.name.value
+            )));
+        }
+    }
+    if let Some(j) = limb_joints.iter().find(|j| !active.contains(j)) {
+        return Err(unsupported(format!(
+            "limb joint `{}` is not active: every limb joint here is an active carried by a \
+             rod (passive limb joints are not derived yet)",
+            j.name()
+        )));
+    }
+    let carrier = carriers(&rods, &active, &limb_joints, &chain.joints)?;
+    let n = chain.joints.len();
+    if active.len() != n {
+        return Err(unsupported(format!(
+            "{} actives for {} degrees of freedom (the chain's joints): `J_p` must be square, \
+             so name one active per joint of the chain",
+            active.len(),
+            n
+        )));
+    }
+    if rods.len() + active.iter().filter(|a| chain.joints.contains(a)).count() != n {
+        return Err(unsupported(format!(
+            "{} rods and {} active chain joints for {n} degrees of freedom: each rod carries \
+             one active",
+            rods.len(),
+            active.iter().filter(|a| chain.joints.contains(a)).count()
+        )));
+    }
+    let half = Poly::constant(crate::cas::number::ratio(1, 2));
+    let mut jp = Matrix::zeros(n, n);
+    let mut d = Vec::with_capacity(n);
+    let mut steps = Vec::with_capacity(n);
+    for (r, (a, c)) in active.iter().zip(&carrier).enumerate() {
+        match c {
+            None => {
+                let col = chain.joints.iter().position(|j| j == a).unwrap_or(0);
+                jp.set(r, col, Poly::one());
+                d.push(Poly::one());
+                steps.push(None);
+            }
+            Some(k) => {
+                let phi = rods[*k].constraint.mul(&half);
+                for (col, q) in chain.joints.iter().enumerate() {
+                    jp.set(r, col, phi.diff(q)?);
+                }
+                d.push(phi.diff(a)?.neg());
+                steps.push(Some(step(&rods[*k], a)?));
+            }
+        }
+    }
+    let det_jp = jp.det_factors()?;
+    let task_rows = task_rows(&decl, &chain.jacobian, n)?;
+    let js = Matrix::from_fn(task_rows.len(), n, |r, c| {
+        chain.jacobian.get(task_rows[r], c).clone()
+    });
+    let det_js = js.det_factors()?;
+    let det_d = factor_trig(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
+    let mut configuration = chain.joints.clone();
+    configuration.extend(active.iter().filter(|a| !chain.joints.contains(a)).cloned());
+    let mut m = LimbMechanism {
+        chain,
+        rods,
+        active,
+        carrier,
+        configuration,
+        jp,
+        d,
+        task_rows,
+        js,
+        det_jp,
+        det_js,
+        det_d,
+        points,
+        steps,
+        elimination: None,
+    };
+    if decl.forward_requested {
+        let names: Vec<Symbol> = m.rods.iter().map(|r| Symbol::constant(&r.name)).collect();
+        let loops = super::elimination::Loops {
+            chain: &m.chain,
+            legs: names
+                .iter()
+                .zip(&m.rods)
+                .map(|(s, r)| (s, &r.constraint))
+                .collect(),
+            active: &m.active,
+        };
+        m.elimination = Some(super::elimination::eliminate(&loops)?);
+    }
+    Ok(m)
+}
+
+/// The rod that carries each active limb joint: the only rod whose constraint involves it,
+/// and which involves no other active limb joint (so that `D` is diagonal).
+fn carriers(
+    rods: &[Rod],
+    active: &[Symbol],
+    limb_joints: &[Symbol],
+    chain_joints: &[Symbol],
+) -> Result<Vec<Option<usize>>, CasError> {
+    let moves = |c: &Poly, s: &Symbol| c.atoms().iter().any(|a| a.involves(s));
+    let mut out = Vec::with_capacity(active.len());
+    for a in active {
+        if chain_joints.contains(a) {
+            out.push(None);
+            continue;
+        }
+        if a.kind() != SymbolKind::Revolute {
+            return Err(unsupported(format!(
+                "active limb joint `{}` is prismatic: a rod carries a revolute limb joint here",
+                a.name()
+            )));
+        }
+        let on: Vec<usize> = (0..rods.len())
+            .filter(|&k| moves(&rods[k].constraint, a))
+            .collect();
+        let [k] = on[..] else {
+            return Err(unsupported(format!(
+                "active `{}` moves {} rods: each active limb joint moves exactly one rod",
+                a.name(),
+                on.len()
+            )));
+        };
+        if let Some(other) = limb_joints
+            .iter()
+            .find(|j| *j != a && moves(&rods[k].constraint, j))
+        {
+            return Err(unsupported(format!(
+                "rod `{}` moves with both `{}` and `{}`: each rod carries one active",
+                rods[k].name,
+                a.name(),
+                other.name()
+            )));
+        }
+        out.push(Some(k));
+    }
+    Ok(out)
+}
+
+/// The rod's constraint as `a cos x + b sin x + c` in the active limb joint `x`, the
+/// coefficients in the chain's joints and the parameters.
+fn step(rod: &Rod, x: &Symbol) -> Result<[Poly; 3], CasError> {
+    let c = collect(
+        &rod.constraint,
+        &[Poly::cos_of(x), Poly::sin_of(x), Poly::one()],
+    )
+    .map_err(|e| {
+        unsupported(format!(
+            "rod `{}` is not of the form a cos + b sin + c in `{x}`: {e}",
+            rod.name
+        ))
+    })?;
+    let coefficients = [
+        c.coefficients[0].clone(),
+        c.coefficients[1].clone(),
+        c.coefficients[2].clone(),
+    ];
+    Ok(coefficients)
+}

@@ -1,0 +1,273 @@
+//! What the generated code of a mechanism declared as limbs calls: Newton's method on its
+//! rods ([`RodLoops`]: tracking, and the polish of the eliminated forward kinematics) and its
+//! inverse ([`LimbInverse`]: the chain's joints from the pose, then each active limb joint
+//! from its rod, two roots each).
+//!
+//! A rod's constraint is `|to - from|^2 - length^2`; its row of `J_p` is the derivative of
+//! half of it in the chain's joints, so one Newton step solves `J_p dq = -residual`.
+
+use crate::arm::ArmPlan;
+use crate::near::{solve_in_place, NearError, NearOptions, NearSolution};
+use crate::solutions::{InverseBranch, InverseOptions, InverseSolution, InverseSolutions};
+use crate::trig::{roots_sin_cos_within, NoRoot, TANGENT_TOLERANCE};
+use nalgebra::{Matrix4, SMatrix};
+
+/// A mechanism of limbs for Newton's method, as the generated functions that give it: `J`
+/// chain joints and as many actives (rows of `J_p`).
+pub struct RodLoops<P: 'static, const J: usize> {
+    /// Each row's residual at `(q, active)`: half its rod's constraint, or `q_j - active`
+    /// for an active chain joint.
+    pub residuals: fn(&[f64; J], &[f64; J], &P) -> [f64; J],
+    /// `J_p` at `(q, active)`.
+    pub jp: fn(&[f64; J], &[f64; J], &P) -> SMatrix<f64, J, J>,
+    /// Each row's scale: `length (1 + length)` for a rod (its residual over that is the
+    /// relative error of its length, to first order), 1 for a joint.
+    pub scales: fn(&P) -> [f64; J],
+}
+
+impl<P: 'static, const J: usize> RodLoops<P, J> {
+    /// The largest residual relative to its row's scale.
+    pub fn residual(&self, q: &[f64; J], active: &[f64; J], p: &P) -> f64 {
+        let (r, s) = ((self.residuals)(q, active, p), (self.scales)(p));
+        (r.iter().zip(&s))
+            .map(|(r, s)| r.abs() / s.abs().max(f64::MIN_POSITIVE))
+            .fold(
+                0.0,
+                |m: f64, x| if x.is_nan() { f64::NAN } else { m.max(x) },
+            )
+    }
+
+    /// Whether the rods close at `(q, active)` to `closure` (relative).
+    pub fn closes(&self, q: &[f64; J], active: &[f64; J], p: &P, closure: f64) -> bool {
+        q.iter().all(|x| x.is_finite()) && self.residual(q, active, p) <= closure
+    }
+
+    /// The configuration for `target` nearest `guess` by Newton's method on the rods: the
+    /// guess's assembly mode, or why not (near a type A singularity it stops rather than
+    /// jumping to another mode).
+    pub fn near(
+        &self,
+        target: &[f64; J],
+        guess: &[f64; J],
+        p: &P,
+        options: &NearOptions,
+    ) -> Result<NearSolution<J>, NearError> {
+        if !(target.iter().chain(guess).all(|x| x.is_finite())) {
+            return Err(NearError::NotFinite);
+        }
+        let mut q = *guess;
+        let mut r = self.residual(&q, target, p);
+        for iteration in 0..options.max_iterations {
+            if !r.is_finite() {
+                return Err(NearError::NotFinite);
+            }
+            if r <= options.tolerance {
+                return Ok(NearSolution {
+                    joints: q,
+                    iterations: iteration,
+                    residual: r,
+                });
+            }
+            let jp = (self.jp)(&q, target, p);
+            let mut a = [[0.0; J]; J];
+            for (i, row) in a.iter_mut().enumerate() {
+                for (j, x) in row.iter_mut().enumerate() {
+                    *x = jp[(i, j)];
+                }
+            }
+            let mut b = (self.residuals)(&q, target, p).map(|x| -x);
+            let ratio = solve_in_place(&mut a, &mut b, J);
+            if ratio.is_nan() || ratio <= options.singular_ratio {
+                return Err(NearError::NearSingular { iteration, ratio });
+            }
+            // the full step, or half of it while the residual grows (at most three halvings)
+            let mut scale = 1.0;
+            let (next_q, next) = loop {
+                let trial: [f64; J] = std::array::from_fn(|j| q[j] + scale * b[j]);
+                let next = self.residual(&trial, target, p);
+                if next < r || next <= options.tolerance || scale < 0.2 {
+                    break (trial, next);
+                }
+                scale *= 0.5;
+            };
+            if next.is_nan() || (next >= r && next > options.tolerance) {
+                return Err(NearError::NotConverging {
+                    iteration: iteration + 1,
+                    residual: next,
+                });
+            }
+            q = next_q;
+            r = next;
+        }
+        if r <= options.tolerance {
+            return Ok(NearSolution {
+                joints: q,
+                iterations: options.max_iterations,
+                residual: r,
+            });
+        }
+        Err(NearError::MaxIterations { residual: r })
+    }
+}
+
+/// The inverse of a mechanism of limbs as data: the chain's arm plan, then each active limb
+/// joint from its rod's `a cos x + b sin x + c = 0`, both roots.
+/// `C` is the number of the chain's branches.
+pub struct LimbInverse<
+    P: 'static,
+    const J: usize,
+    const Q: usize,
+    const S: usize,
+    const A: usize,
+    const C: usize,
+> {
+    /// The chain's inverse.
+    pub arm: ArmPlan<P, J, Q, S>,
+    /// Each active's `[a, b, c]` from the chain's joints (unread for an active chain joint).
+    pub steps: fn(&[f64; J], &P) -> [[f64; 3]; A],
+    /// The chain joint each active is (`None`: a limb joint, solved from its rod).
+    pub joint_of: [Option<usize>; A],
+    /// The actives' names.
+    pub active: [&'static str; A],
+}
+
+impl<
+        P: 'static,
+        const J: usize,
+        const Q: usize,
+        const S: usize,
+        const A: usize,
+        const C: usize,
+    > LimbInverse<P, J, Q, S, A, C>
+{
+    /// Every branch for the pose `t`: for each of the chain's `C` branches, `2^k` branches
+    /// for its `k` active limb joints (branch `c 2^k + m` takes the second root of the
+    /// `i`-th limb joint where bit `k - 1 - i` of `m` is set). `B = C 2^k`.
+    pub fn solve<const B: usize>(
+        &self,
+        t: &Matrix4<f64>,
+        p: &P,
+        options: &InverseOptions<A>,
+    ) -> InverseSolutions<J, A, B> {
+        let arm_options = InverseOptions::<J> {
+            negative_lengths: options.negative_lengths,
+            limits: None,
+            rigid_tolerance: options.rigid_tolerance,
+            pose_tolerance: options.pose_tolerance,
+            preferred: None,
+            accept_uncontrolled: options.accept_uncontrolled,
+        };
+        let chain = self.arm.solve::<C>(t, p, &arm_options);
+        let limb: usize = self.joint_of.iter().filter(|j| j.is_none()).count();
+        let per = 1usize << limb;
+        let mut branches = [InverseBranch::Degenerate { unknown: "" }; B];
+        let mut count = 0;
+        for (c, b) in chain.iter().enumerate() {
+            for m in 0..per {
+                let Some(out) = branches.get_mut(c * per + m) else {
+                    break;
+                };
+                *out = match b {
+                    InverseBranch::Solved(s) => {
+                        self.with_actives(s, c * per + m, m, limb, p, options)
+                    }
+                    InverseBranch::Coupled(cs) => {
+                        self.with_actives(&cs.solution, c * per + m, m, limb, p, options)
+                    }
+                    other => lift(other),
+                };
+                count = count.max(c * per + m + 1);
+            }
+        }
+        let mut kept = [false; B];
+        for s in branches[..count].iter().filter_map(InverseBranch::solution) {
+            if let Some(k) = kept.get_mut(s.configuration) {
+                *k = true;
+            }
+        }
+        InverseSolutions {
+            branches,
+            count,
+            configurations: kept.iter().filter(|k| **k).count(),
+            limits: options.limits,
+            names: self.active,
+        }
+    }
+
+    /// The branch of root choice `m` over the chain's solution `s`.
+    fn with_actives(
+        &self,
+        s: &InverseSolution<J, J>,
+        configuration: usize,
+        m: usize,
+        limb: usize,
+        p: &P,
+        options: &InverseOptions<A>,
+    ) -> InverseBranch<J, A> {
+        let steps = (self.steps)(&s.joints, p);
+        let mut active = [0.0; A];
+        let mut i = 0;
+        for (k, joint) in self.joint_of.iter().enumerate() {
+            active[k] = match *joint {
+                Some(j) => s.joints.get(j).copied().unwrap_or(f64::NAN),
+                None => {
+                    let [a, b, c] = steps[k];
+                    let second = (m >> (limb - 1 - i)) & 1 == 1;
+                    i += 1;
+                    match roots_sin_cos_within(a, b, c, TANGENT_TOLERANCE, 0.0) {
+                        Ok(roots) => roots[usize::from(second)][0],
+                        Err(NoRoot::Infeasible) => {
+                            return InverseBranch::Infeasible {
+                                unknown: self.active[k],
+                                distance: f64::NAN,
+                            }
+                        }
+                        Err(NoRoot::Degenerate) => {
+                            return InverseBranch::Degenerate {
+                                unknown: self.active[k],
+                            }
+                        }
+                    }
+                }
+            };
+        }
+        if let Some(limits) = &options.limits {
+            for (k, (&v, &(lo, hi))) in active.iter().zip(limits).enumerate() {
+                if !(lo <= v && v <= hi) {
+                    return InverseBranch::OutOfRange {
+                        active: self.active[k],
+                        value: v,
+                    };
+                }
+            }
+        }
+        InverseBranch::Solved(InverseSolution {
+            joints: s.joints,
+            active,
+            configuration,
+            deviation: s.deviation,
+        })
+    }
+}
+
+/// A chain's branch without a solution, as the mechanism's.
+fn lift<const J: usize, const A: usize>(b: &InverseBranch<J, J>) -> InverseBranch<J, A> {
+    match b {
+        InverseBranch::Degenerate { unknown } => InverseBranch::Degenerate { unknown },
+        InverseBranch::OutOfRange { active, value } => InverseBranch::OutOfRange {
+            active,
+            value: *value,
+        },
+        InverseBranch::Unreachable { deviation } => InverseBranch::Unreachable {
+            deviation: *deviation,
+        },
+        InverseBranch::NotRigid(d) => InverseBranch::NotRigid(*d),
+        InverseBranch::Infeasible { unknown, distance } => InverseBranch::Infeasible {
+            unknown,
+            distance: *distance,
+        },
+        InverseBranch::Solved(_) | InverseBranch::Coupled(_) => {
+            InverseBranch::Degenerate { unknown: "" }
+        }
+    }
+}

@@ -1,0 +1,227 @@
+//! Parallel robots declared as limbs and rods: the Delta robot
+//! (`generated/models/delta.dh`). Its rods' constraints, `J_p` and `D` against central
+//! differences, the forward kinematics eliminated to the three spheres' quadratic against a
+//! hand-written trilateration, the inverse (two shoulder angles per arm, eight branches)
+//! against a hand-written one, and FK -> IK -> FK round trips.
+
+use generated::delta::{Delta, DeltaParams};
+use nalgebra::SMatrix;
+use tests::delta_reference::{self, Dims};
+use tests::round_trip::Rng;
+
+fn dims(p: &DeltaParams) -> Dims {
+    Dims {
+        rb: p.rb,
+        re: p.re,
+        la: p.la,
+        lb: p.lb,
+    }
+}
+
+fn shoulders(r: &mut Rng) -> [f64; 3] {
+    [0; 3].map(|_| r.range(-0.6, 1.3))
+}
+
+fn gap(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f64::max)
+}
+
+fn rods_close(q: &[f64; 3], t: &[f64; 3], p: &DeltaParams, tol: f64) -> bool {
+    let c = Delta::constraints(&Delta::configuration(q, t), p);
+    c.iter().all(|r| r.abs() <= tol * p.lb * p.lb)
+}
+
+#[test]
+fn the_forward_kinematics_is_the_three_spheres_quadratic() {
+    assert_eq!(Delta::FORWARD_DEGREE, 2);
+    assert_eq!(Delta::ACTIVE, ["t1", "t2", "t3"]);
+    assert_eq!(Delta::RODS, ["f1", "f2", "f3"]);
+    assert_eq!(Delta::CONFIGURATION, ["x", "y", "z", "t1", "t2", "t3"]);
+    // the types: A from the forearms' directions, B from each arm's D (and none from J_s,
+    // the identity of a translating platform)
+    assert_eq!(Delta::DET_JS_TEXT, "1");
+    assert_eq!(
+        Delta::SINGULARITY_TYPES
+            .iter()
+            .filter(|k| **k == 'A')
+            .count(),
+        1
+    );
+}
+
+#[test]
+fn the_pose_chain_only_translates() {
+    let p = DeltaParams::default();
+    let t = <Delta as dh_runtime::Chain<3>>::transform(&[1.0, -2.0, -700.0], &p);
+    let expect = nalgebra::Matrix4::new_translation(&nalgebra::Vector3::new(1.0, -2.0, -700.0));
+    assert!((t - expect).abs().max() < 1e-12, "{t}");
+}
+
+#[test]
+fn jp_and_d_are_the_derivatives_of_the_rods() {
+    let p = DeltaParams::default();
+    let mut rng = Rng(0xde17_a000_0001);
+    let mut checked = 0;
+    for _ in 0..1000 {
+        let t = shoulders(&mut rng);
+        let Some(modes) = delta_reference::forward(&dims(&p), &t) else {
+            continue;
+        };
+        let q = modes[1];
+        let c = Delta::configuration(&q, &t);
+        let jp = Delta::jp(&c, &p);
+        let d = Delta::d_diagonal(&c, &p);
+        let h = 1e-5;
+        let mut num_jp = SMatrix::<f64, 3, 3>::zeros();
+        let mut num_d = [0.0; 3];
+        for k in 0..3 {
+            let (mut qp, mut qm) = (q, q);
+            qp[k] += h;
+            qm[k] -= h;
+            let (rp, rm) = (
+                Delta::loop_residuals(&qp, &t, &p),
+                Delta::loop_residuals(&qm, &t, &p),
+            );
+            for r in 0..3 {
+                num_jp[(r, k)] = (rp[r] - rm[r]) / (2.0 * h);
+            }
+            let (mut tp, mut tm) = (t, t);
+            tp[k] += h;
+            tm[k] -= h;
+            let (rp, rm) = (
+                Delta::loop_residuals(&q, &tp, &p),
+                Delta::loop_residuals(&q, &tm, &p),
+            );
+            num_d[k] = -(rp[k] - rm[k]) / (2.0 * h);
+        }
+        let scale = p.la * p.lb;
+        assert!(
+            (jp - num_jp).abs().max() <= 1e-6 * scale,
+            "{jp} vs {num_jp}"
+        );
+        for k in 0..3 {
+            assert!(
+                (d[k] - num_d[k]).abs() <= 1e-6 * scale,
+                "D {d:?} vs {num_d:?}"
+            );
+        }
+        // the determinants from their factors equal the numeric ones
+        let (det_jp, det_num) = (Delta::det_jp(&c, &p), num_jp.determinant());
+        assert!(
+            (det_jp - det_num).abs() <= 1e-6 * (scale * scale * scale),
+            "det J_p {det_jp} vs {det_num}"
+        );
+        let det_d: f64 = num_d.iter().product();
+        assert!((Delta::det_d(&c, &p) - det_d).abs() <= 1e-6 * scale.powi(3));
+        checked += 1;
+    }
+    assert!(checked > 900, "{checked} configurations checked");
+}
+
+#[test]
+fn forward_finds_both_modes_of_the_reference() {
+    let p = DeltaParams::default();
+    let mut rng = Rng(0xde17_a000_0002);
+    for k in 0..10_000 {
+        let t = shoulders(&mut rng);
+        let reference = delta_reference::forward(&dims(&p), &t);
+        let sols = Delta::forward(&t, &p);
+        let found: Vec<[f64; 3]> = sols.solutions().map(|(_, s)| *s).collect();
+        for s in &found {
+            assert!(
+                rods_close(s, &t, &p, 1e-12),
+                "sample {k}: {s:?} does not close"
+            );
+        }
+        match reference {
+            Some(modes) => {
+                for m in modes {
+                    assert!(
+                        found.iter().any(|s| gap(s, &m) <= 1e-7 * p.lb),
+                        "sample {k}: reference mode {m:?} not among {found:?}"
+                    );
+                }
+                assert_eq!(found.len(), 2, "sample {k}");
+            }
+            None => assert!(
+                found.is_empty(),
+                "sample {k}: {found:?} where the spheres miss"
+            ),
+        }
+    }
+}
+
+#[test]
+fn fk_ik_fk_round_trips_find_the_start() {
+    let p = DeltaParams::default();
+    let mut rng = Rng(0xde17_a000_0003);
+    let (mut trips, mut misses) = (0, 0);
+    for k in 0..10_000 {
+        let t = shoulders(&mut rng);
+        let Some(modes) = delta_reference::forward(&dims(&p), &t) else {
+            continue;
+        };
+        // the mode below the base, where a Delta works
+        let q = if modes[0][2] < modes[1][2] {
+            modes[0]
+        } else {
+            modes[1]
+        };
+        let pose = <Delta as dh_runtime::Chain<3>>::transform(&q, &p);
+        let inverse = Delta::inverse(&pose, &p);
+        assert_eq!(inverse.branches().len(), 8);
+        let reference = delta_reference::inverse(&dims(&p), &q);
+        let mut found = false;
+        for s in inverse.solutions() {
+            assert!(rods_close(&s.joints, &s.active, &p, 1e-12), "sample {k}");
+            for (i, r) in reference.iter().enumerate() {
+                let r = r.expect("the start's arms reach");
+                assert!(
+                    r.iter().any(|x| tests::angle_diff(*x, s.active[i]) < 1e-9),
+                    "sample {k}: arm {i} at {} is no reference root {r:?}",
+                    s.active[i]
+                );
+            }
+            if (0..3).all(|i| tests::angle_diff(s.active[i], t[i]) < 1e-9) {
+                found = true;
+                let back = Delta::forward(&s.active, &p);
+                assert!(
+                    back.solutions().any(|(_, b)| gap(b, &q) <= 1e-7 * p.lb),
+                    "sample {k}"
+                );
+            }
+        }
+        trips += 1;
+        if !found {
+            misses += 1;
+        }
+    }
+    assert!(trips > 9000, "{trips}");
+    assert_eq!(misses, 0, "{misses} of {trips} starts missed");
+}
+
+#[test]
+fn forward_near_tracks_one_mode_and_stops_at_a_singularity() {
+    let p = DeltaParams::default();
+    let mut rng = Rng(0xde17_a000_0004);
+    for _ in 0..1000 {
+        let t = shoulders(&mut rng);
+        let Some(modes) = delta_reference::forward(&dims(&p), &t) else {
+            continue;
+        };
+        let q = if modes[0][2] < modes[1][2] {
+            modes[0]
+        } else {
+            modes[1]
+        };
+        let guess = [q[0] + 3.0, q[1] - 2.0, q[2] + 4.0];
+        let s = Delta::forward_near(&t, &guess, &p).expect("converges from nearby");
+        assert!(gap(&s.joints, &q) <= 1e-7 * p.lb, "{:?} vs {q:?}", s.joints);
+        assert!(s.iterations <= 6, "{} iterations", s.iterations);
+    }
+    // the platform level with the elbows' plane: every forearm horizontal ... a type A pose
+    let inf = [f64::INFINITY, 0.0, 0.0];
+    assert!(Delta::forward_near(&inf, &[0.0, 0.0, -700.0], &p).is_err());
+    let degenerate = Delta::forward(&[f64::NAN, 0.0, 0.0], &p);
+    assert_eq!(degenerate.solutions().count(), 0);
+}
