@@ -130,7 +130,7 @@ fn each_chain<T>(
         };
         let left = cas::limits::MAX_DECLARATION_WORK.saturating_sub(total);
         let before = cas::limits::work_spent();
-        let own = match chain.legs.is_empty() {
+        let own = match chain.legs.is_empty() && chain.rods.is_empty() {
             true => cas::limits::MAX_CHAIN_WORK,
             false => cas::limits::MAX_MECHANISM_WORK,
         };

@@ -133,3 +133,14 @@ pub mod five_axis {
 pub mod delta {
     include!(concat!(env!("OUT_DIR"), "/delta.rs"));
 }
+
+/// From `models/five_bar.dh`: the planar five-bar linkage, declared as limbs and rods.
+pub mod five_bar {
+    include!(concat!(env!("OUT_DIR"), "/five_bar.rs"));
+}
+
+/// From `models/planar_3rrr.dh`: the planar 3-RRR parallel mechanism, declared as limbs and
+/// rods.
+pub mod planar_3rrr {
+    include!(concat!(env!("OUT_DIR"), "/planar_3rrr.rs"));
+}

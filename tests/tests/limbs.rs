@@ -225,3 +225,134 @@ fn forward_near_tracks_one_mode_and_stops_at_a_singularity() {
     let degenerate = Delta::forward(&[f64::NAN, 0.0, 0.0], &p);
     assert_eq!(degenerate.solutions().count(), 0);
 }
+
+mod planar {
+    //! The five-bar and the 3-RRR (`generated/models/five_bar.dh`, `planar_3rrr.dh`): round
+    //! trips from random poses, and the forward modes against Newton's method from many
+    //! random starts.
+    use generated::five_bar::{FiveBar, FiveBarParams};
+    use generated::planar_3rrr::{Planar3Rrr as Rrr, Planar3RrrParams as RrrParams};
+    use tests::round_trip::Rng;
+
+    fn gap(a: &[f64], b: &[f64], angle: Option<usize>) -> f64 {
+        (0..a.len())
+            .map(|k| match angle {
+                Some(j) if j == k => tests::angle_diff(a[k], b[k]),
+                _ => (a[k] - b[k]).abs(),
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn the_five_bar_has_two_modes_and_four_inverse_branches() {
+        assert_eq!(FiveBar::FORWARD_DEGREE, 2);
+        let p = FiveBarParams::default();
+        let mut rng = Rng(0x0f1b_a000_0001);
+        let (mut trips, mut misses) = (0, 0);
+        for k in 0..10_000 {
+            let q = [rng.range(-2.5, 2.5), rng.range(0.5, 4.5)];
+            let pose = <FiveBar as dh_runtime::Chain<2>>::transform(&q, &p);
+            let inverse = FiveBar::inverse(&pose, &p);
+            assert_eq!(inverse.branches().len(), 4);
+            let sols: Vec<_> = inverse.solutions().collect();
+            if sols.is_empty() {
+                continue; // out of reach
+            }
+            trips += 1;
+            for s in &sols {
+                assert!(
+                    FiveBar::closes(&s.joints, &s.active, &p, 1e-12),
+                    "sample {k}"
+                );
+                let back = FiveBar::forward(&s.active, &p);
+                assert!(back.branches().len() == 2);
+                for (_, m) in back.solutions() {
+                    assert!(FiveBar::closes(m, &s.active, &p, 1e-12), "sample {k}");
+                }
+                if !back
+                    .solutions()
+                    .any(|(_, m)| gap(m, &q, None) <= 1e-9 * (1.0 + q[1]))
+                {
+                    misses += 1;
+                }
+            }
+        }
+        assert!(trips > 5000, "{trips}");
+        assert_eq!(misses, 0, "{misses} misses in {trips} poses");
+    }
+
+    #[test]
+    fn the_3rrr_eliminates_to_degree_six_and_round_trips() {
+        assert_eq!(Rrr::FORWARD_DEGREE, 6);
+        let p = RrrParams::default();
+        let mut rng = Rng(0x03e7_7000_0001);
+        let (mut trips, mut misses, mut solutions) = (0, 0, 0);
+        for k in 0..10_000 {
+            let q = [
+                rng.range(1.0, 9.0),
+                rng.range(1.0, 8.0),
+                rng.range(-3.1, 3.1),
+            ];
+            let pose = <Rrr as dh_runtime::Chain<3>>::transform(&q, &p);
+            let inverse = Rrr::inverse(&pose, &p);
+            assert_eq!(inverse.branches().len(), 8);
+            let Some(s) = inverse.solutions().next() else {
+                continue;
+            };
+            solutions += inverse.solutions().count();
+            trips += 1;
+            assert!(Rrr::closes(&s.joints, &s.active, &p, 1e-12), "sample {k}");
+            let back = Rrr::forward(&s.active, &p);
+            for (_, m) in back.solutions() {
+                assert!(Rrr::closes(m, &s.active, &p, 1e-12), "sample {k}: {m:?}");
+            }
+            if !back.solutions().any(|(_, m)| gap(m, &q, Some(2)) <= 1e-8) {
+                misses += 1;
+            }
+        }
+        assert!(trips > 3000, "{trips} poses reached");
+        assert!(misses <= trips / 1000, "{misses} misses in {trips} poses");
+        println!("3-RRR: {trips} poses, {solutions} inverse solutions, {misses} misses");
+    }
+
+    /// Newton's method from 200 random starts finds no mode the elimination misses.
+    #[test]
+    fn the_3rrr_modes_are_all_that_newton_finds() {
+        let p = RrrParams::default();
+        let mut rng = Rng(0x03e7_7000_0002);
+        let (mut actuations, mut extra) = (0, 0);
+        for _ in 0..200 {
+            let q = [
+                rng.range(2.0, 8.0),
+                rng.range(2.0, 7.0),
+                rng.range(-3.1, 3.1),
+            ];
+            let pose = <Rrr as dh_runtime::Chain<3>>::transform(&q, &p);
+            let Some(s) = Rrr::inverse(&pose, &p).solutions().next().copied() else {
+                continue;
+            };
+            actuations += 1;
+            let modes: Vec<[f64; 3]> = Rrr::forward(&s.active, &p)
+                .solutions()
+                .map(|(_, m)| *m)
+                .collect();
+            for _ in 0..200 {
+                let guess = [
+                    rng.range(-10.0, 20.0),
+                    rng.range(-10.0, 20.0),
+                    rng.range(-3.1, 3.1),
+                ];
+                if let Ok(n) = Rrr::forward_near(&s.active, &guess, &p) {
+                    if !modes.iter().any(|m| gap(m, &n.joints, Some(2)) <= 1e-7) {
+                        extra += 1;
+                    }
+                }
+            }
+        }
+        assert!(actuations > 100);
+        assert_eq!(
+            extra, 0,
+            "Newton found {extra} modes the elimination did not"
+        );
+    }
+}

@@ -24,9 +24,9 @@ pub const MAX_EXPRESSION_WORK: u64 = 200_000;
 /// Term products `expand_declaration` may spend on one serial chain (the article's
 /// manipulator needs about 60,000; one unit is about 2 µs).
 pub const MAX_CHAIN_WORK: u64 = 2_000_000;
-/// Term products it may spend on a chain with legs, whose mechanism factors `det J_p` and
-/// `det J_s` besides (a general 6-6 Gough-Stewart platform on a virtual chain of its pose
-/// needs 2.4 million).
+/// Term products it may spend on a chain with legs or rods, whose mechanism factors `det J_p`
+/// and `det J_s` besides (a general 6-6 Gough-Stewart platform on a virtual chain of its pose
+/// needs 2.4 million; the planar 3-RRR's elimination about 3 million).
 pub const MAX_MECHANISM_WORK: u64 = 4_000_000;
 /// Term products `expand_declaration` may spend on all the chains of one declaration.
 pub const MAX_DECLARATION_WORK: u64 = 4_000_000;

@@ -16,6 +16,9 @@ pub struct EliminationSite<'a> {
     pub chain: &'a SerialChain,
     /// The actives, in order.
     pub active: &'a [Symbol],
+    /// What the univariate is in besides the parameters: the actives, or a mechanism of limbs'
+    /// anchors with the path of the function that gives them from the actives.
+    pub inputs: (&'a [Symbol], Option<TokenStream>),
     /// The plan's closure test (a path to a function of `(q, active, p, closure)`).
     pub closes: TokenStream,
     /// Whether the type implements `dh_runtime::Mechanism`, so `ForwardKinematics` too.
@@ -34,12 +37,14 @@ pub fn eliminated_forward(
     let n = chain.joints.len();
     let degree = e.degree();
     let (nl, cl, bl) = (lit(n), lit(degree + 1), lit(degree));
+    let al = lit(m.active.len());
     let variable = (chain.joints.iter())
         .position(|j| *j == e.variable)
         .unwrap_or(0);
     let is_tangent = e.tangent.is_some();
     // the univariate over the actives
-    let (dag, nodes) = Dag::of_polys(m.active, e.univariate.iter())?;
+    let (inputs, to_inputs) = (m.inputs.0, &m.inputs.1);
+    let (dag, nodes) = Dag::of_polys(inputs, e.univariate.iter())?;
     ops.push(("forward_univariate".into(), dag.ops(&nodes)));
     let x = e.variable.name();
     let tangent = e.in_symbol().name();
@@ -57,27 +62,55 @@ pub fn eliminated_forward(
             e.degree_before
         )
     };
+    let from = match to_inputs {
+        None => "the actives (`q` holds them in the order of `ACTIVE`)".to_string(),
+        Some(_) => format!(
+            "the rods' anchors (`q` holds {}, the coordinates of the rods' limb ends that \
+             move, from `forward_anchors`)",
+            (inputs.iter().map(|s| format!("`{}`", s.name())))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
     let univariate_doc = format!(
         "The coefficients (`{tangent}^0` first) of the univariate of degree {degree} in \
-         {of} whose real roots are the assembly modes, from the actives \
-         (`q` holds them in the order of `ACTIVE`): eliminated at build time; {dropped}."
+         {of} whose real roots are the assembly modes, from {from}: eliminated at build time; \
+         {dropped}."
     );
+    let raw_name = if to_inputs.is_some() {
+        "forward_univariate_in_anchors"
+    } else {
+        "forward_univariate"
+    };
     let univariate = function(
         &dag,
         &Function::new(
-            (m.active.len(), &params),
-            "forward_univariate",
+            (inputs.len(), &params),
+            raw_name,
             &univariate_doc,
             &nodes,
             Shape::Array(degree + 1),
         ),
     );
+    let il = lit(inputs.len());
+    let (univariate, to_known) = match to_inputs {
+        None => (univariate, quote!(*active)),
+        Some(f) => (
+            quote! {
+                #univariate
+                /// The univariate's coefficients from the actives, through the anchors.
+                pub fn forward_univariate(active: &[f64; #al], p: &#params) -> [f64; #cl] {
+                    Self::forward_univariate_in_anchors(&#f(active, p), p)
+                }
+            },
+            quote!(#f(active, p)),
+        ),
+    };
     let back = back_substitution(m, e, &params, ops)?;
     let joint_of = joint_of(&chain.joints, m.active);
     // the actives that are legs' lengths: neither a chain joint nor an angle
     let lengths = (m.active.iter())
         .map(|a| !chain.joints.contains(a) && a.kind() != crate::cas::SymbolKind::Revolute);
-    let al = lit(m.active.len());
     let text = string_literal(&format!(
         "{x} from the real roots of a polynomial of degree {degree} in {} (eliminated: the \
          legs less their multiples of one are linear in the lengths, which Cramer's rule gives \
@@ -141,9 +174,9 @@ pub fn eliminated_forward(
 
             /// [`Self::forward_back_substitution`] at a tangent and the actives.
             fn forward_back_at(t: f64, active: &[f64; #al], p: &#params) -> [f64; #nl] {
-                let mut q = [0.0; #al + 1];
+                let mut q = [0.0; #il + 1];
                 q[0] = t;
-                q[1..].copy_from_slice(active);
+                q[1..].copy_from_slice(&#to_known);
                 Self::forward_back_substitution(&q, p)
             }
 
@@ -167,7 +200,7 @@ fn back_substitution(
     let x = e.variable.name();
     let tangent = e.in_symbol().name();
     let mut inputs = vec![e.in_symbol().clone()];
-    inputs.extend(m.active.iter().cloned());
+    inputs.extend(m.inputs.0.iter().cloned());
     let outputs: Vec<Poly> = (chain.joints.iter())
         .map(|j| {
             if *j == e.variable {
@@ -185,9 +218,14 @@ fn back_substitution(
         back_dag.ops(&back_nodes),
     ));
     let back_doc = format!(
-        "At `q = [{tangent}, actives...]`: each unknown length's numerator `N({tangent})` at \
+        "At `q = [{tangent}, {}...]`: each unknown length's numerator `N({tangent})` at \
          its joint's place and their common denominator `D({tangent})` at `{x}`'s (zero at \
-         the actives that are joints)."
+         the actives that are joints).",
+        if m.inputs.1.is_some() {
+            "anchors"
+        } else {
+            "actives"
+        }
     );
     let back = function(
         &back_dag,

@@ -56,11 +56,36 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
     });
     let joint_of = joint_of(&chain.joints, &m.active);
     let jn = lit(jp_text.len());
+    let anchors: Vec<crate::cas::Symbol> = m.anchors.iter().map(|(s, _)| s.clone()).collect();
+    let anchors_fn = if m.elimination.is_some() {
+        let (dag, nodes) = Dag::of_polys(&m.active, m.anchors.iter().map(|(_, v)| v))?;
+        ops.push(("forward_anchors".into(), dag.ops(&nodes)));
+        let doc = format!(
+            "The rods' anchors {} (the coordinates of their limb ends that move) from the \
+             actives `q`: what the eliminated univariate is in.",
+            (anchors.iter().map(|s| format!("`{}`", s.name())))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        function(
+            &dag,
+            &Function::new(
+                (a, &params),
+                "forward_anchors",
+                &doc,
+                &nodes,
+                Shape::Array(anchors.len()),
+            ),
+        )
+    } else {
+        TokenStream::new()
+    };
     let forward = match &m.elimination {
         Some(e) => eliminated_forward(
             &EliminationSite {
                 chain,
                 active: &m.active,
+                inputs: (&anchors, Some(quote!(Self::forward_anchors))),
                 closes: quote!(Self::closes),
                 mechanism_trait: false,
             },
@@ -99,6 +124,7 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
             #det_consts
             #op_consts
             #functions
+            #anchors_fn
 
             /// The configuration of the chain's joints `q` and the actives.
             pub fn configuration(q: &[f64; #nl], active: &[f64; #al]) -> [f64; #kl] {

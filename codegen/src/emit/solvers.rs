@@ -118,6 +118,7 @@ pub fn emit_mechanism_solvers(
             &super::eliminated::EliminationSite {
                 chain,
                 active: &m.active,
+                inputs: (&m.active, None),
                 closes: quote!(::dh_runtime::eliminated::actives_close::<Self, #nl>),
                 mechanism_trait: true,
             },

@@ -65,7 +65,8 @@ fn unsupported(why: &str) -> CasError {
 }
 
 /// What an elimination reads of a mechanism: its chain, each leg's length and constraint,
-/// and the actives.
+/// and the values the constraints are in besides the chain's joints and the parameters (the
+/// actives, or a mechanism of limbs' rod anchors).
 pub struct Loops<'a> {
     pub chain: &'a SerialChain,
     pub legs: Vec<(&'a Symbol, &'a Poly)>,
@@ -84,9 +85,6 @@ pub fn eliminate(m: &Loops) -> Result<Elimination, CasError> {
     let lengths: Vec<&Symbol> = (unknowns.iter().copied())
         .filter(|j| j.kind() != SymbolKind::Revolute)
         .collect();
-    if m.active.len() != chain.joints.len() {
-        return Err(unsupported("the actives are not as many as the joints"));
-    }
     let all_lengths: Vec<AtomId> = lengths
         .iter()
         .map(|s| AtomId::of(Atom::Sym((*s).clone())))

@@ -62,8 +62,12 @@ pub struct LimbMechanism {
     /// For each active limb joint (order of `active`), its rod's constraint as
     /// `a cos x + b sin x + c`, `[a, b, c]` in the chain's joints: the inverse's last step.
     pub steps: Vec<Option<[Poly; 3]>>,
-    /// The forward kinematics eliminated to one polynomial (`solve forward;`).
+    /// The forward kinematics eliminated to one polynomial (`solve forward;`), in the
+    /// anchors rather than the actives.
     pub elimination: Option<super::elimination::Elimination>,
+    /// The anchors: each coordinate of a rod's limb end that moves, as a symbol with its value
+    /// in the actives and the parameters.
+    pub anchors: Vec<(Symbol, Poly)>,
 }
 
 impl LimbMechanism {
@@ -251,21 +255,75 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, CasErr
         points,
         steps,
         elimination: None,
+        anchors: Vec::new(),
     };
     if decl.forward_requested {
+        let (anchors, constraints) = anchored(&m, &limb_joints)?;
         let names: Vec<Symbol> = m.rods.iter().map(|r| Symbol::constant(&r.name)).collect();
+        let inputs: Vec<Symbol> = anchors.iter().map(|(s, _)| s.clone()).collect();
         let loops = super::elimination::Loops {
             chain: &m.chain,
-            legs: names
-                .iter()
-                .zip(&m.rods)
-                .map(|(s, r)| (s, &r.constraint))
-                .collect(),
-            active: &m.active,
+            legs: names.iter().zip(&constraints).collect(),
+            active: &inputs,
         };
         m.elimination = Some(super::elimination::eliminate(&loops)?);
+        m.anchors = anchors;
     }
     Ok(m)
+}
+
+/// The rods' constraints with each coordinate of a rod's limb end that moves with the limb
+/// replaced by a symbol (an anchor), and the anchors with their values in the actives: the
+/// elimination then runs on moving anchors as on a 3-RPR's fixed ones, in a few symbols, and
+/// the generated code computes the anchors from the actives first.
+fn anchored(
+    m: &LimbMechanism,
+    limb_joints: &[Symbol],
+) -> Result<(Vec<(Symbol, Poly)>, Vec<Poly>), CasError> {
+    let moves = |p: &Poly| {
+        limb_joints
+            .iter()
+            .any(|j| p.atoms().iter().any(|a| a.involves(j)))
+    };
+    let decl = &m.chain.decl;
+    let taken = |n: &str| {
+        decl.parameters.iter().any(|p| p.symbol.name() == n)
+            || m.configuration.iter().any(|j| j.name() == n)
+            || m.rods.iter().any(|r| r.name == n)
+    };
+    let mut anchors: Vec<(Symbol, Poly)> = Vec::new();
+    let mut constraints = Vec::with_capacity(m.rods.len());
+    for rod in &m.rods {
+        let [from, to] = rod.ends.map(|k| &m.points[k].position);
+        let (fixed, limb) = match (from.iter().any(moves), to.iter().any(moves)) {
+            (true, false) => (to, from),
+            (false, true) => (from, to),
+            _ => {
+                return Err(unsupported(format!(
+                    "rod `{}` does not join a limb to the chain: the elimination takes rods \
+                     from a limb's point to a point of the chain",
+                    rod.name
+                )))
+            }
+        };
+        let mut end = Vec::with_capacity(3);
+        for (k, coordinate) in limb.iter().enumerate() {
+            if !moves(coordinate) {
+                end.push(coordinate.clone());
+                continue;
+            }
+            let mut name = format!("{}_{}", rod.name, ["x", "y", "z"][k]);
+            while taken(&name) || anchors.iter().any(|(s, _)| s.name() == name) {
+                name.push('_');
+            }
+            let symbol = Symbol::constant(&name);
+            end.push(Poly::sym(&symbol));
+            anchors.push((symbol, coordinate.clone()));
+        }
+        let d: Vec<Poly> = (0..3).map(|k| fixed[k].sub(&end[k])).collect();
+        constraints.push(Poly::dot(d.iter().zip(&d)).sub(&rod.length.mul(&rod.length)));
+    }
+    Ok((anchors, constraints))
 }
 
 /// The rod that carries each active limb joint: the only rod whose constraint involves it,
