@@ -67,8 +67,11 @@ pub struct LimbMechanism {
     pub elimination: Option<super::elimination::Elimination>,
     /// The anchors: each coordinate of a rod's limb end that moves, as a symbol with its value
     /// in the actives and the parameters.
-    pub anchors: Vec<(Symbol, Poly)>,
+    pub anchors: Vec<Anchor>,
 }
+
+/// A coordinate of a rod's limb end as a symbol, with its value in the actives.
+pub type Anchor = (Symbol, Poly);
 
 impl LimbMechanism {
     /// Every factor of the three determinants with its singularity type.
@@ -279,7 +282,7 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, CasErr
 fn anchored(
     m: &LimbMechanism,
     limb_joints: &[Symbol],
-) -> Result<(Vec<(Symbol, Poly)>, Vec<Poly>), CasError> {
+) -> Result<(Vec<Anchor>, Vec<Poly>), CasError> {
     let moves = |p: &Poly| {
         limb_joints
             .iter()
@@ -291,7 +294,7 @@ fn anchored(
             || m.configuration.iter().any(|j| j.name() == n)
             || m.rods.iter().any(|r| r.name == n)
     };
-    let mut anchors: Vec<(Symbol, Poly)> = Vec::new();
+    let mut anchors: Vec<Anchor> = Vec::new();
     let mut constraints = Vec::with_capacity(m.rods.len());
     for rod in &m.rods {
         let [from, to] = rod.ends.map(|k| &m.points[k].position);
