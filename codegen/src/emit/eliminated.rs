@@ -94,7 +94,7 @@ pub fn eliminated_forward(
     );
     let il = lit(inputs.len());
     let (univariate, to_known) = match to_inputs {
-        None => (univariate, quote!(*active)),
+        None => (univariate, quote!(active)),
         Some(f) => (
             quote! {
                 #univariate
@@ -103,7 +103,7 @@ pub fn eliminated_forward(
                     Self::forward_univariate_in_anchors(&#f(active, p), p)
                 }
             },
-            quote!(#f(active, p)),
+            quote!(&#f(active, p)),
         ),
     };
     let back = back_substitution(m, e, &params, ops)?;
@@ -176,7 +176,7 @@ pub fn eliminated_forward(
             fn forward_back_at(t: f64, active: &[f64; #al], p: &#params) -> [f64; #nl] {
                 let mut q = [0.0; #il + 1];
                 q[0] = t;
-                q[1..].copy_from_slice(&#to_known);
+                q[1..].copy_from_slice(#to_known);
                 Self::forward_back_substitution(&q, p)
             }
 
