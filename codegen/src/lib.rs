@@ -156,6 +156,35 @@ fn each_chain<T>(
     Ok(out)
 }
 
+/// A derivation's error at the text it is about (the name under `offset`), or at the chain
+/// where that is the chain's name or the error is a budget's; `what` names the derivation.
+fn spanned(
+    src: &str,
+    chain: &model::ChainDecl,
+    offset: usize,
+    e: cas::CasError,
+    what: &str,
+) -> Failure {
+    match e {
+        cas::CasError::TooLarge(_) => Failure::Cas(e),
+        e if offset == chain.name.offset => Failure::Cas(e),
+        e => {
+            let (line, column) = cas::position(src, offset);
+            let len = src[offset..]
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .unwrap_or(1)
+                .max(1);
+            Failure::Decl(model::DeclError {
+                offset,
+                len,
+                line,
+                column,
+                message: format!("{what} of `{}`: {e}", chain.name.value),
+            })
+        }
+    }
+}
+
 /// One chain: derived, emitted, with its mechanism and its inverse solution.
 /// Where a chain's arm inverse stopped: its search, or writing the code of the one it found.
 enum ArmInverseFailure {
@@ -169,31 +198,15 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
     let code = emit::emit_chain(&derived)?;
     out.extend(code.tokens);
     if !chain.rods.is_empty() {
-        let m = model::derive_limb_mechanism(derived.clone())?;
+        let m = model::derive_limb_mechanism(derived.clone())
+            .map_err(|(offset, e)| spanned(src, chain, offset, e, "mechanism"))?;
         out.extend(emit::emit_limb_mechanism(&m)?.tokens);
     }
     let mechanism = if chain.legs.is_empty() {
         None
     } else {
-        let m =
-            model::derive_mechanism_spanned(derived.clone()).map_err(|(offset, e)| match e {
-                cas::CasError::TooLarge(_) => Failure::Cas(e),
-                e if offset == chain.name.offset => Failure::Cas(e),
-                e => {
-                    let (line, column) = cas::position(src, offset);
-                    let len = src[offset..]
-                        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
-                        .unwrap_or(1)
-                        .max(1);
-                    Failure::Decl(model::DeclError {
-                        offset,
-                        len,
-                        line,
-                        column,
-                        message: format!("forward solution of `{}`: {e}", chain.name.value),
-                    })
-                }
-            })?;
+        let m = model::derive_mechanism_spanned(derived.clone())
+            .map_err(|(offset, e)| spanned(src, chain, offset, e, "forward solution"))?;
         out.extend(emit::emit_mechanism(&m)?.tokens);
         out.extend(emit::emit_mechanism_solvers(&m, code.reuse.jacobian.as_ref())?.tokens);
         Some(m)

@@ -356,3 +356,87 @@ mod planar {
         );
     }
 }
+
+/// Each mistake in a declaration of limbs is an error at its text.
+#[test]
+fn mistakes_are_errors_where_they_are_written() {
+    let delta = include_str!("../../generated/models/delta.dh");
+    let err = |from: &str, to: &str| {
+        assert!(delta.contains(from), "{from}");
+        let src = delta.replacen(from, to, 1);
+        let e = codegen::expand_declaration(&src).unwrap_err();
+        (
+            e.message.clone(),
+            src[e.offset..e.offset + e.len].to_string(),
+        )
+    };
+    let cases: [(&str, &str, &str, &str); 10] = [
+        // a rod between two points of one body
+        ("rods { f1", "rods { g: P1 - P2 = lb; f1", "one body", "g"),
+        // an active that is not a joint
+        (
+            "active { t1, t2, t3 }",
+            "active { t1, t2, t9 }",
+            "neither a joint",
+            "t9",
+        ),
+        // more actives than degrees of freedom
+        (
+            "active { t1, t2, t3 }",
+            "active { t1, t2, t3, x }",
+            "4 actives for 3 degrees of freedom",
+            "t1",
+        ),
+        // a limb joint nobody actuates
+        (
+            "active { t1, t2, t3 }",
+            "active { t1, t2 }",
+            "not active",
+            "t3",
+        ),
+        // a limb no rod joins: it does not close
+        ("f3: P3 - E3 = lb;", "", "moves 0 rods", "t3"),
+        // a limb from a frame the chain does not have
+        (
+            "limb arm2 {",
+            "limb arm2 from F9 {",
+            "unknown frame `F9`",
+            "F9",
+        ),
+        // a joint of another limb in a limb's table
+        (
+            "table { t2, 0, la, 0; }",
+            "table { t2 + t1, 0, la, 0; }",
+            "uses joint `t1`",
+            "arm2",
+        ),
+        // a rod whose length moves
+        (
+            "f2: P2 - E2 = lb;",
+            "f2: P2 - E2 = z;",
+            "not a parameter",
+            "f2",
+        ),
+        // a limb's end used before any limb of that name
+        ("E3 in arm3", "E3 in arm4", "unknown frame `arm4`", "arm4"),
+        // two rods on one pair of points
+        (
+            "f3: P3 - E3 = lb;",
+            "f3: P3 - E3 = lb; f4: E3 - P3 = lb;",
+            "the two constraints are one",
+            "E3",
+        ),
+    ];
+    // Rust keywords name a limb and a rod: names of the declaration, not of the code
+    let keywords = delta
+        .replace("limb arm3 {", "limb fn {")
+        .replace("E3 in arm3", "E3 in fn")
+        .replace("f3: P3 - E3", "match: P3 - E3");
+    let tokens = codegen::expand_declaration(&keywords).expect("keywords as names");
+    assert!(tokens.to_string().contains("\"match\""));
+    for (from, to, says, at) in cases {
+        let (message, text) = err(from, to);
+        assert!(message.contains(says), "{from} -> {to}: {message}");
+        assert_eq!(text, at, "{from} -> {to}: {message}");
+    }
+}

@@ -167,11 +167,13 @@ fn rods(decl: &ChainDecl, points: &[Point]) -> Result<Vec<Rod>, CasError> {
     Ok(out)
 }
 
-/// Derives a mechanism of limbs on its derived reference chain.
-pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, CasError> {
+/// Derives a mechanism of limbs on its derived reference chain, each error with the byte
+/// offset of the text it is about (a rod, a joint, an active, or the chain's name).
+pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, (usize, CasError)> {
     let decl = chain.decl.clone();
-    let points = points_in_base(&chain)?;
-    let rods = rods(&decl, &points)?;
+    let at_chain = |e: CasError| (decl.name.offset, e);
+    let points = points_in_base(&chain).map_err(at_chain)?;
+    let rods = rods(&decl, &points).map_err(at_chain)?;
     let limb_joints: Vec<Symbol> = (decl.limbs.iter())
         .flat_map(|l| l.joints.iter().map(|j| j.symbol.clone()))
         .collect();
@@ -179,37 +181,54 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, CasErr
     let moves = |c: &Poly, s: &Symbol| c.atoms().iter().any(|a| a.involves(s));
     for (rod, decl_rod) in rods.iter().zip(&decl.rods) {
         if !(chain.joints.iter().chain(&limb_joints)).any(|j| moves(&rod.constraint, j)) {
-            return Err(unsupported(format!(
-                "rod `{}` joins two points of one body: its length never changes, so it \
+            return Err((
+                decl_rod.name.offset,
+                unsupported(format!(
+                    "rod `{}` joins two points of one body: its length never changes, so it \
                  constrains nothing",
-                decl_rod.name.value
-            )));
+                    decl_rod.name.value
+                )),
+            ));
         }
     }
-    if let Some(j) = limb_joints.iter().find(|j| !active.contains(j)) {
-        return Err(unsupported(format!(
-            "limb joint `{}` is not active: every limb joint here is an active carried by a \
-             rod (passive limb joints are not derived yet)",
-            j.name()
-        )));
+    let limb_joint_decls = decl.limbs.iter().flat_map(|l| &l.joints);
+    if let Some(j) = limb_joint_decls
+        .clone()
+        .find(|j| !active.contains(&j.symbol))
+    {
+        return Err((
+            j.offset,
+            unsupported(format!(
+                "limb joint `{}` is not active: every limb joint here is an active carried \
+                 by a rod (passive limb joints are not derived yet)",
+                j.symbol.name()
+            )),
+        ));
     }
-    let carrier = carriers(&rods, &active, &limb_joints, &chain.joints)?;
+    let carrier = carriers(&rods, &decl, &limb_joints, &chain.joints)?;
     let n = chain.joints.len();
-    if active.len() != n {
-        return Err(unsupported(format!(
-            "{} actives for {} degrees of freedom (the chain's joints): `J_p` must be square, \
-             so name one active per joint of the chain",
-            active.len(),
-            n
-        )));
+    let freedom = degrees_of_freedom(&chain, &rods, &limb_joints).map_err(at_chain)?;
+    if active.len() != freedom {
+        let at = decl.active.first().map_or(decl.name.offset, |a| a.offset);
+        return Err((
+            at,
+            unsupported(format!(
+                "{} actives for {freedom} degrees of freedom ({} joints, {n} of the chain \
+                 and {} of the limbs, less the rank {} of the rods' constraint Jacobian): \
+                 name one active per degree of freedom",
+                active.len(),
+                n + limb_joints.len(),
+                limb_joints.len(),
+                n + limb_joints.len() - freedom
+            )),
+        ));
     }
-    if rods.len() + active.iter().filter(|a| chain.joints.contains(a)).count() != n {
-        return Err(unsupported(format!(
-            "{} rods and {} active chain joints for {n} degrees of freedom: each rod carries \
-             one active",
-            rods.len(),
-            active.iter().filter(|a| chain.joints.contains(a)).count()
-        )));
+    if active.len() != n {
+        return Err(at_chain(unsupported(format!(
+            "{} actives for the chain's {n} joints: the chain carries the end body's pose, \
+             one joint per degree of freedom",
+            active.len(),
+        ))));
     }
     let half = Poly::constant(crate::cas::number::ratio(1, 2));
     let mut jp = Matrix::zeros(n, n);
@@ -226,20 +245,20 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, CasErr
             Some(k) => {
                 let phi = rods[*k].constraint.mul(&half);
                 for (col, q) in chain.joints.iter().enumerate() {
-                    jp.set(r, col, phi.diff(q)?);
+                    jp.set(r, col, phi.diff(q).map_err(at_chain)?);
                 }
-                d.push(phi.diff(a)?.neg());
-                steps.push(Some(step(&rods[*k], a)?));
+                d.push(phi.diff(a).map_err(at_chain)?.neg());
+                steps.push(Some(step(&rods[*k], a).map_err(at_chain)?));
             }
         }
     }
-    let det_jp = jp.det_factors()?;
-    let task_rows = task_rows(&decl, &chain.jacobian, n)?;
+    let det_jp = jp.det_factors().map_err(at_chain)?;
+    let task_rows = task_rows(&decl, &chain.jacobian, n).map_err(at_chain)?;
     let js = Matrix::from_fn(task_rows.len(), n, |r, c| {
         chain.jacobian.get(task_rows[r], c).clone()
     });
-    let det_js = js.det_factors()?;
-    let det_d = factor_trig(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x)))?;
+    let det_js = js.det_factors().map_err(at_chain)?;
+    let det_d = factor_trig(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x))).map_err(at_chain)?;
     let mut configuration = chain.joints.clone();
     configuration.extend(active.iter().filter(|a| !chain.joints.contains(a)).cloned());
     let mut m = LimbMechanism {
@@ -269,7 +288,7 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, CasErr
             legs: names.iter().zip(&constraints).collect(),
             active: &inputs,
         };
-        m.elimination = Some(super::elimination::eliminate(&loops)?);
+        m.elimination = Some(super::elimination::eliminate(&loops).map_err(at_chain)?);
         m.anchors = anchors;
     }
     Ok(m)
@@ -282,7 +301,7 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, CasErr
 fn anchored(
     m: &LimbMechanism,
     limb_joints: &[Symbol],
-) -> Result<(Vec<Anchor>, Vec<Poly>), CasError> {
+) -> Result<(Vec<Anchor>, Vec<Poly>), (usize, CasError)> {
     let moves = |p: &Poly| {
         limb_joints
             .iter()
@@ -296,17 +315,20 @@ fn anchored(
     };
     let mut anchors: Vec<Anchor> = Vec::new();
     let mut constraints = Vec::with_capacity(m.rods.len());
-    for rod in &m.rods {
+    for (rod, declared) in m.rods.iter().zip(&decl.rods) {
         let [from, to] = rod.ends.map(|k| &m.points[k].position);
         let (fixed, limb) = match (from.iter().any(moves), to.iter().any(moves)) {
             (true, false) => (to, from),
             (false, true) => (from, to),
             _ => {
-                return Err(unsupported(format!(
-                    "rod `{}` does not join a limb to the chain: the elimination takes rods \
-                     from a limb's point to a point of the chain",
-                    rod.name
-                )))
+                return Err((
+                    declared.name.offset,
+                    unsupported(format!(
+                        "rod `{}` does not join a limb to the chain: the elimination takes \
+                         rods from a limb's point to a point of the chain",
+                        rod.name
+                    )),
+                ))
             }
         };
         let mut end = Vec::with_capacity(3);
@@ -330,50 +352,125 @@ fn anchored(
 }
 
 /// The rod that carries each active limb joint: the only rod whose constraint involves it,
-/// and which involves no other active limb joint (so that `D` is diagonal).
+/// and which involves no other active limb joint (so that `D` is diagonal); each error at the
+/// active's text.
 fn carriers(
     rods: &[Rod],
-    active: &[Symbol],
+    decl: &ChainDecl,
     limb_joints: &[Symbol],
     chain_joints: &[Symbol],
-) -> Result<Vec<Option<usize>>, CasError> {
+) -> Result<Vec<Option<usize>>, (usize, CasError)> {
     let moves = |c: &Poly, s: &Symbol| c.atoms().iter().any(|a| a.involves(s));
-    let mut out = Vec::with_capacity(active.len());
-    for a in active {
+    let mut out = Vec::with_capacity(decl.active.len());
+    for spanned in &decl.active {
+        let (a, at) = (&spanned.value, spanned.offset);
         if chain_joints.contains(a) {
             out.push(None);
             continue;
         }
         if a.kind() != SymbolKind::Revolute {
-            return Err(unsupported(format!(
-                "active limb joint `{}` is prismatic: a rod carries a revolute limb joint here",
-                a.name()
-            )));
+            return Err((
+                at,
+                unsupported(format!(
+                    "`{}` is not a revolute limb joint: a rod carries a revolute limb joint \
+                     here (an actuated length is a leg)",
+                    a.name()
+                )),
+            ));
         }
         let on: Vec<usize> = (0..rods.len())
             .filter(|&k| moves(&rods[k].constraint, a))
             .collect();
         let [k] = on[..] else {
-            return Err(unsupported(format!(
-                "active `{}` moves {} rods: each active limb joint moves exactly one rod",
-                a.name(),
-                on.len()
-            )));
+            return Err((
+                at,
+                unsupported(format!(
+                    "active `{}` moves {} rods: each active limb joint moves exactly one rod \
+                     (a limb no rod joins does not close)",
+                    a.name(),
+                    on.len()
+                )),
+            ));
         };
         if let Some(other) = limb_joints
             .iter()
             .find(|j| *j != a && moves(&rods[k].constraint, j))
         {
-            return Err(unsupported(format!(
-                "rod `{}` moves with both `{}` and `{}`: each rod carries one active",
-                rods[k].name,
-                a.name(),
-                other.name()
-            )));
+            return Err((
+                at,
+                unsupported(format!(
+                    "rod `{}` moves with both `{}` and `{}`: each rod carries one active",
+                    rods[k].name,
+                    a.name(),
+                    other.name()
+                )),
+            ));
         }
         out.push(Some(k));
     }
     Ok(out)
+}
+
+/// The degrees of freedom: every joint (the chain's and the limbs') less the rank of the
+/// rods' constraint Jacobian, taken at a generic configuration (joints at fixed irrational
+/// values, parameters at their defaults), where it has its largest rank.
+fn degrees_of_freedom(
+    chain: &SerialChain,
+    rods: &[Rod],
+    limb_joints: &[Symbol],
+) -> Result<usize, CasError> {
+    let joints: Vec<&Symbol> = chain.joints.iter().chain(limb_joints).collect();
+    let defaults = &chain.decl.parameters;
+    let value = |s: &Symbol| -> Option<f64> {
+        if let Some(k) = joints.iter().position(|j| *j == s) {
+            return Some(0.3 + 0.7548776662466927 * (k + 1) as f64);
+        }
+        defaults
+            .iter()
+            .find(|p| &p.symbol == s)
+            .and_then(|p| p.default)
+    };
+    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(rods.len());
+    for rod in rods {
+        let row = (joints.iter())
+            .map(|j| rod.constraint.diff(j)?.eval(&value))
+            .collect::<Result<Vec<f64>, CasError>>()?;
+        rows.push(row);
+    }
+    Ok(joints.len() - numeric_rank(rows))
+}
+
+/// The rank of a matrix by Gaussian elimination with full pivoting, pivots below `1e-9`
+/// times the largest entry counted as zero.
+fn numeric_rank(mut rows: Vec<Vec<f64>>) -> usize {
+    let scale = (rows.iter().flatten()).fold(0.0f64, |m, x| m.max(x.abs()));
+    if scale == 0.0 || !scale.is_finite() {
+        return 0;
+    }
+    let mut rank = 0;
+    while rank < rows.len() {
+        let mut best = (0.0, 0, 0);
+        for (r, row) in rows.iter().enumerate().skip(rank) {
+            for (c, x) in row.iter().enumerate() {
+                if x.abs() > best.0 {
+                    best = (x.abs(), r, c);
+                }
+            }
+        }
+        if best.0 <= 1e-9 * scale {
+            break;
+        }
+        rows.swap(rank, best.1);
+        let pivot = rows[rank].clone();
+        for row in rows.iter_mut().skip(rank + 1) {
+            let f = row[best.2] / pivot[best.2];
+            for (x, p) in row.iter_mut().zip(&pivot) {
+                *x -= f * p;
+            }
+        }
+        rank += 1;
+    }
+    rank
 }
 
 /// The rod's constraint as `a cos x + b sin x + c` in the active limb joint `x`, the
