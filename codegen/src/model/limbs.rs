@@ -230,28 +230,7 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, (usize
             active.len(),
         ))));
     }
-    let half = Poly::constant(crate::cas::number::ratio(1, 2));
-    let mut jp = Matrix::zeros(n, n);
-    let mut d = Vec::with_capacity(n);
-    let mut steps = Vec::with_capacity(n);
-    for (r, (a, c)) in active.iter().zip(&carrier).enumerate() {
-        match c {
-            None => {
-                let col = chain.joints.iter().position(|j| j == a).unwrap_or(0);
-                jp.set(r, col, Poly::one());
-                d.push(Poly::one());
-                steps.push(None);
-            }
-            Some(k) => {
-                let phi = rods[*k].constraint.mul(&half);
-                for (col, q) in chain.joints.iter().enumerate() {
-                    jp.set(r, col, phi.diff(q).map_err(at_chain)?);
-                }
-                d.push(phi.diff(a).map_err(at_chain)?.neg());
-                steps.push(Some(step(&rods[*k], a).map_err(at_chain)?));
-            }
-        }
-    }
+    let (jp, d, steps) = rows(&chain.joints, &rods, &active, &carrier).map_err(at_chain)?;
     let det_jp = jp.det_factors().map_err(at_chain)?;
     let task_rows = task_rows(&decl, &chain.jacobian, n).map_err(at_chain)?;
     let js = Matrix::from_fn(task_rows.len(), n, |r, c| {
@@ -492,4 +471,39 @@ fn step(rod: &Rod, x: &Symbol) -> Result<[Poly; 3], CasError> {
         c.coefficients[2].clone(),
     ];
     Ok(coefficients)
+}
+
+/// `J_p` (a row per active: the derivative of half the carrying rod's constraint in the
+/// chain's joints, or a unit row), the diagonal of `D` and each active limb joint's step.
+#[allow(clippy::type_complexity)]
+fn rows(
+    joints: &[Symbol],
+    rods: &[Rod],
+    active: &[Symbol],
+    carrier: &[Option<usize>],
+) -> Result<(Matrix, Vec<Poly>, Vec<Option<[Poly; 3]>>), CasError> {
+    let n = joints.len();
+    let half = Poly::constant(crate::cas::number::ratio(1, 2));
+    let mut jp = Matrix::zeros(n, n);
+    let mut d = Vec::with_capacity(n);
+    let mut steps = Vec::with_capacity(n);
+    for (r, (a, c)) in active.iter().zip(carrier).enumerate() {
+        match c {
+            None => {
+                let col = joints.iter().position(|j| j == a).unwrap_or(0);
+                jp.set(r, col, Poly::one());
+                d.push(Poly::one());
+                steps.push(None);
+            }
+            Some(k) => {
+                let phi = rods[*k].constraint.mul(&half);
+                for (col, q) in joints.iter().enumerate() {
+                    jp.set(r, col, phi.diff(q)?);
+                }
+                d.push(phi.diff(a)?.neg());
+                steps.push(Some(step(&rods[*k], a)?));
+            }
+        }
+    }
+    Ok((jp, d, steps))
 }
