@@ -144,3 +144,8 @@ pub mod five_bar {
 pub mod planar_3rrr {
     include!(concat!(env!("OUT_DIR"), "/planar_3rrr.rs"));
 }
+
+/// From `models/rus6.dh`: a rotary 6-RUS hexapod, declared as limbs and rods.
+pub mod rus6 {
+    include!(concat!(env!("OUT_DIR"), "/rus6.rs"));
+}

@@ -43,8 +43,9 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
     }
 
     /// The configuration for `target` nearest `guess` by Newton's method on the rods: the
-    /// guess's assembly mode, or why not (near a type A singularity it stops rather than
-    /// jumping to another mode).
+    /// guess's assembly mode, or why not. It stops near a type A singularity (a small pivot
+    /// of `J_p`, or steps that shrink linearly, by more than a quarter each, as they do by
+    /// half towards a double root) rather than walk to another mode.
     pub fn near(
         &self,
         target: &[f64; J],
@@ -57,16 +58,16 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
         }
         let mut q = *guess;
         let mut r = self.residual(&q, target, p);
+        // Newton's steps shrink quadratically in the guess's basin, but only by half near a
+        // type A singularity, where two modes meet: a step more than a quarter of the one
+        // before is that, or the start of a walk towards another mode
+        let mut previous = f64::INFINITY;
         for iteration in 0..options.max_iterations {
             if !r.is_finite() {
                 return Err(NearError::NotFinite);
             }
             if r <= options.tolerance {
-                return Ok(NearSolution {
-                    joints: q,
-                    iterations: iteration,
-                    residual: r,
-                });
+                return self.in_basin(q, guess, target, p, iteration, r);
             }
             let jp = (self.jp)(&q, target, p);
             let mut a = [[0.0; J]; J];
@@ -80,6 +81,16 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
             if ratio.is_nan() || ratio <= options.singular_ratio {
                 return Err(NearError::NearSingular { iteration, ratio });
             }
+            let size = (b.iter().zip(&q))
+                .map(|(d, x)| d.abs() / (1.0 + x.abs()))
+                .fold(0.0, f64::max);
+            if size > 0.25 * previous {
+                return Err(NearError::NotConverging {
+                    iteration,
+                    residual: r,
+                });
+            }
+            previous = size;
             // the full step, or half of it while the residual grows (at most three halvings)
             let mut scale = 1.0;
             let (next_q, next) = loop {
@@ -100,13 +111,60 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
             r = next;
         }
         if r <= options.tolerance {
-            return Ok(NearSolution {
-                joints: q,
-                iterations: options.max_iterations,
-                residual: r,
-            });
+            return self.in_basin(q, guess, target, p, options.max_iterations, r);
         }
         Err(NearError::MaxIterations { residual: r })
+    }
+
+    /// The converged `q` if the guess is in its basin as Kantorovich's theorem estimates it:
+    /// with `e` the guess less `q`, the residual's second-order part `|r(guess) - J_p e|`
+    /// over `|e|^2` estimates the curvature `L`, and the guess must be within half of
+    /// `sigma / L` of `q` (`sigma`, `J_p`'s smallest pivot, near its smallest singular value).
+    /// Near a type A singularity, where two modes meet, `sigma` is small and Newton's method
+    /// may have crossed to the other mode: that is reported instead.
+    fn in_basin(
+        &self,
+        q: [f64; J],
+        guess: &[f64; J],
+        target: &[f64; J],
+        p: &P,
+        iterations: usize,
+        residual: f64,
+    ) -> Result<NearSolution<J>, NearError> {
+        let jp = (self.jp)(&q, target, p);
+        let e: [f64; J] = std::array::from_fn(|j| guess[j] - q[j]);
+        let r = (self.residuals)(guess, target, p);
+        let mut remainder = 0.0;
+        for (i, ri) in r.iter().enumerate() {
+            let linear: f64 = (0..J).map(|j| jp[(i, j)] * e[j]).sum();
+            remainder += (ri - linear) * (ri - linear);
+        }
+        let size = e.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut a = [[0.0; J]; J];
+        let mut largest = 0.0f64;
+        for (i, row) in a.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = jp[(i, j)];
+                largest = largest.max(x.abs());
+            }
+        }
+        let mut b = [0.0; J];
+        let ratio = solve_in_place(&mut a, &mut b, J);
+        let sigma = ratio * largest;
+        // |r - J e| <= L |e|^2 / 2 with L the curvature: the guess is in the basin where
+        // L |e| <= sigma / 2
+        let curvature = 2.0 * remainder.sqrt() / (size * size).max(f64::MIN_POSITIVE);
+        if size > 0.0 && !(curvature * size <= 0.5 * sigma) {
+            return Err(NearError::NearSingular {
+                iteration: iterations,
+                ratio,
+            });
+        }
+        Ok(NearSolution {
+            joints: q,
+            iterations,
+            residual,
+        })
     }
 }
 

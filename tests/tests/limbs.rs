@@ -440,3 +440,111 @@ fn mistakes_are_errors_where_they_are_written() {
         assert_eq!(text, at, "{from} -> {to}: {message}");
     }
 }
+
+mod hexapod {
+    //! The rotary 6-RUS hexapod (`generated/models/rus6.dh`): 64 inverse branches, each
+    //! closing the rods; `forward_near` back to the pose; `J_p` and its (unfactored)
+    //! determinant against central differences.
+    use generated::rus6::{Rus6, Rus6Params};
+    use tests::round_trip::Rng;
+
+    fn pose(r: &mut Rng) -> [f64; 6] {
+        [
+            r.range(-0.1, 0.1),
+            r.range(-0.1, 0.1),
+            r.range(-1.1, -0.7),
+            r.range(-0.2, 0.2),
+            r.range(-0.2, 0.2),
+            r.range(-0.2, 0.2),
+        ]
+    }
+
+    #[test]
+    fn inverse_forward_near_round_trips() {
+        let p = Rus6Params::default();
+        assert!(!Rus6::DET_JP_FACTORED);
+        let mut rng = Rng(0x0605_0000_0001);
+        let (mut poses, mut solutions, mut misses, mut worst) = (0, 0, 0, 0.0f64);
+        let mut sigmas: Vec<f64> = Vec::new();
+        for k in 0..1000 {
+            let q = pose(&mut rng);
+            let t = <Rus6 as dh_runtime::Chain<6>>::transform(&q, &p);
+            let inverse = Rus6::inverse(&t, &p);
+            assert_eq!(inverse.branches().len(), 64 * Rus6::INVERSE_CHAIN_BRANCHES);
+            let found: Vec<_> = inverse.solutions().collect();
+            if found.is_empty() {
+                continue;
+            }
+            poses += 1;
+            for s in &found {
+                solutions += 1;
+                let c = Rus6::configuration(&q, &s.active);
+                sigmas.push(Rus6::jp(&c, &p).singular_values().min());
+                assert!(Rus6::closes(&s.joints, &s.active, &p, 1e-12), "sample {k}");
+                // tracking from the previous sample of a control loop comes back to this pose
+                let guess: [f64; 6] = std::array::from_fn(|j| q[j] + 1e-3);
+                match Rus6::forward_near(&s.active, &guess, &p) {
+                    Ok(n) if (0..6).all(|j| (n.joints[j] - q[j]).abs() < 1e-9) => {}
+                    Ok(n) => panic!("sample {k}: jumped from {q:?} to {:?}", n.joints),
+                    Err(_) => {
+                        misses += 1;
+                        // only near a type A singularity: J_p's smallest singular value
+                        let c = Rus6::configuration(&q, &s.active);
+                        worst = worst.max(Rus6::jp(&c, &p).singular_values().min());
+                    }
+                }
+            }
+        }
+        assert!(poses > 500, "{poses} poses reached");
+        assert!(
+            solutions >= 64 * poses / 2,
+            "{solutions} solutions on {poses} poses"
+        );
+        // near a type A singularity Newton stops rather than jumping: counted, never wrong
+        sigmas.sort_by(f64::total_cmp);
+        let median = sigmas[sigmas.len() / 2];
+        println!(
+            "6-RUS: {poses} poses, {solutions} solutions, {misses} stopped (J_p's smallest \
+             singular value there at most {worst:.1e}, median {median:.1e})"
+        );
+        // no jump (asserted above), and a stop only where J_p is closer to singular than at
+        // most of the solutions: its smallest singular value below the median
+        assert!(worst < median, "a stop at sigma = {worst:.1e}");
+    }
+
+    #[test]
+    fn jp_and_its_determinant_are_the_rods_derivatives() {
+        let p = Rus6Params::default();
+        let mut rng = Rng(0x0605_0000_0002);
+        let mut checked = 0;
+        for _ in 0..200 {
+            let q = pose(&mut rng);
+            let t = <Rus6 as dh_runtime::Chain<6>>::transform(&q, &p);
+            let Some(s) = Rus6::inverse(&t, &p).solutions().next().copied() else {
+                continue;
+            };
+            let c = Rus6::configuration(&q, &s.active);
+            let jp = Rus6::jp(&c, &p);
+            let h = 1e-6;
+            let mut num = nalgebra::SMatrix::<f64, 6, 6>::zeros();
+            for j in 0..6 {
+                let (mut qp, mut qm) = (q, q);
+                qp[j] += h;
+                qm[j] -= h;
+                let rp = Rus6::loop_residuals(&qp, &s.active, &p);
+                let rm = Rus6::loop_residuals(&qm, &s.active, &p);
+                for r in 0..6 {
+                    num[(r, j)] = (rp[r] - rm[r]) / (2.0 * h);
+                }
+            }
+            assert!((jp - num).abs().max() < 1e-7, "{jp} vs {num}");
+            let (det, det_num) = (Rus6::det_jp(&c, &p), num.determinant());
+            assert!(
+                (det - det_num).abs() <= 1e-6 * (1.0 + det_num.abs()),
+                "{det} vs {det_num}"
+            );
+            checked += 1;
+        }
+        assert!(checked > 100, "{checked}");
+    }
+}

@@ -27,7 +27,23 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
     let sing = m.singularities();
     let functions = limb_functions(m, &sing, &params, &mut ops)?;
     let constraints: Vec<&Poly> = m.rods.iter().map(|r| &r.constraint).collect();
-    let det_consts = determinant_items(c, [&m.det_jp, &m.det_js, &m.det_d], &sing)?;
+    let unfactored = crate::cas::Factorization {
+        unit: crate::cas::Q::from(1),
+        factors: Vec::new(),
+        proved: false,
+    };
+    let factored = m.det_jp.is_some();
+    let det_jp = m.det_jp.as_ref().unwrap_or(&unfactored);
+    let det_consts = determinant_items(c, [det_jp, &m.det_js, &m.det_d], &sing)?;
+    let det_jp_body = if factored {
+        quote! {
+            let f = Self::singularity_factors(c, p);
+            (f.iter().zip(Self::DET_JP_MULTIPLICITIES))
+                .fold(Self::DET_JP_CONSTANT, |d, (x, m)| d * x.powi(m as i32))
+        }
+    } else {
+        quote!(Self::jp(c, p).determinant())
+    };
     let op_consts = op_constants(&ops);
     let texts = |ps: &[&Poly], tag: &str, latex: bool| -> Result<Vec<String>, CasError> {
         (ps.iter())
@@ -140,12 +156,14 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
                 c
             }
 
-            /// `det J_p` from the configuration, as `DET_JP_CONSTANT` times the singularity
-            /// factors to their multiplicities.
+            /// Whether `det J_p` is factored (its factors among the singularity factors, of
+            /// type `A`); where not, `det_jp` evaluates it from `J_p`.
+            pub const DET_JP_FACTORED: bool = #factored;
+
+            /// `det J_p` from the configuration: `DET_JP_CONSTANT` times the singularity
+            /// factors to their multiplicities where it is factored, else from `J_p`.
             pub fn det_jp(c: &[f64; #kl], p: &#params) -> f64 {
-                let f = Self::singularity_factors(c, p);
-                (f.iter().zip(Self::DET_JP_MULTIPLICITIES))
-                    .fold(Self::DET_JP_CONSTANT, |d, (x, m)| d * x.powi(m as i32))
+                #det_jp_body
             }
 
             /// `det J_s` from the configuration, as `DET_JS_CONSTANT` times the singularity

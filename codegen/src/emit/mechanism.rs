@@ -239,7 +239,13 @@ pub(super) fn determinant_items(
             parts.join(" ")
         })
     };
-    let (djp_t, djp_l) = (product(det_jp, false)?, product(det_jp, true)?);
+    // an unfactored determinant (no factors, not proved) is said to be so
+    let (djp_t, djp_l) = if det_jp.factors.is_empty() && !det_jp.proved {
+        let note = "not factored: past its share of the budget; evaluated from J_p";
+        (note.to_string(), format!("\\text{{{note}}}"))
+    } else {
+        (product(det_jp, false)?, product(det_jp, true)?)
+    };
     let (djs_t, djs_l) = (product(det_js, false)?, product(det_js, true)?);
     let kinds: Vec<char> = sing.iter().map(|s| s.kind).collect();
     let k = Literal::usize_unsuffixed(sing.len());

@@ -51,8 +51,8 @@ pub struct LimbMechanism {
     pub task_rows: Vec<usize>,
     /// Those rows of the end body's twist, by chain joint.
     pub js: Matrix,
-    /// `det J_p` as factors.
-    pub det_jp: Factorization,
+    /// `det J_p` as factors (`None`: too large to expand within its share of the budget).
+    pub det_jp: Option<Factorization>,
     /// `det J_s` as factors.
     pub det_js: Factorization,
     /// `det D` as factors.
@@ -76,7 +76,13 @@ pub type Anchor = (Symbol, Poly);
 impl LimbMechanism {
     /// Every factor of the three determinants with its singularity type.
     pub fn singularities(&self) -> Vec<Singularity> {
-        typed_singularities(&self.det_jp, &[&self.det_js, &self.det_d])
+        let none = Factorization {
+            unit: crate::cas::Q::from(1),
+            factors: Vec::new(),
+            proved: false,
+        };
+        let det_jp = self.det_jp.as_ref().unwrap_or(&none);
+        typed_singularities(det_jp, &[&self.det_js, &self.det_d])
     }
 }
 
@@ -231,13 +237,20 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, (usize
         ))));
     }
     let (jp, d, steps) = rows(&chain.joints, &rods, &active, &carrier).map_err(at_chain)?;
-    let det_jp = jp.det_factors().map_err(at_chain)?;
+    // past its share of the budget `det J_p` is left unfactored (a 6-RUS hexapod's is of
+    // hundreds of thousands of terms): evaluated from `J_p` instead, its factors unknown
+    let share = crate::cas::limits::remaining() / 3;
+    let det_jp = match crate::cas::limits::with_work_limit(share, || jp.det_factors()) {
+        Ok(f) => Some(f),
+        Err(CasError::TooLarge(_)) => None,
+        Err(e) => return Err(at_chain(e)),
+    };
     let task_rows = task_rows(&decl, &chain.jacobian, n).map_err(at_chain)?;
     let js = Matrix::from_fn(task_rows.len(), n, |r, c| {
         chain.jacobian.get(task_rows[r], c).clone()
     });
     let det_js = js.det_factors().map_err(at_chain)?;
-    let det_d = factor_trig(&d.iter().fold(Poly::one(), |acc, x| acc.mul(x))).map_err(at_chain)?;
+    let det_d = diagonal_factors(&d).map_err(at_chain)?;
     let mut configuration = chain.joints.clone();
     configuration.extend(active.iter().filter(|a| !chain.joints.contains(a)).cloned());
     let mut m = LimbMechanism {
@@ -506,4 +519,26 @@ fn rows(
         }
     }
     Ok((jp, d, steps))
+}
+
+/// The factors of a diagonal matrix's determinant: each entry's, merged (the product of the
+/// entries would be expanded first, which for six rods is far larger than its factors).
+fn diagonal_factors(d: &[Poly]) -> Result<Factorization, CasError> {
+    let mut out = Factorization {
+        unit: crate::cas::Q::from(1),
+        factors: Vec::new(),
+        proved: true,
+    };
+    for x in d {
+        let f = factor_trig(x)?;
+        out.unit = &out.unit * &f.unit;
+        out.proved &= f.proved;
+        for (g, m) in f.factors {
+            match out.factors.iter_mut().find(|(h, _)| *h == g) {
+                Some((_, k)) => *k += m,
+                None => out.factors.push((g, m)),
+            }
+        }
+    }
+    Ok(out)
 }
