@@ -154,7 +154,8 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
         // |r - J e| <= L |e|^2 / 2 with L the curvature: the guess is in the basin where
         // L |e| <= sigma / 2
         let curvature = 2.0 * remainder.sqrt() / (size * size).max(f64::MIN_POSITIVE);
-        if size > 0.0 && !(curvature * size <= 0.5 * sigma) {
+        let inside = curvature * size <= 0.5 * sigma;
+        if size > 0.0 && !inside {
             return Err(NearError::NearSingular {
                 iteration: iterations,
                 ratio,

@@ -462,7 +462,7 @@ mod hexapod {
     #[test]
     fn inverse_forward_near_round_trips() {
         let p = Rus6Params::default();
-        assert!(!Rus6::DET_JP_FACTORED);
+        const { assert!(!Rus6::DET_JP_FACTORED) };
         let mut rng = Rng(0x0605_0000_0001);
         let (mut poses, mut solutions, mut misses, mut worst) = (0, 0, 0, 0.0f64);
         let mut sigmas: Vec<f64> = Vec::new();
