@@ -14,8 +14,10 @@ pub type PolishFn<P, const J: usize> =
     fn(&[f64; J], &[f64; J], &P) -> Result<NearSolution<J>, NearError>;
 
 /// A mechanism's eliminated forward kinematics as data: what the generated code hands the
-/// driver. `J` joints and as many actives, `N` coefficients (degree `N - 1`, as many branches).
-pub struct EliminatedForward<P: 'static, const J: usize, const N: usize> {
+/// driver. `J` joints and as many actives, `N` coefficients (degree `N - 1`, as many
+/// branches), `I` values the univariate is in (the actives themselves, or a mechanism of
+/// limbs' rod anchors, computed from them once per call).
+pub struct EliminatedForward<P: 'static, const J: usize, const N: usize, const I: usize = J> {
     /// The joint names.
     pub joints: [&'static str; J],
     /// The joint the univariate is in.
@@ -23,20 +25,33 @@ pub struct EliminatedForward<P: 'static, const J: usize, const N: usize> {
     /// Whether it is an angle, the univariate in its half-angle tangent (else a length, the
     /// univariate in it).
     pub tangent: bool,
-    /// The univariate's coefficients (`t^0` first) from the actives.
-    pub univariate: fn(&[f64; J], &P) -> [f64; N],
+    /// What the univariate is in, from the actives ([`actives_as_inputs`] where it is in
+    /// the actives).
+    pub inputs: fn(&[f64; J], &P) -> [f64; I],
+    /// The univariate's coefficients (`t^0` first) from the inputs.
+    pub univariate: fn(&[f64; I], &P) -> [f64; N],
     /// At a root `t`: each other length's numerator `N(t)` at its joint's place, the common
     /// denominator `D(t)` at the variable's; the actives that are joints are taken as given.
-    pub back: fn(f64, &[f64; J], &P) -> [f64; J],
+    pub back: fn(f64, &[f64; I], &P) -> [f64; J],
     /// The chain joint each active is (`None`: a leg's length or a limb's joint).
     pub joint_of: [Option<usize>; J],
     /// Whether each active is a leg's length, which no mode has negative.
     pub lengths: [bool; J],
     /// Newton's method from a configuration to the actives (the generated `forward_near`).
     pub polish: PolishFn<P, J>,
-    /// Whether a configuration closes the loops for the actives to a relative tolerance: its
-    /// actives are the given ones ([`actives_close`]), or its rods close.
-    pub closes: fn(&[f64; J], &[f64; J], &P, f64) -> bool,
+    /// Whether a configuration closes the loops for the actives (and the inputs made of
+    /// them) to a relative tolerance: its actives are the given ones ([`actives_close`]), or
+    /// its rods close.
+    pub closes: ClosesFn<P, J, I>,
+}
+
+/// Whether a configuration closes the loops: `(q, active, inputs, p, closure)`.
+pub type ClosesFn<P, const J: usize, const I: usize> =
+    fn(&[f64; J], &[f64; J], &[f64; I], &P, f64) -> bool;
+
+/// The actives as the univariate's inputs: a mechanism of legs', whose univariate is in them.
+pub fn actives_as_inputs<P, const J: usize>(active: &[f64; J], _: &P) -> [f64; J] {
+    *active
 }
 
 /// Whether the actives of configuration `q` are `active` to `closure` (relative): the
@@ -44,6 +59,7 @@ pub struct EliminatedForward<P: 'static, const J: usize, const N: usize> {
 pub fn actives_close<M: Mechanism<J, J>, const J: usize>(
     q: &[f64; J],
     active: &[f64; J],
+    _inputs: &[f64; J],
     p: &M::Params,
     closure: f64,
 ) -> bool {
@@ -62,7 +78,7 @@ const AT_INFINITY: f64 = 1e-12;
 /// Two polished modes this close (relative) are one: two roots meeting.
 const SAME_MODE: f64 = 1e-9;
 
-impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
+impl<P: 'static, const J: usize, const N: usize, const I: usize> EliminatedForward<P, J, N, I> {
     /// Every assembly mode for `active`: the solved branches first, in increasing order of
     /// the tangent, then one branch per missing mode: infeasible (a pair of complex roots) or
     /// degenerate (two modes meeting at a type A singularity, or a root whose configuration
@@ -87,7 +103,8 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         if negative_leg {
             return ForwardSolutions::from_branches(branches);
         }
-        let c = (self.univariate)(active, p);
+        let inputs = (self.inputs)(active, p);
+        let c = (self.univariate)(&inputs, p);
         if c.iter().any(|x| !x.is_finite()) {
             branches.fill(ForwardBranch::NotFinite { unknown: name });
             return ForwardSolutions::from_branches(branches);
@@ -100,15 +117,15 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
         let candidates = (roots.iter().map(|(t, _)| Some(t))).chain(at_infinity.then_some(None));
         let mut modes = [[0.0; J]; B];
         for t in candidates {
-            let start = self.configuration(t, active, p);
+            let start = self.configuration(t, active, &inputs, p);
             // the root's configuration usually closes the legs already; Newton where not
-            let polished = if self.closes(&start, active, p, options.closure) {
+            let polished = if self.closes(&start, active, &inputs, p, options.closure) {
                 Ok(start)
             } else {
                 (self.polish)(active, &start, p).map(|s| s.joints)
             };
             let q = match polished {
-                Ok(q) if self.closes(&q, active, p, options.closure) => q,
+                Ok(q) if self.closes(&q, active, &inputs, p, options.closure) => q,
                 // a tangent at infinity that is no mode
                 _ if t.is_none() => continue,
                 // a root whose configuration does not close the legs: at a multiple root
@@ -145,10 +162,16 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
     }
 
     /// The joints at the tangent `t` (`None`: at infinity, the angle `pi`).
-    fn configuration(&self, t: Option<f64>, active: &[f64; J], p: &P) -> [f64; J] {
+    fn configuration(
+        &self,
+        t: Option<f64>,
+        active: &[f64; J],
+        inputs: &[f64; I],
+        p: &P,
+    ) -> [f64; J] {
         // at infinity: the limit of N(t) / D(t), read far out on the tangent
         let at = t.unwrap_or(1e8);
-        let parts = (self.back)(at, active, p);
+        let parts = (self.back)(at, inputs, p);
         let d = parts.get(self.variable).copied().unwrap_or(f64::NAN);
         let mut q = [0.0; J];
         for j in 0..J {
@@ -174,8 +197,15 @@ impl<P: 'static, const J: usize, const N: usize> EliminatedForward<P, J, N> {
     }
 
     /// Whether the configuration closes the loops for `active` to `closure` (relative).
-    fn closes(&self, q: &[f64; J], active: &[f64; J], p: &P, closure: f64) -> bool {
-        q.iter().all(|x| x.is_finite()) && (self.closes)(q, active, p, closure)
+    fn closes(
+        &self,
+        q: &[f64; J],
+        active: &[f64; J],
+        inputs: &[f64; I],
+        p: &P,
+        closure: f64,
+    ) -> bool {
+        q.iter().all(|x| x.is_finite()) && (self.closes)(q, active, inputs, p, closure)
     }
 }
 

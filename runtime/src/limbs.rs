@@ -222,18 +222,22 @@ impl<
         let mut branches = [InverseBranch::Degenerate { unknown: "" }; B];
         let mut count = 0;
         for (c, b) in chain.iter().enumerate() {
+            // each active limb joint's two roots, solved once for the chain's solution
+            let solution = match b {
+                InverseBranch::Solved(s) => Some(s),
+                InverseBranch::Coupled(cs) => Some(&cs.solution),
+                _ => None,
+            };
+            let roots = solution.map(|s| self.roots(s, p));
             for m in 0..per {
                 let Some(out) = branches.get_mut(c * per + m) else {
                     break;
                 };
-                *out = match b {
-                    InverseBranch::Solved(s) => {
-                        self.with_actives(s, c * per + m, m, limb, p, options)
+                *out = match (solution, &roots) {
+                    (Some(s), Some(roots)) => {
+                        self.with_actives(s, roots, (c * per + m, m, limb), options)
                     }
-                    InverseBranch::Coupled(cs) => {
-                        self.with_actives(&cs.solution, c * per + m, m, limb, p, options)
-                    }
-                    other => lift(other),
+                    _ => lift(b),
                 };
                 count = count.max(c * per + m + 1);
             }
@@ -253,39 +257,49 @@ impl<
         }
     }
 
-    /// The branch of root choice `m` over the chain's solution `s`.
+    /// Each active's two values on the chain's solution `s`: the chain joint's twice, or the
+    /// two roots of its rod's equation, or why it has none.
+    fn roots(&self, s: &InverseSolution<J, J>, p: &P) -> [Result<[f64; 2], NoRoot>; A] {
+        let steps = (self.steps)(&s.joints, p);
+        std::array::from_fn(|k| match self.joint_of[k] {
+            Some(j) => {
+                let v = s.joints.get(j).copied().unwrap_or(f64::NAN);
+                Ok([v, v])
+            }
+            None => {
+                let [a, b, c] = steps[k];
+                roots_sin_cos_within(a, b, c, TANGENT_TOLERANCE, 0.0).map(|r| [r[0][0], r[1][0]])
+            }
+        })
+    }
+
+    /// The branch of root choice `m` over the chain's solution `s`, configuration index
+    /// `configuration`, `limb` active limb joints.
     fn with_actives(
         &self,
         s: &InverseSolution<J, J>,
-        configuration: usize,
-        m: usize,
-        limb: usize,
-        p: &P,
+        roots: &[Result<[f64; 2], NoRoot>; A],
+        (configuration, m, limb): (usize, usize, usize),
         options: &InverseOptions<A>,
     ) -> InverseBranch<J, A> {
-        let steps = (self.steps)(&s.joints, p);
         let mut active = [0.0; A];
         let mut i = 0;
         for (k, joint) in self.joint_of.iter().enumerate() {
-            active[k] = match *joint {
-                Some(j) => s.joints.get(j).copied().unwrap_or(f64::NAN),
-                None => {
-                    let [a, b, c] = steps[k];
-                    let second = (m >> (limb - 1 - i)) & 1 == 1;
-                    i += 1;
-                    match roots_sin_cos_within(a, b, c, TANGENT_TOLERANCE, 0.0) {
-                        Ok(roots) => roots[usize::from(second)][0],
-                        Err(NoRoot::Infeasible) => {
-                            return InverseBranch::Infeasible {
-                                unknown: self.active[k],
-                                distance: f64::NAN,
-                            }
-                        }
-                        Err(NoRoot::Degenerate) => {
-                            return InverseBranch::Degenerate {
-                                unknown: self.active[k],
-                            }
-                        }
+            let second = joint.is_none() && (m >> (limb - 1 - i)) & 1 == 1;
+            if joint.is_none() {
+                i += 1;
+            }
+            active[k] = match roots[k] {
+                Ok(r) => r[usize::from(second)],
+                Err(NoRoot::Infeasible) => {
+                    return InverseBranch::Infeasible {
+                        unknown: self.active[k],
+                        distance: f64::NAN,
+                    }
+                }
+                Err(NoRoot::Degenerate) => {
+                    return InverseBranch::Degenerate {
+                        unknown: self.active[k],
                     }
                 }
             };

@@ -174,6 +174,36 @@ const MULTIPLE_SLACK: f64 = 256.0;
 /// the polynomial is monotone on, and its sign at them is all that is read.
 const CRITICAL_TOLERANCE: f64 = 1e-7;
 
+/// A quadratic's real roots in closed form, certified by the sign of the discriminant
+/// against its rounding: two simple roots beyond [`MULTIPLE_SLACK`] times that rounding, two
+/// uncertain ones within it, one multiple root where it is zero to that slack, none below.
+fn quadratic<const N: usize>(c: &[f64; N], mut out: RealRoots<N>) -> RealRoots<N> {
+    let (a, b, k) = (c[2], c[1], c[0]);
+    let disc = b * b - 4.0 * a * k;
+    let rounding = 4.0 * UNIT * (b * b + (4.0 * a * k).abs());
+    if disc > rounding {
+        // the root of larger size from the sum without cancellation, the other from the
+        // product of the roots
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        let (r1, r2) = (q / a, k / q);
+        let kind = if disc > MULTIPLE_SLACK * rounding {
+            RootKind::Simple
+        } else {
+            RootKind::Uncertain
+        };
+        out.roots[0] = r1.min(r2);
+        out.roots[1] = r1.max(r2);
+        out.kinds[0] = kind;
+        out.kinds[1] = kind;
+        out.count = 2;
+    } else if disc >= -MULTIPLE_SLACK * rounding {
+        out.roots[0] = -b / (2.0 * a);
+        out.kinds[0] = RootKind::Multiple;
+        out.count = 1;
+    }
+    out
+}
+
 /// The most coefficients [`real_roots`] takes (degree 64): its work arrays live on the stack.
 pub const MAX_COEFFICIENTS: usize = 65;
 
@@ -199,6 +229,9 @@ pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
     };
     if d == 0 {
         return out;
+    }
+    if d == 2 {
+        return quadratic(c, out);
     }
     // scaled to a largest coefficient of 1: no overflow in the derivatives' factorials
     let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));

@@ -53,15 +53,7 @@ pub fn eliminated_forward(
     } else {
         format!("`{x}`")
     };
-    let dropped = if e.dropped.is_one() {
-        "no factor free of the actives divides it".to_string()
-    } else {
-        format!(
-            "the factor `{}`, free of the actives, was dropped from it (degree {} before)",
-            display(&e.dropped)?,
-            e.degree_before
-        )
-    };
+    let dropped = dropped_text(e)?;
     let from = match to_inputs {
         None => "the actives (`q` holds them in the order of `ACTIVE`)".to_string(),
         Some(_) => format!(
@@ -93,8 +85,12 @@ pub fn eliminated_forward(
         ),
     );
     let il = lit(inputs.len());
-    let (univariate, to_known) = match to_inputs {
-        None => (univariate, quote!(active)),
+    let (univariate, plan_inputs, plan_univariate) = match to_inputs {
+        None => (
+            univariate,
+            quote!(::dh_runtime::eliminated::actives_as_inputs::<#params, #nl>),
+            quote!(Self::forward_univariate),
+        ),
         Some(f) => (
             quote! {
                 #univariate
@@ -103,7 +99,8 @@ pub fn eliminated_forward(
                     Self::forward_univariate_in_anchors(&#f(active, p), p)
                 }
             },
-            quote!(&#f(active, p)),
+            f.clone(),
+            quote!(Self::forward_univariate_in_anchors),
         ),
     };
     let back = back_substitution(m, e, &params, ops)?;
@@ -159,12 +156,13 @@ pub fn eliminated_forward(
 
             /// The eliminated forward kinematics as data for `dh_runtime`'s driver.
             #[allow(clippy::type_complexity)]
-            pub const FORWARD_PLAN: &'static ::dh_runtime::EliminatedForward<#params, #nl, #cl> =
+            pub const FORWARD_PLAN: &'static ::dh_runtime::EliminatedForward<#params, #nl, #cl, #il> =
                 &::dh_runtime::EliminatedForward {
                     joints: Self::JOINTS,
                     variable: #variable,
                     tangent: #is_tangent,
-                    univariate: Self::forward_univariate,
+                    inputs: #plan_inputs,
+                    univariate: #plan_univariate,
                     back: Self::forward_back_at,
                     joint_of: [#(#joint_of),*],
                     lengths: [#(#lengths),*],
@@ -172,11 +170,11 @@ pub fn eliminated_forward(
                     closes: #closes,
                 };
 
-            /// [`Self::forward_back_substitution`] at a tangent and the actives.
-            fn forward_back_at(t: f64, active: &[f64; #al], p: &#params) -> [f64; #nl] {
+            /// [`Self::forward_back_substitution`] at a tangent and the univariate's inputs.
+            fn forward_back_at(t: f64, inputs: &[f64; #il], p: &#params) -> [f64; #nl] {
                 let mut q = [0.0; #il + 1];
                 q[0] = t;
-                q[1..].copy_from_slice(#to_known);
+                q[1..].copy_from_slice(inputs);
                 Self::forward_back_substitution(&q, p)
             }
 
@@ -238,4 +236,17 @@ fn back_substitution(
         ),
     );
     Ok(back)
+}
+
+/// What the elimination dropped, for the documentation.
+fn dropped_text(e: &Elimination) -> Result<String, CasError> {
+    Ok(if e.dropped.is_one() {
+        "no factor free of the actives divides it".to_string()
+    } else {
+        format!(
+            "the factor `{}`, free of the actives, was dropped from it (degree {} before)",
+            display(&e.dropped)?,
+            e.degree_before
+        )
+    })
 }

@@ -44,7 +44,6 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
     } else {
         quote!(Self::jp(c, p).determinant())
     };
-    let op_consts = op_constants(&ops);
     let texts = |ps: &[&Poly], tag: &str, latex: bool| -> Result<Vec<String>, CasError> {
         (ps.iter())
             .map(|p| formula(tag, p).map(|f| if latex { f.latex } else { f.text }))
@@ -74,25 +73,7 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
     let jn = lit(jp_text.len());
     let anchors: Vec<crate::cas::Symbol> = m.anchors.iter().map(|(s, _)| s.clone()).collect();
     let anchors_fn = if m.elimination.is_some() {
-        let (dag, nodes) = Dag::of_polys(&m.active, m.anchors.iter().map(|(_, v)| v))?;
-        ops.push(("forward_anchors".into(), dag.ops(&nodes)));
-        let doc = format!(
-            "The rods' anchors {} (the coordinates of their limb ends that move) from the \
-             actives `q`: what the eliminated univariate is in.",
-            (anchors.iter().map(|s| format!("`{}`", s.name())))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-        function(
-            &dag,
-            &Function::new(
-                (a, &params),
-                "forward_anchors",
-                &doc,
-                &nodes,
-                Shape::Array(anchors.len()),
-            ),
-        )
+        anchor_items(m, &anchors, &params, &mut ops)?
     } else {
         TokenStream::new()
     };
@@ -102,7 +83,7 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
                 chain,
                 active: &m.active,
                 inputs: (&anchors, Some(quote!(Self::forward_anchors))),
-                closes: quote!(Self::closes),
+                closes: quote!(Self::closes_in_anchors),
                 mechanism_trait: false,
             },
             e,
@@ -110,6 +91,7 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
         )?,
         None => TokenStream::new(),
     };
+    let op_consts = op_constants(&ops);
     let tokens = quote! {
         impl #name {
             /// The actives, in the order of the rows of `jp` and of `D`.
@@ -364,5 +346,75 @@ fn limb_functions(
         #lengths_fn
         #steps_fn
         #js_fn
+    })
+}
+
+/// `forward_anchors` (the anchors from the actives), `anchored_constraints` (the rods'
+/// constraints in the chain's joints and the anchors) and `closes_in_anchors`, the
+/// eliminated forward solution's closure test.
+fn anchor_items(
+    m: &LimbMechanism,
+    anchors: &[crate::cas::Symbol],
+    params: &proc_macro2::Ident,
+    ops: &mut Vec<(String, usize)>,
+) -> Result<TokenStream, CasError> {
+    let chain = &m.chain;
+    let (n, a) = (chain.joints.len(), m.active.len());
+    let (nl, al) = (lit(n), lit(a));
+    let (dag, nodes) = Dag::of_polys(&m.active, m.anchors.iter().map(|(_, v)| v))?;
+    ops.push(("forward_anchors".into(), dag.ops(&nodes)));
+    let doc = format!(
+        "The rods' anchors {} (the coordinates of their limb ends that move) from the \
+         actives `q`: what the eliminated univariate is in.",
+        (anchors.iter().map(|s| format!("`{}`", s.name())))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let shape = Shape::Array(anchors.len());
+    let anchors_fn = function(
+        &dag,
+        &Function::new((a, params), "forward_anchors", &doc, &nodes, shape),
+    );
+    let mut inputs = chain.joints.clone();
+    inputs.extend(anchors.iter().cloned());
+    let (dag, nodes) = Dag::of_polys(&inputs, m.anchored.iter())?;
+    ops.push(("anchored_constraints".into(), dag.ops(&nodes)));
+    let constraints_fn = function(
+        &dag,
+        &Function::new(
+            (inputs.len(), params),
+            "anchored_constraints",
+            "The rods' constraints from the chain's joints and the anchors (`q` holds \
+             `JOINTS`, then the values of `forward_anchors`): the forward solution's closure \
+             test, without the anchors' sines and cosines again.",
+            &nodes,
+            Shape::Array(nodes.len()),
+        ),
+    );
+    let (il, vl) = (lit(anchors.len()), lit(inputs.len()));
+    Ok(quote! {
+        #anchors_fn
+        #constraints_fn
+
+        /// Whether the rods close at the chain's joints `q` to `closure` (each rod's length,
+        /// relative), with the anchors of the actives given.
+        pub fn closes_in_anchors(
+            q: &[f64; #nl],
+            active: &[f64; #al],
+            anchors: &[f64; #il],
+            p: &#params,
+            closure: f64,
+        ) -> bool {
+            let mut v = [0.0; #vl];
+            v[..#nl].copy_from_slice(q);
+            v[#nl..].copy_from_slice(anchors);
+            let c = Self::anchored_constraints(&v, p);
+            let scales = Self::loop_scales(p);
+            (0..#al).all(|k| match (Self::CARRIER[k], Self::JOINT_OF[k]) {
+                (Some(rod), _) => (0.5 * c[rod]).abs() <= closure * scales[k],
+                (None, Some(j)) => (q[j] - active[k]).abs() <= closure * (1.0 + active[k].abs()),
+                (None, None) => true,
+            })
+        }
     })
 }

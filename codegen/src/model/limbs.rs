@@ -68,6 +68,8 @@ pub struct LimbMechanism {
     /// The anchors: each coordinate of a rod's limb end that moves, as a symbol with its value
     /// in the actives and the parameters.
     pub anchors: Vec<Anchor>,
+    /// The rods' constraints in the chain's joints and the anchors.
+    pub anchored: Vec<Poly>,
 }
 
 /// A coordinate of a rod's limb end as a symbol, with its value in the actives.
@@ -270,6 +272,7 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, (usize
         steps,
         elimination: None,
         anchors: Vec::new(),
+        anchored: Vec::new(),
     };
     if decl.forward_requested {
         let (anchors, constraints) = anchored(&m, &limb_joints)?;
@@ -282,6 +285,7 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, (usize
         };
         m.elimination = Some(super::elimination::eliminate(&loops).map_err(at_chain)?);
         m.anchors = anchors;
+        m.anchored = constraints;
     }
     Ok(m)
 }
