@@ -6,8 +6,10 @@ their actives at the values of the article's Section 5.2 example (Eq. 69) by joi
 0.05 rad off a closed-form forward solution, lets the loops settle, and compares the joints with
 that solution (`hybrid fk --json`), the loops' closure, the platform's pose with the forward
 kinematics' and the joints with the inverse kinematics of that pose (`hybrid ik --json`); then
-it commands the samples of the Section 5.3 trajectory one after another. Exit status 1 when
-an agreement is worse than 1e-9 (rad, cm).
+it commands the samples of the Section 5.3 trajectory one after another. The Delta robot
+(`delta.dh`, declared as limbs and rods) settles with its shoulders locked, against its
+closed-form forward kinematics (`hybrid delta`). Exit status 1 when an agreement is worse
+than 1e-9 (rad, cm, mm).
 
     python scripts/mujoco_check.py "$(scripts/cargo-bin hybrid)" generated/models
 """
@@ -36,7 +38,9 @@ def aim_legs(m, d):
             continue
         tip, target = m.eq_obj1id[k], m.eq_obj2id[k]
         leg = m.site(tip).name[: -len("_tip")]
-        ball, slide = m.joint(leg + "_ball"), m.joint(leg)
+        ball = m.joint(leg + "_ball")
+        # a leg slides to the distance; a rod (no slide) keeps its length, the loop open
+        slide = m.joint(leg) if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, leg) >= 0 else None
         body = m.body(leg + "_ball")
         start = d.xpos[body.id]
         v = d.site_xpos[target] - start
@@ -53,7 +57,8 @@ def aim_legs(m, d):
         q = np.array([1.0, 0.0, 0.0, 0.0]) if s < 1e-15 else np.concatenate(
             [[np.cos(angle / 2)], np.sin(angle / 2) * axis / s])
         d.qpos[ball.qposadr[0]: ball.qposadr[0] + 4] = q
-        d.qpos[slide.qposadr[0]] = length
+        if slide is not None:
+            d.qpos[slide.qposadr[0]] = length
     mujoco.mj_kinematics(m, d)
 
 
@@ -76,15 +81,15 @@ def closure(m, d):
     return max(gaps)
 
 
-def build(hybrid, models, name):
+def build(hybrid, models, name, active=ACTIVE):
     """The model with its actives locked by joint equalities (stiffer and exacter than the
     position actuators, which are switched off); the lock of each active by name."""
     with tempfile.TemporaryDirectory() as tmp:
         path = f"{tmp}/{name}.xml"
         run([hybrid, "mjcf", f"{models}/{name}.dh", "--out", path])
         xml = open(path).read()
-    actuated = [a for a in ACTIVE if f'<position name="{a}"' in xml]
-    locks = "".join(f'    <joint joint1="{a}" polycoef="{ACTIVE[a]!r} 0 0 0 0"/>\n' for a in actuated)
+    actuated = [a for a in active if f'<position name="{a}"' in xml]
+    locks = "".join(f'    <joint joint1="{a}" polycoef="{active[a]!r} 0 0 0 0"/>\n' for a in actuated)
     m = mujoco.MjModel.from_xml_string(xml.replace("  </equality>", locks + "  </equality>"))
     m.actuator_gainprm[:, 0] = 0.0
     m.actuator_biasprm[:, 1] = 0.0
@@ -176,11 +181,35 @@ def trajectory(hybrid, models, tolerance):
     return worst <= tolerance
 
 
+def delta(hybrid, models, tolerance):
+    """The Delta robot (`delta.dh`, limbs and rods): the shoulders locked, the platform started
+    5 mm off the closed-form mode below the base, the rods' balls aimed at their platform
+    anchors (the loops open by the offset); the settled platform against `hybrid delta`."""
+    active = {"t1": 0.3, "t2": 0.5, "t3": 0.1}
+    m, d, lock = build(hybrid, models, "delta", active)
+    text = ",".join(f"{k}={v!r}" for k, v in active.items())
+    modes = json.loads(run([hybrid, "delta", "--active", text, "--json"]))["modes"]
+    below = min(modes, key=lambda q: q[2])
+    for j, v in zip(["x", "y", "z"], below):
+        d.qpos[m.joint(j).qposadr[0]] = v + 5.0
+    for a, v in active.items():
+        d.qpos[m.joint(a).qposadr[0]] = v
+    aim_legs(m, d)
+    t = settle(m, d)
+    settled = [d.qpos[m.joint(j).qposadr[0]] for j in ["x", "y", "z"]]
+    worst = max(abs(a - b) for a, b in zip(settled, below))
+    gap = closure(m, d)
+    print(f"delta: settled in {t:.2f} s simulated; platform off the closed-form forward "
+          f"mode by {worst:.1e} mm; rods closed to {gap:.1e} mm")
+    return worst <= tolerance and gap <= tolerance
+
+
 def main():
     hybrid, models = sys.argv[1], sys.argv[2]
     ok = check(hybrid, models, "lower", ["theta1", "theta3"], 1e-9)
     ok &= check(hybrid, models, "hybrid", ["theta1", "theta3", "theta4", "theta5"], 1e-9)
     ok &= trajectory(hybrid, models, 1e-9)
+    ok &= delta(hybrid, models, 1e-9)
     sys.exit(0 if ok else 1)
 
 

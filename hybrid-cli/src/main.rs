@@ -41,6 +41,9 @@ enum Command {
     Singular(commands::singular::Args),
     /// The translation of Section 5.3, by IK at every sample, verified by FK.
     Trajectory(commands::trajectory::Args),
+    /// The Delta robot of `generated/models/delta.dh` (limbs and rods): every forward mode of
+    /// its shoulder angles.
+    Delta(commands::delta::Args),
     /// Any model file's serial chain as URDF (for ROS, MoveIt, Pinocchio, PyBullet), on
     /// standard output or into a file; parameters take their declared defaults.
     Urdf(commands::export::UrdfArgs),
@@ -70,6 +73,7 @@ fn main() -> ExitCode {
         Command::Derive(args) => commands::derive::run(args),
         Command::Singular(args) => commands::singular::run(args),
         Command::Trajectory(args) => commands::trajectory::run(args),
+        Command::Delta(args) => commands::delta::run(args),
         Command::Urdf(args) => commands::export::urdf(args),
         Command::Mjcf(args) => commands::export::mjcf(args),
         Command::Show(args) => commands::show::run(args),

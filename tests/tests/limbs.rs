@@ -548,3 +548,24 @@ mod hexapod {
         assert!(checked > 100, "{checked}");
     }
 }
+
+/// The Delta as MJCF: each limb a branch of bodies from its frame, each rod a ball with a
+/// rigid rod whose tip a `connect` holds to the platform (MuJoCo settles it onto the closed
+/// form in `scripts/mujoco_check.py`).
+#[test]
+fn the_delta_is_written_as_mjcf_with_its_limbs_and_rods() {
+    let src = include_str!("../../generated/models/delta.dh");
+    let decl = codegen::model::parse_declaration(src).unwrap();
+    let xml = codegen::description::mjcf::chain_mjcf(&decl.chains[0], 100.0, 1e3).unwrap();
+    assert!(
+        xml.contains(r#"<body name="t1_body" pos="200 0 0""#),
+        "{xml}"
+    );
+    assert!(xml.contains(r#"<site name="E1" pos="300 0 0"/>"#));
+    for k in 1..=3 {
+        assert!(xml.contains(&format!(r#"<joint name="f{k}_ball" type="ball"/>"#)));
+        assert!(xml.contains(&format!(r#"<site name="f{k}_tip" pos="0 0 800"/>"#)));
+        assert!(xml.contains(&format!(r#"<connect site1="f{k}_tip" site2="P{k}"/>"#)));
+        assert!(xml.contains(&format!(r#"<position name="t{k}" joint="t{k}""#)));
+    }
+}

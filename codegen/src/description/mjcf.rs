@@ -3,7 +3,9 @@
 //! before the joint as the body's pose, as in URDF); a joint that moves a second row (the
 //! `-theta5` of a UPU limb) is a second hinge held to the first by a `joint` equality. Each
 //! leg is a ball joint at its first point and a slide along the leg, whose tip site is held
-//! to its second point by a `connect` equality; every active has a position actuator. Points
+//! to its second point by a `connect` equality; a rod is a ball at its first point and a
+//! rigid rod of its length to a tip held the same way. Each limb is a branch of bodies from
+//! the frame it starts at. Every active has a position actuator. Points
 //! are sites in their frames' bodies, so a script can read them. Parameters take their
 //! defaults; lengths keep the declaration's unit.
 
@@ -78,7 +80,10 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
         None => world_sites.push(site),
     };
     let mut site_body: HashMap<String, (Option<usize>, [f64; 3])> = HashMap::new();
-    for p in &decl.points {
+    let on_limb = |f: &str| {
+        (decl.limbs.iter()).any(|l| l.name.value == f || l.frames.iter().any(|(n, _)| n.value == f))
+    };
+    for p in decl.points.iter().filter(|p| !on_limb(&p.frame.value)) {
         let at = point(decl, &t, &p.name.value)?;
         site_body.insert(p.name.value.clone(), at);
         place(at.0, (escape(&p.name.value), at.1, None), &mut bodies);
@@ -90,6 +95,8 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
         ("end".to_string(), end, Some(quaternion(&t.end.1))),
         &mut bodies,
     );
+    // limbs: their joints' bodies from the frame each starts at; their points as sites
+    limb_bodies(decl, &t, &mut bodies, &mut world_sites, &mut site_body)?;
     // legs: a ball at the first point, a slide along the leg, the tip held to the second
     let mut connects = Vec::new();
     for leg in &decl.legs {
@@ -119,6 +126,32 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
         });
         connects.push((format!("{name}_tip"), escape(&leg.to.value)));
     }
+    // rods: a ball at the first point and a rigid rod of the rod's length along its z, the
+    // tip held to the second point
+    for rod in &decl.rods {
+        let (body, at) = site_body
+            .get(&rod.from.value)
+            .copied()
+            .ok_or_else(|| format!("rod `{}`: no point `{}`", rod.name.value, rod.from.value))?;
+        let defaults: HashMap<_, _> = (decl.parameters.iter())
+            .filter_map(|p| p.default.map(|d| (p.symbol.clone(), d)))
+            .collect();
+        let length = (rod.length.eval(&|s| defaults.get(s).copied()))
+            .map_err(|e| format!("rod `{}`: {e}", rod.name.value))?;
+        let name = escape(&rod.name.value);
+        let mut pose = identity();
+        pose[0][3] = at[0];
+        pose[1][3] = at[1];
+        pose[2][3] = at[2];
+        bodies.push(Body {
+            name: format!("{name}_ball"),
+            parent: body,
+            pose,
+            joint: Some((format!("{name}_ball"), "ball", 2, 1.0)),
+            sites: vec![(format!("{name}_tip"), [0.0, 0.0, length], None)],
+        });
+        connects.push((format!("{name}_tip"), escape(&rod.to.value)));
+    }
     Ok(document(
         decl,
         &Parts {
@@ -130,6 +163,71 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
         joint_damping,
         kp,
     ))
+}
+
+/// Each limb's joints as bodies (the first a child of the chain's body its `from` frame moves
+/// with, posed there), and the points of its frames as sites in them.
+fn limb_bodies(
+    decl: &ChainDecl,
+    chain: &super::tree::Tree,
+    bodies: &mut Vec<Body>,
+    world_sites: &mut Vec<Site>,
+    site_body: &mut HashMap<String, (Option<usize>, [f64; 3])>,
+) -> Result<(), String> {
+    for limb in &decl.limbs {
+        let mut own = decl.clone();
+        own.joints = limb.joints.clone();
+        own.rows = limb.rows.clone();
+        own.base = limb.base.clone();
+        own.tool = None;
+        own.frames = limb.frames.clone();
+        // the limb's end is its own `end`
+        own.points = (decl.points.iter())
+            .filter(|p| {
+                p.frame.value == limb.name.value
+                    || limb.frames.iter().any(|(f, _)| f.value == p.frame.value)
+            })
+            .cloned()
+            .map(|mut p| {
+                if p.frame.value == limb.name.value {
+                    p.frame.value = "end".into();
+                }
+                p
+            })
+            .collect();
+        let t = tree(&own)?;
+        // `base` is the world, before the chain's own base transform
+        let (start_body, start) = match limb.from.value.as_str() {
+            "base" => (None, identity()),
+            f => super::tree::frame(decl, chain, f)?,
+        };
+        let offset = bodies.len();
+        let (mut own_bodies, _) = joint_bodies(&t);
+        for (k, b) in own_bodies.iter_mut().enumerate() {
+            if k == 0 {
+                b.parent = start_body;
+                b.pose = super::tree::mul(&start, &b.pose);
+            } else {
+                b.parent = b.parent.map(|p| p + offset);
+            }
+        }
+        bodies.extend(own_bodies);
+        for p in &own.points {
+            let (joint, at) = point(&own, &t, &p.name.value)?;
+            let (body, at) = match joint {
+                Some(j) => (Some(offset + j), at),
+                // before the limb's first joint: in the frame it starts from
+                None => (start_body, super::tree::apply(&start, at)),
+            };
+            site_body.insert(p.name.value.clone(), (body, at));
+            let site = (escape(&p.name.value), at, None);
+            match body {
+                Some(b) => bodies[b].sites.push(site),
+                None => world_sites.push(site),
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A body per joint, in order, each the child of the one before; a coupled row's second hinge

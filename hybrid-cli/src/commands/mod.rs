@@ -1,6 +1,7 @@
 //! One module per subcommand of `hybrid`, each with its arguments (`Args`) and `run`, and
 //! the JSON and pose helpers they share.
 
+pub mod delta;
 pub mod derive;
 pub mod export;
 pub mod fk;
