@@ -427,6 +427,20 @@ fn mistakes_are_errors_where_they_are_written() {
             "E3",
         ),
     ];
+    // past the size limits: thirteen limbs, twenty-five rods
+    let limbs: String = (0..13)
+        .map(|i| {
+            format!("limb extra{i} {{ joints {{ revolute u{i}; }} table {{ u{i}, 0, la, 0; }} }}\n")
+        })
+        .collect();
+    let e =
+        codegen::expand_declaration(&delta.replacen("    points {", &(limbs + "    points {"), 1))
+            .unwrap_err();
+    assert!(e.message.contains("more than 12 limbs"), "{}", e.message);
+    let rods: String = (0..25).map(|i| format!("r{i}: P1 - E1 = lb; ")).collect();
+    let e = codegen::expand_declaration(&delta.replacen("rods { ", &format!("rods {{ {rods}"), 1))
+        .unwrap_err();
+    assert!(e.message.contains("more than 24 rods"), "{}", e.message);
     // Rust keywords name a limb and a rod: names of the declaration, not of the code
     let keywords = delta
         .replace("limb arm3 {", "limb fn {")
@@ -568,4 +582,58 @@ fn the_delta_is_written_as_mjcf_with_its_limbs_and_rods() {
         assert!(xml.contains(&format!(r#"<connect site1="f{k}_tip" site2="P{k}"/>"#)));
         assert!(xml.contains(&format!(r#"<position name="t{k}" joint="t{k}""#)));
     }
+}
+
+/// At and near the Delta's singular sets: along rays out of the workspace every branch is
+/// typed (solved, closing the rods, or infeasible), never a NaN; a solved shoulder at the
+/// boundary is a double root (type B, `D = 0`).
+#[test]
+fn the_delta_at_its_workspace_boundary_gives_typed_branches() {
+    let p = DeltaParams::default();
+    let mut rng = Rng(0xde17_a000_0005);
+    let mut boundary = 0;
+    for _ in 0..200 {
+        let dir = [
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 0.2),
+        ];
+        let mut was_solved = true;
+        for k in 0..400 {
+            let s = 4.0 * k as f64;
+            let q = [dir[0] * s, dir[1] * s, -700.0 + dir[2] * s];
+            let pose = <Delta as dh_runtime::Chain<3>>::transform(&q, &p);
+            let inverse = Delta::inverse(&pose, &p);
+            let solved: Vec<_> = inverse.solutions().collect();
+            for sol in &solved {
+                assert!(sol.active.iter().all(|a| a.is_finite()));
+                assert!(rods_close(&sol.joints, &sol.active, &p, 1e-12));
+                let c = Delta::configuration(&sol.joints, &sol.active);
+                assert!(Delta::d_diagonal(&c, &p).iter().all(|d| d.is_finite()));
+                assert!(Delta::det_jp(&c, &p).is_finite());
+            }
+            for b in inverse.iter() {
+                assert!(
+                    matches!(
+                        b,
+                        dh_runtime::InverseBranch::Solved(_)
+                            | dh_runtime::InverseBranch::Infeasible { .. }
+                    ),
+                    "{b:?}"
+                );
+            }
+            if was_solved && solved.is_empty() {
+                boundary += 1;
+            }
+            was_solved = !solved.is_empty();
+            // the forward kinematics of a reachable pose's actives, at any distance
+            if let Some(sol) = solved.first() {
+                let modes = Delta::forward(&sol.active, &p);
+                assert!(modes
+                    .solutions()
+                    .all(|(_, m)| m.iter().all(|x| x.is_finite())));
+            }
+        }
+    }
+    assert!(boundary >= 150, "{boundary} rays crossed the boundary");
 }

@@ -6,7 +6,7 @@ use super::ast::{Column, Joint, LegDecl, LimbDecl, Param, PointDecl, RodDecl, Ro
 use super::lex::Tok;
 use super::lower::in_column_order;
 use super::parse::{Parser, RawChain, RawInverse, RawLimb, RawStep, Role};
-use super::DeclError;
+use super::{limits, DeclError};
 
 impl Parser<'_> {
     /// `limb NAME [from FRAME] { joints { ... } base: ...; table { ... } }`. The limb's names
@@ -134,8 +134,32 @@ impl Parser<'_> {
                 Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(&j.symbol)),
             })
         };
+        if let Some(extra) = limbs.get(limits::MAX_LIMBS) {
+            return Err(self.err_on(
+                &extra.name,
+                format!("more than {} limbs in one chain", limits::MAX_LIMBS),
+            ));
+        }
         let mut out: Vec<LimbDecl> = Vec::new();
         for raw in limbs {
+            if let Some(j) = raw.joints.get(limits::MAX_JOINTS) {
+                return Err(self.err_at(
+                    j.offset,
+                    j.symbol.name().len(),
+                    format!("more than {} joints in one limb", limits::MAX_JOINTS),
+                ));
+            }
+            if raw.rows.len() > limits::MAX_ROWS {
+                return Err(self.err_on(
+                    &raw.name,
+                    format!(
+                        "limb `{}` has {} table rows; at most {} are accepted",
+                        raw.name.value,
+                        raw.rows.len(),
+                        limits::MAX_ROWS
+                    ),
+                ));
+            }
             let rows = in_column_order(raw.rows, columns);
             let known_frame = |f: &str| {
                 f == "base" || f == "end" || chain_frames.iter().any(|(n, _)| n.value == f)
@@ -229,6 +253,12 @@ impl Parser<'_> {
         legs: &[LegDecl],
         parameters: &[Param],
     ) -> Result<(), DeclError> {
+        if let Some(extra) = rods.get(limits::MAX_RODS) {
+            return Err(self.err_on(
+                &extra.name,
+                format!("more than {} rods in one chain", limits::MAX_RODS),
+            ));
+        }
         for (k, rod) in rods.iter().enumerate() {
             for end in [&rod.to, &rod.from] {
                 if !points.iter().any(|p| p.name.value == end.value) {

@@ -49,6 +49,10 @@ pub mod limits {
     pub const MAX_JOINTS: usize = 12;
     /// Most table elements (D-H rows and fixed transforms) in one chain.
     pub const MAX_ROWS: usize = 24;
+    /// Most limbs in one chain (each within `MAX_JOINTS` and `MAX_ROWS` of its own).
+    pub const MAX_LIMBS: usize = 12;
+    /// Most rods in one chain.
+    pub const MAX_RODS: usize = 24;
     /// The work budget (term products) of the search for an arm's closed-form inverse, within
     /// its chain's: an arm that does not fit has no inverse rather than no code.
     pub const MAX_ARM_INVERSE_WORK: u64 = 1_000_000;
