@@ -34,14 +34,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize, const A: usize>
         p: &P,
         options: &InverseOptions<A>,
     ) -> InverseSolutions<J, A, B> {
-        let arm_options = InverseOptions::<J> {
-            negative_lengths: options.negative_lengths,
-            limits: None,
-            rigid_tolerance: options.rigid_tolerance,
-            pose_tolerance: options.pose_tolerance,
-            preferred: None,
-            accept_uncontrolled: options.accept_uncontrolled,
-        };
+        let arm_options = options.for_chain::<J>();
         let chain = self.arm.solve::<B>(t, p, &arm_options);
         let with_actives =
             |s: &InverseSolution<J, J>| -> Result<InverseSolution<J, A>, InverseBranch<J, A>> {

@@ -70,12 +70,7 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
                 return self.in_basin(q, guess, target, p, iteration, r);
             }
             let jp = (self.jp)(&q, target, p);
-            let mut a = [[0.0; J]; J];
-            for (i, row) in a.iter_mut().enumerate() {
-                for (j, x) in row.iter_mut().enumerate() {
-                    *x = jp[(i, j)];
-                }
-            }
+            let mut a = rows(&jp);
             let mut b = (self.residuals)(&q, target, p).map(|x| -x);
             let ratio = solve_in_place(&mut a, &mut b, J);
             if ratio.is_nan() || ratio <= options.singular_ratio {
@@ -140,14 +135,8 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
             remainder += (ri - linear) * (ri - linear);
         }
         let size = e.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let mut a = [[0.0; J]; J];
-        let mut largest = 0.0f64;
-        for (i, row) in a.iter_mut().enumerate() {
-            for (j, x) in row.iter_mut().enumerate() {
-                *x = jp[(i, j)];
-                largest = largest.max(x.abs());
-            }
-        }
+        let mut a = rows(&jp);
+        let largest = (a.iter().flatten()).fold(0.0f64, |m, x| m.max(x.abs()));
         let mut b = [0.0; J];
         let ratio = solve_in_place(&mut a, &mut b, J);
         let sigma = ratio * largest;
@@ -167,6 +156,11 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
             residual,
         })
     }
+}
+
+/// A matrix's rows as arrays, for the elimination that solves in place.
+fn rows<const J: usize>(m: &SMatrix<f64, J, J>) -> [[f64; J]; J] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
 }
 
 /// The inverse of a mechanism of limbs as data: the chain's arm plan, then each active limb
@@ -208,14 +202,7 @@ impl<
         p: &P,
         options: &InverseOptions<A>,
     ) -> InverseSolutions<J, A, B> {
-        let arm_options = InverseOptions::<J> {
-            negative_lengths: options.negative_lengths,
-            limits: None,
-            rigid_tolerance: options.rigid_tolerance,
-            pose_tolerance: options.pose_tolerance,
-            preferred: None,
-            accept_uncontrolled: options.accept_uncontrolled,
-        };
+        let arm_options = options.for_chain::<J>();
         let chain = self.arm.solve::<C>(t, p, &arm_options);
         let limb: usize = self.joint_of.iter().filter(|j| j.is_none()).count();
         let per = 1usize << limb;

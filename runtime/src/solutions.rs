@@ -31,6 +31,22 @@ pub struct InverseOptions<const A: usize> {
     pub accept_uncontrolled: bool,
 }
 
+impl<const A: usize> InverseOptions<A> {
+    /// The options of a mechanism's chain, whose joints its inverse solves first: the same
+    /// tolerances and negative lengths, no limits (the actives' are the mechanism's) and no
+    /// preferred configuration.
+    pub fn for_chain<const J: usize>(&self) -> InverseOptions<J> {
+        InverseOptions {
+            negative_lengths: self.negative_lengths,
+            limits: None,
+            rigid_tolerance: self.rigid_tolerance,
+            pose_tolerance: self.pose_tolerance,
+            preferred: None,
+            accept_uncontrolled: self.accept_uncontrolled,
+        }
+    }
+}
+
 impl<const A: usize> Default for InverseOptions<A> {
     fn default() -> Self {
         InverseOptions {

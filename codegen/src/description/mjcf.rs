@@ -105,14 +105,10 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
             .copied()
             .ok_or_else(|| format!("leg `{}`: no point `{}`", leg.length.name(), leg.from.value))?;
         let name = escape(leg.length.name());
-        let mut pose = identity();
-        pose[0][3] = at[0];
-        pose[1][3] = at[1];
-        pose[2][3] = at[2];
         bodies.push(Body {
             name: format!("{name}_ball"),
             parent: body,
-            pose,
+            pose: translation(at),
             joint: Some((format!("{name}_ball"), "ball", 2, 1.0)),
             sites: Vec::new(),
         });
@@ -139,14 +135,10 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
         let length = (rod.length.eval(&|s| defaults.get(s).copied()))
             .map_err(|e| format!("rod `{}`: {e}", rod.name.value))?;
         let name = escape(&rod.name.value);
-        let mut pose = identity();
-        pose[0][3] = at[0];
-        pose[1][3] = at[1];
-        pose[2][3] = at[2];
         bodies.push(Body {
             name: format!("{name}_ball"),
             parent: body,
-            pose,
+            pose: translation(at),
             joint: Some((format!("{name}_ball"), "ball", 2, 1.0)),
             sites: vec![(format!("{name}_tip"), [0.0, 0.0, length], None)],
         });
@@ -165,6 +157,15 @@ pub fn chain_mjcf(decl: &ChainDecl, joint_damping: f64, kp: f64) -> Result<Strin
     ))
 }
 
+/// The translation to `at`.
+fn translation(at: [f64; 3]) -> M4 {
+    let mut pose = identity();
+    for (k, x) in at.iter().enumerate() {
+        pose[k][3] = *x;
+    }
+    pose
+}
+
 /// Each limb's joints as bodies (the first a child of the chain's body its `from` frame moves
 /// with, posed there), and the points of its frames as sites in them.
 fn limb_bodies(
@@ -175,12 +176,7 @@ fn limb_bodies(
     site_body: &mut HashMap<String, (Option<usize>, [f64; 3])>,
 ) -> Result<(), String> {
     for limb in &decl.limbs {
-        let mut own = decl.clone();
-        own.joints = limb.joints.clone();
-        own.rows = limb.rows.clone();
-        own.base = limb.base.clone();
-        own.tool = None;
-        own.frames = limb.frames.clone();
+        let mut own = crate::model::limb_chain(decl, limb);
         // the limb's end is its own `end`
         own.points = (decl.points.iter())
             .filter(|p| {

@@ -92,8 +92,9 @@ fn unsupported(m: String) -> CasError {
     CasError::Unsupported(m)
 }
 
-/// A limb as a chain of its own, in the mechanism's convention, for the elements' helpers.
-fn limb_chain(decl: &ChainDecl, limb: &LimbDecl) -> ChainDecl {
+/// A limb as a chain of its own, in the mechanism's convention (its rows, base and frames;
+/// no tool), for the helpers of a chain's elements and of its numeric tree.
+pub fn limb_chain(decl: &ChainDecl, limb: &LimbDecl) -> ChainDecl {
     let mut own = decl.clone();
     own.joints = limb.joints.clone();
     own.rows = limb.rows.clone();
