@@ -71,19 +71,9 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize, const A: usize>
                     }),
                     Err(e) => e,
                 },
-                InverseBranch::Degenerate { unknown } => InverseBranch::Degenerate { unknown },
-                InverseBranch::OutOfRange { active, value } => InverseBranch::OutOfRange {
-                    active,
-                    value: *value,
-                },
-                InverseBranch::Unreachable { deviation } => InverseBranch::Unreachable {
-                    deviation: *deviation,
-                },
-                InverseBranch::NotRigid(d) => InverseBranch::NotRigid(*d),
-                InverseBranch::Infeasible { unknown, distance } => InverseBranch::Infeasible {
-                    unknown,
-                    distance: *distance,
-                },
+                other => other
+                    .unsolved()
+                    .unwrap_or(InverseBranch::Degenerate { unknown: "" }),
             };
         }
         let count = chain.branches().len();

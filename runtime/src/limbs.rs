@@ -224,7 +224,9 @@ impl<
                     (Some(s), Some(roots)) => {
                         self.with_actives(s, roots, (c * per + m, m, limb), options)
                     }
-                    _ => lift(b),
+                    _ => b
+                        .unsolved()
+                        .unwrap_or(InverseBranch::Degenerate { unknown: "" }),
                 };
                 count = count.max(c * per + m + 1);
             }
@@ -307,27 +309,5 @@ impl<
             configuration,
             deviation: s.deviation,
         })
-    }
-}
-
-/// A chain's branch without a solution, as the mechanism's.
-fn lift<const J: usize, const A: usize>(b: &InverseBranch<J, J>) -> InverseBranch<J, A> {
-    match b {
-        InverseBranch::Degenerate { unknown } => InverseBranch::Degenerate { unknown },
-        InverseBranch::OutOfRange { active, value } => InverseBranch::OutOfRange {
-            active,
-            value: *value,
-        },
-        InverseBranch::Unreachable { deviation } => InverseBranch::Unreachable {
-            deviation: *deviation,
-        },
-        InverseBranch::NotRigid(d) => InverseBranch::NotRigid(*d),
-        InverseBranch::Infeasible { unknown, distance } => InverseBranch::Infeasible {
-            unknown,
-            distance: *distance,
-        },
-        InverseBranch::Solved(_) | InverseBranch::Coupled(_) => {
-            InverseBranch::Degenerate { unknown: "" }
-        }
     }
 }

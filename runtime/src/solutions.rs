@@ -122,6 +122,25 @@ pub enum InverseBranch<const J: usize, const A: usize> {
     Coupled(CoupledSolution<J, A>),
 }
 
+impl<const J: usize, const A: usize> InverseBranch<J, A> {
+    /// A branch without a solution as the same branch of a solver with `B` actives (a
+    /// mechanism's, over its chain's); `None` for a solved or coupled one.
+    pub fn unsolved<const B: usize>(&self) -> Option<InverseBranch<J, B>> {
+        Some(match *self {
+            InverseBranch::Degenerate { unknown } => InverseBranch::Degenerate { unknown },
+            InverseBranch::OutOfRange { active, value } => {
+                InverseBranch::OutOfRange { active, value }
+            }
+            InverseBranch::Unreachable { deviation } => InverseBranch::Unreachable { deviation },
+            InverseBranch::NotRigid(d) => InverseBranch::NotRigid(d),
+            InverseBranch::Infeasible { unknown, distance } => {
+                InverseBranch::Infeasible { unknown, distance }
+            }
+            InverseBranch::Solved(_) | InverseBranch::Coupled(_) => return None,
+        })
+    }
+}
+
 /// A solution of a pose that leaves one joint free.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CoupledSolution<const J: usize, const A: usize> {
