@@ -16,7 +16,7 @@ pub type PolishFn<P, const J: usize> =
 /// A mechanism's eliminated forward kinematics as data: what the generated code hands the
 /// driver. `J` joints and as many actives, `N` coefficients (degree `N - 1`, as many
 /// branches), `I` values the univariate is in (the actives themselves, or a mechanism of
-/// limbs' rod anchors, computed from them once per call).
+/// limbs' rod coefficients, computed from them once per call).
 pub struct EliminatedForward<P: 'static, const J: usize, const N: usize, const I: usize = J> {
     /// The joint names.
     pub joints: [&'static str; J],

@@ -17,7 +17,7 @@ pub struct EliminationSite<'a> {
     /// The actives, in order.
     pub active: &'a [Symbol],
     /// What the univariate is in besides the parameters: the actives, or a mechanism of limbs'
-    /// anchors with the path of the function that gives them from the actives.
+    /// rods' coefficients with the path of the function that gives them from the actives.
     pub inputs: (&'a [Symbol], Option<TokenStream>),
     /// The plan's closure test (a path to a function of `(q, active, p, closure)`).
     pub closes: TokenStream,
@@ -57,8 +57,7 @@ pub fn eliminated_forward(
     let from = match to_inputs {
         None => "the actives (`q` holds them in the order of `ACTIVE`)".to_string(),
         Some(_) => format!(
-            "the rods' anchors (`q` holds {}, the coordinates of the rods' limb ends that \
-             move, from `forward_anchors`)",
+            "the rods' coefficients (`q` holds {}, from `forward_coefficients`)",
             (inputs.iter().map(|s| format!("`{}`", s.name())))
                 .collect::<Vec<_>>()
                 .join(", ")
@@ -70,7 +69,7 @@ pub fn eliminated_forward(
          {dropped}."
     );
     let raw_name = if to_inputs.is_some() {
-        "forward_univariate_in_anchors"
+        "forward_univariate_in_coefficients"
     } else {
         "forward_univariate"
     };
@@ -94,13 +93,13 @@ pub fn eliminated_forward(
         Some(f) => (
             quote! {
                 #univariate
-                /// The univariate's coefficients from the actives, through the anchors.
+                /// The univariate's coefficients from the actives, through the rods'.
                 pub fn forward_univariate(active: &[f64; #al], p: &#params) -> [f64; #cl] {
-                    Self::forward_univariate_in_anchors(&#f(active, p), p)
+                    Self::forward_univariate_in_coefficients(&#f(active, p), p)
                 }
             },
             f.clone(),
-            quote!(Self::forward_univariate_in_anchors),
+            quote!(Self::forward_univariate_in_coefficients),
         ),
     };
     let back = back_substitution(m, e, &params, ops)?;
@@ -220,7 +219,7 @@ fn back_substitution(
          its joint's place and their common denominator `D({tangent})` at `{x}`'s (zero at \
          the actives that are joints).",
         if m.inputs.1.is_some() {
-            "anchors"
+            "the rods' coefficients"
         } else {
             "actives"
         }

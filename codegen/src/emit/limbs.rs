@@ -71,9 +71,10 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
     });
     let joint_of = joint_of(&chain.joints, &m.active);
     let jn = lit(jp_text.len());
-    let anchors: Vec<crate::cas::Symbol> = m.anchors.iter().map(|(s, _)| s.clone()).collect();
-    let anchors_fn = if m.elimination.is_some() {
-        anchor_items(m, &anchors, &params, &mut ops)?
+    let coefficients: Vec<crate::cas::Symbol> =
+        m.coefficients.iter().map(|(s, _)| s.clone()).collect();
+    let coefficients_fn = if m.elimination.is_some() {
+        coefficient_items(m, &coefficients, &params, &mut ops)?
     } else {
         TokenStream::new()
     };
@@ -82,8 +83,8 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
             &EliminationSite {
                 chain,
                 active: &m.active,
-                inputs: (&anchors, Some(quote!(Self::forward_anchors))),
-                closes: quote!(Self::closes_in_anchors),
+                inputs: (&coefficients, Some(quote!(Self::forward_coefficients))),
+                closes: quote!(Self::closes_in_coefficients),
                 mechanism_trait: false,
             },
             e,
@@ -122,7 +123,7 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
             #det_consts
             #op_consts
             #functions
-            #anchors_fn
+            #coefficients_fn
 
             /// The configuration of the chain's joints `q` and the actives.
             pub fn configuration(q: &[f64; #nl], active: &[f64; #al]) -> [f64; #kl] {
@@ -349,66 +350,67 @@ fn limb_functions(
     })
 }
 
-/// `forward_anchors` (the anchors from the actives), `anchored_constraints` (the rods'
-/// constraints in the chain's joints and the anchors) and `closes_in_anchors`, the
+/// `forward_coefficients` (the rods' coefficients from the actives), `generic_constraints`
+/// (the rods' constraints in the chain's joints and the coefficients) and
+/// `closes_in_coefficients`, the
 /// eliminated forward solution's closure test.
-fn anchor_items(
+fn coefficient_items(
     m: &LimbMechanism,
-    anchors: &[crate::cas::Symbol],
+    coefficients: &[crate::cas::Symbol],
     params: &proc_macro2::Ident,
     ops: &mut Vec<(String, usize)>,
 ) -> Result<TokenStream, CasError> {
     let chain = &m.chain;
     let (n, a) = (chain.joints.len(), m.active.len());
     let (nl, al) = (lit(n), lit(a));
-    let (dag, nodes) = Dag::of_polys(&m.active, m.anchors.iter().map(|(_, v)| v))?;
-    ops.push(("forward_anchors".into(), dag.ops(&nodes)));
+    let (dag, nodes) = Dag::of_polys(&m.active, m.coefficients.iter().map(|(_, v)| v))?;
+    ops.push(("forward_coefficients".into(), dag.ops(&nodes)));
     let doc = format!(
-        "The rods' anchors {} (the coordinates of their limb ends that move) from the \
-         actives `q`: what the eliminated univariate is in.",
-        (anchors.iter().map(|s| format!("`{}`", s.name())))
+        "The rods' coefficients {} (of their constraints in the unknown joints, those that \
+         move with the actives) from the actives `q`: what the eliminated univariate is in.",
+        (coefficients.iter().map(|s| format!("`{}`", s.name())))
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let shape = Shape::Array(anchors.len());
-    let anchors_fn = function(
+    let shape = Shape::Array(coefficients.len());
+    let coefficients_fn = function(
         &dag,
-        &Function::new((a, params), "forward_anchors", &doc, &nodes, shape),
+        &Function::new((a, params), "forward_coefficients", &doc, &nodes, shape),
     );
     let mut inputs = chain.joints.clone();
-    inputs.extend(anchors.iter().cloned());
-    let (dag, nodes) = Dag::of_polys(&inputs, m.anchored.iter())?;
-    ops.push(("anchored_constraints".into(), dag.ops(&nodes)));
+    inputs.extend(coefficients.iter().cloned());
+    let (dag, nodes) = Dag::of_polys(&inputs, m.generic.iter())?;
+    ops.push(("generic_constraints".into(), dag.ops(&nodes)));
     let constraints_fn = function(
         &dag,
         &Function::new(
             (inputs.len(), params),
-            "anchored_constraints",
-            "The rods' constraints from the chain's joints and the anchors (`q` holds \
-             `JOINTS`, then the values of `forward_anchors`): the forward solution's closure \
-             test, without the anchors' sines and cosines again.",
+            "generic_constraints",
+            "The rods' constraints from the chain's joints and the rods' coefficients (`q` \
+             holds `JOINTS`, then the values of `forward_coefficients`): the forward \
+             solution's closure test, without the actives' sines and cosines again.",
             &nodes,
             Shape::Array(nodes.len()),
         ),
     );
-    let (il, vl) = (lit(anchors.len()), lit(inputs.len()));
+    let (il, vl) = (lit(coefficients.len()), lit(inputs.len()));
     Ok(quote! {
-        #anchors_fn
+        #coefficients_fn
         #constraints_fn
 
         /// Whether the rods close at the chain's joints `q` to `closure` (each rod's length,
-        /// relative), with the anchors of the actives given.
-        pub fn closes_in_anchors(
+        /// relative), with the rods' coefficients of the actives given.
+        pub fn closes_in_coefficients(
             q: &[f64; #nl],
             active: &[f64; #al],
-            anchors: &[f64; #il],
+            coefficients: &[f64; #il],
             p: &#params,
             closure: f64,
         ) -> bool {
             let mut v = [0.0; #vl];
             v[..#nl].copy_from_slice(q);
-            v[#nl..].copy_from_slice(anchors);
-            let c = Self::anchored_constraints(&v, p);
+            v[#nl..].copy_from_slice(coefficients);
+            let c = Self::generic_constraints(&v, p);
             let scales = Self::loop_scales(p);
             (0..#al).all(|k| match (Self::CARRIER[k], Self::JOINT_OF[k]) {
                 (Some(rod), _) => (0.5 * c[rod]).abs() <= closure * scales[k],

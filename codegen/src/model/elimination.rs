@@ -66,7 +66,7 @@ fn unsupported(why: &str) -> CasError {
 
 /// What an elimination reads of a mechanism: its chain, each leg's length and constraint,
 /// and the values the constraints are in besides the chain's joints and the parameters (the
-/// actives, or a mechanism of limbs' rod anchors).
+/// actives, or the coefficients of a mechanism of limbs' rods in its unknowns).
 pub struct Loops<'a> {
     pub chain: &'a SerialChain,
     pub legs: Vec<(&'a Symbol, &'a Poly)>,
@@ -356,7 +356,7 @@ fn substituted(
 
 /// `p` as a sum of monomials in `vars` times polynomials free of them: each such monomial
 /// with its coefficient, in the monomials' order.
-fn grouped(p: &Poly, vars: &[AtomId]) -> Vec<(Mono, Poly)> {
+pub(super) fn grouped(p: &Poly, vars: &[AtomId]) -> Vec<(Mono, Poly)> {
     type Terms = Vec<(Mono, Q)>;
     let mut groups: FxHashMap<Vec<(AtomId, u32)>, Terms> = FxHashMap::default();
     for (m, q) in p.terms() {

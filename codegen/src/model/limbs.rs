@@ -63,17 +63,18 @@ pub struct LimbMechanism {
     /// `a cos x + b sin x + c`, `[a, b, c]` in the chain's joints: the inverse's last step.
     pub steps: Vec<Option<[Poly; 3]>>,
     /// The forward kinematics eliminated to one polynomial (`solve forward;`), in the
-    /// anchors rather than the actives.
+    /// rods' coefficients rather than the actives.
     pub elimination: Option<super::elimination::Elimination>,
-    /// The anchors: each coordinate of a rod's limb end that moves, as a symbol with its value
-    /// in the actives and the parameters.
-    pub anchors: Vec<Anchor>,
-    /// The rods' constraints in the chain's joints and the anchors.
-    pub anchored: Vec<Poly>,
+    /// The rods' coefficients: each coefficient of a rod's constraint, as a polynomial in
+    /// the unknown joints, that moves with the actives, as a symbol with its value in the
+    /// actives and the parameters (equal coefficients one symbol).
+    pub coefficients: Vec<Coefficient>,
+    /// The rods' constraints in the chain's joints and the coefficients.
+    pub generic: Vec<Poly>,
 }
 
-/// A coordinate of a rod's limb end as a symbol, with its value in the actives.
-pub type Anchor = (Symbol, Poly);
+/// A coefficient of a rod's constraint as a symbol, with its value in the actives.
+pub type Coefficient = (Symbol, Poly);
 
 impl LimbMechanism {
     /// Every factor of the three determinants with its singularity type.
@@ -272,80 +273,78 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, (usize
         points,
         steps,
         elimination: None,
-        anchors: Vec::new(),
-        anchored: Vec::new(),
+        coefficients: Vec::new(),
+        generic: Vec::new(),
     };
     if decl.forward_requested {
-        let (anchors, constraints) = anchored(&m, &limb_joints)?;
+        let (coefficients, constraints) = generic_constraints(&m, &limb_joints);
         let names: Vec<Symbol> = m.rods.iter().map(|r| Symbol::constant(&r.name)).collect();
-        let inputs: Vec<Symbol> = anchors.iter().map(|(s, _)| s.clone()).collect();
+        let inputs: Vec<Symbol> = coefficients.iter().map(|(s, _)| s.clone()).collect();
         let loops = super::elimination::Loops {
             chain: &m.chain,
             legs: names.iter().zip(&constraints).collect(),
             active: &inputs,
         };
         m.elimination = Some(super::elimination::eliminate(&loops).map_err(at_chain)?);
-        m.anchors = anchors;
-        m.anchored = constraints;
+        m.coefficients = coefficients;
+        m.generic = constraints;
     }
     Ok(m)
 }
 
-/// The rods' constraints with each coordinate of a rod's limb end that moves with the limb
-/// replaced by a symbol (an anchor), and the anchors with their values in the actives: the
-/// elimination then runs on moving anchors as on a 3-RPR's fixed ones, in a few symbols, and
-/// the generated code computes the anchors from the actives first.
-fn anchored(
-    m: &LimbMechanism,
-    limb_joints: &[Symbol],
-) -> Result<(Vec<Anchor>, Vec<Poly>), (usize, CasError)> {
-    let moves = |p: &Poly| {
-        limb_joints
-            .iter()
-            .any(|j| p.atoms().iter().any(|a| a.involves(j)))
-    };
+/// The rods' constraints with each of their coefficients in the unknown joints (of each
+/// monomial in the unknown lengths and an unknown angle's cosine and sine) that moves with
+/// the actives replaced by a symbol, and those coefficients with their values: the
+/// elimination then runs on a few generic symbols, as on a 3-RPR's fixed anchors, and the
+/// generated code computes the coefficients from the actives first (a Delta's univariate in
+/// 245 operations, where in the actives' sines and cosines it took 1,444).
+fn generic_constraints(m: &LimbMechanism, limb_joints: &[Symbol]) -> (Vec<Coefficient>, Vec<Poly>) {
+    use crate::cas::{Atom, AtomId};
+    // the unknowns' atoms: each unknown length, and an unknown angle's cosine and sine
+    let unknown: Vec<AtomId> = (m.chain.joints.iter())
+        .filter(|j| !m.active.contains(j))
+        .flat_map(|j| match j.kind() {
+            SymbolKind::Revolute => vec![
+                AtomId::of(Atom::Cos(j.clone())),
+                AtomId::of(Atom::Sin(j.clone())),
+            ],
+            _ => vec![AtomId::of(Atom::Sym(j.clone()))],
+        })
+        .collect();
+    let moves = |p: &Poly| limb_joints.iter().any(|j| p.involves(j));
     let decl = &m.chain.decl;
     let taken = |n: &str| {
         decl.parameters.iter().any(|p| p.symbol.name() == n)
             || m.configuration.iter().any(|j| j.name() == n)
             || m.rods.iter().any(|r| r.name == n)
     };
-    let mut anchors: Vec<Anchor> = Vec::new();
+    let mut coefficients: Vec<Coefficient> = Vec::new();
     let mut constraints = Vec::with_capacity(m.rods.len());
-    for (rod, declared) in m.rods.iter().zip(&decl.rods) {
-        let [from, to] = rod.ends.map(|k| &m.points[k].position);
-        let (fixed, limb) = match (from.iter().any(moves), to.iter().any(moves)) {
-            (true, false) => (to, from),
-            (false, true) => (from, to),
-            _ => {
-                return Err((
-                    declared.name.offset,
-                    unsupported(format!(
-                        "rod `{}` does not join a limb to the chain: the elimination takes \
-                         rods from a limb's point to a point of the chain",
-                        rod.name
-                    )),
-                ))
-            }
-        };
-        let mut end = Vec::with_capacity(3);
-        for (k, coordinate) in limb.iter().enumerate() {
-            if !moves(coordinate) {
-                end.push(coordinate.clone());
-                continue;
-            }
-            let mut name = format!("{}_{}", rod.name, ["x", "y", "z"][k]);
-            while taken(&name) || anchors.iter().any(|(s, _)| s.name() == name) {
-                name.push('_');
-            }
-            let symbol = Symbol::constant(&name);
-            end.push(Poly::sym(&symbol));
-            anchors.push((symbol, coordinate.clone()));
+    for rod in &m.rods {
+        let mut generic = Poly::zero();
+        for (mono, c) in super::elimination::grouped(&rod.constraint, &unknown) {
+            let c = if moves(&c) {
+                let symbol = match coefficients.iter().find(|(_, v)| *v == c) {
+                    Some((s, _)) => s.clone(),
+                    None => {
+                        let mut name = format!("{}_k{}", rod.name, coefficients.len());
+                        while taken(&name) {
+                            name.push('_');
+                        }
+                        let s = Symbol::constant(&name);
+                        coefficients.push((s.clone(), c));
+                        s
+                    }
+                };
+                Poly::sym(&symbol)
+            } else {
+                c
+            };
+            generic = generic.add(&Poly::from_terms([(mono, crate::cas::Q::from(1))]).mul(&c));
         }
-        let d: Vec<Poly> = (0..3).map(|k| fixed[k].sub(&end[k])).collect();
-        constraints.push(Poly::dot(d.iter().zip(&d)).sub(&rod.length.mul(&rod.length)));
+        constraints.push(generic);
     }
-    Ok((anchors, constraints))
+    (coefficients, constraints)
 }
 
 /// The rod that carries each active limb joint: the only rod whose constraint involves it,

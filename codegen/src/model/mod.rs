@@ -25,7 +25,7 @@ pub use decl::{
 pub use decl::{urdf_chain, UrdfChain};
 pub use elimination::{eliminate, Elimination};
 pub use inverse::{derive_inverse, AzimuthStep, Inverse, InverseStep, SphericalStep};
-pub use limbs::{derive_limb_mechanism, limb_chain, LimbMechanism, Rod};
+pub use limbs::{derive_limb_mechanism, limb_chain, Coefficient, LimbMechanism, Rod};
 pub use mechanism::{
     derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,
     Mechanism, Point, Singularity,
