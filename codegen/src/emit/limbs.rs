@@ -21,7 +21,7 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
     let name = format_ident!("{}", chain.name);
     let params = format_ident!("{}Params", chain.name);
     let (n, a, k) = (chain.joints.len(), m.active.len(), m.configuration.len());
-    let (nl, al, kl, rl) = (lit(n), lit(a), lit(k), lit(m.rods.len()));
+    let (al, kl, rl) = (lit(a), lit(k), lit(m.rods.len()));
     let mut ops = Vec::new();
     let c = &m.configuration;
     let sing = m.singularities();
@@ -93,6 +93,7 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
         None => TokenStream::new(),
     };
     let op_consts = op_constants(&ops);
+    let helpers = runtime_helpers(&params, [n, a, k], factored, det_jp_body);
     let tokens = quote! {
         impl #name {
             /// The actives, in the order of the rows of `jp` and of `D`.
@@ -125,106 +126,7 @@ pub fn emit_limb_mechanism(m: &LimbMechanism) -> Result<Emitted, CasError> {
             #functions
             #coefficients_fn
 
-            /// The configuration of the chain's joints `q` and the actives.
-            pub fn configuration(q: &[f64; #nl], active: &[f64; #al]) -> [f64; #kl] {
-                let mut c = [0.0; #kl];
-                c[..#nl].copy_from_slice(q);
-                let mut k = #nl;
-                for (a, joint) in active.iter().zip(Self::JOINT_OF) {
-                    if joint.is_none() {
-                        c[k] = *a;
-                        k += 1;
-                    }
-                }
-                c
-            }
-
-            /// Whether `det J_p` is factored (its factors among the singularity factors, of
-            /// type `A`); where not, `det_jp` evaluates it from `J_p`.
-            pub const DET_JP_FACTORED: bool = #factored;
-
-            /// `det J_p` from the configuration: `DET_JP_CONSTANT` times the singularity
-            /// factors to their multiplicities where it is factored, else from `J_p`.
-            pub fn det_jp(c: &[f64; #kl], p: &#params) -> f64 {
-                #det_jp_body
-            }
-
-            /// `det J_s` from the configuration, as `DET_JS_CONSTANT` times the singularity
-            /// factors to their multiplicities.
-            pub fn det_js(c: &[f64; #kl], p: &#params) -> f64 {
-                let f = Self::singularity_factors(c, p);
-                (f.iter().zip(Self::DET_JS_MULTIPLICITIES))
-                    .fold(Self::DET_JS_CONSTANT, |d, (x, m)| d * x.powi(m as i32))
-            }
-
-            /// `det D` from the configuration: the product of its diagonal.
-            pub fn det_d(c: &[f64; #kl], p: &#params) -> f64 {
-                Self::d_diagonal(c, p).iter().product()
-            }
-
-            /// Each row's residual at the chain's joints `q` and the actives: half its rod's
-            /// constraint, or `q_j - active` for an active chain joint.
-            pub fn loop_residuals(q: &[f64; #nl], active: &[f64; #al], p: &#params) -> [f64; #al] {
-                let r = Self::constraints(&Self::configuration(q, active), p);
-                let mut out = [0.0; #al];
-                for (k, o) in out.iter_mut().enumerate() {
-                    *o = match (Self::CARRIER[k], Self::JOINT_OF[k]) {
-                        (Some(rod), _) => 0.5 * r[rod],
-                        (None, Some(j)) => q[j] - active[k],
-                        (None, None) => 0.0,
-                    };
-                }
-                out
-            }
-
-            fn loop_jp(
-                q: &[f64; #nl],
-                active: &[f64; #al],
-                p: &#params,
-            ) -> ::dh_runtime::nalgebra::SMatrix<f64, #al, #nl> {
-                Self::jp(&Self::configuration(q, active), p)
-            }
-
-            fn loop_scales(p: &#params) -> [f64; #al] {
-                let l = Self::rod_lengths(&[0.0; #kl], p);
-                Self::CARRIER.map(|c| c.map_or(1.0, |k| l[k].abs() * (1.0 + l[k].abs())))
-            }
-
-            /// The rods for Newton's method (`forward_near`, the forward solution's polish).
-            #[allow(clippy::type_complexity)]
-            pub const NEAR_LOOPS: &'static ::dh_runtime::RodLoops<#params, #nl> =
-                &::dh_runtime::RodLoops {
-                    residuals: Self::loop_residuals,
-                    jp: Self::loop_jp,
-                    scales: Self::loop_scales,
-                };
-
-            /// Whether the rods close at the chain's joints `q` and the actives to `closure`
-            /// (each rod's length, relative).
-            pub fn closes(q: &[f64; #nl], active: &[f64; #al], p: &#params, closure: f64) -> bool {
-                Self::NEAR_LOOPS.closes(q, active, p, closure)
-            }
-
-            /// The configuration with actives `active` nearest `guess`, by Newton's method on
-            /// the rods with `J_p` (one solve per iteration): the guess's assembly mode, or
-            /// why not (near a type A singularity it stops rather than jump to another mode).
-            pub fn forward_near(
-                active: &[f64; #al],
-                guess: &[f64; #nl],
-                p: &#params,
-            ) -> Result<::dh_runtime::NearSolution<#nl>, ::dh_runtime::NearError> {
-                Self::NEAR_LOOPS.near(active, guess, p, &::dh_runtime::NearOptions::default())
-            }
-
-            /// [`Self::forward_near`] with the tolerance, iterations and singular ratio given.
-            pub fn forward_near_with(
-                active: &[f64; #al],
-                guess: &[f64; #nl],
-                p: &#params,
-                options: &::dh_runtime::NearOptions,
-            ) -> Result<::dh_runtime::NearSolution<#nl>, ::dh_runtime::NearError> {
-                Self::NEAR_LOOPS.near(active, guess, p, options)
-            }
+            #helpers
         }
         #forward
     };
@@ -419,4 +321,120 @@ fn coefficient_items(
             })
         }
     })
+}
+
+/// The functions over the configuration that are the same for every mechanism of limbs (its
+/// assembly from the chain's joints and the actives, the determinants, the rods' residuals
+/// for Newton's method, `closes` and `forward_near`): `[n, a, k]` chain joints, actives and
+/// configuration values; `det_jp_body` evaluates `det J_p`, from its factors where
+/// `factored`.
+fn runtime_helpers(
+    params: &proc_macro2::Ident,
+    [n, a, k]: [usize; 3],
+    factored: bool,
+    det_jp_body: TokenStream,
+) -> TokenStream {
+    let (nl, al, kl) = (lit(n), lit(a), lit(k));
+    quote! {
+            /// The configuration of the chain's joints `q` and the actives.
+            pub fn configuration(q: &[f64; #nl], active: &[f64; #al]) -> [f64; #kl] {
+                let mut c = [0.0; #kl];
+                c[..#nl].copy_from_slice(q);
+                let mut k = #nl;
+                for (a, joint) in active.iter().zip(Self::JOINT_OF) {
+                    if joint.is_none() {
+                        c[k] = *a;
+                        k += 1;
+                    }
+                }
+                c
+            }
+
+            /// Whether `det J_p` is factored (its factors among the singularity factors, of
+            /// type `A`); where not, `det_jp` evaluates it from `J_p`.
+            pub const DET_JP_FACTORED: bool = #factored;
+
+            /// `det J_p` from the configuration: `DET_JP_CONSTANT` times the singularity
+            /// factors to their multiplicities where it is factored, else from `J_p`.
+            pub fn det_jp(c: &[f64; #kl], p: &#params) -> f64 {
+                #det_jp_body
+            }
+
+            /// `det J_s` from the configuration, as `DET_JS_CONSTANT` times the singularity
+            /// factors to their multiplicities.
+            pub fn det_js(c: &[f64; #kl], p: &#params) -> f64 {
+                let f = Self::singularity_factors(c, p);
+                (f.iter().zip(Self::DET_JS_MULTIPLICITIES))
+                    .fold(Self::DET_JS_CONSTANT, |d, (x, m)| d * x.powi(m as i32))
+            }
+
+            /// `det D` from the configuration: the product of its diagonal.
+            pub fn det_d(c: &[f64; #kl], p: &#params) -> f64 {
+                Self::d_diagonal(c, p).iter().product()
+            }
+
+            /// Each row's residual at the chain's joints `q` and the actives: half its rod's
+            /// constraint, or `q_j - active` for an active chain joint.
+            pub fn loop_residuals(q: &[f64; #nl], active: &[f64; #al], p: &#params) -> [f64; #al] {
+                let r = Self::constraints(&Self::configuration(q, active), p);
+                let mut out = [0.0; #al];
+                for (k, o) in out.iter_mut().enumerate() {
+                    *o = match (Self::CARRIER[k], Self::JOINT_OF[k]) {
+                        (Some(rod), _) => 0.5 * r[rod],
+                        (None, Some(j)) => q[j] - active[k],
+                        (None, None) => 0.0,
+                    };
+                }
+                out
+            }
+
+            fn loop_jp(
+                q: &[f64; #nl],
+                active: &[f64; #al],
+                p: &#params,
+            ) -> ::dh_runtime::nalgebra::SMatrix<f64, #al, #nl> {
+                Self::jp(&Self::configuration(q, active), p)
+            }
+
+            fn loop_scales(p: &#params) -> [f64; #al] {
+                let l = Self::rod_lengths(&[0.0; #kl], p);
+                Self::CARRIER.map(|c| c.map_or(1.0, |k| l[k].abs() * (1.0 + l[k].abs())))
+            }
+
+            /// The rods for Newton's method (`forward_near`, the forward solution's polish).
+            #[allow(clippy::type_complexity)]
+            pub const NEAR_LOOPS: &'static ::dh_runtime::RodLoops<#params, #nl> =
+                &::dh_runtime::RodLoops {
+                    residuals: Self::loop_residuals,
+                    jp: Self::loop_jp,
+                    scales: Self::loop_scales,
+                };
+
+            /// Whether the rods close at the chain's joints `q` and the actives to `closure`
+            /// (each rod's length, relative).
+            pub fn closes(q: &[f64; #nl], active: &[f64; #al], p: &#params, closure: f64) -> bool {
+                Self::NEAR_LOOPS.closes(q, active, p, closure)
+            }
+
+            /// The configuration with actives `active` nearest `guess`, by Newton's method on
+            /// the rods with `J_p` (one solve per iteration): the guess's assembly mode, or
+            /// why not (near a type A singularity it stops rather than jump to another mode).
+            pub fn forward_near(
+                active: &[f64; #al],
+                guess: &[f64; #nl],
+                p: &#params,
+            ) -> Result<::dh_runtime::NearSolution<#nl>, ::dh_runtime::NearError> {
+                Self::NEAR_LOOPS.near(active, guess, p, &::dh_runtime::NearOptions::default())
+            }
+
+            /// [`Self::forward_near`] with the tolerance, iterations and singular ratio given.
+            pub fn forward_near_with(
+                active: &[f64; #al],
+                guess: &[f64; #nl],
+                p: &#params,
+                options: &::dh_runtime::NearOptions,
+            ) -> Result<::dh_runtime::NearSolution<#nl>, ::dh_runtime::NearError> {
+                Self::NEAR_LOOPS.near(active, guess, p, options)
+            }
+    }
 }
