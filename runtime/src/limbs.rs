@@ -28,13 +28,7 @@ pub struct RodLoops<P: 'static, const J: usize> {
 impl<P: 'static, const J: usize> RodLoops<P, J> {
     /// The largest residual relative to its row's scale.
     pub fn residual(&self, q: &[f64; J], active: &[f64; J], p: &P) -> f64 {
-        let (r, s) = ((self.residuals)(q, active, p), (self.scales)(p));
-        (r.iter().zip(&s))
-            .map(|(r, s)| r.abs() / s.abs().max(f64::MIN_POSITIVE))
-            .fold(
-                0.0,
-                |m: f64, x| if x.is_nan() { f64::NAN } else { m.max(x) },
-            )
+        measure(&(self.residuals)(q, active, p), &(self.scales)(p))
     }
 
     /// Whether the rods close at `(q, active)` to `closure` (relative).
@@ -57,7 +51,11 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
             return Err(NearError::NotFinite);
         }
         let mut q = *guess;
-        let mut r = self.residual(&q, target, p);
+        // the scales once, and each configuration's residuals once: measured for the
+        // step's acceptance, then the next step's right-hand side
+        let scales = (self.scales)(p);
+        let mut res = (self.residuals)(&q, target, p);
+        let mut r = measure(&res, &scales);
         // Newton's steps shrink quadratically in the guess's basin, but only by half near a
         // type A singularity, where two modes meet: a step more than a quarter of the one
         // before is that, or the start of a walk towards another mode
@@ -71,7 +69,7 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
             }
             let jp = (self.jp)(&q, target, p);
             let mut a = rows(&jp);
-            let mut b = (self.residuals)(&q, target, p).map(|x| -x);
+            let mut b = res.map(|x| -x);
             let ratio = solve_in_place(&mut a, &mut b, J);
             if ratio.is_nan() || ratio <= options.singular_ratio {
                 return Err(NearError::NearSingular { iteration, ratio });
@@ -88,11 +86,12 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
             previous = size;
             // the full step, or half of it while the residual grows (at most three halvings)
             let mut scale = 1.0;
-            let (next_q, next) = loop {
+            let (next_q, next_res, next) = loop {
                 let trial: [f64; J] = std::array::from_fn(|j| q[j] + scale * b[j]);
-                let next = self.residual(&trial, target, p);
+                let trial_res = (self.residuals)(&trial, target, p);
+                let next = measure(&trial_res, &scales);
                 if next < r || next <= options.tolerance || scale < 0.2 {
-                    break (trial, next);
+                    break (trial, trial_res, next);
                 }
                 scale *= 0.5;
             };
@@ -103,6 +102,7 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
                 });
             }
             q = next_q;
+            res = next_res;
             r = next;
         }
         if r <= options.tolerance {
@@ -156,6 +156,16 @@ impl<P: 'static, const J: usize> RodLoops<P, J> {
             residual,
         })
     }
+}
+
+/// The largest residual relative to its row's scale (NaN if any is).
+fn measure<const J: usize>(residuals: &[f64; J], scales: &[f64; J]) -> f64 {
+    (residuals.iter().zip(scales))
+        .map(|(r, s)| r.abs() / s.abs().max(f64::MIN_POSITIVE))
+        .fold(
+            0.0,
+            |m: f64, x| if x.is_nan() { f64::NAN } else { m.max(x) },
+        )
 }
 
 /// A matrix's rows as arrays, for the elimination that solves in place.
