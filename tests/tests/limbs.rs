@@ -391,7 +391,7 @@ fn mistakes_are_errors_where_they_are_written() {
         (
             "active { t1, t2, t3 }",
             "active { t1, t2 }",
-            "not active",
+            "neither active nor closed",
             "t3",
         ),
         // a limb no rod joins: it does not close

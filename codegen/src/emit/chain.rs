@@ -837,7 +837,8 @@ fn bound(x: f64) -> TokenStream {
     }
 }
 
-/// `JOINT_LIMITS` where the declaration gives ranges, and a URDF chain's origin and snaps.
+/// `JOINT_LIMITS` where the declaration gives ranges, a URDF chain's origin and snaps, and
+/// what each limb closed at a point became.
 fn urdf_items(chain: &SerialChain) -> TokenStream {
     let mut out = TokenStream::new();
     if let Some(limits) = &chain.decl.limits {
@@ -868,6 +869,15 @@ fn urdf_items(chain: &SerialChain) -> TokenStream {
             /// The angles the declaration's `snap` brought to multiples of `pi/12`, one line
             /// each: which, from what, by how much.
             pub const URDF_SNAPS: [&'static str; #n] = [#(#snaps),*];
+        });
+    }
+    let closures = &chain.decl.closures;
+    if !closures.is_empty() {
+        let n = closures.len();
+        out.extend(quote! {
+            /// Each limb closed at a point through passive joints, and the rod or leg it
+            /// was reduced to (its passive angles are not solved for), one line each.
+            pub const CLOSURES: [&'static str; #n] = [#(#closures),*];
         });
     }
     out

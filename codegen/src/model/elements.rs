@@ -4,16 +4,21 @@
 
 use super::decl::{ChainDecl, Row};
 use crate::cas::{CasError, Matrix};
-use crate::kinematics::{dh_transform, DhRow};
+use crate::kinematics::{dh_transform, Convention, DhRow};
 
 /// The transform of every element of the table (rows and fixed transforms) and the tool.
 pub(super) fn elements(decl: &ChainDecl) -> Result<Vec<Matrix>, CasError> {
-    let mut out = Vec::new();
-    for row in &decl.rows {
+    row_elements(decl.convention, &decl.rows)
+}
+
+/// The transform of each row of a table in a convention.
+pub(super) fn row_elements(convention: Convention, rows: &[Row]) -> Result<Vec<Matrix>, CasError> {
+    let mut out = Vec::with_capacity(rows.len());
+    for row in rows {
         out.push(match row {
             Row::Dh(r) => {
                 let [b, theta, a, alpha] = r.value.clone();
-                dh_transform(decl.convention, &DhRow { b, theta, a, alpha })?
+                dh_transform(convention, &DhRow { b, theta, a, alpha })?
             }
             Row::Fixed(m) => Matrix::from_exprs(4, 4, m)?,
         });

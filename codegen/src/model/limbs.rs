@@ -209,8 +209,8 @@ pub fn derive_limb_mechanism(chain: SerialChain) -> Result<LimbMechanism, (usize
         return Err((
             j.offset,
             unsupported(format!(
-                "limb joint `{}` is not active: every limb joint here is an active carried \
-                 by a rod (passive limb joints are not derived yet)",
+                "limb joint `{}` is neither active nor closed: passive joints close a limb \
+                 at a point (`coincide`), and every joint left is an active carried by a rod",
                 j.symbol.name()
             )),
         ));
@@ -438,7 +438,7 @@ fn degrees_of_freedom(
 
 /// The rank of a matrix by Gaussian elimination with full pivoting, pivots below `1e-9`
 /// times the largest entry counted as zero.
-fn numeric_rank(mut rows: Vec<Vec<f64>>) -> usize {
+pub(super) fn numeric_rank(mut rows: Vec<Vec<f64>>) -> usize {
     let scale = (rows.iter().flatten()).fold(0.0f64, |m, x| m.max(x.abs()));
     if scale == 0.0 || !scale.is_finite() {
         return 0;

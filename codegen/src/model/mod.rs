@@ -3,6 +3,7 @@
 
 mod arm_inverse;
 mod chain;
+mod closure;
 mod decl;
 mod elements;
 mod elimination;

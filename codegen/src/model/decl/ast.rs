@@ -111,6 +111,9 @@ pub struct ChainDecl {
     pub limbs: Vec<LimbDecl>,
     /// Rods: distances of fixed length between two points, actuated by nobody.
     pub rods: Vec<RodDecl>,
+    /// What each limb closed at a point through passive joints was reduced to (a rod or a
+    /// leg), one line each.
+    pub closures: Vec<String>,
     /// The active joints (chain joints or leg lengths), in the order of the active vector.
     pub active: Vec<Spanned<Symbol>>,
     /// The rows of the end body's twist `[wx, wy, wz, vx, vy, vz]` the mechanism or the arm

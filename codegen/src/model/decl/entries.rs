@@ -67,6 +67,7 @@ impl Parser<'_> {
             "legs" => self.legs_entry(raw)?,
             "limb" => self.limb_entry(raw)?,
             "rods" => self.rods_entry(raw)?,
+            "coincide" => self.coincide_entry(raw)?,
             "active" => {
                 self.dup(key, active.is_some())?;
                 self.punct('{')?;
@@ -102,7 +103,7 @@ impl Parser<'_> {
                 *tool_point = Some([x, y, z]);
             }
             other => {
-                return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `limb`, `rods`, `active`, `task` or `solve`")))
+                return Err(self.err_at(key.offset, other.len(), format!("unknown entry `{other}`: expected `convention`, `columns`, `parameters`, `constants`, `joints`, `table`, `base`, `tool`, `tool_point`, `points`, `legs`, `limb`, `rods`, `coincide`, `active`, `task` or `solve`")))
             }
         }
         Ok(())

@@ -115,6 +115,30 @@ impl Parser<'_> {
     }
 }
 
+impl Parser<'_> {
+    /// `coincide { A = B; }`: two points held together, one on a limb with passive joints.
+    pub(super) fn coincide_entry(&mut self, raw: &mut RawChain) -> Result<(), DeclError> {
+        self.punct('{')?;
+        while self.peek() != &Tok::Punct('}') {
+            let a = self.ident("a point")?;
+            self.punct('=')?;
+            let b = self.ident("a point")?;
+            self.punct(';')?;
+            if raw.coincide.len() >= limits::MAX_LIMBS {
+                return Err(self.err_on(
+                    &a,
+                    format!(
+                        "more than {} coincidences: each closes one limb",
+                        limits::MAX_LIMBS
+                    ),
+                ));
+            }
+            raw.coincide.push((a, b));
+        }
+        self.punct('}')
+    }
+}
+
 /// A frame named in a table, with the number of elements before it.
 type NamedFrame = (Spanned<String>, usize);
 

@@ -39,6 +39,7 @@ impl Parser<'_> {
             legs,
             limbs,
             rods,
+            coincide,
             active,
             task,
             forward_raw,
@@ -47,6 +48,7 @@ impl Parser<'_> {
             free_raw,
             forward_requested,
             constant_names,
+            roles,
             ..
         } = raw;
         let declared: Vec<Spanned<String>> = parameters
@@ -73,14 +75,36 @@ impl Parser<'_> {
         self.check_joints_used(&joints, &rows)?;
         let limbs = self.lower_limbs(limbs, &required.columns, (&joints, &rows, &frames))?;
         self.check_point_frames(&points, &frames, &limbs)?;
+        // the actives before the closed limbs are reduced: their joints are among them
+        let limb_joints: Vec<Joint> = limbs.iter().flat_map(|l| l.joints.clone()).collect();
+        let every_joint: Vec<Joint> = joints.iter().chain(&limb_joints).cloned().collect();
+        let active = self.resolve_active(active.unwrap_or_default(), &every_joint, &legs)?;
+        let closing = crate::model::closure::Closing {
+            convention: required.convention,
+            parameters: &parameters,
+            active: &active,
+            taken: &|n: &str| roles.contains_key(n) || n == "base" || n == "end",
+        };
+        let parts = crate::model::closure::Parts {
+            limbs,
+            points,
+            legs,
+            rods,
+            notes: Vec::new(),
+        };
+        let crate::model::closure::Parts {
+            limbs,
+            points,
+            legs,
+            rods,
+            notes: closures,
+        } = crate::model::closure::close_limbs(&closing, parts, &coincide)
+            .map_err(|e| self.err_at(e.offset, e.len, e.message))?;
         self.check_legs(&legs, &points)?;
         self.check_rods(&rods, &points, &legs, &parameters)?;
         if let Some(task) = &task {
             self.check_task(task, &joints, &legs)?;
         }
-        let limb_joints: Vec<Joint> = limbs.iter().flat_map(|l| l.joints.clone()).collect();
-        let every_joint: Vec<Joint> = joints.iter().chain(&limb_joints).cloned().collect();
-        let active = self.resolve_active(active.unwrap_or_default(), &every_joint, &legs)?;
         self.check_limb_solvers(&limbs, &legs, &forward_raw, &inverse_raw)?;
         let forward = self.resolve_forward(forward_raw, &joints, &legs, &active)?;
         let inverse = self.resolve_inverse(inverse_raw, &joints, &frames)?;
@@ -117,6 +141,7 @@ impl Parser<'_> {
             legs,
             limbs,
             rods,
+            closures,
             active,
             task: task.map(lowered_task),
             forward,

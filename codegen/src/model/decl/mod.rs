@@ -31,8 +31,9 @@ mod urdf;
 mod xml_depth;
 
 pub use ast::{
-    ChainDecl, Column, DeclError, Declaration, InverseSource, InverseStepDecl, Joint, LimbDecl,
-    Param, RodDecl, Row, SolveStep, Spanned, UrdfOrigin, DET_ROW_NAMES, TASK_DIRECTION, TWIST_ROWS,
+    ChainDecl, Column, DeclError, Declaration, InverseSource, InverseStepDecl, Joint, LegDecl,
+    LimbDecl, Param, PointDecl, RodDecl, Row, SolveStep, Spanned, UrdfOrigin, DET_ROW_NAMES,
+    TASK_DIRECTION, TWIST_ROWS,
 };
 pub use files::{read_regular_file, read_relative_to, FileLoader, Folder, MAX_FILE};
 pub use urdf::{urdf_chain, UrdfChain};

@@ -44,6 +44,8 @@ pub(super) struct RawChain {
     pub(super) legs: Vec<LegDecl>,
     pub(super) limbs: Vec<RawLimb>,
     pub(super) rods: Vec<RodDecl>,
+    /// `coincide { A = B; }`: points held together, one of them on a limb with passive joints.
+    pub(super) coincide: Vec<(Spanned<String>, Spanned<String>)>,
     pub(super) active: Option<Vec<Spanned<String>>>,
     pub(super) task: Option<Vec<Spanned<String>>>,
     pub(super) forward_raw: Vec<RawStep>,

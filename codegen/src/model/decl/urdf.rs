@@ -608,6 +608,7 @@ impl Parser<'_> {
             legs: Vec::new(),
             limbs: Vec::new(),
             rods: Vec::new(),
+            closures: Vec::new(),
             active: Vec::new(),
             task: task.map(lowered_task),
             forward: Vec::new(),

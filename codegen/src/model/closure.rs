@@ -1,0 +1,529 @@
+//! Limbs closed at a point through passive joints (`coincide { T2 = M2; }`), reduced to the
+//! distances they keep: a limb whose passive joints meet at one point `C` (a spherical or
+//! universal joint) and end at a point `A` holds `A` on a sphere about `C`. Where the closing
+//! point `B` coincides with `A`, the passive angles only point the limb at `B`, and what is
+//! left is `|B - C| = |A - C|`: a rod where that distance is fixed by the design, a leg where
+//! it is one prismatic active (an S-P-S or U-P-U limb). The reduced mechanism is derived as
+//! one declared with those rods or legs, so both give the same formulas.
+//!
+//! Trailing passive joints about `A` itself (the second spherical joint of an S-P-S limb)
+//! move nothing the closure keeps. The passive angles are not solved for: the leg's or the
+//! rod's direction gives them.
+
+use super::decl::{LegDecl, LimbDecl, Param, PointDecl, RodDecl, Row, Spanned};
+use super::elements::row_elements;
+use super::limbs::numeric_rank;
+use crate::cas::{canonical, factor_trig, CasError, Expr, Matrix, Poly, Symbol, SymbolKind};
+use crate::kinematics::Convention;
+
+/// What the reduction reads besides the parts it rewrites.
+pub(super) struct Closing<'a> {
+    /// The chain's convention, which the limbs share.
+    pub convention: Convention,
+    /// The design parameters, with their defaults for a generic configuration.
+    pub parameters: &'a [Param],
+    /// The declared actives: a limb joint not among them is passive.
+    pub active: &'a [Spanned<Symbol>],
+    /// Whether a name is declared already (for the names the reduction adds).
+    pub taken: &'a dyn Fn(&str) -> bool,
+}
+
+/// The parts of a mechanism the reduction rewrites.
+pub(super) struct Parts {
+    pub limbs: Vec<LimbDecl>,
+    pub points: Vec<PointDecl>,
+    pub legs: Vec<LegDecl>,
+    pub rods: Vec<RodDecl>,
+    /// One line per limb reduced, saying what it became.
+    pub notes: Vec<String>,
+}
+
+/// An error at a byte range of the declaration.
+pub(super) struct ClosureError {
+    pub offset: usize,
+    pub len: usize,
+    pub message: String,
+}
+
+fn at(s: &Spanned<String>, message: String) -> ClosureError {
+    ClosureError {
+        offset: s.offset,
+        len: s.value.len().max(1),
+        message,
+    }
+}
+
+/// A coincidence as declared: `A = B`.
+pub(super) type Coincidence = (Spanned<String>, Spanned<String>);
+
+/// The limb a point sits on, and the index of its frame in the limb's elements.
+fn on_limb(limbs: &[LimbDecl], frame: &str) -> Option<(usize, usize)> {
+    limbs.iter().enumerate().find_map(|(k, l)| {
+        if l.name.value == frame {
+            return Some((k, l.rows.len()));
+        }
+        (l.frames.iter().find(|(n, _)| n.value == frame)).map(|(_, i)| (k, *i))
+    })
+}
+
+/// What a closing limb becomes.
+struct Reduction {
+    limb: usize,
+    /// The rows the limb keeps (those before its first passive joint).
+    keep: usize,
+    /// The centre of the passive joints, in `frame`.
+    center: [Expr; 3],
+    frame: String,
+    /// The closing point on the limb, and the point it coincides with.
+    ends: [String; 2],
+    distance: Distance,
+}
+
+/// The distance a reduced limb keeps.
+enum Distance {
+    /// Fixed by the design: a rod of this length.
+    Fixed(Expr),
+    /// A prismatic active: a leg of this length.
+    Active(Symbol),
+}
+
+/// Every limb with passive joints, reduced through its coincidence to a rod or a leg; each
+/// such limb must be closed exactly once, and each coincidence must close one.
+pub(super) fn close_limbs(
+    ctx: &Closing,
+    mut parts: Parts,
+    coincide: &[Coincidence],
+) -> Result<Parts, ClosureError> {
+    let is_active = |s: &Symbol| ctx.active.iter().any(|a| &a.value == s);
+    let passive = |l: &LimbDecl| -> Vec<Symbol> {
+        (l.joints.iter().map(|j| j.symbol.clone()))
+            .filter(|s| !is_active(s))
+            .collect()
+    };
+    let point = |n: &Spanned<String>| -> Result<PointDecl, ClosureError> {
+        (parts
+            .points
+            .iter()
+            .find(|p| p.name.value == n.value)
+            .cloned())
+        .ok_or_else(|| {
+            at(
+                n,
+                format!("unknown point `{}`; declare it under `points`", n.value),
+            )
+        })
+    };
+    let mut closed: Vec<Option<&Spanned<String>>> = vec![None; parts.limbs.len()];
+    let mut reductions = Vec::new();
+    for (a, b) in coincide {
+        let (pa, pb) = (point(a)?, point(b)?);
+        let closing = |p: &PointDecl| {
+            on_limb(&parts.limbs, &p.frame.value)
+                .filter(|(k, _)| !passive(&parts.limbs[*k]).is_empty())
+        };
+        let (limb_end, end, other, end_name) = match (closing(&pa), closing(&pb)) {
+            (Some(_), Some(_)) => {
+                return Err(at(
+                    a,
+                    format!(
+                        "points `{}` and `{}` are both on limbs with passive joints: a \
+                         coincidence closes one such limb at a point of another body",
+                        a.value, b.value
+                    ),
+                ))
+            }
+            (None, None) => {
+                return Err(at(
+                    a,
+                    format!(
+                        "neither `{}` nor `{}` is on a limb with passive joints: a \
+                         coincidence closes a limb through its passive joints",
+                        a.value, b.value
+                    ),
+                ))
+            }
+            (Some(e), None) => (e, pa, pb, a),
+            (None, Some(e)) => (e, pb, pa, b),
+        };
+        let (k, frame_index) = limb_end;
+        if let Some(first) = closed[k] {
+            return Err(at(
+                end_name,
+                format!(
+                    "limb `{}` is closed twice (also at `{}`): a limb closes at one point",
+                    parts.limbs[k].name.value, first.value
+                ),
+            ));
+        }
+        closed[k] = Some(end_name);
+        let limb = &parts.limbs[k];
+        let r = reduce(ctx, limb, &passive(limb), (&end, frame_index), &other)?;
+        let r = Reduction { limb: k, ..r };
+        // the limb's other points must sit on the rows it keeps
+        let lost = (parts.points.iter()).find(|p| {
+            p.name.value != end.name.value
+                && on_limb(&parts.limbs, &p.frame.value)
+                    .is_some_and(|(l, i)| l == k && (r.keep == 0 || i > r.keep))
+        });
+        if let Some(p) = lost {
+            return Err(at(
+                &p.name,
+                format!(
+                    "point `{}` sits on limb `{}` after its passive joints, which are not \
+                     solved for: only the point the limb closes at may",
+                    p.name.value, limb.name.value
+                ),
+            ));
+        }
+        if let (Distance::Active(_), true) = (&r.distance, r.keep > 0) {
+            return Err(at(
+                &limb.name,
+                format!(
+                    "limb `{}` keeps an actuated length from a point that its actives move: a \
+                     leg runs between points of the chain",
+                    limb.name.value
+                ),
+            ));
+        }
+        if let (Distance::Active(_), Some(_)) =
+            (&r.distance, on_limb(&parts.limbs, &other.frame.value))
+        {
+            return Err(at(
+                &other.name,
+                format!(
+                    "limb `{}` closes an actuated length at `{}`, a point of another limb: a \
+                     leg runs between points of the chain",
+                    limb.name.value, other.name.value
+                ),
+            ));
+        }
+        reductions.push(r);
+    }
+    let open = (0..parts.limbs.len()).find_map(|k| {
+        let first = passive(&parts.limbs[k]).first().cloned();
+        first.filter(|_| closed[k].is_none()).map(|j| (k, j))
+    });
+    if let Some((k, j)) = open {
+        let limb = &parts.limbs[k];
+        let decl = limb.joints.iter().find(|d| d.symbol == j);
+        return Err(ClosureError {
+            offset: decl.map_or(limb.name.offset, |d| d.offset),
+            len: j.name().len(),
+            message: format!(
+                "joint `{}` of limb `{}` is neither active nor closed: name it in `active`, \
+                 or close the limb at a point with `coincide {{ POINT = POINT; }}`",
+                j.name(),
+                limb.name.value
+            ),
+        });
+    }
+    apply(ctx, &mut parts, reductions);
+    Ok(parts)
+}
+
+/// The centre, the distance and the rows kept of one closing limb; `end` is its point at
+/// the coincidence with its frame's element index, `other` the point it meets.
+fn reduce(
+    ctx: &Closing,
+    limb: &LimbDecl,
+    passive: &[Symbol],
+    (end, end_index): (&PointDecl, usize),
+    other: &PointDecl,
+) -> Result<Reduction, ClosureError> {
+    let algebra = |e: CasError| at(&limb.name, format!("limb `{}`: {e}", limb.name.value));
+    let involves = |row: &Row, s: &Symbol| match row {
+        Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(s)),
+        Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(s)),
+    };
+    let first = (limb.rows.iter())
+        .position(|r| passive.iter().any(|p| involves(r, p)))
+        .unwrap_or(limb.rows.len());
+    let joints: Vec<Symbol> = limb.joints.iter().map(|j| j.symbol.clone()).collect();
+    let after: Vec<&Symbol> = (joints.iter())
+        .filter(|j| !passive.contains(j))
+        .filter(|j| limb.rows[first..].iter().any(|r| involves(r, j)))
+        .collect();
+    if let Some(j) = after
+        .iter()
+        .find(|j| limb.rows[..first].iter().any(|r| involves(r, j)))
+    {
+        return Err(at(
+            &limb.name,
+            format!(
+                "joint `{}` of limb `{}` appears both before and after its passive joints",
+                j.name(),
+                limb.name.value
+            ),
+        ));
+    }
+    if end_index <= first {
+        return Err(at(
+            &end.name,
+            format!(
+                "point `{}` sits before limb `{}`'s passive joints, which then cannot close \
+                 it",
+                end.name.value, limb.name.value
+            ),
+        ));
+    }
+    let elems = row_elements(ctx.convention, &limb.rows).map_err(algebra)?;
+    // the frames from the first passive joint to the closing point's, in the coordinates of
+    // the frame before that joint: their origins are the candidate centres
+    let mut m = Matrix::identity(4);
+    let mut origins = vec![origin(&m)];
+    for e in &elems[first..end_index] {
+        m = m.mul(e).map_err(algebra)?;
+        origins.push(origin(&m));
+    }
+    let coords = (end.coords.iter().map(canonical))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(algebra)?;
+    let local: [Poly; 3] = std::array::from_fn(|r| {
+        (0..3).fold(m.get(r, 3).clone(), |acc, k| {
+            acc.add(&m.get(r, k).mul(&coords[k]))
+        })
+    });
+    let fixed = |c: &[Poly; 3]| !c.iter().any(|x| joints.iter().any(|j| x.involves(j)));
+    let found = origins.iter().filter(|c| fixed(c)).find_map(|c| {
+        let d: [Poly; 3] = std::array::from_fn(|k| local[k].sub(&c[k]));
+        let squared = Poly::dot(d.iter().zip(&d));
+        (!passive.iter().any(|p| squared.involves(p))).then(|| (c.clone(), squared))
+    });
+    let names = |s: &[&Symbol]| {
+        s.iter()
+            .map(|j| format!("`{}`", j.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let passive_names = names(&passive.iter().collect::<Vec<_>>());
+    let Some((center, squared)) = found else {
+        return Err(at(
+            &limb.name,
+            format!(
+                "limb `{}`'s passive joints {passive_names} do not meet at one point that \
+                 keeps `{}` at a fixed distance: a limb closes at a point through a \
+                 spherical or universal joint (axes through one point)",
+                limb.name.value, end.name.value
+            ),
+        ));
+    };
+    let rank = turning_rank(ctx, &local, passive, &joints).map_err(algebra)?;
+    if rank < 2 {
+        return Err(at(
+            &limb.name,
+            format!(
+                "limb `{}`'s passive joints {passive_names} turn `{}` about one axis only: \
+                 closing it at a point needs two axes through the centre (a universal or \
+                 spherical joint)",
+                limb.name.value, end.name.value
+            ),
+        ));
+    }
+    let in_distance: Vec<&Symbol> = after
+        .iter()
+        .copied()
+        .filter(|j| squared.involves(j))
+        .collect();
+    if let Some(j) = after.iter().find(|j| !in_distance.contains(j)) {
+        return Err(at(
+            &limb.name,
+            format!(
+                "active `{}` of limb `{}` moves nothing its closure at `{}` keeps",
+                j.name(),
+                limb.name.value,
+                other.name.value
+            ),
+        ));
+    }
+    let distance = match in_distance[..] {
+        [] => Distance::Fixed(square_root(&squared).ok_or_else(|| {
+            at(
+                &limb.name,
+                format!(
+                    "limb `{}` keeps `{}` at the distance sqrt({}) from its centre, which is \
+                     not a polynomial in the parameters: name that length as a parameter",
+                    limb.name.value,
+                    end.name.value,
+                    squared.to_expr()
+                ),
+            )
+        })?),
+        [l] if l.kind() == SymbolKind::Prismatic
+            && squared.sub(&Poly::sym(l).mul(&Poly::sym(l))).is_zero() =>
+        {
+            Distance::Active(l.clone())
+        }
+        _ => {
+            return Err(at(
+                &limb.name,
+                format!(
+                    "limb `{}` keeps `{}` at the distance sqrt({}) from its centre: a closed \
+                     limb's distance is fixed by the design or is one prismatic active",
+                    limb.name.value,
+                    end.name.value,
+                    squared.to_expr()
+                ),
+            ))
+        }
+    };
+    // the centre in the frame of the chain the limb starts from, when no row is kept
+    let (center, frame) = if first == 0 {
+        let base = match &limb.base {
+            Some(b) => Matrix::from_exprs(4, 4, b).map_err(algebra)?,
+            None => Matrix::identity(4),
+        };
+        let moved: [Poly; 3] = std::array::from_fn(|r| {
+            (0..3).fold(base.get(r, 3).clone(), |acc, k| {
+                acc.add(&base.get(r, k).mul(&center[k]))
+            })
+        });
+        (moved, limb.from.value.clone())
+    } else {
+        (center, limb.name.value.clone())
+    };
+    Ok(Reduction {
+        limb: 0,
+        keep: first,
+        center: center.map(|c| c.to_expr()),
+        frame,
+        ends: [end.name.value.clone(), other.name.value.clone()],
+        distance,
+    })
+}
+
+/// The translation of a transform.
+fn origin(m: &Matrix) -> [Poly; 3] {
+    std::array::from_fn(|r| m.get(r, 3).clone())
+}
+
+/// The rank of the closing point's derivatives in the passive joints at a generic
+/// configuration: 2 where they turn it over a sphere about the centre, 1 about one axis.
+fn turning_rank(
+    ctx: &Closing,
+    local: &[Poly; 3],
+    passive: &[Symbol],
+    joints: &[Symbol],
+) -> Result<usize, CasError> {
+    let value = |s: &Symbol| -> Option<f64> {
+        if let Some(k) = joints.iter().position(|j| j == s) {
+            return Some(0.3 + 0.7548776662466927 * (k + 1) as f64);
+        }
+        let k = ctx.parameters.iter().position(|p| &p.symbol == s)?;
+        Some(
+            ctx.parameters[k]
+                .default
+                .unwrap_or(1.1 + 0.5698402909980532 * k as f64),
+        )
+    };
+    let mut rows = Vec::with_capacity(3);
+    for x in local {
+        let row = (passive.iter())
+            .map(|p| x.diff(p)?.eval(&value))
+            .collect::<Result<Vec<f64>, CasError>>()?;
+        rows.push(row);
+    }
+    Ok(numeric_rank(rows))
+}
+
+/// `sqrt(p)` as an expression where `p` is a square: each factor of even multiplicity and
+/// the rational unit a square, or a square times an integer whose root is a radical.
+fn square_root(p: &Poly) -> Option<Expr> {
+    let f = factor_trig(p).ok()?;
+    if f.unit.is_negative() || f.factors.iter().any(|(_, m)| m % 2 != 0) {
+        return None;
+    }
+    let (n, d) = f.unit.small_parts()?;
+    let unit = Expr::sqrt_int(n.checked_mul(d)?) * Expr::rational(1, d);
+    let root =
+        (f.factors.iter()).fold(unit, |acc, (g, m)| acc * g.to_expr().pow(i64::from(*m / 2)));
+    canonical(&root).ok().map(|r| r.to_expr())
+}
+
+/// The parts rewritten: each closing limb cut before its first passive joint (or removed),
+/// its closing point removed, its centre a new point and its distance a rod or a leg.
+fn apply(ctx: &Closing, parts: &mut Parts, mut reductions: Vec<Reduction>) {
+    let mut fresh: Vec<String> = Vec::new();
+    let mut name = |wanted: String, parts: &Parts| {
+        let mut n = wanted;
+        let used = |n: &str, parts: &Parts| {
+            (ctx.taken)(n)
+                || fresh.iter().any(|f| f == n)
+                || parts.points.iter().any(|p| p.name.value == n)
+        };
+        while used(&n, parts) {
+            n.push('_');
+        }
+        fresh.push(n.clone());
+        n
+    };
+    reductions.sort_by_key(|r| r.limb);
+    for r in &reductions {
+        let limb = parts.limbs[r.limb].clone();
+        let first_passive = limb.rows[r.keep..]
+            .iter()
+            .find_map(|row| {
+                limb.joints.iter().find(|j| match row {
+                    Row::Dh(x) => x.value.iter().any(|c| c.symbols().contains(&j.symbol)),
+                    Row::Fixed(_) => false,
+                })
+            })
+            .map_or_else(|| "center".to_string(), |j| j.symbol.name().to_string());
+        let center = name(format!("{}_{first_passive}", limb.name.value), parts);
+        let spanned = |value: String| Spanned {
+            value,
+            offset: limb.name.offset,
+        };
+        parts.points.retain(|p| p.name.value != r.ends[0]);
+        parts.points.push(PointDecl {
+            name: spanned(center.clone()),
+            frame: spanned(r.frame.clone()),
+            coords: r.center.clone(),
+        });
+        let to = spanned(r.ends[1].clone());
+        let what = match &r.distance {
+            Distance::Fixed(length) => {
+                let rod = match r.keep {
+                    0 => limb.name.value.clone(),
+                    _ => name(format!("{}_rod", limb.name.value), parts),
+                };
+                parts.rods.push(RodDecl {
+                    name: spanned(rod.clone()),
+                    to,
+                    from: spanned(center.clone()),
+                    length: length.clone(),
+                });
+                format!("rod `{rod}: {} - {center} = {length}`", r.ends[1])
+            }
+            Distance::Active(l) => {
+                parts.legs.push(LegDecl {
+                    length: l.clone(),
+                    to,
+                    from: spanned(center.clone()),
+                    offset: limb.name.offset,
+                });
+                format!("leg `{l} = {} - {center}`", r.ends[1])
+            }
+        };
+        parts.notes.push(format!(
+            "limb `{}` closed at `{}` through its passive joints: {what}, its centre `{center}` \
+             in `{}`",
+            limb.name.value, r.ends[1], r.frame
+        ));
+    }
+    for r in reductions.iter().rev() {
+        let limb = &mut parts.limbs[r.limb];
+        if r.keep == 0 {
+            parts.limbs.remove(r.limb);
+            continue;
+        }
+        limb.rows.truncate(r.keep);
+        limb.frames.retain(|(_, k)| *k <= r.keep);
+        let kept = limb.rows.clone();
+        limb.joints.retain(|j| {
+            kept.iter().any(|row| match row {
+                Row::Dh(x) => x.value.iter().any(|c| c.symbols().contains(&j.symbol)),
+                Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(&j.symbol)),
+            })
+        });
+    }
+}
