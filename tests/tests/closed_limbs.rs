@@ -13,6 +13,7 @@ use tests::round_trip::Rng;
 const HYBRID: &str = include_str!("../../generated/models/hybrid.dh");
 const HYBRID_LIMBS: &str = include_str!("../fixtures/models/hybrid_limbs.dh");
 const DELTA: &str = include_str!("../../generated/models/delta.dh");
+const PLANAR_3RRR: &str = include_str!("../../generated/models/planar_3rrr.dh");
 
 /// The Delta of `generated/models/delta.dh` with each forearm a limb: the shoulder, a
 /// universal joint at the elbow and the forearm's length to the platform, closed there.
@@ -116,6 +117,65 @@ fn the_delta_with_passive_elbows_gives_the_rods_formulas() {
     let degree = |m: &codegen::model::LimbMechanism| m.elimination.as_ref().map(|e| e.degree());
     assert_eq!(degree(&elbows), Some(2));
     assert_eq!(degree(&elbows), degree(&rods));
+}
+
+/// The planar 3-RRR of `generated/models/planar_3rrr.dh` with each distal link a limb: the
+/// actuated joint, a passive elbow and a passive joint at the platform, closed there.
+fn planar_with_elbows() -> String {
+    let mut src = PLANAR_3RRR.to_string();
+    for k in 1..=3 {
+        src = src.replacen(
+            &format!("joints {{ revolute t{k}; }}"),
+            &format!("joints {{ revolute t{k}, e{k}, w{k}; }}"),
+            1,
+        );
+        src = src.replacen(
+            &format!("table {{ t{k}, 0, l1, 0; }}"),
+            &format!("table {{ t{k}, 0, l1, 0; e{k}, 0, l2, 0; w{k}, 0, 0, 0; }}"),
+            1,
+        );
+        src = src.replacen(
+            &format!("E{k} in arm{k} = [0, 0, 0];"),
+            &format!("W{k} in arm{k} = [0, 0, 0];"),
+            1,
+        );
+    }
+    src.replacen(
+        "rods { f1: B1 - E1 = l2; f2: B2 - E2 = l2; f3: B3 - E3 = l2; }",
+        "coincide { W1 = B1; W2 = B2; W3 = B3; }",
+        1,
+    )
+}
+
+#[test]
+fn the_planar_3rrr_with_passive_joints_gives_the_rods_formulas() {
+    let rods_decl = parse_declaration(PLANAR_3RRR).unwrap();
+    let rods = derive_limb_mechanism(derive_chain(&rods_decl.chains[0]).unwrap()).unwrap();
+    let src = planar_with_elbows();
+    let decl = parse_declaration(&src).unwrap();
+    let chain = &decl.chains[0];
+    // one passive axis at each elbow: the closure holds the distance because every point
+    // keeps to the plane the elbow turns in
+    assert!(
+        chain.closures[0].contains("rod `arm1_rod: B1 - arm1_e1 = l2`"),
+        "{:?}",
+        chain.closures
+    );
+    let elbows = derive_limb_mechanism(derive_chain(chain).unwrap()).unwrap();
+    assert!(same_matrix(&elbows.jp, &rods.jp), "J_p");
+    assert_eq!(elbows.d, rods.d, "D");
+    let (da, db) = (
+        elbows.det_jp.as_ref().unwrap(),
+        rods.det_jp.as_ref().unwrap(),
+    );
+    assert!(same_factors(da, db), "det J_p");
+    let degree = |m: &codegen::model::LimbMechanism| m.elimination.as_ref().map(|e| e.degree());
+    assert_eq!(degree(&elbows), Some(6));
+    // lifted out of the plane, one axis no longer closes it
+    let lifted = src.replacen("B1 in end = [0, 0, 0];", "B1 in end = [0, 0, 1];", 1);
+    let e = codegen::expand_declaration(&lifted).unwrap_err();
+    assert!(e.message.contains("about one axis only"), "{}", e.message);
+    assert_eq!(&lifted[e.offset..e.offset + e.len], "arm1");
 }
 
 dh_macro::dh_chain! {

@@ -26,6 +26,16 @@ pub(super) struct Closing<'a> {
     pub active: &'a [Spanned<Symbol>],
     /// Whether a name is declared already (for the names the reduction adds).
     pub taken: &'a dyn Fn(&str) -> bool,
+    /// The chain's rows, base and tool transforms, and named frames: where the points are.
+    pub chain: ChainFrames<'a>,
+}
+
+/// The parts of the chain that place its frames in the world.
+pub(super) struct ChainFrames<'a> {
+    pub rows: &'a [Row],
+    pub base: Option<&'a [Expr]>,
+    pub tool: Option<&'a [Expr]>,
+    pub frames: &'a [(Spanned<String>, usize)],
 }
 
 /// The parts of a mechanism the reduction rewrites.
@@ -157,7 +167,13 @@ pub(super) fn close_limbs(
         }
         closed[k] = Some(end_name);
         let limb = &parts.limbs[k];
-        let r = reduce(ctx, limb, &passive(limb), (&end, frame_index), &other)?;
+        let r = reduce(
+            ctx,
+            (&parts.limbs, k),
+            &passive(limb),
+            (&end, frame_index),
+            &other,
+        )?;
         let r = Reduction { limb: k, ..r };
         // the limb's other points must sit on the rows it keeps
         let lost = (parts.points.iter()).find(|p| {
@@ -225,11 +241,12 @@ pub(super) fn close_limbs(
 /// the coincidence with its frame's element index, `other` the point it meets.
 fn reduce(
     ctx: &Closing,
-    limb: &LimbDecl,
+    (limbs, k): (&[LimbDecl], usize),
     passive: &[Symbol],
     (end, end_index): (&PointDecl, usize),
     other: &PointDecl,
 ) -> Result<Reduction, ClosureError> {
+    let limb = &limbs[k];
     let algebra = |e: CasError| at(&limb.name, format!("limb `{}`: {e}", limb.name.value));
     let involves = |row: &Row, s: &Symbol| match row {
         Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(s)),
@@ -308,13 +325,22 @@ fn reduce(
         ));
     };
     let rank = turning_rank(ctx, &local, passive, &joints).map_err(algebra)?;
-    if rank < 2 {
+    let planar = || -> Result<bool, CasError> {
+        let turn = Turn {
+            first,
+            center: &center,
+            local: &local,
+        };
+        in_its_plane(ctx, (limbs, k), passive, &elems, &turn, other)
+    };
+    if rank == 0 || (rank == 1 && !planar().map_err(algebra)?) {
         return Err(at(
             &limb.name,
             format!(
-                "limb `{}`'s passive joints {passive_names} turn `{}` about one axis only: \
-                 closing it at a point needs two axes through the centre (a universal or \
-                 spherical joint)",
+                "limb `{}`'s passive joints {passive_names} turn `{}` about one axis only, \
+                 and the point it closes at does not keep to that turn's plane: closing it \
+                 at a point needs two axes through the centre (a universal or spherical \
+                 joint), or a planar mechanism",
                 limb.name.value, end.name.value
             ),
         ));
@@ -344,7 +370,7 @@ fn reduce(
                      not a polynomial in the parameters: name that length as a parameter",
                     limb.name.value,
                     end.name.value,
-                    squared.to_expr()
+                    crate::cas::print::sympy(&squared.to_expr())
                 ),
             )
         })?),
@@ -361,7 +387,7 @@ fn reduce(
                      limb's distance is fixed by the design or is one prismatic active",
                     limb.name.value,
                     end.name.value,
-                    squared.to_expr()
+                    crate::cas::print::sympy(&squared.to_expr())
                 ),
             ))
         }
@@ -389,6 +415,122 @@ fn reduce(
         ends: [end.name.value.clone(), other.name.value.clone()],
         distance,
     })
+}
+
+/// A closing limb's turn about its centre: the index of its first passive row, the centre
+/// and the closing point in the coordinates of the frame before that row.
+struct Turn<'a> {
+    first: usize,
+    center: &'a [Poly; 3],
+    local: &'a [Poly; 3],
+}
+
+/// Where the passive joints turn the closing point about one axis `n` only: whether the
+/// point it meets keeps the closing point's height along `n` over the centre, at every
+/// configuration (a planar mechanism's, whose axes are all normal to its plane). The closure
+/// then holds the distance alone, as for a spherical joint.
+fn in_its_plane(
+    ctx: &Closing,
+    (limbs, k): (&[LimbDecl], usize),
+    passive: &[Symbol],
+    elems: &[Matrix],
+    turn: &Turn,
+    other: &PointDecl,
+) -> Result<bool, CasError> {
+    let limb = &limbs[k];
+    let involves = |row: &Row, s: &Symbol| match row {
+        Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(s)),
+        Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(s)),
+    };
+    let Some(row) =
+        (turn.first..limb.rows.len()).find(|&i| passive.iter().any(|p| involves(&limb.rows[i], p)))
+    else {
+        return Ok(false);
+    };
+    // the joint's axis: z before its row (distal) or after it (proximal)
+    let through = match ctx.convention {
+        Convention::Distal => row,
+        Convention::Proximal => row + 1,
+    };
+    let mut m = Matrix::identity(4);
+    for e in &elems[turn.first..through] {
+        m = m.mul(e)?;
+    }
+    let axis: [Poly; 3] = std::array::from_fn(|r| m.get(r, 2).clone());
+    let rise: [Poly; 3] = std::array::from_fn(|r| turn.local[r].sub(&turn.center[r]));
+    let height = Poly::dot(rise.iter().zip(&axis));
+    if limb.joints.iter().any(|j| height.involves(&j.symbol)) {
+        return Ok(false);
+    }
+    let mut before = frame_in_world(ctx, limbs, &limb.from.value, false)?;
+    if let Some(b) = &limb.base {
+        before = before.mul(&Matrix::from_exprs(4, 4, b)?)?;
+    }
+    for e in &elems[..turn.first] {
+        before = before.mul(e)?;
+    }
+    let center = apply_to(&before, turn.center, true);
+    let axis = apply_to(&before, &axis, false);
+    let coords = (other.coords.iter().map(canonical)).collect::<Result<Vec<_>, _>>()?;
+    let coords: [Poly; 3] = std::array::from_fn(|r| coords[r].clone());
+    let meets = apply_to(&in_world(ctx, limbs, &other.frame.value)?, &coords, true);
+    let gap: [Poly; 3] = std::array::from_fn(|r| meets[r].sub(&center[r]));
+    Ok(Poly::dot(gap.iter().zip(&axis)).sub(&height).is_zero())
+}
+
+/// `m` applied to a point (`moved`: with its translation) or to a direction.
+fn apply_to(m: &Matrix, v: &[Poly; 3], moved: bool) -> [Poly; 3] {
+    std::array::from_fn(|r| {
+        let start = if moved {
+            m.get(r, 3).clone()
+        } else {
+            Poly::zero()
+        };
+        (0..3).fold(start, |acc, k| acc.add(&m.get(r, k).mul(&v[k])))
+    })
+}
+
+/// The transform of a frame in the world where a point in it is placed: of the chain (after
+/// its base, and its tool for the last frame, as `points` are placed) or of a limb (after
+/// the frame it starts from, which a limb takes before the tool).
+fn in_world(ctx: &Closing, limbs: &[LimbDecl], frame: &str) -> Result<Matrix, CasError> {
+    frame_in_world(ctx, limbs, frame, true)
+}
+
+fn frame_in_world(
+    ctx: &Closing,
+    limbs: &[LimbDecl],
+    frame: &str,
+    tool: bool,
+) -> Result<Matrix, CasError> {
+    if let Some((k, i)) = on_limb(limbs, frame) {
+        let l = &limbs[k];
+        let mut m = frame_in_world(ctx, limbs, &l.from.value, false)?;
+        if let Some(b) = &l.base {
+            m = m.mul(&Matrix::from_exprs(4, 4, b)?)?;
+        }
+        for e in row_elements(ctx.convention, &l.rows[..i])? {
+            m = m.mul(&e)?;
+        }
+        return Ok(m);
+    }
+    let chain = &ctx.chain;
+    let stop = match frame {
+        "base" => return Ok(Matrix::identity(4)),
+        "end" => chain.rows.len(),
+        f => (chain.frames.iter().find(|(n, _)| n.value == f)).map_or(0, |(_, k)| *k),
+    };
+    let mut m = match chain.base {
+        Some(b) => Matrix::from_exprs(4, 4, b)?,
+        None => Matrix::identity(4),
+    };
+    for e in row_elements(ctx.convention, &chain.rows[..stop])? {
+        m = m.mul(&e)?;
+    }
+    if let (Some(t), true) = (chain.tool, tool && stop == chain.rows.len()) {
+        m = m.mul(&Matrix::from_exprs(4, 4, t)?)?;
+    }
+    Ok(m)
 }
 
 /// The translation of a transform.
@@ -492,6 +634,7 @@ fn apply(ctx: &Closing, parts: &mut Parts, mut reductions: Vec<Reduction>) {
                     from: spanned(center.clone()),
                     length: length.clone(),
                 });
+                let length = crate::cas::print::sympy(length);
                 format!("rod `{rod}: {} - {center} = {length}`", r.ends[1])
             }
             Distance::Active(l) => {

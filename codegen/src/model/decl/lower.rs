@@ -84,6 +84,12 @@ impl Parser<'_> {
             parameters: &parameters,
             active: &active,
             taken: &|n: &str| roles.contains_key(n) || n == "base" || n == "end",
+            chain: crate::model::closure::ChainFrames {
+                rows: &rows,
+                base: base.as_deref(),
+                tool: tool.as_deref(),
+                frames: &frames,
+            },
         };
         let parts = crate::model::closure::Parts {
             limbs,
