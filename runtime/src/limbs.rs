@@ -9,7 +9,7 @@
 use crate::arm::ArmPlan;
 use crate::near::{solve_in_place, NearError, NearOptions, NearSolution};
 use crate::solutions::{InverseBranch, InverseOptions, InverseSolution, InverseSolutions};
-use crate::trig::{roots_sin_cos_within, NoRoot, TANGENT_TOLERANCE};
+use crate::trig::{roots_sin_cos_fast, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::{Matrix4, SMatrix};
 
 /// A mechanism of limbs for Newton's method, as the generated functions that give it: `J`
@@ -267,7 +267,7 @@ impl<
             }
             None => {
                 let [a, b, c] = steps[k];
-                roots_sin_cos_within(a, b, c, TANGENT_TOLERANCE, 0.0).map(|r| [r[0][0], r[1][0]])
+                roots_sin_cos_fast(a, b, c, TANGENT_TOLERANCE).map(|r| [r[0][0], r[1][0]])
             }
         })
     }

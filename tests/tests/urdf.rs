@@ -337,3 +337,131 @@ fn a_closed_loop_declaration_is_written_as_mjcf_with_its_loops_and_couplings() {
             .contains("give it a default")
     );
 }
+
+dh_chain! {
+    // the Delta of `generated/models/delta.dh` with its three arms read from one URDF file
+    // (a tree: base, shoulders, elbows), the forearms closed by rods as there
+    chain DeltaUrdf {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { re = 50, lb = 800 }
+        joints { prismatic x, y, z; }
+        base: roty(pi/2);
+        table {
+            0,    x, 0, -pi/2;
+            pi/2, y, 0, -pi/2;
+            pi,   z, 0, 0;
+        }
+        limb arm1 { urdf: "urdf/delta_arms.urdf", base: "base", tip: "elbow1"; snap: 0.00001; }
+        limb arm2 { urdf: "urdf/delta_arms.urdf", base: "base", tip: "elbow2"; snap: 0.00001; }
+        limb arm3 { urdf: "urdf/delta_arms.urdf", base: "base", tip: "elbow3"; snap: 0.00001; }
+        points {
+            E1 in arm1 = [0, 0, 0];
+            E2 in arm2 = [0, 0, 0];
+            E3 in arm3 = [0, 0, 0];
+            P1 in end = [re, 0, 0];
+            P2 in end = [-re/2, sqrt(3)*re/2, 0];
+            P3 in end = [-re/2, -sqrt(3)*re/2, 0];
+        }
+        rods { f1: P1 - E1 = lb; f2: P2 - E2 = lb; f3: P3 - E3 = lb; }
+        active { t1, t2, t3 }
+        solve forward;
+        solve inverse;
+    }
+}
+
+#[test]
+fn limbs_read_from_a_urdf_give_the_declared_deltas_modes() {
+    use generated::delta::{Delta, DeltaParams};
+    assert_eq!(DeltaUrdf::ACTIVE, ["t1", "t2", "t3"]);
+    assert_eq!(DeltaUrdf::FORWARD_DEGREE, 2);
+    assert!(
+        DeltaUrdf::LIMB_SOURCES[1]
+            .starts_with("limb `arm2`: urdf/delta_arms.urdf from `base` to `elbow2`, joints `t2`"),
+        "{}",
+        DeltaUrdf::LIMB_SOURCES[1]
+    );
+    assert!(DeltaUrdf::LIMB_SOURCES[1].contains("snapped"));
+    let (p, q) = (DeltaParams::default(), DeltaUrdfParams::default());
+    let mut rng = Rng(0x0d1e_a000_0003);
+    let mut modes = 0;
+    for k in 0..1_000 {
+        let t = [0; 3].map(|_| rng.range(-0.6, 1.3));
+        let a: Vec<[f64; 3]> = Delta::forward(&t, &p)
+            .solutions()
+            .map(|(_, s)| *s)
+            .collect();
+        let b: Vec<[f64; 3]> = (DeltaUrdf::forward(&t, &q).solutions())
+            .map(|(_, s)| *s)
+            .collect();
+        assert_eq!(a.len(), b.len(), "sample {k}");
+        for s in &a {
+            // the file's coordinates are decimals of 100 sqrt(3): equal to 1e-13 of the size
+            let near = |r: &[f64; 3]| (0..3).all(|i| (r[i] - s[i]).abs() <= 1e-9 * p.lb);
+            assert!(b.iter().any(near), "sample {k}: {s:?} not among {b:?}");
+        }
+        if let Some(s) = a.first() {
+            let pose = <Delta as dh_runtime::Chain<3>>::transform(s, &p);
+            let ik = DeltaUrdf::inverse(&pose, &q);
+            assert!(
+                ik.solutions()
+                    .any(|s| (0..3).all(|i| (s.active[i] - t[i]).abs() < 1e-9)),
+                "sample {k}: the start is not among the inverse's solutions"
+            );
+        }
+        modes += a.len();
+    }
+    assert!(modes > 1_000, "{modes} modes: the samples mostly reach");
+}
+
+#[test]
+fn a_limb_urdf_mistake_is_an_error_at_the_file() {
+    let delta = |limb: &str| {
+        format!(
+            "chain D {{ convention: distal; columns: theta, d, a, alpha; parameters {{ lb = 800 }}
+             joints {{ prismatic x, y, z; }} base: roty(pi/2);
+             table {{ 0, x, 0, -pi/2; pi/2, y, 0, -pi/2; pi, z, 0, 0; }}
+             {limb}
+             points {{ E1 in arm1 = [0, 0, 0]; P in end = [0, 0, 0]; }}
+             rods {{ f1: P - E1 = lb; }} active {{ t1, x, y }} }}"
+        )
+    };
+    let file = include_str!("../urdf/delta_arms.urdf");
+    let cases = [
+        // a tip the file does not have
+        (
+            r#"limb arm1 { urdf: "arms.urdf", base: "base", tip: "hand"; }"#,
+            "hand",
+        ),
+        // a file the loader cannot read
+        (
+            r#"limb arm1 { urdf: "missing.urdf", base: "base", tip: "elbow1"; }"#,
+            "cannot read",
+        ),
+        // a table beside the file's
+        (
+            r#"limb arm1 { urdf: "arms.urdf", base: "base", tip: "elbow1"; table { 0, 0, 1, 0; } }"#,
+            "both a `table` and a URDF",
+        ),
+        // the file's joint named as a chain's
+        (
+            r#"limb arm1 { urdf: "arms.urdf", base: "base", tip: "elbow1"; } limb arm2 { urdf: "arms.urdf", base: "base", tip: "elbow1"; }"#,
+            "declared twice",
+        ),
+        // `snap` without a file
+        (
+            r#"limb arm1 { joints { revolute t1; } table { t1, 0, 1, 0; } snap: 0.001; }"#,
+            "applies to a limb read from a URDF",
+        ),
+    ];
+    for (limb, says) in cases {
+        let src = delta(limb);
+        let e = expand(&src, &[("arms.urdf", file)]).unwrap_err();
+        assert!(e.message.contains(says), "{limb}: {}", e.message);
+        let under = &src[e.offset..e.offset + e.len];
+        assert!(
+            under.contains("urdf") || under == "snap" || under.starts_with('"'),
+            "{limb}: the error is under `{under}`"
+        );
+    }
+}

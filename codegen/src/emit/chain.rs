@@ -871,6 +871,35 @@ fn urdf_items(chain: &SerialChain) -> TokenStream {
             pub const URDF_SNAPS: [&'static str; #n] = [#(#snaps),*];
         });
     }
+    let limbs: Vec<String> = (chain.decl.limbs.iter())
+        .filter_map(|l| {
+            let (u, _) = l.urdf.as_ref()?;
+            let joints: Vec<String> = (l.joints.iter())
+                .map(|j| format!("`{}`", j.symbol.name()))
+                .collect();
+            let snapped = match u.snaps.len() {
+                0 => String::new(),
+                _ => format!("; snapped: {}", u.snaps.join("; ")),
+            };
+            Some(format!(
+                "limb `{}`: {} from `{}` to `{}`, joints {} (the file's ranges are not \
+                 bounds of the mechanism's solvers){snapped}",
+                l.name.value,
+                u.file,
+                u.links.0,
+                u.links.1,
+                joints.join(", ")
+            ))
+        })
+        .collect();
+    if !limbs.is_empty() {
+        let n = limbs.len();
+        out.extend(quote! {
+            /// Each limb read from a URDF file: the file, its links and joints, and the
+            /// angles snapped, one line each.
+            pub const LIMB_SOURCES: [&'static str; #n] = [#(#limbs),*];
+        });
+    }
     let closures = &chain.decl.closures;
     if !closures.is_empty() {
         let n = closures.len();

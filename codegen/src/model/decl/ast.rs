@@ -214,6 +214,10 @@ pub struct LimbDecl {
     pub base: Option<Vec<Expr>>,
     /// Its named frames (`frame NAME;` in its table).
     pub frames: Vec<(Spanned<String>, usize)>,
+    /// Where its joints and rows were read from a URDF file: the file, links and snaps, and
+    /// the file's range of each joint (kept for the descriptions written out; the
+    /// mechanism's solvers do not bound limb joints).
+    pub urdf: Option<(UrdfOrigin, Vec<(f64, f64)>)>,
 }
 
 /// `rods { NAME: TO - FROM = LENGTH; }`: a distance of fixed length between two points.

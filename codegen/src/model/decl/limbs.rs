@@ -2,7 +2,9 @@
 //! serial chain of its own, in the chain's convention and columns) and `rods { ... }`
 //! (distances of fixed length between two points).
 
-use super::ast::{Column, Joint, LegDecl, LimbDecl, Param, PointDecl, RodDecl, Row, Spanned};
+use super::ast::{
+    Column, Joint, LegDecl, LimbDecl, Param, PointDecl, RodDecl, Row, Spanned, UrdfOrigin,
+};
 use super::lex::Tok;
 use super::lower::in_column_order;
 use super::parse::{Parser, RawChain, RawInverse, RawLimb, RawStep, Role};
@@ -41,14 +43,30 @@ impl Parser<'_> {
             consts: std::mem::take(&mut raw.consts),
             ..RawChain::default()
         };
-        let parsed = self.limb_body(&mut sub);
+        let urdf = self.limb_body(&mut sub)?;
+        let rows = match (sub.rows.take(), &urdf) {
+            (Some(rows), None) => rows,
+            (None, Some(_)) => Vec::new(),
+            (Some(_), Some(u)) => {
+                return Err(self.err_on(
+                    &u.file,
+                    format!(
+                        "limb `{}` has both a `table` and a URDF: its table is the file's",
+                        name.value
+                    ),
+                ))
+            }
+            (None, None) => {
+                return Err(self.err_on(&name, format!("limb `{}` has no `table`", name.value)))
+            }
+        };
+        let urdf = match urdf {
+            Some(u) => Some(self.read_limb_urdf(u, &name, &mut sub)?),
+            None => None,
+        };
         raw.table = std::mem::take(&mut sub.table);
         raw.roles = std::mem::take(&mut sub.roles);
         raw.consts = std::mem::take(&mut sub.consts);
-        parsed?;
-        let Some(rows) = sub.rows else {
-            return Err(self.err_on(&name, format!("limb `{}` has no `table`", name.value)));
-        };
         if sub.joints.is_empty() {
             return Err(self.err_on(
                 &name,
@@ -66,29 +84,108 @@ impl Parser<'_> {
             rows,
             base: sub.base,
             frames: sub.frames,
+            urdf,
         });
         Ok(())
     }
 
-    /// The entries of a limb: `joints`, `base` and `table`, in any order.
-    fn limb_body(&mut self, sub: &mut RawChain) -> Result<(), DeclError> {
+    /// The entries of a limb: `joints`, `base` and `table`, or `urdf: "FILE", base: "LINK",
+    /// tip: "LINK";` (and `snap: TOL;`) for joints and table read from a URDF file, in any
+    /// order.
+    fn limb_body(&mut self, sub: &mut RawChain) -> Result<Option<LimbUrdf>, DeclError> {
         self.punct('{')?;
+        let mut urdf: Option<LimbUrdf> = None;
+        let mut snap: Option<(Spanned<String>, f64)> = None;
         while self.peek() != &Tok::Punct('}') {
-            let key = self.ident("a limb's entry (`joints`, `base` or `table`) or `}`")?;
+            let key = self.ident("a limb's entry (`joints`, `base`, `table` or `urdf`) or `}`")?;
             match key.value.as_str() {
                 "joints" | "base" | "table" => self.entry(&key, sub)?,
+                "urdf" => {
+                    self.dup(&key, urdf.is_some())?;
+                    self.punct(':')?;
+                    let file = self.string("the URDF file as a string (`\"...\"`)")?;
+                    self.punct(',')?;
+                    let base = self.string_entry("base")?;
+                    self.punct(',')?;
+                    let tip = self.string_entry("tip")?;
+                    self.punct(';')?;
+                    urdf = Some(LimbUrdf {
+                        file,
+                        links: (base.value, tip.value),
+                        snap: None,
+                    });
+                }
+                "snap" => {
+                    self.dup(&key, snap.is_some())?;
+                    snap = Some((key.clone(), self.snap_tolerance()?));
+                }
                 other => {
                     return Err(self.err_on(
                         &key,
                         format!(
                             "`{other}` is not an entry of a limb: a limb has `joints`, `base` \
-                             and `table`; points, rods and actives belong to the chain"
+                             and `table` (or `urdf` and `snap`); points, rods and actives \
+                             belong to the chain"
                         ),
                     ))
                 }
             }
         }
-        self.punct('}')
+        self.punct('}')?;
+        match (&mut urdf, snap) {
+            (Some(u), Some((_, tol))) => u.snap = Some(tol),
+            (None, Some((key, _))) => {
+                return Err(self.err_on(&key, "`snap` applies to a limb read from a URDF".into()))
+            }
+            _ => {}
+        }
+        Ok(urdf)
+    }
+
+    /// A limb's joints and rows from its URDF file (read by the declaration's loader, as a
+    /// chain's), each joint declared among the chain's names; its transform to the tip link
+    /// a last fixed row.
+    fn read_limb_urdf(
+        &self,
+        u: LimbUrdf,
+        name: &Spanned<String>,
+        sub: &mut RawChain,
+    ) -> Result<UrdfLimbRows, DeclError> {
+        let at_file = |message: String| self.err_at(u.file.offset, u.file.value.len() + 2, message);
+        if !sub.joints.is_empty() {
+            return Err(at_file(format!(
+                "limb `{}` declares `joints` and a URDF: its joints are the file's",
+                name.value
+            )));
+        }
+        let text = (self.load)(&u.file.value)
+            .map_err(|e| at_file(format!("cannot read the URDF file: {e}")))?;
+        let (base, tip) = (&u.links.0, &u.links.1);
+        let chain = super::urdf::urdf_chain(&text, base, tip, u.snap, u.file.offset)
+            .map_err(|e| at_file(format!("{}: {e}", u.file.value)))?;
+        for j in &chain.joints {
+            let n = Spanned {
+                value: j.symbol.name().to_string(),
+                offset: u.file.offset,
+            };
+            self.declare(&mut sub.roles, &n, Role::Joint)
+                .map_err(|e| at_file(format!("{}: {}", u.file.value, e.message)))?;
+            sub.table.insert(j.symbol.clone());
+        }
+        sub.joints = chain.joints;
+        let mut rows = chain.rows;
+        if let Some(t) = chain.tool {
+            rows.push(Row::Fixed(t));
+        }
+        Ok(UrdfLimbRows {
+            rows,
+            origin: UrdfOrigin {
+                file: u.file.value,
+                links: u.links,
+                snaps: chain.snaps,
+            },
+            limits: chain.limits,
+        })
     }
 
     /// `rods { NAME: TO - FROM = LENGTH; }`.
@@ -139,6 +236,21 @@ impl Parser<'_> {
     }
 }
 
+/// A limb's `urdf: "FILE", base: "LINK", tip: "LINK";` as parsed, with its `snap`.
+pub(super) struct LimbUrdf {
+    file: Spanned<String>,
+    links: (String, String),
+    snap: Option<f64>,
+}
+
+/// A limb's rows read from its URDF file (cells in `b, theta, a, alpha` order, whatever the
+/// chain's columns), where they came from, and the file's joint ranges.
+pub(super) struct UrdfLimbRows {
+    pub(super) rows: Vec<Row>,
+    pub(super) origin: UrdfOrigin,
+    pub(super) limits: Vec<(f64, f64)>,
+}
+
 /// A frame named in a table, with the number of elements before it.
 type NamedFrame = (Spanned<String>, usize);
 
@@ -184,7 +296,10 @@ impl Parser<'_> {
                     ),
                 ));
             }
-            let rows = in_column_order(raw.rows, columns);
+            let (rows, urdf) = match raw.urdf {
+                Some(u) => (u.rows, Some((u.origin, u.limits))),
+                None => (in_column_order(raw.rows, columns), None),
+            };
             let known_frame = |f: &str| {
                 f == "base" || f == "end" || chain_frames.iter().any(|(n, _)| n.value == f)
             };
@@ -263,6 +378,7 @@ impl Parser<'_> {
                 rows,
                 base: raw.base,
                 frames: raw.frames,
+                urdf,
             });
         }
         Ok(out)

@@ -65,6 +65,8 @@ pub(super) struct RawLimb {
     pub(super) rows: Vec<RawRow>,
     pub(super) base: Option<Vec<Expr>>,
     pub(super) frames: Vec<(Spanned<String>, usize)>,
+    /// Joints and rows read from a URDF file, when the limb names one.
+    pub(super) urdf: Option<super::limbs::UrdfLimbRows>,
 }
 
 /// A parsed `UNKNOWN from ±LEG ...;` before the names are resolved.

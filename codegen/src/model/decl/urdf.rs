@@ -506,6 +506,26 @@ fn joint_limits(j: &urdf_rs::Joint, what: &str) -> Result<(f64, f64), String> {
 }
 
 impl Parser<'_> {
+    /// `: TOL;` after `snap`: a tolerance in radians below 0.1.
+    pub(super) fn snap_tolerance(&mut self) -> Result<f64, DeclError> {
+        self.punct(':')?;
+        let (at, len) = self.here();
+        let tol = match self.peek().clone() {
+            Tok::Number(n) => n.parse::<f64>().ok().filter(|t| (0.0..0.1).contains(t)),
+            _ => None,
+        };
+        let Some(tol) = tol else {
+            return Err(self.err_at(
+                at,
+                len,
+                "expected a tolerance in radians below 0.1 (`snap: 0.0001;`)".into(),
+            ));
+        };
+        self.bump();
+        self.punct(';')?;
+        Ok(tol)
+    }
+
     /// A chain read from a URDF file: `urdf: "arm.urdf", base: "base_link", tip: "tool0";`,
     /// then optionally `snap: 0.0001;` (angles within that many radians of a multiple of
     /// `pi/12` become it) and `solve inverse;`.
@@ -529,18 +549,7 @@ impl Parser<'_> {
             match key.value.as_str() {
                 "snap" => {
                     self.dup(&key, snap.is_some())?;
-                    self.punct(':')?;
-                    let (at, len) = self.here();
-                    let tol = match self.peek().clone() {
-                        Tok::Number(n) => n.parse::<f64>().ok().filter(|t| (0.0..0.1).contains(t)),
-                        _ => None,
-                    };
-                    let Some(tol) = tol else {
-                        return Err(self.err_at(at, len, "expected a tolerance in radians below 0.1 (`snap: 0.0001;`)".into()));
-                    };
-                    self.bump();
-                    self.punct(';')?;
-                    snap = Some(tol);
+                    snap = Some(self.snap_tolerance()?);
                 }
                 "task" => {
                     self.dup(&key, task.is_some())?;
