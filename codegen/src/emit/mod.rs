@@ -13,6 +13,7 @@ mod inverse;
 mod items;
 mod limbs;
 mod mechanism;
+mod origins;
 pub mod program;
 pub mod rust;
 mod solvers;

@@ -38,14 +38,25 @@ pub(super) struct ChainFrames<'a> {
     pub frames: &'a [(Spanned<String>, usize)],
 }
 
-/// The parts of a mechanism the reduction rewrites.
-pub(super) struct Parts {
-    pub limbs: Vec<LimbDecl>,
-    pub points: Vec<PointDecl>,
-    pub legs: Vec<LegDecl>,
-    pub rods: Vec<RodDecl>,
-    /// One line per limb reduced, saying what it became.
-    pub notes: Vec<String>,
+/// The parts of a mechanism the reduction rewrites: its limbs, points, legs and rods.
+pub(super) type Parts = (Vec<LimbDecl>, Vec<PointDecl>, Vec<LegDecl>, Vec<RodDecl>);
+
+/// The parts rewritten, and one line per limb reduced saying what it became.
+pub(super) type Closed = (
+    Vec<LimbDecl>,
+    Vec<PointDecl>,
+    Vec<LegDecl>,
+    Vec<RodDecl>,
+    Vec<String>,
+);
+
+/// The parts as the reduction rewrites them.
+struct Rewritten {
+    limbs: Vec<LimbDecl>,
+    points: Vec<PointDecl>,
+    legs: Vec<LegDecl>,
+    rods: Vec<RodDecl>,
+    notes: Vec<String>,
 }
 
 /// An error at a byte range of the declaration.
@@ -101,61 +112,21 @@ enum Distance {
 /// such limb must be closed exactly once, and each coincidence must close one.
 pub(super) fn close_limbs(
     ctx: &Closing,
-    mut parts: Parts,
+    (limbs, points, legs, rods): Parts,
     coincide: &[Coincidence],
-) -> Result<Parts, ClosureError> {
-    let is_active = |s: &Symbol| ctx.active.iter().any(|a| &a.value == s);
-    let passive = |l: &LimbDecl| -> Vec<Symbol> {
-        (l.joints.iter().map(|j| j.symbol.clone()))
-            .filter(|s| !is_active(s))
-            .collect()
-    };
-    let point = |n: &Spanned<String>| -> Result<PointDecl, ClosureError> {
-        (parts
-            .points
-            .iter()
-            .find(|p| p.name.value == n.value)
-            .cloned())
-        .ok_or_else(|| {
-            at(
-                n,
-                format!("unknown point `{}`; declare it under `points`", n.value),
-            )
-        })
+) -> Result<Closed, ClosureError> {
+    let mut parts = Rewritten {
+        limbs,
+        points,
+        legs,
+        rods,
+        notes: Vec::new(),
     };
     let mut closed: Vec<Option<&Spanned<String>>> = vec![None; parts.limbs.len()];
     let mut reductions = Vec::new();
     for (a, b) in coincide {
-        let (pa, pb) = (point(a)?, point(b)?);
-        let closing = |p: &PointDecl| {
-            on_limb(&parts.limbs, &p.frame.value)
-                .filter(|(k, _)| !passive(&parts.limbs[*k]).is_empty())
-        };
-        let (limb_end, end, other, end_name) = match (closing(&pa), closing(&pb)) {
-            (Some(_), Some(_)) => {
-                return Err(at(
-                    a,
-                    format!(
-                        "points `{}` and `{}` are both on limbs with passive joints: a \
-                         coincidence closes one such limb at a point of another body",
-                        a.value, b.value
-                    ),
-                ))
-            }
-            (None, None) => {
-                return Err(at(
-                    a,
-                    format!(
-                        "neither `{}` nor `{}` is on a limb with passive joints: a \
-                         coincidence closes a limb through its passive joints",
-                        a.value, b.value
-                    ),
-                ))
-            }
-            (Some(e), None) => (e, pa, pb, a),
-            (None, Some(e)) => (e, pb, pa, b),
-        };
-        let (k, frame_index) = limb_end;
+        let (point, end_name, other) = closing_end(ctx, &parts, (a, b))?;
+        let (k, frame_index) = point;
         if let Some(first) = closed[k] {
             return Err(at(
                 end_name,
@@ -166,57 +137,22 @@ pub(super) fn close_limbs(
             ));
         }
         closed[k] = Some(end_name);
-        let limb = &parts.limbs[k];
+        let end = (parts.points.iter().find(|p| p.name.value == end_name.value)).cloned();
+        let (Some(end), Some(other)) = (end, other) else {
+            return Err(at(end_name, format!("unknown point `{}`", end_name.value)));
+        };
+        let passive = passive_joints(ctx, &parts.limbs[k]);
         let r = reduce(
             ctx,
             (&parts.limbs, k),
-            &passive(limb),
+            &passive,
             (&end, frame_index),
             &other,
         )?;
-        let r = Reduction { limb: k, ..r };
-        // the limb's other points must sit on the rows it keeps
-        let lost = (parts.points.iter()).find(|p| {
-            p.name.value != end.name.value
-                && on_limb(&parts.limbs, &p.frame.value)
-                    .is_some_and(|(l, i)| l == k && (r.keep == 0 || i > r.keep))
-        });
-        if let Some(p) = lost {
-            return Err(at(
-                &p.name,
-                format!(
-                    "point `{}` sits on limb `{}` after its passive joints, which are not \
-                     solved for: only the point the limb closes at may",
-                    p.name.value, limb.name.value
-                ),
-            ));
-        }
-        if let (Distance::Active(_), true) = (&r.distance, r.keep > 0) {
-            return Err(at(
-                &limb.name,
-                format!(
-                    "limb `{}` keeps an actuated length from a point that its actives move: a \
-                     leg runs between points of the chain",
-                    limb.name.value
-                ),
-            ));
-        }
-        if let (Distance::Active(_), Some(_)) =
-            (&r.distance, on_limb(&parts.limbs, &other.frame.value))
-        {
-            return Err(at(
-                &other.name,
-                format!(
-                    "limb `{}` closes an actuated length at `{}`, a point of another limb: a \
-                     leg runs between points of the chain",
-                    limb.name.value, other.name.value
-                ),
-            ));
-        }
-        reductions.push(r);
+        reductions.push(check_reduction(&parts, r, &end, &other)?);
     }
     let open = (0..parts.limbs.len()).find_map(|k| {
-        let first = passive(&parts.limbs[k]).first().cloned();
+        let first = passive_joints(ctx, &parts.limbs[k]).first().cloned();
         first.filter(|_| closed[k].is_none()).map(|j| (k, j))
     });
     if let Some((k, j)) = open {
@@ -234,7 +170,113 @@ pub(super) fn close_limbs(
         });
     }
     apply(ctx, &mut parts, reductions);
-    Ok(parts)
+    Ok((
+        parts.limbs,
+        parts.points,
+        parts.legs,
+        parts.rods,
+        parts.notes,
+    ))
+}
+
+/// A limb's joints that are not among the actives.
+fn passive_joints(ctx: &Closing, l: &LimbDecl) -> Vec<Symbol> {
+    (l.joints.iter().map(|j| j.symbol.clone()))
+        .filter(|s| !ctx.active.iter().any(|a| &a.value == s))
+        .collect()
+}
+
+/// Which of the two points is on a limb with passive joints (that limb and the point's frame
+/// index in it, and the point's name), and the other point.
+#[allow(clippy::type_complexity)]
+fn closing_end<'a>(
+    ctx: &Closing,
+    parts: &Rewritten,
+    (a, b): (&'a Spanned<String>, &'a Spanned<String>),
+) -> Result<((usize, usize), &'a Spanned<String>, Option<PointDecl>), ClosureError> {
+    let point = |n: &Spanned<String>| -> Result<&PointDecl, ClosureError> {
+        let found = parts.points.iter().find(|p| p.name.value == n.value);
+        found.ok_or_else(|| {
+            at(
+                n,
+                format!("unknown point `{}`; declare it under `points`", n.value),
+            )
+        })
+    };
+    let (pa, pb) = (point(a)?, point(b)?);
+    let closing = |p: &PointDecl| {
+        on_limb(&parts.limbs, &p.frame.value)
+            .filter(|(k, _)| !passive_joints(ctx, &parts.limbs[*k]).is_empty())
+    };
+    match (closing(pa), closing(pb)) {
+        (Some(_), Some(_)) => Err(at(
+            a,
+            format!(
+                "points `{}` and `{}` are both on limbs with passive joints: a coincidence \
+                 closes one such limb at a point of another body",
+                a.value, b.value
+            ),
+        )),
+        (None, None) => Err(at(
+            a,
+            format!(
+                "neither `{}` nor `{}` is on a limb with passive joints: a coincidence \
+                 closes a limb through its passive joints",
+                a.value, b.value
+            ),
+        )),
+        (Some(e), None) => Ok((e, a, Some(pb.clone()))),
+        (None, Some(e)) => Ok((e, b, Some(pa.clone()))),
+    }
+}
+
+/// A reduction the rest of the declaration allows: no other point of the limb left on the
+/// rows it loses, and a leg only between points of the chain.
+fn check_reduction(
+    parts: &Rewritten,
+    r: Reduction,
+    end: &PointDecl,
+    other: &PointDecl,
+) -> Result<Reduction, ClosureError> {
+    let limb = &parts.limbs[r.limb];
+    let lost = (parts.points.iter()).find(|p| {
+        p.name.value != end.name.value
+            && on_limb(&parts.limbs, &p.frame.value)
+                .is_some_and(|(l, i)| l == r.limb && (r.keep == 0 || i > r.keep))
+    });
+    if let Some(p) = lost {
+        return Err(at(
+            &p.name,
+            format!(
+                "point `{}` sits on limb `{}` after its passive joints, which are not solved \
+                 for: only the point the limb closes at may",
+                p.name.value, limb.name.value
+            ),
+        ));
+    }
+    if let Distance::Active(_) = &r.distance {
+        if r.keep > 0 {
+            return Err(at(
+                &limb.name,
+                format!(
+                    "limb `{}` keeps an actuated length from a point that its actives move: a \
+                     leg runs between points of the chain",
+                    limb.name.value
+                ),
+            ));
+        }
+        if on_limb(&parts.limbs, &other.frame.value).is_some() {
+            return Err(at(
+                &other.name,
+                format!(
+                    "limb `{}` closes an actuated length at `{}`, a point of another limb: a \
+                     leg runs between points of the chain",
+                    limb.name.value, other.name.value
+                ),
+            ));
+        }
+    }
+    Ok(r)
 }
 
 /// The centre, the distance and the rows kept of one closing limb; `end` is its point at
@@ -248,82 +290,14 @@ fn reduce(
 ) -> Result<Reduction, ClosureError> {
     let limb = &limbs[k];
     let algebra = |e: CasError| at(&limb.name, format!("limb `{}`: {e}", limb.name.value));
-    let involves = |row: &Row, s: &Symbol| match row {
-        Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(s)),
-        Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(s)),
-    };
-    let first = (limb.rows.iter())
-        .position(|r| passive.iter().any(|p| involves(r, p)))
-        .unwrap_or(limb.rows.len());
-    let joints: Vec<Symbol> = limb.joints.iter().map(|j| j.symbol.clone()).collect();
-    let after: Vec<&Symbol> = (joints.iter())
-        .filter(|j| !passive.contains(j))
-        .filter(|j| limb.rows[first..].iter().any(|r| involves(r, j)))
-        .collect();
-    if let Some(j) = after
-        .iter()
-        .find(|j| limb.rows[..first].iter().any(|r| involves(r, j)))
-    {
-        return Err(at(
-            &limb.name,
-            format!(
-                "joint `{}` of limb `{}` appears both before and after its passive joints",
-                j.name(),
-                limb.name.value
-            ),
-        ));
-    }
-    if end_index <= first {
-        return Err(at(
-            &end.name,
-            format!(
-                "point `{}` sits before limb `{}`'s passive joints, which then cannot close \
-                 it",
-                end.name.value, limb.name.value
-            ),
-        ));
-    }
+    let (first, after) = split_rows(limb, passive, (end, end_index))?;
     let elems = row_elements(ctx.convention, &limb.rows).map_err(algebra)?;
-    // the frames from the first passive joint to the closing point's, in the coordinates of
-    // the frame before that joint: their origins are the candidate centres
-    let mut m = Matrix::identity(4);
-    let mut origins = vec![origin(&m)];
-    for e in &elems[first..end_index] {
-        m = m.mul(e).map_err(algebra)?;
-        origins.push(origin(&m));
-    }
-    let coords = (end.coords.iter().map(canonical))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(algebra)?;
-    let local: [Poly; 3] = std::array::from_fn(|r| {
-        (0..3).fold(m.get(r, 3).clone(), |acc, k| {
-            acc.add(&m.get(r, k).mul(&coords[k]))
-        })
-    });
-    let fixed = |c: &[Poly; 3]| !c.iter().any(|x| joints.iter().any(|j| x.involves(j)));
-    let found = origins.iter().filter(|c| fixed(c)).find_map(|c| {
-        let d: [Poly; 3] = std::array::from_fn(|k| local[k].sub(&c[k]));
-        let squared = Poly::dot(d.iter().zip(&d));
-        (!passive.iter().any(|p| squared.involves(p))).then(|| (c.clone(), squared))
-    });
-    let names = |s: &[&Symbol]| {
-        s.iter()
-            .map(|j| format!("`{}`", j.name()))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let passive_names = names(&passive.iter().collect::<Vec<_>>());
-    let Some((center, squared)) = found else {
-        return Err(at(
-            &limb.name,
-            format!(
-                "limb `{}`'s passive joints {passive_names} do not meet at one point that \
-                 keeps `{}` at a fixed distance: a limb closes at a point through a \
-                 spherical or universal joint (axes through one point)",
-                limb.name.value, end.name.value
-            ),
-        ));
-    };
+    let (local, center, squared) = center_of(limb, passive, (&elems, first), (end, end_index))
+        .map_err(|e| match e {
+            Found::Algebra(e) => algebra(e),
+            Found::Error(e) => e,
+        })?;
+    let joints: Vec<Symbol> = limb.joints.iter().map(|j| j.symbol.clone()).collect();
     let rank = turning_rank(ctx, &local, passive, &joints).map_err(algebra)?;
     let planar = || -> Result<bool, CasError> {
         let turn = Turn {
@@ -337,19 +311,152 @@ fn reduce(
         return Err(at(
             &limb.name,
             format!(
-                "limb `{}`'s passive joints {passive_names} turn `{}` about one axis only, \
-                 and the point it closes at does not keep to that turn's plane: closing it \
-                 at a point needs two axes through the centre (a universal or spherical \
-                 joint), or a planar mechanism",
-                limb.name.value, end.name.value
+                "limb `{}`'s passive joints {} turn `{}` about one axis only, and the point \
+                 it closes at does not keep to that turn's plane: closing it at a point needs \
+                 two axes through the centre (a universal or spherical joint), or a planar \
+                 mechanism",
+                limb.name.value,
+                names(passive),
+                end.name.value
             ),
         ));
     }
-    let in_distance: Vec<&Symbol> = after
-        .iter()
-        .copied()
-        .filter(|j| squared.involves(j))
+    let distance = distance_kept(limb, &after, &squared, (end, other))?;
+    // the centre in the frame of the chain the limb starts from, when no row is kept
+    let (center, frame) = if first == 0 {
+        let base = match &limb.base {
+            Some(b) => Matrix::from_exprs(4, 4, b).map_err(algebra)?,
+            None => Matrix::identity(4),
+        };
+        (apply_to(&base, &center, true), limb.from.value.clone())
+    } else {
+        (center, limb.name.value.clone())
+    };
+    Ok(Reduction {
+        limb: k,
+        keep: first,
+        center: center.map(|c| c.to_expr()),
+        frame,
+        ends: [end.name.value.clone(), other.name.value.clone()],
+        distance,
+    })
+}
+
+/// The names of joints as the messages list them.
+fn names(joints: &[Symbol]) -> String {
+    (joints.iter().map(|j| format!("`{}`", j.name())))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Whether a row involves a symbol.
+fn involves(row: &Row, s: &Symbol) -> bool {
+    match row {
+        Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(s)),
+        Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(s)),
+    }
+}
+
+/// The index of the limb's first row with a passive joint, and the actives after it, which
+/// must not appear before it; the closing point must sit after it.
+fn split_rows(
+    limb: &LimbDecl,
+    passive: &[Symbol],
+    (end, end_index): (&PointDecl, usize),
+) -> Result<(usize, Vec<Symbol>), ClosureError> {
+    let first = (limb.rows.iter())
+        .position(|r| passive.iter().any(|p| involves(r, p)))
+        .unwrap_or(limb.rows.len());
+    let after: Vec<Symbol> = (limb.joints.iter().map(|j| j.symbol.clone()))
+        .filter(|j| !passive.contains(j))
+        .filter(|j| limb.rows[first..].iter().any(|r| involves(r, j)))
         .collect();
+    if let Some(j) = (after.iter()).find(|j| limb.rows[..first].iter().any(|r| involves(r, j))) {
+        return Err(at(
+            &limb.name,
+            format!(
+                "joint `{}` of limb `{}` appears both before and after its passive joints",
+                j.name(),
+                limb.name.value
+            ),
+        ));
+    }
+    if end_index <= first {
+        return Err(at(
+            &end.name,
+            format!(
+                "point `{}` sits before limb `{}`'s passive joints, which then cannot close it",
+                end.name.value, limb.name.value
+            ),
+        ));
+    }
+    Ok((first, after))
+}
+
+/// Why no centre was found: the algebra's error, or the limb's.
+enum Found {
+    Algebra(CasError),
+    Error(ClosureError),
+}
+
+impl From<CasError> for Found {
+    fn from(e: CasError) -> Found {
+        Found::Algebra(e)
+    }
+}
+
+/// The closing point and the centre in the coordinates of the frame before the first
+/// passive row, and the squared distance between them, free of the passive joints: the
+/// centre is the first origin of the frames from that row to the point's that no joint
+/// moves and that keeps the distance.
+#[allow(clippy::type_complexity)]
+fn center_of(
+    limb: &LimbDecl,
+    passive: &[Symbol],
+    (elems, first): (&[Matrix], usize),
+    (end, end_index): (&PointDecl, usize),
+) -> Result<([Poly; 3], [Poly; 3], Poly), Found> {
+    let mut m = Matrix::identity(4);
+    let mut origins = vec![origin(&m)];
+    for e in &elems[first..end_index] {
+        m = m.mul(e)?;
+        origins.push(origin(&m));
+    }
+    let coords = (end.coords.iter().map(canonical)).collect::<Result<Vec<_>, _>>()?;
+    let coords: [Poly; 3] = std::array::from_fn(|r| coords[r].clone());
+    let local = apply_to(&m, &coords, true);
+    let fixed =
+        |c: &[Poly; 3]| !(c.iter()).any(|x| limb.joints.iter().any(|j| x.involves(&j.symbol)));
+    let found = origins.iter().filter(|c| fixed(c)).find_map(|c| {
+        let d: [Poly; 3] = std::array::from_fn(|k| local[k].sub(&c[k]));
+        let squared = Poly::dot(d.iter().zip(&d));
+        (!passive.iter().any(|p| squared.involves(p))).then(|| (c.clone(), squared))
+    });
+    let Some((center, squared)) = found else {
+        return Err(Found::Error(at(
+            &limb.name,
+            format!(
+                "limb `{}`'s passive joints {} do not meet at one point that keeps `{}` at a \
+                 fixed distance: a limb closes at a point through a spherical or universal \
+                 joint (axes through one point)",
+                limb.name.value,
+                names(passive),
+                end.name.value
+            ),
+        )));
+    };
+    Ok((local, center, squared))
+}
+
+/// The distance a closed limb keeps: fixed (a rod of its square root) or one prismatic
+/// active after the passive joints (a leg); every active after them must set it.
+fn distance_kept(
+    limb: &LimbDecl,
+    after: &[Symbol],
+    squared: &Poly,
+    (end, other): (&PointDecl, &PointDecl),
+) -> Result<Distance, ClosureError> {
+    let in_distance: Vec<&Symbol> = after.iter().filter(|j| squared.involves(j)).collect();
     if let Some(j) = after.iter().find(|j| !in_distance.contains(j)) {
         return Err(at(
             &limb.name,
@@ -361,60 +468,33 @@ fn reduce(
             ),
         ));
     }
-    let distance = match in_distance[..] {
-        [] => Distance::Fixed(square_root(&squared).ok_or_else(|| {
+    let printed = crate::cas::print::sympy(&squared.to_expr());
+    match in_distance[..] {
+        [] => square_root(squared).map(Distance::Fixed).ok_or_else(|| {
             at(
                 &limb.name,
                 format!(
-                    "limb `{}` keeps `{}` at the distance sqrt({}) from its centre, which is \
-                     not a polynomial in the parameters: name that length as a parameter",
-                    limb.name.value,
-                    end.name.value,
-                    crate::cas::print::sympy(&squared.to_expr())
+                    "limb `{}` keeps `{}` at the distance sqrt({printed}) from its centre, \
+                     which is not a polynomial in the parameters: name that length as a \
+                     parameter",
+                    limb.name.value, end.name.value
                 ),
             )
-        })?),
+        }),
         [l] if l.kind() == SymbolKind::Prismatic
             && squared.sub(&Poly::sym(l).mul(&Poly::sym(l))).is_zero() =>
         {
-            Distance::Active(l.clone())
+            Ok(Distance::Active(l.clone()))
         }
-        _ => {
-            return Err(at(
-                &limb.name,
-                format!(
-                    "limb `{}` keeps `{}` at the distance sqrt({}) from its centre: a closed \
-                     limb's distance is fixed by the design or is one prismatic active",
-                    limb.name.value,
-                    end.name.value,
-                    crate::cas::print::sympy(&squared.to_expr())
-                ),
-            ))
-        }
-    };
-    // the centre in the frame of the chain the limb starts from, when no row is kept
-    let (center, frame) = if first == 0 {
-        let base = match &limb.base {
-            Some(b) => Matrix::from_exprs(4, 4, b).map_err(algebra)?,
-            None => Matrix::identity(4),
-        };
-        let moved: [Poly; 3] = std::array::from_fn(|r| {
-            (0..3).fold(base.get(r, 3).clone(), |acc, k| {
-                acc.add(&base.get(r, k).mul(&center[k]))
-            })
-        });
-        (moved, limb.from.value.clone())
-    } else {
-        (center, limb.name.value.clone())
-    };
-    Ok(Reduction {
-        limb: 0,
-        keep: first,
-        center: center.map(|c| c.to_expr()),
-        frame,
-        ends: [end.name.value.clone(), other.name.value.clone()],
-        distance,
-    })
+        _ => Err(at(
+            &limb.name,
+            format!(
+                "limb `{}` keeps `{}` at the distance sqrt({printed}) from its centre: a \
+                 closed limb's distance is fixed by the design or is one prismatic active",
+                limb.name.value, end.name.value
+            ),
+        )),
+    }
 }
 
 /// A closing limb's turn about its centre: the index of its first passive row, the centre
@@ -438,10 +518,6 @@ fn in_its_plane(
     other: &PointDecl,
 ) -> Result<bool, CasError> {
     let limb = &limbs[k];
-    let involves = |row: &Row, s: &Symbol| match row {
-        Row::Dh(r) => r.value.iter().any(|c| c.symbols().contains(s)),
-        Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(s)),
-    };
     let Some(row) =
         (turn.first..limb.rows.len()).find(|&i| passive.iter().any(|p| involves(&limb.rows[i], p)))
     else {
@@ -583,11 +659,11 @@ fn square_root(p: &Poly) -> Option<Expr> {
 
 /// The parts rewritten: each closing limb cut before its first passive joint (or removed),
 /// its closing point removed, its centre a new point and its distance a rod or a leg.
-fn apply(ctx: &Closing, parts: &mut Parts, mut reductions: Vec<Reduction>) {
+fn apply(ctx: &Closing, parts: &mut Rewritten, mut reductions: Vec<Reduction>) {
     let mut fresh: Vec<String> = Vec::new();
-    let mut name = |wanted: String, parts: &Parts| {
+    let mut name = |wanted: String, parts: &Rewritten| {
         let mut n = wanted;
-        let used = |n: &str, parts: &Parts| {
+        let used = |n: &str, parts: &Rewritten| {
             (ctx.taken)(n)
                 || fresh.iter().any(|f| f == n)
                 || parts.points.iter().any(|p| p.name.value == n)
@@ -603,12 +679,7 @@ fn apply(ctx: &Closing, parts: &mut Parts, mut reductions: Vec<Reduction>) {
         let limb = parts.limbs[r.limb].clone();
         let first_passive = limb.rows[r.keep..]
             .iter()
-            .find_map(|row| {
-                limb.joints.iter().find(|j| match row {
-                    Row::Dh(x) => x.value.iter().any(|c| c.symbols().contains(&j.symbol)),
-                    Row::Fixed(_) => false,
-                })
-            })
+            .find_map(|row| limb.joints.iter().find(|j| involves(row, &j.symbol)))
             .map_or_else(|| "center".to_string(), |j| j.symbol.name().to_string());
         let center = name(format!("{}_{first_passive}", limb.name.value), parts);
         let spanned = |value: String| Spanned {
@@ -662,11 +733,7 @@ fn apply(ctx: &Closing, parts: &mut Parts, mut reductions: Vec<Reduction>) {
         limb.rows.truncate(r.keep);
         limb.frames.retain(|(_, k)| *k <= r.keep);
         let kept = limb.rows.clone();
-        limb.joints.retain(|j| {
-            kept.iter().any(|row| match row {
-                Row::Dh(x) => x.value.iter().any(|c| c.symbols().contains(&j.symbol)),
-                Row::Fixed(m) => m.iter().any(|c| c.symbols().contains(&j.symbol)),
-            })
-        });
+        limb.joints
+            .retain(|j| kept.iter().any(|row| involves(row, &j.symbol)));
     }
 }

@@ -7,7 +7,7 @@ use super::ast::{
 };
 use super::lex::Tok;
 use super::lower::in_column_order;
-use super::parse::{Parser, RawChain, RawInverse, RawLimb, RawStep, Role};
+use super::parse::{Parser, RawChain, RawInverse, RawLimb, RawStep, Role, UrdfLimbRows};
 use super::{limits, DeclError};
 
 impl Parser<'_> {
@@ -241,14 +241,6 @@ pub(super) struct LimbUrdf {
     file: Spanned<String>,
     links: (String, String),
     snap: Option<f64>,
-}
-
-/// A limb's rows read from its URDF file (cells in `b, theta, a, alpha` order, whatever the
-/// chain's columns), where they came from, and the file's joint ranges.
-pub(super) struct UrdfLimbRows {
-    pub(super) rows: Vec<Row>,
-    pub(super) origin: UrdfOrigin,
-    pub(super) limits: Vec<(f64, f64)>,
 }
 
 /// A frame named in a table, with the number of elements before it.

@@ -10,6 +10,34 @@ use super::{limits, DeclError};
 use crate::cas::{Expr, Symbol};
 use crate::kinematics::Convention;
 
+/// Every name the chain declares, where it is declared: parameters, joints, leg lengths, limb
+/// joints and constants.
+fn declared_names(
+    parameters: &[super::ast::Param],
+    joints: &[Joint],
+    legs: &[LegDecl],
+    limbs: &[super::parse::RawLimb],
+    constants: Vec<Spanned<String>>,
+) -> Vec<Spanned<String>> {
+    parameters
+        .iter()
+        .map(|p| (p.symbol.name(), p.offset))
+        .chain(joints.iter().map(|j| (j.symbol.name(), j.offset)))
+        .chain(legs.iter().map(|l| (l.length.name(), l.offset)))
+        .chain(
+            limbs
+                .iter()
+                .flat_map(|l| &l.joints)
+                .map(|j| (j.symbol.name(), j.offset)),
+        )
+        .map(|(value, offset)| Spanned {
+            value: value.to_string(),
+            offset,
+        })
+        .chain(constants)
+        .collect()
+}
+
 /// The entries every chain must have.
 struct Required {
     convention: Convention,
@@ -51,23 +79,7 @@ impl Parser<'_> {
             roles,
             ..
         } = raw;
-        let declared: Vec<Spanned<String>> = parameters
-            .iter()
-            .map(|p| (p.symbol.name(), p.offset))
-            .chain(joints.iter().map(|j| (j.symbol.name(), j.offset)))
-            .chain(legs.iter().map(|l| (l.length.name(), l.offset)))
-            .chain(
-                limbs
-                    .iter()
-                    .flat_map(|l| &l.joints)
-                    .map(|j| (j.symbol.name(), j.offset)),
-            )
-            .map(|(value, offset)| Spanned {
-                value: value.to_string(),
-                offset,
-            })
-            .chain(constant_names)
-            .collect();
+        let declared = declared_names(&parameters, &joints, &legs, &limbs, constant_names);
         self.check_names(&name, &declared)?;
         let required = self.required(&name, convention, columns, rows, &joints)?;
         self.check_sizes(&name, &joints, &required.rows)?;
@@ -91,21 +103,10 @@ impl Parser<'_> {
                 frames: &frames,
             },
         };
-        let parts = crate::model::closure::Parts {
-            limbs,
-            points,
-            legs,
-            rods,
-            notes: Vec::new(),
-        };
-        let crate::model::closure::Parts {
-            limbs,
-            points,
-            legs,
-            rods,
-            notes: closures,
-        } = crate::model::closure::close_limbs(&closing, parts, &coincide)
+        let parts = (limbs, points, legs, rods);
+        let closed = crate::model::closure::close_limbs(&closing, parts, &coincide)
             .map_err(|e| self.err_at(e.offset, e.len, e.message))?;
+        let (limbs, points, legs, rods, closures) = closed;
         self.check_legs(&legs, &points)?;
         self.check_rods(&rods, &points, &legs, &parameters)?;
         if let Some(task) = &task {

@@ -2,7 +2,8 @@
 //! names, keywords and errors at a byte offset.
 
 use super::ast::{
-    ChainDecl, Column, DeclError, InverseSource, Joint, LegDecl, Param, PointDecl, RodDecl, Spanned,
+    ChainDecl, Column, DeclError, InverseSource, Joint, LegDecl, Param, PointDecl, RodDecl, Row,
+    Spanned, UrdfOrigin,
 };
 use super::files::FileLoader;
 use super::lex::{Tok, Token};
@@ -66,7 +67,15 @@ pub(super) struct RawLimb {
     pub(super) base: Option<Vec<Expr>>,
     pub(super) frames: Vec<(Spanned<String>, usize)>,
     /// Joints and rows read from a URDF file, when the limb names one.
-    pub(super) urdf: Option<super::limbs::UrdfLimbRows>,
+    pub(super) urdf: Option<UrdfLimbRows>,
+}
+
+/// A limb's rows read from its URDF file (cells in `b, theta, a, alpha` order, whatever the
+/// chain's columns), where they came from, and the file's joint ranges.
+pub(super) struct UrdfLimbRows {
+    pub(super) rows: Vec<Row>,
+    pub(super) origin: UrdfOrigin,
+    pub(super) limits: Vec<(f64, f64)>,
 }
 
 /// A parsed `UNKNOWN from ±LEG ...;` before the names are resolved.
