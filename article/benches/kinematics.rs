@@ -2,11 +2,12 @@
 //! expansion time of a 6-DOF declaration.
 #![forbid(unsafe_code)]
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion};
 use dh_runtime::nalgebra::Matrix4;
 use generated::article_limb::{ReferenceLimb, ReferenceLimbParams};
 use generated::puma560::{Puma560, Puma560Params};
 use std::f64::consts::PI;
+use std::hint::black_box;
 
 #[rustfmt::skip]
 /// The textbook D-H matrix, one `sin_cos` per angle: the usual numeric baseline.
@@ -45,36 +46,54 @@ fn limb_numeric(q: &[f64; 6], l1: f64) -> Matrix4<f64> {
         * distal(0., -q[3], 0., 0.)
 }
 
+/// Keeps a result without copying it back: criterion 0.5's `black_box`, which `iter` applies
+/// to the routine's result, reads it with a volatile load per word, which for the hybrid's
+/// 16 branches costs more than the solver (as `tests::bench::keep`).
+#[inline(always)]
+fn keep<T>(result: T) {
+    black_box(&result);
+}
+
 fn bench(c: &mut Criterion) {
     let q = [0.3, -1.1, 0.7, 2.0, -0.4, 1.3];
     let p = Puma560Params::default();
     c.bench_function("PUMA 560 transform: generated", |b| {
-        b.iter(|| Puma560::transform(black_box(&q), black_box(&p)))
+        b.iter(|| keep(Puma560::transform(black_box(&q), black_box(&p))))
     });
     c.bench_function("PUMA 560 transform: nalgebra D-H product", |b| {
-        b.iter(|| puma_numeric(black_box(&q), black_box(&p)))
+        b.iter(|| keep(puma_numeric(black_box(&q), black_box(&p))))
     });
     let ql = [-2.7628, PI / 3., -2.7336, 1.3481, 2.3901, 60.0];
     let pl = ReferenceLimbParams::default();
     c.bench_function("T1 C T2: generated", |b| {
-        b.iter(|| ReferenceLimb::transform(black_box(&ql), black_box(&pl)))
+        b.iter(|| keep(ReferenceLimb::transform(black_box(&ql), black_box(&pl))))
     });
     c.bench_function("T1 C T2: nalgebra D-H product", |b| {
-        b.iter(|| limb_numeric(black_box(&ql), black_box(pl.L1)))
+        b.iter(|| keep(limb_numeric(black_box(&ql), black_box(pl.L1))))
     });
     c.bench_function("PUMA 560 jacobian: generated", |b| {
-        b.iter(|| Puma560::jacobian(black_box(&q), black_box(&p)))
+        b.iter(|| keep(Puma560::jacobian(black_box(&q), black_box(&p))))
     });
     let hp = generated::hybrid::HybridParams::default();
     let active = article::designs::EQ69_ACTIVE;
     c.bench_function("hybrid forward kinematics: all 16 branches", |b| {
-        b.iter(|| generated::hybrid::Hybrid::forward(black_box(&active), black_box(&hp)))
+        b.iter(|| {
+            keep(generated::hybrid::Hybrid::forward(
+                black_box(&active),
+                black_box(&hp),
+            ))
+        })
     });
     c.bench_function(
         "hybrid forward kinematics: 16 branches with their poses, grouped",
         |b| {
             b.iter(|| {
-                generated::hybrid::Hybrid::forward_with_poses(black_box(&active), black_box(&hp))
+                keep({
+                    generated::hybrid::Hybrid::forward_with_poses(
+                        black_box(&active),
+                        black_box(&hp),
+                    )
+                })
             })
         },
     );
@@ -87,7 +106,14 @@ fn bench(c: &mut Criterion) {
         "hybrid forward kinematics: Newton-Raphson from a nearby start (one solution)",
         |b| {
             b.iter(|| {
-                article::analysis::newton_forward(black_box(&active), black_box(&start), &hp, 50)
+                keep({
+                    article::analysis::newton_forward(
+                        black_box(&active),
+                        black_box(&start),
+                        &hp,
+                        50,
+                    )
+                })
             })
         },
     );
@@ -97,7 +123,13 @@ fn bench(c: &mut Criterion) {
         "hybrid forward kinematics: forward_near from the same start (one solution)",
         |b| {
             b.iter(|| {
-                generated::hybrid::Hybrid::forward_near(black_box(&active), black_box(&start), &hp)
+                keep({
+                    generated::hybrid::Hybrid::forward_near(
+                        black_box(&active),
+                        black_box(&start),
+                        &hp,
+                    )
+                })
             })
         },
     );
@@ -109,39 +141,48 @@ fn bench(c: &mut Criterion) {
         "hybrid forward kinematics: forward_near, one iteration",
         |b| {
             b.iter(|| {
-                generated::hybrid::Hybrid::forward_near_with(
-                    black_box(&active),
-                    black_box(&start),
-                    &hp,
-                    &one,
-                )
+                keep({
+                    generated::hybrid::Hybrid::forward_near_with(
+                        black_box(&active),
+                        black_box(&start),
+                        &hp,
+                        &one,
+                    )
+                })
             })
         },
     );
     let pose = generated::hybrid::Hybrid::transform(&ql, &hp);
     c.bench_function("hybrid inverse kinematics: all 4 solutions", |b| {
-        b.iter(|| generated::hybrid::Hybrid::inverse(black_box(&pose), black_box(&hp)))
+        b.iter(|| {
+            keep(generated::hybrid::Hybrid::inverse(
+                black_box(&pose),
+                black_box(&hp),
+            ))
+        })
     });
     c.bench_function("hybrid J_p and J_s", |b| {
         b.iter(|| {
-            let q = black_box(&ql);
-            (
-                generated::hybrid::Hybrid::jp(q, &hp),
-                generated::hybrid::Hybrid::jacobian(q, &hp),
-            )
+            keep({
+                let q = black_box(&ql);
+                (
+                    generated::hybrid::Hybrid::jp(q, &hp),
+                    generated::hybrid::Hybrid::jacobian(q, &hp),
+                )
+            })
         })
     });
     let model = include_str!("../../generated/models/puma560.dh");
     c.bench_function(
         "expand a 6-DOF declaration (transforms, Jacobian, det factors, code)",
-        |b| b.iter(|| codegen::expand_declaration(black_box(model)).unwrap()),
+        |b| b.iter(|| keep(codegen::expand_declaration(black_box(model)).unwrap())),
     );
 }
 
 fn expand_hybrid(c: &mut Criterion) {
     let model = include_str!("../../generated/models/hybrid.dh");
     c.bench_function("derive and emit models/hybrid.dh", |b| {
-        b.iter(|| codegen::expand_declaration(black_box(model)).unwrap())
+        b.iter(|| keep(codegen::expand_declaration(black_box(model)).unwrap()))
     });
 }
 
@@ -170,18 +211,26 @@ fn manipulability_throughput(c: &mut Criterion) {
     g.sample_size(20);
     g.bench_function("w_m evaluations, rayon on all cores", |b| {
         b.iter(|| {
-            actives
-                .par_iter()
-                .map(|a| article::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0))
-                .sum::<f64>()
+            keep({
+                actives
+                    .par_iter()
+                    .map(|a| {
+                        article::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0)
+                    })
+                    .sum::<f64>()
+            })
         })
     });
     g.bench_function("w_m evaluations, one thread", |b| {
         b.iter(|| {
-            actives
-                .iter()
-                .map(|a| article::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0))
-                .sum::<f64>()
+            keep({
+                actives
+                    .iter()
+                    .map(|a| {
+                        article::analysis::manipulability_of_actives(a, &p, branch).unwrap_or(0.0)
+                    })
+                    .sum::<f64>()
+            })
         })
     });
     g.finish();
@@ -205,16 +254,16 @@ fn mechanisms(c: &mut Criterion) {
         UpperMechanism::transform(&qu, &pu),
     );
     c.bench_function("lower mechanism forward kinematics: all 4 branches", |b| {
-        b.iter(|| LowerMechanism::forward(black_box(&al), black_box(&pl)))
+        b.iter(|| keep(LowerMechanism::forward(black_box(&al), black_box(&pl))))
     });
     c.bench_function("lower mechanism inverse kinematics: all branches", |b| {
-        b.iter(|| LowerMechanism::inverse(black_box(&tl), black_box(&pl)))
+        b.iter(|| keep(LowerMechanism::inverse(black_box(&tl), black_box(&pl))))
     });
     c.bench_function("upper mechanism forward kinematics: all 4 branches", |b| {
-        b.iter(|| UpperMechanism::forward(black_box(&au), black_box(&pu)))
+        b.iter(|| keep(UpperMechanism::forward(black_box(&au), black_box(&pu))))
     });
     c.bench_function("upper mechanism inverse kinematics: all branches", |b| {
-        b.iter(|| UpperMechanism::inverse(black_box(&tu), black_box(&pu)))
+        b.iter(|| keep(UpperMechanism::inverse(black_box(&tu), black_box(&pu))))
     });
 }
 

@@ -9,7 +9,7 @@
 use crate::arm::ArmPlan;
 use crate::near::{solve_in_place, NearError, NearOptions, NearSolution};
 use crate::solutions::{InverseBranch, InverseOptions, InverseSolution, InverseSolutions};
-use crate::trig::{roots_sin_cos_fast, NoRoot, TANGENT_TOLERANCE};
+use crate::trig::{atan2_lanes, roots_sin_cos_pair, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::{Matrix4, SMatrix};
 
 /// A mechanism of limbs for Newton's method, as the generated functions that give it: `J`
@@ -216,7 +216,15 @@ impl<
         let chain = self.arm.solve::<C>(t, p, &arm_options);
         let limb: usize = self.joint_of.iter().filter(|j| j.is_none()).count();
         let per = 1usize << limb;
-        let mut branches = [InverseBranch::Degenerate { unknown: "" }; B];
+        // the result is built in place: its branches are most of its size
+        let mut out = InverseSolutions {
+            branches: [InverseBranch::Degenerate { unknown: "" }; B],
+            count: 0,
+            configurations: 0,
+            limits: options.limits,
+            names: self.active,
+        };
+        let branches = &mut out.branches;
         let mut count = 0;
         for (c, b) in chain.iter().enumerate() {
             // each active limb joint's two roots, solved once for the chain's solution
@@ -247,28 +255,39 @@ impl<
                 *k = true;
             }
         }
-        InverseSolutions {
-            branches,
-            count,
-            configurations: kept.iter().filter(|k| **k).count(),
-            limits: options.limits,
-            names: self.active,
-        }
+        out.count = count;
+        out.configurations = kept.iter().filter(|k| **k).count();
+        out
     }
 
     /// Each active's two values on the chain's solution `s`: the chain joint's twice, or the
     /// two roots of its rod's equation, or why it has none.
     fn roots(&self, s: &InverseSolution<J, J>, p: &P) -> [Result<[f64; 2], NoRoot>; A] {
         let steps = (self.steps)(&s.joints, p);
+        let pairs: [Result<[[f64; 2]; 2], NoRoot>; A] = std::array::from_fn(|k| {
+            let [a, b, c] = steps[k];
+            match self.joint_of[k] {
+                Some(_) => Err(NoRoot::Degenerate),
+                None => roots_sin_cos_pair(a, b, c, TANGENT_TOLERANCE),
+            }
+        });
+        // every root's angle at once, the lanes side by side: lane `2 k + i` is root `i` of
+        // active `k` (a chain joint's or an infeasible one's lanes unread)
+        let (mut sines, mut cosines) = ([[0.0; 2]; A], [[1.0; 2]; A]);
+        for (k, pair) in pairs.iter().enumerate() {
+            if let Ok([[s0, c0], [s1, c1]]) = pair {
+                (sines[k], cosines[k]) = ([*s0, *s1], [*c0, *c1]);
+            }
+        }
+        let mut angles = [[0.0; 2]; A];
+        let lanes = angles.as_flattened_mut();
+        atan2_lanes(sines.as_flattened(), cosines.as_flattened(), lanes);
         std::array::from_fn(|k| match self.joint_of[k] {
             Some(j) => {
                 let v = s.joints.get(j).copied().unwrap_or(f64::NAN);
                 Ok([v, v])
             }
-            None => {
-                let [a, b, c] = steps[k];
-                roots_sin_cos_fast(a, b, c, TANGENT_TOLERANCE).map(|r| [r[0][0], r[1][0]])
-            }
+            None => pairs[k].map(|_| angles[k]),
         })
     }
 

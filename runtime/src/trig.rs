@@ -288,25 +288,30 @@ pub fn root_sin_cos_within<const ANGLE: bool>(
     Ok([angle, sin, cos])
 }
 
+/// The rational approximation of `atan` on `[0, 0.66]`: its numerator's coefficients.
+const ATAN_P: [f64; 5] = [
+    -8.750_608_600_031_904e-1,
+    -1.615_753_718_733_365e1,
+    -7.500_855_792_314_705e1,
+    -1.228_866_684_490_136_2e2,
+    -6.485_021_904_942_025e1,
+];
+/// Its denominator's (the leading 1 implied).
+const ATAN_Q: [f64; 5] = [
+    2.485_846_490_142_306_3e1,
+    1.650_270_098_316_988_6e2,
+    4.328_810_604_912_902_6e2,
+    4.853_903_996_359_137e2,
+    1.945_506_571_482_614e2,
+];
+
 /// `atan(n / d)` for `0 <= n <= d`: Moshier's reduction (past `n / d = 0.66`, `pi/4 +
 /// atan((n - d) / (n + d))`) and his rational approximation of degree 4/5 in the square
 /// (Cephes `atan.c`), good to about one unit in the last place; one division for the ratio.
 #[inline(always)]
 fn atan_ratio(n: f64, d: f64) -> f64 {
-    const P: [f64; 5] = [
-        -8.750_608_600_031_904e-1,
-        -1.615_753_718_733_365e1,
-        -7.500_855_792_314_705e1,
-        -1.228_866_684_490_136_2e2,
-        -6.485_021_904_942_025e1,
-    ];
-    const Q: [f64; 5] = [
-        2.485_846_490_142_306_3e1,
-        1.650_270_098_316_988_6e2,
-        4.328_810_604_912_902_6e2,
-        4.853_903_996_359_137e2,
-        1.945_506_571_482_614e2,
-    ];
+    const P: [f64; 5] = ATAN_P;
+    const Q: [f64; 5] = ATAN_Q;
     // pi/4 split into its double and the rest
     const QUARTER_PI: f64 = std::f64::consts::FRAC_PI_4;
     const QUARTER_PI_LO: f64 = 3.061_616_997_868_383e-17;
@@ -344,6 +349,66 @@ pub fn atan2(y: f64, x: f64) -> f64 {
         r
     };
     r.copysign(y)
+}
+
+/// [`atan2`] of many pairs at once (`out[k] = atan2(y[k], x[k])` over the shortest of the
+/// three), written without branches so that the lanes are computed side by side (an
+/// inverse's roots: two per active limb joint). Each lane takes the same operations as
+/// [`atan2`], so the two agree to the bit; zeros, infinities and NaN go to [`f64::atan2`]
+/// lane by lane.
+#[inline]
+pub fn atan2_lanes(y: &[f64], x: &[f64], out: &mut [f64]) {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    const P: [f64; 5] = ATAN_P;
+    const Q: [f64; 5] = ATAN_Q;
+    const QUARTER_PI_LO: f64 = 3.061_616_997_868_383e-17;
+    const HALF_PI_LO: f64 = 6.123_233_995_736_766e-17;
+    let n = y.len().min(x.len()).min(out.len());
+    let (y, x, out) = (&y[..n], &x[..n], &mut out[..n]);
+    for k in 0..n {
+        let (ax, ay) = (x[k].abs(), y[k].abs());
+        let swap = ay > ax;
+        let (small, large) = (ax.min(ay), ax.max(ay));
+        // the same reduction as `atan_ratio`, each choice a select
+        let big = small > 0.66 * large;
+        let num = if big { small - large } else { small };
+        let den = if big { small + large } else { large };
+        let (base, lo) = if big {
+            (FRAC_PI_4, QUARTER_PI_LO)
+        } else {
+            (0.0, 0.0)
+        };
+        let t = num / den;
+        let z = t * t;
+        let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+        let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+        let a = base + (t * (z * p / q) + lo + t);
+        let r = if swap {
+            (FRAC_PI_2 - a) + HALF_PI_LO
+        } else {
+            a
+        };
+        let r = if x[k].is_sign_negative() {
+            (PI - r) + 2.0 * HALF_PI_LO
+        } else {
+            r
+        };
+        out[k] = r.copysign(y[k]);
+    }
+    for k in 0..n {
+        let (ax, ay) = (x[k].abs(), y[k].abs());
+        if !(ax.is_finite() && ay.is_finite()) || (ax == 0.0 && ay == 0.0) {
+            out[k] = y[k].atan2(x[k]);
+        }
+    }
+}
+
+/// The two roots of `a cos x + b sin x + c = 0` as `[sin, cos]` each, in the order of
+/// [`roots_sin_cos`], without their angles: for a caller that takes many angles at once
+/// ([`atan2_lanes`]).
+#[inline]
+pub fn roots_sin_cos_pair(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64; 2]; 2], NoRoot> {
+    Ok(root_pair(&solvable(a, b, c, tangent)?))
 }
 
 /// Brings `x` in `(-2 pi, 2 pi]` into `(-pi, pi]`.
@@ -419,6 +484,57 @@ mod tests {
             assert_eq!(a.is_sign_negative(), b.is_sign_negative(), "{y} {x}");
         }
         assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn atan2_lanes_is_atan2_to_the_bit() {
+        let mut state = 0x0fed_cba9_8765_4321u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let mut ys: Vec<f64> = (0..10_000)
+            .map(|k| next() * 10f64.powi((k % 21) - 10))
+            .collect();
+        let mut xs: Vec<f64> = (0..10_000).map(|_| next()).collect();
+        for (i, y) in special.iter().enumerate() {
+            for (j, x) in special.iter().enumerate() {
+                ys[7 * i + j] = *y;
+                xs[7 * i + j] = *x;
+            }
+        }
+        // equal halves too, where the reduction switches
+        ys[100] = 0.66;
+        xs[100] = 1.0;
+        ys[101] = 1.0;
+        xs[101] = 1.0;
+        let mut out = vec![0.0; ys.len()];
+        atan2_lanes(&ys, &xs, &mut out);
+        for k in 0..ys.len() {
+            let a = atan2(ys[k], xs[k]);
+            assert!(
+                a.to_bits() == out[k].to_bits() || (a.is_nan() && out[k].is_nan()),
+                "{} {}: {a} {}",
+                ys[k],
+                xs[k],
+                out[k]
+            );
+        }
+        // the shortest of the three slices bounds the lanes
+        let mut short = [7.0; 2];
+        atan2_lanes(&[1.0, 1.0, 1.0], &[1.0; 3], &mut short);
+        assert_eq!(short, [atan2(1.0, 1.0); 2]);
     }
 
     #[test]

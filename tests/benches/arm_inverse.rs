@@ -14,6 +14,7 @@ use rs_opw_kinematics::kinematic_traits::Kinematics;
 use rs_opw_kinematics::kinematics_impl::OPWKinematics;
 use rs_opw_kinematics::pose::Pose;
 use std::f64::consts::PI;
+use tests::bench::keep;
 use tests::newton::newton;
 use tests::opw::{parameters, pose_of};
 use tests::round_trip::Rng;
@@ -43,7 +44,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("PUMA 560 (OPW geometry), derived, all 8", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(Opw::inverse(black_box(&poses[k]), &p))
+            keep(Opw::inverse(black_box(&poses[k]), &p))
         })
     });
     let unchecked = dh_runtime::InverseOptions {
@@ -55,20 +56,20 @@ fn bench(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 k = (k + 1) % POSES;
-                black_box(Opw::inverse_with(black_box(&poses[k]), &p, &unchecked))
+                keep(Opw::inverse_with(black_box(&poses[k]), &p, &unchecked))
             })
         },
     );
     g.bench_function("PUMA 560 (OPW geometry), rs-opw-kinematics, all 8", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(robot.inverse(black_box(&opw_poses[k])))
+            keep(robot.inverse(black_box(&opw_poses[k])))
         })
     });
     g.bench_function("PUMA 560 (OPW geometry), Newton-Raphson, one", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(newton::<Opw>(black_box(&poses[k]), nearby(&qs[k]), &p))
+            keep(newton::<Opw>(black_box(&poses[k]), nearby(&qs[k]), &p))
         })
     });
     // the Robotics Toolbox tables
@@ -77,7 +78,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("PUMA 560 (D-H table), derived, all 8", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(Puma560::inverse(black_box(&poses[k]), &p))
+            keep(Puma560::inverse(black_box(&poses[k]), &p))
         })
     });
     let p = Ur5Params::default();
@@ -86,13 +87,13 @@ fn bench(c: &mut Criterion) {
     g.bench_function("UR5, derived, all 8", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(Ur5::inverse(black_box(&poses[k]), &p))
+            keep(Ur5::inverse(black_box(&poses[k]), &p))
         })
     });
     g.bench_function("UR5, Newton-Raphson, one", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(newton::<Ur5>(black_box(&poses[k]), nearby(&qs[k]), &p))
+            keep(newton::<Ur5>(black_box(&poses[k]), nearby(&qs[k]), &p))
         })
     });
     // arms of fewer than six joints on their tasks
@@ -112,7 +113,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("SCARA (position + yaw), derived, all 2", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(Scara::inverse(black_box(&poses[k]), &p))
+            keep(Scara::inverse(black_box(&poses[k]), &p))
         })
     });
     let p = FiveAxisParams::default();
@@ -124,7 +125,7 @@ fn bench(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 k = (k + 1) % POSES;
-                black_box(FiveAxis::inverse(black_box(&poses[k]), &p))
+                keep(FiveAxis::inverse(black_box(&poses[k]), &p))
             })
         },
     );
@@ -140,7 +141,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % POSES;
             let (t, q7) = &cases[k];
-            black_box(Panda::inverse(black_box(t), &[*q7], &p))
+            keep(Panda::inverse(black_box(t), &[*q7], &p))
         })
     });
     let p = IiwaParams::default();
@@ -154,7 +155,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % POSES;
             let (t, q3) = &cases[k];
-            black_box(Iiwa::inverse(black_box(t), &[*q3], &p))
+            keep(Iiwa::inverse(black_box(t), &[*q3], &p))
         })
     });
     g.finish();

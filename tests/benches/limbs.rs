@@ -7,6 +7,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use generated::delta::{Delta, DeltaParams};
 use generated::five_bar::{FiveBar, FiveBarParams};
 use generated::planar_3rrr::{Planar3Rrr, Planar3RrrParams};
+use tests::bench::keep;
 use tests::delta_reference::{self, Dims};
 use tests::round_trip::Rng;
 
@@ -38,32 +39,32 @@ fn delta(c: &mut Criterion) {
     g.bench_function("forward, both modes (generated)", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(Delta::forward(black_box(&actives[k]), &p))
+            keep(Delta::forward(black_box(&actives[k]), &p))
         })
     });
     g.bench_function("forward, both modes (hand-written trilateration)", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(delta_reference::forward(&dims, black_box(&actives[k])))
+            keep(delta_reference::forward(&dims, black_box(&actives[k])))
         })
     });
     g.bench_function("inverse, 8 branches (generated)", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(Delta::inverse(black_box(&poses[k]), &p))
+            keep(Delta::inverse(black_box(&poses[k]), &p))
         })
     });
     g.bench_function("inverse, 2 per arm (hand-written)", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(delta_reference::inverse(&dims, black_box(&positions[k])))
+            keep(delta_reference::inverse(&dims, black_box(&positions[k])))
         })
     });
     let guesses: Vec<[f64; 3]> = positions.iter().map(|q| q.map(|x| x + 0.5)).collect();
     g.bench_function("forward_near from 0.5 mm away (generated)", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(Delta::forward_near(black_box(&actives[k]), &guesses[k], &p))
+            keep(Delta::forward_near(black_box(&actives[k]), &guesses[k], &p))
         })
     });
     g.finish();
@@ -85,13 +86,13 @@ fn planar(c: &mut Criterion) {
     g.bench_function("five-bar forward, both modes", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(FiveBar::forward(black_box(&five[k].0), &p))
+            keep(FiveBar::forward(black_box(&five[k].0), &p))
         })
     });
     g.bench_function("five-bar inverse, 4 branches", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(FiveBar::inverse(black_box(&five[k].1), &p))
+            keep(FiveBar::inverse(black_box(&five[k].1), &p))
         })
     });
     let p = Planar3RrrParams::default();
@@ -110,13 +111,13 @@ fn planar(c: &mut Criterion) {
     g.bench_function("3-RRR forward, every mode (degree 6)", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(Planar3Rrr::forward(black_box(&rrr[k].0), &p))
+            keep(Planar3Rrr::forward(black_box(&rrr[k].0), &p))
         })
     });
     g.bench_function("3-RRR inverse, 8 branches", |b| {
         b.iter(|| {
             k = (k + 1) % CASES;
-            black_box(Planar3Rrr::inverse(black_box(&rrr[k].1), &p))
+            keep(Planar3Rrr::inverse(black_box(&rrr[k].1), &p))
         })
     });
     g.finish();

@@ -4,6 +4,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use generated::planar_3rpr::{Planar3Rpr, Planar3RprParams};
+use tests::bench::keep;
 use tests::round_trip::Rng;
 
 const POSES: usize = 64;
@@ -26,13 +27,13 @@ fn bench(c: &mut Criterion) {
     g.bench_function("3-RPR, eliminated, every mode", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(Planar3Rpr::forward(black_box(&cases[k].0), &p))
+            keep(Planar3Rpr::forward(black_box(&cases[k].0), &p))
         })
     });
     g.bench_function("3-RPR, the univariate's coefficients alone", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(Planar3Rpr::forward_univariate(black_box(&cases[k].0), &p))
+            keep(Planar3Rpr::forward_univariate(black_box(&cases[k].0), &p))
         })
     });
     let coefficients: Vec<[f64; 7]> = cases
@@ -42,7 +43,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("3-RPR, the univariate's real roots alone", |b| {
         b.iter(|| {
             k = (k + 1) % POSES;
-            black_box(dh_runtime::real_roots(black_box(&coefficients[k])))
+            keep(dh_runtime::real_roots(black_box(&coefficients[k])))
         })
     });
     g.bench_function("3-RPR, Newton from a start 0.05 off, one mode", |b| {
@@ -50,7 +51,7 @@ fn bench(c: &mut Criterion) {
             k = (k + 1) % POSES;
             let (active, q) = &cases[k];
             let guess = q.map(|x| x + 0.05);
-            black_box(Planar3Rpr::forward_near(black_box(active), &guess, &p))
+            keep(Planar3Rpr::forward_near(black_box(active), &guess, &p))
         })
     });
     g.finish();

@@ -4,6 +4,7 @@
 use article::article::Symbols;
 pub mod accuracy;
 pub mod arm_round_trip;
+pub mod bench;
 pub mod delta_reference;
 pub mod frames;
 pub mod newton;
