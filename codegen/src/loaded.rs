@@ -117,8 +117,8 @@ pub struct LoadedChain {
     pub formulas: Vec<Formula>,
     /// The determinant's factors, for a chain whose Jacobian has square task rows.
     pub determinant: Option<Determinant>,
-    /// Whether the declaration closes loops with legs (its mechanism's solvers are not part
-    /// of this data).
+    /// Whether the declaration closes loops with legs or rods (its mechanism's solvers are not
+    /// part of this data; a mechanism of limbs has no inverse here, and no `mechanism`).
     pub closed_loop: bool,
     /// The arm's closed-form inverse, or why there is none.
     pub inverse: Result<LoadedInverse, String>,
@@ -192,7 +192,7 @@ pub(crate) fn load_chain(decl: &model::ChainDecl) -> Result<LoadedChain, CasErro
         programs: code.reuse.programs,
         formulas: chain.formulas()?,
         determinant,
-        closed_loop: !decl.legs.is_empty(),
+        closed_loop: !(decl.legs.is_empty() && decl.rods.is_empty()),
         inverse,
         limits: decl.limits.clone(),
         mechanism,
@@ -237,6 +237,16 @@ fn arm_inverse(
     decl: &model::ChainDecl,
     chain: &model::SerialChain,
 ) -> Result<Result<LoadedInverse, String>, CasError> {
+    if !decl.rods.is_empty() {
+        // its pose chain's inverse would answer with the platform's coordinates where the
+        // caller asks for the actives
+        return Ok(Err(
+            "a mechanism of limbs and rods is not loaded at run time: its \
+                       solvers and formulas come from compiling the model (the build step \
+                       or `dh_chain!`)"
+                .into(),
+        ));
+    }
     let arm = decl.legs.is_empty()
         && decl.inverse.is_empty()
         && (chain.joints.len() == 6 || decl.task.is_some());

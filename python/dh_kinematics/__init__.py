@@ -164,7 +164,8 @@ class Model:
 
     @property
     def closed_loop(self) -> bool:
-        """Whether the declaration closes loops with legs (this is its reference chain)."""
+        """Whether the declaration closes loops with legs or rods (this is its reference chain;
+        a mechanism of limbs and rods has no inverse or :attr:`mechanism` when loaded)."""
         return self._chain.closed_loop
 
     @property

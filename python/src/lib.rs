@@ -94,7 +94,7 @@ impl Chain {
     fn parameters(&self) -> Vec<(String, Option<f64>)> {
         self.inner.parameters.clone()
     }
-    /// Whether the declaration closes loops with legs.
+    /// Whether the declaration closes loops with legs or rods.
     #[getter]
     fn closed_loop(&self) -> bool {
         self.inner.closed_loop

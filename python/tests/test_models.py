@@ -294,3 +294,14 @@ def test_a_seven_joint_arm_given_its_last_joint_solves_for_the_other_six():
     puma = dk.Model.from_file(MODELS / "puma560.dh")
     with pytest.raises(ValueError, match="no given joints"):
         puma.inverse(np.eye(4), given=[0.0])
+
+
+def test_a_loaded_mechanism_of_limbs_refuses_an_inverse_it_does_not_have():
+    # its pose chain's inverse would give the platform's coordinates, not the shoulders
+    m = dk.Model.from_file(MODELS / "delta.dh")
+    assert m.closed_loop and m.mechanism is None
+    with pytest.raises(ValueError, match="limbs and rods is not loaded at run time"):
+        m.inverse(np.eye(4)[None])
+    # the pose chain itself is there: the platform's translation
+    t = m.forward(np.array([[1.0, -2.0, -700.0]]))
+    assert np.allclose(t[0][:3, 3], [1.0, -2.0, -700.0])
