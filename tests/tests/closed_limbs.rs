@@ -318,6 +318,33 @@ fn limbs_that_cannot_close_at_a_point_are_errors_at_their_text() {
     let e = codegen::expand_declaration(&src).unwrap_err();
     assert!(e.message.contains("sits before"), "{}", e.message);
     assert_eq!(&src[e.offset..e.offset + e.len], "W1");
+    // the closing point at the centre itself: the passive joints turn nothing it holds
+    let (message, text) = err("g1, 0, 0, pi/2; 0, lb, 0, 0;", "g1, 0, 0, pi/2;");
+    assert!(message.contains("sits at the centre"), "{message}");
+    assert_eq!(text, "W1");
+    // a passive slide
+    let slide = delta
+        .replacen(
+            "revolute t1, e1, g1; }",
+            "revolute t1, e1, g1; prismatic s1; }",
+            1,
+        )
+        .replacen("0, lb, 0, 0; }", "0, s1, 0, 0; }", 1);
+    let e = codegen::expand_declaration(&slide).unwrap_err();
+    assert!(e.message.contains("passive slide"), "{}", e.message);
+    assert_eq!(&slide[e.offset..e.offset + e.len], "s1");
+    // a generated name a point already has: the centre's gets a `_`
+    let taken = delta.replacen(
+        "P1 in end = [re, 0, 0];",
+        "P1 in end = [re, 0, 0]; arm1_e1 in end = [0, 0, 0];",
+        1,
+    );
+    let decl = parse_declaration(&taken).unwrap();
+    assert!(
+        decl.chains[0].closures[0].contains("arm1_e1_"),
+        "{:?}",
+        decl.chains[0].closures
+    );
     // an actuated slide after an actuated shoulder: a leg from a moving point
     let slide = delta
         .replacen(

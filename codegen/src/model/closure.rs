@@ -290,6 +290,19 @@ fn reduce(
 ) -> Result<Reduction, ClosureError> {
     let limb = &limbs[k];
     let algebra = |e: CasError| at(&limb.name, format!("limb `{}`: {e}", limb.name.value));
+    if let Some(j) = passive.iter().find(|j| j.kind() != SymbolKind::Revolute) {
+        let decl = limb.joints.iter().find(|d| &d.symbol == j);
+        return Err(ClosureError {
+            offset: decl.map_or(limb.name.offset, |d| d.offset),
+            len: j.name().len(),
+            message: format!(
+                "joint `{}` of limb `{}` is a passive slide: a limb closes at a point through \
+                 passive revolute joints about one centre (an actuated slide is an active)",
+                j.name(),
+                limb.name.value
+            ),
+        });
+    }
     let (first, after) = split_rows(limb, passive, (end, end_index))?;
     let elems = row_elements(ctx.convention, &limb.rows).map_err(algebra)?;
     let (local, center, squared) = center_of(limb, passive, (&elems, first), (end, end_index))
@@ -307,7 +320,17 @@ fn reduce(
         };
         in_its_plane(ctx, (limbs, k), passive, &elems, &turn, other)
     };
-    if rank == 0 || (rank == 1 && !planar().map_err(algebra)?) {
+    if rank == 0 {
+        return Err(at(
+            &end.name,
+            format!(
+                "point `{}` sits at the centre of limb `{}`'s passive joints, which then turn \
+                 nothing the closure holds: close the limb at a point away from its centre",
+                end.name.value, limb.name.value
+            ),
+        ));
+    }
+    if rank == 1 && !planar().map_err(algebra)? {
         return Err(at(
             &limb.name,
             format!(
