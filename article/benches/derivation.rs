@@ -4,7 +4,14 @@
 
 use article::article::{transforms, Symbols};
 use codegen::cas::{canonical, factor, Expr, SymbolTable};
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+
+/// Keeps a result without criterion's volatile copy of it (see `benches/kinematics.rs`).
+#[inline(always)]
+fn keep<T>(result: T) {
+    black_box(&result);
+}
 
 /// Appendix A.2, Eq. A6, as transcribed for the tests (see tests/fixtures/paper/README.md).
 const A6: &str = include_str!("../../tests/fixtures/paper/a6.txt");
@@ -21,7 +28,7 @@ fn jp_entry(table: &SymbolTable, name: &str) -> Expr {
 fn bench(c: &mut Criterion) {
     let s = Symbols::new();
     c.bench_function("canonical T1 C T2 from Tables I and II", |b| {
-        b.iter(|| transforms(black_box(&s)).unwrap())
+        b.iter(|| keep(transforms(black_box(&s)).unwrap()))
     });
 
     let table = SymbolTable::with(&s.all());
@@ -29,7 +36,7 @@ fn bench(c: &mut Criterion) {
     let e = &jp64 * &jp55 - &jp54 * &jp65;
     c.bench_function(
         "Eq. 82: canonicalize and factor jp64 jp55 - jp54 jp65",
-        |b| b.iter(|| factor(&canonical(black_box(&e)).unwrap()).unwrap()),
+        |b| b.iter(|| keep(factor(&canonical(black_box(&e)).unwrap()).unwrap())),
     );
 }
 

@@ -241,14 +241,7 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
             assert!(Q == J + 12, "the known values are the joints and the pose");
         };
         let count = (1usize << self.branch_bits().1).min(B);
-        // the result is built in place: its branches are most of its size
-        let mut out = InverseSolutions {
-            branches: [InverseBranch::Degenerate { unknown: "" }; B],
-            count,
-            configurations: 0,
-            limits: options.limits,
-            names: self.joints,
-        };
+        let mut out = InverseSolutions::to_fill(count, options.limits, self.joints);
         if let Err(d) = check_rigid(t, options.rigid_tolerance) {
             out.branches[..count].fill(InverseBranch::NotRigid(d));
             return out;

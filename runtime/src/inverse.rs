@@ -272,13 +272,7 @@ impl<
         p: &P,
         options: &InverseOptions<A>,
     ) -> InverseSolutions<J, A, B> {
-        let mut out = InverseSolutions {
-            branches: [InverseBranch::Degenerate { unknown: "" }; B],
-            count: 0,
-            configurations: 0,
-            limits: options.limits,
-            names: self.active,
-        };
+        let mut out = InverseSolutions::to_fill(0, options.limits, self.active);
         out.count = self.walk(t, p, options, 0.0, &mut out.branches);
         if out
             .branches

@@ -216,14 +216,7 @@ impl<
         let chain = self.arm.solve::<C>(t, p, &arm_options);
         let limb: usize = self.joint_of.iter().filter(|j| j.is_none()).count();
         let per = 1usize << limb;
-        // the result is built in place: its branches are most of its size
-        let mut out = InverseSolutions {
-            branches: [InverseBranch::Degenerate { unknown: "" }; B],
-            count: 0,
-            configurations: 0,
-            limits: options.limits,
-            names: self.active,
-        };
+        let mut out = InverseSolutions::to_fill(0, options.limits, self.active);
         let branches = &mut out.branches;
         let mut count = 0;
         for (c, b) in chain.iter().enumerate() {

@@ -267,6 +267,22 @@ pub struct InverseSolutions<const J: usize, const A: usize, const B: usize> {
 }
 
 impl<const J: usize, const A: usize, const B: usize> InverseSolutions<J, A, B> {
+    /// No branch yet, `count` of them to fill: the drivers build their result in place, as
+    /// its branches are most of its size.
+    pub(crate) fn to_fill(
+        count: usize,
+        limits: Option<[(f64, f64); A]>,
+        names: [&'static str; A],
+    ) -> Self {
+        InverseSolutions {
+            branches: [InverseBranch::Degenerate { unknown: "" }; B],
+            count,
+            configurations: 0,
+            limits,
+            names,
+        }
+    }
+
     /// The branches in branch order.
     pub fn iter(&self) -> std::slice::Iter<'_, InverseBranch<J, A>> {
         self.branches[..self.count].iter()

@@ -178,12 +178,12 @@ fn derivation(c: &mut Criterion) {
         ),
     ] {
         g.bench_function(format!("{name}: expand the declaration"), |b| {
-            b.iter(|| codegen::expand_declaration(black_box(model)).unwrap())
+            b.iter(|| keep(codegen::expand_declaration(black_box(model)).unwrap()))
         });
         let decl = codegen::model::parse_declaration(model).unwrap();
         let chain = codegen::model::derive_chain(&decl.chains[0]).unwrap();
         g.bench_function(format!("{name}: derive the inverse alone"), |b| {
-            b.iter(|| codegen::model::derive_arm_inverse(black_box(&chain)).unwrap())
+            b.iter(|| keep(codegen::model::derive_arm_inverse(black_box(&chain)).unwrap()))
         });
     }
     // the same arm from its URDF file (joints read, quarter turns snapped, limits kept)
@@ -191,7 +191,7 @@ fn derivation(c: &mut Criterion) {
     let load = codegen::model::read_relative_to(models);
     let model = include_str!("../../generated/models/ur5_urdf.dh");
     g.bench_function("UR5 from its URDF: expand the declaration", |b| {
-        b.iter(|| codegen::expand_declaration_with(black_box(model), &load).unwrap())
+        b.iter(|| keep(codegen::expand_declaration_with(black_box(model), &load).unwrap()))
     });
     g.finish();
 }

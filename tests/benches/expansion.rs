@@ -11,6 +11,7 @@
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use tests::bench::keep;
 
 fn expansion(c: &mut Criterion) {
     let mut g = c.benchmark_group("expansion");
@@ -41,7 +42,7 @@ fn expansion(c: &mut Criterion) {
         ("Panda (7 joints)", include_str!("models/panda.dh")),
     ] {
         g.bench_function(name, |b| {
-            b.iter(|| codegen::expand_declaration_with(black_box(model), &load).unwrap())
+            b.iter(|| keep(codegen::expand_declaration_with(black_box(model), &load).unwrap()))
         });
     }
     g.finish();
@@ -65,7 +66,7 @@ fn factoring(c: &mut Criterion) {
         let chain = codegen::model::derive_chain(&decl.chains[0]).unwrap();
         let det = chain.det_factors.unwrap().product();
         c.bench_function(name, |b| {
-            b.iter(|| codegen::cas::factor_trig(black_box(&det)).unwrap())
+            b.iter(|| keep(codegen::cas::factor_trig(black_box(&det)).unwrap()))
         });
     }
 }

@@ -59,7 +59,7 @@ fn bench(c: &mut Criterion) {
     g.sample_size(20);
     let model = include_str!("../../generated/models/planar_3rpr.dh");
     g.bench_function("3-RPR: expand the declaration", |b| {
-        b.iter(|| codegen::expand_declaration(black_box(model)).unwrap())
+        b.iter(|| keep(codegen::expand_declaration(black_box(model)).unwrap()))
     });
     g.finish();
 }

@@ -93,3 +93,26 @@ pub fn inverse(d: &Dims, p: &[f64; 3]) -> [Option<[f64; 2]>; 3] {
         Some([phase + spread, phase - spread])
     })
 }
+
+/// Two Delta solvers' forward modes on 1,000 random actuations (seeded): the same number at
+/// each, every mode of `a` among `b`'s within `tol`; the number of modes found.
+pub fn same_modes(
+    a: impl Fn(&[f64; 3]) -> Vec<[f64; 3]>,
+    b: impl Fn(&[f64; 3]) -> Vec<[f64; 3]>,
+    tol: f64,
+    seed: u64,
+) -> usize {
+    let mut rng = crate::round_trip::Rng(seed);
+    let mut modes = 0;
+    for k in 0..1_000 {
+        let t = [0; 3].map(|_| rng.range(-0.6, 1.3));
+        let (ma, mb) = (a(&t), b(&t));
+        assert_eq!(ma.len(), mb.len(), "sample {k}");
+        for s in &ma {
+            let near = |r: &[f64; 3]| (0..3).all(|i| (r[i] - s[i]).abs() <= tol);
+            assert!(mb.iter().any(near), "sample {k}: {s:?} not among {mb:?}");
+        }
+        modes += ma.len();
+    }
+    modes
+}

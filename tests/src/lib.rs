@@ -25,6 +25,20 @@ pub const WORKED_EXAMPLE_Q: [f64; 6] = [
     60.0,
 ];
 
+/// The error of the declaration `src` with its first `from` replaced by `to`: its message and
+/// the text it is under (a test of where a mistake is reported).
+pub fn mistake(src: &str, from: &str, to: &str) -> (String, String) {
+    assert!(src.contains(from), "{from}");
+    let src = src.replacen(from, to, 1);
+    match codegen::expand_declaration(&src) {
+        Ok(_) => panic!("{from} -> {to}: expands without an error"),
+        Err(e) => (
+            e.message.clone(),
+            src[e.offset..e.offset + e.len].to_string(),
+        ),
+    }
+}
+
 /// The distance of two angles on the circle, in `[0, pi]`.
 pub fn angle_diff(a: f64, b: f64) -> f64 {
     let d = (a - b).rem_euclid(2.0 * std::f64::consts::PI);

@@ -8,7 +8,6 @@
 use codegen::cas::{Factorization, Matrix, Poly};
 use codegen::model::{derive_chain, derive_limb_mechanism, derive_mechanism, parse_declaration};
 use generated::delta::{Delta, DeltaParams};
-use tests::round_trip::Rng;
 
 const HYBRID: &str = include_str!("../../generated/models/hybrid.dh");
 const HYBRID_LIMBS: &str = include_str!("../fixtures/models/hybrid_limbs.dh");
@@ -225,39 +224,24 @@ fn the_compiled_delta_with_elbows_finds_the_rods_delta_modes() {
     assert_eq!(DeltaElbows::RODS, ["arm1_rod", "arm2_rod", "arm3_rod"]);
     assert_eq!(DeltaElbows::CLOSURES.len(), 3);
     let (p, q) = (DeltaParams::default(), DeltaElbowsParams::default());
-    let mut rng = Rng(0xc105_ed00_0001);
-    let mut modes = 0;
-    for k in 0..1_000 {
-        let t = [0; 3].map(|_| rng.range(-0.6, 1.3));
-        let a: Vec<[f64; 3]> = Delta::forward(&t, &p)
-            .solutions()
-            .map(|(_, s)| *s)
-            .collect();
-        let b: Vec<[f64; 3]> = (DeltaElbows::forward(&t, &q).solutions())
-            .map(|(_, s)| *s)
-            .collect();
-        assert_eq!(a.len(), b.len(), "sample {k}");
-        for s in &a {
-            let near = |r: &[f64; 3]| (0..3).all(|i| (r[i] - s[i]).abs() <= 1e-9 * p.lb);
-            assert!(b.iter().any(near), "sample {k}: {s:?} not among {b:?}");
-        }
-        modes += a.len();
-    }
+    let modes = tests::delta_reference::same_modes(
+        |t| Delta::forward(t, &p).solutions().map(|(_, s)| *s).collect(),
+        |t| {
+            DeltaElbows::forward(t, &q)
+                .solutions()
+                .map(|(_, s)| *s)
+                .collect()
+        },
+        1e-9 * p.lb,
+        0xc105_ed00_0001,
+    );
     assert!(modes > 1_000, "{modes} modes: the samples mostly reach");
 }
 
 #[test]
 fn limbs_that_cannot_close_at_a_point_are_errors_at_their_text() {
     let delta = delta_with_elbows();
-    let err = |from: &str, to: &str| {
-        assert!(delta.contains(from), "{from}");
-        let src = delta.replacen(from, to, 1);
-        let e = codegen::expand_declaration(&src).unwrap_err();
-        (
-            e.message.clone(),
-            src[e.offset..e.offset + e.len].to_string(),
-        )
-    };
+    let err = |from: &str, to: &str| tests::mistake(&delta, from, to);
     let cases: [(&str, &str, &str, &str); 9] = [
         // a passive joint whose limb nothing closes
         ("W1 = P1; ", "", "neither active nor closed", "e1"),

@@ -361,15 +361,7 @@ mod planar {
 #[test]
 fn mistakes_are_errors_where_they_are_written() {
     let delta = include_str!("../../generated/models/delta.dh");
-    let err = |from: &str, to: &str| {
-        assert!(delta.contains(from), "{from}");
-        let src = delta.replacen(from, to, 1);
-        let e = codegen::expand_declaration(&src).unwrap_err();
-        (
-            e.message.clone(),
-            src[e.offset..e.offset + e.len].to_string(),
-        )
-    };
+    let err = |from: &str, to: &str| tests::mistake(delta, from, to);
     let cases: [(&str, &str, &str, &str); 10] = [
         // a rod between two points of one body
         ("rods { f1", "rods { g: P1 - P2 = lb; f1", "one body", "g"),

@@ -458,3 +458,41 @@ fn floating_point_enters_the_algebra_only_to_evaluate_or_bound() {
     }
     assert!(found.is_empty(), "{found:#?}");
 }
+
+/// Every benchmark routine keeps its result behind a reference (`keep`): criterion 0.5's
+/// `black_box`, which `Bencher::iter` applies to what the routine returns, copies it back one
+/// volatile word at a time, which for an inverse's branches costs more than the solver.
+#[test]
+fn every_benchmark_keeps_its_result_without_a_copy() {
+    let mut bad = Vec::new();
+    for dir in ["tests/benches", "article/benches"] {
+        for file in rust_files(&root().join(dir)) {
+            let text = std::fs::read_to_string(&file).unwrap();
+            let mut rest = text.as_str();
+            while let Some(at) = rest.find("b.iter(") {
+                let body = &rest[at + "b.iter(".len()..];
+                let mut depth = 1;
+                let end = body
+                    .char_indices()
+                    .find(|&(_, c)| {
+                        depth += match c {
+                            '(' | '[' | '{' => 1,
+                            ')' | ']' | '}' => -1,
+                            _ => 0,
+                        };
+                        depth == 0
+                    })
+                    .map_or(body.len(), |(i, _)| i);
+                if !body[..end].contains("keep(") {
+                    let line = text[..text.len() - rest.len() + at].lines().count();
+                    bad.push(format!("{}:{line}", file.display()));
+                }
+                rest = &body[end..];
+            }
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "results handed to criterion's copy: {bad:?}"
+    );
+}

@@ -383,25 +383,24 @@ fn limbs_read_from_a_urdf_give_the_declared_deltas_modes() {
     );
     assert!(DeltaUrdf::LIMB_SOURCES[1].contains("snapped"));
     let (p, q) = (DeltaParams::default(), DeltaUrdfParams::default());
-    let mut rng = Rng(0x0d1e_a000_0003);
-    let mut modes = 0;
+    // the file's coordinates are decimals of 100 sqrt(3): equal to 1e-13 of the size
+    let modes = tests::delta_reference::same_modes(
+        |t| Delta::forward(t, &p).solutions().map(|(_, s)| *s).collect(),
+        |t| {
+            DeltaUrdf::forward(t, &q)
+                .solutions()
+                .map(|(_, s)| *s)
+                .collect()
+        },
+        1e-9 * p.lb,
+        0x0d1e_a000_0003,
+    );
+    // and the inverse finds each start
+    let mut rng = Rng(0x0d1e_a000_0004);
     for k in 0..1_000 {
         let t = [0; 3].map(|_| rng.range(-0.6, 1.3));
-        let a: Vec<[f64; 3]> = Delta::forward(&t, &p)
-            .solutions()
-            .map(|(_, s)| *s)
-            .collect();
-        let b: Vec<[f64; 3]> = (DeltaUrdf::forward(&t, &q).solutions())
-            .map(|(_, s)| *s)
-            .collect();
-        assert_eq!(a.len(), b.len(), "sample {k}");
-        for s in &a {
-            // the file's coordinates are decimals of 100 sqrt(3): equal to 1e-13 of the size
-            let near = |r: &[f64; 3]| (0..3).all(|i| (r[i] - s[i]).abs() <= 1e-9 * p.lb);
-            assert!(b.iter().any(near), "sample {k}: {s:?} not among {b:?}");
-        }
-        if let Some(s) = a.first() {
-            let pose = <Delta as dh_runtime::Chain<3>>::transform(s, &p);
+        if let Some(s) = Delta::forward(&t, &p).solutions().next().map(|(_, s)| *s) {
+            let pose = <Delta as dh_runtime::Chain<3>>::transform(&s, &p);
             let ik = DeltaUrdf::inverse(&pose, &q);
             assert!(
                 ik.solutions()
@@ -409,7 +408,6 @@ fn limbs_read_from_a_urdf_give_the_declared_deltas_modes() {
                 "sample {k}: the start is not among the inverse's solutions"
             );
         }
-        modes += a.len();
     }
     assert!(modes > 1_000, "{modes} modes: the samples mostly reach");
 }
