@@ -329,6 +329,23 @@ fn limbs_that_cannot_close_at_a_point_are_errors_at_their_text() {
         "{:?}",
         decl.chains[0].closures
     );
+    // a closed S-P-S limb (a leg) beside the rods: not one mechanism yet, at the limb
+    let spsleg = delta
+        .replacen(
+            "    points {",
+            "    limb leg9 { joints { revolute u9, v9; prismatic L9; } table { u9, 0, 0, pi/2; \
+         v9, 0, 0, pi/2; 0, L9, 0, 0; } }\n    points { T9 in leg9 = [0, 0, 0];",
+            1,
+        )
+        .replacen("W3 = P3;", "W3 = P3; T9 = P3;", 1)
+        .replacen("active { t1, t2, t3 }", "active { t1, t2, t3, L9 }", 1);
+    let e = codegen::expand_declaration(&spsleg).unwrap_err();
+    assert!(
+        e.message.contains("not derived in one mechanism yet"),
+        "{}",
+        e.message
+    );
+    assert_eq!(&spsleg[e.offset..e.offset + e.len], "leg9");
     // an actuated slide after an actuated shoulder: a leg from a moving point
     let slide = delta
         .replacen(

@@ -6,6 +6,10 @@
 //! it is one prismatic active (an S-P-S or U-P-U limb). The reduced mechanism is derived as
 //! one declared with those rods or legs, so both give the same formulas.
 //!
+//! A single passive axis through `C` turns `A` on a circle: the closure then keeps the
+//! distance alone only where `B` keeps to that circle's plane at every configuration (a
+//! planar mechanism), which is checked exactly.
+//!
 //! Trailing passive joints about `A` itself (the second spherical joint of an S-P-S limb)
 //! move nothing the closure keeps. The passive angles are not solved for: the leg's or the
 //! rod's direction gives them.

@@ -446,32 +446,36 @@ impl Parser<'_> {
     /// declared step by step, and takes rods rather than legs.
     pub(super) fn check_limb_solvers(
         &self,
-        limbs: &[LimbDecl],
-        legs: &[LegDecl],
+        (limbs, rods, legs): (&[LimbDecl], &[RodDecl], &[LegDecl]),
         forward: &[RawStep],
         inverse: &[RawInverse],
     ) -> Result<(), DeclError> {
-        let Some(limb) = limbs.first() else {
+        if limbs.is_empty() && rods.is_empty() {
             return Ok(());
-        };
+        }
         if let Some(leg) = legs.first() {
+            // the word at the leg's offset: its length's name, or a closed limb's
+            let word = self.src[leg.offset..]
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .unwrap_or(1);
             return Err(self.err_at(
                 leg.offset,
-                leg.length.name().len(),
+                word.max(1),
                 format!(
-                    "leg `{}` in a mechanism of limbs: declare an actuated length as a limb \
-                     with a prismatic joint and rods, or declare the mechanism without limbs",
+                    "leg `{}` beside rods or limbs with actives: actuated lengths and rods are \
+                     not derived in one mechanism yet; declare it with legs alone (a closed \
+                     S-P-S limb is a leg) or with rods alone",
                     leg.length.name()
                 ),
             ));
         }
+        let name = limbs.first().map_or("its rods", |l| l.name.value.as_str());
         if let Some((unknown, _)) = forward.first() {
             return Err(self.err_on(
                 unknown,
                 format!(
-                    "the forward steps of a mechanism of limbs (`{}`) are found: write \
-                     `solve forward;`",
-                    limb.name.value
+                    "the forward steps of a mechanism of limbs (`{name}`) are found: write \
+                     `solve forward;`"
                 ),
             ));
         }

@@ -112,7 +112,7 @@ impl Parser<'_> {
         if let Some(task) = &task {
             self.check_task(task, &joints, &legs)?;
         }
-        self.check_limb_solvers(&limbs, &legs, &forward_raw, &inverse_raw)?;
+        self.check_limb_solvers((&limbs, &rods, &legs), &forward_raw, &inverse_raw)?;
         let forward = self.resolve_forward(forward_raw, &joints, &legs, &active)?;
         let inverse = self.resolve_inverse(inverse_raw, &joints, &frames)?;
         let free_joints = self.resolve_free(&free_raw, &joints, !inverse.is_empty())?;
