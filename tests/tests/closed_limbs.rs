@@ -89,6 +89,32 @@ fn the_hybrid_as_limbs_gives_the_legs_formulas_factor_for_factor() {
     codegen::expand_declaration(HYBRID_LIMBS).expect("the hybrid as limbs expands");
 }
 
+/// A declaration with its declared solvers replaced by bare `solve forward; solve inverse;`.
+fn with_found_solvers(src: &str) -> String {
+    let start = src.find("    solve forward {").unwrap();
+    let end = src.find("    tool_point").unwrap();
+    format!(
+        "{}    solve forward;\n    solve inverse;\n{}",
+        &src[..start],
+        &src[end..]
+    )
+}
+
+#[test]
+fn the_hybrid_as_limbs_gets_the_same_found_forward_steps() {
+    let legs = with_found_solvers(HYBRID);
+    let limbs = with_found_solvers(HYBRID_LIMBS);
+    let derive = |src: &str| derive_mechanism(&parse_declaration(src).unwrap().chains[0]).unwrap();
+    let (a, b) = (derive(&limbs), derive(&legs));
+    // Section 3's steps found, not declared, alike through the reduced limbs
+    assert_eq!(a.forward.len(), 4);
+    for (x, y) in a.forward.iter().zip(&b.forward) {
+        assert_eq!((&x.unknown, &x.source), (&y.unknown, &y.source));
+        assert_eq!(x.coefficients, y.coefficients, "step for {}", y.unknown);
+    }
+    codegen::expand_declaration(&limbs).expect("found solvers expand");
+}
+
 #[test]
 fn the_delta_with_passive_elbows_gives_the_rods_formulas() {
     let rods_decl = parse_declaration(DELTA).unwrap();
