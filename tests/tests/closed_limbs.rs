@@ -397,3 +397,51 @@ fn rust_keywords_name_closed_limbs_and_their_joints() {
     assert!(text.contains("fn_rod"), "the rod is named after the limb");
     assert!(text.contains("fn_type"), "the centre after its first joint");
 }
+
+/// A tripod whose chain has a tool: its legs declared with their platform ends in `end`
+/// (placed after the tool), or as U-P limbs from `end` (which a limb takes before the tool).
+const TOOLED_LEGS: &str = "chain Tri {
+    convention: distal; columns: theta, d, a, alpha;
+    parameters { r = 3, e = 1 }
+    joints { prismatic x, y, z; }
+    base: roty(pi/2);
+    table { 0, x, 0, -pi/2; pi/2, y, 0, -pi/2; pi, z, 0, 0; }
+    tool: trans(0, 0, 10) * rotx(pi/2);
+    points {
+        A1 in base = [r, 0, 0]; A2 in base = [0, r, 0]; A3 in base = [-r, 0, 0];
+        E1 in end = [e, -10, 0]; E2 in end = [0, -10, 0]; E3 in end = [-e, -10, 0];
+    }
+    legs { l1 = E1 - A1; l2 = E2 - A2; l3 = E3 - A3; }
+    active { l1, l2, l3 }
+}";
+
+#[test]
+fn a_limb_from_the_end_frame_starts_before_the_tool() {
+    let mut limbs = TOOLED_LEGS.replace(
+        "E1 in end = [e, -10, 0]; E2 in end = [0, -10, 0]; E3 in end = [-e, -10, 0];",
+        "T1 in leg1 = [0, 0, 0]; T2 in leg2 = [0, 0, 0]; T3 in leg3 = [0, 0, 0];",
+    );
+    let mut limb_decls = String::new();
+    for (k, x) in [(1, "e"), (2, "0"), (3, "-e")] {
+        limb_decls += &format!(
+            "limb leg{k} from end {{ joints {{ revolute u{k}, v{k}; prismatic l{k}; }} \
+             base: trans({x}, 0, 0); table {{ u{k}, 0, 0, pi/2; v{k}, 0, 0, pi/2; 0, l{k}, 0, 0; }} }}\n"
+        );
+    }
+    limbs = limbs
+        .replace(
+            "    legs {",
+            &format!("{limb_decls}    coincide {{ T1 = A1; T2 = A2; T3 = A3; }}\n    legs {{"),
+        )
+        .replace(
+            "    legs { l1 = E1 - A1; l2 = E2 - A2; l3 = E3 - A3; }\n",
+            "",
+        );
+    let derive = |src: &str| derive_mechanism(&parse_declaration(src).unwrap().chains[0]).unwrap();
+    let (a, b) = (derive(&limbs), derive(TOOLED_LEGS));
+    assert!(same_matrix(&a.jp, &b.jp), "J_p");
+    for (x, y) in a.legs.iter().zip(&b.legs) {
+        assert_eq!(x.constraint, y.constraint, "leg {}", y.length);
+    }
+    assert!(same_factors(&a.det_jp, &b.det_jp), "det J_p");
+}

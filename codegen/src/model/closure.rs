@@ -355,7 +355,11 @@ fn reduce(
             Some(b) => Matrix::from_exprs(4, 4, b).map_err(algebra)?,
             None => Matrix::identity(4),
         };
-        (apply_to(&base, &center, true), limb.from.value.clone())
+        let center = apply_to(&base, &center, true);
+        (
+            before_tool(ctx, &limb.from.value, center).map_err(algebra)?,
+            limb.from.value.clone(),
+        )
     } else {
         (center, limb.name.value.clone())
     };
@@ -367,6 +371,28 @@ fn reduce(
         ends: [end.name.value.clone(), other.name.value.clone()],
         distance,
     })
+}
+
+/// A point given in a frame as a limb starts from it, in that frame as a point declared in it
+/// is placed: a limb starts from the chain's last frame before its tool, and a point in that
+/// frame is placed after the tool, so the point is moved back through the tool's inverse.
+fn before_tool(ctx: &Closing, frame: &str, point: [Poly; 3]) -> Result<[Poly; 3], CasError> {
+    let last = ctx.chain.rows.len();
+    let at_end = frame == "end"
+        || ctx
+            .chain
+            .frames
+            .iter()
+            .any(|(n, k)| n.value == frame && *k == last);
+    let Some(tool) = ctx.chain.tool.filter(|_| at_end) else {
+        return Ok(point);
+    };
+    let t = Matrix::from_exprs(4, 4, tool)?;
+    // `R^T (p - d)` for the tool's rotation `R` and translation `d`
+    let moved: [Poly; 3] = std::array::from_fn(|r| point[r].sub(t.get(r, 3)));
+    Ok(std::array::from_fn(|c| {
+        (0..3).fold(Poly::zero(), |acc, r| acc.add(&t.get(r, c).mul(&moved[r])))
+    }))
 }
 
 /// The names of joints as the messages list them.
