@@ -355,6 +355,11 @@ fn limbs_that_cannot_close_at_a_point_are_errors_at_their_text() {
         "{:?}",
         decl.chains[0].closures
     );
+    // past the size limit: thirteen coincidences
+    let many: String = (0..13).map(|_| "W1 = P1; ").collect();
+    let (message, text) = err("coincide { ", &format!("coincide {{ {many}"));
+    assert!(message.contains("more than 12 coincidences"), "{message}");
+    assert_eq!(text, "W1");
     // a closed S-P-S limb (a leg) beside the rods: not one mechanism yet, at the limb
     let spsleg = delta
         .replacen(
