@@ -129,8 +129,7 @@ pub(super) fn close_limbs(
     let mut closed: Vec<Option<&Spanned<String>>> = vec![None; parts.limbs.len()];
     let mut reductions = Vec::new();
     for (a, b) in coincide {
-        let (point, end_name, other) = closing_end(ctx, &parts, (a, b))?;
-        let (k, frame_index) = point;
+        let ((k, frame_index), end_name, end, other) = closing_end(ctx, &parts, (a, b))?;
         if let Some(first) = closed[k] {
             return Err(at(
                 end_name,
@@ -141,10 +140,6 @@ pub(super) fn close_limbs(
             ));
         }
         closed[k] = Some(end_name);
-        let end = (parts.points.iter().find(|p| p.name.value == end_name.value)).cloned();
-        let (Some(end), Some(other)) = (end, other) else {
-            return Err(at(end_name, format!("unknown point `{}`", end_name.value)));
-        };
         let passive = passive_joints(ctx, &parts.limbs[k]);
         let r = reduce(
             ctx,
@@ -191,13 +186,13 @@ fn passive_joints(ctx: &Closing, l: &LimbDecl) -> Vec<Symbol> {
 }
 
 /// Which of the two points is on a limb with passive joints (that limb and the point's frame
-/// index in it, and the point's name), and the other point.
+/// index in it, the point's name as written, and the point), and the other point.
 #[allow(clippy::type_complexity)]
 fn closing_end<'a>(
     ctx: &Closing,
     parts: &Rewritten,
     (a, b): (&'a Spanned<String>, &'a Spanned<String>),
-) -> Result<((usize, usize), &'a Spanned<String>, Option<PointDecl>), ClosureError> {
+) -> Result<((usize, usize), &'a Spanned<String>, PointDecl, PointDecl), ClosureError> {
     let point = |n: &Spanned<String>| -> Result<&PointDecl, ClosureError> {
         let found = parts.points.iter().find(|p| p.name.value == n.value);
         found.ok_or_else(|| {
@@ -229,8 +224,8 @@ fn closing_end<'a>(
                 a.value, b.value
             ),
         )),
-        (Some(e), None) => Ok((e, a, Some(pb.clone()))),
-        (None, Some(e)) => Ok((e, b, Some(pa.clone()))),
+        (Some(e), None) => Ok((e, a, pa.clone(), pb.clone())),
+        (None, Some(e)) => Ok((e, b, pb.clone(), pa.clone())),
     }
 }
 
