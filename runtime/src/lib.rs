@@ -57,6 +57,6 @@ pub use task::{PoseTask, TaskRotation};
 pub use traits::{Chain, ForwardKinematics, InverseKinematics, Mechanism};
 pub use trig::{
     atan2, atan2_lanes, root_sin_cos, root_sin_cos_within, roots_sin_cos, roots_sin_cos_fast,
-    roots_sin_cos_pair, roots_sin_cos_within, sin_cos, sin_cos_lanes, trig_roots, wrap, NoRoot,
-    TrigRoots, TANGENT_TOLERANCE,
+    roots_sin_cos_pair, roots_sin_cos_pairs, roots_sin_cos_within, sin_cos, sin_cos_lanes,
+    trig_roots, wrap, NoRoot, TrigRoots, TANGENT_TOLERANCE,
 };

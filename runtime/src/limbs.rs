@@ -9,7 +9,7 @@
 use crate::arm::ArmPlan;
 use crate::near::{solve_in_place, NearError, NearOptions, NearSolution};
 use crate::solutions::{InverseBranch, InverseOptions, InverseSolution, InverseSolutions};
-use crate::trig::{atan2_lanes, roots_sin_cos_pair, NoRoot, TANGENT_TOLERANCE};
+use crate::trig::{atan2_lanes, roots_sin_cos_pairs, NoRoot, TANGENT_TOLERANCE};
 use nalgebra::{Matrix4, SMatrix};
 
 /// A mechanism of limbs for Newton's method, as the generated functions that give it: `J`
@@ -214,122 +214,120 @@ impl<
     ) -> InverseSolutions<J, A, B> {
         let arm_options = options.for_chain::<J>();
         let chain = self.arm.solve::<C>(t, p, &arm_options);
+        // which bit of a branch's root choice picks each active limb joint's second root
         let limb: usize = self.joint_of.iter().filter(|j| j.is_none()).count();
+        let mut bits = [None; A];
+        let mut i = 0;
+        for (bit, joint) in bits.iter_mut().zip(&self.joint_of) {
+            if joint.is_none() {
+                *bit = Some(limb - 1 - i);
+                i += 1;
+            }
+        }
         let per = 1usize << limb;
         let mut out = InverseSolutions::to_fill(0, options.limits, self.active);
-        let branches = &mut out.branches;
-        let mut count = 0;
+        let (mut count, mut solved) = (0, 0);
         for (c, b) in chain.iter().enumerate() {
-            // each active limb joint's two roots, solved once for the chain's solution
-            let solution = match b {
-                InverseBranch::Solved(s) => Some(s),
-                InverseBranch::Coupled(cs) => Some(&cs.solution),
-                _ => None,
+            let first = c * per;
+            let Some(these) = out.branches.get_mut(first..(first + per).min(B)) else {
+                break;
             };
-            let roots = solution.map(|s| self.roots(s, p));
-            for m in 0..per {
-                let Some(out) = branches.get_mut(c * per + m) else {
-                    break;
-                };
-                *out = match (solution, &roots) {
-                    (Some(s), Some(roots)) => {
-                        self.with_actives(s, roots, (c * per + m, m, limb), options)
-                    }
-                    _ => b
+            count = first + these.len();
+            let solution = match b {
+                InverseBranch::Solved(s) => s,
+                InverseBranch::Coupled(cs) => &cs.solution,
+                _ => {
+                    let why = b
                         .unsolved()
-                        .unwrap_or(InverseBranch::Degenerate { unknown: "" }),
+                        .unwrap_or(InverseBranch::Degenerate { unknown: "" });
+                    these.fill(why);
+                    continue;
+                }
+            };
+            // each active limb joint's two roots, solved once for the chain's solution; an
+            // active without them leaves every branch of this solution without
+            let roots = match self.roots(solution, p) {
+                Ok(roots) => roots,
+                Err(why) => {
+                    these.fill(why);
+                    continue;
+                }
+            };
+            for (m, branch) in these.iter_mut().enumerate() {
+                let active: [f64; A] = std::array::from_fn(|k| {
+                    let second = bits[k].is_some_and(|bit| (m >> bit) & 1 == 1);
+                    roots[k][usize::from(second)]
+                });
+                *branch = match outside(&active, &options.limits) {
+                    Some(k) => InverseBranch::OutOfRange {
+                        active: self.active[k],
+                        value: active[k],
+                    },
+                    None => {
+                        solved += 1;
+                        InverseBranch::Solved(InverseSolution {
+                            joints: solution.joints,
+                            active,
+                            configuration: first + m,
+                            deviation: solution.deviation,
+                        })
+                    }
                 };
-                count = count.max(c * per + m + 1);
             }
         }
-        let mut kept = [false; B];
-        for s in branches[..count].iter().filter_map(InverseBranch::solution) {
-            if let Some(k) = kept.get_mut(s.configuration) {
-                *k = true;
-            }
-        }
+        // each solved branch is a configuration of its own
         out.count = count;
-        out.configurations = kept.iter().filter(|k| **k).count();
+        out.configurations = solved;
         out
     }
 
     /// Each active's two values on the chain's solution `s`: the chain joint's twice, or the
-    /// two roots of its rod's equation, or why it has none.
-    fn roots(&self, s: &InverseSolution<J, J>, p: &P) -> [Result<[f64; 2], NoRoot>; A] {
-        let steps = (self.steps)(&s.joints, p);
-        let pairs: [Result<[[f64; 2]; 2], NoRoot>; A] = std::array::from_fn(|k| {
-            let [a, b, c] = steps[k];
-            match self.joint_of[k] {
-                Some(_) => Err(NoRoot::Degenerate),
-                None => roots_sin_cos_pair(a, b, c, TANGENT_TOLERANCE),
-            }
-        });
+    /// two roots of its rod's equation; or the branch of the first active that has none.
+    fn roots(
+        &self,
+        s: &InverseSolution<J, J>,
+        p: &P,
+    ) -> Result<[[f64; 2]; A], InverseBranch<J, A>> {
+        let pairs = roots_sin_cos_pairs(&(self.steps)(&s.joints, p), TANGENT_TOLERANCE);
         // every root's angle at once, the lanes side by side: lane `2 k + i` is root `i` of
-        // active `k` (a chain joint's or an infeasible one's lanes unread)
+        // active `k` (a chain joint's lanes unread)
         let (mut sines, mut cosines) = ([[0.0; 2]; A], [[1.0; 2]; A]);
         for (k, pair) in pairs.iter().enumerate() {
-            if let Ok([[s0, c0], [s1, c1]]) = pair {
-                (sines[k], cosines[k]) = ([*s0, *s1], [*c0, *c1]);
+            match (self.joint_of[k], pair) {
+                (Some(_), _) => {}
+                (None, Ok([[s0, c0], [s1, c1]])) => {
+                    (sines[k], cosines[k]) = ([*s0, *s1], [*c0, *c1]);
+                }
+                (None, Err(NoRoot::Infeasible)) => {
+                    return Err(InverseBranch::Infeasible {
+                        unknown: self.active[k],
+                        distance: f64::NAN,
+                    })
+                }
+                (None, Err(NoRoot::Degenerate)) => {
+                    return Err(InverseBranch::Degenerate {
+                        unknown: self.active[k],
+                    })
+                }
             }
         }
         let mut angles = [[0.0; 2]; A];
-        let lanes = angles.as_flattened_mut();
-        atan2_lanes(sines.as_flattened(), cosines.as_flattened(), lanes);
-        std::array::from_fn(|k| match self.joint_of[k] {
-            Some(j) => {
-                let v = s.joints.get(j).copied().unwrap_or(f64::NAN);
-                Ok([v, v])
-            }
-            None => pairs[k].map(|_| angles[k]),
-        })
-    }
-
-    /// The branch of root choice `m` over the chain's solution `s`, configuration index
-    /// `configuration`, `limb` active limb joints.
-    fn with_actives(
-        &self,
-        s: &InverseSolution<J, J>,
-        roots: &[Result<[f64; 2], NoRoot>; A],
-        (configuration, m, limb): (usize, usize, usize),
-        options: &InverseOptions<A>,
-    ) -> InverseBranch<J, A> {
-        let mut active = [0.0; A];
-        let mut i = 0;
+        atan2_lanes(
+            sines.as_flattened(),
+            cosines.as_flattened(),
+            angles.as_flattened_mut(),
+        );
         for (k, joint) in self.joint_of.iter().enumerate() {
-            let second = joint.is_none() && (m >> (limb - 1 - i)) & 1 == 1;
-            if joint.is_none() {
-                i += 1;
-            }
-            active[k] = match roots[k] {
-                Ok(r) => r[usize::from(second)],
-                Err(NoRoot::Infeasible) => {
-                    return InverseBranch::Infeasible {
-                        unknown: self.active[k],
-                        distance: f64::NAN,
-                    }
-                }
-                Err(NoRoot::Degenerate) => {
-                    return InverseBranch::Degenerate {
-                        unknown: self.active[k],
-                    }
-                }
-            };
-        }
-        if let Some(limits) = &options.limits {
-            for (k, (&v, &(lo, hi))) in active.iter().zip(limits).enumerate() {
-                if !(lo <= v && v <= hi) {
-                    return InverseBranch::OutOfRange {
-                        active: self.active[k],
-                        value: v,
-                    };
-                }
+            if let Some(j) = *joint {
+                angles[k] = [s.joints.get(j).copied().unwrap_or(f64::NAN); 2];
             }
         }
-        InverseBranch::Solved(InverseSolution {
-            joints: s.joints,
-            active,
-            configuration,
-            deviation: s.deviation,
-        })
+        Ok(angles)
     }
+}
+
+/// The first active outside its range, if any.
+fn outside<const A: usize>(active: &[f64; A], limits: &Option<[(f64, f64); A]>) -> Option<usize> {
+    let limits = limits.as_ref()?;
+    (active.iter().zip(limits)).position(|(&v, &(lo, hi))| !(lo <= v && v <= hi))
 }

@@ -411,6 +411,49 @@ pub fn roots_sin_cos_pair(a: f64, b: f64, c: f64, tangent: f64) -> Result<[[f64;
     Ok(root_pair(&solvable(a, b, c, tangent)?))
 }
 
+/// [`roots_sin_cos_pair`] of many equations at once (`[a, b, c]` each), written without
+/// branches so that the lanes are computed side by side (an inverse's active limb joints);
+/// a lane whose squares leave the range of `f64` goes to [`roots_sin_cos_pair`] itself, so
+/// the two agree to the bit.
+#[inline(always)]
+pub fn roots_sin_cos_pairs<const A: usize>(
+    equations: &[[f64; 3]; A],
+    tangent: f64,
+) -> [Result<[[f64; 2]; 2], NoRoot>; A] {
+    let slack = (1.0 + tangent) * (1.0 + tangent);
+    // each lane's arithmetic first, with no test between: what `solvable` and `root_pair`
+    // compute on the common path
+    let mut pairs = [[[0.0; 2]; 2]; A];
+    let (mut common, mut infeasible) = ([false; A], [false; A]);
+    for (k, &[a, b, c]) in equations.iter().enumerate() {
+        let (r2, c2) = (a * a + b * b, c * c);
+        common[k] = (f64::MIN_POSITIVE..=1e300).contains(&r2) && c2 <= 1e300;
+        infeasible[k] = c2 > slack * r2;
+        let d = (r2 - c2).max(0.0).sqrt();
+        let inv = 1.0 / r2;
+        pairs[k] = [
+            [(-b * c + a * d) * inv, (-a * c - b * d) * inv],
+            [(-b * c - a * d) * inv, (-a * c + b * d) * inv],
+        ];
+    }
+    let mut out = [Err(NoRoot::Infeasible); A];
+    for k in 0..A {
+        if !common[k] {
+            out[k] = uncommon(equations[k], tangent);
+        } else if !infeasible[k] {
+            out[k] = Ok(pairs[k]);
+        }
+    }
+    out
+}
+
+/// [`roots_sin_cos_pair`] of a lane off the common path, out of the lanes' way.
+#[cold]
+#[inline(never)]
+fn uncommon([a, b, c]: [f64; 3], tangent: f64) -> Result<[[f64; 2]; 2], NoRoot> {
+    roots_sin_cos_pair(a, b, c, tangent)
+}
+
 /// Brings `x` in `(-2 pi, 2 pi]` into `(-pi, pi]`.
 #[inline]
 pub fn wrap(x: f64) -> f64 {
@@ -535,6 +578,43 @@ mod tests {
         let mut short = [7.0; 2];
         atan2_lanes(&[1.0, 1.0, 1.0], &[1.0; 3], &mut short);
         assert_eq!(short, [atan2(1.0, 1.0); 2]);
+    }
+
+    #[test]
+    fn roots_sin_cos_pairs_is_the_single_solve_to_the_bit() {
+        let mut state = 0x1234_5678_9abc_def1u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let special = [0.0, -0.0, 1.0, -1.0, 1e200, 1e-200, f64::INFINITY, f64::NAN];
+        let mut equations: Vec<[f64; 3]> = (0..10_000)
+            .map(|k| [next(), next(), next() * 1.5].map(|x| x * 10f64.powi((k % 9) - 4)))
+            .collect();
+        // every triple of special values, and tangents (`c = -r` exactly)
+        for (i, e) in equations.iter_mut().take(512).enumerate() {
+            *e = [special[i % 8], special[(i / 8) % 8], special[i / 64]];
+        }
+        equations[600] = [3.0, 4.0, -5.0];
+        equations[601] = [0.6, 0.8, 1.0];
+        for chunk in equations.chunks_exact(4) {
+            let chunk: &[[f64; 3]; 4] = chunk.try_into().unwrap();
+            let lanes = roots_sin_cos_pairs(chunk, TANGENT_TOLERANCE);
+            for (&[a, b, c], lane) in chunk.iter().zip(lanes) {
+                let single = roots_sin_cos_pair(a, b, c, TANGENT_TOLERANCE);
+                let bits = |r: Result<[[f64; 2]; 2], NoRoot>| {
+                    r.map(|p| {
+                        p.as_flattened()
+                            .iter()
+                            .map(|x| x.to_bits())
+                            .collect::<Vec<_>>()
+                    })
+                };
+                assert_eq!(bits(lane), bits(single), "{a} {b} {c}");
+            }
+        }
     }
 
     #[test]

@@ -1,8 +1,9 @@
 //! Calls one inverse solver N times on fixed poses, for instruction counts under
 //! `valgrind --tool=callgrind`: `arm_calls SOLVER N` (SOLVER: derived, opw, puma,
-//! puma-unchecked, ur5, newton).
+//! puma-unchecked, ur5, newton, delta, delta-reference).
 
 use dh_runtime::nalgebra::Matrix4;
+use generated::delta::{Delta, DeltaParams};
 use generated::opw::{Opw, OpwParams};
 use generated::puma560::{Puma560, Puma560Params};
 use generated::ur5::{Ur5, Ur5Params};
@@ -29,6 +30,20 @@ fn main() {
     let puma: Vec<Matrix4<f64>> = qs.iter().map(|q| Puma560::transform(q, &pp)).collect();
     let up = Ur5Params::default();
     let ur5: Vec<Matrix4<f64>> = qs.iter().map(|q| Ur5::transform(q, &up)).collect();
+    let delta = DeltaParams::default();
+    let dims = tests::delta_reference::Dims {
+        rb: delta.rb,
+        re: delta.re,
+        la: delta.la,
+        lb: delta.lb,
+    };
+    let positions: Vec<[f64; 3]> = std::iter::repeat_with(|| [0; 3].map(|_| rng.range(-0.6, 1.3)))
+        .filter_map(|t| tests::delta_reference::forward(&dims, &t).map(|m| m[0]))
+        .take(64)
+        .collect();
+    let delta_poses: Vec<Matrix4<f64>> = (positions.iter())
+        .map(|q| <Delta as dh_runtime::Chain<3>>::transform(q, &delta))
+        .collect();
     let mut found = 0usize;
     for k in 0..n {
         let i = k % 64;
@@ -57,6 +72,13 @@ fn main() {
                 ))
                 .1
             }
+            "delta" => black_box(Delta::inverse(&delta_poses[i], &delta))
+                .solutions()
+                .count(),
+            "delta-reference" => (black_box(tests::delta_reference::inverse(&dims, &positions[i]))
+                .iter())
+            .flatten()
+            .count(),
             _ => 0,
         };
     }
