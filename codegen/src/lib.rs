@@ -215,7 +215,11 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
     let arm = chain.legs.is_empty()
         && chain.inverse.is_empty()
         && (chain.joints.len() == 6 || chain.task.is_some());
-    if arm || chain.inverse_requested {
+    // a paired platform's forward kinematics reads the chain's joints off the poses it finds
+    let paired = mechanism.as_ref().is_some_and(|m| m.paired.is_some());
+    if arm || chain.inverse_requested || paired {
+        let mut derived = derived.clone();
+        derived.decl.inverse_requested |= paired;
         // a six-joint arm gets its closed-form inverse where the table decouples; where it
         // does not, the reason is a documented constant rather than an error, unless the
         // declaration asks for the inverse (`solve inverse;`)
@@ -237,7 +241,7 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         match emitted {
             Ok(emitted) => out.extend(emitted.tokens),
             Err(ArmInverseFailure::Search(e) | ArmInverseFailure::Code(e))
-                if chain.inverse_requested =>
+                if chain.inverse_requested || paired =>
             {
                 return Err(Failure::Cas(e))
             }

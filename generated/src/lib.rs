@@ -44,6 +44,12 @@ pub mod planar_3rpr {
     include!(concat!(env!("OUT_DIR"), "/planar_3rpr.rs"));
 }
 
+/// From `models/octahedral.dh`: the octahedral 3-3 Gough-Stewart platform, its forward
+/// kinematics through one polynomial of degree 16.
+pub mod octahedral {
+    include!(concat!(env!("OUT_DIR"), "/octahedral.rs"));
+}
+
 /// From `models/irb140.dh`: the ABB IRB 140 (a spherical wrist).
 pub mod irb140 {
     include!(concat!(env!("OUT_DIR"), "/irb140.rs"));

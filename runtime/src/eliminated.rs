@@ -112,53 +112,16 @@ impl<P: 'static, const J: usize, const N: usize, const I: usize> EliminatedForwa
         let roots = real_roots(&c);
         let largest = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let at_infinity = self.tangent && c[N - 1].abs() <= AT_INFINITY * largest;
-        let mut found = 0;
-        let mut degenerate = 0;
         let candidates = (roots.iter().map(|(t, _)| Some(t))).chain(at_infinity.then_some(None));
-        let mut modes = [[0.0; J]; B];
+        let mut modes = Modes::<J, B>::new();
         for t in candidates {
             let start = self.configuration(t, active, &inputs, p);
-            // the root's configuration usually closes the legs already; Newton where not
-            let polished = if self.closes(&start, active, &inputs, p, options.closure) {
-                Ok(start)
-            } else {
-                (self.polish)(active, &start, p).map(|s| s.joints)
-            };
-            let q = match polished {
-                Ok(q) if self.closes(&q, active, &inputs, p, options.closure) => q,
-                // a tangent at infinity that is no mode
-                _ if t.is_none() => continue,
-                // a root whose configuration does not close the legs: at a multiple root
-                // (or one within rounding of another) two modes meet, a type A singularity
-                // where Newton's method stops; reported, not returned
-                _ => {
-                    degenerate += 1;
-                    continue;
-                }
-            };
-            let repeated = modes[..found].iter().any(|m| same(m, &q));
-            if repeated {
-                degenerate += 1;
-                continue;
-            }
-            if found < B {
-                modes[found] = q;
-                found += 1;
-            }
+            let closes = |q: &[f64; J]| self.closes(q, active, &inputs, p, options.closure);
+            let polish = |q: &[f64; J]| (self.polish)(active, q, p).ok().map(|s| s.joints);
+            // a tangent at infinity that is no mode is not reported
+            modes.offer(start, closes, polish, t.is_some());
         }
-        for (branch, q) in branches.iter_mut().zip(&modes[..found]) {
-            *branch = match (0..J).find(|&j| options.outside_limits(j, q[j])) {
-                Some(j) => ForwardBranch::OutOfRange {
-                    unknown: self.joints[j],
-                    value: q[j],
-                },
-                None => ForwardBranch::Solved(*q),
-            };
-        }
-        for b in branches.iter_mut().skip(found).take(degenerate) {
-            *b = ForwardBranch::Degenerate { unknown: name };
-        }
-        ForwardSolutions::from_branches(branches)
+        modes.branches(&self.joints, name, options)
     }
 
     /// The joints at the tangent `t` (`None`: at infinity, the angle `pi`).
@@ -206,6 +169,81 @@ impl<P: 'static, const J: usize, const N: usize, const I: usize> EliminatedForwa
         closure: f64,
     ) -> bool {
         q.iter().all(|x| x.is_finite()) && (self.closes)(q, active, inputs, p, closure)
+    }
+}
+
+/// The assembly modes found from candidate configurations (a root's each), at most `B`.
+pub(crate) struct Modes<const J: usize, const B: usize> {
+    modes: [[f64; J]; B],
+    found: usize,
+    degenerate: usize,
+}
+
+impl<const J: usize, const B: usize> Modes<J, B> {
+    pub(crate) fn new() -> Self {
+        Modes {
+            modes: [[0.0; J]; B],
+            found: 0,
+            degenerate: 0,
+        }
+    }
+
+    /// A candidate: kept where it closes the loops (after Newton's method where it does not
+    /// at once) and is no mode found before. One that does not close is a degenerate branch
+    /// where `reported` (at a multiple root, or one within rounding of another, two modes
+    /// meet: a type A singularity, where Newton's method stops), as is a repeated one.
+    pub(crate) fn offer(
+        &mut self,
+        start: [f64; J],
+        closes: impl Fn(&[f64; J]) -> bool,
+        polish: impl FnOnce(&[f64; J]) -> Option<[f64; J]>,
+        reported: bool,
+    ) {
+        // the root's configuration usually closes the loops already; Newton where not
+        let polished = if closes(&start) {
+            Some(start)
+        } else {
+            polish(&start)
+        };
+        let q = match polished {
+            Some(q) if closes(&q) => q,
+            _ => {
+                self.degenerate += usize::from(reported);
+                return;
+            }
+        };
+        if self.modes[..self.found].iter().any(|m| same(m, &q)) {
+            self.degenerate += 1;
+            return;
+        }
+        if self.found < B {
+            self.modes[self.found] = q;
+            self.found += 1;
+        }
+    }
+
+    /// The branches: the modes (or out of range), then the degenerate ones, the rest
+    /// infeasible (pairs of complex roots).
+    pub(crate) fn branches(
+        &self,
+        joints: &[&'static str; J],
+        name: &'static str,
+        options: &ForwardOptions<J>,
+    ) -> ForwardSolutions<J, B> {
+        let mut branches = [ForwardBranch::Infeasible { unknown: name }; B];
+        for (branch, q) in branches.iter_mut().zip(&self.modes[..self.found]) {
+            *branch = match (0..J).find(|&j| options.outside_limits(j, q[j])) {
+                Some(j) => ForwardBranch::OutOfRange {
+                    unknown: joints[j],
+                    value: q[j],
+                },
+                None => ForwardBranch::Solved(*q),
+            };
+        }
+        for b in branches.iter_mut().skip(self.found).take(self.degenerate) {
+            *b = ForwardBranch::Degenerate { unknown: name };
+        }
+        ForwardSolutions::from_branches(branches)
     }
 }
 

@@ -28,6 +28,7 @@ pub mod lanes;
 pub mod limbs;
 pub mod manipulability;
 pub mod near;
+pub mod paired;
 pub mod rigid;
 pub mod roots;
 pub mod solutions;
@@ -48,6 +49,7 @@ pub use limbs::{LimbInverse, RodLoops};
 pub use manipulability::manipulability;
 pub use nalgebra;
 pub use near::{forward_near, NearError, NearOptions, NearSolution};
+pub use paired::{PairedForward, PairedGeometry, PAIRED_DEGREE};
 pub use rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID_TOLERANCE};
 pub use roots::{real_roots, RealRoots, RootKind};
 pub use solutions::{

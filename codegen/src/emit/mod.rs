@@ -14,6 +14,7 @@ mod items;
 mod limbs;
 mod mechanism;
 mod origins;
+mod paired;
 pub mod program;
 pub mod rust;
 mod solvers;

@@ -125,6 +125,8 @@ pub fn emit_mechanism_solvers(
             e,
             &mut ops,
         )?
+    } else if let Some(legs) = m.paired.as_ref().filter(|_| m.forward.is_empty()) {
+        super::paired::paired_forward(m, legs, &mut ops)?
     } else if m.forward.is_empty() {
         TokenStream::new()
     } else {

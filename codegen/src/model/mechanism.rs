@@ -85,6 +85,10 @@ pub struct Mechanism {
     pub leg_ends: Vec<[usize; 2]>,
     /// The forward kinematics eliminated to one polynomial (`solve forward;` without steps).
     pub elimination: Option<super::elimination::Elimination>,
+    /// A platform held at three points by pairs of legs, whose forward kinematics goes
+    /// through one polynomial of degree 16 (`solve forward;` where neither steps nor the
+    /// elimination apply).
+    pub paired: Option<super::paired::PairedLegs>,
 }
 
 /// The transform of the frame after the first `k` elements of the table, in the base frame.
@@ -165,13 +169,21 @@ pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize,
                     legs: m.legs.iter().map(|l| (&l.length, &l.constraint)).collect(),
                     active: &m.active,
                 };
-                let elimination = super::elimination::eliminate(&loops).map_err(|e| {
-                    at_chain(CasError::Unsupported(format!(
-                        "no leg and no sum or difference of two leaves one unknown joint \
-                         alone in the form `a cos x + b sin x + c`, and {e}"
-                    )))
-                })?;
-                m.elimination = Some(elimination);
+                match super::elimination::eliminate(&loops) {
+                    Ok(elimination) => m.elimination = Some(elimination),
+                    Err(e) => {
+                        let end = frame_index(&decl, "end");
+                        let rows = m.chain.rows.clone();
+                        let local = |name: &str| point_in(&decl, &rows, name, end);
+                        let paired = super::paired::paired_legs(&m, local).map_err(|p| {
+                            at_chain(CasError::Unsupported(format!(
+                                "no leg and no sum or difference of two leaves one unknown \
+                                 joint alone in the form `a cos x + b sin x + c`, {e}, and {p}"
+                            )))
+                        })?;
+                        m.paired = Some(paired);
+                    }
+                }
             }
         }
     }
@@ -301,6 +313,7 @@ fn finish(
         points,
         leg_ends,
         elimination: None,
+        paired: None,
     })
 }
 

@@ -10,6 +10,7 @@ mod elimination;
 mod inverse;
 mod limbs;
 mod mechanism;
+mod paired;
 mod task;
 
 pub use arm_inverse::{
@@ -31,4 +32,5 @@ pub use mechanism::{
     derive_mechanism, derive_mechanism_spanned, frame_to_end, frame_transform, ForwardStep, Leg,
     Mechanism, Point, Singularity,
 };
+pub use paired::{paired_legs, PairedLegs, PAIRED_DEGREE};
 pub use task::{chain_task, ArmTask, TaskRotation};

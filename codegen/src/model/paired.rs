@@ -1,0 +1,114 @@
+//! The forward kinematics of a platform held at three points, each by two legs from the base
+//! (a 6-3 Gough-Stewart platform, or the octahedral 3-3): found here from the legs, solved
+//! by `dh_runtime::PairedForward` through one polynomial of degree 16.
+//!
+//! The class: a virtual chain of the platform's pose, six legs whose lengths are the actives,
+//! each from a point no joint moves to a point of the end body, and three distinct end points
+//! (by their coordinates), each joined by two legs from distinct anchors. Each point then lies
+//! on the circle where its two legs' spheres meet, and the platform's side lengths are three
+//! equations, each biquadratic in two of the circles' half-angle tangents: their two
+//! resultants give the univariate in the first, of degree `2 * 4 + 4 * 2 = 16` (the degrees
+//! in each tangent of the first resultant and of the third equation).
+
+use super::mechanism::Mechanism;
+use crate::cas::{CasError, Poly};
+
+/// The degree of the univariate: each side equation has degree 2 in each tangent, their
+/// resultant in the shared one degree 4 in each of the others, and the resultant of that with
+/// the third `4 * 2 + 2 * 4`.
+pub const PAIRED_DEGREE: usize = 2 * 2 * 2 + 2 * 2 * 2;
+
+/// A platform held at three points by pairs of legs.
+#[derive(Clone, Debug)]
+pub struct PairedLegs {
+    /// Each platform point's two legs, as indices into the actives.
+    pub pairs: [[usize; 2]; 3],
+    /// Each platform point's two base anchors in the base frame, in the order of `pairs`.
+    pub anchors: [[[Poly; 3]; 2]; 3],
+    /// Each platform point in the end frame.
+    pub platform: [[Poly; 3]; 3],
+    /// The platform points' names.
+    pub names: [String; 3],
+}
+
+fn not_paired(why: String) -> CasError {
+    CasError::Unsupported(format!(
+        "{why}, not a platform held at three points by two legs each (a 6-3 or octahedral \
+         3-3 Gough-Stewart platform)"
+    ))
+}
+
+/// The mechanism's three pairs of legs, or why it has none. `platform_local` gives an end
+/// point's coordinates in the end frame.
+pub fn paired_legs(
+    m: &Mechanism,
+    platform_local: impl Fn(&str) -> Result<[Poly; 3], CasError>,
+) -> Result<PairedLegs, CasError> {
+    let joints = &m.chain.joints;
+    let moves = |p: &[Poly; 3]| joints.iter().any(|j| p.iter().any(|c| c.involves(j)));
+    if m.legs.len() != 6 || m.active.len() != 6 || joints.len() != 6 {
+        return Err(not_paired(format!(
+            "{} legs, {} actives and {} joints, not six of each",
+            m.legs.len(),
+            m.active.len(),
+            joints.len()
+        )));
+    }
+    // each leg as (active index, anchor, platform point name, its local coordinates)
+    let mut legs = Vec::with_capacity(6);
+    for (leg, [from, to]) in m.legs.iter().zip(&m.leg_ends) {
+        let Some(active) = m.active.iter().position(|a| *a == leg.length) else {
+            return Err(not_paired(format!("leg `{}` is not an active", leg.length)));
+        };
+        let (a, b) = (&m.points[*from], &m.points[*to]);
+        let (anchor, end) = match (a.frame.as_str(), b.frame.as_str()) {
+            (_, "end") if !moves(&a.position) => (a, b),
+            ("end", _) if !moves(&b.position) => (b, a),
+            _ => {
+                return Err(not_paired(format!(
+                    "leg `{}` does not join a fixed point to a point in `end`",
+                    leg.length
+                )))
+            }
+        };
+        legs.push((
+            active,
+            anchor.position.clone(),
+            end.name.clone(),
+            platform_local(&end.name)?,
+        ));
+    }
+    // the end points by their coordinates: a vertex may be declared once per leg
+    let mut vertices: Vec<([Poly; 3], String, Vec<usize>)> = Vec::new();
+    for (k, (_, _, name, local)) in legs.iter().enumerate() {
+        match vertices.iter_mut().find(|(at, _, _)| at == local) {
+            Some((_, _, members)) => members.push(k),
+            None => vertices.push((local.clone(), name.clone(), vec![k])),
+        }
+    }
+    if vertices.len() != 3 || vertices.iter().any(|(_, _, members)| members.len() != 2) {
+        return Err(not_paired(format!(
+            "the legs meet the platform at {} points ({})",
+            vertices.len(),
+            (vertices.iter())
+                .map(|(_, n, members)| format!("`{n}` by {}", members.len()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    let pair = |k: usize| [vertices[k].2[0], vertices[k].2[1]];
+    for (k, (_, name, _)) in vertices.iter().enumerate() {
+        let [i, j] = pair(k);
+        if legs[i].1 == legs[j].1 {
+            return Err(not_paired(format!(
+                "the two legs to `{name}` start at one anchor"
+            )));
+        }
+    }
+    Ok(PairedLegs {
+        pairs: std::array::from_fn(|k| pair(k).map(|i| legs[i].0)),
+        anchors: std::array::from_fn(|k| pair(k).map(|i| legs[i].1.clone())),
+        platform: std::array::from_fn(|k| vertices[k].0.clone()),
+        names: std::array::from_fn(|k| vertices[k].1.clone()),
+    })
+}

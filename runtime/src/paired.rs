@@ -1,0 +1,405 @@
+//! The forward kinematics of a platform held at three points, each by two legs from the base
+//! (a 6-3 Gough-Stewart platform, and the octahedral 3-3 where the base anchors pair up too):
+//! every assembly mode from one polynomial of degree 16.
+//!
+//! Each platform point lies on the circle where its two legs' spheres meet,
+//! `P_k(phi_k) = c_k + r_k (cos phi_k u_k + sin phi_k w_k)`. The platform's three side
+//! lengths are three equations `E_kl(phi_k, phi_l) = |P_k - P_l|^2 - d_kl^2 = 0`, biquadratic
+//! in the half-angle tangents `t_k`, `t_l`. The resultant of `E_01` and `E_12` in `t_1` is `R(t_0, t_2)`, of
+//! degree 4 in each, and the resultant of `R` and `E_20` in `t_2` is the univariate `U(t_0)`
+//! of degree `2 * 4 + 4 * 2 = 16`: each real root is a mode, with `t_2` the common root of `R`
+//! and `E_20`, and `t_1` that of `E_01` and `E_12`. The points give the platform's pose, the
+//! pose the chain's joints (its inverse), and Newton's method on the legs polishes them.
+//!
+//! The resultants are taken in closed form over polynomial coefficients, with no division:
+//! two quadratics' by their Bezout matrix, a quartic's and a quadratic's by the power sums of
+//! the quadratic's roots, homogenised by its leading coefficient.
+
+use crate::eliminated::{ClosesFn, Modes, PolishFn};
+use crate::forward::{ForwardBranch, ForwardOptions, ForwardSolutions};
+use crate::roots::real_roots;
+use nalgebra::{Matrix3, Matrix4, Vector3};
+
+/// The degree of the univariate: the most assembly modes.
+pub const PAIRED_DEGREE: usize = 16;
+
+/// The geometry of a platform held at three points: for each point its two base anchors
+/// (base frame) and its position in the end frame.
+pub type PairedGeometry = ([[[f64; 3]; 2]; 3], [[f64; 3]; 3]);
+
+/// A platform on three pairs of legs as data: what the generated code hands the driver. `J`
+/// joints, six actives (the legs' lengths).
+pub struct PairedForward<P: 'static, const J: usize> {
+    /// The chain's joint names.
+    pub joints: [&'static str; J],
+    /// For each platform point, the actives (indices) of its two legs, in the order of the
+    /// anchors `geometry` gives.
+    pub pairs: [[usize; 2]; 3],
+    /// The anchors and the platform's points.
+    pub geometry: fn(&P) -> PairedGeometry,
+    /// The chain's joints at a pose (its inverse, any one solution), `None` where it has none.
+    pub joints_at: fn(&Matrix4<f64>, &P) -> Option<[f64; J]>,
+    /// Newton's method from a configuration to the actives (the generated `forward_near`).
+    pub polish: PolishFn<P, J>,
+    /// Whether a configuration closes the legs for the actives.
+    pub closes: ClosesFn<P, J, J>,
+}
+
+/// A platform point's circle: centre, radius and two unit vectors spanning its plane.
+#[derive(Clone, Copy)]
+struct Circle {
+    centre: Vector3<f64>,
+    radius: f64,
+    u: Vector3<f64>,
+    w: Vector3<f64>,
+}
+
+impl Circle {
+    /// Where the spheres about `a` and `b` of radii `la` and `lb` meet, `None` where they do
+    /// not (or the anchors coincide).
+    fn of(a: Vector3<f64>, b: Vector3<f64>, la: f64, lb: f64) -> Option<Circle> {
+        let n = b - a;
+        let d = n.norm();
+        if d.is_nan() || d == 0.0 {
+            return None;
+        }
+        let e = n / d;
+        let x = (la * la - lb * lb + d * d) / (2.0 * d);
+        let r2 = la * la - x * x;
+        if r2.is_nan() || r2 < 0.0 {
+            return None;
+        }
+        // the axis least along `e` gives the plane's first direction
+        let k = (0..3)
+            .min_by(|&i, &j| e[i].abs().total_cmp(&e[j].abs()))
+            .unwrap_or(0);
+        let u = e.cross(&Vector3::ith(k, 1.0)).normalize();
+        Some(Circle {
+            centre: a + x * e,
+            radius: r2.sqrt(),
+            u,
+            w: e.cross(&u),
+        })
+    }
+
+    /// The point at angle `phi`.
+    fn at(&self, phi: f64) -> Vector3<f64> {
+        let (s, c) = phi.sin_cos();
+        self.centre + self.radius * (c * self.u + s * self.w)
+    }
+}
+
+/// `E_kl` with the half-angle tangents: `m[a][b]` multiplies `t_k^a t_l^b`, the equation
+/// times `(1 + t_k^2)(1 + t_l^2)`.
+fn side_equation(k: &Circle, l: &Circle, side: f64) -> [[f64; 3]; 3] {
+    let delta = k.centre - l.centre;
+    let (rk, rl) = (k.radius, l.radius);
+    let constant = delta.norm_squared() + rk * rk + rl * rl - side * side;
+    // the coefficients of 1, cos, sin in `phi_k` (rows) and `phi_l` (columns)
+    let f = [
+        [
+            constant,
+            -2.0 * rl * delta.dot(&l.u),
+            -2.0 * rl * delta.dot(&l.w),
+        ],
+        [
+            2.0 * rk * delta.dot(&k.u),
+            -2.0 * rk * rl * k.u.dot(&l.u),
+            -2.0 * rk * rl * k.u.dot(&l.w),
+        ],
+        [
+            2.0 * rk * delta.dot(&k.w),
+            -2.0 * rk * rl * k.w.dot(&l.u),
+            -2.0 * rk * rl * k.w.dot(&l.w),
+        ],
+    ];
+    // 1, cos and sin times `1 + t^2`, by powers of `t`
+    const HALF: [[f64; 3]; 3] = [[1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 2.0, 0.0]];
+    let mut m = [[0.0; 3]; 3];
+    for (i, row) in f.iter().enumerate() {
+        for (j, v) in row.iter().enumerate() {
+            for a in 0..3 {
+                for b in 0..3 {
+                    m[a][b] += v * HALF[i][a] * HALF[j][b];
+                }
+            }
+        }
+    }
+    m
+}
+
+/// The product of two polynomials (ascending coefficients) into `out`, which is cleared.
+fn mul(a: &[f64], b: &[f64], out: &mut [f64]) {
+    out.fill(0.0);
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            if let Some(o) = out.get_mut(i + j) {
+                *o += x * y;
+            }
+        }
+    }
+}
+
+/// A bivariate polynomial in `(x, y)`, `c[i][j]` multiplying `x^i y^j`, degree 4 in each.
+type Bi = [[f64; 5]; 5];
+
+/// `a(x) b(y)` for quadratics.
+fn outer(a: &[f64; 3], b: &[f64; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i] * b[j]))
+}
+
+/// `p q` for bivariate quadratics (degree 2 in each variable), degree 4 in each.
+fn bi_mul(p: &[[f64; 3]; 3], q: &[[f64; 3]; 3]) -> Bi {
+    let mut out = [[0.0; 5]; 5];
+    for (i1, row1) in p.iter().enumerate() {
+        for (j1, x) in row1.iter().enumerate() {
+            for (i2, row2) in q.iter().enumerate() {
+                for (j2, y) in row2.iter().enumerate() {
+                    out[i1 + i2][j1 + j2] += x * y;
+                }
+            }
+        }
+    }
+    out
+}
+
+fn sub(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] - b[i][j]))
+}
+
+/// The resultant in `y` of `f = sum_b a_b(x) y^b` and `g = sum_b b_b(z) y^b` (quadratics in
+/// `y` whose coefficients are quadratics in `x` and in `z`): `(a2 b0 - a0 b2)^2 - (a2 b1 -
+/// a1 b2)(a1 b0 - a0 b1)`, the determinant of their Bezout matrix, in `(x, z)`.
+fn quadratic_resultant(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> Bi {
+    let p = |i: usize, j: usize| outer(&a[i], &b[j]);
+    let d20 = sub(&p(2, 0), &p(0, 2));
+    let d21 = sub(&p(2, 1), &p(1, 2));
+    let d10 = sub(&p(1, 0), &p(0, 1));
+    let (s, t) = (bi_mul(&d20, &d20), bi_mul(&d21, &d10));
+    std::array::from_fn(|i| std::array::from_fn(|j| s[i][j] - t[i][j]))
+}
+
+/// The resultant in `y` of `r = sum_m r_m(x) y^m` (degree 4 in `y`) and `c = sum_a c_a(x) y^a`
+/// (degree 2): with `tau_1, tau_2` the roots of `c`, `c_2^4 r(tau_1) r(tau_2) = sum_m r_m^2
+/// c_0^m c_2^(4-m) + sum_(m<n) r_m r_n c_0^m c_2^(4-n) P_(n-m)`, where `P_k = c_2^k (tau_1^k
+/// + tau_2^k)` follows `P_0 = 2`, `P_1 = -c_1`, `P_k = -c_1 P_(k-1) - c_0 c_2 P_(k-2)`.
+fn quartic_quadratic_resultant(r: &[[f64; 5]; 5], c: &[[f64; 3]; 3]) -> [f64; 17] {
+    const N: usize = 17;
+    let poly = |s: &[f64]| -> [f64; N] {
+        let mut out = [0.0; N];
+        out[..s.len()].copy_from_slice(s);
+        out
+    };
+    let times = |a: &[f64; N], b: &[f64; N]| -> [f64; N] {
+        let mut out = [0.0; N];
+        mul(a, b, &mut out);
+        out
+    };
+    let (c0, c1, c2) = (poly(&c[0]), poly(&c[1]), poly(&c[2]));
+    let one = poly(&[1.0]);
+    let mut c0_pow = [one; 5];
+    let mut c2_pow = [one; 5];
+    for k in 1..5 {
+        c0_pow[k] = times(&c0_pow[k - 1], &c0);
+        c2_pow[k] = times(&c2_pow[k - 1], &c2);
+    }
+    let c0c2 = times(&c0, &c2);
+    let mut power_sums = [poly(&[2.0]), c1.map(|x| -x), one, one, one];
+    for k in 2..5 {
+        let (a, b) = (
+            times(&c1, &power_sums[k - 1]),
+            times(&c0c2, &power_sums[k - 2]),
+        );
+        power_sums[k] = std::array::from_fn(|i| -a[i] - b[i]);
+    }
+    let rows: [[f64; N]; 5] = std::array::from_fn(|m| poly(&r[m]));
+    let mut out = [0.0; N];
+    for m in 0..5 {
+        for n in m..5 {
+            // r_m r_n c0^m c2^(4-n), times P_(n-m) off the diagonal
+            let mut term = times(
+                &times(&rows[m], &rows[n]),
+                &times(&c0_pow[m], &c2_pow[4 - n]),
+            );
+            if n > m {
+                term = times(&term, &power_sums[n - m]);
+            }
+            for (o, t) in out.iter_mut().zip(term) {
+                *o += t;
+            }
+        }
+    }
+    out
+}
+
+/// The coefficients of `m` (`m[a][b]` on `x^a y^b`) as a quadratic in `y`, each a quadratic
+/// in `x`: `out[b][a]`.
+fn in_second(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|b| std::array::from_fn(|a| m[a][b]))
+}
+
+/// The value of a polynomial at `x` (Horner).
+fn eval(c: &[f64], x: f64) -> f64 {
+    c.iter().rev().fold(0.0, |v, k| v * x + k)
+}
+
+/// The two roots of `c[0] + c[1] t + c[2] t^2` as angles `2 atan t` (a vanishing leading
+/// coefficient puts one at `pi`); a negative discriminant is taken as zero, its double root
+/// the nearest real one.
+fn quadratic_angles(c: [f64; 3]) -> [f64; 2] {
+    let disc = (c[1] * c[1] - 4.0 * c[2] * c[0]).max(0.0);
+    let q = -0.5 * (c[1] + c[1].signum() * disc.sqrt());
+    [q / c[2], c[0] / q].map(|t| 2.0 * t.atan())
+}
+
+/// Of two angles, the one where `residual` is the smaller.
+fn better(angles: [f64; 2], residual: impl Fn(f64) -> f64) -> f64 {
+    let [a, b] = angles;
+    match residual(a).abs() <= residual(b).abs() || residual(b).is_nan() {
+        true => a,
+        false => b,
+    }
+}
+
+/// The orthonormal frame of a triangle: `x` along its first side, `z` its normal.
+fn triangle_frame(p: &[Vector3<f64>; 3]) -> Matrix3<f64> {
+    let x = (p[1] - p[0]).normalize();
+    let z = x.cross(&(p[2] - p[0])).normalize();
+    Matrix3::from_columns(&[x, z.cross(&x), z])
+}
+
+impl<P: 'static, const J: usize> PairedForward<P, J> {
+    /// Every assembly mode for the legs' lengths `active`: the solved branches, then one per
+    /// missing mode (degenerate where two meet, infeasible where a pair of roots is complex).
+    pub fn solve(
+        &self,
+        active: &[f64; J],
+        p: &P,
+        options: &ForwardOptions<J>,
+    ) -> ForwardSolutions<J, PAIRED_DEGREE> {
+        let name = self.joints.first().copied().unwrap_or("");
+        let infeasible =
+            || ForwardSolutions::from_branches([ForwardBranch::Infeasible { unknown: name }; 16]);
+        if active.iter().any(|a| !a.is_finite()) {
+            let branch = ForwardBranch::NotFinite { unknown: name };
+            return ForwardSolutions::from_branches([branch; PAIRED_DEGREE]);
+        }
+        let (anchors, platform) = (self.geometry)(p);
+        let length = |i: usize| active.get(i).copied().unwrap_or(f64::NAN);
+        let mut circles = [None; 3];
+        for (k, circle) in circles.iter_mut().enumerate() {
+            let [i, j] = self.pairs[k];
+            let [a, b] = anchors[k].map(Vector3::from);
+            if length(i) < 0.0 || length(j) < 0.0 {
+                return infeasible();
+            }
+            *circle = Circle::of(a, b, length(i), length(j));
+        }
+        let [Some(c0), Some(c1), Some(c2)] = circles else {
+            return infeasible();
+        };
+        let circles = [c0, c1, c2];
+        let b = platform.map(Vector3::from);
+        let side = |k: usize, l: usize| (b[k] - b[l]).norm();
+        let e01 = side_equation(&c0, &c1, side(0, 1));
+        let e12 = side_equation(&c1, &c2, side(1, 2));
+        let e20 = side_equation(&c2, &c0, side(2, 0));
+        // in t1: E01's coefficients are in t0, E12's in t2
+        let r = quadratic_resultant(&in_second(&e01), &e12);
+        // R(t0, t2) by powers of t2, and E20 in t2 with coefficients in t0
+        let r_in_t2: [[f64; 5]; 5] = std::array::from_fn(|m| std::array::from_fn(|i| r[i][m]));
+        let u = quartic_quadratic_resultant(&r_in_t2, &e20);
+        if u.iter().any(|x| !x.is_finite()) {
+            let branch = ForwardBranch::NotFinite { unknown: name };
+            return ForwardSolutions::from_branches([branch; PAIRED_DEGREE]);
+        }
+        let frame_b = triangle_frame(&b);
+        let mut modes = Modes::<J, PAIRED_DEGREE>::new();
+        for (t0, _) in real_roots(&u).iter() {
+            let phi0 = 2.0 * t0.atan();
+            // t2: the root of E20(t2, t0) where R(t0, t2) vanishes
+            let in_t2 = |row: &[f64; 3]| eval(row, t0);
+            let e20_t2 = [in_t2(&e20[0]), in_t2(&e20[1]), in_t2(&e20[2])];
+            let r_t2: [f64; 5] = std::array::from_fn(|m| eval(&r_in_t2[m], t0));
+            let phi2 = better(quadratic_angles(e20_t2), |phi| {
+                eval(&r_t2, (phi / 2.0).tan())
+            });
+            let t2 = (phi2 / 2.0).tan();
+            // t1: the root of E01(t0, t1) where E12(t1, t2) vanishes
+            let e01_t1: [f64; 3] = std::array::from_fn(|j| eval(&in_second(&e01)[j], t0));
+            let e12_t1: [f64; 3] = std::array::from_fn(|i| eval(&e12[i], t2));
+            let phi1 = better(quadratic_angles(e01_t1), |phi| {
+                eval(&e12_t1, (phi / 2.0).tan())
+            });
+            let points = [
+                circles[0].at(phi0),
+                circles[1].at(phi1),
+                circles[2].at(phi2),
+            ];
+            let rotation = triangle_frame(&points) * frame_b.transpose();
+            let position = points[0] - rotation * b[0];
+            let mut pose = Matrix4::identity();
+            pose.fixed_view_mut::<3, 3>(0, 0).copy_from(&rotation);
+            pose.fixed_view_mut::<3, 1>(0, 3).copy_from(&position);
+            let Some(start) = (self.joints_at)(&pose, p) else {
+                continue;
+            };
+            let closes = |q: &[f64; J]| {
+                q.iter().all(|x| x.is_finite())
+                    && (self.closes)(q, active, active, p, options.closure)
+            };
+            let polish = |q: &[f64; J]| (self.polish)(active, q, p).ok().map(|s| s.joints);
+            modes.offer(start, closes, polish, true);
+        }
+        modes.branches(&self.joints, name, options)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A polynomial constant in the coefficients' variable.
+    fn constant<const M: usize, const K: usize>(c: [f64; M]) -> [[f64; K]; M] {
+        c.map(|x| std::array::from_fn(|i| if i == 0 { x } else { 0.0 }))
+    }
+
+    #[test]
+    fn the_resultants_are_the_products_over_the_roots() {
+        // f = 2 (y - 1)(y + 3), g = -1 (y - 0.5)(y - 2): a2^2 b2^2 prod(alpha - beta)
+        let f = constant([-6.0, 4.0, 2.0]);
+        let g = constant([-1.0, 2.5, -1.0]);
+        let want = 4.0 * ((1.0 - 0.5) * (1.0 - 2.0) * (-3.0 - 0.5) * (-3.0 - 2.0));
+        let r = quadratic_resultant(&f, &g);
+        assert!((r[0][0] - want).abs() < 1e-12, "{} {want}", r[0][0]);
+        assert!(r.iter().flatten().skip(1).all(|x| *x == 0.0));
+        // r = (y - 2)(y + 1)(y^2 + 1), c = 3 (y - 1)(y + 4): c2^4 r(1) r(-4)
+        let quartic = constant([-2.0, -1.0, -1.0, -1.0, 1.0]);
+        let quadratic = constant([-12.0, 9.0, 3.0]);
+        let at = |y: f64| (y - 2.0) * (y + 1.0) * (y * y + 1.0);
+        let want = 81.0 * at(1.0) * at(-4.0);
+        let u = quartic_quadratic_resultant(&quartic, &quadratic);
+        assert!((u[0] - want).abs() < 1e-9 * want.abs(), "{} {want}", u[0]);
+        assert!(u[1..].iter().all(|x| *x == 0.0));
+    }
+
+    #[test]
+    fn shared_roots_in_the_coefficients_variables_make_the_resultants_vanish() {
+        // f = (y - 0.5)(y + x), g = (y - 0.5)(2 y + z): a root shared at every (x, z)
+        let a = [[0.0, -0.5, 0.0], [-0.5, 1.0, 0.0], [1.0, 0.0, 0.0]];
+        let b = [[0.0, -0.5, 0.0], [-1.0, 1.0, 0.0], [2.0, 0.0, 0.0]];
+        let r = quadratic_resultant(&a, &b);
+        assert!(r.iter().flatten().all(|x| x.abs() < 1e-15), "{r:?}");
+        // r = (y - 2)(1 + x y^2), c = (y - 2)(y + 3)
+        let quartic = [
+            [-2.0, 0.0, 0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, -2.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0; 5],
+        ];
+        let quadratic = constant([-6.0, 1.0, 1.0]);
+        let u = quartic_quadratic_resultant(&quartic, &quadratic);
+        assert!(u.iter().all(|c| c.abs() < 1e-12), "{u:?}");
+    }
+}
