@@ -56,8 +56,15 @@ struct Circle {
 
 impl Circle {
     /// Where the spheres about `a` and `b` of radii `la` and `lb` meet, `None` where they do
-    /// not (or the anchors coincide).
-    fn of(a: Vector3<f64>, b: Vector3<f64>, la: f64, lb: f64) -> Option<Circle> {
+    /// not (or the anchors coincide). With `normal`, the normal of a plane holding both
+    /// anchors, `w` is that normal: the mirror image through the plane is then the angle's
+    /// negative.
+    fn of(
+        a: Vector3<f64>,
+        b: Vector3<f64>,
+        (la, lb): (f64, f64),
+        normal: Option<Vector3<f64>>,
+    ) -> Option<Circle> {
         let n = b - a;
         let d = n.norm();
         if d.is_nan() || d == 0.0 {
@@ -73,7 +80,7 @@ impl Circle {
         let k = (0..3)
             .min_by(|&i, &j| e[i].abs().total_cmp(&e[j].abs()))
             .unwrap_or(0);
-        let u = e.cross(&Vector3::ith(k, 1.0)).normalize();
+        let u = e.cross(&normal.unwrap_or(Vector3::ith(k, 1.0))).normalize();
         Some(Circle {
             centre: a + x * e,
             radius: r2.sqrt(),
@@ -128,14 +135,13 @@ fn side_equation(k: &Circle, l: &Circle, side: f64) -> [[f64; 3]; 3] {
     m
 }
 
-/// The product of two polynomials (ascending coefficients) into `out`, which is cleared.
+/// The product of two polynomials (ascending coefficients) into `out`, which is cleared;
+/// terms past its length are dropped.
 fn mul(a: &[f64], b: &[f64], out: &mut [f64]) {
     out.fill(0.0);
     for (i, x) in a.iter().enumerate() {
-        for (j, y) in b.iter().enumerate() {
-            if let Some(o) = out.get_mut(i + j) {
-                *o += x * y;
-            }
+        for (o, y) in out.iter_mut().skip(i).zip(b) {
+            *o += x * y;
         }
     }
 }
@@ -184,16 +190,18 @@ fn quadratic_resultant(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> Bi {
 /// c_0^m c_2^(4-m) + sum_(m<n) r_m r_n c_0^m c_2^(4-n) P_(n-m)`, where `P_k = c_2^k (tau_1^k
 /// + tau_2^k)` follows `P_0 = 2`, `P_1 = -c_1`, `P_k = -c_1 P_(k-1) - c_0 c_2 P_(k-2)`.
 fn quartic_quadratic_resultant(r: &[[f64; 5]; 5], c: &[[f64; 3]; 3]) -> [f64; 17] {
-    const N: usize = 17;
-    let poly = |s: &[f64]| -> [f64; N] {
-        let mut out = [0.0; N];
+    // polynomials in x as (coefficients, length): the products run over the lengths only
+    type P = ([f64; 17], usize);
+    let poly = |s: &[f64]| -> P {
+        let mut out = [0.0; 17];
         out[..s.len()].copy_from_slice(s);
-        out
+        (out, s.len())
     };
-    let times = |a: &[f64; N], b: &[f64; N]| -> [f64; N] {
-        let mut out = [0.0; N];
-        mul(a, b, &mut out);
-        out
+    let times = |(a, la): &P, (b, lb): &P| -> P {
+        let n = (la + lb - 1).min(17);
+        let mut out = [0.0; 17];
+        mul(&a[..*la], &b[..*lb], &mut out[..n]);
+        (out, n)
     };
     let (c0, c1, c2) = (poly(&c[0]), poly(&c[1]), poly(&c[2]));
     let one = poly(&[1.0]);
@@ -204,16 +212,16 @@ fn quartic_quadratic_resultant(r: &[[f64; 5]; 5], c: &[[f64; 3]; 3]) -> [f64; 17
         c2_pow[k] = times(&c2_pow[k - 1], &c2);
     }
     let c0c2 = times(&c0, &c2);
-    let mut power_sums = [poly(&[2.0]), c1.map(|x| -x), one, one, one];
+    let mut power_sums = [poly(&[2.0]), (c1.0.map(|x| -x), c1.1), one, one, one];
     for k in 2..5 {
         let (a, b) = (
             times(&c1, &power_sums[k - 1]),
             times(&c0c2, &power_sums[k - 2]),
         );
-        power_sums[k] = std::array::from_fn(|i| -a[i] - b[i]);
+        power_sums[k] = (std::array::from_fn(|i| -a.0[i] - b.0[i]), a.1.max(b.1));
     }
-    let rows: [[f64; N]; 5] = std::array::from_fn(|m| poly(&r[m]));
-    let mut out = [0.0; N];
+    let rows: [P; 5] = std::array::from_fn(|m| poly(&r[m]));
+    let mut out = [0.0; 17];
     for m in 0..5 {
         for n in m..5 {
             // r_m r_n c0^m c2^(4-n), times P_(n-m) off the diagonal
@@ -224,7 +232,7 @@ fn quartic_quadratic_resultant(r: &[[f64; 5]; 5], c: &[[f64; 3]; 3]) -> [f64; 17
             if n > m {
                 term = times(&term, &power_sums[n - m]);
             }
-            for (o, t) in out.iter_mut().zip(term) {
+            for (o, t) in out.iter_mut().zip(&term.0[..term.1]) {
                 *o += t;
             }
         }
@@ -261,6 +269,61 @@ fn better(angles: [f64; 2], residual: impl Fn(f64) -> f64) -> f64 {
     }
 }
 
+/// The unit normal of the plane holding every anchor (to rounding), if one does: a plane
+/// base, whose mirror image of each mode is a mode.
+fn anchors_plane(anchors: &[[[f64; 3]; 2]; 3]) -> Option<Vector3<f64>> {
+    let points: Vec<Vector3<f64>> = anchors
+        .iter()
+        .flatten()
+        .map(|a| Vector3::from(*a))
+        .collect();
+    let scale = points
+        .iter()
+        .fold(0.0f64, |m, p| m.max((p - points[0]).norm()));
+    // the widest triangle with the first anchor gives the normal
+    let normal = (1..6)
+        .flat_map(|i| (i + 1..6).map(move |j| (i, j)))
+        .map(|(i, j)| (points[i] - points[0]).cross(&(points[j] - points[0])))
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()))?;
+    if !(normal.norm() > 1e-6 * scale * scale) {
+        return None;
+    }
+    let normal = normal.normalize();
+    let flat = points
+        .iter()
+        .all(|p| normal.dot(&(p - points[0])).abs() <= 1e-12 * scale);
+    flat.then_some(normal)
+}
+
+/// The univariate's real roots in increasing order, at most 16, and their number. On a plane
+/// base the univariate is even (a mode's mirror image negates every tangent): its roots are
+/// `±sqrt(s)` for the non-negative roots `s` of the polynomial of degree 8 in `t^2`.
+fn tangents(u: &[f64; 17], even: bool) -> ([f64; 16], usize) {
+    let mut out = [0.0; 16];
+    let mut count = 0;
+    if even {
+        let half: [f64; 9] = std::array::from_fn(|i| u[2 * i]);
+        let squares = real_roots(&half);
+        for (s, _) in squares.iter().filter(|(s, _)| *s >= 0.0) {
+            let t = s.sqrt();
+            if t > 0.0 && count < 16 {
+                out[count] = -t;
+                count += 1;
+            }
+            if count < 16 {
+                out[count] = t;
+                count += 1;
+            }
+        }
+    } else {
+        for (t, _) in real_roots(u).iter().take(16) {
+            out[count] = t;
+            count += 1;
+        }
+    }
+    (out, count)
+}
+
 /// The orthonormal frame of a triangle: `x` along its first side, `z` its normal.
 fn triangle_frame(p: &[Vector3<f64>; 3]) -> Matrix3<f64> {
     let x = (p[1] - p[0]).normalize();
@@ -286,6 +349,7 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
         }
         let (anchors, platform) = (self.geometry)(p);
         let length = |i: usize| active.get(i).copied().unwrap_or(f64::NAN);
+        let normal = anchors_plane(&anchors);
         let mut circles = [None; 3];
         for (k, circle) in circles.iter_mut().enumerate() {
             let [i, j] = self.pairs[k];
@@ -293,7 +357,7 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
             if length(i) < 0.0 || length(j) < 0.0 {
                 return infeasible();
             }
-            *circle = Circle::of(a, b, length(i), length(j));
+            *circle = Circle::of(a, b, (length(i), length(j)), normal);
         }
         let [Some(c0), Some(c1), Some(c2)] = circles else {
             return infeasible();
@@ -315,7 +379,8 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
         }
         let frame_b = triangle_frame(&b);
         let mut modes = Modes::<J, PAIRED_DEGREE>::new();
-        for (t0, _) in real_roots(&u).iter() {
+        let (roots, count) = tangents(&u, normal.is_some());
+        for &t0 in &roots[..count] {
             let phi0 = 2.0 * t0.atan();
             // t2: the root of E20(t2, t0) where R(t0, t2) vanishes
             let in_t2 = |row: &[f64; 3]| eval(row, t0);

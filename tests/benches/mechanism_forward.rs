@@ -1,8 +1,9 @@
 //! Every assembly mode of a mechanism whose forward kinematics was eliminated to one
-//! polynomial (the planar 3-RPR, degree 6), beside one Newton solve of the same mechanism
-//! from a nearby start, and the derivation of the elimination.
+//! polynomial (the planar 3-RPR, degree 6; the octahedral 3-3 platform, degree 16), beside
+//! one Newton solve of the same mechanism from a nearby start, and the derivations.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use generated::octahedral::{Octahedral, OctahedralParams};
 use generated::planar_3rpr::{Planar3Rpr, Planar3RprParams};
 use tests::bench::keep;
 use tests::round_trip::Rng;
@@ -54,11 +55,46 @@ fn bench(c: &mut Criterion) {
             keep(Planar3Rpr::forward_near(black_box(active), &guess, &p))
         })
     });
+    let p = OctahedralParams::default();
+    let platform: Vec<([f64; 6], [f64; 6])> = (0..POSES)
+        .map(|_| {
+            let q = [
+                rng.range(-0.2, 0.2),
+                rng.range(-0.2, 0.2),
+                rng.range(0.6, 1.0),
+                rng.range(-0.4, 0.4),
+                rng.range(-0.4, 0.4),
+                rng.range(-0.4, 0.4),
+            ];
+            (Octahedral::actives(&q, &p), q)
+        })
+        .collect();
+    g.bench_function("octahedral 3-3, degree 16, every mode", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSES;
+            keep(Octahedral::forward(black_box(&platform[k].0), &p))
+        })
+    });
+    g.bench_function(
+        "octahedral 3-3, Newton from a start 0.05 off, one mode",
+        |b| {
+            b.iter(|| {
+                k = (k + 1) % POSES;
+                let (active, q) = &platform[k];
+                let guess = q.map(|x| x + 0.05);
+                keep(Octahedral::forward_near(black_box(active), &guess, &p))
+            })
+        },
+    );
     g.finish();
     let mut g = c.benchmark_group("mechanism derivation");
     g.sample_size(20);
     let model = include_str!("../../generated/models/planar_3rpr.dh");
     g.bench_function("3-RPR: expand the declaration", |b| {
+        b.iter(|| keep(codegen::expand_declaration(black_box(model)).unwrap()))
+    });
+    let model = include_str!("../../generated/models/octahedral.dh");
+    g.bench_function("octahedral 3-3: expand the declaration", |b| {
         b.iter(|| keep(codegen::expand_declaration(black_box(model)).unwrap()))
     });
     g.finish();
