@@ -285,7 +285,8 @@ fn anchors_plane(anchors: &[[[f64; 3]; 2]; 3]) -> Option<Vector3<f64>> {
         .flat_map(|i| (i + 1..6).map(move |j| (i, j)))
         .map(|(i, j)| (points[i] - points[0]).cross(&(points[j] - points[0])))
         .max_by(|a, b| a.norm().total_cmp(&b.norm()))?;
-    if !(normal.norm() > 1e-6 * scale * scale) {
+    // a NaN anchor or three in a line: no plane
+    if normal.norm().is_nan() || normal.norm() <= 1e-6 * scale * scale {
         return None;
     }
     let normal = normal.normalize();
