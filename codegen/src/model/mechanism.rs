@@ -175,7 +175,16 @@ pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize,
                         let end = frame_index(&decl, "end");
                         let rows = m.chain.rows.clone();
                         let local = |name: &str| point_in(&decl, &rows, name, end);
-                        let paired = super::paired::paired_legs(&m, local).map_err(|p| {
+                        let end_of = |k: usize| {
+                            let p = &m.points[k];
+                            (p.name.as_str(), p.frame.as_str(), &p.position)
+                        };
+                        let legs: Vec<_> = (m.legs.iter().zip(&m.leg_ends))
+                            .map(|(l, [from, to])| (&l.length, [end_of(*from), end_of(*to)]))
+                            .collect();
+                        let sets = (&m.chain.joints[..], &m.active[..]);
+                        let paired = super::paired::paired_legs(sets, &legs, local);
+                        let paired = paired.map_err(|p| {
                             at_chain(CasError::Unsupported(format!(
                                 "no leg and no sum or difference of two leaves one unknown \
                                  joint alone in the form `a cos x + b sin x + c`, {e}, and {p}"

@@ -10,8 +10,7 @@
 //! resultants give the univariate in the first, of degree `2 * 4 + 4 * 2 = 16` (the degrees
 //! in each tangent of the first resultant and of the third equation).
 
-use super::mechanism::Mechanism;
-use crate::cas::{CasError, Poly};
+use crate::cas::{CasError, Poly, Symbol};
 
 /// The degree of the univariate: each side equation has degree 2 in each tangent, their
 /// resultant in the shared one degree 4 in each of the others, and the resultant of that with
@@ -38,46 +37,46 @@ fn not_paired(why: String) -> CasError {
     ))
 }
 
-/// The mechanism's three pairs of legs, or why it has none. `platform_local` gives an end
-/// point's coordinates in the end frame.
+/// A point a leg joins: its name, the frame it is declared in and its position in the base
+/// frame.
+pub type LegEnd<'a> = (&'a str, &'a str, &'a [Poly; 3]);
+
+/// The three pairs of legs of a mechanism with the chain `joints`, the actives `active` and
+/// the legs `legs` (each its length and the two points it joins), or why it has none.
+/// `platform_local` gives an end point's coordinates in the end frame.
 pub fn paired_legs(
-    m: &Mechanism,
+    (joints, active): (&[Symbol], &[Symbol]),
+    legs: &[(&Symbol, [LegEnd; 2])],
     platform_local: impl Fn(&str) -> Result<[Poly; 3], CasError>,
 ) -> Result<PairedLegs, CasError> {
-    let joints = &m.chain.joints;
     let moves = |p: &[Poly; 3]| joints.iter().any(|j| p.iter().any(|c| c.involves(j)));
-    if m.legs.len() != 6 || m.active.len() != 6 || joints.len() != 6 {
+    if legs.len() != 6 || active.len() != 6 || joints.len() != 6 {
         return Err(not_paired(format!(
             "{} legs, {} actives and {} joints, not six of each",
-            m.legs.len(),
-            m.active.len(),
+            legs.len(),
+            active.len(),
             joints.len()
         )));
     }
     // each leg as (active index, anchor, platform point name, its local coordinates)
-    let mut legs = Vec::with_capacity(6);
-    for (leg, [from, to]) in m.legs.iter().zip(&m.leg_ends) {
-        let Some(active) = m.active.iter().position(|a| *a == leg.length) else {
-            return Err(not_paired(format!("leg `{}` is not an active", leg.length)));
+    let mut found = Vec::with_capacity(6);
+    for (length, [a, b]) in legs {
+        let Some(index) = active.iter().position(|x| x == *length) else {
+            return Err(not_paired(format!("leg `{length}` is not an active")));
         };
-        let (a, b) = (&m.points[*from], &m.points[*to]);
-        let (anchor, end) = match (a.frame.as_str(), b.frame.as_str()) {
-            (_, "end") if !moves(&a.position) => (a, b),
-            ("end", _) if !moves(&b.position) => (b, a),
+        let (anchor, end) = match (a.1, b.1) {
+            (_, "end") if !moves(a.2) => (a, b),
+            ("end", _) if !moves(b.2) => (b, a),
             _ => {
                 return Err(not_paired(format!(
-                    "leg `{}` does not join a fixed point to a point in `end`",
-                    leg.length
+                    "leg `{length}` does not join a fixed point to a point in `end`"
                 )))
             }
         };
-        legs.push((
-            active,
-            anchor.position.clone(),
-            end.name.clone(),
-            platform_local(&end.name)?,
-        ));
+        let local = platform_local(end.0)?;
+        found.push((index, anchor.2.clone(), end.0.to_string(), local));
     }
+    let legs = found;
     // the end points by their coordinates: a vertex may be declared once per leg
     let mut vertices: Vec<([Poly; 3], String, Vec<usize>)> = Vec::new();
     for (k, (_, _, name, local)) in legs.iter().enumerate() {
