@@ -257,3 +257,29 @@ fn platforms_outside_the_class_get_the_reason() {
         e.message
     );
 }
+
+#[test]
+fn lengths_no_platform_takes_are_typed_branches() {
+    let p = OctahedralParams::default();
+    let legs = Octahedral::actives(&[0.0, 0.0, 0.8, 0.1, 0.0, 0.0], &p);
+    let mut bad = legs;
+    bad[2] = f64::NAN;
+    assert!(Octahedral::forward(&bad, &p)
+        .iter()
+        .all(|b| matches!(b, ForwardBranch::NotFinite { .. })));
+    // a negative length, two spheres that do not meet, lengths too large to square
+    for (k, v) in [(0, -0.5), (1, 10.0), (3, 1e200)] {
+        let mut far = legs;
+        far[k] = v;
+        let s = Octahedral::forward(&far, &p);
+        assert!(
+            s.iter()
+                .all(|b| matches!(b, ForwardBranch::Infeasible { .. })),
+            "{k} {v}: {:?}",
+            s.iter().next()
+        );
+    }
+    // all legs at a tenth: the platform's sides do not fit between the circles
+    let short = legs.map(|l| l * 0.1);
+    assert!(Octahedral::forward(&short, &p).solutions().next().is_none());
+}
