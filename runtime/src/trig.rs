@@ -529,15 +529,19 @@ mod tests {
         assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
     }
 
-    #[test]
-    fn atan2_lanes_is_atan2_to_the_bit() {
-        let mut state = 0x0fed_cba9_8765_4321u64;
-        let mut next = || {
+    /// Uniform numbers in `[-1, 1)` from a seed (xorshift).
+    fn uniform(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
             (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        }
+    }
+
+    #[test]
+    fn atan2_lanes_is_atan2_to_the_bit() {
+        let mut next = uniform(0x0fed_cba9_8765_4321u64);
         let special = [
             0.0,
             -0.0,
@@ -582,13 +586,7 @@ mod tests {
 
     #[test]
     fn roots_sin_cos_pairs_is_the_single_solve_to_the_bit() {
-        let mut state = 0x1234_5678_9abc_def1u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = uniform(0x1234_5678_9abc_def1u64);
         let special = [0.0, -0.0, 1.0, -1.0, 1e200, 1e-200, f64::INFINITY, f64::NAN];
         let mut equations: Vec<[f64; 3]> = (0..10_000)
             .map(|k| [next(), next(), next() * 1.5].map(|x| x * 10f64.powi((k % 9) - 4)))

@@ -6,7 +6,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use generated::octahedral::{Octahedral, OctahedralParams};
 use generated::planar_3rpr::{Planar3Rpr, Planar3RprParams};
 use tests::bench::keep;
-use tests::round_trip::Rng;
+use tests::round_trip::{platform_pose, Rng};
 
 const POSES: usize = 64;
 
@@ -58,14 +58,7 @@ fn bench(c: &mut Criterion) {
     let p = OctahedralParams::default();
     let platform: Vec<([f64; 6], [f64; 6])> = (0..POSES)
         .map(|_| {
-            let q = [
-                rng.range(-0.2, 0.2),
-                rng.range(-0.2, 0.2),
-                rng.range(0.6, 1.0),
-                rng.range(-0.4, 0.4),
-                rng.range(-0.4, 0.4),
-                rng.range(-0.4, 0.4),
-            ];
+            let q = platform_pose(&mut rng);
             (Octahedral::actives(&q, &p), q)
         })
         .collect();

@@ -145,3 +145,16 @@ where
     }
     run
 }
+
+/// A Gough-Stewart platform's pose on its virtual chain `x, y, z, r1, r2, r3`: position near
+/// `(0, 0, 0.8)` above a base of unit radius, angles within 0.4.
+pub fn platform_pose(rng: &mut Rng) -> [f64; 6] {
+    [
+        rng.range(-0.2, 0.2),
+        rng.range(-0.2, 0.2),
+        rng.range(0.6, 1.0),
+        rng.range(-0.4, 0.4),
+        rng.range(-0.4, 0.4),
+        rng.range(-0.4, 0.4),
+    ]
+}

@@ -7,7 +7,7 @@
 use dh_runtime::nalgebra::Matrix4;
 use dh_runtime::ForwardBranch;
 use generated::octahedral::{Octahedral, OctahedralParams};
-use tests::round_trip::Rng;
+use tests::round_trip::{platform_pose as pose, Rng};
 
 dh_macro::dh_chain! {
     // a 6-3 platform: six base anchors in no special position, the platform's three points
@@ -48,18 +48,6 @@ dh_macro::dh_chain! {
         solve forward;
         solve inverse;
     }
-}
-
-/// A platform pose above the base: position near `(0, 0, 0.8)`, angles within 0.4.
-fn pose(rng: &mut Rng) -> [f64; 6] {
-    [
-        rng.range(-0.2, 0.2),
-        rng.range(-0.2, 0.2),
-        rng.range(0.6, 1.0),
-        rng.range(-0.4, 0.4),
-        rng.range(-0.4, 0.4),
-        rng.range(-0.4, 0.4),
-    ]
 }
 
 fn gap(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
