@@ -200,16 +200,15 @@ impl<const J: usize, const B: usize> Modes<J, B> {
         reported: bool,
     ) {
         // the root's configuration usually closes the loops already; Newton where not
-        let polished = if closes(&start) {
-            Some(start)
+        let q = if closes(&start) {
+            start
         } else {
-            polish(&start)
-        };
-        let q = match polished {
-            Some(q) if closes(&q) => q,
-            _ => {
-                self.degenerate += usize::from(reported);
-                return;
+            match polish(&start) {
+                Some(q) if closes(&q) => q,
+                _ => {
+                    self.degenerate += usize::from(reported);
+                    return;
+                }
             }
         };
         if self.modes[..self.found].iter().any(|m| same(m, &q)) {

@@ -17,7 +17,7 @@
 
 use crate::eliminated::{ClosesFn, Modes, PolishFn};
 use crate::forward::{ForwardBranch, ForwardOptions, ForwardSolutions};
-use crate::roots::real_roots;
+use crate::roots::{real_roots, real_roots_within};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 /// The degree of the univariate: the most assembly modes.
@@ -188,52 +188,47 @@ fn quadratic_resultant(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> Bi {
 /// The resultant in `y` of `r = sum_m r_m(x) y^m` (degree 4 in `y`) and `c = sum_a c_a(x) y^a`
 /// (degree 2): with `tau_1, tau_2` the roots of `c`, `c_2^4 r(tau_1) r(tau_2) = sum_m r_m^2
 /// c_0^m c_2^(4-m) + sum_(m<n) r_m r_n c_0^m c_2^(4-n) P_(n-m)`, where `P_k = c_2^k (tau_1^k
-/// + tau_2^k)` follows `P_0 = 2`, `P_1 = -c_1`, `P_k = -c_1 P_(k-1) - c_0 c_2 P_(k-2)`.
+/// + tau_2^k)` follows `P_0 = 2`, `P_1 = -c_1`, `P_k = -c_1 P_(k-1) - c_0 c_2 P_(k-2)`. Each
+/// `r_m r_n` has degree 8 in `x`, and so has each factor in the `c_a` beside it (homogeneous
+/// of degree 4 in them).
 fn quartic_quadratic_resultant(r: &[[f64; 5]; 5], c: &[[f64; 3]; 3]) -> [f64; 17] {
-    // polynomials in x as (coefficients, length): the products run over the lengths only
-    type P = ([f64; 17], usize);
-    let poly = |s: &[f64]| -> P {
-        let mut out = [0.0; 17];
-        out[..s.len()].copy_from_slice(s);
-        (out, s.len())
+    // polynomials in x of degree at most 8, the products over each one's length
+    type P = [f64; 9];
+    let times = |a: &P, la: usize, b: &P, lb: usize| -> P {
+        let mut out = [0.0; 9];
+        mul(&a[..la], &b[..lb], &mut out[..(la + lb - 1).min(9)]);
+        out
     };
-    let times = |(a, la): &P, (b, lb): &P| -> P {
-        let n = (la + lb - 1).min(17);
-        let mut out = [0.0; 17];
-        mul(&a[..*la], &b[..*lb], &mut out[..n]);
-        (out, n)
-    };
-    let (c0, c1, c2) = (poly(&c[0]), poly(&c[1]), poly(&c[2]));
-    let one = poly(&[1.0]);
-    let mut c0_pow = [one; 5];
-    let mut c2_pow = [one; 5];
+    let pad = |s: &[f64]| -> P { std::array::from_fn(|i| s.get(i).copied().unwrap_or(0.0)) };
+    let (c0, c1, c2) = (pad(&c[0]), pad(&c[1]), pad(&c[2]));
+    // c0^k and c2^k (degree 2 k), the power sums P_k (degree 2 k)
+    let mut c0_pow = [pad(&[1.0]); 5];
+    let mut c2_pow = [pad(&[1.0]); 5];
     for k in 1..5 {
-        c0_pow[k] = times(&c0_pow[k - 1], &c0);
-        c2_pow[k] = times(&c2_pow[k - 1], &c2);
+        c0_pow[k] = times(&c0_pow[k - 1], 2 * k - 1, &c0, 3);
+        c2_pow[k] = times(&c2_pow[k - 1], 2 * k - 1, &c2, 3);
     }
-    let c0c2 = times(&c0, &c2);
-    let mut power_sums = [poly(&[2.0]), (c1.0.map(|x| -x), c1.1), one, one, one];
+    let c0c2 = times(&c0, 3, &c2, 3);
+    let mut sums = [pad(&[2.0]), c1.map(|x| -x), [0.0; 9], [0.0; 9], [0.0; 9]];
     for k in 2..5 {
-        let (a, b) = (
-            times(&c1, &power_sums[k - 1]),
-            times(&c0c2, &power_sums[k - 2]),
-        );
-        power_sums[k] = (std::array::from_fn(|i| -a.0[i] - b.0[i]), a.1.max(b.1));
+        let a = times(&c1, 3, &sums[k - 1], 2 * k - 1);
+        let b = times(&c0c2, 5, &sums[k - 2], 2 * k - 3);
+        sums[k] = std::array::from_fn(|i| -a[i] - b[i]);
     }
-    let rows: [P; 5] = std::array::from_fn(|m| poly(&r[m]));
+    let rows: [P; 5] = std::array::from_fn(|m| pad(&r[m]));
     let mut out = [0.0; 17];
     for m in 0..5 {
         for n in m..5 {
-            // r_m r_n c0^m c2^(4-n), times P_(n-m) off the diagonal
-            let mut term = times(
-                &times(&rows[m], &rows[n]),
-                &times(&c0_pow[m], &c2_pow[4 - n]),
-            );
+            // c0^m c2^(4-n), times P_(n-m) off the diagonal: degree 8
+            let mut factor = times(&c0_pow[m], 2 * m + 1, &c2_pow[4 - n], 9 - 2 * n);
             if n > m {
-                term = times(&term, &power_sums[n - m]);
+                factor = times(&factor, 9 - 2 * (n - m), &sums[n - m], 2 * (n - m) + 1);
             }
-            for (o, t) in out.iter_mut().zip(&term.0[..term.1]) {
-                *o += t;
+            let rr = times(&rows[m], 5, &rows[n], 5);
+            for (i, x) in rr.iter().enumerate() {
+                for (o, y) in out[i..].iter_mut().zip(&factor) {
+                    *o += x * y;
+                }
             }
         }
     }
@@ -251,22 +246,19 @@ fn eval(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |v, k| v * x + k)
 }
 
-/// The two roots of `c[0] + c[1] t + c[2] t^2` as angles `2 atan t` (a vanishing leading
-/// coefficient puts one at `pi`); a negative discriminant is taken as zero, its double root
-/// the nearest real one.
-fn quadratic_angles(c: [f64; 3]) -> [f64; 2] {
+/// Of the two roots of `c[0] + c[1] t + c[2] t^2` (a negative discriminant taken as zero,
+/// its double root the nearest real one), the one where `residual` is the smaller, as the
+/// angle `2 atan t` and its tangent (a vanishing leading coefficient puts a root at `pi`,
+/// the tangent infinite).
+fn better_root(c: [f64; 3], residual: impl Fn(f64) -> f64) -> (f64, f64) {
     let disc = (c[1] * c[1] - 4.0 * c[2] * c[0]).max(0.0);
     let q = -0.5 * (c[1] + c[1].signum() * disc.sqrt());
-    [q / c[2], c[0] / q].map(|t| 2.0 * t.atan())
-}
-
-/// Of two angles, the one where `residual` is the smaller.
-fn better(angles: [f64; 2], residual: impl Fn(f64) -> f64) -> f64 {
-    let [a, b] = angles;
-    match residual(a).abs() <= residual(b).abs() || residual(b).is_nan() {
+    let [a, b] = [q / c[2], c[0] / q];
+    let t = match residual(a).abs() <= residual(b).abs() || residual(b).is_nan() {
         true => a,
         false => b,
-    }
+    };
+    (2.0 * t.atan(), t)
 }
 
 /// The unit normal of the plane holding every anchor (to rounding), if one does: a plane
@@ -304,8 +296,10 @@ fn tangents(u: &[f64; 17], even: bool) -> ([f64; 16], usize) {
     let mut count = 0;
     if even {
         let half: [f64; 9] = std::array::from_fn(|i| u[2 * i]);
-        let squares = real_roots(&half);
-        for (s, _) in squares.iter().filter(|(s, _)| *s >= 0.0) {
+        // the squares' roots from just below zero, so that a root at zero is kept
+        let squares = real_roots_within(&half, -f64::MIN_POSITIVE, f64::INFINITY);
+        for (s, _) in squares.iter() {
+            let s = s.max(0.0);
             let t = s.sqrt();
             if t > 0.0 && count < 16 {
                 out[count] = -t;
@@ -387,16 +381,11 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
             let in_t2 = |row: &[f64; 3]| eval(row, t0);
             let e20_t2 = [in_t2(&e20[0]), in_t2(&e20[1]), in_t2(&e20[2])];
             let r_t2: [f64; 5] = std::array::from_fn(|m| eval(&r_in_t2[m], t0));
-            let phi2 = better(quadratic_angles(e20_t2), |phi| {
-                eval(&r_t2, (phi / 2.0).tan())
-            });
-            let t2 = (phi2 / 2.0).tan();
+            let (phi2, t2) = better_root(e20_t2, |t| eval(&r_t2, t));
             // t1: the root of E01(t0, t1) where E12(t1, t2) vanishes
             let e01_t1: [f64; 3] = std::array::from_fn(|j| eval(&in_second(&e01)[j], t0));
             let e12_t1: [f64; 3] = std::array::from_fn(|i| eval(&e12[i], t2));
-            let phi1 = better(quadratic_angles(e01_t1), |phi| {
-                eval(&e12_t1, (phi / 2.0).tan())
-            });
+            let (phi1, _) = better_root(e01_t1, |t| eval(&e12_t1, t));
             let points = [
                 circles[0].at(phi0),
                 circles[1].at(phi1),

@@ -210,6 +210,13 @@ pub const MAX_COEFFICIENTS: usize = 65;
 /// Every real root of `c[0] + c[1] t + ... + c[N-1] t^(N-1)` (leading coefficients that are
 /// zero lower the degree), in increasing order. Coefficients that are not finite give none.
 pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
+    real_roots_within(c, f64::NEG_INFINITY, f64::INFINITY)
+}
+
+/// [`real_roots`] in the open interval `(lo, hi)` only (infinite ends taken as the roots'
+/// bound): each derivative's roots are looked for there alone, which saves their search
+/// outside it (a univariate in `t^2`, whose negative roots give no real `t`).
+pub fn real_roots_within<const N: usize>(c: &[f64; N], lo: f64, hi: f64) -> RealRoots<N> {
     const {
         assert!(
             N <= MAX_COEFFICIENTS,
@@ -231,7 +238,16 @@ pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
         return out;
     }
     if d == 2 {
-        return quadratic(c, out);
+        let mut all = quadratic(c, out);
+        let mut count = 0;
+        for k in 0..all.count {
+            if lo < all.roots[k] && all.roots[k] < hi {
+                (all.roots[count], all.kinds[count]) = (all.roots[k], all.kinds[k]);
+                count += 1;
+            }
+        }
+        all.count = count;
+        return all;
     }
     // scaled to a largest coefficient of 1: no overflow in the derivatives' factorials
     let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -261,13 +277,13 @@ pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
         }
         let mut count = 0;
         let mut kinds = [RootKind::Simple; N];
-        let mut left = -bound;
+        let mut left = lo.max(-bound);
         for i in 0..=crit_count {
             let right = crit
                 .get(i)
                 .copied()
                 .filter(|_| i < crit_count)
-                .unwrap_or(bound);
+                .unwrap_or(hi.min(bound));
             let (fl, el) = eval_with_bound(p, deg, left);
             let (fr, er) = eval_with_bound(p, deg, right);
             if fl == 0.0 && i > 0 {
@@ -331,6 +347,36 @@ mod tests {
             }
         }
         c
+    }
+
+    #[test]
+    fn the_roots_within_an_interval_are_those_of_the_whole_line_there() {
+        let want = [-3.5, -1.0, 0.0, 0.25, 2.0, 7.0, 11.0, 11.5];
+        let c = from_roots::<9>(&want);
+        let all = real_roots(&c);
+        for (lo, hi) in [
+            (-f64::MIN_POSITIVE, f64::INFINITY),
+            (-2.0, 5.0),
+            (0.3, 11.2),
+            (20.0, 30.0),
+        ] {
+            let inside: Vec<f64> = all
+                .iter()
+                .map(|(x, _)| x)
+                .filter(|x| lo < *x && *x < hi)
+                .collect();
+            let within: Vec<f64> = real_roots_within(&c, lo, hi)
+                .iter()
+                .map(|(x, _)| x)
+                .collect();
+            assert_eq!(inside.len(), within.len(), "({lo}, {hi})");
+            for (a, b) in inside.iter().zip(&within) {
+                assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "{a} {b}");
+            }
+        }
+        // a quadratic's roots too
+        let q = real_roots_within(&from_roots::<3>(&[-1.0, 2.0]), 0.0, f64::INFINITY);
+        assert_eq!(q.iter().map(|(x, _)| x).collect::<Vec<_>>(), [2.0]);
     }
 
     #[test]

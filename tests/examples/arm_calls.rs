@@ -1,6 +1,7 @@
-//! Calls one inverse solver N times on fixed poses, for instruction counts under
+//! Calls one solver N times on fixed poses (or actuations), for instruction counts under
 //! `valgrind --tool=callgrind`: `arm_calls SOLVER N` (SOLVER: derived, opw, puma,
-//! puma-unchecked, ur5, newton, delta, delta-reference).
+//! puma-unchecked, ur5, newton, delta, delta-reference, octahedral: the forward kinematics of
+//! the octahedral platform, every mode).
 
 use dh_runtime::nalgebra::Matrix4;
 use generated::delta::{Delta, DeltaParams};
@@ -44,6 +45,13 @@ fn main() {
     let delta_poses: Vec<Matrix4<f64>> = (positions.iter())
         .map(|q| <Delta as dh_runtime::Chain<3>>::transform(q, &delta))
         .collect();
+    let octahedral = generated::octahedral::OctahedralParams::default();
+    let legs: Vec<[f64; 6]> = (0..64)
+        .map(|_| {
+            let q = tests::round_trip::platform_pose(&mut rng);
+            generated::octahedral::Octahedral::actives(&q, &octahedral)
+        })
+        .collect();
     let mut found = 0usize;
     for k in 0..n {
         let i = k % 64;
@@ -78,6 +86,12 @@ fn main() {
             "delta-reference" => (black_box(tests::delta_reference::inverse(&dims, &positions[i]))
                 .iter())
             .flatten()
+            .count(),
+            "octahedral" => black_box(generated::octahedral::Octahedral::forward(
+                &legs[i],
+                &octahedral,
+            ))
+            .solutions()
             .count(),
             _ => 0,
         };
