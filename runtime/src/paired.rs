@@ -186,11 +186,11 @@ fn quadratic_resultant(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> Bi {
 }
 
 /// The resultant in `y` of `r = sum_m r_m(x) y^m` (degree 4 in `y`) and `c = sum_a c_a(x) y^a`
-/// (degree 2): with `tau_1, tau_2` the roots of `c`, `c_2^4 r(tau_1) r(tau_2) = sum_m r_m^2
-/// c_0^m c_2^(4-m) + sum_(m<n) r_m r_n c_0^m c_2^(4-n) P_(n-m)`, where `P_k = c_2^k (tau_1^k
-/// + tau_2^k)` follows `P_0 = 2`, `P_1 = -c_1`, `P_k = -c_1 P_(k-1) - c_0 c_2 P_(k-2)`. Each
-/// `r_m r_n` has degree 8 in `x`, and so has each factor in the `c_a` beside it (homogeneous
-/// of degree 4 in them).
+/// (degree 2): with `tau_1, tau_2` the roots of `c`,
+/// `c_2^4 r(tau_1) r(tau_2) = sum_m r_m^2 c_0^m c_2^(4-m) + sum_(m<n) r_m r_n c_0^m c_2^(4-n) P_(n-m)`,
+/// where `P_k = c_2^k (tau_1^k + tau_2^k)` follows `P_0 = 2`, `P_1 = -c_1` and
+/// `P_k = -c_1 P_(k-1) - c_0 c_2 P_(k-2)`. Each `r_m r_n` has degree 8 in `x`, and so has
+/// each factor in the `c_a` beside it (homogeneous of degree 4 in them).
 fn quartic_quadratic_resultant(r: &[[f64; 5]; 5], c: &[[f64; 3]; 3]) -> [f64; 17] {
     // polynomials in x of degree at most 8, the products over each one's length
     type P = [f64; 9];
