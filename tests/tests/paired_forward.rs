@@ -50,6 +50,48 @@ dh_macro::dh_chain! {
     }
 }
 
+dh_macro::dh_chain! {
+    // the same 6-3 platform in millimetres, with a tool frame turned half a turn: the points
+    // in `end` are in the tool's frame
+    chain SixThreeMm {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { h = 1 }
+        joints { prismatic x, y, z; revolute r1, r2, r3; }
+        base: roty(pi/2);
+        table {
+            0,         x, 0, -pi/2;
+            pi/2,      y, 0, -pi/2;
+            0,         z, 0, 0;
+            r1,        0, 0, -pi/2;
+            r2 + pi/2, 0, 0, pi/2;
+            r3,        0, 0, 0;
+        }
+        tool: rotx(pi) * trans(0, 0, 50);
+        points {
+            A1 in base = [1000, 100, 0];
+            A2 in base = [400, 900, 50];
+            A3 in base = [-600, 800, 0];
+            A4 in base = [-900, -200, -40];
+            A5 in base = [-300, -1000, 0];
+            A6 in base = [600, -700, 20];
+            B1 in end = [500, 200, 10];
+            B2 in end = [500, 200, 10];
+            B3 in end = [-400, 300, 0];
+            B4 in end = [-400, 300, 0];
+            B5 in end = [50, -550, -20];
+            B6 in end = [50, -550, -20];
+        }
+        legs {
+            L1 = B1 - A1; L2 = B2 - A2; L3 = B3 - A3;
+            L4 = B4 - A4; L5 = B5 - A5; L6 = B6 - A6;
+        }
+        active { L1, L2, L3, L4, L5, L6 }
+        solve forward;
+        solve inverse;
+    }
+}
+
 fn gap(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
     (a - b).abs().max()
 }
@@ -270,4 +312,40 @@ fn lengths_no_platform_takes_are_typed_branches() {
     // all legs at a tenth: the platform's sides do not fit between the circles
     let short = legs.map(|l| l * 0.1);
     assert!(Octahedral::forward(&short, &p).solutions().next().is_none());
+}
+
+#[test]
+fn millimetres_and_a_tool_change_nothing_but_the_units() {
+    let p = SixThreeMmParams::default();
+    let mut rng = Rng(0x5eed_0005);
+    for _ in 0..200 {
+        let q = pose(&mut rng);
+        let q = [
+            q[0] * 1000.0,
+            q[1] * 1000.0,
+            q[2] * 1000.0,
+            q[3],
+            q[4],
+            q[5],
+        ];
+        let want = SixThreeMm::transform(&q, &p);
+        let legs = SixThreeMm::actives(&q, &p);
+        let modes = SixThreeMm::forward(&legs, &p);
+        let nearest = (modes.solutions())
+            .map(|(_, m)| {
+                let t = SixThreeMm::transform(m, &p);
+                (0..3)
+                    .map(|r| (t[(r, 3)] - want[(r, 3)]).abs() / 1000.0)
+                    .chain(
+                        (0..3)
+                            .flat_map(|r| (0..3).map(move |c| (r, c)))
+                            .map(|(r, c)| (t[(r, c)] - want[(r, c)]).abs()),
+                    )
+                    .fold(0.0, f64::max)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let sigma = SixThreeMm::jp(&q, &p).singular_values().min() / 1000.0;
+        let tolerance = if sigma < 1e-3 { 1e-6 } else { 1e-9 };
+        assert!(nearest < tolerance, "{q:?}: {nearest} (sigma {sigma})");
+    }
 }

@@ -142,6 +142,15 @@ fn point_in(
     }))
 }
 
+/// The declared coordinates of point `name` in its own frame.
+fn declared_coordinates(decl: &ChainDecl, name: &str) -> Result<[Poly; 3], CasError> {
+    let p = (decl.points.iter())
+        .find(|p| p.name.value == name)
+        .ok_or_else(|| CasError::Unsupported(format!("unknown point `{name}`")))?;
+    let [x, y, z] = &p.coords;
+    Ok([canonical(x)?, canonical(y)?, canonical(z)?])
+}
+
 /// Derives a mechanism from a chain declaration with points, legs and actives.
 pub fn derive_mechanism(decl: &ChainDecl) -> Result<Mechanism, CasError> {
     derive_mechanism_spanned(derive_chain(decl)?).map_err(|(_, e)| e)
@@ -172,9 +181,9 @@ pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize,
                 match super::elimination::eliminate(&loops) {
                     Ok(elimination) => m.elimination = Some(elimination),
                     Err(e) => {
-                        let end = frame_index(&decl, "end");
-                        let rows = m.chain.rows.clone();
-                        let local = |name: &str| point_in(&decl, &rows, name, end);
+                        // a point in `end` is its declared coordinates in the end frame
+                        // (the tool's, where the chain has one)
+                        let local = |name: &str| declared_coordinates(&decl, name);
                         let end_of = |k: usize| {
                             let p = &m.points[k];
                             (p.name.as_str(), p.frame.as_str(), &p.position)
