@@ -24,7 +24,8 @@ use nalgebra::{Matrix3, Matrix4, Vector3};
 pub const PAIRED_DEGREE: usize = 16;
 
 /// The geometry of a platform held at three points: for each point its two base anchors
-/// (base frame) and its position in the end frame.
+/// (base frame) and its position in the end frame (or, inverted, the base's three points'
+/// platform anchors in the end frame and their positions in the base frame).
 pub type PairedGeometry = ([[[f64; 3]; 2]; 3], [[f64; 3]; 3]);
 
 /// A platform on three pairs of legs as data: what the generated code hands the driver. `J`
@@ -37,6 +38,10 @@ pub struct PairedForward<P: 'static, const J: usize> {
     pub pairs: [[usize; 2]; 3],
     /// The anchors and the platform's points.
     pub geometry: fn(&P) -> PairedGeometry,
+    /// Whether the roles are swapped (a 3-6 platform): the anchors are in the end frame, the
+    /// three points in the base frame, and the transform found is the base's in the end
+    /// frame, the pose's inverse.
+    pub inverted: bool,
     /// The chain's joints at a pose (its inverse, any one solution), `None` where it has none.
     pub joints_at: fn(&Matrix4<f64>, &P) -> Option<[f64; J]>,
     /// Newton's method from a configuration to the actives (the generated `forward_near`).
@@ -246,15 +251,23 @@ fn eval(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |v, k| v * x + k)
 }
 
+/// `|p(x)|` relative to the size of its terms there, `sum |c_i| |x|^i`: how nearly `x` is a
+/// root, comparable between roots of different sizes.
+fn relative(c: &[f64], x: f64) -> f64 {
+    let size = c.iter().rev().fold(0.0, |v, k| v * x.abs() + k.abs());
+    eval(c, x).abs() / size
+}
+
 /// Of the two roots of `c[0] + c[1] t + c[2] t^2` (a negative discriminant taken as zero,
-/// its double root the nearest real one), the one where `residual` is the smaller, as the
+/// its double root the nearest real one), the one where `residual` (not negative) is the
+/// smaller, as the
 /// angle `2 atan t` and its tangent (a vanishing leading coefficient puts a root at `pi`,
 /// the tangent infinite).
 fn better_root(c: [f64; 3], residual: impl Fn(f64) -> f64) -> (f64, f64) {
     let disc = (c[1] * c[1] - 4.0 * c[2] * c[0]).max(0.0);
     let q = -0.5 * (c[1] + c[1].signum() * disc.sqrt());
     let [a, b] = [q / c[2], c[0] / q];
-    let t = match residual(a).abs() <= residual(b).abs() || residual(b).is_nan() {
+    let t = match residual(a) <= residual(b) || residual(b).is_nan() {
         true => a,
         false => b,
     };
@@ -381,11 +394,11 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
             let in_t2 = |row: &[f64; 3]| eval(row, t0);
             let e20_t2 = [in_t2(&e20[0]), in_t2(&e20[1]), in_t2(&e20[2])];
             let r_t2: [f64; 5] = std::array::from_fn(|m| eval(&r_in_t2[m], t0));
-            let (phi2, t2) = better_root(e20_t2, |t| eval(&r_t2, t));
+            let (phi2, t2) = better_root(e20_t2, |t| relative(&r_t2, t));
             // t1: the root of E01(t0, t1) where E12(t1, t2) vanishes
             let e01_t1: [f64; 3] = std::array::from_fn(|j| eval(&in_second(&e01)[j], t0));
             let e12_t1: [f64; 3] = std::array::from_fn(|i| eval(&e12[i], t2));
-            let (phi1, _) = better_root(e01_t1, |t| eval(&e12_t1, t));
+            let (phi1, _) = better_root(e01_t1, |t| relative(&e12_t1, t));
             let points = [
                 circles[0].at(phi0),
                 circles[1].at(phi1),
@@ -393,6 +406,10 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
             ];
             let rotation = triangle_frame(&points) * frame_b.transpose();
             let position = points[0] - rotation * b[0];
+            let (rotation, position) = match self.inverted {
+                false => (rotation, position),
+                true => (rotation.transpose(), -(rotation.transpose() * position)),
+            };
             let mut pose = Matrix4::identity();
             pose.fixed_view_mut::<3, 3>(0, 0).copy_from(&rotation);
             pose.fixed_view_mut::<3, 1>(0, 3).copy_from(&position);

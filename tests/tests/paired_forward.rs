@@ -51,6 +51,46 @@ dh_macro::dh_chain! {
 }
 
 dh_macro::dh_chain! {
+    // a 3-6 platform: three base points, each joined by two legs to six platform points in
+    // no special position
+    chain ThreeSix {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { h = 1 }
+        joints { prismatic x, y, z; revolute r1, r2, r3; }
+        base: roty(pi/2);
+        table {
+            0,         x, 0, -pi/2;
+            pi/2,      y, 0, -pi/2;
+            0,         z, 0, 0;
+            r1,        0, 0, -pi/2;
+            r2 + pi/2, 0, 0, pi/2;
+            r3,        0, 0, 0;
+        }
+        points {
+            A1 in base = [0.9, 0.2, 0];
+            A2 in base = [0.9, 0.2, 0];
+            A3 in base = [-0.7, 0.6, 0.03];
+            A4 in base = [-0.7, 0.6, 0.03];
+            A5 in base = [-0.1, -0.9, 0];
+            A6 in base = [-0.1, -0.9, 0];
+            B1 in end = [0.5, 0.2, 0];
+            B2 in end = [-0.1, 0.55, 0.03];
+            B3 in end = [-0.45, 0.3, 0];
+            B4 in end = [-0.4, -0.35, -0.02];
+            B5 in end = [0.05, -0.6, 0];
+            B6 in end = [0.45, -0.25, 0.01];
+        }
+        legs {
+            L1 = B1 - A1; L2 = B2 - A2; L3 = B3 - A3;
+            L4 = B4 - A4; L5 = B5 - A5; L6 = B6 - A6;
+        }
+        active { L1, L2, L3, L4, L5, L6 }
+        solve forward;
+            }
+}
+
+dh_macro::dh_chain! {
     // the same 6-3 platform in millimetres, with a tool frame turned half a turn: the points
     // in `end` are in the tool's frame
     chain SixThreeMm {
@@ -261,21 +301,25 @@ fn platforms_outside_the_class_get_the_reason() {
             "A1 in base = [1, 0, 0];\n A0 in base = [1, 0, 0];",
         )
         .replace("L2 = B1 - A2;", "L2 = B1 - A0;");
-    let e = codegen::expand_declaration(&one_anchor).unwrap_err();
+    let Err(e) = codegen::expand_declaration(&one_anchor) else {
+        panic!("two legs from one anchor to one point expanded");
+    };
     assert!(
         e.message
             .contains("the two legs to `B1` start at one anchor"),
         "{}",
         e.message
     );
-    // a 6-6 platform: six points on the platform
+    // four points on each body: paired on neither side
     let six = octahedral
         .replace(
             "B3 in end = [-0.2, -0.45, 0];",
-            "B3 in end = [-0.2, -0.45, 0];\n B4 in end = [0.1, 0.1, 0];",
+            "B3 in end = [-0.2, -0.45, 0];\n B4 in end = [0.1, 0.1, 0];\n A4 in base = [0, 1, 0];",
         )
-        .replace("L6 = B3 - A1;", "L6 = B4 - A1;");
-    let e = codegen::expand_declaration(&six).unwrap_err();
+        .replace("L6 = B3 - A1;", "L6 = B4 - A4;");
+    let Err(e) = codegen::expand_declaration(&six) else {
+        panic!("a platform paired on neither side expanded");
+    };
     assert!(
         e.message.contains("the legs meet the platform at 4 points"),
         "{}",
@@ -348,4 +392,37 @@ fn millimetres_and_a_tool_change_nothing_but_the_units() {
         let tolerance = if sigma < 1e-3 { 1e-6 } else { 1e-9 };
         assert!(nearest < tolerance, "{q:?}: {nearest} (sigma {sigma})");
     }
+}
+
+#[test]
+fn a_platform_held_by_three_base_points_is_solved_from_its_side() {
+    assert!(ThreeSix::FORWARD_ELIMINATION.starts_with("the base holding the platform"));
+    assert!(ThreeSix::FORWARD_PLAN.inverted && !SixThree::FORWARD_PLAN.inverted);
+    let p = ThreeSixParams::default();
+    let (near, modes) = round_trips(
+        1000,
+        0x5eed_0006,
+        |q| ThreeSix::transform(q, &p),
+        |q| ThreeSix::actives(q, &p),
+        |a| *ThreeSix::forward(a, &p).branches(),
+        |q| ThreeSix::jp(q, &p).singular_values().min(),
+    );
+    println!(
+        "3-6: {near} starts near a singular set, {:.2} modes per actuation",
+        modes as f64 / 1000.0
+    );
+    let (all, reached) = newton_reaches_no_other_mode(
+        (300, 40, 0x5eed_0007),
+        |q| ThreeSix::transform(q, &p),
+        |q| ThreeSix::actives(q, &p),
+        |a| {
+            ThreeSix::forward(a, &p)
+                .solutions()
+                .map(|(_, q)| *q)
+                .collect()
+        },
+        |a, g| ThreeSix::forward_near(a, g, &p).ok().map(|s| s.joints),
+    );
+    println!("3-6: Newton reached every mode at {all} of 300 actuations ({reached} solves)");
+    assert!(reached > 1_000, "{reached}");
 }

@@ -31,13 +31,22 @@ pub fn paired_forward(
         &Function::new(
             (0, &params),
             "forward_geometry_points",
-            "Each platform point's two base anchors (base frame), then the three platform \
-             points (end frame), from the parameters.",
+            "Each of the three points' two anchors, then the three points, from the \
+             parameters: platform points and their base anchors, or (`FORWARD_PLAN.inverted`) \
+             base points and their platform anchors.",
             &nodes,
             Shape::Points(9),
         ),
     );
     let pairs = legs.pairs.map(|[i, j]| quote!([#i, #j]));
+    let inverted = legs.inverted;
+    let (held, body) = match inverted {
+        false => ("the platform held at three points", "the platform's"),
+        true => (
+            "the base holding the platform at three of its points",
+            "the base's",
+        ),
+    };
     let described: Vec<String> = (0..3)
         .map(|k| {
             let [i, j] = legs.pairs[k];
@@ -50,10 +59,10 @@ pub fn paired_forward(
         })
         .collect();
     let text = string_literal(&format!(
-        "the platform held at three points ({}): each on the circle where its two legs' \
-         spheres meet, the platform's side lengths three equations biquadratic in the circles' \
-         half-angle tangents, and their two resultants a polynomial of degree {PAIRED_DEGREE} \
-         in the first tangent; the points give the pose and the pose the joints",
+        "{held} ({}): each on the circle where its two legs' spheres meet, {body} side \
+         lengths three equations biquadratic in the circles' half-angle tangents, and their two \
+         resultants a polynomial of degree {PAIRED_DEGREE} in the first tangent; the points \
+         give the pose and the pose the joints",
         described.join(", ")
     ));
     let doc = format!(
@@ -102,6 +111,7 @@ pub fn paired_forward(
                 &::dh_runtime::PairedForward {
                     joints: Self::JOINTS,
                     pairs: [#(#pairs),*],
+                    inverted: #inverted,
                     geometry: Self::forward_geometry,
                     joints_at: Self::forward_joints_at,
                     polish: Self::forward_near,

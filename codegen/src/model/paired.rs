@@ -4,7 +4,8 @@
 //!
 //! The class: a virtual chain of the platform's pose, six legs whose lengths are the actives,
 //! each from a point no joint moves to a point of the end body, and three distinct end points
-//! (by their coordinates), each joined by two legs from distinct anchors. Each point then lies
+//! (by their coordinates), each joined by two legs from distinct anchors; or three distinct
+//! base points so joined to the platform (a 3-6 platform, solved from the platform's side). Each point then lies
 //! on the circle where its two legs' spheres meet, and the platform's side lengths are three
 //! equations, each biquadratic in two of the circles' half-angle tangents: their two
 //! resultants give the univariate in the first, of degree `2 * 4 + 4 * 2 = 16` (the degrees
@@ -28,6 +29,10 @@ pub struct PairedLegs {
     pub platform: [[Poly; 3]; 3],
     /// The platform points' names.
     pub names: [String; 3],
+    /// Whether the roles are swapped: three base points each joined by two legs to six
+    /// platform points (a 3-6 platform), `anchors` then in the end frame and `platform` in
+    /// the base frame, the pose found that of the base in the end frame.
+    pub inverted: bool,
 }
 
 fn not_paired(why: String) -> CasError {
@@ -58,7 +63,8 @@ pub fn paired_legs(
             joints.len()
         )));
     }
-    // each leg as (active index, anchor, platform point name, its local coordinates)
+    // each leg as (active index, its base point and name, its end point and name), each
+    // point in its own body's frame
     let mut found = Vec::with_capacity(6);
     for (length, [a, b]) in legs {
         let Some(index) = active.iter().position(|x| x == *length) else {
@@ -74,20 +80,47 @@ pub fn paired_legs(
             }
         };
         let local = platform_local(end.0)?;
-        found.push((index, anchor.2.clone(), end.0.to_string(), local));
+        found.push((index, (anchor.2.clone(), anchor.0), (local, end.0)));
     }
-    let legs = found;
-    // the end points by their coordinates: a vertex may be declared once per leg
+    // held at three points of the platform, or (the same solved from the platform's side)
+    // at three points of the base
+    let ends: Vec<End> = found
+        .iter()
+        .map(|(i, a, b)| (*i, a.clone(), b.clone()))
+        .collect();
+    let bases: Vec<End> = found
+        .iter()
+        .map(|(i, a, b)| (*i, b.clone(), a.clone()))
+        .collect();
+    match three_points(&ends, "platform") {
+        Ok(paired) => Ok(paired),
+        Err(on_platform) => match three_points(&bases, "base") {
+            Ok(paired) => Ok(PairedLegs {
+                inverted: true,
+                ..paired
+            }),
+            Err(_) => Err(on_platform),
+        },
+    }
+}
+
+/// A leg as its active's index, the point it starts from and the one it meets, each with its
+/// name.
+type End<'a> = (usize, ([Poly; 3], &'a str), ([Poly; 3], &'a str));
+
+/// The legs grouped by the points they meet on one body (`side`), three pairs, or why not.
+fn three_points(legs: &[End], side: &str) -> Result<PairedLegs, CasError> {
+    // the points by their coordinates: a vertex may be declared once per leg
     let mut vertices: Vec<([Poly; 3], String, Vec<usize>)> = Vec::new();
-    for (k, (_, _, name, local)) in legs.iter().enumerate() {
+    for (k, (_, _, (local, name))) in legs.iter().enumerate() {
         match vertices.iter_mut().find(|(at, _, _)| at == local) {
             Some((_, _, members)) => members.push(k),
-            None => vertices.push((local.clone(), name.clone(), vec![k])),
+            None => vertices.push((local.clone(), name.to_string(), vec![k])),
         }
     }
     if vertices.len() != 3 || vertices.iter().any(|(_, _, members)| members.len() != 2) {
         return Err(not_paired(format!(
-            "the legs meet the platform at {} points ({})",
+            "the legs meet the {side} at {} points ({})",
             vertices.len(),
             (vertices.iter())
                 .map(|(_, n, members)| format!("`{n}` by {}", members.len()))
@@ -98,7 +131,7 @@ pub fn paired_legs(
     let pair = |k: usize| [vertices[k].2[0], vertices[k].2[1]];
     for (k, (_, name, _)) in vertices.iter().enumerate() {
         let [i, j] = pair(k);
-        if legs[i].1 == legs[j].1 {
+        if legs[i].1 .0 == legs[j].1 .0 {
             return Err(not_paired(format!(
                 "the two legs to `{name}` start at one anchor"
             )));
@@ -106,8 +139,9 @@ pub fn paired_legs(
     }
     Ok(PairedLegs {
         pairs: std::array::from_fn(|k| pair(k).map(|i| legs[i].0)),
-        anchors: std::array::from_fn(|k| pair(k).map(|i| legs[i].1.clone())),
+        anchors: std::array::from_fn(|k| pair(k).map(|i| legs[i].1 .0.clone())),
         platform: std::array::from_fn(|k| vertices[k].0.clone()),
         names: std::array::from_fn(|k| vertices[k].1.clone()),
+        inverted: false,
     })
 }
