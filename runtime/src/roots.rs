@@ -59,12 +59,18 @@ fn eval_with_bound(c: &[f64], d: usize, x: f64) -> (f64, f64) {
     (v, abs * n / (1.0 - n))
 }
 
-fn eval(c: &[f64], d: usize, x: f64) -> f64 {
-    let mut v = c[d];
+/// `p(x)` and `p'(x)` for `p = c[..=d]` and its derivative's coefficients `dc`, in one
+/// pass: the same Horner sums as evaluating each alone.
+#[inline]
+fn eval_with_slope(c: &[f64], dc: &[f64], d: usize, x: f64) -> (f64, f64) {
+    let (mut v, mut s) = (c[d], if d > 0 { dc[d - 1] } else { 0.0 });
     for k in (0..d).rev() {
         v = v * x + c[k];
+        if k > 0 {
+            s = s * x + dc[k - 1];
+        }
     }
-    v
+    (v, s)
 }
 
 /// The root of `c[..=d]` in `[lo, hi]`, where `f(lo)` and `f(hi)` have opposite signs, to
@@ -99,7 +105,7 @@ fn bracketed(
         from(hi, f_hi, -1.0).or_else(|| from(lo, f_lo, 1.0))
     };
     let mut x = guess.unwrap_or(0.5 * (lo + hi));
-    let mut fx = eval(c, d, x);
+    let (mut fx, mut slope) = eval_with_slope(c, dc, d, x);
     if fx == 0.0 {
         return x;
     }
@@ -113,7 +119,6 @@ fn bracketed(
     }
     let mut kept = 0i8;
     for _ in 0..200 {
-        let slope = if d > 0 { eval(dc, d - 1, x) } else { 0.0 };
         let newton = x - fx / slope;
         let next = if newton > lo && newton < hi {
             newton
@@ -127,7 +132,7 @@ fn bracketed(
         };
         let width = (next - x).abs();
         x = next;
-        fx = eval(c, d, x);
+        (fx, slope) = eval_with_slope(c, dc, d, x);
         if fx == 0.0 || width <= tolerance * x.abs() || hi - lo <= tolerance * x.abs() {
             return x;
         }

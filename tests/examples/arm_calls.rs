@@ -1,7 +1,7 @@
 //! Calls one solver N times on fixed poses (or actuations), for instruction counts under
 //! `valgrind --tool=callgrind`: `arm_calls SOLVER N` (SOLVER: derived, opw, puma,
-//! puma-unchecked, ur5, newton, delta, delta-reference, octahedral: the forward kinematics of
-//! the octahedral platform, every mode).
+//! puma-unchecked, ur5, newton, delta, delta-reference, octahedral and rpr: the forward kinematics of
+//! the octahedral platform and of the planar 3-RPR, every mode).
 
 use dh_runtime::nalgebra::Matrix4;
 use generated::delta::{Delta, DeltaParams};
@@ -52,6 +52,17 @@ fn main() {
             generated::octahedral::Octahedral::actives(&q, &octahedral)
         })
         .collect();
+    let rpr = generated::planar_3rpr::Planar3RprParams::default();
+    let rpr_legs: Vec<[f64; 3]> = (0..64)
+        .map(|_| {
+            let q = [
+                rng.range(1.0, 9.0),
+                rng.range(1.0, 9.0),
+                rng.range(-3.1, 3.1),
+            ];
+            generated::planar_3rpr::Planar3Rpr::actives(&q, &rpr)
+        })
+        .collect();
     let mut found = 0usize;
     for k in 0..n {
         let i = k % 64;
@@ -90,6 +101,12 @@ fn main() {
             "octahedral" => black_box(generated::octahedral::Octahedral::forward(
                 &legs[i],
                 &octahedral,
+            ))
+            .solutions()
+            .count(),
+            "rpr" => black_box(generated::planar_3rpr::Planar3Rpr::forward(
+                &rpr_legs[i],
+                &rpr,
             ))
             .solutions()
             .count(),
