@@ -1,31 +1,43 @@
 //! The forward kinematics of platforms held at three points by pairs of legs, found by bare
 //! `solve forward;`: the octahedral 3-3 platform (`generated/models/octahedral.dh`, base
-//! anchors paired too) and a 6-3 platform
-//! with six anchors in no special position. Each mode closes the legs, the start is among
-//! them, and Newton's method from many starts reaches no mode the solver misses.
+//! anchors paired too), a 6-3 platform with six anchors in no special position (also in
+//! millimetres with a tool) and a 3-6 platform. Each mode closes the legs, the start is
+//! among them, and Newton's method from many starts reaches no mode the solver misses.
 
 use dh_runtime::nalgebra::Matrix4;
 use dh_runtime::ForwardBranch;
 use generated::octahedral::{Octahedral, OctahedralParams};
 use tests::round_trip::{platform_pose as pose, Rng};
 
-dh_macro::dh_chain! {
-    // a 6-3 platform: six base anchors in no special position, the platform's three points
-    // declared once per leg
-    chain SixThree {
-        convention: distal;
-        columns: theta, d, a, alpha;
-        parameters { h = 1 }
-        joints { prismatic x, y, z; revolute r1, r2, r3; }
-        base: roty(pi/2);
-        table {
-            0,         x, 0, -pi/2;
-            pi/2,      y, 0, -pi/2;
-            0,         z, 0, 0;
-            r1,        0, 0, -pi/2;
-            r2 + pi/2, 0, 0, pi/2;
-            r3,        0, 0, 0;
+/// A platform on the virtual chain of its pose (three translations along the base's axes,
+/// then three rotations about intersecting axes), the rest of its declaration given.
+macro_rules! platform {
+    ($name:ident { $($rest:tt)* }) => {
+        dh_macro::dh_chain! {
+            chain $name {
+                convention: distal;
+                columns: theta, d, a, alpha;
+                parameters { h = 1 }
+                joints { prismatic x, y, z; revolute r1, r2, r3; }
+                base: roty(pi/2);
+                table {
+                    0,         x, 0, -pi/2;
+                    pi/2,      y, 0, -pi/2;
+                    0,         z, 0, 0;
+                    r1,        0, 0, -pi/2;
+                    r2 + pi/2, 0, 0, pi/2;
+                    r3,        0, 0, 0;
+                }
+                $($rest)*
+            }
         }
+    };
+}
+
+// a 6-3 platform: six base anchors in no special position, the platform's three points
+// declared once per leg
+platform! {
+    SixThree {
         points {
             A1 in base = [1.0, 0.1, 0];
             A2 in base = [0.4, 0.9, 0.05];
@@ -50,23 +62,10 @@ dh_macro::dh_chain! {
     }
 }
 
-dh_macro::dh_chain! {
-    // a 3-6 platform: three base points, each joined by two legs to six platform points in
-    // no special position
-    chain ThreeSix {
-        convention: distal;
-        columns: theta, d, a, alpha;
-        parameters { h = 1 }
-        joints { prismatic x, y, z; revolute r1, r2, r3; }
-        base: roty(pi/2);
-        table {
-            0,         x, 0, -pi/2;
-            pi/2,      y, 0, -pi/2;
-            0,         z, 0, 0;
-            r1,        0, 0, -pi/2;
-            r2 + pi/2, 0, 0, pi/2;
-            r3,        0, 0, 0;
-        }
+// a 3-6 platform: three base points, each joined by two legs to six platform points in
+// no special position
+platform! {
+    ThreeSix {
         points {
             A1 in base = [0.9, 0.2, 0];
             A2 in base = [0.9, 0.2, 0];
@@ -87,26 +86,13 @@ dh_macro::dh_chain! {
         }
         active { L1, L2, L3, L4, L5, L6 }
         solve forward;
-            }
+    }
 }
 
-dh_macro::dh_chain! {
-    // the same 6-3 platform in millimetres, with a tool frame turned half a turn: the points
-    // in `end` are in the tool's frame
-    chain SixThreeMm {
-        convention: distal;
-        columns: theta, d, a, alpha;
-        parameters { h = 1 }
-        joints { prismatic x, y, z; revolute r1, r2, r3; }
-        base: roty(pi/2);
-        table {
-            0,         x, 0, -pi/2;
-            pi/2,      y, 0, -pi/2;
-            0,         z, 0, 0;
-            r1,        0, 0, -pi/2;
-            r2 + pi/2, 0, 0, pi/2;
-            r3,        0, 0, 0;
-        }
+// the same 6-3 platform in millimetres, with a tool frame turned half a turn: the points
+// in `end` are in the tool's frame
+platform! {
+    SixThreeMm {
         tool: rotx(pi) * trans(0, 0, 50);
         points {
             A1 in base = [1000, 100, 0];
