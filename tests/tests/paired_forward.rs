@@ -412,3 +412,73 @@ fn a_platform_held_by_three_base_points_is_solved_from_its_side() {
     println!("3-6: Newton reached every mode at {all} of 300 actuations ({reached} solves)");
     assert!(reached > 1_000, "{reached}");
 }
+
+/// Near a type A singularity of the octahedral platform (two modes meeting), at distances
+/// from 1e-2 to 1e-8 along the platform's height: no NaN, every solved mode closing the legs,
+/// and down to 1e-6 the start's pose found to 1e-5 or the meeting reported as a degenerate
+/// branch. The accuracy at each distance is printed.
+#[test]
+fn near_a_type_a_singularity_the_platform_s_branches_stay_typed() {
+    let p = OctahedralParams::default();
+    let mut rng = Rng(0x5eed_0008);
+    let mut reported: Vec<(f64, f64)> = Vec::new();
+    let mut crossings = 0;
+    for _ in 0..2000 {
+        if crossings == 10 {
+            break;
+        }
+        let q0 = pose(&mut rng);
+        let at = |z: f64| [q0[0], q0[1], z, q0[3], q0[4], q0[5]];
+        let det = |z: f64| Octahedral::det_jp(&at(z), &p);
+        // a sign change of det J_p along the height, bisected to the singular height
+        let Some(k) = (0..40).find(|&k| {
+            let (a, b) = (0.2 + 0.05 * k as f64, 0.25 + 0.05 * k as f64);
+            det(a).signum() != det(b).signum()
+        }) else {
+            continue;
+        };
+        let (mut a, mut b) = (0.2 + 0.05 * k as f64, 0.25 + 0.05 * k as f64);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if det(m).signum() == det(a).signum() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        crossings += 1;
+        for e in 2..=8 {
+            let d = 10f64.powi(-e);
+            let q = at(a + d);
+            let want = Octahedral::transform(&q, &p);
+            let legs = Octahedral::actives(&q, &p);
+            let sols = Octahedral::forward(&legs, &p);
+            let mut nearest = f64::INFINITY;
+            for s in sols.iter().filter_map(|b| b.solved()) {
+                assert!(s.iter().all(|x| x.is_finite()));
+                let back = Octahedral::actives(s, &p);
+                for (x, y) in back.iter().zip(&legs) {
+                    assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "d = {d:e}: {s:?}");
+                }
+                nearest = nearest.min(gap(&Octahedral::transform(s, &p), &want));
+            }
+            let meeting = sols
+                .iter()
+                .any(|b| matches!(b, ForwardBranch::Degenerate { .. }));
+            assert!(
+                nearest < 1e-5 || meeting || e > 6,
+                "d = {d:e}: nearest mode {nearest:e} from the start"
+            );
+            reported.push((d, nearest));
+        }
+    }
+    assert_eq!(crossings, 10);
+    for e in 2..=8 {
+        let d = 10f64.powi(-e);
+        let worst = (reported.iter())
+            .filter(|(x, _)| *x == d)
+            .map(|(_, n)| *n)
+            .fold(0.0f64, f64::max);
+        println!("octahedral at {d:e} from a type A singularity: the start within {worst:e}");
+    }
+}
