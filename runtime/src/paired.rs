@@ -251,9 +251,24 @@ fn eval(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |v, k| v * x + k)
 }
 
+/// The value at `x`, and at an infinite `x` the leading coefficient: the polynomial over
+/// `x^degree` there, the same scale for every coefficient of a polynomial in another
+/// variable whose coefficients have one degree in `x`.
+fn at(c: &[f64], x: f64) -> f64 {
+    match x.is_infinite() {
+        true => c.last().copied().unwrap_or(0.0),
+        false => eval(c, x),
+    }
+}
+
 /// `|p(x)|` relative to the size of its terms there, `sum |c_i| |x|^i`: how nearly `x` is a
-/// root, comparable between roots of different sizes.
+/// root, comparable between roots of different sizes; at an infinite `x`, the leading
+/// coefficient relative to the largest.
 fn relative(c: &[f64], x: f64) -> f64 {
+    if x.is_infinite() {
+        let largest = c.iter().fold(0.0f64, |m, k| m.max(k.abs()));
+        return c.last().map_or(f64::NAN, |l| l.abs() / largest);
+    }
     let size = c.iter().rev().fold(0.0, |v, k| v * x.abs() + k.abs());
     eval(c, x).abs() / size
 }
@@ -329,6 +344,12 @@ fn tangents(u: &[f64; 17], even: bool) -> ([f64; 16], usize) {
             count += 1;
         }
     }
+    // a leading coefficient that vanished exactly lowered the degree: the root at infinity,
+    // the first angle `pi`, is a candidate too (one merely small has its root far out)
+    if u[16] == 0.0 && u.iter().any(|k| *k != 0.0) && count < 16 {
+        out[count] = f64::INFINITY;
+        count += 1;
+    }
     (out, count)
 }
 
@@ -391,13 +412,13 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
         for &t0 in &roots[..count] {
             let phi0 = 2.0 * t0.atan();
             // t2: the root of E20(t2, t0) where R(t0, t2) vanishes
-            let in_t2 = |row: &[f64; 3]| eval(row, t0);
-            let e20_t2 = [in_t2(&e20[0]), in_t2(&e20[1]), in_t2(&e20[2])];
-            let r_t2: [f64; 5] = std::array::from_fn(|m| eval(&r_in_t2[m], t0));
+            let e20_t2: [f64; 3] = std::array::from_fn(|a| at(&e20[a], t0));
+            let r_t2: [f64; 5] = std::array::from_fn(|m| at(&r_in_t2[m], t0));
             let (phi2, t2) = better_root(e20_t2, |t| relative(&r_t2, t));
             // t1: the root of E01(t0, t1) where E12(t1, t2) vanishes
-            let e01_t1: [f64; 3] = std::array::from_fn(|j| eval(&in_second(&e01)[j], t0));
-            let e12_t1: [f64; 3] = std::array::from_fn(|i| eval(&e12[i], t2));
+            let e01_in_t1 = in_second(&e01);
+            let e01_t1: [f64; 3] = std::array::from_fn(|j| at(&e01_in_t1[j], t0));
+            let e12_t1: [f64; 3] = std::array::from_fn(|i| at(&e12[i], t2));
             let (phi1, _) = better_root(e01_t1, |t| relative(&e12_t1, t));
             let points = [
                 circles[0].at(phi0),
@@ -434,6 +455,84 @@ mod tests {
     /// A polynomial constant in the coefficients' variable.
     fn constant<const M: usize, const K: usize>(c: [f64; M]) -> [[f64; K]; M] {
         c.map(|x| std::array::from_fn(|i| if i == 0 { x } else { 0.0 }))
+    }
+
+    /// Three points of a platform at the identity pose, each with its two anchors.
+    struct Platform {
+        points: [[f64; 3]; 3],
+        anchors: [[[f64; 3]; 2]; 3],
+    }
+
+    /// The "joints" of a pose here: its first three rows, row-major.
+    fn rows(t: &Matrix4<f64>, _: &Platform) -> Option<[f64; 12]> {
+        Some(std::array::from_fn(|k| t[(k / 4, k % 4)]))
+    }
+
+    /// The legs' lengths at the pose `q` (its rows), the rest zero.
+    fn lengths(q: &[f64; 12], p: &Platform) -> [f64; 12] {
+        let mut out = [0.0; 12];
+        for k in 0..3 {
+            let b = Vector3::from(p.points[k]);
+            let r = Matrix3::from_fn(|i, j| q[4 * i + j]);
+            let at = r * b + Vector3::new(q[3], q[7], q[11]);
+            for m in 0..2 {
+                out[2 * k + m] = (at - Vector3::from(p.anchors[k][m])).norm();
+            }
+        }
+        out
+    }
+
+    fn closes(q: &[f64; 12], a: &[f64; 12], _: &[f64; 12], p: &Platform, tol: f64) -> bool {
+        let l = lengths(q, p);
+        (0..6).all(|i| (l[i] - a[i]).abs() <= tol * (1.0 + a[i]))
+    }
+
+    fn no_polish(
+        _: &[f64; 12],
+        _: &[f64; 12],
+        _: &Platform,
+    ) -> Result<crate::near::NearSolution<12>, crate::near::NearError> {
+        Err(crate::near::NearError::NotFinite)
+    }
+
+    #[test]
+    fn a_mode_at_the_first_circle_s_angle_pi_is_found() {
+        // the first point's anchors on the z axis: its circle's `u` is the y axis, and the
+        // point at -y from the centre sits at angle pi, the tangent at infinity
+        let p = Platform {
+            points: [[0.0, -1.0, 0.3], [1.2, 0.4, 0.5], [-0.8, 0.9, 0.2]],
+            anchors: [
+                [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0]],
+                [[2.0, 0.0, 0.0], [1.0, 1.5, -0.2]],
+                [[-1.5, 0.0, 0.0], [-0.5, 2.0, 0.1]],
+            ],
+        };
+        fn geometry(p: &Platform) -> PairedGeometry {
+            (p.anchors, p.points)
+        }
+        let plan = PairedForward::<Platform, 12> {
+            joints: ["q"; 12],
+            pairs: [[0, 1], [2, 3], [4, 5]],
+            geometry,
+            inverted: false,
+            joints_at: rows,
+            polish: no_polish,
+            closes,
+        };
+        let identity = rows(&Matrix4::identity(), &p).unwrap_or([0.0; 12]);
+        let legs = lengths(&identity, &p);
+        let modes = plan.solve(&legs, &p, &ForwardOptions::default());
+        let found = (modes.solutions())
+            .any(|(_, q)| q.iter().zip(&identity).all(|(a, b)| (a - b).abs() < 1e-9));
+        assert!(found, "{:?}", modes.branches());
+        // found once: its root far out on the tangent is no second, degenerate mode
+        assert!(
+            modes
+                .iter()
+                .all(|b| !matches!(b, ForwardBranch::Degenerate { .. })),
+            "{:?}",
+            modes.branches()
+        );
     }
 
     #[test]
