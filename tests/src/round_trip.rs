@@ -158,3 +158,23 @@ pub fn platform_pose(rng: &mut Rng) -> [f64; 6] {
         rng.range(-0.4, 0.4),
     ]
 }
+
+/// The first sign change of `f` over `steps` steps of `step` from `start`, bisected 60 times:
+/// the left end of the last bracket (where `f` still has its sign at that step's start), or
+/// `None` where `f` keeps its sign. A singular set crossed along one joint.
+pub fn sign_change(f: impl Fn(f64) -> f64, start: f64, step: f64, steps: usize) -> Option<f64> {
+    let k = (0..steps).find(|&k| {
+        let a = start + step * k as f64;
+        f(a).signum() != f(a + step).signum()
+    })?;
+    let (mut a, mut b) = (start + step * k as f64, start + step * (k + 1) as f64);
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if f(m).signum() == f(a).signum() {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    Some(a)
+}

@@ -5,7 +5,7 @@
 
 use codegen::cas::{Atom, Q};
 use dh_runtime::{ForwardBranch, NearOptions};
-use tests::round_trip::Rng;
+use tests::round_trip::{sign_change, Rng};
 
 use generated::planar_3rpr::{Planar3Rpr as Rpr, Planar3RprParams as RprParams};
 
@@ -338,21 +338,9 @@ fn near_a_type_a_singularity_the_branches_stay_typed_and_the_start_comes_back() 
         let q0 = pose(&mut rng);
         let det = |phi: f64| Rpr::det_jp(&[q0[0], q0[1], phi], &p);
         // a sign change of det J_p along phi, bisected to the singular angle
-        let Some(k) = (0..64).find(|&k| {
-            let (a, b) = (-3.1 + 0.1 * k as f64, -3.0 + 0.1 * k as f64);
-            det(a).signum() != det(b).signum()
-        }) else {
+        let Some(a) = sign_change(det, -3.1, 0.1, 64) else {
             continue;
         };
-        let (mut a, mut b) = (-3.1 + 0.1 * k as f64, -3.0 + 0.1 * k as f64);
-        for _ in 0..60 {
-            let m = 0.5 * (a + b);
-            if det(m).signum() == det(a).signum() {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
         crossings += 1;
         for e in 1..=10 {
             let d = 10f64.powi(-e);

@@ -7,7 +7,7 @@
 use dh_runtime::nalgebra::Matrix4;
 use dh_runtime::ForwardBranch;
 use generated::octahedral::{Octahedral, OctahedralParams};
-use tests::round_trip::{platform_pose as pose, Rng};
+use tests::round_trip::{platform_pose as pose, sign_change, Rng};
 
 /// A platform on the virtual chain of its pose (three translations along the base's axes,
 /// then three rotations about intersecting axes), the rest of its declaration given.
@@ -431,21 +431,9 @@ fn near_a_type_a_singularity_the_platform_s_branches_stay_typed() {
         let at = |z: f64| [q0[0], q0[1], z, q0[3], q0[4], q0[5]];
         let det = |z: f64| Octahedral::det_jp(&at(z), &p);
         // a sign change of det J_p along the height, bisected to the singular height
-        let Some(k) = (0..40).find(|&k| {
-            let (a, b) = (0.2 + 0.05 * k as f64, 0.25 + 0.05 * k as f64);
-            det(a).signum() != det(b).signum()
-        }) else {
+        let Some(a) = sign_change(det, 0.2, 0.05, 40) else {
             continue;
         };
-        let (mut a, mut b) = (0.2 + 0.05 * k as f64, 0.25 + 0.05 * k as f64);
-        for _ in 0..60 {
-            let m = 0.5 * (a + b);
-            if det(m).signum() == det(a).signum() {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
         crossings += 1;
         for e in 2..=8 {
             let d = 10f64.powi(-e);
