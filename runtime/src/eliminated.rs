@@ -116,7 +116,7 @@ impl<P: 'static, const J: usize, const N: usize, const I: usize> EliminatedForwa
         let mut modes = Modes::<J, B>::new();
         for t in candidates {
             let start = self.configuration(t, active, &inputs, p);
-            let closes = |q: &[f64; J]| self.closes(q, active, &inputs, p, options.closure);
+            let closes = |q: &[f64; J]| (self.closes)(q, active, &inputs, p, options.closure);
             let polish = |q: &[f64; J]| (self.polish)(active, q, p).ok().map(|s| s.joints);
             // a tangent at infinity that is no mode is not reported
             modes.offer(start, closes, polish, t.is_some());
@@ -158,18 +158,6 @@ impl<P: 'static, const J: usize, const N: usize, const I: usize> EliminatedForwa
         }
         q
     }
-
-    /// Whether the configuration closes the loops for `active` to `closure` (relative).
-    fn closes(
-        &self,
-        q: &[f64; J],
-        active: &[f64; J],
-        inputs: &[f64; I],
-        p: &P,
-        closure: f64,
-    ) -> bool {
-        q.iter().all(|x| x.is_finite()) && (self.closes)(q, active, inputs, p, closure)
-    }
 }
 
 /// The assembly modes found from candidate configurations (a root's each), at most `B`.
@@ -199,6 +187,8 @@ impl<const J: usize, const B: usize> Modes<J, B> {
         polish: impl FnOnce(&[f64; J]) -> Option<[f64; J]>,
         reported: bool,
     ) {
+        // a configuration with a non-finite joint closes nothing
+        let closes = |q: &[f64; J]| q.iter().all(|x| x.is_finite()) && closes(q);
         // the root's configuration usually closes the loops already; Newton where not
         let q = if closes(&start) {
             start

@@ -275,9 +275,8 @@ fn relative(c: &[f64], x: f64) -> f64 {
 
 /// Of the two roots of `c[0] + c[1] t + c[2] t^2` (a negative discriminant taken as zero,
 /// its double root the nearest real one), the one where `residual` (not negative) is the
-/// smaller, as the
-/// angle `2 atan t` and its tangent (a vanishing leading coefficient puts a root at `pi`,
-/// the tangent infinite).
+/// smaller, as the angle `2 atan t` and its tangent (a vanishing leading coefficient puts a
+/// root at `pi`, the tangent infinite).
 fn better_root(c: [f64; 3], residual: impl Fn(f64) -> f64) -> (f64, f64) {
     let disc = (c[1] * c[1] - 4.0 * c[2] * c[0]).max(0.0);
     let q = -0.5 * (c[1] + c[1].signum() * disc.sqrt());
@@ -292,11 +291,7 @@ fn better_root(c: [f64; 3], residual: impl Fn(f64) -> f64) -> (f64, f64) {
 /// The unit normal of the plane holding every anchor (to rounding), if one does: a plane
 /// base, whose mirror image of each mode is a mode.
 fn anchors_plane(anchors: &[[[f64; 3]; 2]; 3]) -> Option<Vector3<f64>> {
-    let points: Vec<Vector3<f64>> = anchors
-        .iter()
-        .flatten()
-        .map(|a| Vector3::from(*a))
-        .collect();
+    let points: [Vector3<f64>; 6] = std::array::from_fn(|i| Vector3::from(anchors[i / 2][i % 2]));
     let scale = points
         .iter()
         .fold(0.0f64, |m, p| m.max((p - points[0]).norm()));
@@ -370,11 +365,10 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
         options: &ForwardOptions<J>,
     ) -> ForwardSolutions<J, PAIRED_DEGREE> {
         let name = self.joints.first().copied().unwrap_or("");
-        let infeasible =
-            || ForwardSolutions::from_branches([ForwardBranch::Infeasible { unknown: name }; 16]);
+        let every = |branch| ForwardSolutions::from_branches([branch; PAIRED_DEGREE]);
+        let infeasible = || every(ForwardBranch::Infeasible { unknown: name });
         if active.iter().any(|a| !a.is_finite()) {
-            let branch = ForwardBranch::NotFinite { unknown: name };
-            return ForwardSolutions::from_branches([branch; PAIRED_DEGREE]);
+            return every(ForwardBranch::NotFinite { unknown: name });
         }
         let (anchors, platform) = (self.geometry)(p);
         let length = |i: usize| active.get(i).copied().unwrap_or(f64::NAN);
@@ -398,13 +392,13 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
         let e12 = side_equation(&c1, &c2, side(1, 2));
         let e20 = side_equation(&c2, &c0, side(2, 0));
         // in t1: E01's coefficients are in t0, E12's in t2
-        let r = quadratic_resultant(&in_second(&e01), &e12);
+        let e01_in_t1 = in_second(&e01);
+        let r = quadratic_resultant(&e01_in_t1, &e12);
         // R(t0, t2) by powers of t2, and E20 in t2 with coefficients in t0
         let r_in_t2: [[f64; 5]; 5] = std::array::from_fn(|m| std::array::from_fn(|i| r[i][m]));
         let u = quartic_quadratic_resultant(&r_in_t2, &e20);
         if u.iter().any(|x| !x.is_finite()) {
-            let branch = ForwardBranch::NotFinite { unknown: name };
-            return ForwardSolutions::from_branches([branch; PAIRED_DEGREE]);
+            return every(ForwardBranch::NotFinite { unknown: name });
         }
         let frame_b = triangle_frame(&b);
         let mut modes = Modes::<J, PAIRED_DEGREE>::new();
@@ -416,7 +410,6 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
             let r_t2: [f64; 5] = std::array::from_fn(|m| at(&r_in_t2[m], t0));
             let (phi2, t2) = better_root(e20_t2, |t| relative(&r_t2, t));
             // t1: the root of E01(t0, t1) where E12(t1, t2) vanishes
-            let e01_in_t1 = in_second(&e01);
             let e01_t1: [f64; 3] = std::array::from_fn(|j| at(&e01_in_t1[j], t0));
             let e12_t1: [f64; 3] = std::array::from_fn(|i| at(&e12[i], t2));
             let (phi1, _) = better_root(e01_t1, |t| relative(&e12_t1, t));
@@ -437,10 +430,7 @@ impl<P: 'static, const J: usize> PairedForward<P, J> {
             let Some(start) = (self.joints_at)(&pose, p) else {
                 continue;
             };
-            let closes = |q: &[f64; J]| {
-                q.iter().all(|x| x.is_finite())
-                    && (self.closes)(q, active, active, p, options.closure)
-            };
+            let closes = |q: &[f64; J]| (self.closes)(q, active, active, p, options.closure);
             let polish = |q: &[f64; J]| (self.polish)(active, q, p).ok().map(|s| s.joints);
             modes.offer(start, closes, polish, true);
         }

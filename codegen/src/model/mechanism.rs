@@ -3,7 +3,7 @@
 //! the tool point), their determinants as factors, and the singularity types.
 
 use super::chain::{derive_chain, SerialChain};
-use super::decl::ChainDecl;
+use super::decl::{ChainDecl, PointDecl};
 use super::elements::{frame_index, relative};
 use crate::cas::{canonical, collect, factor_trig, CasError, Factorization, Matrix, Poly, Symbol};
 
@@ -123,18 +123,9 @@ fn point_in(
     name: &str,
     frame: Option<usize>,
 ) -> Result<[Poly; 3], CasError> {
-    let p = decl
-        .points
-        .iter()
-        .find(|p| p.name.value == name)
-        .ok_or_else(|| CasError::Unsupported(format!("unknown point `{name}`")))?;
+    let (p, local) = declared_point(decl, name)?;
     let own = frame_index(decl, &p.frame.value);
     let m = relative(decl, elements, frame, own)?;
-    let local = p
-        .coords
-        .iter()
-        .map(canonical)
-        .collect::<Result<Vec<_>, _>>()?;
     Ok(std::array::from_fn(|r| {
         (0..3).fold(m.get(r, 3).clone(), |acc, k| {
             acc.add(&m.get(r, k).mul(&local[k]))
@@ -142,13 +133,16 @@ fn point_in(
     }))
 }
 
-/// The declared coordinates of point `name` in its own frame.
-fn declared_coordinates(decl: &ChainDecl, name: &str) -> Result<[Poly; 3], CasError> {
+/// The declared point `name` and its coordinates in its own frame.
+fn declared_point<'a>(
+    decl: &'a ChainDecl,
+    name: &str,
+) -> Result<(&'a PointDecl, [Poly; 3]), CasError> {
     let p = (decl.points.iter())
         .find(|p| p.name.value == name)
         .ok_or_else(|| CasError::Unsupported(format!("unknown point `{name}`")))?;
     let [x, y, z] = &p.coords;
-    Ok([canonical(x)?, canonical(y)?, canonical(z)?])
+    Ok((p, [canonical(x)?, canonical(y)?, canonical(z)?]))
 }
 
 /// Derives a mechanism from a chain declaration with points, legs and actives.
@@ -183,7 +177,7 @@ pub fn derive_mechanism_spanned(chain: SerialChain) -> Result<Mechanism, (usize,
                     Err(e) => {
                         // a point in `end` is its declared coordinates in the end frame
                         // (the tool's, where the chain has one)
-                        let local = |name: &str| declared_coordinates(&decl, name);
+                        let local = |name: &str| declared_point(&decl, name).map(|(_, c)| c);
                         let end_of = |k: usize| {
                             let p = &m.points[k];
                             (p.name.as_str(), p.frame.as_str(), &p.position)

@@ -65,7 +65,7 @@ pub fn paired_legs(
     }
     // each leg as (active index, its base point and name, its end point and name), each
     // point in its own body's frame
-    let mut found = Vec::with_capacity(6);
+    let mut ends: Vec<End> = Vec::with_capacity(6);
     for (length, [a, b]) in legs {
         let Some(index) = active.iter().position(|x| x == *length) else {
             return Err(not_paired(format!("leg `{length}` is not an active")));
@@ -80,16 +80,11 @@ pub fn paired_legs(
             }
         };
         let local = platform_local(end.0)?;
-        found.push((index, (anchor.2.clone(), anchor.0), (local, end.0)));
+        ends.push((index, (anchor.2.clone(), anchor.0), (local, end.0)));
     }
     // held at three points of the platform, or (the same solved from the platform's side)
     // at three points of the base
-    let ends: Vec<End> = found
-        .iter()
-        .map(|(i, a, b)| (*i, a.clone(), b.clone()))
-        .collect();
-    let bases: Vec<End> = found
-        .iter()
+    let bases: Vec<End> = (ends.iter())
         .map(|(i, a, b)| (*i, b.clone(), a.clone()))
         .collect();
     match three_points(&ends, "platform") {
