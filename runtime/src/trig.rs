@@ -430,11 +430,7 @@ pub fn roots_sin_cos_pairs<const A: usize>(
         common[k] = (f64::MIN_POSITIVE..=1e300).contains(&r2) && c2 <= 1e300;
         infeasible[k] = c2 > slack * r2;
         let d = (r2 - c2).max(0.0).sqrt();
-        let inv = 1.0 / r2;
-        pairs[k] = [
-            [(-b * c + a * d) * inv, (-a * c - b * d) * inv],
-            [(-b * c - a * d) * inv, (-a * c + b * d) * inv],
-        ];
+        pairs[k] = root_pair(&Solvable { a, b, c, r2, d });
     }
     let mut out = [Err(NoRoot::Infeasible); A];
     for k in 0..A {
