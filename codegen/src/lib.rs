@@ -192,6 +192,27 @@ enum ArmInverseFailure {
     Code(cas::CasError),
 }
 
+/// The general elimination of an arm whose table does not decouple (`why`), or whose search
+/// for the closed forms ran out (`stopped`), emitted; where it does not apply either, the
+/// search's reason (with the elimination's, for a table that does not decouple).
+fn general_inverse(
+    derived: &model::SerialChain,
+    why: String,
+    share: impl Fn() -> u64,
+    stopped: bool,
+) -> Result<emit::Emitted, ArmInverseFailure> {
+    let general = cas::limits::with_work_limit(share(), || model::derive_general_inverse(derived));
+    match general {
+        Ok(g) => cas::limits::with_work_limit(share(), || emit::emit_general_inverse(derived, &g))
+            .map_err(ArmInverseFailure::Code),
+        Err(_) if stopped => Err(ArmInverseFailure::Search(cas::CasError::TooLarge(why))),
+        Err(cas::CasError::Unsupported(general)) => Err(ArmInverseFailure::Search(
+            cas::CasError::Unsupported(format!("{why}; and {general}")),
+        )),
+        Err(e) => Err(ArmInverseFailure::Search(e)),
+    }
+}
+
 fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::TokenStream, Failure> {
     let mut out = proc_macro2::TokenStream::new();
     let derived = model::derive_chain(chain)?;
@@ -230,14 +251,24 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         let search = cas::limits::with_work_limit(work, || model::derive_arm_inverse(&derived));
         // an inverse found can still be too large to write out (its coefficients displayed,
         // its code checked): that too leaves the chain its emission, within the same share
-        let emitted = search
-            .map_err(ArmInverseFailure::Search)
-            .and_then(|inverse| {
-                cas::limits::with_work_limit(share(), || {
-                    emit::emit_arm_inverse(&derived, &inverse, &code.reuse.transform_lanes)
-                })
-                .map_err(ArmInverseFailure::Code)
-            });
+        let emitted = match search {
+            // a six-revolute arm the closed forms do not reach
+            // (or one whose search ran out): the general elimination
+            Err(cas::CasError::Unsupported(why)) if !paired => {
+                general_inverse(&derived, why, share, false)
+            }
+            Err(cas::CasError::TooLarge(why)) if !paired => {
+                general_inverse(&derived, why, share, true)
+            }
+            search => search
+                .map_err(ArmInverseFailure::Search)
+                .and_then(|inverse| {
+                    cas::limits::with_work_limit(share(), || {
+                        emit::emit_arm_inverse(&derived, &inverse, &code.reuse.transform_lanes)
+                    })
+                    .map_err(ArmInverseFailure::Code)
+                }),
+        };
         match emitted {
             Ok(emitted) => out.extend(emitted.tokens),
             Err(ArmInverseFailure::Search(e) | ArmInverseFailure::Code(e))

@@ -678,7 +678,7 @@ fn same_configuration<const J: usize>(a: &[f64; J], b: &[f64; J]) -> bool {
 }
 
 /// `x + 2 pi k` nearest to `preferred`, within `limits` when some such value is.
-fn nearest_turn(x: f64, preferred: f64, limits: Option<(f64, f64)>) -> f64 {
+pub(crate) fn nearest_turn(x: f64, preferred: f64, limits: Option<(f64, f64)>) -> f64 {
     use std::f64::consts::TAU;
     if !preferred.is_finite() {
         return x;

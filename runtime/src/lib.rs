@@ -23,6 +23,7 @@ pub mod arm;
 pub mod eliminated;
 pub mod forward;
 pub mod found;
+pub mod general;
 pub mod inverse;
 pub mod lanes;
 pub mod limbs;
@@ -43,6 +44,7 @@ pub use forward::{
     Poses, FORWARD_CLOSURE_TOLERANCE, FORWARD_TANGENT_TOLERANCE, VANISHING,
 };
 pub use found::FoundInverse;
+pub use general::{GeneralPlan, GENERAL_BRANCHES};
 pub use inverse::{InversePlan, InverseStep, PoseCheck};
 pub use lanes::{Lanes, TransformLanesFn};
 pub use limbs::{LimbInverse, RodLoops};

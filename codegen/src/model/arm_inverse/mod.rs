@@ -17,6 +17,7 @@
 //! can vanish, so a singular set (the wrist's `s_5 = 0`) is met by as few steps as possible.
 
 mod equations;
+mod general;
 mod mirror;
 mod poses;
 
@@ -25,6 +26,7 @@ use super::decl::ChainDecl;
 use super::task::{chain_task, ArmTask};
 use crate::cas::{Atom, AtomId, CasError, Matrix, Mono, Poly, Symbol, SymbolKind, Q};
 use equations::{equations, on_task, pose_symbols, unsupported, Equation};
+pub use general::{GeneralInverse, EQUATIONS as GENERAL_EQUATIONS};
 pub use mirror::{describe as describe_mirror, StepMirror};
 use poses::{behaviour, pair_behaviour, OnPoses, Sampled, Samples};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -442,6 +444,32 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
         }
     };
     Ok(ArmInverse { steps, pose, task })
+}
+
+/// The elimination of a six-revolute arm of full pose that the closed forms do not reach
+/// ([`general`]), or why there is none.
+pub fn derive_general_inverse(chain: &SerialChain) -> Result<GeneralInverse, CasError> {
+    let decl = &chain.decl;
+    let task = chain_task(decl, &chain.jacobian)?;
+    if !task.is_full() || !decl.free_joints.is_empty() || !decl.legs.is_empty() {
+        return Err(unsupported(
+            "the elimination of a general arm takes six joints and the whole pose".into(),
+        ));
+    }
+    let joints = arm_joints(decl, &task)?;
+    let pose = pose_symbols(decl);
+    let (elems, names) = arm_elements(chain, &joints)?;
+    if elems.len() != 6 {
+        return Err(unsupported(format!(
+            "the elimination of a general arm needs each of its six joints in an element of              its own, and it has {} elements",
+            elems.len()
+        )));
+    }
+    let taken = |n: &str| {
+        decl.parameters.iter().any(|p| p.symbol.name() == n)
+            || decl.joints.iter().any(|j| j.symbol.name() == n)
+    };
+    general::derive_general((&elems, &names), &joints, &pose, &taken)
 }
 
 /// What one search of the steps works on.

@@ -1,0 +1,615 @@
+//! The inverse kinematics of a six-revolute arm of any structure, from the fourteen
+//! equations the build step derived (Raghavan and Roth): every real solution of a pose.
+//!
+//! The equations are `A(u) m(a, b) = R m(r1, r2)`, with `m` the nine products of `(1, cos,
+//! sin)` of two joints and `A` linear in `cos u`, `sin u`. Per pose:
+//!
+//! 1. a Householder QR of the right side's eight non-constant columns leaves six equations
+//!    free of `r1`, `r2`: `S(u) m(a, b) = 0`;
+//! 2. in the half-angle tangents of `a` and `b`, these six and their products with the
+//!    tangent of `a` are twelve equations, linear in twelve monomials: `M(u) y = 0`;
+//! 3. `det M(u)` is a trigonometric polynomial of degree 8 in `u` (its half-angle form, of
+//!    degree 24, has `(1 + x^2)^4` as a factor), so seventeen samples give it exactly by
+//!    the discrete Fourier transform; its real roots come certified from [`real_roots`] in
+//!    the tangent of `u` measured from a sample where it is largest (no root at infinity);
+//! 4. each root's null vector of `M(u)` gives `a` and `b`; the QR's triangle gives `r1`, `r2`;
+//!    the pose gives the last joint `e` as a turn about its axis;
+//! 5. Newton's method on the pose equations with the chain's Jacobian polishes each solution,
+//!    and the pose check decides it.
+//!
+//! Sixteen branches: one per root of the degree-16 polynomial. A real root whose
+//! configuration reproduces the pose is solved; one that does not (a complex pair that
+//! rounding made real) is infeasible with how far it missed; a second root at the same
+//! configuration (a double root: two solutions meeting at a singular set) is degenerate; the
+//! complex roots are infeasible with a NaN distance.
+
+use crate::rigid::{check_rigid, length_scale, pose_deviation};
+use crate::roots::real_roots;
+use crate::solutions::{InverseBranch, InverseOptions, InverseSolution, InverseSolutions};
+use nalgebra::{Matrix4, SMatrix};
+use std::f64::consts::{PI, TAU};
+
+/// The solutions of a general six-revolute arm: one per root of its degree-16 polynomial.
+pub const GENERAL_BRANCHES: usize = 16;
+
+/// The number of equations.
+const EQUATIONS: usize = 14;
+
+/// The samples of `det M(u)`: `2 * 8 + 1`.
+const SAMPLES: usize = 17;
+
+/// A general arm's inverse as data: the generated functions that give its equations.
+pub struct GeneralPlan<P: 'static> {
+    /// The joint names.
+    pub joints: [&'static str; 6],
+    /// The joint in each role: `u` (the univariate's), `a`, `b`, `r1`, `r2`, `e`.
+    pub roles: [usize; 6],
+    /// Whether `e` is the first joint (the loop read from the tool) rather than the last.
+    pub from_tool: bool,
+    /// The six pose vectors of the right side, from the pose (rotation row-major, then
+    /// translation).
+    pub vectors: fn(&[f64; 12], &P) -> [f64; 6],
+    /// The left side's coefficients, 14 x 27.
+    pub lhs: fn(&[f64; 6], &P) -> [f64; 378],
+    /// The right side's coefficients from the pose vectors, 14 x 9.
+    pub rhs: fn(&[f64; 6], &P) -> [f64; 126],
+    /// The axis of `e` in the frame it turns in.
+    pub axis: fn(&[f64; 6], &P) -> [f64; 3],
+    /// The chain's end transform.
+    pub transform: fn(&[f64; 6], &P) -> Matrix4<f64>,
+    /// The Jacobian `[omega; v]` of the end frame's origin.
+    pub jacobian: fn(&[f64; 6], &P) -> SMatrix<f64, 6, 6>,
+}
+
+type Square = [[f64; 12]; 12];
+
+/// The QR factorisation of the right side's columns: reflectors and triangle.
+struct Householder {
+    /// Each reflector `I - 2 v v^T / |v|^2`, zero above its column.
+    v: [[f64; EQUATIONS]; 8],
+    /// The diagonal of the triangle.
+    diagonal: [f64; 8],
+    /// The triangle above the diagonal (the columns after the reflections).
+    r: [[f64; EQUATIONS]; 8],
+}
+
+impl Householder {
+    /// Factorises the columns `a[c]` (each a column of 14).
+    fn new(mut a: [[f64; EQUATIONS]; 8]) -> Householder {
+        let mut v = [[0.0; EQUATIONS]; 8];
+        let mut diagonal = [0.0; 8];
+        for c in 0..8 {
+            let norm = a[c][c..].iter().map(|x| x * x).sum::<f64>().sqrt();
+            let alpha = if a[c][c] > 0.0 { -norm } else { norm };
+            let mut h = [0.0; EQUATIONS];
+            h[c..].copy_from_slice(&a[c][c..]);
+            h[c] -= alpha;
+            diagonal[c] = alpha;
+            v[c] = h;
+            for col in a.iter_mut().skip(c + 1) {
+                reflect(&h, col);
+            }
+        }
+        Householder { v, diagonal, r: a }
+    }
+
+    /// `Q^T x`.
+    fn apply(&self, x: &mut [f64; EQUATIONS]) {
+        for h in &self.v {
+            reflect(h, x);
+        }
+    }
+
+    /// The least-squares solution of the columns against `b` (already `Q^T b`).
+    fn solve(&self, qb: &[f64; EQUATIONS]) -> [f64; 8] {
+        let mut x = [0.0; 8];
+        for i in (0..8).rev() {
+            let mut s = qb[i];
+            for j in i + 1..8 {
+                s -= self.r[j][i] * x[j];
+            }
+            x[i] = s / self.diagonal[i];
+        }
+        x
+    }
+}
+
+/// `x - 2 (h . x) / (h . h) h`.
+fn reflect(h: &[f64; EQUATIONS], x: &mut [f64; EQUATIONS]) {
+    let hh: f64 = h.iter().map(|v| v * v).sum();
+    if hh == 0.0 {
+        return;
+    }
+    let f = 2.0 * h.iter().zip(x.iter()).map(|(a, b)| a * b).sum::<f64>() / hh;
+    for (x, h) in x.iter_mut().zip(h) {
+        *x -= f * h;
+    }
+}
+
+/// `(1 + t^2) (1, cos, sin)` in the half-angle tangent `t`, ascending powers.
+const HALF_ANGLE: [[f64; 3]; 3] = [[1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 2.0, 0.0]];
+
+/// The determinant by elimination with partial pivoting.
+fn det(mut m: Square) -> f64 {
+    let mut d = 1.0;
+    for c in 0..12 {
+        let p = (c..12)
+            .max_by(|&i, &j| m[i][c].abs().total_cmp(&m[j][c].abs()))
+            .unwrap_or(c);
+        if m[p][c] == 0.0 {
+            return 0.0;
+        }
+        if p != c {
+            m.swap(p, c);
+            d = -d;
+        }
+        d *= m[c][c];
+        let pivot = m[c];
+        for row in m.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot[c];
+            if f != 0.0 {
+                for k in c + 1..12 {
+                    row[k] -= f * pivot[k];
+                }
+            }
+        }
+    }
+    d
+}
+
+/// A vector `y` with `m y = 0` as nearly as elimination with complete pivoting finds one: the
+/// last pivot is taken as zero.
+fn null_vector(mut m: Square) -> [f64; 12] {
+    let mut cols: [usize; 12] = std::array::from_fn(|k| k);
+    for c in 0..11 {
+        let (mut pr, mut pc, mut best) = (c, c, -1.0);
+        for (r, row) in m.iter().enumerate().skip(c) {
+            for (k, x) in row.iter().enumerate().skip(c) {
+                if x.abs() > best {
+                    (pr, pc, best) = (r, k, x.abs());
+                }
+            }
+        }
+        m.swap(pr, c);
+        for row in m.iter_mut() {
+            row.swap(pc, c);
+        }
+        cols.swap(pc, c);
+        if best == 0.0 {
+            break;
+        }
+        let pivot = m[c];
+        for row in m.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot[c];
+            for k in c..12 {
+                row[k] -= f * pivot[k];
+            }
+        }
+    }
+    let mut y = [0.0; 12];
+    y[11] = 1.0;
+    for i in (0..11).rev() {
+        let s: f64 = (i + 1..12).map(|k| m[i][k] * y[k]).sum();
+        y[i] = if m[i][i] == 0.0 { 0.0 } else { -s / m[i][i] };
+    }
+    let mut out = [0.0; 12];
+    for (k, &c) in cols.iter().enumerate() {
+        out[c] = y[k];
+    }
+    out
+}
+
+/// An angle from its half-angle tangent's monomials `y[i]` and `y[i + step]` (the tangent is
+/// their ratio), read where they are largest.
+fn half_angle(y: &[f64; 12], pairs: impl Iterator<Item = usize>, step: usize) -> f64 {
+    let (mut num, mut den, mut best) = (0.0, 1.0, -1.0);
+    for i in pairs {
+        let size = y[i].abs() + y[i + step].abs();
+        if size > best {
+            (num, den, best) = (y[i + step], y[i], size);
+        }
+    }
+    // tan(x / 2) = num / den for either sign of both
+    2.0 * num.atan2(den)
+}
+
+/// The axis-angle vector of a rotation near the identity (exact in direction, `sin` of the
+/// angle in length), enough for Newton's steps.
+fn vee(r: &nalgebra::Matrix3<f64>) -> [f64; 3] {
+    [
+        0.5 * (r[(2, 1)] - r[(1, 2)]),
+        0.5 * (r[(0, 2)] - r[(2, 0)]),
+        0.5 * (r[(1, 0)] - r[(0, 1)]),
+    ]
+}
+
+/// The six equations free of `r1`, `r2` and the QR that found them.
+struct Eliminated {
+    /// `S(u) = s[0] + s[1] cos u + s[2] sin u`, 6 x 9.
+    s: [[[f64; 9]; 6]; 3],
+    /// The fourteen equations' left sides less the right side's constant: `A(u)`.
+    a: [[f64; 27]; EQUATIONS],
+    qr: Householder,
+}
+
+impl<P: 'static> GeneralPlan<P> {
+    /// Every branch for the pose `t` of the end frame. Inlined into the generated caller.
+    #[inline(always)]
+    pub fn solve<const B: usize>(
+        &self,
+        t: &Matrix4<f64>,
+        p: &P,
+        options: &InverseOptions<6>,
+    ) -> InverseSolutions<6, 6, B> {
+        let count = GENERAL_BRANCHES.min(B);
+        let mut out = InverseSolutions::to_fill(count, options.limits, self.joints);
+        if let Err(d) = check_rigid(t, options.rigid_tolerance) {
+            out.branches[..count].fill(InverseBranch::NotRigid(d));
+            return out;
+        }
+        let no_root = InverseBranch::Infeasible {
+            unknown: self.joints[self.roles[0]],
+            distance: f64::NAN,
+        };
+        out.branches[..count].fill(no_root);
+        let e = self.eliminate(t, p);
+        let (roots, shift) = self.univariate(&e);
+        let scale = length_scale(t);
+        let mut found = [[0.0; 6]; GENERAL_BRANCHES];
+        let mut n = 0;
+        for (x, _) in roots.iter() {
+            if n == count {
+                break;
+            }
+            let u = wrap(shift + 2.0 * x.atan());
+            let q = self.back_substitute(&e, u, t, p);
+            let (q, deviation) = self.polish(q, t, p, scale);
+            out.branches[n] = self.branch(q, deviation, &found[..n], options, scale);
+            found[n] = q;
+            n += 1;
+        }
+        let mut configurations = 0;
+        for branch in out.branches[..count].iter_mut() {
+            if let Some(s) = branch.solution_mut() {
+                s.configuration = configurations;
+                configurations += 1;
+            }
+        }
+        out.configurations = configurations;
+        out
+    }
+
+    /// Steps 1 and 2: the six equations free of the right side's joints.
+    #[inline(always)]
+    fn eliminate(&self, t: &Matrix4<f64>, p: &P) -> Eliminated {
+        let mut pose = [0.0; 12];
+        for (k, x) in pose.iter_mut().enumerate() {
+            let (r, c) = if k < 9 { (k / 3, k % 3) } else { (k - 9, 3) };
+            *x = t[(r, c)];
+        }
+        let v = (self.vectors)(&pose, p);
+        let lhs = (self.lhs)(&v, p);
+        let rhs = (self.rhs)(&v, p);
+        // equations in lengths to the power 1, 0, 2, 1, 1, 3: each scaled to a length's
+        let length = (0..27 * 3)
+            .fold(0.0f64, |m, k| m.max(lhs[k].abs()))
+            .max(f64::MIN_POSITIVE);
+        let powers = [1, 1, 1, 0, 0, 0, 2, 1, 1, 1, 1, 3, 3, 3];
+        let mut a = [[0.0; 27]; EQUATIONS];
+        let mut columns = [[0.0; EQUATIONS]; 8];
+        for k in 0..EQUATIONS {
+            let f = length.powi(-powers[k]);
+            for i in 0..27 {
+                a[k][i] = f * lhs[27 * k + i];
+            }
+            a[k][0] -= f * rhs[9 * k];
+            for c in 0..8 {
+                columns[c][k] = f * rhs[9 * k + 1 + c];
+            }
+        }
+        let qr = Householder::new(columns);
+        let mut s = [[[0.0; 9]; 6]; 3];
+        for (part, sp) in s.iter_mut().enumerate() {
+            for m in 0..9 {
+                let mut col: [f64; EQUATIONS] = std::array::from_fn(|k| a[k][9 * part + m]);
+                qr.apply(&mut col);
+                for r in 0..6 {
+                    sp[r][m] = col[8 + r];
+                }
+            }
+        }
+        Eliminated { s, a, qr }
+    }
+
+    /// `M(u)`: the six equations and their products with `a`'s tangent, in the twelve
+    /// monomials `t_a^i t_b^j` at `3 i + j`.
+    fn matrix(e: &Eliminated, u: f64) -> Square {
+        let (su, cu) = u.sin_cos();
+        let mut m = [[0.0; 12]; 12];
+        for r in 0..6 {
+            for j in 0..3 {
+                for k in 0..3 {
+                    let c = e.s[0][r][3 * j + k]
+                        + cu * e.s[1][r][3 * j + k]
+                        + su * e.s[2][r][3 * j + k];
+                    for (pa, ha) in HALF_ANGLE[j].iter().enumerate() {
+                        for (pb, hb) in HALF_ANGLE[k].iter().enumerate() {
+                            let w = c * ha * hb;
+                            m[r][3 * pa + pb] += w;
+                            m[r + 6][3 * (pa + 1) + pb] += w;
+                        }
+                    }
+                }
+            }
+        }
+        m
+    }
+
+    /// Step 3: the real roots of `det M(u)` as tangents of `(u - shift) / 2`, and `shift`.
+    #[inline(always)]
+    fn univariate(&self, e: &Eliminated) -> (crate::roots::RealRoots<17>, f64) {
+        let mut g = [0.0; SAMPLES];
+        let step = TAU / SAMPLES as f64;
+        for (i, gi) in g.iter_mut().enumerate() {
+            *gi = det(Self::matrix(e, step * i as f64));
+        }
+        let largest = (0..SAMPLES)
+            .max_by(|&i, &j| g[i].abs().total_cmp(&g[j].abs()))
+            .unwrap_or(0);
+        let size = g[largest].abs();
+        let size = if size > 0.0 && size.is_finite() {
+            size
+        } else {
+            1.0
+        };
+        // the Fourier coefficients of g(shift + phi), with phi = pi at the largest sample
+        let shift = step * largest as f64 - PI;
+        let mut a = [0.0; 9];
+        let mut b = [0.0; 9];
+        for (i, gi) in g.iter().enumerate() {
+            let phi = step * i as f64 - shift;
+            for k in 0..9 {
+                let (s, c) = (k as f64 * phi).sin_cos();
+                a[k] += gi / size * c;
+                b[k] += gi / size * s;
+            }
+        }
+        let n = SAMPLES as f64;
+        a[0] /= n;
+        for k in 1..9 {
+            a[k] *= 2.0 / n;
+            b[k] *= 2.0 / n;
+        }
+        (real_roots(&tangent_polynomial(&a, &b)), shift)
+    }
+
+    /// Step 4: the configuration of the root `u`.
+    #[inline(always)]
+    fn back_substitute(&self, e: &Eliminated, u: f64, t: &Matrix4<f64>, p: &P) -> [f64; 6] {
+        let [ju, ja, jb, jr1, jr2, je] = self.roles;
+        let y = null_vector(Self::matrix(e, u));
+        let qa = half_angle(&y, (0..3).flat_map(|i| (0..3).map(move |j| 3 * i + j)), 3);
+        let qb = half_angle(&y, (0..4).flat_map(|i| (0..2).map(move |j| 3 * i + j)), 1);
+        let (pa, pb) = ([1.0, qa.cos(), qa.sin()], [1.0, qb.cos(), qb.sin()]);
+        let m: [f64; 9] = std::array::from_fn(|i| pa[i / 3] * pb[i % 3]);
+        let (su, cu) = u.sin_cos();
+        let mut b: [f64; EQUATIONS] = std::array::from_fn(|k| {
+            (0..9)
+                .map(|i| (e.a[k][i] + cu * e.a[k][9 + i] + su * e.a[k][18 + i]) * m[i])
+                .sum()
+        });
+        e.qr.apply(&mut b);
+        let x = e.qr.solve(&b);
+        // columns: the products 3 i + j (i for r1, j for r2) less the constant
+        let (c1, s1, c2, s2) = (x[2], x[5], x[0], x[1]);
+        let mut q = [0.0; 6];
+        q[ju] = u;
+        q[ja] = qa;
+        q[jb] = qb;
+        q[jr1] = s1.atan2(c1);
+        q[jr2] = s2.atan2(c2);
+        q[je] = 0.0;
+        // e: the turn about its axis that takes the chain at e = 0 to the pose
+        let f = (self.transform)(&q, p);
+        let (fr, tr) = (f.fixed_view::<3, 3>(0, 0), t.fixed_view::<3, 3>(0, 0));
+        let turn = if self.from_tool {
+            tr * fr.transpose()
+        } else {
+            fr.transpose() * tr
+        };
+        let w = (self.axis)(&q, p);
+        let sin = vee(&turn).iter().zip(w).map(|(a, b)| a * b).sum::<f64>();
+        let cos = 0.5 * (turn.trace() - 1.0);
+        q[je] = sin.atan2(cos);
+        q
+    }
+
+    /// Step 5: Newton's method on the pose from `q`, and the deviation it leaves.
+    #[inline(always)]
+    fn polish(&self, mut q: [f64; 6], t: &Matrix4<f64>, p: &P, scale: f64) -> ([f64; 6], f64) {
+        let mut f = (self.transform)(&q, p);
+        let mut deviation = pose_deviation(&f, t, true, true);
+        for _ in 0..8 {
+            if !(deviation > 1e-14 * scale) {
+                break;
+            }
+            let rotation = t.fixed_view::<3, 3>(0, 0) * f.fixed_view::<3, 3>(0, 0).transpose();
+            let w = vee(&rotation.into());
+            let mut err = nalgebra::Vector6::zeros();
+            for k in 0..3 {
+                err[k] = w[k];
+                err[3 + k] = t[(k, 3)] - f[(k, 3)];
+            }
+            let Some(dq) = (self.jacobian)(&q, p).lu().solve(&err) else {
+                break;
+            };
+            let mut next = q;
+            for k in 0..6 {
+                next[k] += dq[k];
+            }
+            let g = (self.transform)(&next, p);
+            let d = pose_deviation(&g, t, true, true);
+            if !(d < deviation) {
+                break;
+            }
+            (q, f, deviation) = (next, g, d);
+        }
+        for x in q.iter_mut() {
+            *x = wrap(*x);
+        }
+        (q, deviation)
+    }
+
+    /// The branch of a root's configuration: solved where it reproduces the pose (a repeat
+    /// of an earlier one is degenerate), infeasible by how far it misses where it does not.
+    fn branch(
+        &self,
+        q: [f64; 6],
+        deviation: f64,
+        earlier: &[[f64; 6]],
+        options: &InverseOptions<6>,
+        scale: f64,
+    ) -> InverseBranch<6, 6> {
+        let tolerance = options.pose_tolerance * scale;
+        if !(deviation <= tolerance) && options.pose_tolerance.is_finite() {
+            return InverseBranch::Infeasible {
+                unknown: self.joints[self.roles[0]],
+                distance: deviation,
+            };
+        }
+        let same = |a: &[f64; 6]| a.iter().zip(&q).all(|(x, y)| wrap(x - y).abs() <= 1e-7);
+        if earlier.iter().any(same) {
+            return InverseBranch::Degenerate {
+                unknown: self.joints[self.roles[0]],
+            };
+        }
+        let mut joints = q;
+        if let Some(preferred) = options.preferred {
+            for j in 0..6 {
+                joints[j] =
+                    crate::arm::nearest_turn(joints[j], preferred[j], options.limits.map(|l| l[j]));
+            }
+        } else if let Some(limits) = &options.limits {
+            for j in 0..6 {
+                joints[j] = crate::arm::nearest_turn(joints[j], joints[j], Some(limits[j]));
+            }
+        }
+        if let Some(limits) = &options.limits {
+            for (j, (&value, &(lo, hi))) in joints.iter().zip(limits).enumerate() {
+                if !(lo..=hi).contains(&value) {
+                    return InverseBranch::OutOfRange {
+                        active: self.joints[j],
+                        value,
+                    };
+                }
+            }
+        }
+        InverseBranch::Solved(InverseSolution {
+            joints,
+            active: joints,
+            configuration: 0,
+            deviation,
+        })
+    }
+}
+
+/// `x` in `(-pi, pi]`.
+fn wrap(x: f64) -> f64 {
+    crate::trig::wrap(x)
+}
+
+/// `(1 + x^2)^8 g` for `g(phi) = a_0 + sum a_k cos k phi + b_k sin k phi` and `x = tan(phi /
+/// 2)`: `cos k phi + i sin k phi = (1 + i x)^(2k) / (1 + x^2)^k`. Ascending coefficients.
+fn tangent_polynomial(a: &[f64; 9], b: &[f64; 9]) -> [f64; 17] {
+    let mut out = [0.0; 17];
+    // (1 + i x)^(2k) as (re, im) coefficient arrays, and (1 + x^2)^(8 - k)
+    let mut re = [0.0; 17];
+    let mut im = [0.0; 17];
+    re[0] = 1.0;
+    for k in 0..9 {
+        if k > 0 {
+            // multiply by (1 + i x)^2 = 1 - x^2 + 2 i x
+            let (r0, i0) = (re, im);
+            re = [0.0; 17];
+            im = [0.0; 17];
+            for d in 0..15 {
+                re[d] += r0[d];
+                im[d] += i0[d];
+                re[d + 2] -= r0[d];
+                im[d + 2] -= i0[d];
+                re[d + 1] -= 2.0 * i0[d];
+                im[d + 1] += 2.0 * r0[d];
+            }
+        }
+        let mut term = [0.0; 17];
+        for d in 0..17 {
+            term[d] = a[k] * re[d] + b[k] * im[d];
+        }
+        for _ in k..8 {
+            // times (1 + x^2)
+            for d in (2..17).rev() {
+                term[d] += term[d - 2];
+            }
+        }
+        for d in 0..17 {
+            out[d] += term[d];
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tangent form of a trigonometric polynomial agrees with it at every angle.
+    #[test]
+    fn tangent_polynomial_is_the_trigonometric_one() {
+        let a: [f64; 9] = std::array::from_fn(|k| 0.3 * k as f64 - 1.0);
+        let b: [f64; 9] = std::array::from_fn(|k| if k == 0 { 0.0 } else { 0.7 - 0.2 * k as f64 });
+        let c = tangent_polynomial(&a, &b);
+        for i in 0..50 {
+            let phi = -3.0 + 0.12 * i as f64;
+            let g: f64 = (0..9)
+                .map(|k| a[k] * (k as f64 * phi).cos() + b[k] * (k as f64 * phi).sin())
+                .sum();
+            let x = (phi / 2.0).tan();
+            let p: f64 = c.iter().rev().fold(0.0, |s, v| s * x + v);
+            let expected = g * (1.0 + x * x).powi(8);
+            assert!(
+                (p - expected).abs() < 1e-9 * (1.0 + expected.abs()),
+                "{phi}: {p} vs {expected}"
+            );
+        }
+    }
+
+    /// The null vector of a matrix of rank 11 is its kernel.
+    #[test]
+    fn null_vector_of_rank_eleven() {
+        let mut m = [[0.0; 12]; 12];
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { 3.0 } else { 0.0 };
+            }
+        }
+        // the last row a combination of two others
+        for j in 0..12 {
+            m[11][j] = 2.0 * m[0][j] - m[5][j];
+        }
+        let y = null_vector(m);
+        let size = y.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        for row in &m {
+            let r: f64 = row.iter().zip(&y).map(|(a, b)| a * b).sum();
+            assert!(r.abs() < 1e-12 * size, "{r}");
+        }
+        let hadamard: f64 = m
+            .iter()
+            .map(|row| row.iter().map(|x| x * x).sum::<f64>().sqrt())
+            .product();
+        assert!(
+            det(m).abs() < 1e-12 * hadamard,
+            "{} against {hadamard}",
+            det(m)
+        );
+    }
+}
