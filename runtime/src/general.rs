@@ -24,7 +24,7 @@
 //! complex roots are infeasible with a NaN distance.
 
 use crate::rigid::{check_rigid, length_scale, pose_deviation};
-use crate::roots::real_roots;
+use crate::roots::{real_roots, RealRoots};
 use crate::solutions::{InverseBranch, InverseOptions, InverseSolution, InverseSolutions};
 use nalgebra::{Matrix4, SMatrix};
 use std::f64::consts::{PI, TAU};
@@ -104,11 +104,8 @@ impl Householder {
     fn solve(&self, qb: &[f64; EQUATIONS]) -> [f64; 8] {
         let mut x = [0.0; 8];
         for i in (0..8).rev() {
-            let mut s = qb[i];
-            for j in i + 1..8 {
-                s -= self.r[j][i] * x[j];
-            }
-            x[i] = s / self.diagonal[i];
+            let above: f64 = (i + 1..8).map(|j| self.r[j][i] * x[j]).sum();
+            x[i] = (qb[i] - above) / self.diagonal[i];
         }
         x
     }
@@ -253,12 +250,16 @@ impl<P: 'static> GeneralPlan<P> {
         };
         out.branches[..count].fill(no_root);
         let e = self.eliminate(t, p);
-        let (roots, shift) = self.univariate(&e);
+        let (roots, doubles, shift) = self.univariate(&e);
         let scale = length_scale(t);
         let mut found = [[0.0; 6]; GENERAL_BRANCHES];
         let mut n = 0;
-        for (x, _) in roots.iter() {
-            if n == count {
+        // the roots, then the near-double ones (two branches each: the second is the first's
+        // twin where it solves, and infeasible with it where it does not)
+        let candidates =
+            (roots.iter().map(|(x, _)| (x, false))).chain(doubles.iter().map(|(x, _)| (x, true)));
+        for (x, double) in candidates {
+            if n + usize::from(double) >= count {
                 break;
             }
             let u = wrap(shift + 2.0 * x.atan());
@@ -267,6 +268,16 @@ impl<P: 'static> GeneralPlan<P> {
             out.branches[n] = self.branch(q, deviation, &found[..n], options, scale);
             found[n] = q;
             n += 1;
+            if double {
+                out.branches[n] = match out.branches[n - 1] {
+                    b @ InverseBranch::Infeasible { .. } => b,
+                    _ => InverseBranch::Degenerate {
+                        unknown: self.joints[self.roles[0]],
+                    },
+                };
+                found[n] = q;
+                n += 1;
+            }
         }
         let mut configurations = 0;
         for branch in out.branches[..count].iter_mut() {
@@ -327,13 +338,13 @@ impl<P: 'static> GeneralPlan<P> {
         let (su, cu) = u.sin_cos();
         let mut m = [[0.0; 12]; 12];
         for r in 0..6 {
-            for j in 0..3 {
-                for k in 0..3 {
+            for (j, half_a) in HALF_ANGLE.iter().enumerate() {
+                for (k, half_b) in HALF_ANGLE.iter().enumerate() {
                     let c = e.s[0][r][3 * j + k]
                         + cu * e.s[1][r][3 * j + k]
                         + su * e.s[2][r][3 * j + k];
-                    for (pa, ha) in HALF_ANGLE[j].iter().enumerate() {
-                        for (pb, hb) in HALF_ANGLE[k].iter().enumerate() {
+                    for (pa, ha) in half_a.iter().enumerate() {
+                        for (pb, hb) in half_b.iter().enumerate() {
                             let w = c * ha * hb;
                             m[r][3 * pa + pb] += w;
                             m[r + 6][3 * (pa + 1) + pb] += w;
@@ -347,7 +358,7 @@ impl<P: 'static> GeneralPlan<P> {
 
     /// Step 3: the real roots of `det M(u)` as tangents of `(u - shift) / 2`, and `shift`.
     #[inline(always)]
-    fn univariate(&self, e: &Eliminated) -> (crate::roots::RealRoots<17>, f64) {
+    fn univariate(&self, e: &Eliminated) -> (RealRoots<17>, RealRoots<16>, f64) {
         let mut g = [0.0; SAMPLES];
         let step = TAU / SAMPLES as f64;
         for (i, gi) in g.iter_mut().enumerate() {
@@ -380,7 +391,8 @@ impl<P: 'static> GeneralPlan<P> {
             a[k] *= 2.0 / n;
             b[k] *= 2.0 / n;
         }
-        (real_roots(&tangent_polynomial(&a, &b)), shift)
+        let c = tangent_polynomial(&a, &b);
+        (real_roots(&c), near_double_roots(&c), shift)
     }
 
     /// Step 4: the configuration of the root `u`.
@@ -430,11 +442,12 @@ impl<P: 'static> GeneralPlan<P> {
         let mut f = (self.transform)(&q, p);
         let mut deviation = pose_deviation(&f, t, true, true);
         for _ in 0..8 {
-            if !(deviation > 1e-14 * scale) {
+            // done, or NaN
+            if deviation.is_nan() || deviation <= 1e-14 * scale {
                 break;
             }
             let rotation = t.fixed_view::<3, 3>(0, 0) * f.fixed_view::<3, 3>(0, 0).transpose();
-            let w = vee(&rotation.into());
+            let w = vee(&rotation);
             let mut err = nalgebra::Vector6::zeros();
             for k in 0..3 {
                 err[k] = w[k];
@@ -449,7 +462,8 @@ impl<P: 'static> GeneralPlan<P> {
             }
             let g = (self.transform)(&next, p);
             let d = pose_deviation(&g, t, true, true);
-            if !(d < deviation) {
+            // no better, or NaN
+            if d.is_nan() || d >= deviation {
                 break;
             }
             (q, f, deviation) = (next, g, d);
@@ -471,7 +485,8 @@ impl<P: 'static> GeneralPlan<P> {
         scale: f64,
     ) -> InverseBranch<6, 6> {
         let tolerance = options.pose_tolerance * scale;
-        if !(deviation <= tolerance) && options.pose_tolerance.is_finite() {
+        let misses = deviation.is_nan() || deviation > tolerance;
+        if misses && options.pose_tolerance.is_finite() {
             return InverseBranch::Infeasible {
                 unknown: self.joints[self.roles[0]],
                 distance: deviation,
@@ -511,6 +526,43 @@ impl<P: 'static> GeneralPlan<P> {
             deviation,
         })
     }
+}
+
+/// The critical points of `c` where `|c|` comes within `1e-6` of the size of its terms
+/// without a sign change: a pair of roots that the determinant's rounding may have made
+/// complex (two solutions meeting at a singular set). Only candidates: Newton's method on the
+/// pose and the pose check decide each.
+fn near_double_roots(c: &[f64; 17]) -> RealRoots<16> {
+    let mut slope = [0.0; 16];
+    for (k, s) in slope.iter_mut().enumerate() {
+        *s = (k + 1) as f64 * c[k + 1];
+    }
+    let critical = real_roots(&slope);
+    let mut out = RealRoots {
+        roots: [0.0; 16],
+        kinds: [crate::roots::RootKind::Multiple; 16],
+        count: 0,
+    };
+    for (x, _) in critical.iter() {
+        let (mut v, mut size) = (0.0, 0.0);
+        for &k in c.iter().rev() {
+            v = v * x + k;
+            size = size * x.abs() + k.abs();
+        }
+        let curvature_sign = {
+            // the sign of p'' at x: a minimum of |p| has p p'' > 0
+            let mut second = 0.0;
+            for k in (2..17).rev() {
+                second = second * x + (k * (k - 1)) as f64 * c[k];
+            }
+            second
+        };
+        if v.abs() <= 1e-6 * size && v * curvature_sign > 0.0 {
+            out.roots[out.count] = x;
+            out.count += 1;
+        }
+    }
+    out
 }
 
 /// `x` in `(-pi, pi]`.
@@ -593,9 +645,7 @@ mod tests {
             }
         }
         // the last row a combination of two others
-        for j in 0..12 {
-            m[11][j] = 2.0 * m[0][j] - m[5][j];
-        }
+        m[11] = std::array::from_fn(|j| 2.0 * m[0][j] - m[5][j]);
         let y = null_vector(m);
         let size = y.iter().fold(0.0f64, |s, v| s.max(v.abs()));
         for row in &m {

@@ -264,30 +264,33 @@ fn the_ur5_wrist_singularity_gives_one_consistent_solution() {
     }
 }
 
-/// A PUMA 560 whose wrist axes do not meet (offsets at joint 5): no closed form.
-const SKEWED_WRIST: &str = "
-chain Skewed {
+/// The Kinova Jaco as Robotics Toolbox declares it (two 60-degree twists in the wrist): no
+/// closed form, and the general elimination's determinant vanishes identically on it.
+const SIXTY_DEGREE_WRIST: &str = "
+chain Jaco {
     convention: distal;
     columns: theta, d, a, alpha;
-    parameters { a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318, d5 = 0.05, a5 = 0.04 }
+    parameters { d1 = 0.2755, a2 = 0.41, d3 = -0.0098, d4 = -0.2502, d5 = -0.0858, d6 = -0.2116 }
     joints { revolute q1, q2, q3, q4, q5, q6; }
     table {
-        q1, 0,  0,  pi/2;
-        q2, 0,  a2, 0;
-        q3, d3, a3, -pi/2;
-        q4, d4, 0,  pi/2;
-        q5, d5, a5, -pi/2;
-        q6, 0,  0,  0;
+        q1, d1, 0,  pi/2;
+        q2, 0,  a2, pi;
+        q3, d3, 0,  pi/2;
+        q4, d4, 0,  pi/3;
+        q5, d5, 0,  pi/3;
+        q6, d6, 0,  pi;
     }
     SOLVE
 }";
 
 #[test]
 fn a_table_that_does_not_decouple_is_an_error_only_where_the_inverse_is_asked_for() {
-    let asked = SKEWED_WRIST.replace("SOLVE", "solve inverse;");
+    let asked = SIXTY_DEGREE_WRIST.replace("SOLVE", "solve inverse;");
     let err = codegen::expand_declaration(&asked).unwrap_err();
     assert!(
-        err.message.contains("chain `Skewed`") && err.message.contains("does not decouple"),
+        err.message.contains("chain `Jaco`")
+            && err.message.contains("does not decouple")
+            && err.message.contains("vanishes identically"),
         "{}",
         err.message
     );
@@ -295,13 +298,13 @@ fn a_table_that_does_not_decouple_is_an_error_only_where_the_inverse_is_asked_fo
         .message
         .contains("spherical wrist or three parallel axes"));
     // without the request the chain still compiles and says why it has no inverse
-    let quiet = SKEWED_WRIST.replace("SOLVE", "");
+    let quiet = SIXTY_DEGREE_WRIST.replace("SOLVE", "");
     let code = codegen::expand_declaration(&quiet).unwrap().to_string();
     assert!(code.contains("INVERSE_UNAVAILABLE") && code.contains("does not decouple"));
     assert!(!code.contains("INVERSE_PLAN"));
     // asked for twice, on a chain of seven joints, or on a spatial chain of three joints
     // whose task is not declared (a planar one's is found: `tests/tests/task_inverse.rs`)
-    let twice = SKEWED_WRIST.replace("SOLVE", "solve inverse; solve inverse;");
+    let twice = SIXTY_DEGREE_WRIST.replace("SOLVE", "solve inverse; solve inverse;");
     let err = codegen::expand_declaration(&twice).unwrap_err();
     assert!(err.message.contains("given twice"), "{}", err.message);
     let long = "chain Seven { convention: distal; columns: theta, d, a, alpha; \

@@ -27,6 +27,27 @@ dh_macro::dh_chain! {
     }
 }
 
+dh_macro::dh_chain! {
+    // every length and twist a parameter: each sample below is an arm of its own
+    chain Twisted {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { a1 = 0.12, a2 = 0.41, a3 = 0.07, a4 = 0.05, a5 = 0.06, a6 = 0.03,
+                     d1 = 0.33, d2 = 0.09, d3 = 0.05, d4 = 0.38, d5 = 0.04, d6 = 0.08,
+                     t1 = 1.2, t2 = 0.3, t3 = -1.1, t4 = 1.3, t5 = -1.4, t6 = 0.2 }
+        joints { revolute q1, q2, q3, q4, q5, q6; }
+        table {
+            q1, d1, a1, t1;
+            q2, d2, a2, t2;
+            q3, d3, a3, t3;
+            q4, d4, a4, t4;
+            q5, d5, a5, t5;
+            q6, d6, a6, t6;
+        }
+        solve inverse;
+    }
+}
+
 fn angles(r: &mut Rng) -> [f64; 6] {
     std::array::from_fn(|_| r.range(-PI, PI))
 }
@@ -49,4 +70,173 @@ fn general_6r_round_trip() {
     report("general 6R", &run);
     assert_eq!(General::INVERSE_DEGREE, 16);
     let _ = InverseBranch::<6, 6>::Degenerate { unknown: "" };
+}
+
+dh_macro::dh_chain! {
+    // a PUMA 560 whose wrist axes do not meet (offsets at joint 5)
+    chain Skewed {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318, d5 = 0.05, a5 = 0.04 }
+        joints { revolute q1, q2, q3, q4, q5, q6; }
+        table {
+            q1, 0,  0,  pi/2;
+            q2, 0,  a2, 0;
+            q3, d3, a3, -pi/2;
+            q4, d4, 0,  pi/2;
+            q5, d5, a5, -pi/2;
+            q6, 0,  0,  0;
+        }
+        solve inverse;
+    }
+}
+
+#[test]
+fn skewed_wrist_round_trip() {
+    let run = arm_round_trip::<Skewed>(7, 1000, 1.0, angles, &SkewedParams::default());
+    report("skewed wrist", &run);
+}
+
+/// A random arm of the `Twisted` family: lengths in `[0.02, 0.5]`, twists at least 0.1 from
+/// every multiple of `pi / 2` (no two axes parallel or at right angles).
+fn random_arm(r: &mut Rng) -> TwistedParams {
+    let mut twist = || loop {
+        let t = r.range(-PI, PI);
+        let off = (t / (PI / 2.0)).round() * (PI / 2.0);
+        if (t - off).abs() > 0.1 {
+            return t;
+        }
+    };
+    let t: [f64; 6] = std::array::from_fn(|_| twist());
+    let mut p = TwistedParams {
+        t1: t[0],
+        t2: t[1],
+        t3: t[2],
+        t4: t[3],
+        t5: t[4],
+        t6: t[5],
+        ..TwistedParams::default()
+    };
+    let mut length = || r.range(0.02, 0.5);
+    (p.a1, p.a2, p.a3, p.a4, p.a5, p.a6) =
+        (length(), length(), length(), length(), length(), length());
+    (p.d1, p.d2, p.d3, p.d4, p.d5, p.d6) =
+        (length(), length(), length(), length(), length(), length());
+    p
+}
+
+/// Arms no file describes: 20 random geometries, 100 random configurations each.
+#[test]
+fn random_arms_round_trip() {
+    let mut r = Rng(11);
+    let mut total = ArmRun::default();
+    for arm in 0..20 {
+        let p = random_arm(&mut r);
+        let run = arm_round_trip::<Twisted>(100 + arm, 100, 1.0, angles, &p);
+        total.samples += run.samples;
+        total.misses += run.misses;
+        total.filtered += run.filtered;
+        total.filtered_misses += run.filtered_misses;
+        total.solutions += run.solutions;
+        total.worst = total.worst.max(run.worst);
+    }
+    report("20 random arms", &total);
+    assert_eq!(total.filtered_misses, 0);
+}
+
+/// Newton's method on the pose from `q`: the configuration it converges to (to 1e-12), if any.
+fn newton(
+    mut q: [f64; 6],
+    t: &dh_runtime::nalgebra::Matrix4<f64>,
+    p: &TwistedParams,
+) -> Option<[f64; 6]> {
+    use dh_runtime::nalgebra::Vector6;
+    for _ in 0..60 {
+        let f = Twisted::transform(&q, p);
+        let r = t.fixed_view::<3, 3>(0, 0) * f.fixed_view::<3, 3>(0, 0).transpose();
+        let e = Vector6::new(
+            0.5 * (r[(2, 1)] - r[(1, 2)]),
+            0.5 * (r[(0, 2)] - r[(2, 0)]),
+            0.5 * (r[(1, 0)] - r[(0, 1)]),
+            t[(0, 3)] - f[(0, 3)],
+            t[(1, 3)] - f[(1, 3)],
+            t[(2, 3)] - f[(2, 3)],
+        );
+        if (f - t).abs().max() < 1e-12 {
+            return Some(q.map(|x| (x + PI).rem_euclid(2.0 * PI) - PI));
+        }
+        let dq = Twisted::jacobian(&q, p).lu().solve(&e)?;
+        // a step of at most half a radian keeps the iteration from leaping across the space
+        let scale = (0.5 / dq.amax()).min(1.0);
+        for k in 0..6 {
+            q[k] += scale * dq[k];
+        }
+    }
+    None
+}
+
+/// Completeness: Newton's method from 100 random starts per pose reaches no configuration
+/// the solver misses, over 10 random arms and 20 poses each; the solver finds at least as
+/// many.
+#[test]
+fn newton_finds_no_solution_the_elimination_misses() {
+    let mut r = Rng(23);
+    let (mut newton_found, mut solver_found) = (0, 0);
+    for _ in 0..10 {
+        let p = random_arm(&mut r);
+        for _ in 0..20 {
+            let q = angles(&mut r);
+            let t = Twisted::transform(&q, &p);
+            let ik = Twisted::inverse(&t, &p);
+            let solutions: Vec<[f64; 6]> = ik.solutions().map(|s| s.joints).collect();
+            let mut distinct: Vec<[f64; 6]> = Vec::new();
+            for _ in 0..100 {
+                if let Some(found) = newton(angles(&mut r), &t, &p) {
+                    let same = |a: &[f64; 6]| {
+                        tests::arm_round_trip::distance(&Twisted::REVOLUTE, a, &found) < 1e-6
+                    };
+                    if !distinct.iter().any(same) {
+                        assert!(
+                            solutions.iter().any(same),
+                            "Newton found {found:?}, the solver {solutions:?} ({:?})",
+                            ik.as_ref()
+                        );
+                        distinct.push(found);
+                    }
+                }
+            }
+            newton_found += distinct.len();
+            solver_found += solutions.len();
+        }
+    }
+    eprintln!("200 poses: Newton reached {newton_found} distinct solutions, the elimination found {solver_found}");
+    assert!(newton_found <= solver_found);
+}
+
+/// An offset wrist in the manner of the FANUC CRX (2 and 3 parallel, 4 and 5 offset): the
+/// elimination's determinant vanishes identically in each of its six readings, which the
+/// build step finds and says, rather than emitting a solver that finds nothing.
+#[test]
+fn an_offset_wrist_is_refused_with_the_reason() {
+    let src = "chain OffsetWrist {
+        convention: distal;
+        columns: theta, d, a, alpha;
+        parameters { a2 = 0.54, a4 = 0.15, d4 = 0.54, d6 = 0.16 }
+        joints { revolute q1, q2, q3, q4, q5, q6; }
+        table {
+            q1, 0,  0,  pi/2;
+            q2, 0,  a2, 0;
+            q3, 0,  0,  pi/2;
+            q4, d4, a4, -pi/2;
+            q5, 0,  0,  pi/2;
+            q6, d6, 0,  0;
+        }
+        solve inverse;
+    }";
+    let err = codegen::expand_declaration(src).unwrap_err();
+    assert!(
+        err.message.contains("does not decouple") && err.message.contains("vanishes identically"),
+        "{}",
+        err.message
+    );
 }

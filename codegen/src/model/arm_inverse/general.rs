@@ -19,6 +19,7 @@
 
 use super::equations::unsupported;
 use crate::cas::{Atom, AtomId, CasError, Matrix, Poly, Symbol, SymbolKind};
+use crate::model::chain::SerialChain;
 
 /// The number of equations.
 pub const EQUATIONS: usize = 14;
@@ -67,11 +68,12 @@ type Vec3 = [Poly; 3];
 /// The elimination for the arm's six elements (each turned by one revolute joint), or why
 /// there is none: the loop read from the base, else from the tool.
 pub(super) fn derive_general(
+    chain: &SerialChain,
     (elems, names): (&[Matrix], &[String]),
-    joints: &[Symbol],
     pose: &[Symbol; 12],
     taken: &dyn Fn(&str) -> bool,
 ) -> Result<GeneralInverse, CasError> {
+    let joints = &chain.joints[..];
     if joints.len() != 6 || joints.iter().any(|j| j.kind() != SymbolKind::Revolute) {
         return Err(unsupported(
             "the elimination of a general arm takes six revolute joints".into(),
@@ -124,19 +126,20 @@ pub(super) fn derive_general(
         inverse: t.clone(),
         joint: None,
     });
-    let first = formulate(&from_base, 5, joints, (&vector_symbols, false));
-    let first_error = match first {
+    let mut readings = Vec::new();
+    let mut first_error = None;
+    match formulate(&from_base, 5, joints, (&vector_symbols, false)) {
         Ok(mut g) => {
-            g.pose = pose.clone();
             g.axis = end_axis(&elems[5], &joints[5])?;
             g.split = format!(
                 "{} {} {} = {}^-1 {}^-1 T {}^-1",
                 names[2], names[3], names[4], names[1], names[0], names[5]
             );
-            return Ok(g);
+            readings.push(g);
         }
-        Err(e) => e,
-    };
+        Err(e @ CasError::TooLarge(_)) => return Err(e),
+        Err(e) => first_error = Some(e),
+    }
     // from the tool: T E6^-1 ... E1^-1 = I, e the first joint
     let mut from_tool = vec![Element {
         m: t.clone(),
@@ -153,17 +156,61 @@ pub(super) fn derive_general(
     }
     match formulate(&from_tool, 6, joints, (&vector_symbols, true)) {
         Ok(mut g) => {
-            g.pose = pose.clone();
             g.axis = axis_of(&elems[0], &joints[0])?.0;
             g.split = format!(
                 "{}^-1 {}^-1 {}^-1 = {} {} T^-1 {}",
                 names[3], names[2], names[1], names[4], names[5], names[0]
             );
-            Ok(g)
+            readings.push(g);
         }
-        Err(CasError::TooLarge(m)) => Err(CasError::TooLarge(m)),
-        Err(_) => Err(first_error),
+        Err(e @ CasError::TooLarge(_)) => return Err(e),
+        Err(e) => first_error = first_error.or(Some(e)),
     }
+    if readings.is_empty() {
+        return Err(first_error.unwrap_or_else(|| unsupported("no reading of the loop".into())));
+    }
+    // each left joint may be the univariate's: the left side is linear in all three
+    for mut g in readings {
+        g.pose = pose.clone();
+        for turn in 0..3 {
+            let reading = rotate_univariate(&g, turn);
+            if !super::general_check::vanishes(chain, &reading)? {
+                return Ok(reading);
+            }
+        }
+    }
+    Err(unsupported(
+        "the 12 x 12 determinant of the general elimination vanishes identically on this \
+         arm, with each of its three left joints as the unknown, the loop read from the base \
+         and from the tool (axes that meet or are parallel make it singular; such arms need \
+         an elimination of their own)"
+            .into(),
+    ))
+}
+
+/// `g` with the left side's joint `turn` (0: `u`, 1: `a`, 2: `b`) as the univariate's, the
+/// other two in their order: the left side's slots permuted.
+fn rotate_univariate(g: &GeneralInverse, turn: usize) -> GeneralInverse {
+    let mut out = g.clone();
+    let [u, a, b, r1, r2, e] = g.roles;
+    // the new digits (i, j, k) in the old order (u, a, b)
+    let old = |i: usize, j: usize, k: usize| match turn {
+        0 => 9 * i + 3 * j + k,
+        1 => 9 * j + 3 * i + k,
+        _ => 9 * j + 3 * k + i,
+    };
+    out.roles = match turn {
+        0 => [u, a, b, r1, r2, e],
+        1 => [a, u, b, r1, r2, e],
+        _ => [b, u, a, r1, r2, e],
+    };
+    for eq in 0..EQUATIONS {
+        for slot in 0..27 {
+            let (i, j, k) = (slot / 9, slot / 3 % 3, slot % 3);
+            out.lhs[27 * eq + slot] = g.lhs[27 * eq + old(i, j, k)].clone();
+        }
+    }
+    out
 }
 
 /// The pose as a symbolic matrix.

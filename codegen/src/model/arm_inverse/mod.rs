@@ -18,6 +18,7 @@
 
 mod equations;
 mod general;
+mod general_check;
 mod mirror;
 mod poses;
 
@@ -469,7 +470,7 @@ pub fn derive_general_inverse(chain: &SerialChain) -> Result<GeneralInverse, Cas
         decl.parameters.iter().any(|p| p.symbol.name() == n)
             || decl.joints.iter().any(|j| j.symbol.name() == n)
     };
-    general::derive_general((&elems, &names), &joints, &pose, &taken)
+    general::derive_general(chain, (&elems, &names), &pose, &taken)
 }
 
 /// What one search of the steps works on.
