@@ -66,6 +66,12 @@ pub mod opw {
     include!(concat!(env!("OUT_DIR"), "/opw.rs"));
 }
 
+/// From `models/general_6r.dh`: a six-revolute arm with no two axes meeting or parallel, whose
+/// inverse is the elimination to degree 16.
+pub mod general_6r {
+    include!(concat!(env!("OUT_DIR"), "/general_6r.rs"));
+}
+
 /// From `models/offset_arm.dh`: a PUMA-like arm with constant angles off the multiples of
 /// `pi/12` (a shoulder offset, a turned flange, a tilted tool).
 pub mod offset_arm {

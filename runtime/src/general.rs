@@ -24,7 +24,7 @@
 //! complex roots are infeasible with a NaN distance.
 
 use crate::rigid::{check_rigid, length_scale, pose_deviation};
-use crate::roots::{real_roots, RealRoots};
+use crate::roots::{real_roots_touching, RealRoots, RootKind};
 use crate::solutions::{InverseBranch, InverseOptions, InverseSolution, InverseSolutions};
 use nalgebra::{Matrix4, SMatrix};
 use std::f64::consts::{PI, TAU};
@@ -34,6 +34,11 @@ pub const GENERAL_BRANCHES: usize = 16;
 
 /// The number of equations.
 const EQUATIONS: usize = 14;
+
+/// How near zero a local minimum of the univariate counts as a double root (relative to
+/// the size of its terms): the sampled determinant carries the rounding of twelve-fold
+/// products. Only a candidate, which Newton's method and the pose check decide.
+const TOUCH: f64 = 1e-6;
 
 /// The samples of `det M(u)`: `2 * 8 + 1`.
 const SAMPLES: usize = 17;
@@ -65,8 +70,10 @@ type Square = [[f64; 12]; 12];
 
 /// The QR factorisation of the right side's columns: reflectors and triangle.
 struct Householder {
-    /// Each reflector `I - 2 v v^T / |v|^2`, zero above its column.
+    /// Each reflector `I - tau v v^T`, zero above its column.
     v: [[f64; EQUATIONS]; 8],
+    /// `2 / |v|^2` of each (zero for a column already reduced).
+    tau: [f64; 8],
     /// The diagonal of the triangle.
     diagonal: [f64; 8],
     /// The triangle above the diagonal (the columns after the reflections).
@@ -77,6 +84,7 @@ impl Householder {
     /// Factorises the columns `a[c]` (each a column of 14).
     fn new(mut a: [[f64; EQUATIONS]; 8]) -> Householder {
         let mut v = [[0.0; EQUATIONS]; 8];
+        let mut tau = [0.0; 8];
         let mut diagonal = [0.0; 8];
         for c in 0..8 {
             let norm = a[c][c..].iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -84,19 +92,26 @@ impl Householder {
             let mut h = [0.0; EQUATIONS];
             h[c..].copy_from_slice(&a[c][c..]);
             h[c] -= alpha;
+            let hh: f64 = h[c..].iter().map(|x| x * x).sum();
+            tau[c] = if hh > 0.0 { 2.0 / hh } else { 0.0 };
             diagonal[c] = alpha;
             v[c] = h;
             for col in a.iter_mut().skip(c + 1) {
-                reflect(&h, col);
+                reflect(&h, tau[c], c, col);
             }
         }
-        Householder { v, diagonal, r: a }
+        Householder {
+            v,
+            tau,
+            diagonal,
+            r: a,
+        }
     }
 
     /// `Q^T x`.
     fn apply(&self, x: &mut [f64; EQUATIONS]) {
-        for h in &self.v {
-            reflect(h, x);
+        for (c, h) in self.v.iter().enumerate() {
+            reflect(h, self.tau[c], c, x);
         }
     }
 
@@ -111,14 +126,13 @@ impl Householder {
     }
 }
 
-/// `x - 2 (h . x) / (h . h) h`.
-fn reflect(h: &[f64; EQUATIONS], x: &mut [f64; EQUATIONS]) {
-    let hh: f64 = h.iter().map(|v| v * v).sum();
-    if hh == 0.0 {
-        return;
-    }
-    let f = 2.0 * h.iter().zip(x.iter()).map(|(a, b)| a * b).sum::<f64>() / hh;
-    for (x, h) in x.iter_mut().zip(h) {
+/// `x - tau (h . x) h` for `h` zero before `from`.
+fn reflect(h: &[f64; EQUATIONS], tau: f64, from: usize, x: &mut [f64; EQUATIONS]) {
+    let f = tau
+        * (h[from..].iter().zip(&x[from..]))
+            .map(|(a, b)| a * b)
+            .sum::<f64>();
+    for (x, h) in x[from..].iter_mut().zip(&h[from..]) {
         *x -= f * h;
     }
 }
@@ -126,74 +140,79 @@ fn reflect(h: &[f64; EQUATIONS], x: &mut [f64; EQUATIONS]) {
 /// `(1 + t^2) (1, cos, sin)` in the half-angle tangent `t`, ascending powers.
 const HALF_ANGLE: [[f64; 3]; 3] = [[1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 2.0, 0.0]];
 
-/// The determinant by elimination with partial pivoting.
-fn det(mut m: Square) -> f64 {
-    let mut d = 1.0;
+/// The LU factorisation of `m` with partial pivoting, in place: the row order and the sign
+/// of its permutation.
+fn lu(m: &mut Square) -> ([usize; 12], f64) {
+    let mut order: [usize; 12] = std::array::from_fn(|k| k);
+    let mut sign = 1.0;
     for c in 0..12 {
-        let p = (c..12)
-            .max_by(|&i, &j| m[i][c].abs().total_cmp(&m[j][c].abs()))
-            .unwrap_or(c);
-        if m[p][c] == 0.0 {
-            return 0.0;
+        let mut p = c;
+        for r in c + 1..12 {
+            if m[r][c].abs() > m[p][c].abs() {
+                p = r;
+            }
         }
         if p != c {
             m.swap(p, c);
-            d = -d;
+            order.swap(p, c);
+            sign = -sign;
         }
-        d *= m[c][c];
         let pivot = m[c];
+        if pivot[c] == 0.0 {
+            continue;
+        }
+        let inverse = 1.0 / pivot[c];
         for row in m.iter_mut().skip(c + 1) {
-            let f = row[c] / pivot[c];
-            if f != 0.0 {
-                for k in c + 1..12 {
-                    row[k] -= f * pivot[k];
-                }
+            let f = row[c] * inverse;
+            row[c] = f;
+            for (x, y) in row[c + 1..].iter_mut().zip(&pivot[c + 1..]) {
+                *x -= f * y;
             }
         }
     }
-    d
+    (order, sign)
 }
 
-/// A vector `y` with `m y = 0` as nearly as elimination with complete pivoting finds one: the
-/// last pivot is taken as zero.
+/// The determinant by elimination with partial pivoting.
+fn det(mut m: Square) -> f64 {
+    let (_, sign) = lu(&mut m);
+    (0..12).fold(sign, |d, k| d * m[k][k])
+}
+
+/// A vector `y` with `m y = 0` as nearly as `m` (singular to rounding at a root) allows: two
+/// steps of inverse iteration from a fixed vector, each of which magnifies the null direction
+/// by the ratio of the two smallest singular values (the second also where the first vector
+/// happened to lie near the range).
 fn null_vector(mut m: Square) -> [f64; 12] {
-    let mut cols: [usize; 12] = std::array::from_fn(|k| k);
-    for c in 0..11 {
-        let (mut pr, mut pc, mut best) = (c, c, -1.0);
-        for (r, row) in m.iter().enumerate().skip(c) {
-            for (k, x) in row.iter().enumerate().skip(c) {
-                if x.abs() > best {
-                    (pr, pc, best) = (r, k, x.abs());
-                }
-            }
+    let size = m.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
+    let (order, _) = lu(&mut m);
+    // a zero pivot is the null direction itself: a tiny one keeps the solve finite
+    let floor = f64::EPSILON * size.max(f64::MIN_POSITIVE);
+    let mut y: [f64; 12] = std::array::from_fn(|k| 1.0 + (1.7 * k as f64).sin() / 2.0);
+    for _ in 0..2 {
+        let mut z: [f64; 12] = std::array::from_fn(|i| y[order[i]]);
+        for i in 0..12 {
+            let below: f64 = m[i][..i].iter().zip(&z[..i]).map(|(a, b)| a * b).sum();
+            z[i] -= below;
         }
-        m.swap(pr, c);
-        for row in m.iter_mut() {
-            row.swap(pc, c);
+        for i in (0..12).rev() {
+            let above: f64 = (m[i][i + 1..].iter().zip(&z[i + 1..]))
+                .map(|(a, b)| a * b)
+                .sum();
+            let pivot = if m[i][i].abs() < floor {
+                floor
+            } else {
+                m[i][i]
+            };
+            z[i] = (z[i] - above) / pivot;
         }
-        cols.swap(pc, c);
-        if best == 0.0 {
+        let scale = z.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        if !(scale > 0.0 && scale.is_finite()) {
             break;
         }
-        let pivot = m[c];
-        for row in m.iter_mut().skip(c + 1) {
-            let f = row[c] / pivot[c];
-            for k in c..12 {
-                row[k] -= f * pivot[k];
-            }
-        }
+        y = z.map(|x| x / scale);
     }
-    let mut y = [0.0; 12];
-    y[11] = 1.0;
-    for i in (0..11).rev() {
-        let s: f64 = (i + 1..12).map(|k| m[i][k] * y[k]).sum();
-        y[i] = if m[i][i] == 0.0 { 0.0 } else { -s / m[i][i] };
-    }
-    let mut out = [0.0; 12];
-    for (k, &c) in cols.iter().enumerate() {
-        out[c] = y[k];
-    }
-    out
+    y
 }
 
 /// An angle from its half-angle tangent's monomials `y[i]` and `y[i + step]` (the tangent is
@@ -222,8 +241,8 @@ fn vee(r: &nalgebra::Matrix3<f64>) -> [f64; 3] {
 
 /// The six equations free of `r1`, `r2` and the QR that found them.
 struct Eliminated {
-    /// `S(u) = s[0] + s[1] cos u + s[2] sin u`, 6 x 9.
-    s: [[[f64; 9]; 6]; 3],
+    /// `M(u) = m[0] + m[1] cos u + m[2] sin u`.
+    m: [Square; 3],
     /// The fourteen equations' left sides less the right side's constant: `A(u)`.
     a: [[f64; 27]; EQUATIONS],
     qr: Householder,
@@ -250,15 +269,14 @@ impl<P: 'static> GeneralPlan<P> {
         };
         out.branches[..count].fill(no_root);
         let e = self.eliminate(t, p);
-        let (roots, doubles, shift) = self.univariate(&e);
+        let (roots, shift) = self.univariate(&e);
         let scale = length_scale(t);
         let mut found = [[0.0; 6]; GENERAL_BRANCHES];
         let mut n = 0;
-        // the roots, then the near-double ones (two branches each: the second is the first's
-        // twin where it solves, and infeasible with it where it does not)
-        let candidates =
-            (roots.iter().map(|(x, _)| (x, false))).chain(doubles.iter().map(|(x, _)| (x, true)));
-        for (x, double) in candidates {
+        // a double root (or a near-double one) takes two branches: the second is the first's
+        // twin where it solves, and infeasible with it where it does not
+        for (x, kind) in roots.iter() {
+            let double = kind == RootKind::Multiple;
             if n + usize::from(double) >= count {
                 break;
             }
@@ -301,15 +319,18 @@ impl<P: 'static> GeneralPlan<P> {
         let v = (self.vectors)(&pose, p);
         let lhs = (self.lhs)(&v, p);
         let rhs = (self.rhs)(&v, p);
-        // equations in lengths to the power 1, 0, 2, 1, 1, 3: each scaled to a length's
+        // equations in lengths to the power 1, 0, 2, 1, 1, 3: each divided by the largest
+        // length's (the scales' index 0: one length, 1: none, 2: two, 3: three)
         let length = (0..27 * 3)
             .fold(0.0f64, |m, k| m.max(lhs[k].abs()))
             .max(f64::MIN_POSITIVE);
-        let powers = [1, 1, 1, 0, 0, 0, 2, 1, 1, 1, 1, 3, 3, 3];
+        let inverse = 1.0 / length;
+        let scales = [inverse, 1.0, inverse * inverse, inverse * inverse * inverse];
+        let powers = [0, 0, 0, 1, 1, 1, 2, 0, 0, 0, 0, 3, 3, 3];
         let mut a = [[0.0; 27]; EQUATIONS];
         let mut columns = [[0.0; EQUATIONS]; 8];
         for k in 0..EQUATIONS {
-            let f = length.powi(-powers[k]);
+            let f = scales[powers[k]];
             for i in 0..27 {
                 a[k][i] = f * lhs[27 * k + i];
             }
@@ -319,46 +340,41 @@ impl<P: 'static> GeneralPlan<P> {
             }
         }
         let qr = Householder::new(columns);
-        let mut s = [[[0.0; 9]; 6]; 3];
-        for (part, sp) in s.iter_mut().enumerate() {
-            for m in 0..9 {
-                let mut col: [f64; EQUATIONS] = std::array::from_fn(|k| a[k][9 * part + m]);
-                qr.apply(&mut col);
-                for r in 0..6 {
-                    sp[r][m] = col[8 + r];
+        // S(u) = s[0] + s[1] cos u + s[2] sin u, 6 x 9, then M's three parts from it
+        let mut m = [[[0.0; 12]; 12]; 3];
+        for (part, mp) in m.iter_mut().enumerate() {
+            for (j, half_a) in HALF_ANGLE.iter().enumerate() {
+                for (k, half_b) in HALF_ANGLE.iter().enumerate() {
+                    let mut col: [f64; EQUATIONS] =
+                        std::array::from_fn(|e| a[e][9 * part + 3 * j + k]);
+                    qr.apply(&mut col);
+                    for r in 0..6 {
+                        let c = col[8 + r];
+                        for (pa, ha) in half_a.iter().enumerate() {
+                            for (pb, hb) in half_b.iter().enumerate() {
+                                let w = c * ha * hb;
+                                mp[r][3 * pa + pb] += w;
+                                mp[r + 6][3 * (pa + 1) + pb] += w;
+                            }
+                        }
+                    }
                 }
             }
         }
-        Eliminated { s, a, qr }
+        Eliminated { m, a, qr }
     }
 
     /// `M(u)`: the six equations and their products with `a`'s tangent, in the twelve
     /// monomials `t_a^i t_b^j` at `3 i + j`.
     fn matrix(e: &Eliminated, u: f64) -> Square {
         let (su, cu) = u.sin_cos();
-        let mut m = [[0.0; 12]; 12];
-        for r in 0..6 {
-            for (j, half_a) in HALF_ANGLE.iter().enumerate() {
-                for (k, half_b) in HALF_ANGLE.iter().enumerate() {
-                    let c = e.s[0][r][3 * j + k]
-                        + cu * e.s[1][r][3 * j + k]
-                        + su * e.s[2][r][3 * j + k];
-                    for (pa, ha) in half_a.iter().enumerate() {
-                        for (pb, hb) in half_b.iter().enumerate() {
-                            let w = c * ha * hb;
-                            m[r][3 * pa + pb] += w;
-                            m[r + 6][3 * (pa + 1) + pb] += w;
-                        }
-                    }
-                }
-            }
-        }
-        m
+        let [m0, mc, ms] = &e.m;
+        std::array::from_fn(|r| std::array::from_fn(|c| m0[r][c] + cu * mc[r][c] + su * ms[r][c]))
     }
 
     /// Step 3: the real roots of `det M(u)` as tangents of `(u - shift) / 2`, and `shift`.
     #[inline(always)]
-    fn univariate(&self, e: &Eliminated) -> (RealRoots<17>, RealRoots<16>, f64) {
+    fn univariate(&self, e: &Eliminated) -> (RealRoots<17>, f64) {
         let mut g = [0.0; SAMPLES];
         let step = TAU / SAMPLES as f64;
         for (i, gi) in g.iter_mut().enumerate() {
@@ -392,7 +408,10 @@ impl<P: 'static> GeneralPlan<P> {
             b[k] *= 2.0 / n;
         }
         let c = tangent_polynomial(&a, &b);
-        (real_roots(&c), near_double_roots(&c), shift)
+        (
+            real_roots_touching(&c, (f64::NEG_INFINITY, f64::INFINITY), TOUCH),
+            shift,
+        )
     }
 
     /// Step 4: the configuration of the root `u`.
@@ -526,43 +545,6 @@ impl<P: 'static> GeneralPlan<P> {
             deviation,
         })
     }
-}
-
-/// The critical points of `c` where `|c|` comes within `1e-6` of the size of its terms
-/// without a sign change: a pair of roots that the determinant's rounding may have made
-/// complex (two solutions meeting at a singular set). Only candidates: Newton's method on the
-/// pose and the pose check decide each.
-fn near_double_roots(c: &[f64; 17]) -> RealRoots<16> {
-    let mut slope = [0.0; 16];
-    for (k, s) in slope.iter_mut().enumerate() {
-        *s = (k + 1) as f64 * c[k + 1];
-    }
-    let critical = real_roots(&slope);
-    let mut out = RealRoots {
-        roots: [0.0; 16],
-        kinds: [crate::roots::RootKind::Multiple; 16],
-        count: 0,
-    };
-    for (x, _) in critical.iter() {
-        let (mut v, mut size) = (0.0, 0.0);
-        for &k in c.iter().rev() {
-            v = v * x + k;
-            size = size * x.abs() + k.abs();
-        }
-        let curvature_sign = {
-            // the sign of p'' at x: a minimum of |p| has p p'' > 0
-            let mut second = 0.0;
-            for k in (2..17).rev() {
-                second = second * x + (k * (k - 1)) as f64 * c[k];
-            }
-            second
-        };
-        if v.abs() <= 1e-6 * size && v * curvature_sign > 0.0 {
-            out.roots[out.count] = x;
-            out.count += 1;
-        }
-    }
-    out
 }
 
 /// `x` in `(-pi, pi]`.

@@ -53,7 +53,7 @@ pub use nalgebra;
 pub use near::{forward_near, NearError, NearOptions, NearSolution};
 pub use paired::{PairedForward, PairedGeometry, PAIRED_DEGREE};
 pub use rigid::{check_rigid, length_scale, pose_deviation, RigidityDefect, RIGID_TOLERANCE};
-pub use roots::{real_roots, real_roots_within, RealRoots, RootKind};
+pub use roots::{real_roots, real_roots_touching, real_roots_within, RealRoots, RootKind};
 pub use solutions::{
     CoupledSolution, InverseBranch, InverseError, InverseOptions, InverseSolution, InverseSolutions,
 };

@@ -222,6 +222,19 @@ pub fn real_roots<const N: usize>(c: &[f64; N]) -> RealRoots<N> {
 /// bound): each derivative's roots are looked for there alone, which saves their search
 /// outside it (a univariate in `t^2`, whose negative roots give no real `t`).
 pub fn real_roots_within<const N: usize>(c: &[f64; N], lo: f64, hi: f64) -> RealRoots<N> {
+    real_roots_touching(c, (lo, hi), 0.0)
+}
+
+/// [`real_roots_within`], where a local minimum of `|p|` within `touch` of the size of its
+/// terms (`sum |c_i| |x|^i`) also counts as a [`RootKind::Multiple`] root: for coefficients
+/// computed with an error of about `touch` relative (a sampled determinant), a pair of
+/// complex roots that close to the real axis may be a real double root. Only a candidate:
+/// the caller checks it against the equations the polynomial came from.
+pub fn real_roots_touching<const N: usize>(
+    c: &[f64; N],
+    (lo, hi): (f64, f64),
+    touch: f64,
+) -> RealRoots<N> {
     const {
         assert!(
             N <= MAX_COEFFICIENTS,
@@ -270,6 +283,17 @@ pub fn real_roots_within<const N: usize>(c: &[f64; N], lo: f64, hi: f64) -> Real
     // a little wider so that the ends' signs are the polynomial's beyond its roots
     let bound = 1.0625 * root_bound(&derivatives[0], d) + f64::MIN_POSITIVE;
     // the roots of the level below, from the highest derivative (linear) down
+    // how near zero `|p|` at a critical point counts as touching it: rounding, or for the
+    // polynomial itself (level 0) `touch` of its terms' size (Horner's bound over gamma)
+    let touching = |j: usize, bound: f64, deg: usize| {
+        let gamma = (2 * deg + 1) as f64 * UNIT;
+        let slack = if j == 0 {
+            MULTIPLE_SLACK.max(touch / gamma)
+        } else {
+            MULTIPLE_SLACK
+        };
+        slack * bound
+    };
     let mut crit = [0.0; N];
     let mut crit_count = 0;
     let mut level = [0.0; N];
@@ -314,7 +338,7 @@ pub fn real_roots_within<const N: usize>(c: &[f64; N], lo: f64, hi: f64) -> Real
                 };
                 count += 1;
             } else if i > 0
-                && fl.abs() <= MULTIPLE_SLACK * el
+                && fl.abs() <= touching(j, el, deg)
                 && (count == 0 || level[count - 1] < left)
             {
                 // touches zero at the critical point with no sign change beside it

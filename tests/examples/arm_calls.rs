@@ -1,7 +1,8 @@
 //! Calls one solver N times on fixed poses (or actuations), for instruction counts under
 //! `valgrind --tool=callgrind`: `arm_calls SOLVER N` (SOLVER: derived, opw, puma,
 //! puma-unchecked, ur5, newton, delta, delta-reference, octahedral and rpr: the forward kinematics of
-//! the octahedral platform and of the planar 3-RPR, every mode).
+//! the octahedral platform and of the planar 3-RPR, every mode; general: the general six-revolute
+//! arm's inverse).
 
 use dh_runtime::nalgebra::Matrix4;
 use generated::delta::{Delta, DeltaParams};
@@ -63,6 +64,10 @@ fn main() {
             generated::planar_3rpr::Planar3Rpr::actives(&q, &rpr)
         })
         .collect();
+    let gp = generated::general_6r::General6rParams::default();
+    let general: Vec<Matrix4<f64>> = (qs.iter())
+        .map(|q| generated::general_6r::General6r::transform(q, &gp))
+        .collect();
     let mut found = 0usize;
     for k in 0..n {
         let i = k % 64;
@@ -110,6 +115,9 @@ fn main() {
             ))
             .solutions()
             .count(),
+            "general" => black_box(generated::general_6r::General6r::inverse(&general[i], &gp))
+                .solutions()
+                .count(),
             _ => 0,
         };
     }

@@ -5,6 +5,8 @@ use crate::cas::{canonical, CasError, Expr, Func, Matrix, Node, Poly, Symbol};
 use hashbrown::HashTable;
 use num_traits::One;
 
+/// The most terms a sum takes one after another; a longer one is summed in halves.
+const LONG_SUM: usize = 64;
 /// A node of a [`Dag`], by index.
 pub type NodeId = usize;
 
@@ -287,16 +289,41 @@ impl Dag {
 
     fn sum_terms(&mut self, mut terms: Vec<(bool, NodeId)>) -> NodeId {
         terms.sort_by_key(|(negative, _)| *negative);
-        let mut acc: Option<NodeId> = None;
-        for (negative, t) in terms {
-            acc = Some(match (acc, negative) {
-                (None, false) => t,
-                (None, true) => self.neg(t),
-                (Some(s), false) => self.add(s, t),
-                (Some(s), true) => self.sub(s, t),
+        match self.signed_sum(&terms) {
+            Some((s, false)) => s,
+            Some((s, true)) => self.neg(s),
+            None => self.constant(0),
+        }
+    }
+
+    /// The sum of `terms` (positive ones first) as a node and whether it stands for the
+    /// negated sum (all terms negative). Up to [`LONG_SUM`] terms, one after another; a longer
+    /// sum in halves, so that its chain of dependent additions stays short: a determinant's
+    /// factor of thousands of terms as one chain overflows the compiler's stack, and the
+    /// halves' rounding is the smaller.
+    fn signed_sum(&mut self, terms: &[(bool, NodeId)]) -> Option<(NodeId, bool)> {
+        if terms.len() > LONG_SUM {
+            let (left, right) = terms.split_at(terms.len() / 2);
+            let (Some(l), Some(r)) = (self.signed_sum(left), self.signed_sum(right)) else {
+                return None;
+            };
+            return Some(match (l, r) {
+                ((a, false), (b, false)) => (self.add(a, b), false),
+                ((a, false), (b, true)) => (self.sub(a, b), false),
+                ((a, true), (b, false)) => (self.sub(b, a), false),
+                ((a, true), (b, true)) => (self.add(a, b), true),
             });
         }
-        acc.unwrap_or_else(|| self.constant(0))
+        let all_negative = terms.iter().all(|(negative, _)| *negative);
+        let mut acc: Option<NodeId> = None;
+        for &(negative, t) in terms {
+            acc = Some(match acc {
+                None => t,
+                Some(s) if negative && !all_negative => self.sub(s, t),
+                Some(s) => self.add(s, t),
+            });
+        }
+        acc.map(|s| (s, all_negative))
     }
 
     /// `(sin x, cos x)` of a node, one `sin_cos` call.
@@ -334,6 +361,19 @@ impl Dag {
             Node::Num(q) => self.constant_poly(Poly::constant(q.clone())),
             Node::Pi => self.constant_poly(canonical(e)?),
             Node::Sym(s) => self.symbol(s),
+            Node::Add(terms) if terms.len() > LONG_SUM => {
+                let mut signed = Vec::with_capacity(terms.len());
+                for t in terms {
+                    let (negative, abs) = split_sign(t);
+                    signed.push((negative, self.expr(&abs)?));
+                }
+                signed.sort_by_key(|(negative, _)| *negative);
+                match self.signed_sum(&signed) {
+                    Some((s, false)) => s,
+                    Some((s, true)) => self.neg(s),
+                    None => self.constant(0),
+                }
+            }
             Node::Add(terms) => {
                 let mut acc: Option<NodeId> = None;
                 for t in terms {

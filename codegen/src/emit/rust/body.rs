@@ -211,6 +211,37 @@ impl<'a> Body<'a> {
         }
     }
 
+    /// The statements of `nodes` in a block of their own whose value is every name they bind,
+    /// bound again outside it: `let (x1, x2,) = { let x1 = ..; let x2 = ..; (x1, x2,) };`.
+    /// A body of thousands of `let`s nests as many scopes, which overflows the compiler's
+    /// stack; in blocks, the nesting is the blocks' number plus one block's size.
+    pub(super) fn block(&mut self, nodes: &[NodeId]) {
+        let before: FxHashSet<NodeId> = self.bound.names.keys().copied().collect();
+        let outer = std::mem::take(&mut self.code);
+        for &n in nodes {
+            self.statement(n);
+        }
+        let inner = std::mem::replace(&mut self.code, outer).finish();
+        let mut new: Vec<NodeId> = (self.bound.names.keys())
+            .copied()
+            .filter(|n| !before.contains(n))
+            .collect();
+        new.sort_unstable();
+        let names = |body: &mut Self| {
+            body.code.open(Delimiter::Parenthesis);
+            for &n in &new {
+                body.arg(n);
+                body.code.comma();
+            }
+            body.code.close();
+        };
+        self.code.word("let");
+        names(self);
+        self.code.assign().open(Delimiter::Brace).extend(inner);
+        names(self);
+        self.code.close().punct(';');
+    }
+
     /// The sine and cosine of `x`: over lanes a joint's read from `sc`, anything else by
     /// `sin_cos` (scalar) or its lane method.
     fn sin_cos_statement(&mut self, x: NodeId) {

@@ -135,6 +135,14 @@ impl Code {
         self
     }
 
+    /// Tokens written elsewhere, in order.
+    pub(crate) fn extend(&mut self, tokens: TokenStream) -> &mut Self {
+        for t in tokens {
+            self.push(t);
+        }
+        self
+    }
+
     /// Opens a group; its tokens follow until [`Code::close`].
     pub(crate) fn open(&mut self, delimiter: Delimiter) -> &mut Self {
         let outer = std::mem::take(&mut self.tokens);

@@ -183,8 +183,14 @@ fn prologue(dag: &Dag, order: &[NodeId], sc_given: bool) -> (TokenStream, Bound)
 /// value returned.
 fn statements(dag: &Dag, order: &[NodeId], f: &Function, bound: Bound) -> TokenStream {
     let mut body = Body::new(dag, Target::Scalar, order, bound);
-    for &n in order {
-        body.statement(n);
+    if order.len() <= LARGE_BODY {
+        for &n in order {
+            body.statement(n);
+        }
+    } else {
+        for chunk in order.chunks(BLOCK) {
+            body.block(chunk);
+        }
     }
     let outs = f.outputs;
     let matrix4 = |body: &mut Body, outs: &[NodeId]| {
@@ -233,6 +239,14 @@ fn statements(dag: &Dag, order: &[NodeId], f: &Function, bound: Bound) -> TokenS
     }
     body.finish().0
 }
+
+/// The most statements a body writes one after another; a longer one is written in blocks
+/// of [`BLOCK`] (the compiler nests a scope per `let`, and overflows its stack on a body of a
+/// few thousand).
+const LARGE_BODY: usize = 2000;
+
+/// The statements of one block of a large body.
+const BLOCK: usize = 256;
 
 /// The function in each variant. The statements after the prologue are the same in every
 /// variant (the prologues bind the same names), so they are written once.
