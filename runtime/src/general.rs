@@ -21,7 +21,7 @@
 //! configuration reproduces the pose is solved; one that does not (a complex pair that
 //! rounding made real) is infeasible with how far it missed; a second root at the same
 //! configuration (a double root: two solutions meeting at a singular set) is degenerate; the
-//! complex roots are infeasible with a NaN distance.
+//! complex roots are infeasible at an infinite distance.
 
 use crate::rigid::{check_rigid, length_scale, pose_deviation};
 use crate::roots::{real_roots_touching, RealRoots, RootKind};
@@ -263,9 +263,10 @@ impl<P: 'static> GeneralPlan<P> {
             out.branches[..count].fill(InverseBranch::NotRigid(d));
             return out;
         }
+        // a complex root: no real configuration at any distance
         let no_root = InverseBranch::Infeasible {
             unknown: self.joints[self.roles[0]],
-            distance: f64::NAN,
+            distance: f64::INFINITY,
         };
         out.branches[..count].fill(no_root);
         let e = self.eliminate(t, p);

@@ -221,3 +221,83 @@ fn an_offset_wrist_is_refused_with_the_reason() {
         err.message
     );
 }
+
+/// Near a singular set of the general arm (a sign change of `det J` along a line in joint
+/// space, ten lines), at distances 1e-2 to 1e-8: no NaN in any branch, every solution
+/// reproducing the pose, and the start found to the accuracy printed (asserted: to 1e-6 at
+/// 1e-3 and beyond).
+#[test]
+fn near_a_singular_set() {
+    let p = General6rParams::default();
+    let mut r = Rng(41);
+    let mut worst = [0.0f64; 7];
+    let mut crossings = 0;
+    while crossings < 10 {
+        let q0 = angles(&mut r);
+        let v: [f64; 6] = std::array::from_fn(|_| r.range(-1.0, 1.0));
+        let at = |s: f64| -> [f64; 6] { std::array::from_fn(|k| q0[k] + s * v[k]) };
+        let det = |s: f64| General6r::det_factors(&at(s), &p).iter().product::<f64>();
+        let Some(s) = tests::round_trip::sign_change(det, 0.0, 0.05, 20) else {
+            continue;
+        };
+        crossings += 1;
+        for (k, d) in [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
+            .into_iter()
+            .enumerate()
+        {
+            let q = at(s - d);
+            let t = General6r::transform(&q, &p);
+            let ik = General6r::inverse(&t, &p);
+            let mut nearest = f64::INFINITY;
+            for b in ik.iter() {
+                match b {
+                    InverseBranch::Solved(s) => {
+                        assert!(s.joints.iter().all(|x| x.is_finite()), "{b:?}");
+                        let e = (General6r::transform(&s.joints, &p) - t).abs().max();
+                        assert!(e <= 1e-9 * (1.0 + t.fixed_view::<3, 1>(0, 3).amax()), "{e}");
+                        nearest = nearest.min(tests::arm_round_trip::distance(
+                            &General6r::REVOLUTE,
+                            &s.joints,
+                            &q,
+                        ));
+                    }
+                    InverseBranch::Infeasible { distance, .. } => assert!(!distance.is_nan()),
+                    InverseBranch::Degenerate { .. } => {}
+                    other => panic!("{other:?}"),
+                }
+            }
+            worst[k] = worst[k].max(nearest);
+        }
+    }
+    let shown: Vec<String> = worst.iter().map(|w| format!("{w:.1e}")).collect();
+    eprintln!(
+        "near a singular set, distance 1e-2 .. 1e-8: start found to {}",
+        shown.join(", ")
+    );
+    assert!(worst[..2].iter().all(|w| *w < 1e-6), "{worst:?}");
+}
+
+/// A matrix that is no rigid transform is not rigid on every branch; a pose out of reach has
+/// no solution, every branch infeasible; NaN is not rigid. No panic anywhere.
+#[test]
+fn bad_poses_get_typed_branches() {
+    let p = General6rParams::default();
+    let mut t = General6r::transform(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6], &p);
+    t[(0, 0)] += 0.1;
+    let ik = General6r::inverse(&t, &p);
+    assert!(ik.iter().all(|b| matches!(b, InverseBranch::NotRigid(_))));
+    let mut far = General6r::transform(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6], &p);
+    far[(0, 3)] = 100.0;
+    let ik = General6r::inverse(&far, &p);
+    assert_eq!(ik.solutions().count(), 0);
+    assert!(ik
+        .iter()
+        .all(|b| matches!(b, InverseBranch::Infeasible { distance, .. } if !distance.is_nan())));
+    let mut nan = far;
+    nan[(1, 3)] = f64::NAN;
+    assert!(General6r::inverse(&nan, &p)
+        .iter()
+        .all(|b| matches!(b, InverseBranch::NotRigid(_))));
+    // the solutions' layout: sixteen branches
+    assert_eq!(ik.branches().len(), 16);
+}

@@ -130,8 +130,8 @@ pub fn emit_general_inverse(chain: &SerialChain, g: &GeneralInverse) -> Result<E
          {branches} branches, one per root. A real root whose configuration reproduces the \
          pose is solved; one that does not (a complex pair that rounding made real) is \
          infeasible with how far it missed; a second root at the same configuration (a double \
-         root, where two solutions meet) is degenerate; the complex roots are infeasible with \
-         a NaN distance. Not rigid: every branch says so."
+         root, where two solutions meet) is degenerate; the complex roots are infeasible at an \
+         infinite distance. Not rigid: every branch says so."
     );
     let (inverse_methods, inverse_trait) = InverseApi {
         name: &name,
