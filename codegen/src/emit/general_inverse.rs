@@ -72,49 +72,14 @@ pub fn emit_general_inverse(chain: &SerialChain, g: &GeneralInverse) -> Result<E
         &chain.joints,
         &g.axis,
     )?;
-    // Newton's method moves the end frame's origin: the chain's Jacobian where its tool
-    // point is that origin, else the origin's own
-    let origin: [Poly; 3] = std::array::from_fn(|r| chain.transform.get(r, 3).clone());
-    let jacobian = if chain.tool_point == origin {
-        quote!(Self::jacobian)
-    } else {
-        let j = geometric_jacobian(&chain.transform, &origin, &chain.joints)?;
-        let (dag, nodes) = Dag::of_polys(&chain.joints, j.entries().iter())?;
-        ops.push(("inverse_general_jacobian".to_string(), dag.ops(&nodes)));
-        let f = Function::new(
-            (chain.joints.len(), &params),
-            "inverse_general_jacobian",
-            "The geometric Jacobian `[omega; v]` of the end frame's origin, for the general \
-             inverse's Newton steps.",
-            &nodes,
-            Shape::Matrix(6, chain.joints.len()),
-        );
-        items.push(function(&dag, &f));
-        quote!(Self::inverse_general_jacobian)
-    };
+    let jacobian = origin_jacobian(chain, &params, (&mut items, &mut ops))?;
     let total: usize = ops.iter().map(|(_, k)| k).sum();
     let op_consts = op_constants(&ops);
     let [ju, ja, jb, jr1, jr2, je] = g.roles.map(lit);
     let from_tool = g.from_tool;
-    let split = &g.split;
-    let texts = [
-        format!(
-            "{u}: the real roots of det M({u}) = 0, a trigonometric polynomial of degree 8 \
-             ({GENERAL_DEGREE} in tan({u}/2)); M is 12 x 12, the six of the {GENERAL_EQUATIONS} \
-             equations of {split} (at a point and the direction of {e}'s axis) free \
-             of {r1} and {r2}, and their products with tan({a}/2)"
-        ),
-        format!("{a}, {b}: the null vector of M({u}), the monomials of tan({a}/2) and tan({b}/2)"),
-        format!("{r1}, {r2}: the {GENERAL_EQUATIONS} equations, linear in their sines and cosines"),
-        format!("{e}: the turn about its axis that takes the chain at {e} = 0 to the pose"),
-    ];
+    let (texts, elimination) = texts(chain, g);
     let tn = lit(texts.len());
     let texts = to_literals(&texts);
-    let elimination = format!(
-        "the {GENERAL_EQUATIONS} equations of {split} (Raghavan and Roth), {r1} and \
-         {r2} eliminated by a QR, {a} and {b} by a 12 x 12 determinant: degree {GENERAL_DEGREE} \
-         in tan({u}/2)"
-    );
     let defaults = if chain.decl.limits.is_some() {
         quote!(::dh_runtime::InverseOptions {
             limits: Some(Self::JOINT_LIMITS),
@@ -178,4 +143,57 @@ pub fn emit_general_inverse(chain: &SerialChain, g: &GeneralInverse) -> Result<E
         #inverse_trait
     };
     Ok(Emitted::new(tokens, ops))
+}
+
+/// The Jacobian Newton's method moves the end frame's origin with: the chain's where its tool
+/// point is that origin, else the origin's own (written into `items`).
+fn origin_jacobian(
+    chain: &SerialChain,
+    params: &proc_macro2::Ident,
+    (items, ops): (
+        &mut Vec<proc_macro2::TokenStream>,
+        &mut Vec<(String, usize)>,
+    ),
+) -> Result<proc_macro2::TokenStream, CasError> {
+    let origin: [Poly; 3] = std::array::from_fn(|r| chain.transform.get(r, 3).clone());
+    if chain.tool_point == origin {
+        return Ok(quote!(Self::jacobian));
+    }
+    let j = geometric_jacobian(&chain.transform, &origin, &chain.joints)?;
+    let (dag, nodes) = Dag::of_polys(&chain.joints, j.entries().iter())?;
+    ops.push(("inverse_general_jacobian".to_string(), dag.ops(&nodes)));
+    let f = Function::new(
+        (chain.joints.len(), params),
+        "inverse_general_jacobian",
+        "The geometric Jacobian `[omega; v]` of the end frame's origin, for the general \
+         inverse's Newton steps.",
+        &nodes,
+        Shape::Matrix(6, chain.joints.len()),
+    );
+    items.push(function(&dag, &f));
+    Ok(quote!(Self::inverse_general_jacobian))
+}
+
+/// `INVERSE_TEXT`'s lines and `INVERSE_ELIMINATION`.
+fn texts(chain: &SerialChain, g: &GeneralInverse) -> ([String; 4], String) {
+    let joint = |k: usize| chain.joints[g.roles[k]].name().to_string();
+    let [u, a, b, r1, r2, e] = std::array::from_fn(joint);
+    let split = &g.split;
+    let lines = [
+        format!(
+            "{u}: the real roots of det M({u}) = 0, a trigonometric polynomial of degree 8 \
+             ({GENERAL_DEGREE} in tan({u}/2)); M is 12 x 12, the six of the {GENERAL_EQUATIONS} \
+             equations of {split} (at a point and the direction of {e}'s axis) free \
+             of {r1} and {r2}, and their products with tan({a}/2)"
+        ),
+        format!("{a}, {b}: the null vector of M({u}), the monomials of tan({a}/2) and tan({b}/2)"),
+        format!("{r1}, {r2}: the {GENERAL_EQUATIONS} equations, linear in their sines and cosines"),
+        format!("{e}: the turn about its axis that takes the chain at {e} = 0 to the pose"),
+    ];
+    let elimination = format!(
+        "the {GENERAL_EQUATIONS} equations of {split} (Raghavan and Roth), {r1} and {r2} \
+         eliminated by a QR, {a} and {b} by a 12 x 12 determinant: degree {GENERAL_DEGREE} in \
+         tan({u}/2)"
+    );
+    (lines, elimination)
 }

@@ -19,7 +19,6 @@
 
 use super::equations::unsupported;
 use crate::cas::{Atom, AtomId, CasError, Matrix, Poly, Symbol, SymbolKind};
-use crate::model::chain::SerialChain;
 
 /// The number of equations.
 pub const EQUATIONS: usize = 14;
@@ -67,13 +66,15 @@ type Vec3 = [Poly; 3];
 
 /// The elimination for the arm's six elements (each turned by one revolute joint), or why
 /// there is none: the loop read from the base, else from the tool.
+///
+/// `accept` decides each reading (the first it accepts is returned): the caller's check that
+/// its determinant does not vanish identically on the declared arm.
 pub(super) fn derive_general(
-    chain: &SerialChain,
-    (elems, names): (&[Matrix], &[String]),
+    (elems, names, joints): (&[Matrix], &[String], &[Symbol]),
     pose: &[Symbol; 12],
     taken: &dyn Fn(&str) -> bool,
+    accept: &dyn Fn(&GeneralInverse) -> Result<bool, CasError>,
 ) -> Result<GeneralInverse, CasError> {
-    let joints = &chain.joints[..];
     if joints.len() != 6 || joints.iter().any(|j| j.kind() != SymbolKind::Revolute) {
         return Err(unsupported(
             "the elimination of a general arm takes six revolute joints".into(),
@@ -103,12 +104,6 @@ pub(super) fn derive_general(
     }
     let t = pose_matrix(pose);
     let t_inv = crate::model::chain::rigid_inverse(&t);
-    let inverse = |m: &Matrix| crate::model::chain::rigid_inverse(m);
-    let joint = |k: usize| Element {
-        m: elems[k].clone(),
-        inverse: inverse(&elems[k]),
-        joint: Some(k),
-    };
     let prefix = pose[0].name().trim_end_matches("r11").to_string();
     let mut vector_symbols: Vec<Symbol> = Vec::with_capacity(6);
     for k in 0..6 {
@@ -119,73 +114,97 @@ pub(super) fn derive_general(
         vector_symbols.push(Symbol::constant(&name));
     }
     let vector_symbols: [Symbol; 6] = std::array::from_fn(|k| vector_symbols[k].clone());
-    // from the base: E1 ... E6 T^-1 = I, e the last joint
-    let mut from_base: Vec<Element> = (0..6).map(joint).collect();
-    from_base.push(Element {
-        m: t_inv.clone(),
-        inverse: t.clone(),
-        joint: None,
-    });
-    let mut readings = Vec::new();
+    let setting = Loop {
+        elems,
+        names,
+        joints,
+        pose,
+        vector_symbols: &vector_symbols,
+        t: &t,
+        t_inv: &t_inv,
+    };
     let mut first_error = None;
-    match formulate(&from_base, 5, joints, (&vector_symbols, false)) {
-        Ok(mut g) => {
-            g.axis = end_axis(&elems[5], &joints[5])?;
-            g.split = format!(
-                "{} {} {} = {}^-1 {}^-1 T {}^-1",
-                names[2], names[3], names[4], names[1], names[0], names[5]
-            );
-            readings.push(g);
+    for from_tool in [false, true] {
+        let g = match setting.reading(from_tool) {
+            Ok(g) => g,
+            Err(e @ CasError::TooLarge(_)) => return Err(e),
+            Err(e) => {
+                first_error = first_error.or(Some(e));
+                continue;
+            }
+        };
+        // each left joint may be the univariate's: the left side is linear in all three
+        for turn in 0..3 {
+            let reading = rotate_univariate(&g, turn);
+            if accept(&reading)? {
+                return Ok(reading);
+            }
         }
-        Err(e @ CasError::TooLarge(_)) => return Err(e),
-        Err(e) => first_error = Some(e),
+        first_error = first_error.or(Some(unsupported(VANISHES.into())));
     }
-    // from the tool: T E6^-1 ... E1^-1 = I, e the first joint
-    let mut from_tool = vec![Element {
-        m: t.clone(),
-        inverse: t_inv,
-        joint: None,
-    }];
-    for k in (0..6).rev() {
-        let j = joint(k);
-        from_tool.push(Element {
-            m: j.inverse,
-            inverse: j.m,
-            joint: j.joint,
-        });
-    }
-    match formulate(&from_tool, 6, joints, (&vector_symbols, true)) {
-        Ok(mut g) => {
+    Err(first_error.unwrap_or_else(|| unsupported(VANISHES.into())))
+}
+
+/// Why no reading serves.
+const VANISHES: &str = "the 12 x 12 determinant of the general elimination vanishes \
+     identically on this arm, with each of its three left joints as the unknown, the loop read \
+     from the base and from the tool (axes that meet or are parallel make it singular; such \
+     arms need an elimination of their own)";
+
+/// What the two readings of the loop are made from.
+struct Loop<'a> {
+    elems: &'a [Matrix],
+    names: &'a [String],
+    joints: &'a [Symbol],
+    pose: &'a [Symbol; 12],
+    vector_symbols: &'a [Symbol; 6],
+    t: &'a Matrix,
+    t_inv: &'a Matrix,
+}
+
+impl Loop<'_> {
+    /// The loop read from the base (`E1 ... E6 T^-1 = I`, `e` the last joint) or from the
+    /// tool (`T E6^-1 ... E1^-1 = I`, `e` the first).
+    fn reading(&self, from_tool: bool) -> Result<GeneralInverse, CasError> {
+        let (elems, names, joints) = (self.elems, self.names, self.joints);
+        let joint = |k: usize| {
+            let (m, inverse) = (
+                elems[k].clone(),
+                crate::model::chain::rigid_inverse(&elems[k]),
+            );
+            if from_tool {
+                (inverse, m)
+            } else {
+                (m, inverse)
+            }
+        };
+        let element =
+            |(m, inverse): (Matrix, Matrix), joint: Option<usize>| Element { m, inverse, joint };
+        let pose = |m: &Matrix, inverse: &Matrix| element((m.clone(), inverse.clone()), None);
+        let mut g = if from_tool {
+            let mut cycle = vec![pose(self.t, self.t_inv)];
+            cycle.extend((0..6).rev().map(|k| element(joint(k), Some(k))));
+            let mut g = formulate(&cycle, 6, joints, (self.vector_symbols, true))?;
             g.axis = axis_of(&elems[0], &joints[0])?.0;
             g.split = format!(
                 "{}^-1 {}^-1 {}^-1 = {} {} T^-1 {}",
                 names[3], names[2], names[1], names[4], names[5], names[0]
             );
-            readings.push(g);
-        }
-        Err(e @ CasError::TooLarge(_)) => return Err(e),
-        Err(e) => first_error = first_error.or(Some(e)),
+            g
+        } else {
+            let mut cycle: Vec<Element> = (0..6).map(|k| element(joint(k), Some(k))).collect();
+            cycle.push(pose(self.t_inv, self.t));
+            let mut g = formulate(&cycle, 5, joints, (self.vector_symbols, false))?;
+            g.axis = end_axis(&elems[5], &joints[5])?;
+            g.split = format!(
+                "{} {} {} = {}^-1 {}^-1 T {}^-1",
+                names[2], names[3], names[4], names[1], names[0], names[5]
+            );
+            g
+        };
+        g.pose = self.pose.clone();
+        Ok(g)
     }
-    if readings.is_empty() {
-        return Err(first_error.unwrap_or_else(|| unsupported("no reading of the loop".into())));
-    }
-    // each left joint may be the univariate's: the left side is linear in all three
-    for mut g in readings {
-        g.pose = pose.clone();
-        for turn in 0..3 {
-            let reading = rotate_univariate(&g, turn);
-            if !super::general_check::vanishes(chain, &reading)? {
-                return Ok(reading);
-            }
-        }
-    }
-    Err(unsupported(
-        "the 12 x 12 determinant of the general elimination vanishes identically on this \
-         arm, with each of its three left joints as the unknown, the loop read from the base \
-         and from the tool (axes that meet or are parallel make it singular; such arms need \
-         an elimination of their own)"
-            .into(),
-    ))
 }
 
 /// `g` with the left side's joint `turn` (0: `u`, 1: `a`, 2: `b`) as the univariate's, the

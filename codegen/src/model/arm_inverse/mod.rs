@@ -470,7 +470,8 @@ pub fn derive_general_inverse(chain: &SerialChain) -> Result<GeneralInverse, Cas
         decl.parameters.iter().any(|p| p.symbol.name() == n)
             || decl.joints.iter().any(|j| j.symbol.name() == n)
     };
-    general::derive_general(chain, (&elems, &names), &pose, &taken)
+    let accept = |g: &GeneralInverse| Ok(!general_check::vanishes(chain, g)?);
+    general::derive_general((&elems, &names, &chain.joints), &pose, &taken, &accept)
 }
 
 /// What one search of the steps works on.
