@@ -1,7 +1,8 @@
 """The general six-revolute arm (`generated/models/general_6r.dh`) solved for all solutions on
 the same 1,000 poses by IK-Geo (pip `ik-geo`, its `gen_six_dof`: a 2-D search), by EAIK
-(pip `eaik`, which has no decomposition for it) and by this project's compiled inverse (the
-elimination to degree 16, timed by `cargo run --release -p tests --example general_peers`):
+(pip `eaik`, which has no decomposition for it), by this project's loaded model through Python
+(`dh_kinematics`) and by its compiled inverse (the elimination to degree 16, timed by
+`cargo run --release -p tests --example general_peers`):
 time per pose, solutions per pose, how often the start is found and the largest pose error.
 
     python scripts/general_6r_peers.py
@@ -88,6 +89,19 @@ try:
     print(f"EAIK (pip eaik): known decomposition {r.hasKnownDecomposition()}")
 except Exception as e:  # EAIK refuses the arm at construction or when asked
     print(f"EAIK (pip eaik): {type(e).__name__}: {e}")
+
+try:
+    import dh_kinematics as dk
+
+    model = dk.Model.from_file(ROOT / "generated/models/general_6r.dh")
+    assert np.max(np.abs(model.forward(q[:5]) - np.array(poses[:5]))) < 1e-12, "the two tables differ"
+    model.inverse(np.array(poses[:10]))  # warm
+    started = time.perf_counter()
+    r = model.inverse(np.array(poses))
+    seconds = (time.perf_counter() - started) / len(poses)
+    report("this project through Python (the loaded model, one batch call)", seconds, [r.joints[i][r.valid[i]] for i in range(len(q))])
+except ImportError as e:
+    print(f"dh_kinematics: not installed ({e})")
 
 lines = "\n".join(" ".join(repr(float(v)) for v in x) for x in q)
 out = subprocess.run(

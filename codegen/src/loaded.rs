@@ -64,6 +64,28 @@ pub struct LoadedInverse {
     pub branches: usize,
     /// The joints the caller gives (`solve inverse { free q7; }`), as indices.
     pub given: Vec<usize>,
+    /// A six-revolute arm's general elimination, where no closed form decouples it (then
+    /// `steps` is empty).
+    pub general: Option<LoadedGeneral>,
+}
+
+/// The general elimination of a six-revolute arm as programs, for `dh_runtime::GeneralPlan`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedGeneral {
+    /// The joint in each role: `u`, `a`, `b`, `r1`, `r2`, `e`.
+    pub roles: [usize; 6],
+    /// Whether `e` is the first joint.
+    pub from_tool: bool,
+    /// The pose vectors from the pose (12 inputs, 6 outputs).
+    pub vectors: Program,
+    /// The left side (6 inputs, 378 outputs).
+    pub lhs: Program,
+    /// The right side (6 inputs, 126 outputs).
+    pub rhs: Program,
+    /// The last joint's axis (the 6 joints, 3 outputs).
+    pub axis: Program,
+    /// The Jacobian of the end frame's origin (the joints, 36 outputs, row-major).
+    pub jacobian: Program,
 }
 
 /// A singularity factor of a mechanism.
@@ -256,11 +278,23 @@ fn arm_inverse(
             false => "a closed-loop declaration's solvers are not loaded at run time".into(),
         }));
     }
-    let work = model::limits::MAX_ARM_INVERSE_WORK.min(crate::cas::limits::remaining() / 2);
-    let found = crate::cas::limits::with_work_limit(work, || {
+    let share = || model::limits::MAX_ARM_INVERSE_WORK.min(crate::cas::limits::remaining() / 2);
+    let found = crate::cas::limits::with_work_limit(share(), || {
         let inv = model::derive_arm_inverse(chain)?;
         as_data(chain, &inv)
     });
+    // where no closed form decouples a six-revolute arm (or its search ran out), the general
+    // elimination, as the build step does
+    let found = match found {
+        Err(CasError::Unsupported(why)) => general(chain, share()).map_err(|e| match e {
+            CasError::Unsupported(g) => CasError::Unsupported(format!("{why}; and {g}")),
+            e => CasError::Unsupported(format!("{why}; and the general elimination: {e}")),
+        }),
+        Err(CasError::TooLarge(why)) => {
+            general(chain, share()).map_err(|_| CasError::TooLarge(why))
+        }
+        found => found,
+    };
     match found {
         Ok(inv) => Ok(Ok(inv)),
         Err(e) if decl.inverse_requested => Err(e),
@@ -308,6 +342,54 @@ fn as_data(chain: &model::SerialChain, inv: &model::ArmInverse) -> Result<Loaded
         task: inv.task,
         branches: 1usize << two_roots,
         given,
+        general: None,
+    })
+}
+
+/// A six-revolute arm's general elimination, derived within `work` term products.
+fn general(chain: &model::SerialChain, work: u64) -> Result<LoadedInverse, CasError> {
+    crate::cas::limits::with_work_limit(work, || {
+        general_as_data(chain, &model::derive_general_inverse(chain)?)
+    })
+}
+
+/// A six-revolute arm's general elimination as programs.
+fn general_as_data(
+    chain: &model::SerialChain,
+    g: &model::GeneralInverse,
+) -> Result<LoadedInverse, CasError> {
+    let parameters: Vec<String> = (chain.parameters.iter())
+        .map(|p| p.symbol.name().to_string())
+        .collect();
+    let program = |name: &str, inputs: &[crate::cas::Symbol], polys: &[crate::cas::Poly]| {
+        let (dag, nodes) = Dag::of_polys(inputs, polys.iter())?;
+        Program::compile(name, &dag, &nodes, &parameters)
+    };
+    let origin: [crate::cas::Poly; 3] = std::array::from_fn(|r| chain.transform.get(r, 3).clone());
+    // the chain's own where its tool point is the end frame's origin
+    let jacobian = if chain.tool_point == origin {
+        chain.jacobian.clone()
+    } else {
+        model::geometric_jacobian(&chain.transform, &origin, &chain.joints)?
+    };
+    Ok(LoadedInverse {
+        steps: Vec::new(),
+        task: model::ArmTask::full(),
+        branches: crate::emit::GENERAL_DEGREE,
+        given: Vec::new(),
+        general: Some(LoadedGeneral {
+            roles: g.roles,
+            from_tool: g.from_tool,
+            vectors: program("inverse_general_vectors", &g.pose, &g.vectors)?,
+            lhs: program("inverse_general_lhs", &g.vector_symbols, &g.lhs)?,
+            rhs: program("inverse_general_rhs", &g.vector_symbols, &g.rhs)?,
+            axis: program("inverse_general_axis", &chain.joints, &g.axis)?,
+            jacobian: program(
+                "inverse_general_jacobian",
+                &chain.joints,
+                jacobian.entries(),
+            )?,
+        }),
     })
 }
 

@@ -212,15 +212,26 @@ fn each_pose<const J: usize, const Q: usize, const S: usize, const B: usize>(
             given[k] = (j, batch.given[i * g + k]);
         }
         let solutions = plan.solve_given::<B>(&t, &given[..g], loaded, opts);
-        for (k, branch) in solutions.iter().enumerate().take(b) {
-            if let InverseBranch::NotRigid(d) = branch {
-                return Err(format!("poses[{i}] is not a rigid transform: {d:?}"));
-            }
-            out.status[i * b + k] = crate::hybrid::inverse_status(branch);
-            if let Some(s) = branch.solution() {
-                out.joints[(i * b + k) * J..(i * b + k + 1) * J].copy_from_slice(&s.joints);
-                out.deviation[i * b + k] = s.deviation;
-            }
+        record(&solutions, i, b, out)?;
+    }
+    Ok(())
+}
+
+/// Pose `i`'s first `b` branches into `out`; an error where the pose is not rigid.
+pub fn record<const J: usize, const B: usize>(
+    solutions: &dh_runtime::InverseSolutions<J, J, B>,
+    i: usize,
+    b: usize,
+    out: &mut Solved,
+) -> Result<(), String> {
+    for (k, branch) in solutions.iter().enumerate().take(b) {
+        if let InverseBranch::NotRigid(d) = branch {
+            return Err(format!("poses[{i}] is not a rigid transform: {d:?}"));
+        }
+        out.status[i * b + k] = crate::hybrid::inverse_status(branch);
+        if let Some(s) = branch.solution() {
+            out.joints[(i * b + k) * J..(i * b + k + 1) * J].copy_from_slice(&s.joints);
+            out.deviation[i * b + k] = s.deviation;
         }
     }
     Ok(())
@@ -235,6 +246,9 @@ pub fn solve(
     params: Vec<f64>,
     options: &Options,
 ) -> Result<Solved, String> {
+    if let Some(general) = &inv.general {
+        return crate::general::solve(chain, general, batch, params, options);
+    }
     let g = inv.given.len();
     if batch.given.len() != batch.poses.len() / 16 * g {
         return Err(format!(

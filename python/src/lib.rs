@@ -8,6 +8,7 @@
 mod arm;
 mod arrays;
 mod design;
+mod general;
 mod hybrid;
 mod interpreter;
 
