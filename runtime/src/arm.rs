@@ -519,29 +519,8 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
         let (options, p, scale) = (w.options, w.p, w.scale);
         let mut joints: [f64; J] = std::array::from_fn(|j| w.known[j]);
         let turns = |j: usize| self.revolute[j] && !w.given.iter().any(|&(g, _)| g == j);
-        if let Some(q) = options.preferred {
-            for j in 0..J {
-                if turns(j) {
-                    joints[j] = nearest_turn(joints[j], q[j], options.limits.map(|l| l[j]));
-                }
-            }
-        } else if let Some(limits) = &options.limits {
-            // without a preference, an angle outside its range may still have a turn inside
-            for j in 0..J {
-                if turns(j) {
-                    joints[j] = nearest_turn(joints[j], joints[j], Some(limits[j]));
-                }
-            }
-        }
-        if let Some(limits) = &options.limits {
-            for (j, (&value, &(lo, hi))) in joints.iter().zip(limits).enumerate() {
-                if !(lo..=hi).contains(&value) {
-                    return InverseBranch::OutOfRange {
-                        active: self.joints[j],
-                        value,
-                    };
-                }
-            }
+        if let Err(out) = admit(&mut joints, turns, options, &self.joints) {
+            return out;
         }
         let solution = InverseSolution {
             joints,
@@ -670,6 +649,42 @@ impl<P: 'static, const J: usize, const Q: usize, const S: usize> ArmPlan<P, J, Q
     }
 }
 
+/// A solution's joints as the options want them: each angle that `turns` at its turn nearest
+/// the preferred configuration (within the limits), or, without one, a turn inside its range
+/// where the value found is outside; `OutOfRange` where a joint is outside its range still.
+pub(crate) fn admit<const J: usize, const A: usize>(
+    joints: &mut [f64; J],
+    turns: impl Fn(usize) -> bool,
+    options: &InverseOptions<J>,
+    names: &[&'static str; J],
+) -> Result<(), InverseBranch<J, A>> {
+    if let Some(q) = options.preferred {
+        for j in 0..J {
+            if turns(j) {
+                joints[j] = nearest_turn(joints[j], q[j], options.limits.map(|l| l[j]));
+            }
+        }
+    } else if let Some(limits) = &options.limits {
+        // without a preference, an angle outside its range may still have a turn inside
+        for j in 0..J {
+            if turns(j) {
+                joints[j] = nearest_turn(joints[j], joints[j], Some(limits[j]));
+            }
+        }
+    }
+    if let Some(limits) = &options.limits {
+        for (j, (&value, &(lo, hi))) in joints.iter().zip(limits).enumerate() {
+            if !(lo..=hi).contains(&value) {
+                return Err(InverseBranch::OutOfRange {
+                    active: names[j],
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Whether two solutions are one configuration: equal joints to `1e-9 (1 + |q|)`.
 #[inline(always)]
 fn same_configuration<const J: usize>(a: &[f64; J], b: &[f64; J]) -> bool {
@@ -678,7 +693,7 @@ fn same_configuration<const J: usize>(a: &[f64; J], b: &[f64; J]) -> bool {
 }
 
 /// `x + 2 pi k` nearest to `preferred`, within `limits` when some such value is.
-pub(crate) fn nearest_turn(x: f64, preferred: f64, limits: Option<(f64, f64)>) -> f64 {
+fn nearest_turn(x: f64, preferred: f64, limits: Option<(f64, f64)>) -> f64 {
     use std::f64::consts::TAU;
     if !preferred.is_finite() {
         return x;

@@ -10,7 +10,7 @@
 //!    tangent of `a` are twelve equations, linear in twelve monomials: `M(u) y = 0`;
 //! 3. `det M(u)` is a trigonometric polynomial of degree 8 in `u` (its half-angle form, of
 //!    degree 24, has `(1 + x^2)^4` as a factor), so seventeen samples give it exactly by
-//!    the discrete Fourier transform; its real roots come certified from [`real_roots`] in
+//!    the discrete Fourier transform; its real roots come certified from [`crate::real_roots_touching`] in
 //!    the tangent of `u` measured from a sample where it is largest (no root at infinity);
 //! 4. each root's null vector of `M(u)` gives `a` and `b`; the QR's triangle gives `r1`, `r2`;
 //!    the pose gives the last joint `e` as a turn about its axis;
@@ -275,7 +275,7 @@ impl<P: 'static> GeneralPlan<P> {
         let mut found = [[0.0; 6]; GENERAL_BRANCHES];
         let mut n = 0;
         // a double root (or a near-double one) takes two branches: the second is the first's
-        // twin where it solves, and infeasible with it where it does not
+        // twin (degenerate) where it solves, and as the first where it does not
         for (x, kind) in roots.iter() {
             let double = kind == RootKind::Multiple;
             if n + usize::from(double) >= count {
@@ -289,10 +289,10 @@ impl<P: 'static> GeneralPlan<P> {
             n += 1;
             if double {
                 out.branches[n] = match out.branches[n - 1] {
-                    b @ InverseBranch::Infeasible { .. } => b,
-                    _ => InverseBranch::Degenerate {
+                    InverseBranch::Solved(_) => InverseBranch::Degenerate {
                         unknown: self.joints[self.roles[0]],
                     },
+                    b => b,
                 };
                 found[n] = q;
                 n += 1;
@@ -507,9 +507,14 @@ impl<P: 'static> GeneralPlan<P> {
         let tolerance = options.pose_tolerance * scale;
         let misses = deviation.is_nan() || deviation > tolerance;
         if misses && options.pose_tolerance.is_finite() {
+            // NaN where the configuration overflowed: no real configuration near
             return InverseBranch::Infeasible {
                 unknown: self.joints[self.roles[0]],
-                distance: deviation,
+                distance: if deviation.is_nan() {
+                    f64::INFINITY
+                } else {
+                    deviation
+                },
             };
         }
         let same = |a: &[f64; 6]| a.iter().zip(&q).all(|(x, y)| wrap(x - y).abs() <= 1e-7);
@@ -519,25 +524,8 @@ impl<P: 'static> GeneralPlan<P> {
             };
         }
         let mut joints = q;
-        if let Some(preferred) = options.preferred {
-            for j in 0..6 {
-                joints[j] =
-                    crate::arm::nearest_turn(joints[j], preferred[j], options.limits.map(|l| l[j]));
-            }
-        } else if let Some(limits) = &options.limits {
-            for j in 0..6 {
-                joints[j] = crate::arm::nearest_turn(joints[j], joints[j], Some(limits[j]));
-            }
-        }
-        if let Some(limits) = &options.limits {
-            for (j, (&value, &(lo, hi))) in joints.iter().zip(limits).enumerate() {
-                if !(lo..=hi).contains(&value) {
-                    return InverseBranch::OutOfRange {
-                        active: self.joints[j],
-                        value,
-                    };
-                }
-            }
+        if let Err(out) = crate::arm::admit(&mut joints, |_| true, options, &self.joints) {
+            return out;
         }
         InverseBranch::Solved(InverseSolution {
             joints,

@@ -9,25 +9,6 @@ use tests::bench::keep;
 use tests::newton::newton;
 use tests::round_trip::Rng;
 
-dh_macro::dh_chain! {
-    // a PUMA 560 whose wrist axes do not meet (offsets at joint 5)
-    chain Skewed {
-        convention: distal;
-        columns: theta, d, a, alpha;
-        parameters { a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318, d5 = 0.05, a5 = 0.04 }
-        joints { revolute q1, q2, q3, q4, q5, q6; }
-        table {
-            q1, 0,  0,  pi/2;
-            q2, 0,  a2, 0;
-            q3, d3, a3, -pi/2;
-            q4, d4, 0,  pi/2;
-            q5, d5, a5, -pi/2;
-            q6, 0,  0,  0;
-        }
-        solve inverse;
-    }
-}
-
 const POSES: usize = 64;
 
 fn configurations(seed: u64) -> Vec<[f64; 6]> {
@@ -57,14 +38,6 @@ fn bench(c: &mut Criterion) {
                 qs[k].map(|x| x + 0.05),
                 &p,
             ))
-        })
-    });
-    let s = SkewedParams::default();
-    let poses: Vec<Matrix4<f64>> = qs.iter().map(|q| Skewed::transform(q, &s)).collect();
-    g.bench_function("skewed wrist, all solutions", |b| {
-        b.iter(|| {
-            k = (k + 1) % POSES;
-            keep(Skewed::inverse(black_box(&poses[k]), &s))
         })
     });
     g.finish();

@@ -293,6 +293,18 @@ fn bad_poses_get_typed_branches() {
     assert!(ik
         .iter()
         .all(|b| matches!(b, InverseBranch::Infeasible { distance, .. } if !distance.is_nan())));
+    // lengths past any arm's reach, and near overflow
+    for x in [1e150, 1e300, f64::MAX] {
+        let mut huge = far;
+        huge[(2, 3)] = x;
+        let ik = General6r::inverse(&huge, &p);
+        assert_eq!(ik.solutions().count(), 0);
+        assert!(ik.iter().all(|b| match b {
+            InverseBranch::Infeasible { distance, .. } => !distance.is_nan(),
+            InverseBranch::NotRigid(_) => true,
+            _ => false,
+        }));
+    }
     let mut nan = far;
     nan[(1, 3)] = f64::NAN;
     assert!(General6r::inverse(&nan, &p)

@@ -448,7 +448,7 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
 }
 
 /// The elimination of a six-revolute arm of full pose that the closed forms do not reach
-/// ([`general`]), or why there is none.
+/// (Raghavan and Roth's fourteen equations, [`GeneralInverse`]), or why there is none.
 pub fn derive_general_inverse(chain: &SerialChain) -> Result<GeneralInverse, CasError> {
     let decl = &chain.decl;
     let task = chain_task(decl, &chain.jacobian)?;
