@@ -452,9 +452,12 @@ pub fn derive_arm_inverse(chain: &SerialChain) -> Result<ArmInverse, CasError> {
 pub fn derive_general_inverse(chain: &SerialChain) -> Result<GeneralInverse, CasError> {
     let decl = &chain.decl;
     let task = chain_task(decl, &chain.jacobian)?;
-    if !task.is_full() || !decl.free_joints.is_empty() || !decl.legs.is_empty() {
+    let mechanism = !decl.legs.is_empty() || !decl.rods.is_empty();
+    if !task.is_full() || !decl.free_joints.is_empty() || mechanism {
         return Err(unsupported(
-            "the elimination of a general arm takes six joints and the whole pose".into(),
+            "the elimination of a general arm takes a serial chain of six joints and the whole \
+             pose"
+                .into(),
         ));
     }
     let joints = arm_joints(decl, &task)?;
