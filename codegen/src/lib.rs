@@ -192,25 +192,16 @@ enum ArmInverseFailure {
     Code(cas::CasError),
 }
 
-/// The general elimination of an arm whose table does not decouple (`why`), or whose search
-/// for the closed forms ran out (`stopped`), emitted; where it does not apply either, the
-/// search's reason (with the elimination's, for a table that does not decouple).
+/// The general elimination of an arm whose closed-form search failed with `failed`, emitted.
 fn general_inverse(
     derived: &model::SerialChain,
-    why: String,
+    failed: cas::CasError,
     share: impl Fn() -> u64,
-    stopped: bool,
 ) -> Result<emit::Emitted, ArmInverseFailure> {
-    let general = cas::limits::with_work_limit(share(), || model::derive_general_inverse(derived));
-    match general {
-        Ok(g) => cas::limits::with_work_limit(share(), || emit::emit_general_inverse(derived, &g))
-            .map_err(ArmInverseFailure::Code),
-        Err(_) if stopped => Err(ArmInverseFailure::Search(cas::CasError::TooLarge(why))),
-        Err(cas::CasError::Unsupported(general)) => Err(ArmInverseFailure::Search(
-            cas::CasError::Unsupported(format!("{why}; and {general}")),
-        )),
-        Err(e) => Err(ArmInverseFailure::Search(e)),
-    }
+    let g = cas::limits::with_work_limit(share(), || model::general_after(derived, failed))
+        .map_err(ArmInverseFailure::Search)?;
+    cas::limits::with_work_limit(share(), || emit::emit_general_inverse(derived, &g))
+        .map_err(ArmInverseFailure::Code)
 }
 
 fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::TokenStream, Failure> {
@@ -254,11 +245,8 @@ fn expand_chain(src: &str, chain: &model::ChainDecl) -> Result<proc_macro2::Toke
         let emitted = match search {
             // a six-revolute arm the closed forms do not reach
             // (or one whose search ran out): the general elimination
-            Err(cas::CasError::Unsupported(why)) if !paired => {
-                general_inverse(&derived, why, share, false)
-            }
-            Err(cas::CasError::TooLarge(why)) if !paired => {
-                general_inverse(&derived, why, share, true)
+            Err(e @ (cas::CasError::Unsupported(_) | cas::CasError::TooLarge(_))) if !paired => {
+                general_inverse(&derived, e, share)
             }
             search => search
                 .map_err(ArmInverseFailure::Search)

@@ -286,12 +286,10 @@ fn arm_inverse(
     // where no closed form decouples a six-revolute arm (or its search ran out), the general
     // elimination, as the build step does
     let found = match found {
-        Err(CasError::Unsupported(why)) => general(chain, share()).map_err(|e| match e {
-            CasError::Unsupported(g) => CasError::Unsupported(format!("{why}; and {g}")),
-            e => CasError::Unsupported(format!("{why}; and the general elimination: {e}")),
-        }),
-        Err(CasError::TooLarge(why)) => {
-            general(chain, share()).map_err(|_| CasError::TooLarge(why))
+        Err(e @ (CasError::Unsupported(_) | CasError::TooLarge(_))) => {
+            crate::cas::limits::with_work_limit(share(), || {
+                general_as_data(chain, &model::general_after(chain, e)?)
+            })
         }
         found => found,
     };
@@ -343,13 +341,6 @@ fn as_data(chain: &model::SerialChain, inv: &model::ArmInverse) -> Result<Loaded
         branches: 1usize << two_roots,
         given,
         general: None,
-    })
-}
-
-/// A six-revolute arm's general elimination, derived within `work` term products.
-fn general(chain: &model::SerialChain, work: u64) -> Result<LoadedInverse, CasError> {
-    crate::cas::limits::with_work_limit(work, || {
-        general_as_data(chain, &model::derive_general_inverse(chain)?)
     })
 }
 

@@ -14,8 +14,8 @@ mod paired;
 mod task;
 
 pub use arm_inverse::{
-    derive_arm_inverse, derive_general_inverse, describe_mirror, ArmInverse, ArmStep, ArmStepKind,
-    GeneralInverse, StepMirror, GENERAL_EQUATIONS,
+    derive_arm_inverse, derive_general_inverse, describe_mirror, general_after, ArmInverse,
+    ArmStep, ArmStepKind, GeneralInverse, StepMirror, GENERAL_EQUATIONS,
 };
 pub use chain::{derive_chain, formula, geometric_jacobian, Formula, SerialChain};
 pub use decl::limits;

@@ -477,6 +477,22 @@ pub fn derive_general_inverse(chain: &SerialChain) -> Result<GeneralInverse, Cas
     general::derive_general((&elems, &names, &chain.joints), &pose, &taken, &accept)
 }
 
+/// The general elimination of an arm whose closed-form search failed with `failed`: where
+/// the table does not decouple, the elimination or both reasons; where the search ran out of
+/// budget, the elimination or that stop.
+pub fn general_after(chain: &SerialChain, failed: CasError) -> Result<GeneralInverse, CasError> {
+    match failed {
+        CasError::Unsupported(why) => derive_general_inverse(chain).map_err(|e| match e {
+            CasError::Unsupported(general) => unsupported(format!("{why}; and {general}")),
+            e => e,
+        }),
+        CasError::TooLarge(why) => {
+            derive_general_inverse(chain).map_err(|_| CasError::TooLarge(why))
+        }
+        e => Err(e),
+    }
+}
+
 /// What one search of the steps works on.
 struct Setting<'a> {
     chain: &'a SerialChain,
